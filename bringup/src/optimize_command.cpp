@@ -1,0 +1,87 @@
+// rendezvous optimize: load a graph, optimise it with the chosen method, write results.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_args.h"
+#include "commands.h"
+#include "optimize_run.h"
+#include "rendezvous/interfaces/graph_io.h"
+
+namespace rendezvous::cli {
+namespace {
+
+const char* kHelp = R"(usage: rendezvous optimize INPUT [options]
+
+INPUT is a g2o file (2D or 3D), a folder of per-robot g2o files (0.g2o, 1.g2o, ...; GTSAM symbol
+keys), or a Kimera-Multi folder (robotK/measurements.csv).
+
+options:
+  --method M           centralized (default)
+  --objective O        chordal (default; the SE-Sync objective) or geodesic (g2o chi-square)
+  --robots N           split a single g2o file into N contiguous robot blocks
+  --max-iterations K   Gauss-Newton iterations at most (default 100)
+  --output OUT.g2o     write the optimised estimate
+  --report OUT.json    write a JSON report (method, robots, poses, edges, cost, iterations,
+                       wall_time_s, converged, ...)
+  --quiet              no progress lines
+  --help               this text
+
+'cost' in the report is always the SE-Sync objective of the result, whatever was optimised.
+)";
+
+}  // namespace
+
+int OptimizeCommand(int argc, char** argv) {
+  try {
+    Args args(argc, argv, 2,
+              {"--method", "--objective", "--robots", "--output", "--report", "--max-iterations"},
+              {"--help", "--quiet"});
+    if (args.Has("--help")) {
+      std::cout << kHelp;
+      return 0;
+    }
+    if (args.positional().size() != 1) throw UsageError("optimize takes exactly one INPUT");
+    const std::string input = args.positional()[0];
+    OptimizeOptions opt;
+    opt.method = args.Get("--method", "centralized");
+    opt.objective = optimizer::ObjectiveFromString(args.Get("--objective", "chordal"), "--objective");
+    opt.max_iterations = static_cast<int>(args.GetInt("--max-iterations", 100));
+    opt.verbose = !args.Has("--quiet");
+    const long robots = args.GetInt("--robots", 0);
+    if (robots < 0) throw UsageError("--robots must be positive");
+
+    const auto t0 = std::chrono::steady_clock::now();
+    if (opt.verbose) std::cerr << "[rendezvous] loading " << input << "\n";
+    PoseGraph graph = LoadGraph(input);
+    if (robots > 0) graph = SplitIntoRobots(graph, static_cast<uint32_t>(robots));
+    const double load_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (opt.verbose) {
+      std::fprintf(stderr, "[rendezvous] %zu poses, %zu edges, %zu robots (%.3f s)\n",
+                   graph.NumVariables(), graph.NumFactors(), graph.RobotIds().size(), load_s);
+    }
+    OptimizeResult result = RunOptimization(graph, opt);
+    result.report["input"] = input;
+    result.report["load_time_s"] = load_s;
+    PrintSummary(result.report, std::cout);
+    if (args.Has("--output")) {
+      graph.SetEstimates(result.poses);
+      const bool symbols = graph.RobotIds().size() > 1 && robots == 0;
+      WriteG2o(graph, args.Get("--output", ""), symbols ? G2oKeyFormat::kGtsamSymbol : G2oKeyFormat::kPlain);
+    }
+    if (args.Has("--report")) WriteJsonFile(result.report, args.Get("--report", ""));
+    return result.converged ? 0 : 1;
+  } catch (const UsageError& e) {
+    std::cerr << "rendezvous optimize: " << e.what() << "\n";
+    return 2;
+  } catch (const Error& e) {
+    std::cerr << "rendezvous optimize: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rendezvous optimize: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace rendezvous::cli

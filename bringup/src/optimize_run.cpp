@@ -1,0 +1,110 @@
+#include "optimize_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <cstdio>
+#include <iostream>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/optimizer/centralized_solver.h"
+
+namespace rendezvous::cli {
+
+namespace {
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options) {
+  if (options.method != "centralized") {
+    throw ConfigError("--method", "unknown method '" + options.method + "' (expected centralized)");
+  }
+  OptimizeResult result;
+  const auto t0 = std::chrono::steady_clock::now();
+  result.poses = optimizer::ChordalInitialization(graph);
+  const double init_s = Since(t0);
+  const double init_cost = optimizer::ChordalCost(graph, result.poses);
+  if (options.verbose) {
+    std::fprintf(stderr, "[rendezvous] chordal initialisation: cost %.10g (%.3f s)\n", init_cost, init_s);
+  }
+  optimizer::SolverParams params;
+  params.objective = options.objective;
+  params.max_iterations = options.max_iterations;
+  if (options.verbose) {
+    params.progress = [](int it, double cost) {
+      std::fprintf(stderr, "[rendezvous] iteration %d: cost %.10g\n", it, cost);
+    };
+  }
+  const optimizer::Summary s = optimizer::SolveCentralized(graph, &result.poses, params);
+  const double wall = Since(t0);
+  result.converged = s.converged();
+
+  Json& r = result.report;
+  r["method"] = options.method;
+  r["objective"] = optimizer::ToString(options.objective);
+  r["robots"] = graph.RobotIds().size();
+  r["poses"] = graph.NumVariables();
+  r["edges"] = graph.NumFactors();
+  r["inter_robot_edges"] = graph.NumInterRobotFactors();
+  r["cost"] = optimizer::ChordalCost(graph, result.poses);
+  r["geodesic_cost"] = optimizer::GeodesicCost(graph, result.poses);
+  r["initial_cost"] = init_cost;
+  r["objective_initial_cost"] = s.initial_cost;
+  r["objective_final_cost"] = s.final_cost;
+  r["iterations"] = s.iterations;
+  r["wall_time_s"] = wall;
+  r["init_time_s"] = init_s;
+  r["solve_time_s"] = s.wall_time_s;
+  r["converged"] = s.converged();
+  r["termination"] = optimizer::ToString(s.termination);
+  r["message"] = s.message;
+  return result;
+}
+
+void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& poses,
+                          const std::vector<Pose3>& ground_truth, Json* report) {
+  // The solvers hold variable 0 at its gauge pose; map the estimate into the truth's frame.
+  const Pose3 align = ground_truth[0] * poses[0].Inverse();
+  std::map<uint32_t, std::pair<double, size_t>> per_robot;
+  double total = 0.0;
+  for (size_t v = 0; v < poses.size(); ++v) {
+    const double e2 = ((align * poses[v]).t - ground_truth[v].t).squaredNorm();
+    auto& acc = per_robot[graph.KeyAt(v).robot_id];
+    acc.first += e2;
+    acc.second += 1;
+    total += e2;
+  }
+  Json& ate = (*report)["ate_m"];
+  for (const auto& [robot, acc] : per_robot) {
+    ate["robot" + std::to_string(robot)] = std::sqrt(acc.first / acc.second);
+  }
+  (*report)["ate_rmse_m"] = std::sqrt(total / std::max<size_t>(poses.size(), 1));
+}
+
+void PrintSummary(const Json& report, std::ostream& out) {
+  auto num = [&](const char* key) {
+    const Json* j = report.Find(key);
+    return j ? j->AsNumber() : 0.0;
+  };
+  char line[256];
+  const Json* method = report.Find("method");
+  std::snprintf(line, sizeof(line), "%-12s %8s %8s %8s %16s %8s %10s %9s\n", "method", "robots",
+                "poses", "edges", "cost (SE-Sync)", "iters", "time [s]", "converged");
+  out << line;
+  std::snprintf(line, sizeof(line), "%-12s %8.0f %8.0f %8.0f %16.10g %8.0f %10.3f %9s\n",
+                method ? method->AsString().c_str() : "?", num("robots"), num("poses"),
+                num("edges"), num("cost"), num("iterations"), num("wall_time_s"),
+                report.Find("converged") && report.Find("converged")->AsBool() ? "yes" : "no");
+  out << line;
+  if (const Json* ate = report.Find("ate_m")) {
+    out << "ATE against ground truth (translation RMSE, m):\n";
+    for (const auto& [robot, value] : ate->members()) {
+      std::snprintf(line, sizeof(line), "  %-10s %10.4f\n", robot.c_str(), value.AsNumber());
+      out << line;
+    }
+  }
+}
+
+}  // namespace rendezvous::cli

@@ -1,0 +1,39 @@
+// Runs one optimisation method on a loaded graph and builds its report (shared by the
+// optimize and demo commands).
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/optimizer/objective.h"
+
+namespace rendezvous::cli {
+
+struct OptimizeOptions {
+  std::string method = "centralized";
+  optimizer::Objective objective = optimizer::Objective::kChordal;
+  int max_iterations = 100;
+  bool verbose = true;
+};
+
+struct OptimizeResult {
+  std::vector<Pose3> poses;
+  Json report;
+  bool converged = false;
+};
+
+/// Throws ConfigError for an unknown method.
+OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options);
+
+/// Adds `ate_m` (per robot and overall: translation RMSE after aligning the gauge pose with
+/// the ground truth) to the report.
+void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& poses,
+                          const std::vector<Pose3>& ground_truth, Json* report);
+
+/// A few human-readable lines from a report.
+void PrintSummary(const Json& report, std::ostream& out);
+
+}  // namespace rendezvous::cli

@@ -1,0 +1,58 @@
+// Centralized reference solver: chordal initialisation, then Gauss-Newton / Levenberg-Marquardt
+// on SE(3)^n with CHOLMOD sparse Cholesky.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/optimizer/objective.h"
+
+namespace rendezvous::optimizer {
+
+struct SolverParams {
+  Objective objective = Objective::kChordal;  ///< what is minimised
+  int max_iterations = 100;                   ///< Gauss-Newton / LM iterations, >= 1
+  double relative_cost_tolerance = 1e-12;     ///< stop when |dF| / F falls below this
+  double gradient_tolerance = 1e-10;          ///< stop when max |gradient| falls below this
+  double step_tolerance = 1e-12;              ///< stop when |dx| / (|x| + eps) falls below this
+  double initial_lambda = 0.0;                ///< LM damping to start with (0: undamped)
+  /// Chordal objective only: add the exact second-order term of the retraction (Newton's
+  /// method) to Gauss-Newton's J^T J; falls back to J^T J where that is not positive definite.
+  bool exact_hessian = true;
+  /// Called after each iteration with (iteration, cost); for progress output.
+  std::function<void(int, double)> progress;
+
+  bool IsValid(std::string* why) const;
+};
+
+enum class TerminationType { kConvergence, kNoConvergence, kFailure };
+std::string ToString(TerminationType type);
+
+struct Summary {
+  TerminationType termination = TerminationType::kFailure;
+  std::string message;
+  int iterations = 0;
+  double initial_cost = 0.0;  ///< of the optimised objective, at the start
+  double final_cost = 0.0;    ///< of the optimised objective, at the end
+  double wall_time_s = 0.0;
+  bool converged() const { return termination == TerminationType::kConvergence; }
+};
+
+struct ChordalParams {
+  /// Index of the variable held at its gauge pose (identity, or its estimate if present).
+  size_t anchor = 0;
+};
+
+/// Chordal relaxation (Carlone et al. ICRA 2015; Choudhary et al. IJRR 2017 Eq. 9-10):
+/// rotations from the linear least squares min sum kappa ||R_j - R_i R_ij||_F^2 with the anchor
+/// fixed, projected to SO(3); then translations from min sum tau ||t_j - t_i - R_i t_ij||^2
+/// with those rotations. Throws ProblemError when the graph is disconnected.
+std::vector<Pose3> ChordalInitialization(const PoseGraph& graph, const ChordalParams& params = {});
+
+/// Minimises params.objective from `poses` (updated in place), keeping variable 0 fixed.
+Summary SolveCentralized(const PoseGraph& graph, std::vector<Pose3>* poses,
+                         const SolverParams& params = {});
+
+}  // namespace rendezvous::optimizer

@@ -1,0 +1,31 @@
+#include "rendezvous/interfaces/keys.h"
+
+#include <stdexcept>
+
+namespace rendezvous {
+
+std::string Key::ToString() const {
+  if (kind == KeyKind::kObject) {
+    return "o" + std::to_string(robot_id) + ":" + std::to_string(index);
+  }
+  if (robot_id < 26) return std::string(1, static_cast<char>('a' + robot_id)) + std::to_string(index);
+  return "r" + std::to_string(robot_id) + ":" + std::to_string(index);
+}
+
+Key KeyFromGtsamSymbol(uint64_t symbol, uint32_t default_robot) {
+  const uint64_t chr = symbol >> 56;
+  const uint64_t index = symbol & ((uint64_t{1} << 56) - 1);
+  if (chr == 0) return Key::Pose(default_robot, index);
+  if (chr >= 'a' && chr <= 'z') return Key::Pose(static_cast<uint32_t>(chr - 'a'), index);
+  if (chr >= 'A' && chr <= 'Z') return Key::Pose(static_cast<uint32_t>(chr - 'A' + 26), index);
+  throw std::invalid_argument("GTSAM symbol " + std::to_string(symbol) +
+                              " has a top byte that is not a letter");
+}
+
+uint64_t GtsamSymbolFromKey(const Key& key) {
+  if (key.robot_id >= 52) throw std::invalid_argument("robot id too large for a GTSAM symbol");
+  const uint64_t chr = key.robot_id < 26 ? 'a' + key.robot_id : 'A' + (key.robot_id - 26);
+  return (chr << 56) | (key.index & ((uint64_t{1} << 56) - 1));
+}
+
+}  // namespace rendezvous

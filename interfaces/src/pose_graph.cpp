@@ -1,0 +1,79 @@
+#include "rendezvous/interfaces/pose_graph.h"
+
+#include <algorithm>
+#include <set>
+#include <stdexcept>
+
+namespace rendezvous {
+
+void RelativePoseFactor::ComputeIsotropicWeights() {
+  if (planar) {
+    // Planar factor lifted to 3D: only x, y and yaw carry information (Rosen et al. 2D weights).
+    const Eigen::Matrix2d omega_t = information.topLeftCorner<2, 2>();
+    tau = 2.0 / omega_t.inverse().trace();
+    kappa = information(5, 5);
+  } else {
+    tau = 3.0 / information.topLeftCorner<3, 3>().inverse().trace();
+    kappa = 3.0 / (2.0 * information.bottomRightCorner<3, 3>().inverse().trace());
+  }
+}
+
+size_t PoseGraph::AddVariable(const Key& key, std::optional<Pose3> estimate) {
+  if (index_.count(key)) throw std::invalid_argument("duplicate variable " + key.ToString());
+  const size_t i = keys_.size();
+  keys_.push_back(key);
+  estimates_.push_back(estimate.value_or(Pose3()));
+  has_estimate_.push_back(estimate.has_value());
+  index_.emplace(key, i);
+  return i;
+}
+
+size_t PoseGraph::EnsureVariable(const Key& key) {
+  auto it = index_.find(key);
+  return it != index_.end() ? it->second : AddVariable(key);
+}
+
+void PoseGraph::AddFactor(const RelativePoseFactor& factor) {
+  EnsureVariable(factor.from);
+  EnsureVariable(factor.to);
+  factors_.push_back(factor);
+}
+
+size_t PoseGraph::IndexOf(const Key& key) const {
+  auto it = index_.find(key);
+  if (it == index_.end()) throw std::out_of_range("no variable " + key.ToString());
+  return it->second;
+}
+
+bool PoseGraph::AllHaveEstimates() const {
+  return std::all_of(has_estimate_.begin(), has_estimate_.end(), [](bool b) { return b; });
+}
+
+void PoseGraph::SetEstimate(size_t i, const Pose3& pose) {
+  estimates_.at(i) = pose;
+  has_estimate_[i] = true;
+}
+
+void PoseGraph::SetEstimates(const std::vector<Pose3>& poses) {
+  if (poses.size() != keys_.size()) throw std::invalid_argument("estimate count mismatch");
+  estimates_ = poses;
+  std::fill(has_estimate_.begin(), has_estimate_.end(), true);
+}
+
+bool PoseGraph::IsPlanar() const {
+  return !factors_.empty() &&
+         std::all_of(factors_.begin(), factors_.end(), [](const auto& f) { return f.planar; });
+}
+
+std::vector<uint32_t> PoseGraph::RobotIds() const {
+  std::set<uint32_t> ids;
+  for (const auto& k : keys_) ids.insert(k.robot_id);
+  return {ids.begin(), ids.end()};
+}
+
+size_t PoseGraph::NumInterRobotFactors() const {
+  return std::count_if(factors_.begin(), factors_.end(),
+                       [](const auto& f) { return f.IsInterRobot(); });
+}
+
+}  // namespace rendezvous

@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "rendezvous/interfaces/keys.h"
+#include "rendezvous/interfaces/se3.h"
+
+namespace rendezvous {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+std::vector<Vector3d> SampleRotationVectors() {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Vector3d> out = {Vector3d::Zero(), Vector3d(1e-9, 0, 0), Vector3d(0, 0, M_PI - 1e-7),
+                               Vector3d(0.3, -0.2, 0.1)};
+  for (int k = 0; k < 50; ++k) {
+    Vector3d w(n(rng), n(rng), n(rng));
+    out.push_back(w.normalized() * std::uniform_real_distribution<double>(0, M_PI - 1e-3)(rng));
+  }
+  return out;
+}
+
+TEST(So3, ExpLogRoundTrip) {
+  for (const auto& w : SampleRotationVectors()) {
+    EXPECT_LT((so3::Log(so3::Exp(w)) - w).norm(), 1e-8) << w.transpose();
+  }
+}
+
+TEST(So3, ExpIsRotation) {
+  for (const auto& w : SampleRotationVectors()) EXPECT_LT(so3::OrthonormalityError(so3::Exp(w)), 1e-12);
+}
+
+TEST(So3, LogAtPiRecoversAxis) {
+  const Vector3d axis = Vector3d(1, 2, -2).normalized();
+  const Matrix3d R = Eigen::AngleAxisd(M_PI, axis).toRotationMatrix();
+  const Vector3d w = so3::Log(R);
+  EXPECT_NEAR(w.norm(), M_PI, 1e-9);
+  EXPECT_LT((so3::Exp(w) - R).norm(), 1e-9);
+}
+
+TEST(So3, HatVeeRoundTrip) {
+  const Vector3d w(0.1, -2, 3);
+  EXPECT_EQ(so3::Vee(so3::Hat(w)), w);
+  EXPECT_LT((so3::Hat(w) * Vector3d(1, 2, 3) - w.cross(Vector3d(1, 2, 3))).norm(), 1e-15);
+}
+
+TEST(So3, RightJacobianMatchesNumerical) {
+  for (const auto& w : SampleRotationVectors()) {
+    if (w.norm() > 3.0) continue;
+    const Matrix3d Jr = so3::RightJacobian(w);
+    Matrix3d numeric;
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      const Vector3d d = h * Vector3d::Unit(k);
+      const Matrix3d R0 = so3::Exp(w).transpose();
+      numeric.col(k) = (so3::Log(R0 * so3::Exp(w + d)) - so3::Log(R0 * so3::Exp(w - d))) / (2 * h);
+    }
+    EXPECT_LT((Jr - numeric).norm(), 1e-6) << w.transpose();
+  }
+}
+
+TEST(So3, RightJacobianInverseIsInverse) {
+  for (const auto& w : SampleRotationVectors()) {
+    if (w.norm() > 3.0) continue;
+    EXPECT_LT((so3::RightJacobian(w) * so3::RightJacobianInverse(w) - Matrix3d::Identity()).norm(),
+              1e-8);
+  }
+}
+
+TEST(So3, ProjectGivesNearestRotation) {
+  const Matrix3d R = so3::Exp(Vector3d(0.4, 0.1, -0.7));
+  Matrix3d noisy = R;
+  noisy(0, 1) += 0.01;
+  noisy(2, 2) *= 1.02;
+  const Matrix3d P = so3::Project(noisy);
+  EXPECT_LT(so3::OrthonormalityError(P), 1e-12);
+  EXPECT_LT((P - R).norm(), 0.03);
+  // A reflection projects to a proper rotation.
+  EXPECT_NEAR(so3::Project(-Matrix3d::Identity()).determinant(), 1.0, 1e-12);
+}
+
+Pose3 RandomPose(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return Pose3(so3::Exp(Vector3d(n(rng), n(rng), n(rng))), Vector3d(n(rng), n(rng), n(rng)));
+}
+
+TEST(Se3, GroupAxioms) {
+  std::mt19937 rng(3);
+  for (int k = 0; k < 20; ++k) {
+    const Pose3 a = RandomPose(rng), b = RandomPose(rng), c = RandomPose(rng);
+    const Pose3 l = (a * b) * c, r = a * (b * c);
+    EXPECT_LT((l.Matrix() - r.Matrix()).norm(), 1e-12);
+    EXPECT_LT(((a * a.Inverse()).Matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
+    EXPECT_LT(((Pose3() * a).Matrix() - a.Matrix()).norm(), 1e-15);
+  }
+}
+
+TEST(Se3, ExpLogRoundTrip) {
+  std::mt19937 rng(5);
+  for (int k = 0; k < 20; ++k) {
+    const Pose3 T = RandomPose(rng);
+    if (so3::Log(T.R).norm() > 3.0) continue;
+    EXPECT_LT((se3::Exp(se3::Log(T)).Matrix() - T.Matrix()).norm(), 1e-9);
+  }
+}
+
+TEST(Se3, AdjointConjugates) {
+  std::mt19937 rng(11);
+  const Pose3 T = RandomPose(rng);
+  Vector6 xi;
+  xi << 0.1, -0.2, 0.3, 0.05, 0.02, -0.04;
+  const Pose3 lhs = T * se3::Exp(xi) * T.Inverse();
+  const Pose3 rhs = se3::Exp(se3::Adjoint(T) * xi);
+  EXPECT_LT((lhs.Matrix() - rhs.Matrix()).norm(), 1e-12);
+}
+
+TEST(Se3, PlanarLift) {
+  const Pose3 p = Pose3::FromPlanar(1, 2, 0.5);
+  EXPECT_NEAR(p.Yaw(), 0.5, 1e-15);
+  EXPECT_EQ(p.t.z(), 0.0);
+}
+
+TEST(Keys, GtsamSymbolRoundTrip) {
+  const Key k = KeyFromGtsamSymbol(6989586621679009792ull);  // 'a' << 56
+  EXPECT_EQ(k.robot_id, 0u);
+  EXPECT_EQ(k.index, 0u);
+  const Key b = KeyFromGtsamSymbol(7061644215716937730ull);  // 'b' << 56 | 2
+  EXPECT_EQ(b.robot_id, 1u);
+  EXPECT_EQ(b.index, 2u);
+  EXPECT_EQ(GtsamSymbolFromKey(b), 7061644215716937730ull);
+  EXPECT_EQ(KeyFromGtsamSymbol(42, 3), Key::Pose(3, 42));
+}
+
+TEST(Keys, PoseAndObjectKeysDiffer) {
+  EXPECT_NE(Key::Pose(0, 1), Key::Object(0, 1));
+  EXPECT_NE(KeyHash()(Key::Pose(0, 1)), KeyHash()(Key::Object(0, 1)));
+}
+
+}  // namespace
+}  // namespace rendezvous

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# End-to-end checks of the rendezvous CLI: help, reports, bad input exits 2 naming file:line.
+set -u
+bin="${RENDEZVOUS_BIN:?}"
+data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+check() {  # check NAME COMMAND...
+  local name=$1; shift
+  if "$@"; then pass=$((pass + 1)); echo "ok   $name"; else fail=$((fail + 1)); echo "FAIL $name"; fi
+}
+
+check "top-level --help" bash -c "'$bin' --help | grep -q 'usage: rendezvous'"
+for c in optimize demo generate-grid; do
+  check "$c --help" bash -c "'$bin' $c --help | grep -q 'usage: rendezvous $c'"
+done
+
+printf 'VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 0 1 nan 0 0 1 0 0 1 0 1\n' > "$tmp/bad.g2o"
+"$bin" optimize "$tmp/bad.g2o" --quiet 2> "$tmp/err.txt"; rc=$?
+check "malformed input exits 2" test "$rc" -eq 2
+check "error names file and line" grep -q "bad.g2o:4" "$tmp/err.txt"
+
+"$bin" optimize "$tmp/bad.g2o" --bogus 2> "$tmp/err2.txt"; rc=$?
+check "unknown flag exits 2" test "$rc" -eq 2
+check "unknown flag is named" grep -q -- "--bogus" "$tmp/err2.txt"
+
+"$bin" generate-grid --robots 3 --side 3 --out "$tmp/grid" > /dev/null
+check "generate-grid writes per-robot files" test -f "$tmp/grid/2.g2o"
+"$bin" optimize "$tmp/grid" --report "$tmp/grid.json" --output "$tmp/grid_out.g2o" --quiet > /dev/null
+check "optimize a per-robot folder" test -s "$tmp/grid_out.g2o"
+check "report has the required fields" python3 - "$tmp/grid.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+need = ["method", "robots", "poses", "edges", "cost", "iterations", "wall_time_s", "converged"]
+missing = [k for k in need if k not in r]
+assert not missing, missing
+assert r["robots"] == 3 and r["poses"] == 81 and r["converged"] is True, r
+PY
+
+if [ -f "$data/pose_graphs/tinyGrid3D.g2o" ]; then
+  "$bin" optimize "$data/pose_graphs/tinyGrid3D.g2o" --robots 3 --report "$tmp/tiny.json" --quiet > /dev/null
+  check "tinyGrid3D reaches F*" python3 -c "
+import json; r = json.load(open('$tmp/tiny.json'))
+assert abs(r['cost'] - 18.51936646) / 18.51936646 < 1e-6 and r['robots'] == 3, r"
+elif [ "${CI:-}" = "true" ]; then
+  echo "FAIL dataset missing under CI: $data"; fail=$((fail + 1))
+else
+  echo "skip tinyGrid3D: dataset missing at $data"
+fi
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

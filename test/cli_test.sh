@@ -39,6 +39,17 @@ assert not missing, missing
 assert r["robots"] == 3 and r["poses"] == 81 and r["converged"] is True, r
 PY
 
+"$bin" optimize "$tmp/grid" --method dgs --report "$tmp/dgs.json" --quiet > /dev/null
+check "dgs report has iterations, messages and bytes" python3 - "$tmp/dgs.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["method"] == "dgs" and set(r["iterations"]) >= {"rotation", "pose", "refine"}, r
+assert r["messages"] > 0 and r["bytes_sent"]["total"] >= r["payload_min_bytes"] > 0, r
+assert len(r["bytes_sent"]["robots"]) == 3, r
+PY
+"$bin" optimize "$tmp/grid" --method dgs --sor 3 --quiet 2> "$tmp/err3.txt"; rc=$?
+check "bad --sor exits 2 naming the field" bash -c "test $rc -eq 2 && grep -q sor_gamma '$tmp/err3.txt'"
+
 if [ -f "$data/pose_graphs/tinyGrid3D.g2o" ]; then
   "$bin" optimize "$data/pose_graphs/tinyGrid3D.g2o" --robots 3 --report "$tmp/tiny.json" --quiet > /dev/null
   check "tinyGrid3D reaches F*" python3 -c "

@@ -1,6 +1,8 @@
 // rendezvous optimize: load a graph, optimise it with the chosen method, write results.
 #include <chrono>
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "cli_args.h"
@@ -17,7 +19,12 @@ INPUT is a g2o file (2D or 3D), a folder of per-robot g2o files (0.g2o, 1.g2o, .
 keys), or a Kimera-Multi folder (robotK/measurements.csv).
 
 options:
-  --method M           centralized (default)
+  --method M           centralized (default), dgs (two-stage Distributed Gauss-Seidel, Choudhary
+                       et al. 2017) or dgs-refine (dgs, then distributed Newton steps to the optimum)
+  --order R1,R2,...    Gauss-Seidel order of the robots (default: flagged-initialisation order)
+  --jacobi             Jacobi iterations (all robots in parallel) instead of Gauss-Seidel
+  --sor GAMMA          successive over-relaxation factor in (0, 2) (default 1)
+  --no-flagged-init    use neighbours' estimates before they are initialised
   --objective O        chordal (default; the SE-Sync objective) or geodesic (g2o chi-square)
   --robots N           split a single g2o file into N contiguous robot blocks
   --max-iterations K   Gauss-Newton iterations at most (default 100)
@@ -35,8 +42,9 @@ options:
 int OptimizeCommand(int argc, char** argv) {
   try {
     Args args(argc, argv, 2,
-              {"--method", "--objective", "--robots", "--output", "--report", "--max-iterations"},
-              {"--help", "--quiet"});
+              {"--method", "--objective", "--robots", "--output", "--report", "--max-iterations",
+               "--order", "--sor"},
+              {"--help", "--quiet", "--jacobi", "--no-flagged-init"});
     if (args.Has("--help")) {
       std::cout << kHelp;
       return 0;
@@ -48,6 +56,22 @@ int OptimizeCommand(int argc, char** argv) {
     opt.objective = optimizer::ObjectiveFromString(args.Get("--objective", "chordal"), "--objective");
     opt.max_iterations = static_cast<int>(args.GetInt("--max-iterations", 100));
     opt.verbose = !args.Has("--quiet");
+    opt.jacobi = args.Has("--jacobi");
+    opt.sor_gamma = args.GetDouble("--sor", 1.0);
+    opt.flagged_init = !args.Has("--no-flagged-init");
+    if (args.Has("--order")) {
+      std::string list = args.Get("--order", "");
+      size_t pos = 0;
+      while (pos <= list.size()) {
+        const size_t comma = std::min(list.find(',', pos), list.size());
+        const std::string item = list.substr(pos, comma - pos);
+        char* end = nullptr;
+        const long r = std::strtol(item.c_str(), &end, 10);
+        if (item.empty() || *end != '\0' || r < 0) throw UsageError("--order expects robot ids like 0,1,2");
+        opt.order.push_back(static_cast<uint32_t>(r));
+        pos = comma + 1;
+      }
+    }
     const long robots = args.GetInt("--robots", 0);
     if (robots < 0) throw UsageError("--robots must be positive");
 

@@ -8,6 +8,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/dgs.h"
 
 namespace rendezvous::cli {
 
@@ -17,9 +18,68 @@ double Since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
+namespace {
+
+OptimizeResult RunDgs(const PoseGraph& graph, const OptimizeOptions& options) {
+  optimizer::DgsParams params;
+  params.order = options.jacobi ? optimizer::DgsOrder::kJacobi : optimizer::DgsOrder::kGaussSeidel;
+  params.sor_gamma = options.sor_gamma;
+  params.flagged_init = options.flagged_init;
+  params.robot_order = options.order;
+  params.refine = options.method == "dgs-refine";
+  OptimizeResult result;
+  const optimizer::DgsSummary s = optimizer::RunDistributedGaussSeidel(graph, params, &result.poses);
+  if (options.verbose) {
+    for (const auto& [t, cost] : s.cost_trace) {
+      std::fprintf(stderr, "[rendezvous] %.3f s: cost %.10g\n", t, cost);
+    }
+  }
+  result.converged = s.converged;
+  Json& r = result.report;
+  r["method"] = options.method;
+  r["objective"] = "chordal";
+  r["robots"] = graph.RobotIds().size();
+  r["poses"] = graph.NumVariables();
+  r["edges"] = graph.NumFactors();
+  r["inter_robot_edges"] = graph.NumInterRobotFactors();
+  r["cost"] = s.final_cost;
+  r["two_stage_cost"] = s.two_stage_cost;
+  r["geodesic_cost"] = optimizer::GeodesicCost(graph, result.poses);
+  Json& it = r["iterations"];
+  it["rotation"] = s.rotation_iterations;
+  it["pose"] = s.pose_iterations;
+  it["refine"] = s.refine_steps;
+  it["refine_inner"] = s.refine_inner_iterations;
+  r["order"] = options.jacobi ? "jacobi" : "gauss-seidel";
+  r["sor_gamma"] = options.sor_gamma;
+  r["flagged_init"] = options.flagged_init;
+  r["messages"] = s.messages;
+  Json& bytes = r["bytes_sent"];
+  bytes["total"] = s.bytes_sent;
+  Json& robots = bytes["robots"];
+  for (const auto& rs : s.robots) {
+    Json& one = robots["robot" + std::to_string(rs.robot)];
+    one["bytes"] = rs.bytes_sent;
+    one["messages"] = rs.messages_sent;
+    one["separators"] = rs.separators;
+    one["poses"] = rs.poses;
+  }
+  r["payload_min_bytes"] = s.payload_min_bytes;
+  r["bytes_over_payload"] = s.payload_min_bytes ? double(s.bytes_sent) / s.payload_min_bytes : 0.0;
+  r["wall_time_s"] = s.wall_time_s;
+  r["converged"] = s.converged;
+  r["termination"] = s.converged ? "convergence" : "no_convergence";
+  r["message"] = s.message;
+  return result;
+}
+
+}  // namespace
+
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options) {
+  if (options.method == "dgs" || options.method == "dgs-refine") return RunDgs(graph, options);
   if (options.method != "centralized") {
-    throw ConfigError("--method", "unknown method '" + options.method + "' (expected centralized)");
+    throw ConfigError("--method", "unknown method '" + options.method +
+                                      "' (expected centralized, dgs or dgs-refine)");
   }
   OptimizeResult result;
   const auto t0 = std::chrono::steady_clock::now();
@@ -93,11 +153,25 @@ void PrintSummary(const Json& report, std::ostream& out) {
   std::snprintf(line, sizeof(line), "%-12s %8s %8s %8s %16s %8s %10s %9s\n", "method", "robots",
                 "poses", "edges", "cost (SE-Sync)", "iters", "time [s]", "converged");
   out << line;
+  const Json* iters = report.Find("iterations");
+  double total_iters = 0;
+  if (iters && iters->type() == Json::Type::kObject) {
+    for (const auto& [k, v] : iters->members()) {
+      if (k != "refine_inner") total_iters += v.AsNumber();
+    }
+  } else {
+    total_iters = num("iterations");
+  }
   std::snprintf(line, sizeof(line), "%-12s %8.0f %8.0f %8.0f %16.10g %8.0f %10.3f %9s\n",
                 method ? method->AsString().c_str() : "?", num("robots"), num("poses"),
-                num("edges"), num("cost"), num("iterations"), num("wall_time_s"),
+                num("edges"), num("cost"), total_iters, num("wall_time_s"),
                 report.Find("converged") && report.Find("converged")->AsBool() ? "yes" : "no");
   out << line;
+  if (const Json* bytes = report.Find("bytes_sent")) {
+    std::snprintf(line, sizeof(line), "exchanged %.0f bytes in %.0f messages (payload minimum %.0f)\n",
+                  bytes->Find("total")->AsNumber(), num("messages"), num("payload_min_bytes"));
+    out << line;
+  }
   if (const Json* ate = report.Find("ate_m")) {
     out << "ATE against ground truth (translation RMSE, m):\n";
     for (const auto& [robot, value] : ate->members()) {

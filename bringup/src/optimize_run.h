@@ -17,6 +17,11 @@ struct OptimizeOptions {
   optimizer::Objective objective = optimizer::Objective::kChordal;
   int max_iterations = 100;
   bool verbose = true;
+  // Distributed Gauss-Seidel (methods dgs and dgs-refine).
+  bool jacobi = false;
+  double sor_gamma = 1.0;
+  bool flagged_init = true;
+  std::vector<uint32_t> order;
 };
 
 struct OptimizeResult {

@@ -22,6 +22,7 @@ class BlockSymmetricMatrix {
   int block_size() const { return bs_; }
   void SetZero() { std::fill(csc_.values.begin(), csc_.values.end(), 0.0); }
   const UpperCsc& csc() const { return csc_; }
+  std::vector<double>& mutable_values() { return csc_.values; }
 
   /// Adds `m` (block_size square, symmetric) to diagonal block i; reads its upper triangle.
   template <typename Derived>

@@ -1,0 +1,309 @@
+#include "dgs_agent.h"
+
+#include <algorithm>
+#include <set>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/optimizer/linearization.h"
+
+namespace rendezvous::optimizer {
+
+using Eigen::Matrix3d;
+using Eigen::MatrixXd;
+
+DgsAgent::DgsAgent(uint32_t robot, const PoseGraph& team, const Key& anchor,
+                   const DgsParams& params)
+    : robot_(robot), params_(params) {
+  for (const Key& key : team.keys()) {
+    if (key.robot_id == robot && key != anchor) {
+      own_index_[key] = static_cast<int>(own_keys_.size());
+      own_keys_.push_back(key);
+    }
+  }
+  own_poses_.assign(own_keys_.size(), Pose3());
+  std::set<uint32_t> nbrs;
+  auto endpoint = [&](const Key& key) -> Endpoint {
+    if (auto it = own_index_.find(key); it != own_index_.end()) return {true, it->second};
+    auto it = slot_index_.find(key);
+    if (it == slot_index_.end()) {
+      Slot s;
+      s.key = key;
+      s.fixed = (key == anchor);
+      it = slot_index_.emplace(key, static_cast<int>(slots_.size())).first;
+      slots_.push_back(s);
+      if (!s.fixed) nbrs.insert(key.robot_id);
+    }
+    return {false, it->second};
+  };
+  for (const auto& f : team.factors()) {
+    const bool mine = (f.from.robot_id == robot && f.from != anchor) ||
+                      (f.to.robot_id == robot && f.to != anchor);
+    if (!mine) continue;
+    factors_.push_back(f);
+    ends_.emplace_back(endpoint(f.from), endpoint(f.to));
+  }
+  neighbours_.assign(nbrs.begin(), nbrs.end());
+  for (uint32_t n : neighbours_) neighbour_initialized_[n] = false;
+  // Which own poses each neighbour references: those are the separators sent to it.
+  std::map<uint32_t, std::set<int>> lists;
+  for (const auto& [a, b] : ends_) {
+    if (a.own && !b.own && !slots_[b.index].fixed) lists[slots_[b.index].key.robot_id].insert(a.index);
+    if (b.own && !a.own && !slots_[a.index].fixed) lists[slots_[a.index].key.robot_id].insert(b.index);
+  }
+  for (auto& [n, l] : lists) send_lists_[n].assign(l.begin(), l.end());
+  // The block system's pattern: own-own couplings.
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [a, b] : ends_) {
+    if (a.own && b.own) pairs.emplace_back(a.index, b.index);
+  }
+  pairs_ = std::move(pairs);
+}
+
+size_t DgsAgent::NumSeparators() const {
+  std::set<int> all;
+  for (const auto& [n, l] : send_lists_) all.insert(l.begin(), l.end());
+  return all.size();
+}
+
+bool DgsAgent::SlotActive(int slot) const {
+  if (slots_[slot].fixed || !params_.flagged_init) return true;
+  return neighbour_initialized_.at(slots_[slot].key.robot_id);
+}
+
+Pose3 DgsAgent::PoseOf(const Endpoint& e) const {
+  return e.own ? own_poses_[e.index] : slots_[e.index].linpoint;
+}
+
+void DgsAgent::BuildSystem(int block_size, int columns) {
+  bs_ = block_size;
+  k_ = columns;
+  const int n = static_cast<int>(own_keys_.size());
+  if (!h_ || h_->block_size() != bs_) {
+    h_ = std::make_unique<BlockSymmetricMatrix>(n, bs_, pairs_);
+    if (n > 0) cholesky_.Analyze(h_->csc());
+  }
+  h_->SetZero();
+  g_base_ = MatrixXd::Zero(n * bs_, k_);
+  couplings_.clear();
+  y_ = MatrixXd::Zero(n * bs_, k_);
+  for (auto& s : slots_) s.value = MatrixXd::Zero(bs_, k_);
+  factorized_ = false;
+}
+
+void DgsAgent::StartRotationStage() {
+  stage_ = DgsStage::kRotation;
+  BuildSystem(3, 3);
+  initialized_ = false;
+  for (auto& [n, init] : neighbour_initialized_) init = !params_.flagged_init;
+  // Row r of R_j - R_i R_ij = 0 reads x_j - R_ij^T x_i = 0 with x = R[r,:]^T: one 3x3-block
+  // system with three right sides (the same relaxation as ChordalInitialization).
+  for (size_t k = 0; k < factors_.size(); ++k) {
+    const auto& f = factors_[k];
+    const auto& [a, b] = ends_[k];
+    const double w = f.kappa;
+    const Matrix3d Hab = -w * f.T_from_to.R;  // block (from, to); A_from = -R_ij^T, A_to = I
+    const Matrix3d wI = w * Matrix3d::Identity();
+    if (a.own && b.own) {
+      h_->AddDiagonal(a.index, wI);
+      h_->AddDiagonal(b.index, wI);
+      h_->AddOffDiagonal(a.index, b.index, Hab);
+    } else {
+      const bool from_own = a.own;
+      Coupling c;
+      c.own = from_own ? a.index : b.index;
+      c.slot = from_own ? b.index : a.index;
+      c.h_os = from_own ? MatrixXd(Hab) : MatrixXd(Hab.transpose());
+      c.h_oo = wI;
+      c.g_o = MatrixXd::Zero(3, 3);
+      couplings_.push_back(c);
+    }
+  }
+  for (auto& s : slots_) {
+    if (s.fixed) s.value = s.linpoint.R.transpose();  // the anchor's rows
+  }
+  h_base_ = h_->csc().values;
+}
+
+void DgsAgent::Linearize(bool newton) {
+  BuildSystem(6, 1);
+  FactorLinearization<12> lin;
+  std::vector<Matrix3d> E(own_keys_.size(), Matrix3d::Zero());
+  for (size_t k = 0; k < factors_.size(); ++k) {
+    const auto& f = factors_[k];
+    const auto& [a, b] = ends_[k];
+    const Pose3 pa = PoseOf(a), pb = PoseOf(b);
+    LinearizeChordal(f, pa, pb, &lin);
+    if (newton) {
+      Matrix3d Ea = Matrix3d::Zero(), Eb = Matrix3d::Zero();
+      AccumulateChordalRotationGradient(f, pa, pb, &Ea, &Eb);
+      if (a.own) E[a.index] += Ea;
+      if (b.own) E[b.index] += Eb;
+    }
+    if (a.own && b.own) {
+      h_->AddDiagonal(a.index, (lin.J_i.transpose() * lin.J_i).eval());
+      h_->AddDiagonal(b.index, (lin.J_j.transpose() * lin.J_j).eval());
+      h_->AddOffDiagonal(a.index, b.index, (lin.J_i.transpose() * lin.J_j).eval());
+      g_base_.middleRows<6>(6 * a.index) -= lin.J_i.transpose() * lin.r;
+      g_base_.middleRows<6>(6 * b.index) -= lin.J_j.transpose() * lin.r;
+    } else {
+      const bool from_own = a.own;
+      const auto& Jo = from_own ? lin.J_i : lin.J_j;
+      const auto& Js = from_own ? lin.J_j : lin.J_i;
+      Coupling c;
+      c.own = from_own ? a.index : b.index;
+      c.slot = from_own ? b.index : a.index;
+      c.h_os = Jo.transpose() * Js;
+      c.h_oo = Jo.transpose() * Jo;
+      c.g_o = -(Jo.transpose() * lin.r);
+      couplings_.push_back(c);
+    }
+  }
+  if (newton) {
+    Matrix6 block = Matrix6::Zero();
+    for (size_t v = 0; v < own_keys_.size(); ++v) {
+      block.bottomRightCorner<3, 3>() = ChordalCurvature(own_poses_[v].R, E[v]);
+      h_->AddDiagonal(static_cast<int>(v), block);
+    }
+  }
+  h_base_ = h_->csc().values;
+}
+
+void DgsAgent::StartPoseStage() {
+  stage_ = DgsStage::kPose;
+  initialized_ = false;
+  for (auto& [n, init] : neighbour_initialized_) init = !params_.flagged_init;
+  Linearize(false);
+}
+
+bool DgsAgent::StartRefineStep(bool newton) {
+  stage_ = DgsStage::kRefine;
+  initialized_ = true;
+  for (auto& [n, init] : neighbour_initialized_) init = true;
+  Linearize(newton);
+  return Refactor();
+}
+
+bool DgsAgent::Refactor() {
+  std::vector<double>& values = h_->mutable_values();
+  values = h_base_;
+  active_.assign(couplings_.size(), false);
+  for (size_t c = 0; c < couplings_.size(); ++c) {
+    active_[c] = SlotActive(couplings_[c].slot);
+    if (active_[c]) h_->AddDiagonal(couplings_[c].own, couplings_[c].h_oo);
+  }
+  if (!cholesky_.Factorize(h_->csc())) {
+    factorized_ = false;
+    return false;
+  }
+  factorized_ = true;
+  return true;
+}
+
+bool DgsAgent::CanUpdate() const {
+  if (own_keys_.empty()) return false;
+  for (const auto& c : couplings_) {
+    if (SlotActive(c.slot)) return true;
+  }
+  return false;
+}
+
+void DgsAgent::Receive(const SeparatorMessage& m) {
+  const size_t per = static_cast<size_t>(bs_ * k_);
+  if (m.values.size() != m.indices.size() * per) {
+    throw std::invalid_argument("separator message from robot " + std::to_string(m.from_robot) +
+                                " has " + std::to_string(m.values.size()) + " values for " +
+                                std::to_string(m.indices.size()) + " poses");
+  }
+  if (neighbour_initialized_.count(m.from_robot)) {
+    neighbour_initialized_[m.from_robot] = neighbour_initialized_[m.from_robot] || m.initialized;
+  }
+  for (size_t i = 0; i < m.indices.size(); ++i) {
+    auto it = slot_index_.find(Key::Pose(m.from_robot, m.indices[i]));
+    if (it == slot_index_.end()) continue;  // not a pose this robot references
+    slots_[it->second].value = Eigen::Map<const MatrixXd>(&m.values[i * per], bs_, k_);
+  }
+}
+
+double DgsAgent::Update() {
+  // Refactor when the set of usable couplings changed (flagged initialisation).
+  bool changed = !factorized_;
+  for (size_t c = 0; c < couplings_.size() && !changed; ++c) {
+    changed = active_[c] != SlotActive(couplings_[c].slot);
+  }
+  if (changed && !Refactor()) {
+    throw ProblemError("robot " + std::to_string(robot_) +
+                       ": local system is not positive definite (no usable inter-robot edge?)");
+  }
+  MatrixXd rhs = g_base_;
+  for (size_t c = 0; c < couplings_.size(); ++c) {
+    if (!active_[c]) continue;
+    const auto& cp = couplings_[c];
+    rhs.middleRows(cp.own * bs_, bs_) += cp.g_o - cp.h_os * slots_[cp.slot].value;
+  }
+  MatrixXd y_new = cholesky_.Solve(rhs);
+  if (params_.sor_gamma != 1.0) y_new = (1.0 - params_.sor_gamma) * y_ + params_.sor_gamma * y_new;
+  const double change = (y_new - y_).norm();
+  y_ = std::move(y_new);
+  initialized_ = true;
+  return change;
+}
+
+std::vector<SeparatorMessage> DgsAgent::Outgoing(uint32_t iteration, bool converged) const {
+  std::vector<SeparatorMessage> out;
+  const int per = bs_ * k_;
+  for (const auto& [n, list] : send_lists_) {
+    SeparatorMessage m;
+    m.from_robot = robot_;
+    m.to_robot = n;
+    m.stage = stage_;
+    m.iteration = iteration;
+    m.initialized = initialized_;
+    m.converged = converged;
+    m.indices.reserve(list.size());
+    m.values.reserve(list.size() * per);
+    for (int b : list) {
+      m.indices.push_back(static_cast<uint32_t>(own_keys_[b].index));
+      const MatrixXd block = y_.middleRows(b * bs_, bs_);
+      m.values.insert(m.values.end(), block.data(), block.data() + per);
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+void DgsAgent::FinishStage() {
+  if (stage_ == DgsStage::kRotation) {
+    for (size_t v = 0; v < own_keys_.size(); ++v) {
+      own_poses_[v] = Pose3(so3::Project(y_.middleRows<3>(3 * v).transpose()), Eigen::Vector3d::Zero());
+    }
+    for (auto& s : slots_) {
+      if (!s.fixed) s.linpoint = Pose3(so3::Project(s.value.transpose()), Eigen::Vector3d::Zero());
+    }
+    return;
+  }
+  saved_own_ = own_poses_;
+  for (auto& s : slots_) s.saved = s.linpoint;
+  for (size_t v = 0; v < own_keys_.size(); ++v) {
+    own_poses_[v] = Retract(own_poses_[v], y_.middleRows<6>(6 * v));
+  }
+  for (auto& s : slots_) {
+    if (!s.fixed) s.linpoint = Retract(s.linpoint, s.value.col(0).head<6>());
+  }
+}
+
+void DgsAgent::RevertStep() {
+  own_poses_ = saved_own_;
+  for (auto& s : slots_) s.linpoint = s.saved;
+}
+
+double DgsAgent::LocalCost() const {
+  double cost = 0.0;
+  for (size_t k = 0; k < factors_.size(); ++k) {
+    const auto& f = factors_[k];
+    if (f.from.robot_id != robot_) continue;
+    cost += FactorCost(Objective::kChordal, f, PoseOf(ends_[k].first), PoseOf(ends_[k].second));
+  }
+  return cost;
+}
+
+}  // namespace rendezvous::optimizer

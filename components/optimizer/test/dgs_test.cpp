@@ -1,0 +1,167 @@
+#include <gtest/gtest.h>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/dgs.h"
+#include "rendezvous/simulator/grid_world.h"
+
+namespace rendezvous::optimizer {
+namespace {
+
+PoseGraph Grid(uint32_t robots, uint64_t seed = 3) {
+  simulator::GridWorldParams p;
+  p.num_robots = robots;
+  p.side = 4;
+  p.seed = seed;
+  return simulator::MakeGridWorld(p).graph;
+}
+
+double Optimum(const PoseGraph& g) {
+  auto poses = ChordalInitialization(g);
+  return SolveCentralized(g, &poses).final_cost;
+}
+
+TEST(DgsParams, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(DgsParams().IsValid(&why)) << why;
+  DgsParams bad;
+  bad.sor_gamma = 2.5;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("sor_gamma"), std::string::npos);
+}
+
+TEST(Dgs, TwoStagesMatchCentralizedTwoStage) {
+  const PoseGraph g = Grid(4);
+  std::vector<Pose3> poses;
+  DgsParams p;
+  p.rotation_tolerance = p.pose_tolerance = 1e-7;
+  p.max_iterations = 5000;
+  const DgsSummary s = RunDistributedGaussSeidel(g, p, &poses);
+  EXPECT_TRUE(s.converged) << s.message;
+  const double reference = ChordalCost(g, TwoStageCentralized(g));
+  EXPECT_NEAR(s.two_stage_cost, reference, 1e-6 * reference);
+}
+
+TEST(Dgs, JacobiAndGaussSeidelBothConverge) {
+  const PoseGraph g = Grid(3);
+  const double reference = ChordalCost(g, TwoStageCentralized(g));
+  for (DgsOrder order : {DgsOrder::kGaussSeidel, DgsOrder::kJacobi}) {
+    std::vector<Pose3> poses;
+    DgsParams p;
+    p.order = order;
+    p.rotation_tolerance = p.pose_tolerance = 1e-7;
+    p.max_iterations = 5000;
+    const DgsSummary s = RunDistributedGaussSeidel(g, p, &poses);
+    EXPECT_TRUE(s.converged) << s.message;
+    EXPECT_NEAR(s.two_stage_cost, reference, 1e-5 * reference);
+  }
+}
+
+TEST(Dgs, FlaggedInitializationCutsIterations) {
+  const PoseGraph g = Grid(4);
+  std::vector<Pose3> poses;
+  DgsParams p;
+  const DgsSummary flagged = RunDistributedGaussSeidel(g, p, &poses);
+  p.flagged_init = false;
+  const DgsSummary plain = RunDistributedGaussSeidel(g, p, &poses);
+  EXPECT_LT(flagged.rotation_iterations + flagged.pose_iterations,
+            plain.rotation_iterations + plain.pose_iterations);
+}
+
+TEST(Dgs, RefinementReachesCentralizedOptimum) {
+  const PoseGraph g = Grid(4);
+  std::vector<Pose3> poses;
+  DgsParams p;
+  p.refine = true;
+  const DgsSummary s = RunDistributedGaussSeidel(g, p, &poses);
+  EXPECT_TRUE(s.converged) << s.message;
+  const double optimum = Optimum(g);
+  EXPECT_NEAR(s.final_cost, optimum, 1e-8 * optimum);
+  EXPECT_LT(s.final_cost, s.two_stage_cost);
+}
+
+TEST(Dgs, CountsMessagesAndBytes) {
+  const PoseGraph g = Grid(2);
+  std::vector<Pose3> poses;
+  const DgsSummary s = RunDistributedGaussSeidel(g, DgsParams(), &poses);
+  EXPECT_GT(s.messages, 0u);
+  EXPECT_GT(s.bytes_sent, s.payload_min_bytes);
+  EXPECT_LT(double(s.bytes_sent) / s.payload_min_bytes, 1.2);
+  ASSERT_EQ(s.robots.size(), 2u);
+  EXPECT_GT(s.robots[0].separators, 0u);
+}
+
+TEST(Dgs, RobotWithoutInterRobotEdgeIsNamed) {
+  PoseGraph g = Grid(2);
+  // A third robot linked to nobody else.
+  RelativePoseFactor f;
+  f.from = Key::Pose(7, 0);
+  f.to = Key::Pose(7, 1);
+  g.AddFactor(f);
+  std::vector<Pose3> poses;
+  try {
+    RunDistributedGaussSeidel(g, DgsParams(), &poses);
+    FAIL() << "expected ProblemError";
+  } catch (const ProblemError& e) {
+    // The team is disconnected, which the connectivity check reports first.
+    EXPECT_NE(std::string(e.what()).find("disconnected"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Dgs, TeamWithoutInterRobotEdgesIsRejected) {
+  // Two robots without any edge between them: a clear ProblemError, not a hang.
+  PoseGraph g;
+  RelativePoseFactor f;
+  f.from = Key::Pose(0, 0);
+  f.to = Key::Pose(0, 1);
+  g.AddFactor(f);
+  f.from = Key::Pose(1, 0);
+  f.to = Key::Pose(1, 1);
+  g.AddFactor(f);
+  std::vector<Pose3> poses;
+  EXPECT_THROW(RunDistributedGaussSeidel(g, DgsParams(), &poses), ProblemError);
+}
+
+struct DmSet {
+  const char* folder;
+  double f_star;
+};
+
+class DistributedMapperSets : public ::testing::TestWithParam<DmSet> {};
+
+// distributed-mapper's multi-robot grids: the distributed two-stage result within 1% of the
+// centralized two-stage, with few iterations thanks to flagged initialisation.
+TEST_P(DistributedMapperSets, TwoStageMatchesCentralizedAndRefinementReachesFStar) {
+  const std::string rel = std::string("multi_robot/distributed_mapper/") + GetParam().folder;
+  RENDEZVOUS_REQUIRE_DATA(rel);
+  const PoseGraph g = LoadGraph(DataPath(rel));
+  std::vector<Pose3> poses;
+  // distributed-mapper's defaults (change thresholds 0.1): its iteration counts (2-8 rotation,
+  // 3-8 pose on these sets), within 3% of the centralized two-stage cost.
+  const DgsSummary s = RunDistributedGaussSeidel(g, DgsParams(), &poses);
+  const double reference = ChordalCost(g, TwoStageCentralized(g));
+  EXPECT_NEAR(s.two_stage_cost, reference, 0.03 * reference);
+  EXPECT_LE(s.rotation_iterations, 8);
+  EXPECT_LE(s.pose_iterations, 8);
+  // Tighter pose-stage threshold: within 0.2%.
+  DgsParams tight;
+  tight.pose_tolerance = 1e-3;
+  const DgsSummary t = RunDistributedGaussSeidel(g, tight, &poses);
+  EXPECT_NEAR(t.two_stage_cost, reference, 0.002 * reference);
+  DgsParams refine;
+  refine.refine = true;
+  const DgsSummary r = RunDistributedGaussSeidel(g, refine, &poses);
+  EXPECT_LT((r.final_cost - GetParam().f_star) / GetParam().f_star, 1e-5) << r.final_cost;
+}
+
+INSTANTIATE_TEST_SUITE_P(Sets, DistributedMapperSets,
+                         ::testing::Values(DmSet{"example_2robots", 0.9856413042},
+                                           DmSet{"example_4robots", 5.549197088},
+                                           DmSet{"example_9robots", 10.26274408},
+                                           DmSet{"example_16robots", 16.65360231}),
+                         [](const auto& info) { return std::string(info.param.folder); });
+
+}  // namespace
+}  // namespace rendezvous::optimizer

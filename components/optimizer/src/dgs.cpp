@@ -136,6 +136,16 @@ class Team {
     }
   }
 
+  void SendAll(uint32_t iteration) {
+    for (auto& a : agents_) Send(*a, iteration, false);
+  }
+  // A scalar all-reduce: every robot sends one double to every neighbour.
+  void CountScalars() {
+    for (size_t i = 0; i < agents_.size(); ++i) {
+      stats_[i].bytes_sent += 8 * agents_[i]->neighbours().size();
+    }
+  }
+
   /// Block Gauss-Seidel / Jacobi rounds until every robot's change is below `tol` (relative to
   /// its solution norm when `relative`). Returns the number of rounds.
   int Iterate(double tol, bool relative, int max_rounds, bool* converged) {
@@ -164,6 +174,36 @@ class Team {
     }
     *converged = false;
     return max_rounds;
+  }
+
+  /// Preconditioned conjugate gradients over the team (block-Jacobi preconditioner from each
+  /// robot's own factorised block): one separator exchange and two scalar sums per iteration.
+  /// False if the system turned out not to be positive definite.
+  bool Pcg(double tol, int max_iterations, int* iterations) {
+    double rz = 0, bb = 0;
+    for (auto& a : agents_) a->PcgStart(&rz, &bb);
+    SendAll(0);
+    const double target = tol * std::sqrt(bb);
+    *iterations = 0;
+    for (int it = 1; it <= max_iterations; ++it) {
+      double pq = 0;
+      for (auto& a : agents_) pq += a->PcgApply();
+      CountScalars();
+      if (!(pq > 0)) return false;
+      const double alpha = rz / pq;
+      double rz_new = 0, rr = 0;
+      for (auto& a : agents_) a->PcgUpdate(alpha, &rz_new, &rr);
+      CountScalars();
+      *iterations = it;
+      if (std::sqrt(rr) <= target) break;
+      const double beta = rz_new / rz;
+      rz = rz_new;
+      for (auto& a : agents_) a->PcgDirection(beta);
+      SendAll(it);
+    }
+    for (auto& a : agents_) a->PcgFinish();
+    SendAll(static_cast<uint32_t>(*iterations + 1));
+    return true;
   }
 
   double Cost() const {
@@ -220,8 +260,9 @@ DgsSummary RunDistributedGaussSeidel(const PoseGraph& graph, const DgsParams& pa
 
   if (params.refine) {
     // Beyond the paper: distributed Newton steps (exact chordal Hessian) from the two-stage
-    // estimate, each solved by the same block iterations; Gauss-Newton where Newton's model is
-    // not positive definite or does not decrease the cost.
+    // estimate, each solved by conjugate gradients preconditioned with the robots' own blocks
+    // (the Gauss-Seidel blocks of the stages); Gauss-Newton where Newton's model is not
+    // positive definite or does not decrease the cost.
     double cost = summary.two_stage_cost;
     bool refined = false;
     for (int step = 1; step <= params.max_refine_steps; ++step) {
@@ -233,9 +274,14 @@ DgsSummary RunDistributedGaussSeidel(const PoseGraph& graph, const DgsParams& pa
           newton = false;
           continue;
         }
-        bool inner_ok = false;
-        summary.refine_inner_iterations +=
-            team.Iterate(params.refine_inner_tolerance, true, params.max_inner_iterations, &inner_ok);
+        int inner = 0;
+        const bool spd = team.Pcg(params.refine_inner_tolerance, params.max_inner_iterations, &inner);
+        summary.refine_inner_iterations += inner;
+        if (!spd) {
+          if (!newton) break;
+          newton = false;
+          continue;
+        }
         for (auto& a : team.agents()) a->FinishStage();
         const double new_cost = team.Cost();
         if (new_cost > cost * (1 + 1e-12) && newton) {

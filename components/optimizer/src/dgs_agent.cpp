@@ -271,6 +271,39 @@ std::vector<SeparatorMessage> DgsAgent::Outgoing(uint32_t iteration, bool conver
   return out;
 }
 
+void DgsAgent::PcgStart(double* rz, double* bb) {
+  MatrixXd b = g_base_;
+  for (size_t c = 0; c < couplings_.size(); ++c) {
+    if (active_[c]) b.middleRows(couplings_[c].own * bs_, bs_) += couplings_[c].g_o;
+  }
+  x_ = MatrixXd::Zero(b.rows(), b.cols());
+  r_ = b;
+  z_ = cholesky_.Solve(r_);
+  y_ = z_;
+  *rz += (r_.array() * z_.array()).sum();
+  *bb += b.squaredNorm();
+}
+
+double DgsAgent::PcgApply() {
+  q_ = h_->Multiply(Eigen::Map<const Eigen::VectorXd>(y_.data(), y_.size()));
+  for (size_t c = 0; c < couplings_.size(); ++c) {
+    if (!active_[c]) continue;
+    const auto& cp = couplings_[c];
+    q_.middleRows(cp.own * bs_, bs_) += cp.h_os * slots_[cp.slot].value;
+  }
+  return (y_.array() * q_.array()).sum();
+}
+
+void DgsAgent::PcgUpdate(double alpha, double* rz, double* rr) {
+  x_ += alpha * y_;
+  r_ -= alpha * q_;
+  z_ = cholesky_.Solve(r_);
+  *rz += (r_.array() * z_.array()).sum();
+  *rr += r_.squaredNorm();
+}
+
+void DgsAgent::PcgDirection(double beta) { y_ = z_ + beta * y_; }
+
 void DgsAgent::FinishStage() {
   if (stage_ == DgsStage::kRotation) {
     for (size_t v = 0; v < own_keys_.size(); ++v) {

@@ -52,6 +52,19 @@ class DgsAgent {
   /// Ends the stage: projects rotations (rotation stage) or retracts the own and neighbour
   /// linearisation points by the last solution and last received values (pose, refinement).
   void FinishStage();
+  /// Distributed preconditioned conjugate gradients on the refinement system (block-Jacobi
+  /// preconditioner: this robot's own H_aa^-1). Start: x = 0, r = b, z = M^-1 r, p = z; the
+  /// driver sends p (the value Outgoing carries) to the neighbours and sums the scalars.
+  void PcgStart(double* rz, double* bb);
+  /// q = H p for the own rows (uses the neighbours' p); returns p.q of the own rows.
+  double PcgApply();
+  /// x += alpha p, r -= alpha q, z = M^-1 r; adds r.z and r.r of the own rows.
+  void PcgUpdate(double alpha, double* rz, double* rr);
+  /// p = z + beta p.
+  void PcgDirection(double beta);
+  /// Makes x the value that Outgoing carries (before the final exchange).
+  void PcgFinish() { y_ = x_; }
+
   /// Restores the estimate from before the last FinishStage of a refinement step.
   void RevertStep();
 
@@ -112,6 +125,7 @@ class DgsAgent {
   bool factorized_ = false;
   bool initialized_ = false;
   Eigen::MatrixXd y_;
+  Eigen::MatrixXd x_, r_, z_, q_;  // conjugate-gradient state (p lives in y_)
 };
 
 }  // namespace rendezvous::optimizer

@@ -44,8 +44,8 @@ struct DgsParams {
   bool refine = false;          ///< continue to the exact optimum after the two stages
   double refine_relative_tolerance = 1e-10;  ///< stop refining when |dF| / F is below
   int max_refine_steps = 50;    ///< outer (Newton) steps of the refinement
-  double refine_inner_tolerance = 1e-6;  ///< inner iterations stop at |dx| <= this * |x|
-  int max_inner_iterations = 2000;       ///< inner Gauss-Seidel rounds per refinement step
+  double refine_inner_tolerance = 1e-8;  ///< conjugate gradients stop at |r| <= this * |b|
+  int max_inner_iterations = 2000;       ///< conjugate-gradient iterations per refinement step
   std::vector<uint32_t> robot_order;     ///< Gauss-Seidel order (default: ascending ids)
 
   bool IsValid(std::string* why) const;

@@ -3,6 +3,7 @@
 // |y^{k+1} - y^k| <= threshold per robot is the thesis' Sec. 2 rule).
 #include "rendezvous/optimizer/dgs.h"
 
+#include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -139,6 +140,10 @@ class Team {
   void SendAll(uint32_t iteration) {
     for (auto& a : agents_) Send(*a, iteration, false);
   }
+  // Robot i shares `doubles` numbers with every other robot.
+  void CountAllGather(int i, size_t doubles) {
+    stats_[i].bytes_sent += 8 * doubles * (agents_.size() - 1);
+  }
   // A scalar all-reduce: every robot sends one double to every neighbour.
   void CountScalars() {
     for (size_t i = 0; i < agents_.size(); ++i) {
@@ -176,12 +181,42 @@ class Team {
     return max_rounds;
   }
 
-  /// Preconditioned conjugate gradients over the team (block-Jacobi preconditioner from each
-  /// robot's own factorised block): one separator exchange and two scalar sums per iteration.
-  /// False if the system turned out not to be positive definite.
-  bool Pcg(double tol, int max_iterations, int* iterations) {
-    double rz = 0, bb = 0;
-    for (auto& a : agents_) a->PcgStart(&rz, &bb);
+  /// Preconditioned conjugate gradients over the team (two-level preconditioner, see
+  /// DgsAgent::PcgStart): per iteration one separator exchange, an all-gather of 6 numbers per
+  /// robot and two scalar sums. False if the system turned out not to be positive definite.
+  /// Inexact Newton (Eisenstat & Walker, SIAM J. Sci. Comput. 1996): the relative residual
+  /// target is min(0.1, |g| / |g_0|), floored at `min_tol`, so early steps stay cheap and the
+  /// outer iteration is still superlinear. `g0` keeps the first step's gradient norm.
+  bool Pcg(double min_tol, double* g0, int max_iterations, int* iterations) {
+    const int n = static_cast<int>(agents_.size());
+    double bb = 0;
+    for (auto& a : agents_) bb += a->PcgStart();
+    CountScalars();
+    if (*g0 <= 0) *g0 = std::sqrt(bb);
+    const double tol = std::max(min_tol, std::min(0.1, std::sqrt(bb) / std::max(*g0, 1e-300)));
+    // Coarse matrix E = Z^T H Z (6 per robot), gathered once per step.
+    Eigen::MatrixXd e = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+    for (int i = 0; i < n; ++i) {
+      for (const auto& [robot, block] : agents_[i]->CoarseRows()) {
+        e.block<6, 6>(6 * i, 6 * static_cast<int>(index_.at(robot))) = block;
+      }
+      CountAllGather(i, 36 * agents_[i]->CoarseRows().size());
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> coarse(0.5 * (e + e.transpose()));
+    auto precondition = [&]() {
+      Eigen::VectorXd rc(6 * n);
+      for (int i = 0; i < n; ++i) {
+        rc.segment<6>(6 * i) = agents_[i]->CoarseResidual();
+        CountAllGather(i, 6);
+      }
+      const Eigen::VectorXd c = coarse.solve(rc);
+      double rz = 0;
+      for (int i = 0; i < n; ++i) rz += agents_[i]->Precondition(c.segment<6>(6 * i));
+      CountScalars();
+      return rz;
+    };
+    double rz = precondition();
+    for (auto& a : agents_) a->PcgDirection(0.0);
     SendAll(0);
     const double target = tol * std::sqrt(bb);
     *iterations = 0;
@@ -191,11 +226,12 @@ class Team {
       CountScalars();
       if (!(pq > 0)) return false;
       const double alpha = rz / pq;
-      double rz_new = 0, rr = 0;
-      for (auto& a : agents_) a->PcgUpdate(alpha, &rz_new, &rr);
+      double rr = 0;
+      for (auto& a : agents_) rr += a->PcgStep(alpha);
       CountScalars();
       *iterations = it;
       if (std::sqrt(rr) <= target) break;
+      const double rz_new = precondition();
       const double beta = rz_new / rz;
       rz = rz_new;
       for (auto& a : agents_) a->PcgDirection(beta);
@@ -264,6 +300,7 @@ DgsSummary RunDistributedGaussSeidel(const PoseGraph& graph, const DgsParams& pa
     // (the Gauss-Seidel blocks of the stages); Gauss-Newton where Newton's model is not
     // positive definite or does not decrease the cost.
     double cost = summary.two_stage_cost;
+    double g0 = 0.0;
     bool refined = false;
     for (int step = 1; step <= params.max_refine_steps; ++step) {
       bool newton = true;
@@ -275,7 +312,8 @@ DgsSummary RunDistributedGaussSeidel(const PoseGraph& graph, const DgsParams& pa
           continue;
         }
         int inner = 0;
-        const bool spd = team.Pcg(params.refine_inner_tolerance, params.max_inner_iterations, &inner);
+        const bool spd =
+            team.Pcg(params.refine_inner_tolerance, &g0, params.max_inner_iterations, &inner);
         summary.refine_inner_iterations += inner;
         if (!spd) {
           if (!newton) break;

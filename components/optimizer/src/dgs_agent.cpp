@@ -271,18 +271,56 @@ std::vector<SeparatorMessage> DgsAgent::Outgoing(uint32_t iteration, bool conver
   return out;
 }
 
-void DgsAgent::PcgStart(double* rz, double* bb) {
+Matrix6 DgsAgent::RigidMotionBasis(const Pose3& pose) {
+  // A rigid motion (v, w) of the whole sub-map moves t by v + w x t and turns R into
+  // Exp(w) R = R Exp(R^T w): in our tangent (dt, dtheta) that is (v - [t]x w, R^T w).
+  Matrix6 z = Matrix6::Zero();
+  z.topLeftCorner<3, 3>().setIdentity();
+  z.topRightCorner<3, 3>() = -so3::Hat(pose.t);
+  z.bottomRightCorner<3, 3>() = pose.R.transpose();
+  return z;
+}
+
+double DgsAgent::PcgStart() {
   MatrixXd b = g_base_;
   for (size_t c = 0; c < couplings_.size(); ++c) {
     if (active_[c]) b.middleRows(couplings_[c].own * bs_, bs_) += couplings_[c].g_o;
   }
-  x_ = MatrixXd::Zero(b.rows(), b.cols());
+  x_ = MatrixXd::Zero(b.rows(), 1);
   r_ = b;
-  z_ = cholesky_.Solve(r_);
-  y_ = z_;
-  *rz += (r_.array() * z_.array()).sum();
-  *bb += b.squaredNorm();
+  y_ = MatrixXd::Zero(b.rows(), 1);
+  z_basis_.resize(b.rows(), 6);
+  for (size_t v = 0; v < own_keys_.size(); ++v) {
+    z_basis_.middleRows<6>(6 * v) = RigidMotionBasis(own_poses_[v]);
+  }
+  return b.squaredNorm();
 }
+
+std::map<uint32_t, Matrix6> DgsAgent::CoarseRows() const {
+  std::map<uint32_t, Matrix6> rows;
+  MatrixXd hz(z_basis_.rows(), 6);
+  for (int c = 0; c < 6; ++c) hz.col(c) = h_->Multiply(z_basis_.col(c));
+  rows[robot_] = z_basis_.transpose() * hz;
+  for (size_t c = 0; c < couplings_.size(); ++c) {
+    if (!active_[c]) continue;
+    const auto& cp = couplings_[c];
+    const Slot& s = slots_[cp.slot];
+    if (s.fixed) continue;  // the anchor is not a variable
+    auto it = rows.emplace(s.key.robot_id, Matrix6::Zero()).first;
+    it->second += z_basis_.middleRows<6>(6 * cp.own).transpose() * cp.h_os *
+                  RigidMotionBasis(s.linpoint);
+  }
+  return rows;
+}
+
+Vector6 DgsAgent::CoarseResidual() const { return z_basis_.transpose() * r_; }
+
+double DgsAgent::Precondition(const Vector6& c_a) {
+  z_ = cholesky_.Solve(r_) + z_basis_ * c_a;
+  return (r_.array() * z_.array()).sum();
+}
+
+void DgsAgent::PcgDirection(double beta) { y_ = z_ + beta * y_; }
 
 double DgsAgent::PcgApply() {
   q_ = h_->Multiply(Eigen::Map<const Eigen::VectorXd>(y_.data(), y_.size()));
@@ -294,15 +332,11 @@ double DgsAgent::PcgApply() {
   return (y_.array() * q_.array()).sum();
 }
 
-void DgsAgent::PcgUpdate(double alpha, double* rz, double* rr) {
+double DgsAgent::PcgStep(double alpha) {
   x_ += alpha * y_;
   r_ -= alpha * q_;
-  z_ = cholesky_.Solve(r_);
-  *rz += (r_.array() * z_.array()).sum();
-  *rr += r_.squaredNorm();
+  return r_.squaredNorm();
 }
-
-void DgsAgent::PcgDirection(double beta) { y_ = z_ + beta * y_; }
 
 void DgsAgent::FinishStage() {
   if (stage_ == DgsStage::kRotation) {

@@ -52,16 +52,26 @@ class DgsAgent {
   /// Ends the stage: projects rotations (rotation stage) or retracts the own and neighbour
   /// linearisation points by the last solution and last received values (pose, refinement).
   void FinishStage();
-  /// Distributed preconditioned conjugate gradients on the refinement system (block-Jacobi
-  /// preconditioner: this robot's own H_aa^-1). Start: x = 0, r = b, z = M^-1 r, p = z; the
-  /// driver sends p (the value Outgoing carries) to the neighbours and sums the scalars.
-  void PcgStart(double* rz, double* bb);
+  /// Distributed preconditioned conjugate gradients on the refinement system. The
+  /// preconditioner is two-level additive Schwarz (Toselli & Widlund, Domain Decomposition
+  /// Methods, 2005, Sec. 2.3 and 3.10): this robot's own exact block H_aa^-1 plus a coarse
+  /// correction Z E^-1 Z^T over the rigid motions Z of each robot's sub-map (E = Z^T H Z, 6 per
+  /// robot). The coarse space removes the slow inter-robot modes that block iterations alone
+  /// resolve only in thousands of rounds (parking-garage).
+  /// x = 0, r = b; returns b.b of the own rows.
+  double PcgStart();
+  /// The own blocks E_ab = Z_a^T H_ab Z_b of the coarse matrix, keyed by robot b (incl. a).
+  std::map<uint32_t, Matrix6> CoarseRows() const;
+  /// Z_a^T r_a.
+  Vector6 CoarseResidual() const;
+  /// z = H_aa^-1 r + Z_a c_a; returns r.z of the own rows.
+  double Precondition(const Vector6& c_a);
+  /// p = z + beta p (the value Outgoing carries).
+  void PcgDirection(double beta);
   /// q = H p for the own rows (uses the neighbours' p); returns p.q of the own rows.
   double PcgApply();
-  /// x += alpha p, r -= alpha q, z = M^-1 r; adds r.z and r.r of the own rows.
-  void PcgUpdate(double alpha, double* rz, double* rr);
-  /// p = z + beta p.
-  void PcgDirection(double beta);
+  /// x += alpha p, r -= alpha q; returns r.r of the own rows.
+  double PcgStep(double alpha);
   /// Makes x the value that Outgoing carries (before the final exchange).
   void PcgFinish() { y_ = x_; }
 
@@ -99,6 +109,7 @@ class DgsAgent {
   bool SlotActive(int slot) const;
   bool Refactor();
   Pose3 PoseOf(const Endpoint& e) const;
+  static Matrix6 RigidMotionBasis(const Pose3& pose);
 
   uint32_t robot_;
   DgsParams params_;
@@ -126,6 +137,7 @@ class DgsAgent {
   bool initialized_ = false;
   Eigen::MatrixXd y_;
   Eigen::MatrixXd x_, r_, z_, q_;  // conjugate-gradient state (p lives in y_)
+  Eigen::MatrixXd z_basis_;        // rigid motions of the own poses, 6 n_a x 6
 };
 
 }  // namespace rendezvous::optimizer

@@ -1,0 +1,568 @@
+// Benchmark: our centralized chordal solver against Ceres on the SE-Sync objective, both started
+// from one chordal initialisation, on the shared pose-graph benchmarks.
+//
+// Ceres minimises exactly the objective our solver minimises (Rosen et al. IJRR 2019 Eq. 11):
+// per edge r = (sqrt(kappa) vec(R_j - R_i R_ij), sqrt(tau) (t_j - t_i - R_i t_ij)), rotations as
+// unit quaternions on EigenQuaternionManifold, pose 0 held constant. Both results are scored by
+// our ChordalCost and compared with the certified optima F* of the data README.
+// Only this file includes Ceres.
+
+#include <ceres/ceres.h>
+#include <ceres/version.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/objective.h"
+
+#ifndef RENDEZVOUS_DEFAULT_DATA
+#define RENDEZVOUS_DEFAULT_DATA "../shared/data"
+#endif
+
+namespace rendezvous::bench {
+namespace {
+
+namespace opt = rendezvous::optimizer;
+using Clock = std::chrono::steady_clock;
+
+// A solver "reaches" the optimum when |F - F*| / F* is below this.
+constexpr double kGapTolerance = 1e-4;
+// Iteration cap of both solvers.
+constexpr int kMaxIterations = 200;
+
+// Certified optima F* of the SE-Sync objective, from /work/shared/data/README.md (pose_graphs).
+const std::map<std::string, double>& CertifiedOptima() {
+  static const std::map<std::string, double> optima = {
+      {"tinyGrid3D", 18.51936646}, {"smallGrid3D", 1025.398056},    {"sphere2500", 1687.005822},
+      {"torus3D", 24227.04558},    {"parking-garage", 1.262525713}, {"cubicle", 717.1259948},
+      {"CSAIL", 31.70371599},      {"intel", 52.34822759},          {"MIT", 61.15411609},
+      {"manhattan", 6431.39139},   {"kitti_00", 125.6935145},       {"city10000", 638.6246219},
+  };
+  return optima;
+}
+
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+struct BenchOptions {
+  std::vector<std::string> files = {"sphere2500", "torus3D", "cubicle", "smallGrid3D",
+                                    "parking-garage"};
+  std::string data_root;                    ///< empty: RENDEZVOUS_DATA / default
+  std::string json_path;                    ///< empty: no JSON
+  std::vector<int> ceres_threads = {1, 2};  ///< one Ceres row per entry
+  int repeat = 1;                           ///< solves per solver; the fastest is reported
+  bool ceres_report = false;                ///< print Ceres' FullReport to stderr
+};
+
+std::vector<std::string> SplitComma(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(
+      out,
+      "usage: rendezvous_bench_solvers [--files a,b,c] [--data DIR] [--json OUT.json]\n"
+      "                                [--ceres-threads 1,2] [--repeat N] [--ceres-report]\n"
+      "  --files          pose graphs under DIR/pose_graphs (name without .g2o, or a\n"
+      "                   path to a .g2o file); default sphere2500,torus3D,cubicle,\n"
+      "                   smallGrid3D,parking-garage\n"
+      "  --data           data root (default $RENDEZVOUS_DATA, else the shared data)\n"
+      "  --json           also write the table as JSON\n"
+      "  --ceres-threads  one Ceres run per thread count (default 1,2)\n"
+      "  --repeat         solve N times from the same initialisation, report the fastest\n"
+      "  --ceres-report   print Ceres' full report (time per stage) to stderr\n"
+      "Exits 1 when a solver ends farther than %g (relative) from F*, or when data is\n"
+      "missing under CI=true; skips missing data otherwise.\n",
+      kGapTolerance);
+}
+
+// Returns false (with a message in *why) on bad arguments.
+bool ParseArgs(int argc, char** argv, BenchOptions* options, bool* help, std::string* why) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      *help = true;
+      return true;
+    }
+    if (arg == "--ceres-report") {
+      options->ceres_report = true;
+      continue;
+    }
+    const bool takes_value = arg == "--files" || arg == "--data" || arg == "--json" ||
+                             arg == "--ceres-threads" || arg == "--repeat";
+    if (!takes_value) {
+      *why = "unknown argument " + arg;
+      return false;
+    }
+    if (i + 1 >= argc) {
+      *why = "missing value after " + arg;
+      return false;
+    }
+    const std::string value = argv[++i];
+    if (arg == "--files") {
+      options->files = SplitComma(value);
+      if (options->files.empty()) {
+        *why = "--files: empty list";
+        return false;
+      }
+    } else if (arg == "--data") {
+      options->data_root = value;
+    } else if (arg == "--json") {
+      options->json_path = value;
+    } else {  // --ceres-threads or --repeat
+      std::vector<int> numbers;
+      for (const auto& item : SplitComma(value)) {
+        char* end = nullptr;
+        const long n = std::strtol(item.c_str(), &end, 10);
+        if (*end != '\0' || n < 1 || n > 64) {
+          *why = arg + ": expected integers in [1, 64], got '" + value + "'";
+          return false;
+        }
+        numbers.push_back(static_cast<int>(n));
+      }
+      if (numbers.empty()) {
+        *why = arg + ": empty list";
+        return false;
+      }
+      if (arg == "--repeat") {
+        if (numbers.size() != 1) {
+          *why = "--repeat: expected one integer, got '" + value + "'";
+          return false;
+        }
+        options->repeat = numbers[0];
+      } else {
+        options->ceres_threads = numbers;
+      }
+    }
+  }
+  return true;
+}
+
+std::string ResolveDataRoot(const BenchOptions& options) {
+  if (!options.data_root.empty()) return options.data_root;
+  const char* env = std::getenv("RENDEZVOUS_DATA");
+  const char* env_default = std::getenv("RENDEZVOUS_DATA_DEFAULT");
+  if ((env && *env) || (env_default && *env_default)) return DataRoot();
+  return RENDEZVOUS_DEFAULT_DATA;
+}
+
+// Name as shown in the table, and path of the g2o file.
+struct GraphFile {
+  std::string name;
+  std::string path;
+};
+
+GraphFile ResolveFile(const std::string& data_root, const std::string& entry) {
+  const std::filesystem::path p(entry);
+  if (p.extension() == ".g2o" || entry.find('/') != std::string::npos) {
+    return {p.stem().string(), entry};
+  }
+  return {entry, data_root + "/pose_graphs/" + entry + ".g2o"};
+}
+
+// Ceres residual of one relative-pose factor on the SE-Sync objective: 9 rotation entries
+// sqrt(kappa) vec(R_j - R_i R_ij) (column-major) and 3 translation entries
+// sqrt(tau) (t_j - t_i - R_i t_ij). Frames as in RelativePoseFactor: (R_ij, t_ij) = T_from_to.
+// Ceres' cost is half the sum of squares, i.e. F / 2.
+class ChordalEdgeResidual {
+ public:
+  explicit ChordalEdgeResidual(const RelativePoseFactor& factor)
+      : R_ij_(factor.T_from_to.R),
+        t_ij_(factor.T_from_to.t),
+        sqrt_kappa_(std::sqrt(factor.kappa)),
+        sqrt_tau_(std::sqrt(factor.tau)) {}
+
+  // Quaternions in Eigen's memory order (x, y, z, w), kept unit by EigenQuaternionManifold.
+  template <typename T>
+  bool operator()(const T* q_i_ptr, const T* t_i_ptr, const T* q_j_ptr, const T* t_j_ptr,
+                  T* residual_ptr) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q_i(q_i_ptr);
+    const Eigen::Map<const Eigen::Quaternion<T>> q_j(q_j_ptr);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_i(t_i_ptr);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t_j(t_j_ptr);
+    const Eigen::Matrix<T, 3, 3> R_i = q_i.toRotationMatrix();
+    const Eigen::Matrix<T, 3, 3> R_j = q_j.toRotationMatrix();
+    Eigen::Map<Eigen::Matrix<T, 3, 3>> r_rotation(residual_ptr);
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> r_translation(residual_ptr + 9);
+    r_rotation = T(sqrt_kappa_) * (R_j - R_i * R_ij_.cast<T>());
+    r_translation = T(sqrt_tau_) * (t_j - t_i - R_i * t_ij_.cast<T>());
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const RelativePoseFactor& factor) {
+    return new ceres::AutoDiffCostFunction<ChordalEdgeResidual, 12, 4, 3, 4, 3>(
+        new ChordalEdgeResidual(factor));
+  }
+
+ private:
+  Eigen::Matrix3d R_ij_;
+  Eigen::Vector3d t_ij_;
+  double sqrt_kappa_;
+  double sqrt_tau_;
+};
+
+// One solver's result on one file.
+struct SolverRun {
+  std::string solver;
+  int threads = 1;
+  bool ok = false;          ///< ran without error
+  double solve_s = 0.0;     ///< fastest of the repetitions, including problem set-up
+  double internal_s = 0.0;  ///< the solver's own timer (Summary / ceres total_time)
+  int iterations = 0;
+  double final_cost = std::numeric_limits<double>::quiet_NaN();   ///< our ChordalCost
+  double solver_cost = std::numeric_limits<double>::quiet_NaN();  ///< the solver's own F
+  std::string termination;
+  std::string message;
+};
+
+SolverRun RunOurs(const PoseGraph& graph, const std::vector<Pose3>& init, int repeat) {
+  SolverRun run;
+  run.solver = "ours";
+  opt::SolverParams params;
+  params.objective = opt::Objective::kChordal;
+  params.max_iterations = kMaxIterations;
+  run.solve_s = std::numeric_limits<double>::infinity();
+  for (int rep = 0; rep < repeat; ++rep) {
+    std::vector<Pose3> poses = init;
+    const auto start = Clock::now();
+    const opt::Summary summary = opt::SolveCentralized(graph, &poses, params);
+    const double elapsed = Seconds(start);
+    if (elapsed < run.solve_s) {
+      run.solve_s = elapsed;
+      run.internal_s = summary.wall_time_s;
+    }
+    run.iterations = summary.iterations;
+    run.solver_cost = summary.final_cost;
+    run.termination = opt::ToString(summary.termination);
+    run.message = summary.message;
+    run.ok = summary.termination != opt::TerminationType::kFailure;
+    run.final_cost = opt::ChordalCost(graph, poses);
+  }
+  return run;
+}
+
+SolverRun RunCeres(const PoseGraph& graph, const std::vector<Pose3>& init, int threads, int repeat,
+                   bool print_report) {
+  SolverRun run;
+  run.solver = "ceres";
+  run.threads = threads;
+  run.solve_s = std::numeric_limits<double>::infinity();
+
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  options.function_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-12;
+  options.max_num_iterations = kMaxIterations;
+  options.num_threads = threads;
+  options.minimizer_progress_to_stdout = false;
+  options.logging_type = ceres::SILENT;
+  std::string why;
+  if (!options.IsValid(&why)) {
+    run.termination = "failure";
+    run.message = "invalid Ceres options: " + why;
+    return run;
+  }
+
+  const size_t n = graph.NumVariables();
+  // Dense indices of each factor's poses, looked up once (not timed, like graph loading).
+  std::vector<std::pair<size_t, size_t>> ends;
+  ends.reserve(graph.NumFactors());
+  for (const auto& f : graph.factors())
+    ends.emplace_back(graph.IndexOf(f.from), graph.IndexOf(f.to));
+
+  for (int rep = 0; rep < repeat; ++rep) {
+    const auto start = Clock::now();
+    std::vector<double> quaternions(4 * n);
+    std::vector<double> translations(3 * n);
+    for (size_t k = 0; k < n; ++k) {
+      const Eigen::Quaterniond q = Eigen::Quaterniond(init[k].R).normalized();
+      std::copy(q.coeffs().data(), q.coeffs().data() + 4, &quaternions[4 * k]);
+      std::copy(init[k].t.data(), init[k].t.data() + 3, &translations[3 * k]);
+    }
+    // One manifold shared by every rotation block; owned here, not by the problem.
+    auto manifold = std::make_unique<ceres::EigenQuaternionManifold>();
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    for (size_t k = 0; k < n; ++k) {
+      problem.AddParameterBlock(&quaternions[4 * k], 4, manifold.get());
+      problem.AddParameterBlock(&translations[3 * k], 3);
+    }
+    for (size_t e = 0; e < graph.NumFactors(); ++e) {
+      const auto [i, j] = ends[e];
+      problem.AddResidualBlock(ChordalEdgeResidual::Create(graph.factors()[e]), nullptr,
+                               &quaternions[4 * i], &translations[3 * i], &quaternions[4 * j],
+                               &translations[3 * j]);
+    }
+    // Gauge: pose 0 stays where the initialisation put it, as in SolveCentralized.
+    problem.SetParameterBlockConstant(&quaternions[0]);
+    problem.SetParameterBlockConstant(&translations[0]);
+
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    std::vector<Pose3> poses(n);
+    for (size_t k = 0; k < n; ++k) {
+      poses[k] = Pose3::FromQuaternion(Eigen::Map<const Eigen::Quaterniond>(&quaternions[4 * k]),
+                                       Eigen::Map<const Eigen::Vector3d>(&translations[3 * k]));
+    }
+    const double elapsed = Seconds(start);
+    if (elapsed < run.solve_s) {
+      run.solve_s = elapsed;
+      run.internal_s = summary.total_time_in_seconds;
+    }
+    // Steps taken; Ceres' own list also holds iteration 0 (the initial point).
+    run.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+    run.solver_cost = 2.0 * summary.final_cost;
+    run.termination = ceres::TerminationTypeToString(summary.termination_type);
+    run.message = summary.message;
+    run.ok = summary.IsSolutionUsable();
+    run.final_cost = opt::ChordalCost(graph, poses);
+    if (print_report) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
+  }
+  return run;
+}
+
+std::string SolverLabel(const SolverRun& run) {
+  if (run.solver == "ceres") return "ceres-" + std::to_string(run.threads) + "t";
+  return run.solver;
+}
+
+struct FileResult {
+  GraphFile file;
+  size_t poses = 0;
+  size_t edges = 0;
+  double f_star = std::numeric_limits<double>::quiet_NaN();  ///< NaN when unknown
+  double load_s = 0.0;
+  double init_s = 0.0;
+  double initial_cost = 0.0;
+  std::vector<SolverRun> runs;
+};
+
+double RelativeGap(double cost, double f_star) { return (cost - f_star) / f_star; }
+
+bool WithinTolerance(const SolverRun& run, double f_star) {
+  if (!run.ok || !std::isfinite(run.final_cost)) return false;
+  if (std::isnan(f_star)) return true;  // no certified optimum to compare with
+  return std::abs(RelativeGap(run.final_cost, f_star)) <= kGapTolerance;
+}
+
+void PrintTable(const std::vector<FileResult>& results) {
+  std::printf("%-15s %-9s %10s %10s %6s %18s %11s %11s %4s\n", "file", "solver", "solve_s", "e2e_s",
+              "iters", "final_cost", "rel_gap", "ours/ceres", "ok");
+  for (const auto& r : results) {
+    const SolverRun* ours = nullptr;
+    for (const auto& run : r.runs) {
+      if (run.solver == "ours") ours = &run;
+    }
+    for (const auto& run : r.runs) {
+      char gap[32] = "n/a";
+      if (!std::isnan(r.f_star))
+        std::snprintf(gap, sizeof(gap), "%.3e", RelativeGap(run.final_cost, r.f_star));
+      char ratio[32] = "-";
+      if (run.solver == "ceres" && ours != nullptr && run.solve_s > 0) {
+        std::snprintf(ratio, sizeof(ratio), "%.3f", ours->solve_s / run.solve_s);
+      }
+      std::printf("%-15s %-9s %10.4f %10.4f %6d %18.10g %11s %11s %4s\n", r.file.name.c_str(),
+                  SolverLabel(run).c_str(), run.solve_s, r.load_s + r.init_s + run.solve_s,
+                  run.iterations, run.final_cost, gap, ratio,
+                  WithinTolerance(run, r.f_star) ? "yes" : "NO");
+    }
+  }
+  std::printf("\n%-15s %7s %7s %10s %10s %18s %14s\n", "file", "poses", "edges", "load_s", "init_s",
+              "init_cost", "F*");
+  for (const auto& r : results) {
+    std::printf("%-15s %7zu %7zu %10.4f %10.4f %18.10g %14.10g\n", r.file.name.c_str(), r.poses,
+                r.edges, r.load_s, r.init_s, r.initial_cost, r.f_star);
+  }
+  std::printf("\n");
+  for (const auto& r : results) {
+    for (const auto& run : r.runs) {
+      if (run.solver != "ours") continue;
+      std::printf("%s end to end: %.3f s\n", r.file.name.c_str(),
+                  r.load_s + r.init_s + run.solve_s);
+    }
+  }
+}
+
+Json ToJson(const std::vector<FileResult>& results, const std::string& data_root, int repeat,
+            bool all_ok) {
+  Json root = Json::Object();
+  root["benchmark"] = "rendezvous_bench_solvers";
+  root["objective"] = "chordal (SE-Sync, Rosen et al. IJRR 2019)";
+  root["data_root"] = data_root;
+  root["ceres_version"] = CERES_VERSION_STRING;
+  root["max_iterations"] = kMaxIterations;
+  root["repeat"] = repeat;
+  root["gap_tolerance"] = kGapTolerance;
+  root["all_within_tolerance"] = all_ok;
+  Json& files = root["files"] = Json::Array();
+  for (const auto& r : results) {
+    Json f = Json::Object();
+    f["file"] = r.file.name;
+    f["path"] = r.file.path;
+    f["poses"] = r.poses;
+    f["edges"] = r.edges;
+    f["f_star"] = std::isnan(r.f_star) ? Json() : Json(r.f_star);
+    f["load_s"] = r.load_s;
+    f["init_s"] = r.init_s;
+    f["initial_cost"] = r.initial_cost;
+    const SolverRun* ours = nullptr;
+    for (const auto& run : r.runs) {
+      if (run.solver == "ours") ours = &run;
+    }
+    Json& runs = f["runs"] = Json::Array();
+    for (const auto& run : r.runs) {
+      Json j = Json::Object();
+      j["solver"] = SolverLabel(run);
+      j["threads"] = run.threads;
+      j["solve_s"] = run.solve_s;
+      j["solver_internal_s"] = run.internal_s;
+      j["end_to_end_s"] = r.load_s + r.init_s + run.solve_s;
+      j["iterations"] = run.iterations;
+      j["final_cost"] = run.final_cost;
+      j["solver_reported_cost"] = run.solver_cost;
+      j["relative_gap"] =
+          std::isnan(r.f_star) ? Json() : Json(RelativeGap(run.final_cost, r.f_star));
+      if (run.solver == "ceres" && ours != nullptr && run.solve_s > 0) {
+        j["ratio_ours_over_this"] = ours->solve_s / run.solve_s;
+      }
+      j["termination"] = run.termination;
+      j["message"] = run.message;
+      j["within_tolerance"] = WithinTolerance(run, r.f_star);
+      runs.Push(std::move(j));
+    }
+    files.Push(std::move(f));
+  }
+  return root;
+}
+
+int Main(int argc, char** argv) {
+  BenchOptions options;
+  bool help = false;
+  std::string why;
+  if (!ParseArgs(argc, argv, &options, &help, &why)) {
+    std::fprintf(stderr, "rendezvous_bench_solvers: %s\n", why.c_str());
+    PrintUsage(stderr);
+    return 2;
+  }
+  if (help) {
+    PrintUsage(stdout);
+    return 0;
+  }
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
+    std::fprintf(stderr, "rendezvous_bench_solvers: this Ceres was built without SuiteSparse\n");
+    return 1;
+  }
+  const std::string data_root = ResolveDataRoot(options);
+
+  std::vector<GraphFile> files;
+  for (const auto& entry : options.files) {
+    GraphFile file = ResolveFile(data_root, entry);
+    if (!std::filesystem::exists(file.path)) {
+      if (UnderCi()) {
+        std::fprintf(stderr, "[bench] dataset missing under CI: %s (set RENDEZVOUS_DATA)\n",
+                     file.path.c_str());
+        return 1;
+      }
+      std::fprintf(stderr, "[bench] skipping %s: dataset missing at %s (set RENDEZVOUS_DATA)\n",
+                   file.name.c_str(), file.path.c_str());
+      continue;
+    }
+    files.push_back(file);
+  }
+  if (files.empty()) {
+    std::printf("skipped: no pose-graph data under %s (set RENDEZVOUS_DATA or --data)\n",
+                data_root.c_str());
+    return 0;
+  }
+
+  std::vector<FileResult> results;
+  bool all_ok = true;
+  for (const auto& file : files) {
+    FileResult r;
+    r.file = file;
+    if (auto it = CertifiedOptima().find(file.name); it != CertifiedOptima().end()) {
+      r.f_star = it->second;
+    }
+    std::fprintf(stderr, "[bench] %s: loading %s\n", file.name.c_str(), file.path.c_str());
+    auto start = Clock::now();
+    const PoseGraph graph = ReadG2o(file.path);
+    r.load_s = Seconds(start);
+    r.poses = graph.NumVariables();
+    r.edges = graph.NumFactors();
+    std::fprintf(stderr, "[bench] %s: %zu poses, %zu edges, loaded in %.3f s\n", file.name.c_str(),
+                 r.poses, r.edges, r.load_s);
+
+    start = Clock::now();
+    const std::vector<Pose3> init = opt::ChordalInitialization(graph);
+    r.init_s = Seconds(start);
+    r.initial_cost = opt::ChordalCost(graph, init);
+    std::fprintf(stderr, "[bench] %s: chordal initialisation cost %.10g in %.3f s\n",
+                 file.name.c_str(), r.initial_cost, r.init_s);
+
+    r.runs.push_back(RunOurs(graph, init, options.repeat));
+    for (int threads : options.ceres_threads) {
+      r.runs.push_back(RunCeres(graph, init, threads, options.repeat, options.ceres_report));
+    }
+    for (const auto& run : r.runs) {
+      const bool ok = WithinTolerance(run, r.f_star);
+      all_ok = all_ok && ok;
+      std::fprintf(stderr, "[bench] %s: %-9s cost %.10g, %d iterations, %.3f s (%s: %s)%s\n",
+                   file.name.c_str(), SolverLabel(run).c_str(), run.final_cost, run.iterations,
+                   run.solve_s, run.termination.c_str(), run.message.c_str(),
+                   ok ? "" : "  <-- not within tolerance of F*");
+    }
+    results.push_back(std::move(r));
+  }
+
+  PrintTable(results);
+  if (!options.json_path.empty()) {
+    WriteJsonFile(ToJson(results, data_root, options.repeat, all_ok), options.json_path);
+    std::fprintf(stderr, "[bench] wrote %s\n", options.json_path.c_str());
+  }
+  if (!all_ok) {
+    std::fprintf(stderr, "[bench] FAILED: a solver ended farther than %g (relative) from F*\n",
+                 kGapTolerance);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace rendezvous::bench
+
+int main(int argc, char** argv) {
+  try {
+    return rendezvous::bench::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rendezvous_bench_solvers: %s\n", e.what());
+    return 1;
+  }
+}

@@ -22,7 +22,7 @@ options:
   --robots N      robots (default 4)
   --side S        each robot's block is S x S x S poses (default 5)
   --seed K        random seed (default 1)
-  --method M      centralized (default)
+  --method M      dgs-refine (default), dgs or centralized
   --out DIR       output folder (default out/demo)
   --quiet         no progress lines
   --help          this text
@@ -117,9 +117,17 @@ int DemoCommand(int argc, char** argv) {
                 world.graph.RobotIds().size(), world.graph.NumVariables(),
                 world.graph.NumFactors(), world.graph.NumInterRobotFactors());
     OptimizeOptions opt;
-    opt.method = args.Get("--method", "centralized");
+    opt.method = args.Get("--method", "dgs-refine");
     opt.verbose = !args.Has("--quiet");
     OptimizeResult result = RunOptimization(world.graph, opt);
+    if (opt.method != "centralized") {
+      // The centralized optimum of the same graph, for comparison.
+      OptimizeOptions central = opt;
+      central.method = "centralized";
+      central.verbose = false;
+      const OptimizeResult ref = RunOptimization(world.graph, central);
+      result.report["centralized_cost"] = *ref.report.Find("cost");
+    }
     AddGroundTruthErrors(world.graph, result.poses, world.ground_truth, &result.report);
     PrintSummary(result.report, std::cout);
     PoseGraph solved = world.graph;

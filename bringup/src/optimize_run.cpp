@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/dgs.h"
@@ -125,22 +126,25 @@ OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& op
 
 void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& poses,
                           const std::vector<Pose3>& ground_truth, Json* report) {
-  // The solvers hold variable 0 at its gauge pose; map the estimate into the truth's frame.
-  const Pose3 align = ground_truth[0] * poses[0].Inverse();
-  std::map<uint32_t, std::pair<double, size_t>> per_robot;
-  double total = 0.0;
+  // One SE(3) Umeyama alignment for the whole team (its map shares one frame), then the
+  // translation errors grouped per robot.
+  eval::Trajectory est, ref;
   for (size_t v = 0; v < poses.size(); ++v) {
-    const double e2 = ((align * poses[v]).t - ground_truth[v].t).squaredNorm();
-    auto& acc = per_robot[graph.KeyAt(v).robot_id];
-    acc.first += e2;
+    est.push_back({static_cast<double>(v), poses[v]});
+    ref.push_back({static_cast<double>(v), ground_truth[v]});
+  }
+  const eval::AteResult ate_all = eval::ComputeAte(ref, est);
+  std::map<uint32_t, std::pair<double, size_t>> per_robot;
+  for (size_t k = 0; k < ate_all.pairs.size(); ++k) {
+    auto& acc = per_robot[graph.KeyAt(ate_all.pairs[k].second).robot_id];
+    acc.first += ate_all.errors[k] * ate_all.errors[k];
     acc.second += 1;
-    total += e2;
   }
   Json& ate = (*report)["ate_m"];
   for (const auto& [robot, acc] : per_robot) {
     ate["robot" + std::to_string(robot)] = std::sqrt(acc.first / acc.second);
   }
-  (*report)["ate_rmse_m"] = std::sqrt(total / std::max<size_t>(poses.size(), 1));
+  (*report)["ate_rmse_m"] = ate_all.translation.rmse;
 }
 
 void PrintSummary(const Json& report, std::ostream& out) {
@@ -167,6 +171,10 @@ void PrintSummary(const Json& report, std::ostream& out) {
                 num("edges"), num("cost"), total_iters, num("wall_time_s"),
                 report.Find("converged") && report.Find("converged")->AsBool() ? "yes" : "no");
   out << line;
+  if (const Json* central = report.Find("centralized_cost")) {
+    std::snprintf(line, sizeof(line), "centralized optimum of the same graph: %.10g\n", central->AsNumber());
+    out << line;
+  }
   if (const Json* bytes = report.Find("bytes_sent")) {
     std::snprintf(line, sizeof(line), "exchanged %.0f bytes in %.0f messages (payload minimum %.0f)\n",
                   bytes->Find("total")->AsNumber(), num("messages"), num("payload_min_bytes"));

@@ -33,8 +33,8 @@ struct OptimizeResult {
 /// Throws ConfigError for an unknown method.
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options);
 
-/// Adds `ate_m` (per robot and overall: translation RMSE after aligning the gauge pose with
-/// the ground truth) to the report.
+/// Adds `ate_m` (translation RMSE per robot after one SE(3) alignment of the team's map to the
+/// ground truth) and `ate_rmse_m` (all poses) to the report.
 void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& poses,
                           const std::vector<Pose3>& ground_truth, Json* report);
 

@@ -1,0 +1,378 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  rendezvous QoS profiles for Fast DDS 2.9 (Debian 12). Loaded by rendezvous::dds::Participant
+  from $RENDEZVOUS_QOS_FILE, else <prefix>/share/rendezvous/qos/rendezvous_qos.xml, else the
+  source tree.
+
+  - Participant "rendezvous_localhost": the only participant profile. Localhost only:
+    shared memory plus UDPv4 whitelisted to 127.0.0.1, no builtin transports, discovery by
+    unicast to 127.0.0.1 (no multicast). The wrapper refuses a profile that breaks any of this.
+  - data_writer / data_reader profiles are named after topics (as rmw_fastrtps does); a topic
+    without its own profile gets "rendezvous_default_writer" / "rendezvous_default_reader".
+  - Fast DDS 2.9 XML does not know <history> inside <qos>: history and resource limits go in
+    <topic><historyQos> / <resourceLimitsQos>.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>rendezvous_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>rendezvous_udp_localhost</transport_id>
+        <type>UDPv4</type>
+        <!-- Sockets are opened on loopback only; nothing is sent on any other interface. -->
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <!-- Initial peers without a port expand to the well-known ports of participant ids
+             0..N-1 on 127.0.0.1; the default 4 would hide the 5th process on a domain. -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="rendezvous_localhost">
+      <rtps>
+        <name>rendezvous</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>10</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>2</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <!-- Setting a unicast list (and no multicast list) turns off the default discovery
+               multicast group 239.255.0.1. No port: Fast DDS uses the domain's well-known port. -->
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>rendezvous_shm</transport_id>
+          <transport_id>rendezvous_udp_localhost</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Fallbacks for topics without a profile of their own. -->
+    <data_writer profile_name="rendezvous_default_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>10</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rendezvous_default_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>10</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+
+    <!-- Distributed Gauss-Seidel: every separator message matters (a lost one stalls the
+         neighbour's iteration), and the key is only the sender, so one instance carries the
+         messages to all its neighbours: keep all, reliable. -->
+    <data_writer profile_name="rt/rendezvous/dgs_iterate">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>1</sec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/dgs_iterate">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+
+    <!-- Keyframes: a late reader (a robot met later) gets each robot's recent keyframes. -->
+    <data_writer profile_name="rt/rendezvous/keyframes">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/keyframes">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+
+    <!-- Detections: a stream at camera rate inside one robot; recent ones are enough. -->
+    <data_writer profile_name="rt/rendezvous/detections">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>20</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/detections">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>20</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+      </qos>
+    </data_reader>
+
+    <!-- Status / heartbeat: only the latest matters; losing one is harmless. -->
+    <data_writer profile_name="rt/rendezvous/status">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/status">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+      </qos>
+    </data_reader>
+
+    <!--
+      The radio: the inter-robot link is a shared, slow channel. Writers of what crosses it
+      publish asynchronously through a byte-limited flow controller: here 12500 bytes per
+      100 ms (1 Mbit/s).
+
+      Fast DDS 2.9.1 XML has no <flow_controller_descriptor_list> and no <flow_controller_name>
+      (that syntax arrived in 2.14.2 / 2.6.9 / 3.0; 2.9 rejects the whole file). 2.9's XML way
+      is the legacy <throughputController> of a data_writer with an ASYNCHRONOUS publishMode.
+      Fast DDS 2.9 registers every such legacy controller under the participant's GUID, so all
+      writers in one participant that use one share ONE budget, sized by the first writer
+      created: exactly one radio per robot process. Keep the numbers equal in every profile.
+      Named per-writer controllers are available from C++: ParticipantOptions::flow_controllers
+      and WriterOptions::flow_controller (see interfaces/dds/include/rendezvous/dds/participant.h).
+
+      Newer Fast DDS syntax, for when Debian ships it:
+        <participant profile_name="rendezvous_localhost"><rtps>
+          <flow_controller_descriptor_list>
+            <flow_controller_descriptor>
+              <name>radio</name>
+              <scheduler>FIFO</scheduler>
+              <max_bytes_per_period>12500</max_bytes_per_period>
+              <period_ms>100</period_ms>
+            </flow_controller_descriptor>
+          </flow_controller_descriptor_list>
+        </rtps></participant>
+        <data_writer profile_name="..."><qos><publishMode>
+          <kind>ASYNCHRONOUS</kind>
+          <flow_controller_name>radio</flow_controller_name>
+        </publishMode></qos></data_writer>
+    -->
+    <data_writer profile_name="rendezvous_radio_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <throughputController>
+        <bytesPerPeriod>12500</bytesPerPeriod>
+        <periodMillisecs>100</periodMillisecs>
+      </throughputController>
+    </data_writer>
+
+    <!-- Condensed graphs and object maps cross the radio: latest per robot, for late joiners. -->
+    <data_writer profile_name="rt/rendezvous/condensed_graph">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <throughputController>
+        <bytesPerPeriod>12500</bytesPerPeriod>
+        <periodMillisecs>100</periodMillisecs>
+      </throughputController>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/condensed_graph">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="rt/rendezvous/object_map">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <throughputController>
+        <bytesPerPeriod>12500</bytesPerPeriod>
+        <periodMillisecs>100</periodMillisecs>
+      </throughputController>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/object_map">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

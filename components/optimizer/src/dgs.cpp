@@ -12,6 +12,7 @@
 #include <algorithm>
 
 #include "dgs_agent.h"
+#include "rendezvous/optimizer/dgs_node.h"
 #include "graph_indexing.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
@@ -54,8 +55,8 @@ namespace {
 // The order that makes flagged initialisation effective (as distributed-mapper's orderRobots):
 // start from the anchor's robot, then repeatedly append the robots with the most inter-robot
 // edges to those already ordered, most first.
-std::vector<uint32_t> FlaggedOrder(const PoseGraph& graph, const std::vector<uint32_t>& robots,
-                                   uint32_t first) {
+std::vector<uint32_t> FlaggedOrderOf(const PoseGraph& graph, const std::vector<uint32_t>& robots,
+                                     uint32_t first) {
   std::map<std::pair<uint32_t, uint32_t>, int> links;
   for (const auto& f : graph.factors()) {
     if (!f.IsInterRobot()) continue;
@@ -92,10 +93,7 @@ class Team {
  public:
   Team(const PoseGraph& graph, const DgsParams& params) : params_(params) {
     const auto robots = graph.RobotIds();
-    anchor_ = graph.KeyAt(0);
-    for (const Key& k : graph.keys()) {
-      if (k.robot_id < anchor_.robot_id || (k.robot_id == anchor_.robot_id && k.index < anchor_.index)) anchor_ = k;
-    }
+    anchor_ = TeamAnchor(graph);
     for (uint32_t r : robots) {
       agents_.push_back(std::make_unique<DgsAgent>(r, graph, anchor_, params));
       index_[r] = agents_.size() - 1;
@@ -109,7 +107,7 @@ class Team {
       }
     }
     order_ = !params.robot_order.empty() ? params.robot_order
-             : params.flagged_init      ? FlaggedOrder(graph, robots, anchor_.robot_id)
+             : params.flagged_init      ? FlaggedOrderOf(graph, robots, anchor_.robot_id)
                                         : robots;
     for (uint32_t r : order_) {
       if (!index_.count(r)) throw ConfigError("robot_order", "robot " + std::to_string(r) + " is not in the graph");
@@ -266,6 +264,33 @@ class Team {
 };
 
 }  // namespace
+
+std::vector<uint32_t> FlaggedOrder(const PoseGraph& graph, uint32_t first) {
+  return FlaggedOrderOf(graph, graph.RobotIds(), first);
+}
+
+Key TeamAnchor(const PoseGraph& graph) {
+  Key anchor = graph.KeyAt(0);
+  for (const Key& k : graph.keys()) {
+    if (k.robot_id < anchor.robot_id || (k.robot_id == anchor.robot_id && k.index < anchor.index)) {
+      anchor = k;
+    }
+  }
+  return anchor;
+}
+
+PoseGraph LocalGraph(const PoseGraph& graph, uint32_t robot) {
+  PoseGraph local;
+  for (size_t v = 0; v < graph.NumVariables(); ++v) {
+    if (graph.KeyAt(v).robot_id == robot) {
+      local.AddVariable(graph.KeyAt(v), graph.HasEstimate(v) ? std::optional<Pose3>(graph.Estimate(v)) : std::nullopt);
+    }
+  }
+  for (const auto& f : graph.factors()) {
+    if (f.from.robot_id == robot || f.to.robot_id == robot) local.AddFactor(f);
+  }
+  return local;
+}
 
 DgsSummary RunDistributedGaussSeidel(const PoseGraph& graph, const DgsParams& params,
                                      std::vector<Pose3>* poses) {

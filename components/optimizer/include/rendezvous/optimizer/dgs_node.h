@@ -1,0 +1,95 @@
+// One robot of the Distributed Gauss-Seidel team as an asynchronous, message-driven node: the
+// logic the DDS component runs, with no transport in it. Rounds are numbered; a robot does
+// round i once it holds what the in-process team would have used (Gauss-Seidel: round-i values
+// of the robots before it in the order, round i-1 of the others; Jacobi: round i-1 of all) and
+// every robot's round-(i-1) status. Messages may come late, twice, out of order or not at all:
+// duplicates and stale rounds are dropped, early ones are buffered, and Republish() resends the
+// latest state for lossy links. The result equals RunDistributedGaussSeidel's (two stages).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "rendezvous/optimizer/dgs.h"
+
+namespace rendezvous::optimizer {
+
+/// A robot's progress, sent to the whole team every round.
+struct DgsStatusMessage {
+  uint32_t robot = 0;
+  DgsStage stage = DgsStage::kRotation;
+  uint32_t round = 0;
+  bool converged = false;
+  double change = 0.0;
+  size_t EncodedSize() const { return 4 + 1 + 4 + 1 + 8; }
+};
+
+struct DgsOutbox {
+  std::vector<SeparatorMessage> iterates;
+  std::vector<DgsStatusMessage> statuses;
+  bool empty() const { return iterates.empty() && statuses.empty(); }
+};
+
+class DgsAgent;
+
+class DgsNode {
+ public:
+  /// `local_graph` holds the robot's poses and every factor touching one of them (other robots'
+  /// keys appear as variables). `team` lists every robot id; `params.robot_order` must be the
+  /// team's agreed order (see FlaggedOrder); `anchor` is the gauge pose.
+  DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector<uint32_t>& team,
+          const Key& anchor, const DgsParams& params);
+  ~DgsNode();
+
+  void Receive(const SeparatorMessage& message);
+  void Receive(const DgsStatusMessage& message);
+  /// Does every round it can; returns what to publish.
+  DgsOutbox Step();
+  /// The two latest rounds' iterates and statuses of each stage again (call on a timer while
+  /// nothing arrives; a neighbour may still need the round before the last).
+  DgsOutbox Republish() const;
+
+  bool done() const { return stage_ == kDone; }
+  int rotation_rounds() const { return rounds_[0]; }
+  int pose_rounds() const { return rounds_[1]; }
+  /// The robot's own poses (valid once done()).
+  std::vector<std::pair<Key, Pose3>> Estimate() const;
+  /// Share of the SE-Sync objective (factors whose `from` pose is this robot's).
+  double LocalCost() const;
+  const std::vector<uint32_t>& neighbours() const;
+
+ private:
+  static constexpr int kDone = 2;
+  bool ReadyForRound() const;
+  bool StageFinished() const;
+  void DoRound(DgsOutbox* out);
+  void StartStage();
+
+  uint32_t robot_;
+  std::vector<uint32_t> team_;
+  std::vector<uint32_t> order_;
+  DgsParams params_;
+  std::unique_ptr<DgsAgent> agent_;
+  int stage_ = 0;   // 0 rotation, 1 pose, kDone
+  uint32_t round_ = 0;  // last round done in this stage
+  int rounds_[2] = {0, 0};
+  // Buffered iterates per (stage, round, neighbour) and statuses per (stage, round, robot).
+  std::map<std::tuple<int, uint32_t, uint32_t>, SeparatorMessage> iterates_;
+  std::map<std::tuple<int, uint32_t, uint32_t>, DgsStatusMessage> statuses_;
+  // Each stage's two latest rounds, for Republish: a neighbour can lag one round behind.
+  std::map<int, std::vector<DgsOutbox>> last_by_stage_;
+};
+
+/// The Gauss-Seidel order that makes flagged initialisation effective (distributed-mapper's
+/// orderRobots): from `first`, repeatedly the robots with most inter-robot edges to those
+/// already ordered.
+std::vector<uint32_t> FlaggedOrder(const PoseGraph& graph, uint32_t first);
+
+/// The gauge pose of a team graph: the lowest index of the lowest robot id.
+Key TeamAnchor(const PoseGraph& graph);
+
+/// The part of `graph` that robot `robot` holds: its poses and the factors touching them.
+PoseGraph LocalGraph(const PoseGraph& graph, uint32_t robot);
+
+}  // namespace rendezvous::optimizer

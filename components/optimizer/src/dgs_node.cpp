@@ -1,0 +1,175 @@
+#include "rendezvous/optimizer/dgs_node.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "dgs_agent.h"
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::optimizer {
+
+DgsNode::DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector<uint32_t>& team,
+                 const Key& anchor, const DgsParams& params)
+    : robot_(robot), team_(team), order_(params.robot_order), params_(params) {
+  std::string why;
+  if (!params.IsValid(&why)) throw ConfigError("dgs", why);
+  if (order_.empty()) order_ = team_;
+  if (std::find(order_.begin(), order_.end(), robot) == order_.end()) {
+    throw ConfigError("dgs.robot_order", "robot " + std::to_string(robot) + " is not in the order");
+  }
+  agent_ = std::make_unique<DgsAgent>(robot, local_graph, anchor, params);
+  if (agent_->neighbours().empty() && team_.size() > 1) {
+    throw ProblemError("robot " + std::to_string(robot) + " has no inter-robot edge");
+  }
+  StartStage();
+}
+
+DgsNode::~DgsNode() = default;
+
+const std::vector<uint32_t>& DgsNode::neighbours() const { return agent_->neighbours(); }
+
+void DgsNode::StartStage() {
+  round_ = 0;
+  if (stage_ == 0) agent_->StartRotationStage();
+  if (stage_ == 1) agent_->StartPoseStage();
+}
+
+void DgsNode::Receive(const SeparatorMessage& m) {
+  const int stage = static_cast<int>(m.stage);
+  if (m.to_robot != robot_ || stage > 1) return;  // not for this robot / not a two-stage round
+  if (stage < stage_) return;                      // a stage this robot has finished
+  if (stage == stage_ && m.iteration + 1 < round_) return;  // older than any round still needed
+  iterates_.emplace(std::make_tuple(stage, m.iteration, m.from_robot), m);  // keeps the first copy
+}
+
+void DgsNode::Receive(const DgsStatusMessage& m) {
+  const int stage = static_cast<int>(m.stage);
+  if (stage > 1 || stage < stage_) return;
+  if (stage == stage_ && m.round + 1 < round_) return;
+  statuses_.emplace(std::make_tuple(stage, m.round, m.robot), m);
+}
+
+namespace {
+size_t Position(const std::vector<uint32_t>& order, uint32_t robot) {
+  return static_cast<size_t>(std::find(order.begin(), order.end(), robot) - order.begin());
+}
+}  // namespace
+
+bool DgsNode::StageFinished() const {
+  // All robots' statuses of the last round are in, and they all converged (or the cap).
+  if (round_ == 0) return false;
+  bool all = true;
+  for (uint32_t r : team_) {
+    auto it = statuses_.find(std::make_tuple(stage_, round_, r));
+    if (it == statuses_.end()) return false;
+    all = all && it->second.converged;
+  }
+  return all || static_cast<int>(round_) >= params_.max_iterations;
+}
+
+bool DgsNode::ReadyForRound() const {
+  const uint32_t next = round_ + 1;
+  if (round_ > 0) {
+    for (uint32_t r : team_) {
+      if (!statuses_.count(std::make_tuple(stage_, round_, r))) return false;
+    }
+  }
+  const size_t me = Position(order_, robot_);
+  for (uint32_t n : agent_->neighbours()) {
+    const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
+    const uint32_t need = before ? next : round_;
+    if (need > 0 && !iterates_.count(std::make_tuple(stage_, need, n))) return false;
+  }
+  return true;
+}
+
+void DgsNode::DoRound(DgsOutbox* out) {
+  const uint32_t next = round_ + 1;
+  const size_t me = Position(order_, robot_);
+  // Deliver exactly what the in-process team would have delivered by now: rounds up to `need`.
+  for (uint32_t n : agent_->neighbours()) {
+    const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
+    const uint32_t need = before ? next : round_;
+    for (uint32_t i = (need > 1 ? need - 1 : 1); i <= need; ++i) {
+      auto it = iterates_.find(std::make_tuple(stage_, i, n));
+      if (it != iterates_.end()) agent_->Receive(it->second);
+    }
+  }
+  bool ok = false;
+  double change = 0.0;
+  if (agent_->CanUpdate()) {
+    change = agent_->Update();
+    ok = change <= (stage_ == 0 ? params_.rotation_tolerance : params_.pose_tolerance);
+  }
+  round_ = next;
+  rounds_[stage_] = static_cast<int>(round_);
+  DgsOutbox mine;
+  mine.iterates = agent_->Outgoing(round_, ok);
+  DgsStatusMessage st;
+  st.robot = robot_;
+  st.stage = static_cast<DgsStage>(stage_);
+  st.round = round_;
+  st.converged = ok;
+  st.change = change;
+  mine.statuses.push_back(st);
+  // Its own status counts like anyone's.
+  statuses_.emplace(std::make_tuple(stage_, round_, robot_), st);
+  out->iterates.insert(out->iterates.end(), mine.iterates.begin(), mine.iterates.end());
+  out->statuses.insert(out->statuses.end(), mine.statuses.begin(), mine.statuses.end());
+  auto& recent = last_by_stage_[stage_];
+  recent.push_back(std::move(mine));
+  if (recent.size() > 2) recent.erase(recent.begin());
+}
+
+DgsOutbox DgsNode::Step() {
+  DgsOutbox out;
+  while (stage_ != kDone) {
+    if (StageFinished()) {
+      // The stage's last values of every neighbour must be in before projecting/retracting.
+      bool have_all = true;
+      for (uint32_t n : agent_->neighbours()) {
+        have_all = have_all && iterates_.count(std::make_tuple(stage_, round_, n));
+      }
+      if (!have_all) break;
+      for (uint32_t n : agent_->neighbours()) agent_->Receive(iterates_.at(std::make_tuple(stage_, round_, n)));
+      agent_->FinishStage();
+      // Forget the finished stage's messages.
+      const int finished = stage_;
+      for (auto it = iterates_.begin(); it != iterates_.end();) {
+        it = std::get<0>(it->first) == finished ? iterates_.erase(it) : std::next(it);
+      }
+      for (auto it = statuses_.begin(); it != statuses_.end();) {
+        it = std::get<0>(it->first) == finished ? statuses_.erase(it) : std::next(it);
+      }
+      stage_ = stage_ == 0 ? 1 : kDone;
+      if (stage_ != kDone) StartStage();
+      continue;
+    }
+    if (!ReadyForRound()) break;
+    DoRound(&out);
+  }
+  return out;
+}
+
+DgsOutbox DgsNode::Republish() const {
+  DgsOutbox out;
+  for (const auto& [stage, boxes] : last_by_stage_) {
+    for (const auto& box : boxes) {
+      out.iterates.insert(out.iterates.end(), box.iterates.begin(), box.iterates.end());
+      out.statuses.insert(out.statuses.end(), box.statuses.begin(), box.statuses.end());
+    }
+  }
+  return out;
+}
+
+std::vector<std::pair<Key, Pose3>> DgsNode::Estimate() const {
+  std::vector<std::pair<Key, Pose3>> out;
+  for (size_t v = 0; v < agent_->own_keys().size(); ++v) {
+    out.emplace_back(agent_->own_keys()[v], agent_->own_poses()[v]);
+  }
+  return out;
+}
+
+double DgsNode::LocalCost() const { return agent_->LocalCost(); }
+
+}  // namespace rendezvous::optimizer

@@ -1,0 +1,180 @@
+// The message-driven DgsNode team over a simulated unreliable network reproduces the
+// in-process Distributed Gauss-Seidel exactly.
+#include <gtest/gtest.h>
+
+#include <queue>
+#include <random>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/optimizer/dgs_node.h"
+#include "rendezvous/optimizer/objective.h"
+#include "rendezvous/simulator/grid_world.h"
+
+namespace rendezvous::optimizer {
+namespace {
+
+struct Network {
+  double loss = 0.0;       // probability that a message is dropped
+  double duplicate = 0.0;  // probability that it is delivered twice
+  double max_delay = 0.0;  // uniform delay in [0, max_delay] (reorders messages)
+};
+
+struct Envelope {
+  double time;
+  uint64_t seq;
+  bool is_status;
+  SeparatorMessage iterate;
+  DgsStatusMessage status;
+  uint32_t to;
+  bool operator>(const Envelope& o) const { return time != o.time ? time > o.time : seq > o.seq; }
+};
+
+// Runs the nodes until all are done; returns the team estimate indexed like `graph`.
+std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const Network& net,
+                           unsigned seed, int* ticks_out = nullptr) {
+  const auto team = graph.RobotIds();
+  const Key anchor = TeamAnchor(graph);
+  DgsParams params = base;
+  if (params.robot_order.empty()) {
+    params.robot_order = params.flagged_init ? FlaggedOrder(graph, anchor.robot_id) : team;
+  }
+  std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
+  for (uint32_t r : team) {
+    nodes[r] = std::make_unique<DgsNode>(r, LocalGraph(graph, r), team, anchor, params);
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::priority_queue<Envelope, std::vector<Envelope>, std::greater<Envelope>> queue;
+  uint64_t seq = 0;
+  double now = 0.0;
+  auto post = [&](const DgsOutbox& box) {
+    auto send = [&](Envelope e) {
+      if (u(rng) < net.loss) return;
+      const int copies = u(rng) < net.duplicate ? 2 : 1;
+      for (int c = 0; c < copies; ++c) {
+        e.time = now + net.max_delay * u(rng);
+        e.seq = seq++;
+        queue.push(e);
+      }
+    };
+    for (const auto& m : box.iterates) {
+      Envelope e{};
+      e.is_status = false;
+      e.iterate = m;
+      e.to = m.to_robot;
+      send(e);
+    }
+    for (const auto& s : box.statuses) {
+      for (uint32_t r : team) {
+        if (r == s.robot) continue;
+        Envelope e{};
+        e.is_status = true;
+        e.status = s;
+        e.to = r;
+        send(e);
+      }
+    }
+  };
+  for (auto& [r, n] : nodes) post(n->Step());
+  int ticks = 0;
+  auto all_done = [&] {
+    for (auto& [r, n] : nodes) if (!n->done()) return false;
+    return true;
+  };
+  while (!all_done() && ticks < 200000) {
+    ++ticks;
+    now += 1.0;
+    // Deliver what is due, then let every node act.
+    while (!queue.empty() && queue.top().time <= now) {
+      Envelope e = queue.top();
+      queue.pop();
+      if (e.is_status) nodes[e.to]->Receive(e.status);
+      else nodes[e.to]->Receive(e.iterate);
+    }
+    bool progressed = false;
+    for (auto& [r, n] : nodes) {
+      DgsOutbox box = n->Step();
+      progressed = progressed || !box.empty();
+      post(box);
+    }
+    // A lossy link: when nothing moves and nothing is in flight, everyone resends.
+    if (!progressed && queue.empty()) {
+      for (auto& [r, n] : nodes) post(n->Republish());
+    }
+  }
+  if (ticks_out) *ticks_out = ticks;
+  EXPECT_TRUE(all_done()) << "team did not finish";
+  std::vector<Pose3> poses(graph.NumVariables());
+  for (auto& [r, n] : nodes) {
+    for (const auto& [k, p] : n->Estimate()) poses[graph.IndexOf(k)] = p;
+  }
+  return poses;
+}
+
+PoseGraph Grid(uint32_t robots) {
+  simulator::GridWorldParams p;
+  p.num_robots = robots;
+  p.side = 3;
+  p.seed = 5;
+  return simulator::MakeGridWorld(p).graph;
+}
+
+double MaxPoseDifference(const std::vector<Pose3>& a, const std::vector<Pose3>& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i].Matrix() - b[i].Matrix()).norm());
+  return d;
+}
+
+void ExpectSameAsInProcess(const PoseGraph& g, const DgsParams& p, const Network& net) {
+  std::vector<Pose3> reference;
+  RunDistributedGaussSeidel(g, p, &reference);
+  const auto poses = RunTeam(g, p, net, 11);
+  EXPECT_LT(MaxPoseDifference(poses, reference), 1e-9);
+  EXPECT_NEAR(ChordalCost(g, poses), ChordalCost(g, reference), 1e-9 * ChordalCost(g, reference));
+}
+
+TEST(DgsNode, PerfectNetworkMatchesInProcessGaussSeidel) {
+  ExpectSameAsInProcess(Grid(4), DgsParams(), Network{});
+}
+
+TEST(DgsNode, ReorderedDelayedMessagesMatchInProcess) {
+  ExpectSameAsInProcess(Grid(4), DgsParams(), Network{0.0, 0.0, 5.0});
+}
+
+TEST(DgsNode, DuplicatedAndLostMessagesMatchInProcess) {
+  ExpectSameAsInProcess(Grid(4), DgsParams(), Network{0.2, 0.3, 3.0});
+}
+
+TEST(DgsNode, JacobiOverLossyNetworkMatchesInProcess) {
+  DgsParams p;
+  p.order = DgsOrder::kJacobi;
+  ExpectSameAsInProcess(Grid(3), p, Network{0.1, 0.1, 2.0});
+}
+
+TEST(DgsNode, WithoutFlaggedInitMatchesInProcess) {
+  DgsParams p;
+  p.flagged_init = false;
+  ExpectSameAsInProcess(Grid(3), p, Network{0.0, 0.0, 2.0});
+}
+
+TEST(DgsNode, SixteenRobotSetOverLossyNetworkMatchesInProcess) {
+  const std::string rel = "multi_robot/distributed_mapper/example_16robots";
+  RENDEZVOUS_REQUIRE_DATA(rel);
+  ExpectSameAsInProcess(LoadGraph(DataPath(rel)), DgsParams(), Network{0.15, 0.2, 4.0});
+}
+
+TEST(DgsNode, RobotWithoutInterRobotEdgeIsRejected) {
+  PoseGraph g = Grid(2);
+  RelativePoseFactor f;
+  f.from = Key::Pose(5, 0);
+  f.to = Key::Pose(5, 1);
+  g.AddFactor(f);
+  const auto team = g.RobotIds();
+  const PoseGraph local = LocalGraph(g, 5);
+  EXPECT_THROW(DgsNode node(5, local, team, TeamAnchor(g), DgsParams()), ProblemError);
+}
+
+}  // namespace
+}  // namespace rendezvous::optimizer

@@ -20,10 +20,10 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_common.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
@@ -31,35 +31,15 @@
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/objective.h"
 
-#ifndef RENDEZVOUS_DEFAULT_DATA
-#define RENDEZVOUS_DEFAULT_DATA "../shared/data"
-#endif
-
 namespace rendezvous::bench {
 namespace {
 
 namespace opt = rendezvous::optimizer;
-using Clock = std::chrono::steady_clock;
 
 // A solver "reaches" the optimum when |F - F*| / F* is below this.
 constexpr double kGapTolerance = 1e-4;
 // Iteration cap of both solvers.
 constexpr int kMaxIterations = 200;
-
-// Certified optima F* of the SE-Sync objective, from /work/shared/data/README.md (pose_graphs).
-const std::map<std::string, double>& CertifiedOptima() {
-  static const std::map<std::string, double> optima = {
-      {"tinyGrid3D", 18.51936646}, {"smallGrid3D", 1025.398056},    {"sphere2500", 1687.005822},
-      {"torus3D", 24227.04558},    {"parking-garage", 1.262525713}, {"cubicle", 717.1259948},
-      {"CSAIL", 31.70371599},      {"intel", 52.34822759},          {"MIT", 61.15411609},
-      {"manhattan", 6431.39139},   {"kitti_00", 125.6935145},       {"city10000", 638.6246219},
-  };
-  return optima;
-}
-
-double Seconds(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 struct BenchOptions {
   std::vector<std::string> files = {"sphere2500", "torus3D", "cubicle", "smallGrid3D",
@@ -70,16 +50,6 @@ struct BenchOptions {
   int repeat = 1;                           ///< solves per solver; the fastest is reported
   bool ceres_report = false;                ///< print Ceres' FullReport to stderr
 };
-
-std::vector<std::string> SplitComma(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 void PrintUsage(std::FILE* out) {
   std::fprintf(
@@ -159,14 +129,6 @@ bool ParseArgs(int argc, char** argv, BenchOptions* options, bool* help, std::st
     }
   }
   return true;
-}
-
-std::string ResolveDataRoot(const BenchOptions& options) {
-  if (!options.data_root.empty()) return options.data_root;
-  const char* env = std::getenv("RENDEZVOUS_DATA");
-  const char* env_default = std::getenv("RENDEZVOUS_DATA_DEFAULT");
-  if ((env && *env) || (env_default && *env_default)) return DataRoot();
-  return RENDEZVOUS_DEFAULT_DATA;
 }
 
 // Name as shown in the table, and path of the g2o file.
@@ -480,7 +442,7 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "rendezvous_bench_solvers: this Ceres was built without SuiteSparse\n");
     return 1;
   }
-  const std::string data_root = ResolveDataRoot(options);
+  const std::string data_root = ResolveDataRoot(options.data_root);
 
   std::vector<GraphFile> files;
   for (const auto& entry : options.files) {

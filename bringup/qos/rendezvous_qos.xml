@@ -111,10 +111,12 @@
         <historyQos>
           <kind>KEEP_ALL</kind>
         </historyQos>
+        <!-- Unacknowledged samples a writer may hold (Fast DDS requires
+             max_samples >= max_instances * max_samples_per_instance). -->
         <resourceLimitsQos>
           <max_samples>5000</max_samples>
-          <max_instances>64</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance>
+          <max_instances>10</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -134,10 +136,59 @@
         <historyQos>
           <kind>KEEP_ALL</kind>
         </historyQos>
+        <!-- Untaken samples: up to 500 from each of 64 robots. -->
+        <resourceLimitsQos>
+          <max_samples>32000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- Round statuses of the Distributed Gauss-Seidel team: one per robot and round, every
+         one needed for the round barrier; same as the iterates. -->
+    <data_writer profile_name="rt/rendezvous/dgs_status">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <!-- Unacknowledged samples a writer may hold (Fast DDS requires
+             max_samples >= max_instances * max_samples_per_instance). -->
         <resourceLimitsQos>
           <max_samples>5000</max_samples>
+          <max_instances>10</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>1</sec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/dgs_status">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <!-- Untaken samples: up to 500 from each of 64 robots. -->
+        <resourceLimitsQos>
+          <max_samples>32000</max_samples>
           <max_instances>64</max_instances>
-          <max_samples_per_instance>5000</max_samples_per_instance>
+          <max_samples_per_instance>500</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -246,7 +297,8 @@
       100 ms (1 Mbit/s).
 
       Fast DDS 2.9.1 XML has no <flow_controller_descriptor_list> and no <flow_controller_name>
-      (that syntax arrived in 2.14.2 / 2.6.9 / 3.0; 2.9 rejects the whole file). 2.9's XML way
+      (that syntax arrived in 2.14.2 / 2.6.9 / 3.0): 2.9 rejects the whole file for the first
+      and silently ignores the second. 2.9's XML way
       is the legacy <throughputController> of a data_writer with an ASYNCHRONOUS publishMode.
       Fast DDS 2.9 registers every such legacy controller under the participant's GUID, so all
       writers in one participant that use one share ONE budget, sized by the first writer

@@ -1,0 +1,69 @@
+// The process's one DDS participant, always on the localhost-only transport profile. Free of
+// Fast DDS headers so component headers can hold a Participant& without pulling DDS in.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rendezvous/dds/topics.h"
+
+namespace rendezvous::dds {
+
+/// A named byte-limited flow controller (Fast DDS FlowControllerDescriptor, FIFO scheduler),
+/// registered when the participant is created; writers pick it by name
+/// (WriterOptions::flow_controller) and then share its budget.
+struct FlowControllerSpec {
+  std::string name;
+  int32_t max_bytes_per_period = 0;  ///< bytes per period on the wire, > 0
+  uint64_t period_ms = 100;          ///< period in milliseconds, > 0
+};
+
+struct ParticipantOptions {
+  uint32_t domain_id = 0;               ///< DDS domain, 0..232 (UDP well-known ports must fit)
+  std::vector<std::string> partitions;  ///< of this participant's default publisher/subscriber
+  std::string name = "rendezvous";      ///< participant name shown in discovery
+  std::string qos_file;                 ///< XML profiles; empty: QosFilePath()
+  std::string profile = kLocalhostParticipantProfile;  ///< participant profile in qos_file
+  std::vector<FlowControllerSpec> flow_controllers;    ///< registered at creation
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The QoS XML to load: $RENDEZVOUS_QOS_FILE if set, else the installed
+/// <prefix>/share/rendezvous/qos/rendezvous_qos.xml if present, else the source tree's copy.
+std::string QosFilePath();
+
+namespace detail {
+struct ParticipantState;
+}
+
+/// One per process. The constructor loads the QoS file, checks that the participant profile is
+/// localhost-only (no builtin transports; SHM and UDPv4 whitelisted to 127.0.0.1; discovery by
+/// unicast to 127.0.0.1, no multicast), creates the participant from it with the requested
+/// domain id, and throws rendezvous::Error (ConfigError / IoError) naming the file, profile or
+/// field on any failure. Writers and readers keep the underlying participant alive, so they may
+/// outlive this object; the last one out deletes every DDS entity.
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options);
+  explicit Participant(uint32_t domain_id, std::vector<std::string> partitions = {});
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  uint32_t domain_id() const;
+  const std::vector<std::string>& partitions() const;
+  const std::string& qos_file() const;
+  /// Topics currently alive (one per name, shared by every writer and reader on it).
+  size_t topic_count() const;
+
+  /// For Writer / Reader only.
+  const std::shared_ptr<detail::ParticipantState>& state() const { return state_; }
+
+ private:
+  std::shared_ptr<detail::ParticipantState> state_;
+};
+
+}  // namespace rendezvous::dds

@@ -1,0 +1,24 @@
+// Topic and QoS profile names of the rendezvous DDS graph (ROS 2 "rt/" naming), no DDS headers.
+#pragma once
+
+namespace rendezvous::dds {
+
+// Topics. Each carries one IDL type (idl/<area>.idl) keyed by the sender's robot id; its XML
+// data_writer / data_reader profiles in bringup/qos/rendezvous_qos.xml carry the same name.
+inline constexpr char kDgsIterateTopic[] = "rt/rendezvous/dgs_iterate";          // DgsIterate_
+inline constexpr char kDetectionsTopic[] = "rt/rendezvous/detections";           // ObjectDetection_
+inline constexpr char kKeyframesTopic[] = "rt/rendezvous/keyframes";             // Keyframe_
+inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";            // ObjectMapUpdate_
+inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_
+inline constexpr char kStatusTopic[] = "rt/rendezvous/status";                   // Status_
+
+// Profiles in the QoS file.
+inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";
+inline constexpr char kDefaultWriterProfile[] = "rendezvous_default_writer";
+inline constexpr char kDefaultReaderProfile[] = "rendezvous_default_reader";
+inline constexpr char kRadioWriterProfile[] = "rendezvous_radio_writer";
+
+// Environment variable naming the QoS file (overrides the installed and source copies).
+inline constexpr char kQosFileEnv[] = "RENDEZVOUS_QOS_FILE";
+
+}  // namespace rendezvous::dds

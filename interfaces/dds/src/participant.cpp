@@ -1,0 +1,347 @@
+// Participant: loads the QoS file, enforces the localhost-only profile, owns the DDS entities.
+#include "rendezvous/dds/participant.h"
+
+#include <arpa/inet.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
+#include <fstream>
+#include <sstream>
+
+#include "participant_state.h"
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+using eprosima::fastrtps::rtps::LocatorList_t;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+// With Fast DDS's default port parameters (7400 + 250 * domain + offsets) the UDP ports of
+// domains above 232 do not fit in 16 bits.
+constexpr uint32_t kMaxDomainId = 232;
+
+bool IsLoopbackAddress(const std::string& address) { return address.rfind("127.", 0) == 0; }
+
+// True when `locator` stays on this host: shared memory, or UDPv4 on 127.0.0.0/8.
+bool IsLocalLocator(const Locator_t& locator) {
+  if (locator.kind == LOCATOR_KIND_SHM) return true;
+  return locator.kind == LOCATOR_KIND_UDPv4 && IsLoopbackAddress(IPLocator::toIPv4string(locator));
+}
+
+std::string Describe(const Locator_t& locator) {
+  std::ostringstream out;
+  out << locator;
+  return out.str();
+}
+
+void CheckLocalList(const LocatorList_t& list, const std::string& where, const std::string& field) {
+  for (const Locator_t& locator : list) {
+    if (!IsLocalLocator(locator)) {
+      throw ConfigError(where + " " + field,
+                        Describe(locator) + " is not on 127.0.0.1 (localhost-only rule)");
+    }
+  }
+}
+
+// The hard network rule: a participant talks to this host only. Throws ConfigError naming the
+// offending field of the profile.
+void CheckLocalhostOnly(const fdds::DomainParticipantQos& qos, const std::string& where) {
+  const auto& transport = qos.transport();
+  if (transport.use_builtin_transports) {
+    throw ConfigError(where + " useBuiltinTransports",
+                      "must be false: the builtin transports use every interface");
+  }
+  if (transport.user_transports.empty()) {
+    throw ConfigError(where + " userTransports", "no transport (expected SHM and UDPv4)");
+  }
+  for (const auto& descriptor : transport.user_transports) {
+    if (dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+            descriptor.get()) != nullptr) {
+      continue;
+    }
+    const auto* udp =
+        dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(descriptor.get());
+    if (udp == nullptr) {
+      throw ConfigError(where + " userTransports",
+                        "only SHM and UDPv4 transports are allowed (localhost-only rule)");
+    }
+    if (udp->interfaceWhiteList.empty()) {
+      throw ConfigError(where + " interfaceWhiteList",
+                        "the UDPv4 transport must be whitelisted to 127.0.0.1");
+    }
+    for (const std::string& address : udp->interfaceWhiteList) {
+      if (!IsLoopbackAddress(address)) {
+        throw ConfigError(where + " interfaceWhiteList",
+                          address + " is not 127.0.0.1 (localhost-only rule)");
+      }
+    }
+  }
+  const auto& wire = qos.wire_protocol();
+  if (wire.builtin.discovery_config.discoveryProtocol !=
+      eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE) {
+    throw ConfigError(where + " discoveryProtocol", "must be SIMPLE (unicast to 127.0.0.1)");
+  }
+  if (!wire.builtin.metatrafficMulticastLocatorList.empty()) {
+    throw ConfigError(where + " metatrafficMulticastLocatorList",
+                      "must be empty: discovery is unicast only");
+  }
+  if (!wire.default_multicast_locator_list.empty()) {
+    throw ConfigError(where + " defaultMulticastLocatorList", "must be empty: no multicast");
+  }
+  // An empty unicast list makes Fast DDS fall back to its defaults, multicast included.
+  if (wire.builtin.metatrafficUnicastLocatorList.empty()) {
+    throw ConfigError(where + " metatrafficUnicastLocatorList",
+                      "must list 127.0.0.1 (an empty list means the multicast defaults)");
+  }
+  if (wire.builtin.initialPeersList.empty()) {
+    throw ConfigError(where + " initialPeersList",
+                      "must list 127.0.0.1 (without multicast nothing is discovered otherwise)");
+  }
+  CheckLocalList(wire.builtin.metatrafficUnicastLocatorList, where,
+                 "metatrafficUnicastLocatorList");
+  CheckLocalList(wire.builtin.initialPeersList, where, "initialPeersList");
+  CheckLocalList(wire.default_unicast_locator_list, where, "defaultUnicastLocatorList");
+}
+
+// Fast DDS 2.9 only logs "All whitelist interfaces were filtered out" when 127.0.0.1 is not
+// up, then runs without UDP: no discovery, no error. Say so instead.
+void CheckLoopbackUp() {
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return;  // cannot tell; let Fast DDS try
+  bool up = false;
+  for (const ifaddrs* it = list; it != nullptr && !up; it = it->ifa_next) {
+    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
+    const auto* address = reinterpret_cast<const sockaddr_in*>(it->ifa_addr);
+    up = (it->ifa_flags & IFF_UP) != 0 && address->sin_addr.s_addr == htonl(INADDR_LOOPBACK);
+  }
+  freeifaddrs(list);
+  if (!up) {
+    throw Error(
+        "no network interface with 127.0.0.1 is up, so the localhost-only participant "
+        "cannot discover anyone (in a fresh network namespace: ip link set lo up)");
+  }
+}
+
+void CheckOptions(const ParticipantOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw ConfigError("ParticipantOptions", why);
+}
+
+}  // namespace
+
+bool ParticipantOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  if (domain_id > kMaxDomainId) {
+    return fail("domain_id " + std::to_string(domain_id) + " above " +
+                std::to_string(kMaxDomainId));
+  }
+  if (profile.empty()) return fail("profile is empty");
+  for (size_t i = 0; i < flow_controllers.size(); ++i) {
+    const FlowControllerSpec& spec = flow_controllers[i];
+    const std::string field = "flow_controllers[" + std::to_string(i) + "]";
+    if (spec.name.empty()) return fail(field + ".name is empty");
+    if (spec.max_bytes_per_period <= 0) return fail(field + ".max_bytes_per_period must be > 0");
+    if (spec.period_ms == 0) return fail(field + ".period_ms must be > 0");
+    for (size_t j = 0; j < i; ++j) {
+      if (flow_controllers[j].name == spec.name) return fail(field + ".name repeats " + spec.name);
+    }
+  }
+  return true;
+}
+
+std::string QosFilePath() {
+  const char* env = std::getenv(kQosFileEnv);
+  if (env != nullptr && env[0] != '\0') return env;
+  const std::string installed = RENDEZVOUS_QOS_INSTALL_FILE;
+  if (std::ifstream(installed).good()) return installed;
+  return RENDEZVOUS_QOS_SOURCE_FILE;
+}
+
+Participant::Participant(uint32_t domain_id, std::vector<std::string> partitions)
+    : Participant([&] {
+        ParticipantOptions options;
+        options.domain_id = domain_id;
+        options.partitions = std::move(partitions);
+        return options;
+      }()) {}
+
+Participant::Participant(const ParticipantOptions& options) {
+  CheckOptions(options);
+  auto state = std::make_shared<detail::ParticipantState>();
+  state->options = options;
+  state->qos_file = options.qos_file.empty() ? QosFilePath() : options.qos_file;
+  const std::string& file = state->qos_file;
+  const std::string where = file + ": participant profile '" + options.profile + "'";
+
+  if (!std::ifstream(file).good()) {
+    throw IoError(file + ": cannot open the QoS profiles file (set " + kQosFileEnv + ")");
+  }
+  state->factory = fdds::DomainParticipantFactory::get_shared_instance();
+  if (state->factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    throw ConfigError(file,
+                      "Fast DDS rejected the QoS profiles (its XMLPARSER log names the element)");
+  }
+  fdds::DomainParticipantQos qos;
+  if (state->factory->get_participant_qos_from_profile(options.profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw ConfigError(where, "no such participant profile");
+  }
+  CheckLocalhostOnly(qos, where);
+  CheckLoopbackUp();
+
+  qos.name(options.name);
+  for (const FlowControllerSpec& spec : options.flow_controllers) {
+    state->flow_controller_names.push_back(spec.name);
+    auto descriptor = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+    descriptor->name = state->flow_controller_names.back().c_str();
+    descriptor->max_bytes_per_period = spec.max_bytes_per_period;
+    descriptor->period_ms = spec.period_ms;
+    qos.flow_controllers().push_back(descriptor);
+  }
+  // The profile's transports and discovery, the caller's domain.
+  state->participant = state->factory->create_participant(options.domain_id, qos);
+  if (state->participant == nullptr) {
+    throw ConfigError(where, "Fast DDS could not create a participant on domain " +
+                                 std::to_string(options.domain_id) + " (see its log)");
+  }
+  state_ = std::move(state);
+}
+
+Participant::~Participant() = default;
+
+uint32_t Participant::domain_id() const { return state_->options.domain_id; }
+const std::vector<std::string>& Participant::partitions() const {
+  return state_->options.partitions;
+}
+const std::string& Participant::qos_file() const { return state_->qos_file; }
+size_t Participant::topic_count() const { return state_->topic_count(); }
+
+namespace detail {
+
+ParticipantState::~ParticipantState() {
+  if (participant == nullptr) return;
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
+}
+
+eprosima::fastdds::dds::Topic* ParticipantState::AcquireTopic(const std::string& name,
+                                                              TypeFactory make_type) {
+  fdds::TypeSupport type(make_type());
+  const std::string type_name = type.get_type_name();
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = topics_.find(name);
+  if (it != topics_.end()) {
+    if (it->second.type_name != type_name) {
+      throw ConfigError("topic " + name,
+                        "already used with type " + it->second.type_name + ", not " + type_name);
+    }
+    ++it->second.users;
+    return it->second.topic;
+  }
+  if (participant->find_type(type_name).empty() &&
+      type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+    throw ConfigError("topic " + name, "Fast DDS could not register type " + type_name);
+  }
+  fdds::Topic* topic = participant->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    throw ConfigError("topic " + name, "Fast DDS could not create it (see its log)");
+  }
+  topics_[name] = TopicEntry{topic, type_name, 1};
+  return topic;
+}
+
+void ParticipantState::ReleaseTopic(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = topics_.find(name);
+  if (it == topics_.end() || --it->second.users > 0) return;
+  participant->delete_topic(it->second.topic);
+  topics_.erase(it);
+}
+
+size_t ParticipantState::topic_count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return topics_.size();
+}
+
+eprosima::fastdds::dds::Publisher* ParticipantState::AcquirePublisher(
+    const std::vector<std::string>& partitions) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool is_default = partitions.empty();
+  if (is_default && default_publisher_ != nullptr) return default_publisher_;
+  fdds::PublisherQos qos = participant->get_default_publisher_qos();
+  for (const std::string& partition : is_default ? options.partitions : partitions) {
+    qos.partition().push_back(partition.c_str());
+  }
+  fdds::Publisher* publisher = participant->create_publisher(qos);
+  if (publisher == nullptr) throw ConfigError("publisher", "Fast DDS could not create it");
+  if (is_default) default_publisher_ = publisher;
+  return publisher;
+}
+
+void ParticipantState::ReleasePublisher(eprosima::fastdds::dds::Publisher* publisher) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (publisher != default_publisher_) participant->delete_publisher(publisher);
+}
+
+eprosima::fastdds::dds::Subscriber* ParticipantState::AcquireSubscriber(
+    const std::vector<std::string>& partitions) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool is_default = partitions.empty();
+  if (is_default && default_subscriber_ != nullptr) return default_subscriber_;
+  fdds::SubscriberQos qos = participant->get_default_subscriber_qos();
+  for (const std::string& partition : is_default ? options.partitions : partitions) {
+    qos.partition().push_back(partition.c_str());
+  }
+  fdds::Subscriber* subscriber = participant->create_subscriber(qos);
+  if (subscriber == nullptr) throw ConfigError("subscriber", "Fast DDS could not create it");
+  if (is_default) default_subscriber_ = subscriber;
+  return subscriber;
+}
+
+void ParticipantState::ReleaseSubscriber(eprosima::fastdds::dds::Subscriber* subscriber) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (subscriber != default_subscriber_) participant->delete_subscriber(subscriber);
+}
+
+const char* ParticipantState::FlowControllerName(const std::string& name) const {
+  for (const std::string& known : flow_controller_names) {
+    if (known == name) return known.c_str();
+  }
+  return nullptr;
+}
+
+void ParticipantState::ClaimLegacyThroughput(uint32_t bytes_per_period, uint32_t period_ms,
+                                             const std::string& topic) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!legacy_throughput_) {
+    legacy_throughput_ = std::make_pair(bytes_per_period, period_ms);
+    legacy_throughput_topic_ = topic;
+    return;
+  }
+  if (legacy_throughput_->first != bytes_per_period || legacy_throughput_->second != period_ms) {
+    throw ConfigError(
+        "writer " + topic + " throughput limit",
+        std::to_string(bytes_per_period) + " bytes / " + std::to_string(period_ms) +
+            " ms differs from the " + std::to_string(legacy_throughput_->first) + " bytes / " +
+            std::to_string(legacy_throughput_->second) + " ms of " + legacy_throughput_topic_ +
+            ": Fast DDS 2.9 shares one per-writer throughput controller per participant; use "
+            "ParticipantOptions::flow_controllers for distinct budgets");
+  }
+}
+
+}  // namespace detail
+}  // namespace rendezvous::dds

@@ -13,6 +13,7 @@ commands:
   optimize INPUT       optimise a pose graph (g2o file, per-robot g2o folder, Kimera-Multi folder)
   demo                 generate a multi-robot grid world and optimise it (the README's main job)
   generate-grid        write a multi-robot grid world as per-robot g2o files
+  run EXPERIMENT.yaml  run a multi-robot experiment over DDS (one process per robot + radios)
 
 Run 'rendezvous COMMAND --help' for the options of a command.
 Exit codes: 0 success, 1 solver failure, 2 bad input or usage.
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   if (cmd == "optimize") return rendezvous::cli::OptimizeCommand(argc, argv);
   if (cmd == "demo") return rendezvous::cli::DemoCommand(argc, argv);
   if (cmd == "generate-grid") return rendezvous::cli::GridCommand(argc, argv);
+  if (cmd == "run") return rendezvous::cli::RunCommand(argc, argv);
   std::cerr << "rendezvous: unknown command '" << cmd << "'\n\n" << kUsage;
   return 2;
 }

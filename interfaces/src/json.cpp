@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cctype>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "rendezvous/interfaces/errors.h"
 
@@ -126,6 +129,129 @@ std::string Json::Dump(int indent) const {
   std::string out;
   DumpTo(&out, indent, 0);
   return out;
+}
+
+namespace {
+
+class JsonParser {
+ public:
+  JsonParser(const std::string& text, const std::string& source) : s_(text), source_(source) {}
+
+  Json ParseDocument() {
+    Json v = ParseValue(0);
+    SkipSpace();
+    if (pos_ != s_.size()) Fail("trailing characters after the JSON value");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& why) const {
+    int line = 1;
+    for (size_t i = 0; i < pos_ && i < s_.size(); ++i) line += s_[i] == '\n';
+    throw ParseError(source_, line, why);
+  }
+  void SkipSpace() {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+  }
+  bool Consume(char c) {
+    SkipSpace();
+    if (pos_ < s_.size() && s_[pos_] == c) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  Json ParseValue(int depth) {
+    if (depth > 64) Fail("nesting deeper than 64");
+    SkipSpace();
+    if (pos_ >= s_.size()) Fail("unexpected end of input");
+    const char c = s_[pos_];
+    if (c == '{') return ParseObject(depth);
+    if (c == '[') return ParseArray(depth);
+    if (c == '"') return Json(ParseString());
+    if (s_.compare(pos_, 4, "true") == 0) { pos_ += 4; return Json(true); }
+    if (s_.compare(pos_, 5, "false") == 0) { pos_ += 5; return Json(false); }
+    if (s_.compare(pos_, 4, "null") == 0) { pos_ += 4; return Json(); }
+    const char* begin = s_.c_str() + pos_;
+    char* end = nullptr;
+    const double v = std::strtod(begin, &end);
+    if (end == begin) Fail(std::string("unexpected character '") + c + "'");
+    pos_ += static_cast<size_t>(end - begin);
+    return Json(v);
+  }
+  std::string ParseString() {
+    ++pos_;  // opening quote
+    std::string out;
+    while (pos_ < s_.size() && s_[pos_] != '"') {
+      char c = s_[pos_++];
+      if (c == '\\') {
+        if (pos_ >= s_.size()) break;
+        const char e = s_[pos_++];
+        switch (e) {
+          case 'n': out.push_back('\n'); break;
+          case 't': out.push_back('\t'); break;
+          case 'r': out.push_back('\r'); break;
+          case 'b': out.push_back('\b'); break;
+          case 'f': out.push_back('\f'); break;
+          case 'u': {
+            if (pos_ + 4 > s_.size()) Fail("short \\u escape");
+            const unsigned code = std::stoul(s_.substr(pos_, 4), nullptr, 16);
+            pos_ += 4;
+            out.push_back(code < 0x80 ? static_cast<char>(code) : '?');
+            break;
+          }
+          default: out.push_back(e);
+        }
+      } else {
+        out.push_back(c);
+      }
+    }
+    if (pos_ >= s_.size()) Fail("unterminated string");
+    ++pos_;
+    return out;
+  }
+  Json ParseArray(int depth) {
+    ++pos_;
+    Json a = Json::Array();
+    if (Consume(']')) return a;
+    do {
+      a.Push(ParseValue(depth + 1));
+    } while (Consume(','));
+    if (!Consume(']')) Fail("expected ',' or ']' in array");
+    return a;
+  }
+  Json ParseObject(int depth) {
+    ++pos_;
+    Json o = Json::Object();
+    if (Consume('}')) return o;
+    do {
+      SkipSpace();
+      if (pos_ >= s_.size() || s_[pos_] != '"') Fail("expected a string key");
+      const std::string key = ParseString();
+      if (!Consume(':')) Fail("expected ':' after key \"" + key + "\"");
+      o[key] = ParseValue(depth + 1);
+    } while (Consume(','));
+    if (!Consume('}')) Fail("expected ',' or '}' in object");
+    return o;
+  }
+
+  const std::string& s_;
+  std::string source_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
+
+Json ParseJson(const std::string& text, const std::string& source) {
+  return JsonParser(text, source).ParseDocument();
+}
+
+Json ReadJsonFile(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw IoError("cannot open " + path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ParseJson(ss.str(), path);
 }
 
 void WriteJsonFile(const Json& json, const std::string& path) {

@@ -10,7 +10,7 @@ namespace rendezvous::optimizer {
 
 DgsNode::DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector<uint32_t>& team,
                  const Key& anchor, const DgsParams& params)
-    : robot_(robot), team_(team), order_(params.robot_order), params_(params) {
+    : robot_(robot), anchor_(anchor), team_(team), order_(params.robot_order), params_(params) {
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("dgs", why);
   if (order_.empty()) order_ = team_;
@@ -164,6 +164,7 @@ DgsOutbox DgsNode::Republish() const {
 
 std::vector<std::pair<Key, Pose3>> DgsNode::Estimate() const {
   std::vector<std::pair<Key, Pose3>> out;
+  if (anchor_.robot_id == robot_) out.emplace_back(anchor_, Pose3());  // the gauge
   for (size_t v = 0; v < agent_->own_keys().size(); ++v) {
     out.emplace_back(agent_->own_keys()[v], agent_->own_poses()[v]);
   }

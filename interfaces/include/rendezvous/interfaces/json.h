@@ -36,6 +36,8 @@ class Json {
   Json& Push(Json value);
 
   Type type() const { return type_; }
+  /// Element count of an array or object.
+  size_t size() const { return type_ == Type::kArray ? array_.size() : object_.size(); }
   /// Member of an object, or nullptr.
   const Json* Find(const std::string& key) const;
   double AsNumber() const { return number_; }
@@ -56,6 +58,11 @@ class Json {
   std::vector<Json> array_;
   std::vector<std::pair<std::string, Json>> object_;
 };
+
+/// Parses JSON text; throws ParseError naming `source`, the line and the reason.
+Json ParseJson(const std::string& text, const std::string& source = "<string>");
+/// Reads and parses a file; throws IoError or ParseError.
+Json ReadJsonFile(const std::string& path);
 
 /// Writes `json.Dump()` to `path`; throws IoError.
 void WriteJsonFile(const Json& json, const std::string& path);

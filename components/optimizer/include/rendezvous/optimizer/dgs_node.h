@@ -53,7 +53,7 @@ class DgsNode {
   bool done() const { return stage_ == kDone; }
   int rotation_rounds() const { return rounds_[0]; }
   int pose_rounds() const { return rounds_[1]; }
-  /// The robot's own poses (valid once done()).
+  /// The robot's own poses, the gauge pose (identity) included (valid once done()).
   std::vector<std::pair<Key, Pose3>> Estimate() const;
   /// Share of the SE-Sync objective (factors whose `from` pose is this robot's).
   double LocalCost() const;
@@ -67,6 +67,7 @@ class DgsNode {
   void StartStage();
 
   uint32_t robot_;
+  Key anchor_;
   std::vector<uint32_t> team_;
   std::vector<uint32_t> order_;
   DgsParams params_;

@@ -1,0 +1,63 @@
+#include "experiment.h"
+
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::cli {
+
+ExperimentConfig ExperimentConfig::Load(const std::string& path) {
+  return FromParams(ParamNode::LoadFile(path));
+}
+
+ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
+  root.RequireOnlyKeys({"experiment", "radio", "optimizer"});
+  ExperimentConfig c;
+  const ParamNode e = root.Section("experiment");
+  e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s"});
+  c.name = e.GetString("name", c.name);
+  c.dataset = e.GetString("dataset", c.dataset);
+  c.robots = static_cast<int>(e.GetInt("robots", c.robots));
+  c.grid_side = static_cast<int>(e.GetInt("grid_side", c.grid_side));
+  c.seed = e.GetInt("seed", c.seed);
+  c.domain_base = static_cast<int>(e.GetInt("domain_base", c.domain_base));
+  c.timeout_s = e.GetDouble("timeout_s", c.timeout_s);
+  if (c.robots < 0 || c.robots > 52) throw ConfigError(e.Where("robots"), "must be in [0, 52]");
+  if (c.grid_side < 2) throw ConfigError(e.Where("grid_side"), "must be >= 2");
+  if (c.domain_base < 0 || c.domain_base > 30) throw ConfigError(e.Where("domain_base"), "must be in [0, 30]");
+  if (!(c.timeout_s > 0)) throw ConfigError(e.Where("timeout_s"), "must be > 0");
+
+  const ParamNode r = root.Section("radio");
+  r.RequireOnlyKeys({"bytes_per_second", "period_ms", "loss", "rendezvous"});
+  c.bytes_per_second = r.GetDouble("bytes_per_second", c.bytes_per_second);
+  c.period_ms = static_cast<int>(r.GetInt("period_ms", c.period_ms));
+  c.loss = r.GetDouble("loss", c.loss);
+  if (c.bytes_per_second < 0) throw ConfigError(r.Where("bytes_per_second"), "must be >= 0");
+  if (c.period_ms < 1) throw ConfigError(r.Where("period_ms"), "must be >= 1");
+  if (!(c.loss >= 0 && c.loss < 1)) throw ConfigError(r.Where("loss"), "must be in [0, 1)");
+  for (const ParamNode& w : r.Items("rendezvous")) {
+    w.RequireOnlyKeys({"start_s", "end_s"});
+    RendezvousWindow win;
+    win.start_s = w.RequireDouble("start_s");
+    win.end_s = w.RequireDouble("end_s");
+    if (!(win.end_s > win.start_s)) throw ConfigError(w.Where("end_s"), "must be after start_s");
+    c.windows.push_back(win);
+  }
+
+  const ParamNode o = root.Section("optimizer");
+  o.RequireOnlyKeys({"method", "jacobi", "sor_gamma", "flagged_init", "rotation_tolerance",
+                     "pose_tolerance", "max_iterations"});
+  c.method = o.GetString("method", c.method);
+  if (c.method != "dgs") throw ConfigError(o.Where("method"), "must be dgs (got '" + c.method + "')");
+  c.jacobi = o.GetBool("jacobi", c.jacobi);
+  c.sor_gamma = o.GetDouble("sor_gamma", c.sor_gamma);
+  c.flagged_init = o.GetBool("flagged_init", c.flagged_init);
+  c.rotation_tolerance = o.GetDouble("rotation_tolerance", c.rotation_tolerance);
+  c.pose_tolerance = o.GetDouble("pose_tolerance", c.pose_tolerance);
+  c.max_iterations = static_cast<int>(o.GetInt("max_iterations", c.max_iterations));
+  if (!(c.sor_gamma > 0 && c.sor_gamma < 2)) throw ConfigError(o.Where("sor_gamma"), "must be in (0, 2)");
+  if (!(c.rotation_tolerance > 0)) throw ConfigError(o.Where("rotation_tolerance"), "must be > 0");
+  if (!(c.pose_tolerance > 0)) throw ConfigError(o.Where("pose_tolerance"), "must be > 0");
+  if (c.max_iterations < 1) throw ConfigError(o.Where("max_iterations"), "must be >= 1");
+  return c;
+}
+
+}  // namespace rendezvous::cli

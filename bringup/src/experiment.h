@@ -1,0 +1,44 @@
+// Experiment files for `rendezvous run`: what to run (dataset or built-in world), how many
+// robots, DDS domains, the radio between robots, and the optimizer's settings.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/params.h"
+
+namespace rendezvous::cli {
+
+struct RendezvousWindow {
+  double start_s = 0.0;  ///< seconds after the start of the experiment
+  double end_s = 1e9;
+};
+
+struct ExperimentConfig {
+  std::string name = "experiment";
+  std::string dataset = "grid";   ///< "grid" (built-in world) or a path (relative: under RENDEZVOUS_DATA)
+  int robots = 0;                 ///< split a single g2o file into N robots; grid: robot count
+  int grid_side = 4;              ///< grid world: poses per robot = side^3
+  long seed = 1;                  ///< grid world seed
+  int domain_base = 0;            ///< robot k uses domain domain_base + k, the team domain_base + 200
+  double timeout_s = 600.0;       ///< stop everything after this long
+  // Radio (between robots only).
+  double bytes_per_second = 0.0;  ///< per robot's outgoing link, 0 = unlimited
+  int period_ms = 100;            ///< flow-controller period
+  double loss = 0.0;              ///< probability that the radio drops a sample
+  std::vector<RendezvousWindow> windows;  ///< when links are up (default: always)
+  // Optimizer.
+  std::string method = "dgs";     ///< dgs (two stages)
+  bool jacobi = false;
+  double sor_gamma = 1.0;
+  bool flagged_init = true;
+  double rotation_tolerance = 0.1;
+  double pose_tolerance = 0.1;
+  int max_iterations = 1000;
+
+  /// Reads and validates; every error names the file, line and field.
+  static ExperimentConfig Load(const std::string& path);
+  static ExperimentConfig FromParams(const ParamNode& root);
+};
+
+}  // namespace rendezvous::cli

@@ -1,0 +1,304 @@
+// rendezvous run: one container process per robot (the optimizer component on the robot's
+// domain) plus one radio process per robot bridging to the team domain; progress, clean
+// shutdown, and DIR/report.json with the optimize report's fields, processes and links.
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "cli_args.h"
+#include "commands.h"
+#include "experiment.h"
+#include "optimize_run.h"
+#include "process.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/optimizer/dgs.h"
+#include "rendezvous/optimizer/dgs_node.h"
+#include "rendezvous/optimizer/objective.h"
+#include "rendezvous/simulator/grid_world.h"
+
+namespace rendezvous::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+void OnInterrupt(int) { g_interrupted = true; }
+
+const char* kHelp = R"(usage: rendezvous run EXPERIMENT.yaml [options]
+
+Runs a multi-robot experiment over DDS on this host: one container process per robot (its
+optimizer component on the robot's own DDS domain) and one radio process per robot that bridges
+to the shared team domain while a rendezvous is on, limited to the configured bytes per second.
+Writes DIR/report.json, DIR/result.g2o (the team's estimate) and per-robot folders DIR/robotK/
+(graph, params, logs, results). Ctrl-C stops every process cleanly.
+
+options:
+  --dataset PATH   override experiment.dataset ("grid" or a g2o file / folder)
+  --robots N       override experiment.robots
+  --seed N         override experiment.seed (grid world)
+  --out DIR        output folder (default out/<experiment name>)
+  --quiet          no progress lines
+  --help           this text
+Example experiments: bringup/experiments/*.yaml. Exit codes: 0 converged, 1 a process crashed,
+the team did not finish or timed out, 2 bad input.
+)";
+
+std::string ResolveDataset(const std::string& dataset) {
+  if (std::filesystem::exists(dataset)) return dataset;
+  const std::string under = DataPath(dataset);
+  if (std::filesystem::exists(under)) return under;
+  throw ConfigError("experiment.dataset", "'" + dataset + "' is neither a path nor under " + DataRoot());
+}
+
+std::string YamlList(const std::vector<uint32_t>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+struct Robot {
+  uint32_t id;
+  int domain;
+  std::string dir;
+  ChildProcess container, radio;
+};
+
+}  // namespace
+
+int RunCommand(int argc, char** argv) {
+  try {
+    Args args(argc, argv, 2, {"--dataset", "--robots", "--seed", "--out"}, {"--help", "--quiet"});
+    if (args.Has("--help")) {
+      std::cout << kHelp;
+      return 0;
+    }
+    if (args.positional().size() != 1) throw UsageError("run takes exactly one EXPERIMENT.yaml");
+    ExperimentConfig cfg = ExperimentConfig::Load(args.positional()[0]);
+    cfg.dataset = args.Get("--dataset", cfg.dataset);
+    cfg.robots = static_cast<int>(args.GetInt("--robots", cfg.robots));
+    cfg.seed = args.GetInt("--seed", cfg.seed);
+    const bool verbose = !args.Has("--quiet");
+    const std::string out = args.Get("--out", "out/" + cfg.name);
+    std::filesystem::create_directories(out);
+
+    // The team's graph.
+    PoseGraph graph;
+    std::vector<Pose3> truth;
+    if (cfg.dataset == "grid") {
+      simulator::GridWorldParams gp;
+      gp.num_robots = static_cast<uint32_t>(cfg.robots > 0 ? cfg.robots : 4);
+      gp.side = static_cast<uint32_t>(cfg.grid_side);
+      gp.seed = static_cast<uint64_t>(cfg.seed);
+      auto world = simulator::MakeGridWorld(gp);
+      graph = std::move(world.graph);
+      truth = std::move(world.ground_truth);
+    } else {
+      graph = LoadGraph(ResolveDataset(cfg.dataset));
+      if (cfg.robots > 0 && graph.RobotIds().size() == 1) {
+        graph = SplitIntoRobots(graph, static_cast<uint32_t>(cfg.robots));
+      }
+    }
+    const auto team = graph.RobotIds();
+    if (team.size() < 2) throw ConfigError("experiment.robots", "a team needs at least 2 robots");
+    const Key anchor = optimizer::TeamAnchor(graph);
+    const auto order = cfg.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
+    const int team_domain = cfg.domain_base + 200;
+    if (verbose) {
+      std::fprintf(stderr, "[run] %s: %zu robots, %zu poses, %zu edges (%zu inter-robot)\n",
+                   cfg.name.c_str(), team.size(), graph.NumVariables(), graph.NumFactors(),
+                   graph.NumInterRobotFactors());
+    }
+
+    // Per-robot inputs.
+    const std::string bin = ExecutableDir();
+    std::vector<Robot> robots;
+    for (size_t i = 0; i < team.size(); ++i) {
+      Robot r;
+      r.id = team[i];
+      r.domain = cfg.domain_base + static_cast<int>(i);
+      r.dir = out + "/robot" + std::to_string(r.id);
+      std::filesystem::create_directories(r.dir);
+      std::filesystem::remove(r.dir + "/result.json");
+      const PoseGraph local = optimizer::LocalGraph(graph, r.id);
+      WriteG2o(local, r.dir + "/graph.g2o", G2oKeyFormat::kGtsamSymbol, static_cast<int>(r.id));
+      std::ofstream p(r.dir + "/params.yaml");
+      p << "optimizer:\n  graph: " << r.dir << "/graph.g2o\n  team: " << YamlList(team)
+        << "\n  anchor_robot: " << anchor.robot_id << "\n  anchor_index: " << anchor.index
+        << "\n  order: " << YamlList(order) << "\n  jacobi: " << (cfg.jacobi ? "true" : "false")
+        << "\n  sor_gamma: " << cfg.sor_gamma << "\n  flagged_init: " << (cfg.flagged_init ? "true" : "false")
+        << "\n  rotation_tolerance: " << cfg.rotation_tolerance << "\n  pose_tolerance: "
+        << cfg.pose_tolerance << "\n  max_iterations: " << cfg.max_iterations << "\n";
+      p << "radio:\n  team_domain: " << team_domain << "\n  team: " << YamlList(team)
+        << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
+        << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r.id) << "\n";
+      if (!cfg.windows.empty()) {
+        p << "  rendezvous:\n";
+        for (const auto& w : cfg.windows) p << "    - {start_s: " << w.start_s << ", end_s: " << w.end_s << "}\n";
+      }
+      if (!p) throw IoError("cannot write " + r.dir + "/params.yaml");
+      robots.push_back(r);
+    }
+
+    // Processes.
+    struct sigaction sa {};
+    sa.sa_handler = OnInterrupt;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<ChildProcess*> all;
+    for (auto& r : robots) {
+      r.container.name = "robot" + std::to_string(r.id);
+      r.container.argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
+                          std::to_string(r.domain), "--components", "optimizer", "--params",
+                          r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2"};
+      r.container.log_path = r.dir + "/optimizer.log";
+      r.radio.name = "radio" + std::to_string(r.id);
+      r.radio.argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
+                      std::to_string(r.domain), "--components", "radio", "--params",
+                      r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2"};
+      r.radio.log_path = r.dir + "/radio.log";
+      Spawn(&r.radio);
+      Spawn(&r.container);
+      all.push_back(&r.container);
+      all.push_back(&r.radio);
+    }
+    const double startup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    std::string failure;
+    auto last_progress = t0;
+    while (true) {
+      size_t done = 0;
+      for (auto& r : robots) done += std::filesystem::exists(r.dir + "/result.json");
+      for (auto* c : all) {
+        if (!Poll(c) && c->exit_code != 0 && failure.empty()) {
+          failure = c->name + " exited with code " + std::to_string(c->exit_code) + " (see its log " + c->log_path + ")";
+        }
+      }
+      const auto now = std::chrono::steady_clock::now();
+      const double elapsed = std::chrono::duration<double>(now - t0).count();
+      if (!failure.empty()) break;
+      if (done == robots.size()) break;
+      if (g_interrupted) {
+        failure = "interrupted";
+        break;
+      }
+      if (elapsed > cfg.timeout_s) {
+        failure = "timed out after " + std::to_string(cfg.timeout_s) + " s with " + std::to_string(done) + "/" +
+                  std::to_string(robots.size()) + " robots done";
+        break;
+      }
+      if (verbose && now - last_progress > std::chrono::seconds(1)) {
+        std::fprintf(stderr, "[run] %.1f s: %zu/%zu robots done\n", elapsed, done, robots.size());
+        last_progress = now;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Optimizers first (they may still be answering a neighbour), then the radios.
+    for (auto& r : robots) Stop(&r.container, std::chrono::milliseconds(3000));
+    for (auto& r : robots) Stop(&r.radio, std::chrono::milliseconds(3000));
+    if (!failure.empty()) {
+      std::fprintf(stderr, "[run] failed: %s\n", failure.c_str());
+      return 1;
+    }
+
+    // Merge the robots' results.
+    std::vector<Pose3> poses(graph.NumVariables());
+    Json report;
+    report["method"] = cfg.method;
+    report["experiment"] = cfg.name;
+    report["robots"] = team.size();
+    report["poses"] = graph.NumVariables();
+    report["edges"] = graph.NumFactors();
+    report["inter_robot_edges"] = graph.NumInterRobotFactors();
+    Json& per_robot = report["robot_results"];
+    int max_rot = 0, max_pose = 0;
+    double messages = 0, bytes = 0;
+    for (auto& r : robots) {
+      const PoseGraph result = ReadG2o(r.dir + "/result.g2o", {G2oKeyFormat::kGtsamSymbol, r.id});
+      for (size_t v = 0; v < result.NumVariables(); ++v) {
+        if (result.KeyAt(v).robot_id == r.id && graph.HasVariable(result.KeyAt(v))) {
+          poses[graph.IndexOf(result.KeyAt(v))] = result.Estimate(v);
+        }
+      }
+      const Json res = ReadJsonFile(r.dir + "/result.json");
+      max_rot = std::max(max_rot, static_cast<int>(res.Find("iterations")->Find("rotation")->AsNumber()));
+      max_pose = std::max(max_pose, static_cast<int>(res.Find("iterations")->Find("pose")->AsNumber()));
+      messages += res.Find("messages_sent")->AsNumber();
+      bytes += res.Find("bytes_sent")->AsNumber();
+      per_robot["robot" + std::to_string(r.id)] = res;
+    }
+    const double cost = optimizer::ChordalCost(graph, poses);
+    optimizer::DgsParams ref_params;
+    ref_params.order = cfg.jacobi ? optimizer::DgsOrder::kJacobi : optimizer::DgsOrder::kGaussSeidel;
+    ref_params.sor_gamma = cfg.sor_gamma;
+    ref_params.flagged_init = cfg.flagged_init;
+    ref_params.rotation_tolerance = cfg.rotation_tolerance;
+    ref_params.pose_tolerance = cfg.pose_tolerance;
+    ref_params.max_iterations = cfg.max_iterations;
+    ref_params.robot_order = order;
+    std::vector<Pose3> ref_poses;
+    const optimizer::DgsSummary ref = optimizer::RunDistributedGaussSeidel(graph, ref_params, &ref_poses);
+    report["cost"] = cost;
+    report["in_process_cost"] = ref.final_cost;
+    report["cost_relative_difference"] = (cost - ref.final_cost) / ref.final_cost;
+    report["geodesic_cost"] = optimizer::GeodesicCost(graph, poses);
+    Json& it = report["iterations"];
+    it["rotation"] = max_rot;
+    it["pose"] = max_pose;
+    it["refine"] = 0;
+    report["messages"] = messages;
+    report["bytes_sent"]["total"] = bytes;
+    report["payload_min_bytes"] = ref.payload_min_bytes;
+    report["wall_time_s"] = wall;
+    report["startup_time_s"] = startup_s;
+    report["converged"] = true;
+    Json& procs = report["processes"];
+    procs = Json::Array();
+    for (auto* c : all) {
+      Json p;
+      p["name"] = c->name;
+      p["pid"] = static_cast<long>(c->pid);
+      p["exit_code"] = c->exit_code;
+      p["wall_s"] = c->wall_s;
+      p["max_rss_bytes"] = static_cast<double>(c->max_rss_kb) * 1024.0;
+      procs.Push(p);
+    }
+    Json& links = report["links"];
+    links = Json::Array();
+    for (auto& r : robots) {
+      const std::string path = r.dir + "/radio_links.json";
+      if (!std::filesystem::exists(path)) continue;
+      const Json robot_links = ReadJsonFile(path);  // keep it alive for the loop
+      for (const auto& l : robot_links.items()) links.Push(l);
+    }
+    if (!truth.empty()) AddGroundTruthErrors(graph, poses, truth, &report);
+    PoseGraph solved = graph;
+    solved.SetEstimates(poses);
+    WriteG2o(solved, out + "/result.g2o", G2oKeyFormat::kGtsamSymbol);
+    WriteJsonFile(report, out + "/report.json");
+    PrintSummary(report, std::cout);
+    std::printf("over DDS: cost %.10g, in process %.10g (relative difference %.2e); %zu processes\n",
+                cost, ref.final_cost, (cost - ref.final_cost) / ref.final_cost, all.size());
+    std::printf("results in %s/ (report.json, result.g2o, robotK/)\n", out.c_str());
+    return 0;
+  } catch (const UsageError& e) {
+    std::cerr << "rendezvous run: " << e.what() << "\n";
+    return 2;
+  } catch (const Error& e) {
+    std::cerr << "rendezvous run: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rendezvous run: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace rendezvous::cli

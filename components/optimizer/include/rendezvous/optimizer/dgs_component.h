@@ -1,0 +1,47 @@
+// The Distributed Gauss-Seidel optimizer as a component: one robot's DgsNode on its robot
+// domain. It reads its local graph (own poses, own and inter-robot factors), publishes its
+// iterates and round statuses, takes the neighbours' (forwarded by the radio), and writes
+// result.g2o and result.json to the output folder when the team's two stages are done.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/component.h"
+#include "rendezvous/optimizer/dgs.h"
+
+namespace rendezvous::optimizer {
+
+inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";  // DgsStatus_
+
+struct DgsComponentParams {
+  std::string graph;                 ///< the robot's g2o file (GTSAM symbol keys), required
+  std::vector<uint32_t> team;        ///< every robot id of the team, required
+  uint32_t anchor_robot = 0;         ///< gauge pose: robot ...
+  uint64_t anchor_index = 0;         ///< ... and index
+  DgsParams dgs;                     ///< solver settings (robot_order = the team's order)
+  int resend_period_ms = 200;        ///< republish the latest round when nothing arrives, ms
+  double linger_s = 30.0;            ///< keep answering this long after finishing, s
+
+  bool IsValid(std::string* why) const;
+  /// Reads the "optimizer" section; throws ConfigError naming the field.
+  static DgsComponentParams FromParams(const ParamNode& node);
+};
+
+class DgsComponent : public Component {
+ public:
+  explicit DgsComponent(const ComponentOptions& options);
+  ~DgsComponent() override;
+
+  void Spin() override;
+  bool Done() const override;
+  std::string Status() const override;
+  void Shutdown() override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rendezvous::optimizer

@@ -1,0 +1,197 @@
+// DDS adapter of the Distributed Gauss-Seidel node. All the algorithm is in DgsNode.
+#include "rendezvous/optimizer/dgs_component.h"
+
+#include <rendezvous/msg/solverPubSubTypes.h>
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <mutex>
+
+#include "dgs_conversions.h"
+#include "rendezvous/dds/endpoints.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/optimizer/dgs_node.h"
+
+namespace rendezvous::optimizer {
+
+using IterateType = msg::dds_::DgsIterate_PubSubType;
+using StatusType = msg::dds_::DgsStatus_PubSubType;
+using Clock = std::chrono::steady_clock;
+
+bool DgsComponentParams::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (graph.empty()) return fail("graph is required");
+  if (team.empty()) return fail("team is required");
+  if (resend_period_ms < 1) return fail("resend_period_ms must be >= 1");
+  if (!(linger_s >= 0)) return fail("linger_s must be >= 0");
+  return dgs.IsValid(why);
+}
+
+DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
+  n.RequireOnlyKeys({"graph", "team", "anchor_robot", "anchor_index", "order", "jacobi",
+                     "sor_gamma", "flagged_init", "rotation_tolerance", "pose_tolerance",
+                     "max_iterations", "resend_period_ms", "linger_s"});
+  DgsComponentParams p;
+  p.graph = n.RequireString("graph");
+  for (long r : n.GetIntList("team", {})) {
+    if (r < 0) throw ConfigError(n.Where("team"), "robot ids must be >= 0");
+    p.team.push_back(static_cast<uint32_t>(r));
+  }
+  if (p.team.empty()) throw ConfigError(n.Where("team"), "is required (every robot id)");
+  p.anchor_robot = static_cast<uint32_t>(n.GetInt("anchor_robot", 0));
+  p.anchor_index = static_cast<uint64_t>(n.GetInt("anchor_index", 0));
+  for (long r : n.GetIntList("order", {})) p.dgs.robot_order.push_back(static_cast<uint32_t>(r));
+  p.dgs.order = n.GetBool("jacobi", false) ? DgsOrder::kJacobi : DgsOrder::kGaussSeidel;
+  p.dgs.sor_gamma = n.GetDouble("sor_gamma", p.dgs.sor_gamma);
+  p.dgs.flagged_init = n.GetBool("flagged_init", p.dgs.flagged_init);
+  p.dgs.rotation_tolerance = n.GetDouble("rotation_tolerance", p.dgs.rotation_tolerance);
+  p.dgs.pose_tolerance = n.GetDouble("pose_tolerance", p.dgs.pose_tolerance);
+  p.dgs.max_iterations = static_cast<int>(n.GetInt("max_iterations", p.dgs.max_iterations));
+  p.resend_period_ms = static_cast<int>(n.GetInt("resend_period_ms", p.resend_period_ms));
+  p.linger_s = n.GetDouble("linger_s", p.linger_s);
+  std::string why;
+  if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
+  return p;
+}
+
+struct DgsComponent::Impl {
+  uint32_t robot;
+  std::string out_dir;
+  DgsComponentParams params;
+  PoseGraph local;
+  std::unique_ptr<DgsNode> node;
+  dds::Writer<IterateType> iterate_writer;
+  dds::Writer<StatusType> status_writer;
+  std::mutex mutex;
+  std::deque<msg::dds_::DgsIterate_> iterates_in;
+  std::deque<msg::dds_::DgsStatus_> statuses_in;
+  dds::Reader<IterateType> iterate_reader;
+  dds::Reader<StatusType> status_reader;
+  Clock::time_point start = Clock::now(), last_activity = Clock::now();
+  bool written = false;
+  Clock::time_point written_at;
+  size_t rejected = 0;
+  std::string last_rejection;
+
+  Impl(const ComponentOptions& o)
+      : robot(o.robot_id),
+        out_dir(o.output_dir),
+        params(DgsComponentParams::FromParams(o.params)),
+        local(ReadG2o(params.graph, {G2oKeyFormat::kGtsamSymbol, o.robot_id})),
+        node(std::make_unique<DgsNode>(robot, local, params.team,
+                                       Key::Pose(params.anchor_robot, params.anchor_index),
+                                       params.dgs)),
+        iterate_writer(*o.participant, dds::kDgsIterateTopic),
+        status_writer(*o.participant, kDgsStatusTopic),
+        iterate_reader(*o.participant, dds::kDgsIterateTopic,
+                       [this](const msg::dds_::DgsIterate_& s) {
+                         if (s.to_robot() != robot) return;  // ours, or another robot's
+                         std::lock_guard<std::mutex> lock(mutex);
+                         iterates_in.push_back(s);
+                       }),
+        status_reader(*o.participant, kDgsStatusTopic, [this](const msg::dds_::DgsStatus_& s) {
+          if (s.robot_id() == robot) return;
+          std::lock_guard<std::mutex> lock(mutex);
+          statuses_in.push_back(s);
+        }) {}
+
+  void Publish(const DgsOutbox& box) {
+    for (const auto& m : box.iterates) iterate_writer.Write(ToIdl(m));
+    for (const auto& s : box.statuses) status_writer.Write(ToIdl(s));
+  }
+
+  void Reject(const std::exception& e) {
+    ++rejected;
+    if (rejected == 1) std::fprintf(stderr, "[optimizer %u] rejected a sample: %s\n", robot, e.what());
+    last_rejection = e.what();
+  }
+
+  void Spin() {
+    std::deque<msg::dds_::DgsIterate_> its;
+    std::deque<msg::dds_::DgsStatus_> sts;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      its.swap(iterates_in);
+      sts.swap(statuses_in);
+    }
+    for (const auto& s : its) {
+      try {
+        node->Receive(FromIdl(s));
+      } catch (const std::exception& e) {
+        Reject(e);
+      }
+    }
+    for (const auto& s : sts) {
+      try {
+        node->Receive(FromIdl(s));
+      } catch (const std::exception& e) {
+        Reject(e);
+      }
+    }
+    const DgsOutbox box = node->Step();
+    const auto now = Clock::now();
+    if (!box.empty() || !its.empty() || !sts.empty()) last_activity = now;
+    Publish(box);
+    if (now - last_activity > std::chrono::milliseconds(params.resend_period_ms)) {
+      Publish(node->Republish());  // a lossy link may have dropped our last round
+      last_activity = now;
+    }
+    if (node->done() && !written) WriteResults();
+  }
+
+  void WriteResults() {
+    written = true;
+    written_at = Clock::now();
+    PoseGraph out = local;
+    for (const auto& [key, pose] : node->Estimate()) out.SetEstimate(out.IndexOf(key), pose);
+    WriteG2o(out, out_dir + "/result.g2o", G2oKeyFormat::kGtsamSymbol, static_cast<int>(robot));
+    Json r;
+    r["robot"] = robot;
+    r["poses"] = node->Estimate().size();
+    Json& it = r["iterations"];
+    it["rotation"] = node->rotation_rounds();
+    it["pose"] = node->pose_rounds();
+    r["local_cost"] = node->LocalCost();
+    r["messages_sent"] = iterate_writer.messages_sent() + status_writer.messages_sent();
+    r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent();
+    r["rejected_samples"] = rejected;
+    r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
+    WriteJsonFile(r, out_dir + "/result.json");
+  }
+};
+
+DgsComponent::DgsComponent(const ComponentOptions& options) {
+  if (!options.participant) throw ConfigError("optimizer", "needs a DDS participant");
+  impl_ = std::make_unique<Impl>(options);
+}
+
+DgsComponent::~DgsComponent() = default;
+
+void DgsComponent::Spin() { impl_->Spin(); }
+
+bool DgsComponent::Done() const {
+  // Stay a while after finishing: neighbours may still need our last round (republished on
+  // lossy links). The experiment runner stops every process once all robots are done.
+  return impl_->written &&
+         Clock::now() - impl_->written_at > std::chrono::duration<double>(impl_->params.linger_s);
+}
+
+std::string DgsComponent::Status() const {
+  char line[160];
+  std::snprintf(line, sizeof(line), "optimizer robot %u: %s, rotation rounds %d, pose rounds %d",
+                impl_->robot, impl_->node->done() ? "done" : "running",
+                impl_->node->rotation_rounds(), impl_->node->pose_rounds());
+  return line;
+}
+
+void DgsComponent::Shutdown() {}
+
+}  // namespace rendezvous::optimizer
+
+RENDEZVOUS_REGISTER_COMPONENT(rendezvous::optimizer::DgsComponent, "optimizer")

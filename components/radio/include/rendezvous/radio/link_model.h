@@ -1,0 +1,64 @@
+// The radio between robots, without DDS: when links are up (rendezvous windows), random loss,
+// and per-link accounting of what was sent.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/params.h"
+
+namespace rendezvous::radio {
+
+struct Window {
+  double start_s = 0.0;
+  double end_s = 1e9;
+};
+
+struct RadioParams {
+  uint32_t team_domain = 200;       ///< DDS domain shared by the team's radios
+  std::vector<uint32_t> team;       ///< every robot id
+  double bytes_per_second = 0.0;    ///< outgoing limit of this robot's radio, 0 = unlimited
+  int period_ms = 100;              ///< flow-controller period, ms
+  double loss = 0.0;                ///< probability of dropping a sample, [0, 1)
+  uint64_t seed = 1;                ///< loss randomness
+  std::vector<Window> windows;      ///< rendezvous windows (empty: always up)
+
+  bool IsValid(std::string* why) const;
+  /// Reads the "radio" section; throws ConfigError naming the field.
+  static RadioParams FromParams(const ParamNode& node);
+};
+
+/// Link key: to = -1 for samples addressed to the whole team (statuses).
+struct LinkStats {
+  uint64_t bytes = 0;
+  uint64_t messages = 0;
+  uint64_t dropped = 0;
+  double first_s = -1.0;
+  double last_s = -1.0;
+};
+
+class LinkModel {
+ public:
+  LinkModel(uint32_t robot, const RadioParams& params);
+  /// True when a rendezvous is on at `t_s` seconds after start.
+  bool LinkUp(double t_s) const;
+  /// Decides whether a sample of `bytes` to `to` (-1: team) leaves now, and accounts for it.
+  bool Admit(int64_t to, uint64_t bytes, double t_s);
+  /// {from, to, bytes, messages, dropped, seconds, limit_bytes_per_s} per link.
+  Json LinksJson() const;
+  const std::map<int64_t, LinkStats>& links() const { return links_; }
+
+ private:
+  uint32_t robot_;
+  RadioParams params_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> unit_{0.0, 1.0};
+  std::map<int64_t, LinkStats> links_;
+};
+
+}  // namespace rendezvous::radio

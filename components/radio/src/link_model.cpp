@@ -1,0 +1,86 @@
+#include "rendezvous/radio/link_model.h"
+
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::radio {
+
+bool RadioParams::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (team_domain > 232) return fail("team_domain must be in [0, 232]");
+  if (team.empty()) return fail("team is required");
+  if (bytes_per_second < 0) return fail("bytes_per_second must be >= 0");
+  if (period_ms < 1) return fail("period_ms must be >= 1");
+  if (!(loss >= 0 && loss < 1)) return fail("loss must be in [0, 1)");
+  for (const auto& w : windows) {
+    if (!(w.end_s > w.start_s)) return fail("rendezvous window end_s must be after start_s");
+  }
+  return true;
+}
+
+RadioParams RadioParams::FromParams(const ParamNode& n) {
+  n.RequireOnlyKeys({"team_domain", "team", "bytes_per_second", "period_ms", "loss", "seed",
+                     "rendezvous"});
+  RadioParams p;
+  p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
+  for (long r : n.GetIntList("team", {})) p.team.push_back(static_cast<uint32_t>(r));
+  p.bytes_per_second = n.GetDouble("bytes_per_second", p.bytes_per_second);
+  p.period_ms = static_cast<int>(n.GetInt("period_ms", p.period_ms));
+  p.loss = n.GetDouble("loss", p.loss);
+  p.seed = static_cast<uint64_t>(n.GetInt("seed", 1));
+  for (const ParamNode& w : n.Items("rendezvous")) {
+    w.RequireOnlyKeys({"start_s", "end_s"});
+    p.windows.push_back({w.RequireDouble("start_s"), w.RequireDouble("end_s")});
+  }
+  std::string why;
+  if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
+  return p;
+}
+
+LinkModel::LinkModel(uint32_t robot, const RadioParams& params)
+    : robot_(robot), params_(params), rng_(params.seed) {}
+
+bool LinkModel::LinkUp(double t_s) const {
+  if (params_.windows.empty()) return true;
+  for (const auto& w : params_.windows) {
+    if (t_s >= w.start_s && t_s < w.end_s) return true;
+  }
+  return false;
+}
+
+bool LinkModel::Admit(int64_t to, uint64_t bytes, double t_s) {
+  LinkStats& l = links_[to];
+  if (!LinkUp(t_s) || (params_.loss > 0 && unit_(rng_) < params_.loss)) {
+    ++l.dropped;
+    return false;
+  }
+  l.bytes += bytes;
+  l.messages += 1;
+  if (l.first_s < 0) l.first_s = t_s;
+  l.last_s = t_s;
+  return true;
+}
+
+Json LinkModel::LinksJson() const {
+  Json out = Json::Array();
+  for (const auto& [to, l] : links_) {
+    Json j;
+    j["from"] = robot_;
+    if (to < 0) {
+      j["to"] = "team";
+    } else {
+      j["to"] = static_cast<long long>(to);
+    }
+    j["bytes"] = l.bytes;
+    j["messages"] = l.messages;
+    j["dropped"] = l.dropped;
+    j["seconds"] = l.first_s < 0 ? 0.0 : l.last_s - l.first_s;
+    j["limit_bytes_per_s"] = params_.bytes_per_second;
+    out.Push(j);
+  }
+  return out;
+}
+
+}  // namespace rendezvous::radio

@@ -1,0 +1,185 @@
+// DDS side of the radio. Robot domain -> team domain: this robot's own iterates and statuses.
+// Team domain -> robot domain: iterates addressed to this robot and the other robots' statuses.
+#include "rendezvous/radio/radio_component.h"
+
+#include <rendezvous/msg/solverPubSubTypes.h>
+
+#include <chrono>
+#include <deque>
+#include <cstdio>
+#include <mutex>
+
+#include "rendezvous/dds/endpoints.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/radio/link_model.h"
+
+namespace rendezvous::radio {
+
+using IterateType = msg::dds_::DgsIterate_PubSubType;
+using StatusType = msg::dds_::DgsStatus_PubSubType;
+using Iterate = msg::dds_::DgsIterate_;
+using StatusMsg = msg::dds_::DgsStatus_;
+inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";
+
+namespace {
+std::string Partition(uint32_t robot) { return "robot_" + std::to_string(robot); }
+
+dds::WriterOptions LimitedWriter(uint32_t robot, const RadioParams& p) {
+  dds::WriterOptions w;
+  w.partitions = {Partition(robot)};
+  if (p.bytes_per_second > 0) {
+    w.max_bytes_per_period =
+        static_cast<int32_t>(std::max(1.0, p.bytes_per_second * p.period_ms / 1000.0));
+    w.period_ms = static_cast<uint64_t>(p.period_ms);
+  }
+  return w;
+}
+
+dds::ReaderOptions TeamReader() {
+  dds::ReaderOptions r;
+  r.partitions = {"robot_*"};
+  return r;
+}
+
+template <class T>
+uint64_t SerializedSize(T& type, const typename T::type& sample) {
+  return type.getSerializedSizeProvider(const_cast<typename T::type*>(&sample))();
+}
+}  // namespace
+
+struct RadioComponent::Impl {
+  uint32_t robot;
+  std::string out_dir;
+  RadioParams params;
+  LinkModel model;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  dds::Participant team;
+  IterateType iterate_type;
+  StatusType status_type;
+  std::mutex mutex;
+  // Robot domain.
+  dds::Writer<IterateType> robot_iterates_out;
+  dds::Writer<StatusType> robot_statuses_out;
+  // Team domain.
+  dds::Writer<IterateType> team_iterates_out;
+  dds::Writer<StatusType> team_statuses_out;
+  uint64_t forwarded_in = 0;
+  // Samples are queued by the DDS callbacks and written from Spin(): writing from inside a
+  // listener deadlocks Fast DDS 2.9's intra-process delivery between the two participants.
+  std::deque<Iterate> iterates_to_team, iterates_to_robot;
+  std::deque<StatusMsg> statuses_to_team, statuses_to_robot;
+  dds::Reader<IterateType> robot_iterates_in;
+  dds::Reader<StatusType> robot_statuses_in;
+  dds::Reader<IterateType> team_iterates_in;
+  dds::Reader<StatusType> team_statuses_in;
+
+  double Now() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  Impl(const ComponentOptions& o)
+      : robot(o.robot_id),
+        out_dir(o.output_dir),
+        params(RadioParams::FromParams(o.params)),
+        model(robot, params),
+        team(params.team_domain),
+        robot_iterates_out(*o.participant, dds::kDgsIterateTopic),
+        robot_statuses_out(*o.participant, kDgsStatusTopic),
+        team_iterates_out(team, dds::kDgsIterateTopic, LimitedWriter(robot, params)),
+        team_statuses_out(team, kDgsStatusTopic, LimitedWriter(robot, params)),
+        robot_iterates_in(*o.participant, dds::kDgsIterateTopic,
+                          [this](const Iterate& s) {
+                            if (s.robot_id() != robot) return;  // forwarded in by us
+                            std::lock_guard<std::mutex> lock(mutex);
+                            iterates_to_team.push_back(s);
+                          }),
+        robot_statuses_in(*o.participant, kDgsStatusTopic,
+                          [this](const StatusMsg& s) {
+                            if (s.robot_id() != robot) return;
+                            std::lock_guard<std::mutex> lock(mutex);
+                            statuses_to_team.push_back(s);
+                          }),
+        team_iterates_in(team, dds::kDgsIterateTopic,
+                         [this](const Iterate& s) {
+                           if (s.to_robot() != robot || s.robot_id() == robot) return;
+                           std::lock_guard<std::mutex> lock(mutex);
+                           iterates_to_robot.push_back(s);
+                         },
+                         TeamReader()),
+        team_statuses_in(team, kDgsStatusTopic,
+                         [this](const StatusMsg& s) {
+                           if (s.robot_id() == robot) return;
+                           std::lock_guard<std::mutex> lock(mutex);
+                           statuses_to_robot.push_back(s);
+                         },
+                         TeamReader()) {}
+
+  void Forward() {
+    std::deque<Iterate> it_team, it_robot;
+    std::deque<StatusMsg> st_team, st_robot;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      it_team.swap(iterates_to_team);
+      it_robot.swap(iterates_to_robot);
+      st_team.swap(statuses_to_team);
+      st_robot.swap(statuses_to_robot);
+    }
+    const double t = Now();
+    for (const auto& s : it_team) {
+      bool admit;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        admit = model.Admit(s.to_robot(), SerializedSize(iterate_type, s), t);
+      }
+      if (admit) team_iterates_out.Write(s);
+    }
+    for (const auto& s : st_team) {
+      bool admit;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        admit = model.Admit(-1, SerializedSize(status_type, s), t);
+      }
+      if (admit) team_statuses_out.Write(s);
+    }
+    for (const auto& s : it_robot) robot_iterates_out.Write(s);
+    for (const auto& s : st_robot) robot_statuses_out.Write(s);
+    std::lock_guard<std::mutex> lock(mutex);
+    forwarded_in += it_robot.size() + st_robot.size();
+  }
+
+  void WriteLinks() {
+    std::lock_guard<std::mutex> lock(mutex);
+    WriteJsonFile(model.LinksJson(), out_dir + "/radio_links.json");
+  }
+};
+
+RadioComponent::RadioComponent(const ComponentOptions& options) {
+  if (!options.participant) throw ConfigError("radio", "needs a DDS participant");
+  impl_ = std::make_unique<Impl>(options);
+}
+
+RadioComponent::~RadioComponent() = default;
+
+void RadioComponent::Spin() { impl_->Forward(); }
+
+std::string RadioComponent::Status() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  uint64_t out = 0, dropped = 0;
+  for (const auto& [to, l] : impl_->model.links()) {
+    out += l.messages;
+    dropped += l.dropped;
+  }
+  char line[160];
+  std::snprintf(line, sizeof(line), "radio robot %u: %llu out, %llu dropped, %llu in, link %s",
+                impl_->robot, static_cast<unsigned long long>(out),
+                static_cast<unsigned long long>(dropped),
+                static_cast<unsigned long long>(impl_->forwarded_in),
+                impl_->model.LinkUp(impl_->Now()) ? "up" : "down");
+  return line;
+}
+
+void RadioComponent::Shutdown() { impl_->WriteLinks(); }
+
+}  // namespace rendezvous::radio
+
+RENDEZVOUS_REGISTER_COMPONENT(rendezvous::radio::RadioComponent, "radio")

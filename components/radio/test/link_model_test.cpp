@@ -1,0 +1,72 @@
+#include <gtest/gtest.h>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/radio/link_model.h"
+
+namespace rendezvous::radio {
+namespace {
+
+RadioParams Team() {
+  RadioParams p;
+  p.team = {0, 1};
+  return p;
+}
+
+TEST(RadioParams, DefaultsAreValidWithATeam) {
+  std::string why;
+  EXPECT_TRUE(Team().IsValid(&why)) << why;
+  EXPECT_FALSE(RadioParams().IsValid(&why));
+  EXPECT_NE(why.find("team"), std::string::npos);
+}
+
+TEST(RadioParams, BadFieldIsNamed) {
+  const ParamNode n = ParamNode::Parse("radio:\n  team: [0, 1]\n  loss: 1.5\n", "exp.yaml");
+  try {
+    RadioParams::FromParams(n.Section("radio"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("loss"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LinkModel, WindowsGateTheLink) {
+  RadioParams p = Team();
+  p.windows = {{1.0, 2.0}, {5.0, 6.0}};
+  LinkModel m(0, p);
+  EXPECT_FALSE(m.LinkUp(0.5));
+  EXPECT_TRUE(m.LinkUp(1.5));
+  EXPECT_FALSE(m.LinkUp(3.0));
+  EXPECT_TRUE(m.LinkUp(5.0));
+  EXPECT_FALSE(m.Admit(1, 100, 3.0));
+  EXPECT_TRUE(m.Admit(1, 100, 5.5));
+  EXPECT_EQ(m.links().at(1).bytes, 100u);
+  EXPECT_EQ(m.links().at(1).dropped, 1u);
+}
+
+TEST(LinkModel, LossDropsAboutItsShare) {
+  RadioParams p = Team();
+  p.loss = 0.3;
+  LinkModel m(0, p);
+  int sent = 0;
+  for (int i = 0; i < 10000; ++i) sent += m.Admit(1, 10, i * 0.001);
+  EXPECT_NEAR(sent / 10000.0, 0.7, 0.02);
+}
+
+TEST(LinkModel, LinksJsonHasTheReportFields) {
+  LinkModel m(3, Team());
+  m.Admit(1, 40, 0.0);
+  m.Admit(1, 60, 2.0);
+  m.Admit(-1, 10, 1.0);
+  const Json j = m.LinksJson();
+  ASSERT_EQ(j.size(), 2u);
+  const Json& link = j.items()[1];
+  for (const char* k : {"from", "to", "bytes", "messages", "seconds", "limit_bytes_per_s"}) {
+    EXPECT_NE(link.Find(k), nullptr) << k;
+  }
+  EXPECT_EQ(link.Find("bytes")->AsNumber(), 100);
+  EXPECT_EQ(link.Find("seconds")->AsNumber(), 2.0);
+  EXPECT_EQ(j.items()[0].Find("to")->AsString(), "team");
+}
+
+}  // namespace
+}  // namespace rendezvous::radio

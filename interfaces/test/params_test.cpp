@@ -1,0 +1,101 @@
+#include <gtest/gtest.h>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/params.h"
+
+namespace rendezvous {
+namespace {
+
+const char* kYaml = R"(optimizer:
+  sor_gamma: 1.5
+  flagged_init: false
+  order: [2, 0, 1]
+radio:
+  bytes_per_second: lots
+)";
+
+std::string MessageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Params, ReadsTypedValuesWithDefaults) {
+  const ParamNode p = ParamNode::Parse(kYaml, "exp.yaml");
+  const ParamNode opt = p.Section("optimizer");
+  EXPECT_DOUBLE_EQ(opt.GetDouble("sor_gamma", 1.0), 1.5);
+  EXPECT_FALSE(opt.GetBool("flagged_init", true));
+  EXPECT_EQ(opt.GetIntList("order", {}), (std::vector<long>{2, 0, 1}));
+  EXPECT_EQ(opt.GetInt("max_iterations", 1000), 1000);
+  EXPECT_TRUE(p.Section("missing").IsEmpty());
+}
+
+TEST(Params, WrongTypeNamesFileLineAndField) {
+  const ParamNode p = ParamNode::Parse(kYaml, "exp.yaml");
+  const std::string m = MessageOf([&] { p.Section("radio").GetDouble("bytes_per_second", 0); });
+  EXPECT_NE(m.find("exp.yaml:6"), std::string::npos) << m;
+  EXPECT_NE(m.find("radio.bytes_per_second"), std::string::npos) << m;
+  EXPECT_NE(m.find("lots"), std::string::npos) << m;
+}
+
+TEST(Params, UnknownKeyIsNamed) {
+  const ParamNode p = ParamNode::Parse(kYaml, "exp.yaml");
+  const std::string m = MessageOf([&] { p.Section("optimizer").RequireOnlyKeys({"sor_gamma", "order"}); });
+  EXPECT_NE(m.find("optimizer.flagged_init"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
+}
+
+TEST(Params, MissingRequiredFieldIsNamed) {
+  const ParamNode p = ParamNode::Parse(kYaml, "exp.yaml");
+  const std::string m = MessageOf([&] { p.Section("optimizer").RequireString("graph"); });
+  EXPECT_NE(m.find("optimizer.graph"), std::string::npos) << m;
+  EXPECT_NE(m.find("required"), std::string::npos) << m;
+}
+
+TEST(Params, MalformedYamlNamesTheLine) {
+  const std::string m = MessageOf([] { ParamNode::Parse("a: [1, 2\nb: 3\n", "bad.yaml"); });
+  EXPECT_NE(m.find("bad.yaml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("invalid YAML"), std::string::npos) << m;
+}
+
+TEST(Params, MissingFileIsAnIoError) {
+  EXPECT_THROW(ParamNode::LoadFile("/nonexistent/params.yaml"), IoError);
+}
+
+}  // namespace
+}  // namespace rendezvous
+
+#include "rendezvous/interfaces/json.h"
+
+namespace rendezvous {
+namespace {
+
+TEST(Json, RoundTripsThroughText) {
+  Json j;
+  j["name"] = "a \"quoted\" name";
+  j["value"] = 1.25;
+  j["list"].Push(1);
+  j["list"].Push(false);
+  j["nested"]["x"] = nullptr;
+  const Json back = ParseJson(j.Dump(), "t.json");
+  EXPECT_EQ(back.Find("name")->AsString(), "a \"quoted\" name");
+  EXPECT_DOUBLE_EQ(back.Find("value")->AsNumber(), 1.25);
+  EXPECT_EQ(back.Find("list")->size(), 2u);
+  EXPECT_EQ(back.Dump(), j.Dump());
+}
+
+TEST(Json, MalformedTextNamesSourceAndLine) {
+  try {
+    ParseJson("{\n  \"a\": 1,\n  \"b\" 2\n}", "r.json");
+    FAIL();
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("r.json:3"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rendezvous

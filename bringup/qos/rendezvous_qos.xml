@@ -30,6 +30,22 @@
              0..N-1 on 127.0.0.1; the default 4 would hide the 5th process on a domain. -->
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
+      <!-- The radio's team-domain participant: RTPS messages of at most 1400 bytes, so that
+           large samples are fragmented and every piece fits a small flow-controller budget. -->
+      <transport_descriptor>
+        <transport_id>rendezvous_shm_radio</transport_id>
+        <type>SHM</type>
+        <maxMessageSize>1400</maxMessageSize>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>rendezvous_udp_radio</transport_id>
+        <type>UDPv4</type>
+        <maxMessageSize>1400</maxMessageSize>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <maxInitialPeersRange>64</maxInitialPeersRange>
+      </transport_descriptor>
     </transport_descriptors>
 
     <participant profile_name="rendezvous_localhost">
@@ -64,6 +80,44 @@
         <userTransports>
           <transport_id>rendezvous_shm</transport_id>
           <transport_id>rendezvous_udp_localhost</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Same localhost-only rules, for the radio's team-domain participant (small messages). -->
+    <participant profile_name="rendezvous_localhost_radio">
+      <rtps>
+        <name>rendezvous_radio</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>10</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>2</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <!-- Setting a unicast list (and no multicast list) turns off the default discovery
+               multicast group 239.255.0.1. No port: Fast DDS uses the domain's well-known port. -->
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>rendezvous_shm_radio</transport_id>
+          <transport_id>rendezvous_udp_radio</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

@@ -20,7 +20,7 @@ struct ExperimentConfig {
   int robots = 0;                 ///< split a single g2o file into N robots; grid: robot count
   int grid_side = 4;              ///< grid world: poses per robot = side^3
   long seed = 1;                  ///< grid world seed
-  int domain_base = 0;            ///< robot k uses domain domain_base + k, the team domain_base + 200
+  int domain_base = 0;            ///< the k-th robot uses domain domain_base + k, the team domain_base + 100
   double timeout_s = 600.0;       ///< stop everything after this long
   // Radio (between robots only).
   double bytes_per_second = 0.0;  ///< per robot's outgoing link, 0 = unlimited

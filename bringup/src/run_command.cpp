@@ -63,6 +63,13 @@ std::string YamlList(const std::vector<uint32_t>& v) {
   return s + "]";
 }
 
+// Resending a round is a safety net for lossy links; on a slow link it must not crowd out the
+// first copies: wait at least as long as ~20 kB take to cross.
+int ResendPeriodMs(const ExperimentConfig& cfg) {
+  if (cfg.bytes_per_second <= 0) return 200;
+  return static_cast<int>(std::max(200.0, 20000.0 * 1000.0 / cfg.bytes_per_second));
+}
+
 struct Robot {
   uint32_t id;
   int domain;
@@ -109,7 +116,7 @@ int RunCommand(int argc, char** argv) {
     if (team.size() < 2) throw ConfigError("experiment.robots", "a team needs at least 2 robots");
     const Key anchor = optimizer::TeamAnchor(graph);
     const auto order = cfg.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
-    const int team_domain = cfg.domain_base + 200;
+    const int team_domain = cfg.domain_base + 100;
     if (verbose) {
       std::fprintf(stderr, "[run] %s: %zu robots, %zu poses, %zu edges (%zu inter-robot)\n",
                    cfg.name.c_str(), team.size(), graph.NumVariables(), graph.NumFactors(),
@@ -134,7 +141,8 @@ int RunCommand(int argc, char** argv) {
         << "\n  order: " << YamlList(order) << "\n  jacobi: " << (cfg.jacobi ? "true" : "false")
         << "\n  sor_gamma: " << cfg.sor_gamma << "\n  flagged_init: " << (cfg.flagged_init ? "true" : "false")
         << "\n  rotation_tolerance: " << cfg.rotation_tolerance << "\n  pose_tolerance: "
-        << cfg.pose_tolerance << "\n  max_iterations: " << cfg.max_iterations << "\n";
+        << cfg.pose_tolerance << "\n  max_iterations: " << cfg.max_iterations
+        << "\n  resend_period_ms: " << ResendPeriodMs(cfg) << "\n";
       p << "radio:\n  team_domain: " << team_domain << "\n  team: " << YamlList(team)
         << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
         << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r.id) << "\n";

@@ -76,6 +76,8 @@ struct DgsComponent::Impl {
   Clock::time_point start = Clock::now(), last_activity = Clock::now();
   bool written = false;
   Clock::time_point written_at;
+  int resend_ms = 200;
+  size_t republished = 0;
   size_t rejected = 0;
   std::string last_rejection;
 
@@ -99,7 +101,9 @@ struct DgsComponent::Impl {
           if (s.robot_id() == robot) return;
           std::lock_guard<std::mutex> lock(mutex);
           statuses_in.push_back(s);
-        }) {}
+        }) {
+    resend_ms = params.resend_period_ms;
+  }
 
   void Publish(const DgsOutbox& box) {
     for (const auto& m : box.iterates) iterate_writer.Write(ToIdl(m));
@@ -136,11 +140,18 @@ struct DgsComponent::Impl {
     }
     const DgsOutbox box = node->Step();
     const auto now = Clock::now();
-    if (!box.empty() || !its.empty() || !sts.empty()) last_activity = now;
-    Publish(box);
-    if (now - last_activity > std::chrono::milliseconds(params.resend_period_ms)) {
-      Publish(node->Republish());  // a lossy link may have dropped our last round
+    if (!box.empty()) {  // progress: a round was done
       last_activity = now;
+      resend_ms = params.resend_period_ms;
+    }
+    Publish(box);
+    if (now - last_activity > std::chrono::milliseconds(resend_ms)) {
+      // A lossy link may have dropped our last round: resend it, backing off exponentially so
+      // that a slow (flow-controlled) link is not flooded with copies.
+      Publish(node->Republish());
+      last_activity = now;
+      resend_ms = std::min(resend_ms * 2, 10000);
+      ++republished;
     }
     if (node->done() && !written) WriteResults();
   }
@@ -161,6 +172,7 @@ struct DgsComponent::Impl {
     r["messages_sent"] = iterate_writer.messages_sent() + status_writer.messages_sent();
     r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent();
     r["rejected_samples"] = rejected;
+    r["republished"] = republished;
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     WriteJsonFile(r, out_dir + "/result.json");
   }

@@ -5,6 +5,7 @@
 #include <rendezvous/msg/solverPubSubTypes.h>
 
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <cstdio>
 #include <mutex>
@@ -24,14 +25,35 @@ inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";
 namespace {
 std::string Partition(uint32_t robot) { return "robot_" + std::to_string(robot); }
 
+// Fast DDS never sends a piece larger than the period's budget, so the period is stretched
+// until the budget holds one RTPS message (1400 bytes on the radio's transports, see the
+// rendezvous_localhost_radio profile) with headers.
+constexpr double kMinBudgetBytes = 1500.0;
+
+constexpr char kRadioFlowController[] = "rendezvous_radio_link";
+
+// One flow controller per robot's radio: every team-domain writer shares its budget.
+dds::ParticipantOptions TeamParticipant(uint32_t robot, const RadioParams& p) {
+  dds::ParticipantOptions o;
+  o.domain_id = p.team_domain;
+  o.name = "rendezvous_radio" + std::to_string(robot);
+  o.profile = "rendezvous_localhost_radio";
+  if (p.bytes_per_second > 0) {
+    const double period_ms =
+        std::max<double>(p.period_ms, std::ceil(1000.0 * kMinBudgetBytes / p.bytes_per_second));
+    dds::FlowControllerSpec fc;
+    fc.name = kRadioFlowController;
+    fc.period_ms = static_cast<uint64_t>(period_ms);
+    fc.max_bytes_per_period = static_cast<int32_t>(p.bytes_per_second * period_ms / 1000.0);
+    o.flow_controllers.push_back(fc);
+  }
+  return o;
+}
+
 dds::WriterOptions LimitedWriter(uint32_t robot, const RadioParams& p) {
   dds::WriterOptions w;
   w.partitions = {Partition(robot)};
-  if (p.bytes_per_second > 0) {
-    w.max_bytes_per_period =
-        static_cast<int32_t>(std::max(1.0, p.bytes_per_second * p.period_ms / 1000.0));
-    w.period_ms = static_cast<uint64_t>(p.period_ms);
-  }
+  if (p.bytes_per_second > 0) w.flow_controller = kRadioFlowController;
   return w;
 }
 
@@ -82,7 +104,7 @@ struct RadioComponent::Impl {
         out_dir(o.output_dir),
         params(RadioParams::FromParams(o.params)),
         model(robot, params),
-        team(params.team_domain),
+        team(TeamParticipant(robot, params)),
         robot_iterates_out(*o.participant, dds::kDgsIterateTopic),
         robot_statuses_out(*o.participant, kDgsStatusTopic),
         team_iterates_out(team, dds::kDgsIterateTopic, LimitedWriter(robot, params)),

@@ -31,6 +31,8 @@ options:
   --params FILE       YAML; each component reads the section named after it
   --out DIR           where components write results (default .)
   --status-period S   seconds between status lines on stderr (default 5; 0 = never)
+  --partition NAME    DDS partition of the participant's publisher and subscriber (isolates
+                      concurrent experiments that share domain ids)
   --list              print the registered components and exit
   --help              this text
 )";
@@ -52,7 +54,8 @@ int main(int argc, char** argv) {
   using namespace rendezvous;
   try {
     cli::Args args(argc, argv, 1,
-                   {"--robot", "--domain", "--components", "--params", "--out", "--status-period"},
+                   {"--robot", "--domain", "--components", "--params", "--out", "--status-period",
+                    "--partition"},
                    {"--help", "--list"});
     if (args.Has("--help")) {
       std::cout << kHelp;
@@ -79,6 +82,7 @@ int main(int argc, char** argv) {
     dds::ParticipantOptions popt;
     popt.domain_id = static_cast<uint32_t>(domain);
     popt.name = "rendezvous_robot" + std::to_string(robot);
+    if (args.Has("--partition")) popt.partitions = {args.Get("--partition", "")};
     dds::Participant participant(popt);
 
     std::vector<std::unique_ptr<Component>> components;

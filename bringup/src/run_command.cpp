@@ -2,6 +2,7 @@
 // domain) plus one radio process per robot bridging to the team domain; progress, clean
 // shutdown, and DIR/report.json with the optimize report's fields, processes and links.
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -117,6 +118,8 @@ int RunCommand(int argc, char** argv) {
     const Key anchor = optimizer::TeamAnchor(graph);
     const auto order = cfg.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
     const int team_domain = cfg.domain_base + 100;
+    // A partition of its own keeps this run apart from any other on the same domain ids.
+    const std::string session = cfg.name + "-" + std::to_string(::getpid());
     if (verbose) {
       std::fprintf(stderr, "[run] %s: %zu robots, %zu poses, %zu edges (%zu inter-robot)\n",
                    cfg.name.c_str(), team.size(), graph.NumVariables(), graph.NumFactors(),
@@ -143,7 +146,8 @@ int RunCommand(int argc, char** argv) {
         << "\n  rotation_tolerance: " << cfg.rotation_tolerance << "\n  pose_tolerance: "
         << cfg.pose_tolerance << "\n  max_iterations: " << cfg.max_iterations
         << "\n  resend_period_ms: " << ResendPeriodMs(cfg) << "\n";
-      p << "radio:\n  team_domain: " << team_domain << "\n  team: " << YamlList(team)
+      p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
+        << "\n  team: " << YamlList(team)
         << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
         << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r.id) << "\n";
       if (!cfg.windows.empty()) {
@@ -165,12 +169,14 @@ int RunCommand(int argc, char** argv) {
       r.container.name = "robot" + std::to_string(r.id);
       r.container.argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
                           std::to_string(r.domain), "--components", "optimizer", "--params",
-                          r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2"};
+                          r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2",
+                          "--partition", session};
       r.container.log_path = r.dir + "/optimizer.log";
       r.radio.name = "radio" + std::to_string(r.id);
       r.radio.argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
                       std::to_string(r.domain), "--components", "radio", "--params",
-                      r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2"};
+                      r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2",
+                      "--partition", session};
       r.radio.log_path = r.dir + "/radio.log";
       Spawn(&r.radio);
       Spawn(&r.container);

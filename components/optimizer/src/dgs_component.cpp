@@ -199,7 +199,9 @@ std::string DgsComponent::Status() const {
   std::snprintf(line, sizeof(line), "optimizer robot %u: %s, rotation rounds %d, pose rounds %d",
                 impl_->robot, impl_->node->done() ? "done" : "running",
                 impl_->node->rotation_rounds(), impl_->node->pose_rounds());
-  return line;
+  std::string s = line;
+  if (!impl_->node->done()) s += "; waiting for " + impl_->node->WaitingFor();
+  return s;
 }
 
 void DgsComponent::Shutdown() {}

@@ -151,6 +151,30 @@ DgsOutbox DgsNode::Step() {
   return out;
 }
 
+std::string DgsNode::WaitingFor() const {
+  if (stage_ == kDone) return "nothing (done)";
+  std::string out;
+  auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+  const char* stage = stage_ == 0 ? "rotation" : "pose";
+  if (round_ > 0) {
+    for (uint32_t r : team_) {
+      if (!statuses_.count(std::make_tuple(stage_, round_, r))) {
+        add("status of r" + std::to_string(r) + " (" + stage + " round " + std::to_string(round_) + ")");
+      }
+    }
+  }
+  const size_t me = Position(order_, robot_);
+  const bool finishing = StageFinished();
+  for (uint32_t n : agent_->neighbours()) {
+    const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
+    const uint32_t need = finishing ? round_ : (before ? round_ + 1 : round_);
+    if (need > 0 && !iterates_.count(std::make_tuple(stage_, need, n))) {
+      add("iterate of r" + std::to_string(n) + " (" + stage + " round " + std::to_string(need) + ")");
+    }
+  }
+  return out.empty() ? "nothing" : out;
+}
+
 DgsOutbox DgsNode::Republish() const {
   DgsOutbox out;
   for (const auto& [stage, boxes] : last_by_stage_) {

@@ -21,10 +21,11 @@ bool RadioParams::IsValid(std::string* why) const {
 }
 
 RadioParams RadioParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"team_domain", "team", "bytes_per_second", "period_ms", "loss", "seed",
+  n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "period_ms", "loss", "seed",
                      "rendezvous"});
   RadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
+  p.session = n.GetString("session", p.session);
   for (long r : n.GetIntList("team", {})) p.team.push_back(static_cast<uint32_t>(r));
   p.bytes_per_second = n.GetDouble("bytes_per_second", p.bytes_per_second);
   p.period_ms = static_cast<int>(n.GetInt("period_ms", p.period_ms));

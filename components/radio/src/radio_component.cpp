@@ -23,7 +23,10 @@ using StatusMsg = msg::dds_::DgsStatus_;
 inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";
 
 namespace {
-std::string Partition(uint32_t robot) { return "robot_" + std::to_string(robot); }
+// Team-domain partitions: "<session>/robot_<id>", one per robot.
+std::string Partition(const RadioParams& p, uint32_t robot) {
+  return p.session + "/robot_" + std::to_string(robot);
+}
 
 // Fast DDS never sends a piece larger than the period's budget, so the period is stretched
 // until the budget holds one RTPS message (1400 bytes on the radio's transports, see the
@@ -52,14 +55,14 @@ dds::ParticipantOptions TeamParticipant(uint32_t robot, const RadioParams& p) {
 
 dds::WriterOptions LimitedWriter(uint32_t robot, const RadioParams& p) {
   dds::WriterOptions w;
-  w.partitions = {Partition(robot)};
+  w.partitions = {Partition(p, robot)};
   if (p.bytes_per_second > 0) w.flow_controller = kRadioFlowController;
   return w;
 }
 
-dds::ReaderOptions TeamReader() {
+dds::ReaderOptions TeamReader(const RadioParams& p) {
   dds::ReaderOptions r;
-  r.partitions = {"robot_*"};
+  r.partitions = {p.session + "/robot_*"};
   return r;
 }
 
@@ -127,14 +130,14 @@ struct RadioComponent::Impl {
                            std::lock_guard<std::mutex> lock(mutex);
                            iterates_to_robot.push_back(s);
                          },
-                         TeamReader()),
+                         TeamReader(params)),
         team_statuses_in(team, kDgsStatusTopic,
                          [this](const StatusMsg& s) {
                            if (s.robot_id() == robot) return;
                            std::lock_guard<std::mutex> lock(mutex);
                            statuses_to_robot.push_back(s);
                          },
-                         TeamReader()) {}
+                         TeamReader(params)) {}
 
   void Forward() {
     std::deque<Iterate> it_team, it_robot;

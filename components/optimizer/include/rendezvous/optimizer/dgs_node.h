@@ -9,6 +9,7 @@
 
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "rendezvous/optimizer/dgs.h"
@@ -51,6 +52,9 @@ class DgsNode {
   DgsOutbox Republish() const;
 
   bool done() const { return stage_ == kDone; }
+  /// What the next step waits for, e.g. "status r3 (rotation round 2), iterate from r1"; for
+  /// progress lines.
+  std::string WaitingFor() const;
   int rotation_rounds() const { return rounds_[0]; }
   int pose_rounds() const { return rounds_[1]; }
   /// The robot's own poses, the gauge pose (identity) included (valid once done()).

@@ -20,7 +20,8 @@ struct Window {
 };
 
 struct RadioParams {
-  uint32_t team_domain = 200;       ///< DDS domain shared by the team's radios
+  uint32_t team_domain = 100;       ///< DDS domain shared by the team's radios
+  std::string session;              ///< partition prefix that isolates one experiment's team
   std::vector<uint32_t> team;       ///< every robot id
   double bytes_per_second = 0.0;    ///< outgoing limit of this robot's radio, 0 = unlimited
   int period_ms = 100;              ///< flow-controller period, ms

@@ -168,8 +168,8 @@
         <!-- Unacknowledged samples a writer may hold (Fast DDS requires
              max_samples >= max_instances * max_samples_per_instance). -->
         <resourceLimitsQos>
-          <max_samples>5000</max_samples>
-          <max_instances>10</max_instances>
+          <max_samples>32000</max_samples>
+          <max_instances>64</max_instances>
           <max_samples_per_instance>500</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -216,8 +216,8 @@
         <!-- Unacknowledged samples a writer may hold (Fast DDS requires
              max_samples >= max_instances * max_samples_per_instance). -->
         <resourceLimitsQos>
-          <max_samples>5000</max_samples>
-          <max_instances>10</max_instances>
+          <max_samples>32000</max_samples>
+          <max_instances>64</max_instances>
           <max_samples_per_instance>500</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>

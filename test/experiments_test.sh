@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end experiments over DDS: real container and radio processes on loopback.
-# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | netns | bad_config | crash)
+# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash)
 set -u
 bin="${RENDEZVOUS_BIN:?}"
 data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
@@ -52,6 +52,36 @@ case "$case_name" in
   dm2) run_dm example_2robots 0 ;;
   dm4) run_dm example_4robots 3 ;;
   dm16) run_dm example_16robots 8 ;;
+  lossy)
+    # A radio that drops 20% of the samples and a Jacobi team: late, lost and resent iterates
+    # still give exactly the in-process result.
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: lossy
+  dataset: grid
+  robots: 4
+  grid_side: 3
+  domain_base: 14
+  timeout_s: 200
+radio:
+  loss: 0.2
+optimizer:
+  method: dgs
+  jacobi: true
+YAML
+    if ! timeout 260 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2>&1; then
+      echo "FAIL lossy run"; cat "$tmp/stdout.txt"; exit 1
+    fi
+    python3 - "$tmp/out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+dropped = sum(l.get("dropped", 0) for l in r["links"])
+d = abs(r["cost_relative_difference"])
+print(f"dropped {dropped} samples; relative difference to in-process {d:.2e}")
+assert dropped > 0, "the radio dropped nothing"
+assert d < 1e-6, d
+PY
+    ;;
   netns)
     # A fresh network namespace with nothing but loopback: the experiment still succeeds.
     if ! unshare -n true 2>/dev/null; then echo "skip: unshare -n not permitted (needs root)"; exit 0; fi

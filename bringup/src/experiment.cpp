@@ -43,20 +43,12 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   }
 
   const ParamNode o = root.Section("optimizer");
-  o.RequireOnlyKeys({"method", "jacobi", "sor_gamma", "flagged_init", "rotation_tolerance",
-                     "pose_tolerance", "max_iterations"});
+  std::set<std::string> keys = optimizer::DgsParamKeys();
+  keys.insert("method");
+  o.RequireOnlyKeys(keys);
   c.method = o.GetString("method", c.method);
   if (c.method != "dgs") throw ConfigError(o.Where("method"), "must be dgs (got '" + c.method + "')");
-  c.jacobi = o.GetBool("jacobi", c.jacobi);
-  c.sor_gamma = o.GetDouble("sor_gamma", c.sor_gamma);
-  c.flagged_init = o.GetBool("flagged_init", c.flagged_init);
-  c.rotation_tolerance = o.GetDouble("rotation_tolerance", c.rotation_tolerance);
-  c.pose_tolerance = o.GetDouble("pose_tolerance", c.pose_tolerance);
-  c.max_iterations = static_cast<int>(o.GetInt("max_iterations", c.max_iterations));
-  if (!(c.sor_gamma > 0 && c.sor_gamma < 2)) throw ConfigError(o.Where("sor_gamma"), "must be in (0, 2)");
-  if (!(c.rotation_tolerance > 0)) throw ConfigError(o.Where("rotation_tolerance"), "must be > 0");
-  if (!(c.pose_tolerance > 0)) throw ConfigError(o.Where("pose_tolerance"), "must be > 0");
-  if (c.max_iterations < 1) throw ConfigError(o.Where("max_iterations"), "must be >= 1");
+  c.dgs = optimizer::ReadDgsParams(o);
   return c;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rendezvous/interfaces/params.h"
+#include "rendezvous/optimizer/dgs.h"
 
 namespace rendezvous::cli {
 
@@ -29,12 +30,7 @@ struct ExperimentConfig {
   std::vector<RendezvousWindow> windows;  ///< when links are up (default: always)
   // Optimizer.
   std::string method = "dgs";     ///< dgs (two stages)
-  bool jacobi = false;
-  double sor_gamma = 1.0;
-  bool flagged_init = true;
-  double rotation_tolerance = 0.1;
-  double pose_tolerance = 0.1;
-  int max_iterations = 1000;
+  optimizer::DgsParams dgs;       ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations
 
   /// Reads and validates; every error names the file, line and field.
   static ExperimentConfig Load(const std::string& path);

@@ -116,7 +116,7 @@ int RunCommand(int argc, char** argv) {
     const auto team = graph.RobotIds();
     if (team.size() < 2) throw ConfigError("experiment.robots", "a team needs at least 2 robots");
     const Key anchor = optimizer::TeamAnchor(graph);
-    const auto order = cfg.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
+    const auto order = cfg.dgs.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
     const int team_domain = cfg.domain_base + 100;
     // A partition of its own keeps this run apart from any other on the same domain ids.
     const std::string session = cfg.name + "-" + std::to_string(::getpid());
@@ -141,11 +141,8 @@ int RunCommand(int argc, char** argv) {
       std::ofstream p(r.dir + "/params.yaml");
       p << "optimizer:\n  graph: " << r.dir << "/graph.g2o\n  team: " << YamlList(team)
         << "\n  anchor_robot: " << anchor.robot_id << "\n  anchor_index: " << anchor.index
-        << "\n  order: " << YamlList(order) << "\n  jacobi: " << (cfg.jacobi ? "true" : "false")
-        << "\n  sor_gamma: " << cfg.sor_gamma << "\n  flagged_init: " << (cfg.flagged_init ? "true" : "false")
-        << "\n  rotation_tolerance: " << cfg.rotation_tolerance << "\n  pose_tolerance: "
-        << cfg.pose_tolerance << "\n  max_iterations: " << cfg.max_iterations
-        << "\n  resend_period_ms: " << ResendPeriodMs(cfg) << "\n";
+        << "\n  order: " << YamlList(order) << "\n" << optimizer::DgsParamsYaml(cfg.dgs, "  ")
+        << "  resend_period_ms: " << ResendPeriodMs(cfg) << "\n";
       p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
         << "\n  team: " << YamlList(team)
         << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
@@ -250,13 +247,7 @@ int RunCommand(int argc, char** argv) {
       per_robot["robot" + std::to_string(r.id)] = res;
     }
     const double cost = optimizer::ChordalCost(graph, poses);
-    optimizer::DgsParams ref_params;
-    ref_params.order = cfg.jacobi ? optimizer::DgsOrder::kJacobi : optimizer::DgsOrder::kGaussSeidel;
-    ref_params.sor_gamma = cfg.sor_gamma;
-    ref_params.flagged_init = cfg.flagged_init;
-    ref_params.rotation_tolerance = cfg.rotation_tolerance;
-    ref_params.pose_tolerance = cfg.pose_tolerance;
-    ref_params.max_iterations = cfg.max_iterations;
+    optimizer::DgsParams ref_params = cfg.dgs;
     ref_params.robot_order = order;
     std::vector<Pose3> ref_poses;
     const optimizer::DgsSummary ref = optimizer::RunDistributedGaussSeidel(graph, ref_params, &ref_poses);

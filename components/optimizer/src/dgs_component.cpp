@@ -34,10 +34,11 @@ bool DgsComponentParams::IsValid(std::string* why) const {
 }
 
 DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"graph", "team", "anchor_robot", "anchor_index", "order", "jacobi",
-                     "sor_gamma", "flagged_init", "rotation_tolerance", "pose_tolerance",
-                     "max_iterations", "resend_period_ms", "linger_s"});
+  std::set<std::string> keys = DgsParamKeys();
+  keys.insert({"graph", "team", "anchor_robot", "anchor_index", "order", "resend_period_ms", "linger_s"});
+  n.RequireOnlyKeys(keys);
   DgsComponentParams p;
+  p.dgs = ReadDgsParams(n);
   p.graph = n.RequireString("graph");
   for (long r : n.GetIntList("team", {})) {
     if (r < 0) throw ConfigError(n.Where("team"), "robot ids must be >= 0");
@@ -47,12 +48,6 @@ DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
   p.anchor_robot = static_cast<uint32_t>(n.GetInt("anchor_robot", 0));
   p.anchor_index = static_cast<uint64_t>(n.GetInt("anchor_index", 0));
   for (long r : n.GetIntList("order", {})) p.dgs.robot_order.push_back(static_cast<uint32_t>(r));
-  p.dgs.order = n.GetBool("jacobi", false) ? DgsOrder::kJacobi : DgsOrder::kGaussSeidel;
-  p.dgs.sor_gamma = n.GetDouble("sor_gamma", p.dgs.sor_gamma);
-  p.dgs.flagged_init = n.GetBool("flagged_init", p.dgs.flagged_init);
-  p.dgs.rotation_tolerance = n.GetDouble("rotation_tolerance", p.dgs.rotation_tolerance);
-  p.dgs.pose_tolerance = n.GetDouble("pose_tolerance", p.dgs.pose_tolerance);
-  p.dgs.max_iterations = static_cast<int>(n.GetInt("max_iterations", p.dgs.max_iterations));
   p.resend_period_ms = static_cast<int>(n.GetInt("resend_period_ms", p.resend_period_ms));
   p.linger_s = n.GetDouble("linger_s", p.linger_s);
   std::string why;

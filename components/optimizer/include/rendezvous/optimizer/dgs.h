@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
 
 namespace rendezvous::optimizer {
@@ -50,6 +52,14 @@ struct DgsParams {
 
   bool IsValid(std::string* why) const;
 };
+
+/// YAML keys of the solver settings shared by experiment files and the optimizer component:
+/// jacobi, sor_gamma, flagged_init, rotation_tolerance, pose_tolerance, max_iterations.
+std::set<std::string> DgsParamKeys();
+/// Reads those keys of `node` over the defaults; throws ConfigError naming the field.
+DgsParams ReadDgsParams(const ParamNode& node);
+/// The same keys as YAML lines, each prefixed by `indent`.
+std::string DgsParamsYaml(const DgsParams& params, const std::string& indent);
 
 struct DgsRobotStats {
   uint32_t robot = 0;

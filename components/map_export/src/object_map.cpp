@@ -107,11 +107,11 @@ MapObject ParseObject(const Json& j, const std::string& at, const Fields& f) {
   const std::string id_at = Fields::Join(at, "id");
   const Json& id = f.Object(f.Member(j, at, "id"), id_at);
   f.OnlyKeys(id, id_at, {"robot", "index"});
-  const auto robot = f.Integer(f.Member(id, id_at, "robot"), Fields::Join(id_at, "robot"),
-                               4294967295.0);
+  const auto robot =
+      f.Integer(f.Member(id, id_at, "robot"), Fields::Join(id_at, "robot"), 4294967295.0);
   // Indices above 2^53 would not survive the trip through a JSON double.
-  const auto index = f.Integer(f.Member(id, id_at, "index"), Fields::Join(id_at, "index"),
-                               9007199254740992.0);
+  const auto index =
+      f.Integer(f.Member(id, id_at, "index"), Fields::Join(id_at, "index"), 9007199254740992.0);
   o.id = Key::Object(static_cast<uint32_t>(robot), index);
 
   o.class_name = f.String(f.Member(j, at, "class"), Fields::Join(at, "class"));
@@ -120,8 +120,8 @@ MapObject ParseObject(const Json& j, const std::string& at, const Fields& f) {
   const std::string pose_at = Fields::Join(at, "pose");
   const Json& pose = f.Object(f.Member(j, at, "pose"), pose_at);
   f.OnlyKeys(pose, pose_at, {"position", "quaternion_xyzw"});
-  const Eigen::VectorXd t = f.Numbers(f.Member(pose, pose_at, "position"),
-                                      Fields::Join(pose_at, "position"), 3);
+  const Eigen::VectorXd t =
+      f.Numbers(f.Member(pose, pose_at, "position"), Fields::Join(pose_at, "position"), 3);
   const std::string q_at = Fields::Join(pose_at, "quaternion_xyzw");
   const Eigen::VectorXd q = f.Numbers(f.Member(pose, pose_at, "quaternion_xyzw"), q_at, 4);
   if (std::abs(1.0 - q.norm()) > 1e-3) {
@@ -149,8 +149,8 @@ MapObject ParseObject(const Json& j, const std::string& at, const Fields& f) {
   const Json& seen = f.Array(f.Member(j, at, "observed_by"), seen_at);
   std::set<uint32_t> robots;
   for (size_t i = 0; i < seen.size(); ++i) {
-    const auto r = static_cast<uint32_t>(
-        f.Integer(seen.items()[i], Fields::Index(seen_at, i), 4294967295.0));
+    const auto r =
+        static_cast<uint32_t>(f.Integer(seen.items()[i], Fields::Index(seen_at, i), 4294967295.0));
     if (!robots.insert(r).second) {
       f.Fail(Fields::Index(seen_at, i), "robot " + std::to_string(r) + " listed twice");
     }

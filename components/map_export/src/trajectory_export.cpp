@@ -21,9 +21,8 @@ std::size_t WriteRobotTum(const PoseGraph& estimate, uint32_t robot, const std::
       rows.push_back(i);
     }
   }
-  std::sort(rows.begin(), rows.end(), [&](size_t a, size_t b) {
-    return estimate.KeyAt(a).index < estimate.KeyAt(b).index;
-  });
+  std::sort(rows.begin(), rows.end(),
+            [&](size_t a, size_t b) { return estimate.KeyAt(a).index < estimate.KeyAt(b).index; });
 
   std::ofstream out(path);
   if (!out) throw IoError("cannot write " + path);

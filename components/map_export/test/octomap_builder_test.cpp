@@ -8,8 +8,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <random>
@@ -26,8 +29,8 @@ class OctomapBuilderTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("rendezvous_map_export_" + std::to_string(getpid()) +
-                                        "_" + info->test_suite_name() + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("rendezvous_map_export_" + std::to_string(getpid()) + "_" +
+                                        info->test_suite_name() + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -56,6 +59,12 @@ std::optional<double> Hit(const Box& b, const Eigen::Vector3d& origin, const Eig
   return t0;
 }
 
+double Distance(const Box& b, const Eigen::Vector3d& p) {
+  return (p.cwiseMax(b.min).cwiseMin(b.max) - p).norm();
+}
+
+const double kVoxelDiagonal = 0.05 * std::sqrt(3.0);
+
 // A wall whose face is at x = 2.02 and a box in front of it; faces sit inside voxels, not on
 // their boundaries (0.05 m grid), so that the expected voxel of every hit is unambiguous.
 const Box kWall{{2.02, -1.5, -0.5}, {2.07, 1.5, 1.5}};
@@ -65,8 +74,7 @@ const Box kCrate{{1.07, 0.07, 0.17}, {1.37, 0.37, 0.47}};
 Pose3 Camera(const Eigen::Vector3d& position, double yaw) {
   Eigen::Matrix3d R_world_camera;
   R_world_camera << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // camera z -> world x, camera x -> world -y
-  return Pose3(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                   R_world_camera,
+  return Pose3(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_world_camera,
                position);
 }
 
@@ -82,10 +90,9 @@ Scan DepthImage(const Pose3& T_world_camera, const std::vector<Box>& scene) {
   const double kNan = std::numeric_limits<double>::quiet_NaN();
   for (int v = 0; v < 60; ++v) {
     for (int u = 0; u < 80; ++u) {
-      const Eigen::Vector3d dir_camera =
-          Eigen::Vector3d(std::tan((u - 39.5) / 79.0 * 1.2217), std::tan((v - 29.5) / 59.0 * 0.8727),
-                          1.0)
-              .normalized();
+      const Eigen::Vector3d dir_camera = Eigen::Vector3d(std::tan((u - 39.5) / 79.0 * 1.2217),
+                                                         std::tan((v - 29.5) / 59.0 * 0.8727), 1.0)
+                                             .normalized();
       const Eigen::Vector3d dir = T_world_camera.R * dir_camera;
       std::optional<double> best;
       for (const Box& b : scene) {
@@ -109,6 +116,12 @@ octomap::OcTree ReadWithOctomap(const std::string& path) {
   octomap::OcTree tree(0.1);
   EXPECT_TRUE(tree.readBinary(path)) << path;
   return tree;
+}
+
+bool SameBytes(const std::string& a, const std::string& b) {
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(fa), {}) ==
+         std::string(std::istreambuf_iterator<char>(fb), {});
 }
 
 enum class Cell { kUnknown, kFree, kOccupied };
@@ -145,7 +158,8 @@ TEST(OctomapParams, FromParamsReadsFieldsAndNamesUnknownOnes) {
   EXPECT_TRUE(p.discretize);
   EXPECT_DOUBLE_EQ(p.max_range_m, OctomapParams().max_range_m);
   try {
-    OctomapParams::FromParams(ParamNode::Parse("map:\n  resolution: 0.1\n", "p.yaml").Section("map"));
+    OctomapParams::FromParams(
+        ParamNode::Parse("map:\n  resolution: 0.1\n", "p.yaml").Section("map"));
     FAIL() << "no ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
@@ -156,8 +170,7 @@ TEST(OctomapParams, FromParamsReadsFieldsAndNamesUnknownOnes) {
 // has the surfaces occupied, the space in front of them free and the space behind unknown.
 TEST_F(OctomapBuilderTest, BtFileHasSurfacesOccupiedAndRaysFree) {
   const std::vector<Box> scene = {kWall, kCrate};
-  const std::vector<Pose3> cameras = {Camera({0.0, 0.0, 0.3}, 0.0),
-                                      Camera({0.1, -0.6, 0.5}, 0.35)};
+  const std::vector<Pose3> cameras = {Camera({0.0, 0.0, 0.3}, 0.0), Camera({0.1, -0.6, 0.5}, 0.35)};
   OctomapBuilder builder;
   std::vector<Scan> scans;
   size_t misses = 0;
@@ -172,28 +185,33 @@ TEST_F(OctomapBuilderTest, BtFileHasSurfacesOccupiedAndRaysFree) {
 
   const octomap::OcTree tree = ReadWithOctomap(path);
   EXPECT_DOUBLE_EQ(tree.getResolution(), 0.05);
-  size_t hits = 0, occupied = 0, crate_hits = 0, free_midpoints = 0;
+  size_t hits = 0, occupied = 0, crate_hits = 0, midpoints = 0, free_midpoints = 0;
   for (size_t c = 0; c < cameras.size(); ++c) {
     for (const Eigen::Vector3d& p : scans[c].hits_world) {
       ++hits;
       occupied += CellAt(tree, p) == Cell::kOccupied;
       crate_hits += p.x() < 2.0;
-      // Halfway along the ray is open air that the ray crossed.
-      free_midpoints += CellAt(tree, 0.5 * (cameras[c].t + p)) == Cell::kFree;
+      // Halfway along the ray is open air that the ray crossed, unless it shares a voxel with
+      // a surface that the other camera saw (rays grazing the crate).
+      const Eigen::Vector3d mid = 0.5 * (cameras[c].t + p);
+      if (Distance(kCrate, mid) < kVoxelDiagonal) continue;
+      ++midpoints;
+      free_midpoints += CellAt(tree, mid) == Cell::kFree;
     }
   }
   ASSERT_GT(crate_hits, 100u);
   // A voxel hit by one camera can be grazed by the other camera's rays; all but a few stay
   // occupied.
   EXPECT_GT(static_cast<double>(occupied), 0.99 * hits) << occupied << " of " << hits;
-  EXPECT_EQ(free_midpoints, hits);
+  EXPECT_GT(midpoints, 0.9 * hits);
+  EXPECT_EQ(free_midpoints, midpoints);
 
-  EXPECT_EQ(CellAt(tree, {2.04, 0.0, 0.3}), Cell::kOccupied);   // wall, straight ahead
-  EXPECT_EQ(CellAt(tree, {1.09, 0.22, 0.32}), Cell::kOccupied); // crate front face
-  EXPECT_EQ(CellAt(tree, {1.0, -0.3, 0.3}), Cell::kFree);       // in front of the wall
-  EXPECT_EQ(CellAt(tree, {2.5, 0.0, 0.3}), Cell::kUnknown);     // behind the wall
-  EXPECT_EQ(CellAt(tree, {1.22, 0.22, 0.32}), Cell::kUnknown);  // inside the crate
-  EXPECT_EQ(CellAt(tree, {-1.0, 0.0, 0.3}), Cell::kUnknown);    // behind the cameras
+  EXPECT_EQ(CellAt(tree, {2.04, 0.0, 0.3}), Cell::kOccupied);    // wall, straight ahead
+  EXPECT_EQ(CellAt(tree, {1.09, 0.22, 0.32}), Cell::kOccupied);  // crate front face
+  EXPECT_EQ(CellAt(tree, {1.0, -0.3, 0.3}), Cell::kFree);        // in front of the wall
+  EXPECT_EQ(CellAt(tree, {2.5, 0.0, 0.3}), Cell::kUnknown);      // behind the wall
+  EXPECT_EQ(CellAt(tree, {1.22, 0.22, 0.32}), Cell::kUnknown);   // inside the crate
+  EXPECT_EQ(CellAt(tree, {-1.0, 0.0, 0.3}), Cell::kUnknown);     // behind the cameras
 
   // Our own view of the tree agrees with the file.
   EXPECT_EQ(builder.Query({2.04, 0.0, 0.3}), Occupancy::kOccupied);
@@ -266,6 +284,8 @@ TEST_F(OctomapBuilderTest, ReferenceMapSurvivesReadAndRewrite) {
   }
   EXPECT_EQ(occupied_back, occupied_original);
   EXPECT_EQ(s.occupied_leaves, occupied_original);
+  // Same tree, same writer: the rewrite is byte-identical to Debian's reference file.
+  EXPECT_TRUE(SameBytes(path, reference));
 }
 
 TEST_F(OctomapBuilderTest, UnwritablePathThrowsIoErrorNamingIt) {
@@ -292,18 +312,15 @@ TEST_F(OctomapBuilderTest, ReadingMissingOrForeignFilesThrowsTypedErrors) {
 }
 
 // Not a regular test: `map_export_test --gtest_also_run_disabled_tests
-// --gtest_filter=*Timing*` prints the cost of fusing 100 clouds of 3000 points at 0.05 m.
+// --gtest_filter=*Timing*` prints the cost of fusing 100 clouds of 3000 points (0.05 m and 0.1 m).
 TEST_F(OctomapBuilderTest, DISABLED_TimingHundredCloudsOf3000Points) {
   // A 6 x 6 x 2.5 m room (floor, ceiling, four walls) with a few crates.
-  std::vector<Box> room = {{{-3.02, -3.02, -0.05}, {3.02, 3.02, 0.0}},
-                           {{-3.02, -3.02, 2.5}, {3.02, 3.02, 2.55}},
-                           {{-3.07, -3.02, 0.0}, {-3.02, 3.02, 2.5}},
-                           {{3.02, -3.02, 0.0}, {3.07, 3.02, 2.5}},
-                           {{-3.02, -3.07, 0.0}, {3.02, -3.02, 2.5}},
-                           {{-3.02, 3.02, 0.0}, {3.02, 3.07, 2.5}},
-                           {{1.0, 1.0, 0.0}, {1.6, 1.5, 0.8}},
-                           {{-2.0, 0.5, 0.0}, {-1.2, 1.1, 1.0}},
-                           {{0.3, -2.2, 0.0}, {0.9, -1.7, 0.5}}};
+  std::vector<Box> room = {
+      {{-3.02, -3.02, -0.05}, {3.02, 3.02, 0.0}}, {{-3.02, -3.02, 2.5}, {3.02, 3.02, 2.55}},
+      {{-3.07, -3.02, 0.0}, {-3.02, 3.02, 2.5}},  {{3.02, -3.02, 0.0}, {3.07, 3.02, 2.5}},
+      {{-3.02, -3.07, 0.0}, {3.02, -3.02, 2.5}},  {{-3.02, 3.02, 0.0}, {3.02, 3.07, 2.5}},
+      {{1.0, 1.0, 0.0}, {1.6, 1.5, 0.8}},         {{-2.0, 0.5, 0.0}, {-1.2, 1.1, 1.0}},
+      {{0.3, -2.2, 0.0}, {0.9, -1.7, 0.5}}};
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> xy(-2.0, 2.0), yaw(-M_PI, M_PI);
   std::vector<std::pair<Pose3, std::vector<Eigen::Vector3f>>> clouds;
@@ -316,21 +333,27 @@ TEST_F(OctomapBuilderTest, DISABLED_TimingHundredCloudsOf3000Points) {
     }
     clouds.emplace_back(T, std::move(points));
   }
-  for (bool discretize : {false, true}) {
+  for (const auto& [resolution, discretize] :
+       std::vector<std::pair<double, bool>>{{0.05, false}, {0.05, true}, {0.1, false}}) {
     OctomapParams params;
+    params.resolution_m = resolution;
     params.discretize = discretize;
     OctomapBuilder builder(params);
+    // CPU time too: wall time on a shared machine measures the neighbours.
+    const std::clock_t cpu_start = std::clock();
     const auto start = std::chrono::steady_clock::now();
     for (const auto& [T, points] : clouds) builder.InsertCloud(points, T);
     const double insert_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double insert_cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const auto write_start = std::chrono::steady_clock::now();
     builder.WriteOctomap(Path("room.bt"));
     const double write_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
     const OctomapStats s = builder.Stats();
     std::cout << "discretize=" << discretize << ": 100 clouds x " << clouds[0].second.size()
-              << " points at 0.05 m: insert " << insert_s << " s (" << insert_s * 10 << " ms/cloud)"
+              << " points at " << resolution << " m: insert " << insert_s << " s wall, "
+              << insert_cpu_s << " s CPU (" << insert_cpu_s * 10 << " ms/cloud)"
               << ", write " << write_s << " s, " << fs::file_size(Path("room.bt")) << " bytes, "
               << s.occupied_leaves << " occupied / " << s.free_leaves << " free leaves, "
               << s.memory_bytes / 1e6 << " MB\n";

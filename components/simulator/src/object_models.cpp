@@ -159,13 +159,15 @@ Primitive Box(double cx, double cy, double cz, double sx, double sy, double sz) 
 std::vector<ObjectClassSpec> BuiltinObjectClasses() {
   // Parts are written with the floor at z = 0; BuildObjectClass recentres them.
   std::vector<ObjectClassSpec> out;
-  out.push_back({"chair", {Box(0, 0, 0.225, 0.5, 0.5, 0.45), Box(-0.21, 0, 0.675, 0.08, 0.5, 0.45)}});
+  out.push_back(
+      {"chair", {Box(0, 0, 0.225, 0.5, 0.5, 0.45), Box(-0.21, 0, 0.675, 0.08, 0.5, 0.45)}});
   ObjectClassSpec table{"table", {Box(0, 0, 0.725, 1.2, 0.8, 0.05)}};
   for (double sx : {-0.55, 0.55}) {
     for (double sy : {-0.35, 0.35}) table.parts.push_back(Box(sx, sy, 0.35, 0.06, 0.06, 0.7));
   }
   out.push_back(table);
-  out.push_back({"bin", {{Shape::kCylinder, Eigen::Vector3d(0, 0, 0.3), Eigen::Vector3d(0.4, 0.4, 0.6)}}});
+  out.push_back(
+      {"bin", {{Shape::kCylinder, Eigen::Vector3d(0, 0, 0.3), Eigen::Vector3d(0.4, 0.4, 0.6)}}});
   out.push_back({"box", {Box(0, 0, 0.2, 0.6, 0.4, 0.4)}});
   out.push_back({"cabinet", {Box(0, 0, 0.6, 0.8, 0.4, 1.2)}});
   return out;

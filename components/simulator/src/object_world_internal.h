@@ -2,12 +2,11 @@
 // streams and the ray caster. Not installed.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rendezvous/simulator/object_world.h"
 
@@ -29,8 +28,8 @@ std::vector<Eigen::Vector2d> RobotWaypoints(const ObjectWorldParams& p, int robo
 
 /// Keyframe poses along the waypoints: turns in place of at most `max_turn_rad` per keyframe,
 /// then straight steps of at most `spacing_m`. The robot faces its direction of travel.
-std::vector<Pose3> SampleKeyframes(const std::vector<Eigen::Vector2d>& waypoints,
-                                   double spacing_m, double max_turn_rad);
+std::vector<Pose3> SampleKeyframes(const std::vector<Eigen::Vector2d>& waypoints, double spacing_m,
+                                   double max_turn_rad);
 
 /// An independent generator per (seed, stream, index): changing one knob (say the miss rate)
 /// leaves the other random draws (say the range noise) as they were.
@@ -44,14 +43,17 @@ class RayCaster {
   /// there is no return in [min_range, max_range]) and the label (0 room, k + 1 object k).
   void Cast(const Pose3& T_world_camera, std::vector<double>* range,
             std::vector<uint16_t>* label) const;
+  /// Unit ray per pixel (row-major), camera frame.
+  const std::vector<Eigen::Vector3d>& rays() const { return rays_camera_; }
 
  private:
+  // An object near enough to be hit from the current camera pose.
   struct Candidate {
     size_t object;
     Eigen::Matrix3d R_object_world;
     Eigen::Vector3d origin_object;  ///< camera centre in the object frame
     Eigen::Vector3d center_world;
-    double radius;
+    double radius;  ///< bounding sphere
   };
   const ObjectWorld& world_;
   std::vector<Eigen::Vector3d> rays_camera_;  ///< unit, per pixel

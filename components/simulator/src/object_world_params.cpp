@@ -12,7 +12,7 @@ namespace {
 
 // Lane length left in the narrowest cell along one axis after the margins.
 double LaneRoom(double size, int cells, double wall_margin, double corridor) {
-  const double inset = cells == 1 ? 2 * wall_margin
+  const double inset = cells == 1   ? 2 * wall_margin
                        : cells == 2 ? wall_margin + corridor / 2
                                     : std::max(wall_margin + corridor / 2, corridor);
   return size / cells - inset;
@@ -66,7 +66,9 @@ bool FirstInvalidField(const ObjectWorldParams& p, std::string* field, std::stri
     if (!names.insert(c.name).second) return fail(at + ".name", "repeats '" + c.name + "'");
     if (c.parts.empty()) return fail(at, "has no parts");
     for (const Primitive& part : c.parts) {
-      if (!(part.size.minCoeff() > 0)) return fail(at + ".size", "must be > 0 on every axis");
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!(part.size[axis] > 0)) return fail(at + ".size_" + "xyz"[axis], "must be > 0");
+      }
       if (part.shape == Shape::kCylinder && part.size.x() != part.size.y()) {
         return fail(at + ".size_y", "must equal size_x (the diameter) for a cylinder");
       }
@@ -128,7 +130,8 @@ ObjectClassSpec ReadClass(const ParamNode& n) {
   if (!shape) throw ConfigError(n.Where("shape"), "must be box or cylinder");
   const double sx = n.RequireDouble("size_x");
   // A cylinder's diameter is size_x; size_y defaults to it.
-  const double sy = *shape == Shape::kCylinder ? n.GetDouble("size_y", sx) : n.RequireDouble("size_y");
+  const double sy =
+      *shape == Shape::kCylinder ? n.GetDouble("size_y", sx) : n.RequireDouble("size_y");
   const double sz = n.RequireDouble("size_z");
   return {name, {{*shape, Eigen::Vector3d::Zero(), Eigen::Vector3d(sx, sy, sz)}}};
 }
@@ -136,12 +139,28 @@ ObjectClassSpec ReadClass(const ParamNode& n) {
 }  // namespace
 
 ObjectWorldParams ObjectWorldParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"seed", "num_robots", "room_x_m", "room_y_m", "wall_height_m",
-                     "corridor_width_m", "wall_margin_m", "lane_spacing_m", "hub_visits",
-                     "hub_offset_m", "keyframe_spacing_m", "keyframe_turn_rad",
-                     "keyframe_period_s", "translation_sigma_m", "rotation_sigma_rad",
-                     "objects_per_class", "object_clearance_m", "classes", "model_points",
-                     "comm_range_m", "camera", "detector"});
+  n.RequireOnlyKeys({"seed",
+                     "num_robots",
+                     "room_x_m",
+                     "room_y_m",
+                     "wall_height_m",
+                     "corridor_width_m",
+                     "wall_margin_m",
+                     "lane_spacing_m",
+                     "hub_visits",
+                     "hub_offset_m",
+                     "keyframe_spacing_m",
+                     "keyframe_turn_rad",
+                     "keyframe_period_s",
+                     "translation_sigma_m",
+                     "rotation_sigma_rad",
+                     "objects_per_class",
+                     "object_clearance_m",
+                     "classes",
+                     "model_points",
+                     "comm_range_m",
+                     "camera",
+                     "detector"});
   ObjectWorldParams p;
   const long seed = n.GetInt("seed", static_cast<long>(p.seed));
   if (seed < 0) throw ConfigError(n.Where("seed"), "must be >= 0");
@@ -170,8 +189,8 @@ ObjectWorldParams ObjectWorldParams::FromParams(const ParamNode& n) {
   p.comm_range_m = n.GetDouble("comm_range_m", p.comm_range_m);
 
   const ParamNode cam = n.Section("camera");
-  cam.RequireOnlyKeys({"width", "height", "hfov_rad", "min_range_m", "max_range_m",
-                       "range_sigma_m", "height_m", "pitch_down_rad"});
+  cam.RequireOnlyKeys({"width", "height", "hfov_rad", "min_range_m", "max_range_m", "range_sigma_m",
+                       "height_m", "pitch_down_rad"});
   CameraParams& c = p.camera;
   c.width = ReadInt(cam, "width", c.width);
   c.height = ReadInt(cam, "height", c.height);

@@ -65,7 +65,8 @@ std::vector<Eigen::Vector2d> RobotWaypoints(const ObjectWorldParams& p, int robo
   const bool a_up = std::abs(hub[a] - lane_hi[a]) <= std::abs(hub[a] - lane_lo[a]);
   const double a_inner = a_up ? lane_hi[a] : lane_lo[a], a_outer = a_up ? lane_lo[a] : lane_hi[a];
   const double span = std::abs(b_last - b_first);
-  const int lanes = span < 1e-9 ? 1 : static_cast<int>(std::ceil(span / p.lane_spacing_m - 1e-9)) + 1;
+  const int lanes =
+      span < 1e-9 ? 1 : static_cast<int>(std::ceil(span / p.lane_spacing_m - 1e-9)) + 1;
 
   // Detours leave from the inner ends of even lanes, spread over the run, the last one late.
   std::vector<int> inner_lanes;
@@ -98,8 +99,8 @@ std::vector<Eigen::Vector2d> RobotWaypoints(const ObjectWorldParams& p, int robo
   return out;
 }
 
-std::vector<Pose3> SampleKeyframes(const std::vector<Eigen::Vector2d>& waypoints,
-                                   double spacing_m, double max_turn_rad) {
+std::vector<Pose3> SampleKeyframes(const std::vector<Eigen::Vector2d>& waypoints, double spacing_m,
+                                   double max_turn_rad) {
   std::vector<Pose3> out;
   if (waypoints.empty()) return out;
   auto heading_to = [&](size_t i) {

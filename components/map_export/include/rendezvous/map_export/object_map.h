@@ -2,12 +2,11 @@
 // CloudCompare).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/keys.h"
@@ -19,7 +18,7 @@ namespace rendezvous::map_export {
 struct MapObject {
   Key id = Key::Object(0, 0);  ///< {robot that first mapped it, index}; kind kObject
   std::string class_name;
-  Pose3 T_world_object;        ///< box centre and axes in the world frame
+  Pose3 T_world_object;                                ///< box centre and axes in the world frame
   Eigen::Vector3d extent_m = Eigen::Vector3d::Zero();  ///< full side lengths along the box axes
   /// Covariance of T_world_object in tangent order (x y z rx ry rz) with the optimizer's
   /// retraction: t <- t + dt (world frame), R <- R Exp(dtheta) (object frame).

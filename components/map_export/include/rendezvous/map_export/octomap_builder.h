@@ -1,12 +1,11 @@
 // OctoMap occupancy map fused from posed point clouds, written as an OctoMap binary tree (.bt).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/se3.h"
@@ -15,12 +14,12 @@ namespace rendezvous::map_export {
 
 /// Occupancy model of the octree; defaults are OctoMap's (Hornung et al., Auton. Robots 2013).
 struct OctomapParams {
-  double resolution_m = 0.05;      ///< edge of a leaf voxel, m
-  double max_range_m = 10.0;       ///< longer rays add free space up to here only; 0 = no limit, m
-  double prob_hit = 0.7;           ///< P(occupied | endpoint in voxel), (0.5, 1)
-  double prob_miss = 0.4;          ///< P(occupied | ray through voxel), (0, 0.5)
-  double clamping_min = 0.1192;    ///< lower occupancy clamp (keeps the map updatable), (0, 1)
-  double clamping_max = 0.971;     ///< upper occupancy clamp, (0, 1)
+  double resolution_m = 0.05;    ///< edge of a leaf voxel, m
+  double max_range_m = 10.0;     ///< longer rays add free space up to here only; 0 = no limit, m
+  double prob_hit = 0.7;         ///< P(occupied | endpoint in voxel), (0.5, 1)
+  double prob_miss = 0.4;        ///< P(occupied | ray through voxel), (0, 0.5)
+  double clamping_min = 0.1192;  ///< lower occupancy clamp (keeps the map updatable), (0, 1)
+  double clamping_max = 0.971;   ///< upper occupancy clamp, (0, 1)
   double occupancy_threshold = 0.5;  ///< occupied above this probability, (clamp_min, clamp_max)
   /// One ray per distinct endpoint voxel instead of per point (OctoMap's `discretize`): much
   /// faster for dense clouds, slightly different free space near grazing surfaces.
@@ -39,10 +38,10 @@ struct OctomapStats {
   std::size_t free_leaves = 0;
   double occupied_volume_m3 = 0.0;
   double free_volume_m3 = 0.0;
-  std::size_t memory_bytes = 0;      ///< OcTree::memoryUsage()
+  std::size_t memory_bytes = 0;  ///< OcTree::memoryUsage()
   std::size_t clouds_inserted = 0;
-  std::size_t points_inserted = 0;   ///< finite points given to the ray caster
-  std::size_t points_skipped = 0;    ///< NaN / inf points (depth holes) that were dropped
+  std::size_t points_inserted = 0;  ///< finite points given to the ray caster
+  std::size_t points_skipped = 0;   ///< NaN / inf points (depth holes) that were dropped
   Eigen::Vector3d min_m = Eigen::Vector3d::Zero();  ///< bounds of the known space, world frame
   Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
 };

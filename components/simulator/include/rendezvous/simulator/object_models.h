@@ -2,13 +2,12 @@
 // class, ray intersection and surface sampling.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace rendezvous::simulator {
 
@@ -49,9 +48,9 @@ struct ObjectClassSpec {
 /// the object's front (a chair's backrest is at -x).
 struct ObjectClass {
   std::string name;
-  std::vector<Primitive> parts;               ///< object frame
+  std::vector<Primitive> parts;                      ///< object frame
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();  ///< full bounding-box size, metres
-  std::vector<Eigen::Vector3f> model_points;  ///< surface samples, object frame
+  std::vector<Eigen::Vector3f> model_points;         ///< surface samples, object frame
 };
 
 /// Recentres the parts on their bounding box and samples `num_model_points` surface points. The

@@ -3,11 +3,10 @@
 // object detector. Everything is a pure function of ObjectWorldParams (including the seed).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
@@ -36,28 +35,28 @@ struct DetectorParams {
 };
 
 struct ObjectWorldParams {
-  uint64_t seed = 1;                ///< the world is a pure function of these params
-  int num_robots = 4;               ///< each owns one cell of a near-square grid over the room
-  double room_x_m = 20.0;           ///< room size along x, metres (walls at 0 and room_x_m)
-  double room_y_m = 20.0;           ///< room size along y, metres
-  double wall_height_m = 3.0;       ///< no ceiling: rays above the walls give no return
-  double corridor_width_m = 4.0;    ///< free band between robots' cells; above comm_range_m,
-                                    ///< robots only meet when they visit the hub
-  double wall_margin_m = 1.0;       ///< distance of the outer lanes from the walls
-  double lane_spacing_m = 2.5;      ///< largest spacing between lawnmower lanes
-  int hub_visits = 2;               ///< trips per robot to the hub (the cell corner nearest
-                                    ///< the room's centre), each a rendezvous
-  double hub_offset_m = 0.75;       ///< each robot stops this far from the hub per axis
-  double keyframe_spacing_m = 0.5;  ///< largest distance between keyframes
-  double keyframe_turn_rad = 0.5;   ///< largest heading change between keyframes (turns in place)
-  double keyframe_period_s = 1.0;   ///< time between keyframes; every robot starts at t = 0
+  uint64_t seed = 1;                  ///< the world is a pure function of these params
+  int num_robots = 4;                 ///< each owns one cell of a near-square grid over the room
+  double room_x_m = 20.0;             ///< room size along x, metres (walls at 0 and room_x_m)
+  double room_y_m = 20.0;             ///< room size along y, metres
+  double wall_height_m = 3.0;         ///< no ceiling: rays above the walls give no return
+  double corridor_width_m = 4.0;      ///< free band between robots' cells; above comm_range_m,
+                                      ///< robots only meet when they visit the hub
+  double wall_margin_m = 1.0;         ///< distance of the outer lanes from the walls
+  double lane_spacing_m = 2.5;        ///< largest spacing between lawnmower lanes
+  int hub_visits = 2;                 ///< trips per robot to the hub (the cell corner nearest
+                                      ///< the room's centre), each a rendezvous
+  double hub_offset_m = 0.75;         ///< each robot stops this far from the hub per axis
+  double keyframe_spacing_m = 0.5;    ///< largest distance between keyframes
+  double keyframe_turn_rad = 0.5;     ///< largest heading change between keyframes (turns in place)
+  double keyframe_period_s = 1.0;     ///< time between keyframes; every robot starts at t = 0
   double translation_sigma_m = 0.02;  ///< odometry noise per keyframe and axis, metres
   double rotation_sigma_rad = 0.005;  ///< odometry noise per keyframe and axis, radians
-  int objects_per_class = 3;        ///< instances of each class
-  double object_clearance_m = 0.3;  ///< free space between objects' footprints and paths
+  int objects_per_class = 3;          ///< instances of each class
+  double object_clearance_m = 0.3;    ///< free space between objects' footprints and paths
   std::vector<ObjectClassSpec> classes = BuiltinObjectClasses();
-  int model_points = 500;           ///< surface samples per class model
-  double comm_range_m = 3.0;        ///< robots closer than this can talk (rendezvous)
+  int model_points = 500;     ///< surface samples per class model
+  double comm_range_m = 3.0;  ///< robots closer than this can talk (rendezvous)
   CameraParams camera;
   DetectorParams detector;
 
@@ -84,12 +83,12 @@ struct ImageBox {
 };
 
 struct Detection {
-  uint32_t class_id = 0;        ///< index into ObjectWorld::classes
-  double score = 0.0;           ///< true objects in [0.6, 1], false positives in [0.3, 0.7]
-  ImageBox box;                 ///< pixels of the rays that hit the object (or a random box)
+  uint32_t class_id = 0;  ///< index into ObjectWorld::classes
+  double score = 0.0;     ///< true objects in [0.6, 1], false positives in [0.3, 0.7]
+  ImageBox box;           ///< pixels of the rays that hit the object (or a random box)
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();  ///< mean of the box's points
-  int num_points = 0;           ///< cloud points on the object (false positive: in the box)
-  int64_t object_id = -1;       ///< ground truth for evaluation only; -1 for false positives
+  int num_points = 0;      ///< cloud points on the object (false positive: in the box)
+  int64_t object_id = -1;  ///< ground truth for evaluation only; -1 for false positives
 };
 
 struct Keyframe {

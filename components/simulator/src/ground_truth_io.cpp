@@ -1,0 +1,76 @@
+#include "rendezvous/simulator/ground_truth_io.h"
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/json.h"
+
+namespace rendezvous::simulator {
+
+namespace {
+
+Json Array(const Eigen::VectorXd& v) {
+  Json a = Json::Array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.Push(v[i]);
+  return a;
+}
+
+void WriteTum(const RobotRun& run, double period_s, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write " + path);
+  out.precision(std::numeric_limits<double>::max_digits10);
+  out << "# timestamp tx ty tz qx qy qz qw\n";
+  for (size_t k = 0; k < run.T_world_robot.size(); ++k) {
+    const Pose3& T = run.T_world_robot[k];
+    const Eigen::Quaterniond q = T.Quaternion();
+    out << k * period_s << ' ' << T.t.x() << ' ' << T.t.y() << ' ' << T.t.z() << ' ' << q.x() << ' '
+        << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+  }
+  if (!out) throw IoError("cannot write " + path);
+}
+
+}  // namespace
+
+void WriteGroundTruth(const ObjectWorld& world, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError("cannot create " + dir + ": " + ec.message());
+  const std::filesystem::path base(dir);
+  for (const RobotRun& run : world.robots) {
+    WriteTum(run, world.params.keyframe_period_s,
+             (base / ("robot" + std::to_string(run.robot_id) + "_gt.tum")).string());
+  }
+
+  Json objects = Json::Array();
+  for (const ObjectInstance& o : world.objects) {
+    const Eigen::Quaterniond q = o.T_world_object.Quaternion();
+    Json j;
+    j["id"] = o.id;
+    j["class"] = world.classes[o.class_id].name;
+    j["pose"]["position"] = Array(o.T_world_object.t);
+    j["pose"]["quaternion_xyzw"] = Array(Eigen::Vector4d(q.x(), q.y(), q.z(), q.w()));
+    j["extent"] = Array(o.extent);
+    objects.Push(j);
+  }
+  Json doc;
+  doc["objects"] = objects;
+  WriteJsonFile(doc, (base / "objects_gt.json").string());
+
+  Json windows = Json::Array();
+  for (const RendezvousWindow& w : world.rendezvous) {
+    Json j;
+    j["robot_a"] = w.robot_a;
+    j["robot_b"] = w.robot_b;
+    j["start_s"] = w.start_s;
+    j["end_s"] = w.end_s;
+    windows.Push(j);
+  }
+  Json schedule;
+  schedule["comm_range_m"] = world.params.comm_range_m;
+  schedule["windows"] = windows;
+  WriteJsonFile(schedule, (base / "rendezvous_gt.json").string());
+}
+
+}  // namespace rendezvous::simulator

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include "cli_args.h"
@@ -85,6 +87,18 @@ int main(int argc, char** argv) {
     if (args.Has("--partition")) popt.partitions = {args.Get("--partition", "")};
     dds::Participant participant(popt);
 
+    // Components wake the loop when data arrives; otherwise it ticks every few milliseconds
+    // for their timers. (Busy-polling 98 processes on 2 cores starved the 49-robot team.)
+    std::mutex wake_mutex;
+    std::condition_variable wake_cv;
+    bool woken = false;
+    auto wake = [&] {
+      {
+        std::lock_guard<std::mutex> lock(wake_mutex);
+        woken = true;
+      }
+      wake_cv.notify_one();
+    };
     std::vector<std::unique_ptr<Component>> components;
     for (const auto& name : Split(args.Get("--components", ""))) {
       ComponentOptions o;
@@ -93,6 +107,7 @@ int main(int argc, char** argv) {
       o.params = params.Section(name);
       o.participant = &participant;
       o.output_dir = out;
+      o.wake = wake;
       components.push_back(ComponentRegistry::Create(name, o));
     }
     if (components.empty()) throw cli::UsageError("--components names no component");
@@ -110,7 +125,9 @@ int main(int argc, char** argv) {
         last_status = now;
       }
       if (all_done) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::unique_lock<std::mutex> lock(wake_mutex);
+      wake_cv.wait_for(lock, std::chrono::milliseconds(20), [&] { return woken; });
+      woken = false;
     }
     for (auto& c : components) c->Shutdown();
     for (auto& c : components) std::fprintf(stderr, "[robot %ld] %s\n", robot, c->Status().c_str());

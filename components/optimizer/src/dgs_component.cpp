@@ -58,6 +58,7 @@ DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
 struct DgsComponent::Impl {
   uint32_t robot;
   std::string out_dir;
+  std::function<void()> wake;
   DgsComponentParams params;
   PoseGraph local;
   std::unique_ptr<DgsNode> node;
@@ -79,6 +80,7 @@ struct DgsComponent::Impl {
   Impl(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
+        wake(o.wake),
         params(DgsComponentParams::FromParams(o.params)),
         local(ReadG2o(params.graph, {G2oKeyFormat::kGtsamSymbol, o.robot_id})),
         node(std::make_unique<DgsNode>(robot, local, params.team,
@@ -89,13 +91,19 @@ struct DgsComponent::Impl {
         iterate_reader(*o.participant, dds::kDgsIterateTopic,
                        [this](const msg::dds_::DgsIterate_& s) {
                          if (s.to_robot() != robot) return;  // ours, or another robot's
-                         std::lock_guard<std::mutex> lock(mutex);
-                         iterates_in.push_back(s);
+                         {
+                           std::lock_guard<std::mutex> lock(mutex);
+                           iterates_in.push_back(s);
+                         }
+                         if (wake) wake();
                        }),
         status_reader(*o.participant, kDgsStatusTopic, [this](const msg::dds_::DgsStatus_& s) {
           if (s.robot_id() == robot) return;
-          std::lock_guard<std::mutex> lock(mutex);
-          statuses_in.push_back(s);
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            statuses_in.push_back(s);
+          }
+          if (wake) wake();
         }) {
     resend_ms = params.resend_period_ms;
   }

@@ -75,6 +75,7 @@ uint64_t SerializedSize(T& type, const typename T::type& sample) {
 struct RadioComponent::Impl {
   uint32_t robot;
   std::string out_dir;
+  std::function<void()> wake;
   RadioParams params;
   LinkModel model;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
@@ -89,6 +90,7 @@ struct RadioComponent::Impl {
   dds::Writer<IterateType> team_iterates_out;
   dds::Writer<StatusType> team_statuses_out;
   uint64_t forwarded_in = 0;
+  uint64_t write_failures = 0;  // DDS refused a sample (history full past max_blocking_time)
   // Samples are queued by the DDS callbacks and written from Spin(): writing from inside a
   // listener deadlocks Fast DDS 2.9's intra-process delivery between the two participants.
   std::deque<Iterate> iterates_to_team, iterates_to_robot;
@@ -105,6 +107,7 @@ struct RadioComponent::Impl {
   Impl(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
+        wake(o.wake),
         params(RadioParams::FromParams(o.params)),
         model(robot, params),
         team(TeamParticipant(robot, params)),
@@ -117,18 +120,21 @@ struct RadioComponent::Impl {
                             if (s.robot_id() != robot) return;  // forwarded in by us
                             std::lock_guard<std::mutex> lock(mutex);
                             iterates_to_team.push_back(s);
+                            if (wake) wake();
                           }),
         robot_statuses_in(*o.participant, kDgsStatusTopic,
                           [this](const StatusMsg& s) {
                             if (s.robot_id() != robot) return;
                             std::lock_guard<std::mutex> lock(mutex);
                             statuses_to_team.push_back(s);
+                            if (wake) wake();
                           }),
         team_iterates_in(team, dds::kDgsIterateTopic,
                          [this](const Iterate& s) {
                            if (s.to_robot() != robot || s.robot_id() == robot) return;
                            std::lock_guard<std::mutex> lock(mutex);
                            iterates_to_robot.push_back(s);
+                            if (wake) wake();
                          },
                          TeamReader(params)),
         team_statuses_in(team, kDgsStatusTopic,
@@ -136,6 +142,7 @@ struct RadioComponent::Impl {
                            if (s.robot_id() == robot) return;
                            std::lock_guard<std::mutex> lock(mutex);
                            statuses_to_robot.push_back(s);
+                            if (wake) wake();
                          },
                          TeamReader(params)) {}
 
@@ -156,7 +163,7 @@ struct RadioComponent::Impl {
         std::lock_guard<std::mutex> lock(mutex);
         admit = model.Admit(s.to_robot(), SerializedSize(iterate_type, s), t);
       }
-      if (admit) team_iterates_out.Write(s);
+      if (admit && !team_iterates_out.Write(s)) ++write_failures;
     }
     for (const auto& s : st_team) {
       bool admit;
@@ -164,12 +171,14 @@ struct RadioComponent::Impl {
         std::lock_guard<std::mutex> lock(mutex);
         admit = model.Admit(-1, SerializedSize(status_type, s), t);
       }
-      if (admit) team_statuses_out.Write(s);
+      if (admit && !team_statuses_out.Write(s)) ++write_failures;
     }
-    for (const auto& s : it_robot) robot_iterates_out.Write(s);
-    for (const auto& s : st_robot) robot_statuses_out.Write(s);
+    size_t failed = 0;
+    for (const auto& s : it_robot) failed += !robot_iterates_out.Write(s);
+    for (const auto& s : st_robot) failed += !robot_statuses_out.Write(s);
     std::lock_guard<std::mutex> lock(mutex);
     forwarded_in += it_robot.size() + st_robot.size();
+    write_failures += failed;
   }
 
   void WriteLinks() {
@@ -194,12 +203,16 @@ std::string RadioComponent::Status() const {
     out += l.messages;
     dropped += l.dropped;
   }
-  char line[160];
-  std::snprintf(line, sizeof(line), "radio robot %u: %llu out, %llu dropped, %llu in, link %s",
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "radio robot %u: %llu out, %llu dropped, %llu in, %llu write failures, link %s, "
+                "team writers matched %zu/%zu",
                 impl_->robot, static_cast<unsigned long long>(out),
                 static_cast<unsigned long long>(dropped),
                 static_cast<unsigned long long>(impl_->forwarded_in),
-                impl_->model.LinkUp(impl_->Now()) ? "up" : "down");
+                static_cast<unsigned long long>(impl_->write_failures),
+                impl_->model.LinkUp(impl_->Now()) ? "up" : "down",
+                impl_->team_iterates_in.matched_writers(), impl_->team_statuses_in.matched_writers());
   return line;
 }
 

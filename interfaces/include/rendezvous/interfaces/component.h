@@ -22,6 +22,9 @@ struct ComponentOptions {
   ParamNode params;                       ///< this component's YAML section
   dds::Participant* participant = nullptr;  ///< the process's participant (robot domain)
   std::string output_dir = ".";           ///< where results go
+  /// Call from any thread (e.g. a DDS callback) when Spin() has work: the container then spins
+  /// at once instead of at its next idle tick. May be empty.
+  std::function<void()> wake;
 };
 
 class Component {

@@ -22,7 +22,7 @@ std::vector<std::string> SplitComma(const std::string& text);
 std::string ResolveDataRoot(const std::string& override_root);
 
 /// Certified optima F* of the SE-Sync objective for the single-robot pose graphs, by file stem
-/// (/work/shared/data/README.md, pose_graphs).
+/// (../shared/data/README.md, pose_graphs).
 const std::map<std::string, double>& CertifiedOptima();
 
 /// (cost - f_star) / f_star.

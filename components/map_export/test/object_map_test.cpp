@@ -2,6 +2,8 @@
 #include "rendezvous/map_export/object_map.h"
 
 #include <gtest/gtest.h>
+
+#include "temp_dir_test.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -16,18 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class ObjectMapTest : public ::testing::Test {
+class ObjectMapTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("rendezvous_map_export_" + std::to_string(getpid()) + "_" +
-                                        info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
   // Writes the sample map's JSON after `mutate` changed it, reads it back and returns the
   // ParseError's reason ("" when nothing was thrown).
   std::string ReasonAfter(const std::function<void(Json&)>& mutate) {
@@ -44,8 +36,6 @@ class ObjectMapTest : public ::testing::Test {
     ADD_FAILURE() << "no ParseError";
     return "";
   }
-
-  fs::path dir_;
 
  public:
   static std::vector<MapObject> Sample() {

@@ -3,6 +3,8 @@
 #include "rendezvous/map_export/octomap_builder.h"
 
 #include <gtest/gtest.h>
+
+#include "temp_dir_test.h"
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
@@ -25,20 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class OctomapBuilderTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("rendezvous_map_export_" + std::to_string(getpid()) + "_" +
-                                        info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+class OctomapBuilderTest : public TempDirTest {};
 
 // An axis-aligned box of the synthetic scene.
 struct Box {

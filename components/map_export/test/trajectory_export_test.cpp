@@ -2,6 +2,8 @@
 #include "rendezvous/map_export/trajectory_export.h"
 
 #include <gtest/gtest.h>
+
+#include "temp_dir_test.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -15,20 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TrajectoryExportTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("rendezvous_map_export_" + std::to_string(getpid()) + "_" +
-                                        info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+class TrajectoryExportTest : public TempDirTest {};
 
 Pose3 PoseOf(uint32_t robot, uint64_t index) {
   return se3::Exp(

@@ -27,8 +27,10 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
         <!-- Initial peers without a port expand to the well-known ports of participant ids
-             0..N-1 on 127.0.0.1; the default 4 would hide the 5th process on a domain. -->
-        <maxInitialPeersRange>32</maxInitialPeersRange>
+             0..N-1 on 127.0.0.1; two participants whose ids are both >= N never discover each
+             other (measured: 34 processes on one domain with N = 32 left one reader unmatched;
+             49 with N = 100 all matched). 100 keeps every port below 65536 for domains <= 130. -->
+        <maxInitialPeersRange>100</maxInitialPeersRange>
       </transport_descriptor>
       <!-- The radio's team-domain participant: RTPS messages of at most 1400 bytes, so that
            large samples are fragmented and every piece fits a small flow-controller budget. -->
@@ -44,7 +46,7 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <maxInitialPeersRange>100</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 

@@ -459,12 +459,13 @@ def BandwidthSection(runs, limits, failures):
     PrintTable(f"1. Bandwidth: {BANDWIDTH_ROBOTS}-robot grid world (side {GRID_SIDE}, seed {SEED}), "
                f"each robot's radio limited",
                ["limit B/s", "period ms", "budget B", "converged", "wall s", "window s", "cost rel diff",
-                "rounds", "DDS bytes", "payload min", "DDS/min", "max ratio", "busiest used",
+                "rounds", "DDS bytes", "payload min", "DDS/min", "max raw ratio", "busiest used",
                 "within +5%"], summary)
     PrintTable("   per robot radio (all links of a robot share its budget)",
                ["limit B/s", "robot", "links", "msgs", "bytes", "window s", "B/s", "ratio",
                 "used", "allowed B", "within"], detail)
-    print("   ratio = bytes / window / limit (window = first to last sample of the robot's links).")
+    print("   ratio = bytes / window / limit (window = first to last sample of the robot's links); on a")
+    print("   window of a few controller periods it says little (one period may carry a whole budget).")
     print("   wall s - window s = time before the radios forwarded anything (discovery, and a first")
     print("   round lost before the robot's writer and its radio matched, resent after the runner's")
     print("   resend period: max(0.2 s, 20 kB / limit)).")

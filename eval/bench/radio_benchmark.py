@@ -20,6 +20,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import textwrap
 import time
 from pathlib import Path
 
@@ -41,7 +42,6 @@ RADIO_MIN_BUDGET_BYTES = 1500.0
 # integration tests use (test/experiments_test.sh: 0-1, 3-6, 8-23, 27-28 and their +100).
 DEFAULT_DOMAIN_BASE = 30
 MAX_DOMAIN_BASE = 30  # experiment.domain_base range checked by the runner
-MAX_ROBOTS = 52
 
 CRITERION = (
     "Within the limit: bytes <= (1 + {tol:.0%}) * limit * (T + P) + X, with T = last - first "
@@ -469,7 +469,8 @@ def BandwidthSection(runs, limits, failures):
     print("   wall s - window s = time before the radios forwarded anything (discovery, and a first")
     print("   round lost before the robot's writer and its radio matched, resent after the runner's")
     print("   resend period: max(0.2 s, 20 kB / limit)).")
-    print("   " + CRITERION.format(tol=TOLERANCE))
+    print(textwrap.fill(CRITERION.format(tol=TOLERANCE), width=98, initial_indent="   ",
+                        subsequent_indent="   "))
     print()
     return {"criterion": CRITERION.format(tol=TOLERANCE), "runs": records, "all_within": all_within}
 

@@ -163,18 +163,17 @@ int RunCommand(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<ChildProcess*> all;
     for (auto& r : robots) {
-      r.container.name = "robot" + std::to_string(r.id);
-      r.container.argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
-                          std::to_string(r.domain), "--components", "optimizer", "--params",
-                          r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2",
-                          "--partition", session};
-      r.container.log_path = r.dir + "/optimizer.log";
-      r.radio.name = "radio" + std::to_string(r.id);
-      r.radio.argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
-                      std::to_string(r.domain), "--components", "radio", "--params",
-                      r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2",
-                      "--partition", session};
-      r.radio.log_path = r.dir + "/radio.log";
+      // The same container executable, loading one component: the optimizer or the radio.
+      auto configure = [&](ChildProcess* c, const std::string& name, const std::string& component) {
+        c->name = name + std::to_string(r.id);
+        c->argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
+                   std::to_string(r.domain), "--components", component, "--params",
+                   r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2",
+                   "--partition", session};
+        c->log_path = r.dir + "/" + component + ".log";
+      };
+      configure(&r.container, "robot", "optimizer");
+      configure(&r.radio, "radio", "radio");
       Spawn(&r.radio);
       Spawn(&r.container);
       all.push_back(&r.container);

@@ -14,10 +14,14 @@ std::string Key::ToString() const {
 
 Key KeyFromGtsamSymbol(uint64_t symbol, uint32_t default_robot) {
   const uint64_t chr = symbol >> 56;
-  const uint64_t index = symbol & ((uint64_t{1} << 56) - 1);
+  const uint64_t low = symbol & ((uint64_t{1} << 56) - 1);
+  // Bit 55 of the index marks an object landmark of the robot (see keys.h).
+  const bool object = chr != 0 && (low & kObjectSymbolBit) != 0;
+  const uint64_t index = object ? low & ~kObjectSymbolBit : low;
+  auto make = [&](uint32_t robot) { return object ? Key::Object(robot, index) : Key::Pose(robot, index); };
   if (chr == 0) return Key::Pose(default_robot, index);
-  if (chr >= 'a' && chr <= 'z') return Key::Pose(static_cast<uint32_t>(chr - 'a'), index);
-  if (chr >= 'A' && chr <= 'Z') return Key::Pose(static_cast<uint32_t>(chr - 'A' + 26), index);
+  if (chr >= 'a' && chr <= 'z') return make(static_cast<uint32_t>(chr - 'a'));
+  if (chr >= 'A' && chr <= 'Z') return make(static_cast<uint32_t>(chr - 'A' + 26));
   throw std::invalid_argument("GTSAM symbol " + std::to_string(symbol) +
                               " has a top byte that is not a letter");
 }
@@ -25,7 +29,9 @@ Key KeyFromGtsamSymbol(uint64_t symbol, uint32_t default_robot) {
 uint64_t GtsamSymbolFromKey(const Key& key) {
   if (key.robot_id >= 52) throw std::invalid_argument("robot id too large for a GTSAM symbol");
   const uint64_t chr = key.robot_id < 26 ? 'a' + key.robot_id : 'A' + (key.robot_id - 26);
-  return (chr << 56) | (key.index & ((uint64_t{1} << 56) - 1));
+  if (key.index >= kObjectSymbolBit) throw std::invalid_argument("key index too large for a GTSAM symbol");
+  const uint64_t object = key.kind == KeyKind::kObject ? kObjectSymbolBit : 0;
+  return (chr << 56) | object | key.index;
 }
 
 }  // namespace rendezvous

@@ -134,6 +134,14 @@ TEST(Keys, GtsamSymbolRoundTrip) {
   EXPECT_EQ(KeyFromGtsamSymbol(42, 3), Key::Pose(3, 42));
 }
 
+TEST(Keys, ObjectKeysRoundTripThroughGtsamSymbols) {
+  for (const Key& k : {Key::Object(0, 0), Key::Object(3, 17), Key::Object(30, 5), Key::Pose(3, 17)}) {
+    EXPECT_EQ(KeyFromGtsamSymbol(GtsamSymbolFromKey(k)), k) << k.ToString();
+  }
+  EXPECT_NE(GtsamSymbolFromKey(Key::Object(1, 2)), GtsamSymbolFromKey(Key::Pose(1, 2)));
+  EXPECT_THROW(GtsamSymbolFromKey(Key::Pose(0, kObjectSymbolBit)), std::invalid_argument);
+}
+
 TEST(Keys, PoseAndObjectKeysDiffer) {
   EXPECT_NE(Key::Pose(0, 1), Key::Object(0, 1));
   EXPECT_NE(KeyHash()(Key::Pose(0, 1)), KeyHash()(Key::Object(0, 1)));

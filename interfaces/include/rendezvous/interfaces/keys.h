@@ -34,9 +34,11 @@ struct Key {
 
 /// GTSAM Symbol keys as in distributed-mapper's g2o files: the robot character in the top 8
 /// bits ('a' = robot 0), the index in the low 56 bits. Plain integers (top byte 0) map to
-/// robot `default_robot`.
+/// robot `default_robot`. Object landmarks set bit 55 of the index (kObjectSymbolBit), so
+/// pose indices stay below 2^55.
+inline constexpr uint64_t kObjectSymbolBit = uint64_t{1} << 55;
 Key KeyFromGtsamSymbol(uint64_t symbol, uint32_t default_robot = 0);
-/// Inverse of KeyFromGtsamSymbol for robots 0..25 ('a'..'z').
+/// Inverse of KeyFromGtsamSymbol for robots 0..51 ('a'..'z', 'A'..'Z'), poses and objects.
 uint64_t GtsamSymbolFromKey(const Key& key);
 
 struct KeyHash {

@@ -1,0 +1,21 @@
+# object_slam: one robot's object-level map (landmarks of known classes, pose-object factors)
+# and inter-robot loop closures through objects (robust map alignment of object lists).
+# object_slam_core is DDS-free and PCL-free; the components that feed it live in src/*_component.cpp.
+add_library(object_slam_core
+  src/symmetry.cpp
+  src/landmark_mapper.cpp
+  src/map_alignment.cpp
+)
+target_include_directories(object_slam_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(object_slam_core PUBLIC rendezvous_interfaces Eigen3::Eigen PRIVATE optimizer_core)
+install(TARGETS object_slam_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
+if(BUILD_TESTING)
+  rendezvous_add_test(object_slam_test
+    SOURCES
+      test/symmetry_test.cpp
+      test/landmark_mapper_test.cpp
+      test/map_alignment_test.cpp
+    LIBS object_slam_core simulator_core optimizer_core)
+endif()

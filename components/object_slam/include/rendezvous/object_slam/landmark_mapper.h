@@ -1,0 +1,102 @@
+// One robot's object-level map: keyframes chained by odometry, object landmarks of known
+// classes, and pose-object factors from model alignment (Choudhary et al., ISER 2016 /
+// IJRR 2017 Sec. 5: objects with known models as landmarks). DDS-free and PCL-free: the
+// measurements come from objects_core's model alignment, the graph goes to the optimizer.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/params.h"
+#include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/object_slam/symmetry.h"
+
+namespace rendezvous::object_slam {
+
+struct ObjectClassInfo {
+  std::string name;
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();  ///< bounding box of the model, metres
+  YawSymmetry symmetry;
+};
+
+struct MapperParams {
+  double association_distance_m = 1.0;  ///< a measurement this close to a landmark of its class
+                                        ///< (in the odometry frame) is that landmark
+  int min_observations = 2;             ///< a landmark is confirmed (exported, shared, in the
+                                        ///< graph) after this many measurements
+  double min_sigma_t_m = 0.03;          ///< floor of a pose-object factor's translation sigma
+  double min_sigma_r_rad = 0.05;        ///< floor of its rotation sigma
+  /// Rotation information of a pose-object factor of a continuously symmetric class (yaw
+  /// unobservable) is scaled by this.
+  double continuous_rotation_scale = 1e-3;
+
+  bool IsValid(std::string* why) const;
+  /// Reads the `mapper` fields above by name; errors name the field.
+  static MapperParams FromParams(const ParamNode& node);
+};
+
+/// A measurement of an object in one keyframe: the aligned model's pose in the robot frame.
+struct ObjectObservation {
+  uint64_t keyframe = 0;
+  uint32_t class_id = 0;
+  Pose3 T_robot_object;
+  Matrix6 information = Matrix6::Identity();  ///< tangent order x y z rx ry rz
+  double score = 0.0;
+};
+
+struct Landmark {
+  uint64_t index = 0;  ///< Key::Object(robot, index)
+  uint32_t class_id = 0;
+  Pose3 T_odom_object;  ///< running estimate in the robot's odometry frame
+  Matrix6 covariance = Matrix6::Identity();
+  int observations = 0;
+  std::vector<uint64_t> keyframes;
+  bool confirmed = false;
+};
+
+class LandmarkMapper {
+ public:
+  LandmarkMapper(uint32_t robot, std::vector<ObjectClassInfo> classes, MapperParams params = {});
+
+  /// Keyframe `index` with odometry from keyframe index - 1 (ignored for the first keyframe,
+  /// which defines the odometry frame). Keyframes must come in order without gaps.
+  void AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information);
+  /// Associates the measurement to a landmark (nearest of its class within the gate) or starts
+  /// a new one; returns the landmark index. Throws std::invalid_argument for an unknown keyframe
+  /// or class, or a non-finite measurement.
+  uint64_t AddObservation(const ObjectObservation& observation);
+
+  uint32_t robot() const { return robot_; }
+  size_t num_keyframes() const { return odom_poses_.size(); }
+  const std::vector<Landmark>& landmarks() const { return landmarks_; }
+  const std::vector<ObjectClassInfo>& classes() const { return classes_; }
+  std::vector<Landmark> ConfirmedLandmarks() const;
+  /// Dead-reckoned pose of a keyframe in the odometry frame.
+  const Pose3& OdomPose(uint64_t keyframe) const { return odom_poses_.at(keyframe); }
+  /// Poses, confirmed landmarks, odometry and pose-object factors, with estimates.
+  PoseGraph Graph() const;
+  /// Replaces the running estimates with an optimised graph's (same keys).
+  void UpdateEstimates(const PoseGraph& optimized);
+  /// Solves the local graph (Gauss-Newton / LM from the current estimates) and takes the
+  /// result: re-sighted objects close loops, so later associations see less drift. Returns the
+  /// final cost, or -1 when the solver failed (estimates then stay).
+  double Optimize();
+
+ private:
+  RelativePoseFactor ObservationFactor(size_t observation) const;
+
+  uint32_t robot_;
+  std::vector<ObjectClassInfo> classes_;
+  MapperParams params_;
+  std::vector<Pose3> odom_poses_;
+  std::vector<RelativePoseFactor> odometry_;
+  std::vector<Landmark> landmarks_;
+  struct Stored {
+    ObjectObservation observation;  // rotation snapped to the landmark's equivalence class
+    uint64_t landmark;
+  };
+  std::vector<Stored> observations_;
+};
+
+}  // namespace rendezvous::object_slam

@@ -1,0 +1,237 @@
+#include "rendezvous/object_slam/landmark_mapper.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <cmath>
+#include <stdexcept>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/optimizer/centralized_solver.h"
+
+namespace rendezvous::object_slam {
+namespace {
+
+bool Finite(const Pose3& T) { return T.R.allFinite() && T.t.allFinite(); }
+
+// Projection onto SO(3) (nearest rotation in the Frobenius norm).
+Matrix3 ProjectToRotation(const Matrix3& M) {
+  Eigen::JacobiSVD<Matrix3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Matrix3 D = Matrix3::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+// Caps the information so that no direction is trusted more than the sigma floors allow.
+Matrix6 FloorSigmas(const Matrix6& info, double sigma_t, double sigma_r) {
+  Matrix6 out = info;
+  const double max_t = 1.0 / (sigma_t * sigma_t), max_r = 1.0 / (sigma_r * sigma_r);
+  for (int i = 0; i < 6; ++i) {
+    const double cap = i < 3 ? max_t : max_r;
+    if (out(i, i) > cap) {
+      const double s = std::sqrt(cap / out(i, i));
+      out.row(i) *= s;
+      out.col(i) *= s;
+    }
+  }
+  return 0.5 * (out + out.transpose());
+}
+
+}  // namespace
+
+bool MapperParams::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(association_distance_m > 0)) return fail("association_distance_m must be > 0");
+  if (min_observations < 1) return fail("min_observations must be >= 1");
+  if (!(min_sigma_t_m > 0) || !(min_sigma_r_rad > 0)) return fail("sigma floors must be > 0");
+  if (!(continuous_rotation_scale >= 0 && continuous_rotation_scale <= 1)) {
+    return fail("continuous_rotation_scale must be in [0, 1]");
+  }
+  return true;
+}
+
+MapperParams MapperParams::FromParams(const ParamNode& n) {
+  n.RequireOnlyKeys({"association_distance_m", "min_observations", "min_sigma_t_m", "min_sigma_r_rad",
+                     "continuous_rotation_scale"});
+  MapperParams p;
+  p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
+  p.min_observations = static_cast<int>(n.GetInt("min_observations", p.min_observations));
+  p.min_sigma_t_m = n.GetDouble("min_sigma_t_m", p.min_sigma_t_m);
+  p.min_sigma_r_rad = n.GetDouble("min_sigma_r_rad", p.min_sigma_r_rad);
+  p.continuous_rotation_scale = n.GetDouble("continuous_rotation_scale", p.continuous_rotation_scale);
+  std::string why;
+  if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
+  return p;
+}
+
+LandmarkMapper::LandmarkMapper(uint32_t robot, std::vector<ObjectClassInfo> classes, MapperParams params)
+    : robot_(robot), classes_(std::move(classes)), params_(params) {
+  std::string why;
+  if (!params_.IsValid(&why)) throw ConfigError("mapper", why);
+}
+
+void LandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information) {
+  if (index != odom_poses_.size()) {
+    throw std::invalid_argument("keyframe " + std::to_string(index) + " out of order (expected " +
+                                std::to_string(odom_poses_.size()) + ")");
+  }
+  if (odom_poses_.empty()) {
+    odom_poses_.push_back(Pose3());
+    return;
+  }
+  if (!Finite(T_prev_this) || !information.allFinite()) {
+    throw std::invalid_argument("keyframe " + std::to_string(index) + ": non-finite odometry");
+  }
+  odom_poses_.push_back(odom_poses_.back() * T_prev_this);
+  RelativePoseFactor f;
+  f.from = Key::Pose(robot_, index - 1);
+  f.to = Key::Pose(robot_, index);
+  f.T_from_to = T_prev_this;
+  f.information = information;
+  f.ComputeIsotropicWeights();
+  odometry_.push_back(f);
+}
+
+uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
+  if (obs.keyframe >= odom_poses_.size()) {
+    throw std::invalid_argument("observation in unknown keyframe " + std::to_string(obs.keyframe));
+  }
+  if (obs.class_id >= classes_.size()) {
+    throw std::invalid_argument("observation of unknown class " + std::to_string(obs.class_id));
+  }
+  if (!Finite(obs.T_robot_object) || !obs.information.allFinite()) {
+    throw std::invalid_argument("non-finite object observation in keyframe " + std::to_string(obs.keyframe));
+  }
+  const Pose3 T_odom_object = odom_poses_[obs.keyframe] * obs.T_robot_object;
+  // Nearest landmark of the same class within the association gate.
+  int64_t best = -1;
+  double best_d = params_.association_distance_m;
+  // Odometry drifts between sightings: compare with the landmark's estimate and with where it
+  // was seen last (only the drift since then separates the two).
+  std::vector<Eigen::Vector3d> last(landmarks_.size());
+  for (const auto& o : observations_) {
+    last[o.landmark] = (odom_poses_[o.observation.keyframe] * o.observation.T_robot_object).t;
+  }
+  for (const auto& l : landmarks_) {
+    if (l.class_id != obs.class_id) continue;
+    const double d = std::min((l.T_odom_object.t - T_odom_object.t).norm(), (last[l.index] - T_odom_object.t).norm());
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int64_t>(l.index);
+    }
+  }
+  const YawSymmetry& sym = classes_[obs.class_id].symmetry;
+  Stored s{obs, 0};
+  if (best < 0) {
+    Landmark l;
+    l.index = landmarks_.size();
+    l.class_id = obs.class_id;
+    l.T_odom_object = T_odom_object;
+    landmarks_.push_back(l);
+    best = static_cast<int64_t>(l.index);
+  } else {
+    // The equivalent rotation of a symmetric object nearest the landmark's (Sec. "objects
+    // as landmarks": one frame per object; symmetric classes define it up to their group).
+    const Landmark& l = landmarks_[best];
+    const Matrix3 R_odom = NearestEquivalent(T_odom_object.R, l.T_odom_object.R, sym);
+    s.observation.T_robot_object.R = odom_poses_[obs.keyframe].R.transpose() * R_odom;
+  }
+  s.landmark = static_cast<uint64_t>(best);
+  observations_.push_back(s);
+
+  // Running estimate: mean position and chordal mean rotation of the snapped measurements.
+  Landmark& l = landmarks_[best];
+  Eigen::Vector3d sum_t = Eigen::Vector3d::Zero();
+  Matrix3 sum_R = Matrix3::Zero();
+  std::vector<Eigen::Vector3d> positions;
+  l.keyframes.clear();
+  for (const auto& o : observations_) {
+    if (o.landmark != l.index) continue;
+    const Pose3 T = odom_poses_[o.observation.keyframe] * o.observation.T_robot_object;
+    positions.push_back(T.t);
+    sum_t += T.t;
+    sum_R += T.R;
+    l.keyframes.push_back(o.observation.keyframe);
+  }
+  const double n = static_cast<double>(positions.size());
+  l.observations = static_cast<int>(positions.size());
+  l.T_odom_object.t = sum_t / n;
+  l.T_odom_object.R = ProjectToRotation(sum_R);
+  Matrix3 scatter = Matrix3::Zero();
+  for (const auto& p : positions) scatter += (p - l.T_odom_object.t) * (p - l.T_odom_object.t).transpose();
+  const double st = params_.min_sigma_t_m, sr = params_.min_sigma_r_rad;
+  l.covariance.setZero();
+  l.covariance.topLeftCorner<3, 3>() = (scatter / std::max(1.0, n - 1.0) + st * st * Matrix3::Identity()) / n;
+  l.covariance.bottomRightCorner<3, 3>() =
+      (sym.continuous() ? M_PI * M_PI : sr * sr / n) * Matrix3::Identity();
+  l.confirmed = l.observations >= params_.min_observations;
+  return l.index;
+}
+
+std::vector<Landmark> LandmarkMapper::ConfirmedLandmarks() const {
+  std::vector<Landmark> out;
+  for (const auto& l : landmarks_) {
+    if (l.confirmed) out.push_back(l);
+  }
+  return out;
+}
+
+RelativePoseFactor LandmarkMapper::ObservationFactor(size_t i) const {
+  const Stored& s = observations_[i];
+  RelativePoseFactor f;
+  f.from = Key::Pose(robot_, s.observation.keyframe);
+  f.to = Key::Object(robot_, s.landmark);
+  f.T_from_to = s.observation.T_robot_object;
+  Matrix6 info = FloorSigmas(s.observation.information, params_.min_sigma_t_m, params_.min_sigma_r_rad);
+  if (classes_[landmarks_[s.landmark].class_id].symmetry.continuous()) {
+    info.bottomRightCorner<3, 3>() *= params_.continuous_rotation_scale;
+    info.topRightCorner<3, 3>() *= std::sqrt(params_.continuous_rotation_scale);
+    info.bottomLeftCorner<3, 3>() *= std::sqrt(params_.continuous_rotation_scale);
+  }
+  f.information = info;
+  f.ComputeIsotropicWeights();
+  return f;
+}
+
+PoseGraph LandmarkMapper::Graph() const {
+  PoseGraph g;
+  for (size_t k = 0; k < odom_poses_.size(); ++k) g.AddVariable(Key::Pose(robot_, k), odom_poses_[k]);
+  for (const auto& l : landmarks_) {
+    if (l.confirmed) g.AddVariable(Key::Object(robot_, l.index), l.T_odom_object);
+  }
+  for (const auto& f : odometry_) g.AddFactor(f);
+  for (size_t i = 0; i < observations_.size(); ++i) {
+    if (landmarks_[observations_[i].landmark].confirmed) g.AddFactor(ObservationFactor(i));
+  }
+  return g;
+}
+
+void LandmarkMapper::UpdateEstimates(const PoseGraph& optimized) {
+  for (size_t k = 0; k < odom_poses_.size(); ++k) {
+    const Key key = Key::Pose(robot_, k);
+    if (optimized.HasVariable(key)) odom_poses_[k] = optimized.Estimate(optimized.IndexOf(key));
+  }
+  for (auto& l : landmarks_) {
+    const Key key = Key::Object(robot_, l.index);
+    if (optimized.HasVariable(key)) l.T_odom_object = optimized.Estimate(optimized.IndexOf(key));
+  }
+}
+
+double LandmarkMapper::Optimize() {
+  PoseGraph g = Graph();
+  if (g.NumFactors() == 0) return 0.0;
+  std::vector<Pose3> poses = g.estimates();
+  optimizer::SolverParams sp;
+  sp.max_iterations = 20;
+  const optimizer::Summary summary = optimizer::SolveCentralized(g, &poses, sp);
+  for (const auto& p : poses) {
+    if (!p.R.allFinite() || !p.t.allFinite()) return -1.0;
+  }
+  g.SetEstimates(poses);
+  UpdateEstimates(g);
+  return summary.final_cost;
+}
+
+}  // namespace rendezvous::object_slam

@@ -14,6 +14,7 @@ commands:
   demo                 generate a multi-robot grid world and optimise it (the README's main job)
   generate-grid        write a multi-robot grid world as per-robot g2o files
   run EXPERIMENT.yaml  run a multi-robot experiment over DDS (one process per robot + radios)
+  discover INPUT.pcd   discover objects in a point cloud (labelled PCD, object list JSON)
 
 Run 'rendezvous COMMAND --help' for the options of a command.
 Exit codes: 0 success, 1 solver failure, 2 bad input or usage.
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   if (cmd == "demo") return rendezvous::cli::DemoCommand(argc, argv);
   if (cmd == "generate-grid") return rendezvous::cli::GridCommand(argc, argv);
   if (cmd == "run") return rendezvous::cli::RunCommand(argc, argv);
+  if (cmd == "discover") return rendezvous::cli::DiscoverCommand(argc, argv);
   std::cerr << "rendezvous: unknown command '" << cmd << "'\n\n" << kUsage;
   return 2;
 }

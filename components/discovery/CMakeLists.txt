@@ -1,0 +1,36 @@
+# discovery: object discovery in RGB-D clouds (support planes removed, the rest clustered into
+# object candidates) and object modeling across keyframes (Choudhary et al., IROS 2014).
+# discovery_core has no DDS; PCL is a private dependency behind src/pcd_io.cpp,
+# src/plane_fit.cpp and src/clustering.cpp only (its headers are slow to compile).
+# PCL by hand: Debian 12's PCLConfig pulls in VTK, whose config fails on a missing MPI::MPI_C
+# target. We need only these headers and libraries.
+find_path(DISCOVERY_PCL_INCLUDE_DIR pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.12 REQUIRED)
+set(DISCOVERY_PCL_LIBRARIES)
+foreach(lib pcl_io pcl_sample_consensus pcl_search pcl_kdtree pcl_common flann_cpp lz4)
+  find_library(DISCOVERY_${lib}_LIBRARY NAMES ${lib} REQUIRED)
+  list(APPEND DISCOVERY_PCL_LIBRARIES ${DISCOVERY_${lib}_LIBRARY})
+endforeach()
+
+add_library(discovery_core
+  src/pcd_io.cpp
+  src/discovery.cpp
+  src/plane_fit.cpp
+  src/clustering.cpp
+  src/object_modeler.cpp
+)
+target_include_directories(discovery_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(discovery_core SYSTEM PRIVATE ${DISCOVERY_PCL_INCLUDE_DIR})
+target_link_libraries(discovery_core PUBLIC rendezvous_interfaces Eigen3::Eigen PRIVATE ${DISCOVERY_PCL_LIBRARIES})
+install(TARGETS discovery_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
+if(BUILD_TESTING)
+  # The mOSD tests score segments with the benchmark's matcher (a test-only link).
+  rendezvous_add_test(discovery_test
+    SOURCES
+      test/pcd_io_test.cpp
+      test/discovery_test.cpp
+      test/object_modeler_test.cpp
+      test/mosd_test.cpp
+    LIBS discovery_core discovery_eval)
+endif()

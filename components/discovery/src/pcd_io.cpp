@@ -1,0 +1,241 @@
+// PCD reading and writing. The header is checked here first (so that errors name a line);
+// PCL's reader then decodes the data section (ascii, binary, LZF binary_compressed).
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rendezvous/discovery/cloud.h"
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::discovery {
+namespace {
+
+struct Header {
+  std::vector<std::string> fields;
+  long width = -1;
+  long height = -1;
+  long points = -1;
+  int data_line = 0;
+};
+
+std::vector<std::string> Tokens(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  std::string t;
+  while (in >> t) out.push_back(t);
+  return out;
+}
+
+long ParseCount(const std::string& path, int line, const std::string& key, const std::string& v) {
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n < 0) {
+    throw ParseError(path, line, key + " expects a non-negative integer, got '" + v + "'");
+  }
+  return n;
+}
+
+// Checks the text header up to DATA; the data section itself is left to PCL.
+Header CheckHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open PCD file");
+  Header h;
+  size_t sizes = 0, types = 0, counts = 0;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto tok = Tokens(line);
+    if (tok.empty() || tok[0][0] == '#') continue;
+    const std::string& key = tok[0];
+    const auto args = std::vector<std::string>(tok.begin() + 1, tok.end());
+    if (key == "VERSION" || key == "VIEWPOINT") continue;
+    if (key == "FIELDS") {
+      h.fields = args;
+    } else if (key == "SIZE") {
+      sizes = args.size();
+    } else if (key == "TYPE") {
+      types = args.size();
+    } else if (key == "COUNT") {
+      counts = args.size();
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      if (args.size() != 1) throw ParseError(path, n, key + " expects one value");
+      const long v = ParseCount(path, n, key, args[0]);
+      (key == "WIDTH" ? h.width : key == "HEIGHT" ? h.height : h.points) = v;
+    } else if (key == "DATA") {
+      if (args.size() != 1 ||
+          (args[0] != "ascii" && args[0] != "binary" && args[0] != "binary_compressed")) {
+        throw ParseError(path, n, "DATA must be ascii, binary or binary_compressed");
+      }
+      if (h.fields.empty()) throw ParseError(path, n, "no FIELDS line before DATA");
+      if (sizes != h.fields.size() || types != h.fields.size() ||
+          (counts != 0 && counts != h.fields.size())) {
+        throw ParseError(path, n, "FIELDS, SIZE, TYPE and COUNT have different lengths");
+      }
+      if (h.width < 0 || h.height < 0) throw ParseError(path, n, "WIDTH or HEIGHT missing");
+      if (h.points >= 0 && h.points != h.width * h.height) {
+        throw ParseError(path, n, "POINTS differs from WIDTH * HEIGHT");
+      }
+      for (const char* axis : {"x", "y", "z"}) {
+        if (std::find(h.fields.begin(), h.fields.end(), axis) == h.fields.end()) {
+          throw ParseError(path, n, std::string("no '") + axis + "' field");
+        }
+      }
+      h.data_line = n;
+      return h;
+    } else {
+      throw ParseError(path, n, "unknown header keyword '" + key + "'");
+    }
+  }
+  if (n == 0) throw ParseError(path, 1, "empty file, not a PCD file");
+  throw ParseError(path, n, "no DATA line (not a PCD file?)");
+}
+
+const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, const std::string& name) {
+  for (const auto& f : c.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+// One scalar of any PCD type, as double (labels fit exactly up to 2^53).
+double ReadScalar(const uint8_t* p, uint8_t type) {
+  switch (type) {
+    case pcl::PCLPointField::INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
+    case pcl::PCLPointField::UINT8: { uint8_t v; std::memcpy(&v, p, 1); return v; }
+    case pcl::PCLPointField::INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
+    case pcl::PCLPointField::UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
+    case pcl::PCLPointField::INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
+    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
+    default: return std::nan("");
+  }
+}
+
+}  // namespace
+
+size_t Cloud::NumValid() const {
+  size_t n = 0;
+  for (const auto& p : points) n += p.allFinite() ? 1 : 0;
+  return n;
+}
+
+Cloud MakeCloud(std::vector<Eigen::Vector3f> points) {
+  Cloud c;
+  c.width = static_cast<uint32_t>(points.size());
+  c.height = points.empty() ? 0 : 1;
+  c.points = std::move(points);
+  return c;
+}
+
+Cloud ReadPcd(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw IoError(path + ": is a folder, not a PCD file");
+  const Header header = CheckHeader(path);
+  pcl::PCLPointCloud2 raw;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  pcl::PCDReader reader;
+  int rc = -1;
+  try {
+    rc = reader.read(path, raw, origin, orientation, version);
+  } catch (const std::exception& e) {
+    throw ParseError(path, header.data_line, std::string("data section unreadable: ") + e.what());
+  }
+  if (rc < 0) throw ParseError(path, header.data_line, "data section unreadable (truncated or corrupt)");
+  const size_t n = static_cast<size_t>(raw.width) * raw.height;
+  if (raw.data.size() < n * raw.point_step) {
+    throw ParseError(path, header.data_line, "data section shorter than WIDTH * HEIGHT points");
+  }
+  Cloud cloud;
+  cloud.width = raw.width;
+  cloud.height = n == 0 ? 0 : raw.height;
+  const pcl::PCLPointField* fx = FindField(raw, "x");
+  const pcl::PCLPointField* fy = FindField(raw, "y");
+  const pcl::PCLPointField* fz = FindField(raw, "z");
+  const pcl::PCLPointField* fl = FindField(raw, "label");
+  const pcl::PCLPointField* fc = FindField(raw, "rgba");
+  if (!fc) fc = FindField(raw, "rgb");
+  if (!fx || !fy || !fz) throw ParseError(path, header.data_line, "x, y or z field missing");
+  if (fc && pcl::getFieldSize(fc->datatype) != 4) fc = nullptr;  // colours are 4 packed bytes
+  cloud.points.resize(n);
+  if (fl) cloud.labels.resize(n);
+  if (fc) cloud.rgba.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t* p = raw.data.data() + i * raw.point_step;
+    cloud.points[i] = Eigen::Vector3f(static_cast<float>(ReadScalar(p + fx->offset, fx->datatype)),
+                                      static_cast<float>(ReadScalar(p + fy->offset, fy->datatype)),
+                                      static_cast<float>(ReadScalar(p + fz->offset, fz->datatype)));
+    if (!cloud.points[i].allFinite()) {
+      cloud.points[i].setConstant(std::numeric_limits<float>::quiet_NaN());
+    }
+    if (fl) {
+      const double v = ReadScalar(p + fl->offset, fl->datatype);
+      cloud.labels[i] = std::isfinite(v) && v >= 0 ? static_cast<uint32_t>(v) : 0u;
+    }
+    if (fc) std::memcpy(&cloud.rgba[i], p + fc->offset, 4);
+  }
+  return cloud;
+}
+
+void WriteLabelledPcd(const std::string& path, const Cloud& cloud,
+                      const std::vector<uint32_t>& labels) {
+  if (labels.size() != cloud.size()) {
+    std::fprintf(stderr, "WriteLabelledPcd: %zu labels for %zu points\n", labels.size(),
+                 cloud.size());
+    std::abort();
+  }
+  const bool colour = cloud.rgba.size() == cloud.size() && !cloud.empty();
+  pcl::PCLPointCloud2 raw;
+  raw.height = cloud.empty() ? 0 : cloud.height;
+  raw.width = cloud.width;
+  if (!cloud.empty() && static_cast<size_t>(raw.width) * raw.height != cloud.size()) {
+    raw.width = static_cast<uint32_t>(cloud.size());  // inconsistent shape: write unorganised
+    raw.height = 1;
+  }
+  auto add_field = [&raw](const char* name, uint8_t type) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.offset = raw.point_step;
+    f.datatype = type;
+    f.count = 1;
+    raw.fields.push_back(f);
+    raw.point_step += 4;
+  };
+  add_field("x", pcl::PCLPointField::FLOAT32);
+  add_field("y", pcl::PCLPointField::FLOAT32);
+  add_field("z", pcl::PCLPointField::FLOAT32);
+  if (colour) add_field("rgba", pcl::PCLPointField::UINT32);
+  add_field("label", pcl::PCLPointField::UINT32);
+  raw.row_step = raw.point_step * raw.width;
+  raw.is_dense = cloud.NumValid() == cloud.size();
+  raw.data.resize(cloud.size() * raw.point_step);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    uint8_t* p = raw.data.data() + i * raw.point_step;
+    std::memcpy(p, cloud.points[i].data(), 12);
+    size_t off = 12;
+    if (colour) {
+      std::memcpy(p + off, &cloud.rgba[i], 4);
+      off += 4;
+    }
+    std::memcpy(p + off, &labels[i], 4);
+  }
+  pcl::PCDWriter writer;
+  int rc = -1;
+  try {
+    // PCL refuses to compress an empty cloud; an empty cloud is written uncompressed.
+    rc = cloud.empty() ? writer.writeASCII(path, raw) : writer.writeBinaryCompressed(path, raw);
+  } catch (const std::exception& e) {
+    throw IoError(path + ": cannot write PCD file: " + e.what());
+  }
+  if (rc < 0) throw IoError(path + ": cannot write PCD file");
+}
+
+}  // namespace rendezvous::discovery

@@ -1,0 +1,105 @@
+// PCD reading and writing: formats, order and NaNs kept, errors that name the file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "rendezvous/discovery/cloud.h"
+#include "rendezvous/interfaces/errors.h"
+#include "synthetic.h"
+#include "temp_dir.h"
+
+namespace rendezvous::discovery {
+namespace {
+
+using PcdIo = test::TempDirTest;
+
+const char* kAsciiHeader =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb label\nSIZE 4 4 4 4 4\nTYPE F F F F U\n"
+    "COUNT 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
+
+TEST_F(PcdIo, ReadsAsciiWithColourAndLabels) {
+  const std::string path =
+      Write("a.pcd", std::string(kAsciiHeader) + "1 2 3 0 7\nnan nan nan 0 0\n-1 0.5 2 0 42\n");
+  const Cloud c = ReadPcd(path);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c.width, 3u);
+  EXPECT_EQ(c.height, 1u);
+  EXPECT_FALSE(c.IsOrganized());
+  EXPECT_EQ(c.points[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_TRUE(std::isnan(c.points[1].x()));
+  EXPECT_EQ(c.labels, (std::vector<uint32_t>{7, 0, 42}));
+  EXPECT_EQ(c.rgba.size(), 3u);
+  EXPECT_EQ(c.NumValid(), 2u);
+}
+
+TEST_F(PcdIo, RoundTripKeepsOrderShapeNansAndWritesLabels) {
+  Cloud c = test::HeightImage({{-0.1f, -0.1f, 0.1f, 0.05f}}, 5);
+  c.rgba.assign(c.size(), 0xff112233u);
+  std::vector<uint32_t> labels(c.size());
+  for (size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<uint32_t>(i % 11);
+  WriteLabelledPcd(Path("out.pcd"), c, labels);
+  const Cloud back = ReadPcd(Path("out.pcd"));
+  EXPECT_EQ(back.width, c.width);
+  EXPECT_EQ(back.height, c.height);
+  ASSERT_EQ(back.size(), c.size());
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (c.points[i].allFinite()) {
+      ASSERT_EQ(back.points[i], c.points[i]) << i;
+    } else {
+      ASSERT_FALSE(back.points[i].allFinite()) << i;
+    }
+  }
+  EXPECT_EQ(back.labels, labels);
+  EXPECT_EQ(back.rgba, c.rgba);
+}
+
+TEST_F(PcdIo, WritesAndReadsAnEmptyCloud) {
+  WriteLabelledPcd(Path("empty.pcd"), MakeCloud({}), {});
+  EXPECT_TRUE(ReadPcd(Path("empty.pcd")).empty());
+}
+
+TEST_F(PcdIo, MissingFileThrowsIoErrorNamingIt) {
+  try {
+    ReadPcd(Path("missing.pcd"));
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.pcd"), std::string::npos);
+  }
+}
+
+TEST_F(PcdIo, FolderThrowsIoError) { EXPECT_THROW(ReadPcd(dir_.string()), IoError); }
+
+TEST_F(PcdIo, MalformedHeaderThrowsParseErrorWithLine) {
+  const std::string path = Write("bad.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\n"
+                                            "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  try {
+    ReadPcd(path);
+    FAIL() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 8);
+    EXPECT_NE(e.reason().find("SIZE"), std::string::npos);
+  }
+}
+
+TEST_F(PcdIo, UnknownKeywordAndMissingXyzAreParseErrors) {
+  EXPECT_THROW(ReadPcd(Write("k.pcd", "VERSION 0.7\nBOGUS 1\n")), ParseError);
+  EXPECT_THROW(ReadPcd(Write("x.pcd", "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n"
+                                      "DATA ascii\n1 2 3\n")),
+               ParseError);
+  EXPECT_THROW(ReadPcd(Write("e.pcd", "")), ParseError);
+  EXPECT_THROW(ReadPcd(Write("t.txt", "hello world\n")), ParseError);
+}
+
+TEST_F(PcdIo, TruncatedBinaryDataIsAParseError) {
+  Cloud c = test::HeightImage({});
+  WriteLabelledPcd(Path("full.pcd"), c, std::vector<uint32_t>(c.size(), 0));
+  std::ifstream in(Path("full.pcd"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string path = Write("cut.pcd", bytes.substr(0, bytes.size() / 2));
+  EXPECT_THROW(ReadPcd(path), ParseError);
+}
+
+}  // namespace
+}  // namespace rendezvous::discovery

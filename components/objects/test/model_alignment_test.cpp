@@ -1,0 +1,254 @@
+// AlignModel and ObjectObjectMatch on synthetic clouds: boxes and cylinders seen from a
+// viewpoint, wrong models, degenerate input.
+#include "rendezvous/objects/model_alignment.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::objects {
+namespace {
+
+using Points = std::vector<Eigen::Vector3f>;
+
+// Points on the surface of a box of full sizes `size` centred at the origin, `spacing` apart.
+Points BoxSurface(const Eigen::Vector3d& size, double spacing) {
+  Points out;
+  const Eigen::Vector3d h = 0.5 * size;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    for (double s : {-1.0, 1.0}) {
+      for (double u = -h[a]; u <= h[a] + 1e-9; u += spacing) {
+        for (double v = -h[b]; v <= h[b] + 1e-9; v += spacing) {
+          Eigen::Vector3d p;
+          p[axis] = s * h[axis];
+          p[a] = u;
+          p[b] = v;
+          out.push_back(p.cast<float>());
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// An upright cylinder (axis z) of diameter d and height h, with caps.
+Points CylinderSurface(double d, double h, double spacing) {
+  Points out;
+  const double r = 0.5 * d;
+  const int n = static_cast<int>(std::ceil(2 * M_PI * r / spacing));
+  for (double z = -0.5 * h; z <= 0.5 * h + 1e-9; z += spacing) {
+    for (int k = 0; k < n; ++k) out.emplace_back(r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n), z);
+  }
+  for (double x = -r; x <= r; x += spacing) {
+    for (double y = -r; y <= r; y += spacing) {
+      if (x * x + y * y > r * r) continue;
+      out.emplace_back(x, y, 0.5 * h);
+      out.emplace_back(x, y, -0.5 * h);
+    }
+  }
+  return out;
+}
+
+// Outward normal of a box face (the dominant coordinate relative to the half sizes) or of a
+// cylinder (radial on the side, +-z on the caps).
+Eigen::Vector3d OutwardNormal(const Eigen::Vector3f& p, const Eigen::Vector3d& half, bool cylinder) {
+  const Eigen::Vector3d q = p.cast<double>();
+  if (cylinder) {
+    if (std::abs(std::abs(q.z()) - half.z()) < 1e-6) return Eigen::Vector3d(0, 0, q.z() > 0 ? 1 : -1);
+    return Eigen::Vector3d(q.x(), q.y(), 0).normalized();
+  }
+  Eigen::Index i;
+  q.cwiseQuotient(half).cwiseAbs().maxCoeff(&i);
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  n[i] = q[i] > 0 ? 1 : -1;
+  return n;
+}
+
+// What a sensor at the origin sees of a convex model (half sizes `half`) placed by
+// T_scene_model: the points facing the origin, with Gaussian noise.
+Points View(const Points& model, const Pose3& T_scene_model, double noise, uint64_t seed,
+            const Eigen::Vector3d& half, bool cylinder = false) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, noise);
+  Points out;
+  for (const Eigen::Vector3f& p : model) {
+    const Eigen::Vector3d q = T_scene_model * p.cast<double>();
+    const Eigen::Vector3d nn = OutwardNormal(p, half, cylinder);
+    if ((T_scene_model.R * nn).dot(-q) <= 0.05 * q.norm()) continue;
+    out.push_back((q + Eigen::Vector3d(n(rng), n(rng), n(rng))).cast<float>());
+  }
+  return out;
+}
+
+// A camera looking along +z at an upright object: the object's z is the camera's -y.
+Pose3 ObjectInCamera(double yaw, const Eigen::Vector3d& t) {
+  Eigen::Matrix3d R_camera_upright;
+  R_camera_upright << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // object x -> camera x, z -> -y
+  return Pose3(R_camera_upright * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), t);
+}
+
+double RotationErrorDeg(const Pose3& a, const Pose3& b) {
+  return Eigen::AngleAxisd(a.R.transpose() * b.R).angle() * 180 / M_PI;
+}
+
+InitialGuess UprightGuess(const Points& scene) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : scene) c += p.cast<double>();
+  InitialGuess g;
+  g.T_scene_model = ObjectInCamera(0.0, c / scene.size());
+  return g;
+}
+
+std::string Describe(const Alignment& a) {
+  return "fitness " + std::to_string(a.fitness_rmse_m) + " inliers " + std::to_string(a.inlier_ratio) +
+         " coverage " + std::to_string(a.model_coverage) + " points " + std::to_string(a.scene_points);
+}
+
+TEST(AlignParams, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(AlignParams().IsValid(&why)) << why;
+}
+
+TEST(AlignParams, InvalidFieldIsNamed) {
+  AlignParams p;
+  p.min_inlier_ratio = 1.5;
+  std::string why;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_NE(why.find("min_inlier_ratio"), std::string::npos) << why;
+  try {
+    AlignModel(BoxSurface({0.4, 0.4, 0.4}, 0.05), BoxSurface({0.4, 0.4, 0.4}, 0.05), p);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "align.min_inlier_ratio");
+  }
+}
+
+TEST(AlignModel, GuidedBoxViewIsAlignedUpToSymmetry) {
+  const Points model = BoxSurface({0.6, 0.4, 0.4}, 0.03);
+  const Pose3 truth = ObjectInCamera(0.5, {0.3, 0.2, 2.5});
+  const Points scene = View(model, truth, 0.005, 1, {0.3, 0.2, 0.2});
+  AlignParams p;
+  p.use_global = false;
+  const Alignment a = AlignModel(model, scene, p, UprightGuess(scene));
+  ASSERT_TRUE(a.accepted) << a.reason;
+  EXPECT_LT((a.T_scene_model.t - truth.t).norm(), 0.02);
+  // The box is symmetric under a half turn about its z.
+  const Pose3 flipped = truth * Pose3(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
+  EXPECT_LT(std::min(RotationErrorDeg(a.T_scene_model, truth), RotationErrorDeg(a.T_scene_model, flipped)), 2.0);
+  EXPECT_GT(a.model_coverage, 0.8);
+  EXPECT_LT(a.fitness_rmse_m, 0.01);
+  EXPECT_GT(a.inlier_ratio, 0.9);
+}
+
+TEST(AlignModel, GlobalAlignmentWithoutGuess) {
+  // An asymmetric model (box with a post) seen in full from an arbitrary pose.
+  Points model = BoxSurface({0.5, 0.3, 0.2}, 0.02);
+  for (const Eigen::Vector3f& p : BoxSurface({0.06, 0.06, 0.3}, 0.02)) model.push_back(p + Eigen::Vector3f(0.15, 0.05, 0.25));
+  const Pose3 truth(Eigen::AngleAxisd(0.9, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix(),
+                    Eigen::Vector3d(0.5, -0.2, 1.5));
+  Points scene;
+  for (const Eigen::Vector3f& p : model) scene.push_back((truth * p.cast<double>()).cast<float>());
+  const Alignment a = AlignModel(model, scene);
+  ASSERT_TRUE(a.accepted) << a.reason << " " << Describe(a);
+  EXPECT_LT((a.T_scene_model.t - truth.t).norm(), 0.01);
+  EXPECT_LT(RotationErrorDeg(a.T_scene_model, truth), 2.0);
+}
+
+TEST(AlignModel, InformationIsSymmetricPositiveDefinite) {
+  const Points model = BoxSurface({0.6, 0.4, 0.4}, 0.03);
+  const Points scene = View(model, ObjectInCamera(0.3, {0, 0.1, 2.0}), 0.005, 2, {0.3, 0.2, 0.2});
+  AlignParams p;
+  p.use_global = false;
+  const Alignment a = AlignModel(model, scene, p, UprightGuess(scene));
+  ASSERT_TRUE(a.information.allFinite());
+  EXPECT_LT((a.information - a.information.transpose()).norm(), 1e-9 * a.information.norm());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6>(a.information).eigenvalues().minCoeff(), 0.0);
+  // Many points at ~1 cm: translation far better known than the weak prior.
+  EXPECT_GT(a.information(0, 0), 100.0);
+}
+
+TEST(AlignModel, BoxModelOnCylinderSegmentIsRejected) {
+  const Points cylinder = CylinderSurface(0.4, 0.6, 0.02);
+  const Points scene = View(cylinder, ObjectInCamera(0.0, {0, 0.1, 2.0}), 0.003, 3, {0.2, 0.2, 0.3}, true);
+  AlignParams p;
+  p.use_global = false;
+  const Alignment a = AlignModel(BoxSurface({0.6, 0.4, 0.4}, 0.03), scene, p, UprightGuess(scene));
+  EXPECT_FALSE(a.accepted) << Describe(a);
+  EXPECT_FALSE(a.reason.empty());
+  // And the right model is accepted on the same segment.
+  const Alignment b = AlignModel(cylinder, scene, p, UprightGuess(scene));
+  EXPECT_TRUE(b.accepted) << b.reason;
+}
+
+TEST(AlignModel, LargerModelOnSmallSegmentIsRejected) {
+  const Points small = BoxSurface({0.3, 0.3, 0.3}, 0.02);
+  const Points scene = View(small, ObjectInCamera(0.4, {0, 0, 2.0}), 0.003, 4, {0.15, 0.15, 0.15});
+  AlignParams p;
+  p.use_global = false;
+  const Alignment a = AlignModel(BoxSurface({0.8, 0.4, 1.2}, 0.03), scene, p, UprightGuess(scene));
+  EXPECT_FALSE(a.accepted) << Describe(a);
+  EXPECT_NE(a.reason.find("coverage"), std::string::npos) << a.reason;
+}
+
+TEST(AlignModel, DegenerateInputIsRejectedWithReason) {
+  const Points model = BoxSurface({0.4, 0.4, 0.4}, 0.05);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<Points> scenes = {
+      {},
+      Points(50, Eigen::Vector3f(nan, nan, nan)),
+      {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(0.1f, 0, 1), Eigen::Vector3f(0, 0.1f, 1)},
+      Points(30, Eigen::Vector3f(0, 0, 1)),  // one point repeated
+  };
+  for (const Points& scene : scenes) {
+    for (bool guided : {false, true}) {
+      std::optional<InitialGuess> g;
+      if (guided) g = InitialGuess{};
+      const Alignment a = AlignModel(model, scene, AlignParams(), g);
+      EXPECT_FALSE(a.accepted);
+      EXPECT_FALSE(a.reason.empty());
+      EXPECT_TRUE(a.information.allFinite());
+      EXPECT_TRUE(a.T_scene_model.R.allFinite());
+    }
+  }
+  // An empty or NaN model, and a non-finite guess.
+  EXPECT_FALSE(AlignModel({}, model).accepted);
+  EXPECT_FALSE(AlignModel(Points(20, Eigen::Vector3f(nan, 0, 0)), model).accepted);
+  InitialGuess bad;
+  bad.T_scene_model.t.x() = std::numeric_limits<double>::infinity();
+  const Alignment a = AlignModel(model, model, AlignParams(), bad);
+  EXPECT_FALSE(a.accepted);
+  EXPECT_NE(a.reason.find("guess"), std::string::npos);
+}
+
+TEST(ObjectObjectMatch, SameObjectInTwoFramesMatches) {
+  Points a = BoxSurface({0.5, 0.3, 0.2}, 0.02);
+  for (const Eigen::Vector3f& p : BoxSurface({0.06, 0.06, 0.3}, 0.02)) a.push_back(p + Eigen::Vector3f(0.15, 0.05, 0.25));
+  const Pose3 T_a_b(Eigen::AngleAxisd(1.2, Eigen::Vector3d(0.1, 0.2, 1).normalized()).toRotationMatrix(),
+                    Eigen::Vector3d(0.2, -0.3, 0.1));
+  Points b;
+  for (const Eigen::Vector3f& p : a) b.push_back((T_a_b.Inverse() * p.cast<double>()).cast<float>());
+  const ObjectMatch m = ObjectObjectMatch(a, b);
+  ASSERT_TRUE(m.accepted) << m.reason;
+  EXPECT_LT((m.T_a_b.t - T_a_b.t).norm(), 0.01);
+  EXPECT_LT(RotationErrorDeg(m.T_a_b, T_a_b), 2.0);
+  EXPECT_GT(m.overlap, 0.9);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6>(m.information).eigenvalues().minCoeff(), 0.0);
+}
+
+TEST(ObjectObjectMatch, DifferentObjectsDoNotMatch) {
+  const ObjectMatch m = ObjectObjectMatch(BoxSurface({0.6, 0.4, 0.4}, 0.02), CylinderSurface(0.4, 0.6, 0.02));
+  EXPECT_FALSE(m.accepted) << "fitness " << m.fitness_rmse_m << " overlap " << m.overlap;
+  EXPECT_FALSE(m.reason.empty());
+  const ObjectMatch small = ObjectObjectMatch(BoxSurface({0.8, 0.4, 1.2}, 0.02), BoxSurface({0.3, 0.3, 0.3}, 0.02));
+  EXPECT_FALSE(small.accepted);
+}
+
+}  // namespace
+}  // namespace rendezvous::objects

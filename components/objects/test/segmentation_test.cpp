@@ -1,0 +1,76 @@
+// SegmentDetection: the object's points without the floor and the background.
+#include "rendezvous/objects/segmentation.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::objects {
+namespace {
+
+using Points = std::vector<Eigen::Vector3f>;
+
+// Camera frame (y down): a floor at y = 0.5, a 0.3 m cube standing on it at z = 2, a wall at
+// z = 4. Object points come first.
+Points Scene(int* n_object) {
+  Points p;
+  for (double x = -0.15; x <= 0.15; x += 0.02)
+    for (double y = 0.2; y <= 0.5; y += 0.02) p.emplace_back(x, y, 1.85);  // front face
+  *n_object = static_cast<int>(p.size());
+  for (double x = -1; x <= 1; x += 0.03)
+    for (double z = 1; z <= 4; z += 0.03) p.emplace_back(x, 0.5, z);  // floor
+  for (double x = -2; x <= 2; x += 0.04)
+    for (double y = -1; y <= 0.5; y += 0.04) p.emplace_back(x, y, 4.0);  // wall
+  return p;
+}
+
+const CameraIntrinsics kCamera{100, 100, 50, 50};
+
+TEST(SegmentParams, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(SegmentParams().IsValid(&why)) << why;
+}
+
+TEST(SegmentDetection, KeepsTheObjectWithoutFloorAndWall) {
+  int n_object = 0;
+  const Points p = Scene(&n_object);
+  // The cube's front face projects to u in [42, 58], v in [60, 77]; a generous box.
+  SegmentParams params;
+  params.up_camera = Eigen::Vector3d(0, -1, 0);
+  const Segment s = SegmentDetection(p, {38, 55, 62, 82}, kCamera, params);
+  ASSERT_TRUE(s.ok) << s.reason;
+  int object = 0;
+  for (int i : s.indices) object += i < n_object;
+  EXPECT_EQ(object, static_cast<int>(s.indices.size())) << "background kept";
+  EXPECT_GE(object, n_object * 8 / 10);
+  EXPECT_GT(s.plane_points, 0);
+  EXPECT_NEAR(s.centroid_camera.z(), 1.85, 0.02);
+}
+
+TEST(SegmentDetection, BadInputGivesAReason) {
+  int n = 0;
+  const Points p = Scene(&n);
+  EXPECT_FALSE(SegmentDetection({}, {0, 0, 10, 10}, kCamera).ok);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Segment s = SegmentDetection(Points(100, Eigen::Vector3f(nan, 0, 1)), {0, 0, 100, 100}, kCamera);
+  EXPECT_FALSE(s.ok);
+  EXPECT_NE(s.reason.find("too few"), std::string::npos);
+  EXPECT_FALSE(SegmentDetection(p, {10, 10, 5, 5}, kCamera).ok);        // empty box
+  EXPECT_FALSE(SegmentDetection(p, {0, 0, 10, 10}, CameraIntrinsics{}).ok);  // no intrinsics
+  SegmentParams bad;
+  bad.plane_distance_m = 0;
+  EXPECT_THROW(SegmentDetection(p, {0, 0, 10, 10}, kCamera, bad), ConfigError);
+}
+
+TEST(SegmentScene, FindsTheClusters) {
+  int n = 0;
+  const Points p = Scene(&n);
+  const std::vector<Segment> c = SegmentScene(p);
+  ASSERT_FALSE(c.empty());
+  for (const Segment& s : c) EXPECT_TRUE(s.ok);
+}
+
+}  // namespace
+}  // namespace rendezvous::objects

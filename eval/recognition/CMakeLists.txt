@@ -1,0 +1,11 @@
+# Recognition benchmark: the PCL milk-carton scene and simulator worlds through objects_core.
+add_executable(rendezvous_bench_recognition bench_recognition.cpp)
+target_link_libraries(rendezvous_bench_recognition PRIVATE objects_core simulator_core)
+install(TARGETS rendezvous_bench_recognition RUNTIME DESTINATION bin)
+if(BUILD_TESTING)
+  # Fails when the milk carton is not found or a wrong model is accepted.
+  add_test(NAME bench_recognition
+    COMMAND rendezvous_bench_recognition --data ${RENDEZVOUS_DEFAULT_DATA} --keyframe-stride 6)
+  set_tests_properties(bench_recognition PROPERTIES TIMEOUT 600
+    ENVIRONMENT "RENDEZVOUS_DATA_DEFAULT=${RENDEZVOUS_DEFAULT_DATA}")
+endif()

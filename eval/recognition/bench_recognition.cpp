@@ -1,0 +1,290 @@
+// Recognition benchmark: finds the milk-carton model in the PCL scene (pose, fitness, time),
+// shows that wrong models are rejected, and measures known-model pose errors on simulator
+// worlds (true detections accepted, false positives rejected, ms per alignment).
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/objects/model_alignment.h"
+#include "rendezvous/objects/point_cloud_io.h"
+#include "rendezvous/objects/segmentation.h"
+#include "rendezvous/simulator/object_world.h"
+
+namespace {
+
+using rendezvous::Pose3;
+using Points = std::vector<Eigen::Vector3f>;
+namespace obj = rendezvous::objects;
+namespace sim = rendezvous::simulator;
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Options {
+  std::string data;
+  int seeds = 2;
+  int stride = 3;
+  bool skip_milk = false, skip_sim = false;
+};
+
+void Usage() {
+  std::cout << "usage: rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
+               "                                    [--no-milk] [--no-sim]\n"
+               "  --data DIR           shared datasets (default $RENDEZVOUS_DATA, then\n"
+               "                       $RENDEZVOUS_DATA_DEFAULT); reads point_clouds/pcl_test/\n"
+               "  --seeds N            simulator worlds (seeds 1..N, default 2)\n"
+               "  --keyframe-stride K  every K-th keyframe of each robot (default 3)\n"
+               "Exit code 1 when the milk carton is not found or a wrong model is accepted.\n";
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+Points Select(const Points& p, const std::vector<int>& idx) {
+  Points out;
+  for (int i : idx) out.push_back(p[i]);
+  return out;
+}
+
+void PrintPose(const Pose3& T) {
+  const Eigen::Quaterniond q = T.Quaternion();
+  // Z-Y-X (yaw, pitch, roll) angles.
+  const Eigen::Matrix3d& R = T.R;
+  const Eigen::Vector3d ypr = Eigen::Vector3d(std::atan2(R(1, 0), R(0, 0)),
+                                              std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                                              std::atan2(R(2, 1), R(2, 2))) * 180 / kPi;
+  std::printf("  t = [%.4f %.4f %.4f] m, q_xyzw = [%.4f %.4f %.4f %.4f], yaw/pitch/roll = %.2f %.2f %.2f deg\n",
+              T.t.x(), T.t.y(), T.t.z(), q.x(), q.y(), q.z(), q.w(), ypr[0], ypr[1], ypr[2]);
+}
+
+// Best accepted alignment of the model over the scene's object candidates (plane removed,
+// Euclidean clusters). Returns the cluster index or -1.
+int FindInScene(const Points& model, const Points& scene, const std::vector<obj::Segment>& clusters,
+                obj::Alignment* best, double* ms) {
+  int found = -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    // milk.pcd is one view of the carton from this scene's sensor: nearly all of it must be
+    // seen (the default 0.5 is for full models seen partly).
+    obj::AlignParams p;
+    p.min_model_coverage = 0.9;
+    const obj::Alignment a = obj::AlignModel(model, Select(scene, clusters[c].indices), p);
+    if (a.accepted && (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
+      *best = a;
+      found = static_cast<int>(c);
+    }
+  }
+  *ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return found;
+}
+
+bool Milk(const Options& o) {
+  const std::string dir = o.data + "/point_clouds/pcl_test/";
+  const Points model = obj::ReadPcdPoints(dir + "milk.pcd");
+  const Points scene = obj::ReadPcdPoints(dir + "milk_cartoon_all_small_clorox.pcd");
+  std::printf("milk: model %zu points, scene %zu finite points\n", model.size(), scene.size());
+  obj::SegmentParams sp;
+  sp.min_points = 200;
+  auto t0 = std::chrono::steady_clock::now();
+  const std::vector<obj::Segment> clusters = obj::SegmentScene(scene, sp);
+  const double seg_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("  scene segmentation: %zu clusters in %.0f ms\n", clusters.size(), seg_ms);
+  bool ok = true;
+  obj::Alignment a;
+  double ms = 0;
+  const int c = FindInScene(model, scene, clusters, &a, &ms);
+  if (c < 0) {
+    std::printf("  FAIL: milk carton not found\n");
+    return false;
+  }
+  std::printf("  found in cluster %d (%zu points): fitness RMSE %.4f m, inlier ratio %.3f, %.0f ms "
+              "(all clusters), %.0f ms for the accepted alignment\n",
+              c, clusters[c].indices.size(), a.fitness_rmse_m, a.inlier_ratio, ms, a.time_ms);
+  std::printf("  T_scene_model (model frame = the PCD's own frame):\n");
+  PrintPose(a.T_scene_model);
+  // The same model moved by a known transform must be found at the inverse of that transform.
+  const Pose3 T_moved(Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix(),
+                      Eigen::Vector3d(0.3, -0.2, 0.5));
+  Points moved;
+  for (const Eigen::Vector3f& p : model) moved.push_back((T_moved * p.cast<double>()).cast<float>());
+  obj::Alignment b;
+  const int c2 = FindInScene(moved, scene, clusters, &b, &ms);
+  if (c2 < 0) {
+    std::printf("  FAIL: moved milk model not found\n");
+    ok = false;
+  } else {
+    const Pose3 err = (b.T_scene_model * T_moved).Inverse() * a.T_scene_model;
+    std::printf("  moved model: found, fitness %.4f m, consistency with the unmoved pose %.4f m, %.2f deg\n",
+                b.fitness_rmse_m, err.t.norm(), Eigen::AngleAxisd(err.R).angle() * 180 / kPi);
+  }
+  // Wrong models: a box and a cylinder of other sizes, and the milk without its cluster.
+  Points box, cyl;
+  for (double u = -0.5; u <= 0.5; u += 0.02)
+    for (double v = -0.5; v <= 0.5; v += 0.02)
+      for (int f = 0; f < 6; ++f) {
+        Eigen::Vector3d p;
+        const int axis = f / 2;
+        p[axis] = f % 2 ? 0.5 : -0.5;
+        p[(axis + 1) % 3] = u;
+        p[(axis + 2) % 3] = v;
+        box.push_back(p.cwiseProduct(Eigen::Vector3d(0.40, 0.30, 0.05)).cast<float>());
+      }
+  for (double z = -0.15; z <= 0.15; z += 0.005)
+    for (int k = 0; k < 60; ++k) cyl.emplace_back(0.04 * std::cos(k * kPi / 30), 0.04 * std::sin(k * kPi / 30), z);
+  obj::Alignment w;
+  for (const auto& [name, m] : {std::pair<const char*, const Points*>{"box 0.40x0.30x0.05", &box},
+                                {"cylinder d0.08 h0.3", &cyl}}) {
+    const int cw = FindInScene(*m, scene, clusters, &w, &ms);
+    std::printf("  wrong model %s: %s (%.0f ms)\n", name,
+                cw < 0 ? "rejected on every cluster" : "ACCEPTED", ms);
+    if (cw >= 0) std::printf("    on cluster %d: fitness %.4f, inliers %.3f, coverage %.3f\n", cw,
+                             w.fitness_rmse_m, w.inlier_ratio, w.model_coverage);
+    ok &= cw < 0;
+  }
+  std::vector<obj::Segment> without;
+  for (size_t i = 0; i < clusters.size(); ++i) {
+    // Crop the carton: its cluster and any fragment within 0.2 m of it.
+    if ((clusters[i].centroid_camera - clusters[c].centroid_camera).norm() >= 0.2) without.push_back(clusters[i]);
+  }
+  const int cw = FindInScene(model, scene, without, &w, &ms);
+  std::printf("  milk model on the scene cropped to exclude the carton (%zu of %zu clusters left): %s\n",
+              without.size(), clusters.size(), cw < 0 ? "rejected on every cluster" : "ACCEPTED");
+  ok &= cw < 0;
+  return ok;
+}
+
+// Yaw symmetries of a class from its parts (see objects_test's sim_helpers.h).
+double RotationError(const Eigen::Matrix3d& R_est, const Eigen::Matrix3d& R_true, const sim::ObjectClass& cls) {
+  const bool continuous = std::all_of(cls.parts.begin(), cls.parts.end(), [](const sim::Primitive& p) {
+    return p.shape == sim::Shape::kCylinder && p.center.head<2>().norm() < 1e-6;
+  });
+  if (continuous) return std::acos(std::clamp(R_est.col(2).dot(R_true.col(2)), -1.0, 1.0));
+  double best = kPi;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Matrix3d Rk = Eigen::AngleAxisd(k * kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    bool symmetric = true;
+    for (const sim::Primitive& p : cls.parts) {
+      const Eigen::Vector3d c = Rk * p.center;
+      const Eigen::Vector3d s = k % 2 ? Eigen::Vector3d(p.size.y(), p.size.x(), p.size.z()) : p.size;
+      bool found = false;
+      for (const sim::Primitive& q : cls.parts)
+        found |= q.shape == p.shape && (q.center - c).norm() < 1e-6 && (q.size - s).norm() < 1e-6;
+      symmetric &= found;
+    }
+    if (symmetric) best = std::min(best, Eigen::AngleAxisd((R_true * Rk).transpose() * R_est).angle());
+  }
+  return best;
+}
+
+void Simulator(const Options& o) {
+  std::vector<double> t_err, r_err, ms;
+  int n_true = 0, acc_true = 0, n_fp = 0, acc_fp = 0, seg_fail = 0;
+  for (int seed = 1; seed <= o.seeds; ++seed) {
+    sim::ObjectWorldParams p;
+    p.seed = static_cast<uint64_t>(seed);
+    p.num_robots = 2;
+    p.objects_per_class = 2;
+    p.hub_visits = 1;
+    const sim::ObjectWorld w = sim::MakeObjectWorld(p);
+    const obj::CameraIntrinsics K{w.camera.fx, w.camera.fy, w.camera.cx, w.camera.cy};
+    obj::SegmentParams sp;
+    sp.up_camera = w.T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
+    obj::AlignParams ap;
+    ap.use_global = false;
+    for (const sim::RobotRun& run : w.robots) {
+      for (size_t k = 0; k < run.keyframes.size(); k += static_cast<size_t>(o.stride)) {
+        const sim::Keyframe& kf = run.keyframes[k];
+        for (const sim::Detection& d : kf.detections) {
+          const bool truth = d.object_id >= 0;
+          (truth ? n_true : n_fp)++;
+          const obj::Segment s =
+              obj::SegmentDetection(kf.points, {d.box.u_min, d.box.v_min, d.box.u_max, d.box.v_max}, K, sp);
+          if (!s.ok) {
+            seg_fail += truth;
+            continue;
+          }
+          obj::InitialGuess g;
+          g.T_scene_model = Pose3(w.T_robot_camera.R.transpose(), s.centroid_camera);
+          const obj::Alignment a = obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices), ap, g);
+          ms.push_back(a.time_ms);
+          if (!a.accepted) continue;
+          if (!truth) {
+            ++acc_fp;
+            continue;
+          }
+          ++acc_true;
+          const sim::ObjectInstance& inst = w.objects[d.object_id];
+          const Pose3 T = run.T_world_robot[k] * w.T_robot_camera * a.T_scene_model;
+          t_err.push_back((T.t - inst.T_world_object.t).norm());
+          r_err.push_back(RotationError(T.R, inst.T_world_object.R, w.classes[inst.class_id]) * 180 / kPi);
+        }
+      }
+    }
+  }
+  std::printf("simulator: %d worlds, every %d-th keyframe, guided alignment (yaw hypotheses + ICP)\n", o.seeds, o.stride);
+  std::printf("  true detections: %d, accepted %d (%.1f%%), segmentation failed %d\n", n_true, acc_true,
+              n_true ? 100.0 * acc_true / n_true : 0.0, seg_fail);
+  std::printf("  false positives: %d, rejected %d (%.1f%%)\n", n_fp, n_fp - acc_fp, n_fp ? 100.0 * (n_fp - acc_fp) / n_fp : 0.0);
+  std::printf("  accepted pose error: translation median %.3f m, p95 %.3f m; rotation median %.2f deg, p95 %.2f deg\n",
+              Percentile(t_err, 0.5), Percentile(t_err, 0.95), Percentile(r_err, 0.5), Percentile(r_err, 0.95));
+  int good = 0;
+  for (size_t i = 0; i < t_err.size(); ++i) good += t_err[i] < 0.05 && r_err[i] < 5.0;
+  std::printf("  accepted within 5 cm and 5 deg: %d of %zu\n", good, t_err.size());
+  std::printf("  time per alignment: median %.2f ms, p95 %.2f ms\n", Percentile(ms, 0.5), Percentile(ms, 0.95));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (const char* d = std::getenv("RENDEZVOUS_DATA")) o.data = d;
+  else if (const char* d2 = std::getenv("RENDEZVOUS_DATA_DEFAULT")) o.data = d2;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << a << ": missing value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      Usage();
+      return 0;
+    } else if (a == "--data") {
+      const std::string v = value();
+      if (!std::getenv("RENDEZVOUS_DATA")) o.data = v;  // the environment wins, as in tests
+    } else if (a == "--seeds") {
+      o.seeds = std::stoi(value());
+    } else if (a == "--keyframe-stride") {
+      o.stride = std::max(1, std::stoi(value()));
+    } else if (a == "--no-milk") {
+      o.skip_milk = true;
+    } else if (a == "--no-sim") {
+      o.skip_sim = true;
+    } else {
+      std::cerr << "unknown argument " << a << "\n";
+      Usage();
+      return 2;
+    }
+  }
+  bool ok = true;
+  try {
+    if (!o.skip_milk) ok &= Milk(o);
+    if (!o.skip_sim) Simulator(o);
+  } catch (const rendezvous::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  std::printf("%s\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}

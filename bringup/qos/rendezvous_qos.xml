@@ -482,5 +482,41 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- Loop closures addressed to one robot: each robot's latest sets, for late joiners too. -->
+    <data_writer profile_name="rt/rendezvous/loop_closures">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>16</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <publishMode>
+          <kind>ASYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/loop_closures">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>16</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

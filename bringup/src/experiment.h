@@ -17,7 +17,8 @@ struct RendezvousWindow {
 
 struct ExperimentConfig {
   std::string name = "experiment";
-  std::string dataset = "grid";   ///< "grid" (built-in world) or a path (relative: under RENDEZVOUS_DATA)
+  std::string dataset = "grid";   ///< "grid" (built-in pose-graph world), "objects" (built-in object
+                                  ///< world, see the simulator section) or a path (relative: under RENDEZVOUS_DATA)
   int robots = 0;                 ///< split a single g2o file into N robots; grid: robot count
   int grid_side = 4;              ///< grid world: poses per robot = side^3
   long seed = 1;                  ///< grid world seed

@@ -19,3 +19,11 @@ if(BUILD_TESTING)
       test/map_alignment_test.cpp
     LIBS object_slam_core simulator_core optimizer_core)
 endif()
+
+# The object mapper component (DDS, PCL through objects_core).
+if(TARGET objects_core)
+  add_library(object_slam_component src/mapper_component.cpp src/object_conversions.cpp)
+  target_link_libraries(object_slam_component PUBLIC rendezvous_interfaces
+    PRIVATE object_slam_core objects_core simulator_core rendezvous_dds rendezvous_idl)
+  install(TARGETS object_slam_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+endif()

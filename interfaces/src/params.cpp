@@ -173,4 +173,13 @@ void ParamNode::RequireOnlyKeys(const std::set<std::string>& known) const {
   }
 }
 
+std::string ParamNode::ToYaml() const {
+  if (!impl_->node || impl_->node.IsNull()) return "{}";
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << impl_->node;
+  return e.c_str();
+}
+
 }  // namespace rendezvous

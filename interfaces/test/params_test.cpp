@@ -99,3 +99,16 @@ TEST(Json, MalformedTextNamesSourceAndLine) {
 
 }  // namespace
 }  // namespace rendezvous
+
+namespace rendezvous {
+namespace {
+TEST(Params, ToYamlRoundTrips) {
+  const ParamNode n = ParamNode::Parse("a:\n  x: 1.5\n  list: [1, 2]\n  sub: {name: chair}\n");
+  const ParamNode back = ParamNode::Parse("a: " + n.Section("a").ToYaml());
+  EXPECT_DOUBLE_EQ(back.Section("a").GetDouble("x", 0), 1.5);
+  EXPECT_EQ(back.Section("a").GetIntList("list", {}), (std::vector<long>{1, 2}));
+  EXPECT_EQ(back.Section("a").Section("sub").GetString("name", ""), "chair");
+  EXPECT_EQ(n.Section("missing").ToYaml(), "{}");
+}
+}  // namespace
+}  // namespace rendezvous

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/so3.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 
 namespace rendezvous::object_slam {
@@ -46,6 +47,7 @@ bool MapperParams::IsValid(std::string* why) const {
   if (!(association_distance_m > 0)) return fail("association_distance_m must be > 0");
   if (min_observations < 1) return fail("min_observations must be >= 1");
   if (!(min_sigma_t_m > 0) || !(min_sigma_r_rad > 0)) return fail("sigma floors must be > 0");
+  if (!(rotation_gate_rad > 0)) return fail("rotation_gate_rad must be > 0");
   if (!(continuous_rotation_scale >= 0 && continuous_rotation_scale <= 1)) {
     return fail("continuous_rotation_scale must be in [0, 1]");
   }
@@ -54,13 +56,14 @@ bool MapperParams::IsValid(std::string* why) const {
 
 MapperParams MapperParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"association_distance_m", "min_observations", "min_sigma_t_m", "min_sigma_r_rad",
-                     "continuous_rotation_scale"});
+                     "continuous_rotation_scale", "rotation_gate_rad"});
   MapperParams p;
   p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
   p.min_observations = static_cast<int>(n.GetInt("min_observations", p.min_observations));
   p.min_sigma_t_m = n.GetDouble("min_sigma_t_m", p.min_sigma_t_m);
   p.min_sigma_r_rad = n.GetDouble("min_sigma_r_rad", p.min_sigma_r_rad);
   p.continuous_rotation_scale = n.GetDouble("continuous_rotation_scale", p.continuous_rotation_scale);
+  p.rotation_gate_rad = n.GetDouble("rotation_gate_rad", p.rotation_gate_rad);
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
@@ -141,23 +144,41 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
   s.landmark = static_cast<uint64_t>(best);
   observations_.push_back(s);
 
-  // Running estimate: mean position and chordal mean rotation of the snapped measurements.
+  // Running estimate: mean position; rotation by consensus: the snapped measurement that most
+  // others agree with (within rotation_gate_rad), then the chordal mean of those that agree.
   Landmark& l = landmarks_[best];
   Eigen::Vector3d sum_t = Eigen::Vector3d::Zero();
-  Matrix3 sum_R = Matrix3::Zero();
   std::vector<Eigen::Vector3d> positions;
+  std::vector<Matrix3> rotations;
   l.keyframes.clear();
   for (const auto& o : observations_) {
     if (o.landmark != l.index) continue;
     const Pose3 T = odom_poses_[o.observation.keyframe] * o.observation.T_robot_object;
     positions.push_back(T.t);
+    rotations.push_back(T.R);
     sum_t += T.t;
-    sum_R += T.R;
     l.keyframes.push_back(o.observation.keyframe);
   }
   const double n = static_cast<double>(positions.size());
   l.observations = static_cast<int>(positions.size());
   l.T_odom_object.t = sum_t / n;
+  size_t medoid = 0;
+  int most = -1;
+  for (size_t i = 0; i < rotations.size(); ++i) {
+    int votes = 0;
+    for (const auto& R : rotations) {
+      votes += so3::Log(NearestEquivalent(R, rotations[i], sym).transpose() * rotations[i]).norm() < params_.rotation_gate_rad;
+    }
+    if (votes > most) {
+      most = votes;
+      medoid = i;
+    }
+  }
+  Matrix3 sum_R = Matrix3::Zero();
+  for (const auto& R : rotations) {
+    const Matrix3 Rs = NearestEquivalent(R, rotations[medoid], sym);
+    if (so3::Log(Rs.transpose() * rotations[medoid]).norm() < params_.rotation_gate_rad) sum_R += Rs;
+  }
   l.T_odom_object.R = ProjectToRotation(sum_R);
   Matrix3 scatter = Matrix3::Zero();
   for (const auto& p : positions) scatter += (p - l.T_odom_object.t) * (p - l.T_odom_object.t).transpose();
@@ -185,7 +206,15 @@ RelativePoseFactor LandmarkMapper::ObservationFactor(size_t i) const {
   f.to = Key::Object(robot_, s.landmark);
   f.T_from_to = s.observation.T_robot_object;
   Matrix6 info = FloorSigmas(s.observation.information, params_.min_sigma_t_m, params_.min_sigma_r_rad);
-  if (classes_[landmarks_[s.landmark].class_id].symmetry.continuous()) {
+  const Landmark& l = landmarks_[s.landmark];
+  const YawSymmetry& sym = classes_[l.class_id].symmetry;
+  // Rotation consistent with the landmark's consensus (up to the class symmetry, which also
+  // fixes the measurement's representative)?
+  const Matrix3 R_odom = odom_poses_[s.observation.keyframe].R * f.T_from_to.R;
+  const Matrix3 R_snap = NearestEquivalent(R_odom, l.T_odom_object.R, sym);
+  f.T_from_to.R = odom_poses_[s.observation.keyframe].R.transpose() * R_snap;
+  const bool outlier = so3::Log(R_snap.transpose() * l.T_odom_object.R).norm() > params_.rotation_gate_rad;
+  if (sym.continuous() || outlier) {
     info.bottomRightCorner<3, 3>() *= params_.continuous_rotation_scale;
     info.topRightCorner<3, 3>() *= std::sqrt(params_.continuous_rotation_scale);
     info.bottomLeftCorner<3, 3>() *= std::sqrt(params_.continuous_rotation_scale);

@@ -9,6 +9,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <stdexcept>
 #include <algorithm>
 
 #include "dgs_agent.h"
@@ -269,10 +270,26 @@ std::vector<uint32_t> FlaggedOrder(const PoseGraph& graph, uint32_t first) {
   return FlaggedOrderOf(graph, graph.RobotIds(), first);
 }
 
+uint32_t SeparatorIndexOfKey(const Key& key) {
+  constexpr uint64_t kObjectBit = uint64_t{1} << 31;
+  if (key.index >= kObjectBit) throw std::invalid_argument("variable " + key.ToString() + ": index too large for a message");
+  return static_cast<uint32_t>(key.kind == KeyKind::kObject ? key.index | kObjectBit : key.index);
+}
+
+Key KeyOfSeparatorIndex(uint32_t robot, uint32_t index) {
+  constexpr uint32_t kObjectBit = uint32_t{1} << 31;
+  return (index & kObjectBit) ? Key::Object(robot, index & ~kObjectBit) : Key::Pose(robot, index);
+}
+
 Key TeamAnchor(const PoseGraph& graph) {
+  // The lowest robot's first pose (objects are never the anchor, unless a graph has no poses).
   Key anchor = graph.KeyAt(0);
+  auto before = [](const Key& a, const Key& b) {
+    if (a.kind != b.kind) return a.kind == KeyKind::kPose;
+    return a.robot_id < b.robot_id || (a.robot_id == b.robot_id && a.index < b.index);
+  };
   for (const Key& k : graph.keys()) {
-    if (k.robot_id < anchor.robot_id || (k.robot_id == anchor.robot_id && k.index < anchor.index)) {
+    if (before(k, anchor)) {
       anchor = k;
     }
   }

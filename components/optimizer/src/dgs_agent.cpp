@@ -218,7 +218,7 @@ void DgsAgent::Receive(const SeparatorMessage& m) {
     neighbour_initialized_[m.from_robot] = neighbour_initialized_[m.from_robot] || m.initialized;
   }
   for (size_t i = 0; i < m.indices.size(); ++i) {
-    auto it = slot_index_.find(Key::Pose(m.from_robot, m.indices[i]));
+    auto it = slot_index_.find(KeyOfSeparatorIndex(m.from_robot, m.indices[i]));
     if (it == slot_index_.end()) continue;  // not a pose this robot references
     slots_[it->second].value = Eigen::Map<const MatrixXd>(&m.values[i * per], bs_, k_);
   }
@@ -262,7 +262,7 @@ std::vector<SeparatorMessage> DgsAgent::Outgoing(uint32_t iteration, bool conver
     m.indices.reserve(list.size());
     m.values.reserve(list.size() * per);
     for (int b : list) {
-      m.indices.push_back(static_cast<uint32_t>(own_keys_[b].index));
+      m.indices.push_back(SeparatorIndexOfKey(own_keys_[b]));
       const MatrixXd block = y_.middleRows(b * bs_, bs_);
       m.values.insert(m.values.end(), block.data(), block.data() + per);
     }

@@ -5,6 +5,7 @@
 #include "rendezvous/interfaces/test_data.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/dgs.h"
+#include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/simulator/grid_world.h"
 
 namespace rendezvous::optimizer {
@@ -42,6 +43,47 @@ TEST(Dgs, TwoStagesMatchCentralizedTwoStage) {
   EXPECT_TRUE(s.converged) << s.message;
   const double reference = ChordalCost(g, TwoStageCentralized(g));
   EXPECT_NEAR(s.two_stage_cost, reference, 1e-6 * reference);
+}
+
+// Object landmarks share index numbers with poses (Object(r, 0) and Pose(r, 0)); separator
+// messages must keep them apart, and the anchor must be a pose.
+TEST(Dgs, ObjectLandmarksAsSeparators) {
+  PoseGraph g = Grid(2);
+  const PoseGraph grid = g;
+  // Each robot observes one object of its own from its first poses; the two objects are the
+  // same physical one (an object-object inter-robot factor).
+  const Pose3 T_world_object(Eigen::Matrix3d(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 2, 0.5));
+  std::vector<Pose3> truth_poses = ChordalInitialization(grid);
+  SolveCentralized(grid, &truth_poses);
+  for (uint32_t r = 0; r < 2; ++r) {
+    g.AddVariable(Key::Object(r, 0), Pose3());
+    for (uint64_t k = 0; k < 3; ++k) {
+      RelativePoseFactor f;
+      f.from = Key::Pose(r, k);
+      f.to = Key::Object(r, 0);
+      f.T_from_to = truth_poses[grid.IndexOf(f.from)].Inverse() * T_world_object;
+      f.information = Matrix6::Identity() * 100.0;
+      f.ComputeIsotropicWeights();
+      g.AddFactor(f);
+    }
+  }
+  RelativePoseFactor oo;
+  oo.from = Key::Object(0, 0);
+  oo.to = Key::Object(1, 0);
+  oo.information = Matrix6::Identity() * 100.0;
+  oo.ComputeIsotropicWeights();
+  g.AddFactor(oo);
+  EXPECT_EQ(TeamAnchor(g), Key::Pose(0, 0));
+  DgsParams p;
+  p.rotation_tolerance = p.pose_tolerance = 1e-7;
+  p.max_iterations = 5000;
+  std::vector<Pose3> poses;
+  const DgsSummary s = RunDistributedGaussSeidel(g, p, &poses);
+  EXPECT_TRUE(s.converged) << s.message;
+  const double reference = ChordalCost(g, TwoStageCentralized(g));
+  EXPECT_NEAR(s.two_stage_cost, reference, 1e-6 * reference);
+  EXPECT_EQ(KeyOfSeparatorIndex(3, SeparatorIndexOfKey(Key::Object(3, 7))), Key::Object(3, 7));
+  EXPECT_EQ(KeyOfSeparatorIndex(3, SeparatorIndexOfKey(Key::Pose(3, 7))), Key::Pose(3, 7));
 }
 
 TEST(Dgs, JacobiAndGaussSeidelBothConverge) {

@@ -22,7 +22,7 @@ bool RadioParams::IsValid(std::string* why) const {
 
 RadioParams RadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "period_ms", "loss", "seed",
-                     "rendezvous"});
+                     "rendezvous", "epoch_unix_s"});
   RadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -31,6 +31,8 @@ RadioParams RadioParams::FromParams(const ParamNode& n) {
   p.period_ms = static_cast<int>(n.GetInt("period_ms", p.period_ms));
   p.loss = n.GetDouble("loss", p.loss);
   p.seed = static_cast<uint64_t>(n.GetInt("seed", 1));
+  p.epoch_unix_s = n.GetDouble("epoch_unix_s", 0.0);
+  if (!(p.epoch_unix_s >= 0)) throw ConfigError(n.Where("epoch_unix_s"), "must be >= 0");
   for (const ParamNode& w : n.Items("rendezvous")) {
     w.RequireOnlyKeys({"start_s", "end_s"});
     p.windows.push_back({w.RequireDouble("start_s"), w.RequireDouble("end_s")});

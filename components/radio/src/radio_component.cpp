@@ -2,11 +2,14 @@
 // Team domain -> robot domain: iterates addressed to this robot and the other robots' statuses.
 #include "rendezvous/radio/radio_component.h"
 
+#include <rendezvous/msg/loop_closurePubSubTypes.h>
+#include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/solverPubSubTypes.h>
 
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <cstdio>
 #include <mutex>
 
@@ -70,6 +73,41 @@ template <class T>
 uint64_t SerializedSize(T& type, const typename T::type& sample) {
   return type.getSerializedSizeProvider(const_cast<typename T::type*>(&sample))();
 }
+
+// One topic across the radio: this robot's own samples go to the team (through the link
+// model), the team's samples for this robot (all robots' when addressee() is -1) come in.
+template <class Type>
+struct Bridge {
+  using Sample = typename Type::type;
+  using Addressee = std::function<int64_t(const Sample&)>;
+  Type type;
+  Addressee addressee;
+  std::deque<Sample> to_team, to_robot;
+  dds::Writer<Type> robot_out, team_out;
+  dds::Reader<Type> robot_in, team_in;
+
+  Bridge(const char* topic, uint32_t robot, const dds::Participant& robot_domain, const dds::Participant& team,
+         const RadioParams& p, std::mutex* mutex, std::function<void()> wake, Addressee to)
+      : addressee(std::move(to)),
+        robot_out(robot_domain, topic),
+        team_out(team, topic, LimitedWriter(robot, p)),
+        robot_in(robot_domain, topic,
+                 [this, robot, mutex, wake](const Sample& s) {
+                   if (s.robot_id() != robot) return;  // forwarded in by us
+                   std::lock_guard<std::mutex> lock(*mutex);
+                   to_team.push_back(s);
+                   if (wake) wake();
+                 }),
+        team_in(team, topic,
+                [this, robot, mutex, wake](const Sample& s) {
+                  const int64_t to = addressee(s);
+                  if (s.robot_id() == robot || (to >= 0 && to != robot)) return;
+                  std::lock_guard<std::mutex> lock(*mutex);
+                  to_robot.push_back(s);
+                  if (wake) wake();
+                },
+                TeamReader(p)) {}
+};
 }  // namespace
 
 struct RadioComponent::Impl {
@@ -99,8 +137,15 @@ struct RadioComponent::Impl {
   dds::Reader<StatusType> robot_statuses_in;
   dds::Reader<IterateType> team_iterates_in;
   dds::Reader<StatusType> team_statuses_in;
+  // Object lists (to every robot in range) and loop closures (to one robot).
+  Bridge<msg::dds_::ObjectMapUpdate_PubSubType> object_maps;
+  Bridge<msg::dds_::LoopClosures_PubSubType> loop_closures;
 
   double Now() const {
+    if (params.epoch_unix_s > 0) {
+      return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() -
+             params.epoch_unix_s;
+    }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
@@ -144,7 +189,34 @@ struct RadioComponent::Impl {
                            statuses_to_robot.push_back(s);
                             if (wake) wake();
                          },
-                         TeamReader(params)) {}
+                         TeamReader(params)),
+        object_maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, wake,
+                    [](const msg::dds_::ObjectMapUpdate_&) { return int64_t{-1}; }),
+        loop_closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, wake,
+                      [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }) {}
+
+  template <class B>
+  void ForwardBridge(B& b, double t) {
+    std::deque<typename B::Sample> out, in;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      out.swap(b.to_team);
+      in.swap(b.to_robot);
+    }
+    for (const auto& s : out) {
+      bool admit;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        admit = model.Admit(b.addressee(s), SerializedSize(b.type, s), t);
+      }
+      if (admit && !b.team_out.Write(s)) ++write_failures;
+    }
+    size_t failed = 0;
+    for (const auto& s : in) failed += !b.robot_out.Write(s);
+    std::lock_guard<std::mutex> lock(mutex);
+    forwarded_in += in.size();
+    write_failures += failed;
+  }
 
   void Forward() {
     std::deque<Iterate> it_team, it_robot;
@@ -157,6 +229,8 @@ struct RadioComponent::Impl {
       st_robot.swap(statuses_to_robot);
     }
     const double t = Now();
+    ForwardBridge(object_maps, t);
+    ForwardBridge(loop_closures, t);
     for (const auto& s : it_team) {
       bool admit;
       {
@@ -197,22 +271,29 @@ RadioComponent::~RadioComponent() = default;
 void RadioComponent::Spin() { impl_->Forward(); }
 
 std::string RadioComponent::Status() const {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  uint64_t out = 0, dropped = 0;
-  for (const auto& [to, l] : impl_->model.links()) {
-    out += l.messages;
-    dropped += l.dropped;
+  // DDS calls (matched_writers) take the reader's lock, which the DDS thread holds while our
+  // callback waits for `mutex`: never call into DDS with `mutex` held.
+  uint64_t out = 0, dropped = 0, in = 0, failures = 0;
+  bool up = false;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    for (const auto& [to, l] : impl_->model.links()) {
+      out += l.messages;
+      dropped += l.dropped;
+    }
+    in = impl_->forwarded_in;
+    failures = impl_->write_failures;
+    up = impl_->model.LinkUp(impl_->Now());
   }
+  const size_t matched_iterates = impl_->team_iterates_in.matched_writers();
+  const size_t matched_statuses = impl_->team_statuses_in.matched_writers();
   char line[256];
   std::snprintf(line, sizeof(line),
                 "radio robot %u: %llu out, %llu dropped, %llu in, %llu write failures, link %s, "
                 "team writers matched %zu/%zu",
-                impl_->robot, static_cast<unsigned long long>(out),
-                static_cast<unsigned long long>(dropped),
-                static_cast<unsigned long long>(impl_->forwarded_in),
-                static_cast<unsigned long long>(impl_->write_failures),
-                impl_->model.LinkUp(impl_->Now()) ? "up" : "down",
-                impl_->team_iterates_in.matched_writers(), impl_->team_statuses_in.matched_writers());
+                impl_->robot, static_cast<unsigned long long>(out), static_cast<unsigned long long>(dropped),
+                static_cast<unsigned long long>(in), static_cast<unsigned long long>(failures), up ? "up" : "down",
+                matched_iterates, matched_statuses);
   return line;
 }
 

@@ -40,6 +40,9 @@ class ParamNode {
   /// Throws ConfigError naming the first key that is not in `known`.
   void RequireOnlyKeys(const std::set<std::string>& known) const;
 
+  /// The node as YAML text in flow style on one line ("{}" when empty), e.g. to pass a section
+  /// on to a component's params file.
+  std::string ToYaml() const;
   /// "section.sub" of this node, for messages.
   const std::string& path() const;
   /// "FILE:LINE: path.name" for messages about field `name` (or this node).

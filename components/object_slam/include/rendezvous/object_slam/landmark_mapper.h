@@ -30,6 +30,11 @@ struct MapperParams {
   /// Rotation information of a pose-object factor of a continuously symmetric class (yaw
   /// unobservable) is scaled by this.
   double continuous_rotation_scale = 1e-3;
+  /// Model alignment sometimes lands on a wrong yaw (a chair seen from one side fits turned by
+  /// 90 degrees). A measurement whose rotation is farther than this from the landmark's
+  /// consensus rotation keeps its position but loses its rotation information (scaled by
+  /// continuous_rotation_scale).
+  double rotation_gate_rad = 0.35;
 
   bool IsValid(std::string* why) const;
   /// Reads the `mapper` fields above by name; errors name the field.

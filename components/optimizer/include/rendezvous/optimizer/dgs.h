@@ -25,7 +25,7 @@ struct SeparatorMessage {
   uint32_t iteration = 0;
   bool initialized = false;  ///< flagged initialisation: the sender has an estimate
   bool converged = false;    ///< the sender's last change was below the stage threshold
-  std::vector<uint32_t> indices;  ///< pose indices of the sender's separators
+  std::vector<uint32_t> indices;  ///< indices of the sender's separators (SeparatorIndexOfKey)
   std::vector<double> values;     ///< indices.size() * values_per_pose entries
   /// Bytes of the CDR-style encoding: header (from, to, stage, iteration, flags, count),
   /// 4 bytes per index and 8 per value.
@@ -33,6 +33,12 @@ struct SeparatorMessage {
   /// Bytes of the values alone (the payload minimum).
   size_t PayloadSize() const { return values.size() * sizeof(double); }
 };
+
+/// A separator's variable in a message: its index, with bit 31 set for an object landmark
+/// (pose and object indices of one robot are separate sequences). Throws std::invalid_argument
+/// for an index >= 2^31.
+uint32_t SeparatorIndexOfKey(const Key& key);
+Key KeyOfSeparatorIndex(uint32_t robot, uint32_t index);
 
 enum class DgsOrder { kGaussSeidel, kJacobi };
 

@@ -28,6 +28,9 @@ struct RadioParams {
   double loss = 0.0;                ///< probability of dropping a sample, [0, 1)
   uint64_t seed = 1;                ///< loss randomness
   std::vector<Window> windows;      ///< rendezvous windows (empty: always up)
+  /// Unix time (s) the windows count from, shared by every process of an experiment so that
+  /// the radios and the robots agree on the clock; 0: this radio's own start.
+  double epoch_unix_s = 0.0;
 
   bool IsValid(std::string* why) const;
   /// Reads the "radio" section; throws ConfigError naming the field.

@@ -9,6 +9,7 @@ inline constexpr char kDgsIterateTopic[] = "rt/rendezvous/dgs_iterate";         
 inline constexpr char kDetectionsTopic[] = "rt/rendezvous/detections";           // ObjectDetection_
 inline constexpr char kKeyframesTopic[] = "rt/rendezvous/keyframes";             // Keyframe_
 inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";            // ObjectMapUpdate_
+inline constexpr char kLoopClosuresTopic[] = "rt/rendezvous/loop_closures";      // LoopClosures_
 inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_
 inline constexpr char kStatusTopic[] = "rt/rendezvous/status";                   // Status_
 

@@ -1,0 +1,25 @@
+# The README's main job: four robots map the built-in object world (a room with chairs,
+# tables, bins, boxes and cabinets), meet twice at the hub, exchange object lists over a
+# 10 kB/s radio, and optimise their poses and objects with Distributed Gauss-Seidel over DDS.
+experiment:
+  name: objects_4robots
+  dataset: objects
+  robots: 4
+  seed: 1
+  domain_base: 10
+  timeout_s: 900
+radio:
+  bytes_per_second: 10000
+  period_ms: 100
+optimizer:
+  method: dgs
+simulator:
+  num_robots: 4
+  hub_visits: 2
+objects:
+  speedup: 5
+  octomap_resolution_m: 0.1
+mapper:
+  association_distance_m: 1.0
+alignment:
+  min_inliers: 3

@@ -1,0 +1,350 @@
+// Object experiment runner (see object_experiment.h).
+#include "object_experiment.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <thread>
+
+#include "object_report.h"
+#include "process.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/object_slam/landmark_mapper.h"
+#include "rendezvous/object_slam/map_alignment.h"
+#include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/objective.h"
+#include "rendezvous/simulator/ground_truth_io.h"
+#include "rendezvous/simulator/object_world.h"
+#include "team_run.h"
+
+namespace rendezvous::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct ObjectsSection {
+  double speedup = 20.0;           ///< simulated seconds per wall second while mapping
+  double share_period_s = 2.0;     ///< simulated seconds between object lists in a rendezvous
+  int optimize_every = 20;         ///< keyframes between a robot's local optimisations
+  double startup_s = 0.0;          ///< wall seconds before simulated t = 0 (every process builds
+                                   ///< the world first); 0: 3 s + 1.5 s per robot
+  double radio_margin_s = 0.5;     ///< wall seconds the radio opens before/after each window
+  double octomap_resolution_m = 0.1;
+
+  static ObjectsSection FromParams(const ParamNode& n) {
+    n.RequireOnlyKeys({"speedup", "share_period_s", "optimize_every", "startup_s", "radio_margin_s",
+                       "octomap_resolution_m"});
+    ObjectsSection s;
+    s.speedup = n.GetDouble("speedup", s.speedup);
+    s.share_period_s = n.GetDouble("share_period_s", s.share_period_s);
+    s.optimize_every = static_cast<int>(n.GetInt("optimize_every", s.optimize_every));
+    s.radio_margin_s = n.GetDouble("radio_margin_s", s.radio_margin_s);
+    s.startup_s = n.GetDouble("startup_s", s.startup_s);
+    if (!(s.startup_s >= 0)) throw ConfigError(n.Where("startup_s"), "must be >= 0");
+    s.octomap_resolution_m = n.GetDouble("octomap_resolution_m", s.octomap_resolution_m);
+    if (!(s.speedup > 0)) throw ConfigError(n.Where("speedup"), "must be > 0");
+    if (!(s.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
+    if (s.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
+    if (!(s.radio_margin_s >= 0)) throw ConfigError(n.Where("radio_margin_s"), "must be >= 0");
+    if (!(s.octomap_resolution_m > 0)) throw ConfigError(n.Where("octomap_resolution_m"), "must be > 0");
+    return s;
+  }
+};
+
+std::string YamlList(const std::vector<uint32_t>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+struct MappingRobot {
+  uint32_t id = 0;
+  std::string dir;
+  ChildProcess mapper, radio;
+};
+
+// Phase 1: every robot maps on its own; object lists cross the radio during rendezvous.
+std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const ObjectsSection& objs,
+                       const simulator::ObjectWorld& world, const std::string& out, bool verbose,
+                       std::vector<MappingRobot>* robots, std::vector<ChildProcess*>* all) {
+  const std::string session = cfg.name + "-map-" + std::to_string(::getpid());
+  std::vector<uint32_t> team(world.robots.size());
+  std::iota(team.begin(), team.end(), 0u);
+  const std::string bin = ExecutableDir();
+  robots->resize(world.robots.size());
+  // One clock for every process: simulated t = 0 at this Unix time.
+  const double startup = objs.startup_s > 0 ? objs.startup_s : 3.0 + 1.5 * static_cast<double>(world.robots.size());
+  const double epoch =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() + startup;
+  char epoch_text[64];
+  std::snprintf(epoch_text, sizeof(epoch_text), "%.6f", epoch);
+  for (uint32_t r = 0; r < world.robots.size(); ++r) {
+    MappingRobot& m = (*robots)[r];
+    m.id = r;
+    m.dir = out + "/robot" + std::to_string(r);
+    std::filesystem::create_directories(m.dir);
+    std::filesystem::remove(m.dir + "/mission.json");
+    std::ofstream p(m.dir + "/params.yaml");
+    p << "object_mapper:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
+      << "\n  robots: " << world.params.num_robots << "\n  mapper: " << root.Section("mapper").ToYaml()
+      << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  speedup: " << objs.speedup
+      << "\n  share_period_s: " << objs.share_period_s << "\n  optimize_every: " << objs.optimize_every
+      << "\n  epoch_unix_s: " << epoch_text << "\n";
+    p << "radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session << "\n  team: " << YamlList(team)
+      << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
+      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  epoch_unix_s: " << epoch_text << "\n";
+    std::vector<std::pair<double, double>> wins;
+    for (const auto& w : world.rendezvous) {
+      if (w.robot_a != r && w.robot_b != r) continue;
+      wins.push_back({w.start_s / objs.speedup - objs.radio_margin_s, w.end_s / objs.speedup + objs.radio_margin_s});
+    }
+    // A robot that never meets anyone keeps its radio off: an empty schedule would mean "always".
+    if (wins.empty()) wins.push_back({1e8, 1e8 + 1});
+    p << "  rendezvous:\n";
+    for (const auto& [s, e] : wins) p << "    - {start_s: " << s << ", end_s: " << e << "}\n";
+    if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
+  }
+  for (auto& m : *robots) {
+    auto configure = [&](ChildProcess* c, const std::string& name, const std::string& component) {
+      c->name = name + std::to_string(m.id);
+      c->argv = {bin + "/rendezvous_container", "--robot", std::to_string(m.id), "--domain",
+                 std::to_string(cfg.domain_base + static_cast<int>(m.id)), "--components", component,
+                 "--params", m.dir + "/params.yaml", "--out", m.dir, "--status-period", "5", "--partition", session};
+      c->log_path = m.dir + "/" + component + ".log";
+    };
+    configure(&m.radio, "radio", "radio");
+    configure(&m.mapper, "mapper", "object_mapper");
+    Spawn(&m.radio);
+    Spawn(&m.mapper);
+    all->push_back(&m.mapper);
+    all->push_back(&m.radio);
+  }
+  const auto t0 = Clock::now();
+  auto last = t0;
+  std::string failure;
+  while (failure.empty()) {
+    size_t running = 0;
+    for (auto& m : *robots) {
+      if (Poll(&m.mapper)) {
+        ++running;
+      } else if (m.mapper.exit_code != 0) {
+        failure = m.mapper.name + " exited with code " + std::to_string(m.mapper.exit_code) + " (see " + m.mapper.log_path + ")";
+      }
+      if (!Poll(&m.radio) && m.radio.exit_code != 0 && failure.empty()) {
+        failure = m.radio.name + " exited with code " + std::to_string(m.radio.exit_code) + " (see " + m.radio.log_path + ")";
+      }
+    }
+    if (running == 0) break;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (Interrupted()) failure = "interrupted";
+    if (elapsed > cfg.timeout_s) failure = "mapping timed out after " + std::to_string(cfg.timeout_s) + " s";
+    if (verbose && Clock::now() - last > std::chrono::seconds(5)) {
+      std::fprintf(stderr, "[run] mapping %.0f s (%.0f simulated): %zu/%zu robots still mapping\n", elapsed,
+                   elapsed * objs.speedup, running, robots->size());
+      last = Clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (auto& m : *robots) Stop(&m.mapper, std::chrono::milliseconds(5000));
+  for (auto& m : *robots) Stop(&m.radio, std::chrono::milliseconds(3000));
+  return failure;
+}
+
+// Robots joined by inter-robot factors, as a component id per robot.
+std::vector<int> Components(const PoseGraph& g, size_t num_robots) {
+  std::vector<int> parent(num_robots);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  for (const auto& f : g.factors()) {
+    if (f.IsInterRobot()) parent[find(static_cast<int>(f.from.robot_id))] = find(static_cast<int>(f.to.robot_id));
+  }
+  std::vector<int> out(num_robots);
+  for (size_t r = 0; r < num_robots; ++r) out[r] = find(static_cast<int>(r));
+  return out;
+}
+
+PoseGraph Subgraph(const PoseGraph& g, const std::set<uint32_t>& robots) {
+  PoseGraph s;
+  for (size_t i = 0; i < g.NumVariables(); ++i) {
+    if (robots.count(g.KeyAt(i).robot_id)) s.AddVariable(g.KeyAt(i), g.Estimate(i));
+  }
+  for (const auto& f : g.factors()) {
+    if (robots.count(f.from.robot_id) && robots.count(f.to.robot_id)) s.AddFactor(f);
+  }
+  return s;
+}
+
+}  // namespace
+
+int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experiment_path, const std::string& out,
+                        bool verbose, bool reuse_mapping) {
+  const ParamNode root = ParamNode::LoadFile(experiment_path);
+  simulator::ObjectWorldParams wp = simulator::ObjectWorldParams::FromParams(root.Section("simulator"));
+  if (cfg.robots > 0) wp.num_robots = cfg.robots;
+  wp.seed = static_cast<uint64_t>(cfg.seed);
+  object_slam::MapperParams::FromParams(root.Section("mapper"));        // validate before starting
+  object_slam::AlignmentParams::FromParams(root.Section("alignment"));  // anything
+  const ObjectsSection objs = ObjectsSection::FromParams(root.Section("objects"));
+  const auto t_start = Clock::now();
+  const simulator::ObjectWorld world = simulator::MakeObjectWorld(wp);
+  simulator::WriteGroundTruth(world, out + "/ground_truth");
+  if (verbose) {
+    std::fprintf(stderr, "[run] %s: object world seed %llu, %zu robots, %zu objects, %zu rendezvous windows\n",
+                 cfg.name.c_str(), static_cast<unsigned long long>(wp.seed), world.robots.size(), world.objects.size(),
+                 world.rendezvous.size());
+  }
+  InstallInterruptHandlers();
+  std::vector<MappingRobot> robots;
+  std::vector<ChildProcess*> all;
+  std::string failure;
+  if (reuse_mapping) {
+    for (uint32_t r = 0; r < world.robots.size(); ++r) robots.push_back({r, out + "/robot" + std::to_string(r), {}, {}});
+  } else {
+    failure = RunMapping(cfg, root, objs, world, out, verbose, &robots, &all);
+  }
+  if (!failure.empty()) {
+    std::fprintf(stderr, "[run] failed: %s\n", failure.c_str());
+    return 1;
+  }
+  const double mapping_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+
+  // The team's graph: each robot's own variables and factors; inter-robot constraints appear in
+  // both robots' files, once each.
+  ObjectRunData data;
+  data.world = &world;
+  data.out = out;
+  std::set<std::pair<Key, Key>> seen;
+  std::vector<PoseGraph> locals;
+  for (const auto& m : robots) {
+    const PoseGraph g = ReadG2o(m.dir + "/graph.g2o", {G2oKeyFormat::kGtsamSymbol, m.id});
+    for (size_t i = 0; i < g.NumVariables(); ++i) {
+      if (g.KeyAt(i).robot_id == m.id) data.graph.AddVariable(g.KeyAt(i), g.Estimate(i));
+    }
+    data.missions[m.id] = ReadJsonFile(m.dir + "/mission.json");
+    locals.push_back(g);
+  }
+  for (const auto& g : locals) {
+    for (const auto& f : g.factors()) {
+      if (!data.graph.HasVariable(f.from) || !data.graph.HasVariable(f.to)) continue;  // unknown landmark
+      if (f.IsInterRobot() && !seen.insert({f.from, f.to}).second) continue;
+      data.graph.AddFactor(f);
+    }
+  }
+  for (const auto& m : robots) {
+    const Json l = ReadJsonFile(m.dir + "/radio_links.json");
+    for (const auto& x : l.items()) {
+      Json y = x;
+      y["phase"] = "mapping";
+      data.links.push_back(y);
+    }
+  }
+  data.component = Components(data.graph, world.robots.size());
+  // The team's graph as mapped (each robot's own estimates): `rendezvous optimize` reads it.
+  WriteG2o(data.graph, out + "/team_graph.g2o", G2oKeyFormat::kGtsamSymbol);
+
+  // Phase 2: each connected team runs Distributed Gauss-Seidel over DDS; a robot that met no one
+  // keeps its own optimised map.
+  data.distributed = data.graph.estimates();
+  data.centralized = data.graph.estimates();
+  Json report;
+  report["experiment"] = cfg.name;
+  report["method"] = cfg.method;
+  report["robots"] = world.robots.size();
+  report["seed"] = static_cast<double>(wp.seed);
+  report["poses"] = data.graph.NumVariables();
+  report["edges"] = data.graph.NumFactors();
+  report["inter_robot_edges"] = data.graph.NumInterRobotFactors();
+  report["mapping_time_s"] = mapping_s;
+  // Json objects keep members in a vector: build these apart and add them at the end.
+  Json teams = Json::Array();
+  Json procs = Json::Array();
+  for (auto* c : all) {
+    Json p;
+    p["name"] = c->name;
+    p["exit_code"] = c->exit_code;
+    p["wall_s"] = c->wall_s;
+    p["max_rss_bytes"] = static_cast<double>(c->max_rss_kb) * 1024.0;
+    procs.Push(p);
+  }
+  std::set<int> done;
+  for (uint32_t r = 0; r < world.robots.size(); ++r) {
+    if (!done.insert(data.component[r]).second) continue;
+    std::set<uint32_t> members;
+    for (uint32_t q = 0; q < world.robots.size(); ++q) {
+      if (data.component[q] == data.component[r]) members.insert(q);
+    }
+    const PoseGraph sub = Subgraph(data.graph, members);
+    std::vector<Pose3> central = optimizer::ChordalInitialization(sub);
+    optimizer::SolveCentralized(sub, &central);
+    std::vector<Pose3> dist = sub.estimates();
+    Json t;
+    t["robots"] = Json::Array();
+    for (uint32_t q : members) t["robots"].Push(q);
+    if (members.size() >= 2) {
+      const std::string dir = out + "/optimizer/team" + std::to_string(r);
+      std::filesystem::create_directories(dir);
+      if (verbose) std::fprintf(stderr, "[run] optimizing team %s over DDS\n", YamlList({members.begin(), members.end()}).c_str());
+      TeamRun run = RunTeamOverDds(sub, cfg, dir, cfg.name + "-dgs" + std::to_string(r) + "-" + std::to_string(::getpid()), verbose);
+      if (!run.failure.empty()) {
+        std::fprintf(stderr, "[run] failed: %s\n", run.failure.c_str());
+        return 1;
+      }
+      dist = run.poses;
+      for (const char* k : {"iterations", "messages", "bytes_sent", "wall_time_s", "startup_time_s"}) {
+        if (const Json* v = run.report.Find(k)) t[k] = *v;
+      }
+      for (const auto& p : run.report.Find("processes")->items()) procs.Push(p);
+      for (const auto& l : run.report.Find("links")->items()) {
+        Json y = l;
+        y["phase"] = "optimizing";
+        data.links.push_back(y);
+      }
+    }
+    t["cost_distributed"] = optimizer::ChordalCost(sub, dist);
+    t["cost_centralized"] = optimizer::ChordalCost(sub, central);
+    teams.Push(t);
+    for (size_t i = 0; i < sub.NumVariables(); ++i) {
+      data.distributed[data.graph.IndexOf(sub.KeyAt(i))] = dist[i];
+      data.centralized[data.graph.IndexOf(sub.KeyAt(i))] = central[i];
+    }
+  }
+  report["teams"] = teams;
+  report["processes"] = procs;
+  EvaluateAndExport(data, objs.octomap_resolution_m, &report);
+  report["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t_start).count();
+  WriteJsonFile(report, out + "/report.json");
+
+  // Summary table.
+  std::printf("%-7s %9s %9s %9s %11s %13s %13s\n", "robot", "ATE m", "ATE cent", "objects", "bytes sent",
+              "object map B", "cloud map B");
+  for (uint32_t r = 0; r < world.robots.size(); ++r) {
+    const std::string k = "robot" + std::to_string(r);
+    auto num = [&](const char* a, const char* b = nullptr) {
+      const Json* j = report.Find(a);
+      if (j) j = j->Find(b ? b : k.c_str());
+      if (j && b) j = j->Find(k.c_str());
+      return j ? j->AsNumber() : 0.0;
+    };
+    const Json& mission = data.missions[r];
+    const double sent = mission.Find("object_list_bytes_sent")->AsNumber() + mission.Find("loop_closure_bytes_sent")->AsNumber();
+    std::printf("%-7s %9.3f %9.3f %9.0f %11.0f %13.0f %13.0f\n", k.c_str(), num("ate_m"), num("ate_centralized_m"),
+                mission.Find("landmarks")->AsNumber(), sent, num("memory_bytes", "object_map"),
+                num("memory_bytes", "point_cloud_map"));
+  }
+  std::printf("object position RMSE %.3f m over %d objects; inter-robot constraints %zu; wall time %.0f s\n",
+              report.Find("object_position_rmse_m")->AsNumber(), static_cast<int>(report.Find("objects_evaluated")->AsNumber()),
+              data.graph.NumInterRobotFactors(), report.Find("wall_time_s")->AsNumber());
+  std::printf("results in %s/ (report.json, report.html, map.bt, objects.json, objects.ply, robotK.tum)\n", out.c_str());
+  return 0;
+}
+
+}  // namespace rendezvous::cli

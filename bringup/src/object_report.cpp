@@ -1,0 +1,330 @@
+// Evaluation and exports of an object experiment (see object_report.h).
+#include "object_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include "rendezvous/eval/metrics.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/map_export/object_map.h"
+#include "rendezvous/map_export/octomap_builder.h"
+#include "rendezvous/map_export/trajectory_export.h"
+
+namespace rendezvous::cli {
+namespace {
+
+using simulator::ObjectWorld;
+
+// Clouds of one robot from its clouds.bin (see the object mapper), keyframe -> points.
+std::map<uint64_t, std::vector<Eigen::Vector3f>> ReadClouds(const std::string& path) {
+  std::map<uint64_t, std::vector<Eigen::Vector3f>> out;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open " + path);
+  while (true) {
+    uint64_t index = 0;
+    uint32_t n = 0;
+    if (!in.read(reinterpret_cast<char*>(&index), sizeof(index))) break;
+    if (!in.read(reinterpret_cast<char*>(&n), sizeof(n)) || n > 10000000) {
+      throw ParseError(path, 0, "truncated record header at keyframe " + std::to_string(index));
+    }
+    std::vector<Eigen::Vector3f> pts(n);
+    if (!in.read(reinterpret_cast<char*>(pts.data()), static_cast<std::streamsize>(n * 3 * sizeof(float)))) {
+      throw ParseError(path, 0, "truncated points of keyframe " + std::to_string(index));
+    }
+    out[index] = std::move(pts);
+  }
+  return out;
+}
+
+// The SE(3) alignment of a team's estimate onto the ground truth (Umeyama), with per-robot ATE.
+struct TeamAlignment {
+  eval::Sim3 S;  // world <- team frame
+  std::map<uint32_t, double> ate;
+};
+
+TeamAlignment AlignTeam(const ObjectRunData& d, const std::vector<Pose3>& est, const std::set<uint32_t>& members) {
+  eval::Trajectory ref, e;
+  std::vector<uint32_t> robot_of;
+  for (size_t v = 0; v < d.graph.NumVariables(); ++v) {
+    const Key& k = d.graph.KeyAt(v);
+    if (k.kind != KeyKind::kPose || !members.count(k.robot_id)) continue;
+    const double stamp = static_cast<double>(ref.size());
+    ref.push_back({stamp, d.world->robots[k.robot_id].T_world_robot[k.index]});
+    e.push_back({stamp, est[v]});
+    robot_of.push_back(k.robot_id);
+  }
+  const eval::AteResult ate = eval::ComputeAte(ref, e);
+  TeamAlignment out;
+  out.S = ate.S_ref_est;
+  std::map<uint32_t, std::pair<double, size_t>> acc;
+  for (size_t i = 0; i < ate.pairs.size(); ++i) {
+    auto& a = acc[robot_of[ate.pairs[i].second]];
+    a.first += ate.errors[i] * ate.errors[i];
+    a.second += 1;
+  }
+  for (const auto& [r, a] : acc) out.ate[r] = std::sqrt(a.first / static_cast<double>(a.second));
+  return out;
+}
+
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+
+std::string Svg(double w, double h, const std::string& body) {
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << " " << h
+    << "' font-family='sans-serif' font-size='12'>" << body << "</svg>\n";
+  return s.str();
+}
+
+}  // namespace
+
+void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json* report) {
+  const ObjectWorld& world = *d.world;
+  const size_t num_robots = world.robots.size();
+  // ---- Trajectories against ground truth, per connected team. ----
+  std::vector<TeamAlignment> align_of(num_robots), align_central_of(num_robots);
+  std::set<int> done;
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    if (!done.insert(d.component[r]).second) continue;
+    std::set<uint32_t> members;
+    for (uint32_t q = 0; q < num_robots; ++q) {
+      if (d.component[q] == d.component[r]) members.insert(q);
+    }
+    const TeamAlignment a = AlignTeam(d, d.distributed, members);
+    const TeamAlignment c = AlignTeam(d, d.centralized, members);
+    for (uint32_t q : members) {
+      align_of[q] = a;
+      align_central_of[q] = c;
+    }
+  }
+  Json ate, ate_c, ratio;
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    const std::string k = "robot" + std::to_string(r);
+    ate[k] = align_of[r].ate.at(r);
+    ate_c[k] = align_central_of[r].ate.at(r);
+    ratio[k] = align_of[r].ate.at(r) / std::max(1e-12, align_central_of[r].ate.at(r));
+  }
+  (*report)["ate_m"] = ate;
+  (*report)["ate_centralized_m"] = ate_c;
+  (*report)["ate_distributed_over_centralized"] = ratio;
+
+  // ---- Objects: landmarks joined by inter-robot constraints are one object. ----
+  std::vector<size_t> object_vars;
+  std::map<Key, size_t> slot;
+  for (size_t v = 0; v < d.graph.NumVariables(); ++v) {
+    if (d.graph.KeyAt(v).kind == KeyKind::kObject) {
+      slot[d.graph.KeyAt(v)] = object_vars.size();
+      object_vars.push_back(v);
+    }
+  }
+  std::vector<size_t> parent(object_vars.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<size_t(size_t)> find = [&](size_t x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  for (const auto& f : d.graph.factors()) {
+    if (f.from.kind == KeyKind::kObject && f.to.kind == KeyKind::kObject) parent[find(slot[f.from])] = find(slot[f.to]);
+  }
+  std::map<size_t, std::vector<size_t>> groups;
+  for (size_t i = 0; i < object_vars.size(); ++i) groups[find(i)].push_back(i);
+  auto class_of = [&](const Key& k) -> uint32_t {
+    const Json& m = d.missions.at(k.robot_id);
+    for (const auto& o : m.Find("objects")->items()) {
+      if (static_cast<uint64_t>(o.Find("index")->AsNumber()) == k.index) return static_cast<uint32_t>(o.Find("class_id")->AsNumber());
+    }
+    throw Error("object " + k.ToString() + " missing from robot " + std::to_string(k.robot_id) + "'s mission.json");
+  };
+  std::vector<map_export::MapObject> map_objects;
+  Json objects = Json::Array();
+  double sum_sq = 0.0;
+  int evaluated = 0, inter_robot_objects = 0;
+  for (const auto& [root, members] : groups) {
+    const Key first = d.graph.KeyAt(object_vars[members.front()]);
+    const uint32_t cls = class_of(first);
+    map_export::MapObject mo;
+    mo.id = first;
+    mo.class_name = world.classes[cls].name;
+    mo.extent_m = world.classes[cls].extent;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::set<uint32_t> by;
+    for (size_t m : members) {
+      mean += d.distributed[object_vars[m]].t;
+      by.insert(d.graph.KeyAt(object_vars[m]).robot_id);
+    }
+    mean /= static_cast<double>(members.size());
+    mo.T_world_object = Pose3(d.distributed[object_vars[members.front()]].R, mean);
+    mo.observed_by.assign(by.begin(), by.end());
+    inter_robot_objects += by.size() >= 2;
+    // Evaluation only: the nearest true object of the class, in the world frame.
+    const eval::Sim3& S = align_of[first.robot_id].S;
+    const Eigen::Vector3d p_world = S * mean;
+    double best = 1e9;
+    int64_t best_id = -1;
+    for (const auto& o : world.objects) {
+      if (o.class_id != cls) continue;
+      const double e = (o.T_world_object.t - p_world).norm();
+      if (e < best) {
+        best = e;
+        best_id = o.id;
+      }
+    }
+    Json j;
+    j["id"] = first.ToString();
+    j["class"] = mo.class_name;
+    j["observed_by"] = Json::Array();
+    for (uint32_t r : by) j["observed_by"].Push(r);
+    j["truth_object"] = static_cast<double>(best_id);
+    j["position_error_m"] = best;
+    objects.Push(j);
+    if (best_id >= 0) {
+      sum_sq += best * best;
+      ++evaluated;
+    }
+    map_objects.push_back(mo);
+  }
+  (*report)["objects"] = objects;
+  (*report)["objects_evaluated"] = evaluated;
+  (*report)["objects_seen_by_several_robots"] = inter_robot_objects;
+  (*report)["object_position_rmse_m"] = evaluated ? std::sqrt(sum_sq / evaluated) : 0.0;
+  map_export::WriteObjectMapJson(map_objects, d.out + "/objects.json");
+  map_export::WriteObjectsPly(map_objects, d.out + "/objects.ply");
+
+  // ---- Memory and link-establishing bytes (object lists vs point clouds). ----
+  Json mem, setup;
+  double total_obj = 0, total_cloud = 0, setup_obj = 0, setup_cloud = 0;
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    const std::string k = "robot" + std::to_string(r);
+    const Json& m = d.missions.at(r);
+    const double om = m.Find("memory_bytes")->Find("object_map")->AsNumber();
+    const double pc = m.Find("memory_bytes")->Find("point_cloud_map")->AsNumber();
+    mem["object_map"][k] = om;
+    mem["point_cloud_map"][k] = pc;
+    total_obj += om;
+    total_cloud += pc;
+    // To establish its links a robot sent its object lists (measured at the DDS writer); the
+    // alternative sends its point-cloud map once to each robot it met.
+    std::set<uint32_t> met;
+    for (const auto& w : world.rendezvous) {
+      if (w.robot_a == r) met.insert(w.robot_b);
+      if (w.robot_b == r) met.insert(w.robot_a);
+    }
+    const double so = m.Find("object_list_bytes_sent")->AsNumber() + m.Find("loop_closure_bytes_sent")->AsNumber();
+    const double sc = pc * static_cast<double>(met.size());
+    setup["objects"][k] = so;
+    setup["point_clouds"][k] = sc;
+    setup_obj += so;
+    setup_cloud += sc;
+  }
+  (*report)["memory_bytes"] = mem;
+  (*report)["link_setup_bytes"] = setup;
+  (*report)["memory_ratio_point_cloud_over_object"] = total_obj > 0 ? total_cloud / total_obj : 0.0;
+  (*report)["link_setup_ratio_point_clouds_over_objects"] = setup_obj > 0 ? setup_cloud / setup_obj : 0.0;
+
+  // ---- Trajectories (TUM, keyframe stamps) and the OctoMap of the largest team. ----
+  PoseGraph est = d.graph;
+  est.SetEstimates(d.distributed);
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    const auto& run = world.robots[r];
+    map_export::WriteRobotTum(est, r, d.out + "/robot" + std::to_string(r) + ".tum",
+                              [&](const Key& k) { return run.keyframes.at(k.index).stamp_s; });
+  }
+  std::map<int, int> size_of;
+  for (uint32_t r = 0; r < num_robots; ++r) ++size_of[d.component[r]];
+  int biggest = d.component[0];
+  for (const auto& [c, n] : size_of) {
+    if (n > size_of[biggest]) biggest = c;
+  }
+  map_export::OctomapParams op;
+  op.resolution_m = octomap_resolution_m;
+  op.max_range_m = world.params.camera.max_range_m;
+  op.discretize = true;
+  map_export::OctomapBuilder octo(op);
+  Json in_map = Json::Array();
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    if (d.component[r] != biggest) continue;
+    in_map.Push(r);
+    const auto clouds = ReadClouds(d.out + "/robot" + std::to_string(r) + "/clouds.bin");
+    for (const auto& [k, pts] : clouds) {
+      const Pose3& T = d.distributed[d.graph.IndexOf(Key::Pose(r, k))];
+      octo.InsertCloud(pts, T * world.T_robot_camera);
+    }
+  }
+  octo.WriteOctomap(d.out + "/map.bt");
+  const auto stats = octo.Stats();
+  (*report)["octomap"]["robots"] = in_map;
+  (*report)["octomap"]["occupied_leaves"] = stats.occupied_leaves;
+  (*report)["octomap"]["memory_bytes"] = stats.memory_bytes;
+  (*report)["octomap"]["resolution_m"] = stats.resolution_m;
+
+  // ---- report.html: top view, bytes per link, teams' costs. ----
+  const double W = 520, H = 520, margin = 20;
+  const double sx = (W - 2 * margin) / world.params.room_x_m, sy = (H - 2 * margin) / world.params.room_y_m;
+  auto X = [&](double x) { return margin + x * sx; };
+  auto Y = [&](double y) { return H - margin - y * sy; };
+  std::ostringstream top;
+  top << "<rect x='" << margin << "' y='" << margin << "' width='" << W - 2 * margin << "' height='" << H - 2 * margin
+      << "' fill='none' stroke='#444'/>";
+  for (const auto& o : world.objects) {
+    top << "<rect x='" << X(o.T_world_object.t.x() - o.extent.x() / 2) << "' y='" << Y(o.T_world_object.t.y() + o.extent.y() / 2)
+        << "' width='" << o.extent.x() * sx << "' height='" << o.extent.y() * sy << "' fill='#ddd' stroke='#999'/>";
+  }
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    std::ostringstream gt, es;
+    for (const auto& T : world.robots[r].T_world_robot) gt << X(T.t.x()) << "," << Y(T.t.y()) << " ";
+    for (size_t k = 0; k < world.robots[r].T_world_robot.size(); ++k) {
+      const Eigen::Vector3d p = align_of[r].S * d.distributed[d.graph.IndexOf(Key::Pose(r, k))].t;
+      es << X(p.x()) << "," << Y(p.y()) << " ";
+    }
+    top << "<polyline points='" << gt.str() << "' fill='none' stroke='#bbb' stroke-dasharray='3,3'/>";
+    top << "<polyline points='" << es.str() << "' fill='none' stroke='" << kColors[r % 8] << "' stroke-width='1.5'/>";
+  }
+  for (size_t i = 0; i < map_objects.size(); ++i) {
+    const Eigen::Vector3d p = align_of[map_objects[i].id.robot_id].S * map_objects[i].T_world_object.t;
+    top << "<circle cx='" << X(p.x()) << "' cy='" << Y(p.y()) << "' r='4' fill='"
+        << (map_objects[i].observed_by.size() > 1 ? "#000" : "#666") << "'><title>" << map_objects[i].class_name
+        << "</title></circle>";
+  }
+  std::ostringstream bars;
+  double max_bytes = 1;
+  for (const auto& l : d.links) max_bytes = std::max(max_bytes, l.Find("bytes")->AsNumber());
+  int row = 0;
+  for (const auto& l : d.links) {
+    const double b = l.Find("bytes")->AsNumber();
+    const double y = 20 + 18 * row++;
+    std::ostringstream label;
+    label << l.Find("phase")->AsString() << " " << l.Find("from")->Dump() << "&#8594;" << l.Find("to")->Dump();
+    bars << "<text x='5' y='" << y + 11 << "'>" << label.str() << "</text><rect x='170' y='" << y << "' width='"
+         << 300 * b / max_bytes << "' height='13' fill='#1f77b4'/><text x='" << 175 + 300 * b / max_bytes << "' y='"
+         << y + 11 << "'>" << static_cast<long>(b) << " B</text>";
+  }
+  // (References into `report` may dangle once keys were added: look them up again.)
+  const Json& ate_r = *report->Find("ate_m");
+  const Json& ate_cr = *report->Find("ate_centralized_m");
+  const Json& mem_r = *report->Find("memory_bytes");
+  const Json& setup_r = *report->Find("link_setup_bytes");
+  std::ofstream html(d.out + "/report.html");
+  html << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>rendezvous report</title>"
+       << "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
+          "padding:3px 8px;text-align:right}</style></head><body>"
+       << "<h1>" << report->Find("experiment")->AsString() << "</h1>"
+       << "<p>Object position RMSE " << report->Find("object_position_rmse_m")->AsNumber() << " m over "
+       << evaluated << " objects; " << d.graph.NumInterRobotFactors() << " inter-robot constraints.</p>"
+       << "<table><tr><th>robot</th><th>ATE m</th><th>ATE centralized m</th><th>object map B</th><th>point-cloud map B</th>"
+          "<th>link setup: objects B</th><th>link setup: point clouds B</th></tr>";
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    const std::string k = "robot" + std::to_string(r);
+    auto at = [&](const Json& j, const char* a) { return j.Find(a)->Find(k)->AsNumber(); };
+    html << "<tr><td>" << k << "</td><td>" << ate_r.Find(k)->AsNumber() << "</td><td>" << ate_cr.Find(k)->AsNumber()
+         << "</td><td>" << at(mem_r, "object_map") << "</td><td>" << at(mem_r, "point_cloud_map") << "</td><td>"
+         << at(setup_r, "objects") << "</td><td>" << at(setup_r, "point_clouds") << "</td></tr>";
+  }
+  html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates (aligned to the world) in colour; "
+          "grey boxes are the true objects, dots the mapped ones (black: mapped by several robots).</p>"
+       << Svg(W, H, top.str()) << "<h2>Bytes per link</h2>" << Svg(520, 30 + 18 * row, bars.str())
+       << "<h2>Teams</h2><pre>" << (*report)["teams"].Dump() << "</pre></body></html>\n";
+  if (!html) throw IoError("cannot write " + d.out + "/report.html");
+}
+
+}  // namespace rendezvous::cli

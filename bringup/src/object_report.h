@@ -1,0 +1,32 @@
+// Evaluation and exports of an object experiment: the team's estimate against the simulator's
+// ground truth, the object map (landmarks that inter-robot constraints join are one object),
+// the OctoMap, trajectories, and the HTML report with SVG plots.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/simulator/object_world.h"
+
+namespace rendezvous::cli {
+
+struct ObjectRunData {
+  const simulator::ObjectWorld* world = nullptr;
+  PoseGraph graph;                      ///< the team's graph (poses and objects, all robots)
+  std::vector<Pose3> distributed;       ///< estimate per graph variable (DGS or own map)
+  std::vector<Pose3> centralized;       ///< the same graph solved centrally
+  std::vector<int> component;           ///< per robot id: its connected team
+  std::map<uint32_t, Json> missions;    ///< robotK/mission.json
+  std::vector<Json> links;              ///< radio links of the mapping and optimizing phases
+  std::string out;
+};
+
+/// Adds ate_m, ate_centralized_m, object_position_rmse_m, objects, memory_bytes and
+/// link_setup_bytes to `report`, and writes robotK.tum, objects.json, objects.ply, map.bt and
+/// report.html into data.out.
+void EvaluateAndExport(const ObjectRunData& data, double octomap_resolution_m, Json* report);
+
+}  // namespace rendezvous::cli

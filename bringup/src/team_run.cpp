@@ -1,0 +1,212 @@
+// DGS team over DDS (see team_run.h).
+#include "team_run.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "process.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/optimizer/dgs_node.h"
+#include "rendezvous/optimizer/dgs.h"
+#include "rendezvous/interfaces/json.h"
+
+namespace rendezvous::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+void OnInterrupt(int) { g_interrupted = true; }
+
+std::string YamlList(const std::vector<uint32_t>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+// Resending a round is a safety net for lossy links; on a slow link it must not crowd out the
+// first copies: wait at least as long as ~20 kB take to cross.
+int ResendPeriodMs(const ExperimentConfig& cfg) {
+  if (cfg.bytes_per_second <= 0) return 200;
+  return static_cast<int>(std::max(200.0, 20000.0 * 1000.0 / cfg.bytes_per_second));
+}
+
+struct Robot {
+  uint32_t id;
+  int domain;
+  std::string dir;
+  ChildProcess container, radio;
+};
+
+}  // namespace
+
+std::atomic<bool>& Interrupted() { return g_interrupted; }
+
+void InstallInterruptHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = OnInterrupt;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, const std::string& out,
+                       const std::string& session, bool verbose) {
+  TeamRun result;
+  const auto team = graph.RobotIds();
+  if (team.size() < 2) throw ConfigError("experiment.robots", "a team needs at least 2 robots");
+  const Key anchor = optimizer::TeamAnchor(graph);
+  const auto order = cfg.dgs.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
+  result.order = order;
+  const int team_domain = cfg.domain_base + 100;
+  // Per-robot inputs.
+  const std::string bin = ExecutableDir();
+  std::vector<Robot> robots;
+  for (size_t i = 0; i < team.size(); ++i) {
+    Robot r;
+    r.id = team[i];
+    r.domain = cfg.domain_base + static_cast<int>(i);
+    r.dir = out + "/robot" + std::to_string(r.id);
+    std::filesystem::create_directories(r.dir);
+    std::filesystem::remove(r.dir + "/result.json");
+    const PoseGraph local = optimizer::LocalGraph(graph, r.id);
+    WriteG2o(local, r.dir + "/graph.g2o", G2oKeyFormat::kGtsamSymbol, static_cast<int>(r.id));
+    std::ofstream p(r.dir + "/params.yaml");
+    p << "optimizer:\n  graph: " << r.dir << "/graph.g2o\n  team: " << YamlList(team)
+      << "\n  anchor_robot: " << anchor.robot_id << "\n  anchor_index: " << anchor.index
+      << "\n  order: " << YamlList(order) << "\n" << optimizer::DgsParamsYaml(cfg.dgs, "  ")
+      << "  resend_period_ms: " << ResendPeriodMs(cfg) << "\n";
+    p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
+      << "\n  team: " << YamlList(team)
+      << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
+      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r.id) << "\n";
+    if (!cfg.windows.empty()) {
+      p << "  rendezvous:\n";
+      for (const auto& w : cfg.windows) p << "    - {start_s: " << w.start_s << ", end_s: " << w.end_s << "}\n";
+    }
+    if (!p) throw IoError("cannot write " + r.dir + "/params.yaml");
+    robots.push_back(r);
+  }
+
+  // Processes.
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<ChildProcess*> all;
+  for (auto& r : robots) {
+    // The same container executable, loading one component: the optimizer or the radio.
+    auto configure = [&](ChildProcess* c, const std::string& name, const std::string& component) {
+      c->name = name + std::to_string(r.id);
+      c->argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
+                 std::to_string(r.domain), "--components", component, "--params",
+                 r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2",
+                 "--partition", session};
+      c->log_path = r.dir + "/" + component + ".log";
+    };
+    configure(&r.container, "robot", "optimizer");
+    configure(&r.radio, "radio", "radio");
+    Spawn(&r.radio);
+    Spawn(&r.container);
+    all.push_back(&r.container);
+    all.push_back(&r.radio);
+  }
+  const double startup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::string failure;
+  auto last_progress = t0;
+  while (true) {
+    size_t done = 0;
+    for (auto& r : robots) done += std::filesystem::exists(r.dir + "/result.json");
+    for (auto* c : all) {
+      if (!Poll(c) && c->exit_code != 0 && failure.empty()) {
+        failure = c->name + " exited with code " + std::to_string(c->exit_code) + " (see its log " + c->log_path + ")";
+      }
+    }
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - t0).count();
+    if (!failure.empty()) break;
+    if (done == robots.size()) break;
+    if (Interrupted()) {
+      failure = "interrupted";
+      break;
+    }
+    if (elapsed > cfg.timeout_s) {
+      failure = "timed out after " + std::to_string(cfg.timeout_s) + " s with " + std::to_string(done) + "/" +
+                std::to_string(robots.size()) + " robots done";
+      break;
+    }
+    if (verbose && now - last_progress > std::chrono::seconds(1)) {
+      std::fprintf(stderr, "[run] %.1f s: %zu/%zu robots done\n", elapsed, done, robots.size());
+      last_progress = now;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Optimizers first (they may still be answering a neighbour), then the radios.
+  for (auto& r : robots) Stop(&r.container, std::chrono::milliseconds(3000));
+  for (auto& r : robots) Stop(&r.radio, std::chrono::milliseconds(3000));
+  if (!failure.empty()) {
+    result.failure = failure;
+    return result;
+  }
+
+  // Merge the robots' results.
+  std::vector<Pose3> poses(graph.NumVariables());
+  Json& report = result.report;
+  report["method"] = cfg.method;
+  report["experiment"] = cfg.name;
+  report["robots"] = team.size();
+  report["poses"] = graph.NumVariables();
+  report["edges"] = graph.NumFactors();
+  report["inter_robot_edges"] = graph.NumInterRobotFactors();
+  Json& per_robot = report["robot_results"];
+  int max_rot = 0, max_pose = 0;
+  double messages = 0, bytes = 0;
+  for (auto& r : robots) {
+    const PoseGraph result = ReadG2o(r.dir + "/result.g2o", {G2oKeyFormat::kGtsamSymbol, r.id});
+    for (size_t v = 0; v < result.NumVariables(); ++v) {
+      if (result.KeyAt(v).robot_id == r.id && graph.HasVariable(result.KeyAt(v))) {
+        poses[graph.IndexOf(result.KeyAt(v))] = result.Estimate(v);
+      }
+    }
+    const Json res = ReadJsonFile(r.dir + "/result.json");
+    max_rot = std::max(max_rot, static_cast<int>(res.Find("iterations")->Find("rotation")->AsNumber()));
+    max_pose = std::max(max_pose, static_cast<int>(res.Find("iterations")->Find("pose")->AsNumber()));
+    messages += res.Find("messages_sent")->AsNumber();
+    bytes += res.Find("bytes_sent")->AsNumber();
+    per_robot["robot" + std::to_string(r.id)] = res;
+  }
+  report["wall_time_s"] = wall;
+  report["startup_time_s"] = startup_s;
+  Json& it = report["iterations"];
+  it["rotation"] = max_rot;
+  it["pose"] = max_pose;
+  it["refine"] = 0;
+  report["messages"] = messages;
+  report["bytes_sent"]["total"] = bytes;
+  Json& procs = report["processes"];
+  procs = Json::Array();
+  for (auto* c : all) {
+    Json p;
+    p["name"] = c->name;
+    p["pid"] = static_cast<long>(c->pid);
+    p["exit_code"] = c->exit_code;
+    p["wall_s"] = c->wall_s;
+    p["max_rss_bytes"] = static_cast<double>(c->max_rss_kb) * 1024.0;
+    procs.Push(p);
+  }
+  Json& links = report["links"];
+  links = Json::Array();
+  for (auto& r : robots) {
+    const std::string path = r.dir + "/radio_links.json";
+    if (!std::filesystem::exists(path)) continue;
+    const Json robot_links = ReadJsonFile(path);  // keep it alive for the loop
+    for (const auto& l : robot_links.items()) links.Push(l);
+  }
+  result.poses = std::move(poses);
+  return result;
+}
+
+}  // namespace rendezvous::cli

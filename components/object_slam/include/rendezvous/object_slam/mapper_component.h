@@ -1,0 +1,30 @@
+// The object mapper component: plays one robot of the built-in simulator (keyframes, depth
+// clouds, detections) in accelerated time, turns detections into pose-object factors by
+// aligning the class models (objects_core), keeps the robot's landmark map, and during
+// rendezvous exchanges object lists (never point clouds) over the radio; the lower id of each
+// pair aligns the two lists and sends the resulting inter-robot constraints to the other.
+// At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
+// objects.json, clouds.bin and mission.json into its output folder.
+#pragma once
+
+#include <memory>
+
+#include "rendezvous/interfaces/component.h"
+
+namespace rendezvous::object_slam {
+
+class MapperComponent : public Component {
+ public:
+  explicit MapperComponent(const ComponentOptions& options);
+  ~MapperComponent() override;
+  void Spin() override;
+  bool Done() const override;
+  std::string Status() const override;
+  void Shutdown() override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rendezvous::object_slam

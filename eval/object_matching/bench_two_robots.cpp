@@ -1,0 +1,499 @@
+// rendezvous_bench_two_robots: two robots without known models on TUM fr3/cabinet (thesis
+// defence, part 3: objects modeled while mapping, object-object inter-robot loop closures).
+// Robot 0 gets frames [0, K), robot 1 frames [K, N); each runs VO in its own frame and models
+// the cabinet; the two models are matched (objects::ObjectObjectMatch), the team's graph is
+// solved centralized and by Distributed Gauss-Seidel, and robot 1's frame in robot 0's is
+// compared with the ground truth. Matching the model against wrong objects must be rejected.
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "rendezvous/eval/metrics.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/map_export/object_map.h"
+#include "rendezvous/map_export/trajectory_export.h"
+#include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/dgs.h"
+#include "rendezvous/optimizer/objective.h"
+#include "two_robots.h"
+
+namespace {
+
+using namespace rendezvous;
+namespace om = rendezvous::object_matching;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void Usage() {
+  std::cout
+      << "usage: rendezvous_bench_two_robots [--dataset DIR] [--out DIR] [--split K]\n"
+         "                                   [--max-relative-m M] [--max-relative-deg D]\n"
+         "                                   [--no-align-observations]\n"
+         "  --dataset DIR   CubeSLAM keyframe folder (default: $RENDEZVOUS_DATA/rgbd/"
+         "tum_fr3_cabinet)\n"
+         "  --out DIR       writes robot0.tum, robot1.tum (team frame = robot 0's first camera),\n"
+         "                  objects.json, report.json (default: out/bench_two_robots)\n"
+         "  --split K       robot 0: frames [0, K), robot 1: frames [K, N) (default: N / 2)\n"
+         "  --max-relative-m M, --max-relative-deg D\n"
+         "                  exit 1 unless the match is accepted, robot 1's frame in robot 0's\n"
+         "                  (centralized solution) is within M metres and D degrees of the\n"
+         "                  ground truth, and every wrong object is rejected\n"
+         "  --min-match-overlap F     overlap needed to accept a match (default: objects'\n"
+         "                            AlignParams, 0.75); lower only to exercise the team graph\n"
+         "  --no-align-observations  pose-object factors from the odometry only\n"
+         "A missing dataset prints SKIP and exits 0 (exit 1 under CI=true).\n";
+}
+
+struct PoseError {
+  double t_m = 0.0, r_deg = 0.0;
+};
+PoseError Difference(const Pose3& est, const Pose3& truth) {
+  const Pose3 e = truth.Inverse() * est;
+  return {e.t.norm(), Eigen::AngleAxisd(e.R).angle() * kRadToDeg};
+}
+
+Json ToJson(const Pose3& T) {
+  Json j = Json::Object();
+  Json t = Json::Array(), q = Json::Array();
+  for (int i = 0; i < 3; ++i) t.Push(T.t[i]);
+  const Eigen::Quaterniond qq = T.Quaternion();
+  for (double v : {qq.x(), qq.y(), qq.z(), qq.w()}) q.Push(v);
+  j["position"] = t;
+  j["quaternion_xyzw"] = q;
+  return j;
+}
+
+eval::Trajectory Trajectory(const frontend::DatasetPlayer& player, std::size_t first,
+                            const std::vector<Pose3>& poses) {
+  eval::Trajectory t;
+  for (std::size_t k = 0; k < poses.size(); ++k) t.push_back({player.frame(first + k).stamp, poses[k]});
+  return t;
+}
+
+std::vector<Pose3> RobotPoses(const PoseGraph& g, const std::vector<Pose3>& x, uint32_t robot,
+                              std::size_t n) {
+  std::vector<Pose3> out;
+  for (std::size_t k = 0; k < n; ++k) out.push_back(x[g.IndexOf(Key::Pose(robot, k))]);
+  return out;
+}
+
+// Oriented box of the model: z along the floor's up normal, x along the footprint's principal
+// axis; extent from the 2% / 98% quantiles.
+map_export::MapObject ObjectOf(const om::RobotRun& run, const Pose3& T_team_odom) {
+  const auto* model = run.Model();
+  const Eigen::Vector3d z = run.floor_odom.head<3>().normalized();
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& p : model->Points()) pts.push_back(model->T_world_object() * p.cast<double>());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += p;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - z * z.transpose();
+  for (const auto& p : pts) cov += P * (p - mean) * (P * (p - mean)).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d x = es.eigenvectors().col(2).normalized();
+  Eigen::Matrix3d R;
+  R << x, z.cross(x), z;
+  std::vector<double> c[3];
+  for (const auto& p : pts) {
+    const Eigen::Vector3d q = R.transpose() * (p - mean);
+    for (int a = 0; a < 3; ++a) c[a].push_back(q[a]);
+  }
+  Eigen::Vector3d lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    std::sort(c[a].begin(), c[a].end());
+    lo[a] = c[a][static_cast<size_t>(0.02 * (c[a].size() - 1))];
+    hi[a] = c[a][static_cast<size_t>(0.98 * (c[a].size() - 1))];
+  }
+  map_export::MapObject o;
+  o.id = Key::Object(run.robot, 0);
+  o.class_name = "cabinet";
+  o.T_world_object = T_team_odom * Pose3(R, mean + R * (0.5 * (lo + hi)));
+  o.extent_m = hi - lo;
+  o.covariance = Matrix6::Identity() * 1e-4;  // not estimated by this benchmark
+  o.observed_by = {run.robot};
+  return o;
+}
+
+int Run(int argc, char** argv) {
+  std::string dataset, out = "out/bench_two_robots";
+  long split = -1;
+  double max_rel_m = -1, max_rel_deg = -1;
+  om::RobotParams params;
+  double min_match_overlap = objects::AlignParams().min_match_overlap;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw ConfigError(a, "needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      Usage();
+      return 0;
+    } else if (a == "--dataset") {
+      dataset = value();
+    } else if (a == "--out") {
+      out = value();
+    } else if (a == "--split") {
+      split = std::stol(value());
+    } else if (a == "--max-relative-m") {
+      max_rel_m = std::stod(value());
+    } else if (a == "--max-relative-deg") {
+      max_rel_deg = std::stod(value());
+    } else if (a == "--min-match-overlap") {
+      min_match_overlap = std::stod(value());
+    } else if (a == "--no-align-observations") {
+      params.align_observations = false;
+    } else {
+      Usage();
+      throw ConfigError(a, "unknown option");
+    }
+  }
+  if (dataset.empty()) dataset = DataPath("rgbd/tum_fr3_cabinet");
+  if (!std::filesystem::exists(dataset + "/truth_cam_poses.txt")) {
+    if (UnderCi()) {
+      std::cerr << "dataset missing under CI: " << dataset << " (set RENDEZVOUS_DATA)\n";
+      return 1;
+    }
+    std::cout << "SKIP: dataset missing: " << dataset << " (set RENDEZVOUS_DATA)\n";
+    return 0;
+  }
+  std::filesystem::create_directories(out);
+  const auto t_start = Clock::now();
+  const auto player = frontend::DatasetPlayer::Open(dataset);
+  const std::size_t n = player.size();
+  const std::size_t K = split < 0 ? n / 2 : static_cast<std::size_t>(split);
+  if (K < 3 || K + 3 > n) throw ConfigError("--split", "needs at least 3 frames per robot");
+  if (!player.HasGroundTruth()) throw ConfigError("--dataset", "needs ground truth to evaluate");
+
+  Json report = Json::Object();
+  report["dataset"] = dataset;
+  report["frames"] = n;
+  report["split"] = K;
+  std::printf("fr3/cabinet, two robots: robot 0 frames [0, %zu), robot 1 frames [%zu, %zu)\n", K,
+              K, n);
+
+  // Ground truth relative to robot 0's first camera; robot 1's odometry frame is its first
+  // camera, so its true pose in the team frame is G[K].
+  std::vector<Pose3> G;
+  const Pose3 T_w_first = *player.frame(0).T_world_camera;
+  for (const auto& f : player.frames()) G.push_back(T_w_first.Inverse() * *f.T_world_camera);
+  const Pose3 T_true_0_1 = G[K];
+  const std::vector<Pose3> G0(G.begin(), G.begin() + K), G1(G.begin() + K, G.end());
+
+  // Each robot on its own.
+  std::vector<om::RobotRun> runs;
+  runs.push_back(om::RunRobot(player, 0, 0, K, params));
+  runs.push_back(om::RunRobot(player, 1, K, n, params));
+  std::vector<std::vector<RelativePoseFactor>> obs(2);
+  Json robots_json = Json::Array();
+  for (auto& r : runs) {
+    int lost = 0, segs = 0;
+    for (const auto& f : r.odometry) lost += f.status == frontend::TrackingStatus::kLost;
+    for (const auto& s : r.segments) segs += !s.empty();
+    const auto t0 = Clock::now();
+    om::ObservationStats os;
+    obs[r.robot] = om::ObservationFactors(r, params, &os);
+    const double obs_ms = MsSince(t0);
+    const auto* m = r.Model();
+    std::printf("robot %u: %zu frames, %d lost; VO %.1f ms/frame; %d object segments -> %zu "
+                "models; object model %zu voxels from %d segments (modeling %.1f ms/frame); "
+                "pose-object factors %d (%d aligned onto the model, %d from the odometry, "
+                "%.1f ms)\n",
+                r.robot, r.size(), lost, r.vo_ms / r.size(), segs, r.modeler.models().size(),
+                m ? m->NumVoxels() : 0, m ? m->num_observations() : 0,
+                r.modeling_ms / r.size(), os.frames, os.aligned, os.fallback, obs_ms);
+    for (std::size_t k = 0; k < r.size(); ++k)
+      if (r.segments[k].empty())
+        std::printf("  frame %zu: no segment (%s)\n", r.first + k, r.segment_reasons[k].c_str());
+    Json j = Json::Object();
+    j["robot"] = r.robot;
+    j["first_frame"] = r.first;
+    j["frames"] = r.size();
+    j["lost"] = lost;
+    j["segments"] = segs;
+    j["models"] = r.modeler.models().size();
+    j["model_voxels"] = m ? m->NumVoxels() : 0;
+    j["model_observations"] = m ? m->num_observations() : 0;
+    j["observation_factors_aligned"] = os.aligned;
+    j["observation_factors_odometry"] = os.fallback;
+    const auto ate = eval::ComputeAte(Trajectory(player, r.first, r.robot == 0 ? G0 : G1),
+                                      Trajectory(player, r.first, r.T_odom_camera));
+    std::printf("  robot %u VO alone: ATE RMSE %.3f m (SE(3) aligned, own frame)\n", r.robot,
+                ate.translation.rmse);
+    j["vo_ate_rmse_m"] = ate.translation.rmse;
+    j["vo_ms_per_frame"] = r.vo_ms / r.size();
+    j["modeling_ms_per_frame"] = r.modeling_ms / r.size();
+    robots_json.Push(j);
+  }
+  report["robots"] = robots_json;
+  if (!runs[0].Model() || !runs[1].Model()) {
+    std::printf("FAIL: a robot has no object model\n");
+    WriteJsonFile(report, (std::filesystem::path(out) / "report.json").string());
+    return 1;
+  }
+  const om::Points model0 = runs[0].ModelPoints(), model1 = runs[1].ModelPoints();
+
+  // Object-object match (both directions inside ObjectObjectMatch).
+  objects::AlignParams ap;
+  ap.min_match_overlap = min_match_overlap;
+  om::UprightMatchParams up;
+  up.align = ap;
+  const Eigen::Vector3d up0 = runs[0].floor_odom.head<3>(), up1 = runs[1].floor_odom.head<3>();
+  auto t0 = Clock::now();
+  const om::UprightMatch um = om::MatchUpright(model0, up0, model1, up1, up);
+  const objects::ObjectMatch& match = um.match;
+  const double match_ms = MsSince(t0);
+  std::printf("global ObjectObjectMatch: %s%s%s; fitness %.4f m, overlap %.3f, tilt %.1f deg%s\n",
+              um.global.accepted ? "accepted" : "rejected", um.global.reason.empty() ? "" : ": ",
+              um.global.reason.c_str(), um.global.fitness_rmse_m, um.global.overlap,
+              um.global_tilt_rad * kRadToDeg,
+              um.method == "upright" ? " -> upright search" : "");
+  std::printf("object-object match (%zu vs %zu points): %s%s%s; fitness RMSE %.4f m, overlap "
+              "%.3f, %.0f ms\n",
+              model0.size(), model1.size(), match.accepted ? "ACCEPTED" : "rejected",
+              match.reason.empty() ? "" : ": ", match.reason.c_str(), match.fitness_rmse_m,
+              match.overlap, match_ms);
+  // Diagnostic: the match's transform against the ground truth, accepted or not.
+  const Pose3 T_true_a_b = runs[0].Model()->T_world_object().Inverse() * T_true_0_1 *
+                           runs[1].Model()->T_world_object();
+  const PoseError match_error = Difference(match.T_a_b, T_true_a_b);
+  std::printf("  match transform vs ground truth: %.3f m, %.2f deg (includes both robots' VO "
+              "drift)\n",
+              match_error.t_m, match_error.r_deg);
+  {
+    const Eigen::Vector3d up_a = runs[0].floor_odom.head<3>(), up_b = runs[1].floor_odom.head<3>();
+    auto overlap = [&](const Pose3& T_a_b) {
+      std::vector<Eigen::Vector3d> b_in_a, a_in_b;
+      for (const auto& p : model1)
+        b_in_a.push_back(runs[0].Model()->T_world_object() * (T_a_b * p.cast<double>()));
+      for (const auto& p : model0)
+        a_in_b.push_back(runs[1].Model()->T_world_object() * (T_a_b.Inverse() * p.cast<double>()));
+      return std::make_pair(runs[0].Model()->Overlap(b_in_a), runs[1].Model()->Overlap(a_in_b));
+    };
+    const auto om_ = overlap(match.T_a_b), ot = overlap(T_true_a_b);
+    std::printf("  diagnostics: match tilt %.2f deg, true tilt %.2f deg; voxel overlap at the "
+                "match %.3f / %.3f, at the truth %.3f / %.3f\n",
+                std::acos(std::clamp(up_a.dot(match.T_a_b.R * up_b), -1.0, 1.0)) * kRadToDeg,
+                std::acos(std::clamp(up_a.dot(T_true_a_b.R * up_b), -1.0, 1.0)) * kRadToDeg,
+                om_.first, om_.second, ot.first, ot.second);
+  }
+  Json mj = Json::Object();
+  mj["error_vs_truth_m"] = match_error.t_m;
+  mj["error_vs_truth_deg"] = match_error.r_deg;
+  mj["method"] = um.method;
+  mj["tilt_deg"] = um.tilt_rad * kRadToDeg;
+  mj["overlap_a_on_b"] = um.overlap_a;
+  mj["overlap_b_on_a"] = um.overlap_b;
+  mj["global_accepted"] = um.global.accepted;
+  mj["global_reason"] = um.global.reason;
+  mj["global_fitness_rmse_m"] = um.global.fitness_rmse_m;
+  mj["global_overlap"] = um.global.overlap;
+  mj["global_tilt_deg"] = um.global_tilt_rad * kRadToDeg;
+  mj["accepted"] = match.accepted;
+  mj["reason"] = match.reason;
+  mj["fitness_rmse_m"] = match.fitness_rmse_m;
+  mj["overlap"] = match.overlap;
+  mj["time_ms"] = match_ms;
+  mj["T_a_b"] = ToJson(match.T_a_b);
+  report["match"] = mj;
+
+  // Wrong objects: must be rejected.
+  // Each with its up direction: the floor patches are in the odometry frame of the robot that
+  // saw them, the boxes in their own frame (z up).
+  struct Wrong {
+    std::string name;
+    om::Points points;
+    Eigen::Vector3d up;
+  };
+  std::vector<Wrong> wrong;
+  wrong.push_back({"floor patch (robot 0, frame 0, r 0.8 m)",
+                   om::FloorPatch(player, runs[0], 0, params, 0.8), up0});
+  wrong.push_back({"floor patch (robot 1, last frame, r 0.8 m)",
+                   om::FloorPatch(player, runs[1], runs[1].size() - 1, params, 0.8), up1});
+  wrong.push_back({"box 0.40 x 0.30 x 0.05 m", om::BoxSurface({0.40, 0.30, 0.05}, 0.01),
+                   Eigen::Vector3d::UnitZ()});
+  wrong.push_back({"box 1.20 x 0.20 x 0.20 m", om::BoxSurface({1.20, 0.20, 0.20}, 0.01),
+                   Eigen::Vector3d::UnitZ()});
+  wrong.push_back({"box 0.50 x 0.50 x 1.50 m (tall)", om::BoxSurface({0.50, 0.50, 1.50}, 0.01),
+                   Eigen::Vector3d::UnitZ()});
+  bool wrong_ok = true;
+  Json wj = Json::Array();
+  for (const auto& [name, pts, up_w] : wrong) {
+    for (int r = 0; r < 2; ++r) {
+      t0 = Clock::now();
+      const om::UprightMatch wu =
+          om::MatchUpright(r == 0 ? model0 : model1, r == 0 ? up0 : up1, pts, up_w, up);
+      const objects::ObjectMatch& w = wu.match;
+      const double ms = MsSince(t0);
+      std::printf("wrong object: robot %d's model vs %s (%zu points): %s (%s); fitness %.4f m, "
+                  "overlap %.3f, %.0f ms\n",
+                  r, name.c_str(), pts.size(), w.accepted ? "ACCEPTED" : "rejected",
+                  w.reason.c_str(), w.fitness_rmse_m, w.overlap, ms);
+      wrong_ok &= !w.accepted;
+      Json j = Json::Object();
+      j["model_of_robot"] = r;
+      j["object"] = name;
+      j["points"] = pts.size();
+      j["accepted"] = w.accepted;
+      j["reason"] = w.reason;
+      j["fitness_rmse_m"] = w.fitness_rmse_m;
+      j["overlap"] = w.overlap;
+      j["method"] = wu.method;
+      wj.Push(j);
+    }
+  }
+  report["wrong_objects"] = wj;
+  report["wrong_objects_rejected"] = wrong_ok;
+
+  int rc = 0;
+  if (!match.accepted) {
+    std::printf("FAIL: the two cabinet models did not match; no team graph\n");
+    WriteJsonFile(report, (std::filesystem::path(out) / "report.json").string());
+    return 1;
+  }
+
+  // The team's graph and its solutions.
+  PoseGraph graph = om::BuildTeamGraph(runs[0], runs[1], obs[0], obs[1], match);
+  const std::vector<Pose3> initial = graph.estimates();
+  std::vector<Pose3> central = initial;
+  optimizer::SolverParams sp;
+  const optimizer::Summary cs = optimizer::SolveCentralized(graph, &central, sp);
+  std::vector<Pose3> dgs;
+  optimizer::DgsParams dp;
+  dp.rotation_tolerance = 1e-4;
+  dp.pose_tolerance = 1e-4;
+  dp.refine = true;  // the object factors' ICP information is large: two stages stop far off
+  const optimizer::DgsSummary ds = optimizer::RunDistributedGaussSeidel(graph, dp, &dgs);
+  std::printf("team graph: %zu variables, %zu factors (%zu inter-robot)\n", graph.NumVariables(),
+              graph.NumFactors(), graph.NumInterRobotFactors());
+  std::printf("centralized: %s, %d iterations, cost %.4g -> %.4g, %.1f ms\n",
+              optimizer::ToString(cs.termination).c_str(), cs.iterations, cs.initial_cost,
+              cs.final_cost, cs.wall_time_s * 1e3);
+  std::printf("DGS (2 robots): %s, %d rotation + %d pose iterations, cost %.6g (centralized "
+              "%.6g), %zu messages, %zu bytes, %.1f ms\n",
+              ds.converged ? "converged" : "not converged", ds.rotation_iterations,
+              ds.pose_iterations, ds.final_cost, optimizer::ChordalCost(graph, central),
+              ds.messages, ds.bytes_sent, ds.wall_time_s * 1e3);
+
+  Json sol = Json::Object();
+  PoseError central_rel;
+  for (const auto& [name, x] : {std::pair<const char*, const std::vector<Pose3>*>{"initial", &initial},
+                                {"centralized", &central},
+                                {"dgs", &dgs}}) {
+    const auto p0 = RobotPoses(graph, *x, 0, runs[0].size());
+    const auto p1 = RobotPoses(graph, *x, 1, runs[1].size());
+    const PoseError rel = Difference(p1[0], T_true_0_1);
+    if (std::string(name) == "centralized") central_rel = rel;
+    const auto a0 = eval::ComputeAte(Trajectory(player, 0, G0), Trajectory(player, 0, p0));
+    const auto a1 = eval::ComputeAte(Trajectory(player, K, G1), Trajectory(player, K, p1));
+    std::vector<Pose3> all = p0, gall = G;
+    all.insert(all.end(), p1.begin(), p1.end());
+    const auto team = eval::ComputeAte(Trajectory(player, 0, gall), Trajectory(player, 0, all));
+    eval::AteParams none;
+    none.alignment = eval::Alignment::kNone;
+    const auto team_none =
+        eval::ComputeAte(Trajectory(player, 0, gall), Trajectory(player, 0, all), none);
+    const auto r1_none = eval::ComputeAte(Trajectory(player, K, G1), Trajectory(player, K, p1), none);
+    std::printf("%-11s T_robot0_robot1 error %.3f m, %.2f deg; ATE RMSE robot 0 %.3f m, robot 1 "
+                "%.3f m (each SE(3) aligned); team %.3f m (one SE(3) alignment), %.3f m "
+                "(unaligned, robot 0's frame); robot 1 unaligned in robot 0's frame %.3f m\n",
+                name, rel.t_m, rel.r_deg, a0.translation.rmse, a1.translation.rmse,
+                team.translation.rmse, team_none.translation.rmse, r1_none.translation.rmse);
+    Json j = Json::Object();
+    j["relative_error_m"] = rel.t_m;
+    j["relative_error_deg"] = rel.r_deg;
+    j["T_robot0_robot1"] = ToJson(p1[0]);
+    j["ate_robot0_m"] = a0.translation.rmse;
+    j["ate_robot1_m"] = a1.translation.rmse;
+    j["ate_team_m"] = team.translation.rmse;
+    j["ate_team_unaligned_m"] = team_none.translation.rmse;
+    j["ate_robot1_unaligned_m"] = r1_none.translation.rmse;
+    sol[name] = j;
+  }
+  sol["T_robot0_robot1_true"] = ToJson(T_true_0_1);
+  sol["centralized"]["termination"] = optimizer::ToString(cs.termination);
+  sol["centralized"]["iterations"] = cs.iterations;
+  sol["centralized"]["wall_time_s"] = cs.wall_time_s;
+  sol["dgs"]["converged"] = ds.converged;
+  sol["dgs"]["rotation_iterations"] = ds.rotation_iterations;
+  sol["dgs"]["pose_iterations"] = ds.pose_iterations;
+  sol["dgs"]["cost"] = ds.final_cost;
+  sol["dgs"]["centralized_cost"] = optimizer::ChordalCost(graph, central);
+  sol["dgs"]["messages"] = ds.messages;
+  sol["dgs"]["bytes_sent"] = ds.bytes_sent;
+  sol["dgs"]["wall_time_s"] = ds.wall_time_s;
+  report["solution"] = sol;
+
+  // Outputs in the team frame (robot 0's first camera), centralized solution.
+  graph.SetEstimates(central);
+  auto stamp_of = [&](const Key& k) { return player.frame((k.robot_id == 0 ? 0 : K) + k.index).stamp; };
+  for (uint32_t r = 0; r < 2; ++r)
+    map_export::WriteRobotTum(graph, r,
+                              (std::filesystem::path(out) / ("robot" + std::to_string(r) + ".tum")).string(),
+                              stamp_of);
+  std::vector<map_export::MapObject> objects;
+  for (uint32_t r = 0; r < 2; ++r) {
+    const Pose3 T_team_object = central[graph.IndexOf(Key::Object(r, 0))];
+    const Pose3 T_team_odom = T_team_object * runs[r].Model()->T_world_object().Inverse();
+    objects.push_back(ObjectOf(runs[r], T_team_odom));
+    objects.back().observed_by = {0, 1};
+    std::printf("cabinet as modelled by robot %u: extent %.2f x %.2f x %.2f m, centre [%.3f %.3f "
+                "%.3f] m (team frame)\n",
+                r, objects.back().extent_m.x(), objects.back().extent_m.y(),
+                objects.back().extent_m.z(), objects.back().T_world_object.t.x(),
+                objects.back().T_world_object.t.y(), objects.back().T_world_object.t.z());
+  }
+  map_export::WriteObjectMapJson(objects, (std::filesystem::path(out) / "objects.json").string());
+  const double total_s = MsSince(t_start) / 1e3;
+  report["wall_time_s"] = total_s;
+  WriteJsonFile(report, (std::filesystem::path(out) / "report.json").string());
+  std::printf("wrote %s/{robot0.tum, robot1.tum, objects.json, report.json}; %.1f s in all\n",
+              out.c_str(), total_s);
+
+  if (max_rel_m > 0 || max_rel_deg > 0) {
+    if (!wrong_ok) {
+      std::printf("FAIL: a wrong object was accepted\n");
+      rc = 1;
+    }
+    if (max_rel_m > 0 && !(central_rel.t_m <= max_rel_m)) {
+      std::printf("FAIL: relative-transform error %.3f m > %.3f m\n", central_rel.t_m, max_rel_m);
+      rc = 1;
+    }
+    if (max_rel_deg > 0 && !(central_rel.r_deg <= max_rel_deg)) {
+      std::printf("FAIL: relative-transform error %.2f deg > %.2f deg\n", central_rel.r_deg,
+                  max_rel_deg);
+      rc = 1;
+    }
+    if (rc == 0)
+      std::printf("PASS: match accepted, relative-transform error %.3f m / %.2f deg within "
+                  "%.3f m / %.2f deg, wrong objects rejected\n",
+                  central_rel.t_m, central_rel.r_deg, max_rel_m, max_rel_deg);
+  }
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "rendezvous_bench_two_robots: " << e.what() << "\n";
+    return 2;
+  }
+}

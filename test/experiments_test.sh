@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end experiments over DDS: real container and radio processes on loopback.
-# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash)
+# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash |
+#                                    objects | objects_alone | objects_bad_config)
 set -u
 bin="${RENDEZVOUS_BIN:?}"
 data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
@@ -129,6 +130,103 @@ YAML
     grep -q "exited with code" "$tmp/stdout.txt" || { echo "FAIL no crash message"; cat "$tmp/stdout.txt"; exit 1; }
     pgrep -f "domain 27 --components" > /dev/null && { echo "FAIL processes left behind"; exit 1; }
     echo "ok: a crashed robot process fails the run and everything is stopped"
+    ;;
+  objects)
+    # The README's main job: 4 robots map the object world, exchange object lists over the
+    # radio, optimise over DDS; exports and report fields as documented.
+    exp="$(dirname "$0")/../bringup/experiments/objects_4robots.yaml"
+    sed 's/domain_base: 10/domain_base: 30/' "$exp" > "$tmp/e.yaml"
+    if ! timeout 600 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    cat "$tmp/stdout.txt"
+    for f in report.json report.html map.bt objects.json objects.ply robot0.tum robot1.tum robot2.tum robot3.tum; do
+      [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }
+    done
+    python3 - "$tmp/out/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+robots = [f"robot{k}" for k in range(4)]
+for k in ["ate_m", "object_position_rmse_m", "memory_bytes", "link_setup_bytes", "processes", "teams"]:
+    assert k in r, k
+assert r["inter_robot_edges"] > 0, "no inter-robot constraint through objects"
+assert r["objects_seen_by_several_robots"] >= 2, r["objects_seen_by_several_robots"]
+for k in robots:
+    assert r["ate_m"][k] < 0.5, (k, r["ate_m"][k])
+    # Distributed against the centralized solve of the same graph: within 5 %.
+    assert r["ate_m"][k] <= 1.05 * r["ate_centralized_m"][k] + 0.005, (k, r["ate_m"][k], r["ate_centralized_m"][k])
+    om, pc = r["memory_bytes"]["object_map"][k], r["memory_bytes"]["point_cloud_map"][k]
+    assert 0 < om and pc > 100 * om, (k, om, pc)
+    so, sc = r["link_setup_bytes"]["objects"][k], r["link_setup_bytes"]["point_clouds"][k]
+    assert 0 < so and sc > 100 * so, (k, so, sc)
+assert r["object_position_rmse_m"] < 0.3, r["object_position_rmse_m"]
+assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
+print(f"ok: ATE {[round(r['ate_m'][k], 3) for k in robots]}, objects RMSE {r['object_position_rmse_m']:.3f} m, "
+      f"memory ratio {r['memory_ratio_point_cloud_over_object']:.0f}, link setup ratio {r['link_setup_ratio_point_clouds_over_objects']:.0f}")
+PY
+    "${RENDEZVOUS_CHECK_MAP:?}" "$tmp/out" || { echo "FAIL map.bt does not match the ground truth"; exit 1; }
+    ;;
+  objects_alone)
+    # Robots that never meet (no hub visits), or that see no object at all, still end with
+    # their own maps.
+    for variant in "hub_visits: 0|objects_per_class: 1" "hub_visits: 2|objects_per_class: 0"; do
+      cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: objects_alone
+  dataset: objects
+  robots: 2
+  seed: 4
+  domain_base: 34
+  timeout_s: 400
+simulator:
+  ${variant%%|*}
+  ${variant##*|}
+objects:
+  speedup: 10
+YAML
+      rm -rf "$tmp/out"
+      if ! timeout 450 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+        echo "FAIL ($variant) rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+      fi
+      python3 - "$tmp/out/report.json" "$variant" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["inter_robot_edges"] == 0, r["inter_robot_edges"]
+assert len(r["teams"]) == 2, r["teams"]
+for k in ["robot0", "robot1"]:
+    assert r["ate_m"][k] < 1.0, (k, r["ate_m"][k])
+print(f"ok ({sys.argv[2]}): each robot kept its own map, ATE {r['ate_m']}, {len(r['objects'])} objects")
+PY
+      for f in robot0.tum robot1.tum map.bt objects.json report.html; do [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }; done
+    done
+    ;;
+  objects_bad_config)
+    printf 'experiment:
+  name: x
+  dataset: objects
+simulator:
+  camera:
+    width: -3
+' > "$tmp/bad.yaml"
+    "$bin" run "$tmp/bad.yaml" --out "$tmp/out" 2> "$tmp/err.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "simulator.camera.width" "$tmp/err.txt" || { echo "FAIL rc $rc:"; cat "$tmp/err.txt"; exit 1; }
+    printf 'experiment:
+  name: x
+  dataset: objects
+mapper:
+  gate: 3
+' > "$tmp/bad2.yaml"
+    "$bin" run "$tmp/bad2.yaml" --out "$tmp/out" 2> "$tmp/err2.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "mapper.gate" "$tmp/err2.txt" || { echo "FAIL rc $rc:"; cat "$tmp/err2.txt"; exit 1; }
+    printf 'experiment:
+  name: x
+  dataset: objects
+objects:
+  speedup: 0
+' > "$tmp/bad3.yaml"
+    "$bin" run "$tmp/bad3.yaml" --out "$tmp/out" 2> "$tmp/err3.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "objects.speedup" "$tmp/err3.txt" || { echo "FAIL rc $rc:"; cat "$tmp/err3.txt"; exit 1; }
+    echo "ok: malformed object experiments name the field"
     ;;
   *) echo "unknown case $case_name"; exit 2 ;;
 esac

@@ -23,7 +23,8 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   c.timeout_s = e.GetDouble("timeout_s", c.timeout_s);
   if (c.robots < 0 || c.robots > 52) throw ConfigError(e.Where("robots"), "must be in [0, 52]");
   if (c.grid_side < 2) throw ConfigError(e.Where("grid_side"), "must be >= 2");
-  if (c.domain_base < 0 || c.domain_base > 30) throw ConfigError(e.Where("domain_base"), "must be in [0, 30]");
+  // Robot k uses domain_base + k, the team domain_base + 100; DDS domain ids end at 232.
+  if (c.domain_base < 0 || c.domain_base > 130) throw ConfigError(e.Where("domain_base"), "must be in [0, 130]");
   if (!(c.timeout_s > 0)) throw ConfigError(e.Where("timeout_s"), "must be > 0");
 
   const ParamNode r = root.Section("radio");

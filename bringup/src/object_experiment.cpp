@@ -108,7 +108,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       wins.push_back({w.start_s / objs.speedup - objs.radio_margin_s, w.end_s / objs.speedup + objs.radio_margin_s});
     }
     // A robot that never meets anyone keeps its radio off: an empty schedule would mean "always".
-    if (wins.empty()) wins.push_back({1e8, 1e8 + 1});
+    if (wins.empty()) wins.push_back({1e8, 2e8});
     p << "  rendezvous:\n";
     for (const auto& [s, e] : wins) p << "    - {start_s: " << s << ", end_s: " << e << "}\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");

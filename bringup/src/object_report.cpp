@@ -108,6 +108,20 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     ate_c[k] = align_central_of[r].ate.at(r);
     ratio[k] = align_of[r].ate.at(r) / std::max(1e-12, align_central_of[r].ate.at(r));
   }
+  // Evaluation aid: where each robot's team frame (its team's anchor frame, in which map.bt,
+  // objects.json and robotK.tum are written) sits in the simulator's world frame.
+  Json frames;
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    Json f;
+    f["rotation_row_major"] = Json::Array();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) f["rotation_row_major"].Push(align_of[r].S.R(i, j));
+    }
+    f["translation"] = Json::Array();
+    for (int i = 0; i < 3; ++i) f["translation"].Push(align_of[r].S.t[i]);
+    frames["robot" + std::to_string(r)] = f;
+  }
+  (*report)["team_frame_in_world"] = frames;
   (*report)["ate_m"] = ate;
   (*report)["ate_centralized_m"] = ate_c;
   (*report)["ate_distributed_over_centralized"] = ratio;

@@ -56,6 +56,10 @@ void WriteGroundTruth(const ObjectWorld& world, const std::string& dir) {
   }
   Json doc;
   doc["objects"] = objects;
+  // The room: walls at x = 0 and size_x, y = 0 and size_y, from the floor to wall_height.
+  doc["room"]["size_x"] = world.params.room_x_m;
+  doc["room"]["size_y"] = world.params.room_y_m;
+  doc["room"]["wall_height"] = world.params.wall_height_m;
   WriteJsonFile(doc, (base / "objects_gt.json").string());
 
   Json windows = Json::Array();

@@ -1,0 +1,158 @@
+// rendezvous_check_map: reads an experiment's map.bt with OctoMap's own OcTree::readBinary and
+// checks it against the simulator's ground truth: the true objects the team mapped and the walls
+// must be occupied where the map's robots looked, and the free space the robots drove through must not be.
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <set>
+#include <string>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/se3.h"
+
+using namespace rendezvous;
+
+namespace {
+
+const char* kHelp = R"(usage: rendezvous_check_map DIR [--min-objects F] [--min-walls F] [--max-free F]
+
+DIR is the output folder of an object experiment (rendezvous run): DIR/map.bt is read with
+octomap::OcTree::readBinary, DIR/ground_truth/objects_gt.json and DIR/report.json
+(team_frame_in_world, octomap.robots, the room size from the ground truth) give where surfaces
+are. Prints the fraction of true objects with an occupied voxel inside their box, the fraction
+of wall samples (1 m high, every 0.5 m, where the robots' trajectories came within 6 m) with an
+occupied voxel within one voxel, and the fraction of the robots' own positions (0.5 m above the
+floor) that are occupied. Exits 1 when a fraction is outside its limit (defaults: objects >= 0.8,
+walls >= 0.6, free <= 0.02), 2 on bad input.
+)";
+
+bool OccupiedNear(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius) {
+  const double res = tree.getResolution();
+  for (double dx = -radius; dx <= radius + 1e-9; dx += res) {
+    for (double dy = -radius; dy <= radius + 1e-9; dy += res) {
+      for (double dz = -radius; dz <= radius + 1e-9; dz += res) {
+        const octomap::OcTreeNode* n = tree.search(p.x() + dx, p.y() + dy, p.z() + dz);
+        if (n && tree.isNodeOccupied(n)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+Pose3 FrameOf(const Json& report, const std::string& robot) {
+  const Json* f = report.Find("team_frame_in_world");
+  if (!f || !f->Find(robot)) throw Error("report.json: team_frame_in_world." + robot + " missing");
+  const auto& R = f->Find(robot)->Find("rotation_row_major")->items();
+  const auto& t = f->Find(robot)->Find("translation")->items();
+  Pose3 T;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) T.R(i, j) = R[3 * i + j].AsNumber();
+    T.t[i] = t[i].AsNumber();
+  }
+  return T;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help")) {
+    std::printf("%s", kHelp);
+    return argc < 2 ? 2 : 0;
+  }
+  double min_objects = 0.8, min_walls = 0.6, max_free = 0.02;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    const double v = std::atof(argv[i + 1]);
+    if (a == "--min-objects") min_objects = v;
+    else if (a == "--min-walls") min_walls = v;
+    else if (a == "--max-free") max_free = v;
+    else {
+      std::fprintf(stderr, "rendezvous_check_map: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const std::string dir = argv[1];
+  try {
+    octomap::OcTree tree(0.1);
+    if (!tree.readBinary(dir + "/map.bt")) throw Error(dir + "/map.bt: OcTree::readBinary failed");
+    const Json report = ReadJsonFile(dir + "/report.json");
+    const Json truth = ReadJsonFile(dir + "/ground_truth/objects_gt.json");
+    const auto& robots = report.Find("octomap")->Find("robots")->items();
+    if (robots.empty()) throw Error("report.json: octomap.robots is empty");
+    // The map is in the team frame of its robots: world -> team.
+    const Pose3 T_world_team = FrameOf(report, "robot" + std::to_string(static_cast<int>(robots[0].AsNumber())));
+    const Pose3 T_team_world = T_world_team.Inverse();
+    const double res = tree.getResolution();
+    // Objects: every true object that the team mapped (report.json objects[].truth_object) must
+    // have an occupied voxel inside its (slightly grown) box.
+    std::set<long> mapped;
+    for (const auto& o : report.Find("objects")->items()) {
+      if (o.Find("position_error_m")->AsNumber() < 1.0) mapped.insert(static_cast<long>(o.Find("truth_object")->AsNumber()));
+    }
+    int objects = 0, objects_hit = 0;
+    for (const auto& o : truth.Find("objects")->items()) {
+      if (!mapped.count(static_cast<long>(o.Find("id")->AsNumber()))) continue;
+      const auto& p = o.Find("pose")->Find("position")->items();
+      const auto& e = o.Find("extent")->items();
+      const Eigen::Vector3d c(p[0].AsNumber(), p[1].AsNumber(), p[2].AsNumber());
+      const double radius = 0.5 * std::max(e[0].AsNumber(), e[1].AsNumber()) + res;
+      ++objects;
+      objects_hit += OccupiedNear(tree, T_team_world * c, radius);
+    }
+    // Walls: samples 1 m above the floor along the four walls, where the map knows anything.
+    const Json* room = truth.Find("room");
+    if (!room) throw Error(dir + "/ground_truth/objects_gt.json: no room");
+    const double room_x = room->Find("size_x")->AsNumber(), room_y = room->Find("size_y")->AsNumber();
+    int walls = 0, walls_hit = 0;
+    auto wall_sample = [&](double x, double y) {
+      const Eigen::Vector3d pt = T_team_world * Eigen::Vector3d(x, y, 1.0);
+      // Known space next to the wall on the inside: the wall was in view.
+      const Eigen::Vector3d inside = T_team_world * Eigen::Vector3d(std::clamp(x, 0.3, room_x - 0.3),
+                                                                    std::clamp(y, 0.3, room_y - 0.3), 1.0);
+      const octomap::OcTreeNode* n = tree.search(inside.x(), inside.y(), inside.z());
+      if (!n) return;
+      ++walls;
+      walls_hit += OccupiedNear(tree, pt, 2 * res);
+    };
+    for (double s = 0.25; s < room_x; s += 0.5) {
+      wall_sample(s, 0.0);
+      wall_sample(s, room_y);
+    }
+    for (double s = 0.25; s < room_y; s += 0.5) {
+      wall_sample(0.0, s);
+      wall_sample(room_x, s);
+    }
+    // Free space: the robots' positions in the map (TUM files, team frame), 0.5 m up.
+    int free_samples = 0, free_occupied = 0;
+    for (const auto& r : robots) {
+      const std::string path = dir + "/robot" + std::to_string(static_cast<int>(r.AsNumber())) + ".tum";
+      FILE* f = std::fopen(path.c_str(), "r");
+      if (!f) throw IoError("cannot open " + path);
+      char line[512];
+      while (std::fgets(line, sizeof(line), f)) {
+        double t, x, y, z;
+        if (line[0] == '#' || std::sscanf(line, "%lf %lf %lf %lf", &t, &x, &y, &z) != 4) continue;
+        const Eigen::Vector3d p = T_team_world * (T_world_team * Eigen::Vector3d(x, y, z) + Eigen::Vector3d(0, 0, 0.5));
+        const octomap::OcTreeNode* n = tree.search(p.x(), p.y(), p.z());
+        ++free_samples;
+        free_occupied += n && tree.isNodeOccupied(n);
+      }
+      std::fclose(f);
+    }
+    const double fo = objects ? static_cast<double>(objects_hit) / objects : 0.0;
+    const double fw = walls ? static_cast<double>(walls_hit) / walls : 0.0;
+    const double ff = free_samples ? static_cast<double>(free_occupied) / free_samples : 1.0;
+    std::printf("map.bt: resolution %.3f m, %zu leaves\n", res, tree.getNumLeafNodes());
+    std::printf("objects occupied: %d/%d (%.3f, limit >= %.2f)\n", objects_hit, objects, fo, min_objects);
+    std::printf("wall samples occupied: %d/%d (%.3f, limit >= %.2f)\n", walls_hit, walls, fw, min_walls);
+    std::printf("robot positions occupied: %d/%d (%.3f, limit <= %.2f)\n", free_occupied, free_samples, ff, max_free);
+    return (fo >= min_objects && fw >= min_walls && ff <= max_free && objects > 0 && walls > 0) ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rendezvous_check_map: %s\n", e.what());
+    return 2;
+  }
+}

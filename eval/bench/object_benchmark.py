@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Object-SLAM benchmark: the README's main job (bringup/experiments/objects_4robots.yaml) over
+DDS on several simulator seeds, and the numbers the thesis reports for objects as landmarks.
+
+For each seed it runs `rendezvous run` (real processes: one object_mapper container and one
+radio per robot, then the DGS team) and prints, per robot and overall:
+  - memory of the object-level map against the point-cloud map of the same run (the thesis:
+    1.2-2.1 GB of point clouds against about 1.9 MB of objects, ~3 orders of magnitude);
+  - bytes to establish the inter-robot links with object lists (measured at the DDS writers)
+    against sending the point-cloud map to each robot met (the thesis: 14-19 MB against
+    0.12-0.22 kB, ~4-5 orders of magnitude);
+  - ATE of the distributed estimate against the centralized solve of the same graph (the
+    baseline, measured in the same run; target within 5 %);
+  - object position RMSE against ground truth and the inter-robot constraints found;
+  - `rendezvous_check_map` on map.bt (OctoMap's own reader against the ground truth).
+python3 stdlib only. Exit code 0 when every run succeeded and met the 5 % ATE target, 1
+otherwise, 2 bad usage.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin", default=None, help="folder with rendezvous and rendezvous_check_map (default: install/bin)")
+    ap.add_argument("--seeds", default="1,2,3", help="comma-separated simulator seeds (default 1,2,3)")
+    ap.add_argument("--out", default="out/bench_objects", help="output folder (one subfolder per seed)")
+    ap.add_argument("--experiment", default=None, help="experiment file (default: bringup/experiments/objects_4robots.yaml)")
+    args = ap.parse_args()
+    root = Path(__file__).resolve().parents[2]
+    bindir = Path(args.bin) if args.bin else root / "install" / "bin"
+    exe, check = bindir / "rendezvous", bindir / "rendezvous_check_map"
+    if not exe.exists() or not check.exists():
+        print(f"object_benchmark: no {exe} / {check} (build first, or pass --bin)", file=sys.stderr)
+        return 2
+    experiment = Path(args.experiment) if args.experiment else root / "bringup" / "experiments" / "objects_4robots.yaml"
+    ok = True
+    rows = []
+    for seed in [int(s) for s in args.seeds.split(",") if s]:
+        out = Path(args.out) / f"seed{seed}"
+        t0 = time.time()
+        print(f"[bench] seed {seed}: rendezvous run {experiment.name} --seed {seed} --out {out}", flush=True)
+        run = subprocess.run([str(exe), "run", str(experiment), "--seed", str(seed), "--out", str(out), "--quiet"],
+                             capture_output=True, text=True)
+        if run.returncode != 0:
+            print(f"[bench] seed {seed}: FAILED (exit {run.returncode})\n{run.stderr[-2000:]}")
+            ok = False
+            continue
+        r = json.loads((out / "report.json").read_text())
+        chk = subprocess.run([str(check), str(out)], capture_output=True, text=True)
+        robots = sorted(r["ate_m"].keys())
+        worst = max(r["ate_m"][k] / max(1e-9, r["ate_centralized_m"][k]) for k in robots)
+        om = sum(r["memory_bytes"]["object_map"][k] for k in robots)
+        pc = sum(r["memory_bytes"]["point_cloud_map"][k] for k in robots)
+        so = sum(r["link_setup_bytes"]["objects"][k] for k in robots)
+        sc = sum(r["link_setup_bytes"]["point_clouds"][k] for k in robots)
+        rows.append((seed, r, worst, om, pc, so, sc, chk.returncode == 0, time.time() - t0))
+        ok = ok and worst <= 1.05 and chk.returncode == 0
+        print(f"\nseed {seed}: {r['inter_robot_edges']} inter-robot constraints, "
+              f"{r['objects_seen_by_several_robots']} objects mapped by several robots, map check "
+              f"{'ok' if chk.returncode == 0 else 'FAILED'}")
+        print(f"{'robot':8}{'ATE m':>9}{'ATE cent':>10}{'ratio':>7}{'object map B':>14}{'cloud map B':>13}"
+              f"{'mem ratio':>11}{'setup obj B':>13}{'setup cloud B':>15}{'setup ratio':>13}")
+        for k in robots:
+            a, c = r["ate_m"][k], r["ate_centralized_m"][k]
+            o, p = r["memory_bytes"]["object_map"][k], r["memory_bytes"]["point_cloud_map"][k]
+            x, y = r["link_setup_bytes"]["objects"][k], r["link_setup_bytes"]["point_clouds"][k]
+            print(f"{k:8}{a:9.3f}{c:10.3f}{a / max(c, 1e-9):7.3f}{o:14.0f}{p:13.0f}{p / max(o, 1):11.0f}"
+                  f"{x:13.0f}{y:15.0f}{(y / x if x else float('nan')):13.0f}")
+        print(f"object position RMSE {r['object_position_rmse_m']:.3f} m over {r['objects_evaluated']} objects; "
+              f"wall {r['wall_time_s']:.0f} s")
+        print(chk.stdout.strip())
+    if rows:
+        print("\nsummary (all robots of a run summed):")
+        print(f"{'seed':6}{'worst ATE ratio':>17}{'objects RMSE m':>16}{'memory ratio':>14}{'link setup ratio':>18}{'wall s':>8}")
+        for seed, r, worst, om, pc, so, sc, good, wall in rows:
+            print(f"{seed:<6}{worst:17.3f}{r['object_position_rmse_m']:16.3f}{pc / max(om, 1):14.0f}"
+                  f"{(sc / so if so else float('nan')):18.0f}{wall:8.0f}")
+        print("thesis: memory 1.2-2.1 GB vs ~1.9 MB (~1e3); link setup 14-19 MB vs 0.12-0.22 kB (~1e5)")
+    return 0 if ok and rows else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <thread>
 
 #include "process.h"
@@ -63,6 +65,14 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   const auto order = cfg.dgs.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
   result.order = order;
   const int team_domain = cfg.domain_base + 100;
+  // Who sends iterates to whom: robots that share an inter-robot factor (the radios give each
+  // such link its own partition, see RadioParams::neighbours).
+  std::map<uint32_t, std::set<uint32_t>> neighbours;
+  for (const auto& f : graph.factors()) {
+    if (!f.IsInterRobot()) continue;
+    neighbours[f.from.robot_id].insert(f.to.robot_id);
+    neighbours[f.to.robot_id].insert(f.from.robot_id);
+  }
   // Per-robot inputs.
   const std::string bin = ExecutableDir();
   std::vector<Robot> robots;
@@ -83,7 +93,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
       << "\n  team: " << YamlList(team)
       << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
-      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r.id) << "\n";
+      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r.id)
+      << "\n  neighbours: " << YamlList({neighbours[r.id].begin(), neighbours[r.id].end()}) << "\n";
     if (!cfg.windows.empty()) {
       p << "  rendezvous:\n";
       for (const auto& w : cfg.windows) p << "    - {start_s: " << w.start_s << ", end_s: " << w.end_s << "}\n";

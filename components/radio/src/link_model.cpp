@@ -22,7 +22,7 @@ bool RadioParams::IsValid(std::string* why) const {
 
 RadioParams RadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "period_ms", "loss", "seed",
-                     "rendezvous", "epoch_unix_s"});
+                     "rendezvous", "epoch_unix_s", "neighbours"});
   RadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -32,6 +32,10 @@ RadioParams RadioParams::FromParams(const ParamNode& n) {
   p.loss = n.GetDouble("loss", p.loss);
   p.seed = static_cast<uint64_t>(n.GetInt("seed", 1));
   p.epoch_unix_s = n.GetDouble("epoch_unix_s", 0.0);
+  for (long r : n.GetIntList("neighbours", {})) {
+    if (r < 0) throw ConfigError(n.Where("neighbours"), "robot ids must be >= 0");
+    p.neighbours.push_back(static_cast<uint32_t>(r));
+  }
   if (!(p.epoch_unix_s >= 0)) throw ConfigError(n.Where("epoch_unix_s"), "must be >= 0");
   for (const ParamNode& w : n.Items("rendezvous")) {
     w.RequireOnlyKeys({"start_s", "end_s"});
@@ -63,6 +67,11 @@ bool LinkModel::Admit(int64_t to, uint64_t bytes, double t_s) {
   l.messages += 1;
   if (l.first_s < 0) l.first_s = t_s;
   l.last_s = t_s;
+  const size_t second = t_s > 0 ? static_cast<size_t>(t_s) : 0;
+  if (second < 100000) {  // a day's worth; later samples still count in the totals
+    if (l.bytes_per_second.size() <= second) l.bytes_per_second.resize(second + 1, 0);
+    l.bytes_per_second[second] += bytes;
+  }
   return true;
 }
 
@@ -81,6 +90,9 @@ Json LinkModel::LinksJson() const {
     j["dropped"] = l.dropped;
     j["seconds"] = l.first_s < 0 ? 0.0 : l.last_s - l.first_s;
     j["limit_bytes_per_s"] = params_.bytes_per_second;
+    Json timeline = Json::Array();
+    for (uint64_t b : l.bytes_per_second) timeline.Push(static_cast<double>(b));
+    j["bytes_per_second_timeline"] = timeline;
     out.Push(j);
   }
   return out;

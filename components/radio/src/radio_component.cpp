@@ -11,6 +11,8 @@
 #include <deque>
 #include <functional>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <mutex>
 
 #include "rendezvous/dds/endpoints.h"
@@ -61,6 +63,29 @@ dds::WriterOptions LimitedWriter(uint32_t robot, const RadioParams& p) {
   w.partitions = {Partition(p, robot)};
   if (p.bytes_per_second > 0) w.flow_controller = kRadioFlowController;
   return w;
+}
+
+// Per-destination iterate partitions (RadioParams::neighbours).
+std::string IteratePartition(const RadioParams& p, uint32_t to) {
+  return p.session + "/iterates_to_" + std::to_string(to);
+}
+
+dds::WriterOptions IterateWriter(uint32_t to, const RadioParams& p) {
+  dds::WriterOptions w;
+  w.partitions = {IteratePartition(p, to)};
+  if (p.bytes_per_second > 0) w.flow_controller = kRadioFlowController;
+  return w;
+}
+
+dds::ReaderOptions IterateReader(uint32_t robot, const RadioParams& p) {
+  if (p.neighbours.empty()) {
+    dds::ReaderOptions r;
+    r.partitions = {p.session + "/robot_*"};
+    return r;
+  }
+  dds::ReaderOptions r;
+  r.partitions = {IteratePartition(p, robot)};
+  return r;
 }
 
 dds::ReaderOptions TeamReader(const RadioParams& p) {
@@ -126,6 +151,7 @@ struct RadioComponent::Impl {
   dds::Writer<StatusType> robot_statuses_out;
   // Team domain.
   dds::Writer<IterateType> team_iterates_out;
+  std::map<uint32_t, std::unique_ptr<dds::Writer<IterateType>>> iterates_out_to;  // by neighbour
   dds::Writer<StatusType> team_statuses_out;
   uint64_t forwarded_in = 0;
   uint64_t write_failures = 0;  // DDS refused a sample (history full past max_blocking_time)
@@ -181,7 +207,7 @@ struct RadioComponent::Impl {
                            iterates_to_robot.push_back(s);
                             if (wake) wake();
                          },
-                         TeamReader(params)),
+                         IterateReader(robot, params)),
         team_statuses_in(team, kDgsStatusTopic,
                          [this](const StatusMsg& s) {
                            if (s.robot_id() == robot) return;
@@ -193,7 +219,13 @@ struct RadioComponent::Impl {
         object_maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, wake,
                     [](const msg::dds_::ObjectMapUpdate_&) { return int64_t{-1}; }),
         loop_closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, wake,
-                      [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }) {}
+                      [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }) {
+    for (uint32_t to : params.neighbours) {
+      if (to != robot && !iterates_out_to.count(to)) {
+        iterates_out_to[to] = std::make_unique<dds::Writer<IterateType>>(team, dds::kDgsIterateTopic, IterateWriter(to, params));
+      }
+    }
+  }
 
   template <class B>
   void ForwardBridge(B& b, double t) {
@@ -237,7 +269,9 @@ struct RadioComponent::Impl {
         std::lock_guard<std::mutex> lock(mutex);
         admit = model.Admit(s.to_robot(), SerializedSize(iterate_type, s), t);
       }
-      if (admit && !team_iterates_out.Write(s)) ++write_failures;
+      if (!admit) continue;
+      const auto w = iterates_out_to.find(s.to_robot());
+      if (!(w != iterates_out_to.end() ? w->second->Write(s) : team_iterates_out.Write(s))) ++write_failures;
     }
     for (const auto& s : st_team) {
       bool admit;

@@ -28,6 +28,12 @@ struct RadioParams {
   double loss = 0.0;                ///< probability of dropping a sample, [0, 1)
   uint64_t seed = 1;                ///< loss randomness
   std::vector<Window> windows;      ///< rendezvous windows (empty: always up)
+  /// Robots this radio sends solver iterates to. Each gets its own team-domain writer on the
+  /// partition "<session>/iterates_to_<id>", and this radio reads only "<session>/iterates_to_
+  /// <own id>", so no radio receives (and acknowledges) the iterates of links it is not on:
+  /// traffic grows with the edges, not with the square of the team. Empty: one writer on the
+  /// robot's own partition and every radio filters by addressee (small teams, tests).
+  std::vector<uint32_t> neighbours;
   /// Unix time (s) the windows count from, shared by every process of an experiment so that
   /// the radios and the robots agree on the clock; 0: this radio's own start.
   double epoch_unix_s = 0.0;
@@ -44,6 +50,9 @@ struct LinkStats {
   uint64_t dropped = 0;
   double first_s = -1.0;
   double last_s = -1.0;
+  /// Bytes admitted per whole second of the radio's clock (index = floor(t_s)), for plots of
+  /// bytes over time.
+  std::vector<uint64_t> bytes_per_second;
 };
 
 class LinkModel {

@@ -1,6 +1,7 @@
 // Evaluation and exports of an object experiment (see object_report.h).
 #include "object_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -318,6 +319,65 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   const Json& ate_cr = *report->Find("ate_centralized_m");
   const Json& mem_r = *report->Find("memory_bytes");
   const Json& setup_r = *report->Find("link_setup_bytes");
+  // Bytes per second on each link over time (the radios' clock), one polyline per link.
+  std::ostringstream timeline;
+  {
+    const double w = 520, h = 220, l = 50, b = 30;
+    size_t max_t = 1;
+    double max_b = 1;
+    for (const auto& link : d.links) {
+      const Json* tl = link.Find("bytes_per_second_timeline");
+      if (!tl) continue;
+      max_t = std::max(max_t, tl->items().size());
+      for (const auto& v : tl->items()) max_b = std::max(max_b, v.AsNumber());
+    }
+    timeline << "<line x1='" << l << "' y1='" << h - b << "' x2='" << w - 10 << "' y2='" << h - b << "' stroke='#444'/>"
+             << "<line x1='" << l << "' y1='10' x2='" << l << "' y2='" << h - b << "' stroke='#444'/>"
+             << "<text x='" << l << "' y='" << h - 8 << "'>0 s</text><text x='" << w - 60 << "' y='" << h - 8 << "'>" << max_t
+             << " s</text><text x='2' y='20'>" << static_cast<long>(max_b) << " B/s</text>";
+    int li = 0;
+    for (const auto& link : d.links) {
+      const Json* tl = link.Find("bytes_per_second_timeline");
+      if (!tl || tl->items().empty()) continue;
+      std::ostringstream pts;
+      for (size_t i = 0; i < tl->items().size(); ++i) {
+        pts << l + (w - 10 - l) * (static_cast<double>(i) + 0.5) / static_cast<double>(max_t) << ","
+            << (h - b) - (h - b - 10) * tl->items()[i].AsNumber() / max_b << " ";
+      }
+      timeline << "<polyline points='" << pts.str() << "' fill='none' stroke='" << kColors[li++ % 8] << "'><title>"
+               << link.Find("phase")->AsString() << " " << link.Find("from")->Dump() << " to " << link.Find("to")->Dump()
+               << "</title></polyline>";
+    }
+  }
+  // Convergence of each DGS team: every robot's largest change per round (log scale).
+  std::ostringstream conv;
+  int conv_rows = 0;
+  for (const auto& team : report->Find("teams")->items()) {
+    const Json* rr = team.Find("robot_results");
+    if (!rr) continue;
+    const double w = 520, h = 200, l = 50, b = 25, y0 = 10 + 210.0 * conv_rows++;
+    size_t max_n = 1;
+    for (const auto& [name, res] : rr->members()) {
+      if (const Json* c = res.Find("convergence")) max_n = std::max(max_n, c->items().size());
+    }
+    const double lo = -8, hi = 1;  // log10 of the change
+    conv << "<line x1='" << l << "' y1='" << y0 + h - b << "' x2='" << w - 10 << "' y2='" << y0 + h - b << "' stroke='#444'/>"
+         << "<text x='2' y='" << y0 + 12 << "'>1e1</text><text x='2' y='" << y0 + h - b << "'>1e-8</text>"
+         << "<text x='" << w - 160 << "' y='" << y0 + h - 8 << "'>rounds (rotation, then pose)</text>";
+    int ri = 0;
+    for (const auto& [name, res] : rr->members()) {
+      const Json* c = res.Find("convergence");
+      if (!c) continue;
+      std::ostringstream pts;
+      for (size_t i = 0; i < c->items().size(); ++i) {
+        const double v = std::clamp(std::log10(std::max(1e-12, c->items()[i].Find("change")->AsNumber())), lo, hi);
+        pts << l + (w - 10 - l) * static_cast<double>(i) / static_cast<double>(std::max<size_t>(1, max_n - 1)) << ","
+            << y0 + (h - b) - (h - b - 10) * (v - lo) / (hi - lo) << " ";
+      }
+      conv << "<polyline points='" << pts.str() << "' fill='none' stroke='" << kColors[ri++ % 8] << "'><title>" << name
+           << "</title></polyline>";
+    }
+  }
   std::ofstream html(d.out + "/report.html");
   html << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>rendezvous report</title>"
        << "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
@@ -337,6 +397,9 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates (aligned to the world) in colour; "
           "grey boxes are the true objects, dots the mapped ones (black: mapped by several robots).</p>"
        << Svg(W, H, top.str()) << "<h2>Bytes per link</h2>" << Svg(520, 30 + 18 * row, bars.str())
+       << "<h2>Bytes per second per link over time</h2>" << Svg(520, 220, timeline.str())
+       << "<h2>Convergence of the Distributed Gauss-Seidel teams</h2><p>Each robot's largest update per round.</p>"
+       << Svg(520, std::max(30, 210 * conv_rows), conv.str())
        << "<h2>Teams</h2><pre>" << (*report)["teams"].Dump() << "</pre></body></html>\n";
   if (!html) throw IoError("cannot write " + d.out + "/report.html");
 }

@@ -76,6 +76,12 @@ struct DgsComponent::Impl {
   size_t republished = 0;
   size_t rejected = 0;
   std::string last_rejection;
+  struct Round {
+    DgsStage stage;
+    uint32_t round;
+    double change;
+  };
+  std::vector<Round> convergence;  // this robot's change (max |dy|) after each of its rounds
 
   Impl(const ComponentOptions& o)
       : robot(o.robot_id),
@@ -142,6 +148,7 @@ struct DgsComponent::Impl {
       }
     }
     const DgsOutbox box = node->Step();
+    for (const auto& st : box.statuses) convergence.push_back({st.stage, st.round, st.change});
     const auto now = Clock::now();
     if (!box.empty()) {  // progress: a round was done
       last_activity = now;
@@ -177,6 +184,15 @@ struct DgsComponent::Impl {
     r["rejected_samples"] = rejected;
     r["republished"] = republished;
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
+    Json conv = Json::Array();
+    for (const auto& c : convergence) {
+      Json j;
+      j["stage"] = ToString(c.stage);
+      j["round"] = c.round;
+      j["change"] = c.change;
+      conv.Push(j);
+    }
+    r["convergence"] = conv;
     WriteJsonFile(r, out_dir + "/result.json");
   }
 };

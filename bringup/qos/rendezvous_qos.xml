@@ -291,31 +291,103 @@
       </qos>
     </data_reader>
 
-    <!-- Detections: a stream at camera rate inside one robot; recent ones are enough. -->
+    <!-- The front-end's streams inside one robot (sim_frontend -> object_mapper): every
+         detection and every cloud is needed (the mapper completes keyframe k only once its
+         Keyframe_, PointCloud_ and num_detections ObjectDetection_s are in), and a mapper that
+         lags behind receives keyframes in bursts. Reliable, keep all, volatile (a keep-all
+         writer drops a sample from its history as soon as every reader acknowledged it, so
+         only unacknowledged samples count against the limits; inside one process delivery is
+         synchronous). A full history blocks the writer up to max_blocking_time, then Write()
+         returns false. Samples larger than the generated type's nominal maximum (fastddsgen
+         2.3 sizes unbounded sequences at 100 elements) are delivered: the history reallocates
+         payloads (PREALLOCATED_WITH_REALLOC, the DataWriter default); test/sim_frontend_test. -->
     <data_writer profile_name="rt/rendezvous/detections">
       <topic>
         <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>20</depth>
+          <kind>KEEP_ALL</kind>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>20000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
           <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>1</sec>
+          </max_blocking_time>
         </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/detections">
       <topic>
         <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>20</depth>
+          <kind>KEEP_ALL</kind>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>20000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- Point clouds: one per keyframe, up to width x height points (64 x 48 = 3072 points,
+         37 kB). 1000 unacknowledged clouds per robot (at most 37 MB, allocated on demand) is
+         more than a whole mission of a mapper in another process that stopped reading. -->
+    <data_writer profile_name="rt/rendezvous/point_cloud">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>4000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>1</sec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/point_cloud">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>4000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
       </qos>
     </data_reader>
 

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -99,6 +100,10 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  speedup: " << objs.speedup
       << "\n  share_period_s: " << objs.share_period_s << "\n  optimize_every: " << objs.optimize_every
       << "\n  epoch_unix_s: " << epoch_text << "\n";
+    // The same world and clock for the front-end, which plays the robot's sensors.
+    p << "sim_frontend:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
+      << "\n  robots: " << world.params.num_robots << "\n  speedup: " << objs.speedup
+      << "\n  epoch_unix_s: " << epoch_text << "\n";
     p << "radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session << "\n  team: " << YamlList(team)
       << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
       << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  epoch_unix_s: " << epoch_text << "\n";
@@ -123,6 +128,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     };
     configure(&m.radio, "radio", "radio");
     configure(&m.mapper, "mapper", "object_mapper");
+    // One process, one participant: the front-end's streams to the mapper stay intra-process.
+    *(std::find(m.mapper.argv.begin(), m.mapper.argv.end(), "--components") + 1) = "sim_frontend,object_mapper";
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
@@ -299,7 +306,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
         return 1;
       }
       dist = run.poses;
-      for (const char* k : {"iterations", "messages", "bytes_sent", "wall_time_s", "startup_time_s"}) {
+      for (const char* k : {"iterations", "messages", "bytes_sent", "wall_time_s", "startup_time_s", "robot_results"}) {
         if (const Json* v = run.report.Find(k)) t[k] = *v;
       }
       for (const auto& p : run.report.Find("processes")->items()) procs.Push(p);

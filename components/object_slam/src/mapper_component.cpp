@@ -1,16 +1,24 @@
-// DDS adapter and simulator player of the object mapper (see mapper_component.h). The map
-// logic is in LandmarkMapper / AlignObjectMaps; model alignment in objects_core.
+// DDS adapter of the object mapper (see mapper_component.h): takes its robot's keyframes,
+// clouds and detections from the front-end's topics, and exchanges object lists and loop
+// closures. The map logic is in LandmarkMapper / AlignObjectMaps; model alignment in objects_core.
 #include "rendezvous/object_slam/mapper_component.h"
 
+#include <rendezvous/msg/detectionsPubSubTypes.h>
+#include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
+#include <rendezvous/msg/point_cloudPubSubTypes.h>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include "object_conversions.h"
 #include "rendezvous/dds/endpoints.h"
@@ -28,6 +36,9 @@ namespace rendezvous::object_slam {
 
 using MapType = msg::dds_::ObjectMapUpdate_PubSubType;
 using ClosureType = msg::dds_::LoopClosures_PubSubType;
+using KeyframeType = msg::dds_::Keyframe_PubSubType;
+using CloudType = msg::dds_::PointCloud_PubSubType;
+using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -71,6 +82,132 @@ std::vector<ObjectClassInfo> ClassInfos(const simulator::ObjectWorld& w) {
   return out;
 }
 
+// ---- The front-end's samples, checked (they come from another component, maybe another
+// process): every check throws rendezvous::Error naming the sample and the field.
+
+// Keyframes buffered ahead of the next one to process; samples further ahead are refused.
+constexpr uint64_t kMaxKeyframesAhead = 2000;
+// Detections one keyframe may announce.
+constexpr uint32_t kMaxDetectionsPerKeyframe = 10000;
+
+struct FrontendKeyframe {
+  double stamp_s = 0.0;
+  Pose3 T_prev_this;                      // odometry; identity at keyframe 0
+  Matrix6 information = Matrix6::Zero();  // of T_prev_this; zero at keyframe 0
+  uint32_t num_detections = 0;
+};
+
+struct FrontendDetection {
+  uint32_t class_id = 0;
+  double score = 0.0;
+  objects::PixelBox box;
+};
+
+// What the mapper knows a priori about its sensors, to check samples against.
+struct SensorLimits {
+  size_t max_points = 0;                 // pixels of the depth camera
+  double width = 0, height = 0;          // image size, pixels
+  std::vector<std::string> class_names;  // the catalogue, by class id
+};
+
+bool AllFinite(const double* v, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+Pose3 CheckedPose(const msg::dds_::Pose_& p, const std::string& where) {
+  if (!AllFinite(p.position().data(), 3)) throw Error(where + ".position: non-finite value");
+  const auto& q = p.quaternion();
+  const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+  if (!std::isfinite(quat.norm()) || std::abs(quat.norm() - 1.0) > 1e-6) {
+    throw Error(where + ".quaternion: norm " + std::to_string(quat.norm()) + " is not 1");
+  }
+  return Pose3::FromQuaternion(quat, Eigen::Vector3d(p.position()[0], p.position()[1], p.position()[2]));
+}
+
+FrontendKeyframe KeyframeFromIdl(const msg::dds_::Keyframe_& m) {
+  const std::string where = "Keyframe_ " + std::to_string(m.index());
+  FrontendKeyframe k;
+  k.stamp_s = static_cast<double>(m.stamp_ns()) * 1e-9;
+  CheckedPose(m.pose(), where + ": pose");
+  k.T_prev_this = CheckedPose(m.odometry(), where + ": odometry");
+  if (!AllFinite(m.information().data(), m.information().size())) throw Error(where + ": information: non-finite value");
+  size_t n = 0;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = i; j < 6; ++j) k.information(i, j) = k.information(j, i) = m.information()[n++];
+  }
+  // Keyframe 0 starts the odometry frame: no motion, no information.
+  if (m.index() > 0 && Eigen::LLT<Matrix6>(k.information).info() != Eigen::Success) {
+    throw Error(where + ": information: not positive definite");
+  }
+  if (m.num_detections() > kMaxDetectionsPerKeyframe) {
+    throw Error(where + ": num_detections " + std::to_string(m.num_detections()) + " is above " +
+                std::to_string(kMaxDetectionsPerKeyframe));
+  }
+  k.num_detections = m.num_detections();
+  return k;
+}
+
+std::vector<Eigen::Vector3f> CloudFromIdl(const msg::dds_::PointCloud_& m, const SensorLimits& limits) {
+  const std::string where = "PointCloud_ " + std::to_string(m.keyframe());
+  const auto& xyz = m.xyz();
+  if (xyz.size() % 3 != 0) throw Error(where + ": xyz has " + std::to_string(xyz.size()) + " floats, not 3 per point");
+  const size_t n = xyz.size() / 3;
+  if (n > limits.max_points) {
+    throw Error(where + ": " + std::to_string(n) + " points, more than the camera's " + std::to_string(limits.max_points) +
+                " pixels");
+  }
+  std::vector<Eigen::Vector3f> points(n);
+  for (size_t i = 0; i < n; ++i) {
+    points[i] = Eigen::Vector3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    if (!points[i].allFinite()) throw Error(where + ": xyz: point " + std::to_string(i) + " is not finite");
+  }
+  return points;
+}
+
+FrontendDetection DetectionFromIdl(const msg::dds_::ObjectDetection_& m, const SensorLimits& limits) {
+  const std::string where = "ObjectDetection_ of keyframe " + std::to_string(m.keyframe());
+  if (m.class_id() >= limits.class_names.size()) {
+    throw Error(where + ": class_id: unknown class " + std::to_string(m.class_id()));
+  }
+  if (m.class_name() != limits.class_names[m.class_id()]) {
+    throw Error(where + ": class_name '" + m.class_name() + "' is not class " + std::to_string(m.class_id()) + " ('" +
+                limits.class_names[m.class_id()] + "')");
+  }
+  if (!(m.score() >= 0.0f && m.score() <= 1.0f)) throw Error(where + ": score " + std::to_string(m.score()) + " is not in [0, 1]");
+  const auto& b = m.box();
+  if (!AllFinite(b.data(), 4) || !(b[0] >= 0 && b[0] < b[2] && b[2] <= limits.width && b[1] >= 0 && b[1] < b[3] &&
+                                   b[3] <= limits.height)) {
+    throw Error(where + ": box is not a non-empty box inside the " + std::to_string(static_cast<int>(limits.width)) +
+                " x " + std::to_string(static_cast<int>(limits.height)) + " image");
+  }
+  if (!AllFinite(m.position().data(), 3)) throw Error(where + ": position: non-finite value");
+  const auto& c = m.covariance();
+  if (!AllFinite(c.data(), 6) || c[0] < 0 || c[3] < 0 || c[5] < 0) throw Error(where + ": covariance: not a covariance");
+  FrontendDetection d;
+  d.class_id = m.class_id();
+  d.score = m.score();
+  d.box = {b[0], b[1], b[2], b[3]};
+  return d;
+}
+
+// One keyframe's samples as they come in. Complete once the Keyframe_, the cloud and
+// num_detections detections are in; a cloud or detection refused by the checks counts as in
+// (the keyframe goes on without it) so that one bad sample does not stall the robot's map.
+struct PendingKeyframe {
+  std::optional<FrontendKeyframe> keyframe;
+  std::optional<std::vector<Eigen::Vector3f>> points;
+  bool cloud_refused = false;
+  std::vector<FrontendDetection> detections;
+  size_t detections_refused = 0;
+
+  bool Complete() const {
+    return keyframe && (points || cloud_refused) && detections.size() + detections_refused >= keyframe->num_detections;
+  }
+};
+
 }  // namespace
 
 struct MapperComponent::Impl {
@@ -78,22 +215,35 @@ struct MapperComponent::Impl {
   std::string out_dir;
   std::function<void()> wake;
   Params params;
+  // A priori knowledge only: the class catalogue and models, the camera and where it sits on
+  // the robot, and the rendezvous schedule (the robots' plans and the communication range).
+  // The world's keyframes, clouds, detections and ground truth are never read here: they
+  // reach the mapper over DDS from the front-end (sim_frontend), like a real robot's.
   simulator::ObjectWorld world;
-  const simulator::RobotRun* run = nullptr;
+  SensorLimits limits;
   std::vector<ObjectClassInfo> classes;
   std::vector<YawSymmetry> symmetry;
   LandmarkMapper mapper;
   std::vector<simulator::RendezvousWindow> windows;  // this robot's
-  double mission_end_s = 0.0;                        // simulated: last keyframe or window
+  double last_window_end_s = 0.0;                    // simulated
+  double quiet_wall_s = 1.0;  // front-end silent this long (wall) after its last sample: no more keyframes
   dds::Writer<MapType> map_writer;
   dds::Writer<ClosureType> closure_writer;
   std::mutex mutex;
   std::deque<msg::dds_::ObjectMapUpdate_> maps_in;
   std::deque<msg::dds_::LoopClosures_> closures_in;
+  std::deque<msg::dds_::Keyframe_> keyframes_in;
+  std::deque<msg::dds_::PointCloud_> clouds_in;
+  std::deque<msg::dds_::ObjectDetection_> detections_in;
+  Clock::time_point start = Clock::now();
+  Clock::time_point last_frontend_sample = Clock::now();
   dds::Reader<MapType> map_reader;
   dds::Reader<ClosureType> closure_reader;
-  Clock::time_point start = Clock::now();
-  size_t next_keyframe = 0;
+  dds::Reader<KeyframeType> keyframe_reader;
+  dds::Reader<CloudType> cloud_reader;
+  dds::Reader<DetectionType> detection_reader;
+  std::map<uint64_t, PendingKeyframe> pending;  // by keyframe index, all >= next_keyframe
+  uint64_t next_keyframe = 0;
   double last_share_s = -1e9;
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;  // by the other robot
   std::map<uint32_t, int> alignments_accepted, alignments_rejected;
@@ -123,23 +273,36 @@ struct MapperComponent::Impl {
                      maps_in.push_back(s);
                      if (wake) wake();
                    }),
-        closure_reader(*o.participant, dds::kLoopClosuresTopic, [this](const msg::dds_::LoopClosures_& s) {
-          if (s.to_robot() != robot || s.robot_id() == robot) return;
-          std::lock_guard<std::mutex> lock(mutex);
-          closures_in.push_back(s);
-          if (wake) wake();
-        }) {
+        closure_reader(*o.participant, dds::kLoopClosuresTopic,
+                       [this](const msg::dds_::LoopClosures_& s) {
+                         if (s.to_robot() != robot || s.robot_id() == robot) return;
+                         std::lock_guard<std::mutex> lock(mutex);
+                         closures_in.push_back(s);
+                         if (wake) wake();
+                       }),
+        keyframe_reader(*o.participant, dds::kKeyframesTopic,
+                        [this](const msg::dds_::Keyframe_& s) { Queue(s, &keyframes_in); }),
+        cloud_reader(*o.participant, dds::kPointCloudTopic,
+                     [this](const msg::dds_::PointCloud_& s) { Queue(s, &clouds_in); }),
+        detection_reader(*o.participant, dds::kDetectionsTopic,
+                         [this](const msg::dds_::ObjectDetection_& s) { Queue(s, &detections_in); }) {
     if (robot >= world.robots.size()) {
       throw ConfigError("object_mapper", "robot " + std::to_string(robot) + " is not in a world of " +
                                              std::to_string(world.robots.size()) + " robots");
     }
-    run = &world.robots[robot];
-    for (const auto& c : classes) symmetry.push_back(c.symmetry);
+    limits.max_points = static_cast<size_t>(world.camera.width) * static_cast<size_t>(world.camera.height);
+    limits.width = world.camera.width;
+    limits.height = world.camera.height;
+    for (const auto& c : classes) {
+      symmetry.push_back(c.symmetry);
+      limits.class_names.push_back(c.name);
+    }
     for (const auto& w : world.rendezvous) {
       if (w.robot_a == robot || w.robot_b == robot) windows.push_back(w);
     }
-    mission_end_s = run->keyframes.empty() ? 0.0 : run->keyframes.back().stamp_s;
-    for (const auto& w : windows) mission_end_s = std::max(mission_end_s, w.end_s);
+    for (const auto& w : windows) last_window_end_s = std::max(last_window_end_s, w.end_s);
+    // Five keyframe periods without a sample, and never less than a second of wall time.
+    quiet_wall_s = std::max(1.0, 5.0 * params.world.keyframe_period_s / params.speedup);
     clouds.open(out_dir + "/clouds.bin", std::ios::binary);
     if (!clouds) throw IoError("cannot write " + out_dir + "/clouds.bin");
   }
@@ -159,33 +322,137 @@ struct MapperComponent::Impl {
     return false;
   }
 
-  void ProcessKeyframe(size_t k) {
-    const simulator::Keyframe& kf = run->keyframes[k];
+  template <class Sample>
+  void Queue(const Sample& s, std::deque<Sample>* queue) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      queue->push_back(s);
+    }
+    if (wake) wake();
+  }
+
+  void Reject(const std::string& why) {
+    constexpr size_t kShown = 20;
+    ++rejected_samples;
+    if (rejected_samples <= kShown) std::fprintf(stderr, "[object_mapper %u] rejected a sample: %s\n", robot, why.c_str());
+    if (rejected_samples == kShown) std::fprintf(stderr, "[object_mapper %u] further rejections not shown\n", robot);
+  }
+
+  // The buffer slot of a front-end sample of keyframe `index` from `sender`, or null (and the
+  // sample rejected) when it is not this robot's or not a keyframe still to come.
+  PendingKeyframe* Slot(const char* type, uint32_t sender, uint64_t index) {
+    const std::string what = std::string(type) + " " + std::to_string(index);
+    if (sender != robot) {
+      Reject(what + ": from robot " + std::to_string(sender) + " on robot " + std::to_string(robot) + "'s domain");
+      return nullptr;
+    }
+    if (index < next_keyframe) {
+      Reject(what + ": keyframe already processed (duplicate or out of order; next is " + std::to_string(next_keyframe) + ")");
+      return nullptr;
+    }
+    if (index - next_keyframe >= kMaxKeyframesAhead) {
+      Reject(what + ": more than " + std::to_string(kMaxKeyframesAhead) + " keyframes ahead of keyframe " +
+             std::to_string(next_keyframe));
+      return nullptr;
+    }
+    return &pending[index];
+  }
+
+  // Drops detections beyond the announced number (the first ones in stay).
+  void TrimDetections(uint64_t index, PendingKeyframe* p) {
+    while (p->keyframe && p->detections.size() + p->detections_refused > p->keyframe->num_detections) {
+      if (p->detections_refused > 0) {
+        --p->detections_refused;
+      } else {
+        p->detections.pop_back();
+      }
+      Reject("ObjectDetection_ of keyframe " + std::to_string(index) + ": more detections than Keyframe_.num_detections " +
+             std::to_string(p->keyframe->num_detections));
+    }
+  }
+
+  // Moves the front-end's samples into the keyframe buffer, checking each.
+  void TakeFrontendSamples() {
+    std::deque<msg::dds_::Keyframe_> kfs;
+    std::deque<msg::dds_::PointCloud_> pcs;
+    std::deque<msg::dds_::ObjectDetection_> dets;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      kfs.swap(keyframes_in);
+      pcs.swap(clouds_in);
+      dets.swap(detections_in);
+    }
+    if (!kfs.empty() || !pcs.empty() || !dets.empty()) last_frontend_sample = Clock::now();
+    for (const auto& m : pcs) {
+      PendingKeyframe* p = Slot("PointCloud_", m.robot_id(), m.keyframe());
+      if (!p) continue;
+      if (p->points || p->cloud_refused) {
+        Reject("PointCloud_ " + std::to_string(m.keyframe()) + ": duplicate");
+        continue;
+      }
+      try {
+        p->points = CloudFromIdl(m, limits);
+      } catch (const std::exception& e) {
+        p->cloud_refused = true;
+        Reject(e.what());
+      }
+    }
+    for (const auto& m : dets) {
+      PendingKeyframe* p = Slot("ObjectDetection_ of keyframe", m.robot_id(), m.keyframe());
+      if (!p) continue;
+      try {
+        p->detections.push_back(DetectionFromIdl(m, limits));
+      } catch (const std::exception& e) {
+        ++p->detections_refused;
+        Reject(e.what());
+      }
+      TrimDetections(m.keyframe(), p);
+    }
+    for (const auto& m : kfs) {
+      PendingKeyframe* p = Slot("Keyframe_", m.robot_id(), m.index());
+      if (!p) continue;
+      if (p->keyframe) {
+        Reject("Keyframe_ " + std::to_string(m.index()) + ": duplicate");
+        continue;
+      }
+      try {
+        p->keyframe = KeyframeFromIdl(m);
+      } catch (const std::exception& e) {
+        // Without its odometry the keyframe cannot join the chain: the map stops before it.
+        Reject(e.what());
+      }
+      TrimDetections(m.index(), p);
+    }
+  }
+
+  void ProcessKeyframe(uint64_t k, const PendingKeyframe& in) {
+    const FrontendKeyframe& kf = *in.keyframe;
+    static const std::vector<Eigen::Vector3f> kNoPoints;
+    const std::vector<Eigen::Vector3f>& points = in.points ? *in.points : kNoPoints;
     mapper.AddKeyframe(k, kf.T_prev_this, kf.information);
     // clouds.bin: per keyframe uint64 index, uint32 count, count x 3 float32 (camera frame).
     const uint64_t index = k;
-    const uint32_t n = static_cast<uint32_t>(kf.points.size());
+    const uint32_t n = static_cast<uint32_t>(points.size());
     clouds.write(reinterpret_cast<const char*>(&index), sizeof(index));
     clouds.write(reinterpret_cast<const char*>(&n), sizeof(n));
-    clouds.write(reinterpret_cast<const char*>(kf.points.data()), static_cast<std::streamsize>(n * 3 * sizeof(float)));
+    clouds.write(reinterpret_cast<const char*>(points.data()), static_cast<std::streamsize>(n * 3 * sizeof(float)));
     cloud_bytes += n * 3 * sizeof(float);
     cloud_points += n;
 
     objects::CameraIntrinsics cam{world.camera.fx, world.camera.fy, world.camera.cx, world.camera.cy};
     objects::SegmentParams sp;
     sp.up_camera = world.T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
-    for (const auto& d : kf.detections) {
+    for (const FrontendDetection& d : in.detections) {
       ++detections;
       const auto t0 = Clock::now();
-      const objects::PixelBox box{d.box.u_min, d.box.v_min, d.box.u_max, d.box.v_max};
-      const objects::Segment seg = objects::SegmentDetection(kf.points, box, cam, sp);
+      const objects::Segment seg = objects::SegmentDetection(points, d.box, cam, sp);
       if (!seg.ok) {
         ++rejected_alignments;
         continue;
       }
       std::vector<Eigen::Vector3f> pts;
       pts.reserve(seg.indices.size());
-      for (int i : seg.indices) pts.push_back(kf.points[i]);
+      for (int i : seg.indices) pts.push_back(points[i]);
       // Objects stand upright on the floor: the guess has the robot's axes (z up) at the
       // segment's centroid; AlignModel puts the model's visible side there and tries yaws.
       const auto& cls = world.classes[d.class_id];
@@ -209,7 +476,7 @@ struct MapperComponent::Impl {
       obs.score = d.score;
       mapper.AddObservation(obs);
     }
-    if ((k + 1) % static_cast<size_t>(params.optimize_every) == 0) mapper.Optimize();
+    if ((k + 1) % static_cast<uint64_t>(params.optimize_every) == 0) mapper.Optimize();
   }
 
   std::vector<SharedObject> OwnObjects() const {
@@ -246,14 +513,14 @@ struct MapperComponent::Impl {
         constraints[other] = ObjectConstraints(robot, mine, other, theirs, al, symmetry, params.alignment);
         closure_writer.Write(ToIdl(robot, other, constraints[other]));
       } catch (const std::exception& e) {
-        if (rejected_samples++ == 0) std::fprintf(stderr, "[object_mapper %u] rejected a sample: %s\n", robot, e.what());
+        Reject(e.what());
       }
     }
     for (const auto& c : closures) {
       try {
         constraints[c.robot_id()] = FromIdl(c);
       } catch (const std::exception& e) {
-        if (rejected_samples++ == 0) std::fprintf(stderr, "[object_mapper %u] rejected a sample: %s\n", robot, e.what());
+        Reject(e.what());
       }
     }
   }
@@ -263,11 +530,15 @@ struct MapperComponent::Impl {
       Receive();
       return;
     }
-    // One keyframe per spin, so that object lists go out and come in on time even when the
-    // model alignment makes processing lag behind the simulated clock.
-    if (next_keyframe < run->keyframes.size() && run->keyframes[next_keyframe].stamp_s <= SimTime()) {
-      max_lag_s = std::max(max_lag_s, SimTime() - run->keyframes[next_keyframe].stamp_s);
-      ProcessKeyframe(next_keyframe++);
+    TakeFrontendSamples();
+    // One keyframe per spin, in order, so that object lists go out and come in on time even
+    // when the model alignment makes processing lag behind the simulated clock.
+    auto it = pending.find(next_keyframe);
+    const bool ready = it != pending.end() && it->second.Complete();
+    if (ready) {
+      max_lag_s = std::max(max_lag_s, SimTime() - it->second.keyframe->stamp_s);
+      ProcessKeyframe(next_keyframe++, it->second);
+      pending.erase(it);
     }
     Receive();
     const double t = SimTime();
@@ -282,7 +553,18 @@ struct MapperComponent::Impl {
       }
       last_share_s = t;
     }
-    if (next_keyframe == run->keyframes.size() && t > mission_end_s) {
+    // The mission is over once the last rendezvous window has passed and the last keyframe is
+    // processed: the front-end has gone quiet and no complete keyframe waits.
+    const bool quiet = Clock::now() - last_frontend_sample > std::chrono::duration<double>(quiet_wall_s);
+    if (!ready && t > last_window_end_s && t > 0 && quiet) {
+      if (!pending.empty()) {
+        std::fprintf(stderr,
+                     "[object_mapper %u] %zu keyframes from %llu on never completed (a Keyframe_, PointCloud_ or "
+                     "detection missing): the map ends before keyframe %llu\n",
+                     robot, pending.size(), static_cast<unsigned long long>(pending.begin()->first),
+                     static_cast<unsigned long long>(next_keyframe));
+      }
+      if (mapper.num_keyframes() == 0) std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
       mapper.Optimize();
       finished = true;
       finished_at = Clock::now();
@@ -367,9 +649,11 @@ bool MapperComponent::Done() const {
 
 std::string MapperComponent::Status() const {
   char line[200];
-  std::snprintf(line, sizeof(line), "object_mapper robot %u: keyframe %zu/%zu, %zu landmarks, %zu aligned of %zu detections",
-                impl_->robot, impl_->next_keyframe, impl_->run->keyframes.size(), impl_->mapper.ConfirmedLandmarks().size(),
-                impl_->aligned, impl_->detections);
+  std::snprintf(line, sizeof(line),
+                "object_mapper robot %u: %llu keyframes processed, %zu buffered, %zu landmarks, %zu aligned of %zu "
+                "detections, %zu rejected samples",
+                impl_->robot, static_cast<unsigned long long>(impl_->next_keyframe), impl_->pending.size(),
+                impl_->mapper.ConfirmedLandmarks().size(), impl_->aligned, impl_->detections, impl_->rejected_samples);
   return line;
 }
 

@@ -8,6 +8,7 @@ namespace rendezvous::dds {
 inline constexpr char kDgsIterateTopic[] = "rt/rendezvous/dgs_iterate";          // DgsIterate_
 inline constexpr char kDetectionsTopic[] = "rt/rendezvous/detections";           // ObjectDetection_
 inline constexpr char kKeyframesTopic[] = "rt/rendezvous/keyframes";             // Keyframe_
+inline constexpr char kPointCloudTopic[] = "rt/rendezvous/point_cloud";         // PointCloud_
 inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";            // ObjectMapUpdate_
 inline constexpr char kLoopClosuresTopic[] = "rt/rendezvous/loop_closures";      // LoopClosures_
 inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_

@@ -245,6 +245,9 @@ struct MapperComponent::Impl {
   std::map<uint64_t, PendingKeyframe> pending;  // by keyframe index, all >= next_keyframe
   uint64_t next_keyframe = 0;
   double last_share_s = -1e9;
+  std::vector<SharedObject> last_sent;  // the last object list this robot sent
+  int last_window_sent = -1;            // the window it was sent in
+  std::map<uint32_t, std::vector<SharedObject>> latest_theirs;  // other robots' latest lists
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;  // by the other robot
   std::map<uint32_t, int> alignments_accepted, alignments_rejected;
   std::ofstream clouds;
@@ -315,11 +318,51 @@ struct MapperComponent::Impl {
     return std::chrono::duration<double>(Clock::now() - start).count() * params.speedup;
   }
 
-  bool InRendezvous(double t) const {
+  bool InRendezvous(double t) const { return WindowAt(t) >= 0; }
+
+  // Index of this robot's rendezvous window at simulated time t, or -1.
+  int WindowAt(double t) const {
+    for (size_t i = 0; i < windows.size(); ++i) {
+      if (t >= windows[i].start_s && t < windows[i].end_s) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  bool InWindowWith(uint32_t other, double t) const {
     for (const auto& w : windows) {
-      if (t >= w.start_s && t < w.end_s) return true;
+      if ((w.robot_a == other || w.robot_b == other) && t >= w.start_s && t < w.end_s) return true;
     }
     return false;
+  }
+
+  // An object list is worth sending again only when it says something new: another set of
+  // objects, or an object that moved (local optimisation) by more than a few centimetres.
+  static bool Changed(const std::vector<SharedObject>& a, const std::vector<SharedObject>& b) {
+    if (a.size() != b.size()) return true;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (a[i].index != b[i].index || (a[i].T_odom_object.t - b[i].T_odom_object.t).norm() > 0.05 ||
+          (a[i].T_odom_object.R - b[i].T_odom_object.R).norm() > 0.05) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // The lower id of a pair aligns both robots' object lists and sends the constraints.
+  void Align(uint32_t other) {
+    const std::vector<SharedObject>& theirs = latest_theirs.at(other);
+    const std::vector<SharedObject> mine = OwnObjects();
+    const MapAlignment al = AlignObjectMaps(mine, theirs, symmetry, params.alignment);
+    if (!al.accepted) {
+      ++alignments_rejected[other];
+      std::fprintf(stderr, "[object_mapper %u] objects of robot %u: no alignment (%s)\n", robot, other, al.reason.c_str());
+      return;
+    }
+    std::fprintf(stderr, "[object_mapper %u] objects of robot %u: aligned, %zu shared objects\n", robot, other,
+                 al.inliers.size());
+    ++alignments_accepted[other];
+    constraints[other] = ObjectConstraints(robot, mine, other, theirs, al, symmetry, params.alignment);
+    closure_writer.Write(ToIdl(robot, other, constraints[other]));
   }
 
   template <class Sample>
@@ -498,20 +541,8 @@ struct MapperComponent::Impl {
     for (const auto& m : maps) {
       try {
         const uint32_t other = m.robot_id();
-        const std::vector<SharedObject> theirs = FromIdl(m, classes.size());
-        if (robot > other) continue;  // the lower id of the pair aligns
-        const std::vector<SharedObject> mine = OwnObjects();
-        const MapAlignment al = AlignObjectMaps(mine, theirs, symmetry, params.alignment);
-        if (!al.accepted) {
-          ++alignments_rejected[other];
-          std::fprintf(stderr, "[object_mapper %u] objects of robot %u: no alignment (%s)\n", robot, other, al.reason.c_str());
-          continue;
-        }
-        std::fprintf(stderr, "[object_mapper %u] objects of robot %u: aligned, %zu shared objects\n", robot, other,
-                     al.inliers.size());
-        ++alignments_accepted[other];
-        constraints[other] = ObjectConstraints(robot, mine, other, theirs, al, symmetry, params.alignment);
-        closure_writer.Write(ToIdl(robot, other, constraints[other]));
+        latest_theirs[other] = FromIdl(m, classes.size());
+        if (robot < other) Align(other);
       } catch (const std::exception& e) {
         Reject(e.what());
       }
@@ -544,12 +575,22 @@ struct MapperComponent::Impl {
     const double t = SimTime();
     // Speak only while the simulated rendezvous is on (the radio is up then too); the list
     // carries what was mapped so far (max_lag_s in mission.json says how far behind that was).
-    if (InRendezvous(t) && t - last_share_s >= params.share_period_s) {
+    const int window = WindowAt(t);
+    if (window >= 0 && t - last_share_s >= params.share_period_s) {
       const auto mine = OwnObjects();
-      if (!mine.empty()) {
+      const bool changed = Changed(mine, last_sent);
+      if (!mine.empty() && (changed || window != last_window_sent)) {
         map_writer.Write(ToIdl(robot, mine));
         ++maps_sent;
+        last_sent = mine;
+        last_window_sent = window;
         std::fprintf(stderr, "[object_mapper %u] t = %.1f s: rendezvous, sent %zu objects\n", robot, t, mine.size());
+        // Our map improved: align it again with the lists we hold from robots we pair with.
+        if (changed) {
+          for (const auto& [other, theirs] : latest_theirs) {
+            if (robot < other && InWindowWith(other, t)) Align(other);
+          }
+        }
       }
       last_share_s = t;
     }

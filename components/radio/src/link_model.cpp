@@ -1,5 +1,7 @@
 #include "rendezvous/radio/link_model.h"
 
+#include <algorithm>
+
 #include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous::radio {
@@ -75,6 +77,15 @@ bool LinkModel::Admit(int64_t to, uint64_t bytes, double t_s) {
   return true;
 }
 
+void LinkModel::Refused(int64_t to, uint64_t bytes, double t_s) {
+  LinkStats& l = links_[to];
+  l.bytes -= std::min(l.bytes, bytes);
+  if (l.messages > 0) --l.messages;
+  ++l.refused;
+  const size_t second = t_s > 0 ? static_cast<size_t>(t_s) : 0;
+  if (second < l.bytes_per_second.size()) l.bytes_per_second[second] -= std::min(l.bytes_per_second[second], bytes);
+}
+
 Json LinkModel::LinksJson() const {
   Json out = Json::Array();
   for (const auto& [to, l] : links_) {
@@ -88,6 +99,7 @@ Json LinkModel::LinksJson() const {
     j["bytes"] = l.bytes;
     j["messages"] = l.messages;
     j["dropped"] = l.dropped;
+    j["refused"] = l.refused;
     j["seconds"] = l.first_s < 0 ? 0.0 : l.last_s - l.first_s;
     j["limit_bytes_per_s"] = params_.bytes_per_second;
     Json timeline = Json::Array();

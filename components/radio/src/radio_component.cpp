@@ -241,7 +241,11 @@ struct RadioComponent::Impl {
         std::lock_guard<std::mutex> lock(mutex);
         admit = model.Admit(b.addressee(s), SerializedSize(b.type, s), t);
       }
-      if (admit && !b.team_out.Write(s)) ++write_failures;
+      if (admit && !b.team_out.Write(s)) {
+        std::lock_guard<std::mutex> lock(mutex);
+        model.Refused(b.addressee(s), SerializedSize(b.type, s), t);
+        ++write_failures;
+      }
     }
     size_t failed = 0;
     for (const auto& s : in) failed += !b.robot_out.Write(s);
@@ -271,7 +275,11 @@ struct RadioComponent::Impl {
       }
       if (!admit) continue;
       const auto w = iterates_out_to.find(s.to_robot());
-      if (!(w != iterates_out_to.end() ? w->second->Write(s) : team_iterates_out.Write(s))) ++write_failures;
+      if (!(w != iterates_out_to.end() ? w->second->Write(s) : team_iterates_out.Write(s))) {
+        std::lock_guard<std::mutex> lock(mutex);
+        model.Refused(s.to_robot(), SerializedSize(iterate_type, s), t);
+        ++write_failures;
+      }
     }
     for (const auto& s : st_team) {
       bool admit;
@@ -279,7 +287,11 @@ struct RadioComponent::Impl {
         std::lock_guard<std::mutex> lock(mutex);
         admit = model.Admit(-1, SerializedSize(status_type, s), t);
       }
-      if (admit && !team_statuses_out.Write(s)) ++write_failures;
+      if (admit && !team_statuses_out.Write(s)) {
+        std::lock_guard<std::mutex> lock(mutex);
+        model.Refused(-1, SerializedSize(status_type, s), t);
+        ++write_failures;
+      }
     }
     size_t failed = 0;
     for (const auto& s : it_robot) failed += !robot_iterates_out.Write(s);

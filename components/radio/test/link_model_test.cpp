@@ -70,3 +70,20 @@ TEST(LinkModel, LinksJsonHasTheReportFields) {
 
 }  // namespace
 }  // namespace rendezvous::radio
+
+namespace rendezvous::radio {
+namespace {
+TEST(LinkModel, RefusedSamplesLeaveTheCounts) {
+  RadioParams p;
+  LinkModel m(0, p);
+  ASSERT_TRUE(m.Admit(1, 100, 0.5));
+  ASSERT_TRUE(m.Admit(1, 50, 0.7));
+  m.Refused(1, 50, 0.7);
+  const LinkStats& l = m.links().at(1);
+  EXPECT_EQ(l.bytes, 100u);
+  EXPECT_EQ(l.messages, 1u);
+  EXPECT_EQ(l.refused, 1u);
+  EXPECT_EQ(l.bytes_per_second.at(0), 100u);
+}
+}  // namespace
+}  // namespace rendezvous::radio

@@ -48,6 +48,7 @@ struct LinkStats {
   uint64_t bytes = 0;
   uint64_t messages = 0;
   uint64_t dropped = 0;
+  uint64_t refused = 0;  ///< admitted but refused by DDS (not sent)
   double first_s = -1.0;
   double last_s = -1.0;
   /// Bytes admitted per whole second of the radio's clock (index = floor(t_s)), for plots of
@@ -62,6 +63,9 @@ class LinkModel {
   bool LinkUp(double t_s) const;
   /// Decides whether a sample of `bytes` to `to` (-1: team) leaves now, and accounts for it.
   bool Admit(int64_t to, uint64_t bytes, double t_s);
+  /// Takes back an admitted sample that DDS then refused (history full past the blocking
+  /// time): it was never sent, so it leaves the byte and message counts and counts as refused.
+  void Refused(int64_t to, uint64_t bytes, double t_s);
   /// {from, to, bytes, messages, dropped, seconds, limit_bytes_per_s} per link.
   Json LinksJson() const;
   const std::map<int64_t, LinkStats>& links() const { return links_; }

@@ -6,7 +6,10 @@ target_link_libraries(rendezvous_bench_two_robots PRIVATE frontend_core discover
 install(TARGETS rendezvous_bench_two_robots RUNTIME DESTINATION bin)
 
 # The two cabinet halves do not match correctly yet (issue 6, still open): their partial models
-# are near mirror images and the match lands on the 180-degree flip. The ctest stays out of the
+# are near mirror images and the match lands on the 180-degree flip; verifying the yaw
+# hypotheses with the robots' scenes (MatchVerified: scene overlap, free space, view pairs) does
+# not break the tie either: robot 1 sees almost nothing beyond the cabinet and the floor, and
+# every context score prefers the flip, so the match is rejected. The ctest stays out of the
 # default run until that is solved; -DRENDEZVOUS_KNOWN_FAILING_TESTS=ON registers it.
 option(RENDEZVOUS_KNOWN_FAILING_TESTS "register tests of capabilities that do not work yet" OFF)
 if(BUILD_TESTING AND RENDEZVOUS_KNOWN_FAILING_TESTS)

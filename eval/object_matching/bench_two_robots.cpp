@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -52,8 +53,13 @@ void Usage() {
          "                  exit 1 unless the match is accepted, robot 1's frame in robot 0's\n"
          "                  (centralized solution) is within M metres and D degrees of the\n"
          "                  ground truth, and every wrong object is rejected\n"
-         "  --min-match-overlap F     overlap needed to accept a match (default: objects'\n"
-         "                            AlignParams, 0.75); lower only to exercise the team graph\n"
+         "  --min-match-overlap F     AlignParams::min_match_overlap of the candidate search\n"
+         "  --min-object-overlap F    object gate of a hypothesis (default 0.45)\n"
+         "  --min-score F             verification score of the best hypothesis (default 0.3)\n"
+         "  --min-ratio F             best / runner-up verification score (default 1.5)\n"
+         "  --scene-radius M          scene context around the object, m (default 3)\n"
+         "  --no-wrong-objects        skip the wrong-object checks (experiments; fails them)\n"
+         "  --keep-floor, --keep-object  keep the floor / the object in the scene clouds\n"
          "  --no-align-observations  pose-object factors from the odometry only\n"
          "A missing dataset prints SKIP and exits 0 (exit 1 under CI=true).\n";
 }
@@ -135,6 +141,11 @@ int Run(int argc, char** argv) {
   double max_rel_m = -1, max_rel_deg = -1;
   om::RobotParams params;
   double min_match_overlap = objects::AlignParams().min_match_overlap;
+  const om::VerifiedMatchParams vdefaults;
+  double min_object_overlap = vdefaults.min_object_overlap, min_ratio = vdefaults.min_ratio,
+         min_score = vdefaults.min_score;
+  om::SceneParams scene_params;
+  bool skip_wrong = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -156,6 +167,20 @@ int Run(int argc, char** argv) {
       max_rel_deg = std::stod(value());
     } else if (a == "--min-match-overlap") {
       min_match_overlap = std::stod(value());
+    } else if (a == "--min-object-overlap") {
+      min_object_overlap = std::stod(value());
+    } else if (a == "--min-ratio") {
+      min_ratio = std::stod(value());
+    } else if (a == "--min-score") {
+      min_score = std::stod(value());
+    } else if (a == "--scene-radius") {
+      scene_params.radius_m = std::stod(value());
+    } else if (a == "--no-wrong-objects") {
+      skip_wrong = true;
+    } else if (a == "--keep-floor") {
+      scene_params.remove_floor = false;
+    } else if (a == "--keep-object") {
+      scene_params.exclude_object_m = 0.0;
     } else if (a == "--no-align-observations") {
       params.align_observations = false;
     } else {
@@ -233,6 +258,14 @@ int Run(int argc, char** argv) {
     j["observation_factors_odometry"] = os.fallback;
     const auto ate = eval::ComputeAte(Trajectory(player, r.first, r.robot == 0 ? G0 : G1),
                                       Trajectory(player, r.first, r.T_odom_camera));
+    for (std::size_t k : {std::size_t(3), std::size_t(10), std::size_t(20), r.size() - 1}) {
+      const Pose3& g = (r.robot == 0 ? G0 : G1)[k];
+      const Pose3 g_rel = (r.robot == 0 ? G0 : G1)[0].Inverse() * g;
+      std::printf("  diag robot %u frame %zu: VO rot %.1f deg, truth rot %.1f deg, diff %.1f deg\n",
+                  r.robot, k, Eigen::AngleAxisd(r.T_odom_camera[k].R).angle() * kRadToDeg,
+                  Eigen::AngleAxisd(g_rel.R).angle() * kRadToDeg,
+                  Eigen::AngleAxisd(g_rel.R.transpose() * r.T_odom_camera[k].R).angle() * kRadToDeg);
+    }
     std::printf("  robot %u VO alone: ATE RMSE %.3f m (SE(3) aligned, own frame)\n", r.robot,
                 ate.translation.rmse);
     j["vo_ate_rmse_m"] = ate.translation.rmse;
@@ -248,62 +281,136 @@ int Run(int argc, char** argv) {
   }
   const om::Points model0 = runs[0].ModelPoints(), model1 = runs[1].ModelPoints();
 
-  // Object-object match (both directions inside ObjectObjectMatch).
+  // Object-object match with hypothesis verification on the robots' scenes.
   objects::AlignParams ap;
   ap.min_match_overlap = min_match_overlap;
-  om::UprightMatchParams up;
-  up.align = ap;
+  om::VerifiedMatchParams vp;
+  vp.align = ap;
+  vp.min_object_overlap = min_object_overlap;
+  vp.min_ratio = min_ratio;
+  vp.min_score = min_score;
   const Eigen::Vector3d up0 = runs[0].floor_odom.head<3>(), up1 = runs[1].floor_odom.head<3>();
   auto t0 = Clock::now();
-  const om::UprightMatch um = om::MatchUpright(model0, up0, model1, up1, up);
-  const objects::ObjectMatch& match = um.match;
+  std::vector<om::Scene> scenes;
+  for (const auto& r : runs) scenes.push_back(om::SceneCloud(player, r, params, scene_params));
+  const double scene_ms = MsSince(t0);
+  for (const auto& sc : scenes) {
+    std::printf("  frame points:");
+    for (const auto& f : sc.frame_points) std::printf(" %zu", f.size());
+    std::printf("\n");
+  }
+  std::printf("scenes (radius %.1f m, floor %s, object %s): robot 0 %zu points, robot 1 %zu "
+              "points, %zu + %zu depth views, %.0f ms\n",
+              scene_params.radius_m, scene_params.remove_floor ? "removed" : "kept",
+              scene_params.exclude_object_m > 0 ? "excluded" : "kept", scenes[0].points.size(),
+              scenes[1].points.size(), scenes[0].views.size(), scenes[1].views.size(), scene_ms);
+  t0 = Clock::now();
+  const om::VerifiedMatch vm =
+      om::MatchVerified(model0, up0, scenes[0], model1, up1, scenes[1], vp);
+  const objects::ObjectMatch& match = vm.match;
   const double match_ms = MsSince(t0);
-  std::printf("global ObjectObjectMatch: %s%s%s; fitness %.4f m, overlap %.3f, tilt %.1f deg%s\n",
-              um.global.accepted ? "accepted" : "rejected", um.global.reason.empty() ? "" : ": ",
-              um.global.reason.c_str(), um.global.fitness_rmse_m, um.global.overlap,
-              um.global_tilt_rad * kRadToDeg,
-              um.method == "upright" ? " -> upright search" : "");
-  std::printf("object-object match (%zu vs %zu points): %s%s%s; fitness RMSE %.4f m, overlap "
-              "%.3f, %.0f ms\n",
-              model0.size(), model1.size(), match.accepted ? "ACCEPTED" : "rejected",
-              match.reason.empty() ? "" : ": ", match.reason.c_str(), match.fitness_rmse_m,
-              match.overlap, match_ms);
-  // Diagnostic: the match's transform against the ground truth, accepted or not.
+  // Evaluation only: the ground truth of T_a_b.
   const Pose3 T_true_a_b = runs[0].Model()->T_world_object().Inverse() * T_true_0_1 *
                            runs[1].Model()->T_world_object();
+  std::printf("object candidates: %zu kept (of %d yaws), %.0f ms; verification %.0f ms\n",
+              vm.hypotheses.size(), vp.yaw_hypotheses, vm.candidates_ms, vm.verify_ms);
+  Json hj = Json::Array();
+  for (size_t i = 0; i < vm.hypotheses.size(); ++i) {
+    const auto& h = vm.hypotheses[i];
+    const PoseError eo = Difference(h.T_a_b_object, T_true_a_b), e = Difference(h.T_a_b, T_true_a_b);
+    std::printf("  hyp %zu%s yaw0 %5.1f: object overlap %.3f/%.3f fit %.4f tilt %.1f %s | "
+                "scene overlap %.3f/%.3f free %.3f/%.3f view %.3f (pair a%d/b%d %.3f) score %.3f (before ICP %.3f) | vs truth: "
+                "object %.3f m %.1f deg, after ICP %.3f m %.1f deg\n",
+                i, static_cast<int>(i) == vm.chosen ? "*" : (static_cast<int>(i) == vm.runner_up ? "'" : " "),
+                h.yaw_deg, h.overlap_a, h.overlap_b, h.fitness_rmse_m, h.tilt_rad * kRadToDeg,
+                h.gated ? "gated" : "-----", h.scene_overlap_ab, h.scene_overlap_ba, h.free_space_ab,
+                h.free_space_ba, h.view_score, h.best_pair_a, h.best_pair_b, h.best_pair_share, h.score, h.score_before_icp, eo.t_m, eo.r_deg, e.t_m, e.r_deg);
+    Json j = Json::Object();
+    j["seed_yaw_deg"] = h.yaw_deg;
+    j["object_overlap_a"] = h.overlap_a;
+    j["object_overlap_b"] = h.overlap_b;
+    j["object_fitness_rmse_m"] = h.fitness_rmse_m;
+    j["tilt_deg"] = h.tilt_rad * kRadToDeg;
+    j["gated"] = h.gated;
+    j["scene_overlap_ab"] = h.scene_overlap_ab;
+    j["scene_overlap_ba"] = h.scene_overlap_ba;
+    j["free_space_ab"] = h.free_space_ab;
+    j["free_space_ba"] = h.free_space_ba;
+    j["score"] = h.score;
+    j["score_before_icp"] = h.score_before_icp;
+    j["view_score"] = h.view_score;
+    j["best_pair_frame_robot0"] = h.best_pair_a;
+    j["best_pair_frame_robot1"] = h.best_pair_b;
+    j["best_pair_share"] = h.best_pair_share;
+    j["object_error_vs_truth_m"] = eo.t_m;
+    j["object_error_vs_truth_deg"] = eo.r_deg;
+    j["error_vs_truth_m"] = e.t_m;
+    j["error_vs_truth_deg"] = e.r_deg;
+    j["chosen"] = static_cast<int>(i) == vm.chosen;
+    j["runner_up"] = static_cast<int>(i) == vm.runner_up;
+    hj.Push(j);
+  }
+  std::printf("object-object match (%zu vs %zu points): %s%s%s; score ratio best / runner-up "
+              "%.2f (needs %.2f), object overlap %.3f, %.0f ms\n",
+              model0.size(), model1.size(), match.accepted ? "ACCEPTED" : "rejected",
+              match.reason.empty() ? "" : ": ", match.reason.c_str(), vm.ratio, vp.min_ratio,
+              match.overlap, match_ms);
+  {
+    om::Hypothesis ht;
+    om::ScoreAt(model0, scenes[0], model1, scenes[1], T_true_a_b, vp, &ht);
+    std::printf("  diagnostic (ground truth, evaluation only): scores at the true T_a_b: scene "
+                "overlap %.3f/%.3f free %.3f/%.3f view %.3f (pair a%d/b%d %.3f) score %.3f\n",
+                ht.scene_overlap_ab, ht.scene_overlap_ba, ht.free_space_ab, ht.free_space_ba,
+                ht.view_score, ht.best_pair_a, ht.best_pair_b, ht.best_pair_share, ht.score);
+  }
+  if (std::getenv("RENDEZVOUS_DUMP_SCENES")) {  // debugging: top-down clouds in a's frame
+    const Eigen::Vector3d z = up0.normalized();
+    Eigen::Vector3d x = (Eigen::Vector3d::UnitX() - z * z.x()).normalized();
+    const Eigen::Vector3d y = z.cross(x);
+    auto dump = [&](const std::string& file, const Pose3& T, const om::Points& pts) {
+      FILE* f = std::fopen((std::filesystem::path(out) / file).c_str(), "w");
+      for (const auto& p : pts) {
+        const Eigen::Vector3d q = T * p.cast<double>();
+        std::fprintf(f, "%.3f %.3f %.3f\n", q.dot(x), q.dot(y), q.dot(z));
+      }
+      std::fclose(f);
+    };
+    auto cams = [&](const om::Scene& sc) {
+      om::Points c;
+      for (const auto& T : sc.T_object_camera) c.push_back(T.t.cast<float>());
+      return c;
+    };
+    dump("a_model.xyz", Pose3(), model0);
+    dump("a_scene.xyz", Pose3(), scenes[0].points);
+    dump("a_cams.xyz", Pose3(), cams(scenes[0]));
+    std::vector<std::pair<std::string, Pose3>> Ts = {{"truth", T_true_a_b}};
+    for (size_t i = 0; i < vm.hypotheses.size(); ++i) Ts.push_back({"hyp" + std::to_string(i), vm.hypotheses[i].T_a_b_object});
+    for (const auto& [nm, T] : Ts) {
+      dump("b_model_" + nm + ".xyz", T, model1);
+      dump("b_scene_" + nm + ".xyz", T, scenes[1].points);
+      dump("b_cams_" + nm + ".xyz", T, cams(scenes[1]));
+    }
+  }
   const PoseError match_error = Difference(match.T_a_b, T_true_a_b);
   std::printf("  match transform vs ground truth: %.3f m, %.2f deg (includes both robots' VO "
               "drift)\n",
               match_error.t_m, match_error.r_deg);
-  {
-    const Eigen::Vector3d up_a = runs[0].floor_odom.head<3>(), up_b = runs[1].floor_odom.head<3>();
-    auto overlap = [&](const Pose3& T_a_b) {
-      std::vector<Eigen::Vector3d> b_in_a, a_in_b;
-      for (const auto& p : model1)
-        b_in_a.push_back(runs[0].Model()->T_world_object() * (T_a_b * p.cast<double>()));
-      for (const auto& p : model0)
-        a_in_b.push_back(runs[1].Model()->T_world_object() * (T_a_b.Inverse() * p.cast<double>()));
-      return std::make_pair(runs[0].Model()->Overlap(b_in_a), runs[1].Model()->Overlap(a_in_b));
-    };
-    const auto om_ = overlap(match.T_a_b), ot = overlap(T_true_a_b);
-    std::printf("  diagnostics: match tilt %.2f deg, true tilt %.2f deg; voxel overlap at the "
-                "match %.3f / %.3f, at the truth %.3f / %.3f\n",
-                std::acos(std::clamp(up_a.dot(match.T_a_b.R * up_b), -1.0, 1.0)) * kRadToDeg,
-                std::acos(std::clamp(up_a.dot(T_true_a_b.R * up_b), -1.0, 1.0)) * kRadToDeg,
-                om_.first, om_.second, ot.first, ot.second);
-  }
   Json mj = Json::Object();
   mj["error_vs_truth_m"] = match_error.t_m;
   mj["error_vs_truth_deg"] = match_error.r_deg;
-  mj["method"] = um.method;
-  mj["tilt_deg"] = um.tilt_rad * kRadToDeg;
-  mj["overlap_a_on_b"] = um.overlap_a;
-  mj["overlap_b_on_a"] = um.overlap_b;
-  mj["global_accepted"] = um.global.accepted;
-  mj["global_reason"] = um.global.reason;
-  mj["global_fitness_rmse_m"] = um.global.fitness_rmse_m;
-  mj["global_overlap"] = um.global.overlap;
-  mj["global_tilt_deg"] = um.global_tilt_rad * kRadToDeg;
+  mj["method"] = "verified";
+  mj["hypotheses"] = hj;
+  mj["chosen"] = vm.chosen;
+  mj["runner_up"] = vm.runner_up;
+  mj["score_ratio"] = std::isfinite(vm.ratio) ? vm.ratio : -1.0;
+  mj["min_ratio"] = vp.min_ratio;
+  mj["min_score"] = vp.min_score;
+  mj["min_object_overlap"] = vp.min_object_overlap;
+  mj["scene_points_robot0"] = scenes[0].points.size();
+  mj["scene_points_robot1"] = scenes[1].points.size();
+  mj["scene_ms"] = scene_ms;
+  mj["candidates_ms"] = vm.candidates_ms;
+  mj["verify_ms"] = vm.verify_ms;
   mj["accepted"] = match.accepted;
   mj["reason"] = match.reason;
   mj["fitness_rmse_m"] = match.fitness_rmse_m;
@@ -333,11 +440,15 @@ int Run(int argc, char** argv) {
                    Eigen::Vector3d::UnitZ()});
   bool wrong_ok = true;
   Json wj = Json::Array();
+  if (skip_wrong) wrong.clear();  // experiments only: the check then fails below
+  if (skip_wrong) wrong_ok = false;
   for (const auto& [name, pts, up_w] : wrong) {
     for (int r = 0; r < 2; ++r) {
       t0 = Clock::now();
-      const om::UprightMatch wu =
-          om::MatchUpright(r == 0 ? model0 : model1, r == 0 ? up0 : up1, pts, up_w, up);
+      // The wrong object stands in for robot (1 - r)'s cabinet, with that robot's real scene:
+      // the object gate has to reject it (the scene would fit).
+      const om::VerifiedMatch wu = om::MatchVerified(r == 0 ? model0 : model1, r == 0 ? up0 : up1,
+                                                     scenes[r], pts, up_w, scenes[1 - r], vp);
       const objects::ObjectMatch& w = wu.match;
       const double ms = MsSince(t0);
       std::printf("wrong object: robot %d's model vs %s (%zu points): %s (%s); fitness %.4f m, "
@@ -353,7 +464,7 @@ int Run(int argc, char** argv) {
       j["reason"] = w.reason;
       j["fitness_rmse_m"] = w.fitness_rmse_m;
       j["overlap"] = w.overlap;
-      j["method"] = wu.method;
+      j["method"] = "verified";
       wj.Push(j);
     }
   }

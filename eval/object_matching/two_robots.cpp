@@ -7,6 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
+#include <Eigen/SVD>
+#include <Eigen/Geometry>
+#include <cstdio>
 
 #include "rendezvous/discovery/discovery.h"
 #include "rendezvous/frontend/backprojection.h"
@@ -409,6 +413,411 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
     m.accepted = true;
   }
   out.time_ms = MsSince(t0);
+  return out;
+}
+
+namespace {
+
+// Uniform-grid point index: neighbours within r <= cell are among the 27 cells around a query.
+class GridIndex {
+ public:
+  GridIndex(const Points& points, double cell) : points_(points), cell_(cell) {
+    cells_.reserve(points.size());
+    for (uint32_t i = 0; i < points_.size(); ++i) cells_[KeyOf(Cell(points_[i]))].push_back(i);
+  }
+  /// Nearest point within r (r <= cell); -1 when none.
+  int Nearest(const Eigen::Vector3f& q, double r) const {
+    const Eigen::Vector3i c = Cell(q);
+    float best = static_cast<float>(r * r);
+    int out = -1;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(KeyOf(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (uint32_t i : it->second) {
+            const float d = (points_[i] - q).squaredNorm();
+            if (d <= best) {
+              best = d;
+              out = static_cast<int>(i);
+            }
+          }
+        }
+    return out;
+  }
+  const Points& points() const { return points_; }
+
+ private:
+  Eigen::Vector3i Cell(const Eigen::Vector3f& p) const {
+    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
+            static_cast<int>(std::floor(p.z() / cell_))};
+  }
+  static int64_t KeyOf(const Eigen::Vector3i& c) {
+    const int64_t o = 1 << 20;
+    return ((c.x() + o) << 42) | ((c.y() + o) << 21) | (c.z() + o);
+  }
+  Points points_;
+  double cell_;
+  std::unordered_map<int64_t, std::vector<uint32_t>> cells_;
+};
+
+// At most n points, evenly thinned.
+Points Thin(const Points& points, size_t n) {
+  if (points.size() <= n || n == 0) return points;
+  Points out;
+  out.reserve(n);
+  const double step = static_cast<double>(points.size()) / n;
+  for (size_t k = 0; k < n; ++k) out.push_back(points[static_cast<size_t>(k * step)]);
+  return out;
+}
+
+// Share of T * source within r of the index's points.
+double OverlapShare(const Points& source, const Pose3& T, const GridIndex& target, double r) {
+  if (source.empty()) return 0.0;
+  size_t in = 0;
+  for (const auto& p : source)
+    in += target.Nearest((T * p.cast<double>()).cast<float>(), r) >= 0;
+  return static_cast<double>(in) / source.size();
+}
+
+// Free-space consistency of T * points (scene b's object frame -> a's) against a's depth views:
+// consistent / (consistent + in front of the measured surface by more than tol).
+double FreeSpaceShare(const Points& points, const Pose3& T, const Scene& views, double tol) {
+  size_t consistent = 0, violations = 0;
+  std::vector<Pose3> T_c_o;
+  for (const auto& T_oc : views.T_object_camera) T_c_o.push_back(T_oc.Inverse());
+  const double s = views.view_stride;
+  for (const auto& pf : points) {
+    const Eigen::Vector3d p = T * pf.cast<double>();
+    for (size_t v = 0; v < views.views.size(); ++v) {
+      const Eigen::Vector3d c = T_c_o[v] * p;
+      if (c.z() < 0.3) continue;
+      const Eigen::Vector2d uv = views.K.Project(c);
+      const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+      const auto& img = views.views[v];
+      if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
+      const float z = img.at(u, w);
+      if (!(z > 0)) continue;
+      if (c.z() < z - tol) {
+        ++violations;
+      } else if (c.z() <= z + tol) {
+        ++consistent;
+      }
+    }
+  }
+  return consistent + violations > 0 ? static_cast<double>(consistent) / (consistent + violations) : 0.0;
+}
+
+// Best view pairs: frame j of `frames` (its points moved by T into the views' object frame)
+// against depth view i of `views`: share of j's points within tol of i's measured depth.
+struct PairScore {
+  double share = 0.0;
+  int frame = -1, view = -1;
+};
+std::vector<PairScore> ViewPairs(const Scene& frames, const Pose3& T, const Scene& views, double tol) {
+  std::vector<PairScore> out;
+  std::vector<Pose3> T_c_o;
+  for (const auto& T_oc : views.T_object_camera) T_c_o.push_back(T_oc.Inverse());
+  const double s = views.view_stride;
+  for (size_t j = 0; j < frames.frame_points.size(); ++j) {
+    const Points& pts = frames.frame_points[j];
+    if (pts.empty()) continue;
+    std::vector<Eigen::Vector3d> moved;
+    moved.reserve(pts.size());
+    for (const auto& p : pts) moved.push_back(T * p.cast<double>());
+    for (size_t i = 0; i < views.views.size(); ++i) {
+      const auto& img = views.views[i];
+      size_t in = 0;
+      for (const auto& p : moved) {
+        const Eigen::Vector3d c = T_c_o[i] * p;
+        if (c.z() < 0.3) continue;
+        const Eigen::Vector2d uv = views.K.Project(c);
+        const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+        if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
+        const float z = img.at(u, w);
+        in += z > 0 && std::abs(c.z() - z) <= tol;
+      }
+      out.push_back({static_cast<double>(in) / std::max<size_t>(pts.size(), 300), static_cast<int>(j), static_cast<int>(i)});
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const PairScore& a, const PairScore& b) { return a.share > b.share; });
+  return out;
+}
+
+// Mean of the top k pair shares over both directions; *best the best pair (a frame, b frame).
+double ViewScore(const Scene& scene_a, const Scene& scene_b, const Pose3& T_a_b, double tol, int k,
+                 PairScore* best_ab) {
+  std::vector<PairScore> ab = ViewPairs(scene_b, T_a_b, scene_a, tol);      // b frames in a views
+  std::vector<PairScore> ba = ViewPairs(scene_a, T_a_b.Inverse(), scene_b, tol);  // a frames in b views
+  for (auto& p : ba) {
+    std::swap(p.frame, p.view);  // (view = a frame, frame = b frame) like ab
+  }
+  std::vector<PairScore> all = ab;
+  all.insert(all.end(), ba.begin(), ba.end());
+  std::sort(all.begin(), all.end(), [](const PairScore& a, const PairScore& b) { return a.share > b.share; });
+  if (all.empty()) return 0.0;
+  if (best_ab) *best_ab = all.front();
+  double sum = 0;
+  const int n = std::min<int>(k, static_cast<int>(all.size()));
+  for (int i = 0; i < n; ++i) sum += all[static_cast<size_t>(i)].share;
+  return sum / n;
+}
+
+// Trimmed point-to-point ICP (Umeyama/Kabsch), three stages from max_d to min_d: refines
+// T_target_source.
+Pose3 PointIcp(const Points& source, const Points& target, Pose3 T, double max_d, double min_d,
+               int iterations) {
+  for (int stage = 0; stage < 3; ++stage) {
+    const double d = max_d * std::pow(min_d / max_d, stage / 2.0);
+    const GridIndex index(target, d);
+    for (int it = 0; it < iterations; ++it) {
+      Eigen::Vector3d ms = Eigen::Vector3d::Zero(), mt = Eigen::Vector3d::Zero();
+      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+      for (const auto& pf : source) {
+        const Eigen::Vector3d p = T * pf.cast<double>();
+        const int j = index.Nearest(p.cast<float>(), d);
+        if (j < 0) continue;
+        pairs.emplace_back(p, target[static_cast<size_t>(j)].cast<double>());
+        ms += p;
+        mt += pairs.back().second;
+      }
+      if (pairs.size() < 10) break;
+      ms /= pairs.size();
+      mt /= pairs.size();
+      Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+      for (const auto& [p, q] : pairs) H += (p - ms) * (q - mt).transpose();
+      Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+      if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
+      const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+      const Pose3 step(R, mt - R * ms);
+      T = step * T;
+      if (Eigen::AngleAxisd(R).angle() < 1e-5 && step.t.norm() < 1e-5) break;
+    }
+  }
+  return T;
+}
+
+Eigen::Matrix3d RotZ(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+bool Near(const Pose3& A, const Pose3& B, double deg, double m) {
+  const Pose3 e = A.Inverse() * B;
+  return Eigen::AngleAxisd(e.R).angle() * 180.0 / M_PI < deg && e.t.norm() < m;
+}
+
+}  // namespace
+
+Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
+                 const RobotParams& robot_params, const SceneParams& params) {
+  Scene scene;
+  scene.K = player.params().intrinsics;
+  scene.view_stride = params.view_stride;
+  const auto* model = run.Model();
+  if (!model) return scene;
+  const Pose3 T_object_odom = model->T_world_object().Inverse();
+  const Eigen::Vector3d centre = model->CentroidWorld();
+  const Eigen::Vector3d n = run.floor_odom.head<3>();
+  std::optional<GridIndex> object_index;
+  if (params.exclude_object_m > 0) {
+    Points world;
+    for (const auto& p : model->Points()) world.push_back((model->T_world_object() * p.cast<double>()).cast<float>());
+    object_index.emplace(world, params.exclude_object_m);
+  }
+  frontend::CloudParams cp;
+  cp.stride = params.stride;
+  cp.max_depth_m = robot_params.max_depth_m;
+  Points all;
+  for (std::size_t k = 0; k < run.size(); k += static_cast<std::size_t>(params.frame_step)) {
+    const frontend::DepthImage depth = player.LoadDepth(run.first + k);
+    const Pose3& T_oc = run.T_odom_camera[k];
+    Points frame;
+    for (const auto& pc : frontend::DepthToCloud(depth, scene.K, cp)) {
+      const Eigen::Vector3d q = T_oc * pc.cast<double>();
+      const double h = n.dot(q) + run.floor_odom[3];
+      if (params.remove_floor && h < params.floor_band_m) continue;
+      const Eigen::Vector3d d = (q - centre) - n * n.dot(q - centre);
+      if (d.norm() > params.radius_m) continue;
+      if (object_index && object_index->Nearest(q.cast<float>(), params.exclude_object_m) >= 0) continue;
+      frame.push_back((T_object_odom * q).cast<float>());
+    }
+    frame = discovery::VoxelGridFilter(frame, params.voxel_m);
+    all.insert(all.end(), frame.begin(), frame.end());
+    {
+      frontend::CloudParams fp = cp;
+      fp.stride = params.frame_points_stride;
+      fp.max_depth_m = params.frame_max_depth_m;
+      Points fpts;
+      for (const auto& pc : frontend::DepthToCloud(depth, scene.K, fp)) {
+        const Eigen::Vector3d q = T_oc * pc.cast<double>();
+        if (n.dot(q) + run.floor_odom[3] < params.floor_band_m) continue;
+        if (object_index && object_index->Nearest(q.cast<float>(), params.exclude_object_m) >= 0) continue;
+        fpts.push_back((T_object_odom * q).cast<float>());
+      }
+      scene.frame_points.push_back(std::move(fpts));
+    }
+    frontend::DepthImage view(depth.width / params.view_stride, depth.height / params.view_stride);
+    for (int v = 0; v < view.height; ++v)
+      for (int u = 0; u < view.width; ++u) {
+        const float z = depth.at(u * params.view_stride, v * params.view_stride);
+        view.at(u, v) = (std::isfinite(z) && z > 0.2f && z < params.frame_max_depth_m) ? z : 0.0f;
+      }
+    scene.views.push_back(std::move(view));
+    scene.T_object_camera.push_back(T_object_odom * T_oc);
+  }
+  scene.points = discovery::VoxelGridFilter(all, params.voxel_m);
+  return scene;
+}
+
+double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_b,
+               const Scene& scene_b, const Pose3& T_a_b, const VerifiedMatchParams& params,
+               Hypothesis* h) {
+  Points comb_a = scene_a.points, comb_b = scene_b.points;
+  comb_a.insert(comb_a.end(), model_a.begin(), model_a.end());
+  comb_b.insert(comb_b.end(), model_b.begin(), model_b.end());
+  comb_a = Thin(discovery::VoxelGridFilter(comb_a, 0.02), static_cast<size_t>(params.max_score_points));
+  comb_b = Thin(discovery::VoxelGridFilter(comb_b, 0.02), static_cast<size_t>(params.max_score_points));
+  const GridIndex ia(scene_a.points, params.scene_inlier_m), ib(scene_b.points, params.scene_inlier_m);
+  const size_t n = static_cast<size_t>(params.max_score_points);
+  h->scene_overlap_ab = OverlapShare(Thin(scene_b.points, n), T_a_b, ia, params.scene_inlier_m);
+  h->scene_overlap_ba = OverlapShare(Thin(scene_a.points, n), T_a_b.Inverse(), ib, params.scene_inlier_m);
+  h->free_space_ab = FreeSpaceShare(comb_b, T_a_b, scene_a, params.free_space_tolerance_m);
+  h->free_space_ba = FreeSpaceShare(comb_a, T_a_b.Inverse(), scene_b, params.free_space_tolerance_m);
+  h->score = std::min(h->scene_overlap_ab, h->scene_overlap_ba) * std::min(h->free_space_ab, h->free_space_ba);
+  PairScore best;
+  h->view_score = ViewScore(scene_a, scene_b, T_a_b, params.free_space_tolerance_m, params.view_pairs, &best);
+  h->best_pair_a = best.view;
+  h->best_pair_b = best.frame;
+  h->best_pair_share = best.share;
+  if (params.use_view_score) h->score = h->view_score;
+  return h->score;
+}
+
+VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, const Scene& scene_a,
+                            const Points& model_b, const Eigen::Vector3d& up_b, const Scene& scene_b,
+                            const VerifiedMatchParams& params) {
+  auto t0 = Clock::now();
+  VerifiedMatch out;
+  objects::ObjectMatch& m = out.match;
+  // 1. Candidates from the yaws about the floor normal, objects only.
+  const Pose3 T_a_ua = UprightFrame(model_a, up_a), T_b_ub = UprightFrame(model_b, up_b);
+  const Points ua = Transform(T_a_ua.Inverse(), model_a), ub = Transform(T_b_ub.Inverse(), model_b);
+  objects::AlignParams search = params.align;
+  search.use_global = false;
+  search.yaw_hypotheses = 1;
+  search.max_tilt_from_guess_rad = params.max_tilt_rad;
+  search.min_model_coverage = 0.0;
+  search.min_inlier_ratio = 0.0;  // the gate below decides
+  const Points thin_a = Thin(model_a, static_cast<size_t>(params.max_score_points));
+  const Points thin_b = Thin(model_b, static_cast<size_t>(params.max_score_points));
+  const GridIndex index_a(model_a, params.object_inlier_m), index_b(model_b, params.object_inlier_m);
+  std::vector<Hypothesis> all;
+  for (int k = 0; k < params.yaw_hypotheses; ++k) {
+    const double yaw = 2.0 * M_PI * k / params.yaw_hypotheses;
+    const objects::Alignment fwd = objects::AlignModel(
+        ub, ua, search, objects::InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}});
+    if (!fwd.T_scene_model.R.allFinite() || !fwd.T_scene_model.t.allFinite()) continue;
+    Hypothesis h;
+    h.yaw_deg = yaw * 180.0 / M_PI;
+    h.T_a_b_object = T_a_ua * fwd.T_scene_model * T_b_ub.Inverse();
+    h.T_a_b = h.T_a_b_object;
+    h.fitness_rmse_m = fwd.fitness_rmse_m;
+    h.overlap_b = OverlapShare(thin_b, h.T_a_b_object, index_a, params.object_inlier_m);
+    h.overlap_a = OverlapShare(thin_a, h.T_a_b_object.Inverse(), index_b, params.object_inlier_m);
+    h.tilt_rad = Tilt(h.T_a_b_object, up_a, up_b);
+    const Matrix6 Ad_ub_b = se3::Adjoint(T_b_ub.Inverse());
+    h.information = Ad_ub_b.transpose() * fwd.information * Ad_ub_b;
+    h.information = (0.5 * (h.information + h.information.transpose())).eval();
+    all.push_back(h);
+  }
+  auto object_rank = [](const Hypothesis& h) { return std::min(h.overlap_a, h.overlap_b); };
+  std::sort(all.begin(), all.end(),
+            [&](const Hypothesis& x, const Hypothesis& y) { return object_rank(x) > object_rank(y); });
+  for (const auto& h : all) {
+    bool dup = false;
+    for (const auto& k : out.hypotheses) dup |= Near(h.T_a_b_object, k.T_a_b_object, params.dedupe_deg, params.dedupe_m);
+    if (!dup && static_cast<int>(out.hypotheses.size()) < params.max_hypotheses) out.hypotheses.push_back(h);
+  }
+  out.candidates_ms = MsSince(t0);
+  if (out.hypotheses.empty()) {
+    m.reason = "no object candidate";
+    return out;
+  }
+  // 2. Object gate.
+  bool any_gated = false;
+  for (auto& h : out.hypotheses) {
+    h.gated = object_rank(h) >= params.min_object_overlap && h.tilt_rad <= params.max_tilt_rad;
+    any_gated |= h.gated;
+  }
+  if (!any_gated) {
+    const auto& h = out.hypotheses.front();
+    m.T_a_b = h.T_a_b_object;
+    m.overlap = object_rank(h);
+    m.fitness_rmse_m = h.fitness_rmse_m;
+    m.information = h.information;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "object gate: best object overlap %.3f below %.3f", m.overlap,
+                  params.min_object_overlap);
+    m.reason = buf;
+    return out;
+  }
+  if (scene_a.points.empty() || scene_b.points.empty()) {
+    m.reason = "no scene to verify the object candidates";
+    const auto& h = out.hypotheses.front();
+    m.T_a_b = h.T_a_b_object;
+    m.overlap = object_rank(h);
+    return out;
+  }
+  // 3. Verification with the scenes.
+  t0 = Clock::now();
+  Points comb_a = scene_a.points, comb_b = scene_b.points;
+  comb_a.insert(comb_a.end(), model_a.begin(), model_a.end());
+  comb_b.insert(comb_b.end(), model_b.begin(), model_b.end());
+  comb_a = discovery::VoxelGridFilter(comb_a, 0.02);
+  comb_b = discovery::VoxelGridFilter(comb_b, 0.02);
+  const Points icp_b = Thin(comb_b, static_cast<size_t>(params.max_score_points));
+  for (auto& h : out.hypotheses) {
+    h.score_before_icp = ScoreAt(model_a, scene_a, model_b, scene_b, h.T_a_b_object, params, &h);
+    h.view_score_before_icp = h.view_score;
+    h.T_a_b = h.T_a_b_object;
+    if (params.scene_icp) {
+      h.T_a_b = PointIcp(icp_b, comb_a, h.T_a_b_object, params.icp_max_m, params.icp_min_m,
+                         params.icp_iterations);
+      ScoreAt(model_a, scene_a, model_b, scene_b, h.T_a_b, params, &h);
+    }
+  }
+  // 4. Best gated candidate against the best other one.
+  for (int i = 0; i < static_cast<int>(out.hypotheses.size()); ++i) {
+    const auto& h = out.hypotheses[static_cast<size_t>(i)];
+    if (h.gated && (out.chosen < 0 || h.score > out.hypotheses[static_cast<size_t>(out.chosen)].score))
+      out.chosen = i;
+  }
+  const Hypothesis& best = out.hypotheses[static_cast<size_t>(out.chosen)];
+  for (int i = 0; i < static_cast<int>(out.hypotheses.size()); ++i) {
+    const auto& h = out.hypotheses[static_cast<size_t>(i)];
+    if (i == out.chosen || Near(h.T_a_b, best.T_a_b, params.dedupe_deg, params.dedupe_m)) continue;
+    if (out.runner_up < 0 || h.score > out.hypotheses[static_cast<size_t>(out.runner_up)].score)
+      out.runner_up = i;
+  }
+  const double second = out.runner_up < 0 ? 0.0 : out.hypotheses[static_cast<size_t>(out.runner_up)].score;
+  out.ratio = second > 0 ? best.score / second : std::numeric_limits<double>::infinity();
+  m.T_a_b = best.T_a_b;
+  m.overlap = object_rank(best);
+  m.fitness_rmse_m = best.fitness_rmse_m;
+  m.information = best.information;
+  out.verify_ms = MsSince(t0);
+  char buf[200];
+  if (best.score < params.min_score) {
+    std::snprintf(buf, sizeof buf, "verification: best score %.3f below %.3f", best.score, params.min_score);
+    m.reason = buf;
+  } else if (out.ratio < params.min_ratio) {
+    std::snprintf(buf, sizeof buf, "verification: best score %.3f not %.2fx the runner-up's %.3f",
+                  best.score, params.min_ratio, second);
+    m.reason = buf;
+  } else if (Tilt(m.T_a_b, up_a, up_b) > params.max_tilt_rad) {
+    m.reason = "tilt above max_tilt_rad after the scene ICP";
+  } else {
+    m.accepted = true;
+  }
   return out;
 }
 

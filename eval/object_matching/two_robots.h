@@ -117,6 +117,117 @@ struct UprightMatch {
 UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, const Points& model_b,
                           const Eigen::Vector3d& up_b, const UprightMatchParams& params = {});
 
+/// Scene context of a robot around its object (hypothesis verification beyond the object,
+/// Lazaro et al. IROS 2013 Sec. IV-C; thesis defence part 3): its frames' back-projected depth
+/// within radius_m (along the floor) of the object's centroid, voxelised, in the object frame
+/// of its model; and its depth views (poses in the object frame, subsampled depth images) for
+/// the free-space test.
+struct SceneParams {
+  int stride = 4;            ///< every stride-th depth pixel in u and v
+  int frame_step = 1;        ///< every frame_step-th frame of the run
+  double radius_m = 3.0;     ///< horizontal distance from the object's centroid, m
+  double voxel_m = 0.03;     ///< voxel grid of the scene cloud, m
+  bool remove_floor = true;  ///< drop points within floor_band_m of the robot's floor
+  double floor_band_m = 0.05;
+  /// Drop scene points within this distance of the robot's own object model (0: keep): the
+  /// scene is then the context beyond the object, m.
+  double exclude_object_m = 0.05;
+  int view_stride = 4;  ///< depth views kept at every view_stride-th pixel
+  int frame_points_stride = 8;  ///< per-frame clouds (above the floor, off the object), pixels
+  double frame_max_depth_m = 6.0;  ///< per-frame clouds and depth views: farther dropped, m
+};
+struct Scene {
+  Points points;  ///< object frame of the robot's model
+  std::vector<Pose3> T_object_camera;
+  std::vector<frontend::DepthImage> views;  ///< subsampled, pixel (u, v) = full (s u, s v)
+  int view_stride = 1;
+  frontend::CameraIntrinsics K;
+  /// Per frame (same order as the views): its above-floor depth points, object frame.
+  std::vector<Points> frame_points;
+};
+Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
+                 const RobotParams& robot_params, const SceneParams& params = {});
+
+/// Object-object match with hypothesis verification:
+/// 1. candidates: both models in gravity-aligned frames, objects::AlignModel from each of
+///    yaw_hypotheses yaws about the floor normal (b onto a), each ICP-refined on the objects;
+///    their object overlaps (share of each model's points within object_inlier_m of the other)
+///    and fitness; near-duplicates (within dedupe_deg / dedupe_m) merged, the best
+///    max_hypotheses by object overlap kept (the symmetric flips of a box-like object among
+///    them);
+/// 2. object gate: a candidate needs min(overlap_a, overlap_b) >= min_object_overlap and an
+///    upright tilt <= max_tilt_rad; a wrong object is rejected here whatever its scene;
+/// 3. verification with the scenes, per kept candidate (gated or not): scene overlap (share of
+///    each scene's points within scene_inlier_m of the other's, both ways, the smaller),
+///    free-space consistency (b's object + scene points projected into a's depth views and a's
+///    into b's: consistent when within free_space_tolerance_m of the measured depth, a violation
+///    when in front of it by more, i.e. where the other robot saw through; consistent /
+///    (consistent + violations)), and the view-pair score (per frame of one robot and depth
+///    view of the other, the share of the frame's above-floor, off-object points consistent
+///    with the view's depth, normalised by max(points, 300); mean of the best view_pairs pairs,
+///    both directions). score = view score (use_view_score) else scene overlap * free space.
+///    scene_icp: the candidate is first refined by point-to-point ICP on object + scene (off by
+///    default: on fr3/cabinet it moved the near-true candidate from 3.3 to 10.5 deg);
+/// 4. accepted when the best gated score >= min_score and >= min_ratio * the best score of the
+///    kept candidates whose transform differs from it by more than dedupe_deg / dedupe_m.
+/// Measured on fr3/cabinet (split 29/29): every context score ranks the 180-degree flip above
+/// the near-true candidate; robot 1 sees almost no context beyond the cabinet and the floor
+/// within 6 m (see the issue 6 report), so the match is rejected (ratio test), not wrong.
+struct VerifiedMatchParams {
+  objects::AlignParams align;  ///< RANSAC/ICP settings of the candidate search
+  double max_tilt_rad = 0.2;
+  int yaw_hypotheses = 24;
+  double object_inlier_m = 0.03;
+  double dedupe_deg = 15.0, dedupe_m = 0.15;
+  int max_hypotheses = 6;
+  double min_object_overlap = 0.45;
+  double scene_inlier_m = 0.05;
+  double free_space_tolerance_m = 0.08;
+  int max_score_points = 6000;  ///< points per cloud used by the scores (evenly thinned)
+  double icp_max_m = 0.20, icp_min_m = 0.05;  ///< combined ICP, three stages
+  int icp_iterations = 15;                     ///< per stage
+  double min_score = 0.3;
+  double min_ratio = 1.5;
+  int view_pairs = 3;  ///< top view pairs averaged into view_score
+  bool use_view_score = true;  ///< rank by view_score (else by the scene score)
+  bool scene_icp = false;      ///< refine by ICP on object + scene before scoring
+};
+struct Hypothesis {
+  double yaw_deg = 0.0;             ///< seed yaw of the candidate search
+  Pose3 T_a_b_object;               ///< after the object ICP
+  Pose3 T_a_b;                      ///< after the combined ICP (= object one when not verified)
+  double overlap_a = 0.0, overlap_b = 0.0;  ///< object overlaps at T_a_b_object
+  double fitness_rmse_m = 0.0;      ///< of the object alignment
+  double tilt_rad = 0.0;
+  bool gated = false;               ///< passed the object gate
+  double scene_overlap_ab = 0.0, scene_overlap_ba = 0.0;  ///< after the combined ICP
+  double free_space_ab = 0.0, free_space_ba = 0.0;  ///< b in a's views, a in b's views
+  double score = 0.0;
+  double score_before_icp = 0.0;    ///< the same score at T_a_b_object
+  /// View-pair consistency: for a frame j of one robot and a depth view i of the other, the
+  /// share of j's above-floor points within free_space_tolerance_m of i's measured depth;
+  /// the best pairs (both directions) and their mean over the top view_pairs.
+  double view_score = 0.0, view_score_before_icp = 0.0;
+  int best_pair_a = -1, best_pair_b = -1;  ///< frames (run indices) of the best pair
+  double best_pair_share = 0.0;
+  Matrix6 information = Matrix6::Identity();  ///< of T_a_b (object alignment), frame b
+};
+struct VerifiedMatch {
+  objects::ObjectMatch match;
+  std::vector<Hypothesis> hypotheses;  ///< kept candidates, best object overlap first
+  int chosen = -1, runner_up = -1;     ///< into hypotheses
+  double ratio = 0.0;                  ///< best score / runner-up score
+  double candidates_ms = 0.0, verify_ms = 0.0;
+};
+VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, const Scene& scene_a,
+                            const Points& model_b, const Eigen::Vector3d& up_b, const Scene& scene_b,
+                            const VerifiedMatchParams& params = {});
+
+/// The verification scores of one transform (fills h's scene and free-space fields and score).
+double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_b,
+               const Scene& scene_b, const Pose3& T_a_b, const VerifiedMatchParams& params,
+               Hypothesis* h);
+
 /// Synthetic wrong objects for the negative check: a closed box surface of the given sides.
 Points BoxSurface(const Eigen::Vector3d& sides_m, double spacing_m);
 /// A floor patch of `run`'s frame `i` (camera-frame points on the floor plane within

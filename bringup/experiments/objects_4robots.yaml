@@ -13,6 +13,13 @@ radio:
   period_ms: 100
 optimizer:
   method: dgs
+  # Beyond the paper's single Gauss-Newton pass: two more relinearized pose passes bring the
+  # distributed estimate to the centralized optimum of the same graph (see DgsParams).
+  pose_passes: 3
+  # Object graphs have weakly observed directions (symmetric objects' yaw): converge further
+  # than distributed-mapper's default 0.1 so the estimate matches the centralized solve.
+  rotation_tolerance: 0.01
+  pose_tolerance: 0.01
 simulator:
   num_robots: 4
   hub_visits: 2

@@ -44,6 +44,7 @@ bool DgsParams::IsValid(std::string* why) const {
   if (!(rotation_tolerance > 0)) return fail("rotation_tolerance must be > 0");
   if (!(pose_tolerance > 0)) return fail("pose_tolerance must be > 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (pose_passes < 1 || pose_passes > 100) return fail("pose_passes must be in [1, 100]");
   if (!(refine_relative_tolerance >= 0)) return fail("refine_relative_tolerance must be >= 0");
   if (max_refine_steps < 0) return fail("max_refine_steps must be >= 0");
   if (!(refine_inner_tolerance > 0)) return fail("refine_inner_tolerance must be > 0");
@@ -328,10 +329,12 @@ DgsSummary RunDistributedGaussSeidel(const PoseGraph& graph, const DgsParams& pa
   bool converged = ok;
   for (auto& a : team.agents()) a->FinishStage();
 
-  for (auto& a : team.agents()) a->StartPoseStage();
-  summary.pose_iterations = team.Iterate(params.pose_tolerance, false, params.max_iterations, &ok);
-  converged = converged && ok;
-  for (auto& a : team.agents()) a->FinishStage();
+  for (int pass = 0; pass < params.pose_passes; ++pass) {
+    for (auto& a : team.agents()) a->StartPoseStage(/*first_pass=*/pass == 0);
+    summary.pose_iterations += team.Iterate(params.pose_tolerance, false, params.max_iterations, &ok);
+    converged = converged && ok;
+    for (auto& a : team.agents()) a->FinishStage();
+  }
   summary.two_stage_cost = team.Cost();
   summary.cost_trace.emplace_back(elapsed(), summary.two_stage_cost);
   summary.message = converged ? "two stages converged" : "a stage reached max_iterations";

@@ -168,10 +168,10 @@ void DgsAgent::Linearize(bool newton) {
   h_base_ = h_->csc().values;
 }
 
-void DgsAgent::StartPoseStage() {
+void DgsAgent::StartPoseStage(bool first_pass) {
   stage_ = DgsStage::kPose;
-  initialized_ = false;
-  for (auto& [n, init] : neighbour_initialized_) init = !params_.flagged_init;
+  initialized_ = !first_pass;
+  for (auto& [n, init] : neighbour_initialized_) init = !first_pass || !params_.flagged_init;
   Linearize(false);
 }
 

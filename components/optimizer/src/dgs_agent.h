@@ -29,7 +29,9 @@ class DgsAgent {
   void StartRotationStage();
   /// Pose stage: one Gauss-Newton step of the full objective (IJRR 2017 Eq. 10-11) linearised
   /// at the projected rotations with zero translations.
-  void StartPoseStage();
+  /// Linearizes at the current estimate. `first_pass`: flagged initialisation starts over
+  /// (later Gauss-Newton passes start from estimates every robot already has).
+  void StartPoseStage(bool first_pass = true);
   /// Refinement step: the same linear system at the current estimate; with `newton` the exact
   /// second-order term of the chordal objective is added. False if the local block is not
   /// positive definite.

@@ -30,8 +30,10 @@ const std::vector<uint32_t>& DgsNode::neighbours() const { return agent_->neighb
 
 void DgsNode::StartStage() {
   round_ = 0;
+  pass_start_round_ = 0;
+  pose_pass_ = 0;
   if (stage_ == 0) agent_->StartRotationStage();
-  if (stage_ == 1) agent_->StartPoseStage();
+  if (stage_ == 1) agent_->StartPoseStage(/*first_pass=*/true);
 }
 
 void DgsNode::Receive(const SeparatorMessage& m) {
@@ -57,19 +59,19 @@ size_t Position(const std::vector<uint32_t>& order, uint32_t robot) {
 
 bool DgsNode::StageFinished() const {
   // All robots' statuses of the last round are in, and they all converged (or the cap).
-  if (round_ == 0) return false;
+  if (round_ == pass_start_round_) return false;
   bool all = true;
   for (uint32_t r : team_) {
     auto it = statuses_.find(std::make_tuple(stage_, round_, r));
     if (it == statuses_.end()) return false;
     all = all && it->second.converged;
   }
-  return all || static_cast<int>(round_) >= params_.max_iterations;
+  return all || static_cast<int>(round_ - pass_start_round_) >= params_.max_iterations;
 }
 
 bool DgsNode::ReadyForRound() const {
   const uint32_t next = round_ + 1;
-  if (round_ > 0) {
+  if (round_ > pass_start_round_) {
     for (uint32_t r : team_) {
       if (!statuses_.count(std::make_tuple(stage_, round_, r))) return false;
     }
@@ -78,7 +80,7 @@ bool DgsNode::ReadyForRound() const {
   for (uint32_t n : agent_->neighbours()) {
     const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
     const uint32_t need = before ? next : round_;
-    if (need > 0 && !iterates_.count(std::make_tuple(stage_, need, n))) return false;
+    if (need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, n))) return false;
   }
   return true;
 }
@@ -90,7 +92,7 @@ void DgsNode::DoRound(DgsOutbox* out) {
   for (uint32_t n : agent_->neighbours()) {
     const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
     const uint32_t need = before ? next : round_;
-    for (uint32_t i = (need > 1 ? need - 1 : 1); i <= need; ++i) {
+    for (uint32_t i = std::max(need > 1 ? need - 1 : 1, pass_start_round_ + 1); i <= need; ++i) {
       auto it = iterates_.find(std::make_tuple(stage_, i, n));
       if (it != iterates_.end()) agent_->Receive(it->second);
     }
@@ -133,13 +135,23 @@ DgsOutbox DgsNode::Step() {
       if (!have_all) break;
       for (uint32_t n : agent_->neighbours()) agent_->Receive(iterates_.at(std::make_tuple(stage_, round_, n)));
       agent_->FinishStage();
-      // Forget the finished stage's messages.
+      // Forget the finished stage's (or pass's) messages; a faster neighbour's messages of the
+      // next pass (later rounds of the same stage) stay.
       const int finished = stage_;
+      const uint32_t last = round_;
+      auto done_with = [&](int stage, uint32_t round) { return stage == finished && round <= last; };
       for (auto it = iterates_.begin(); it != iterates_.end();) {
-        it = std::get<0>(it->first) == finished ? iterates_.erase(it) : std::next(it);
+        it = done_with(std::get<0>(it->first), std::get<1>(it->first)) ? iterates_.erase(it) : std::next(it);
       }
       for (auto it = statuses_.begin(); it != statuses_.end();) {
-        it = std::get<0>(it->first) == finished ? statuses_.erase(it) : std::next(it);
+        it = done_with(std::get<0>(it->first), std::get<1>(it->first)) ? statuses_.erase(it) : std::next(it);
+      }
+      if (stage_ == 1 && pose_pass_ + 1 < params_.pose_passes) {
+        // Another Gauss-Newton pass: relinearize where the last one ended; rounds go on.
+        ++pose_pass_;
+        pass_start_round_ = round_;
+        agent_->StartPoseStage(/*first_pass=*/false);
+        continue;
       }
       stage_ = stage_ == 0 ? 1 : kDone;
       if (stage_ != kDone) StartStage();
@@ -156,7 +168,7 @@ std::string DgsNode::WaitingFor() const {
   std::string out;
   auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
   const char* stage = stage_ == 0 ? "rotation" : "pose";
-  if (round_ > 0) {
+  if (round_ > pass_start_round_) {
     for (uint32_t r : team_) {
       if (!statuses_.count(std::make_tuple(stage_, round_, r))) {
         add("status of r" + std::to_string(r) + " (" + stage + " round " + std::to_string(round_) + ")");
@@ -168,7 +180,7 @@ std::string DgsNode::WaitingFor() const {
   for (uint32_t n : agent_->neighbours()) {
     const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
     const uint32_t need = finishing ? round_ : (before ? round_ + 1 : round_);
-    if (need > 0 && !iterates_.count(std::make_tuple(stage_, need, n))) {
+    if (need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, n))) {
       add("iterate of r" + std::to_string(n) + " (" + stage + " round " + std::to_string(need) + ")");
     }
   }

@@ -7,7 +7,7 @@ namespace rendezvous::optimizer {
 
 std::set<std::string> DgsParamKeys() {
   return {"jacobi", "sor_gamma", "flagged_init", "rotation_tolerance", "pose_tolerance",
-          "max_iterations"};
+          "max_iterations", "pose_passes"};
 }
 
 DgsParams ReadDgsParams(const ParamNode& n) {
@@ -18,6 +18,7 @@ DgsParams ReadDgsParams(const ParamNode& n) {
   p.rotation_tolerance = n.GetDouble("rotation_tolerance", p.rotation_tolerance);
   p.pose_tolerance = n.GetDouble("pose_tolerance", p.pose_tolerance);
   p.max_iterations = static_cast<int>(n.GetInt("max_iterations", p.max_iterations));
+  p.pose_passes = static_cast<int>(n.GetInt("pose_passes", p.pose_passes));
   std::string why;
   if (!p.IsValid(&why)) {
     // IsValid names the field first: "sor_gamma must be in (0, 2)".
@@ -34,7 +35,8 @@ std::string DgsParamsYaml(const DgsParams& p, const std::string& indent) {
     << indent << "flagged_init: " << (p.flagged_init ? "true" : "false") << "\n"
     << indent << "rotation_tolerance: " << p.rotation_tolerance << "\n"
     << indent << "pose_tolerance: " << p.pose_tolerance << "\n"
-    << indent << "max_iterations: " << p.max_iterations << "\n";
+    << indent << "max_iterations: " << p.max_iterations << "\n"
+    << indent << "pose_passes: " << p.pose_passes << "\n";
   return y.str();
 }
 

@@ -153,6 +153,14 @@ TEST(DgsNode, JacobiOverLossyNetworkMatchesInProcess) {
   ExpectSameAsInProcess(Grid(3), p, Network{0.1, 0.1, 2.0});
 }
 
+TEST(DgsNode, GaussNewtonPassesOverLossyNetworkMatchInProcess) {
+  DgsParams p;
+  p.pose_passes = 3;
+  ExpectSameAsInProcess(Grid(4), p, Network{0.2, 0.3, 3.0});
+  p.order = DgsOrder::kJacobi;
+  ExpectSameAsInProcess(Grid(3), p, Network{0.1, 0.1, 2.0});
+}
+
 TEST(DgsNode, WithoutFlaggedInitMatchesInProcess) {
   DgsParams p;
   p.flagged_init = false;

@@ -86,6 +86,25 @@ TEST(Dgs, ObjectLandmarksAsSeparators) {
   EXPECT_EQ(KeyOfSeparatorIndex(3, SeparatorIndexOfKey(Key::Pose(3, 7))), Key::Pose(3, 7));
 }
 
+TEST(Dgs, GaussNewtonPassesApproachTheOptimum) {
+  // Beyond the paper's single Gauss-Newton pass: each pass relinearizes, so the two-stage gap
+  // to the optimum of the same objective shrinks.
+  const PoseGraph g = Grid(4);
+  const double optimum = Optimum(g);
+  DgsParams p;
+  p.rotation_tolerance = p.pose_tolerance = 1e-6;
+  std::vector<Pose3> poses;
+  const double one = RunDistributedGaussSeidel(g, p, &poses).two_stage_cost;
+  p.pose_passes = 4;
+  const double four = RunDistributedGaussSeidel(g, p, &poses).two_stage_cost;
+  EXPECT_LE(four, one * (1 + 1e-9));
+  EXPECT_LT(four - optimum, 1e-4 * optimum) << "one pass " << one << ", four " << four << ", optimum " << optimum;
+  p.pose_passes = 0;
+  std::string why;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_NE(why.find("pose_passes"), std::string::npos);
+}
+
 TEST(Dgs, JacobiAndGaussSeidelBothConverge) {
   const PoseGraph g = Grid(3);
   const double reference = ChordalCost(g, TwoStageCentralized(g));

@@ -49,6 +49,11 @@ struct DgsParams {
   double rotation_tolerance = 1e-1;  ///< stop the rotation stage when every robot's |dy| is below (distributed-mapper's default)
   double pose_tolerance = 1e-1;      ///< same for the pose stage
   int max_iterations = 1000;    ///< per stage
+  /// Gauss-Newton passes of the pose stage. The paper does one (Choudhary et al. IJRR 2017,
+  /// Sec. 4: one Gauss-Newton iteration from the chordal rotations); each further pass
+  /// relinearizes every robot at the previous pass's estimate and runs the same distributed
+  /// Jacobi/Gauss-Seidel iterations again, approaching the optimum of the objective.
+  int pose_passes = 1;
   bool refine = false;          ///< continue to the exact optimum after the two stages
   double refine_relative_tolerance = 1e-10;  ///< stop refining when |dF| / F is below
   int max_refine_steps = 50;    ///< outer (Newton) steps of the refinement
@@ -60,7 +65,8 @@ struct DgsParams {
 };
 
 /// YAML keys of the solver settings shared by experiment files and the optimizer component:
-/// jacobi, sor_gamma, flagged_init, rotation_tolerance, pose_tolerance, max_iterations.
+/// jacobi, sor_gamma, flagged_init, rotation_tolerance, pose_tolerance, max_iterations,
+/// pose_passes.
 std::set<std::string> DgsParamKeys();
 /// Reads those keys of `node` over the defaults; throws ConfigError naming the field.
 DgsParams ReadDgsParams(const ParamNode& node);

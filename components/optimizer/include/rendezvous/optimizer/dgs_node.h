@@ -78,6 +78,10 @@ class DgsNode {
   std::unique_ptr<DgsAgent> agent_;
   int stage_ = 0;   // 0 rotation, 1 pose, kDone
   uint32_t round_ = 0;  // last round done in this stage
+  // Gauss-Newton passes of the pose stage (DgsParams::pose_passes): rounds keep counting across
+  // passes, so a late message of an earlier pass is never taken for one of this pass.
+  int pose_pass_ = 0;
+  uint32_t pass_start_round_ = 0;  // round_ when the current pass started (0 in the first)
   int rounds_[2] = {0, 0};
   // Buffered iterates per (stage, round, neighbour) and statuses per (stage, round, robot).
   std::map<std::tuple<int, uint32_t, uint32_t>, SeparatorMessage> iterates_;

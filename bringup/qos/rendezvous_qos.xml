@@ -344,6 +344,51 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- Discovered objects (object_discovery): class-agnostic ObjectDetection_s, one per
+         segment of a cloud; the same QoS as rt/rendezvous/detections. -->
+    <data_writer profile_name="rt/rendezvous/discovered_objects">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>20000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>1</sec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/discovered_objects">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>20000</max_samples>
+          <max_instances>4</max_instances>
+          <max_samples_per_instance>5000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <!-- Point clouds: one per keyframe, up to width x height points (64 x 48 = 3072 points,
          37 kB). 1000 unacknowledged clouds per robot (at most 37 MB, allocated on demand) is
          more than a whole mission of a mapper in another process that stopped reading. -->

@@ -24,6 +24,13 @@ target_include_directories(discovery_core SYSTEM PRIVATE ${DISCOVERY_PCL_INCLUDE
 target_link_libraries(discovery_core PUBLIC rendezvous_interfaces Eigen3::Eigen PRIVATE ${DISCOVERY_PCL_LIBRARIES})
 install(TARGETS discovery_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
+# The `object_discovery` component: Discover() on the robot's clouds, one ObjectDetection_ per
+# segment on rt/rendezvous/discovered_objects.
+add_library(discovery_component src/discovery_component.cpp)
+target_link_libraries(discovery_component PUBLIC discovery_core rendezvous_dds rendezvous_interfaces
+  PRIVATE rendezvous_idl)
+install(TARGETS discovery_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
 if(BUILD_TESTING)
   # The mOSD tests score segments with the benchmark's matcher (a test-only link).
   rendezvous_add_test(discovery_test
@@ -33,4 +40,8 @@ if(BUILD_TESTING)
       test/object_modeler_test.cpp
       test/mosd_test.cpp
     LIBS discovery_core discovery_eval)
+  # The component over in-process DDS (linked whole so that its registration runs).
+  rendezvous_add_test(discovery_component_test
+    SOURCES test/discovery_component_test.cpp
+    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,discovery_component>" discovery_core rendezvous_dds rendezvous_idl)
 endif()

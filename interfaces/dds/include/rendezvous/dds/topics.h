@@ -7,6 +7,7 @@ namespace rendezvous::dds {
 // data_writer / data_reader profiles in bringup/qos/rendezvous_qos.xml carry the same name.
 inline constexpr char kDgsIterateTopic[] = "rt/rendezvous/dgs_iterate";          // DgsIterate_
 inline constexpr char kDetectionsTopic[] = "rt/rendezvous/detections";           // ObjectDetection_
+inline constexpr char kDiscoveredObjectsTopic[] = "rt/rendezvous/discovered_objects";  // ObjectDetection_
 inline constexpr char kKeyframesTopic[] = "rt/rendezvous/keyframes";             // Keyframe_
 inline constexpr char kPointCloudTopic[] = "rt/rendezvous/point_cloud";         // PointCloud_
 inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";            // ObjectMapUpdate_

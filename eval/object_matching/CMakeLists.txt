@@ -5,16 +5,16 @@ target_link_libraries(rendezvous_bench_two_robots PRIVATE frontend_core discover
                       optimizer_core map_export_core rendezvous_eval rendezvous_interfaces)
 install(TARGETS rendezvous_bench_two_robots RUNTIME DESTINATION bin)
 
-# The two cabinet halves do not match correctly yet (issue 6, still open): their partial models
-# are near mirror images and the match lands on the 180-degree flip; verifying the yaw
-# hypotheses with the robots' scenes (MatchVerified: scene overlap, free space, view pairs) does
-# not break the tie either: robot 1 sees almost nothing beyond the cabinet and the floor, and
-# every context score prefers the flip, so the match is rejected. The ctest stays out of the
-# default run until that is solved; -DRENDEZVOUS_KNOWN_FAILING_TESTS=ON registers it.
-option(RENDEZVOUS_KNOWN_FAILING_TESTS "register tests of capabilities that do not work yet" OFF)
-if(BUILD_TESTING AND RENDEZVOUS_KNOWN_FAILING_TESTS)
-  # Target thresholds (not met yet: the cabinet models match to a symmetric, wrong pose; see
-  # the issue 6 report). Fails unless the two cabinet models match, robot 1's frame in robot 0's is within the
+# Issue 6: the two cabinet halves' partial models are near mirror images; every scene-context
+# score (scene overlap, free space, view pairs) prefers the 180-degree flip. MatchVerified now
+# ranks by the junction frame-to-frame object score (robot 1's first 10 frames' object segments
+# against robot 0's last 10 depth views and back; VerifiedMatchParams::use_frame_object_score),
+# which picks the near-true candidate at split 29 (ratio 2.11) and the test passes (0.123 m /
+# 3.00 deg). It relies on the frames around the rendezvous (the halves meet at robot 0's end /
+# robot 1's start); with all frames the flip still wins, and split 24 is rejected (no wrong
+# closure).
+if(BUILD_TESTING)
+  # Fails unless the two cabinet models match, robot 1's frame in robot 0's is within the
   # thresholds of the ground truth, and every wrong object is rejected. Prints SKIP and passes
   # when the dataset is missing (fails under CI=true). RENDEZVOUS_DATA wins at test time.
   add_test(NAME bench_two_robots_cabinet

@@ -61,6 +61,10 @@ void Usage() {
          "  --no-wrong-objects        skip the wrong-object checks (experiments; fails them)\n"
          "  --keep-floor, --keep-object  keep the floor / the object in the scene clouds\n"
          "  --no-align-observations  pose-object factors from the odometry only\n"
+         "  --object-view-score       rank by the model-vs-depth visibility score\n"
+         "  --no-frame-object-score   do not rank by the junction frame-to-frame object score\n"
+         "  --object-view-frames N    frames of each robot at the junction (default 10, 0: all)\n"
+         "  --object-view-tol M       depth agreement of the object-view scores (default 0.04)\n"
          "A missing dataset prints SKIP and exits 0 (exit 1 under CI=true).\n";
 }
 
@@ -145,6 +149,7 @@ int Run(int argc, char** argv) {
   double min_object_overlap = vdefaults.min_object_overlap, min_ratio = vdefaults.min_ratio,
          min_score = vdefaults.min_score;
   om::SceneParams scene_params;
+  om::VerifiedMatchParams vopt;  // object-view options from the command line
   bool skip_wrong = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -181,6 +186,16 @@ int Run(int argc, char** argv) {
       scene_params.remove_floor = false;
     } else if (a == "--keep-object") {
       scene_params.exclude_object_m = 0.0;
+    } else if (a == "--object-view-score") {
+      vopt.use_object_view_score = true;
+    } else if (a == "--no-object-view-score") {
+      vopt.use_object_view_score = false;
+    } else if (a == "--no-frame-object-score") {
+      vopt.use_frame_object_score = false;
+    } else if (a == "--object-view-frames") {
+      vopt.object_view_frames = std::stoi(value());
+    } else if (a == "--object-view-tol") {
+      vopt.object_view_tol_m = std::stod(value());
     } else if (a == "--no-align-observations") {
       params.align_observations = false;
     } else {
@@ -289,6 +304,10 @@ int Run(int argc, char** argv) {
   vp.min_object_overlap = min_object_overlap;
   vp.min_ratio = min_ratio;
   vp.min_score = min_score;
+  vp.use_object_view_score = vopt.use_object_view_score;
+  vp.use_frame_object_score = vopt.use_frame_object_score;
+  vp.object_view_frames = vopt.object_view_frames;
+  vp.object_view_tol_m = vopt.object_view_tol_m;
   const Eigen::Vector3d up0 = runs[0].floor_odom.head<3>(), up1 = runs[1].floor_odom.head<3>();
   auto t0 = Clock::now();
   std::vector<om::Scene> scenes;
@@ -325,8 +344,24 @@ int Run(int argc, char** argv) {
                 h.yaw_deg, h.overlap_a, h.overlap_b, h.fitness_rmse_m, h.tilt_rad * kRadToDeg,
                 h.gated ? "gated" : "-----", h.scene_overlap_ab, h.scene_overlap_ba, h.free_space_ab,
                 h.free_space_ba, h.view_score, h.best_pair_a, h.best_pair_b, h.best_pair_share, h.score, h.score_before_icp, eo.t_m, eo.r_deg, e.t_m, e.r_deg);
+    std::printf("      object view: a in b's cameras %.3f (free %.3f; %ld consistent, %ld violations, "
+                "%ld occluded), b in a's %.3f (free %.3f; %ld/%ld/%ld)\n",
+                h.object_view_ab, h.object_free_ab, h.object_consistent_ab, h.object_violations_ab,
+                h.object_occluded_ab, h.object_view_ba, h.object_free_ba, h.object_consistent_ba,
+                h.object_violations_ba, h.object_occluded_ba);
+    {
+      const PoseError ej = Difference(h.T_a_b_junction_icp, T_true_a_b);
+      std::printf("      frame-to-frame object (junction): %.3f (minus seen-through %.3f); after junction ICP %.3f (%.3f) (%.3f m %.1f deg vs truth)\n",
+                  h.frame_object_score, h.frame_object_free, h.frame_object_score_icp, h.frame_object_free_icp, ej.t_m, ej.r_deg);
+    }
     Json j = Json::Object();
+    j["frame_object_score"] = h.frame_object_score;
+    j["frame_object_score_icp"] = h.frame_object_score_icp;
     j["seed_yaw_deg"] = h.yaw_deg;
+    j["object_view_ab"] = h.object_view_ab;
+    j["object_view_ba"] = h.object_view_ba;
+    j["object_free_ab"] = h.object_free_ab;
+    j["object_free_ba"] = h.object_free_ba;
     j["object_overlap_a"] = h.overlap_a;
     j["object_overlap_b"] = h.overlap_b;
     j["object_fitness_rmse_m"] = h.fitness_rmse_m;
@@ -362,6 +397,13 @@ int Run(int argc, char** argv) {
                 "overlap %.3f/%.3f free %.3f/%.3f view %.3f (pair a%d/b%d %.3f) score %.3f\n",
                 ht.scene_overlap_ab, ht.scene_overlap_ba, ht.free_space_ab, ht.free_space_ba,
                 ht.view_score, ht.best_pair_a, ht.best_pair_b, ht.best_pair_share, ht.score);
+    std::printf("      object view at the true T_a_b: a in b's cameras %.3f (free %.3f; %ld/%ld/%ld), "
+                "b in a's %.3f (free %.3f; %ld/%ld/%ld)\n",
+                ht.object_view_ab, ht.object_free_ab, ht.object_consistent_ab, ht.object_violations_ab,
+                ht.object_occluded_ab, ht.object_view_ba, ht.object_free_ba, ht.object_consistent_ba,
+                ht.object_violations_ba, ht.object_occluded_ba);
+    std::printf("      frame-to-frame object at the true T_a_b: %.3f; after junction ICP %.3f\n",
+                ht.frame_object_score, ht.frame_object_score_icp);
   }
   if (std::getenv("RENDEZVOUS_DUMP_SCENES")) {  // debugging: top-down clouds in a's frame
     const Eigen::Vector3d z = up0.normalized();

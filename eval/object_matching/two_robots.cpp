@@ -563,6 +563,163 @@ double ViewScore(const Scene& scene_a, const Scene& scene_b, const Pose3& T_a_b,
   return sum / n;
 }
 
+// A model's points (2 cm voxels) with unit normals: PCA of the neighbours within radius,
+// oriented towards the cameras of its own scene that measured the point (their depth within
+// tol of it, majority vote), else away from the model's centroid.
+struct OrientedPoints {
+  Points points;
+  std::vector<Eigen::Vector3d> normals;
+};
+OrientedPoints OrientedModel(const Points& model, const Scene& own, double radius, double tol) {
+  OrientedPoints out;
+  out.points = discovery::VoxelGridFilter(model, 0.02);
+  const Points& P = out.points;
+  std::unordered_map<int64_t, std::vector<uint32_t>> cells;
+  auto cell = [&](const Eigen::Vector3f& p) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / radius)),
+                           static_cast<int>(std::floor(p.y() / radius)),
+                           static_cast<int>(std::floor(p.z() / radius)));
+  };
+  auto key = [](const Eigen::Vector3i& c) {
+    const int64_t o = 1 << 20;
+    return ((c.x() + o) << 42) | ((c.y() + o) << 21) | (c.z() + o);
+  };
+  for (uint32_t i = 0; i < P.size(); ++i) cells[key(cell(P[i]))].push_back(i);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : P) centroid += p.cast<double>();
+  if (!P.empty()) centroid /= static_cast<double>(P.size());
+  std::vector<Pose3> T_c_o;
+  for (const auto& T : own.T_object_camera) T_c_o.push_back(T.Inverse());
+  const double s = own.view_stride;
+  out.normals.resize(P.size(), Eigen::Vector3d::UnitZ());
+  for (size_t i = 0; i < P.size(); ++i) {
+    const Eigen::Vector3i c = cell(P[i]);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    int n = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells.end()) continue;
+          for (uint32_t j : it->second) {
+            if ((P[j] - P[i]).squaredNorm() > radius * radius) continue;
+            const Eigen::Vector3d q = P[j].cast<double>();
+            sum += q;
+            outer += q * q.transpose();
+            ++n;
+          }
+        }
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    if (n >= 3) {
+      const Eigen::Vector3d mean = sum / n;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(outer / n - mean * mean.transpose());
+      normal = es.eigenvectors().col(0).normalized();
+    }
+    const Eigen::Vector3d p = P[i].cast<double>();
+    int vote = 0;
+    for (size_t v = 0; v < own.views.size(); ++v) {
+      const Eigen::Vector3d q = T_c_o[v] * p;
+      if (q.z() < 0.3) continue;
+      const Eigen::Vector2d uv = own.K.Project(q);
+      const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+      const auto& img = own.views[v];
+      if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
+      const float z = img.at(u, w);
+      if (!(z > 0) || std::abs(z - q.z()) > tol) continue;
+      vote += normal.dot(own.T_object_camera[v].t - p) > 0 ? 1 : -1;
+    }
+    if (vote < 0 || (vote == 0 && normal.dot(p - centroid) < 0)) normal = -normal;
+    out.normals[i] = normal;
+  }
+  return out;
+}
+
+// Visibility consistency of `src` (its object frame; T_dst_src into dst's object frame) in
+// dst's depth views [f0, f1): the points expected visible (in front, in the image, facing the
+// camera, not behind src itself by the z-buffer) against the measured depth.
+struct ObjectViewCounts {
+  long consistent = 0, violations = 0, occluded = 0;
+};
+ObjectViewCounts ObjectView(const OrientedPoints& src, const Pose3& T_dst_src, const Scene& dst,
+                            size_t f0, size_t f1, const VerifiedMatchParams& params) {
+  ObjectViewCounts out;
+  const double s = dst.view_stride;
+  std::vector<Eigen::Vector3d> c(src.points.size());
+  std::vector<int> pu(src.points.size()), pv(src.points.size());
+  for (size_t v = f0; v < f1 && v < dst.views.size(); ++v) {
+    const Pose3 T = dst.T_object_camera[v].Inverse() * T_dst_src;
+    const auto& img = dst.views[v];
+    std::vector<float> zbuf(static_cast<size_t>(img.width) * img.height, std::numeric_limits<float>::infinity());
+    for (size_t i = 0; i < src.points.size(); ++i) {
+      c[i] = T * src.points[i].cast<double>();
+      pu[i] = -1;
+      if (c[i].z() < 0.3) continue;
+      const Eigen::Vector2d uv = dst.K.Project(c[i]);
+      const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+      if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
+      pu[i] = u;
+      pv[i] = w;
+      // Splat the 2 cm voxel over its footprint at this depth.
+      const int r = std::clamp(static_cast<int>(std::lround(0.6 * 0.02 * dst.K.fx / (s * c[i].z()))), 0, 3);
+      for (int dv = -r; dv <= r; ++dv)
+        for (int du = -r; du <= r; ++du) {
+          const int uu = u + du, vv = w + dv;
+          if (uu < 0 || vv < 0 || uu >= img.width || vv >= img.height) continue;
+          float& zb = zbuf[static_cast<size_t>(vv) * img.width + uu];
+          zb = std::min(zb, static_cast<float>(c[i].z()));
+        }
+    }
+    for (size_t i = 0; i < src.points.size(); ++i) {
+      if (pu[i] < 0) continue;
+      const Eigen::Vector3d n = T.R * src.normals[i];
+      if (n.dot(-c[i].normalized()) < params.object_view_min_facing) continue;
+      if (c[i].z() > zbuf[static_cast<size_t>(pv[i]) * img.width + pu[i]] + params.object_view_occlusion_m) continue;
+      const float d = img.at(pu[i], pv[i]);
+      if (!(d > 0)) continue;
+      if (std::abs(d - c[i].z()) <= params.object_view_tol_m) {
+        ++out.consistent;
+      } else if (d > c[i].z()) {
+        ++out.violations;
+      } else {
+        ++out.occluded;
+      }
+    }
+  }
+  return out;
+}
+
+// Frame-to-frame object consistency: segments of frames [j0, j1) of `frames` (moved by T into
+// views' object frame) in depth views [i0, i1): per pair, share of the segment within tol of
+// the measured depth; all pairs.
+std::vector<double> FrameObjectPairs(const Scene& frames, size_t j0, size_t j1, const Pose3& T,
+                                     const Scene& views, size_t i0, size_t i1, double tol,
+                                     double violation_weight) {
+  std::vector<double> out;
+  const double s = views.view_stride;
+  for (size_t j = j0; j < j1 && j < frames.frame_object.size(); ++j) {
+    const Points& pts = frames.frame_object[j];
+    if (pts.size() < 100) continue;
+    for (size_t i = i0; i < i1 && i < views.views.size(); ++i) {
+      const Pose3 Tc = views.T_object_camera[i].Inverse() * T;
+      const auto& img = views.views[i];
+      size_t in = 0, through = 0;
+      for (const auto& pf : pts) {
+        const Eigen::Vector3d c = Tc * pf.cast<double>();
+        if (c.z() < 0.3) continue;
+        const Eigen::Vector2d uv = views.K.Project(c);
+        const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+        if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
+        const float z = img.at(u, w);
+        in += z > 0 && std::abs(c.z() - z) <= tol;
+        through += z > 0 && z > c.z() + tol;  // the view saw through the point
+      }
+      out.push_back((static_cast<double>(in) - violation_weight * static_cast<double>(through)) / pts.size());
+    }
+  }
+  return out;
+}
+
 // Trimmed point-to-point ICP (Umeyama/Kabsch), three stages from max_d to min_d: refines
 // T_target_source.
 Pose3 PointIcp(const Points& source, const Points& target, Pose3 T, double max_d, double min_d,
@@ -662,6 +819,12 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
         view.at(u, v) = (std::isfinite(z) && z > 0.2f && z < params.frame_max_depth_m) ? z : 0.0f;
       }
     scene.views.push_back(std::move(view));
+    {
+      Points seg;
+      for (const auto& pc : Thin(run.segments[k], 2000))
+        seg.push_back((T_object_odom * (T_oc * pc.cast<double>())).cast<float>());
+      scene.frame_object.push_back(std::move(seg));
+    }
     scene.T_object_camera.push_back(T_object_odom * T_oc);
   }
   scene.points = discovery::VoxelGridFilter(all, params.voxel_m);
@@ -689,6 +852,62 @@ double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_
   h->best_pair_b = best.frame;
   h->best_pair_share = best.share;
   if (params.use_view_score) h->score = h->view_score;
+  {
+    const OrientedPoints oa = OrientedModel(model_a, scene_a, params.object_view_normal_radius_m,
+                                            params.object_view_tol_m);
+    const OrientedPoints ob = OrientedModel(model_b, scene_b, params.object_view_normal_radius_m,
+                                            params.object_view_tol_m);
+    const size_t N = params.object_view_frames > 0 ? static_cast<size_t>(params.object_view_frames)
+                                                   : std::numeric_limits<size_t>::max();
+    const size_t na = scene_a.views.size(), nb = scene_b.views.size();
+    // a's model in b's first N frames; b's model in a's last N frames.
+    const ObjectViewCounts ab = ObjectView(oa, T_a_b.Inverse(), scene_b, 0, std::min(N, nb), params);
+    const ObjectViewCounts ba = ObjectView(ob, T_a_b, scene_a, na - std::min(N, na), na, params);
+    auto frac = [](const ObjectViewCounts& k) {
+      const long all = k.consistent + k.violations + k.occluded;
+      return all > 0 ? static_cast<double>(k.consistent) / all : 0.0;
+    };
+    auto free = [](const ObjectViewCounts& k) {
+      const long all = k.consistent + k.violations;
+      return all > 0 ? static_cast<double>(k.consistent) / all : 0.0;
+    };
+    h->object_view_ab = frac(ab);
+    h->object_view_ba = frac(ba);
+    h->object_free_ab = free(ab);
+    h->object_free_ba = free(ba);
+    h->object_consistent_ab = ab.consistent;
+    h->object_violations_ab = ab.violations;
+    h->object_occluded_ab = ab.occluded;
+    h->object_consistent_ba = ba.consistent;
+    h->object_violations_ba = ba.violations;
+    h->object_occluded_ba = ba.occluded;
+    if (params.use_object_view_score) h->score = std::min(h->object_view_ab, h->object_view_ba);
+    // Frame-to-frame: b's first N frames against a's last N.
+    const size_t jb = std::min(N, nb), ia0 = na - std::min(N, na);
+    auto frame_score = [&](const Pose3& T, double vw) {
+      std::vector<double> all = FrameObjectPairs(scene_b, 0, jb, T, scene_a, ia0, na, params.object_view_tol_m, vw);
+      const std::vector<double> ba2 = FrameObjectPairs(scene_a, ia0, na, T.Inverse(), scene_b, 0, jb, params.object_view_tol_m, vw);
+      all.insert(all.end(), ba2.begin(), ba2.end());
+      std::sort(all.begin(), all.end(), std::greater<double>());
+      double sum = 0;
+      const size_t k = std::min<size_t>(static_cast<size_t>(params.view_pairs), all.size());
+      for (size_t q = 0; q < k; ++q) sum += all[q];
+      return k > 0 ? sum / k : 0.0;
+    };
+    h->frame_object_score = frame_score(T_a_b, 0.0);
+    h->frame_object_free = frame_score(T_a_b, 1.0);
+    Points src, dst;
+    for (size_t j = 0; j < jb; ++j) src.insert(src.end(), scene_b.frame_object[j].begin(), scene_b.frame_object[j].end());
+    for (size_t i = ia0; i < na; ++i) dst.insert(dst.end(), scene_a.frame_object[i].begin(), scene_a.frame_object[i].end());
+    src = Thin(discovery::VoxelGridFilter(src, 0.01), 6000);
+    dst = discovery::VoxelGridFilter(dst, 0.01);
+    h->T_a_b_junction_icp = T_a_b;
+    if (params.junction_icp_diagnostic && !src.empty() && !dst.empty())
+      h->T_a_b_junction_icp = PointIcp(src, dst, T_a_b, 0.10, 0.03, 15);
+    h->frame_object_score_icp = frame_score(h->T_a_b_junction_icp, 0.0);
+    h->frame_object_free_icp = frame_score(h->T_a_b_junction_icp, 1.0);
+    if (params.use_frame_object_score) h->score = h->frame_object_free;
+  }
   return h->score;
 }
 

@@ -144,6 +144,8 @@ struct Scene {
   frontend::CameraIntrinsics K;
   /// Per frame (same order as the views): its above-floor depth points, object frame.
   std::vector<Points> frame_points;
+  /// Per frame: the object's segment of that frame (at most 2000 points), object frame.
+  std::vector<Points> frame_object;
 };
 Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
                  const RobotParams& robot_params, const SceneParams& params = {});
@@ -168,11 +170,16 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
 ///    both directions). score = view score (use_view_score) else scene overlap * free space.
 ///    scene_icp: the candidate is first refined by point-to-point ICP on object + scene (off by
 ///    default: on fr3/cabinet it moved the near-true candidate from 3.3 to 10.5 deg);
+///    With use_frame_object_score (default) the score is the junction frame-to-frame object
+///    consistency (see VerifiedMatchParams), which replaces the context scores on fr3/cabinet.
 /// 4. accepted when the best gated score >= min_score and >= min_ratio * the best score of the
 ///    kept candidates whose transform differs from it by more than dedupe_deg / dedupe_m.
 /// Measured on fr3/cabinet (split 29/29): every context score ranks the 180-degree flip above
 /// the near-true candidate; robot 1 sees almost no context beyond the cabinet and the floor
-/// within 6 m (see the issue 6 report), so the match is rejected (ratio test), not wrong.
+/// within 6 m (see the issue 6 report). The junction frame-to-frame object score (default,
+/// see use_frame_object_score) ranks the near-true candidate first (0.460 vs 0.218, ratio
+/// 2.11; the flip 0.024): the match is accepted at 0.121 m / 3.3 deg. Split 34: accepted,
+/// 0.133 m / 3.8 deg, ratio 3.95; split 24: no near-true gated candidate, rejected.
 struct VerifiedMatchParams {
   objects::AlignParams align;  ///< RANSAC/ICP settings of the candidate search
   double max_tilt_rad = 0.2;
@@ -191,6 +198,37 @@ struct VerifiedMatchParams {
   int view_pairs = 3;  ///< top view pairs averaged into view_score
   bool use_view_score = true;  ///< rank by view_score (else by the scene score)
   bool scene_icp = false;      ///< refine by ICP on object + scene before scoring
+  /// View-aware verification on the object (thesis defence part 3: the object-object closure
+  /// verified by what each robot's cameras should have seen of the other's model). Per
+  /// hypothesis, a's model (2 cm voxels, PCA normals oriented towards the a-cameras that
+  /// measured it) is moved into b's camera frames and z-buffered at the depth views'
+  /// resolution; a point is expected visible when in front (z > 0.3 m), inside the image,
+  /// facing the camera (cos >= object_view_min_facing) and within object_view_occlusion_m of
+  /// the z-buffer. Against b's measured depth d at its pixel (d = 0: unknown, skipped):
+  /// |z - d| <= object_view_tol_m consistent, d > z + tol a violation (b saw through it),
+  /// d < z - tol occluded. object_view_ab = consistent / (consistent + violations + occluded)
+  /// over the frames used, and the same for b's model in a's cameras (object_view_ba).
+  /// Frames used: b's first object_view_frames and a's last object_view_frames (0: all), the
+  /// frames near the robots' junction where the odometry has drifted least from the other
+  /// half (robot 1's own start).
+  bool use_object_view_score = false;  ///< rank by min(object_view_ab, object_view_ba)
+  /// Rank by frame_object_free (default): the per-frame object segments of b's first
+  /// object_view_frames frames against a's last object_view_frames depth views and vice versa,
+  /// (consistent - seen-through) / points per pair, mean of the best view_pairs pairs.
+  /// Measured on fr3/cabinet split 29 (object_view_frames 10, tol 0.04 m): near-true hyp
+  /// 0.460, next (75 deg off) 0.218, the 180-degree flip 0.024 -> ratio 2.11. With all frames
+  /// (object_view_frames 0) the flip scores 0.977 (a robot-1 frame under the flip agrees with
+  /// some robot-0 frame: the cabinet is 180-degree symmetric within 4 cm), so the ranking rests
+  /// on the junction: the two runs are consecutive and meet at a's end / b's start.
+  /// The model-vs-depth scores (object_view_ab/ba) rank the flip first (0.333 vs 0.127): the
+  /// models are smeared by robot 1's drift and robot 0's drift at the junction.
+  bool use_frame_object_score = true;
+  bool junction_icp_diagnostic = true;  ///< also fill frame_object_*_icp (not used to rank)
+  int object_view_frames = 10;
+  double object_view_tol_m = 0.04;
+  double object_view_occlusion_m = 0.03;
+  double object_view_min_facing = 0.1;
+  double object_view_normal_radius_m = 0.05;
 };
 struct Hypothesis {
   double yaw_deg = 0.0;             ///< seed yaw of the candidate search
@@ -208,6 +246,20 @@ struct Hypothesis {
   /// share of j's above-floor points within free_space_tolerance_m of i's measured depth;
   /// the best pairs (both directions) and their mean over the top view_pairs.
   double view_score = 0.0, view_score_before_icp = 0.0;
+  /// Object visibility consistency (see VerifiedMatchParams::use_object_view_score): a's
+  /// model in b's cameras (ab) and b's in a's (ba); counts of expected-visible points.
+  double object_view_ab = 0.0, object_view_ba = 0.0;
+  double object_free_ab = 0.0, object_free_ba = 0.0;  ///< consistent / (consistent + violations)
+  /// Frame-to-frame object consistency: b's junction frames' object segments in a's junction
+  /// depth views and a's in b's; per pair the share of the segment consistent with the view's
+  /// depth; mean of the best view_pairs pairs of both directions. _icp: after a point-to-point
+  /// ICP of b's junction segments onto a's from T_a_b (0.10 -> 0.03 m).
+  double frame_object_score = 0.0, frame_object_score_icp = 0.0;
+  /// The same with the points the view saw through subtracted: (consistent - violations) / n.
+  double frame_object_free = 0.0, frame_object_free_icp = 0.0;
+  Pose3 T_a_b_junction_icp;
+  long object_consistent_ab = 0, object_violations_ab = 0, object_occluded_ab = 0;
+  long object_consistent_ba = 0, object_violations_ba = 0, object_occluded_ba = 0;
   int best_pair_a = -1, best_pair_b = -1;  ///< frames (run indices) of the best pair
   double best_pair_share = 0.0;
   Matrix6 information = Matrix6::Identity();  ///< of T_a_b (object alignment), frame b

@@ -43,3 +43,10 @@ set_source_files_properties(${idl_cxx} PROPERTIES COMPILE_OPTIONS "-w")
 target_include_directories(rendezvous_idl PUBLIC $<BUILD_INTERFACE:${idl_gen_root}>)
 target_link_libraries(rendezvous_idl PUBLIC fastrtps fastcdr)
 install(TARGETS rendezvous_idl LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
+# Hand-written conversions of the common IDL fields (Pose_, upper triangles), for DDS .cpp files.
+add_library(rendezvous_idl_conversions conversions/common_conversions.cpp)
+target_include_directories(rendezvous_idl_conversions PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/conversions/include>)
+target_link_libraries(rendezvous_idl_conversions PUBLIC rendezvous_idl rendezvous_interfaces Eigen3::Eigen)
+install(TARGETS rendezvous_idl_conversions LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)

@@ -61,11 +61,6 @@ struct ObjectsSection {
   }
 };
 
-std::string YamlList(const std::vector<uint32_t>& v) {
-  std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
-  return s + "]";
-}
 
 struct MappingRobot {
   uint32_t id = 0;

@@ -25,11 +25,6 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 void OnInterrupt(int) { g_interrupted = true; }
 
-std::string YamlList(const std::vector<uint32_t>& v) {
-  std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
-  return s + "]";
-}
 
 // Resending a round is a safety net for lossy links; on a slow link it must not crowd out the
 // first copies: wait at least as long as ~20 kB take to cross.
@@ -46,6 +41,12 @@ struct Robot {
 };
 
 }  // namespace
+
+std::string YamlList(const std::vector<uint32_t>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
 
 std::atomic<bool>& Interrupted() { return g_interrupted; }
 

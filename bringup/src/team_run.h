@@ -13,6 +13,9 @@
 
 namespace rendezvous::cli {
 
+/// "[1, 2, 3]": a YAML flow list of robot ids for the processes' params files.
+std::string YamlList(const std::vector<uint32_t>& v);
+
 /// Set by SIGINT / SIGTERM once InstallInterruptHandlers() ran.
 std::atomic<bool>& Interrupted();
 void InstallInterruptHandlers();

@@ -21,6 +21,7 @@
 #include <optional>
 
 #include "object_conversions.h"
+#include "rendezvous/idl/common_conversions.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/interfaces/errors.h"
@@ -117,31 +118,14 @@ bool AllFinite(const double* v, size_t n) {
   return true;
 }
 
-Pose3 CheckedPose(const msg::dds_::Pose_& p, const std::string& where) {
-  if (!AllFinite(p.position().data(), 3)) throw Error(where + ".position: non-finite value");
-  const auto& q = p.quaternion();
-  const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
-  if (!std::isfinite(quat.norm()) || std::abs(quat.norm() - 1.0) > 1e-6) {
-    throw Error(where + ".quaternion: norm " + std::to_string(quat.norm()) + " is not 1");
-  }
-  return Pose3::FromQuaternion(quat, Eigen::Vector3d(p.position()[0], p.position()[1], p.position()[2]));
-}
-
 FrontendKeyframe KeyframeFromIdl(const msg::dds_::Keyframe_& m) {
   const std::string where = "Keyframe_ " + std::to_string(m.index());
   FrontendKeyframe k;
   k.stamp_s = static_cast<double>(m.stamp_ns()) * 1e-9;
-  CheckedPose(m.pose(), where + ": pose");
-  k.T_prev_this = CheckedPose(m.odometry(), where + ": odometry");
-  if (!AllFinite(m.information().data(), m.information().size())) throw Error(where + ": information: non-finite value");
-  size_t n = 0;
-  for (int i = 0; i < 6; ++i) {
-    for (int j = i; j < 6; ++j) k.information(i, j) = k.information(j, i) = m.information()[n++];
-  }
+  idl::CheckedPose(m.pose(), where + ": pose");
+  k.T_prev_this = idl::CheckedPose(m.odometry(), where + ": odometry");
   // Keyframe 0 starts the odometry frame: no motion, no information.
-  if (m.index() > 0 && Eigen::LLT<Matrix6>(k.information).info() != Eigen::Success) {
-    throw Error(where + ": information: not positive definite");
-  }
+  k.information = idl::CheckedUpperTriangle(m.information(), where + ": information", m.index() > 0);
   if (m.num_detections() > kMaxDetectionsPerKeyframe) {
     throw Error(where + ": num_detections " + std::to_string(m.num_detections()) + " is above " +
                 std::to_string(kMaxDetectionsPerKeyframe));

@@ -3,16 +3,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "rendezvous/idl/common_conversions.h"
+
 namespace rendezvous::simulator {
-namespace {
-
-void PutPose(const Pose3& T, msg::dds_::Pose_* out) {
-  const Eigen::Quaterniond q(T.R);
-  out->position({T.t.x(), T.t.y(), T.t.z()});
-  out->quaternion({q.x(), q.y(), q.z(), q.w()});
-}
-
-}  // namespace
+using idl::PutPose;
 
 uint64_t StampNs(double stamp_s) { return static_cast<uint64_t>(std::llround(std::max(0.0, stamp_s) * 1e9)); }
 
@@ -67,10 +61,7 @@ msg::dds_::Keyframe_ ToKeyframeIdl(uint32_t robot, uint64_t index, const Keyfram
   out.stamp_ns(StampNs(kf.stamp_s));
   PutPose(T_odom_keyframe, &out.pose());
   PutPose(kf.T_prev_this, &out.odometry());
-  size_t k = 0;
-  for (int i = 0; i < 6; ++i) {
-    for (int j = i; j < 6; ++j) out.information()[k++] = kf.information(i, j);
-  }
+  idl::PutUpperTriangle(kf.information, &out.information());
   out.num_detections(static_cast<uint32_t>(kf.detections.size()));
   return out;
 }

@@ -509,14 +509,7 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
-        <publishMode>
-          <kind>ASYNCHRONOUS</kind>
-        </publishMode>
       </qos>
-      <throughputController>
-        <bytesPerPeriod>12500</bytesPerPeriod>
-        <periodMillisecs>100</periodMillisecs>
-      </throughputController>
     </data_writer>
 
     <!-- Condensed graphs and object maps cross the radio: latest per robot, for late joiners. -->
@@ -534,14 +527,7 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
-        <publishMode>
-          <kind>ASYNCHRONOUS</kind>
-        </publishMode>
       </qos>
-      <throughputController>
-        <bytesPerPeriod>12500</bytesPerPeriod>
-        <periodMillisecs>100</periodMillisecs>
-      </throughputController>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/condensed_graph">
       <topic>
@@ -574,14 +560,7 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
-        <publishMode>
-          <kind>ASYNCHRONOUS</kind>
-        </publishMode>
       </qos>
-      <throughputController>
-        <bytesPerPeriod>12500</bytesPerPeriod>
-        <periodMillisecs>100</periodMillisecs>
-      </throughputController>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/object_map">
       <topic>
@@ -624,6 +603,106 @@
         <historyQos>
           <kind>KEEP_LAST</kind>
           <depth>16</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- The lockstep clock: only the latest tick matters, and a component that joins late gets it. -->
+    <data_writer profile_name="rt/rendezvous/clock">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/clock">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- Clock acknowledgements: one instance per (robot, component); a newer ack supersedes an older one
+         (the clock cannot move on before it has read the older). -->
+    <data_writer profile_name="rt/rendezvous/clock_ack">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/clock_ack">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- Radio link events, per (robot, peer): every up and down matters; late readers get the history. -->
+    <data_writer profile_name="rt/rendezvous/link_status">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>64</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/link_status">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>64</depth>
         </historyQos>
       </topic>
       <qos>

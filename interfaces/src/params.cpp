@@ -146,6 +146,18 @@ std::vector<long> ParamNode::GetIntList(const std::string& name,
   return out;
 }
 
+std::vector<std::string> ParamNode::GetStringList(const std::string& name,
+                                                 const std::vector<std::string>& fallback) const {
+  if (!Has(name)) return fallback;
+  YAML::Node n = impl_->node[name];
+  if (!n.IsSequence()) throw ConfigError(Where(name), "expected a list of strings");
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    out.push_back(Convert<std::string>(n[i], Where(name) + "[" + std::to_string(i) + "]", "a string"));
+  }
+  return out;
+}
+
 double ParamNode::RequireDouble(const std::string& name) const {
   if (!Has(name)) throw ConfigError(Where(name), "is required");
   return GetDouble(name, 0.0);

@@ -14,6 +14,9 @@ inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";           
 inline constexpr char kLoopClosuresTopic[] = "rt/rendezvous/loop_closures";      // LoopClosures_
 inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_
 inline constexpr char kStatusTopic[] = "rt/rendezvous/status";                   // Status_
+inline constexpr char kClockTopic[] = "rt/rendezvous/clock";                     // Clock_
+inline constexpr char kClockAckTopic[] = "rt/rendezvous/clock_ack";              // ClockAck_
+inline constexpr char kLinkStatusTopic[] = "rt/rendezvous/link_status";          // LinkStatus_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";

@@ -24,7 +24,7 @@ simulator:
   num_robots: 4
   hub_visits: 2
 objects:
-  speedup: 5
+  speedup: 0
   octomap_resolution_m: 0.1
 mapper:
   association_distance_m: 1.0

@@ -547,10 +547,18 @@
     </data_reader>
 
     <data_writer profile_name="rt/rendezvous/object_map">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>1</depth>
+          <depth>16</depth>
         </historyQos>
       </topic>
       <qos>
@@ -566,7 +574,7 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>1</depth>
+          <depth>16</depth>
         </historyQos>
       </topic>
       <qos>
@@ -580,6 +588,14 @@
     </data_reader>
     <!-- Loop closures addressed to one robot: each robot's latest sets, for late joiners too. -->
     <data_writer profile_name="rt/rendezvous/loop_closures">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -616,6 +632,14 @@
     </data_reader>
     <!-- The lockstep clock: only the latest tick matters, and a component that joins late gets it. -->
     <data_writer profile_name="rt/rendezvous/clock">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -650,6 +674,14 @@
     <!-- Clock acknowledgements: one instance per (robot, component); a newer ack supersedes an older one
          (the clock cannot move on before it has read the older). -->
     <data_writer profile_name="rt/rendezvous/clock_ack">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -683,6 +715,14 @@
     </data_reader>
     <!-- Radio link events, per (robot, peer): every up and down matters; late readers get the history. -->
     <data_writer profile_name="rt/rendezvous/link_status">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>

@@ -28,7 +28,9 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   if (!(c.timeout_s > 0)) throw ConfigError(e.Where("timeout_s"), "must be > 0");
 
   const ParamNode r = root.Section("radio");
-  r.RequireOnlyKeys({"bytes_per_second", "period_ms", "loss", "rendezvous"});
+  r.RequireOnlyKeys({"bytes_per_second", "period_ms", "loss", "rendezvous", "range_m"});
+  c.range_m = r.GetDouble("range_m", c.range_m);
+  if (!(c.range_m >= 0)) throw ConfigError(r.Where("range_m"), "must be >= 0");
   c.bytes_per_second = r.GetDouble("bytes_per_second", c.bytes_per_second);
   c.period_ms = static_cast<int>(r.GetInt("period_ms", c.period_ms));
   c.loss = r.GetDouble("loss", c.loss);

@@ -28,6 +28,8 @@ struct ExperimentConfig {
   double bytes_per_second = 0.0;  ///< per robot's outgoing link, 0 = unlimited
   int period_ms = 100;            ///< flow-controller period
   double loss = 0.0;              ///< probability that the radio drops a sample
+  double range_m = 0.0;           ///< object experiments: radio range on the true positions;
+                                  ///< 0: the simulator's comm_range_m
   std::vector<RendezvousWindow> windows;  ///< when links are up (default: always)
   // Optimizer.
   std::string method = "dgs";     ///< dgs (two stages)

@@ -23,6 +23,7 @@
 #include "rendezvous/object_slam/map_alignment.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/objective.h"
+#include "rendezvous/radio/channel.h"
 #include "rendezvous/simulator/ground_truth_io.h"
 #include "rendezvous/simulator/object_world.h"
 #include "team_run.h"
@@ -33,34 +34,33 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct ObjectsSection {
-  double speedup = 20.0;           ///< simulated seconds per wall second while mapping
-  double share_period_s = 2.0;     ///< simulated seconds between object lists in a rendezvous
+  double speedup = 0.0;            ///< upper bound on simulated seconds per wall second; 0: as
+                                   ///< fast as the robots' processing allows (the clock is lockstep)
+  double clock_step_s = 0.25;      ///< simulated seconds between clock ticks
+  double tail_s = 10.0;            ///< simulated seconds the mission runs after the last keyframe
+  double share_period_s = 2.0;     ///< simulated seconds between object lists while a link is up
   int optimize_every = 20;         ///< keyframes between a robot's local optimisations
-  double startup_s = 0.0;          ///< wall seconds before simulated t = 0 (every process builds
-                                   ///< the world first); 0: 3 s + 1.5 s per robot
-  double radio_margin_s = 0.5;     ///< wall seconds the radio opens before/after each window
   double octomap_resolution_m = 0.1;
 
   static ObjectsSection FromParams(const ParamNode& n) {
-    n.RequireOnlyKeys({"speedup", "share_period_s", "optimize_every", "startup_s", "radio_margin_s",
+    n.RequireOnlyKeys({"speedup", "clock_step_s", "tail_s", "share_period_s", "optimize_every",
                        "octomap_resolution_m"});
     ObjectsSection s;
     s.speedup = n.GetDouble("speedup", s.speedup);
+    s.clock_step_s = n.GetDouble("clock_step_s", s.clock_step_s);
+    s.tail_s = n.GetDouble("tail_s", s.tail_s);
     s.share_period_s = n.GetDouble("share_period_s", s.share_period_s);
     s.optimize_every = static_cast<int>(n.GetInt("optimize_every", s.optimize_every));
-    s.radio_margin_s = n.GetDouble("radio_margin_s", s.radio_margin_s);
-    s.startup_s = n.GetDouble("startup_s", s.startup_s);
-    if (!(s.startup_s >= 0)) throw ConfigError(n.Where("startup_s"), "must be >= 0");
     s.octomap_resolution_m = n.GetDouble("octomap_resolution_m", s.octomap_resolution_m);
-    if (!(s.speedup > 0)) throw ConfigError(n.Where("speedup"), "must be > 0");
+    if (!(s.speedup >= 0)) throw ConfigError(n.Where("speedup"), "must be >= 0 (0: as fast as possible)");
+    if (!(s.clock_step_s > 0)) throw ConfigError(n.Where("clock_step_s"), "must be > 0");
+    if (!(s.tail_s >= 0)) throw ConfigError(n.Where("tail_s"), "must be >= 0");
     if (!(s.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
     if (s.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
-    if (!(s.radio_margin_s >= 0)) throw ConfigError(n.Where("radio_margin_s"), "must be >= 0");
     if (!(s.octomap_resolution_m > 0)) throw ConfigError(n.Where("octomap_resolution_m"), "must be > 0");
     return s;
   }
 };
-
 
 struct MappingRobot {
   uint32_t id = 0;
@@ -68,21 +68,52 @@ struct MappingRobot {
   ChildProcess mapper, radio;
 };
 
+// The channel is the simulator's: the robots' true positions at their keyframes, for the
+// radios' range model only.
+void WriteChannel(const simulator::ObjectWorld& world, double range_m, const std::string& path) {
+  std::map<uint32_t, radio::PositionTrack> tracks;
+  for (const auto& run : world.robots) {
+    radio::PositionTrack& t = tracks[run.robot_id];
+    for (size_t k = 0; k < run.keyframes.size(); ++k) {
+      t.t_s.push_back(run.keyframes[k].stamp_s);
+      t.position.push_back(run.T_world_robot[k].t);
+    }
+  }
+  radio::WriteChannelFile(tracks, range_m, path);
+}
+
 // Phase 1: every robot maps on its own; object lists cross the radio during rendezvous.
 std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const ObjectsSection& objs,
                        const simulator::ObjectWorld& world, const std::string& out, bool verbose,
-                       std::vector<MappingRobot>* robots, std::vector<ChildProcess*>* all) {
+                       std::vector<MappingRobot>* robots, std::vector<ChildProcess*>* all, ChildProcess* clock_out) {
   const std::string session = cfg.name + "-map-" + std::to_string(::getpid());
   std::vector<uint32_t> team(world.robots.size());
   std::iota(team.begin(), team.end(), 0u);
   const std::string bin = ExecutableDir();
   robots->resize(world.robots.size());
-  // One clock for every process: simulated t = 0 at this Unix time.
-  const double startup = objs.startup_s > 0 ? objs.startup_s : 3.0 + 1.5 * static_cast<double>(world.robots.size());
-  const double epoch =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() + startup;
-  char epoch_text[64];
-  std::snprintf(epoch_text, sizeof(epoch_text), "%.6f", epoch);
+  const std::string channel = out + "/channel.json";
+  WriteChannel(world, cfg.range_m > 0 ? cfg.range_m : world.params.comm_range_m, channel);
+  double last_keyframe_s = 0.0;
+  for (const auto& run : world.robots) {
+    if (!run.keyframes.empty()) last_keyframe_s = std::max(last_keyframe_s, run.keyframes.back().stamp_s);
+  }
+  std::vector<std::string> consumers;
+  std::vector<uint32_t> domains;
+  for (uint32_t r = 0; r < world.robots.size(); ++r) {
+    for (const char* c : {"sim_frontend", "object_mapper", "mission_radio"}) consumers.push_back(std::to_string(r) + "/" + c);
+    domains.push_back(static_cast<uint32_t>(cfg.domain_base) + r);
+  }
+  domains.push_back(static_cast<uint32_t>(cfg.domain_base + 100));
+  const std::string clock_dir = out + "/clock";
+  std::filesystem::create_directories(clock_dir);
+  {
+    std::ofstream p(clock_dir + "/params.yaml");
+    p << "clock:\n  step_s: " << objs.clock_step_s << "\n  end_s: " << last_keyframe_s + objs.tail_s
+      << "\n  speedup: " << objs.speedup << "\n  consumers: [";
+    for (size_t i = 0; i < consumers.size(); ++i) p << (i ? ", " : "") << consumers[i];
+    p << "]\n  domains: " << YamlList(domains) << "\n";
+    if (!p) throw IoError("cannot write " + clock_dir + "/params.yaml");
+  }
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
     MappingRobot& m = (*robots)[r];
     m.id = r;
@@ -92,39 +123,39 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     std::ofstream p(m.dir + "/params.yaml");
     p << "object_mapper:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
       << "\n  robots: " << world.params.num_robots << "\n  mapper: " << root.Section("mapper").ToYaml()
-      << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  speedup: " << objs.speedup
-      << "\n  share_period_s: " << objs.share_period_s << "\n  optimize_every: " << objs.optimize_every
-      << "\n  epoch_unix_s: " << epoch_text << "\n";
-    // The same world and clock for the front-end, which plays the robot's sensors.
+      << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  share_period_s: " << objs.share_period_s
+      << "\n  optimize_every: " << objs.optimize_every << "\n";
+    // The same world for the front-end, which plays the robot's sensors.
     p << "sim_frontend:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
-      << "\n  robots: " << world.params.num_robots << "\n  speedup: " << objs.speedup
-      << "\n  epoch_unix_s: " << epoch_text << "\n";
-    p << "radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session << "\n  team: " << YamlList(team)
-      << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
-      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  epoch_unix_s: " << epoch_text << "\n";
-    std::vector<std::pair<double, double>> wins;
-    for (const auto& w : world.rendezvous) {
-      if (w.robot_a != r && w.robot_b != r) continue;
-      wins.push_back({w.start_s / objs.speedup - objs.radio_margin_s, w.end_s / objs.speedup + objs.radio_margin_s});
-    }
-    // A robot that never meets anyone keeps its radio off: an empty schedule would mean "always".
-    if (wins.empty()) wins.push_back({1e8, 2e8});
-    p << "  rendezvous:\n";
-    for (const auto& [s, e] : wins) p << "    - {start_s: " << s << ", end_s: " << e << "}\n";
+      << "\n  robots: " << world.params.num_robots << "\n";
+    p << "mission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
+      << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  loss: " << cfg.loss
+      << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
+  ChildProcess* clock_process = clock_out;
+  {
+    ChildProcess& clock = *clock_out;
+    clock.name = "clock";
+    clock.argv = {bin + "/rendezvous_container", "--robot", "0", "--domain", std::to_string(cfg.domain_base + 100),
+                  "--components", "clock", "--params", clock_dir + "/params.yaml", "--out", clock_dir,
+                  "--status-period", "10", "--partition", session};
+    clock.log_path = clock_dir + "/clock.log";
+    Spawn(&clock);
+    all->push_back(&clock);
+    clock_process = &clock;
+  }
   for (auto& m : *robots) {
-    auto configure = [&](ChildProcess* c, const std::string& name, const std::string& component) {
+    auto configure = [&](ChildProcess* c, const std::string& name, const std::string& components) {
       c->name = name + std::to_string(m.id);
       c->argv = {bin + "/rendezvous_container", "--robot", std::to_string(m.id), "--domain",
-                 std::to_string(cfg.domain_base + static_cast<int>(m.id)), "--components", component,
-                 "--params", m.dir + "/params.yaml", "--out", m.dir, "--status-period", "5", "--partition", session};
-      c->log_path = m.dir + "/" + component + ".log";
+                 std::to_string(cfg.domain_base + static_cast<int>(m.id)), "--components", components,
+                 "--params", m.dir + "/params.yaml", "--out", m.dir, "--status-period", "10", "--partition", session};
+      c->log_path = m.dir + "/" + name + ".log";
     };
-    configure(&m.radio, "radio", "radio");
-    configure(&m.mapper, "mapper", "object_mapper");
+    configure(&m.radio, "radio", "mission_radio");
     // One process, one participant: the front-end's streams to the mapper stay intra-process.
-    *(std::find(m.mapper.argv.begin(), m.mapper.argv.end(), "--components") + 1) = "sim_frontend,object_mapper";
+    configure(&m.mapper, "mapper", "sim_frontend,object_mapper");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
@@ -145,19 +176,23 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
         failure = m.radio.name + " exited with code " + std::to_string(m.radio.exit_code) + " (see " + m.radio.log_path + ")";
       }
     }
+    if (!Poll(clock_process) && clock_process->exit_code != 0 && failure.empty()) {
+      failure = "the clock exited with code " + std::to_string(clock_process->exit_code) + " (see " + clock_process->log_path + ")";
+    }
     if (running == 0) break;
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     if (Interrupted()) failure = "interrupted";
     if (elapsed > cfg.timeout_s) failure = "mapping timed out after " + std::to_string(cfg.timeout_s) + " s";
     if (verbose && Clock::now() - last > std::chrono::seconds(5)) {
-      std::fprintf(stderr, "[run] mapping %.0f s (%.0f simulated): %zu/%zu robots still mapping\n", elapsed,
-                   elapsed * objs.speedup, running, robots->size());
+      std::fprintf(stderr, "[run] mapping %.0f s: %zu/%zu robots still mapping (clock: see %s)\n", elapsed, running,
+                   robots->size(), clock_process->log_path.c_str());
       last = Clock::now();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   for (auto& m : *robots) Stop(&m.mapper, std::chrono::milliseconds(5000));
   for (auto& m : *robots) Stop(&m.radio, std::chrono::milliseconds(3000));
+  Stop(clock_process, std::chrono::milliseconds(3000));
   return failure;
 }
 
@@ -207,11 +242,12 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   InstallInterruptHandlers();
   std::vector<MappingRobot> robots;
   std::vector<ChildProcess*> all;
+  ChildProcess clock_process;
   std::string failure;
   if (reuse_mapping) {
     for (uint32_t r = 0; r < world.robots.size(); ++r) robots.push_back({r, out + "/robot" + std::to_string(r), {}, {}});
   } else {
-    failure = RunMapping(cfg, root, objs, world, out, verbose, &robots, &all);
+    failure = RunMapping(cfg, root, objs, world, out, verbose, &robots, &all, &clock_process);
   }
   if (!failure.empty()) {
     std::fprintf(stderr, "[run] failed: %s\n", failure.c_str());

@@ -7,12 +7,16 @@ target_include_directories(clock_core PUBLIC
 target_link_libraries(clock_core PUBLIC rendezvous_interfaces)
 install(TARGETS clock_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
-add_library(clock_component src/clock_component.cpp src/clock_follower.cpp)
+# Components that act on the clock link clock_follower; only the container links the `clock`
+# component itself (whole, for its registration).
+add_library(clock_follower src/clock_follower.cpp)
+target_link_libraries(clock_follower PUBLIC clock_core PRIVATE rendezvous_dds rendezvous_idl)
+add_library(clock_component src/clock_component.cpp)
 target_link_libraries(clock_component PUBLIC clock_core PRIVATE rendezvous_dds rendezvous_idl)
-install(TARGETS clock_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+install(TARGETS clock_follower clock_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)
   rendezvous_add_test(clock_core_test SOURCES test/lockstep_test.cpp LIBS clock_core)
   rendezvous_add_test(clock_dds_test SOURCES test/clock_dds_test.cpp
-    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,clock_component>" rendezvous_dds)
+    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,clock_component>" clock_follower rendezvous_dds)
 endif()

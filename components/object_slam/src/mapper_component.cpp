@@ -5,6 +5,7 @@
 
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
+#include <rendezvous/msg/link_statusPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
@@ -19,8 +20,10 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 
 #include "object_conversions.h"
+#include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/idl/common_conversions.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/topics.h"
@@ -40,6 +43,7 @@ using ClosureType = msg::dds_::LoopClosures_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
 using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
+using LinkType = msg::dds_::LinkStatus_PubSubType;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -48,15 +52,13 @@ struct Params {
   simulator::ObjectWorldParams world;
   MapperParams mapper;
   AlignmentParams alignment;
-  double speedup = 20.0;        ///< simulated seconds per wall-clock second
   int optimize_every = 20;      ///< keyframes between local optimisations
-  double share_period_s = 2.0;  ///< simulated seconds between object lists during a rendezvous
-  double linger_s = 2.0;        ///< wall seconds to stay after the mission (late loop closures)
-  double epoch_unix_s = 0.0;    ///< Unix time of simulated t = 0, shared with the radios; 0: start
+  double share_period_s = 2.0;  ///< clock seconds between object lists while a link is up
+  int expect_readers = 1;       ///< readers of the object lists and loop closures (the radio)
 
   static Params FromParams(const ParamNode& n) {
-    n.RequireOnlyKeys({"simulator", "seed", "robots", "mapper", "alignment", "speedup", "optimize_every",
-                       "share_period_s", "linger_s", "epoch_unix_s"});
+    n.RequireOnlyKeys({"simulator", "seed", "robots", "mapper", "alignment", "optimize_every", "share_period_s",
+                       "expect_readers"});
     Params p;
     p.world = simulator::ObjectWorldParams::FromParams(n.Section("simulator"));
     // The experiment runner's overrides (rendezvous run --seed / --robots).
@@ -64,15 +66,12 @@ struct Params {
     p.world.num_robots = static_cast<int>(n.GetInt("robots", p.world.num_robots));
     p.mapper = MapperParams::FromParams(n.Section("mapper"));
     p.alignment = AlignmentParams::FromParams(n.Section("alignment"));
-    p.speedup = n.GetDouble("speedup", p.speedup);
     p.optimize_every = static_cast<int>(n.GetInt("optimize_every", p.optimize_every));
     p.share_period_s = n.GetDouble("share_period_s", p.share_period_s);
-    p.linger_s = n.GetDouble("linger_s", p.linger_s);
-    p.epoch_unix_s = n.GetDouble("epoch_unix_s", p.epoch_unix_s);
-    if (!(p.speedup > 0)) throw ConfigError(n.Where("speedup"), "must be > 0");
+    p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+    if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
     if (p.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
     if (!(p.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
-    if (!(p.linger_s >= 0)) throw ConfigError(n.Where("linger_s"), "must be >= 0");
     return p;
   }
 };
@@ -200,7 +199,7 @@ struct MapperComponent::Impl {
   std::function<void()> wake;
   Params params;
   // A priori knowledge only: the class catalogue and models, the camera and where it sits on
-  // the robot, and the rendezvous schedule (the robots' plans and the communication range).
+  // the robot. Who is in range comes from the radio's link events.
   // The world's keyframes, clouds, detections and ground truth are never read here: they
   // reach the mapper over DDS from the front-end (sim_frontend), like a real robot's.
   simulator::ObjectWorld world;
@@ -208,9 +207,6 @@ struct MapperComponent::Impl {
   std::vector<ObjectClassInfo> classes;
   std::vector<YawSymmetry> symmetry;
   LandmarkMapper mapper;
-  std::vector<simulator::RendezvousWindow> windows;  // this robot's
-  double last_window_end_s = 0.0;                    // simulated
-  double quiet_wall_s = 1.0;  // front-end silent this long (wall) after its last sample: no more keyframes
   dds::Writer<MapType> map_writer;
   dds::Writer<ClosureType> closure_writer;
   std::mutex mutex;
@@ -219,18 +215,22 @@ struct MapperComponent::Impl {
   std::deque<msg::dds_::Keyframe_> keyframes_in;
   std::deque<msg::dds_::PointCloud_> clouds_in;
   std::deque<msg::dds_::ObjectDetection_> detections_in;
+  std::deque<msg::dds_::LinkStatus_> links_in;
   Clock::time_point start = Clock::now();
-  Clock::time_point last_frontend_sample = Clock::now();
   dds::Reader<MapType> map_reader;
   dds::Reader<ClosureType> closure_reader;
   dds::Reader<KeyframeType> keyframe_reader;
   dds::Reader<CloudType> cloud_reader;
   dds::Reader<DetectionType> detection_reader;
+  dds::Reader<LinkType> link_reader;
+  clock::ClockFollower clock;
+  std::set<uint32_t> peers_up;       // links up now (the radio's link events)
+  std::set<uint32_t> peers_told;     // peers up that have our latest list
+  Json link_log = Json::Array();
   std::map<uint64_t, PendingKeyframe> pending;  // by keyframe index, all >= next_keyframe
   uint64_t next_keyframe = 0;
   double last_share_s = -1e9;
   std::vector<SharedObject> last_sent;  // the last object list this robot sent
-  int last_window_sent = -1;            // the window it was sent in
   std::map<uint32_t, std::vector<SharedObject>> latest_theirs;  // other robots' latest lists
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;  // by the other robot
   std::map<uint32_t, int> alignments_accepted, alignments_rejected;
@@ -239,9 +239,7 @@ struct MapperComponent::Impl {
   size_t detections = 0, aligned = 0, rejected_alignments = 0, rejected_samples = 0;
   size_t maps_sent = 0;
   double align_ms = 0.0;
-  double max_lag_s = 0.0;  // simulated seconds the mapping fell behind the simulated clock
   bool finished = false;
-  Clock::time_point finished_at;
 
   explicit Impl(const ComponentOptions& o)
       : robot(o.robot_id),
@@ -272,7 +270,10 @@ struct MapperComponent::Impl {
         cloud_reader(*o.participant, dds::kPointCloudTopic,
                      [this](const msg::dds_::PointCloud_& s) { Queue(s, &clouds_in); }),
         detection_reader(*o.participant, dds::kDetectionsTopic,
-                         [this](const msg::dds_::ObjectDetection_& s) { Queue(s, &detections_in); }) {
+                         [this](const msg::dds_::ObjectDetection_& s) { Queue(s, &detections_in); }),
+        link_reader(*o.participant, dds::kLinkStatusTopic,
+                    [this](const msg::dds_::LinkStatus_& s) { Queue(s, &links_in); }),
+        clock(*o.participant, robot, "object_mapper", {clock::ClockPhase::kMap}, o.wake) {
     if (robot >= world.robots.size()) {
       throw ConfigError("object_mapper", "robot " + std::to_string(robot) + " is not in a world of " +
                                              std::to_string(world.robots.size()) + " robots");
@@ -284,39 +285,8 @@ struct MapperComponent::Impl {
       symmetry.push_back(c.symmetry);
       limits.class_names.push_back(c.name);
     }
-    for (const auto& w : world.rendezvous) {
-      if (w.robot_a == robot || w.robot_b == robot) windows.push_back(w);
-    }
-    for (const auto& w : windows) last_window_end_s = std::max(last_window_end_s, w.end_s);
-    // Five keyframe periods without a sample, and never less than a second of wall time.
-    quiet_wall_s = std::max(1.0, 5.0 * params.world.keyframe_period_s / params.speedup);
     clouds.open(out_dir + "/clouds.bin", std::ios::binary);
     if (!clouds) throw IoError("cannot write " + out_dir + "/clouds.bin");
-  }
-
-  double SimTime() const {
-    if (params.epoch_unix_s > 0) {
-      const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-      return (now - params.epoch_unix_s) * params.speedup;  // negative until the epoch
-    }
-    return std::chrono::duration<double>(Clock::now() - start).count() * params.speedup;
-  }
-
-  bool InRendezvous(double t) const { return WindowAt(t) >= 0; }
-
-  // Index of this robot's rendezvous window at simulated time t, or -1.
-  int WindowAt(double t) const {
-    for (size_t i = 0; i < windows.size(); ++i) {
-      if (t >= windows[i].start_s && t < windows[i].end_s) return static_cast<int>(i);
-    }
-    return -1;
-  }
-
-  bool InWindowWith(uint32_t other, double t) const {
-    for (const auto& w : windows) {
-      if ((w.robot_a == other || w.robot_b == other) && t >= w.start_s && t < w.end_s) return true;
-    }
-    return false;
   }
 
   // An object list is worth sending again only when it says something new: another set of
@@ -409,7 +379,6 @@ struct MapperComponent::Impl {
       pcs.swap(clouds_in);
       dets.swap(detections_in);
     }
-    if (!kfs.empty() || !pcs.empty() || !dets.empty()) last_frontend_sample = Clock::now();
     for (const auto& m : pcs) {
       PendingKeyframe* p = Slot("PointCloud_", m.robot_id(), m.keyframe());
       if (!p) continue;
@@ -540,60 +509,102 @@ struct MapperComponent::Impl {
     }
   }
 
-  void Spin() {
-    if (finished) {
-      Receive();
-      return;
+  // Link events of this tick (the radio published them in the deliver phase).
+  void TakeLinkEvents() {
+    std::deque<msg::dds_::LinkStatus_> in;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      in.swap(links_in);
     }
+    for (const auto& e : in) {
+      if (e.robot_id() != robot || e.peer() == robot) {
+        Reject("LinkStatus_: from robot " + std::to_string(e.robot_id()) + " about robot " + std::to_string(e.peer()) +
+               " on robot " + std::to_string(robot) + "'s domain");
+        continue;
+      }
+      if (e.up()) {
+        peers_up.insert(e.peer());
+        peers_told.erase(e.peer());  // a new meeting: send the list again
+      } else {
+        peers_up.erase(e.peer());
+      }
+      Json j;
+      j["t_s"] = static_cast<double>(e.stamp_ns()) * 1e-9;
+      j["peer"] = e.peer();
+      j["up"] = e.up();
+      link_log.Push(j);
+    }
+  }
+
+  bool Matched() const {
+    // The writers also match this component's own readers of the same topics.
+    const size_t n = static_cast<size_t>(params.expect_readers) + 1;
+    return map_writer.matched_readers() >= n && closure_writer.matched_readers() >= n;
+  }
+
+  // One map tick at clock time t: every keyframe up to t (the front-end published them in the
+  // sense phase), what the radio delivered, link events; then object lists to the robots in range.
+  void Step(const clock::Tick& tick) {
+    const double t = tick.t_s();
     TakeFrontendSamples();
-    // One keyframe per spin, in order, so that object lists go out and come in on time even
-    // when the model alignment makes processing lag behind the simulated clock.
-    auto it = pending.find(next_keyframe);
-    const bool ready = it != pending.end() && it->second.Complete();
-    if (ready) {
-      max_lag_s = std::max(max_lag_s, SimTime() - it->second.keyframe->stamp_s);
+    for (auto it = pending.find(next_keyframe); it != pending.end() && it->second.keyframe &&
+                                                std::llround(it->second.keyframe->stamp_s * 1e9) <=
+                                                    static_cast<long long>(tick.stamp_ns);
+         it = pending.find(next_keyframe)) {
+      // Everything for this keyframe that the front-end sent is in; what is missing is lost.
       ProcessKeyframe(next_keyframe++, it->second);
       pending.erase(it);
     }
+    TakeLinkEvents();
     Receive();
-    const double t = SimTime();
-    // Speak only while the simulated rendezvous is on (the radio is up then too); the list
-    // carries what was mapped so far (max_lag_s in mission.json says how far behind that was).
-    const int window = WindowAt(t);
-    if (window >= 0 && t - last_share_s >= params.share_period_s) {
+    if (!peers_up.empty() && t - last_share_s >= params.share_period_s - 1e-9) {
       const auto mine = OwnObjects();
       const bool changed = Changed(mine, last_sent);
-      if (!mine.empty() && (changed || window != last_window_sent)) {
+      bool someone_new = false;
+      for (uint32_t p : peers_up) someone_new = someone_new || !peers_told.count(p);
+      if (!mine.empty() && (changed || someone_new)) {
         map_writer.Write(ToIdl(robot, mine));
         ++maps_sent;
         last_sent = mine;
-        last_window_sent = window;
-        std::fprintf(stderr, "[object_mapper %u] t = %.1f s: rendezvous, sent %zu objects\n", robot, t, mine.size());
-        // Our map improved: align it again with the lists we hold from robots we pair with.
+        peers_told.insert(peers_up.begin(), peers_up.end());
+        std::fprintf(stderr, "[object_mapper %u] t = %.1f s: sent %zu objects to the robots in range\n", robot, t,
+                     mine.size());
+        // Our map improved: align it again with the lists we hold from robots in range.
         if (changed) {
           for (const auto& [other, theirs] : latest_theirs) {
-            if (robot < other && InWindowWith(other, t)) Align(other);
+            if (robot < other && peers_up.count(other)) Align(other);
           }
         }
       }
       last_share_s = t;
     }
-    // The mission is over once the last rendezvous window has passed and the last keyframe is
-    // processed: the front-end has gone quiet and no complete keyframe waits.
-    const bool quiet = Clock::now() - last_frontend_sample > std::chrono::duration<double>(quiet_wall_s);
-    if (!ready && t > last_window_end_s && t > 0 && quiet) {
+    if (tick.step == tick.last_step) {
       if (!pending.empty()) {
         std::fprintf(stderr,
-                     "[object_mapper %u] %zu keyframes from %llu on never completed (a Keyframe_, PointCloud_ or "
-                     "detection missing): the map ends before keyframe %llu\n",
+                     "[object_mapper %u] %zu keyframes from %llu on never completed (a Keyframe_ missing): the map "
+                     "ends before keyframe %llu\n",
                      robot, pending.size(), static_cast<unsigned long long>(pending.begin()->first),
                      static_cast<unsigned long long>(next_keyframe));
       }
       if (mapper.num_keyframes() == 0) std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
       mapper.Optimize();
       finished = true;
-      finished_at = Clock::now();
     }
+    constexpr auto kTimeout = std::chrono::seconds(60);
+    if (!map_writer.WaitForAcknowledgments(kTimeout) || !closure_writer.WaitForAcknowledgments(kTimeout)) {
+      throw Error("object_mapper " + std::to_string(robot) + ": the radio did not acknowledge within 60 s");
+    }
+  }
+
+  void Spin() {
+    if (!clock.said_hello()) {
+      if (!Matched()) return;
+      clock.SayHello();
+    }
+    const auto tick = clock.Pending();
+    if (!tick) return;
+    Step(*tick);
+    clock.Ack(*tick);
   }
 
   void WriteResults() {
@@ -645,7 +656,8 @@ struct MapperComponent::Impl {
     r["object_list_bytes_sent"] = static_cast<double>(map_writer.bytes_sent());
     r["loop_closure_bytes_sent"] = static_cast<double>(closure_writer.bytes_sent());
     r["rejected_samples"] = rejected_samples;
-    r["max_lag_s"] = max_lag_s;
+    r["link_events"] = link_log;
+    r["clock_ticks"] = clock.ticks();
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     WriteJsonFile(r, out_dir + "/mission.json");
   }
@@ -668,9 +680,7 @@ void MapperComponent::Spin() {
   impl_->Spin();
 }
 
-bool MapperComponent::Done() const {
-  return impl_->finished && Clock::now() - impl_->finished_at > std::chrono::duration<double>(impl_->params.linger_s);
-}
+bool MapperComponent::Done() const { return impl_->clock.finished(); }
 
 std::string MapperComponent::Status() const {
   char line[200];

@@ -1,5 +1,6 @@
 // DDS adapter of the simulator front-end (see sim_frontend_component.h): the world is built once
-// at construction; Spin() publishes every keyframe whose simulated time has come.
+// at construction; at each sense tick it publishes every keyframe whose time has come and
+// acknowledges the tick once the readers have everything.
 #include "rendezvous/simulator/sim_frontend_component.h"
 
 #include <rendezvous/msg/detectionsPubSubTypes.h>
@@ -7,9 +8,11 @@
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "frontend_messages.h"
+#include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/interfaces/errors.h"
 
@@ -18,32 +21,25 @@ namespace rendezvous::simulator {
 using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
-using Clock = std::chrono::steady_clock;
 
 bool SimFrontendParams::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
-  if (!(speedup > 0)) return fail("speedup must be > 0");
-  if (!(epoch_unix_s >= 0)) return fail("epoch_unix_s must be >= 0");
-  if (!(linger_s >= 0)) return fail("linger_s must be >= 0");
+  if (expect_readers < 0) return fail("expect_readers must be >= 0");
   return world.IsValid(why);
 }
 
 SimFrontendParams SimFrontendParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"simulator", "seed", "robots", "speedup", "epoch_unix_s", "linger_s"});
+  n.RequireOnlyKeys({"simulator", "seed", "robots", "expect_readers"});
   SimFrontendParams p;
   p.world = ObjectWorldParams::FromParams(n.Section("simulator"));
   // The experiment runner's overrides (rendezvous run --seed / --robots).
   p.world.seed = static_cast<uint64_t>(n.GetInt("seed", static_cast<long>(p.world.seed)));
   p.world.num_robots = static_cast<int>(n.GetInt("robots", p.world.num_robots));
-  p.speedup = n.GetDouble("speedup", p.speedup);
-  p.epoch_unix_s = n.GetDouble("epoch_unix_s", p.epoch_unix_s);
-  p.linger_s = n.GetDouble("linger_s", p.linger_s);
-  if (!(p.speedup > 0)) throw ConfigError(n.Where("speedup"), "must be > 0");
-  if (!(p.epoch_unix_s >= 0)) throw ConfigError(n.Where("epoch_unix_s"), "must be >= 0");
-  if (!(p.linger_s >= 0)) throw ConfigError(n.Where("linger_s"), "must be >= 0");
+  p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+  if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where("simulator"), why);
   return p;
@@ -57,12 +53,10 @@ struct SimFrontendComponent::Impl {
   dds::Writer<CloudType> cloud_writer;
   dds::Writer<DetectionType> detection_writer;
   dds::Writer<KeyframeType> keyframe_writer;
-  Clock::time_point start = Clock::now();
+  clock::ClockFollower clock;
   size_t next_keyframe = 0;
   Pose3 T_odom_keyframe;  // dead reckoning: the composed odometry
   size_t detections_sent = 0, write_failures = 0;
-  bool finished = false;
-  Clock::time_point finished_at;
 
   explicit Impl(const ComponentOptions& o)
       : robot(o.robot_id),
@@ -70,20 +64,13 @@ struct SimFrontendComponent::Impl {
         world(MakeObjectWorld(params.world)),
         cloud_writer(*o.participant, kSimFrontendPointCloudTopic),
         detection_writer(*o.participant, kSimFrontendDetectionsTopic),
-        keyframe_writer(*o.participant, kSimFrontendKeyframesTopic) {
+        keyframe_writer(*o.participant, kSimFrontendKeyframesTopic),
+        clock(*o.participant, robot, "sim_frontend", {clock::ClockPhase::kSense}, o.wake) {
     if (robot >= world.robots.size()) {
       throw ConfigError("sim_frontend", "robot " + std::to_string(robot) + " is not in a world of " +
                                             std::to_string(world.robots.size()) + " robots");
     }
     run = &world.robots[robot];
-  }
-
-  double SimTime() const {
-    if (params.epoch_unix_s > 0) {
-      const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-      return (now - params.epoch_unix_s) * params.speedup;  // negative until the epoch
-    }
-    return std::chrono::duration<double>(Clock::now() - start).count() * params.speedup;
   }
 
   void Check(bool written, const char* what, size_t k) {
@@ -108,16 +95,30 @@ struct SimFrontendComponent::Impl {
     Check(keyframe_writer.Write(ToKeyframeIdl(robot, k, kf, T_odom_keyframe)), "keyframe", k);
   }
 
+  bool Matched() const {
+    const size_t n = static_cast<size_t>(params.expect_readers);
+    return cloud_writer.matched_readers() >= n && detection_writer.matched_readers() >= n &&
+           keyframe_writer.matched_readers() >= n;
+  }
+
   void Spin() {
-    if (finished) return;
-    const double t = SimTime();
-    while (next_keyframe < run->keyframes.size() && run->keyframes[next_keyframe].stamp_s <= t) {
+    if (!clock.said_hello()) {
+      if (!Matched()) return;
+      clock.SayHello();
+    }
+    const auto tick = clock.Pending();
+    if (!tick) return;
+    while (next_keyframe < run->keyframes.size() &&
+           std::llround(run->keyframes[next_keyframe].stamp_s * 1e9) <= static_cast<long long>(tick->stamp_ns)) {
       Publish(next_keyframe++);
     }
-    if (next_keyframe == run->keyframes.size()) {
-      finished = true;
-      finished_at = Clock::now();
+    // The mapper acts on this tick's keyframes in the next phase: they must be in its queues.
+    constexpr auto kTimeout = std::chrono::seconds(60);
+    if (!cloud_writer.WaitForAcknowledgments(kTimeout) || !detection_writer.WaitForAcknowledgments(kTimeout) ||
+        !keyframe_writer.WaitForAcknowledgments(kTimeout)) {
+      throw Error("sim_frontend " + std::to_string(robot) + ": the readers did not acknowledge within 60 s");
     }
+    clock.Ack(*tick);
   }
 };
 
@@ -130,10 +131,7 @@ SimFrontendComponent::~SimFrontendComponent() = default;
 
 void SimFrontendComponent::Spin() { impl_->Spin(); }
 
-bool SimFrontendComponent::Done() const {
-  return impl_->finished &&
-         Clock::now() - impl_->finished_at > std::chrono::duration<double>(impl_->params.linger_s);
-}
+bool SimFrontendComponent::Done() const { return impl_->clock.finished(); }
 
 std::string SimFrontendComponent::Status() const {
   char line[200];

@@ -57,6 +57,18 @@ std::unique_ptr<dds::Participant> MakeParticipant() {
   return std::make_unique<dds::Participant>(o);
 }
 
+// The lockstep clock for the components under test, in this process.
+std::unique_ptr<Component> MakeClock(dds::Participant* p, const std::string& consumer, double step_s, double end_s,
+                                     double speedup) {
+  ComponentOptions o;
+  o.name = "clock";
+  o.participant = p;
+  o.output_dir = ::testing::TempDir();
+  o.params = ParamNode::Parse("step_s: " + std::to_string(step_s) + "\nend_s: " + std::to_string(end_s) +
+                              "\nspeedup: " + std::to_string(speedup) + "\nconsumers: [" + consumer + "]\n");
+  return ComponentRegistry::Create("clock", o);
+}
+
 ObjectWorld SmallWorld() { return MakeObjectWorld(SimFrontendParams::FromParams(Section("sim_frontend", "")).world); }
 
 TEST(SimFrontendParams, DefaultsAreValid) {
@@ -64,12 +76,12 @@ TEST(SimFrontendParams, DefaultsAreValid) {
   EXPECT_TRUE(SimFrontendParams().IsValid(&why)) << why;
 }
 
-TEST(SimFrontendParams, MalformedSpeedupNamesTheField) {
+TEST(SimFrontendParams, MalformedFieldsAreNamed) {
   try {
-    SimFrontendParams::FromParams(Section("sim_frontend", "  speedup: 0\n"));
+    SimFrontendParams::FromParams(Section("sim_frontend", "  expect_readers: -1\n"));
     FAIL() << "no exception";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("speedup"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expect_readers"), std::string::npos) << e.what();
   }
   EXPECT_THROW(SimFrontendParams::FromParams(Section("sim_frontend", "  ground_truth: true\n")), ConfigError);
 }
@@ -158,21 +170,21 @@ TEST(SimFrontend, PublishesEveryKeyframeCloudFirstKeyframeLastInOneProcess) {
   ComponentOptions o;
   o.robot_id = 0;
   o.name = "sim_frontend";
-  // The whole mission in a few bursts.
-  o.params = Section("sim_frontend", "  speedup: 1000000\n  linger_s: 0\n");
+  o.params = Section("sim_frontend", "");
   o.participant = participant.get();
   auto frontend = ComponentRegistry::Create("sim_frontend", o);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (std::chrono::steady_clock::now() < deadline) {
+  // The whole mission as fast as the acknowledgements allow.
+  auto clock = MakeClock(participant.get(), "0/sim_frontend", 0.5, run.keyframes.back().stamp_s, 0.0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline && !frontend->Done()) {
+    clock->Spin();
     frontend->Spin();
     {
       std::lock_guard<std::mutex> lock(got.mutex);
-      if (got.keyframes.size() == run.keyframes.size()) break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  frontend->Spin();
-  EXPECT_TRUE(frontend->Done());
+  EXPECT_TRUE(frontend->Done()) << frontend->Status();
   std::lock_guard<std::mutex> lock(got.mutex);
   ASSERT_EQ(got.keyframes.size(), run.keyframes.size());
   ASSERT_EQ(got.clouds.size(), run.keyframes.size());
@@ -251,7 +263,7 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   ComponentOptions o;
   o.robot_id = 0;
   o.name = "object_mapper";
-  o.params = Section("object_mapper", "  speedup: 100\n  linger_s: 0\n");
+  o.params = Section("object_mapper", "  expect_readers: 0\n");
   o.participant = participant.get();
   o.output_dir = out;
   auto mapper = ComponentRegistry::Create("object_mapper", o);
@@ -299,16 +311,20 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   k1.information()[0] = nan;
   keyframes.Write(k1);
 
+  // Ticks every 0.5 s of wall time to t = 2 s: keyframe 0 is processed at the first.
+  auto clock = MakeClock(participant.get(), "0/object_mapper", 0.5, 2.0, 1.0);
   testing::internal::CaptureStderr();
-  for (int i = 0; i < 50 && !mapper->Done(); ++i) {
+  for (int i = 0; i < 3000 && !mapper->Done() && mapper->Status().find(": 1 keyframes processed") == std::string::npos; ++i) {
+    clock->Spin();
     mapper->Spin();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   // Keyframe 0 again, after it was processed.
   keyframes.Write(k0);
-  for (int i = 0; i < 300 && !mapper->Done(); ++i) {
+  for (int i = 0; i < 5000 && !mapper->Done(); ++i) {
+    clock->Spin();
     mapper->Spin();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_TRUE(mapper->Done()) << mapper->Status();

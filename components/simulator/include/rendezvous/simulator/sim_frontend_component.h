@@ -1,7 +1,8 @@
-// The simulator's front-end as a component: plays one robot of the object world on the clock
-// shared with the radios and publishes, on the robot's domain, what a real front-end would:
-// per keyframe its depth cloud, its object detections, then the keyframe (odometry and the
-// dead-reckoned pose). Never ground truth.
+// The simulator's front-end as a component: plays one robot of the object world on the lockstep
+// clock (rt/rendezvous/clock, sense phase) and publishes, on the robot's domain, what a real
+// front-end would: per keyframe its depth cloud, its object detections, then the keyframe
+// (odometry and the dead-reckoned pose), each keyframe at the first tick at or after its time.
+// Never ground truth.
 #pragma once
 
 #include <memory>
@@ -21,13 +22,11 @@ inline constexpr const char* kSimFrontendKeyframesTopic = dds::kKeyframesTopic; 
 /// The `sim_frontend` YAML section.
 struct SimFrontendParams {
   ObjectWorldParams world;   ///< `simulator` section, with `seed` and `robots` applied
-  double speedup = 20.0;     ///< simulated seconds per wall-clock second
-  double epoch_unix_s = 0.0; ///< Unix time of simulated t = 0, shared with the radios; 0: start
-  double linger_s = 1.0;     ///< wall seconds to stay after the last keyframe
+  int expect_readers = 1;    ///< readers of each stream (the mapper) to match before starting
 
   bool IsValid(std::string* why) const;
-  /// Reads simulator, seed, robots (overrides of the world's), speedup, epoch_unix_s,
-  /// linger_s. Throws ConfigError naming the field.
+  /// Reads simulator, seed, robots (overrides of the world's) and expect_readers. Throws
+  /// ConfigError naming the field.
   static SimFrontendParams FromParams(const ParamNode& node);
 };
 

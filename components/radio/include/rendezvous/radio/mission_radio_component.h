@@ -1,0 +1,47 @@
+// The `mission_radio` component: one robot's radio during the mission, on the lockstep clock.
+// It is the robot's only source of "we met": at every tick it asks the channel (range model on
+// the true positions, or a schedule) which links are up and publishes each change on the robot's
+// domain (rt/rendezvous/link_status). What the robot's mapper writes for other robots (object
+// lists to every robot in range, loop closures to one) goes through one transmission queue per
+// link at `bytes_per_second` on the clock, to the peer's radio on the team domain (one
+// partition per receiving robot), which hands it to its robot. Writes radio_links.json.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "rendezvous/interfaces/component.h"
+
+namespace rendezvous::radio {
+
+/// The `mission_radio` YAML section.
+struct MissionRadioParams {
+  uint32_t team_domain = 100;     ///< DDS domain shared by the team's radios
+  std::string session;            ///< partition prefix that isolates one experiment
+  std::vector<uint32_t> team;     ///< every robot id
+  double bytes_per_second = 0.0;  ///< per link and direction, on the clock; 0 = unlimited
+  double loss = 0.0;              ///< probability that a sample is lost on a link, [0, 1)
+  uint64_t seed = 1;              ///< loss randomness
+  std::string channel;            ///< channel file (radio::Channel::FromFile), required
+  double range_m = 0.0;           ///< > 0: overrides the channel file's range
+  int expect_readers = 1;         ///< robot-domain readers (the mapper) to match before starting
+
+  bool IsValid(std::string* why) const;
+  static MissionRadioParams FromParams(const ParamNode& node);
+};
+
+class MissionRadioComponent : public Component {
+ public:
+  explicit MissionRadioComponent(const ComponentOptions& options);
+  ~MissionRadioComponent() override;
+  void Spin() override;
+  bool Done() const override;
+  std::string Status() const override;
+  void Shutdown() override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rendezvous::radio

@@ -1,0 +1,335 @@
+// DDS side of the mission radio (see mission_radio_component.h). Deliver phase: link events,
+// then what crossed the links since the last tick goes to the robot. Send phase: what the robot
+// wrote this tick joins the link queues; what has been transmitted by now goes to the peers.
+#include "rendezvous/radio/mission_radio_component.h"
+
+#include <rendezvous/msg/link_statusPubSubTypes.h>
+#include <rendezvous/msg/loop_closurePubSubTypes.h>
+#include <rendezvous/msg/object_mapPubSubTypes.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <mutex>
+
+#include "rendezvous/clock/clock_follower.h"
+#include "rendezvous/dds/endpoints.h"
+#include "rendezvous/dds/topics.h"
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/json.h"
+#include "rendezvous/radio/channel.h"
+#include "rendezvous/radio/link_model.h"
+
+namespace rendezvous::radio {
+
+using MapType = msg::dds_::ObjectMapUpdate_PubSubType;
+using ClosureType = msg::dds_::LoopClosures_PubSubType;
+using LinkType = msg::dds_::LinkStatus_PubSubType;
+using clock::ClockPhase;
+
+bool MissionRadioParams::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (team_domain > 232) return fail("team_domain must be in [0, 232]");
+  if (team.empty()) return fail("team is required");
+  if (!(bytes_per_second >= 0)) return fail("bytes_per_second must be >= 0");
+  if (!(loss >= 0 && loss < 1)) return fail("loss must be in [0, 1)");
+  if (channel.empty()) return fail("channel is required");
+  if (!(range_m >= 0)) return fail("range_m must be >= 0");
+  if (expect_readers < 0) return fail("expect_readers must be >= 0");
+  return true;
+}
+
+MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
+  n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed", "channel", "range_m",
+                     "expect_readers"});
+  MissionRadioParams p;
+  p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
+  p.session = n.GetString("session", p.session);
+  for (long r : n.GetIntList("team", {})) {
+    if (r < 0) throw ConfigError(n.Where("team"), "robot ids must be >= 0");
+    p.team.push_back(static_cast<uint32_t>(r));
+  }
+  p.bytes_per_second = n.GetDouble("bytes_per_second", p.bytes_per_second);
+  p.loss = n.GetDouble("loss", p.loss);
+  p.seed = static_cast<uint64_t>(n.GetInt("seed", 1));
+  p.channel = n.GetString("channel", p.channel);
+  p.range_m = n.GetDouble("range_m", p.range_m);
+  p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+  std::string why;
+  if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
+  return p;
+}
+
+namespace {
+
+std::string InboxPartition(const MissionRadioParams& p, uint32_t robot) {
+  return p.session + "/to_" + std::to_string(robot);
+}
+
+template <class T>
+uint64_t SerializedSize(const typename T::type& sample) {
+  T type;
+  return type.getSerializedSizeProvider(const_cast<typename T::type*>(&sample))();
+}
+
+constexpr auto kAckTimeout = std::chrono::seconds(60);
+
+// One topic across the links: the robot's samples out, the peers' samples in.
+template <class Type>
+struct Path {
+  using Sample = typename Type::type;
+  std::deque<Sample> from_robot, from_team;  // filled by DDS callbacks
+  dds::Writer<Type> to_robot;
+  std::map<uint32_t, std::unique_ptr<dds::Writer<Type>>> to_peer;
+  std::map<uint32_t, LinkQueue<Sample>> queue;  // by peer
+  dds::Reader<Type> robot_in, team_in;
+  uint64_t refused_in = 0;  // samples from the team that are not from a team robot
+
+  Path(const char* topic, uint32_t robot, const dds::Participant& robot_domain, const dds::Participant& team,
+       const MissionRadioParams& p, std::mutex* mutex, std::function<void()> wake)
+      : to_robot(robot_domain, topic),
+        robot_in(robot_domain, topic,
+                 [this, robot, mutex, wake](const Sample& s) {
+                   if (s.robot_id() != robot) return;  // what we handed in ourselves
+                   std::lock_guard<std::mutex> lock(*mutex);
+                   from_robot.push_back(s);
+                   if (wake) wake();
+                 }),
+        team_in(team, topic,
+                [this, robot, mutex, wake](const Sample& s) {
+                  std::lock_guard<std::mutex> lock(*mutex);
+                  from_team.push_back(s);
+                  if (wake) wake();
+                },
+                dds::ReaderOptions{"", {InboxPartition(p, robot)}}) {
+    for (uint32_t peer : p.team) {
+      if (peer == robot) continue;
+      dds::WriterOptions w;
+      w.partitions = {InboxPartition(p, peer)};
+      to_peer[peer] = std::make_unique<dds::Writer<Type>>(team, topic, w);
+      queue.emplace(peer, LinkQueue<Sample>(p.bytes_per_second));
+    }
+  }
+
+  bool Matched(int expect_readers) const {
+    // to_robot also matches our own robot_in reader.
+    if (static_cast<int>(to_robot.matched_readers()) < expect_readers + 1) return false;
+    for (const auto& [peer, w] : to_peer) {
+      if (w->matched_readers() < 1) return false;
+    }
+    return true;
+  }
+
+  bool WaitTeam() const {
+    for (const auto& [peer, w] : to_peer) {
+      if (!w->WaitForAcknowledgments(kAckTimeout)) return false;
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+struct MissionRadioComponent::Impl {
+  uint32_t robot;
+  std::string out_dir;
+  MissionRadioParams params;
+  Channel channel;
+  LinkModel accounting;  // bytes, messages and drops per link (always up: the channel decides)
+  dds::Participant team;
+  std::mutex mutex;
+  Path<MapType> maps;
+  Path<ClosureType> closures;
+  dds::Writer<LinkType> link_writer;
+  clock::ClockFollower clock;
+  std::map<uint32_t, bool> up;  // by peer
+  Json events = Json::Array();
+  uint64_t delivered = 0, lost = 0, dropped_down = 0, refused = 0;
+
+  static RadioParams AccountingParams(const MissionRadioParams& p) {
+    RadioParams r;
+    r.team = p.team;
+    r.bytes_per_second = p.bytes_per_second;
+    r.loss = p.loss;
+    r.seed = p.seed;
+    return r;
+  }
+
+  static dds::ParticipantOptions TeamOptions(uint32_t robot, const MissionRadioParams& p) {
+    dds::ParticipantOptions o;
+    o.domain_id = p.team_domain;
+    o.name = "rendezvous_radio" + std::to_string(robot);
+    return o;
+  }
+
+  explicit Impl(const ComponentOptions& o)
+      : robot(o.robot_id),
+        out_dir(o.output_dir),
+        params(MissionRadioParams::FromParams(o.params)),
+        channel(Channel::FromFile(params.channel, params.range_m)),
+        accounting(robot, AccountingParams(params)),
+        team(TeamOptions(robot, params)),
+        maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, o.wake),
+        closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, o.wake),
+        link_writer(*o.participant, dds::kLinkStatusTopic),
+        clock(*o.participant, robot, "mission_radio", {ClockPhase::kDeliver, ClockPhase::kSend}, o.wake) {
+    for (uint32_t peer : params.team) {
+      if (peer != robot) up[peer] = false;
+    }
+  }
+
+  void Fail(const std::string& what) { throw Error("mission_radio " + std::to_string(robot) + ": " + what); }
+
+  void Deliver(double t) {
+    for (auto& [peer, is_up] : up) {
+      const bool now_up = channel.Up(robot, peer, t);
+      if (now_up == is_up) continue;
+      is_up = now_up;
+      if (!now_up) dropped_down += maps.queue.at(peer).Drop(t) + closures.queue.at(peer).Drop(t);
+      msg::dds_::LinkStatus_ s;
+      s.robot_id(robot);
+      s.peer(peer);
+      s.up(now_up);
+      s.stamp_ns(static_cast<uint64_t>(std::llround(t * 1e9)));
+      s.bytes_per_second(now_up ? params.bytes_per_second : 0.0);
+      if (!link_writer.Write(s)) Fail("DDS refused a link event");
+      Json e;
+      e["t_s"] = t;
+      e["peer"] = peer;
+      e["up"] = now_up;
+      events.Push(e);
+      std::fprintf(stderr, "[mission_radio %u] t = %.2f s: link to robot %u %s\n", robot, t, peer, now_up ? "up" : "down");
+    }
+    DeliverPath(&maps);
+    DeliverPath(&closures);
+    if (!link_writer.WaitForAcknowledgments(kAckTimeout) || !maps.to_robot.WaitForAcknowledgments(kAckTimeout) ||
+        !closures.to_robot.WaitForAcknowledgments(kAckTimeout)) {
+      Fail("the robot's readers did not acknowledge within 60 s");
+    }
+  }
+
+  template <class P>
+  void DeliverPath(P* path) {
+    std::deque<typename P::Sample> in;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      in.swap(path->from_team);
+    }
+    for (const auto& s : in) {
+      // Only robots of the team, never ourselves, reach the robot.
+      if (s.robot_id() == robot || !up.count(s.robot_id())) {
+        ++refused;
+        continue;
+      }
+      if (!path->to_robot.Write(s)) Fail("DDS refused a sample for the robot");
+      ++delivered;
+    }
+  }
+
+  // Loop closures go to their addressee; object lists to every robot in range.
+  static int64_t Addressee(const msg::dds_::LoopClosures_& s) { return s.to_robot(); }
+  static int64_t Addressee(const msg::dds_::ObjectMapUpdate_&) { return -1; }
+
+  template <class P>
+  void SendPath(P* path, double t) {
+    std::deque<typename P::Sample> out;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      out.swap(path->from_robot);
+    }
+    for (const auto& s : out) {
+      const int64_t to = Addressee(s);
+      for (auto& [peer, q] : path->queue) {
+        if ((to >= 0 && peer != to) || !up.at(peer)) {
+          if (to >= 0 && peer == to) ++dropped_down;  // addressed to a robot out of range
+          continue;
+        }
+        q.Push(s, Size(s), t);
+      }
+    }
+    for (auto& [peer, q] : path->queue) {
+      for (auto& item : q.Ready(t)) {
+        // Random loss (seeded: the same samples are lost on every run) and the byte counts.
+        if (!accounting.Admit(peer, item.bytes, t)) {
+          ++lost;
+          continue;
+        }
+        if (!path->to_peer.at(peer)->Write(item.sample)) Fail("DDS refused a sample for robot " + std::to_string(peer));
+      }
+    }
+  }
+
+  static uint64_t Size(const msg::dds_::LoopClosures_& s) { return SerializedSize<ClosureType>(s); }
+  static uint64_t Size(const msg::dds_::ObjectMapUpdate_& s) { return SerializedSize<MapType>(s); }
+
+  void Send(double t) {
+    SendPath(&maps, t);
+    SendPath(&closures, t);
+    if (!maps.WaitTeam() || !closures.WaitTeam()) Fail("a peer's radio did not acknowledge within 60 s");
+  }
+
+  void Spin() {
+    if (!clock.said_hello()) {
+      if (!maps.Matched(params.expect_readers) || !closures.Matched(params.expect_readers) ||
+          static_cast<int>(link_writer.matched_readers()) < params.expect_readers) {
+        return;
+      }
+      clock.SayHello();
+    }
+    const auto tick = clock.Pending();
+    if (!tick) return;
+    if (tick->phase == ClockPhase::kDeliver) {
+      Deliver(tick->t_s());
+    } else {
+      Send(tick->t_s());
+    }
+    clock.Ack(*tick);
+  }
+
+  void WriteLinks() {
+    Json r = accounting.LinksJson();
+    WriteJsonFile(r, out_dir + "/radio_links.json");
+    Json e;
+    e["robot"] = robot;
+    e["events"] = events;
+    e["delivered"] = delivered;
+    e["lost"] = lost;
+    e["dropped_link_down"] = dropped_down;
+    e["refused"] = refused;
+    WriteJsonFile(e, out_dir + "/link_events.json");
+  }
+};
+
+MissionRadioComponent::MissionRadioComponent(const ComponentOptions& options) {
+  if (!options.participant) throw ConfigError("mission_radio", "needs a DDS participant");
+  impl_ = std::make_unique<Impl>(options);
+}
+
+MissionRadioComponent::~MissionRadioComponent() = default;
+
+void MissionRadioComponent::Spin() { impl_->Spin(); }
+
+bool MissionRadioComponent::Done() const { return impl_->clock.finished(); }
+
+std::string MissionRadioComponent::Status() const {
+  std::string links;
+  for (const auto& [peer, u] : impl_->up) {
+    if (u) links += (links.empty() ? "" : ",") + std::to_string(peer);
+  }
+  char line[256];
+  std::snprintf(line, sizeof(line), "mission_radio robot %u: t = %.2f s, links up to [%s], %llu delivered, %llu lost",
+                impl_->robot, impl_->clock.now_s(), links.c_str(), static_cast<unsigned long long>(impl_->delivered),
+                static_cast<unsigned long long>(impl_->lost));
+  return line;
+}
+
+void MissionRadioComponent::Shutdown() { impl_->WriteLinks(); }
+
+}  // namespace rendezvous::radio
+
+RENDEZVOUS_REGISTER_COMPONENT(rendezvous::radio::MissionRadioComponent, "mission_radio")

@@ -166,6 +166,41 @@ print(f"ok: ATE {[round(r['ate_m'][k], 3) for k in robots]}, objects RMSE {r['ob
 PY
     "${RENDEZVOUS_CHECK_MAP:?}" "$tmp/out" || { echo "FAIL map.bt does not match the ground truth"; exit 1; }
     ;;
+  objects_under_load)
+    # One seed, one result: the same run idle and with two busy loops competing for the cores
+    # gives the same constraints, costs, objects and ATE (the clock is paced by the data).
+    exp="$(dirname "$0")/../bringup/experiments/objects_4robots.yaml"
+    sed 's/domain_base: 10/domain_base: 40/; s/seed: 1/seed: 3/' "$exp" > "$tmp/e.yaml"
+    for mode in idle loaded; do
+      hogs=()
+      if [ "$mode" = loaded ]; then
+        # Niced so that CI stays short; they still take every cycle the run leaves idle.
+        for i in 1 2; do nice -n 10 bash -c "while :; do :; done" & hogs+=($!); done
+      fi
+      rc=0
+      timeout 900 "$bin" run "$tmp/e.yaml" --out "$tmp/$mode" --quiet > "$tmp/$mode.txt" 2>&1 || rc=$?
+      for h in "${hogs[@]}"; do kill "$h" 2>/dev/null; done
+      [ $rc -eq 0 ] || { echo "FAIL ($mode) rendezvous run exited $rc"; tail -n 30 "$tmp/$mode.txt"; exit 1; }
+    done
+    python3 - "$tmp/idle/report.json" "$tmp/loaded/report.json" <<'PY' || exit 1
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["inter_robot_edges"] > 0, "no inter-robot constraint"
+assert a["inter_robot_edges"] == b["inter_robot_edges"], (a["inter_robot_edges"], b["inter_robot_edges"])
+assert a["edges"] == b["edges"] and a["poses"] == b["poses"], (a["edges"], b["edges"], a["poses"], b["poses"])
+assert [t["robots"] for t in a["teams"]] == [t["robots"] for t in b["teams"]], (a["teams"], b["teams"])
+def close(x, y):
+    return abs(x - y) <= 1e-9 * max(1.0, abs(x), abs(y))
+for ta, tb in zip(a["teams"], b["teams"]):
+    for k in ["cost_distributed", "cost_centralized"]:
+        assert close(ta[k], tb[k]), (k, ta[k], tb[k])
+for k in a["ate_m"]:
+    assert close(a["ate_m"][k], b["ate_m"][k]), (k, a["ate_m"][k], b["ate_m"][k])
+assert len(a["objects"]) == len(b["objects"]), (len(a["objects"]), len(b["objects"]))
+print(f"ok: idle and loaded runs agree: {a['inter_robot_edges']} inter-robot edges, teams "
+      f"{[t['robots'] for t in a['teams']]}, costs {[t['cost_distributed'] for t in a['teams']]}")
+PY
+    ;;
   objects_alone)
     # Robots that never meet (no hub visits), or that see no object at all, still end with
     # their own maps.
@@ -222,7 +257,7 @@ mapper:
   name: x
   dataset: objects
 objects:
-  speedup: 0
+  speedup: -1
 ' > "$tmp/bad3.yaml"
     "$bin" run "$tmp/bad3.yaml" --out "$tmp/out" 2> "$tmp/err3.txt"; rc=$?
     [ $rc -eq 2 ] && grep -q "objects.speedup" "$tmp/err3.txt" || { echo "FAIL rc $rc:"; cat "$tmp/err3.txt"; exit 1; }

@@ -98,7 +98,7 @@ double ConstraintsOf(const Json& report, const std::set<uint32_t>& robots) {
   return any ? sum : kNan;
 }
 
-// DGS iterations: a number, or {rotation, pose, refine} as "rotation 12 + pose 30".
+// DGS iterations: a number, or {rotation, pose, refine} as "12 rotation + 30 pose".
 std::string IterationsOf(const Json* team) {
   const Json* it = team ? team->Find("iterations") : nullptr;
   if (!it) return "&#8211;";
@@ -106,7 +106,7 @@ std::string IterationsOf(const Json* team) {
   std::string out;
   for (const auto& [name, v] : it->members()) {
     if (v.type() != Json::Type::kNumber || (name == "refine" && v.AsNumber() == 0)) continue;
-    out += (out.empty() ? "" : " + ") + name + " " + Number(v.AsNumber());
+    out += (out.empty() ? "" : " + ") + Number(v.AsNumber()) + " " + name;
   }
   return out.empty() ? "&#8211;" : out;
 }
@@ -273,11 +273,14 @@ std::string TeamsHeadlineHtml(const Json& report) {
   std::ostringstream h;
   h << "<p class='headline" << (none ? " bad" : "") << "'>" << HtmlEscape(TeamsHeadline(report))
     << "</p>";
-  for (uint32_t r : LoneRobots(report)) {
-    h << "<p class='warning'>&#9888; robot " << r
-      << " never joined anyone: its trajectory and objects below are aligned to the world on their "
-         "own, "
-         "not through a team.</p>";
+  const std::vector<uint32_t> lone = LoneRobots(report);
+  for (uint32_t r : lone)
+    h << "<p class='warning'>&#9888; robot " << r << " never joined anyone.</p>";
+  if (!lone.empty()) {
+    h << "<p class='bad'>A robot alone keeps its map in its own frame. Below, its trajectory and "
+         "objects are "
+         "aligned to the world on their own: they look right but share no frame with any other "
+         "robot.</p>";
   }
   return h.str();
 }
@@ -317,8 +320,14 @@ std::string TimelineSvg(const Json& report) {
   const auto formations = TeamFormations(report);
   double t_max = 1.0;
   for (const auto& [t, e] : timeline) t_max = std::max(t_max, t);
-  t_max *= 1.05;
-  const double w = 560, left = 60, right = 20, top = 34, panel = 90, gap = 26;
+  // Ticks at 1, 2 or 5 times a power of ten, about five of them; the axis ends on one.
+  const double raw = t_max / 5, mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double tick = raw / mag <= 1   ? mag
+                      : raw / mag <= 2 ? 2 * mag
+                      : raw / mag <= 5 ? 5 * mag
+                                       : 10 * mag;
+  t_max = tick * std::ceil(t_max * 1.02 / tick);
+  const double w = 560, left = 60, right = 20, top = 44, panel = 90, gap = 30;
   auto X = [&](double t) { return left + (w - left - right) * std::max(0.0, t) / t_max; };
   // One series per team: (t, value) of its timeline entries.
   struct Panel {
@@ -412,9 +421,18 @@ std::string TimelineSvg(const Json& report) {
     s << "<line x1='" << x << "' y1='" << top - 8 << "' x2='" << x << "' y2='" << bottom
       << "' stroke='" << kTeamColors[k % 8] << "' stroke-dasharray='4,3'/>";
   }
-  s << "<text x='" << left << "' y='" << bottom + 16 << "'>0 s</text><text x='" << w - right
-    << "' y='" << bottom + 16 << "' text-anchor='end'>" << Seconds(t_max) << " s (clock)</text>";
-  const double h = bottom + 24;
+  for (double t = 0; t <= t_max + tick / 2; t += tick) {
+    for (size_t p = 0; p < panels.size(); ++p) {
+      const double y1 = top + p * (panel + gap) + panel;
+      s << "<line x1='" << X(t) << "' y1='" << y1 << "' x2='" << X(t) << "' y2='" << y1 + 4
+        << "' stroke='#444'/>";
+    }
+    s << "<text x='" << X(t) << "' y='" << bottom + 16 << "' text-anchor='middle'>" << Number(t)
+      << "</text>";
+  }
+  s << "<text x='" << (left + w - right) / 2 << "' y='" << bottom + 32
+    << "' text-anchor='middle'>clock time, s</text>";
+  const double h = bottom + 40;
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
       << "' viewBox='0 0 " << w << " " << h << "' font-family='sans-serif' font-size='12'>"

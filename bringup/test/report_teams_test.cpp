@@ -56,7 +56,7 @@ TEST(ReportTeams, SummaryListsEveryTeamWithItsNumbers) {
   // No constraint count in the team record: the timeline's entries add up to 5.
   EXPECT_TRUE(Contains(s,
                        "team {0,1,2}: 5 inter-robot constraints, cost 1.5 (centralized 1.25), "
-                       "DGS iterations rotation 12 + pose 30"))
+                       "DGS iterations 12 rotation + 30 pose"))
       << s;
 }
 
@@ -64,7 +64,7 @@ TEST(ReportTeams, TableHasOneRowPerTeamAndMarksLoneRobots) {
   const std::string t = TeamsTableHtml(ParseJson(kThreeAndOne));
   EXPECT_TRUE(Contains(t,
                        "<td>{0,1,2}</td><td>41 s</td><td>5</td><td>1.5</td><td>1.25</td>"
-                       "<td>rotation 12 + pose 30</td><td>400</td><td>52000</td>"))
+                       "<td>12 rotation + 30 pose</td><td>400</td><td>52000</td>"))
       << t;
   EXPECT_TRUE(Contains(t, "<tr class='alone'><td>{3} alone</td><td>never</td>")) << t;
 }

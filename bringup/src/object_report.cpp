@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "rendezvous/eval/metrics.h"
+#include "rendezvous/eval/object_metrics.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/octomap_builder.h"
@@ -79,6 +80,13 @@ std::string Svg(double w, double h, const std::string& body) {
   s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << " " << h
     << "' font-family='sans-serif' font-size='12'>" << body << "</svg>\n";
   return s.str();
+}
+
+// A number with `digits` significant digits for the page.
+std::string Number(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
+  return buf;
 }
 
 }  // namespace
@@ -152,9 +160,8 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     throw Error("object " + k.ToString() + " missing from robot " + std::to_string(k.robot_id) + "'s mission.json");
   };
   std::vector<map_export::MapObject> map_objects;
-  Json objects = Json::Array();
-  double sum_sq = 0.0;
-  int evaluated = 0, inter_robot_objects = 0;
+  std::vector<eval::ClassifiedPoint> mapped_in_world;
+  int inter_robot_objects = 0;
   for (const auto& [root, members] : groups) {
     const Key first = d.graph.KeyAt(object_vars[members.front()]);
     const uint32_t cls = class_of(first);
@@ -172,37 +179,36 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     mo.T_world_object = Pose3(d.distributed[object_vars[members.front()]].R, mean);
     mo.observed_by.assign(by.begin(), by.end());
     inter_robot_objects += by.size() >= 2;
-    // Evaluation only: the nearest true object of the class, in the world frame.
-    const eval::Sim3& S = align_of[first.robot_id].S;
-    const Eigen::Vector3d p_world = S * mean;
-    double best = 1e9;
-    int64_t best_id = -1;
-    for (const auto& o : world.objects) {
-      if (o.class_id != cls) continue;
-      const double e = (o.T_world_object.t - p_world).norm();
-      if (e < best) {
-        best = e;
-        best_id = o.id;
-      }
-    }
-    Json j;
-    j["id"] = first.ToString();
-    j["class"] = mo.class_name;
-    j["observed_by"] = Json::Array();
-    for (uint32_t r : by) j["observed_by"].Push(r);
-    j["truth_object"] = static_cast<double>(best_id);
-    j["position_error_m"] = best;
-    objects.Push(j);
-    if (best_id >= 0) {
-      sum_sq += best * best;
-      ++evaluated;
-    }
+    // Evaluation only: the object in the world frame, through its team's alignment.
+    mapped_in_world.push_back({cls, align_of[first.robot_id].S * mean});
     map_objects.push_back(mo);
   }
+  // One-to-one against the true objects of the same class: a duplicate is a false positive.
+  std::vector<eval::ClassifiedPoint> truth;
+  for (const auto& o : world.objects) truth.push_back({o.class_id, o.T_world_object.t});
+  const eval::ObjectMatch match = eval::MatchObjects(mapped_in_world, truth);
+  Json objects = Json::Array();
+  for (size_t i = 0; i < map_objects.size(); ++i) {
+    const int t = match.truth_of_mapped[i];
+    Json j;
+    j["id"] = map_objects[i].id.ToString();
+    j["class"] = map_objects[i].class_name;
+    j["observed_by"] = Json::Array();
+    for (uint32_t r : map_objects[i].observed_by) j["observed_by"].Push(r);
+    j["truth_object"] = t >= 0 ? static_cast<double>(world.objects[t].id) : -1.0;
+    j["assigned"] = t >= 0;
+    // To its assigned true object; for a false positive, to the nearest of its class.
+    j["position_error_m"] = match.error_m[i];
+    objects.Push(j);
+  }
   (*report)["objects"] = objects;
-  (*report)["objects_evaluated"] = evaluated;
+  (*report)["objects_evaluated"] = match.matched;
+  (*report)["objects_mapped"] = map_objects.size();
+  (*report)["objects_true"] = truth.size();
+  (*report)["object_precision"] = match.precision;
+  (*report)["object_recall"] = match.recall;
   (*report)["objects_seen_by_several_robots"] = inter_robot_objects;
-  (*report)["object_position_rmse_m"] = evaluated ? std::sqrt(sum_sq / evaluated) : 0.0;
+  (*report)["object_position_rmse_m"] = match.rmse_m;
   map_export::WriteObjectMapJson(map_objects, d.out + "/objects.json");
   map_export::WriteObjectsPly(map_objects, d.out + "/objects.ply");
 
@@ -273,7 +279,25 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   (*report)["octomap"]["memory_bytes"] = stats.memory_bytes;
   (*report)["octomap"]["resolution_m"] = stats.resolution_m;
 
-  // ---- report.html: top view, bytes per link, teams' costs. ----
+  // Inter-robot constraints within each team (Json arrays are rebuilt, not edited in place).
+  if (const Json* teams = report->Find("teams"); teams && teams->type() == Json::Type::kArray) {
+    Json counted = Json::Array();
+    for (Json t : teams->items()) {
+      std::set<uint32_t> members;
+      if (const Json* r = t.Find("robots")) {
+        for (const auto& v : r->items()) members.insert(static_cast<uint32_t>(v.AsNumber()));
+      }
+      long n = 0;
+      for (const auto& f : d.graph.factors()) {
+        n += f.from.robot_id != f.to.robot_id && members.count(f.from.robot_id) && members.count(f.to.robot_id);
+      }
+      t["inter_robot_constraints"] = n;
+      counted.Push(t);
+    }
+    (*report)["teams"] = counted;
+  }
+
+  // ---- report.html: teams first, then the top view, bytes per link, convergence. ----
   const double W = 520, H = 520, margin = 20;
   const double sx = (W - 2 * margin) / world.params.room_x_m, sy = (H - 2 * margin) / world.params.room_y_m;
   auto X = [&](double x) { return margin + x * sx; };
@@ -378,29 +402,52 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
            << "</title></polyline>";
     }
   }
+  if (conv_rows == 0) {
+    conv << "<text x='10' y='20' font-size='14' fill='#b00'>no team formed: no Distributed Gauss-Seidel ran</text>";
+  }
+  const std::vector<uint32_t> lone = LoneRobots(*report);
+  const Json& r_now = *report;
   std::ofstream html(d.out + "/report.html");
   html << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>rendezvous report</title>"
-       << "<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
-          "padding:3px 8px;text-align:right}</style></head><body>"
-       << "<h1>" << report->Find("experiment")->AsString() << "</h1>"
-       << "<p>Object position RMSE " << report->Find("object_position_rmse_m")->AsNumber() << " m over "
-       << evaluated << " objects; " << d.graph.NumInterRobotFactors() << " inter-robot constraints.</p>"
-       << "<table><tr><th>robot</th><th>ATE m</th><th>ATE centralized m</th><th>object map B</th><th>point-cloud map B</th>"
-          "<th>link setup: objects B</th><th>link setup: point clouds B</th></tr>";
+       << "<style>body{font-family:sans-serif;margin:2em;max-width:60em}table{border-collapse:collapse}"
+          "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td{white-space:nowrap}td:first-child{text-align:left}"
+          ".headline{font-size:1.3em;font-weight:bold}.bad,.warning{color:#b00}.warning{font-weight:bold;margin:0.2em 0}"
+          "tr.alone td{color:#b00}details pre{font-size:0.8em}</style></head><body>"
+       << "<h1>" << HtmlEscape(r_now.Find("experiment")->AsString()) << "</h1>" << TeamsHeadlineHtml(r_now)
+       << "<p>Objects: " << match.matched << " of " << map_objects.size() << " mapped matched one-to-one to "
+       << truth.size() << " true objects of their class (within 1 m): precision "
+       << Number(match.precision, 3) << ", recall " << Number(match.recall, 3) << ", position RMSE "
+       << Number(match.rmse_m, 3) << " m; " << d.graph.NumInterRobotFactors() << " inter-robot constraints.</p>"
+       << "<h2>Teams</h2>" << TeamsTableHtml(r_now)
+       << "<h2>Timeline</h2><p>Per team over the clock: its size, its inter-robot constraints, its cost and its ATE; "
+          "dashed lines where a team reached its final membership.</p>"
+       << TimelineSvg(r_now)
+       << "<h2>Robots</h2><table><tr><th>robot</th><th>team</th><th>ATE m</th><th>ATE centralized m</th>"
+          "<th>object map B</th><th>point-cloud map B</th><th>link setup: objects B</th>"
+          "<th>link setup: point clouds B</th></tr>";
   for (uint32_t r = 0; r < num_robots; ++r) {
     const std::string k = "robot" + std::to_string(r);
-    auto at = [&](const Json& j, const char* a) { return j.Find(a)->Find(k)->AsNumber(); };
-    html << "<tr><td>" << k << "</td><td>" << ate_r.Find(k)->AsNumber() << "</td><td>" << ate_cr.Find(k)->AsNumber()
-         << "</td><td>" << at(mem_r, "object_map") << "</td><td>" << at(mem_r, "point_cloud_map") << "</td><td>"
-         << at(setup_r, "objects") << "</td><td>" << at(setup_r, "point_clouds") << "</td></tr>";
+    auto at = [&](const Json& j, const char* a) { return Number(j.Find(a)->Find(k)->AsNumber(), 12); };
+    const bool alone = std::count(lone.begin(), lone.end(), r) > 0;
+    std::set<uint32_t> team;
+    for (uint32_t q = 0; q < num_robots; ++q) {
+      if (d.component[q] == d.component[r]) team.insert(q);
+    }
+    html << "<tr" << (alone ? " class='alone'" : "") << "><td>" << k << "</td><td>"
+         << (alone ? std::string("alone") : RobotSet(team)) << "</td><td>" << Number(ate_r.Find(k)->AsNumber(), 4)
+         << "</td><td>" << Number(ate_cr.Find(k)->AsNumber(), 4) << "</td><td>" << at(mem_r, "object_map")
+         << "</td><td>" << at(mem_r, "point_cloud_map") << "</td><td>" << at(setup_r, "objects") << "</td><td>"
+         << at(setup_r, "point_clouds") << "</td></tr>";
   }
-  html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates (aligned to the world) in colour; "
+  html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates in colour, each team aligned to the "
+          "world on its own (a lone robot's map is aligned alone: it looks right but is in no shared frame); "
           "grey boxes are the true objects, dots the mapped ones (black: mapped by several robots).</p>"
        << Svg(W, H, top.str()) << "<h2>Bytes per link</h2>" << Svg(520, 30 + 18 * row, bars.str())
        << "<h2>Bytes per second per link over time</h2>" << Svg(520, 220, timeline.str())
        << "<h2>Convergence of the Distributed Gauss-Seidel teams</h2><p>Each robot's largest update per round.</p>"
        << Svg(520, std::max(30, 210 * conv_rows), conv.str())
-       << "<h2>Teams</h2><pre>" << (*report)["teams"].Dump() << "</pre></body></html>\n";
+       << "<details><summary>teams as in report.json</summary><pre>" << HtmlEscape(r_now.Find("teams")->Dump())
+       << "</pre></details></body></html>\n";
   if (!html) throw IoError("cannot write " + d.out + "/report.html");
 }
 

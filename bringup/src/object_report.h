@@ -10,6 +10,8 @@
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/simulator/object_world.h"
+// TeamSummary(report): the teams of a run as plain-text lines for the terminal.
+#include "report_teams.h"
 
 namespace rendezvous::cli {
 
@@ -24,9 +26,12 @@ struct ObjectRunData {
   std::string out;
 };
 
-/// Adds ate_m, ate_centralized_m, object_position_rmse_m, objects, memory_bytes and
-/// link_setup_bytes to `report`, and writes robotK.tum, objects.json, objects.ply, map.bt and
-/// report.html into data.out.
+/// Adds ate_m, ate_centralized_m, objects, memory_bytes and link_setup_bytes to `report`, and
+/// the object metrics: mapped objects matched one-to-one to true objects of their class within
+/// 1 m (eval::MatchObjects), objects_evaluated (matched pairs), objects_mapped, objects_true,
+/// object_precision, object_recall, object_position_rmse_m (over the matched pairs). Adds
+/// inter_robot_constraints to each of report.teams. Writes robotK.tum, objects.json,
+/// objects.ply, map.bt and report.html (teams first: see report_teams.h) into data.out.
 void EvaluateAndExport(const ObjectRunData& data, double octomap_resolution_m, Json* report);
 
 }  // namespace rendezvous::cli

@@ -186,7 +186,8 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   // One-to-one against the true objects of the same class: a duplicate is a false positive.
   std::vector<eval::ClassifiedPoint> truth;
   for (const auto& o : world.objects) truth.push_back({o.class_id, o.T_world_object.t});
-  const eval::ObjectMatch match = eval::MatchObjects(mapped_in_world, truth);
+  const eval::ObjectMatchParams match_params;  // 1 m gate
+  const eval::ObjectMatch match = eval::MatchObjects(mapped_in_world, truth, match_params);
   Json objects = Json::Array();
   for (size_t i = 0; i < map_objects.size(); ++i) {
     const int t = match.truth_of_mapped[i];
@@ -415,7 +416,7 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
           "tr.alone td{color:#b00}details pre{font-size:0.8em}</style></head><body>"
        << "<h1>" << HtmlEscape(r_now.Find("experiment")->AsString()) << "</h1>" << TeamsHeadlineHtml(r_now)
        << "<p>Objects: " << match.matched << " of " << map_objects.size() << " mapped matched one-to-one to "
-       << truth.size() << " true objects of their class (within 1 m): precision "
+       << truth.size() << " true objects of their class (within " << match_params.gate_m << " m): precision "
        << Number(match.precision, 3) << ", recall " << Number(match.recall, 3) << ", position RMSE "
        << Number(match.rmse_m, 3) << " m; " << d.graph.NumInterRobotFactors() << " inter-robot constraints.</p>"
        << "<h2>Teams</h2>" << TeamsTableHtml(r_now)

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "object_report.h"
+#include "report_teams.h"
 #include "process.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
@@ -361,7 +362,8 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   report["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t_start).count();
   WriteJsonFile(report, out + "/report.json");
 
-  // Summary table.
+  // Summary: who met whom, then the table.
+  std::printf("%s", TeamSummary(report).c_str());
   std::printf("%-7s %9s %9s %9s %11s %13s %13s\n", "robot", "ATE m", "ATE cent", "objects", "bytes sent",
               "object map B", "cloud map B");
   for (uint32_t r = 0; r < world.robots.size(); ++r) {

@@ -5,7 +5,8 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
-set(RENDEZVOUS_IDL_FILES common solver detections keyframes object_map condensed status loop_closure point_cloud)
+set(RENDEZVOUS_IDL_FILES common solver detections keyframes object_map condensed status loop_closure point_cloud
+    camera_info)
 set(idl_gen_root "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(idl_gen_dir "${idl_gen_root}/rendezvous/msg")
 # fastddsgen does not create its -d folder.
@@ -44,9 +45,17 @@ target_include_directories(rendezvous_idl PUBLIC $<BUILD_INTERFACE:${idl_gen_roo
 target_link_libraries(rendezvous_idl PUBLIC fastrtps fastcdr)
 install(TARGETS rendezvous_idl LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
-# Hand-written conversions of the common IDL fields (Pose_, upper triangles), for DDS .cpp files.
-add_library(rendezvous_idl_conversions conversions/common_conversions.cpp)
+# Hand-written conversions of the common IDL fields (Pose_, upper triangles) and of the shared
+# interface types (CameraInfo_), for DDS .cpp files.
+add_library(rendezvous_idl_conversions
+  conversions/common_conversions.cpp
+  conversions/camera_info_conversions.cpp)
 target_include_directories(rendezvous_idl_conversions PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/conversions/include>)
 target_link_libraries(rendezvous_idl_conversions PUBLIC rendezvous_idl rendezvous_interfaces Eigen3::Eigen)
 install(TARGETS rendezvous_idl_conversions LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
+if(BUILD_TESTING)
+  rendezvous_add_test(idl_conversions_test SOURCES conversions/test/camera_info_conversions_test.cpp
+    LIBS rendezvous_idl_conversions)
+endif()

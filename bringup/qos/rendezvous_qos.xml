@@ -436,6 +436,41 @@
       </qos>
     </data_reader>
 
+    <!-- Camera info: the front-end publishes its camera once; the mapper may start later and
+         must still get it. Latest per robot, reliable, transient local. -->
+    <data_writer profile_name="rt/rendezvous/camera_info">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/camera_info">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+
     <!-- Status / heartbeat: only the latest matters; losing one is harmless. -->
     <data_writer profile_name="rt/rendezvous/status">
       <topic>

@@ -3,6 +3,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/condensedPubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/solverPubSubTypes.h>
@@ -391,6 +392,24 @@ TEST(Endpoints, EndpointsMayOutliveTheParticipantObject) {
   ASSERT_TRUE(writer.Write(Sample(2, 1)));
   ASSERT_TRUE(reader.WaitForData(std::chrono::seconds(5)));
   EXPECT_TRUE(reader.Take().has_value());
+}
+
+TEST(Endpoints, CameraInfoReachesAReaderThatJoinsLater) {
+  Participant participant(Options(154));
+  using msg::dds_::CameraInfo_PubSubType;
+  Writer<CameraInfo_PubSubType> writer(participant, kCameraInfoTopic);
+  EXPECT_EQ(writer.profile(), kCameraInfoTopic);
+  msg::dds_::CameraInfo_ sample;
+  sample.robot_id(2);
+  sample.width(64);
+  ASSERT_TRUE(writer.Write(sample));
+  Reader<CameraInfo_PubSubType> late(participant, kCameraInfoTopic);
+  EXPECT_EQ(late.profile(), kCameraInfoTopic);
+  ASSERT_TRUE(late.WaitForData(std::chrono::seconds(5)));
+  const auto received = late.Take();
+  ASSERT_TRUE(received.has_value());
+  EXPECT_EQ(received->robot_id(), 2u);
+  EXPECT_EQ(received->width(), 64u);
 }
 
 TEST(SerializedSize, ProviderMatchesTheSerializedPayload) {

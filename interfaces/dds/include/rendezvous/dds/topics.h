@@ -14,6 +14,7 @@ inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";           
 inline constexpr char kLoopClosuresTopic[] = "rt/rendezvous/loop_closures";      // LoopClosures_
 inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_
 inline constexpr char kStatusTopic[] = "rt/rendezvous/status";                   // Status_
+inline constexpr char kCameraInfoTopic[] = "rt/rendezvous/camera_info";          // CameraInfo_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";

@@ -146,6 +146,21 @@ std::vector<long> ParamNode::GetIntList(const std::string& name,
   return out;
 }
 
+std::vector<double> ParamNode::GetDoubleList(const std::string& name,
+                                             const std::vector<double>& fallback) const {
+  if (!Has(name)) return fallback;
+  YAML::Node n = impl_->node[name];
+  if (!n.IsSequence()) throw ConfigError(Where(name), "expected a list of numbers");
+  std::vector<double> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string where = Where(name) + "[" + std::to_string(i) + "]";
+    const double v = Convert<double>(n[i], where, "a number");
+    if (!std::isfinite(v)) throw ConfigError(where, "must be finite");
+    out.push_back(v);
+  }
+  return out;
+}
+
 double ParamNode::RequireDouble(const std::string& name) const {
   if (!Has(name)) throw ConfigError(Where(name), "is required");
   return GetDouble(name, 0.0);

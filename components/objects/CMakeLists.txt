@@ -20,6 +20,7 @@ add_library(objects_core
   src/icp.cpp
   src/model_alignment.cpp
   src/point_cloud_io.cpp
+  src/catalogue.cpp
 )
 target_include_directories(objects_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -37,4 +38,5 @@ if(BUILD_TESTING)
       test/simulator_recognition_test.cpp
       test/milk_test.cpp
     LIBS objects_core simulator_core)
+  rendezvous_add_test(objects_catalogue_test SOURCES test/catalogue_test.cpp LIBS objects_core)
 endif()

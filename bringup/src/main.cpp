@@ -15,6 +15,7 @@ commands:
   generate-grid        write a multi-robot grid world as per-robot g2o files
   run EXPERIMENT.yaml  run a multi-robot experiment over DDS (one process per robot + radios)
   discover INPUT.pcd   discover objects in a point cloud (labelled PCD, object list JSON)
+  catalogue --out DIR  write the object catalogue of the simulator's world (YAML + PCD models)
 
 Run 'rendezvous COMMAND --help' for the options of a command.
 Exit codes: 0 success, 1 solver failure, 2 bad input or usage.
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   if (cmd == "generate-grid") return rendezvous::cli::GridCommand(argc, argv);
   if (cmd == "run") return rendezvous::cli::RunCommand(argc, argv);
   if (cmd == "discover") return rendezvous::cli::DiscoverCommand(argc, argv);
+  if (cmd == "catalogue") return rendezvous::cli::CatalogueCommand(argc, argv);
   std::cerr << "rendezvous: unknown command '" << cmd << "'\n\n" << kUsage;
   return 2;
 }

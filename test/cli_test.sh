@@ -50,6 +50,16 @@ PY
 "$bin" optimize "$tmp/grid" --method dgs --sor 3 --quiet 2> "$tmp/err3.txt"; rc=$?
 check "bad --sor exits 2 naming the field" bash -c "test $rc -eq 2 && grep -q sor_gamma '$tmp/err3.txt'"
 
+# The object catalogue: the committed built-in one is what the command writes today.
+src="$(cd "$(dirname "$0")/.." && pwd)"
+check "catalogue --help" bash -c "'$bin' catalogue --help | grep -q 'usage: rendezvous catalogue'"
+"$bin" catalogue --out "$tmp/catalogue" --quiet
+check "catalogue equals bringup/catalogues/builtin" diff -r "$tmp/catalogue" "$src/bringup/catalogues/builtin"
+printf 'simulator:\n  classes:\n    - name: chair\n    - name: sofa\n' > "$tmp/bad_classes.yaml"
+"$bin" catalogue --out "$tmp/bad_catalogue" --experiment "$tmp/bad_classes.yaml" 2> "$tmp/err4.txt"; rc=$?
+check "catalogue of a bad experiment exits 2 naming file:line" \
+  bash -c "test $rc -eq 2 && grep -q 'bad_classes.yaml:4' '$tmp/err4.txt'"
+
 if [ -f "$data/pose_graphs/tinyGrid3D.g2o" ]; then
   "$bin" optimize "$data/pose_graphs/tinyGrid3D.g2o" --robots 3 --report "$tmp/tiny.json" --quiet > /dev/null
   check "tinyGrid3D reaches F*" python3 -c "

@@ -1,4 +1,5 @@
-// The simulator's catalogue: WriteSimulatorCatalogue writes what robots read back.
+// The simulator's catalogue: the committed bringup/catalogues/builtin/ is what the simulator
+// builds today, and WriteSimulatorCatalogue writes what robots read back.
 #include "simulator_catalogue.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 
 namespace rendezvous::cli {
 namespace {
+
+const std::string kBuiltin = RENDEZVOUS_SOURCE_DIR "/catalogues/builtin";
 
 void ExpectSameClasses(const objects::ObjectCatalogue& got, const objects::ObjectCatalogue& want) {
   ASSERT_EQ(got.classes.size(), want.classes.size());
@@ -23,6 +26,12 @@ void ExpectSameClasses(const objects::ObjectCatalogue& got, const objects::Objec
       ASSERT_LT((g.model_points[k] - w.model_points[k]).norm(), 1e-6f) << w.name << " point " << k;
     }
   }
+}
+
+TEST(SimulatorCatalogue, CommittedBuiltinCatalogueMatchesTheSimulator) {
+  // When this fails after a change to the simulator's classes, regenerate with
+  //   rendezvous catalogue --out bringup/catalogues/builtin
+  ExpectSameClasses(objects::ReadCatalogue(kBuiltin), SimulatorCatalogue({}));
 }
 
 TEST(SimulatorCatalogue, ClassesAndSymmetriesAreTheWorlds) {

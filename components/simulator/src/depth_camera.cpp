@@ -14,6 +14,12 @@ Eigen::Vector2d PinholeCamera::Project(const Eigen::Vector3d& p) const {
   return Eigen::Vector2d(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy);
 }
 
+CameraInfo WorldCameraInfo(const ObjectWorld& world) {
+  const PinholeCamera& c = world.camera;
+  return CameraInfo::Pinhole(static_cast<uint32_t>(c.width), static_cast<uint32_t>(c.height), c.fx,
+                             c.fy, c.cx, c.cy, world.T_robot_camera);
+}
+
 RayCaster::RayCaster(const ObjectWorld& world) : world_(world) {
   const PinholeCamera& c = world.camera;
   rays_camera_.reserve(static_cast<size_t>(c.width) * c.height);

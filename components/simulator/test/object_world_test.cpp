@@ -434,5 +434,23 @@ TEST(ObjectWorld, DefaultWorldIsQuickToGenerate) {
   EXPECT_LT(seconds, 1.0);  // typically about 0.1 s
 }
 
+TEST(ObjectWorld, CameraInfoIsTheWorldsCamera) {
+  const ObjectWorld& w = DefaultWorld();
+  const CameraInfo info = WorldCameraInfo(w);
+  std::string why;
+  ASSERT_TRUE(info.IsValid(&why)) << why;
+  EXPECT_EQ(info.width, static_cast<uint32_t>(w.camera.width));
+  EXPECT_EQ(info.height, static_cast<uint32_t>(w.camera.height));
+  EXPECT_LT((info.T_robot_camera.R - w.T_robot_camera.R).norm(), 1e-15);
+  EXPECT_LT((info.T_robot_camera.t - w.T_robot_camera.t).norm(), 1e-15);
+  for (int v = 0; v < w.camera.height; v += 7) {
+    for (int u = 0; u < w.camera.width; u += 5) {
+      EXPECT_LT((info.Ray(u + 0.5, v + 0.5) - w.camera.Ray(u, v)).norm(), 1e-12) << u << " " << v;
+    }
+  }
+  const Eigen::Vector3d p(0.4, -0.3, 2.5);
+  EXPECT_LT((info.Project(p) - w.camera.Project(p)).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace rendezvous::simulator

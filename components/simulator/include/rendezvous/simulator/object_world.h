@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/interfaces/camera_info.h"
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/se3.h"
@@ -134,6 +135,11 @@ struct ObjectWorld {
 /// Generates the world. Throws ConfigError naming the invalid field, also when the objects do
 /// not fit beside the robots' paths.
 ObjectWorld MakeObjectWorld(const ObjectWorldParams& params);
+
+/// The world's camera as a front-end publishes it (rt/rendezvous/camera_info): world.camera and
+/// world.T_robot_camera, no distortion, frame_id left empty. The simulator's pixel (u, v) covers
+/// [u, u + 1) x [v, v + 1): camera.Ray(u, v) is CameraInfo::Ray(u + 0.5, v + 0.5).
+CameraInfo WorldCameraInfo(const ObjectWorld& world);
 
 /// Time windows in which two robots are within `range_m` (keyframes at the fixed period; a
 /// robot that has finished stays at its last pose). Sorted by start, then robots.

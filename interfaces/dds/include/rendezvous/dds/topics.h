@@ -17,6 +17,7 @@ inline constexpr char kStatusTopic[] = "rt/rendezvous/status";                  
 inline constexpr char kClockTopic[] = "rt/rendezvous/clock";                     // Clock_
 inline constexpr char kClockAckTopic[] = "rt/rendezvous/clock_ack";              // ClockAck_
 inline constexpr char kLinkStatusTopic[] = "rt/rendezvous/link_status";          // LinkStatus_
+inline constexpr char kCameraInfoTopic[] = "rt/rendezvous/camera_info";          // CameraInfo_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";

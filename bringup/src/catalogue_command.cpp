@@ -38,8 +38,9 @@ int CatalogueCommand(int argc, char** argv) {
       return 0;
     }
     if (!args.positional().empty()) throw UsageError("catalogue takes no positional arguments");
-    if (!args.Has("--out") || args.Get("--out", "").empty())
+    if (!args.Has("--out") || args.Get("--out", "").empty()) {
       throw UsageError("--out DIR is required");
+    }
     simulator::ObjectWorldParams params;
     if (args.Has("--experiment")) {
       const ParamNode root = ParamNode::LoadFile(args.Get("--experiment", ""));

@@ -84,17 +84,20 @@ bool CameraInfo::IsValid(std::string* why) const {
     return false;
   };
   const std::string max = std::to_string(kMaxImageSide);
-  if (width == 0 || width > kMaxImageSide)
+  if (width == 0 || width > kMaxImageSide) {
     return fail("width: must be in [1, " + max + "], got " + std::to_string(width));
-  if (height == 0 || height > kMaxImageSide)
+  }
+  if (height == 0 || height > kMaxImageSide) {
     return fail("height: must be in [1, " + max + "], got " + std::to_string(height));
+  }
   if (binning_x > kMaxImageSide) return fail("binning_x: must be at most " + max);
   if (binning_y > kMaxImageSide) return fail("binning_y: must be at most " + max);
   if (!AllFinite(k, "k", why) || !AllFinite(r, "r", why) || !AllFinite(p, "p", why)) return false;
   if (!(k[0] > 0)) return fail("k[0] (fx): must be > 0, got " + Num(k[0]));
   if (!(k[4] > 0)) return fail("k[4] (fy): must be > 0, got " + Num(k[4]));
-  if (k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1)
+  if (k[3] != 0 || k[6] != 0 || k[7] != 0 || k[8] != 1) {
     return fail("k: the rows below the first must be [0 fy cy; 0 0 1]");
+  }
   if (!(p[0] > 0)) return fail("p[0] (fx'): must be > 0, got " + Num(p[0]));
   if (!(p[5] > 0)) return fail("p[5] (fy'): must be > 0, got " + Num(p[5]));
   if (p[4] != 0 || p[8] != 0 || p[9] != 0 || p[10] != 1 || p[11] != 0) {

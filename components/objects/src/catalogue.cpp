@@ -59,8 +59,9 @@ std::string YamlString(const std::string& s) {
 // A file name for the class's model: its name with anything but [A-Za-z0-9_-] replaced.
 std::string ModelFileName(const std::string& name, size_t id, std::set<std::string>* used) {
   std::string stem;
-  for (unsigned char c : name)
+  for (unsigned char c : name) {
     stem += std::isalnum(c) || c == '_' || c == '-' ? static_cast<char>(c) : '_';
+  }
   while (used->count(stem)) stem += "_" + std::to_string(id);
   used->insert(stem);
   return "models/" + stem + ".pcd";
@@ -105,15 +106,17 @@ CatalogueClass ReadClass(const ParamNode& item, const fs::path& folder) {
   }
   const fs::path file = folder / model;
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec))
+  if (!fs::is_regular_file(file, ec)) {
     throw ConfigError(item.Where("model"), "no such file " + file.string());
+  }
   try {
     c.model_points = ReadAllPcdPoints(file.string());
   } catch (const Error& e) {
     throw ConfigError(item.Where("model"), e.what());
   }
-  if (c.model_points.empty())
+  if (c.model_points.empty()) {
     throw ConfigError(item.Where("model"), file.string() + " has no points");
+  }
   for (size_t i = 0; i < c.model_points.size(); ++i) {
     if (!c.model_points[i].allFinite()) {
       throw ConfigError(item.Where("model"),
@@ -145,8 +148,9 @@ bool ObjectCatalogue::IsValid(std::string* why) const {
     const std::string at = "classes[" + std::to_string(i) + "]";
     if (c.name.empty()) return fail(at + ".name: must not be empty");
     if (!names.insert(c.name).second) return fail(at + ".name: repeats '" + c.name + "'");
-    if (!c.extent.allFinite() || !(c.extent.minCoeff() > 0))
+    if (!c.extent.allFinite() || !(c.extent.minCoeff() > 0)) {
       return fail(at + ".extent: must be finite and > 0");
+    }
     if (c.yaw_symmetry_order < 0 || c.yaw_symmetry_order > kMaxYawSymmetryOrder) {
       return fail(at + ".yaw_symmetry: must be in [0, " + std::to_string(kMaxYawSymmetryOrder) +
                   "]");

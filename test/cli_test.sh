@@ -50,11 +50,12 @@ PY
 "$bin" optimize "$tmp/grid" --method dgs --sor 3 --quiet 2> "$tmp/err3.txt"; rc=$?
 check "bad --sor exits 2 naming the field" bash -c "test $rc -eq 2 && grep -q sor_gamma '$tmp/err3.txt'"
 
-# The object catalogue: the committed built-in one is what the command writes today.
-src="$(cd "$(dirname "$0")/.." && pwd)"
+# The object catalogue: the same files on every run (a pure function of the world's classes).
 check "catalogue --help" bash -c "'$bin' catalogue --help | grep -q 'usage: rendezvous catalogue'"
 "$bin" catalogue --out "$tmp/catalogue" --quiet
-check "catalogue equals bringup/catalogues/builtin" diff -r "$tmp/catalogue" "$src/bringup/catalogues/builtin"
+"$bin" catalogue --out "$tmp/catalogue2" --quiet
+check "catalogue lists the built-in classes" grep -q "name: cabinet" "$tmp/catalogue/catalogue.yaml"
+check "catalogue is the same on every run" diff -r "$tmp/catalogue" "$tmp/catalogue2"
 printf 'simulator:\n  classes:\n    - name: chair\n    - name: sofa\n' > "$tmp/bad_classes.yaml"
 "$bin" catalogue --out "$tmp/bad_catalogue" --experiment "$tmp/bad_classes.yaml" 2> "$tmp/err4.txt"; rc=$?
 check "catalogue of a bad experiment exits 2 naming file:line" \

@@ -16,8 +16,7 @@ Writes the object catalogue of the simulator's world: DIR/catalogue.yaml lists t
 class-id order (name, extent x y z in metres, yaw_symmetry order: 0 continuous, 1 none, 2, 4,
 ...; model: the PCD file), DIR/models/NAME.pcd holds each class's model points (binary, x y z
 float32, object frame: bounding-box centre, z up). Robots read this folder instead of building
-the simulator's world. bringup/catalogues/builtin/ is this command's output for the built-in
-classes.
+the simulator's world.
 
 options:
   --out DIR          output folder (required; created, existing files overwritten)

@@ -1,5 +1,4 @@
-// The simulator's catalogue: the committed bringup/catalogues/builtin/ is what the simulator
-// builds today, and WriteSimulatorCatalogue writes what robots read back.
+// The simulator's catalogue: WriteSimulatorCatalogue writes what robots read back.
 #include "simulator_catalogue.h"
 
 #include <gtest/gtest.h>
@@ -10,8 +9,6 @@
 
 namespace rendezvous::cli {
 namespace {
-
-const std::string kBuiltin = RENDEZVOUS_SOURCE_DIR "/catalogues/builtin";
 
 void ExpectSameClasses(const objects::ObjectCatalogue& got, const objects::ObjectCatalogue& want) {
   ASSERT_EQ(got.classes.size(), want.classes.size());
@@ -28,12 +25,6 @@ void ExpectSameClasses(const objects::ObjectCatalogue& got, const objects::Objec
   }
 }
 
-TEST(SimulatorCatalogue, CommittedBuiltinCatalogueMatchesTheSimulator) {
-  // When this fails after a change to the simulator's classes, regenerate with
-  //   rendezvous catalogue --out bringup/catalogues/builtin
-  ExpectSameClasses(objects::ReadCatalogue(kBuiltin), SimulatorCatalogue({}));
-}
-
 TEST(SimulatorCatalogue, ClassesAndSymmetriesAreTheWorlds) {
   const simulator::ObjectWorldParams params;
   const objects::ObjectCatalogue catalogue = SimulatorCatalogue(params);
@@ -47,6 +38,11 @@ TEST(SimulatorCatalogue, ClassesAndSymmetriesAreTheWorlds) {
 }
 
 class WriteSimulatorCatalogueTest : public TempDirTest {};
+
+TEST_F(WriteSimulatorCatalogueTest, BuiltinCatalogueRoundTrips) {
+  WriteSimulatorCatalogue({}, Path("builtin"));
+  ExpectSameClasses(objects::ReadCatalogue(Path("builtin")), SimulatorCatalogue({}));
+}
 
 TEST_F(WriteSimulatorCatalogueTest, ExperimentClassesRoundTrip) {
   const ParamNode simulator = ParamNode::Parse(

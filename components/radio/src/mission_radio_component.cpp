@@ -88,7 +88,6 @@ struct Path {
   std::map<uint32_t, std::unique_ptr<dds::Writer<Type>>> to_peer;
   std::map<uint32_t, LinkQueue<Sample>> queue;  // by peer
   dds::Reader<Type> robot_in, team_in;
-  uint64_t refused_in = 0;  // samples from the team that are not from a team robot
 
   Path(const char* topic, uint32_t robot, const dds::Participant& robot_domain, const dds::Participant& team,
        const MissionRadioParams& p, std::mutex* mutex, std::function<void()> wake)

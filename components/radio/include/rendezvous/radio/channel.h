@@ -1,5 +1,5 @@
 // The radio channel between robots, without DDS: which pairs can talk at a clock time, from a
-// range model on the robots' true positions (the simulator gives them to the radio alone: they
+// range model on the robots' true positions (given to the radio alone by the experiment: they
 // are the channel, never the robots' knowledge) or from a per-pair schedule (recorded data);
 // and each link's transmission queue, which delivers a sample once its bytes have crossed the
 // link at the link's rate, on the clock.

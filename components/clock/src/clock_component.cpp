@@ -75,7 +75,7 @@ struct ClockComponent::Impl {
       if (a.hello()) {
         lockstep.Hello(who, a.phase_mask());
       } else if (a.phase() < kNumPhases) {
-        lockstep.Ack(who, a.step(), static_cast<ClockPhase>(a.phase()));
+        lockstep.Ack(who, a.step(), static_cast<ClockPhase>(a.phase()), a.busy());
       }
     }
   }
@@ -86,6 +86,7 @@ struct ClockComponent::Impl {
     s.step(t.step);
     s.phase(static_cast<uint8_t>(t.phase));
     s.last_step(t.last_step);
+    s.main_tick(t.main);
     last_publish = WallClock::now();
     for (auto& w : writers) {
       if (!w->Write(s)) throw Error("clock: DDS refused tick " + std::to_string(t.step));
@@ -106,7 +107,7 @@ struct ClockComponent::Impl {
       }
       if (params.speedup > 0) {
         // Never ahead of wall time scaled by speedup (ticks of one step share its due time).
-        const double due = static_cast<double>(next_step) * params.step_s / params.speedup;
+        const double due = static_cast<double>(next_step) * static_cast<double>(params.step_ns()) * 1e-9 / params.speedup;
         if (std::chrono::duration<double>(now - first_tick).count() < due) return;
       }
       slowest_tick_s = std::max(slowest_tick_s, std::chrono::duration<double>(now - tick_issued).count());

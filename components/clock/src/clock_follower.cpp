@@ -51,6 +51,7 @@ struct ClockFollower::Impl {
     t.phase = static_cast<ClockPhase>(s.phase());
     t.stamp_ns = s.stamp_ns();
     t.last_step = s.last_step();
+    t.main = s.main_tick();
     {
       std::lock_guard<std::mutex> lock(mutex);
       latest = t;
@@ -58,7 +59,7 @@ struct ClockFollower::Impl {
     if (wake) wake();
   }
 
-  void Write(const Tick* t, bool is_hello) {
+  void Write(const Tick* t, bool is_hello, bool busy = false) {
     msg::dds_::ClockAck_ a;
     a.robot_id(robot);
     a.component_name(component);
@@ -66,6 +67,7 @@ struct ClockFollower::Impl {
     a.phase(t ? static_cast<uint8_t>(t->phase) : 0);
     a.phase_mask(mask);
     a.hello(is_hello);
+    a.busy(busy);
     if (!ack_writer.Write(a)) throw Error(component + ": DDS refused a clock acknowledgement");
   }
 };
@@ -114,13 +116,13 @@ std::optional<Tick> ClockFollower::Pending() {
   return t;
 }
 
-void ClockFollower::Ack(const Tick& tick) {
+void ClockFollower::Ack(const Tick& tick, bool busy) {
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     impl_->acked = tick;
     ++impl_->ticks;
   }
-  impl_->Write(&tick, false);
+  impl_->Write(&tick, false, busy);
 }
 
 double ClockFollower::now_s() const {

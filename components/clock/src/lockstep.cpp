@@ -11,6 +11,7 @@ const char* ToString(ClockPhase phase) {
     case ClockPhase::kDeliver: return "deliver";
     case ClockPhase::kSense: return "sense";
     case ClockPhase::kMap: return "map";
+    case ClockPhase::kOptimize: return "optimize";
     case ClockPhase::kSend: return "send";
   }
   return "?";
@@ -30,6 +31,8 @@ bool ClockParams::IsValid(std::string* why) const {
   if (end_s / step_s > 1e8) return fail("end_s / step_s is above 1e8 ticks");
   if (!(speedup >= 0 && std::isfinite(speedup))) return fail("speedup must be >= 0 (0: as fast as possible)");
   if (!(timeout_s > 0)) return fail("timeout_s must be > 0");
+  if (substeps < 1 || substeps > 1000) return fail("substeps must be in [1, 1000]");
+  if (step_ns() % static_cast<uint64_t>(substeps) != 0) return fail("step_s must be a whole number of nanoseconds per substep");
   if (consumers.empty()) return fail("consumers must name at least one robot/component");
   for (const auto& c : consumers) {
     const size_t slash = c.find('/');
@@ -44,9 +47,10 @@ bool ClockParams::IsValid(std::string* why) const {
 }
 
 ClockParams ClockParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"step_s", "end_s", "speedup", "timeout_s", "consumers", "domains"});
+  n.RequireOnlyKeys({"step_s", "substeps", "end_s", "speedup", "timeout_s", "consumers", "domains"});
   ClockParams p;
   p.step_s = n.GetDouble("step_s", p.step_s);
+  p.substeps = static_cast<int>(n.GetInt("substeps", p.substeps));
   p.end_s = n.GetDouble("end_s", p.end_s);
   p.speedup = n.GetDouble("speedup", p.speedup);
   p.timeout_s = n.GetDouble("timeout_s", p.timeout_s);
@@ -60,10 +64,12 @@ ClockParams ClockParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-uint64_t ClockParams::step_ns() const { return static_cast<uint64_t>(std::llround(step_s * 1e9)); }
+uint64_t ClockParams::step_ns() const {
+  return static_cast<uint64_t>(std::llround(step_s * 1e9)) / static_cast<uint64_t>(std::max(substeps, 1));
+}
 
 uint64_t ClockParams::last_step() const {
-  return static_cast<uint64_t>(std::ceil(end_s / step_s - 1e-9));
+  return static_cast<uint64_t>(std::ceil(end_s / step_s - 1e-9)) * static_cast<uint64_t>(std::max(substeps, 1));
 }
 
 LockstepClock::LockstepClock(const ClockParams& params) : params_(params) {
@@ -80,19 +86,29 @@ void LockstepClock::Hello(const std::string& consumer, uint8_t phase_mask) {
   }
   if (it->second.hello) return;
   it->second.hello = true;
-  it->second.mask = phase_mask & 0x0f;
+  it->second.mask = phase_mask & ((1u << kNumPhases) - 1);
   phases_in_use_ = 0;
   for (const auto& [name, c] : consumers_) phases_in_use_ |= c.mask;
 }
 
-void LockstepClock::Ack(const std::string& consumer, uint64_t step, ClockPhase phase) {
+void LockstepClock::Ack(const std::string& consumer, uint64_t step, ClockPhase phase, bool busy) {
   auto it = consumers_.find(consumer);
   if (it == consumers_.end()) {
     ++unexpected_;
     return;
   }
   const std::pair<uint64_t, int> a{step, static_cast<int>(phase)};
-  if (!it->second.acked || *it->second.acked < a) it->second.acked = a;
+  if (!it->second.acked || *it->second.acked < a) {
+    it->second.acked = a;
+    it->second.busy = busy;
+  }
+}
+
+bool LockstepClock::AnyBusy() const {
+  for (const auto& [name, c] : consumers_) {
+    if (c.busy) return true;
+  }
+  return false;
 }
 
 bool LockstepClock::Started() const {
@@ -113,16 +129,22 @@ bool LockstepClock::Acked(const Tick& t) const {
 
 std::optional<Tick> LockstepClock::NextAfter(const std::optional<Tick>& t) const {
   if (phases_in_use_ == 0) return std::nullopt;
+  const uint64_t sub = static_cast<uint64_t>(params_.substeps);
   uint64_t step = t ? t->step : 0;
   int phase = t ? static_cast<int>(t->phase) + 1 : 0;
   const uint64_t last = params_.last_step();
+  // Only while someone is busy do the steps between main ticks run (decided once the current
+  // step's phases are all acknowledged, so from what every consumer said at this step).
+  const bool fine = AnyBusy();
   for (;;) {
     if (phase >= kNumPhases) {
       phase = 0;
       ++step;
+      if (!fine && step % sub != 0) step += sub - step % sub;
     }
     if (step > last) return std::nullopt;
-    if (phases_in_use_ & (1u << phase)) break;
+    const bool main = step % sub == 0;
+    if ((phases_in_use_ & (1u << phase)) && (main || !MainTickOnly(static_cast<ClockPhase>(phase)))) break;
     ++phase;
   }
   Tick n;
@@ -130,6 +152,7 @@ std::optional<Tick> LockstepClock::NextAfter(const std::optional<Tick>& t) const
   n.phase = static_cast<ClockPhase>(phase);
   n.stamp_ns = step * params_.step_ns();
   n.last_step = last;
+  n.main = step % sub == 0;
   return n;
 }
 

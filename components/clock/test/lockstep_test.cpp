@@ -92,5 +92,39 @@ TEST(LockstepClock, StaleAcknowledgementsDoNotCount) {
   EXPECT_EQ(c.Waiting(), std::vector<std::string>{"0/radio"});
 }
 
+// Steps between main ticks run only while a consumer said busy, and have no sense or map phase.
+TEST(LockstepClock, SubstepsRunOnlyWhileSomeoneIsBusy) {
+  ClockParams p;
+  p.step_s = 1.0;
+  p.substeps = 4;
+  p.end_s = 2.0;
+  p.consumers = {"0/mapper", "0/optimizer"};
+  LockstepClock c(p);
+  c.Hello("0/mapper", PhaseBit(ClockPhase::kMap));
+  c.Hello("0/optimizer", PhaseBit(ClockPhase::kOptimize));
+  EXPECT_EQ(c.params().step_ns(), 250000000ull);
+  EXPECT_EQ(c.params().last_step(), 8u);
+  std::vector<std::pair<uint64_t, ClockPhase>> seen;
+  while (!c.Finished()) {
+    ASSERT_TRUE(c.ReadyToAdvance());
+    const Tick t = c.Advance();
+    seen.push_back({t.step, t.phase});
+    EXPECT_EQ(t.main, t.step % 4 == 0);
+    EXPECT_EQ(t.stamp_ns, t.step * 250000000ull);
+    if (t.phase == ClockPhase::kMap) c.Ack("0/mapper", t.step, t.phase);
+    // The optimizer is busy at step 4 and 5 only: steps 5 and 6 run, then the clock jumps to 8.
+    if (t.phase == ClockPhase::kOptimize) c.Ack("0/optimizer", t.step, t.phase, t.step == 4 || t.step == 5);
+  }
+  const std::vector<std::pair<uint64_t, ClockPhase>> want = {
+      {0, ClockPhase::kMap}, {0, ClockPhase::kOptimize}, {4, ClockPhase::kMap}, {4, ClockPhase::kOptimize},
+      {5, ClockPhase::kOptimize}, {6, ClockPhase::kOptimize}, {8, ClockPhase::kMap}, {8, ClockPhase::kOptimize}};
+  EXPECT_EQ(seen, want);
+}
+
+TEST(ClockParams, SubstepsAreChecked) {
+  EXPECT_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nsubsteps: 0\n")), ConfigError);
+  EXPECT_NO_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nsubsteps: 10\n")));
+}
+
 }  // namespace
 }  // namespace rendezvous::clock

@@ -35,7 +35,8 @@ class ClockFollower {
   /// The tick to act on now: the clock's current tick when it is one of this component's
   /// phases and not yet acknowledged. Call it often: until the first tick it repeats the hello.
   std::optional<Tick> Pending();
-  void Ack(const Tick& tick);
+  /// `busy`: this component has work in flight and wants the next step even between main ticks.
+  void Ack(const Tick& tick, bool busy = false);
   /// Time of the latest tick acknowledged, seconds (0 before the first).
   double now_s() const;
   /// The component's last phase of the last step has been acknowledged.

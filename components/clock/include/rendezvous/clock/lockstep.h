@@ -16,10 +16,18 @@ namespace rendezvous::clock {
 
 /// The phases of one tick, in order. A component acting in phase p reads only what was written
 /// in earlier phases (of this tick or before), all of it acknowledged by its readers before the
-/// phase began: radios deliver what crossed the links, front-ends sense, mappers map, radios
-/// send what the mappers wrote.
-enum class ClockPhase : uint8_t { kDeliver = 0, kSense = 1, kMap = 2, kSend = 3 };
-inline constexpr int kNumPhases = 4;
+/// phase began: radios deliver what crossed the links, front-ends sense, mappers map,
+/// optimizers do the team optimisation's rounds, radios send what the others wrote.
+///
+/// Ticks come in two kinds. A main tick (every `substeps`-th step) has all five phases. The
+/// steps between main ticks are issued only while some consumer is busy (it said so in its last
+/// acknowledgement: an optimisation round waits for its neighbours, a solver message is on a
+/// link) and have no sense and map phases: they let the distributed optimizer exchange several
+/// rounds per main tick at the link rate, and cost nothing while it is idle.
+enum class ClockPhase : uint8_t { kDeliver = 0, kSense = 1, kMap = 2, kOptimize = 3, kSend = 4 };
+inline constexpr int kNumPhases = 5;
+/// Phases issued on main ticks only.
+inline bool MainTickOnly(ClockPhase p) { return p == ClockPhase::kSense || p == ClockPhase::kMap; }
 const char* ToString(ClockPhase phase);
 inline uint8_t PhaseBit(ClockPhase p) { return static_cast<uint8_t>(1u << static_cast<int>(p)); }
 
@@ -28,13 +36,15 @@ struct Tick {
   ClockPhase phase = ClockPhase::kDeliver;
   uint64_t stamp_ns = 0;  ///< step * step_ns
   uint64_t last_step = 0;
+  bool main = true;  ///< a main tick (step % substeps == 0), with sense and map phases
   double t_s() const { return static_cast<double>(stamp_ns) * 1e-9; }
   bool operator==(const Tick& o) const { return step == o.step && phase == o.phase; }
 };
 
 /// The `clock` YAML section.
 struct ClockParams {
-  double step_s = 0.25;   ///< simulated seconds between ticks, > 0
+  double step_s = 0.25;   ///< simulated seconds between main ticks, > 0
+  int substeps = 1;       ///< steps per main tick (>= 1); those between main ticks run only while someone is busy
   double end_s = 0.0;     ///< simulated time of the last tick (the mission's end), >= 0
   double speedup = 0.0;   ///< upper bound on simulated seconds per wall second; 0: as fast as possible
   double timeout_s = 300; ///< wall seconds one tick may wait for its acknowledgements before the clock fails
@@ -46,7 +56,9 @@ struct ClockParams {
   bool IsValid(std::string* why) const;
   /// Throws ConfigError naming the field.
   static ClockParams FromParams(const ParamNode& node);
+  /// Nanoseconds of one step (step_s / substeps).
   uint64_t step_ns() const;
+  /// The last step (a main tick at or after end_s).
   uint64_t last_step() const;
 };
 
@@ -60,8 +72,11 @@ class LockstepClock {
   /// A consumer is ready and acts in the phases of `phase_mask` (bit p: phase p). Unknown
   /// consumers are ignored and counted (unexpected()).
   void Hello(const std::string& consumer, uint8_t phase_mask);
-  /// A consumer acknowledged tick (step, phase). Stale or unknown acknowledgements are ignored.
-  void Ack(const std::string& consumer, uint64_t step, ClockPhase phase);
+  /// A consumer acknowledged tick (step, phase); `busy`: it wants the next step even if that is
+  /// not a main tick. Stale or unknown acknowledgements are ignored.
+  void Ack(const std::string& consumer, uint64_t step, ClockPhase phase, bool busy = false);
+  /// Some consumer's latest acknowledgement said busy.
+  bool AnyBusy() const;
 
   /// True once every consumer has said hello.
   bool Started() const;
@@ -88,6 +103,7 @@ class LockstepClock {
     bool hello = false;
     uint8_t mask = 0;
     std::optional<std::pair<uint64_t, int>> acked;  ///< latest (step, phase) acknowledged
+    bool busy = false;                               ///< with that acknowledgement
   };
   std::map<std::string, Consumer> consumers_;
   uint8_t phases_in_use_ = 0;

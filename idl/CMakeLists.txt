@@ -6,7 +6,7 @@ find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 set(RENDEZVOUS_IDL_FILES common solver detections keyframes object_map condensed status loop_closure point_cloud
-    clock link_status camera_info)
+    clock link_status camera_info team)
 set(idl_gen_root "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(idl_gen_dir "${idl_gen_root}/rendezvous/msg")
 # fastddsgen does not create its -d folder.
@@ -49,7 +49,8 @@ install(TARGETS rendezvous_idl LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 # interface types (CameraInfo_), for DDS .cpp files.
 add_library(rendezvous_idl_conversions
   conversions/common_conversions.cpp
-  conversions/camera_info_conversions.cpp)
+  conversions/camera_info_conversions.cpp
+  conversions/graph_conversions.cpp)
 target_include_directories(rendezvous_idl_conversions PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/conversions/include>)
 target_link_libraries(rendezvous_idl_conversions PUBLIC rendezvous_idl rendezvous_interfaces Eigen3::Eigen)
@@ -57,5 +58,6 @@ install(TARGETS rendezvous_idl_conversions LIBRARY DESTINATION lib ARCHIVE DESTI
 
 if(BUILD_TESTING)
   rendezvous_add_test(idl_conversions_test SOURCES conversions/test/camera_info_conversions_test.cpp
+    conversions/test/graph_conversions_test.cpp
     LIBS rendezvous_idl_conversions)
 endif()

@@ -163,6 +163,14 @@
          neighbour's iteration), and the key is only the sender, so one instance carries the
          messages to all its neighbours: keep all, reliable. -->
     <data_writer profile_name="rt/rendezvous/dgs_iterate">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -211,6 +219,14 @@
     <!-- Round statuses of the Distributed Gauss-Seidel team: one per robot and round, every
          one needed for the round barrier; same as the iterates. -->
     <data_writer profile_name="rt/rendezvous/dgs_status">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -662,6 +678,129 @@
         </reliability>
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- The mapper's graph for its own optimizer: only the latest snapshot matters. -->
+    <data_writer profile_name="rt/rendezvous/local_graph">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>2</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/local_graph">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>2</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- Team beacons of robots in range: the latest few per robot. -->
+    <data_writer profile_name="rt/rendezvous/team_beacon">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/team_beacon">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- A coordinator's call to optimise: every one matters, few per mission. -->
+    <data_writer profile_name="rt/rendezvous/team_run">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/team_run">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
         </durability>
       </qos>
     </data_reader>

@@ -25,7 +25,7 @@ using IterateType = msg::dds_::DgsIterate_PubSubType;
 using StatusType = msg::dds_::DgsStatus_PubSubType;
 using Iterate = msg::dds_::DgsIterate_;
 using StatusMsg = msg::dds_::DgsStatus_;
-inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";
+using dds::kDgsStatusTopic;
 
 namespace {
 // Team-domain partitions: "<session>/robot_<id>", one per robot.

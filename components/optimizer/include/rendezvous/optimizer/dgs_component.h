@@ -8,12 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/dds/topics.h"
 #include "rendezvous/interfaces/component.h"
 #include "rendezvous/optimizer/dgs.h"
 
 namespace rendezvous::optimizer {
 
-inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";  // DgsStatus_
+using dds::kDgsStatusTopic;
 
 struct DgsComponentParams {
   std::string graph;                 ///< the robot's g2o file (GTSAM symbol keys), required

@@ -18,6 +18,10 @@ inline constexpr char kClockTopic[] = "rt/rendezvous/clock";                    
 inline constexpr char kClockAckTopic[] = "rt/rendezvous/clock_ack";              // ClockAck_
 inline constexpr char kLinkStatusTopic[] = "rt/rendezvous/link_status";          // LinkStatus_
 inline constexpr char kCameraInfoTopic[] = "rt/rendezvous/camera_info";          // CameraInfo_
+inline constexpr char kLocalGraphTopic[] = "rt/rendezvous/local_graph";          // LocalGraph_
+inline constexpr char kTeamBeaconTopic[] = "rt/rendezvous/team_beacon";          // TeamBeacon_
+inline constexpr char kTeamRunTopic[] = "rt/rendezvous/team_run";                // TeamRun_
+inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";            // DgsStatus_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "object_report.h"
+#include "online_timeline.h"
 #include "report_teams.h"
 #include "process.h"
 #include "rendezvous/interfaces/errors.h"
@@ -37,18 +38,21 @@ using Clock = std::chrono::steady_clock;
 struct ObjectsSection {
   double speedup = 0.0;            ///< upper bound on simulated seconds per wall second; 0: as
                                    ///< fast as the robots' processing allows (the clock is lockstep)
-  double clock_step_s = 0.25;      ///< simulated seconds between clock ticks
+  double clock_step_s = 0.25;      ///< simulated seconds between main clock ticks (sense, map)
+  int clock_substeps = 10;         ///< clock steps per main tick while the team optimizer works
   double tail_s = 10.0;            ///< simulated seconds the mission runs after the last keyframe
   double share_period_s = 2.0;     ///< simulated seconds between object lists while a link is up
   int optimize_every = 20;         ///< keyframes between a robot's local optimisations
   double octomap_resolution_m = 0.1;
 
   static ObjectsSection FromParams(const ParamNode& n) {
-    n.RequireOnlyKeys({"speedup", "clock_step_s", "tail_s", "share_period_s", "optimize_every",
+    n.RequireOnlyKeys({"speedup", "clock_step_s", "clock_substeps", "tail_s", "share_period_s", "optimize_every",
                        "octomap_resolution_m"});
     ObjectsSection s;
     s.speedup = n.GetDouble("speedup", s.speedup);
     s.clock_step_s = n.GetDouble("clock_step_s", s.clock_step_s);
+    s.clock_substeps = static_cast<int>(n.GetInt("clock_substeps", s.clock_substeps));
+    if (s.clock_substeps < 1 || s.clock_substeps > 1000) throw ConfigError(n.Where("clock_substeps"), "must be in [1, 1000]");
     s.tail_s = n.GetDouble("tail_s", s.tail_s);
     s.share_period_s = n.GetDouble("share_period_s", s.share_period_s);
     s.optimize_every = static_cast<int>(n.GetInt("optimize_every", s.optimize_every));
@@ -101,7 +105,9 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   std::vector<std::string> consumers;
   std::vector<uint32_t> domains;
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
-    for (const char* c : {"sim_frontend", "object_mapper", "mission_radio"}) consumers.push_back(std::to_string(r) + "/" + c);
+    for (const char* c : {"sim_frontend", "object_mapper", "team_optimizer", "mission_radio"}) {
+      consumers.push_back(std::to_string(r) + "/" + c);
+    }
     domains.push_back(static_cast<uint32_t>(cfg.domain_base) + r);
   }
   domains.push_back(static_cast<uint32_t>(cfg.domain_base + 100));
@@ -109,7 +115,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   std::filesystem::create_directories(clock_dir);
   {
     std::ofstream p(clock_dir + "/params.yaml");
-    p << "clock:\n  step_s: " << objs.clock_step_s << "\n  end_s: " << last_keyframe_s + objs.tail_s
+    p << "clock:\n  step_s: " << objs.clock_step_s << "\n  substeps: " << objs.clock_substeps
+      << "\n  end_s: " << last_keyframe_s + objs.tail_s
       << "\n  speedup: " << objs.speedup << "\n  consumers: [";
     for (size_t i = 0; i < consumers.size(); ++i) p << (i ? ", " : "") << consumers[i];
     p << "]\n  domains: " << YamlList(domains) << "\n";
@@ -125,13 +132,15 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     p << "object_mapper:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
       << "\n  robots: " << world.params.num_robots << "\n  mapper: " << root.Section("mapper").ToYaml()
       << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  share_period_s: " << objs.share_period_s
-      << "\n  optimize_every: " << objs.optimize_every << "\n";
+      << "\n  optimize_every: " << objs.optimize_every << "\n  expect_optimizer: 1\n";
+    // The online team optimizer: the experiment's solver settings.
+    p << "team_optimizer:\n" << optimizer::DgsParamsYaml(cfg.dgs, "  ");
     // The same world for the front-end, which plays the robot's sensors.
     p << "sim_frontend:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
       << "\n  robots: " << world.params.num_robots << "\n";
     p << "mission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  loss: " << cfg.loss
-      << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n";
+      << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n  expect_optimizer: 1\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
   ChildProcess* clock_process = clock_out;
@@ -156,7 +165,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     };
     configure(&m.radio, "radio", "mission_radio");
     // One process, one participant: the front-end's streams to the mapper stay intra-process.
-    configure(&m.mapper, "mapper", "sim_frontend,object_mapper");
+    configure(&m.mapper, "mapper", "sim_frontend,object_mapper,team_optimizer");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
@@ -358,6 +367,11 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   }
   report["teams"] = teams;
   report["processes"] = procs;
+  // The team runs during the mission, each evaluated against its centralized optimum.
+  const OnlineTimeline online = EvaluateOnlineRuns(out, world);
+  report["timeline"] = online.timeline;
+  report["online_runs_abandoned"] = online.abandoned;
+  report["online_worst_ate_ratio"] = online.worst_ate_ratio;
   EvaluateAndExport(data, objs.octomap_resolution_m, &report);
   report["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t_start).count();
   WriteJsonFile(report, out + "/report.json");

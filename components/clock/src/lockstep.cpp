@@ -144,7 +144,8 @@ std::optional<Tick> LockstepClock::NextAfter(const std::optional<Tick>& t) const
     }
     if (step > last) return std::nullopt;
     const bool main = step % sub == 0;
-    if ((phases_in_use_ & (1u << phase)) && (main || !MainTickOnly(static_cast<ClockPhase>(phase)))) break;
+    const ClockPhase ph = static_cast<ClockPhase>(phase);
+    if ((phases_in_use_ & (1u << phase)) && (main ? !SubstepOnly(ph) : !MainTickOnly(ph))) break;
     ++phase;
   }
   Tick n;

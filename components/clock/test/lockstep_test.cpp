@@ -101,7 +101,7 @@ TEST(LockstepClock, SubstepsRunOnlyWhileSomeoneIsBusy) {
   p.consumers = {"0/mapper", "0/optimizer"};
   LockstepClock c(p);
   c.Hello("0/mapper", PhaseBit(ClockPhase::kMap));
-  c.Hello("0/optimizer", PhaseBit(ClockPhase::kOptimize));
+  c.Hello("0/optimizer", PhaseBit(ClockPhase::kMap) | PhaseBit(ClockPhase::kOptimize));
   EXPECT_EQ(c.params().step_ns(), 250000000ull);
   EXPECT_EQ(c.params().last_step(), 8u);
   std::vector<std::pair<uint64_t, ClockPhase>> seen;
@@ -113,11 +113,11 @@ TEST(LockstepClock, SubstepsRunOnlyWhileSomeoneIsBusy) {
     EXPECT_EQ(t.stamp_ns, t.step * 250000000ull);
     if (t.phase == ClockPhase::kMap) c.Ack("0/mapper", t.step, t.phase);
     // The optimizer is busy at step 4 and 5 only: steps 5 and 6 run, then the clock jumps to 8.
-    if (t.phase == ClockPhase::kOptimize) c.Ack("0/optimizer", t.step, t.phase, t.step == 4 || t.step == 5);
+    c.Ack("0/optimizer", t.step, t.phase, t.step == 4 || t.step == 5);
   }
   const std::vector<std::pair<uint64_t, ClockPhase>> want = {
-      {0, ClockPhase::kMap}, {0, ClockPhase::kOptimize}, {4, ClockPhase::kMap}, {4, ClockPhase::kOptimize},
-      {5, ClockPhase::kOptimize}, {6, ClockPhase::kOptimize}, {8, ClockPhase::kMap}, {8, ClockPhase::kOptimize}};
+      {0, ClockPhase::kMap}, {4, ClockPhase::kMap}, {5, ClockPhase::kOptimize}, {6, ClockPhase::kOptimize},
+      {8, ClockPhase::kMap}};
   EXPECT_EQ(seen, want);
 }
 

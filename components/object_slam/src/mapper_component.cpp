@@ -9,6 +9,7 @@
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
+#include <rendezvous/msg/teamPubSubTypes.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -25,6 +26,7 @@
 #include "object_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/idl/common_conversions.h"
+#include "rendezvous/idl/graph_conversions.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/interfaces/errors.h"
@@ -44,6 +46,7 @@ using KeyframeType = msg::dds_::Keyframe_PubSubType;
 using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using LinkType = msg::dds_::LinkStatus_PubSubType;
+using GraphType = msg::dds_::LocalGraph_PubSubType;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -55,10 +58,11 @@ struct Params {
   int optimize_every = 20;      ///< keyframes between local optimisations
   double share_period_s = 2.0;  ///< clock seconds between object lists while a link is up
   int expect_readers = 1;       ///< readers of the object lists and loop closures (the radio)
+  int expect_optimizer = 0;     ///< readers of the local graph (1 with a team_optimizer)
 
   static Params FromParams(const ParamNode& n) {
     n.RequireOnlyKeys({"simulator", "seed", "robots", "mapper", "alignment", "optimize_every", "share_period_s",
-                       "expect_readers"});
+                       "expect_readers", "expect_optimizer"});
     Params p;
     p.world = simulator::ObjectWorldParams::FromParams(n.Section("simulator"));
     // The experiment runner's overrides (rendezvous run --seed / --robots).
@@ -69,6 +73,8 @@ struct Params {
     p.optimize_every = static_cast<int>(n.GetInt("optimize_every", p.optimize_every));
     p.share_period_s = n.GetDouble("share_period_s", p.share_period_s);
     p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+    p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
+    if (p.expect_optimizer < 0) throw ConfigError(n.Where("expect_optimizer"), "must be >= 0");
     if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
     if (p.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
     if (!(p.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
@@ -209,6 +215,9 @@ struct MapperComponent::Impl {
   LandmarkMapper mapper;
   dds::Writer<MapType> map_writer;
   dds::Writer<ClosureType> closure_writer;
+  dds::Writer<GraphType> graph_writer;  // to this robot's team optimizer
+  uint32_t graph_version = 0;
+  bool graph_changed = false;  // since the last LocalGraph_
   std::mutex mutex;
   std::deque<msg::dds_::ObjectMapUpdate_> maps_in;
   std::deque<msg::dds_::LoopClosures_> closures_in;
@@ -251,6 +260,7 @@ struct MapperComponent::Impl {
         mapper(robot, classes, params.mapper),
         map_writer(*o.participant, dds::kObjectMapTopic),
         closure_writer(*o.participant, dds::kLoopClosuresTopic),
+        graph_writer(*o.participant, dds::kLocalGraphTopic),
         map_reader(*o.participant, dds::kObjectMapTopic,
                    [this](const msg::dds_::ObjectMapUpdate_& s) {
                      if (s.robot_id() == robot) return;
@@ -317,6 +327,7 @@ struct MapperComponent::Impl {
     ++alignments_accepted[other];
     constraints[other] = ObjectConstraints(robot, mine, other, theirs, al, symmetry, params.alignment);
     closure_writer.Write(ToIdl(robot, other, constraints[other]));
+    graph_changed = true;
   }
 
   template <class Sample>
@@ -472,7 +483,23 @@ struct MapperComponent::Impl {
       obs.score = d.score;
       mapper.AddObservation(obs);
     }
-    if ((k + 1) % static_cast<uint64_t>(params.optimize_every) == 0) mapper.Optimize();
+    if ((k + 1) % static_cast<uint64_t>(params.optimize_every) == 0) {
+      mapper.Optimize();
+      graph_changed = true;
+    }
+  }
+
+  // The robot's graph with the inter-robot constraints (other robots' objects as variables).
+  PoseGraph TeamGraph() const {
+    PoseGraph g = mapper.Graph();
+    for (const auto& [other, fs] : constraints) {
+      for (const auto& f : fs) {
+        g.EnsureVariable(f.from);
+        g.EnsureVariable(f.to);
+        g.AddFactor(f);
+      }
+    }
+    return g;
   }
 
   std::vector<SharedObject> OwnObjects() const {
@@ -503,6 +530,7 @@ struct MapperComponent::Impl {
     for (const auto& c : closures) {
       try {
         constraints[c.robot_id()] = FromIdl(c);
+        graph_changed = true;
       } catch (const std::exception& e) {
         Reject(e.what());
       }
@@ -539,7 +567,8 @@ struct MapperComponent::Impl {
   bool Matched() const {
     // The writers also match this component's own readers of the same topics.
     const size_t n = static_cast<size_t>(params.expect_readers) + 1;
-    return map_writer.matched_readers() >= n && closure_writer.matched_readers() >= n;
+    return map_writer.matched_readers() >= n && closure_writer.matched_readers() >= n &&
+           graph_writer.matched_readers() >= static_cast<size_t>(params.expect_optimizer);
   }
 
   // One map tick at clock time t: every keyframe up to t (the front-end published them in the
@@ -588,11 +617,19 @@ struct MapperComponent::Impl {
       }
       if (mapper.num_keyframes() == 0) std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
       mapper.Optimize();
+      graph_changed = true;
       finished = true;
     }
+    if (graph_changed && mapper.num_keyframes() > 0) {
+      if (!graph_writer.Write(idl::ToIdl(TeamGraph(), robot, ++graph_version, tick.stamp_ns))) {
+        throw Error("object_mapper " + std::to_string(robot) + ": DDS refused the local graph");
+      }
+      graph_changed = false;
+    }
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!map_writer.WaitForAcknowledgments(kTimeout) || !closure_writer.WaitForAcknowledgments(kTimeout)) {
-      throw Error("object_mapper " + std::to_string(robot) + ": the radio did not acknowledge within 60 s");
+    if (!map_writer.WaitForAcknowledgments(kTimeout) || !closure_writer.WaitForAcknowledgments(kTimeout) ||
+        !graph_writer.WaitForAcknowledgments(kTimeout)) {
+      throw Error("object_mapper " + std::to_string(robot) + ": the radio or the team optimizer did not acknowledge within 60 s");
     }
   }
 
@@ -658,6 +695,7 @@ struct MapperComponent::Impl {
     r["rejected_samples"] = rejected_samples;
     r["link_events"] = link_log;
     r["clock_ticks"] = clock.ticks();
+    r["graph_versions"] = graph_version;
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     WriteJsonFile(r, out_dir + "/mission.json");
   }

@@ -54,6 +54,7 @@ msg::dds_::TeamBeacon_ ToIdl(const TeamBeacon& b) {
   m.constraints(PutPairs(b.constraints));
   m.graph_version(b.graph_version);
   m.in_run(b.in_run);
+  m.run(b.run);
   return m;
 }
 
@@ -70,6 +71,7 @@ TeamBeacon FromIdl(const msg::dds_::TeamBeacon_& m) {
   }
   b.graph_version = m.graph_version();
   b.in_run = m.in_run();
+  b.run = m.run();
   return b;
 }
 

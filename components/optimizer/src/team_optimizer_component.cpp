@@ -116,6 +116,7 @@ struct TeamOptimizerComponent::Impl {
   std::set<uint32_t> over;  // runs done, abandoned or declined
   std::deque<msg::dds_::DgsIterate_> early_iterates;
   std::deque<msg::dds_::DgsStatus_> early_statuses;
+  std::deque<msg::dds_::LocalGraph_> later_graphs;  // written in this tick's map phase
   Json log = Json::Array();
   size_t rejected = 0, runs_done = 0, runs_failed = 0;
 
@@ -151,7 +152,7 @@ struct TeamOptimizerComponent::Impl {
                       [this](const msg::dds_::DgsStatus_& s) {
                         if (s.robot_id() != robot) statuses_in.Push(&mutex, s, wake);
                       }),
-        clock(*o.participant, robot, "team_optimizer", {ClockPhase::kOptimize}, o.wake) {
+        clock(*o.participant, robot, "team_optimizer", {ClockPhase::kMap, ClockPhase::kOptimize}, o.wake) {
     std::filesystem::create_directories(out_dir + "/runs");
   }
 
@@ -175,6 +176,7 @@ struct TeamOptimizerComponent::Impl {
     if (have_graph) b.constraints = ConstraintVersions(local, robot);
     b.graph_version = graph_version;
     b.in_run = run.has_value();
+    b.run = run ? run->call.run : 0;
     return b;
   }
 
@@ -211,10 +213,15 @@ struct TeamOptimizerComponent::Impl {
     e["graph_version"] = graph_version;
     e["inter_robot_factors"] = r.graph.NumInterRobotFactors();
     if (ok) {
+      // The robot's part of the team graph: its poses at the run's estimate, and the other
+      // robots' variables its constraints reference (at the identity: theirs are in their files).
       PoseGraph out;
       for (const auto& [key, pose] : r.node->Estimate()) out.AddVariable(key, pose);
       for (const auto& f : r.graph.factors()) {
-        if (out.HasVariable(f.from) && out.HasVariable(f.to)) out.AddFactor(f);
+        for (const Key& k : {f.from, f.to}) {
+          if (!out.HasVariable(k)) out.AddVariable(k, Pose3());
+        }
+        out.AddFactor(f);
       }
       const std::string file = "runs/run" + std::to_string(r.call.run) + ".g2o";
       WriteG2o(out, out_dir + "/" + file, G2oKeyFormat::kGtsamSymbol, static_cast<int>(robot));
@@ -288,8 +295,31 @@ struct TeamOptimizerComponent::Impl {
     }
   }
 
-  void TakeInputs(double t) {
-    for (const auto& g : graphs_in.Take(&mutex)) {
+  void TakeInputs(const clock::Tick& tick) {
+    const double t = tick.t_s();
+    // The mapper writes its graph in the map phase, in which this component acts too on main
+    // ticks: only graphs of earlier ticks are read, the others wait for the next tick, so what
+    // we read never depends on which of the two was faster.
+    std::deque<msg::dds_::LocalGraph_> graphs = graphs_in.Take(&mutex);
+    for (auto it = graphs.begin(); it != graphs.end();) {
+      if (it->stamp_ns() >= tick.stamp_ns) {
+        later_graphs.push_back(*it);
+        it = graphs.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    std::deque<msg::dds_::LocalGraph_> ready;
+    for (auto it = later_graphs.begin(); it != later_graphs.end();) {
+      if (it->stamp_ns() < tick.stamp_ns) {
+        ready.push_back(*it);
+        it = later_graphs.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    for (auto& g : graphs) ready.push_back(g);
+    for (const auto& g : ready) {
       try {
         local = idl::CheckedGraph(g);
         graph_version = g.version();
@@ -317,7 +347,13 @@ struct TeamOptimizerComponent::Impl {
     for (const auto& b : beacons_in.Take(&mutex)) {
       try {
         TeamBeacon x = FromIdl(b);
-        if (links_up.count(x.robot)) peers[x.robot] = x;
+        if (!links_up.count(x.robot)) continue;
+        peers[x.robot] = x;
+        // A member that is busy with another run will not join ours (it declined our call).
+        if (run && x.in_run && x.run != run->call.run &&
+            std::count(run->call.team.begin(), run->call.team.end(), x.robot)) {
+          End(false, "robot " + std::to_string(x.robot) + " is in run " + std::to_string(x.run), t);
+        }
       } catch (const std::exception& e) {
         Reject(e.what());
       }
@@ -341,6 +377,7 @@ struct TeamOptimizerComponent::Impl {
       if (!why.empty()) {
         std::fprintf(stderr, "[team_optimizer %u] t = %.2f s: declined run %u: %s\n", robot, t, call.run, why.c_str());
         over.insert(call.run);
+        beacon_due = true;  // the coordinator learns from our beacon that we are not in its run
         continue;
       }
       Start(call, t);
@@ -351,7 +388,7 @@ struct TeamOptimizerComponent::Impl {
 
   void Step(const clock::Tick& tick) {
     const double t = tick.t_s();
-    TakeInputs(t);
+    TakeInputs(tick);
     if (tick.main && !run && have_graph) {
       if (auto call = coordinator.Decide(MyBeacon(t), peers, t)) {
         if (!run_writer.Write(ToIdl(*call))) throw Error("team_optimizer: DDS refused a team run");

@@ -6,6 +6,8 @@
 #include <rendezvous/msg/link_statusPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
+#include <rendezvous/msg/solverPubSubTypes.h>
+#include <rendezvous/msg/teamPubSubTypes.h>
 
 #include <chrono>
 #include <cmath>
@@ -27,6 +29,10 @@ namespace rendezvous::radio {
 using MapType = msg::dds_::ObjectMapUpdate_PubSubType;
 using ClosureType = msg::dds_::LoopClosures_PubSubType;
 using LinkType = msg::dds_::LinkStatus_PubSubType;
+using IterateType = msg::dds_::DgsIterate_PubSubType;
+using StatusType = msg::dds_::DgsStatus_PubSubType;
+using BeaconType = msg::dds_::TeamBeacon_PubSubType;
+using RunType = msg::dds_::TeamRun_PubSubType;
 using clock::ClockPhase;
 
 bool MissionRadioParams::IsValid(std::string* why) const {
@@ -41,12 +47,13 @@ bool MissionRadioParams::IsValid(std::string* why) const {
   if (channel.empty()) return fail("channel is required");
   if (!(range_m >= 0)) return fail("range_m must be >= 0");
   if (expect_readers < 0) return fail("expect_readers must be >= 0");
+  if (expect_optimizer < 0) return fail("expect_optimizer must be >= 0");
   return true;
 }
 
 MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed", "channel", "range_m",
-                     "expect_readers"});
+                     "expect_readers", "expect_optimizer"});
   MissionRadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -60,6 +67,7 @@ MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   p.channel = n.GetString("channel", p.channel);
   p.range_m = n.GetDouble("range_m", p.range_m);
   p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+  p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
@@ -90,7 +98,8 @@ struct Path {
   dds::Reader<Type> robot_in, team_in;
 
   Path(const char* topic, uint32_t robot, const dds::Participant& robot_domain, const dds::Participant& team,
-       const MissionRadioParams& p, std::mutex* mutex, std::function<void()> wake)
+       const MissionRadioParams& p, std::map<uint32_t, std::shared_ptr<double>>* link_free_at, std::mutex* mutex,
+       std::function<void()> wake)
       : to_robot(robot_domain, topic),
         robot_in(robot_domain, topic,
                  [this, robot, mutex, wake](const Sample& s) {
@@ -111,7 +120,9 @@ struct Path {
       dds::WriterOptions w;
       w.partitions = {InboxPartition(p, peer)};
       to_peer[peer] = std::make_unique<dds::Writer<Type>>(team, topic, w);
-      queue.emplace(peer, LinkQueue<Sample>(p.bytes_per_second));
+      auto& free_at = (*link_free_at)[peer];
+      if (!free_at) free_at = std::make_shared<double>(0.0);
+      queue.emplace(peer, LinkQueue<Sample>(p.bytes_per_second, free_at));
     }
   }
 
@@ -122,6 +133,15 @@ struct Path {
       if (w->matched_readers() < 1) return false;
     }
     return true;
+  }
+
+  // Samples still on a link or waiting to be handed in.
+  bool InFlight(std::mutex* mutex) const {
+    for (const auto& [peer, q] : queue) {
+      if (q.size() > 0) return true;
+    }
+    std::lock_guard<std::mutex> lock(*mutex);
+    return !from_robot.empty() || !from_team.empty();
   }
 
   bool WaitTeam() const {
@@ -142,8 +162,15 @@ struct MissionRadioComponent::Impl {
   LinkModel accounting;  // bytes, messages and drops per link (always up: the channel decides)
   dds::Participant team;
   std::mutex mutex;
+  std::map<uint32_t, std::shared_ptr<double>> link_free_at;  // one transmitter per link, all kinds share it
   Path<MapType> maps;
   Path<ClosureType> closures;
+  // The team optimizer's traffic (components/optimizer team_optimizer).
+  Path<IterateType> iterates;
+  Path<StatusType> statuses;
+  Path<BeaconType> beacons;
+  Path<RunType> runs;
+  bool solver_sent = false;  // solver samples left for a peer in this step
   dds::Writer<LinkType> link_writer;
   clock::ClockFollower clock;
   std::map<uint32_t, bool> up;  // by peer
@@ -173,8 +200,12 @@ struct MissionRadioComponent::Impl {
         channel(Channel::FromFile(params.channel, params.range_m)),
         accounting(robot, AccountingParams(params)),
         team(TeamOptions(robot, params)),
-        maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, o.wake),
-        closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, o.wake),
+        maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
+        closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
+        iterates(dds::kDgsIterateTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
+        statuses(dds::kDgsStatusTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
+        beacons(dds::kTeamBeaconTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
+        runs(dds::kTeamRunTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
         link_writer(*o.participant, dds::kLinkStatusTopic),
         clock(*o.participant, robot, "mission_radio", {ClockPhase::kDeliver, ClockPhase::kSend}, o.wake) {
     for (uint32_t peer : params.team) {
@@ -189,7 +220,11 @@ struct MissionRadioComponent::Impl {
       const bool now_up = channel.Up(robot, peer, t);
       if (now_up == is_up) continue;
       is_up = now_up;
-      if (!now_up) dropped_down += maps.queue.at(peer).Drop(t) + closures.queue.at(peer).Drop(t);
+      if (!now_up) {
+        dropped_down += maps.queue.at(peer).Drop(t) + closures.queue.at(peer).Drop(t) +
+                        iterates.queue.at(peer).Drop(t) + statuses.queue.at(peer).Drop(t) +
+                        beacons.queue.at(peer).Drop(t) + runs.queue.at(peer).Drop(t);
+      }
       msg::dds_::LinkStatus_ s;
       s.robot_id(robot);
       s.peer(peer);
@@ -206,8 +241,14 @@ struct MissionRadioComponent::Impl {
     }
     DeliverPath(&maps);
     DeliverPath(&closures);
+    DeliverPath(&iterates);
+    DeliverPath(&statuses);
+    DeliverPath(&beacons);
+    DeliverPath(&runs);
     if (!link_writer.WaitForAcknowledgments(kAckTimeout) || !maps.to_robot.WaitForAcknowledgments(kAckTimeout) ||
-        !closures.to_robot.WaitForAcknowledgments(kAckTimeout)) {
+        !closures.to_robot.WaitForAcknowledgments(kAckTimeout) || !iterates.to_robot.WaitForAcknowledgments(kAckTimeout) ||
+        !statuses.to_robot.WaitForAcknowledgments(kAckTimeout) || !beacons.to_robot.WaitForAcknowledgments(kAckTimeout) ||
+        !runs.to_robot.WaitForAcknowledgments(kAckTimeout)) {
       Fail("the robot's readers did not acknowledge within 60 s");
     }
   }
@@ -233,9 +274,14 @@ struct MissionRadioComponent::Impl {
   // Loop closures go to their addressee; object lists to every robot in range.
   static int64_t Addressee(const msg::dds_::LoopClosures_& s) { return s.to_robot(); }
   static int64_t Addressee(const msg::dds_::ObjectMapUpdate_&) { return -1; }
+  static int64_t Addressee(const msg::dds_::DgsIterate_& s) { return s.to_robot(); }
+  template <class S>
+  static int64_t Addressee(const S&) { return -1; }  // statuses, beacons, run calls: every robot in range
 
+  // Returns whether any sample left for a peer.
   template <class P>
-  void SendPath(P* path, double t) {
+  bool SendPath(P* path, double t) {
+    bool sent = false;
     std::deque<typename P::Sample> out;
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -259,23 +305,43 @@ struct MissionRadioComponent::Impl {
           continue;
         }
         if (!path->to_peer.at(peer)->Write(item.sample)) Fail("DDS refused a sample for robot " + std::to_string(peer));
+        sent = true;
       }
     }
+    return sent;
   }
 
   static uint64_t Size(const msg::dds_::LoopClosures_& s) { return SerializedSize<ClosureType>(s); }
   static uint64_t Size(const msg::dds_::ObjectMapUpdate_& s) { return SerializedSize<MapType>(s); }
+  static uint64_t Size(const msg::dds_::DgsIterate_& s) { return SerializedSize<IterateType>(s); }
+  static uint64_t Size(const msg::dds_::DgsStatus_& s) { return SerializedSize<StatusType>(s); }
+  static uint64_t Size(const msg::dds_::TeamBeacon_& s) { return SerializedSize<BeaconType>(s); }
+  static uint64_t Size(const msg::dds_::TeamRun_& s) { return SerializedSize<RunType>(s); }
 
   void Send(double t) {
     SendPath(&maps, t);
     SendPath(&closures, t);
-    if (!maps.WaitTeam() || !closures.WaitTeam()) Fail("a peer's radio did not acknowledge within 60 s");
+    SendPath(&beacons, t);
+    // The team optimisation's samples keep the clock on its fine steps until they are across.
+    solver_sent = SendPath(&runs, t);
+    solver_sent = SendPath(&iterates, t) || solver_sent;
+    solver_sent = SendPath(&statuses, t) || solver_sent;
+    if (!maps.WaitTeam() || !closures.WaitTeam() || !iterates.WaitTeam() || !statuses.WaitTeam() ||
+        !beacons.WaitTeam() || !runs.WaitTeam()) {
+      Fail("a peer's radio did not acknowledge within 60 s");
+    }
+  }
+
+  bool Busy() {
+    return solver_sent || iterates.InFlight(&mutex) || statuses.InFlight(&mutex) || runs.InFlight(&mutex);
   }
 
   void Spin() {
     if (!clock.said_hello()) {
+      const int o = params.expect_optimizer;
       if (!maps.Matched(params.expect_readers) || !closures.Matched(params.expect_readers) ||
-          static_cast<int>(link_writer.matched_readers()) < params.expect_readers) {
+          !iterates.Matched(o) || !statuses.Matched(o) || !beacons.Matched(o) || !runs.Matched(o) ||
+          static_cast<int>(link_writer.matched_readers()) < params.expect_readers + o) {
         return;
       }
       clock.SayHello();
@@ -287,7 +353,7 @@ struct MissionRadioComponent::Impl {
     } else {
       Send(tick->t_s());
     }
-    clock.Ack(*tick);
+    clock.Ack(*tick, Busy());
   }
 
   void WriteLinks() {

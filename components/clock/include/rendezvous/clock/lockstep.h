@@ -19,15 +19,18 @@ namespace rendezvous::clock {
 /// phase began: radios deliver what crossed the links, front-ends sense, mappers map,
 /// optimizers do the team optimisation's rounds, radios send what the others wrote.
 ///
-/// Ticks come in two kinds. A main tick (every `substeps`-th step) has all five phases. The
-/// steps between main ticks are issued only while some consumer is busy (it said so in its last
-/// acknowledgement: an optimisation round waits for its neighbours, a solver message is on a
-/// link) and have no sense and map phases: they let the distributed optimizer exchange several
-/// rounds per main tick at the link rate, and cost nothing while it is idle.
+/// Ticks come in two kinds. A main tick (every `substeps`-th step) has the deliver, sense, map
+/// and send phases. The steps between main ticks are issued only while some consumer is busy (it
+/// said so in its last acknowledgement: an optimisation round waits for its neighbours, a solver
+/// message is on a link) and have the deliver, optimize and send phases: they let the
+/// distributed optimizer exchange several rounds per main tick at the link rate, and cost
+/// nothing while it is idle. (On main ticks the optimizer acts in the map phase.)
 enum class ClockPhase : uint8_t { kDeliver = 0, kSense = 1, kMap = 2, kOptimize = 3, kSend = 4 };
 inline constexpr int kNumPhases = 5;
 /// Phases issued on main ticks only.
 inline bool MainTickOnly(ClockPhase p) { return p == ClockPhase::kSense || p == ClockPhase::kMap; }
+/// Phases issued between main ticks only.
+inline bool SubstepOnly(ClockPhase p) { return p == ClockPhase::kOptimize; }
 const char* ToString(ClockPhase phase);
 inline uint8_t PhaseBit(ClockPhase p) { return static_cast<uint8_t>(1u << static_cast<int>(p)); }
 

@@ -35,6 +35,7 @@ struct TeamBeacon {
   std::vector<PairVersion> constraints;  ///< a == robot
   uint32_t graph_version = 0;
   bool in_run = false;
+  uint32_t run = 0;  ///< the run it is in (0: none)
 };
 
 struct TeamRunCall {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,8 +53,10 @@ class Channel {
 /// Writes the range-model channel file that Channel::FromFile reads.
 void WriteChannelFile(const std::map<uint32_t, PositionTrack>& tracks, double range_m, const std::string& path);
 
-/// One direction of one link: samples wait in FIFO order and each leaves once its bytes have
-/// been transmitted at `bytes_per_second` after the previous one (0: at once).
+/// One direction of one link, for one kind of sample: samples wait in FIFO order and each leaves
+/// once its bytes have been transmitted at `bytes_per_second` after the previous one (0: at
+/// once). Queues of several kinds on the same link share its transmitter: pass them the same
+/// `link_free_at` (the clock time the link finishes what it has been given).
 template <class Sample>
 class LinkQueue {
  public:
@@ -63,12 +66,14 @@ class LinkQueue {
     double done_s = 0.0;  ///< clock time the last byte has crossed
   };
 
-  explicit LinkQueue(double bytes_per_second = 0.0) : rate_(bytes_per_second) {}
+  explicit LinkQueue(double bytes_per_second = 0.0,
+                     std::shared_ptr<double> link_free_at = std::make_shared<double>(0.0))
+      : rate_(bytes_per_second), free_at_(std::move(link_free_at)) {}
   /// Queues a sample handed over at clock time t.
   void Push(Sample s, uint64_t bytes, double t) {
-    const double start = std::max(t, free_at_);
-    free_at_ = start + (rate_ > 0 ? static_cast<double>(bytes) / rate_ : 0.0);
-    items_.push_back({std::move(s), bytes, free_at_});
+    const double start = std::max(t, *free_at_);
+    *free_at_ = start + (rate_ > 0 ? static_cast<double>(bytes) / rate_ : 0.0);
+    items_.push_back({std::move(s), bytes, *free_at_});
   }
   /// Samples fully transmitted by clock time t, in order.
   std::vector<Item> Ready(double t) {
@@ -83,14 +88,14 @@ class LinkQueue {
   size_t Drop(double t) {
     const size_t n = items_.size();
     items_.clear();
-    free_at_ = t;
+    *free_at_ = std::min(*free_at_, t);
     return n;
   }
   size_t size() const { return items_.size(); }
 
  private:
   double rate_ = 0.0;
-  double free_at_ = 0.0;
+  std::shared_ptr<double> free_at_;
   std::deque<Item> items_;
 };
 

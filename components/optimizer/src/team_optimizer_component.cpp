@@ -7,6 +7,7 @@
 #include <rendezvous/msg/teamPubSubTypes.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -32,6 +33,7 @@ using BeaconType = msg::dds_::TeamBeacon_PubSubType;
 using RunType = msg::dds_::TeamRun_PubSubType;
 using IterateType = msg::dds_::DgsIterate_PubSubType;
 using StatusType = msg::dds_::DgsStatus_PubSubType;
+using EstimateType = msg::dds_::TeamEstimate_PubSubType;
 using clock::ClockPhase;
 
 TeamOptimizerParams TeamOptimizerParams::FromParams(const ParamNode& n) {
@@ -89,6 +91,7 @@ struct TeamOptimizerComponent::Impl {
   dds::Writer<RunType> run_writer;
   dds::Writer<IterateType> iterate_writer;
   dds::Writer<StatusType> status_writer;
+  dds::Writer<EstimateType> estimate_writer;  // to this robot's map export
   dds::Reader<GraphType> graph_reader;
   dds::Reader<LinkType> link_reader;
   dds::Reader<BeaconType> beacon_reader;
@@ -130,6 +133,7 @@ struct TeamOptimizerComponent::Impl {
         run_writer(*o.participant, dds::kTeamRunTopic),
         iterate_writer(*o.participant, dds::kDgsIterateTopic),
         status_writer(*o.participant, dds::kDgsStatusTopic),
+        estimate_writer(*o.participant, dds::kTeamEstimateTopic),
         graph_reader(*o.participant, dds::kLocalGraphTopic,
                      [this](const msg::dds_::LocalGraph_& s) {
                        if (s.robot_id() == robot) graphs_in.Push(&mutex, s, wake);
@@ -227,6 +231,16 @@ struct TeamOptimizerComponent::Impl {
       WriteG2o(out, out_dir + "/" + file, G2oKeyFormat::kGtsamSymbol, static_cast<int>(robot));
       e["estimate"] = file;
       e["local_cost"] = r.node->LocalCost();
+      msg::dds_::TeamEstimate_ est;
+      est.robot_id(robot);
+      est.run(r.call.run);
+      est.stamp_ns(static_cast<uint64_t>(std::llround(t * 1e9)));
+      est.team(r.call.team);
+      const auto own = idl::ToIdl(out, robot, 0, 0);
+      for (const auto& v : own.variables()) {
+        if (v.key().robot_id() == robot) est.variables().push_back(v);
+      }
+      if (!estimate_writer.Write(est)) throw Error("team_optimizer: DDS refused the team estimate");
       ++runs_done;
     } else {
       ++runs_failed;
@@ -415,7 +429,8 @@ struct TeamOptimizerComponent::Impl {
       beacon_due = false;
     }
     if (!beacon_writer.WaitForAcknowledgments(kAckTimeout) || !run_writer.WaitForAcknowledgments(kAckTimeout) ||
-        !iterate_writer.WaitForAcknowledgments(kAckTimeout) || !status_writer.WaitForAcknowledgments(kAckTimeout)) {
+        !iterate_writer.WaitForAcknowledgments(kAckTimeout) || !status_writer.WaitForAcknowledgments(kAckTimeout) ||
+        !estimate_writer.WaitForAcknowledgments(kAckTimeout)) {
       throw Error("team_optimizer " + std::to_string(robot) + ": the radio did not acknowledge within 60 s");
     }
   }

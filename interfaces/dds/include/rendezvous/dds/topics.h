@@ -21,6 +21,7 @@ inline constexpr char kCameraInfoTopic[] = "rt/rendezvous/camera_info";         
 inline constexpr char kLocalGraphTopic[] = "rt/rendezvous/local_graph";          // LocalGraph_
 inline constexpr char kTeamBeaconTopic[] = "rt/rendezvous/team_beacon";          // TeamBeacon_
 inline constexpr char kTeamRunTopic[] = "rt/rendezvous/team_run";                // TeamRun_
+inline constexpr char kTeamEstimateTopic[] = "rt/rendezvous/team_estimate";      // TeamEstimate_
 inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";            // DgsStatus_
 
 // Profiles in the QoS file.

@@ -10,7 +10,8 @@ ExperimentConfig ExperimentConfig::Load(const std::string& path) {
 
 ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   // simulator, mapper, alignment and objects are read by the object experiment (dataset: objects).
-  root.RequireOnlyKeys({"experiment", "radio", "optimizer", "simulator", "mapper", "alignment", "objects"});
+  root.RequireOnlyKeys({"experiment", "radio", "optimizer", "simulator", "mapper", "alignment", "objects",
+                        "team_optimizer"});
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
   e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s"});

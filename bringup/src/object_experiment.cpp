@@ -25,6 +25,7 @@
 #include "rendezvous/object_slam/map_alignment.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/objective.h"
+#include "rendezvous/optimizer/team_session.h"
 #include "rendezvous/radio/channel.h"
 #include "rendezvous/simulator/ground_truth_io.h"
 #include "rendezvous/simulator/object_world.h"
@@ -133,8 +134,12 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\n  robots: " << world.params.num_robots << "\n  mapper: " << root.Section("mapper").ToYaml()
       << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  share_period_s: " << objs.share_period_s
       << "\n  optimize_every: " << objs.optimize_every << "\n  expect_optimizer: 1\n";
-    // The online team optimizer: the experiment's solver settings.
-    p << "team_optimizer:\n" << optimizer::DgsParamsYaml(cfg.dgs, "  ");
+    // The online team optimizer: the experiment's solver settings, or its own section.
+    if (root.Has("team_optimizer")) {
+      p << "team_optimizer: " << root.Section("team_optimizer").ToYaml() << "\n";
+    } else {
+      p << "team_optimizer:\n" << optimizer::DgsParamsYaml(cfg.dgs, "  ");
+    }
     // The same world for the front-end, which plays the robot's sensors.
     p << "sim_frontend:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
       << "\n  robots: " << world.params.num_robots << "\n";
@@ -241,6 +246,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   object_slam::MapperParams::FromParams(root.Section("mapper"));        // validate before starting
   object_slam::AlignmentParams::FromParams(root.Section("alignment"));  // anything
   const ObjectsSection objs = ObjectsSection::FromParams(root.Section("objects"));
+  if (root.Has("team_optimizer")) optimizer::TeamOptimizerParams::FromParams(root.Section("team_optimizer"));
   const auto t_start = Clock::now();
   const simulator::ObjectWorld world = simulator::MakeObjectWorld(wp);
   simulator::WriteGroundTruth(world, out + "/ground_truth");

@@ -87,6 +87,7 @@ struct ClockComponent::Impl {
     s.phase(static_cast<uint8_t>(t.phase));
     s.last_step(t.last_step);
     s.main_tick(t.main);
+    s.step_ns(t.step_ns);
     last_publish = WallClock::now();
     for (auto& w : writers) {
       if (!w->Write(s)) throw Error("clock: DDS refused tick " + std::to_string(t.step));

@@ -39,7 +39,8 @@ struct ClockFollower::Impl {
         clock_reader(p, dds::kClockTopic, [this](const msg::dds_::Clock_& s) { OnClock(s); }) {
     for (ClockPhase ph : phases) {
       mask |= PhaseBit(ph);
-      last_phase = std::max(last_phase, static_cast<int>(ph));
+      // The last step is a main tick: a phase only issued between main ticks is not its last.
+      if (!SubstepOnly(ph)) last_phase = std::max(last_phase, static_cast<int>(ph));
     }
     if (mask == 0) throw ConfigError(component, "a clock follower needs at least one phase");
   }
@@ -52,6 +53,7 @@ struct ClockFollower::Impl {
     t.stamp_ns = s.stamp_ns();
     t.last_step = s.last_step();
     t.main = s.main_tick();
+    t.step_ns = s.step_ns();
     {
       std::lock_guard<std::mutex> lock(mutex);
       latest = t;

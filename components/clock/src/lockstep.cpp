@@ -154,6 +154,7 @@ std::optional<Tick> LockstepClock::NextAfter(const std::optional<Tick>& t) const
   n.stamp_ns = step * params_.step_ns();
   n.last_step = last;
   n.main = step % sub == 0;
+  n.step_ns = params_.step_ns();
   return n;
 }
 

@@ -36,17 +36,6 @@ using StatusType = msg::dds_::DgsStatus_PubSubType;
 using EstimateType = msg::dds_::TeamEstimate_PubSubType;
 using clock::ClockPhase;
 
-TeamOptimizerParams TeamOptimizerParams::FromParams(const ParamNode& n) {
-  std::set<std::string> keys = DgsParamKeys();
-  keys.insert({"team", "expect_readers"});
-  n.RequireOnlyKeys(keys);
-  TeamOptimizerParams p;
-  p.team = TeamSessionParams::FromParams(n.Section("team"));
-  p.dgs = ReadDgsParams(n);
-  p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
-  if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
-  return p;
-}
 
 namespace {
 

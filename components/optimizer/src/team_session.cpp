@@ -78,6 +78,18 @@ TeamSessionParams TeamSessionParams::FromParams(const ParamNode& n) {
   return p;
 }
 
+TeamOptimizerParams TeamOptimizerParams::FromParams(const ParamNode& n) {
+  std::set<std::string> keys = DgsParamKeys();
+  keys.insert({"team", "expect_readers"});
+  n.RequireOnlyKeys(keys);
+  TeamOptimizerParams p;
+  p.team = TeamSessionParams::FromParams(n.Section("team"));
+  p.dgs = ReadDgsParams(n);
+  p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+  if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
+  return p;
+}
+
 std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const std::map<uint32_t, TeamBeacon>& peers,
                                                    double t) {
   why_not_.clear();

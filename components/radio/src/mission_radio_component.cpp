@@ -279,8 +279,10 @@ struct MissionRadioComponent::Impl {
   static int64_t Addressee(const S&) { return -1; }  // statuses, beacons, run calls: every robot in range
 
   // Returns whether any sample left for a peer.
+  // What has crossed by `until` (the next step: a sample handed over now whose bytes take less
+  // than one step arrives at the next step's deliver phase) leaves for the peer.
   template <class P>
-  bool SendPath(P* path, double t) {
+  bool SendPath(P* path, double t, double until) {
     bool sent = false;
     std::deque<typename P::Sample> out;
     {
@@ -298,7 +300,7 @@ struct MissionRadioComponent::Impl {
       }
     }
     for (auto& [peer, q] : path->queue) {
-      for (auto& item : q.Ready(t)) {
+      for (auto& item : q.Ready(until)) {
         // Random loss (seeded: the same samples are lost on every run) and the byte counts.
         if (!accounting.Admit(peer, item.bytes, t)) {
           ++lost;
@@ -318,14 +320,15 @@ struct MissionRadioComponent::Impl {
   static uint64_t Size(const msg::dds_::TeamBeacon_& s) { return SerializedSize<BeaconType>(s); }
   static uint64_t Size(const msg::dds_::TeamRun_& s) { return SerializedSize<RunType>(s); }
 
-  void Send(double t) {
-    SendPath(&maps, t);
-    SendPath(&closures, t);
-    SendPath(&beacons, t);
+  void Send(const clock::Tick& tick) {
+    const double t = tick.t_s(), until = t + static_cast<double>(tick.step_ns) * 1e-9;
+    SendPath(&maps, t, until);
+    SendPath(&closures, t, until);
+    SendPath(&beacons, t, until);
     // The team optimisation's samples keep the clock on its fine steps until they are across.
-    solver_sent = SendPath(&runs, t);
-    solver_sent = SendPath(&iterates, t) || solver_sent;
-    solver_sent = SendPath(&statuses, t) || solver_sent;
+    solver_sent = SendPath(&runs, t, until);
+    solver_sent = SendPath(&iterates, t, until) || solver_sent;
+    solver_sent = SendPath(&statuses, t, until) || solver_sent;
     if (!maps.WaitTeam() || !closures.WaitTeam() || !iterates.WaitTeam() || !statuses.WaitTeam() ||
         !beacons.WaitTeam() || !runs.WaitTeam()) {
       Fail("a peer's radio did not acknowledge within 60 s");
@@ -351,7 +354,7 @@ struct MissionRadioComponent::Impl {
     if (tick->phase == ClockPhase::kDeliver) {
       Deliver(tick->t_s());
     } else {
-      Send(tick->t_s());
+      Send(*tick);
     }
     clock.Ack(*tick, Busy());
   }

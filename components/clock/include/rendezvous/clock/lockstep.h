@@ -40,6 +40,7 @@ struct Tick {
   uint64_t stamp_ns = 0;  ///< step * step_ns
   uint64_t last_step = 0;
   bool main = true;  ///< a main tick (step % substeps == 0), with sense and map phases
+  uint64_t step_ns = 0;  ///< from one step to the next (the next step, if issued, is at stamp_ns + step_ns)
   double t_s() const { return static_cast<double>(stamp_ns) * 1e-9; }
   bool operator==(const Tick& o) const { return step == o.step && phase == o.phase; }
 };

@@ -18,14 +18,6 @@
 
 namespace rendezvous::optimizer {
 
-struct TeamOptimizerParams {
-  TeamSessionParams team;  ///< the `team` subsection
-  DgsParams dgs;           ///< the solver keys (DgsParamKeys) at this section's top level
-  int expect_readers = 1;  ///< readers of the inter-robot topics on the robot domain (the radio)
-
-  /// Throws ConfigError naming the field.
-  static TeamOptimizerParams FromParams(const ParamNode& node);
-};
 
 class TeamOptimizerComponent : public Component {
  public:

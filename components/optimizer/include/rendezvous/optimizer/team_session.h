@@ -14,6 +14,7 @@
 
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/optimizer/dgs.h"
 
 namespace rendezvous::optimizer {
 
@@ -56,6 +57,16 @@ struct TeamSessionParams {
 
   bool IsValid(std::string* why) const;
   static TeamSessionParams FromParams(const ParamNode& node);
+};
+
+/// The `team_optimizer` YAML section.
+struct TeamOptimizerParams {
+  TeamSessionParams team;  ///< the `team` subsection
+  DgsParams dgs;           ///< the solver keys (DgsParamKeys) at this section's top level
+  int expect_readers = 1;  ///< readers of the inter-robot topics on the robot domain (the radio)
+
+  /// Throws ConfigError naming the field.
+  static TeamOptimizerParams FromParams(const ParamNode& node);
 };
 
 /// The coordinator's side: remembers its last call so that an unchanged team is not optimised twice.

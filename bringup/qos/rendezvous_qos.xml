@@ -4,9 +4,11 @@
   from $RENDEZVOUS_QOS_FILE, else <prefix>/share/rendezvous/qos/rendezvous_qos.xml, else the
   source tree.
 
-  - Participant "rendezvous_localhost": the only participant profile. Localhost only:
+  - Participant "rendezvous_localhost": the default participant profile. Localhost only:
     shared memory plus UDPv4 whitelisted to 127.0.0.1, no builtin transports, discovery by
     unicast to 127.0.0.1 (no multicast). The wrapper refuses a profile that breaks any of this.
+    "rendezvous_localhost_radio" (small messages) and "rendezvous_localhost_udp" (no shared
+    memory, for counted participants) follow the same rules.
   - data_writer / data_reader profiles are named after topics (as rmw_fastrtps does); a topic
     without its own profile gets "rendezvous_default_writer" / "rendezvous_default_reader".
   - Fast DDS 2.9 XML does not know <history> inside <qos>: history and resource limits go in
@@ -120,6 +122,43 @@
         <userTransports>
           <transport_id>rendezvous_shm_radio</transport_id>
           <transport_id>rendezvous_udp_radio</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Same localhost-only rules over UDPv4 alone (no shared memory), for participants whose
+         datagrams are counted (ParticipantOptions::count_wire_bytes: the mission radio's
+         team-domain participant, which carries all inter-robot traffic). -->
+    <participant profile_name="rendezvous_localhost_udp">
+      <rtps>
+        <name>rendezvous_udp</name>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>10</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>2</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>rendezvous_udp_localhost</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

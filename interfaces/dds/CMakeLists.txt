@@ -6,6 +6,7 @@ set(RENDEZVOUS_QOS_INSTALL_FILE "${CMAKE_INSTALL_PREFIX}/share/rendezvous/qos/re
 add_library(rendezvous_dds
   src/participant.cpp
   src/endpoints.cpp
+  src/counting_transport.cpp
 )
 target_include_directories(rendezvous_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -19,4 +20,6 @@ install(FILES "${RENDEZVOUS_QOS_SOURCE_FILE}" DESTINATION share/rendezvous/qos)
 if(BUILD_TESTING)
   rendezvous_add_test(dds_wrapper_test SOURCES test/wrapper_test.cpp
     LIBS rendezvous_dds rendezvous_idl fastrtps GTest::gmock)
+  rendezvous_add_test(dds_wire_count_test SOURCES test/wire_count_test.cpp
+    LIBS rendezvous_dds rendezvous_idl GTest::gmock)
 endif()

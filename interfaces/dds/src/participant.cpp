@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
 #include <fstream>
@@ -133,6 +134,41 @@ void CheckLoopbackUp() {
   }
 }
 
+// Records where each discovered participant listens, to name the destinations of the counted
+// datagrams.
+class DiscoveryListener : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(std::shared_ptr<detail::WireCounter> counter) : counter_(std::move(counter)) {}
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    const std::string name = info.info.m_participantName.to_string();
+    std::lock_guard<std::mutex> lock(counter_->mutex);
+    for (const auto* list : {&info.info.metatraffic_locators.unicast, &info.info.default_locators.unicast}) {
+      for (const Locator_t& l : *list) {
+        if (l.kind == LOCATOR_KIND_UDPv4) counter_->listener_of[{IPLocator::toIPv4string(l), l.port}] = name;
+      }
+    }
+  }
+
+ private:
+  std::shared_ptr<detail::WireCounter> counter_;
+};
+
+// Wraps each UDPv4 transport of `qos` in a counting transport; throws when shared memory (not
+// counted) is among the transports.
+std::shared_ptr<detail::WireCounter> CountWireBytes(fdds::DomainParticipantQos* qos, const std::string& where) {
+  auto counter = std::make_shared<detail::WireCounter>();
+  for (auto& descriptor : qos->transport().user_transports) {
+    if (dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(descriptor.get()) != nullptr) {
+      throw ConfigError(where + " userTransports",
+                        "count_wire_bytes needs a profile without SHM (its bytes would bypass the count): use " +
+                            std::string(kLocalhostUdpParticipantProfile));
+    }
+    descriptor = std::make_shared<detail::CountingTransportDescriptor>(descriptor, counter);
+  }
+  return counter;
+}
+
 void CheckOptions(const ParticipantOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw ConfigError("ParticipantOptions", why);
@@ -212,8 +248,14 @@ Participant::Participant(const ParticipantOptions& options) {
     descriptor->period_ms = spec.period_ms;
     qos.flow_controllers().push_back(descriptor);
   }
-  // The profile's transports and discovery, the caller's domain.
-  state->participant = state->factory->create_participant(options.domain_id, qos);
+  if (options.count_wire_bytes) {
+    state->wire = CountWireBytes(&qos, where);
+    state->discovery_listener = std::make_unique<DiscoveryListener>(state->wire);
+  }
+  // The profile's transports and discovery, the caller's domain. The listener gets participant
+  // discovery only (no status in the mask: readers' data stays with their own listeners).
+  state->participant = state->factory->create_participant(options.domain_id, qos, state->discovery_listener.get(),
+                                                          fdds::StatusMask::none());
   if (state->participant == nullptr) {
     throw ConfigError(where, "Fast DDS could not create a participant on domain " +
                                  std::to_string(options.domain_id) + " (see its log)");
@@ -229,6 +271,28 @@ const std::vector<std::string>& Participant::partitions() const {
 }
 const std::string& Participant::qos_file() const { return state_->qos_file; }
 size_t Participant::topic_count() const { return state_->topic_count(); }
+
+WireTraffic Participant::wire_traffic() const {
+  WireTraffic w;
+  if (!state_->wire) return w;
+  detail::WireCounter& c = *state_->wire;
+  std::lock_guard<std::mutex> lock(c.mutex);
+  w.counted = true;
+  w.sent_bytes = c.sent.bytes;
+  w.sent_datagrams = c.sent.datagrams;
+  w.received_bytes = c.received.bytes;
+  w.received_datagrams = c.received.datagrams;
+  for (const auto& [to, n] : c.sent_to) {
+    WireDestination d;
+    d.address = to.first;
+    d.port = to.second;
+    if (auto it = c.listener_of.find(to); it != c.listener_of.end()) d.participant = it->second;
+    d.bytes = n.bytes;
+    d.datagrams = n.datagrams;
+    w.destinations.push_back(d);
+  }
+  return w;
+}
 
 namespace detail {
 

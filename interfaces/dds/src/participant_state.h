@@ -14,6 +14,7 @@
 #include <string>
 #include <utility>
 
+#include "counting_transport.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 
@@ -29,6 +30,12 @@ struct ParticipantState {
   /// Fast DDS 2.9 keeps flow controller names as const char*: they live here, as long as the
   /// participant (a deque never moves its elements).
   std::deque<std::string> flow_controller_names;
+
+  /// options.count_wire_bytes: the counter shared with the transport, and the listener that
+  /// names the locators of discovered participants (declared after `participant`'s users:
+  /// both outlive it, the destructor deletes the participant first).
+  std::shared_ptr<WireCounter> wire;
+  std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> discovery_listener;
 
   ~ParticipantState();
 

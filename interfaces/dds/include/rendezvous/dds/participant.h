@@ -27,6 +27,10 @@ struct ParticipantOptions {
   std::string qos_file;                 ///< XML profiles; empty: QosFilePath()
   std::string profile = kLocalhostParticipantProfile;  ///< participant profile in qos_file
   std::vector<FlowControllerSpec> flow_controllers;    ///< registered at creation
+  /// Count every UDP datagram this participant sends and receives (wire_traffic()). Needs a
+  /// profile without shared memory (kLocalhostUdpParticipantProfile), whose bytes would
+  /// bypass the count: the constructor throws ConfigError otherwise.
+  bool count_wire_bytes = false;
 
   bool IsValid(std::string* why) const;
 };
@@ -34,6 +38,27 @@ struct ParticipantOptions {
 /// The QoS XML to load: $RENDEZVOUS_QOS_FILE if set, else the installed
 /// <prefix>/share/rendezvous/qos/rendezvous_qos.xml if present, else the source tree's copy.
 std::string QosFilePath();
+
+/// Sent datagrams to one destination (address and port on 127.0.0.1).
+struct WireDestination {
+  std::string address;
+  uint32_t port = 0;
+  /// The discovered participant that listens there (its participant name); empty when none
+  /// is known (e.g. discovery announcements to the initial peers' ports nobody uses).
+  std::string participant;
+  uint64_t bytes = 0;
+  uint64_t datagrams = 0;
+};
+
+/// What a participant with count_wire_bytes put on and took off the wire: UDP payloads, i.e.
+/// whole RTPS messages (headers, discovery, heartbeats, acknacks, resends); IP and UDP headers
+/// (28 bytes per datagram) not included.
+struct WireTraffic {
+  bool counted = false;  ///< false: the participant does not count (all zero)
+  uint64_t sent_bytes = 0, sent_datagrams = 0;
+  uint64_t received_bytes = 0, received_datagrams = 0;
+  std::vector<WireDestination> destinations;
+};
 
 namespace detail {
 struct ParticipantState;
@@ -58,6 +83,8 @@ class Participant {
   const std::string& qos_file() const;
   /// Topics currently alive (one per name, shared by every writer and reader on it).
   size_t topic_count() const;
+  /// The datagrams counted so far (options.count_wire_bytes), by destination.
+  WireTraffic wire_traffic() const;
 
   /// For Writer / Reader only.
   const std::shared_ptr<detail::ParticipantState>& state() const { return state_; }

@@ -18,9 +18,12 @@ inline constexpr char kClockTopic[] = "rt/rendezvous/clock";                    
 inline constexpr char kClockAckTopic[] = "rt/rendezvous/clock_ack";              // ClockAck_
 inline constexpr char kLinkStatusTopic[] = "rt/rendezvous/link_status";          // LinkStatus_
 inline constexpr char kCameraInfoTopic[] = "rt/rendezvous/camera_info";          // CameraInfo_
+inline constexpr char kCloudChunkTopic[] = "rt/rendezvous/cloud_chunk";          // CloudChunk_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";
+// UDPv4 on 127.0.0.1 only, no shared memory: for participants whose wire bytes are counted.
+inline constexpr char kLocalhostUdpParticipantProfile[] = "rendezvous_localhost_udp";
 inline constexpr char kDefaultWriterProfile[] = "rendezvous_default_writer";
 inline constexpr char kDefaultReaderProfile[] = "rendezvous_default_reader";
 inline constexpr char kRadioWriterProfile[] = "rendezvous_radio_writer";

@@ -660,6 +660,60 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- Point-cloud chunks (the point-cloud baseline, cloud_exchange): every chunk of a
+         transfer is needed, the sender paces them (about one clock step of chunks unacknowledged
+         per link), one instance per sending robot: keep all, reliable, volatile. -->
+    <data_writer profile_name="rt/rendezvous/cloud_chunk">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>32000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>1</sec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/cloud_chunk">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>32000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>500</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <!-- Loop closures addressed to one robot: each robot's latest sets, for late joiners too. -->
     <data_writer profile_name="rt/rendezvous/loop_closures">
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was

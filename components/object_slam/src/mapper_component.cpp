@@ -55,10 +55,11 @@ struct Params {
   int optimize_every = 20;      ///< keyframes between local optimisations
   double share_period_s = 2.0;  ///< clock seconds between object lists while a link is up
   int expect_readers = 1;       ///< readers of the object lists and loop closures (the radio)
+  bool share_objects = true;    ///< false: send no object lists (the point-cloud baseline, cloud_exchange)
 
   static Params FromParams(const ParamNode& n) {
     n.RequireOnlyKeys({"simulator", "seed", "robots", "mapper", "alignment", "optimize_every", "share_period_s",
-                       "expect_readers"});
+                       "expect_readers", "share_objects"});
     Params p;
     p.world = simulator::ObjectWorldParams::FromParams(n.Section("simulator"));
     // The experiment runner's overrides (rendezvous run --seed / --robots).
@@ -69,6 +70,7 @@ struct Params {
     p.optimize_every = static_cast<int>(n.GetInt("optimize_every", p.optimize_every));
     p.share_period_s = n.GetDouble("share_period_s", p.share_period_s);
     p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+    p.share_objects = n.GetBool("share_objects", p.share_objects);
     if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
     if (p.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
     if (!(p.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
@@ -557,7 +559,7 @@ struct MapperComponent::Impl {
     }
     TakeLinkEvents();
     Receive();
-    if (!peers_up.empty() && t - last_share_s >= params.share_period_s - 1e-9) {
+    if (params.share_objects && !peers_up.empty() && t - last_share_s >= params.share_period_s - 1e-9) {
       const auto mine = OwnObjects();
       const bool changed = Changed(mine, last_sent);
       bool someone_new = false;

@@ -3,6 +3,7 @@
 // wrote this tick joins the link queues; what has been transmitted by now goes to the peers.
 #include "rendezvous/radio/mission_radio_component.h"
 
+#include <rendezvous/msg/cloud_chunkPubSubTypes.h>
 #include <rendezvous/msg/link_statusPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
@@ -13,6 +14,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
@@ -27,6 +29,7 @@ namespace rendezvous::radio {
 using MapType = msg::dds_::ObjectMapUpdate_PubSubType;
 using ClosureType = msg::dds_::LoopClosures_PubSubType;
 using LinkType = msg::dds_::LinkStatus_PubSubType;
+using ChunkType = msg::dds_::CloudChunk_PubSubType;
 using clock::ClockPhase;
 
 bool MissionRadioParams::IsValid(std::string* why) const {
@@ -46,7 +49,7 @@ bool MissionRadioParams::IsValid(std::string* why) const {
 
 MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed", "channel", "range_m",
-                     "expect_readers"});
+                     "expect_readers", "cloud_chunks"});
   MissionRadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -60,12 +63,16 @@ MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   p.channel = n.GetString("channel", p.channel);
   p.range_m = n.GetDouble("range_m", p.range_m);
   p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
+  p.cloud_chunks = n.GetBool("cloud_chunks", p.cloud_chunks);
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
 }
 
 namespace {
+
+// The team-domain participant's name: how a radio recognises its peers' radios on the wire.
+std::string RadioName(uint32_t robot) { return "rendezvous_radio" + std::to_string(robot); }
 
 std::string InboxPartition(const MissionRadioParams& p, uint32_t robot) {
   return p.session + "/to_" + std::to_string(robot);
@@ -87,6 +94,13 @@ struct Path {
   dds::Writer<Type> to_robot;
   std::map<uint32_t, std::unique_ptr<dds::Writer<Type>>> to_peer;
   std::map<uint32_t, LinkQueue<Sample>> queue;  // by peer
+  // What crossed: serialized bytes and samples written to each peer, and what peers' radios
+  // handed us (by sender) with the clock time of the first one.
+  struct Count {
+    uint64_t bytes = 0, samples = 0;
+    double first_s = -1.0;
+  };
+  std::map<uint32_t, Count> crossed, delivered;
   dds::Reader<Type> robot_in, team_in;
 
   Path(const char* topic, uint32_t robot, const dds::Participant& robot_domain, const dds::Participant& team,
@@ -144,9 +158,14 @@ struct MissionRadioComponent::Impl {
   std::mutex mutex;
   Path<MapType> maps;
   Path<ClosureType> closures;
+  std::unique_ptr<Path<ChunkType>> chunks;  // params.cloud_chunks
   dds::Writer<LinkType> link_writer;
   clock::ClockFollower clock;
   std::map<uint32_t, bool> up;  // by peer
+  std::map<uint32_t, double> first_up_s;  // by peer
+  // Wire bytes to each peer's radio while the link was up (discovery and protocol traffic
+  // flow on the team domain whether or not the simulated link is up).
+  std::map<uint32_t, uint64_t> wire_while_up, wire_at_up;
   Json events = Json::Array();
   uint64_t delivered = 0, lost = 0, dropped_down = 0, refused = 0;
 
@@ -162,7 +181,10 @@ struct MissionRadioComponent::Impl {
   static dds::ParticipantOptions TeamOptions(uint32_t robot, const MissionRadioParams& p) {
     dds::ParticipantOptions o;
     o.domain_id = p.team_domain;
-    o.name = "rendezvous_radio" + std::to_string(robot);
+    o.name = RadioName(robot);
+    // Inter-robot traffic, counted on the wire: UDPv4 only (shared memory would bypass the count).
+    o.profile = dds::kLocalhostUdpParticipantProfile;
+    o.count_wire_bytes = true;
     return o;
   }
 
@@ -175,6 +197,9 @@ struct MissionRadioComponent::Impl {
         team(TeamOptions(robot, params)),
         maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, o.wake),
         closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, o.wake),
+        chunks(params.cloud_chunks ? std::make_unique<Path<ChunkType>>(dds::kCloudChunkTopic, robot, *o.participant, team,
+                                                                        params, &mutex, o.wake)
+                                   : nullptr),
         link_writer(*o.participant, dds::kLinkStatusTopic),
         clock(*o.participant, robot, "mission_radio", {ClockPhase::kDeliver, ClockPhase::kSend}, o.wake) {
     for (uint32_t peer : params.team) {
@@ -189,7 +214,18 @@ struct MissionRadioComponent::Impl {
       const bool now_up = channel.Up(robot, peer, t);
       if (now_up == is_up) continue;
       is_up = now_up;
-      if (!now_up) dropped_down += maps.queue.at(peer).Drop(t) + closures.queue.at(peer).Drop(t);
+      const uint64_t wire_now = WireTo(team.wire_traffic(), peer);
+      if (now_up) {
+        wire_at_up[peer] = wire_now;
+      } else {
+        wire_while_up[peer] += wire_now - wire_at_up[peer];
+      }
+      if (!now_up) {
+        dropped_down += maps.queue.at(peer).Drop(t) + closures.queue.at(peer).Drop(t);
+        if (chunks) dropped_down += chunks->queue.at(peer).Drop(t);
+      } else if (!first_up_s.count(peer)) {
+        first_up_s[peer] = t;
+      }
       msg::dds_::LinkStatus_ s;
       s.robot_id(robot);
       s.peer(peer);
@@ -204,16 +240,18 @@ struct MissionRadioComponent::Impl {
       events.Push(e);
       std::fprintf(stderr, "[mission_radio %u] t = %.2f s: link to robot %u %s\n", robot, t, peer, now_up ? "up" : "down");
     }
-    DeliverPath(&maps);
-    DeliverPath(&closures);
+    DeliverPath(&maps, t);
+    DeliverPath(&closures, t);
+    if (chunks) DeliverPath(chunks.get(), t);
     if (!link_writer.WaitForAcknowledgments(kAckTimeout) || !maps.to_robot.WaitForAcknowledgments(kAckTimeout) ||
-        !closures.to_robot.WaitForAcknowledgments(kAckTimeout)) {
+        !closures.to_robot.WaitForAcknowledgments(kAckTimeout) ||
+        (chunks && !chunks->to_robot.WaitForAcknowledgments(kAckTimeout))) {
       Fail("the robot's readers did not acknowledge within 60 s");
     }
   }
 
   template <class P>
-  void DeliverPath(P* path) {
+  void DeliverPath(P* path, double t) {
     std::deque<typename P::Sample> in;
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -227,12 +265,17 @@ struct MissionRadioComponent::Impl {
       }
       if (!path->to_robot.Write(s)) Fail("DDS refused a sample for the robot");
       ++delivered;
+      auto& c = path->delivered[s.robot_id()];
+      c.bytes += Size(s);
+      ++c.samples;
+      if (c.first_s < 0) c.first_s = t;
     }
   }
 
   // Loop closures go to their addressee; object lists to every robot in range.
   static int64_t Addressee(const msg::dds_::LoopClosures_& s) { return s.to_robot(); }
   static int64_t Addressee(const msg::dds_::ObjectMapUpdate_&) { return -1; }
+  static int64_t Addressee(const msg::dds_::CloudChunk_& s) { return s.to_robot(); }
 
   template <class P>
   void SendPath(P* path, double t) {
@@ -259,22 +302,31 @@ struct MissionRadioComponent::Impl {
           continue;
         }
         if (!path->to_peer.at(peer)->Write(item.sample)) Fail("DDS refused a sample for robot " + std::to_string(peer));
+        auto& c = path->crossed[peer];
+        c.bytes += item.bytes;
+        ++c.samples;
+        if (c.first_s < 0) c.first_s = t;
       }
     }
   }
 
   static uint64_t Size(const msg::dds_::LoopClosures_& s) { return SerializedSize<ClosureType>(s); }
   static uint64_t Size(const msg::dds_::ObjectMapUpdate_& s) { return SerializedSize<MapType>(s); }
+  static uint64_t Size(const msg::dds_::CloudChunk_& s) { return SerializedSize<ChunkType>(s); }
 
   void Send(double t) {
     SendPath(&maps, t);
     SendPath(&closures, t);
-    if (!maps.WaitTeam() || !closures.WaitTeam()) Fail("a peer's radio did not acknowledge within 60 s");
+    if (chunks) SendPath(chunks.get(), t);
+    if (!maps.WaitTeam() || !closures.WaitTeam() || (chunks && !chunks->WaitTeam())) {
+      Fail("a peer's radio did not acknowledge within 60 s");
+    }
   }
 
   void Spin() {
     if (!clock.said_hello()) {
       if (!maps.Matched(params.expect_readers) || !closures.Matched(params.expect_readers) ||
+          (chunks && !chunks->Matched(params.expect_readers)) ||
           static_cast<int>(link_writer.matched_readers()) < params.expect_readers) {
         return;
       }
@@ -290,9 +342,106 @@ struct MissionRadioComponent::Impl {
     clock.Ack(*tick);
   }
 
+  static uint64_t WireTo(const dds::WireTraffic& w, uint32_t peer) {
+    uint64_t n = 0;
+    for (const auto& d : w.destinations) {
+      if (d.participant == RadioName(peer)) n += d.bytes;
+    }
+    return n;
+  }
+
+  template <class P>
+  static Json CountJson(const P& path, uint32_t robot, bool sent) {
+    const auto& m = sent ? path.crossed : path.delivered;
+    auto it = m.find(robot);
+    Json j;
+    j["bytes"] = it == m.end() ? 0.0 : static_cast<double>(it->second.bytes);
+    j["samples"] = it == m.end() ? 0.0 : static_cast<double>(it->second.samples);
+    j["first_s"] = it == m.end() ? -1.0 : it->second.first_s;
+    return j;
+  }
+
+  // Per peer: payload that crossed by topic (both directions) and the wire bytes this radio
+  // sent to the peer's radio; the whole participant's wire traffic apart.
   void WriteLinks() {
-    Json r = accounting.LinksJson();
-    WriteJsonFile(r, out_dir + "/radio_links.json");
+    const dds::WireTraffic wire = team.wire_traffic();
+    std::map<uint32_t, std::pair<uint64_t, uint64_t>> wire_to;  // peer: bytes, datagrams
+    uint64_t wire_other = 0, wire_unknown = 0;
+    Json destinations = Json::Array();
+    for (const auto& d : wire.destinations) {
+      int64_t peer = -1;
+      for (const auto& [p, u] : up) {
+        if (d.participant == RadioName(p)) peer = p;
+      }
+      if (peer >= 0) {
+        wire_to[static_cast<uint32_t>(peer)].first += d.bytes;
+        wire_to[static_cast<uint32_t>(peer)].second += d.datagrams;
+      } else if (d.participant.empty()) {
+        wire_unknown += d.bytes;
+      } else {
+        wire_other += d.bytes;
+      }
+      Json j;
+      j["to"] = d.address + ":" + std::to_string(d.port);
+      j["participant"] = d.participant;
+      j["bytes"] = static_cast<double>(d.bytes);
+      j["datagrams"] = static_cast<double>(d.datagrams);
+      destinations.Push(j);
+    }
+    Json links = Json::Array();
+    std::set<uint32_t> listed;
+    auto augment = [&](Json j, uint32_t peer) {
+      Json sent, got;
+      sent["object_map"] = CountJson(maps, peer, true);
+      sent["loop_closures"] = CountJson(closures, peer, true);
+      got["object_map"] = CountJson(maps, peer, false);
+      got["loop_closures"] = CountJson(closures, peer, false);
+      if (chunks) {
+        sent["cloud_chunk"] = CountJson(*chunks, peer, true);
+        got["cloud_chunk"] = CountJson(*chunks, peer, false);
+      }
+      j["payload_sent"] = sent;
+      j["payload_received"] = got;
+      j["first_up_s"] = first_up_s.count(peer) ? first_up_s.at(peer) : -1.0;
+      j["wire_bytes"] = static_cast<double>(wire_to[peer].first);
+      j["wire_datagrams"] = static_cast<double>(wire_to[peer].second);
+      uint64_t while_up = wire_while_up[peer];
+      if (up.at(peer)) while_up += wire_to[peer].first - wire_at_up[peer];  // still up at the end
+      j["wire_bytes_while_up"] = static_cast<double>(while_up);
+      links.Push(j);
+      listed.insert(peer);
+    };
+    for (const Json& l : accounting.LinksJson().items()) {
+      const Json* to = l.Find("to");
+      if (to && to->type() == Json::Type::kNumber) {
+        augment(l, static_cast<uint32_t>(to->AsNumber()));
+      } else {
+        links.Push(l);
+      }
+    }
+    for (const auto& [peer, u] : up) {
+      if (listed.count(peer)) continue;
+      Json j;  // nothing admitted: only discovery and protocol traffic, if any
+      j["from"] = robot;
+      j["to"] = peer;
+      j["bytes"] = 0.0;
+      j["messages"] = 0.0;
+      j["dropped"] = 0.0;
+      j["refused"] = 0.0;
+      j["seconds"] = 0.0;
+      j["limit_bytes_per_s"] = params.bytes_per_second;
+      augment(j, peer);
+    }
+    WriteJsonFile(links, out_dir + "/radio_links.json");
+    Json w;
+    w["sent_bytes"] = static_cast<double>(wire.sent_bytes);
+    w["sent_datagrams"] = static_cast<double>(wire.sent_datagrams);
+    w["received_bytes"] = static_cast<double>(wire.received_bytes);
+    w["received_datagrams"] = static_cast<double>(wire.received_datagrams);
+    w["sent_to_other_participants_bytes"] = static_cast<double>(wire_other);
+    w["sent_to_unknown_bytes"] = static_cast<double>(wire_unknown);
+    w["destinations"] = destinations;
+    w["note"] = "UDP payloads (RTPS messages); add 28 bytes per datagram for IPv4 and UDP headers";
     Json e;
     e["robot"] = robot;
     e["events"] = events;
@@ -300,6 +449,7 @@ struct MissionRadioComponent::Impl {
     e["lost"] = lost;
     e["dropped_link_down"] = dropped_down;
     e["refused"] = refused;
+    e["wire"] = w;
     WriteJsonFile(e, out_dir + "/link_events.json");
   }
 };

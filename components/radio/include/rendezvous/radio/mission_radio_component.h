@@ -4,7 +4,11 @@
 // domain (rt/rendezvous/link_status). What the robot's mapper writes for other robots (object
 // lists to every robot in range, loop closures to one) goes through one transmission queue per
 // link at `bytes_per_second` on the clock, to the peer's radio on the team domain (one
-// partition per receiving robot), which hands it to its robot. Writes radio_links.json.
+// partition per receiving robot), which hands it to its robot. With `cloud_chunks` it carries
+// the point-cloud baseline's chunks (rt/rendezvous/cloud_chunk, each to its addressee) the same
+// way. The team-domain participant runs on UDPv4 alone and counts its datagrams (RTPS headers,
+// discovery, heartbeats, acknacks, resends). Writes radio_links.json (per link: the bytes that
+// crossed, by topic, and the wire bytes to the peer's radio) and link_events.json.
 #pragma once
 
 #include <memory>
@@ -25,6 +29,7 @@ struct MissionRadioParams {
   std::string channel;            ///< channel file (radio::Channel::FromFile), required
   double range_m = 0.0;           ///< > 0: overrides the channel file's range
   int expect_readers = 1;         ///< robot-domain readers (the mapper) to match before starting
+  bool cloud_chunks = false;      ///< also carry rt/rendezvous/cloud_chunk (objects.exchange: point_clouds)
 
   bool IsValid(std::string* why) const;
   static MissionRadioParams FromParams(const ParamNode& node);

@@ -34,6 +34,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// What the robots exchange to establish their links: object lists (the method) or their
+// voxel-filtered point-cloud maps (the baseline, cloud_exchange).
+enum class Exchange { kObjects, kPointClouds };
+
+const char* ToString(Exchange e) { return e == Exchange::kObjects ? "objects" : "point_clouds"; }
+
+Exchange ExchangeFromString(const std::string& s, const std::string& where) {
+  if (s == "objects") return Exchange::kObjects;
+  if (s == "point_clouds") return Exchange::kPointClouds;
+  throw ConfigError(where, "'" + s + "' is not objects or point_clouds");
+}
+
 struct ObjectsSection {
   double speedup = 0.0;            ///< upper bound on simulated seconds per wall second; 0: as
                                    ///< fast as the robots' processing allows (the clock is lockstep)
@@ -42,11 +54,13 @@ struct ObjectsSection {
   double share_period_s = 2.0;     ///< simulated seconds between object lists while a link is up
   int optimize_every = 20;         ///< keyframes between a robot's local optimisations
   double octomap_resolution_m = 0.1;
+  Exchange exchange = Exchange::kObjects;  ///< objects | point_clouds (5 cm voxels, 1400-byte chunks)
 
   static ObjectsSection FromParams(const ParamNode& n) {
     n.RequireOnlyKeys({"speedup", "clock_step_s", "tail_s", "share_period_s", "optimize_every",
-                       "octomap_resolution_m"});
+                       "octomap_resolution_m", "exchange"});
     ObjectsSection s;
+    s.exchange = ExchangeFromString(n.GetString("exchange", ToString(s.exchange)), n.Where("exchange"));
     s.speedup = n.GetDouble("speedup", s.speedup);
     s.clock_step_s = n.GetDouble("clock_step_s", s.clock_step_s);
     s.tail_s = n.GetDouble("tail_s", s.tail_s);
@@ -88,6 +102,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
                        const simulator::ObjectWorld& world, const std::string& out, bool verbose,
                        std::vector<MappingRobot>* robots, std::vector<ChildProcess*>* all, ChildProcess* clock_out) {
   const std::string session = cfg.name + "-map-" + std::to_string(::getpid());
+  const bool clouds = objs.exchange == Exchange::kPointClouds;
   std::vector<uint32_t> team(world.robots.size());
   std::iota(team.begin(), team.end(), 0u);
   const std::string bin = ExecutableDir();
@@ -102,6 +117,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   std::vector<uint32_t> domains;
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
     for (const char* c : {"sim_frontend", "object_mapper", "mission_radio"}) consumers.push_back(std::to_string(r) + "/" + c);
+    if (clouds) consumers.push_back(std::to_string(r) + "/cloud_exchange");
     domains.push_back(static_cast<uint32_t>(cfg.domain_base) + r);
   }
   domains.push_back(static_cast<uint32_t>(cfg.domain_base + 100));
@@ -126,12 +142,17 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\n  robots: " << world.params.num_robots << "\n  mapper: " << root.Section("mapper").ToYaml()
       << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  share_period_s: " << objs.share_period_s
       << "\n  optimize_every: " << objs.optimize_every << "\n";
+    if (clouds) p << "  share_objects: false\n";  // no object lists: no object constraints
     // The same world for the front-end, which plays the robot's sensors.
     p << "sim_frontend:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
       << "\n  robots: " << world.params.num_robots << "\n";
     p << "mission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  loss: " << cfg.loss
       << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n";
+    if (clouds) {
+      // The baseline: clouds instead of object lists, over the same radio.
+      p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n";
+    }
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
   ChildProcess* clock_process = clock_out;
@@ -156,7 +177,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     };
     configure(&m.radio, "radio", "mission_radio");
     // One process, one participant: the front-end's streams to the mapper stay intra-process.
-    configure(&m.mapper, "mapper", "sim_frontend,object_mapper");
+    configure(&m.mapper, "mapper", clouds ? "sim_frontend,object_mapper,cloud_exchange" : "sim_frontend,object_mapper");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
@@ -278,8 +299,11 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
       data.graph.AddFactor(f);
     }
   }
+  data.exchange = ToString(objs.exchange);
   for (const auto& m : robots) {
     const Json l = ReadJsonFile(m.dir + "/radio_links.json");
+    data.radio_links[m.id] = l;
+    if (objs.exchange == Exchange::kPointClouds) data.cloud_exchanges[m.id] = ReadJsonFile(m.dir + "/cloud_exchange.json");
     for (const auto& x : l.items()) {
       Json y = x;
       y["phase"] = "mapping";

@@ -1,6 +1,8 @@
 // Evaluation and exports of an object experiment (see object_report.h).
 #include "object_report.h"
 
+#include "link_setup.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -213,9 +215,9 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   map_export::WriteObjectMapJson(map_objects, d.out + "/objects.json");
   map_export::WriteObjectsPly(map_objects, d.out + "/objects.ply");
 
-  // ---- Memory and link-establishing bytes (object lists vs point clouds). ----
-  Json mem, setup;
-  double total_obj = 0, total_cloud = 0, setup_obj = 0, setup_cloud = 0;
+  // ---- Memory, and what establishing the links cost (measured at the radios). ----
+  Json mem;
+  double total_obj = 0, total_cloud = 0;
   for (uint32_t r = 0; r < num_robots; ++r) {
     const std::string k = "robot" + std::to_string(r);
     const Json& m = d.missions.at(r);
@@ -225,24 +227,10 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     mem["point_cloud_map"][k] = pc;
     total_obj += om;
     total_cloud += pc;
-    // To establish its links a robot sent its object lists (measured at the DDS writer); the
-    // alternative sends its point-cloud map once to each robot it met.
-    std::set<uint32_t> met;
-    for (const auto& w : world.rendezvous) {
-      if (w.robot_a == r) met.insert(w.robot_b);
-      if (w.robot_b == r) met.insert(w.robot_a);
-    }
-    const double so = m.Find("object_list_bytes_sent")->AsNumber() + m.Find("loop_closure_bytes_sent")->AsNumber();
-    const double sc = pc * static_cast<double>(met.size());
-    setup["objects"][k] = so;
-    setup["point_clouds"][k] = sc;
-    setup_obj += so;
-    setup_cloud += sc;
   }
   (*report)["memory_bytes"] = mem;
-  (*report)["link_setup_bytes"] = setup;
   (*report)["memory_ratio_point_cloud_over_object"] = total_obj > 0 ? total_cloud / total_obj : 0.0;
-  (*report)["link_setup_ratio_point_clouds_over_objects"] = setup_obj > 0 ? setup_cloud / setup_obj : 0.0;
+  WriteLinkSetup(d, report);
 
   // ---- Trajectories (TUM, keyframe stamps) and the OctoMap of the largest team. ----
   PoseGraph est = d.graph;
@@ -425,7 +413,9 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
        << TimelineSvg(r_now)
        << "<h2>Robots</h2><table><tr><th>robot</th><th>team</th><th>ATE m</th><th>ATE centralized m</th>"
           "<th>object map B</th><th>point-cloud map B</th><th>link setup: objects B</th>"
-          "<th>link setup: point clouds B</th></tr>";
+          "<th>link setup: "
+       << (d.exchange == "point_clouds" ? "point clouds B (measured)" : "point clouds B (estimate: cloud map x robots met)")
+       << "</th><th>link setup: wire B</th></tr>";
   for (uint32_t r = 0; r < num_robots; ++r) {
     const std::string k = "robot" + std::to_string(r);
     auto at = [&](const Json& j, const char* a) { return Number(j.Find(a)->Find(k)->AsNumber(), 12); };
@@ -438,7 +428,8 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
          << (alone ? std::string("alone") : RobotSet(team)) << "</td><td>" << Number(ate_r.Find(k)->AsNumber(), 4)
          << "</td><td>" << Number(ate_cr.Find(k)->AsNumber(), 4) << "</td><td>" << at(mem_r, "object_map")
          << "</td><td>" << at(mem_r, "point_cloud_map") << "</td><td>" << at(setup_r, "objects") << "</td><td>"
-         << at(setup_r, "point_clouds") << "</td></tr>";
+         << at(setup_r, d.exchange == "point_clouds" ? "point_clouds" : "point_clouds_estimate") << "</td><td>"
+         << Number(report->Find("link_setup_wire_bytes")->Find(k)->AsNumber(), 12) << "</td></tr>";
   }
   html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates in colour, each team aligned to the "
           "world on its own (a lone robot's map is aligned alone: it looks right but is in no shared frame); "

@@ -23,10 +23,14 @@ struct ObjectRunData {
   std::vector<int> component;           ///< per robot id: its connected team
   std::map<uint32_t, Json> missions;    ///< robotK/mission.json
   std::vector<Json> links;              ///< radio links of the mapping and optimizing phases
+  std::string exchange = "objects";     ///< what crossed the links while mapping: objects | point_clouds
+  std::map<uint32_t, Json> radio_links;     ///< robotK/radio_links.json of the mapping phase
+  std::map<uint32_t, Json> cloud_exchanges; ///< robotK/cloud_exchange.json (point_clouds only)
   std::string out;
 };
 
-/// Adds ate_m, ate_centralized_m, objects, memory_bytes and link_setup_bytes to `report`, and
+/// Adds ate_m, ate_centralized_m, objects, memory_bytes, exchange and the link set-up numbers to
+/// `report` (measured at the radios; see WriteLinkSetup in object_report.cpp), and
 /// the object metrics: mapped objects matched one-to-one to true objects of their class within
 /// 1 m (eval::MatchObjects), objects_evaluated (matched pairs), objects_mapped, objects_true,
 /// object_precision, object_recall, object_position_rmse_m (over the matched pairs). Adds

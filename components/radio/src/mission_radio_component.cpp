@@ -411,7 +411,8 @@ struct MissionRadioComponent::Impl {
       links.Push(j);
       listed.insert(peer);
     };
-    for (const Json& l : accounting.LinksJson().items()) {
+    const Json admitted = accounting.LinksJson();  // kept: items() refers into it
+    for (const Json& l : admitted.items()) {
       const Json* to = l.Find("to");
       if (to && to->type() == Json::Type::kNumber) {
         augment(l, static_cast<uint32_t>(to->AsNumber()));

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -151,7 +152,13 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n";
     if (clouds) {
       // The baseline: clouds instead of object lists, over the same radio.
-      p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n";
+      const Eigen::Quaterniond q(world.T_robot_camera.R);
+      const Eigen::Vector3d& t = world.T_robot_camera.t;
+      char pose[256];
+      std::snprintf(pose, sizeof(pose), "[%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]", t.x(), t.y(), t.z(), q.x(),
+                    q.y(), q.z(), q.w());
+      p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n  T_robot_camera: " << pose
+        << "\n";
     }
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }

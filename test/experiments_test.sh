@@ -235,6 +235,47 @@ PY
       for f in robot0.tum robot1.tum map.bt objects.json report.html; do [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }; done
     done
     ;;
+  objects_point_clouds)
+    # The baseline: two robots meet once and send each other their voxel maps in 1400-byte
+    # chunks instead of object lists; the report measures what crossed, on the wire too.
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: objects_point_clouds
+  dataset: objects
+  robots: 2
+  seed: 4
+  domain_base: 37
+  timeout_s: 400
+radio:
+  bytes_per_second: 100000
+simulator:
+  hub_visits: 1
+objects:
+  speedup: 0
+  exchange: point_clouds
+YAML
+    rm -rf "$tmp/out"
+    if ! timeout 450 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    python3 - "$tmp/out/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["exchange"] == "point_clouds", r["exchange"]
+assert r["inter_robot_edges"] == 0, r["inter_robot_edges"]  # no object lists: no object constraints
+assert "point_clouds_estimate" not in r["link_setup_bytes"], r["link_setup_bytes"].keys()
+for k in ["robot0", "robot1"]:
+    assert r["link_setup_bytes"]["objects"][k] == 0, r["link_setup_bytes"]
+    assert r["link_setup_bytes"]["point_clouds"][k] > 10000, r["link_setup_bytes"]
+    assert r["link_setup_wire_bytes"][k] >= r["link_setup_bytes"]["point_clouds"][k], (r["link_setup_wire_bytes"], k)
+pairs = r["link_setup_pairs"]
+assert len(pairs) == 2, pairs
+for p in pairs:
+    assert p["wire_bytes"] >= p["payload_bytes"] > 0, p
+    assert p["seconds"] == "incomplete" or p["chunks_received"] == p["chunks_total"], p
+print(f"ok: clouds crossed {[(p['from'], p['to'], p['payload_bytes'], p['wire_bytes'], p['seconds']) for p in pairs]}")
+PY
+    ;;
   objects_bad_config)
     printf 'experiment:
   name: x
@@ -261,6 +302,14 @@ objects:
 ' > "$tmp/bad3.yaml"
     "$bin" run "$tmp/bad3.yaml" --out "$tmp/out" 2> "$tmp/err3.txt"; rc=$?
     [ $rc -eq 2 ] && grep -q "objects.speedup" "$tmp/err3.txt" || { echo "FAIL rc $rc:"; cat "$tmp/err3.txt"; exit 1; }
+    printf 'experiment:
+  name: x
+  dataset: objects
+objects:
+  exchange: voxels
+' > "$tmp/bad4.yaml"
+    "$bin" run "$tmp/bad4.yaml" --out "$tmp/out" 2> "$tmp/err4.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "objects.exchange" "$tmp/err4.txt" || { echo "FAIL rc $rc:"; cat "$tmp/err4.txt"; exit 1; }
     echo "ok: malformed object experiments name the field"
     ;;
   *) echo "unknown case $case_name"; exit 2 ;;

@@ -136,7 +136,7 @@ def print_comparison(seed, by_mode):
             pairs.setdefault((p["from"], p["to"]), {})[mode] = p
     print(f"\nseed {seed}: link set-up per robot pair, measured at the radios ({', '.join(by_mode)})")
     print(f"{'pair':8}{'obj payload B':>15}{'obj wire B':>12}{'obj s':>8}{'cloud payload B':>17}{'cloud wire B':>14}"
-          f"{'cloud s':>12}{'chunks':>12}")
+          f"{'cloud s':>12}{'chunks':>10}")
     def sec(v):
         return f"{v:.1f}" if isinstance(v, (int, float)) else str(v)
     for (a, b), m in sorted(pairs.items()):
@@ -144,10 +144,10 @@ def print_comparison(seed, by_mode):
         row = f"{a}->{b}".ljust(8)
         row += f"{o['payload_bytes']:15.0f}{o['wire_bytes']:12.0f}{sec(o['seconds']):>8}" if o else f"{'-':>15}{'-':>12}{'-':>8}"
         if c:
-            row += (f"{c['payload_bytes']:17.0f}{c['wire_bytes']:14.0f}{sec(c['seconds']):>12}"
-                    f"{int(c['chunks_received'])}/{int(c['chunks_total'])}".rjust(12))
+            chunks = f"{int(c['chunks_received'])}/{int(c['chunks_total'])}"
+            row += f"{c['payload_bytes']:17.0f}{c['wire_bytes']:14.0f}{sec(c['seconds']):>12}{chunks:>10}"
         else:
-            row += f"{'-':>17}{'-':>14}{'-':>12}{'-':>12}"
+            row += f"{'-':>17}{'-':>14}{'-':>12}{'-':>10}"
         print(row)
     for mode, r in by_mode.items():
         tot = sum(r["link_setup_bytes"][mode][k] for k in r["link_setup_bytes"][mode])

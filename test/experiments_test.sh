@@ -249,7 +249,7 @@ experiment:
 radio:
   bytes_per_second: 100000
 simulator:
-  hub_visits: 1
+  hub_visits: 2
 objects:
   speedup: 0
   exchange: point_clouds

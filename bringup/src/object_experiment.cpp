@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -36,6 +37,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// What the robots exchange to establish their links: object lists (the method) or their
+// voxel-filtered point-cloud maps (the baseline, cloud_exchange).
+enum class Exchange { kObjects, kPointClouds };
+
+const char* ToString(Exchange e) { return e == Exchange::kObjects ? "objects" : "point_clouds"; }
+
+Exchange ExchangeFromString(const std::string& s, const std::string& where) {
+  if (s == "objects") return Exchange::kObjects;
+  if (s == "point_clouds") return Exchange::kPointClouds;
+  throw ConfigError(where, "'" + s + "' is not objects or point_clouds");
+}
+
 struct ObjectsSection {
   double speedup = 0.0;            ///< upper bound on simulated seconds per wall second; 0: as
                                    ///< fast as the robots' processing allows (the clock is lockstep)
@@ -45,11 +58,13 @@ struct ObjectsSection {
   double share_period_s = 2.0;     ///< simulated seconds between object lists while a link is up
   int optimize_every = 20;         ///< keyframes between a robot's local optimisations
   double octomap_resolution_m = 0.1;
+  Exchange exchange = Exchange::kObjects;  ///< objects | point_clouds (5 cm voxels, 1400-byte chunks)
 
   static ObjectsSection FromParams(const ParamNode& n) {
     n.RequireOnlyKeys({"speedup", "clock_step_s", "clock_substeps", "tail_s", "share_period_s", "optimize_every",
-                       "octomap_resolution_m"});
+                       "octomap_resolution_m", "exchange"});
     ObjectsSection s;
+    s.exchange = ExchangeFromString(n.GetString("exchange", ToString(s.exchange)), n.Where("exchange"));
     s.speedup = n.GetDouble("speedup", s.speedup);
     s.clock_step_s = n.GetDouble("clock_step_s", s.clock_step_s);
     s.clock_substeps = static_cast<int>(n.GetInt("clock_substeps", s.clock_substeps));
@@ -93,6 +108,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
                        const simulator::ObjectWorld& world, const std::string& out, bool verbose,
                        std::vector<MappingRobot>* robots, std::vector<ChildProcess*>* all, ChildProcess* clock_out) {
   const std::string session = cfg.name + "-map-" + std::to_string(::getpid());
+  const bool clouds = objs.exchange == Exchange::kPointClouds;
   std::vector<uint32_t> team(world.robots.size());
   std::iota(team.begin(), team.end(), 0u);
   const std::string bin = ExecutableDir();
@@ -109,6 +125,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     for (const char* c : {"sim_frontend", "object_mapper", "team_optimizer", "mission_radio"}) {
       consumers.push_back(std::to_string(r) + "/" + c);
     }
+    if (clouds) consumers.push_back(std::to_string(r) + "/cloud_exchange");
     domains.push_back(static_cast<uint32_t>(cfg.domain_base) + r);
   }
   domains.push_back(static_cast<uint32_t>(cfg.domain_base + 100));
@@ -134,6 +151,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\n  robots: " << world.params.num_robots << "\n  mapper: " << root.Section("mapper").ToYaml()
       << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  share_period_s: " << objs.share_period_s
       << "\n  optimize_every: " << objs.optimize_every << "\n  expect_optimizer: 1\n";
+    if (clouds) p << "  share_objects: false\n";  // no object lists: no object constraints
     // The online team optimizer: the experiment's solver settings, or its own section.
     if (root.Has("team_optimizer")) {
       p << "team_optimizer: " << root.Section("team_optimizer").ToYaml() << "\n";
@@ -146,6 +164,16 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     p << "mission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  loss: " << cfg.loss
       << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n  expect_optimizer: 1\n";
+    if (clouds) {
+      // The baseline: clouds instead of object lists, over the same radio.
+      const Eigen::Quaterniond q(world.T_robot_camera.R);
+      const Eigen::Vector3d& t = world.T_robot_camera.t;
+      char pose[256];
+      std::snprintf(pose, sizeof(pose), "[%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]", t.x(), t.y(), t.z(), q.x(),
+                    q.y(), q.z(), q.w());
+      p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n  T_robot_camera: " << pose
+        << "\n";
+    }
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
   ChildProcess* clock_process = clock_out;
@@ -170,7 +198,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     };
     configure(&m.radio, "radio", "mission_radio");
     // One process, one participant: the front-end's streams to the mapper stay intra-process.
-    configure(&m.mapper, "mapper", "sim_frontend,object_mapper,team_optimizer");
+    configure(&m.mapper, "mapper",
+              clouds ? "sim_frontend,object_mapper,team_optimizer,cloud_exchange" : "sim_frontend,object_mapper,team_optimizer");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
@@ -293,8 +322,11 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
       data.graph.AddFactor(f);
     }
   }
+  data.exchange = ToString(objs.exchange);
   for (const auto& m : robots) {
     const Json l = ReadJsonFile(m.dir + "/radio_links.json");
+    data.radio_links[m.id] = l;
+    if (objs.exchange == Exchange::kPointClouds) data.cloud_exchanges[m.id] = ReadJsonFile(m.dir + "/cloud_exchange.json");
     for (const auto& x : l.items()) {
       Json y = x;
       y["phase"] = "mapping";

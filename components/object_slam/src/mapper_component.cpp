@@ -59,10 +59,11 @@ struct Params {
   double share_period_s = 2.0;  ///< clock seconds between object lists while a link is up
   int expect_readers = 1;       ///< readers of the object lists and loop closures (the radio)
   int expect_optimizer = 0;     ///< readers of the local graph (1 with a team_optimizer)
+  bool share_objects = true;    ///< false: send no object lists (the point-cloud baseline, cloud_exchange)
 
   static Params FromParams(const ParamNode& n) {
     n.RequireOnlyKeys({"simulator", "seed", "robots", "mapper", "alignment", "optimize_every", "share_period_s",
-                       "expect_readers", "expect_optimizer"});
+                       "expect_readers", "expect_optimizer", "share_objects"});
     Params p;
     p.world = simulator::ObjectWorldParams::FromParams(n.Section("simulator"));
     // The experiment runner's overrides (rendezvous run --seed / --robots).
@@ -75,6 +76,7 @@ struct Params {
     p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
     p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
     if (p.expect_optimizer < 0) throw ConfigError(n.Where("expect_optimizer"), "must be >= 0");
+    p.share_objects = n.GetBool("share_objects", p.share_objects);
     if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
     if (p.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
     if (!(p.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
@@ -586,7 +588,7 @@ struct MapperComponent::Impl {
     }
     TakeLinkEvents();
     Receive();
-    if (!peers_up.empty() && t - last_share_s >= params.share_period_s - 1e-9) {
+    if (params.share_objects && !peers_up.empty() && t - last_share_s >= params.share_period_s - 1e-9) {
       const auto mine = OwnObjects();
       const bool changed = Changed(mine, last_sent);
       bool someone_new = false;

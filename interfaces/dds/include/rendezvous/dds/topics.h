@@ -23,9 +23,12 @@ inline constexpr char kTeamBeaconTopic[] = "rt/rendezvous/team_beacon";         
 inline constexpr char kTeamRunTopic[] = "rt/rendezvous/team_run";                // TeamRun_
 inline constexpr char kTeamEstimateTopic[] = "rt/rendezvous/team_estimate";      // TeamEstimate_
 inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";            // DgsStatus_
+inline constexpr char kCloudChunkTopic[] = "rt/rendezvous/cloud_chunk";          // CloudChunk_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";
+// UDPv4 on 127.0.0.1 only, no shared memory: for participants whose wire bytes are counted.
+inline constexpr char kLocalhostUdpParticipantProfile[] = "rendezvous_localhost_udp";
 inline constexpr char kDefaultWriterProfile[] = "rendezvous_default_writer";
 inline constexpr char kDefaultReaderProfile[] = "rendezvous_default_reader";
 inline constexpr char kRadioWriterProfile[] = "rendezvous_radio_writer";

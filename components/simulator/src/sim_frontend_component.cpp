@@ -1,8 +1,10 @@
 // DDS adapter of the simulator front-end (see sim_frontend_component.h): the world is built once
-// at construction; at each sense tick it publishes every keyframe whose time has come and
-// acknowledges the tick once the readers have everything.
+// at construction; at each sense tick it publishes the camera (first tick and every tick with
+// keyframes) and every keyframe whose time has come, and acknowledges the tick once the
+// readers have everything.
 #include "rendezvous/simulator/sim_frontend_component.h"
 
+#include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
@@ -14,10 +16,12 @@
 #include "frontend_messages.h"
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
+#include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous::simulator {
 
+using CameraType = msg::dds_::CameraInfo_PubSubType;
 using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
@@ -50,11 +54,14 @@ struct SimFrontendComponent::Impl {
   SimFrontendParams params;
   ObjectWorld world;
   const RobotRun* run = nullptr;
+  msg::dds_::CameraInfo_ camera;  // the robot's camera, as published
+  dds::Writer<CameraType> camera_writer;
   dds::Writer<CloudType> cloud_writer;
   dds::Writer<DetectionType> detection_writer;
   dds::Writer<KeyframeType> keyframe_writer;
   clock::ClockFollower clock;
   size_t next_keyframe = 0;
+  size_t camera_sent = 0;
   Pose3 T_odom_keyframe;  // dead reckoning: the composed odometry
   size_t detections_sent = 0, write_failures = 0;
 
@@ -62,6 +69,8 @@ struct SimFrontendComponent::Impl {
       : robot(o.robot_id),
         params(SimFrontendParams::FromParams(o.params)),
         world(MakeObjectWorld(params.world)),
+        camera(idl::ToIdl(robot, WorldCameraInfo(world))),
+        camera_writer(*o.participant, kSimFrontendCameraInfoTopic),
         cloud_writer(*o.participant, kSimFrontendPointCloudTopic),
         detection_writer(*o.participant, kSimFrontendDetectionsTopic),
         keyframe_writer(*o.participant, kSimFrontendKeyframesTopic),
@@ -97,7 +106,7 @@ struct SimFrontendComponent::Impl {
 
   bool Matched() const {
     const size_t n = static_cast<size_t>(params.expect_readers);
-    return cloud_writer.matched_readers() >= n && detection_writer.matched_readers() >= n &&
+    return camera_writer.matched_readers() >= n && cloud_writer.matched_readers() >= n && detection_writer.matched_readers() >= n &&
            keyframe_writer.matched_readers() >= n;
   }
 
@@ -108,13 +117,23 @@ struct SimFrontendComponent::Impl {
     }
     const auto tick = clock.Pending();
     if (!tick) return;
+    const bool keyframes_due =
+        next_keyframe < run->keyframes.size() &&
+        std::llround(run->keyframes[next_keyframe].stamp_s * 1e9) <= static_cast<long long>(tick->stamp_ns);
+    // The camera before any keyframe, and again with each tick's keyframes: transient-local
+    // history alone does not always reach a reader that matched late (Fast DDS 2.9, readers on
+    // another participant in the same process).
+    if (camera_sent == 0 || keyframes_due) {
+      Check(camera_writer.Write(camera), "camera info", next_keyframe);
+      ++camera_sent;
+    }
     while (next_keyframe < run->keyframes.size() &&
            std::llround(run->keyframes[next_keyframe].stamp_s * 1e9) <= static_cast<long long>(tick->stamp_ns)) {
       Publish(next_keyframe++);
     }
     // The mapper acts on this tick's keyframes in the next phase: they must be in its queues.
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!cloud_writer.WaitForAcknowledgments(kTimeout) || !detection_writer.WaitForAcknowledgments(kTimeout) ||
+    if (!camera_writer.WaitForAcknowledgments(kTimeout) || !cloud_writer.WaitForAcknowledgments(kTimeout) || !detection_writer.WaitForAcknowledgments(kTimeout) ||
         !keyframe_writer.WaitForAcknowledgments(kTimeout)) {
       throw Error("sim_frontend " + std::to_string(robot) + ": the readers did not acknowledge within 60 s");
     }
@@ -135,9 +154,9 @@ bool SimFrontendComponent::Done() const { return impl_->clock.finished(); }
 
 std::string SimFrontendComponent::Status() const {
   char line[200];
-  std::snprintf(line, sizeof(line), "sim_frontend robot %u: published keyframe %zu/%zu, %zu detections, %zu write failures",
+  std::snprintf(line, sizeof(line), "sim_frontend robot %u: published keyframe %zu/%zu, %zu detections, camera info %zu times, %zu write failures",
                 impl_->robot, impl_->next_keyframe, impl_->run->keyframes.size(), impl_->detections_sent,
-                impl_->write_failures);
+                impl_->camera_sent, impl_->write_failures);
   return line;
 }
 

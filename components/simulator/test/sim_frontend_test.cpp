@@ -2,6 +2,7 @@
 // clouds arrive in bursts, and (when the object mapper is linked) what the mapper makes of
 // hostile front-end samples.
 #include <gtest/gtest.h>
+#include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
@@ -22,14 +23,19 @@
 #include "frontend_messages.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
+#include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/simulator/sim_frontend_component.h"
+#ifdef RENDEZVOUS_HAS_OBJECT_MAPPER
+#include "rendezvous/objects/catalogue.h"
+#endif
 
 namespace rendezvous::simulator {
 namespace {
 
+using CameraType = msg::dds_::CameraInfo_PubSubType;
 using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
@@ -134,16 +140,24 @@ TEST(FrontendMessages, DetectionCovarianceShrinksWithPointsAndLeavesGroundTruthO
 // Collects what the front-end publishes, in arrival order.
 struct Collector {
   std::mutex mutex;
-  std::vector<std::string> events;  // "cloud k", "detection k", "keyframe k"
+  std::vector<std::string> events;  // "camera", "cloud k", "detection k", "keyframe k"
+  std::vector<msg::dds_::CameraInfo_> cameras;
   std::map<uint64_t, msg::dds_::PointCloud_> clouds;
   std::map<uint64_t, size_t> detections;
   std::map<uint64_t, msg::dds_::Keyframe_> keyframes;
+  dds::Reader<CameraType> camera_reader;
   dds::Reader<CloudType> cloud_reader;
   dds::Reader<DetectionType> detection_reader;
   dds::Reader<KeyframeType> keyframe_reader;
 
   explicit Collector(const dds::Participant& p)
-      : cloud_reader(p, kSimFrontendPointCloudTopic,
+      : camera_reader(p, kSimFrontendCameraInfoTopic,
+                      [this](const msg::dds_::CameraInfo_& s) {
+                        std::lock_guard<std::mutex> lock(mutex);
+                        events.push_back("camera");
+                        cameras.push_back(s);
+                      }),
+        cloud_reader(p, kSimFrontendPointCloudTopic,
                      [this](const msg::dds_::PointCloud_& s) {
                        std::lock_guard<std::mutex> lock(mutex);
                        events.push_back("cloud " + std::to_string(s.keyframe()));
@@ -204,9 +218,16 @@ TEST(SimFrontend, PublishesEveryKeyframeCloudFirstKeyframeLastInOneProcess) {
   }
   // Far beyond the 100 elements fastddsgen sizes an unbounded sequence at.
   EXPECT_GT(largest, 1000u);
+  // The camera before anything else, always the world's camera.
+  ASSERT_FALSE(got.cameras.empty());
+  EXPECT_EQ(got.events.front(), "camera");
+  const msg::dds_::CameraInfo_ want = idl::ToIdl(0, WorldCameraInfo(world));
+  for (const auto& c : got.cameras) EXPECT_TRUE(c == want);
+  EXPECT_EQ(idl::CheckedCameraInfo(got.cameras.front(), "camera").width, static_cast<uint32_t>(world.camera.width));
   // Per keyframe: its cloud first, its keyframe last.
   std::map<uint64_t, size_t> first_event, keyframe_event;
   for (size_t i = 0; i < got.events.size(); ++i) {
+    if (got.events[i] == "camera") continue;
     std::istringstream in(got.events[i]);
     std::string kind;
     uint64_t k = 0;

@@ -1,8 +1,9 @@
 // The simulator's front-end as a component: plays one robot of the object world on the lockstep
 // clock (rt/rendezvous/clock, sense phase) and publishes, on the robot's domain, what a real
-// front-end would: per keyframe its depth cloud, its object detections, then the keyframe
-// (odometry and the dead-reckoned pose), each keyframe at the first tick at or after its time.
-// Never ground truth.
+// front-end would: its camera (intrinsics and T_robot_camera) at the first tick and again at
+// every tick with keyframes; per keyframe its depth cloud, its object detections, then the
+// keyframe (odometry and the dead-reckoned pose), each keyframe at the first tick at or after
+// its time. Never ground truth.
 #pragma once
 
 #include <memory>
@@ -15,6 +16,7 @@
 namespace rendezvous::simulator {
 
 // Topics written, all keyed by the robot id (rendezvous/dds/topics.h).
+inline constexpr const char* kSimFrontendCameraInfoTopic = dds::kCameraInfoTopic;  // CameraInfo_
 inline constexpr const char* kSimFrontendPointCloudTopic = dds::kPointCloudTopic;  // PointCloud_
 inline constexpr const char* kSimFrontendDetectionsTopic = dds::kDetectionsTopic;  // ObjectDetection_
 inline constexpr const char* kSimFrontendKeyframesTopic = dds::kKeyframesTopic;    // Keyframe_

@@ -18,6 +18,7 @@
 #include "object_report.h"
 #include "report_teams.h"
 #include "process.h"
+#include "simulator_catalogue.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/object_slam/landmark_mapper.h"
@@ -105,6 +106,10 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     domains.push_back(static_cast<uint32_t>(cfg.domain_base) + r);
   }
   domains.push_back(static_cast<uint32_t>(cfg.domain_base + 100));
+  // What the robots know of the world's classes, as files: the mappers never build the world.
+  const std::string catalogue = std::filesystem::absolute(out + "/catalogue").string();
+  std::filesystem::remove_all(catalogue);
+  WriteSimulatorCatalogue(world.params, catalogue);
   const std::string clock_dir = out + "/clock";
   std::filesystem::create_directories(clock_dir);
   {
@@ -122,8 +127,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     std::filesystem::create_directories(m.dir);
     std::filesystem::remove(m.dir + "/mission.json");
     std::ofstream p(m.dir + "/params.yaml");
-    p << "object_mapper:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
-      << "\n  robots: " << world.params.num_robots << "\n  mapper: " << root.Section("mapper").ToYaml()
+    p << "object_mapper:\n  catalogue: " << catalogue << "\n  mapper: " << root.Section("mapper").ToYaml()
       << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  share_period_s: " << objs.share_period_s
       << "\n  optimize_every: " << objs.optimize_every << "\n";
     // The same world for the front-end, which plays the robot's sensors.

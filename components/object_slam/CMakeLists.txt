@@ -24,6 +24,6 @@ endif()
 if(TARGET objects_core)
   add_library(object_slam_component src/mapper_component.cpp src/object_conversions.cpp)
   target_link_libraries(object_slam_component PUBLIC rendezvous_interfaces
-    PRIVATE object_slam_core objects_core simulator_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
+    PRIVATE object_slam_core objects_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
   install(TARGETS object_slam_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 endif()

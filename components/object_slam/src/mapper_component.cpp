@@ -1,8 +1,10 @@
-// DDS adapter of the object mapper (see mapper_component.h): takes its robot's keyframes,
-// clouds and detections from the front-end's topics, and exchanges object lists and loop
-// closures. The map logic is in LandmarkMapper / AlignObjectMaps; model alignment in objects_core.
+// DDS adapter of the object mapper (see mapper_component.h): takes its robot's camera,
+// keyframes, clouds and detections from the front-end's topics, and exchanges object lists and
+// loop closures. The map logic is in LandmarkMapper / AlignObjectMaps; model alignment in
+// objects_core; the classes come from the object catalogue.
 #include "rendezvous/object_slam/mapper_component.h"
 
+#include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/link_statusPubSubTypes.h>
@@ -24,20 +26,23 @@
 
 #include "object_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
+#include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/idl/common_conversions.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/topics.h"
+#include "rendezvous/interfaces/camera_info.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/object_slam/landmark_mapper.h"
 #include "rendezvous/object_slam/map_alignment.h"
+#include "rendezvous/objects/catalogue.h"
 #include "rendezvous/objects/model_alignment.h"
 #include "rendezvous/objects/segmentation.h"
-#include "rendezvous/simulator/object_world.h"
 
 namespace rendezvous::object_slam {
 
+using CameraType = msg::dds_::CameraInfo_PubSubType;
 using MapType = msg::dds_::ObjectMapUpdate_PubSubType;
 using ClosureType = msg::dds_::LoopClosures_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
@@ -49,7 +54,8 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 struct Params {
-  simulator::ObjectWorldParams world;
+  std::string catalogue_path;   ///< `catalogue`: catalogue.yaml or its folder (required)
+  objects::ObjectCatalogue catalogue;  ///< read from catalogue_path
   MapperParams mapper;
   AlignmentParams alignment;
   int optimize_every = 20;      ///< keyframes between local optimisations
@@ -57,13 +63,17 @@ struct Params {
   int expect_readers = 1;       ///< readers of the object lists and loop closures (the radio)
 
   static Params FromParams(const ParamNode& n) {
-    n.RequireOnlyKeys({"simulator", "seed", "robots", "mapper", "alignment", "optimize_every", "share_period_s",
-                       "expect_readers"});
+    n.RequireOnlyKeys({"catalogue", "mapper", "alignment", "optimize_every", "share_period_s", "expect_readers"});
     Params p;
-    p.world = simulator::ObjectWorldParams::FromParams(n.Section("simulator"));
-    // The experiment runner's overrides (rendezvous run --seed / --robots).
-    p.world.seed = static_cast<uint64_t>(n.GetInt("seed", static_cast<long>(p.world.seed)));
-    p.world.num_robots = static_cast<int>(n.GetInt("robots", p.world.num_robots));
+    p.catalogue_path = n.RequireString("catalogue");
+    if (p.catalogue_path.empty()) {
+      throw ConfigError(n.Where("catalogue"), "must name the object catalogue (catalogue.yaml or its folder)");
+    }
+    try {
+      p.catalogue = objects::ReadCatalogue(p.catalogue_path);
+    } catch (const Error& e) {  // the file's own field and line are in e.what()
+      throw ConfigError(n.Where("catalogue"), e.what());
+    }
     p.mapper = MapperParams::FromParams(n.Section("mapper"));
     p.alignment = AlignmentParams::FromParams(n.Section("alignment"));
     p.optimize_every = static_cast<int>(n.GetInt("optimize_every", p.optimize_every));
@@ -76,9 +86,9 @@ struct Params {
   }
 };
 
-std::vector<ObjectClassInfo> ClassInfos(const simulator::ObjectWorld& w) {
+std::vector<ObjectClassInfo> ClassInfos(const objects::ObjectCatalogue& catalogue) {
   std::vector<ObjectClassInfo> out;
-  for (const auto& c : w.classes) out.push_back({c.name, c.extent, DetectYawSymmetry(c.model_points, 0.01)});
+  for (const auto& c : catalogue.classes) out.push_back({c.name, c.extent, YawSymmetry{c.yaw_symmetry_order}});
   return out;
 }
 
@@ -103,7 +113,8 @@ struct FrontendDetection {
   objects::PixelBox box;
 };
 
-// What the mapper knows a priori about its sensors, to check samples against.
+// What the mapper knows about its sensors (the catalogue, then the camera once it arrived), to
+// check samples against.
 struct SensorLimits {
   size_t max_points = 0;                 // pixels of the depth camera
   double width = 0, height = 0;          // image size, pixels
@@ -198,11 +209,12 @@ struct MapperComponent::Impl {
   std::string out_dir;
   std::function<void()> wake;
   Params params;
-  // A priori knowledge only: the class catalogue and models, the camera and where it sits on
-  // the robot. Who is in range comes from the radio's link events.
-  // The world's keyframes, clouds, detections and ground truth are never read here: they
-  // reach the mapper over DDS from the front-end (sim_frontend), like a real robot's.
-  simulator::ObjectWorld world;
+  // A priori knowledge: the object catalogue (classes, sizes, symmetry, model clouds). The
+  // camera and where it sits on the robot come from the front-end's CameraInfo_, keyframes,
+  // clouds and detections over DDS too; who is in range from the radio's link events.
+  objects::ObjectCatalogue catalogue;
+  std::optional<CameraInfo> camera;          // none until the front-end's first valid CameraInfo_
+  msg::dds_::CameraInfo_ camera_sample;      // that sample, to tell repeats from changes
   SensorLimits limits;
   std::vector<ObjectClassInfo> classes;
   std::vector<YawSymmetry> symmetry;
@@ -210,6 +222,7 @@ struct MapperComponent::Impl {
   dds::Writer<MapType> map_writer;
   dds::Writer<ClosureType> closure_writer;
   std::mutex mutex;
+  std::deque<msg::dds_::CameraInfo_> cameras_in;
   std::deque<msg::dds_::ObjectMapUpdate_> maps_in;
   std::deque<msg::dds_::LoopClosures_> closures_in;
   std::deque<msg::dds_::Keyframe_> keyframes_in;
@@ -217,6 +230,7 @@ struct MapperComponent::Impl {
   std::deque<msg::dds_::ObjectDetection_> detections_in;
   std::deque<msg::dds_::LinkStatus_> links_in;
   Clock::time_point start = Clock::now();
+  dds::Reader<CameraType> camera_reader;
   dds::Reader<MapType> map_reader;
   dds::Reader<ClosureType> closure_reader;
   dds::Reader<KeyframeType> keyframe_reader;
@@ -246,11 +260,13 @@ struct MapperComponent::Impl {
         out_dir(o.output_dir),
         wake(o.wake),
         params(Params::FromParams(o.params)),
-        world(simulator::MakeObjectWorld(params.world)),
-        classes(ClassInfos(world)),
+        catalogue(std::move(params.catalogue)),
+        classes(ClassInfos(catalogue)),
         mapper(robot, classes, params.mapper),
         map_writer(*o.participant, dds::kObjectMapTopic),
         closure_writer(*o.participant, dds::kLoopClosuresTopic),
+        camera_reader(*o.participant, dds::kCameraInfoTopic,
+                      [this](const msg::dds_::CameraInfo_& s) { Queue(s, &cameras_in); }),
         map_reader(*o.participant, dds::kObjectMapTopic,
                    [this](const msg::dds_::ObjectMapUpdate_& s) {
                      if (s.robot_id() == robot) return;
@@ -274,13 +290,6 @@ struct MapperComponent::Impl {
         link_reader(*o.participant, dds::kLinkStatusTopic,
                     [this](const msg::dds_::LinkStatus_& s) { Queue(s, &links_in); }),
         clock(*o.participant, robot, "object_mapper", {clock::ClockPhase::kMap}, o.wake) {
-    if (robot >= world.robots.size()) {
-      throw ConfigError("object_mapper", "robot " + std::to_string(robot) + " is not in a world of " +
-                                             std::to_string(world.robots.size()) + " robots");
-    }
-    limits.max_points = static_cast<size_t>(world.camera.width) * static_cast<size_t>(world.camera.height);
-    limits.width = world.camera.width;
-    limits.height = world.camera.height;
     for (const auto& c : classes) {
       symmetry.push_back(c.symmetry);
       limits.class_names.push_back(c.name);
@@ -368,6 +377,39 @@ struct MapperComponent::Impl {
     }
   }
 
+  // The front-end's camera: the first valid CameraInfo_ of this robot sets the image size and
+  // intrinsics the other samples are checked against; identical repeats are expected.
+  void TakeCameraInfo() {
+    std::deque<msg::dds_::CameraInfo_> in;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      in.swap(cameras_in);
+    }
+    for (const auto& m : in) {
+      if (m.robot_id() != robot) {
+        Reject("CameraInfo_: from robot " + std::to_string(m.robot_id()) + " on robot " + std::to_string(robot) +
+               "'s domain");
+        continue;
+      }
+      if (camera) {
+        if (!(m == camera_sample)) Reject("CameraInfo_: differs from the camera received first (kept that one)");
+        continue;
+      }
+      try {
+        CameraInfo c = idl::CheckedCameraInfo(m, "CameraInfo_");
+        // Segmentation projects the cloud through K alone: boxes must be in undistorted pixels.
+        if (c.HasDistortion()) throw Error("CameraInfo_.d: distortion is not supported (the mapper needs rectified images)");
+        limits.max_points = static_cast<size_t>(c.width) * static_cast<size_t>(c.height);
+        limits.width = c.width;
+        limits.height = c.height;
+        camera = std::move(c);
+        camera_sample = m;
+      } catch (const std::exception& e) {
+        Reject(e.what());
+      }
+    }
+  }
+
   // Moves the front-end's samples into the keyframe buffer, checking each.
   void TakeFrontendSamples() {
     std::deque<msg::dds_::Keyframe_> kfs;
@@ -435,9 +477,10 @@ struct MapperComponent::Impl {
     cloud_bytes += n * 3 * sizeof(float);
     cloud_points += n;
 
-    objects::CameraIntrinsics cam{world.camera.fx, world.camera.fy, world.camera.cx, world.camera.cy};
+    const Pose3& T_robot_camera = camera->T_robot_camera;
+    objects::CameraIntrinsics cam{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
     objects::SegmentParams sp;
-    sp.up_camera = world.T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
+    sp.up_camera = T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
     for (const FrontendDetection& d : in.detections) {
       ++detections;
       const auto t0 = Clock::now();
@@ -451,9 +494,9 @@ struct MapperComponent::Impl {
       for (int i : seg.indices) pts.push_back(points[i]);
       // Objects stand upright on the floor: the guess has the robot's axes (z up) at the
       // segment's centroid; AlignModel puts the model's visible side there and tries yaws.
-      const auto& cls = world.classes[d.class_id];
+      const objects::CatalogueClass& cls = catalogue.classes[d.class_id];
       objects::InitialGuess guess;
-      guess.T_scene_model = Pose3(world.T_robot_camera.R.transpose(), seg.centroid_camera);
+      guess.T_scene_model = Pose3(T_robot_camera.R.transpose(), seg.centroid_camera);
       objects::AlignParams ap;
       ap.use_global = false;  // the upright guess and yaw hypotheses suffice here
       ap.max_scene_points = 600;
@@ -467,7 +510,7 @@ struct MapperComponent::Impl {
       ObjectObservation obs;
       obs.keyframe = k;
       obs.class_id = d.class_id;
-      obs.T_robot_object = world.T_robot_camera * al.T_scene_model;
+      obs.T_robot_object = T_robot_camera * al.T_scene_model;
       obs.information = al.information;
       obs.score = d.score;
       mapper.AddObservation(obs);
@@ -546,7 +589,9 @@ struct MapperComponent::Impl {
   // sense phase), what the radio delivered, link events; then object lists to the robots in range.
   void Step(const clock::Tick& tick) {
     const double t = tick.t_s();
-    TakeFrontendSamples();
+    TakeCameraInfo();
+    // Without the camera no sample can be checked: they wait in their queues.
+    if (camera) TakeFrontendSamples();
     for (auto it = pending.find(next_keyframe); it != pending.end() && it->second.keyframe &&
                                                 std::llround(it->second.keyframe->stamp_s * 1e9) <=
                                                     static_cast<long long>(tick.stamp_ns);
@@ -579,6 +624,9 @@ struct MapperComponent::Impl {
       last_share_s = t;
     }
     if (tick.step == tick.last_step) {
+      if (!camera) {
+        std::fprintf(stderr, "[object_mapper %u] no valid CameraInfo_ received: no keyframe processed\n", robot);
+      }
       if (!pending.empty()) {
         std::fprintf(stderr,
                      "[object_mapper %u] %zu keyframes from %llu on never completed (a Keyframe_ missing): the map "
@@ -685,9 +733,9 @@ bool MapperComponent::Done() const { return impl_->clock.finished(); }
 std::string MapperComponent::Status() const {
   char line[200];
   std::snprintf(line, sizeof(line),
-                "object_mapper robot %u: %llu keyframes processed, %zu buffered, %zu landmarks, %zu aligned of %zu "
+                "object_mapper robot %u: %s%llu keyframes processed, %zu buffered, %zu landmarks, %zu aligned of %zu "
                 "detections, %zu rejected samples",
-                impl_->robot, static_cast<unsigned long long>(impl_->next_keyframe), impl_->pending.size(),
+                impl_->robot, impl_->camera ? "" : "waiting for the camera info, ", static_cast<unsigned long long>(impl_->next_keyframe), impl_->pending.size(),
                 impl_->mapper.ConfirmedLandmarks().size(), impl_->aligned, impl_->detections, impl_->rejected_samples);
   return line;
 }

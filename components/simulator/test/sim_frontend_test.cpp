@@ -272,22 +272,44 @@ TEST(PointCloudTopic, DeliversBurstsOfFullFramesInOneProcess) {
   EXPECT_GT(writer.bytes_sent(), kClouds * 3 * kPoints * sizeof(float));
 }
 
+#ifdef RENDEZVOUS_HAS_OBJECT_MAPPER
 // The object mapper as the consumer: hostile samples are counted, the map goes on.
 TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
-  const auto names = ComponentRegistry::Names();
-  if (std::find(names.begin(), names.end(), "object_mapper") == names.end()) GTEST_SKIP() << "object_mapper not built";
   const ObjectWorld world = SmallWorld();
   const std::string out =
       (std::filesystem::temp_directory_path() / ("sim_frontend_test_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(out);
+  // The robot's catalogue: the world's classes (symmetry does not matter here).
+  objects::ObjectCatalogue catalogue;
+  for (const ObjectClass& c : world.classes) catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
+  objects::WriteCatalogue(catalogue, out + "/catalogue");
   auto participant = MakeParticipant();
   ComponentOptions o;
   o.robot_id = 0;
   o.name = "object_mapper";
-  o.params = Section("object_mapper", "  expect_readers: 0\n");
+  o.params = ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out + "/catalogue\n")
+                 .Section("object_mapper");
   o.participant = participant.get();
   o.output_dir = out;
   auto mapper = ComponentRegistry::Create("object_mapper", o);
+  // The camera: one that is not a camera (refused), one of another robot (refused), the
+  // world's (taken), another one (refused: the first stays).
+  dds::Writer<CameraType> cameras(*participant, kSimFrontendCameraInfoTopic);
+  const CameraInfo camera = WorldCameraInfo(world);
+  auto write_camera = [&](const msg::dds_::CameraInfo_& m) {
+    ASSERT_TRUE(cameras.Write(m));
+    ASSERT_TRUE(cameras.WaitForAcknowledgments(std::chrono::seconds(5)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the mapper's reader keeps the latest only
+  };
+  msg::dds_::CameraInfo_ bad_camera = idl::ToIdl(0, camera);
+  bad_camera.k()[0] = -1.0;
+  write_camera(bad_camera);
+  write_camera(idl::ToIdl(5, camera));
+  write_camera(idl::ToIdl(0, camera));
+  write_camera(idl::ToIdl(0, camera));  // a repeat: expected, not a rejection
+  CameraInfo other = camera;
+  other.width /= 2;
+  write_camera(idl::ToIdl(0, other));
   dds::Writer<CloudType> clouds(*participant, kSimFrontendPointCloudTopic);
   dds::Writer<DetectionType> detections(*participant, kSimFrontendDetectionsTopic);
   dds::Writer<KeyframeType> keyframes(*participant, kSimFrontendKeyframesTopic);
@@ -350,7 +372,8 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_TRUE(mapper->Done()) << mapper->Status();
   mapper->Shutdown();
-  for (const char* why : {"PointCloud_ 0: xyz: point 1 is not finite", "class_id: unknown class 99",
+  for (const char* why : {"CameraInfo_.k[0] (fx)", "CameraInfo_: from robot 5",
+                          "CameraInfo_: differs from the camera received first", "PointCloud_ 0: xyz: point 1 is not finite", "class_id: unknown class 99",
                           "class_name 'not_a_class'", "more detections than Keyframe_.num_detections 3",
                           "Keyframe_ 0: duplicate", "PointCloud_ 1: xyz has 7 floats", "Keyframe_ 1: odometry.quaternion",
                           "from robot 5", "keyframes ahead", "Keyframe_ 2: information: non-finite",
@@ -360,9 +383,68 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   EXPECT_NE(err.find("never completed"), std::string::npos) << err;
   const Json mission = ReadJsonFile(out + "/mission.json");
   EXPECT_EQ(mission.Find("keyframes")->AsNumber(), 1.0);  // keyframe 0 only
-  EXPECT_EQ(mission.Find("rejected_samples")->AsNumber(), 11.0) << err;
+  EXPECT_EQ(mission.Find("rejected_samples")->AsNumber(), 14.0) << err;
   std::filesystem::remove_all(out);
 }
+
+// The mapper's config errors name the field: a missing catalogue, one that cannot be read.
+TEST(ObjectMapperParams, CatalogueIsRequiredAndNamed) {
+  auto participant = MakeParticipant();
+  ComponentOptions o;
+  o.name = "object_mapper";
+  o.participant = participant.get();
+  o.output_dir = ::testing::TempDir();
+  for (const std::string& yaml : {std::string("object_mapper:\n  expect_readers: 0\n"),
+                                  std::string("object_mapper:\n  catalogue: /nonexistent/catalogue\n"),
+                                  std::string("object_mapper:\n  catalogue: \"\"\n")}) {
+    o.params = ParamNode::Parse(yaml).Section("object_mapper");
+    try {
+      ComponentRegistry::Create("object_mapper", o);
+      ADD_FAILURE() << "no exception for " << yaml;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("object_mapper.catalogue"), std::string::npos) << e.what();
+    }
+  }
+  o.params = ParamNode::Parse("object_mapper:\n  catalogue: x\n  simulator: {}\n").Section("object_mapper");
+  EXPECT_THROW(ComponentRegistry::Create("object_mapper", o), ConfigError);  // no simulator any more
+}
+
+// Without a camera no keyframe can be checked: the mapper processes none and says why.
+TEST(ObjectMapperInput, WaitsForTheCamera) {
+  const ObjectWorld world = SmallWorld();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("sim_frontend_test_cam_" + std::to_string(::getpid()))).string();
+  objects::ObjectCatalogue catalogue;
+  for (const ObjectClass& c : world.classes) catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
+  objects::WriteCatalogue(catalogue, out + "/catalogue");
+  auto participant = MakeParticipant();
+  ComponentOptions o;
+  o.name = "object_mapper";
+  o.params = ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out + "/catalogue/catalogue.yaml\n")
+                 .Section("object_mapper");
+  o.participant = participant.get();
+  o.output_dir = out;
+  auto mapper = ComponentRegistry::Create("object_mapper", o);
+  dds::Writer<CloudType> clouds(*participant, kSimFrontendPointCloudTopic);
+  dds::Writer<KeyframeType> keyframes(*participant, kSimFrontendKeyframesTopic);
+  clouds.Write(ToPointCloudIdl(0, 0, world.robots[0].keyframes[0]));
+  keyframes.Write(ToKeyframeIdl(0, 0, Keyframe{}, Pose3()));
+  auto clock = MakeClock(participant.get(), "0/object_mapper", 0.5, 1.0, 0.0);
+  testing::internal::CaptureStderr();
+  for (int i = 0; i < 5000 && !mapper->Done(); ++i) {
+    clock->Spin();
+    mapper->Spin();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_TRUE(mapper->Done()) << mapper->Status();
+  EXPECT_NE(mapper->Status().find("waiting for the camera info"), std::string::npos) << mapper->Status();
+  mapper->Shutdown();
+  EXPECT_NE(err.find("no valid CameraInfo_ received"), std::string::npos) << err;
+  EXPECT_EQ(ReadJsonFile(out + "/mission.json").Find("keyframes")->AsNumber(), 0.0);
+  std::filesystem::remove_all(out);
+}
+#endif  // RENDEZVOUS_HAS_OBJECT_MAPPER
 
 }  // namespace
 }  // namespace rendezvous::simulator

@@ -1,8 +1,11 @@
-// The object mapper component: takes one robot's keyframes, depth clouds and detections from
-// the robot's own DDS domain (published by the sim_frontend component, or any front-end),
-// turns detections into pose-object factors by aligning the class models (objects_core), keeps the robot's landmark map, and during
-// rendezvous exchanges object lists (never point clouds) over the radio; the lower id of each
-// pair aligns the two lists and sends the resulting inter-robot constraints to the other.
+// The object mapper component: takes one robot's camera (rt/rendezvous/camera_info), keyframes,
+// depth clouds and detections from the robot's own DDS domain (published by the sim_frontend
+// component, or any front-end; keyframes wait until a valid camera arrived), turns detections
+// into pose-object factors by aligning the class models of the object catalogue (param
+// `catalogue`: catalogue.yaml or its folder, objects::ReadCatalogue) with objects_core, keeps
+// the robot's landmark map, and during rendezvous exchanges object lists (never point clouds)
+// over the radio; the lower id of each pair aligns the two lists and sends the resulting
+// inter-robot constraints to the other.
 // At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
 // objects.json, clouds.bin and mission.json into its output folder.
 #pragma once

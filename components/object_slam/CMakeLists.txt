@@ -12,12 +12,13 @@ target_link_libraries(object_slam_core PUBLIC rendezvous_interfaces Eigen3::Eige
 install(TARGETS object_slam_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)
+  # Self-made fixtures; on the generated world: test/object_slam.
   rendezvous_add_test(object_slam_test
     SOURCES
       test/symmetry_test.cpp
       test/landmark_mapper_test.cpp
       test/map_alignment_test.cpp
-    LIBS object_slam_core simulator_core optimizer_core)
+    LIBS object_slam_core optimizer_core)
 endif()
 
 # The object mapper component (DDS, PCL through objects_core).

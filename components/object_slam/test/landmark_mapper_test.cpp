@@ -2,42 +2,68 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <set>
 
-#include "sim_fixture.h"
+#include "rendezvous/interfaces/errors.h"
+#include "synthetic_fixture.h"
 
 namespace rendezvous::object_slam {
 namespace {
 
-TEST(LandmarkMapper, OneLandmarkPerObjectSeen) {
-  const auto& w = testing::World();
-  for (size_t r = 0; r < w.robots.size(); ++r) {
-    std::map<uint64_t, int64_t> truth;
-    LandmarkMapper m = testing::BuildMap(w, r, 7 + r, &truth);
-    // Re-sighted objects close loops: the optimised local map (the fixture optimises as it
-    // goes) is within the odometry's drift.
-    std::set<int64_t> seen_twice;
-    std::map<int64_t, int> count;
-    for (const auto& kf : w.robots[r].keyframes) {
-      for (const auto& d : kf.detections) {
-        if (d.object_id >= 0 && ++count[d.object_id] >= 2) seen_twice.insert(d.object_id);
-      }
+// A robot drives along x in 1 m keyframes and sees every object within 3.5 m, each sighting
+// of a symmetric class returned as another element of its group (as a model aligner would).
+LandmarkMapper DriveBy(std::map<uint64_t, int>* object_of_landmark, std::map<int, int>* sightings) {
+  const auto objects = testing::SyntheticObjects();
+  LandmarkMapper m(0, testing::SyntheticClasses());
+  const Pose3 step(Matrix3::Identity(), Eigen::Vector3d(1, 0, 0));
+  for (uint64_t k = 0; k < 12; ++k) {
+    const Matrix6 information = k == 0 ? Matrix6(Matrix6::Zero()) : Matrix6(Matrix6::Identity() * 1e4);
+    m.AddKeyframe(k, k == 0 ? Pose3() : step, information);
+    const Pose3 T_world_robot(Matrix3::Identity(), Eigen::Vector3d(static_cast<double>(k), 0, 0));
+    for (size_t i = 0; i < objects.size(); ++i) {
+      ObjectObservation o;
+      o.keyframe = k;
+      o.class_id = objects[i].class_id;
+      o.T_robot_object = T_world_robot.Inverse() * objects[i].T_world_object;
+      if (o.T_robot_object.t.head<2>().norm() > 3.5) continue;
+      const int order = testing::SyntheticClasses()[o.class_id].symmetry.order;
+      if (order != 1) o.T_robot_object.R = o.T_robot_object.R * Rz(order == 0 ? 0.7 * k : M_PI * (k % 2));
+      o.information = Matrix6::Identity() * 400.0;
+      (*object_of_landmark)[m.AddObservation(o)] = static_cast<int>(i);
+      ++(*sightings)[static_cast<int>(i)];
     }
-    std::set<int64_t> mapped;
-    for (const auto& l : m.ConfirmedLandmarks()) {
-      EXPECT_TRUE(mapped.insert(truth.at(l.index)).second) << "robot " << r << ": object mapped twice";
-      // In the odometry frame (the first keyframe), within the drift of the odometry.
-      const auto& obj = w.objects[truth.at(l.index)];
-      const Pose3 T_truth = w.robots[r].T_world_robot[0].Inverse() * obj.T_world_object;
-      EXPECT_LT((l.T_odom_object.t - T_truth.t).norm(), 1.0) << "robot " << r << " landmark " << l.index;
-    }
-    EXPECT_EQ(mapped, seen_twice) << "robot " << r;
+    if (k % 5 == 4) m.Optimize();
   }
+  m.Optimize();
+  return m;
+}
+
+TEST(LandmarkMapper, OneLandmarkPerObjectSeenTwiceAtItsPose) {
+  std::map<uint64_t, int> object_of;
+  std::map<int, int> sightings;
+  const LandmarkMapper m = DriveBy(&object_of, &sightings);
+  const auto objects = testing::SyntheticObjects();
+  std::set<int> seen_twice, mapped;
+  for (const auto& [i, n] : sightings) {
+    if (n >= 2) seen_twice.insert(i);
+  }
+  ASSERT_GE(seen_twice.size(), 5u);  // the fixture sees most objects more than once
+  for (const auto& l : m.ConfirmedLandmarks()) {
+    const int i = object_of.at(l.index);
+    EXPECT_TRUE(mapped.insert(i).second) << "object " << i << " mapped twice";
+    // Exact odometry: the odometry frame is the world frame.
+    EXPECT_LT((l.T_odom_object.t - objects[i].T_world_object.t).norm(), 1e-6) << "object " << i;
+    EXPECT_EQ(l.class_id, objects[i].class_id);
+  }
+  EXPECT_EQ(mapped, seen_twice);
 }
 
 TEST(LandmarkMapper, GraphHasOdometryAndObjectFactors) {
-  const auto& w = testing::World();
-  const LandmarkMapper m = testing::BuildMap(w, 0, 1);
+  std::map<uint64_t, int> object_of;
+  std::map<int, int> sightings;
+  const LandmarkMapper m = DriveBy(&object_of, &sightings);
   const PoseGraph g = m.Graph();
   EXPECT_EQ(g.NumVariables(), m.num_keyframes() + m.ConfirmedLandmarks().size());
   size_t object_factors = 0;

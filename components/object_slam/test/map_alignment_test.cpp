@@ -2,99 +2,61 @@
 
 #include <gtest/gtest.h>
 
-#include <set>
+#include <random>
 
-#include "rendezvous/optimizer/centralized_solver.h"
-#include "sim_fixture.h"
+#include "rendezvous/interfaces/errors.h"
+#include "synthetic_fixture.h"
 
 namespace rendezvous::object_slam {
 namespace {
 
-std::vector<YawSymmetry> Symmetries(const simulator::ObjectWorld& w) {
+double AngleOf(const Matrix3& R) { return so3::Log(R).norm(); }
+
+std::vector<YawSymmetry> Symmetries() {
   std::vector<YawSymmetry> s;
-  for (const auto& c : testing::ClassInfos(w)) s.push_back(c.symmetry);
+  for (const auto& c : testing::SyntheticClasses()) s.push_back(c.symmetry);
   return s;
 }
 
-double AngleOf(const Matrix3& R) { return so3::Log(R).norm(); }
-
-TEST(MapAlignment, AlignsEveryPairThatSharesObjects) {
-  const auto& w = testing::World();
-  const auto sym = Symmetries(w);
-  std::vector<LandmarkMapper> maps;
-  std::vector<std::map<uint64_t, int64_t>> truth(w.robots.size());
-  for (size_t r = 0; r < w.robots.size(); ++r) maps.push_back(testing::BuildMap(w, r, 11 + r, &truth[r]));
-  int accepted = 0;
-  for (size_t a = 0; a < maps.size(); ++a) {
-    for (size_t b = a + 1; b < maps.size(); ++b) {
-      const auto la = testing::Shared(maps[a]), lb = testing::Shared(maps[b]);
-      std::set<int64_t> ids_a, common;
-      for (const auto& o : la) ids_a.insert(truth[a].at(o.index));
-      for (const auto& o : lb) {
-        if (ids_a.count(truth[b].at(o.index))) common.insert(truth[b].at(o.index));
-      }
-      const MapAlignment m = AlignObjectMaps(la, lb, sym);
-      if (common.size() < 3) continue;
-      ASSERT_TRUE(m.accepted) << a << "-" << b << ": " << m.reason;
-      ++accepted;
-      const Pose3 truth_ab = w.robots[a].T_world_robot[0].Inverse() * w.robots[b].T_world_robot[0];
-      // The frames' origins are far from the shared objects: odometry drift between them
-      // (up to ~1 m here) shows at the origins; the constraints act at the objects.
-      EXPECT_LT((m.T_a_b.t - truth_ab.t).norm(), 2.0) << a << "-" << b;
-      EXPECT_LT(AngleOf(m.T_a_b.R.transpose() * truth_ab.R), 0.3) << a << "-" << b;
-      for (const auto& p : m.inliers) {
-        EXPECT_EQ(truth[a].at(p.a), truth[b].at(p.b)) << a << "-" << b << ": a wrong pair";
-      }
-      EXPECT_GE(m.inliers.size() + 1, common.size()) << a << "-" << b;
-    }
+// Robot b's frame 8 m away and turned by 2 rad; b has mapped five of a's six objects and one
+// a never saw, listed in another order, each symmetric object by another group element.
+TEST(MapAlignment, RecoversTheFramesOfTwoListsOfTheSameObjects) {
+  const Pose3 T_world_a(Rz(0.3), Eigen::Vector3d(-1, 0.5, 0));
+  const Pose3 T_world_b(Rz(2.3), Eigen::Vector3d(7, -1, 0));
+  const auto la = testing::ListIn(T_world_a, {0, 1, 2, 3, 4, 5});
+  auto lb = testing::ListIn(T_world_b, {6, 5, 3, 2, 1, 0});
+  for (auto& o : lb) {
+    const int order = testing::SyntheticClasses()[o.class_id].symmetry.order;
+    if (order != 1) o.T_odom_object.R = o.T_odom_object.R * Rz(order == 0 ? 1.1 : M_PI);
   }
-  EXPECT_GE(accepted, 3);
+  const MapAlignment m = AlignObjectMaps(la, lb, Symmetries());
+  ASSERT_TRUE(m.accepted) << m.reason;
+  const Pose3 truth_ab = T_world_a.Inverse() * T_world_b;
+  EXPECT_LT((m.T_a_b.t - truth_ab.t).norm(), 1e-6);
+  EXPECT_LT(AngleOf(m.T_a_b.R.transpose() * truth_ab.R), 1e-6);
+  ASSERT_EQ(m.inliers.size(), 5u);
+  for (const auto& p : m.inliers) EXPECT_EQ(p.a, p.b) << "a wrong pair";  // same object, same index
+  const auto constraints = ObjectConstraints(0, la, 1, lb, m, Symmetries());
+  ASSERT_EQ(constraints.size(), 5u);
+  for (const auto& f : constraints) {
+    EXPECT_TRUE(f.from == Key::Object(0, f.to.index));
+    EXPECT_TRUE(f.to == Key::Object(1, f.to.index));
+    EXPECT_LT(f.T_from_to.t.norm(), 1e-12);  // the two landmarks are one object
+  }
 }
 
 TEST(MapAlignment, RejectsUnrelatedMaps) {
-  const auto& w = testing::World();
-  const auto sym = Symmetries(w);
-  auto la = testing::Shared(testing::BuildMap(w, 0, 1));
+  const auto la = testing::ListIn(Pose3(), {0, 1, 2, 3, 4, 5, 6});
   // A "map" of the same classes scattered at random: no consistent alignment of 3 objects.
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-15, 15), yaw(-M_PI, M_PI);
   std::vector<SharedObject> lb = la;
   for (auto& o : lb) o.T_odom_object = Pose3(Rz(yaw(rng)), Eigen::Vector3d(u(rng), u(rng), o.T_odom_object.t.z()));
-  const MapAlignment m = AlignObjectMaps(la, lb, sym);
+  const MapAlignment m = AlignObjectMaps(la, lb, Symmetries());
   EXPECT_FALSE(m.accepted);
   EXPECT_FALSE(m.reason.empty());
-  EXPECT_TRUE(ObjectConstraints(0, la, 1, lb, m, sym).empty());
-  EXPECT_FALSE(AlignObjectMaps({}, {}, sym).accepted);
-}
-
-TEST(MapAlignment, ObjectConstraintsJoinTheRobotsFrames) {
-  // Two robots' graphs plus the object constraints, solved together: robot 1's trajectory
-  // lands in robot 0's frame as the ground truth says.
-  const auto& w = testing::World();
-  const auto sym = Symmetries(w);
-  const LandmarkMapper m0 = testing::BuildMap(w, 0, 21), m1 = testing::BuildMap(w, 1, 22);
-  const auto l0 = testing::Shared(m0), l1 = testing::Shared(m1);
-  const MapAlignment al = AlignObjectMaps(l0, l1, sym);
-  ASSERT_TRUE(al.accepted) << al.reason;
-  const auto constraints = ObjectConstraints(0, l0, 1, l1, al, sym);
-  ASSERT_EQ(constraints.size(), al.inliers.size());
-  PoseGraph team = m0.Graph();
-  const PoseGraph g1 = m1.Graph();
-  for (size_t i = 0; i < g1.NumVariables(); ++i) team.AddVariable(g1.KeyAt(i), g1.Estimate(i));
-  for (const auto& f : g1.factors()) team.AddFactor(f);
-  for (const auto& f : constraints) team.AddFactor(f);
-  std::vector<Pose3> poses = optimizer::ChordalInitialization(team);
-  optimizer::SolveCentralized(team, &poses);
-  const Pose3 T_w_a0 = w.robots[0].T_world_robot[0];
-  double sum = 0;
-  const auto& run = w.robots[1];
-  for (size_t k = 0; k < run.T_world_robot.size(); ++k) {
-    const Pose3 est = poses[team.IndexOf(Key::Pose(1, k))];
-    const Pose3 truth = T_w_a0.Inverse() * run.T_world_robot[k];
-    sum += (est.t - truth.t).squaredNorm();
-  }
-  const double rmse = std::sqrt(sum / run.T_world_robot.size());
-  EXPECT_LT(rmse, 0.5) << "robot 1 in robot 0's frame";
+  EXPECT_TRUE(ObjectConstraints(0, la, 1, lb, m, Symmetries()).empty());
+  EXPECT_FALSE(AlignObjectMaps({}, {}, Symmetries()).accepted);
 }
 
 TEST(MapAlignment, BadParamsAndClasses) {

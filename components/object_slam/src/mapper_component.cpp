@@ -210,8 +210,8 @@ struct MapperComponent::Impl {
   std::function<void()> wake;
   Params params;
   // A priori knowledge: the object catalogue (classes, sizes, symmetry, model clouds). The
-  // camera and where it sits on the robot come from the front-end's CameraInfo_, keyframes,
-  // clouds and detections over DDS too; who is in range from the radio's link events.
+  // camera (image size, intrinsics, T_robot_camera), keyframes, clouds and detections come from
+  // the front-end over DDS; who is in range from the radio's link events.
   objects::ObjectCatalogue catalogue;
   std::optional<CameraInfo> camera;          // none until the front-end's first valid CameraInfo_
   msg::dds_::CameraInfo_ camera_sample;      // that sample, to tell repeats from changes

@@ -12,18 +12,19 @@ target_link_libraries(object_slam_core PUBLIC rendezvous_interfaces Eigen3::Eige
 install(TARGETS object_slam_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)
+  # Self-made fixtures; on the generated world: test/object_slam.
   rendezvous_add_test(object_slam_test
     SOURCES
       test/symmetry_test.cpp
       test/landmark_mapper_test.cpp
       test/map_alignment_test.cpp
-    LIBS object_slam_core simulator_core optimizer_core)
+    LIBS object_slam_core optimizer_core)
 endif()
 
 # The object mapper component (DDS, PCL through objects_core).
 if(TARGET objects_core)
   add_library(object_slam_component src/mapper_component.cpp src/object_conversions.cpp)
   target_link_libraries(object_slam_component PUBLIC rendezvous_interfaces
-    PRIVATE object_slam_core objects_core simulator_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
+    PRIVATE object_slam_core objects_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
   install(TARGETS object_slam_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 endif()

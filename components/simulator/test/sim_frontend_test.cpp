@@ -2,6 +2,7 @@
 // clouds arrive in bursts, and (when the object mapper is linked) what the mapper makes of
 // hostile front-end samples.
 #include <gtest/gtest.h>
+#include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
@@ -22,14 +23,19 @@
 #include "frontend_messages.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
+#include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/simulator/sim_frontend_component.h"
+#ifdef RENDEZVOUS_HAS_OBJECT_MAPPER
+#include "rendezvous/objects/catalogue.h"
+#endif
 
 namespace rendezvous::simulator {
 namespace {
 
+using CameraType = msg::dds_::CameraInfo_PubSubType;
 using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
@@ -134,16 +140,24 @@ TEST(FrontendMessages, DetectionCovarianceShrinksWithPointsAndLeavesGroundTruthO
 // Collects what the front-end publishes, in arrival order.
 struct Collector {
   std::mutex mutex;
-  std::vector<std::string> events;  // "cloud k", "detection k", "keyframe k"
+  std::vector<std::string> events;  // "camera", "cloud k", "detection k", "keyframe k"
+  std::vector<msg::dds_::CameraInfo_> cameras;
   std::map<uint64_t, msg::dds_::PointCloud_> clouds;
   std::map<uint64_t, size_t> detections;
   std::map<uint64_t, msg::dds_::Keyframe_> keyframes;
+  dds::Reader<CameraType> camera_reader;
   dds::Reader<CloudType> cloud_reader;
   dds::Reader<DetectionType> detection_reader;
   dds::Reader<KeyframeType> keyframe_reader;
 
   explicit Collector(const dds::Participant& p)
-      : cloud_reader(p, kSimFrontendPointCloudTopic,
+      : camera_reader(p, kSimFrontendCameraInfoTopic,
+                      [this](const msg::dds_::CameraInfo_& s) {
+                        std::lock_guard<std::mutex> lock(mutex);
+                        events.push_back("camera");
+                        cameras.push_back(s);
+                      }),
+        cloud_reader(p, kSimFrontendPointCloudTopic,
                      [this](const msg::dds_::PointCloud_& s) {
                        std::lock_guard<std::mutex> lock(mutex);
                        events.push_back("cloud " + std::to_string(s.keyframe()));
@@ -204,9 +218,16 @@ TEST(SimFrontend, PublishesEveryKeyframeCloudFirstKeyframeLastInOneProcess) {
   }
   // Far beyond the 100 elements fastddsgen sizes an unbounded sequence at.
   EXPECT_GT(largest, 1000u);
+  // The camera before anything else, always the world's camera.
+  ASSERT_FALSE(got.cameras.empty());
+  EXPECT_EQ(got.events.front(), "camera");
+  const msg::dds_::CameraInfo_ want = idl::ToIdl(0, WorldCameraInfo(world));
+  for (const auto& c : got.cameras) EXPECT_TRUE(c == want);
+  EXPECT_EQ(idl::CheckedCameraInfo(got.cameras.front(), "camera").width, static_cast<uint32_t>(world.camera.width));
   // Per keyframe: its cloud first, its keyframe last.
   std::map<uint64_t, size_t> first_event, keyframe_event;
   for (size_t i = 0; i < got.events.size(); ++i) {
+    if (got.events[i] == "camera") continue;
     std::istringstream in(got.events[i]);
     std::string kind;
     uint64_t k = 0;
@@ -251,22 +272,44 @@ TEST(PointCloudTopic, DeliversBurstsOfFullFramesInOneProcess) {
   EXPECT_GT(writer.bytes_sent(), kClouds * 3 * kPoints * sizeof(float));
 }
 
+#ifdef RENDEZVOUS_HAS_OBJECT_MAPPER
 // The object mapper as the consumer: hostile samples are counted, the map goes on.
 TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
-  const auto names = ComponentRegistry::Names();
-  if (std::find(names.begin(), names.end(), "object_mapper") == names.end()) GTEST_SKIP() << "object_mapper not built";
   const ObjectWorld world = SmallWorld();
   const std::string out =
       (std::filesystem::temp_directory_path() / ("sim_frontend_test_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(out);
+  // The robot's catalogue: the world's classes (symmetry does not matter here).
+  objects::ObjectCatalogue catalogue;
+  for (const ObjectClass& c : world.classes) catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
+  objects::WriteCatalogue(catalogue, out + "/catalogue");
   auto participant = MakeParticipant();
   ComponentOptions o;
   o.robot_id = 0;
   o.name = "object_mapper";
-  o.params = Section("object_mapper", "  expect_readers: 0\n");
+  o.params = ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out + "/catalogue\n")
+                 .Section("object_mapper");
   o.participant = participant.get();
   o.output_dir = out;
   auto mapper = ComponentRegistry::Create("object_mapper", o);
+  // The camera: one that is not a camera (refused), one of another robot (refused), the
+  // world's (taken), another one (refused: the first stays).
+  dds::Writer<CameraType> cameras(*participant, kSimFrontendCameraInfoTopic);
+  const CameraInfo camera = WorldCameraInfo(world);
+  auto write_camera = [&](const msg::dds_::CameraInfo_& m) {
+    ASSERT_TRUE(cameras.Write(m));
+    ASSERT_TRUE(cameras.WaitForAcknowledgments(std::chrono::seconds(5)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the mapper's reader keeps the latest only
+  };
+  msg::dds_::CameraInfo_ bad_camera = idl::ToIdl(0, camera);
+  bad_camera.k()[0] = -1.0;
+  write_camera(bad_camera);
+  write_camera(idl::ToIdl(5, camera));
+  write_camera(idl::ToIdl(0, camera));
+  write_camera(idl::ToIdl(0, camera));  // a repeat: expected, not a rejection
+  CameraInfo other = camera;
+  other.width /= 2;
+  write_camera(idl::ToIdl(0, other));
   dds::Writer<CloudType> clouds(*participant, kSimFrontendPointCloudTopic);
   dds::Writer<DetectionType> detections(*participant, kSimFrontendDetectionsTopic);
   dds::Writer<KeyframeType> keyframes(*participant, kSimFrontendKeyframesTopic);
@@ -329,7 +372,8 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_TRUE(mapper->Done()) << mapper->Status();
   mapper->Shutdown();
-  for (const char* why : {"PointCloud_ 0: xyz: point 1 is not finite", "class_id: unknown class 99",
+  for (const char* why : {"CameraInfo_.k[0] (fx)", "CameraInfo_: from robot 5",
+                          "CameraInfo_: differs from the camera received first", "PointCloud_ 0: xyz: point 1 is not finite", "class_id: unknown class 99",
                           "class_name 'not_a_class'", "more detections than Keyframe_.num_detections 3",
                           "Keyframe_ 0: duplicate", "PointCloud_ 1: xyz has 7 floats", "Keyframe_ 1: odometry.quaternion",
                           "from robot 5", "keyframes ahead", "Keyframe_ 2: information: non-finite",
@@ -339,9 +383,68 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   EXPECT_NE(err.find("never completed"), std::string::npos) << err;
   const Json mission = ReadJsonFile(out + "/mission.json");
   EXPECT_EQ(mission.Find("keyframes")->AsNumber(), 1.0);  // keyframe 0 only
-  EXPECT_EQ(mission.Find("rejected_samples")->AsNumber(), 11.0) << err;
+  EXPECT_EQ(mission.Find("rejected_samples")->AsNumber(), 14.0) << err;
   std::filesystem::remove_all(out);
 }
+
+// The mapper's config errors name the field: a missing catalogue, one that cannot be read.
+TEST(ObjectMapperParams, CatalogueIsRequiredAndNamed) {
+  auto participant = MakeParticipant();
+  ComponentOptions o;
+  o.name = "object_mapper";
+  o.participant = participant.get();
+  o.output_dir = ::testing::TempDir();
+  for (const std::string& yaml : {std::string("object_mapper:\n  expect_readers: 0\n"),
+                                  std::string("object_mapper:\n  catalogue: /nonexistent/catalogue\n"),
+                                  std::string("object_mapper:\n  catalogue: \"\"\n")}) {
+    o.params = ParamNode::Parse(yaml).Section("object_mapper");
+    try {
+      ComponentRegistry::Create("object_mapper", o);
+      ADD_FAILURE() << "no exception for " << yaml;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("object_mapper.catalogue"), std::string::npos) << e.what();
+    }
+  }
+  o.params = ParamNode::Parse("object_mapper:\n  catalogue: x\n  simulator: {}\n").Section("object_mapper");
+  EXPECT_THROW(ComponentRegistry::Create("object_mapper", o), ConfigError);  // no simulator any more
+}
+
+// Without a camera no keyframe can be checked: the mapper processes none and says why.
+TEST(ObjectMapperInput, WaitsForTheCamera) {
+  const ObjectWorld world = SmallWorld();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("sim_frontend_test_cam_" + std::to_string(::getpid()))).string();
+  objects::ObjectCatalogue catalogue;
+  for (const ObjectClass& c : world.classes) catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
+  objects::WriteCatalogue(catalogue, out + "/catalogue");
+  auto participant = MakeParticipant();
+  ComponentOptions o;
+  o.name = "object_mapper";
+  o.params = ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out + "/catalogue/catalogue.yaml\n")
+                 .Section("object_mapper");
+  o.participant = participant.get();
+  o.output_dir = out;
+  auto mapper = ComponentRegistry::Create("object_mapper", o);
+  dds::Writer<CloudType> clouds(*participant, kSimFrontendPointCloudTopic);
+  dds::Writer<KeyframeType> keyframes(*participant, kSimFrontendKeyframesTopic);
+  clouds.Write(ToPointCloudIdl(0, 0, world.robots[0].keyframes[0]));
+  keyframes.Write(ToKeyframeIdl(0, 0, Keyframe{}, Pose3()));
+  auto clock = MakeClock(participant.get(), "0/object_mapper", 0.5, 1.0, 0.0);
+  testing::internal::CaptureStderr();
+  for (int i = 0; i < 5000 && !mapper->Done(); ++i) {
+    clock->Spin();
+    mapper->Spin();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_TRUE(mapper->Done()) << mapper->Status();
+  EXPECT_NE(mapper->Status().find("waiting for the camera info"), std::string::npos) << mapper->Status();
+  mapper->Shutdown();
+  EXPECT_NE(err.find("no valid CameraInfo_ received"), std::string::npos) << err;
+  EXPECT_EQ(ReadJsonFile(out + "/mission.json").Find("keyframes")->AsNumber(), 0.0);
+  std::filesystem::remove_all(out);
+}
+#endif  // RENDEZVOUS_HAS_OBJECT_MAPPER
 
 }  // namespace
 }  // namespace rendezvous::simulator

@@ -157,12 +157,23 @@ for k in robots:
     assert r["ate_m"][k] <= 1.05 * r["ate_centralized_m"][k] + 0.005, (k, r["ate_m"][k], r["ate_centralized_m"][k])
     om, pc = r["memory_bytes"]["object_map"][k], r["memory_bytes"]["point_cloud_map"][k]
     assert 0 < om and pc > 100 * om, (k, om, pc)
-    so, sc = r["link_setup_bytes"]["objects"][k], r["link_setup_bytes"]["point_clouds"][k]
+    so, sc = r["link_setup_bytes"]["objects"][k], r["link_setup_bytes"]["point_clouds_estimate"][k]
     assert 0 < so and sc > 100 * so, (k, so, sc)
 assert r["object_position_rmse_m"] < 0.3, r["object_position_rmse_m"]
+# Online: team runs of Distributed Gauss-Seidel during the mission, each against the
+# centralized optimum of the same graph.
+tl = r["timeline"]
+assert tl, ("no team run completed during the mission", r["online_runs_abandoned"])
+for e in tl:
+    assert len(e["robots"]) >= 2 and e["constraints"] > 0, e
+    assert e["t_end_s"] > e["t_s"] > 0, e
+    assert e["cost"] <= 1.001 * e["cost_centralized"] + 1e-6, e
+    assert e["ate_m"] <= 1.05 * e["ate_centralized_m"] + 0.005, e
 assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
 print(f"ok: ATE {[round(r['ate_m'][k], 3) for k in robots]}, objects RMSE {r['object_position_rmse_m']:.3f} m, "
-      f"memory ratio {r['memory_ratio_point_cloud_over_object']:.0f}, link setup ratio {r['link_setup_ratio_point_clouds_over_objects']:.0f}")
+      f"memory ratio {r['memory_ratio_point_cloud_over_object']:.0f}, link setup ratio (estimate) "
+      f"{r['link_setup_ratio_point_clouds_estimate_over_objects']:.0f}, {len(tl)} online team runs "
+      f"(worst ATE ratio {r['online_worst_ate_ratio']:.4f})")
 PY
     "${RENDEZVOUS_CHECK_MAP:?}" "$tmp/out" || { echo "FAIL map.bt does not match the ground truth"; exit 1; }
     ;;
@@ -197,8 +208,17 @@ for ta, tb in zip(a["teams"], b["teams"]):
 for k in a["ate_m"]:
     assert close(a["ate_m"][k], b["ate_m"][k]), (k, a["ate_m"][k], b["ate_m"][k])
 assert len(a["objects"]) == len(b["objects"]), (len(a["objects"]), len(b["objects"]))
+# The online team runs: the same runs, at the same clock times, with the same costs.
+assert len(a["timeline"]) == len(b["timeline"]), (a["timeline"], b["timeline"])
+for ea, eb in zip(a["timeline"], b["timeline"]):
+    for k in ["run", "t_s", "t_end_s", "robots", "constraints"]:
+        assert ea[k] == eb[k], (k, ea[k], eb[k])
+    for k in ["cost", "cost_centralized", "ate_m"]:
+        assert close(ea[k], eb[k]), (k, ea[k], eb[k])
+assert [x["run"] for x in a["online_runs_abandoned"]] == [x["run"] for x in b["online_runs_abandoned"]]
 print(f"ok: idle and loaded runs agree: {a['inter_robot_edges']} inter-robot edges, teams "
-      f"{[t['robots'] for t in a['teams']]}, costs {[t['cost_distributed'] for t in a['teams']]}")
+      f"{[t['robots'] for t in a['teams']]}, costs {[t['cost_distributed'] for t in a['teams']]}, "
+      f"{len(a['timeline'])} online runs {[e['cost'] for e in a['timeline']]}")
 PY
     ;;
   objects_alone)

@@ -24,6 +24,8 @@ options:
   --order R1,R2,...    Gauss-Seidel order of the robots (default: flagged-initialisation order)
   --jacobi             Jacobi iterations (all robots in parallel) instead of Gauss-Seidel
   --sor GAMMA          successive over-relaxation factor in (0, 2) (default 1)
+  --pose-passes N      dgs: Gauss-Newton passes of the pose stage (default 1, as the paper)
+  --tolerance T        dgs: stop each stage when every robot's change is below T (default 0.1)
   --no-flagged-init    use neighbours' estimates before they are initialised
   --objective O        chordal (default; the SE-Sync objective) or geodesic (g2o chi-square)
   --robots N           split a single g2o file into N contiguous robot blocks
@@ -43,7 +45,7 @@ int OptimizeCommand(int argc, char** argv) {
   try {
     Args args(argc, argv, 2,
               {"--method", "--objective", "--robots", "--output", "--report", "--max-iterations",
-               "--order", "--sor"},
+               "--order", "--sor", "--pose-passes", "--tolerance"},
               {"--help", "--quiet", "--jacobi", "--no-flagged-init"});
     if (args.Has("--help")) {
       std::cout << kHelp;
@@ -58,6 +60,10 @@ int OptimizeCommand(int argc, char** argv) {
     opt.verbose = !args.Has("--quiet");
     opt.jacobi = args.Has("--jacobi");
     opt.sor_gamma = args.GetDouble("--sor", 1.0);
+    opt.pose_passes = static_cast<int>(args.GetDouble("--pose-passes", 1));
+    opt.tolerance = args.GetDouble("--tolerance", 0.1);
+    if (opt.pose_passes < 1) throw ConfigError("--pose-passes", "must be >= 1");
+    if (!(opt.tolerance > 0)) throw ConfigError("--tolerance", "must be > 0");
     opt.flagged_init = !args.Has("--no-flagged-init");
     if (args.Has("--order")) {
       std::string list = args.Get("--order", "");

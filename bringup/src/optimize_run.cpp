@@ -28,6 +28,9 @@ OptimizeResult RunDgs(const PoseGraph& graph, const OptimizeOptions& options) {
   params.flagged_init = options.flagged_init;
   params.robot_order = options.order;
   params.refine = options.method == "dgs-refine";
+  params.pose_passes = options.pose_passes;
+  params.rotation_tolerance = options.tolerance;
+  params.pose_tolerance = options.tolerance;
   OptimizeResult result;
   const optimizer::DgsSummary s = optimizer::RunDistributedGaussSeidel(graph, params, &result.poses);
   if (options.verbose) {
@@ -53,6 +56,8 @@ OptimizeResult RunDgs(const PoseGraph& graph, const OptimizeOptions& options) {
   it["refine_inner"] = s.refine_inner_iterations;
   r["order"] = options.jacobi ? "jacobi" : "gauss-seidel";
   r["sor_gamma"] = options.sor_gamma;
+  r["pose_passes"] = options.pose_passes;
+  r["tolerance"] = options.tolerance;
   r["flagged_init"] = options.flagged_init;
   r["messages"] = s.messages;
   Json& bytes = r["bytes_sent"];

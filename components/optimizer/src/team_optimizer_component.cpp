@@ -353,7 +353,8 @@ struct TeamOptimizerComponent::Impl {
         if (!links_up.count(x.robot)) continue;
         peers[x.robot] = x;
         // A member that is busy with another run will not join ours (it declined our call).
-        if (run && x.in_run && x.run != run->call.run &&
+        // (A run we abandoned ourselves does not count: the member has not heard our new call yet.)
+        if (run && x.in_run && x.run != run->call.run && !over.count(x.run) &&
             std::count(run->call.team.begin(), run->call.team.end(), x.robot)) {
           End(false, "robot " + std::to_string(x.robot) + " is in run " + std::to_string(x.run), t);
         }

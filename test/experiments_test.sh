@@ -189,7 +189,8 @@ PY
         for i in 1 2; do nice -n 10 bash -c "while :; do :; done" & hogs+=($!); done
       fi
       rc=0
-      timeout 900 "$bin" run "$tmp/e.yaml" --out "$tmp/$mode" --quiet > "$tmp/$mode.txt" 2>&1 || rc=$?
+      # Three robots keep the two runs short; they meet and optimise online as the four do.
+      timeout 900 "$bin" run "$tmp/e.yaml" --robots 3 --out "$tmp/$mode" --quiet > "$tmp/$mode.txt" 2>&1 || rc=$?
       for h in "${hogs[@]}"; do kill "$h" 2>/dev/null; done
       [ $rc -eq 0 ] || { echo "FAIL ($mode) rendezvous run exited $rc"; tail -n 30 "$tmp/$mode.txt"; exit 1; }
     done

@@ -30,3 +30,11 @@ mapper:
   association_distance_m: 1.0
 alignment:
   min_inliers: 3
+# The online team runs during the mission (components/optimizer team_optimizer). The robots
+# meet for about 10 s at a time; Jacobi rounds (all robots at once) cost one radio hop each where
+# a Gauss-Seidel round costs one hop per robot, so a team of four finishes within a meeting.
+team_optimizer:
+  jacobi: true
+  pose_passes: 3
+  rotation_tolerance: 0.01
+  pose_tolerance: 0.01

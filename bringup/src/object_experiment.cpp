@@ -54,7 +54,8 @@ struct ObjectsSection {
   double speedup = 0.0;            ///< upper bound on simulated seconds per wall second; 0: as
                                    ///< fast as the robots' processing allows (the clock is lockstep)
   double clock_step_s = 0.25;      ///< simulated seconds between main clock ticks (sense, map)
-  int clock_substeps = 10;         ///< clock steps per main tick while the team optimizer works
+  int clock_substeps = 20;         ///< clock steps per main tick while the team optimizer works (12.5 ms: a
+                                   ///< round of iterate and status, ~300 B at 10 kB/s, takes 3)
   double tail_s = 10.0;            ///< simulated seconds the mission runs after the last keyframe
   double share_period_s = 2.0;     ///< simulated seconds between object lists while a link is up
   int optimize_every = 20;         ///< keyframes between a robot's local optimisations

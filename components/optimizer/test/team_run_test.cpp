@@ -1,0 +1,113 @@
+// The online team protocol in one process (no transport): robots holding only their own parts
+// of a grid world exchange beacons, the lowest id calls a run, every member builds its DgsNode
+// from its part (RunGraph) with the call's order and gauge, and the run they do by messages
+// equals the in-process Distributed Gauss-Seidel of the whole team graph.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "rendezvous/optimizer/dgs_node.h"
+#include "rendezvous/optimizer/objective.h"
+#include "rendezvous/optimizer/team_session.h"
+#include "rendezvous/simulator/grid_world.h"
+
+namespace rendezvous::optimizer {
+namespace {
+
+PoseGraph Grid(uint32_t robots) {
+  simulator::GridWorldParams p;
+  p.num_robots = robots;
+  p.side = 3;
+  p.seed = 7;
+  return simulator::MakeGridWorld(p).graph;
+}
+
+TeamBeacon BeaconOf(uint32_t r, const PoseGraph& local, const std::vector<uint32_t>& team) {
+  TeamBeacon b;
+  b.robot = r;
+  b.t_s = 1.0;
+  for (uint32_t q : team) {
+    if (q != r) b.links_up.push_back(q);
+  }
+  b.constraints = ConstraintVersions(local, r);
+  b.graph_version = 1;
+  return b;
+}
+
+void ExpectCalledRunMatchesInProcess(const DgsParams& params) {
+  const PoseGraph team_graph = Grid(3);
+  const std::vector<uint32_t> team = team_graph.RobotIds();
+  std::map<uint32_t, PoseGraph> local;
+  for (uint32_t r : team) local[r] = LocalGraph(team_graph, r);
+
+  // Beacons: everyone in range of everyone; robot 0 coordinates.
+  std::map<uint32_t, TeamBeacon> peers;
+  for (uint32_t r : team) peers[r] = BeaconOf(r, local[r], team);
+  TeamCoordinator coordinator(0, {});
+  std::map<uint32_t, TeamBeacon> others = peers;
+  others.erase(0);
+  const auto call = coordinator.Decide(peers.at(0), others, 1.0);
+  ASSERT_TRUE(call) << coordinator.why_not();
+  EXPECT_EQ(call->team, team);
+  for (uint32_t r : team) {
+    std::string why;
+    EXPECT_TRUE(HoldsCallPairs(local[r], r, *call, &why)) << r << ": " << why;
+    if (r == 0) continue;
+    TeamCoordinator other(r, {});
+    std::map<uint32_t, TeamBeacon> theirs = peers;
+    theirs.erase(r);
+    EXPECT_FALSE(other.Decide(peers.at(r), theirs, 1.0)) << "robot " << r << " must not call a run of its own";
+  }
+
+  // The run, by messages between the members' nodes.
+  DgsParams p = params;
+  p.robot_order = call->order;
+  std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
+  for (uint32_t r : team) {
+    nodes[r] = std::make_unique<DgsNode>(r, RunGraph(local[r], r, call->team), call->team, Key::Pose(call->team[0], 0), p);
+  }
+  // Synchronous exchanges: every node does what it can, then everything it sent is delivered.
+  for (int exchange = 0; std::any_of(nodes.begin(), nodes.end(), [](const auto& n) { return !n.second->done(); });
+       ++exchange) {
+    ASSERT_LT(exchange, 100000) << "the run did not finish";
+    std::vector<std::pair<uint32_t, DgsOutbox>> mail;
+    for (auto& [r, n] : nodes) mail.push_back({r, n->Step()});
+    bool any = false;
+    for (const auto& [from, box] : mail) {
+      any = any || !box.empty();
+      for (const auto& m : box.iterates) nodes.at(m.to_robot)->Receive(m);
+      for (const auto& st : box.statuses) {
+        for (auto& [r, n] : nodes) {
+          if (r != from) n->Receive(st);
+        }
+      }
+    }
+    if (!any) {
+      for (auto& [r, n] : nodes) ASSERT_TRUE(n->done()) << "robot " << r << " waits for " << n->WaitingFor();
+    }
+  }
+  std::vector<Pose3> poses = team_graph.estimates();
+  for (auto& [r, n] : nodes) {
+    for (const auto& [key, pose] : n->Estimate()) poses[team_graph.IndexOf(key)] = pose;
+  }
+  std::vector<Pose3> reference;
+  RunDistributedGaussSeidel(team_graph, p, &reference);
+  double d = 0.0;
+  for (size_t i = 0; i < poses.size(); ++i) d = std::max(d, (poses[i].Matrix() - reference[i].Matrix()).norm());
+  EXPECT_LT(d, 1e-9);
+  EXPECT_NEAR(ChordalCost(team_graph, poses), ChordalCost(team_graph, reference), 1e-9 * ChordalCost(team_graph, reference));
+}
+
+TEST(TeamRun, CalledRunMatchesInProcessGaussSeidel) { ExpectCalledRunMatchesInProcess(DgsParams()); }
+
+TEST(TeamRun, CalledJacobiRunWithPassesMatchesInProcess) {
+  DgsParams p;
+  p.order = DgsOrder::kJacobi;
+  p.pose_passes = 3;
+  p.rotation_tolerance = 0.01;
+  p.pose_tolerance = 0.01;
+  ExpectCalledRunMatchesInProcess(p);
+}
+
+}  // namespace
+}  // namespace rendezvous::optimizer

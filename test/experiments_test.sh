@@ -210,6 +210,7 @@ for k in a["ate_m"]:
     assert close(a["ate_m"][k], b["ate_m"][k]), (k, a["ate_m"][k], b["ate_m"][k])
 assert len(a["objects"]) == len(b["objects"]), (len(a["objects"]), len(b["objects"]))
 # The online team runs: the same runs, at the same clock times, with the same costs.
+assert a["timeline"], ("no online team run completed", a["online_runs_abandoned"])
 assert len(a["timeline"]) == len(b["timeline"]), (a["timeline"], b["timeline"])
 for ea, eb in zip(a["timeline"], b["timeline"]):
     for k in ["run", "t_s", "t_end_s", "robots", "constraints"]:

@@ -170,14 +170,9 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  loss: " << cfg.loss
       << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n  expect_optimizer: 1\n";
     if (clouds) {
-      // The baseline: clouds instead of object lists, over the same radio.
-      const Eigen::Quaterniond q(world.T_robot_camera.R);
-      const Eigen::Vector3d& t = world.T_robot_camera.t;
-      char pose[256];
-      std::snprintf(pose, sizeof(pose), "[%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]", t.x(), t.y(), t.z(), q.x(),
-                    q.y(), q.z(), q.w());
-      p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n  T_robot_camera: " << pose
-        << "\n";
+      // The baseline: clouds instead of object lists, over the same radio. The camera's
+      // extrinsics come from the front-end's rt/rendezvous/camera_info.
+      p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n";
     }
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }

@@ -39,23 +39,11 @@ namespace {
 struct ComponentParams {
   ExchangeParams exchange;
   int expect_readers = 1;  ///< robot-domain readers of our chunks besides our own (the radio)
-  /// The camera's extrinsics until a CameraInfo_ says otherwise: [x, y, z, qx, qy, qz, qw].
-  std::optional<Pose3> T_robot_camera;
 
   static ComponentParams FromParams(const ParamNode& n) {
-    n.RequireOnlyKeys({"voxel_m", "horizon_s", "expect_readers", "T_robot_camera"});
+    n.RequireOnlyKeys({"voxel_m", "horizon_s", "expect_readers"});
     ComponentParams p;
     p.exchange = ExchangeParams::FromParams(n);
-    if (n.Has("T_robot_camera")) {
-      const std::vector<double> v = n.GetDoubleList("T_robot_camera", {});
-      bool finite = v.size() == 7;
-      for (double x : v) finite = finite && std::isfinite(x);
-      const Eigen::Quaterniond q(finite ? v[6] : 1, finite ? v[3] : 0, finite ? v[4] : 0, finite ? v[5] : 0);
-      if (!finite || std::abs(q.norm() - 1.0) > 1e-6) {
-        throw ConfigError(n.Where("T_robot_camera"), "expected [x, y, z, qx, qy, qz, qw] with a unit quaternion");
-      }
-      p.T_robot_camera = Pose3::FromQuaternion(q, Eigen::Vector3d(v[0], v[1], v[2]));
-    }
     p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
     if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
     return p;
@@ -106,7 +94,6 @@ struct CloudExchangeComponent::Impl {
         params(ComponentParams::FromParams(o.params)),
         sender(robot, params.exchange),
         receiver(robot),
-        T_robot_camera(params.T_robot_camera),
         chunk_writer(*o.participant, dds::kCloudChunkTopic),
         chunk_reader(*o.participant, dds::kCloudChunkTopic,
                      [this](const msg::dds_::CloudChunk_& s) {

@@ -16,8 +16,8 @@
 namespace rendezvous::cloud_exchange {
 
 /// YAML section `cloud_exchange`: voxel_m (0.05 m), horizon_s (0.25 s: the clock step),
-/// expect_readers (1: the radio), see ExchangeParams; T_robot_camera ([x, y, z, qx, qy, qz, qw],
-/// the camera's extrinsics until rt/rendezvous/camera_info brings them; clouds wait for one).
+/// expect_readers (1: the radio), see ExchangeParams. The camera's extrinsics come from the
+/// front-end's rt/rendezvous/camera_info; clouds wait for one.
 class CloudExchangeComponent : public Component {
  public:
   explicit CloudExchangeComponent(const ComponentOptions& options);

@@ -108,7 +108,7 @@ struct TeamOptimizerComponent::Impl {
   std::set<uint32_t> over;  // runs done, abandoned or declined
   std::deque<msg::dds_::DgsIterate_> early_iterates;
   std::deque<msg::dds_::DgsStatus_> early_statuses;
-  std::deque<msg::dds_::LocalGraph_> later_graphs;  // written in this tick's map phase
+  std::deque<msg::dds_::LocalGraph_> pending_graphs;  // not yet read (this tick's, or arrived)
   Json log = Json::Array();
   size_t rejected = 0, runs_done = 0, runs_failed = 0;
 
@@ -303,25 +303,12 @@ struct TeamOptimizerComponent::Impl {
     // The mapper writes its graph in the map phase, in which this component acts too on main
     // ticks: only graphs of earlier ticks are read, the others wait for the next tick, so what
     // we read never depends on which of the two was faster.
-    std::deque<msg::dds_::LocalGraph_> graphs = graphs_in.Take(&mutex);
-    for (auto it = graphs.begin(); it != graphs.end();) {
-      if (it->stamp_ns() >= tick.stamp_ns) {
-        later_graphs.push_back(*it);
-        it = graphs.erase(it);
-      } else {
-        ++it;
-      }
+    for (auto& g : graphs_in.Take(&mutex)) pending_graphs.push_back(std::move(g));
+    std::deque<msg::dds_::LocalGraph_> ready;  // the mapper writes them in stamp order
+    while (!pending_graphs.empty() && pending_graphs.front().stamp_ns() < tick.stamp_ns) {
+      ready.push_back(std::move(pending_graphs.front()));
+      pending_graphs.pop_front();
     }
-    std::deque<msg::dds_::LocalGraph_> ready;
-    for (auto it = later_graphs.begin(); it != later_graphs.end();) {
-      if (it->stamp_ns() < tick.stamp_ns) {
-        ready.push_back(*it);
-        it = later_graphs.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    for (auto& g : graphs) ready.push_back(g);
     for (const auto& g : ready) {
       try {
         local = idl::CheckedGraph(g);

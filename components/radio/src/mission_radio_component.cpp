@@ -238,6 +238,18 @@ struct MissionRadioComponent::Impl {
     }
   }
 
+  // Every topic the radio carries, with its name in radio_links.json, in delivery order.
+  template <class F>
+  void ForEachPath(F&& f) {
+    f("object_map", maps);
+    f("loop_closures", closures);
+    if (chunks) f("cloud_chunk", *chunks);
+    f("dgs_iterate", iterates);
+    f("dgs_status", statuses);
+    f("team_beacon", beacons);
+    f("team_run", runs);
+  }
+
   void Fail(const std::string& what) { throw Error("mission_radio " + std::to_string(robot) + ": " + what); }
 
   void Deliver(double t) {
@@ -252,10 +264,7 @@ struct MissionRadioComponent::Impl {
         wire_while_up[peer] += wire_now - wire_at_up[peer];
       }
       if (!now_up) {
-        dropped_down += maps.queue.at(peer).Drop(t) + closures.queue.at(peer).Drop(t) +
-                        iterates.queue.at(peer).Drop(t) + statuses.queue.at(peer).Drop(t) +
-                        beacons.queue.at(peer).Drop(t) + runs.queue.at(peer).Drop(t);
-        if (chunks) dropped_down += chunks->queue.at(peer).Drop(t);
+        ForEachPath([&](const char*, auto& path) { dropped_down += path.queue.at(peer).Drop(t); });
       } else if (!first_up_s.count(peer)) {
         first_up_s[peer] = t;
       }
@@ -273,20 +282,10 @@ struct MissionRadioComponent::Impl {
       events.Push(e);
       std::fprintf(stderr, "[mission_radio %u] t = %.2f s: link to robot %u %s\n", robot, t, peer, now_up ? "up" : "down");
     }
-    DeliverPath(&maps, t);
-    DeliverPath(&closures, t);
-    if (chunks) DeliverPath(chunks.get(), t);
-    DeliverPath(&iterates, t);
-    DeliverPath(&statuses, t);
-    DeliverPath(&beacons, t);
-    DeliverPath(&runs, t);
-    if (!link_writer.WaitForAcknowledgments(kAckTimeout) || !maps.to_robot.WaitForAcknowledgments(kAckTimeout) ||
-        !closures.to_robot.WaitForAcknowledgments(kAckTimeout) || !iterates.to_robot.WaitForAcknowledgments(kAckTimeout) ||
-        !statuses.to_robot.WaitForAcknowledgments(kAckTimeout) || !beacons.to_robot.WaitForAcknowledgments(kAckTimeout) ||
-        !runs.to_robot.WaitForAcknowledgments(kAckTimeout) ||
-        (chunks && !chunks->to_robot.WaitForAcknowledgments(kAckTimeout))) {
-      Fail("the robot's readers did not acknowledge within 60 s");
-    }
+    ForEachPath([&](const char*, auto& path) { DeliverPath(&path, t); });
+    bool acked = link_writer.WaitForAcknowledgments(kAckTimeout);
+    ForEachPath([&](const char*, auto& path) { acked = acked && path.to_robot.WaitForAcknowledgments(kAckTimeout); });
+    if (!acked) Fail("the robot's readers did not acknowledge within 60 s");
   }
 
   template <class P>
@@ -376,10 +375,9 @@ struct MissionRadioComponent::Impl {
     solver_sent = SendPath(&runs, t, until);
     solver_sent = SendPath(&iterates, t, until) || solver_sent;
     solver_sent = SendPath(&statuses, t, until) || solver_sent;
-    if (!maps.WaitTeam() || !closures.WaitTeam() || (chunks && !chunks->WaitTeam()) || !iterates.WaitTeam() ||
-        !statuses.WaitTeam() || !beacons.WaitTeam() || !runs.WaitTeam()) {
-      Fail("a peer's radio did not acknowledge within 60 s");
-    }
+    bool acked = true;
+    ForEachPath([&](const char*, auto& path) { acked = acked && path.WaitTeam(); });
+    if (!acked) Fail("a peer's radio did not acknowledge within 60 s");
   }
 
   bool Busy() {
@@ -457,23 +455,10 @@ struct MissionRadioComponent::Impl {
     std::set<uint32_t> listed;
     auto augment = [&](Json j, uint32_t peer) {
       Json sent, got;
-      sent["object_map"] = CountJson(maps, peer, true);
-      sent["loop_closures"] = CountJson(closures, peer, true);
-      got["object_map"] = CountJson(maps, peer, false);
-      got["loop_closures"] = CountJson(closures, peer, false);
-      // The online team optimisation's traffic (beacons, run calls, DGS iterates and statuses).
-      sent["team_beacon"] = CountJson(beacons, peer, true);
-      sent["team_run"] = CountJson(runs, peer, true);
-      sent["dgs_iterate"] = CountJson(iterates, peer, true);
-      sent["dgs_status"] = CountJson(statuses, peer, true);
-      got["team_beacon"] = CountJson(beacons, peer, false);
-      got["team_run"] = CountJson(runs, peer, false);
-      got["dgs_iterate"] = CountJson(iterates, peer, false);
-      got["dgs_status"] = CountJson(statuses, peer, false);
-      if (chunks) {
-        sent["cloud_chunk"] = CountJson(*chunks, peer, true);
-        got["cloud_chunk"] = CountJson(*chunks, peer, false);
-      }
+      ForEachPath([&](const char* name, auto& path) {
+        sent[name] = CountJson(path, peer, true);
+        got[name] = CountJson(path, peer, false);
+      });
       j["payload_sent"] = sent;
       j["payload_received"] = got;
       j["first_up_s"] = first_up_s.count(peer) ? first_up_s.at(peer) : -1.0;

@@ -33,8 +33,12 @@ alignment:
 # The online team runs during the mission (components/optimizer team_optimizer). The robots
 # meet for about 10 s at a time; Jacobi rounds (all robots at once) cost one radio hop each where
 # a Gauss-Seidel round costs one hop per robot, so a team of four finishes within a meeting.
+# The two stages end near the optimum; the refinement (distributed Newton steps, its team-wide
+# sums sent over the radio like the iterates) takes the team to the centralized optimum.
 team_optimizer:
   jacobi: true
   pose_passes: 3
   rotation_tolerance: 0.01
   pose_tolerance: 0.01
+  refine: true
+  refine_relative_tolerance: 1.0e-8

@@ -249,6 +249,15 @@ double DgsAgent::Update() {
 }
 
 std::vector<SeparatorMessage> DgsAgent::Outgoing(uint32_t iteration, bool converged) const {
+  return OutgoingOf(y_, iteration, converged);
+}
+
+std::vector<SeparatorMessage> DgsAgent::OutgoingPreconditioned(uint32_t iteration) const {
+  return OutgoingOf(z_, iteration, false);
+}
+
+std::vector<SeparatorMessage> DgsAgent::OutgoingOf(const MatrixXd& values, uint32_t iteration,
+                                                   bool converged) const {
   std::vector<SeparatorMessage> out;
   const int per = bs_ * k_;
   for (const auto& [n, list] : send_lists_) {
@@ -263,7 +272,7 @@ std::vector<SeparatorMessage> DgsAgent::Outgoing(uint32_t iteration, bool conver
     m.values.reserve(list.size() * per);
     for (int b : list) {
       m.indices.push_back(SeparatorIndexOfKey(own_keys_[b]));
-      const MatrixXd block = y_.middleRows(b * bs_, bs_);
+      const MatrixXd block = values.middleRows(b * bs_, bs_);
       m.values.insert(m.values.end(), block.data(), block.data() + per);
     }
     out.push_back(std::move(m));

@@ -50,6 +50,9 @@ class DgsAgent {
 
   /// Messages with this robot's current separator values, one per neighbour.
   std::vector<SeparatorMessage> Outgoing(uint32_t iteration, bool converged) const;
+  /// The same messages with the preconditioned residual z (see Precondition) instead: a
+  /// neighbour that holds the last direction p forms the next, z + beta p, itself.
+  std::vector<SeparatorMessage> OutgoingPreconditioned(uint32_t iteration) const;
 
   /// Ends the stage: projects rotations (rotation stage) or retracts the own and neighbour
   /// linearisation points by the last solution and last received values (pose, refinement).
@@ -106,6 +109,8 @@ class DgsAgent {
     Eigen::MatrixXd g_o;     // contribution to the right side, bs x k
   };
 
+  std::vector<SeparatorMessage> OutgoingOf(const Eigen::MatrixXd& values, uint32_t iteration,
+                                           bool converged) const;
   void BuildSystem(int block_size, int columns);
   void Linearize(bool newton);
   bool SlotActive(int slot) const;

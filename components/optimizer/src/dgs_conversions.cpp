@@ -52,6 +52,7 @@ msg::dds_::DgsStatus_ ToIdl(const DgsStatusMessage& m) {
   out.round(m.round);
   out.converged(m.converged);
   out.change(m.change);
+  out.values(m.values);
   return out;
 }
 
@@ -60,12 +61,21 @@ DgsStatusMessage FromIdl(const msg::dds_::DgsStatus_& m) {
     throw Error("DgsStatus_ from robot " + std::to_string(m.robot_id()) + ": unknown stage " +
                 std::to_string(m.stage()));
   }
+  const std::string from = "DgsStatus_ from robot " + std::to_string(m.robot_id()) + ": ";
+  if (!std::isfinite(m.change())) throw Error(from + "non-finite change");
+  for (double v : m.values()) {
+    if (!std::isfinite(v)) throw Error(from + "non-finite value");
+  }
+  if (!m.values().empty() && m.stage() != static_cast<uint8_t>(DgsStage::kRefine)) {
+    throw Error(from + "values in a " + ToString(static_cast<DgsStage>(m.stage())) + " status (only refinement sends them)");
+  }
   DgsStatusMessage out;
   out.robot = m.robot_id();
   out.stage = static_cast<DgsStage>(m.stage());
   out.round = m.round();
   out.converged = m.converged();
   out.change = m.change();
+  out.values = m.values();
   return out;
 }
 

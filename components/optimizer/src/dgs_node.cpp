@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "dgs_agent.h"
+#include "refine_protocol.h"
 #include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous::optimizer {
@@ -18,6 +19,9 @@ DgsNode::DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector
     throw ConfigError("dgs.robot_order", "robot " + std::to_string(robot) + " is not in the order");
   }
   agent_ = std::make_unique<DgsAgent>(robot, local_graph, anchor, params);
+  std::vector<uint32_t> sorted = team_;
+  std::sort(sorted.begin(), sorted.end());
+  refine_ = std::make_unique<RefineProtocol>(robot, agent_.get(), sorted, params);
   if (agent_->neighbours().empty() && team_.size() > 1) {
     throw ProblemError("robot " + std::to_string(robot) + " has no inter-robot edge");
   }
@@ -38,6 +42,7 @@ void DgsNode::StartStage() {
 
 void DgsNode::Receive(const SeparatorMessage& m) {
   const int stage = static_cast<int>(m.stage);
+  if (m.stage == DgsStage::kRefine) return refine_->Receive(m);
   if (m.to_robot != robot_ || stage > 1) return;  // not for this robot / not a two-stage round
   if (stage < stage_) return;                      // a stage this robot has finished
   if (stage == stage_ && m.iteration + 1 < round_) return;  // older than any round still needed
@@ -46,6 +51,7 @@ void DgsNode::Receive(const SeparatorMessage& m) {
 
 void DgsNode::Receive(const DgsStatusMessage& m) {
   const int stage = static_cast<int>(m.stage);
+  if (m.stage == DgsStage::kRefine) return refine_->Receive(m);
   if (stage > 1 || stage < stage_) return;
   if (stage == stage_ && m.round + 1 < round_) return;
   statuses_.emplace(std::make_tuple(stage, m.round, m.robot), m);
@@ -125,7 +131,16 @@ void DgsNode::DoRound(DgsOutbox* out) {
 
 DgsOutbox DgsNode::Step() {
   DgsOutbox out;
+  auto append = [&out](const DgsOutbox& box) {
+    out.iterates.insert(out.iterates.end(), box.iterates.begin(), box.iterates.end());
+    out.statuses.insert(out.statuses.end(), box.statuses.begin(), box.statuses.end());
+  };
   while (stage_ != kDone) {
+    if (stage_ == kRefine) {
+      append(refine_->Step());
+      if (refine_->done()) stage_ = kDone;
+      break;
+    }
     if (StageFinished()) {
       // The stage's last values of every neighbour must be in before projecting/retracting.
       bool have_all = true;
@@ -153,8 +168,9 @@ DgsOutbox DgsNode::Step() {
         agent_->StartPoseStage(/*first_pass=*/false);
         continue;
       }
-      stage_ = stage_ == 0 ? 1 : kDone;
-      if (stage_ != kDone) StartStage();
+      stage_ = stage_ == 0 ? 1 : params_.refine ? kRefine : kDone;
+      if (stage_ == 1) StartStage();
+      if (stage_ == kRefine) append(refine_->Start());
       continue;
     }
     if (!ReadyForRound()) break;
@@ -165,6 +181,7 @@ DgsOutbox DgsNode::Step() {
 
 std::string DgsNode::WaitingFor() const {
   if (stage_ == kDone) return "nothing (done)";
+  if (stage_ == kRefine) return refine_->WaitingFor();
   std::string out;
   auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
   const char* stage = stage_ == 0 ? "rotation" : "pose";
@@ -195,8 +212,18 @@ DgsOutbox DgsNode::Republish() const {
       out.statuses.insert(out.statuses.end(), box.statuses.begin(), box.statuses.end());
     }
   }
+  if (stage_ == kRefine) {
+    const DgsOutbox box = refine_->Republish();
+    out.iterates.insert(out.iterates.end(), box.iterates.begin(), box.iterates.end());
+    out.statuses.insert(out.statuses.end(), box.statuses.begin(), box.statuses.end());
+  }
   return out;
 }
+
+int DgsNode::refine_steps() const { return refine_->steps(); }
+int DgsNode::refine_inner_iterations() const { return refine_->inner_iterations(); }
+int DgsNode::refine_exchanges() const { return static_cast<int>(refine_->exchanges()); }
+bool DgsNode::refined() const { return refine_->refined(); }
 
 std::vector<std::pair<Key, Pose3>> DgsNode::Estimate() const {
   std::vector<std::pair<Key, Pose3>> out;

@@ -202,6 +202,10 @@ struct TeamOptimizerComponent::Impl {
     e["reason"] = reason;
     e["rotation_rounds"] = r.node ? r.node->rotation_rounds() : 0;
     e["pose_rounds"] = r.node ? r.node->pose_rounds() : 0;
+    e["refine_steps"] = r.node ? r.node->refine_steps() : 0;
+    e["refine_inner_iterations"] = r.node ? r.node->refine_inner_iterations() : 0;
+    e["refine_exchanges"] = r.node ? r.node->refine_exchanges() : 0;
+    e["refined"] = r.node && r.node->refined();
     e["messages_sent"] = static_cast<double>(r.messages);
     e["graph_version"] = graph_version;
     e["inter_robot_factors"] = r.graph.NumInterRobotFactors();
@@ -386,8 +390,15 @@ struct TeamOptimizerComponent::Impl {
         Start(*call, t);
       }
     }
+    DgsOutbox box;
     if (run && run->node) {
-      const DgsOutbox box = run->node->Step();
+      try {
+        box = run->node->Step();
+      } catch (const std::exception& e) {  // e.g. a member's malformed refinement sums
+        End(false, std::string("failed: ") + e.what(), t);
+      }
+    }
+    if (run && run->node) {
       if (!box.empty()) run->last_progress_s = t;
       Publish(box);
       if (run->node->done()) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "dgs_conversions.h"
 #include "rendezvous/interfaces/errors.h"
 
@@ -43,6 +45,26 @@ TEST(DgsConversions, StatusRoundTrips) {
   EXPECT_EQ(back.round, 5u);
   EXPECT_TRUE(back.converged);
   EXPECT_EQ(back.change, 0.25);
+  EXPECT_TRUE(back.values.empty());
+}
+
+TEST(DgsConversions, RefinementSumsRoundTripAndHostileOnesAreRejected) {
+  DgsStatusMessage s;
+  s.robot = 1;
+  s.stage = DgsStage::kRefine;
+  s.round = 17;
+  s.values = {1.0, 2.5, -3.0};
+  EXPECT_EQ(FromIdl(ToIdl(s)).values, s.values);
+  auto idl = ToIdl(s);
+  idl.values()[1] = std::numeric_limits<double>::infinity();
+  try {
+    FromIdl(idl);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("robot 1: non-finite value"), std::string::npos) << e.what();
+  }
+  s.stage = DgsStage::kPose;  // only the refinement sends sums
+  EXPECT_THROW(FromIdl(ToIdl(s)), Error);
 }
 
 TEST(DgsConversions, HostileIterateIsRejectedWithReason) {

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/optimizer/team_session.h"
@@ -34,8 +36,9 @@ TeamBeacon BeaconOf(uint32_t r, const PoseGraph& local, const std::vector<uint32
   return b;
 }
 
-void ExpectCalledRunMatchesInProcess(const DgsParams& params) {
-  const PoseGraph team_graph = Grid(3);
+// `messy`: every message is delivered twice, and odd robots' mail one exchange late.
+void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 3, bool messy = false) {
+  const PoseGraph team_graph = Grid(robots);
   const std::vector<uint32_t> team = team_graph.RobotIds();
   std::map<uint32_t, PoseGraph> local;
   for (uint32_t r : team) local[r] = LocalGraph(team_graph, r);
@@ -67,12 +70,22 @@ void ExpectCalledRunMatchesInProcess(const DgsParams& params) {
     nodes[r] = std::make_unique<DgsNode>(r, RunGraph(local[r], r, call->team), call->team, Key::Pose(call->team[0], 0), p);
   }
   // Synchronous exchanges: every node does what it can, then everything it sent is delivered.
+  std::vector<std::pair<uint32_t, DgsOutbox>> late;
   for (int exchange = 0; std::any_of(nodes.begin(), nodes.end(), [](const auto& n) { return !n.second->done(); });
        ++exchange) {
     ASSERT_LT(exchange, 100000) << "the run did not finish";
-    std::vector<std::pair<uint32_t, DgsOutbox>> mail;
-    for (auto& [r, n] : nodes) mail.push_back({r, n->Step()});
-    bool any = false;
+    std::vector<std::pair<uint32_t, DgsOutbox>> mail = late;
+    late.clear();
+    for (auto& [r, n] : nodes) {
+      DgsOutbox box = n->Step();
+      if (messy && r % 2 == 1) {
+        late.push_back({r, box});
+        continue;
+      }
+      mail.push_back({r, box});
+      if (messy) mail.push_back({r, box});
+    }
+    bool any = !late.empty();
     for (const auto& [from, box] : mail) {
       any = any || !box.empty();
       for (const auto& m : box.iterates) nodes.at(m.to_robot)->Receive(m);
@@ -96,6 +109,18 @@ void ExpectCalledRunMatchesInProcess(const DgsParams& params) {
   for (size_t i = 0; i < poses.size(); ++i) d = std::max(d, (poses[i].Matrix() - reference[i].Matrix()).norm());
   EXPECT_LT(d, 1e-9);
   EXPECT_NEAR(ChordalCost(team_graph, poses), ChordalCost(team_graph, reference), 1e-9 * ChordalCost(team_graph, reference));
+  if (p.refine) {
+    // Refined over messages: at the centralized optimum of the same graph.
+    std::vector<Pose3> optimum = ChordalInitialization(team_graph);
+    SolveCentralized(team_graph, &optimum, SolverParams());
+    const double best = ChordalCost(team_graph, optimum);
+    EXPECT_NEAR(ChordalCost(team_graph, poses), best, 1e-8 * best);
+    for (auto& [r, n] : nodes) {
+      EXPECT_TRUE(n->refined()) << "robot " << r;
+      EXPECT_GT(n->refine_steps(), 0);
+      EXPECT_GT(n->refine_exchanges(), 3 * n->refine_inner_iterations());
+    }
+  }
 }
 
 TEST(TeamRun, CalledRunMatchesInProcessGaussSeidel) { ExpectCalledRunMatchesInProcess(DgsParams()); }
@@ -107,6 +132,58 @@ TEST(TeamRun, CalledJacobiRunWithPassesMatchesInProcess) {
   p.rotation_tolerance = 0.01;
   p.pose_tolerance = 0.01;
   ExpectCalledRunMatchesInProcess(p);
+}
+
+DgsParams Refining() {
+  DgsParams p;
+  p.refine = true;
+  return p;
+}
+
+TEST(TeamRun, CalledRefiningRunMatchesInProcessAndReachesTheOptimum) {
+  ExpectCalledRunMatchesInProcess(Refining());
+}
+
+TEST(TeamRun, RefiningRunOfFourRobotsWithDuplicatedAndLateMessages) {
+  ExpectCalledRunMatchesInProcess(Refining(), 4, /*messy=*/true);
+}
+
+TEST(TeamRun, JacobiRunWithLateMessagesMatchesInProcess) {
+  DgsParams p;
+  p.order = DgsOrder::kJacobi;
+  ExpectCalledRunMatchesInProcess(p, 4, /*messy=*/true);
+}
+
+TEST(TeamRun, MalformedRefinementSumsAreNamedNotTrusted) {
+  const PoseGraph team_graph = Grid(2);
+  const std::vector<uint32_t> team = team_graph.RobotIds();
+  DgsParams p = Refining();
+  std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
+  for (uint32_t r : team) nodes[r] = std::make_unique<DgsNode>(r, LocalGraph(team_graph, r), team, TeamAnchor(team_graph), p);
+  DgsStatusMessage stranger;
+  stranger.robot = 9;
+  stranger.stage = DgsStage::kRefine;
+  stranger.round = 1;
+  stranger.values = {1.0};
+  EXPECT_THROW(nodes.at(0)->Receive(stranger), ProblemError);
+  // Robot 1's second refinement exchange (the coarse rows) arrives truncated at robot 0.
+  std::string error;
+  for (int exchange = 0; exchange < 10000 && error.empty() && !nodes.at(0)->done(); ++exchange) {
+    std::vector<std::pair<uint32_t, DgsOutbox>> mail;
+    try {
+      for (auto& [r, n] : nodes) mail.push_back({r, n->Step()});
+    } catch (const ProblemError& e) {
+      error = e.what();
+    }
+    for (auto& [from, box] : mail) {
+      for (const auto& m : box.iterates) nodes.at(m.to_robot)->Receive(m);
+      for (auto st : box.statuses) {
+        if (st.stage == DgsStage::kRefine && st.round == 2 && from == 1) st.values.resize(3);
+        nodes.at(1 - from)->Receive(st);
+      }
+    }
+  }
+  EXPECT_NE(error.find("refinement start from robot 1: 3 values"), std::string::npos) << error;
 }
 
 }  // namespace

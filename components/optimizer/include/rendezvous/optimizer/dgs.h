@@ -66,7 +66,8 @@ struct DgsParams {
 
 /// YAML keys of the solver settings shared by experiment files and the optimizer component:
 /// jacobi, sor_gamma, flagged_init, rotation_tolerance, pose_tolerance, max_iterations,
-/// pose_passes.
+/// pose_passes, refine, refine_relative_tolerance, max_refine_steps, refine_inner_tolerance,
+/// max_inner_iterations.
 std::set<std::string> DgsParamKeys();
 /// Reads those keys of `node` over the defaults; throws ConfigError naming the field.
 DgsParams ReadDgsParams(const ParamNode& node);

@@ -4,7 +4,9 @@
 // of the robots before it in the order, round i-1 of the others; Jacobi: round i-1 of all) and
 // every robot's round-(i-1) status. Messages may come late, twice, out of order or not at all:
 // duplicates and stale rounds are dropped, early ones are buffered, and Republish() resends the
-// latest state for lossy links. The result equals RunDistributedGaussSeidel's (two stages).
+// latest state for lossy links. The result equals RunDistributedGaussSeidel's: the two stages,
+// then, with DgsParams::refine, the refinement (RefineProtocol: its team-wide sums travel in
+// the statuses, sent to every robot of the team).
 #pragma once
 
 #include <map>
@@ -23,7 +25,10 @@ struct DgsStatusMessage {
   uint32_t round = 0;
   bool converged = false;
   double change = 0.0;
-  size_t EncodedSize() const { return 4 + 1 + 4 + 1 + 8; }
+  /// Refinement (stage kRefine): this robot's terms of the team-wide sums of the exchange
+  /// numbered `round` (see RefineProtocol).
+  std::vector<double> values;
+  size_t EncodedSize() const { return 4 + 1 + 4 + 1 + 8 + 4 + 8 * values.size(); }
 };
 
 struct DgsOutbox {
@@ -33,6 +38,7 @@ struct DgsOutbox {
 };
 
 class DgsAgent;
+class RefineProtocol;
 
 class DgsNode {
  public:
@@ -57,6 +63,12 @@ class DgsNode {
   std::string WaitingFor() const;
   int rotation_rounds() const { return rounds_[0]; }
   int pose_rounds() const { return rounds_[1]; }
+  /// Refinement: accepted outer steps, conjugate-gradient iterations, exchanges (0 without).
+  int refine_steps() const;
+  int refine_inner_iterations() const;
+  int refine_exchanges() const;
+  /// Refined to DgsParams::refine_relative_tolerance.
+  bool refined() const;
   /// The robot's own poses, the gauge pose (identity) included (valid once done()).
   std::vector<std::pair<Key, Pose3>> Estimate() const;
   /// Share of the SE-Sync objective (factors whose `from` pose is this robot's).
@@ -64,7 +76,8 @@ class DgsNode {
   const std::vector<uint32_t>& neighbours() const;
 
  private:
-  static constexpr int kDone = 2;
+  static constexpr int kRefine = 2;
+  static constexpr int kDone = 3;
   bool ReadyForRound() const;
   bool StageFinished() const;
   void DoRound(DgsOutbox* out);
@@ -76,7 +89,8 @@ class DgsNode {
   std::vector<uint32_t> order_;
   DgsParams params_;
   std::unique_ptr<DgsAgent> agent_;
-  int stage_ = 0;   // 0 rotation, 1 pose, kDone
+  std::unique_ptr<RefineProtocol> refine_;
+  int stage_ = 0;   // 0 rotation, 1 pose, kRefine, kDone
   uint32_t round_ = 0;  // last round done in this stage
   // Gauss-Newton passes of the pose stage (DgsParams::pose_passes): rounds keep counting across
   // passes, so a late message of an earlier pass is never taken for one of this pass.

@@ -1,5 +1,8 @@
 #include "dgs_agent.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <set>
 
@@ -278,6 +281,123 @@ std::vector<SeparatorMessage> DgsAgent::OutgoingOf(const MatrixXd& values, uint3
     out.push_back(std::move(m));
   }
   return out;
+}
+
+void DgsAgent::SetOwnPoses(std::vector<Pose3> poses) {
+  if (poses.size() != own_poses_.size()) {
+    throw std::invalid_argument("robot " + std::to_string(robot_) + ": " + std::to_string(poses.size()) +
+                                " warm-start poses for " + std::to_string(own_poses_.size()) + " own variables");
+  }
+  own_poses_ = std::move(poses);
+}
+
+void DgsAgent::Regauge(const Pose3& anchor_pose) {
+  const Pose3 g = anchor_pose.Inverse();
+  for (auto& p : own_poses_) p = g * p;
+}
+
+namespace {
+constexpr int kPoseValues = 12;
+
+Pose3 PoseFromValues(const double* v) {
+  Pose3 p;
+  p.R = Eigen::Map<const Eigen::Matrix3d>(v);
+  p.t = Eigen::Map<const Eigen::Vector3d>(v + 9);
+  return p;
+}
+}  // namespace
+
+std::vector<SeparatorMessage> DgsAgent::OutgoingPoses(uint32_t iteration, bool initialized) const {
+  std::vector<SeparatorMessage> out;
+  for (const auto& [n, list] : send_lists_) {
+    SeparatorMessage m;
+    m.from_robot = robot_;
+    m.to_robot = n;
+    m.stage = DgsStage::kRefine;
+    m.iteration = iteration;
+    m.initialized = initialized;
+    if (initialized) {
+      for (int b : list) {
+        m.indices.push_back(SeparatorIndexOfKey(own_keys_[b]));
+        const Pose3& p = own_poses_[b];
+        m.values.insert(m.values.end(), p.R.data(), p.R.data() + 9);
+        m.values.insert(m.values.end(), p.t.data(), p.t.data() + 3);
+      }
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+void DgsAgent::ReceivePoses(const SeparatorMessage& m) {
+  if (m.values.size() != kPoseValues * m.indices.size()) {
+    throw ProblemError("warm-start poses from robot " + std::to_string(m.from_robot) + ": " +
+                       std::to_string(m.values.size()) + " values for " + std::to_string(m.indices.size()) + " poses");
+  }
+  for (size_t i = 0; i < m.indices.size(); ++i) {
+    auto it = slot_index_.find(KeyOfSeparatorIndex(m.from_robot, m.indices[i]));
+    if (it == slot_index_.end() || slots_[it->second].fixed) continue;
+    Pose3 p = PoseFromValues(&m.values[kPoseValues * i]);
+    p.R = so3::Project(p.R);  // a hostile or rounded rotation becomes the nearest one
+    slots_[it->second].linpoint = p;
+  }
+}
+
+bool DgsAgent::AlignTo(const std::vector<SeparatorMessage>& messages) {
+  std::map<Key, Pose3> known;
+  for (const auto& m : messages) {
+    if (m.values.size() != kPoseValues * m.indices.size()) {
+      throw ProblemError("warm-start poses from robot " + std::to_string(m.from_robot) + ": wrong number of values");
+    }
+    for (size_t i = 0; i < m.indices.size(); ++i) {
+      Pose3 p = PoseFromValues(&m.values[kPoseValues * i]);
+      p.R = so3::Project(p.R);
+      known[KeyOfSeparatorIndex(m.from_robot, m.indices[i])] = p;
+    }
+  }
+  // Each factor between an own pose and a known one predicts the own pose.
+  std::vector<Eigen::Vector3d> from, to;
+  Eigen::Matrix3d rotations = Eigen::Matrix3d::Zero();
+  for (size_t k = 0; k < factors_.size(); ++k) {
+    const auto& [a, b] = ends_[k];
+    if (a.own == b.own) continue;
+    const Endpoint& own = a.own ? a : b;
+    const Slot& slot = slots_[(a.own ? b : a).index];
+    Pose3 other;
+    if (slot.fixed) {
+      other = Pose3();
+    } else if (auto it = known.find(slot.key); it != known.end()) {
+      other = it->second;
+    } else {
+      continue;
+    }
+    // T_from^-1 T_to = Z: the own pose is other Z^-1 (own = from) or other Z (own = to).
+    const Pose3 predicted = a.own ? other * factors_[k].T_from_to.Inverse() : other * factors_[k].T_from_to;
+    const Pose3& shape = own_poses_[own.index];
+    from.push_back(shape.t);
+    to.push_back(predicted.t);
+    rotations += predicted.R * shape.R.transpose();
+  }
+  if (from.empty()) return false;
+  const int n = static_cast<int>(from.size());
+  Eigen::Matrix3Xd src(3, n), dst(3, n);
+  for (int i = 0; i < n; ++i) {
+    src.col(i) = from[i];
+    dst.col(i) = to[i];
+  }
+  Pose3 c;
+  const Eigen::Matrix3Xd centred = src.colwise() - src.rowwise().mean();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(centred * centred.transpose());
+  const Eigen::Vector3d sv = svd.singularValues();
+  if (n >= 3 && sv(1) > 1e-6 * std::max(sv(0), 1e-300) && sv(1) > 1e-4) {
+    const Eigen::Matrix4d t = Eigen::umeyama(src, dst, false);
+    c = Pose3(so3::Project(t.topLeftCorner<3, 3>()), t.topRightCorner<3, 1>());
+  } else {
+    c.R = so3::Project(rotations);
+    c.t = (dst - c.R * src).rowwise().mean();
+  }
+  for (auto& p : own_poses_) p = c * p;
+  return true;
 }
 
 Matrix6 DgsAgent::RigidMotionBasis(const Pose3& pose) {

@@ -80,6 +80,22 @@ class DgsAgent {
   /// Makes x the value that Outgoing carries (before the final exchange).
   void PcgFinish() { y_ = x_; }
 
+  /// Warm start (RefineProtocol): the own poses, in own_keys() order, in any frame.
+  void SetOwnPoses(std::vector<Pose3> poses);
+  /// Moves the own poses by one transform so that a pose at `anchor_pose` (the gauge, which
+  /// this robot's factors reference) becomes the identity.
+  void Regauge(const Pose3& anchor_pose);
+  /// Messages with the full poses of the separators (R column-major, then t: 12 values each);
+  /// with `initialized` false, messages without poses (this robot has no estimate yet).
+  std::vector<SeparatorMessage> OutgoingPoses(uint32_t iteration, bool initialized) const;
+  /// Takes the neighbour poses such a message carries as their linearisation points.
+  void ReceivePoses(const SeparatorMessage& message);
+  /// Moves the own poses rigidly onto the neighbour poses of `messages` through the factors
+  /// that join them: a least-squares fit of the positions the factors predict (Umeyama, IEEE
+  /// PAMI 1991, Eq. 40-42) when they span a plane, else the chordal mean of the predicted
+  /// rotations and the mean offset. False when no factor joins an own pose to those poses.
+  bool AlignTo(const std::vector<SeparatorMessage>& messages);
+
   /// Restores the estimate from before the last FinishStage of a refinement step.
   void RevertStep();
 

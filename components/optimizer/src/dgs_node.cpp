@@ -10,7 +10,7 @@
 namespace rendezvous::optimizer {
 
 DgsNode::DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector<uint32_t>& team,
-                 const Key& anchor, const DgsParams& params)
+                 const Key& anchor, const DgsParams& params, const std::map<Key, Pose3>* warm)
     : robot_(robot), anchor_(anchor), team_(team), order_(params.robot_order), params_(params) {
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("dgs", why);
@@ -24,6 +24,19 @@ DgsNode::DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector
   refine_ = std::make_unique<RefineProtocol>(robot, agent_.get(), sorted, params);
   if (agent_->neighbours().empty() && team_.size() > 1) {
     throw ProblemError("robot " + std::to_string(robot) + " has no inter-robot edge");
+  }
+  if (warm && params.refine) {
+    auto pose_of = [&](const Key& k) {
+      auto it = warm->find(k);
+      if (it == warm->end()) throw ProblemError("robot " + std::to_string(robot) + ": no warm-start estimate of " + k.ToString());
+      return it->second;
+    };
+    std::vector<Pose3> own;
+    for (const Key& k : agent_->own_keys()) own.push_back(pose_of(k));
+    const bool gauge = anchor.robot_id == robot;
+    pending_ = refine_->StartWarm(std::move(own), gauge, gauge ? pose_of(anchor) : Pose3());
+    stage_ = kRefine;
+    return;
   }
   StartStage();
 }
@@ -130,7 +143,8 @@ void DgsNode::DoRound(DgsOutbox* out) {
 }
 
 DgsOutbox DgsNode::Step() {
-  DgsOutbox out;
+  DgsOutbox out = std::move(pending_);
+  pending_ = DgsOutbox();
   auto append = [&out](const DgsOutbox& box) {
     out.iterates.insert(out.iterates.end(), box.iterates.begin(), box.iterates.end());
     out.statuses.insert(out.statuses.end(), box.statuses.begin(), box.statuses.end());
@@ -222,6 +236,7 @@ DgsOutbox DgsNode::Republish() const {
 
 int DgsNode::refine_steps() const { return refine_->steps(); }
 int DgsNode::refine_inner_iterations() const { return refine_->inner_iterations(); }
+int DgsNode::warm_waves() const { return refine_->warm_waves(); }
 int DgsNode::refine_exchanges() const { return static_cast<int>(refine_->exchanges()); }
 bool DgsNode::refined() const { return refine_->refined(); }
 

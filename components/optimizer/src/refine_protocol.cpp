@@ -23,7 +23,9 @@ RefineProtocol::RefineProtocol(uint32_t robot, DgsAgent* agent, std::vector<uint
 
 bool RefineProtocol::NeedsSums(Phase p) const { return p != Phase::kFinal && p != Phase::kIdle && p != Phase::kDone; }
 
-bool RefineProtocol::NeedsSeparators(Phase p) const { return p == Phase::kDirection || p == Phase::kFinal; }
+bool RefineProtocol::NeedsSeparators(Phase p) const {
+  return p == Phase::kDirection || p == Phase::kFinal || p == Phase::kWarm;
+}
 
 void RefineProtocol::Receive(const SeparatorMessage& m) {
   if (m.stage != DgsStage::kRefine || m.to_robot != robot_) return;
@@ -32,7 +34,7 @@ void RefineProtocol::Receive(const SeparatorMessage& m) {
     throw ProblemError("refinement iterate from robot " + std::to_string(m.from_robot) + ", which is not a neighbour of robot " +
                        std::to_string(robot_));
   }
-  if (m.values.size() != 6 * m.indices.size()) {
+  if (m.values.size() != 6 * m.indices.size() && m.values.size() != 12 * m.indices.size()) {
     throw ProblemError("refinement iterate from robot " + std::to_string(m.from_robot) + ": " +
                        std::to_string(m.values.size()) + " values for " + std::to_string(m.indices.size()) + " poses");
   }
@@ -96,7 +98,9 @@ void RefineProtocol::Post(Phase next, std::vector<double> sums, bool separators,
     box.statuses.push_back(std::move(st));
   }
   if (separators) {
-    box.iterates = next == Phase::kDirection ? agent_->OutgoingPreconditioned(seq_) : agent_->Outgoing(seq_, false);
+    box.iterates = next == Phase::kDirection ? agent_->OutgoingPreconditioned(seq_)
+                   : next == Phase::kWarm    ? agent_->OutgoingPoses(seq_, initialized_)
+                                             : agent_->Outgoing(seq_, false);
   }
   out->iterates.insert(out->iterates.end(), box.iterates.begin(), box.iterates.end());
   out->statuses.insert(out->statuses.end(), box.statuses.begin(), box.statuses.end());
@@ -107,6 +111,15 @@ void RefineProtocol::Post(Phase next, std::vector<double> sums, bool separators,
 DgsOutbox RefineProtocol::Start() {
   DgsOutbox out;
   Post(Phase::kCost0, {agent_->LocalCost()}, false, &out);
+  return out;
+}
+
+DgsOutbox RefineProtocol::StartWarm(std::vector<Pose3> own_poses, bool holds_gauge, const Pose3& gauge_pose) {
+  agent_->SetOwnPoses(std::move(own_poses));
+  if (holds_gauge) agent_->Regauge(gauge_pose);
+  initialized_ = holds_gauge;
+  DgsOutbox out;
+  Post(Phase::kWarm, {initialized_ ? 1.0 : 0.0}, true, &out);
   return out;
 }
 
@@ -152,6 +165,27 @@ void RefineProtocol::Finish(bool refined) {
 
 void RefineProtocol::Advance(DgsOutbox* out) {
   switch (phase_) {
+    case Phase::kWarm: {
+      ++waves_;
+      std::vector<SeparatorMessage> ready;
+      for (uint32_t n : agent_->neighbours()) {
+        const SeparatorMessage& m = separators_.at({seq_, n});
+        if (m.initialized) ready.push_back(m);
+      }
+      if (Sum(0) == static_cast<double>(team_.size())) {  // everyone has an estimate in the gauge's frame
+        for (const auto& m : ready) agent_->ReceivePoses(m);
+        Post(Phase::kCost0, {agent_->LocalCost()}, false, out);
+        return;
+      }
+      if (waves_ > static_cast<int>(team_.size())) {
+        throw ProblemError("warm start: after " + std::to_string(waves_) + " waves some robots still have no " +
+                           "estimate in the team's frame (robot " + std::to_string(robot_) +
+                           (initialized_ ? " has one)" : " has none)"));
+      }
+      if (!initialized_ && !ready.empty()) initialized_ = agent_->AlignTo(ready);
+      Post(Phase::kWarm, {initialized_ ? 1.0 : 0.0}, true, out);
+      return;
+    }
     case Phase::kCost0:
       cost_ = Sum(0);
       step_ = 1;

@@ -7,6 +7,13 @@
 // them take the same decisions (step accepted, reverted, done) and the result equals the
 // in-process refinement.
 //
+// Warm start (StartWarm): instead of the two stages, the team starts from the robots' current
+// estimates, each in its own frame. The robot that holds the gauge is initialised; in waves of
+// exchanges every robot sends its separators' poses (or that it has none yet), and a robot
+// with an initialised neighbour moves its estimate rigidly onto what the joining factors
+// predict (DgsAgent::AlignTo), as flagged initialisation does (Choudhary et al. IJRR 2017,
+// Sec. 4.3), at the level of whole sub-maps. Once all are initialised, the refinement starts.
+//
 // One conjugate-gradient iteration costs three exchanges: p.Hp, then r.r with the coarse
 // residual Z^T r, then r.z with z at the separators (each neighbour forms p = z + beta p
 // itself, which saves the fourth exchange of the textbook method).
@@ -36,6 +43,11 @@ class RefineProtocol {
 
   /// Begins with the two-stage estimate; returns what to send.
   DgsOutbox Start();
+  /// Begins with `own_poses` (own_keys() order, any frame); `holds_gauge`: this robot's
+  /// factors reference the gauge pose at `gauge_pose` in the same frame.
+  DgsOutbox StartWarm(std::vector<Pose3> own_poses, bool holds_gauge, const Pose3& gauge_pose);
+  /// Warm start: the waves it took (0 after a cold start).
+  int warm_waves() const { return waves_; }
   /// Does every exchange it can; returns what to send.
   DgsOutbox Step();
   /// The last two exchanges' messages again (for lossy links).
@@ -55,6 +67,7 @@ class RefineProtocol {
   // What the current exchange (seq_) collects.
   enum class Phase {
     kIdle,
+    kWarm,       // warm start: initialised or not, and the separators' poses
     kCost0,      // the two-stage cost
     kStart,      // positive definiteness, b.b, Z^T b and the coarse rows
     kDirection,  // r.z, and z at the separators
@@ -89,7 +102,8 @@ class RefineProtocol {
   // The outer iteration (dgs.cpp, RunDistributedGaussSeidel) and the conjugate gradients
   // (Team::Pcg) as state.
   double cost_ = 0, g0_ = 0, tol_ = 0, target_ = 0, rz_ = 0, beta_ = 0;
-  bool newton_ = true, refined_ = false;
+  bool newton_ = true, refined_ = false, initialized_ = false;
+  int waves_ = 0;
   int step_ = 0, iteration_ = 0, steps_ = 0, inner_ = 0;
   Eigen::LDLT<Eigen::MatrixXd> coarse_;
 };

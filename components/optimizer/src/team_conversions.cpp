@@ -55,6 +55,7 @@ msg::dds_::TeamBeacon_ ToIdl(const TeamBeacon& b) {
   m.graph_version(b.graph_version);
   m.in_run(b.in_run);
   m.run(b.run);
+  m.has_estimate(b.has_estimate);
   return m;
 }
 
@@ -72,6 +73,7 @@ TeamBeacon FromIdl(const msg::dds_::TeamBeacon_& m) {
   b.graph_version = m.graph_version();
   b.in_run = m.in_run();
   b.run = m.run();
+  b.has_estimate = m.has_estimate();
   return b;
 }
 
@@ -83,6 +85,7 @@ msg::dds_::TeamRun_ ToIdl(const TeamRunCall& c) {
   m.team(c.team);
   m.order(c.order);
   m.pairs(PutPairs(c.pairs));
+  m.warm(c.warm);
   return m;
 }
 
@@ -102,6 +105,7 @@ TeamRunCall FromIdl(const msg::dds_::TeamRun_& m) {
   std::sort(sorted_order.begin(), sorted_order.end());
   if (sorted_order != c.team) throw Error(where + ": order: not the team's robots");
   c.pairs = GetPairs(m.pairs(), where + ": pairs");
+  c.warm = m.warm();
   return c;
 }
 

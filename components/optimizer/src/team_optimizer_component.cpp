@@ -90,6 +90,7 @@ struct TeamOptimizerComponent::Impl {
   clock::ClockFollower clock;
 
   PoseGraph local;
+  std::map<Key, Pose3> estimate;  // own variables at the latest team estimate (warm starts)
   uint32_t graph_version = 0;
   bool have_graph = false;
   std::set<uint32_t> links_up;
@@ -170,6 +171,7 @@ struct TeamOptimizerComponent::Impl {
     b.graph_version = graph_version;
     b.in_run = run.has_value();
     b.run = run ? run->call.run : 0;
+    b.has_estimate = !estimate.empty();
     return b;
   }
 
@@ -206,6 +208,8 @@ struct TeamOptimizerComponent::Impl {
     e["refine_inner_iterations"] = r.node ? r.node->refine_inner_iterations() : 0;
     e["refine_exchanges"] = r.node ? r.node->refine_exchanges() : 0;
     e["refined"] = r.node && r.node->refined();
+    e["warm"] = r.call.warm && params.dgs.refine;
+    e["warm_waves"] = r.node ? r.node->warm_waves() : 0;
     e["messages_sent"] = static_cast<double>(r.messages);
     e["graph_version"] = graph_version;
     e["inter_robot_factors"] = r.graph.NumInterRobotFactors();
@@ -213,7 +217,11 @@ struct TeamOptimizerComponent::Impl {
       // The robot's part of the team graph: its poses at the run's estimate, and the other
       // robots' variables its constraints reference (at the identity: theirs are in their files).
       PoseGraph out;
-      for (const auto& [key, pose] : r.node->Estimate()) out.AddVariable(key, pose);
+      estimate.clear();
+      for (const auto& [key, pose] : r.node->Estimate()) {
+        out.AddVariable(key, pose);
+        estimate[key] = pose;
+      }
       for (const auto& f : r.graph.factors()) {
         for (const Key& k : {f.from, f.to}) {
           if (!out.HasVariable(k)) out.AddVariable(k, Pose3());
@@ -257,7 +265,10 @@ struct TeamOptimizerComponent::Impl {
     p.robot_order = call.order;
     run = std::move(r);
     try {
-      run->node = std::make_unique<DgsNode>(robot, run->graph, call.team, Key::Pose(call.team.front(), 0), p);
+      // A warm start begins where this robot's last team estimate left it (see WarmStart).
+      const std::map<Key, Pose3> warm = WarmStart(local, robot, estimate);
+      run->node = std::make_unique<DgsNode>(robot, run->graph, call.team, Key::Pose(call.team.front(), 0), p,
+                                            call.warm ? &warm : nullptr);
     } catch (const std::exception& e) {
       End(false, std::string("cannot start: ") + e.what(), t);
       return;

@@ -67,12 +67,13 @@ bool TeamSessionParams::IsValid(std::string* why) const {
 }
 
 TeamSessionParams TeamSessionParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"beacon_period_s", "beacon_max_age_s", "run_timeout_s", "resend_s"});
+  n.RequireOnlyKeys({"beacon_period_s", "beacon_max_age_s", "run_timeout_s", "resend_s", "warm_start"});
   TeamSessionParams p;
   p.beacon_period_s = n.GetDouble("beacon_period_s", p.beacon_period_s);
   p.beacon_max_age_s = n.GetDouble("beacon_max_age_s", p.beacon_max_age_s);
   p.run_timeout_s = n.GetDouble("run_timeout_s", p.run_timeout_s);
   p.resend_s = n.GetDouble("resend_s", p.resend_s);
+  p.warm_start = n.GetBool("warm_start", p.warm_start);
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
@@ -173,6 +174,7 @@ std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const
     }
   }
   call.order = FlaggedOrder(counts, robot_);
+  for (uint32_t m : team) call.warm = call.warm || (params_.warm_start && beacon.at(m)->has_estimate);
   call.run = robot_ * 100000u + ++runs_;
   last_ = call;
   last_versions_ = versions;
@@ -201,6 +203,24 @@ bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& c
     }
   }
   return true;
+}
+
+std::map<Key, Pose3> WarmStart(const PoseGraph& local, uint32_t robot, const std::map<Key, Pose3>& estimate) {
+  std::optional<size_t> newest;
+  for (size_t i = 0; i < local.NumVariables(); ++i) {
+    const Key k = local.KeyAt(i);
+    if (k.robot_id != robot || k.kind != KeyKind::kPose || !estimate.count(k)) continue;
+    if (!newest || k.index > local.KeyAt(*newest).index) newest = i;
+  }
+  const Pose3 carry = newest ? estimate.at(local.KeyAt(*newest)) * local.Estimate(*newest).Inverse() : Pose3();
+  std::map<Key, Pose3> out;
+  for (size_t i = 0; i < local.NumVariables(); ++i) {
+    const Key k = local.KeyAt(i);
+    if (k.robot_id != robot) continue;
+    auto it = estimate.find(k);
+    out[k] = it != estimate.end() ? it->second : carry * local.Estimate(i);
+  }
+  return out;
 }
 
 PoseGraph RunGraph(const PoseGraph& local, uint32_t robot, const std::vector<uint32_t>& team) {

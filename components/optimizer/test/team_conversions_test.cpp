@@ -15,6 +15,7 @@ TeamRunCall Call() {
   c.team = {1, 2, 5};
   c.order = {1, 5, 2};
   c.pairs = {{1, 2, 3, 0xdeadbeef}, {2, 5, 4, 7}};
+  c.warm = true;
   return c;
 }
 
@@ -36,6 +37,7 @@ TEST(TeamConversions, BeaconAndCallRoundTrip) {
   b.graph_version = 7;
   b.in_run = true;
   b.run = 4;
+  b.has_estimate = true;
   const TeamBeacon back = FromIdl(ToIdl(b));
   EXPECT_EQ(back.robot, 2u);
   EXPECT_DOUBLE_EQ(back.t_s, 3.5);
@@ -45,12 +47,14 @@ TEST(TeamConversions, BeaconAndCallRoundTrip) {
   EXPECT_EQ(back.graph_version, 7u);
   EXPECT_TRUE(back.in_run);
   EXPECT_EQ(back.run, 4u);
+  EXPECT_TRUE(back.has_estimate);
   const TeamRunCall c = FromIdl(ToIdl(Call()));
   EXPECT_EQ(c.run, 100003u);
   EXPECT_EQ(c.team, Call().team);
   EXPECT_EQ(c.order, Call().order);
   ASSERT_EQ(c.pairs.size(), 2u);
   EXPECT_TRUE(c.pairs[0] == Call().pairs[0]);
+  EXPECT_TRUE(c.warm);
 }
 
 TEST(TeamConversions, HostileCallsAreRefusedNamingTheField) {

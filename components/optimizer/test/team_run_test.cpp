@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
@@ -152,6 +153,64 @@ TEST(TeamRun, JacobiRunWithLateMessagesMatchesInProcess) {
   DgsParams p;
   p.order = DgsOrder::kJacobi;
   ExpectCalledRunMatchesInProcess(p, 4, /*messy=*/true);
+}
+
+// Runs `nodes` by synchronous exchanges until all are done.
+void RunToEnd(std::map<uint32_t, std::unique_ptr<DgsNode>>* nodes) {
+  for (int exchange = 0; std::any_of(nodes->begin(), nodes->end(), [](const auto& n) { return !n.second->done(); });
+       ++exchange) {
+    ASSERT_LT(exchange, 100000) << "the run did not finish";
+    std::vector<std::pair<uint32_t, DgsOutbox>> mail;
+    for (auto& [r, n] : *nodes) mail.push_back({r, n->Step()});
+    for (const auto& [from, box] : mail) {
+      for (const auto& m : box.iterates) nodes->at(m.to_robot)->Receive(m);
+      for (const auto& st : box.statuses) {
+        for (auto& [r, n] : *nodes) {
+          if (r != from) n->Receive(st);
+        }
+      }
+    }
+  }
+}
+
+TEST(TeamRun, WarmStartFromEstimatesInOwnFramesReachesTheOptimum) {
+  // Each robot starts from the team optimum seen in a frame of its own, disturbed: what a robot
+  // holds after an earlier run with others, or its odometry.
+  const PoseGraph team_graph = Grid(4);
+  const std::vector<uint32_t> team = team_graph.RobotIds();
+  std::vector<Pose3> optimum = ChordalInitialization(team_graph);
+  SolveCentralized(team_graph, &optimum, SolverParams());
+  const double best = ChordalCost(team_graph, optimum);
+  std::map<uint32_t, std::map<Key, Pose3>> warm;
+  for (uint32_t r : team) {
+    const Pose3 frame = se3::Exp((Vector6() << 3.0 * r, -2.0, 0.5, 0.1, -0.2, 0.7 * r + 0.3).finished());
+    for (size_t v = 0; v < team_graph.NumVariables(); ++v) {
+      const Key k = team_graph.KeyAt(v);
+      if (k.robot_id != r) continue;
+      const double e = 0.02 * std::sin(1.7 * static_cast<double>(v));
+      warm[r][k] = frame * optimum[v] * se3::Exp((Vector6() << e, -e, e, e, 0.5 * e, -e).finished());
+    }
+  }
+  DgsParams p = Refining();
+  const Key anchor = TeamAnchor(team_graph);
+  std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
+  for (uint32_t r : team) {
+    nodes[r] = std::make_unique<DgsNode>(r, LocalGraph(team_graph, r), team, anchor, p, &warm[r]);
+  }
+  RunToEnd(&nodes);
+  std::vector<Pose3> poses = team_graph.estimates();
+  for (auto& [r, n] : nodes) {
+    EXPECT_EQ(n->rotation_rounds(), 0) << "a warm start skips the two stages";
+    EXPECT_GE(n->warm_waves(), 2);
+    EXPECT_TRUE(n->refined()) << "robot " << r;
+    for (const auto& [key, pose] : n->Estimate()) poses[team_graph.IndexOf(key)] = pose;
+  }
+  EXPECT_NEAR(ChordalCost(team_graph, poses), best, 1e-8 * best);
+  // Same gauge (the anchor at the identity): the same poses.
+  const Pose3 g = optimum[team_graph.IndexOf(anchor)].Inverse();
+  double d = 0.0;
+  for (size_t i = 0; i < poses.size(); ++i) d = std::max(d, (poses[i].Matrix() - (g * optimum[i]).Matrix()).norm());
+  EXPECT_LT(d, 1e-4);
 }
 
 TEST(TeamRun, MalformedRefinementSumsAreNamedNotTrusted) {

@@ -64,9 +64,17 @@ TEST(TeamCoordinator, LowestIdOfALinkedConstrainedTeamCallsOnceUntilSomethingCha
   EXPECT_EQ(call->team, (std::vector<uint32_t>{0, 1, 2}));
   EXPECT_EQ(call->order.front(), 0u);
   EXPECT_EQ(call->pairs.size(), 2u);
+  EXPECT_FALSE(call->warm) << "nobody has an estimate yet: the two stages";
   EXPECT_FALSE(c0.Decide(Beacon(0, g0, {1, 2}), peers, 2.0)) << "nothing changed";
   peers[2].graph_version = 2;  // robot 2 mapped more
-  EXPECT_TRUE(c0.Decide(Beacon(0, g0, {1, 2}), peers, 3.0));
+  peers[2].has_estimate = true;  // and was in a team before
+  call = c0.Decide(Beacon(0, g0, {1, 2}), peers, 3.0);
+  ASSERT_TRUE(call);
+  EXPECT_TRUE(call->warm);
+  TeamSessionParams cold;
+  cold.warm_start = false;
+  TeamCoordinator c0_cold(0, cold);
+  EXPECT_FALSE(c0_cold.Decide(Beacon(0, g0, {1, 2}), peers, 3.0)->warm);
   // Robot 1 is not the coordinator of that team.
   TeamCoordinator c1(1, {});
   std::map<uint32_t, TeamBeacon> peers1 = {{0, Beacon(0, g0, {1, 2})}, {2, Beacon(2, g2, {0, 1})}};
@@ -103,6 +111,23 @@ TEST(RunGraph, KeepsOwnFactorsAndConstraintsToTheTeamOnly) {
   EXPECT_TRUE(HoldsCallPairs(g1, 1, call, &why)) << why;
   call.pairs[0].count = 2;
   EXPECT_FALSE(HoldsCallPairs(g1, 1, call, &why));
+}
+
+TEST(WarmStart, EarlierEstimateWhereThereIsOneAndNewKeyframesCarriedByOdometry) {
+  PoseGraph local;
+  for (uint64_t k = 0; k < 3; ++k) local.AddVariable(Key::Pose(4, k), Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(k, 0, 0)));
+  local.AddVariable(Key::Object(4, 0), Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2, 1, 0)));
+  local.AddVariable(Key::Object(7, 3), Pose3());  // another robot's: not ours to start
+  // The team estimate of keyframes 0 and 1 (in the team's frame: shifted by 10 in y).
+  const Pose3 shift(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 10, 0));
+  std::map<Key, Pose3> estimate = {{Key::Pose(4, 0), shift * local.Estimate(0)}, {Key::Pose(4, 1), shift * local.Estimate(1)}};
+  const auto warm = WarmStart(local, 4, estimate);
+  ASSERT_EQ(warm.size(), 4u);
+  EXPECT_FALSE(warm.count(Key::Object(7, 3)));
+  EXPECT_TRUE(warm.at(Key::Pose(4, 2)).t.isApprox(Eigen::Vector3d(2, 10, 0)));
+  EXPECT_TRUE(warm.at(Key::Object(4, 0)).t.isApprox(Eigen::Vector3d(2, 11, 0)));
+  // Nothing earlier: the robot's own frame.
+  EXPECT_TRUE(WarmStart(local, 4, {}).at(Key::Pose(4, 2)).t.isApprox(Eigen::Vector3d(2, 0, 0)));
 }
 
 }  // namespace

@@ -45,8 +45,12 @@ class DgsNode {
   /// `local_graph` holds the robot's poses and every factor touching one of them (other robots'
   /// keys appear as variables). `team` lists every robot id; `params.robot_order` must be the
   /// team's agreed order (see FlaggedOrder); `anchor` is the gauge pose.
+  /// `warm` (with DgsParams::refine): start from these estimates of every own variable, in any
+  /// frame (the robot's latest team estimate, or its odometry), instead of the two stages
+  /// (see RefineProtocol::StartWarm); the robot that holds `anchor` also gives its pose.
   DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector<uint32_t>& team,
-          const Key& anchor, const DgsParams& params);
+          const Key& anchor, const DgsParams& params,
+          const std::map<Key, Pose3>* warm = nullptr);
   ~DgsNode();
 
   void Receive(const SeparatorMessage& message);
@@ -67,6 +71,8 @@ class DgsNode {
   int refine_steps() const;
   int refine_inner_iterations() const;
   int refine_exchanges() const;
+  /// Warm start: the waves of exchanges until every robot had an estimate (0: cold start).
+  int warm_waves() const;
   /// Refined to DgsParams::refine_relative_tolerance.
   bool refined() const;
   /// The robot's own poses, the gauge pose (identity) included (valid once done()).
@@ -90,6 +96,7 @@ class DgsNode {
   DgsParams params_;
   std::unique_ptr<DgsAgent> agent_;
   std::unique_ptr<RefineProtocol> refine_;
+  DgsOutbox pending_;  // sent by the first Step (a warm start's first wave)
   int stage_ = 0;   // 0 rotation, 1 pose, kRefine, kDone
   uint32_t round_ = 0;  // last round done in this stage
   // Gauss-Newton passes of the pose stage (DgsParams::pose_passes): rounds keep counting across

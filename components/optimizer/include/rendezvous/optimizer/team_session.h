@@ -37,6 +37,7 @@ struct TeamBeacon {
   uint32_t graph_version = 0;
   bool in_run = false;
   uint32_t run = 0;  ///< the run it is in (0: none)
+  bool has_estimate = false;  ///< holds a team estimate of its own variables from an earlier run
 };
 
 struct TeamRunCall {
@@ -46,6 +47,9 @@ struct TeamRunCall {
   std::vector<uint32_t> team;   ///< ascending; team[0] == coordinator
   std::vector<uint32_t> order;  ///< Gauss-Seidel order (flagged: most constraints to those placed first)
   std::vector<PairVersion> pairs;  ///< with a < b, every pair of the team that has constraints
+  /// Start from the members' current estimates (DgsNode's warm start) instead of the two
+  /// stages: some member holds a team estimate from an earlier run.
+  bool warm = false;
 };
 
 /// The `team` YAML section of the team optimizer.
@@ -54,6 +58,8 @@ struct TeamSessionParams {
   double beacon_max_age_s = 6.0;  ///< a peer's beacon older than this does not count
   double run_timeout_s = 20.0;    ///< a run that makes no progress for this long is abandoned
   double resend_s = 1.0;          ///< resend the latest round after this long without progress
+  /// Warm-start a run (with the solver's `refine`) when a member holds an earlier estimate.
+  bool warm_start = true;
 
   bool IsValid(std::string* why) const;
   static TeamSessionParams FromParams(const ParamNode& node);
@@ -93,6 +99,12 @@ class TeamCoordinator {
 /// Whether `local` (this robot's graph) holds exactly the constraint sets `call` names for the
 /// pairs this robot is part of; else `why` says which differs.
 bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& call, std::string* why);
+
+/// Where a warm-started run begins (DgsNode's `warm`): each own variable of `local` at
+/// `estimate` (the robot's latest team estimate) when it is there; the others (keyframes and
+/// objects mapped since) carried by the local graph's estimates from the newest keyframe in
+/// both. Without an estimate: the local graph's estimates (the robot's odometry frame).
+std::map<Key, Pose3> WarmStart(const PoseGraph& local, uint32_t robot, const std::map<Key, Pose3>& estimate);
 
 /// The part of robot `robot`'s graph a run uses: its own variables and factors, and the
 /// inter-robot factors to team members (their keys as variables at the identity).

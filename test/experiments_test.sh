@@ -153,8 +153,9 @@ assert r["inter_robot_edges"] > 0, "no inter-robot constraint through objects"
 assert r["objects_seen_by_several_robots"] >= 2, r["objects_seen_by_several_robots"]
 for k in robots:
     assert r["ate_m"][k] < 0.5, (k, r["ate_m"][k])
-    # Distributed against the centralized solve of the same graph: within 5 %.
-    assert r["ate_m"][k] <= 1.05 * r["ate_centralized_m"][k] + 0.005, (k, r["ate_m"][k], r["ate_centralized_m"][k])
+    # Distributed (two stages and refinement, over DDS) against the centralized solve of the
+    # same graph: within 1 %.
+    assert r["ate_m"][k] <= 1.01 * r["ate_centralized_m"][k] + 0.001, (k, r["ate_m"][k], r["ate_centralized_m"][k])
     om, pc = r["memory_bytes"]["object_map"][k], r["memory_bytes"]["point_cloud_map"][k]
     assert 0 < om and pc > 100 * om, (k, om, pc)
     so, sc = r["link_setup_bytes"]["objects"][k], r["link_setup_bytes"]["point_clouds_estimate"][k]
@@ -167,8 +168,10 @@ assert tl, ("no team run completed during the mission", r["online_runs_abandoned
 for e in tl:
     assert len(e["robots"]) >= 2 and e["constraints"] > 0, e
     assert e["t_end_s"] > e["t_s"] > 0, e
-    assert e["cost"] <= 1.001 * e["cost_centralized"] + 1e-6, e
-    assert e["ate_m"] <= 1.05 * e["ate_centralized_m"] + 0.005, e
+    # Refined online over the radio: at the optimum, the ATE within 1 % of the centralized one.
+    assert e["cost"] <= 1.0001 * e["cost_centralized"] + 1e-6, e
+    assert e["ate_ratio"] <= 1.01, e
+assert any(e["warm_start"] for e in tl) or len(tl) == 1, ("no warm-started run", tl)
 assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
 print(f"ok: ATE {[round(r['ate_m'][k], 3) for k in robots]}, objects RMSE {r['object_position_rmse_m']:.3f} m, "
       f"memory ratio {r['memory_ratio_point_cloud_over_object']:.0f}, link setup ratio (estimate) "

@@ -12,7 +12,8 @@ radio:
   bytes_per_second: 10000
   period_ms: 100
 optimizer:
-  method: dgs
+  # After the mission: each team's graph, two stages then refinement, over DDS.
+  method: dgs-refine
   # Beyond the paper's single Gauss-Newton pass: two more relinearized pose passes bring the
   # distributed estimate to the centralized optimum of the same graph (see DgsParams).
   pose_passes: 3
@@ -33,12 +34,12 @@ alignment:
 # The online team runs during the mission (components/optimizer team_optimizer). The robots
 # meet for about 10 s at a time; Jacobi rounds (all robots at once) cost one radio hop each where
 # a Gauss-Seidel round costs one hop per robot, so a team of four finishes within a meeting.
-# The two stages end near the optimum; the refinement (distributed Newton steps, its team-wide
-# sums sent over the radio like the iterates) takes the team to the centralized optimum.
+# A team's first run does the two stages (one Gauss-Newton pass) and then the refinement
+# (distributed Newton steps, its team-wide sums sent over the radio like the iterates) to the
+# centralized optimum; later runs start from the robots' last estimates (team.warm_start).
 team_optimizer:
   jacobi: true
-  pose_passes: 3
-  rotation_tolerance: 0.01
-  pose_tolerance: 0.01
   refine: true
-  refine_relative_tolerance: 1.0e-8
+  # A relative cost change of 1e-6 is far inside the ATE ratio 1.01 to the centralized optimum
+  # and saves the last Newton steps, which a short meeting may not leave time for.
+  refine_relative_tolerance: 1.0e-6

@@ -410,7 +410,7 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
        << "<h2>Teams</h2>" << TeamsTableHtml(r_now)
        << "<h2>Timeline</h2><p>Per team over the clock: its size, its inter-robot constraints, its cost and its ATE; "
           "dashed lines where a team reached its final membership.</p>"
-       << TimelineSvg(r_now)
+       << TimelineSvg(r_now) << "<h2>Online team runs</h2>" << OnlineRunsTableHtml(r_now)
        << "<h2>Robots</h2><table><tr><th>robot</th><th>team</th><th>ATE m</th><th>ATE centralized m</th>"
           "<th>object map B</th><th>point-cloud map B</th><th>link setup: objects B</th>"
           "<th>link setup: "

@@ -45,7 +45,13 @@ Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, c
   PoseGraph g;
   std::vector<PoseGraph> parts;
   double t_end = 0.0, messages = 0.0;
-  int rotation = 0, pose = 0;
+  int rotation = 0, pose = 0, refine = 0, exchanges = 0, waves = 0;
+  bool warm = false;
+  // Fields of runs.json entries written before refinement and warm starts existed count as 0.
+  auto number = [](const Json& j, const char* key) {
+    const Json* v = j.Find(key);
+    return v ? static_cast<int>(v->AsNumber()) : 0;
+  };
   for (const auto& m : members) {
     const std::string file = out + "/robot" + std::to_string(m.robot) + "/" + m.entry.Find("estimate")->AsString();
     parts.push_back(ReadG2o(file, {G2oKeyFormat::kGtsamSymbol, m.robot}));
@@ -57,6 +63,11 @@ Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, c
     messages += m.entry.Find("messages_sent")->AsNumber();
     rotation = std::max(rotation, static_cast<int>(m.entry.Find("rotation_rounds")->AsNumber()));
     pose = std::max(pose, static_cast<int>(m.entry.Find("pose_rounds")->AsNumber()));
+    refine = std::max(refine, number(m.entry, "refine_steps"));
+    exchanges = std::max(exchanges, number(m.entry, "refine_exchanges"));
+    waves = std::max(waves, number(m.entry, "warm_waves"));
+    const Json* w = m.entry.Find("warm");
+    warm = warm || (w && w->AsBool());
   }
   std::set<std::pair<Key, Key>> seen;
   for (const auto& p : parts) {
@@ -89,6 +100,10 @@ Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, c
   e["ate_ratio"] = ate / std::max(ate_c, 1e-12);
   e["rounds"]["rotation"] = rotation;
   e["rounds"]["pose"] = pose;
+  e["rounds"]["refine_steps"] = refine;
+  e["rounds"]["refine_exchanges"] = exchanges;
+  e["rounds"]["warm_waves"] = waves;
+  e["warm_start"] = warm;
   e["messages"] = messages;
   result->worst_ate_ratio = std::max(result->worst_ate_ratio, ate / std::max(ate_c, 1e-12));
   return e;

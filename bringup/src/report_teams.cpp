@@ -311,6 +311,49 @@ std::string TeamsTableHtml(const Json& report) {
   return h.str();
 }
 
+std::string OnlineRunsTableHtml(const Json& report) {
+  const auto timeline = Timeline(report);
+  std::ostringstream h;
+  if (timeline.empty()) {
+    h << "<p class='bad'>No team run completed during the mission.</p>";
+  } else {
+    h << "<table><tr><th>run</th><th>t start s</th><th>t end s</th><th>robots</th><th>constraints</th><th>start</th>"
+         "<th>rounds: rotation + pose</th><th>refinement: steps / exchanges</th><th>cost</th><th>cost centralized</th>"
+         "<th>ATE m</th><th>ATE ratio</th></tr>";
+    for (const auto& [t, e] : timeline) {
+      std::set<uint32_t> robots;
+      if (const Json* r = e->Find("robots"); r && r->type() == Json::Type::kArray) {
+        for (const auto& v : r->items()) {
+          if (v.type() == Json::Type::kNumber) robots.insert(static_cast<uint32_t>(v.AsNumber()));
+        }
+      }
+      const Json* rounds = e->Find("rounds");
+      const Json* warm = e->Find("warm_start");
+      const double ratio = NumberOr(e, "ate_ratio");
+      h << "<tr" << (ratio > 1.01 ? " class='alone'" : "") << "><td>" << Number(NumberOr(e, "run")) << "</td><td>"
+        << Seconds(t) << "</td><td>" << Seconds(NumberOr(e, "t_end_s")) << "</td><td>" << RobotSet(robots) << "</td><td>"
+        << Number(NumberOr(e, "constraints")) << "</td><td>"
+        << (warm && warm->type() == Json::Type::kBool && warm->AsBool() ? "warm" : "two stages") << "</td><td>"
+        << Number(NumberOr(rounds, "rotation")) << " + " << Number(NumberOr(rounds, "pose")) << "</td><td>"
+        << Number(NumberOr(rounds, "refine_steps")) << " / " << Number(NumberOr(rounds, "refine_exchanges"))
+        << "</td><td>" << Number(NumberOr(e, "cost")) << "</td><td>" << Number(NumberOr(e, "cost_centralized"))
+        << "</td><td>" << Number(NumberOr(e, "ate_m")) << "</td><td>" << Number(ratio) << "</td></tr>";
+    }
+    h << "</table>";
+  }
+  const auto abandoned = ItemsOf(report, "online_runs_abandoned");
+  if (!abandoned.empty()) {
+    h << "<p>Abandoned runs (a member left radio range or joined another run):</p><ul>";
+    for (const auto& a : abandoned) {
+      const Json* why = a.Find("reason");
+      h << "<li>run " << Number(NumberOr(&a, "run")) << " at t = " << Seconds(NumberOr(&a, "t_s")) << " s: "
+        << HtmlEscape(why && why->type() == Json::Type::kString ? why->AsString() : "?") << "</li>";
+    }
+    h << "</ul>";
+  }
+  return h.str();
+}
+
 std::string TimelineSvg(const Json& report) {
   const auto timeline = Timeline(report);
   if (timeline.empty()) {

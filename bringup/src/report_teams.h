@@ -37,6 +37,10 @@ std::string TeamSummary(const Json& report);
 std::string TeamsHeadlineHtml(const Json& report);
 std::string TeamsTableHtml(const Json& report);
 std::string TimelineSvg(const Json& report);
+/// The online team runs as a table (start and end, robots, constraints, warm start,
+/// iterations, cost and ATE against the centralized optimum), and the abandoned runs; a run
+/// whose ATE ratio exceeds 1.01 is marked in red.
+std::string OnlineRunsTableHtml(const Json& report);
 /// Escapes &, <, >, ' and " for HTML text and attributes.
 std::string HtmlEscape(const std::string& text);
 

@@ -174,7 +174,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   report["edges"] = graph.NumFactors();
   report["inter_robot_edges"] = graph.NumInterRobotFactors();
   Json& per_robot = report["robot_results"];
-  int max_rot = 0, max_pose = 0;
+  int max_rot = 0, max_pose = 0, max_refine = 0;
   double messages = 0, bytes = 0;
   for (auto& r : robots) {
     const PoseGraph result = ReadG2o(r.dir + "/result.g2o", {G2oKeyFormat::kGtsamSymbol, r.id});
@@ -186,6 +186,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     const Json res = ReadJsonFile(r.dir + "/result.json");
     max_rot = std::max(max_rot, static_cast<int>(res.Find("iterations")->Find("rotation")->AsNumber()));
     max_pose = std::max(max_pose, static_cast<int>(res.Find("iterations")->Find("pose")->AsNumber()));
+    if (const Json* s = res.Find("iterations")->Find("refine_steps")) max_refine = std::max(max_refine, static_cast<int>(s->AsNumber()));
     messages += res.Find("messages_sent")->AsNumber();
     bytes += res.Find("bytes_sent")->AsNumber();
     per_robot["robot" + std::to_string(r.id)] = res;
@@ -195,7 +196,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   Json& it = report["iterations"];
   it["rotation"] = max_rot;
   it["pose"] = max_pose;
-  it["refine"] = 0;
+  it["refine"] = max_refine;
   report["messages"] = messages;
   report["bytes_sent"]["total"] = bytes;
   Json& procs = report["processes"];

@@ -115,5 +115,23 @@ TEST(ReportTeams, HtmlEscapeEscapesMarkup) {
   EXPECT_EQ(HtmlEscape("a<b & 'c'>\""), "a&lt;b &amp; &#39;c&#39;&gt;&quot;");
 }
 
+TEST(ReportTeams, OnlineRunsTableShowsWarmStartsRefinementAndMarksBadRatios) {
+  const Json r = ParseJson(R"({"robots": 2, "timeline": [
+    {"run": 2, "t_s": 50, "t_end_s": 52, "robots": [0, 1], "constraints": 4, "warm_start": true,
+     "rounds": {"rotation": 0, "pose": 0, "refine_steps": 3, "refine_exchanges": 90},
+     "cost": 10, "cost_centralized": 10, "ate_m": 0.1, "ate_ratio": 1.0},
+    {"run": 1, "t_s": 20, "t_end_s": 23, "robots": [0, 1], "constraints": 3,
+     "rounds": {"rotation": 4, "pose": 5}, "cost": 7, "cost_centralized": 6, "ate_m": 0.3, "ate_ratio": 1.2}],
+    "online_runs_abandoned": [{"run": 3, "t_s": 60, "reason": "robot 0: the link to robot 1 went down"}]})");
+  const std::string h = OnlineRunsTableHtml(r);
+  EXPECT_TRUE(Contains(h, "<td>warm</td>")) << h;
+  EXPECT_TRUE(Contains(h, "<td>two stages</td>")) << h;
+  EXPECT_TRUE(Contains(h, "3 / 90")) << h;
+  EXPECT_TRUE(Contains(h, "class='alone'")) << "a ratio above 1.01 is red: " << h;
+  EXPECT_LT(h.find("<td>20</td>"), h.find("<td>50</td>")) << "in clock order: " << h;
+  EXPECT_TRUE(Contains(h, "run 3 at t = 60 s: robot 0: the link to robot 1 went down")) << h;
+  EXPECT_TRUE(Contains(OnlineRunsTableHtml(ParseJson(kNobody)), "No team run completed")) << "empty timeline";
+}
+
 }  // namespace
 }  // namespace rendezvous::cli

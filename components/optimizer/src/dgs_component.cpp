@@ -178,6 +178,9 @@ struct DgsComponent::Impl {
     Json& it = r["iterations"];
     it["rotation"] = node->rotation_rounds();
     it["pose"] = node->pose_rounds();
+    it["refine_steps"] = node->refine_steps();
+    it["refine_inner_iterations"] = node->refine_inner_iterations();
+    it["refine_exchanges"] = node->refine_exchanges();
     r["local_cost"] = node->LocalCost();
     r["messages_sent"] = iterate_writer.messages_sent() + status_writer.messages_sent();
     r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent();

@@ -24,8 +24,10 @@ SeparatorMessage FromIdl(const msg::dds_::DgsIterate_& m) {
   if (m.stage() > static_cast<uint8_t>(DgsStage::kRefine)) {
     throw Error(from + "unknown stage " + std::to_string(m.stage()));
   }
+  // Rotation rows (9), tangent vectors (6), or, in a warm start's waves, whole poses (12).
   const size_t per = m.stage() == 0 ? 9 : 6;
-  if (m.values().size() != per * m.indices().size()) {
+  const bool poses = m.stage() == static_cast<uint8_t>(DgsStage::kRefine) && m.values().size() == 12 * m.indices().size();
+  if (m.values().size() != per * m.indices().size() && !poses) {
     throw Error(from + std::to_string(m.values().size()) + " values for " +
                 std::to_string(m.indices().size()) + " poses (expected " + std::to_string(per) +
                 " each)");

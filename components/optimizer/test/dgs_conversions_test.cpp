@@ -67,6 +67,15 @@ TEST(DgsConversions, RefinementSumsRoundTripAndHostileOnesAreRejected) {
   EXPECT_THROW(FromIdl(ToIdl(s)), Error);
 }
 
+TEST(DgsConversions, WarmStartPosesPassInTheRefinementStageOnly) {
+  SeparatorMessage m = Sample();
+  m.stage = DgsStage::kRefine;
+  m.values.assign(12 * m.indices.size(), 0.5);
+  EXPECT_EQ(FromIdl(ToIdl(m)).values.size(), 12 * m.indices.size());
+  m.stage = DgsStage::kPose;
+  EXPECT_THROW(FromIdl(ToIdl(m)), Error);
+}
+
 TEST(DgsConversions, HostileIterateIsRejectedWithReason) {
   auto idl = ToIdl(Sample());
   idl.values().pop_back();  // truncated

@@ -12,15 +12,10 @@ radio:
   bytes_per_second: 10000
   period_ms: 100
 optimizer:
-  # After the mission: each team's graph, two stages then refinement, over DDS.
+  # After the mission: each team's graph, the two stages and then the refinement to the
+  # centralized optimum, over DDS.
   method: dgs-refine
-  # Beyond the paper's single Gauss-Newton pass: two more relinearized pose passes bring the
-  # distributed estimate to the centralized optimum of the same graph (see DgsParams).
-  pose_passes: 3
-  # Object graphs have weakly observed directions (symmetric objects' yaw): converge further
-  # than distributed-mapper's default 0.1 so the estimate matches the centralized solve.
-  rotation_tolerance: 0.01
-  pose_tolerance: 0.01
+  max_inner_iterations: 100
 simulator:
   num_robots: 4
   hub_visits: 2
@@ -39,7 +34,13 @@ alignment:
 # centralized optimum; later runs start from the robots' last estimates (team.warm_start).
 team_optimizer:
   jacobi: true
+  # The pose stage only has to bring the estimate near the optimum: the refinement finishes.
+  pose_tolerance: 1.0
   refine: true
   # A relative cost change of 1e-6 is far inside the ATE ratio 1.01 to the centralized optimum
   # and saves the last Newton steps, which a short meeting may not leave time for.
   refine_relative_tolerance: 1.0e-6
+  # Truncated conjugate gradients: a shared object whose yaw nothing observes (symmetric
+  # classes) leaves the Newton system nearly singular, and an exact solve can take thousands
+  # of iterations (three radio exchanges each) for no change in cost.
+  max_inner_iterations: 30

@@ -24,7 +24,8 @@ options:
   --order R1,R2,...    Gauss-Seidel order of the robots (default: flagged-initialisation order)
   --jacobi             Jacobi iterations (all robots in parallel) instead of Gauss-Seidel
   --sor GAMMA          successive over-relaxation factor in (0, 2) (default 1)
-  --pose-passes N      dgs: Gauss-Newton passes of the pose stage (default 1, as the paper)
+  --pose-passes N      dgs: Gauss-Newton passes of the pose stage (default 1, as the paper; 0 with
+                       dgs-refine: the refinement solves the pose stage's system instead)
   --tolerance T        dgs: stop each stage when every robot's change is below T (default 0.1)
   --no-flagged-init    use neighbours' estimates before they are initialised
   --objective O        chordal (default; the SE-Sync objective) or geodesic (g2o chi-square)
@@ -62,7 +63,7 @@ int OptimizeCommand(int argc, char** argv) {
     opt.sor_gamma = args.GetDouble("--sor", 1.0);
     opt.pose_passes = static_cast<int>(args.GetDouble("--pose-passes", 1));
     opt.tolerance = args.GetDouble("--tolerance", 0.1);
-    if (opt.pose_passes < 1) throw ConfigError("--pose-passes", "must be >= 1");
+    if (opt.pose_passes < 0) throw ConfigError("--pose-passes", "must be >= 0 (0 only with dgs-refine)");
     if (!(opt.tolerance > 0)) throw ConfigError("--tolerance", "must be > 0");
     opt.flagged_init = !args.Has("--no-flagged-init");
     if (args.Has("--order")) {

@@ -44,7 +44,8 @@ bool DgsParams::IsValid(std::string* why) const {
   if (!(rotation_tolerance > 0)) return fail("rotation_tolerance must be > 0");
   if (!(pose_tolerance > 0)) return fail("pose_tolerance must be > 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
-  if (pose_passes < 1 || pose_passes > 100) return fail("pose_passes must be in [1, 100]");
+  if (pose_passes < 0 || pose_passes > 100) return fail("pose_passes must be in [0, 100]");
+  if (pose_passes == 0 && !refine) return fail("pose_passes must be >= 1 without refine (0: the refinement takes the pose stage's place)");
   if (!(refine_relative_tolerance >= 0)) return fail("refine_relative_tolerance must be >= 0");
   if (max_refine_steps < 0) return fail("max_refine_steps must be >= 0");
   if (!(refine_inner_tolerance > 0)) return fail("refine_inner_tolerance must be > 0");

@@ -182,7 +182,7 @@ DgsOutbox DgsNode::Step() {
         agent_->StartPoseStage(/*first_pass=*/false);
         continue;
       }
-      stage_ = stage_ == 0 ? 1 : params_.refine ? kRefine : kDone;
+      stage_ = stage_ == 0 && params_.pose_passes > 0 ? 1 : params_.refine ? kRefine : kDone;
       if (stage_ == 1) StartStage();
       if (stage_ == kRefine) append(refine_->Start());
       continue;

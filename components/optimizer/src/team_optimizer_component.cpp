@@ -267,6 +267,15 @@ struct TeamOptimizerComponent::Impl {
     try {
       // A warm start begins where this robot's last team estimate left it (see WarmStart).
       const std::map<Key, Pose3> warm = WarmStart(local, robot, estimate);
+      // What this robot optimises in the run, at the estimates it starts from (for replaying
+      // a run offline: the run graph's own variables at the warm start, or at odometry).
+      PoseGraph input = run->graph;
+      for (size_t i = 0; i < input.NumVariables(); ++i) {
+        auto it = warm.find(input.KeyAt(i));
+        if (it != warm.end() && call.warm) input.SetEstimate(i, it->second);
+      }
+      WriteG2o(input, out_dir + "/runs/run" + std::to_string(call.run) + ".input.g2o", G2oKeyFormat::kGtsamSymbol,
+               static_cast<int>(robot));
       run->node = std::make_unique<DgsNode>(robot, run->graph, call.team, Key::Pose(call.team.front(), 0), p,
                                             call.warm ? &warm : nullptr);
     } catch (const std::exception& e) {

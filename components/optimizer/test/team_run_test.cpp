@@ -145,6 +145,18 @@ TEST(TeamRun, CalledRefiningRunMatchesInProcessAndReachesTheOptimum) {
   ExpectCalledRunMatchesInProcess(Refining());
 }
 
+TEST(TeamRun, RefinementInThePoseStagesPlaceMatchesInProcessAndReachesTheOptimum) {
+  DgsParams p = Refining();
+  p.pose_passes = 0;
+  p.order = DgsOrder::kJacobi;
+  ExpectCalledRunMatchesInProcess(p, 4);
+  DgsParams no_refine;
+  no_refine.pose_passes = 0;
+  std::string why;
+  EXPECT_FALSE(no_refine.IsValid(&why));
+  EXPECT_NE(why.find("pose_passes"), std::string::npos) << why;
+}
+
 TEST(TeamRun, RefiningRunOfFourRobotsWithDuplicatedAndLateMessages) {
   ExpectCalledRunMatchesInProcess(Refining(), 4, /*messy=*/true);
 }
@@ -247,3 +259,4 @@ TEST(TeamRun, MalformedRefinementSumsAreNamedNotTrusted) {
 
 }  // namespace
 }  // namespace rendezvous::optimizer
+

@@ -53,6 +53,9 @@ struct DgsParams {
   /// Sec. 4: one Gauss-Newton iteration from the chordal rotations); each further pass
   /// relinearizes every robot at the previous pass's estimate and runs the same distributed
   /// Jacobi/Gauss-Seidel iterations again, approaching the optimum of the objective.
+  /// 0 (with `refine`): no pose stage; the refinement starts at the rotation stage's estimate
+  /// with zero translations, so its first step solves the pose stage's system, by
+  /// preconditioned conjugate gradients instead of Jacobi/Gauss-Seidel sweeps.
   int pose_passes = 1;
   bool refine = false;          ///< continue to the exact optimum after the two stages
   double refine_relative_tolerance = 1e-10;  ///< stop refining when |dF| / F is below

@@ -10,8 +10,8 @@
 #include <mutex>
 #include <thread>
 
-#include "cli_args.h"
 #include "rendezvous/dds/participant.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 
@@ -20,24 +20,9 @@ namespace {
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
-const char* kHelp = R"(usage: rendezvous_container --robot R --domain D --components A[,B...] [options]
-
-Loads the named components into this process, all on one DDS participant in domain D (the
+const char* kAbout = R"(Loads the named components into this process, all on one DDS participant in domain D (the
 localhost-only transport profile), and spins them until every component is done or the process
-receives SIGINT/SIGTERM. Exit codes: 0 done or stopped, 1 a component failed, 2 bad arguments.
-
-options:
-  --robot R           robot id of this process
-  --domain D          DDS domain id (0..232)
-  --components LIST   comma-separated registered names
-  --params FILE       YAML; each component reads the section named after it
-  --out DIR           where components write results (default .)
-  --status-period S   seconds between status lines on stderr (default 5; 0 = never)
-  --partition NAME    DDS partition of the participant's publisher and subscriber (isolates
-                      concurrent experiments that share domain ids)
-  --list              print the registered components and exit
-  --help              this text
-)";
+receives SIGINT/SIGTERM. Exit codes: 0 done or stopped, 1 a component failed, 2 bad arguments.)";
 
 std::vector<std::string> Split(const std::string& s) {
   std::vector<std::string> out;
@@ -54,37 +39,60 @@ std::vector<std::string> Split(const std::string& s) {
 
 int main(int argc, char** argv) {
   using namespace rendezvous;
+  CLI::App app("", "rendezvous_container");
+  cli::Describe(&app, "rendezvous_container --robot R --domain D --components A[,B...] [options]",
+                kAbout);
+  long robot = 0;
+  int domain = 0;
+  std::string components_list;
+  std::string params_file;
+  std::string out = ".";
+  double status_period = 5.0;
+  std::string partition;
+  app.add_option("--robot", robot, "robot id of this process")
+      ->option_text("R")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--domain", domain, "DDS domain id (0..232)")
+      ->option_text("D")
+      ->required()
+      ->check(CLI::Range(0, 232));
+  app.add_option("--components", components_list, "comma-separated registered names")
+      ->option_text("LIST")
+      ->required()
+      ->check([](const std::string& names) {
+        return Split(names).empty() ? std::string("names no component") : std::string();
+      });
+  app.add_option("--params", params_file, "YAML; each component reads the section named after it")
+      ->option_text("FILE");
+  app.add_option("--out", out, "where components write results (default .)")->option_text("DIR");
+  app.add_option("--status-period", status_period,
+                 "seconds between status lines on stderr (default 5; 0 = never)")
+      ->option_text("S")
+      ->check(cli::kFinite);
+  app.add_option("--partition", partition,
+                 "DDS partition of the participant's publisher and subscriber (isolates\n"
+                 "concurrent experiments that share domain ids)")
+      ->option_text("NAME");
+  // Runs before the required options are checked, as --help does.
+  app.add_flag_callback(
+      "--list",
+      [] {
+        for (const auto& n : ComponentRegistry::Names()) std::cout << n << "\n";
+        throw CLI::Success();
+      },
+      "print the registered components and exit");
+  if (const auto code = cli::Parse(app, argc, argv)) return *code;
   try {
-    cli::Args args(argc, argv, 1,
-                   {"--robot", "--domain", "--components", "--params", "--out", "--status-period",
-                    "--partition"},
-                   {"--help", "--list"});
-    if (args.Has("--help")) {
-      std::cout << kHelp;
-      return 0;
-    }
-    if (args.Has("--list")) {
-      for (const auto& n : ComponentRegistry::Names()) std::cout << n << "\n";
-      return 0;
-    }
-    for (const char* f : {"--robot", "--domain", "--components"}) {
-      if (!args.Has(f)) throw cli::UsageError(std::string(f) + " is required (see --help)");
-    }
-    const long robot = args.GetInt("--robot", 0), domain = args.GetInt("--domain", 0);
-    if (robot < 0) throw cli::UsageError("--robot must be >= 0");
-    if (domain < 0 || domain > 232) throw cli::UsageError("--domain must be in [0, 232]");
-    const ParamNode params =
-        args.Has("--params") ? ParamNode::LoadFile(args.Get("--params", "")) : ParamNode();
-    const std::string out = args.Get("--out", ".");
+    const ParamNode params = params_file.empty() ? ParamNode() : ParamNode::LoadFile(params_file);
     std::filesystem::create_directories(out);
-    const double status_period = args.GetDouble("--status-period", 5.0);
 
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     dds::ParticipantOptions popt;
     popt.domain_id = static_cast<uint32_t>(domain);
     popt.name = "rendezvous_robot" + std::to_string(robot);
-    if (args.Has("--partition")) popt.partitions = {args.Get("--partition", "")};
+    if (!partition.empty()) popt.partitions = {partition};
     dds::Participant participant(popt);
 
     // Components wake the loop when data arrives; otherwise it ticks every few milliseconds
@@ -100,7 +108,7 @@ int main(int argc, char** argv) {
       wake_cv.notify_one();
     };
     std::vector<std::unique_ptr<Component>> components;
-    for (const auto& name : Split(args.Get("--components", ""))) {
+    for (const auto& name : Split(components_list)) {
       ComponentOptions o;
       o.robot_id = static_cast<uint32_t>(robot);
       o.name = name;
@@ -110,7 +118,6 @@ int main(int argc, char** argv) {
       o.wake = wake;
       components.push_back(ComponentRegistry::Create(name, o));
     }
-    if (components.empty()) throw cli::UsageError("--components names no component");
 
     auto last_status = std::chrono::steady_clock::now();
     while (!g_stop) {
@@ -132,9 +139,6 @@ int main(int argc, char** argv) {
     for (auto& c : components) c->Shutdown();
     for (auto& c : components) std::fprintf(stderr, "[robot %ld] %s\n", robot, c->Status().c_str());
     return 0;
-  } catch (const cli::UsageError& e) {
-    std::cerr << "rendezvous_container: " << e.what() << "\n";
-    return 2;
   } catch (const Error& e) {
     std::cerr << "rendezvous_container: " << e.what() << "\n";
     return 1;

@@ -2,58 +2,48 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <string>
 
-#include "cli_args.h"
 #include "commands.h"
 #include "optimize_run.h"
+#include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/simulator/grid_world.h"
 
 namespace rendezvous::cli {
 namespace {
 
-const char* kDemoHelp = R"(usage: rendezvous demo [options]
-
-Generates a multi-robot 3D grid world (as in the Distributed Gauss-Seidel papers), optimises
+const char* kDemoAbout = R"(Generates a multi-robot 3D grid world (as in the Distributed Gauss-Seidel papers), optimises
 the team's pose graph and writes DIR/report.json, DIR/graph/K.g2o (per-robot input),
-DIR/result.g2o and DIR/ground_truth.g2o.
+DIR/result.g2o and DIR/ground_truth.g2o.)";
 
-options:
-  --robots N      robots (default 4)
-  --side S        each robot's block is S x S x S poses (default 5)
-  --seed K        random seed (default 1)
-  --method M      dgs-refine (default), dgs or centralized
-  --out DIR       output folder (default out/demo)
-  --quiet         no progress lines
-  --help          this text
-)";
+const char* kGridAbout = R"(Writes a multi-robot grid world as DIR/K.g2o per robot (GTSAM symbol keys, inter-robot edges
+in both robots' files), DIR/fullGraph.g2o and DIR/ground_truth.g2o.)";
 
-const char* kGridHelp = R"(usage: rendezvous generate-grid --out DIR [options]
-
-Writes a multi-robot grid world as DIR/K.g2o per robot (GTSAM symbol keys, inter-robot edges
-in both robots' files), DIR/fullGraph.g2o and DIR/ground_truth.g2o.
-
-options:
-  --robots N      robots (default 4)
-  --side S        each robot's block is S x S x S poses (default 5)
-  --seed K        random seed (default 1)
-  --out DIR       output folder (required)
-  --help          this text
-)";
-
-simulator::GridWorldParams GridParams(const Args& args) {
-  simulator::GridWorldParams p;
-  const long robots = args.GetInt("--robots", p.num_robots);
-  const long side = args.GetInt("--side", p.side);
-  const long seed = args.GetInt("--seed", static_cast<long>(p.seed));
-  if (robots < 1 || robots > 52) throw UsageError("--robots must be in [1, 52]");
-  if (side < 2 || side > 100) throw UsageError("--side must be in [2, 100]");
-  if (seed < 0) throw UsageError("--seed must be >= 0");
-  p.num_robots = static_cast<uint32_t>(robots);
-  p.side = static_cast<uint32_t>(side);
-  p.seed = static_cast<uint64_t>(seed);
-  return p;
+// --robots, --side and --seed of both commands.
+void AddGridOptions(CLI::App* sub, simulator::GridWorldParams* p) {
+  sub->add_option("--robots", p->num_robots, "robots (default 4)")
+      ->option_text("N")
+      ->check(CLI::Range(1, 52));
+  sub->add_option("--side", p->side, "each robot's block is S x S x S poses (default 5)")
+      ->option_text("S")
+      ->check(CLI::Range(2, 100));
+  sub->add_option("--seed", p->seed, "random seed (default 1)")->option_text("K");
 }
+
+struct DemoArgs {
+  simulator::GridWorldParams grid;
+  std::string method = "dgs-refine";
+  std::string out = "out/demo";
+  bool quiet = false;
+};
+
+struct GridArgs {
+  simulator::GridWorldParams grid;
+  std::string out;
+};
 
 // Per-robot files in distributed-mapper's layout: own vertices, own edges, and every
 // inter-robot edge touching the robot.
@@ -76,22 +66,14 @@ void WriteWorld(const simulator::GridWorld& world, const std::string& dir) {
   WriteG2o(truth, dir + "/ground_truth.g2o", G2oKeyFormat::kGtsamSymbol);
 }
 
-}  // namespace
-
-int GridCommand(int argc, char** argv) {
+int Grid(const GridArgs& args) {
   try {
-    Args args(argc, argv, 2, {"--robots", "--side", "--seed", "--out"}, {"--help"});
-    if (args.Has("--help")) {
-      std::cout << kGridHelp;
-      return 0;
-    }
-    if (!args.Has("--out")) throw UsageError("--out DIR is required");
-    const auto world = simulator::MakeGridWorld(GridParams(args));
-    WriteWorld(world, args.Get("--out", ""));
+    const auto world = simulator::MakeGridWorld(args.grid);
+    WriteWorld(world, args.out);
     std::printf("wrote %zu poses, %zu edges (%zu inter-robot) for %zu robots to %s\n",
                 world.graph.NumVariables(), world.graph.NumFactors(),
                 world.graph.NumInterRobotFactors(), world.graph.RobotIds().size(),
-                args.Get("--out", "").c_str());
+                args.out.c_str());
     return 0;
   } catch (const Error& e) {
     std::cerr << "rendezvous generate-grid: " << e.what() << "\n";
@@ -102,23 +84,17 @@ int GridCommand(int argc, char** argv) {
   }
 }
 
-int DemoCommand(int argc, char** argv) {
+int Demo(const DemoArgs& args) {
   try {
-    Args args(argc, argv, 2, {"--robots", "--side", "--seed", "--out", "--method"},
-              {"--help", "--quiet"});
-    if (args.Has("--help")) {
-      std::cout << kDemoHelp;
-      return 0;
-    }
-    const std::string out = args.Get("--out", "out/demo");
-    const auto world = simulator::MakeGridWorld(GridParams(args));
+    const std::string& out = args.out;
+    const auto world = simulator::MakeGridWorld(args.grid);
     WriteWorld(world, out + "/graph");
     std::printf("grid world: %zu robots, %zu poses, %zu edges (%zu inter-robot)\n",
                 world.graph.RobotIds().size(), world.graph.NumVariables(),
                 world.graph.NumFactors(), world.graph.NumInterRobotFactors());
     OptimizeOptions opt;
-    opt.method = args.Get("--method", "dgs-refine");
-    opt.verbose = !args.Has("--quiet");
+    opt.method = args.method;
+    opt.verbose = !args.quiet;
     OptimizeResult result = RunOptimization(world.graph, opt);
     if (opt.method != "centralized") {
       // The centralized optimum of the same graph, for comparison.
@@ -148,6 +124,31 @@ int DemoCommand(int argc, char** argv) {
     std::cerr << "rendezvous demo: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+
+void AddGridCommand(CLI::App* app, CommandRun* run) {
+  CLI::App* sub =
+      app->add_subcommand("generate-grid", "write a multi-robot grid world as per-robot g2o files");
+  Describe(sub, "rendezvous generate-grid --out DIR [options]", kGridAbout);
+  auto a = std::make_shared<GridArgs>();
+  AddGridOptions(sub, &a->grid);
+  sub->add_option("--out", a->out, "output folder (required)")->option_text("DIR")->required();
+  sub->callback([a, run] { *run = [a] { return Grid(*a); }; });
+}
+
+void AddDemoCommand(CLI::App* app, CommandRun* run) {
+  CLI::App* sub = app->add_subcommand(
+      "demo", "generate a multi-robot grid world and optimise it (the README's main job)");
+  Describe(sub, "rendezvous demo [options]", kDemoAbout);
+  auto a = std::make_shared<DemoArgs>();
+  AddGridOptions(sub, &a->grid);
+  sub->add_option("--method", a->method, "dgs-refine (default), dgs or centralized")
+      ->option_text("M");
+  sub->add_option("--out", a->out, "output folder (default out/demo)")->option_text("DIR");
+  sub->add_flag("--quiet", a->quiet, "no progress lines");
+  sub->callback([a, run] { *run = [a] { return Demo(*a); }; });
 }
 
 }  // namespace rendezvous::cli

@@ -1,42 +1,35 @@
 // rendezvous discover: object discovery in one PCD cloud; writes per-point labels and objects.
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <string>
 
-#include "cli_args.h"
 #include "commands.h"
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/discovery/discovery.h"
+#include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 
 namespace rendezvous::cli {
 namespace {
 
-const char* kHelp = R"(usage: rendezvous discover INPUT.pcd --labels OUT.pcd [--objects OUT.json] [options]
-
-Discovers objects in one point cloud (Choudhary et al., IROS 2014): the dominant planes are
+const char* kAbout = R"(Discovers objects in one point cloud (Choudhary et al., IROS 2014): the dominant planes are
 removed by RANSAC, what stands on them is clustered, stacks are split, clusters of object size are
 kept. INPUT.pcd is any PCD file (ascii, binary or binary_compressed; organised or not).
 
 OUT.pcd has INPUT's points in INPUT's order plus a uint32 `label` field: 0 background, k for
 object k (1..K, largest first). OUT.json lists the objects: label, num_points, centroid,
-bbox_min, bbox_max, extent (metres, sensor frame) and the support planes.
+bbox_min, bbox_max, extent (metres, sensor frame) and the support planes.)";
 
-options:
-  --labels OUT.pcd           labelled cloud (required)
-  --objects OUT.json         object list
-  --plane-distance M         RANSAC inlier distance (default 0.01)
-  --max-planes N             planes removed at most (default 3)
-  --min-plane-fraction F     smallest plane removed, share of valid points (default 0.1)
-  --cluster-tolerance M      clustering distance (default 0.015)
-  --min-points N             smallest object (default 500)
-  --max-points N             largest object (default 200000)
-  --min-extent M             smallest object bounding-box side (default 0.03)
-  --max-extent M             largest object bounding-box side (default 1.0)
-  --no-stack-split           keep stacked objects together
-  --quiet                    no summary line
-  --help                     this text
-Exit codes: 0 success, 2 bad input or usage (the message names the file).
-)";
+struct DiscoverArgs {
+  std::string input;
+  std::string labels;
+  std::string objects;
+  discovery::DiscoveryParams params;
+  bool no_stack_split = false;
+  bool quiet = false;
+};
 
 Json Vec(const Eigen::Vector3f& v) {
   Json a = Json::Array();
@@ -44,43 +37,19 @@ Json Vec(const Eigen::Vector3f& v) {
   return a;
 }
 
-}  // namespace
-
-int DiscoverCommand(int argc, char** argv) {
+int Discover(const DiscoverArgs& args) {
   try {
-    Args args(argc, argv, 2,
-              {"--labels", "--objects", "--plane-distance", "--max-planes", "--min-plane-fraction",
-               "--cluster-tolerance", "--min-points", "--max-points", "--min-extent",
-               "--max-extent"},
-              {"--help", "--quiet", "--no-stack-split"});
-    if (args.Has("--help")) {
-      std::cout << kHelp;
-      return 0;
-    }
-    if (args.positional().size() != 1) throw UsageError("discover takes exactly one INPUT.pcd");
-    if (!args.Has("--labels")) throw UsageError("--labels OUT.pcd is required");
-    discovery::DiscoveryParams p;
-    p.plane_distance_m = args.GetDouble("--plane-distance", p.plane_distance_m);
-    p.max_planes = static_cast<int>(args.GetInt("--max-planes", p.max_planes));
-    p.min_plane_fraction = args.GetDouble("--min-plane-fraction", p.min_plane_fraction);
-    p.cluster_tolerance_m = args.GetDouble("--cluster-tolerance", p.cluster_tolerance_m);
-    const long min_points = args.GetInt("--min-points", static_cast<long>(p.min_points));
-    const long max_points = args.GetInt("--max-points", static_cast<long>(p.max_points));
-    if (min_points < 1 || max_points < 1) throw UsageError("--min-points and --max-points must be >= 1");
-    p.min_points = static_cast<size_t>(min_points);
-    p.max_points = static_cast<size_t>(max_points);
-    p.min_extent_m = args.GetDouble("--min-extent", p.min_extent_m);
-    p.max_extent_m = args.GetDouble("--max-extent", p.max_extent_m);
-    p.split_stacks = !args.Has("--no-stack-split");
+    discovery::DiscoveryParams p = args.params;
+    p.split_stacks = !args.no_stack_split;
     std::string why;
-    if (!p.IsValid(&why)) throw UsageError(why);
+    if (!p.IsValid(&why)) throw Error(why);
 
-    const std::string input = args.positional()[0];
+    const std::string& input = args.input;
     const discovery::Cloud cloud = discovery::ReadPcd(input);
     const discovery::DiscoveryResult result = discovery::Discover(cloud, p);
-    discovery::WriteLabelledPcd(args.Get("--labels", ""), cloud,
+    discovery::WriteLabelledPcd(args.labels, cloud,
                                 discovery::SegmentLabels(result.segments, cloud.size()));
-    if (args.Has("--objects")) {
+    if (!args.objects.empty()) {
       Json report = Json::Object();
       report["input"] = input;
       report["points"] = cloud.size();
@@ -108,9 +77,9 @@ int DiscoverCommand(int argc, char** argv) {
         objects.Push(j);
       }
       report["objects"] = objects;
-      WriteJsonFile(report, args.Get("--objects", ""));
+      WriteJsonFile(report, args.objects);
     }
-    if (!args.Has("--quiet")) {
+    if (!args.quiet) {
       std::printf("%s: %zu points (%zu valid), %zu planes, %zu objects\n", input.c_str(),
                   cloud.size(), result.num_valid, result.planes.size(), result.segments.size());
     }
@@ -122,6 +91,52 @@ int DiscoverCommand(int argc, char** argv) {
     std::cerr << "rendezvous discover: internal error: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+
+void AddDiscoverCommand(CLI::App* app, CommandRun* run) {
+  CLI::App* sub = app->add_subcommand(
+      "discover", "discover objects in a point cloud (labelled PCD, object list JSON)");
+  Describe(sub, "rendezvous discover INPUT.pcd --labels OUT.pcd [--objects OUT.json] [options]",
+           kAbout, "Exit codes: 0 success, 2 bad input or usage (the message names the file).");
+  sub->get_formatter()->column_width(29);
+  auto a = std::make_shared<DiscoverArgs>();
+  discovery::DiscoveryParams& p = a->params;
+  sub->add_option("INPUT.pcd", a->input, "the point cloud")->required();
+  sub->add_option("--labels", a->labels, "labelled cloud (required)")
+      ->option_text("OUT.pcd")
+      ->required();
+  sub->add_option("--objects", a->objects, "object list")->option_text("OUT.json");
+  sub->add_option("--plane-distance", p.plane_distance_m, "RANSAC inlier distance (default 0.01)")
+      ->option_text("M")
+      ->check(kFinite);
+  sub->add_option("--max-planes", p.max_planes, "planes removed at most (default 3)")
+      ->option_text("N");
+  sub->add_option("--min-plane-fraction", p.min_plane_fraction,
+                  "smallest plane removed, share of valid points (default 0.1)")
+      ->option_text("F")
+      ->check(kFinite);
+  sub->add_option("--cluster-tolerance", p.cluster_tolerance_m,
+                  "clustering distance (default 0.015)")
+      ->option_text("M")
+      ->check(kFinite);
+  sub->add_option("--min-points", p.min_points, "smallest object (default 500)")
+      ->option_text("N")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-points", p.max_points, "largest object (default 200000)")
+      ->option_text("N")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--min-extent", p.min_extent_m,
+                  "smallest object bounding-box side (default 0.03)")
+      ->option_text("M")
+      ->check(kFinite);
+  sub->add_option("--max-extent", p.max_extent_m, "largest object bounding-box side (default 1.0)")
+      ->option_text("M")
+      ->check(kFinite);
+  sub->add_flag("--no-stack-split", a->no_stack_split, "keep stacked objects together");
+  sub->add_flag("--quiet", a->quiet, "no summary line");
+  sub->callback([a, run] { *run = [a] { return Discover(*a); }; });
 }
 
 }  // namespace rendezvous::cli

@@ -1,86 +1,41 @@
 // rendezvous optimize: load a graph, optimise it with the chosen method, write results.
 #include <chrono>
-#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
+#include <memory>
+#include <string>
 
-#include "cli_args.h"
 #include "commands.h"
 #include "optimize_run.h"
+#include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 
 namespace rendezvous::cli {
 namespace {
 
-const char* kHelp = R"(usage: rendezvous optimize INPUT [options]
+const char* kAbout = R"(INPUT is a g2o file (2D or 3D), a folder of per-robot g2o files (0.g2o, 1.g2o, ...; GTSAM symbol
+keys), or a Kimera-Multi folder (robotK/measurements.csv).)";
 
-INPUT is a g2o file (2D or 3D), a folder of per-robot g2o files (0.g2o, 1.g2o, ...; GTSAM symbol
-keys), or a Kimera-Multi folder (robotK/measurements.csv).
+struct OptimizeArgs {
+  std::string input;
+  OptimizeOptions opt;
+  std::string objective = "chordal";
+  long robots = 0;
+  std::string output;
+  std::string report;
+  bool quiet = false;
+  bool no_flagged_init = false;
+};
 
-options:
-  --method M           centralized (default), dgs (two-stage Distributed Gauss-Seidel, Choudhary
-                       et al. 2017) or dgs-refine (dgs, then distributed Newton steps to the optimum)
-  --order R1,R2,...    Gauss-Seidel order of the robots (default: flagged-initialisation order)
-  --jacobi             Jacobi iterations (all robots in parallel) instead of Gauss-Seidel
-  --sor GAMMA          successive over-relaxation factor in (0, 2) (default 1)
-  --pose-passes N      dgs: Gauss-Newton passes of the pose stage (default 1, as the paper; 0 with
-                       dgs-refine: the refinement solves the pose stage's system instead)
-  --tolerance T        dgs: stop each stage when every robot's change is below T (default 0.1)
-  --no-flagged-init    use neighbours' estimates before they are initialised
-  --objective O        chordal (default; the SE-Sync objective) or geodesic (g2o chi-square)
-  --robots N           split a single g2o file into N contiguous robot blocks
-  --max-iterations K   Gauss-Newton iterations at most (default 100)
-  --output OUT.g2o     write the optimised estimate
-  --report OUT.json    write a JSON report (method, robots, poses, edges, cost, iterations,
-                       wall_time_s, converged, ...)
-  --quiet              no progress lines
-  --help               this text
-
-'cost' in the report is always the SE-Sync objective of the result, whatever was optimised.
-)";
-
-}  // namespace
-
-int OptimizeCommand(int argc, char** argv) {
+int Optimize(OptimizeArgs args) {
   try {
-    Args args(argc, argv, 2,
-              {"--method", "--objective", "--robots", "--output", "--report", "--max-iterations",
-               "--order", "--sor", "--pose-passes", "--tolerance"},
-              {"--help", "--quiet", "--jacobi", "--no-flagged-init"});
-    if (args.Has("--help")) {
-      std::cout << kHelp;
-      return 0;
-    }
-    if (args.positional().size() != 1) throw UsageError("optimize takes exactly one INPUT");
-    const std::string input = args.positional()[0];
-    OptimizeOptions opt;
-    opt.method = args.Get("--method", "centralized");
-    opt.objective = optimizer::ObjectiveFromString(args.Get("--objective", "chordal"), "--objective");
-    opt.max_iterations = static_cast<int>(args.GetInt("--max-iterations", 100));
-    opt.verbose = !args.Has("--quiet");
-    opt.jacobi = args.Has("--jacobi");
-    opt.sor_gamma = args.GetDouble("--sor", 1.0);
-    opt.pose_passes = static_cast<int>(args.GetDouble("--pose-passes", 1));
-    opt.tolerance = args.GetDouble("--tolerance", 0.1);
-    if (opt.pose_passes < 0) throw ConfigError("--pose-passes", "must be >= 0 (0 only with dgs-refine)");
-    if (!(opt.tolerance > 0)) throw ConfigError("--tolerance", "must be > 0");
-    opt.flagged_init = !args.Has("--no-flagged-init");
-    if (args.Has("--order")) {
-      std::string list = args.Get("--order", "");
-      size_t pos = 0;
-      while (pos <= list.size()) {
-        const size_t comma = std::min(list.find(',', pos), list.size());
-        const std::string item = list.substr(pos, comma - pos);
-        char* end = nullptr;
-        const long r = std::strtol(item.c_str(), &end, 10);
-        if (item.empty() || *end != '\0' || r < 0) throw UsageError("--order expects robot ids like 0,1,2");
-        opt.order.push_back(static_cast<uint32_t>(r));
-        pos = comma + 1;
-      }
-    }
-    const long robots = args.GetInt("--robots", 0);
-    if (robots < 0) throw UsageError("--robots must be positive");
+    const std::string& input = args.input;
+    OptimizeOptions opt = args.opt;
+    opt.objective = optimizer::ObjectiveFromString(args.objective, "--objective");
+    opt.verbose = !args.quiet;
+    opt.flagged_init = !args.no_flagged_init;
+    const long robots = args.robots;
 
     const auto t0 = std::chrono::steady_clock::now();
     if (opt.verbose) std::cerr << "[rendezvous] loading " << input << "\n";
@@ -96,16 +51,13 @@ int OptimizeCommand(int argc, char** argv) {
     result.report["input"] = input;
     result.report["load_time_s"] = load_s;
     PrintSummary(result.report, std::cout);
-    if (args.Has("--output")) {
+    if (!args.output.empty()) {
       graph.SetEstimates(result.poses);
       const bool symbols = graph.RobotIds().size() > 1 && robots == 0;
-      WriteG2o(graph, args.Get("--output", ""), symbols ? G2oKeyFormat::kGtsamSymbol : G2oKeyFormat::kPlain);
+      WriteG2o(graph, args.output, symbols ? G2oKeyFormat::kGtsamSymbol : G2oKeyFormat::kPlain);
     }
-    if (args.Has("--report")) WriteJsonFile(result.report, args.Get("--report", ""));
+    if (!args.report.empty()) WriteJsonFile(result.report, args.report);
     return result.converged ? 0 : 1;
-  } catch (const UsageError& e) {
-    std::cerr << "rendezvous optimize: " << e.what() << "\n";
-    return 2;
   } catch (const Error& e) {
     std::cerr << "rendezvous optimize: " << e.what() << "\n";
     return 2;
@@ -113,6 +65,63 @@ int OptimizeCommand(int argc, char** argv) {
     std::cerr << "rendezvous optimize: internal error: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+
+void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
+  CLI::App* sub = app->add_subcommand(
+      "optimize", "optimise a pose graph (g2o file, per-robot g2o folder, Kimera-Multi folder)");
+  Describe(sub, "rendezvous optimize INPUT [options]", kAbout,
+           "'cost' in the report is always the SE-Sync objective of the result, whatever was "
+           "optimised.");
+  auto a = std::make_shared<OptimizeArgs>();
+  OptimizeOptions& o = a->opt;
+  sub->add_option("INPUT", a->input, "g2o file, per-robot g2o folder or Kimera-Multi folder")
+      ->required();
+  sub->add_option("--method", o.method,
+                  "centralized (default), dgs (two-stage Distributed Gauss-Seidel, Choudhary\n"
+                  "et al. 2017) or dgs-refine (dgs, then distributed Newton steps to the optimum)")
+      ->option_text("M");
+  sub->add_option("--order", o.order,
+                  "Gauss-Seidel order of the robots (default: flagged-initialisation order)")
+      ->option_text("R1,R2,...")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sub->add_flag("--jacobi", o.jacobi,
+                "Jacobi iterations (all robots in parallel) instead of Gauss-Seidel");
+  sub->add_option("--sor", o.sor_gamma,
+                  "successive over-relaxation factor in (0, 2) (default 1)")
+      ->option_text("GAMMA")
+      ->check(kFinite);
+  sub->add_option("--pose-passes", o.pose_passes,
+                  "dgs: Gauss-Newton passes of the pose stage (default 1, as the paper; 0 with\n"
+                  "dgs-refine: the refinement solves the pose stage's system instead)")
+      ->option_text("N")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--tolerance", o.tolerance,
+                  "dgs: stop each stage when every robot's change is below T (default 0.1)")
+      ->option_text("T")
+      ->check(kFinite & CLI::PositiveNumber);
+  sub->add_flag("--no-flagged-init", a->no_flagged_init,
+                "use neighbours' estimates before they are initialised");
+  sub->add_option("--objective", a->objective,
+                  "chordal (default; the SE-Sync objective) or geodesic (g2o chi-square)")
+      ->option_text("O");
+  sub->add_option("--robots", a->robots, "split a single g2o file into N contiguous robot blocks")
+      ->option_text("N")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--max-iterations", o.max_iterations,
+                  "Gauss-Newton iterations at most (default 100)")
+      ->option_text("K");
+  sub->add_option("--output", a->output, "write the optimised estimate")->option_text("OUT.g2o");
+  sub->add_option("--report", a->report,
+                  "write a JSON report (method, robots, poses, edges, cost, iterations,\n"
+                  "wall_time_s, converged, ...)")
+      ->option_text("OUT.json");
+  sub->add_flag("--quiet", a->quiet, "no progress lines");
+  sub->callback([a, run] { *run = [a] { return Optimize(*a); }; });
 }
 
 }  // namespace rendezvous::cli

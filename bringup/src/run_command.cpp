@@ -10,15 +10,18 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
 #include <thread>
 
-#include "cli_args.h"
 #include "commands.h"
 #include "experiment.h"
 #include "optimize_run.h"
 #include "object_experiment.h"
 #include "process.h"
 #include "team_run.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
@@ -31,26 +34,21 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kHelp = R"(usage: rendezvous run EXPERIMENT.yaml [options]
-
-Runs a multi-robot experiment over DDS on this host: one container process per robot (its
+const char* kAbout = R"(Runs a multi-robot experiment over DDS on this host: one container process per robot (its
 optimizer component on the robot's own DDS domain) and one radio process per robot that bridges
 to the shared team domain while a rendezvous is on, limited to the configured bytes per second.
 Writes DIR/report.json, DIR/result.g2o (the team's estimate) and per-robot folders DIR/robotK/
-(graph, params, logs, results). Ctrl-C stops every process cleanly.
+(graph, params, logs, results). Ctrl-C stops every process cleanly.)";
 
-options:
-  --dataset PATH   override experiment.dataset ("grid" or a g2o file / folder)
-  --robots N       override experiment.robots
-  --seed N         override experiment.seed (grid world)
-  --out DIR        output folder (default out/<experiment name>)
-  --quiet          no progress lines
-  --reuse-mapping  object experiments: keep DIR/robotK/ from an earlier run's mapping phase and
-                   only optimise and export again
-  --help           this text
-Example experiments: bringup/experiments/*.yaml. Exit codes: 0 converged, 1 a process crashed,
-the team did not finish or timed out, 2 bad input.
-)";
+struct RunArgs {
+  std::string experiment;
+  std::optional<std::string> dataset;
+  std::optional<int> robots;
+  std::optional<long> seed;
+  std::optional<std::string> out;
+  bool quiet = false;
+  bool reuse_mapping = false;
+};
 
 std::string ResolveDataset(const std::string& dataset) {
   if (std::filesystem::exists(dataset)) return dataset;
@@ -59,25 +57,17 @@ std::string ResolveDataset(const std::string& dataset) {
   throw ConfigError("experiment.dataset", "'" + dataset + "' is neither a path nor under " + DataRoot());
 }
 
-}  // namespace
-
-int RunCommand(int argc, char** argv) {
+int Run(const RunArgs& args) {
   try {
-    Args args(argc, argv, 2, {"--dataset", "--robots", "--seed", "--out"}, {"--help", "--quiet", "--reuse-mapping"});
-    if (args.Has("--help")) {
-      std::cout << kHelp;
-      return 0;
-    }
-    if (args.positional().size() != 1) throw UsageError("run takes exactly one EXPERIMENT.yaml");
-    ExperimentConfig cfg = ExperimentConfig::Load(args.positional()[0]);
-    cfg.dataset = args.Get("--dataset", cfg.dataset);
-    cfg.robots = static_cast<int>(args.GetInt("--robots", cfg.robots));
-    cfg.seed = args.GetInt("--seed", cfg.seed);
-    const bool verbose = !args.Has("--quiet");
-    const std::string out = args.Get("--out", "out/" + cfg.name);
+    ExperimentConfig cfg = ExperimentConfig::Load(args.experiment);
+    cfg.dataset = args.dataset.value_or(cfg.dataset);
+    cfg.robots = args.robots.value_or(cfg.robots);
+    cfg.seed = args.seed.value_or(cfg.seed);
+    const bool verbose = !args.quiet;
+    const std::string out = args.out.value_or("out/" + cfg.name);
     std::filesystem::create_directories(out);
 
-    if (cfg.dataset == "objects") return RunObjectExperiment(cfg, args.positional()[0], out, verbose, args.Has("--reuse-mapping"));
+    if (cfg.dataset == "objects") return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);
 
     // The team's graph.
     PoseGraph graph;
@@ -134,9 +124,6 @@ int RunCommand(int argc, char** argv) {
                 cost, ref.final_cost, (cost - ref.final_cost) / ref.final_cost, num_processes);
     std::printf("results in %s/ (report.json, result.g2o, robotK/)\n", out.c_str());
     return 0;
-  } catch (const UsageError& e) {
-    std::cerr << "rendezvous run: " << e.what() << "\n";
-    return 2;
   } catch (const Error& e) {
     std::cerr << "rendezvous run: " << e.what() << "\n";
     return 2;
@@ -144,6 +131,30 @@ int RunCommand(int argc, char** argv) {
     std::cerr << "rendezvous run: internal error: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App* app, CommandRun* run) {
+  CLI::App* sub = app->add_subcommand(
+      "run", "run a multi-robot experiment over DDS (one process per robot + radios)");
+  Describe(sub, "rendezvous run EXPERIMENT.yaml [options]", kAbout,
+           "Example experiments: bringup/experiments/*.yaml. Exit codes: 0 converged, 1 a process "
+           "crashed,\nthe team did not finish or timed out, 2 bad input.");
+  auto a = std::make_shared<RunArgs>();
+  sub->add_option("EXPERIMENT.yaml", a->experiment, "the experiment file")->required();
+  sub->add_option("--dataset", a->dataset,
+                  "override experiment.dataset (\"grid\" or a g2o file / folder)")
+      ->option_text("PATH");
+  sub->add_option("--robots", a->robots, "override experiment.robots")->option_text("N");
+  sub->add_option("--seed", a->seed, "override experiment.seed (grid world)")->option_text("N");
+  sub->add_option("--out", a->out, "output folder (default out/<experiment name>)")
+      ->option_text("DIR");
+  sub->add_flag("--quiet", a->quiet, "no progress lines");
+  sub->add_flag("--reuse-mapping", a->reuse_mapping,
+                "object experiments: keep DIR/robotK/ from an earlier run's mapping phase and\n"
+                "only optimise and export again");
+  sub->callback([a, run] { *run = [a] { return Run(*a); }; });
 }
 
 }  // namespace rendezvous::cli

@@ -1,7 +1,7 @@
 # DDS integration tests: real processes on loopback, each ctest on its own domain id (120..139;
 # the wrapper's gtest uses 140..159) so concurrent tests never meet.
 add_executable(dds_pingpong dds_pingpong.cpp)
-target_link_libraries(dds_pingpong PRIVATE rendezvous_dds rendezvous_idl)
+target_link_libraries(dds_pingpong PRIVATE rendezvous_dds rendezvous_idl rendezvous_command_line)
 
 set(dds_test_env
   PINGPONG=$<TARGET_FILE:dds_pingpong>

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 #include "rendezvous/dds/topics.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 
 namespace {
@@ -28,31 +30,15 @@ using rendezvous::msg::dds_::DgsIterate_;
 using rendezvous::msg::dds_::DgsIterate_PubSubType;
 using Clock = std::chrono::steady_clock;
 
-constexpr char kUsage[] = R"(usage:
+constexpr char kModes[] = R"(modes:
   dds_pingpong pub   --domain D [options]   write --count samples, wait until all are acknowledged
   dds_pingpong sub   --domain D [options]   read --count samples, check every one is intact
   dds_pingpong probe --domain D             create a participant, writer and reader, then exit
-  dds_pingpong sizes                        print the CDR size of DgsIterate_ vs 4*k + 8*values
-
-options:
-  --count N             samples (default 50)
-  --separators K        separator indices per sample (default 10)
-  --values-per-pose V   values per separator (default 9, the rotation stage)
-  --readers R           pub: wait for R matched readers before writing (default 1)
-  --partition NAME      put the participant in this partition
-  --timeout-s T         give up after T seconds (default 20)
-  --limit-bytes B       pub: flow-control the writer to B bytes per --period-ms
-  --period-ms P         period of --limit-bytes (default 100)
-  --flow-controller K   pub: named (participant flow controller, default) or legacy
-                        (per-writer throughput controller)
-  --expect-none         sub: succeed only if nothing arrives before the timeout
-Exit codes: 0 success, 1 check failed, 2 usage or configuration error.
-)";
+  dds_pingpong sizes                        print the CDR size of DgsIterate_ vs 4*k + 8*values)";
 
 struct Args {
   std::string mode;
   uint32_t domain = 0;
-  bool has_domain = false;
   int count = 50;
   int separators = 10;
   int values_per_pose = 9;
@@ -65,69 +51,47 @@ struct Args {
   bool expect_none = false;
 };
 
-[[noreturn]] void UsageError(const std::string& message) {
-  std::cerr << "dds_pingpong: " << message << "\n" << kUsage;
-  std::exit(2);
-}
-
-Args Parse(int argc, char** argv) {
-  Args args;
-  if (argc < 2) UsageError("missing mode");
-  args.mode = argv[1];
-  if (args.mode == "--help" || args.mode == "-h") {
-    std::cout << kUsage;
-    std::exit(0);
+// Returns the exit code when the program should stop (after --help or a usage error).
+std::optional<int> Parse(int argc, char** argv, Args* args) {
+  CLI::App app("", "dds_pingpong");
+  rendezvous::cli::Describe(&app, "dds_pingpong MODE [options]", kModes,
+                            "Exit codes: 0 success, 1 check failed, 2 usage or configuration error.");
+  app.add_option("MODE", args->mode, "pub, sub, probe or sizes")
+      ->required()
+      ->check(CLI::IsMember({"pub", "sub", "probe", "sizes"}));
+  CLI::Option* domain = app.add_option("--domain", args->domain, "DDS domain id")
+                            ->option_text("D")
+                            ->check(CLI::NonNegativeNumber);
+  auto count = [&](const char* flag, int* value, const char* text, const char* name) {
+    app.add_option(flag, *value, text)->option_text(name)->check(CLI::NonNegativeNumber);
+  };
+  count("--count", &args->count, "samples (default 50)", "N");
+  count("--separators", &args->separators, "separator indices per sample (default 10)", "K");
+  count("--values-per-pose", &args->values_per_pose,
+        "values per separator (default 9, the rotation stage)", "V");
+  count("--readers", &args->readers,
+        "pub: wait for R matched readers before writing (default 1)", "R");
+  app.add_option("--partition", args->partition, "put the participant in this partition")
+      ->option_text("NAME");
+  app.add_option("--timeout-s", args->timeout_s, "give up after T seconds (default 20)")
+      ->option_text("T")
+      ->check(rendezvous::cli::kFinite & CLI::NonNegativeNumber);
+  count("--limit-bytes", &args->limit_bytes,
+        "pub: flow-control the writer to B bytes per --period-ms", "B");
+  count("--period-ms", &args->period_ms, "period of --limit-bytes (default 100)", "P");
+  app.add_option("--flow-controller", args->flow_controller,
+                 "pub: named (participant flow controller, default) or legacy\n"
+                 "(per-writer throughput controller)")
+      ->option_text("K")
+      ->check(CLI::IsMember({"named", "legacy"}));
+  app.add_flag("--expect-none", args->expect_none,
+               "sub: succeed only if nothing arrives before the timeout");
+  if (const auto code = rendezvous::cli::Parse(app, argc, argv)) return code;
+  if (args->mode != "sizes" && domain->count() == 0) {
+    std::cerr << "dds_pingpong: " << args->mode << " needs --domain (see --help)\n";
+    return 2;
   }
-  for (int i = 2; i < argc; ++i) {
-    const std::string flag = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) UsageError(flag + " needs a value");
-      return argv[++i];
-    };
-    auto number = [&]() -> long {
-      const std::string text = value();
-      char* end = nullptr;
-      const long result = std::strtol(text.c_str(), &end, 10);
-      if (end == text.c_str() || *end != '\0' || result < 0) {
-        UsageError(flag + ": not a non-negative integer: " + text);
-      }
-      return result;
-    };
-    if (flag == "--help" || flag == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else if (flag == "--domain") {
-      args.domain = static_cast<uint32_t>(number());
-      args.has_domain = true;
-    } else if (flag == "--count") {
-      args.count = static_cast<int>(number());
-    } else if (flag == "--separators") {
-      args.separators = static_cast<int>(number());
-    } else if (flag == "--values-per-pose") {
-      args.values_per_pose = static_cast<int>(number());
-    } else if (flag == "--readers") {
-      args.readers = static_cast<int>(number());
-    } else if (flag == "--partition") {
-      args.partition = value();
-    } else if (flag == "--timeout-s") {
-      args.timeout_s = static_cast<double>(number());
-    } else if (flag == "--limit-bytes") {
-      args.limit_bytes = static_cast<int>(number());
-    } else if (flag == "--period-ms") {
-      args.period_ms = static_cast<int>(number());
-    } else if (flag == "--flow-controller") {
-      args.flow_controller = value();
-      if (args.flow_controller != "named" && args.flow_controller != "legacy") {
-        UsageError("--flow-controller must be named or legacy");
-      }
-    } else if (flag == "--expect-none") {
-      args.expect_none = true;
-    } else {
-      UsageError("unknown option " + flag);
-    }
-  }
-  if (args.mode != "sizes" && !args.has_domain) UsageError(args.mode + " needs --domain");
-  return args;
+  return std::nullopt;
 }
 
 // Sample i of a run: every field depends on i, the values are not round numbers, so a sample
@@ -279,13 +243,13 @@ int RunSizes() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
+  Args args;
+  if (const auto code = Parse(argc, argv, &args)) return *code;
   try {
     if (args.mode == "pub") return RunPub(args);
     if (args.mode == "sub") return RunSub(args);
     if (args.mode == "probe") return RunProbe(args);
-    if (args.mode == "sizes") return RunSizes();
-    UsageError("unknown mode " + args.mode);
+    return RunSizes();
   } catch (const rendezvous::Error& error) {
     std::cerr << "dds_pingpong " << args.mode << ": " << error.what() << std::endl;
     return 2;

@@ -1,7 +1,7 @@
 # vo: the RGB-D front-end on TUM fr3/cabinet (ATE / RPE, timing, the cabinet landmark, maps).
 add_executable(rendezvous_bench_vo vo_benchmark.cpp)
 target_link_libraries(rendezvous_bench_vo PRIVATE frontend_core map_export_core rendezvous_eval
-                      rendezvous_interfaces)
+                      rendezvous_interfaces rendezvous_command_line)
 target_compile_definitions(rendezvous_bench_vo PRIVATE
   RENDEZVOUS_DEFAULT_DATA="${RENDEZVOUS_DEFAULT_DATA}")
 install(TARGETS rendezvous_bench_vo RUNTIME DESTINATION bin)

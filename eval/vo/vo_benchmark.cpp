@@ -10,6 +10,7 @@
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/trajectory_io.h"
 #include "rendezvous/frontend/pipeline.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/test_data.h"
@@ -21,16 +22,6 @@ namespace {
 using namespace rendezvous;
 
 constexpr int kSkip = 77;  // ctest SKIP_RETURN_CODE: dataset missing
-
-void Usage() {
-  std::cout << "usage: rendezvous_bench_vo [--dataset DIR] [--out DIR] [--max-ate M] [--check]\n"
-               "  --dataset DIR  TUM-format RGB-D folder (default: $RENDEZVOUS_DATA/rgbd/"
-               "tum_fr3_cabinet)\n"
-               "  --out DIR      writes trajectory.tum, map.bt, objects.json, report.json "
-               "(default: out/bench_vo)\n"
-               "  --max-ate M    exit 1 when the ATE RMSE exceeds M metres\n"
-               "  --check        read every output back; exit 1 when one is missing or bad\n";
-}
 
 eval::Trajectory ToTrajectory(const frontend::DatasetPlayer& player,
                               const std::vector<Pose3>& poses) {
@@ -56,28 +47,19 @@ int Run(int argc, char** argv) {
   std::string dataset, out = "out/bench_vo";
   double max_ate = -1.0;
   bool check = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw ConfigError(a, "needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      Usage();
-      return 0;
-    } else if (a == "--dataset") {
-      dataset = value();
-    } else if (a == "--out") {
-      out = value();
-    } else if (a == "--max-ate") {
-      max_ate = std::stod(value());
-    } else if (a == "--check") {
-      check = true;
-    } else {
-      Usage();
-      throw ConfigError(a, "unknown option");
-    }
-  }
+  CLI::App app("", "rendezvous_bench_vo");
+  cli::Describe(&app, "rendezvous_bench_vo [--dataset DIR] [--out DIR] [--max-ate M] [--check]");
+  app.add_option("--dataset", dataset,
+                 "TUM-format RGB-D folder (default: $RENDEZVOUS_DATA/rgbd/tum_fr3_cabinet)")
+      ->option_text("DIR");
+  app.add_option("--out", out,
+                 "writes trajectory.tum, map.bt, objects.json, report.json (default: out/bench_vo)")
+      ->option_text("DIR");
+  app.add_option("--max-ate", max_ate, "exit 1 when the ATE RMSE exceeds M metres")
+      ->option_text("M")
+      ->check(cli::kFinite);
+  app.add_flag("--check", check, "read every output back; exit 1 when one is missing or bad");
+  if (const auto code = cli::Parse(app, argc, argv)) return *code;
   if (dataset.empty()) {
     dataset = DataPath("rgbd/tum_fr3_cabinet");
     if (!DataAvailable("rgbd/tum_fr3_cabinet")) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "rendezvous/eval/metrics.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/test_data.h"
@@ -37,35 +38,6 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-void Usage() {
-  std::cout
-      << "usage: rendezvous_bench_two_robots [--dataset DIR] [--out DIR] [--split K]\n"
-         "                                   [--max-relative-m M] [--max-relative-deg D]\n"
-         "                                   [--no-align-observations]\n"
-         "  --dataset DIR   CubeSLAM keyframe folder (default: $RENDEZVOUS_DATA/rgbd/"
-         "tum_fr3_cabinet)\n"
-         "  --out DIR       writes robot0.tum, robot1.tum (team frame = robot 0's first camera),\n"
-         "                  objects.json, report.json (default: out/bench_two_robots)\n"
-         "  --split K       robot 0: frames [0, K), robot 1: frames [K, N) (default: N / 2)\n"
-         "  --max-relative-m M, --max-relative-deg D\n"
-         "                  exit 1 unless the match is accepted, robot 1's frame in robot 0's\n"
-         "                  (centralized solution) is within M metres and D degrees of the\n"
-         "                  ground truth, and every wrong object is rejected\n"
-         "  --min-match-overlap F     AlignParams::min_match_overlap of the candidate search\n"
-         "  --min-object-overlap F    object gate of a hypothesis (default 0.45)\n"
-         "  --min-score F             verification score of the best hypothesis (default 0.3)\n"
-         "  --min-ratio F             best / runner-up verification score (default 1.5)\n"
-         "  --scene-radius M          scene context around the object, m (default 3)\n"
-         "  --no-wrong-objects        skip the wrong-object checks (experiments; fails them)\n"
-         "  --keep-floor, --keep-object  keep the floor / the object in the scene clouds\n"
-         "  --no-align-observations  pose-object factors from the odometry only\n"
-         "  --object-view-score       rank by the model-vs-depth visibility score\n"
-         "  --no-frame-object-score   do not rank by the junction frame-to-frame object score\n"
-         "  --object-view-frames N    frames of each robot at the junction (default 10, 0: all)\n"
-         "  --object-view-tol M       depth agreement of the object-view scores (default 0.04)\n"
-         "A missing dataset prints SKIP and exits 0 (exit 1 under CI=true).\n";
 }
 
 struct PoseError {
@@ -151,58 +123,71 @@ int Run(int argc, char** argv) {
   om::SceneParams scene_params;
   om::VerifiedMatchParams vopt;  // object-view options from the command line
   bool skip_wrong = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw ConfigError(a, "needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      Usage();
-      return 0;
-    } else if (a == "--dataset") {
-      dataset = value();
-    } else if (a == "--out") {
-      out = value();
-    } else if (a == "--split") {
-      split = std::stol(value());
-    } else if (a == "--max-relative-m") {
-      max_rel_m = std::stod(value());
-    } else if (a == "--max-relative-deg") {
-      max_rel_deg = std::stod(value());
-    } else if (a == "--min-match-overlap") {
-      min_match_overlap = std::stod(value());
-    } else if (a == "--min-object-overlap") {
-      min_object_overlap = std::stod(value());
-    } else if (a == "--min-ratio") {
-      min_ratio = std::stod(value());
-    } else if (a == "--min-score") {
-      min_score = std::stod(value());
-    } else if (a == "--scene-radius") {
-      scene_params.radius_m = std::stod(value());
-    } else if (a == "--no-wrong-objects") {
-      skip_wrong = true;
-    } else if (a == "--keep-floor") {
-      scene_params.remove_floor = false;
-    } else if (a == "--keep-object") {
-      scene_params.exclude_object_m = 0.0;
-    } else if (a == "--object-view-score") {
-      vopt.use_object_view_score = true;
-    } else if (a == "--no-object-view-score") {
-      vopt.use_object_view_score = false;
-    } else if (a == "--no-frame-object-score") {
-      vopt.use_frame_object_score = false;
-    } else if (a == "--object-view-frames") {
-      vopt.object_view_frames = std::stoi(value());
-    } else if (a == "--object-view-tol") {
-      vopt.object_view_tol_m = std::stod(value());
-    } else if (a == "--no-align-observations") {
-      params.align_observations = false;
-    } else {
-      Usage();
-      throw ConfigError(a, "unknown option");
-    }
-  }
+  CLI::App app("", "rendezvous_bench_two_robots");
+  cli::Describe(&app,
+                "rendezvous_bench_two_robots [--dataset DIR] [--out DIR] [--split K]\n"
+                "                                   [--max-relative-m M] [--max-relative-deg D]\n"
+                "                                   [--no-align-observations]",
+                "", "A missing dataset prints SKIP and exits 0 (exit 1 under CI=true).");
+  app.get_formatter()->column_width(27);
+  app.add_option("--dataset", dataset,
+                 "CubeSLAM keyframe folder (default: $RENDEZVOUS_DATA/rgbd/tum_fr3_cabinet)")
+      ->option_text("DIR");
+  app.add_option("--out", out,
+                 "writes robot0.tum, robot1.tum (team frame = robot 0's first camera),\n"
+                 "objects.json, report.json (default: out/bench_two_robots)")
+      ->option_text("DIR");
+  app.add_option("--split", split, "robot 0: frames [0, K), robot 1: frames [K, N) (default: N / 2)")
+      ->option_text("K");
+  app.add_option("--max-relative-m", max_rel_m,
+                 "exit 1 unless the match is accepted, robot 1's frame in robot 0's\n"
+                 "(centralized solution) is within M metres and D degrees of the\n"
+                 "ground truth, and every wrong object is rejected")
+      ->option_text("M")
+      ->check(cli::kFinite);
+  app.add_option("--max-relative-deg", max_rel_deg, "see --max-relative-m")
+      ->option_text("D")
+      ->check(cli::kFinite);
+  app.add_option("--min-match-overlap", min_match_overlap,
+                 "AlignParams::min_match_overlap of the candidate search")
+      ->option_text("F")
+      ->check(cli::kFinite);
+  app.add_option("--min-object-overlap", min_object_overlap,
+                 "object gate of a hypothesis (default 0.45)")
+      ->option_text("F")
+      ->check(cli::kFinite);
+  app.add_option("--min-score", min_score, "verification score of the best hypothesis (default 0.3)")
+      ->option_text("F")
+      ->check(cli::kFinite);
+  app.add_option("--min-ratio", min_ratio, "best / runner-up verification score (default 1.5)")
+      ->option_text("F")
+      ->check(cli::kFinite);
+  app.add_option("--scene-radius", scene_params.radius_m,
+                 "scene context around the object, m (default 3)")
+      ->option_text("M")
+      ->check(cli::kFinite);
+  app.add_flag("--no-wrong-objects", skip_wrong,
+               "skip the wrong-object checks (experiments; fails them)");
+  app.add_flag_callback("--keep-floor", [&] { scene_params.remove_floor = false; },
+                        "keep the floor in the scene clouds");
+  app.add_flag_callback("--keep-object", [&] { scene_params.exclude_object_m = 0.0; },
+                        "keep the object in the scene clouds");
+  app.add_flag_callback("--no-align-observations", [&] { params.align_observations = false; },
+                        "pose-object factors from the odometry only");
+  app.add_flag_callback("--object-view-score", [&] { vopt.use_object_view_score = true; },
+                        "rank by the model-vs-depth visibility score");
+  app.add_flag_callback("--no-object-view-score", [&] { vopt.use_object_view_score = false; },
+                        "do not rank by the model-vs-depth visibility score");
+  app.add_flag_callback("--no-frame-object-score", [&] { vopt.use_frame_object_score = false; },
+                        "do not rank by the junction frame-to-frame object score");
+  app.add_option("--object-view-frames", vopt.object_view_frames,
+                 "frames of each robot at the junction (default 10, 0: all)")
+      ->option_text("N");
+  app.add_option("--object-view-tol", vopt.object_view_tol_m,
+                 "depth agreement of the object-view scores (default 0.04)")
+      ->option_text("M")
+      ->check(cli::kFinite);
+  if (const auto code = cli::Parse(app, argc, argv)) return *code;
   if (dataset.empty()) dataset = DataPath("rgbd/tum_fr3_cabinet");
   if (!std::filesystem::exists(dataset + "/truth_cam_poses.txt")) {
     if (UnderCi()) {

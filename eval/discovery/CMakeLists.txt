@@ -5,7 +5,8 @@ target_include_directories(discovery_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(discovery_eval PUBLIC discovery_core)
 
 add_executable(rendezvous_bench_discovery bench_discovery.cpp)
-target_link_libraries(rendezvous_bench_discovery PRIVATE discovery_eval discovery_core rendezvous_interfaces)
+target_link_libraries(rendezvous_bench_discovery PRIVATE discovery_eval discovery_core rendezvous_interfaces
+  rendezvous_command_line)
 install(TARGETS rendezvous_bench_discovery RUNTIME DESTINATION bin)
 
 if(BUILD_TESTING)

@@ -10,26 +10,16 @@
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/discovery/discovery.h"
 #include "rendezvous/discovery/object_modeler.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "segment_match.h"
 
 namespace {
 
-const char* kHelp = R"(usage: rendezvous_bench_discovery [options]
-
-Runs object discovery on the mOSD scenes test0, test16, test31 and learn0, matches segments to the
+const char* kAbout = R"(Runs object discovery on the mOSD scenes test0, test16, test31 and learn0, matches segments to the
 labelled objects (found when IoU >= 0.5 over valid point indices) and prints recall and precision
 per scene and overall, the median time of discovery on one 640x480 frame, and the memory of the
-segments (point indices) and of 5 mm voxel models against the raw cloud.
-
-options:
-  --data DIR          dataset root (default $RENDEZVOUS_DATA, else ../shared/data)
-  --runs N            timed runs of one frame (default 10)
-  --min-recall R      exit 1 when overall recall < R (default 0.9)
-  --min-precision P   exit 1 when overall precision < P (default 0.9)
-  --help              this text
-Exit codes: 0 targets met, 1 below target, 2 bad usage or missing data.
-)";
+segments (point indices) and of 5 mm voxel models against the raw cloud.)";
 
 const char* kScenes[] = {"test/test0.pcd", "test/test16.pcd", "test/test31.pcd", "learn/learn0.pcd"};
 
@@ -40,25 +30,21 @@ int main(int argc, char** argv) {
   std::string data = std::getenv("RENDEZVOUS_DATA") ? std::getenv("RENDEZVOUS_DATA") : "../shared/data";
   int runs = 10;
   double min_recall = 0.9, min_precision = 0.9;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--help" || a == "-h") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--data" && has_value) {
-      data = argv[++i];
-    } else if (a == "--runs" && has_value) {
-      runs = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--min-recall" && has_value) {
-      min_recall = std::atof(argv[++i]);
-    } else if (a == "--min-precision" && has_value) {
-      min_precision = std::atof(argv[++i]);
-    } else {
-      std::fprintf(stderr, "rendezvous_bench_discovery: bad argument '%s'\n\n%s", a.c_str(), kHelp);
-      return 2;
-    }
-  }
+  CLI::App app("", "rendezvous_bench_discovery");
+  cli::Describe(&app, "rendezvous_bench_discovery [options]", kAbout,
+                "Exit codes: 0 targets met, 1 below target, 2 bad usage or missing data.");
+  app.add_option("--data", data, "dataset root (default $RENDEZVOUS_DATA, else ../shared/data)")
+      ->option_text("DIR");
+  app.add_option("--runs", runs, "timed runs of one frame (default 10)")->option_text("N");
+  app.add_option("--min-recall", min_recall, "exit 1 when overall recall < R (default 0.9)")
+      ->option_text("R")
+      ->check(cli::kFinite);
+  app.add_option("--min-precision", min_precision,
+                 "exit 1 when overall precision < P (default 0.9)")
+      ->option_text("P")
+      ->check(cli::kFinite);
+  if (const auto code = cli::Parse(app, argc, argv)) return *code;
+  runs = std::max(1, runs);
   const discovery::DiscoveryParams params;
   size_t objects = 0, found = 0, segments = 0, matched = 0;
   std::vector<discovery::Cloud> clouds;

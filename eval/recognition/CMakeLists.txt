@@ -1,6 +1,7 @@
 # Recognition benchmark: the PCL milk-carton scene and simulator worlds through objects_core.
 add_executable(rendezvous_bench_recognition bench_recognition.cpp)
-target_link_libraries(rendezvous_bench_recognition PRIVATE objects_core simulator_core)
+target_link_libraries(rendezvous_bench_recognition PRIVATE objects_core simulator_core
+  rendezvous_command_line)
 install(TARGETS rendezvous_bench_recognition RUNTIME DESTINATION bin)
 if(BUILD_TESTING)
   # Fails when the milk carton is not found or a wrong model is accepted.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/objects/model_alignment.h"
 #include "rendezvous/objects/point_cloud_io.h"
@@ -32,16 +33,6 @@ struct Options {
   int stride = 3;
   bool skip_milk = false, skip_sim = false;
 };
-
-void Usage() {
-  std::cout << "usage: rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
-               "                                    [--no-milk] [--no-sim]\n"
-               "  --data DIR           shared datasets (default $RENDEZVOUS_DATA, then\n"
-               "                       $RENDEZVOUS_DATA_DEFAULT); reads point_clouds/pcl_test/\n"
-               "  --seeds N            simulator worlds (seeds 1..N, default 2)\n"
-               "  --keyframe-stride K  every K-th keyframe of each robot (default 3)\n"
-               "Exit code 1 when the milk carton is not found or a wrong model is accepted.\n";
-}
 
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -248,35 +239,24 @@ int main(int argc, char** argv) {
   Options o;
   if (const char* d = std::getenv("RENDEZVOUS_DATA")) o.data = d;
   else if (const char* d2 = std::getenv("RENDEZVOUS_DATA_DEFAULT")) o.data = d2;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << a << ": missing value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      Usage();
-      return 0;
-    } else if (a == "--data") {
-      const std::string v = value();
-      if (!std::getenv("RENDEZVOUS_DATA")) o.data = v;  // the environment wins, as in tests
-    } else if (a == "--seeds") {
-      o.seeds = std::stoi(value());
-    } else if (a == "--keyframe-stride") {
-      o.stride = std::max(1, std::stoi(value()));
-    } else if (a == "--no-milk") {
-      o.skip_milk = true;
-    } else if (a == "--no-sim") {
-      o.skip_sim = true;
-    } else {
-      std::cerr << "unknown argument " << a << "\n";
-      Usage();
-      return 2;
-    }
-  }
+  std::string data_flag;
+  CLI::App app("", "rendezvous_bench_recognition");
+  rendezvous::cli::Describe(
+      &app, "rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
+            "                                    [--no-milk] [--no-sim]",
+      "", "Exit code 1 when the milk carton is not found or a wrong model is accepted.");
+  app.add_option("--data", data_flag,
+                 "shared datasets (default $RENDEZVOUS_DATA, then\n"
+                 "$RENDEZVOUS_DATA_DEFAULT); reads point_clouds/pcl_test/")
+      ->option_text("DIR");
+  app.add_option("--seeds", o.seeds, "simulator worlds (seeds 1..N, default 2)")->option_text("N");
+  app.add_option("--keyframe-stride", o.stride, "every K-th keyframe of each robot (default 3)")
+      ->option_text("K");
+  app.add_flag("--no-milk", o.skip_milk, "skip the PCL milk-carton scene");
+  app.add_flag("--no-sim", o.skip_sim, "skip the simulator worlds");
+  if (const auto code = rendezvous::cli::Parse(app, argc, argv)) return *code;
+  if (!data_flag.empty() && !std::getenv("RENDEZVOUS_DATA")) o.data = data_flag;  // the environment wins, as in tests
+  o.stride = std::max(1, o.stride);
   bool ok = true;
   try {
     if (!o.skip_milk) ok &= Milk(o);

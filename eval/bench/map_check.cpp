@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <set>
 #include <string>
 
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/se3.h"
@@ -18,17 +18,14 @@ using namespace rendezvous;
 
 namespace {
 
-const char* kHelp = R"(usage: rendezvous_check_map DIR [--min-objects F] [--min-walls F] [--max-free F]
-
-DIR is the output folder of an object experiment (rendezvous run): DIR/map.bt is read with
+const char* kAbout = R"(DIR is the output folder of an object experiment (rendezvous run): DIR/map.bt is read with
 octomap::OcTree::readBinary, DIR/ground_truth/objects_gt.json and DIR/report.json
 (team_frame_in_world, octomap.robots, the room size from the ground truth) give where surfaces
 are. Prints the fraction of true objects with an occupied voxel inside their box, the fraction
 of wall samples (1 m high, every 0.5 m, where the robots' trajectories came within 6 m) with an
 occupied voxel within one voxel, and the fraction of the robots' own positions (0.5 m above the
 floor) that are occupied. Exits 1 when a fraction is outside its limit (defaults: objects >= 0.8,
-walls >= 0.6, free <= 0.02), 2 on bad input.
-)";
+walls >= 0.6, free <= 0.02), 2 on bad input.)";
 
 bool OccupiedNear(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius) {
   const double res = tree.getResolution();
@@ -59,23 +56,23 @@ Pose3 FrameOf(const Json& report, const std::string& robot) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help")) {
-    std::printf("%s", kHelp);
-    return argc < 2 ? 2 : 0;
-  }
+  std::string dir;
   double min_objects = 0.8, min_walls = 0.6, max_free = 0.02;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    const double v = std::atof(argv[i + 1]);
-    if (a == "--min-objects") min_objects = v;
-    else if (a == "--min-walls") min_walls = v;
-    else if (a == "--max-free") max_free = v;
-    else {
-      std::fprintf(stderr, "rendezvous_check_map: unknown option %s\n", a.c_str());
-      return 2;
-    }
-  }
-  const std::string dir = argv[1];
+  CLI::App app("", "rendezvous_check_map");
+  cli::Describe(&app, "rendezvous_check_map DIR [--min-objects F] [--min-walls F] [--max-free F]",
+                kAbout);
+  app.add_option("DIR", dir, "output folder of an object experiment")->required();
+  app.add_option("--min-objects", min_objects, "smallest fraction of true objects hit (default 0.8)")
+      ->option_text("F")
+      ->check(cli::kFinite);
+  app.add_option("--min-walls", min_walls, "smallest fraction of wall samples hit (default 0.6)")
+      ->option_text("F")
+      ->check(cli::kFinite);
+  app.add_option("--max-free", max_free,
+                 "largest fraction of the robots' positions occupied (default 0.02)")
+      ->option_text("F")
+      ->check(cli::kFinite);
+  if (const auto code = cli::Parse(app, argc, argv)) return *code;
   try {
     octomap::OcTree tree(0.1);
     if (!tree.readBinary(dir + "/map.bt")) throw Error(dir + "/map.bt: OcTree::readBinary failed");

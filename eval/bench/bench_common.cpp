@@ -1,7 +1,6 @@
 #include "bench_common.h"
 
 #include <cstdlib>
-#include <sstream>
 
 #include "rendezvous/interfaces/test_data.h"
 
@@ -13,16 +12,6 @@ namespace rendezvous::bench {
 
 double Seconds(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-std::vector<std::string> SplitComma(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
 }
 
 std::string ResolveDataRoot(const std::string& override_root) {

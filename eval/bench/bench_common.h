@@ -14,9 +14,6 @@ using Clock = std::chrono::steady_clock;
 /// Seconds since `start`.
 double Seconds(Clock::time_point start);
 
-/// Non-empty items of a comma-separated list.
-std::vector<std::string> SplitComma(const std::string& text);
-
 /// `override_root` if given, else $RENDEZVOUS_DATA / $RENDEZVOUS_DATA_DEFAULT (DataRoot()), else
 /// the build's default (RENDEZVOUS_DEFAULT_DATA, the shared data next to the project).
 std::string ResolveDataRoot(const std::string& override_root);

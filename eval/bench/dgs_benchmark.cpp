@@ -12,11 +12,13 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "bench_common.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
@@ -83,62 +85,37 @@ struct BenchOptions {
   std::set<std::string> tables = {"dm", "refine", "grid"};
 };
 
-void PrintUsage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: %s [--quick] [--tables dm,refine,grid] [--data DIR] [--json OUT.json]\n"
-      "  --quick   small subset: the distributed-mapper sets (milliseconds each),\n"
-      "            smallGrid3D among 5 robots, grid worlds of 2, 4, 9 robots\n"
-      "  --tables  which tables to run (default all): dm = distributed-mapper sets,\n"
-      "            refine = refinement to F* on split pose graphs, grid = bytes and scaling\n"
-      "  --data    data root (default $RENDEZVOUS_DATA, else the shared data)\n"
-      "  --json    also write every table as JSON\n"
-      "Tables go to stdout, progress to stderr. Exits 1 when a refined result ends farther\n"
-      "than %g (relative) from F* or a run fails, or when data is missing under CI=true;\n"
-      "skips missing data otherwise.\n",
-      kProgram, kGapTolerance);
-}
-
-bool ParseArgs(int argc, char** argv, BenchOptions* options, bool* help, std::string* why) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      *help = true;
-      return true;
-    }
-    if (arg == "--quick") {
-      options->quick = true;
-      continue;
-    }
-    if (arg != "--data" && arg != "--json" && arg != "--tables") {
-      *why = "unknown argument " + arg;
-      return false;
-    }
-    if (i + 1 >= argc) {
-      *why = "missing value after " + arg;
-      return false;
-    }
-    const std::string value = argv[++i];
-    if (arg == "--data") {
-      options->data_root = value;
-    } else if (arg == "--json") {
-      options->json_path = value;
-    } else {
-      options->tables.clear();
-      for (const auto& t : SplitComma(value)) {
-        if (t != "dm" && t != "refine" && t != "grid") {
-          *why = "--tables: unknown table '" + t + "' (dm, refine, grid)";
-          return false;
-        }
-        options->tables.insert(t);
-      }
-      if (options->tables.empty()) {
-        *why = "--tables: empty list";
-        return false;
-      }
-    }
-  }
-  return true;
+// Returns the exit code when the program should stop (after --help or a usage error).
+std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* options) {
+  CLI::App app("", kProgram);
+  char footer[512];
+  std::snprintf(footer, sizeof footer,
+                "Tables go to stdout, progress to stderr. Exits 1 when a refined result ends farther\n"
+                "than %g (relative) from F* or a run fails, or when data is missing under CI=true;\n"
+                "skips missing data otherwise.",
+                kGapTolerance);
+  cli::Describe(&app,
+                std::string(kProgram) + " [--quick] [--tables dm,refine,grid] [--data DIR] [--json OUT.json]",
+                "", footer);
+  app.add_flag("--quick", options->quick,
+               "small subset: the distributed-mapper sets (milliseconds each),\n"
+               "smallGrid3D among 5 robots, grid worlds of 2, 4, 9 robots");
+  std::vector<std::string> tables;
+  app.add_option("--tables", tables,
+                 "which tables to run (default all): dm = distributed-mapper sets,\n"
+                 "refine = refinement to F* on split pose graphs, grid = bytes and scaling")
+      ->option_text("dm,refine,grid")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember({"dm", "refine", "grid"}));
+  app.add_option("--data", options->data_root,
+                 "data root (default $RENDEZVOUS_DATA, else the shared data)")
+      ->option_text("DIR");
+  app.add_option("--json", options->json_path, "also write every table as JSON")
+      ->option_text("OUT.json");
+  if (const auto code = cli::Parse(app, argc, argv)) return code;
+  if (!tables.empty()) options->tables = std::set<std::string>(tables.begin(), tables.end());
+  return std::nullopt;
 }
 
 // Counters every table reports from a DgsSummary.
@@ -675,17 +652,7 @@ Json GridJson(const GridResult& g) {
 int Main(int argc, char** argv) {
   const auto run_start = Clock::now();
   BenchOptions options;
-  bool help = false;
-  std::string why;
-  if (!ParseArgs(argc, argv, &options, &help, &why)) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, why.c_str());
-    PrintUsage(stderr);
-    return 2;
-  }
-  if (help) {
-    PrintUsage(stdout);
-    return 0;
-  }
+  if (const auto code = ParseArgs(argc, argv, &options)) return *code;
   const std::string data_root = ResolveDataRoot(options.data_root);
   const bool run_dm = options.tables.count("dm") != 0;
   const bool run_refine = options.tables.count("refine") != 0;

@@ -20,10 +20,12 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bench_common.h"
+#include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
@@ -51,84 +53,43 @@ struct BenchOptions {
   bool ceres_report = false;                ///< print Ceres' FullReport to stderr
 };
 
-void PrintUsage(std::FILE* out) {
-  std::fprintf(
-      out,
-      "usage: rendezvous_bench_solvers [--files a,b,c] [--data DIR] [--json OUT.json]\n"
-      "                                [--ceres-threads 1,2] [--repeat N] [--ceres-report]\n"
-      "  --files          pose graphs under DIR/pose_graphs (name without .g2o, or a\n"
-      "                   path to a .g2o file); default sphere2500,torus3D,cubicle,\n"
-      "                   smallGrid3D,parking-garage\n"
-      "  --data           data root (default $RENDEZVOUS_DATA, else the shared data)\n"
-      "  --json           also write the table as JSON\n"
-      "  --ceres-threads  one Ceres run per thread count (default 1,2)\n"
-      "  --repeat         solve N times from the same initialisation, report the fastest\n"
-      "  --ceres-report   print Ceres' full report (time per stage) to stderr\n"
-      "Exits 1 when a solver ends farther than %g (relative) from F*, or when data is\n"
-      "missing under CI=true; skips missing data otherwise.\n",
-      kGapTolerance);
-}
-
-// Returns false (with a message in *why) on bad arguments.
-bool ParseArgs(int argc, char** argv, BenchOptions* options, bool* help, std::string* why) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      *help = true;
-      return true;
-    }
-    if (arg == "--ceres-report") {
-      options->ceres_report = true;
-      continue;
-    }
-    const bool takes_value = arg == "--files" || arg == "--data" || arg == "--json" ||
-                             arg == "--ceres-threads" || arg == "--repeat";
-    if (!takes_value) {
-      *why = "unknown argument " + arg;
-      return false;
-    }
-    if (i + 1 >= argc) {
-      *why = "missing value after " + arg;
-      return false;
-    }
-    const std::string value = argv[++i];
-    if (arg == "--files") {
-      options->files = SplitComma(value);
-      if (options->files.empty()) {
-        *why = "--files: empty list";
-        return false;
-      }
-    } else if (arg == "--data") {
-      options->data_root = value;
-    } else if (arg == "--json") {
-      options->json_path = value;
-    } else {  // --ceres-threads or --repeat
-      std::vector<int> numbers;
-      for (const auto& item : SplitComma(value)) {
-        char* end = nullptr;
-        const long n = std::strtol(item.c_str(), &end, 10);
-        if (*end != '\0' || n < 1 || n > 64) {
-          *why = arg + ": expected integers in [1, 64], got '" + value + "'";
-          return false;
-        }
-        numbers.push_back(static_cast<int>(n));
-      }
-      if (numbers.empty()) {
-        *why = arg + ": empty list";
-        return false;
-      }
-      if (arg == "--repeat") {
-        if (numbers.size() != 1) {
-          *why = "--repeat: expected one integer, got '" + value + "'";
-          return false;
-        }
-        options->repeat = numbers[0];
-      } else {
-        options->ceres_threads = numbers;
-      }
-    }
-  }
-  return true;
+// Returns the exit code when the program should stop (after --help or a usage error).
+std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* options) {
+  CLI::App app("", "rendezvous_bench_solvers");
+  char footer[512];
+  std::snprintf(footer, sizeof footer,
+                "Exits 1 when a solver ends farther than %g (relative) from F*, or when data is\n"
+                "missing under CI=true; skips missing data otherwise.",
+                kGapTolerance);
+  cli::Describe(&app,
+                "rendezvous_bench_solvers [--files a,b,c] [--data DIR] [--json OUT.json]\n"
+                "                                [--ceres-threads 1,2] [--repeat N] [--ceres-report]",
+                "", footer);
+  app.add_option("--files", options->files,
+                 "pose graphs under DIR/pose_graphs (name without .g2o, or a\n"
+                 "path to a .g2o file); default sphere2500,torus3D,cubicle,\n"
+                 "smallGrid3D,parking-garage")
+      ->option_text("a,b,c")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  app.add_option("--data", options->data_root,
+                 "data root (default $RENDEZVOUS_DATA, else the shared data)")
+      ->option_text("DIR");
+  app.add_option("--json", options->json_path, "also write the table as JSON")
+      ->option_text("OUT.json");
+  app.add_option("--ceres-threads", options->ceres_threads,
+                 "one Ceres run per thread count (default 1,2)")
+      ->option_text("1,2")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(CLI::Range(1, 64));
+  app.add_option("--repeat", options->repeat,
+                 "solve N times from the same initialisation, report the fastest")
+      ->option_text("N")
+      ->check(CLI::Range(1, 64));
+  app.add_flag("--ceres-report", options->ceres_report,
+               "print Ceres' full report (time per stage) to stderr");
+  return cli::Parse(app, argc, argv);
 }
 
 // Name as shown in the table, and path of the g2o file.
@@ -427,17 +388,7 @@ Json ToJson(const std::vector<FileResult>& results, const std::string& data_root
 
 int Main(int argc, char** argv) {
   BenchOptions options;
-  bool help = false;
-  std::string why;
-  if (!ParseArgs(argc, argv, &options, &help, &why)) {
-    std::fprintf(stderr, "rendezvous_bench_solvers: %s\n", why.c_str());
-    PrintUsage(stderr);
-    return 2;
-  }
-  if (help) {
-    PrintUsage(stdout);
-    return 0;
-  }
+  if (const auto code = ParseArgs(argc, argv, &options)) return *code;
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)) {
     std::fprintf(stderr, "rendezvous_bench_solvers: this Ceres was built without SuiteSparse\n");
     return 1;

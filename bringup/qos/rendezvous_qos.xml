@@ -815,6 +815,47 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- The mapper's own objects for its map export, with each local graph: only the latest matters. -->
+    <data_writer profile_name="rt/rendezvous/own_objects">
+      <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
+           written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>2</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/own_objects">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>2</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <!-- The robot's estimate in its team's frame after each team run: only the latest matters. -->
     <data_writer profile_name="rt/rendezvous/team_estimate">
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was

@@ -231,6 +231,7 @@ struct MapperComponent::Impl {
   dds::Writer<MapType> map_writer;
   dds::Writer<ClosureType> closure_writer;
   dds::Writer<GraphType> graph_writer;  // to this robot's team optimizer
+  dds::Writer<MapType> own_writer;      // own objects with each graph, to this robot's map export
   uint32_t graph_version = 0;
   bool graph_changed = false;  // since the last LocalGraph_
   std::mutex mutex;
@@ -278,6 +279,7 @@ struct MapperComponent::Impl {
         map_writer(*o.participant, dds::kObjectMapTopic),
         closure_writer(*o.participant, dds::kLoopClosuresTopic),
         graph_writer(*o.participant, dds::kLocalGraphTopic),
+        own_writer(*o.participant, dds::kOwnObjectsTopic),
         camera_reader(*o.participant, dds::kCameraInfoTopic,
                       [this](const msg::dds_::CameraInfo_& s) { Queue(s, &cameras_in); }),
         map_reader(*o.participant, dds::kObjectMapTopic,
@@ -675,12 +677,16 @@ struct MapperComponent::Impl {
       if (!graph_writer.Write(idl::ToIdl(TeamGraph(), robot, ++graph_version, tick.stamp_ns))) {
         throw Error("object_mapper " + std::to_string(robot) + ": DDS refused the local graph");
       }
+      auto own = ToIdl(robot, OwnObjects());
+      own.stamp_ns(tick.stamp_ns);
+      if (!own_writer.Write(own)) throw Error("object_mapper " + std::to_string(robot) + ": DDS refused its own objects");
       graph_changed = false;
     }
     constexpr auto kTimeout = std::chrono::seconds(60);
     if (!map_writer.WaitForAcknowledgments(kTimeout) || !closure_writer.WaitForAcknowledgments(kTimeout) ||
-        !graph_writer.WaitForAcknowledgments(kTimeout)) {
-      throw Error("object_mapper " + std::to_string(robot) + ": the radio or the team optimizer did not acknowledge within 60 s");
+        !graph_writer.WaitForAcknowledgments(kTimeout) || !own_writer.WaitForAcknowledgments(kTimeout)) {
+      throw Error("object_mapper " + std::to_string(robot) +
+                  ": the radio, the team optimizer or the map export did not acknowledge within 60 s");
     }
   }
 

@@ -6,6 +6,8 @@
 // the robot's landmark map, and during rendezvous exchanges object lists (never point clouds)
 // over the radio; the lower id of each pair aligns the two lists and sends the resulting
 // inter-robot constraints to the other.
+// With each graph (rt/rendezvous/local_graph) it writes its own objects
+// (rt/rendezvous/own_objects, robot domain only) for the map export.
 // At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
 // objects.json, clouds.bin and mission.json into its output folder.
 #pragma once

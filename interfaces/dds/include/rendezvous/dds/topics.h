@@ -24,6 +24,11 @@ inline constexpr char kTeamRunTopic[] = "rt/rendezvous/team_run";               
 inline constexpr char kTeamEstimateTopic[] = "rt/rendezvous/team_estimate";      // TeamEstimate_
 inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";            // DgsStatus_
 inline constexpr char kCloudChunkTopic[] = "rt/rendezvous/cloud_chunk";          // CloudChunk_
+// The mapper's own confirmed objects with each local graph, for its map export (robot domain
+// only; the radio carries object_map, not this).
+inline constexpr char kOwnObjectsTopic[] = "rt/rendezvous/own_objects";          // ObjectMapUpdate_
+inline constexpr char kExportRequestTopic[] = "rt/rendezvous/export_request";    // ExportRequest_
+inline constexpr char kExportReplyTopic[] = "rt/rendezvous/export_reply";        // ExportReply_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";

@@ -1,5 +1,6 @@
 #include "rendezvous/interfaces/se3.h"
 
+#include <Eigen/SVD>
 #include <cmath>
 
 namespace rendezvous {
@@ -46,4 +47,21 @@ Matrix6 Adjoint(const Pose3& T) {
 }
 
 }  // namespace se3
+Pose3 se3::FitRigid(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q) {
+  Eigen::Vector3d mp = Eigen::Vector3d::Zero(), mq = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < p.size(); ++i) {
+    mp += p[i];
+    mq += q[i];
+  }
+  mp /= static_cast<double>(p.size());
+  mq /= static_cast<double>(q.size());
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < p.size(); ++i) H += (p[i] - mp) * (q[i] - mq).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+  return Pose3(R, mq - R * mp);
+}
+
 }  // namespace rendezvous

@@ -184,8 +184,14 @@ std::vector<MapObject> RobotMap::Objects() const {
     slot[o.id] = members.size();
     members.push_back({&o, OwnToMap(o.id, it != T_odom_own_.end() ? it->second : o.T_odom_object)});
   }
-  // T_map_odomj of each robot we hold constraints with: T_map_a T_a_b inv(T_odomj_b) per pair.
-  std::map<uint32_t, std::vector<Pose3>> frames;
+  // T_map_odomj of each robot we hold constraints with. From three pairs on: the rigid fit of
+  // their objects' positions onto ours (orientations of symmetric objects say little); with
+  // fewer, the chain T_map_a T_a_b inv(T_odomj_b) averaged over the pairs.
+  struct Pairs {
+    std::vector<Eigen::Vector3d> theirs, ours;
+    std::vector<Pose3> chains;
+  };
+  std::map<uint32_t, Pairs> pairs;
   std::map<Key, const ObjectEstimate*> theirs;
   for (const auto& [from, list] : received_) {
     for (const auto& o : list) theirs[o.id] = &o;
@@ -195,18 +201,25 @@ std::vector<MapObject> RobotMap::Objects() const {
     const Key& a = mine_first ? f.from : f.to;
     const Key& b = mine_first ? f.to : f.from;
     if (a.robot_id != robot_ || !slot.count(a) || !theirs.count(b)) continue;
-    const Pose3 T_a_b = mine_first ? f.T_from_to : f.T_from_to.Inverse();
-    frames[b.robot_id].push_back(*members[slot.at(a)].T_map * T_a_b * theirs.at(b)->T_odom_object.Inverse());
+    const Pose3 T_map_b = *members[slot.at(a)].T_map * (mine_first ? f.T_from_to : f.T_from_to.Inverse());
+    Pairs& x = pairs[b.robot_id];
+    x.theirs.push_back(theirs.at(b)->T_odom_object.t);
+    x.ours.push_back(T_map_b.t);
+    x.chains.push_back(T_map_b * theirs.at(b)->T_odom_object.Inverse());
   }
   std::map<uint32_t, Pose3> T_map_odom;
-  for (const auto& [r, Ts] : frames) {
+  for (const auto& [r, x] : pairs) {
+    if (x.chains.size() >= 3) {
+      T_map_odom[r] = se3::FitRigid(x.theirs, x.ours);
+      continue;
+    }
     Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
-    for (const auto& T : Ts) {
+    for (const auto& T : x.chains) {
       R += T.R;
       t += T.t;
     }
-    T_map_odom[r] = Pose3(so3::Project(R), t / static_cast<double>(Ts.size()));
+    T_map_odom[r] = Pose3(so3::Project(R), t / static_cast<double>(x.chains.size()));
   }
   for (const auto& [from, list] : received_) {
     for (const auto& o : list) {

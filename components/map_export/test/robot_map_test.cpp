@@ -195,6 +195,38 @@ TEST_F(RobotMapTest, ReceivedObjectsAreJoinedAndPlacedByTheConstraints) {
   EXPECT_EQ(map.Stats().unplaced_objects, 1u);
 }
 
+TEST_F(RobotMapTest, ThreePairsPlaceTheirObjectsByPositionsWhateverTheirOrientations) {
+  // Round bins: each robot's yaw of the same bin is arbitrary, the constraint says so.
+  const Pose3 T_odom0_odom1 = At(5, 0, M_PI / 2);
+  const std::vector<Pose3> bins = {At(1, 2), At(4, -1), At(2, 5)};
+  const Pose3 table = At(3, 3, 0.4);
+  RobotMap map(0, kClasses);
+  PoseGraph g = Line(0, 2);
+  std::vector<ObjectEstimate> mine, theirs;
+  for (size_t i = 0; i < bins.size(); ++i) {
+    const Pose3 T_mine = bins[i] * At(0, 0, 0.7 * i);                     // our yaw of bin i
+    const Pose3 T_theirs = T_odom0_odom1.Inverse() * bins[i] * At(0, 0, -1.1 * i + 2);  // theirs
+    g.AddVariable(Key::Object(0, i), T_mine);
+    mine.push_back(Object(0, i, T_mine));
+    theirs.push_back(Object(1, i, T_theirs));
+    RelativePoseFactor f;
+    f.from = Key::Object(0, i);
+    f.to = Key::Object(1, i);
+    f.T_from_to = Pose3(At(0, 0, 1.3 * i).R, Eigen::Vector3d::Zero());  // a symmetry element, not the truth
+    g.EnsureVariable(f.to);
+    g.AddFactor(f);
+  }
+  theirs.push_back(Object(1, 9, T_odom0_odom1.Inverse() * table, 1));
+  map.SetLocalGraph(g);
+  map.SetOwnObjects(mine);
+  map.SetReceivedObjects(1, theirs);
+  const auto objects = map.Objects();
+  ASSERT_EQ(objects.size(), 4u);
+  EXPECT_EQ(objects[3].id, Key::Object(1, 9));
+  EXPECT_NEAR((objects[3].T_world_object.t - table.t).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((objects[3].T_world_object.R - table.R).norm(), 0.0, 1e-9);
+}
+
 TEST_F(RobotMapTest, WritesAnOctomapAtTheCurrentEstimateReadableByOctomap) {
   RobotMapParams p;
   p.resolution_m = 0.1;

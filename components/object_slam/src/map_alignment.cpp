@@ -13,24 +13,6 @@ namespace {
 
 double AngleBetween(const Matrix3& A, const Matrix3& B) { return so3::Log(A.transpose() * B).norm(); }
 
-// Least-squares rigid motion with q_i ~ R p_i + t (Horn 1987 / Kabsch via SVD).
-Pose3 FitRigid(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q) {
-  Eigen::Vector3d mp = Eigen::Vector3d::Zero(), mq = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < p.size(); ++i) {
-    mp += p[i];
-    mq += q[i];
-  }
-  mp /= static_cast<double>(p.size());
-  mq /= static_cast<double>(q.size());
-  Matrix3 H = Matrix3::Zero();
-  for (size_t i = 0; i < p.size(); ++i) H += (p[i] - mp) * (q[i] - mq).transpose();
-  Eigen::JacobiSVD<Matrix3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Matrix3 D = Matrix3::Identity();
-  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  const Matrix3 R = svd.matrixV() * D * svd.matrixU().transpose();
-  return Pose3(R, mq - R * mp);
-}
-
 struct Scored {
   Pose3 T_a_b;
   std::vector<ObjectPair> inliers;
@@ -167,7 +149,7 @@ MapAlignment AlignObjectMaps(const std::vector<SharedObject>& a, const std::vect
       for (const auto& o : b) if (o.index == pr.b) p.push_back(o.T_odom_object.t);
       for (const auto& o : a) if (o.index == pr.a) q.push_back(o.T_odom_object.t);
     }
-    return p.size() >= 3 ? FitRigid(p, q) : s.T_a_b;
+    return p.size() >= 3 ? se3::FitRigid(p, q) : s.T_a_b;
   };
   Pose3 T = refine(best);
   Scored final_set = Consensus(T, a, b, sym, params);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 #include <Eigen/Geometry>
 
 #include "rendezvous/interfaces/so3.h"
@@ -42,6 +43,9 @@ Pose3 Exp(const Vector6& xi);
 Vector6 Log(const Pose3& T);
 /// Adjoint: T Exp(xi) T^-1 = Exp(Ad(T) xi).
 Matrix6 Adjoint(const Pose3& T);
+/// Least-squares rigid motion T with q_i ~ T p_i (Horn 1987 / Kabsch via SVD, det +1). Needs
+/// p.size() == q.size() >= 3 points that are not collinear for a unique answer.
+Pose3 FitRigid(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q);
 }  // namespace se3
 
 }  // namespace rendezvous

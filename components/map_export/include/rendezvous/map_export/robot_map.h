@@ -105,7 +105,9 @@ class RobotMap {
   /// The object map in the map frame: groups of objects joined by object-object constraints are
   /// one object (id: the smallest key, position: mean of its members, orientation: an own
   /// member's if any). Received objects are placed through the constraints between their
-  /// robot's objects and ours (T_map_odomj averaged over the pairs).
+  /// robot's objects and ours: T_map_odomj is the rigid fit of the paired objects' positions
+  /// from three pairs on (symmetric objects' orientations are arbitrary), else the chain
+  /// T_map_a T_a_b inv(T_odomj_b) averaged over the pairs.
   std::vector<MapObject> Objects() const;
   /// Rebuilds the OctoMap from the stored clouds at KeyframePoses().
   OctomapBuilder BuildOctomap() const;

@@ -143,6 +143,12 @@ YAML
     for f in report.json report.html map.bt objects.json objects.ply robot0.tum robot1.tum robot2.tum robot3.tum; do
       [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }
     done
+    # Every robot's map_export wrote its own map (OctoMap reads each map.bt: --robot-maps below).
+    for k in 0 1 2 3; do
+      for f in map.bt objects.json objects.ply map_trajectory.tum map_export.json; do
+        [ -s "$tmp/out/robot$k/$f" ] || { echo "FAIL missing robot$k/$f"; exit 1; }
+      done
+    done
     python3 - "$tmp/out/report.json" <<'PY' || exit 1
 import json, sys
 r = json.load(open(sys.argv[1]))
@@ -160,6 +166,15 @@ for k in robots:
     so, sc = r["link_setup_bytes"]["objects"][k], r["link_setup_bytes"]["point_clouds_estimate"][k]
     assert 0 < so and sc > 100 * so, (k, so, sc)
 assert r["object_position_rmse_m"] < 0.3, r["object_position_rmse_m"]
+# Each robot's own map (robotK/objects.json from its map_export), evaluated on its own.
+assert r["map_source"].startswith("robot"), r["map_source"]
+for k in robots:
+    m = r["maps"][k]
+    objs = json.load(open(f"{sys.argv[1].rsplit('/', 1)[0]}/{k}/objects.json"))
+    assert objs["format"] == "rendezvous.object_map" and len(objs["objects"]) == m["objects_mapped"], (k, m)
+    assert m["objects_mapped"] > 0 and m["occupied_leaves"] > 0, (k, m)
+    assert m["object_position_rmse_m"] < 0.3, (k, m)
+    assert m["frame"] == "team", (k, m)  # every robot took part in an online team run
 # Online: team runs of Distributed Gauss-Seidel during the mission, each against the
 # centralized optimum of the same graph.
 tl = r["timeline"]
@@ -175,7 +190,7 @@ print(f"ok: ATE {[round(r['ate_m'][k], 3) for k in robots]}, objects RMSE {r['ob
       f"{r['link_setup_ratio_point_clouds_estimate_over_objects']:.0f}, {len(tl)} online team runs "
       f"(worst ATE ratio {r['online_worst_ate_ratio']:.4f})")
 PY
-    "${RENDEZVOUS_CHECK_MAP:?}" "$tmp/out" || { echo "FAIL map.bt does not match the ground truth"; exit 1; }
+    "${RENDEZVOUS_CHECK_MAP:?}" "$tmp/out" --robot-maps 4 || { echo "FAIL map.bt does not match the ground truth"; exit 1; }
     ;;
   objects_under_load)
     # One seed, one result: the same run idle and with two busy loops competing for the cores
@@ -254,7 +269,15 @@ for k in ["robot0", "robot1"]:
     assert r["ate_m"][k] < 1.0, (k, r["ate_m"][k])
 print(f"ok ({sys.argv[2]}): each robot kept its own map, ATE {r['ate_m']}, {len(r['objects'])} objects")
 PY
-      for f in robot0.tum robot1.tum map.bt objects.json report.html; do [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }; done
+      for f in robot0.tum robot1.tum map.bt objects.json report.html robot0/map.bt robot1/map.bt robot0/objects.json \
+               robot1/objects.json; do [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }; done
+      # Lone robots: each map in its own odometry frame, an OctoMap with occupied leaves.
+      python3 - "$tmp/out/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+for k in ["robot0", "robot1"]:
+    assert r["maps"][k]["frame"] == "odometry" and r["maps"][k]["occupied_leaves"] > 0, (k, r["maps"][k])
+PY
     done
     ;;
   objects_point_clouds)

@@ -124,7 +124,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   std::vector<std::string> consumers;
   std::vector<uint32_t> domains;
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
-    for (const char* c : {"sim_frontend", "object_mapper", "team_optimizer", "mission_radio"}) {
+    for (const char* c : {"sim_frontend", "object_mapper", "team_optimizer", "mission_radio", "map_export"}) {
       consumers.push_back(std::to_string(r) + "/" + c);
     }
     if (clouds) consumers.push_back(std::to_string(r) + "/cloud_exchange");
@@ -174,6 +174,9 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       // extrinsics come from the front-end's rt/rendezvous/camera_info.
       p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n";
     }
+    // The robot's own map files (map.bt, objects.json, ...), kept during the mission.
+    p << "map_export:\n  catalogue: " << catalogue << "\n  resolution_m: " << objs.octomap_resolution_m
+      << "\n  max_range_m: " << world.params.camera.max_range_m << "\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
   ChildProcess* clock_process = clock_out;
@@ -199,7 +202,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     configure(&m.radio, "radio", "mission_radio");
     // One process, one participant: the front-end's streams to the mapper stay intra-process.
     configure(&m.mapper, "mapper",
-              clouds ? "sim_frontend,object_mapper,team_optimizer,cloud_exchange" : "sim_frontend,object_mapper,team_optimizer");
+              clouds ? "sim_frontend,object_mapper,team_optimizer,map_export,cloud_exchange"
+                     : "sim_frontend,object_mapper,team_optimizer,map_export");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
@@ -410,7 +414,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   report["timeline"] = online.timeline;
   report["online_runs_abandoned"] = online.abandoned;
   report["online_worst_ate_ratio"] = online.worst_ate_ratio;
-  EvaluateAndExport(data, objs.octomap_resolution_m, &report);
+  EvaluateAndExport(data, &report);
   report["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t_start).count();
   WriteJsonFile(report, out + "/report.json");
 

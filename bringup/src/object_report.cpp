@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <numeric>
@@ -14,6 +15,7 @@
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/object_metrics.h"
+#include "rendezvous/eval/trajectory_io.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/octomap_builder.h"
@@ -24,25 +26,52 @@ namespace {
 
 using simulator::ObjectWorld;
 
-// Clouds of one robot from its clouds.bin (see the object mapper), keyframe -> points.
-std::map<uint64_t, std::vector<Eigen::Vector3f>> ReadClouds(const std::string& path) {
-  std::map<uint64_t, std::vector<Eigen::Vector3f>> out;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot open " + path);
-  while (true) {
-    uint64_t index = 0;
-    uint32_t n = 0;
-    if (!in.read(reinterpret_cast<char*>(&index), sizeof(index))) break;
-    if (!in.read(reinterpret_cast<char*>(&n), sizeof(n)) || n > 10000000) {
-      throw ParseError(path, 0, "truncated record header at keyframe " + std::to_string(index));
-    }
-    std::vector<Eigen::Vector3f> pts(n);
-    if (!in.read(reinterpret_cast<char*>(pts.data()), static_cast<std::streamsize>(n * 3 * sizeof(float)))) {
-      throw ParseError(path, 0, "truncated points of keyframe " + std::to_string(index));
-    }
-    out[index] = std::move(pts);
+// One robot's map as its map_export wrote it (robotK/map.bt, objects.json, map_trajectory.tum,
+// map_export.json), with the alignment of its frame onto the world: its own keyframes at the
+// map's estimate against their true poses (Umeyama, SE(3)). Objects never enter the alignment.
+struct RobotMapFiles {
+  std::string dir;
+  Json summary;                               // map_export.json
+  std::vector<map_export::MapObject> objects;  // map frame
+  map_export::OctomapStats octomap;
+  eval::Sim3 S_world_map;
+  double trajectory_rmse_m = 0.0;  // of the alignment: the map's own trajectory against the truth
+};
+
+RobotMapFiles ReadRobotMap(const simulator::ObjectWorld& world, uint32_t r, const std::string& out) {
+  RobotMapFiles m;
+  m.dir = out + "/robot" + std::to_string(r);
+  m.summary = ReadJsonFile(m.dir + "/map_export.json");
+  m.objects = map_export::ReadObjectMapJson(m.dir + "/objects.json");
+  m.octomap = map_export::OctomapBuilder::ReadOctomap(m.dir + "/map.bt").Stats();
+  const eval::Trajectory est = eval::ReadTum(m.dir + "/map_trajectory.tum");
+  eval::Trajectory ref;
+  const auto& run = world.robots.at(r);
+  for (size_t k = 0; k < run.keyframes.size(); ++k) ref.push_back({run.keyframes[k].stamp_s, run.T_world_robot[k]});
+  if (est.size() >= 3) {
+    const eval::AteResult ate = eval::ComputeAte(ref, est);
+    m.S_world_map = ate.S_ref_est;
+    m.trajectory_rmse_m = ate.translation.rmse;
   }
-  return out;
+  return m;
+}
+
+uint32_t ClassIdOf(const simulator::ObjectWorld& world, const map_export::MapObject& o, const std::string& file) {
+  for (size_t c = 0; c < world.classes.size(); ++c) {
+    if (world.classes[c].name == o.class_name) return static_cast<uint32_t>(c);
+  }
+  throw ParseError(file, 0, "object " + o.id.ToString() + ": class '" + o.class_name + "' is not in the world's catalogue");
+}
+
+Json FrameJson(const eval::Sim3& S) {
+  Json f;
+  f["rotation_row_major"] = Json::Array();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) f["rotation_row_major"].Push(S.R(i, j));
+  }
+  f["translation"] = Json::Array();
+  for (int i = 0; i < 3; ++i) f["translation"].Push(S.t[i]);
+  return f;
 }
 
 // The SE(3) alignment of a team's estimate onto the ground truth (Umeyama), with per-robot ATE.
@@ -93,7 +122,7 @@ std::string Number(double v, int digits) {
 
 }  // namespace
 
-void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json* report) {
+void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   const ObjectWorld& world = *d.world;
   const size_t num_robots = world.robots.size();
   // ---- Trajectories against ground truth, per connected team. ----
@@ -119,78 +148,72 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     ate_c[k] = align_central_of[r].ate.at(r);
     ratio[k] = align_of[r].ate.at(r) / std::max(1e-12, align_central_of[r].ate.at(r));
   }
-  // Evaluation aid: where each robot's team frame (its team's anchor frame, in which map.bt,
-  // objects.json and robotK.tum are written) sits in the simulator's world frame.
+  // Evaluation aid: where each robot's team frame (its team's anchor frame, in which robotK.tum
+  // is written) sits in the simulator's world frame.
   Json frames;
-  for (uint32_t r = 0; r < num_robots; ++r) {
-    Json f;
-    f["rotation_row_major"] = Json::Array();
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) f["rotation_row_major"].Push(align_of[r].S.R(i, j));
-    }
-    f["translation"] = Json::Array();
-    for (int i = 0; i < 3; ++i) f["translation"].Push(align_of[r].S.t[i]);
-    frames["robot" + std::to_string(r)] = f;
-  }
+  for (uint32_t r = 0; r < num_robots; ++r) frames["robot" + std::to_string(r)] = FrameJson(align_of[r].S);
   (*report)["team_frame_in_world"] = frames;
   (*report)["ate_m"] = ate;
   (*report)["ate_centralized_m"] = ate_c;
   (*report)["ate_distributed_over_centralized"] = ratio;
 
-  // ---- Objects: landmarks joined by inter-robot constraints are one object. ----
-  std::vector<size_t> object_vars;
-  std::map<Key, size_t> slot;
-  for (size_t v = 0; v < d.graph.NumVariables(); ++v) {
-    if (d.graph.KeyAt(v).kind == KeyKind::kObject) {
-      slot[d.graph.KeyAt(v)] = object_vars.size();
-      object_vars.push_back(v);
-    }
-  }
-  std::vector<size_t> parent(object_vars.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  std::function<size_t(size_t)> find = [&](size_t x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
-  for (const auto& f : d.graph.factors()) {
-    if (f.from.kind == KeyKind::kObject && f.to.kind == KeyKind::kObject) parent[find(slot[f.from])] = find(slot[f.to]);
-  }
-  std::map<size_t, std::vector<size_t>> groups;
-  for (size_t i = 0; i < object_vars.size(); ++i) groups[find(i)].push_back(i);
-  auto class_of = [&](const Key& k) -> uint32_t {
-    const Json& m = d.missions.at(k.robot_id);
-    for (const auto& o : m.Find("objects")->items()) {
-      if (static_cast<uint64_t>(o.Find("index")->AsNumber()) == k.index) return static_cast<uint32_t>(o.Find("class_id")->AsNumber());
-    }
-    throw Error("object " + k.ToString() + " missing from robot " + std::to_string(k.robot_id) + "'s mission.json");
-  };
-  std::vector<map_export::MapObject> map_objects;
-  std::vector<eval::ClassifiedPoint> mapped_in_world;
-  int inter_robot_objects = 0;
-  for (const auto& [root, members] : groups) {
-    const Key first = d.graph.KeyAt(object_vars[members.front()]);
-    const uint32_t cls = class_of(first);
-    map_export::MapObject mo;
-    mo.id = first;
-    mo.class_name = world.classes[cls].name;
-    mo.extent_m = world.classes[cls].extent;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    std::set<uint32_t> by;
-    for (size_t m : members) {
-      mean += d.distributed[object_vars[m]].t;
-      by.insert(d.graph.KeyAt(object_vars[m]).robot_id);
-    }
-    mean /= static_cast<double>(members.size());
-    mo.T_world_object = Pose3(d.distributed[object_vars[members.front()]].R, mean);
-    mo.observed_by.assign(by.begin(), by.end());
-    inter_robot_objects += by.size() >= 2;
-    // Evaluation only: the object in the world frame, through its team's alignment.
-    mapped_in_world.push_back({cls, align_of[first.robot_id].S * mean});
-    map_objects.push_back(mo);
-  }
-  // One-to-one against the true objects of the same class: a duplicate is a false positive.
+  // ---- The robots' own maps (written by their map_export components), against the truth. ----
+  // Each map is in its robot's frame (the team frame of its last online team run, else its
+  // odometry frame); the evaluation aligns it to the world through the robot's own trajectory.
   std::vector<eval::ClassifiedPoint> truth;
   for (const auto& o : world.objects) truth.push_back({o.class_id, o.T_world_object.t});
   const eval::ObjectMatchParams match_params;  // 1 m gate
-  const eval::ObjectMatch match = eval::MatchObjects(mapped_in_world, truth, match_params);
+  std::vector<RobotMapFiles> maps;
+  std::vector<eval::ObjectMatch> matches;
+  Json per_robot;
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    maps.push_back(ReadRobotMap(world, r, d.out));
+    const RobotMapFiles& m = maps.back();
+    std::vector<eval::ClassifiedPoint> in_world;
+    for (const auto& o : m.objects) in_world.push_back({ClassIdOf(world, o, m.dir + "/objects.json"), m.S_world_map * o.T_world_object.t});
+    // One-to-one against the true objects of the same class: a duplicate is a false positive.
+    matches.push_back(eval::MatchObjects(in_world, truth, match_params));
+    const eval::ObjectMatch& x = matches.back();
+    Json j;
+    j["frame"] = *m.summary.Find("frame");
+    j["frame_anchor"] = *m.summary.Find("frame_anchor");
+    j["team_run"] = *m.summary.Find("team_run");
+    j["frame_in_world"] = FrameJson(m.S_world_map);
+    j["trajectory_alignment_rmse_m"] = m.trajectory_rmse_m;
+    j["objects_mapped"] = m.objects.size();
+    j["objects_evaluated"] = x.matched;
+    j["object_precision"] = x.precision;
+    j["object_recall"] = x.recall;
+    j["object_position_rmse_m"] = x.rmse_m;
+    int several = 0;
+    for (const auto& o : m.objects) several += o.observed_by.size() >= 2;
+    j["objects_seen_by_several_robots"] = several;
+    j["occupied_leaves"] = m.octomap.occupied_leaves;
+    j["memory_bytes"] = m.octomap.memory_bytes;
+    j["resolution_m"] = m.octomap.resolution_m;
+    per_robot["robot" + std::to_string(r)] = j;
+  }
+  (*report)["maps"] = per_robot;
+  // The files at the top level are a copy of one robot's map: the lowest id (the team frame's
+  // anchor) of the largest team; the top-level object metrics are that map's.
+  std::map<int, int> size_of;
+  for (uint32_t r = 0; r < num_robots; ++r) ++size_of[d.component[r]];
+  uint32_t chosen = 0;
+  for (uint32_t r = 0; r < num_robots; ++r) {
+    if (size_of[d.component[r]] > size_of[d.component[chosen]]) chosen = r;
+  }
+  const RobotMapFiles& copied = maps[chosen];
+  const eval::ObjectMatch& match = matches[chosen];
+  const std::vector<map_export::MapObject>& map_objects = copied.objects;
+  for (const char* f : {"map.bt", "objects.json", "objects.ply"}) {
+    std::error_code ec;
+    std::filesystem::copy_file(copied.dir + "/" + f, d.out + "/" + f, std::filesystem::copy_options::overwrite_existing, ec);
+    if (ec) throw IoError("cannot copy " + copied.dir + "/" + f + " to " + d.out + ": " + ec.message());
+  }
+  (*report)["map_source"] = "robot" + std::to_string(chosen) +
+                            "'s map (map.bt, objects.json, objects.ply copied): the lowest id of the largest team";
   Json objects = Json::Array();
+  int inter_robot_objects = 0;
   for (size_t i = 0; i < map_objects.size(); ++i) {
     const int t = match.truth_of_mapped[i];
     Json j;
@@ -198,6 +221,7 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     j["class"] = map_objects[i].class_name;
     j["observed_by"] = Json::Array();
     for (uint32_t r : map_objects[i].observed_by) j["observed_by"].Push(r);
+    inter_robot_objects += map_objects[i].observed_by.size() >= 2;
     j["truth_object"] = t >= 0 ? static_cast<double>(world.objects[t].id) : -1.0;
     j["assigned"] = t >= 0;
     // To its assigned true object; for a false positive, to the nearest of its class.
@@ -212,8 +236,6 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   (*report)["object_recall"] = match.recall;
   (*report)["objects_seen_by_several_robots"] = inter_robot_objects;
   (*report)["object_position_rmse_m"] = match.rmse_m;
-  map_export::WriteObjectMapJson(map_objects, d.out + "/objects.json");
-  map_export::WriteObjectsPly(map_objects, d.out + "/objects.ply");
 
   // ---- Memory, and what establishing the links cost (measured at the radios). ----
   Json mem;
@@ -232,7 +254,7 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   (*report)["memory_ratio_point_cloud_over_object"] = total_obj > 0 ? total_cloud / total_obj : 0.0;
   WriteLinkSetup(d, report);
 
-  // ---- Trajectories (TUM, keyframe stamps) and the OctoMap of the largest team. ----
+  // ---- Trajectories (TUM, keyframe stamps) of the post-mission estimate. ----
   PoseGraph est = d.graph;
   est.SetEstimates(d.distributed);
   for (uint32_t r = 0; r < num_robots; ++r) {
@@ -240,33 +262,15 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     map_export::WriteRobotTum(est, r, d.out + "/robot" + std::to_string(r) + ".tum",
                               [&](const Key& k) { return run.keyframes.at(k.index).stamp_s; });
   }
-  std::map<int, int> size_of;
-  for (uint32_t r = 0; r < num_robots; ++r) ++size_of[d.component[r]];
-  int biggest = d.component[0];
-  for (const auto& [c, n] : size_of) {
-    if (n > size_of[biggest]) biggest = c;
-  }
-  map_export::OctomapParams op;
-  op.resolution_m = octomap_resolution_m;
-  op.max_range_m = world.params.camera.max_range_m;
-  op.discretize = true;
-  map_export::OctomapBuilder octo(op);
-  Json in_map = Json::Array();
-  for (uint32_t r = 0; r < num_robots; ++r) {
-    if (d.component[r] != biggest) continue;
-    in_map.Push(r);
-    const auto clouds = ReadClouds(d.out + "/robot" + std::to_string(r) + "/clouds.bin");
-    for (const auto& [k, pts] : clouds) {
-      const Pose3& T = d.distributed[d.graph.IndexOf(Key::Pose(r, k))];
-      octo.InsertCloud(pts, T * world.T_robot_camera);
-    }
-  }
-  octo.WriteOctomap(d.out + "/map.bt");
-  const auto stats = octo.Stats();
-  (*report)["octomap"]["robots"] = in_map;
-  (*report)["octomap"]["occupied_leaves"] = stats.occupied_leaves;
-  (*report)["octomap"]["memory_bytes"] = stats.memory_bytes;
-  (*report)["octomap"]["resolution_m"] = stats.resolution_m;
+  // The OctoMap of the copied map: its robot's own clouds at its estimate.
+  (*report)["octomap"]["robots"] = Json::Array();
+  (*report)["octomap"]["robots"].Push(chosen);
+  (*report)["octomap"]["occupied_leaves"] = copied.octomap.occupied_leaves;
+  (*report)["octomap"]["memory_bytes"] = copied.octomap.memory_bytes;
+  (*report)["octomap"]["resolution_m"] = copied.octomap.resolution_m;
+  (*report)["octomap"]["frame_in_world"] = FrameJson(copied.S_world_map);
+  (*report)["octomap"]["trajectories"] = Json::Array();
+  (*report)["octomap"]["trajectories"].Push("robot" + std::to_string(chosen) + "/map_trajectory.tum");
 
   // Inter-robot constraints within each team (Json arrays are rebuilt, not edited in place).
   if (const Json* teams = report->Find("teams"); teams && teams->type() == Json::Type::kArray) {
@@ -309,7 +313,7 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
     top << "<polyline points='" << es.str() << "' fill='none' stroke='" << kColors[r % 8] << "' stroke-width='1.5'/>";
   }
   for (size_t i = 0; i < map_objects.size(); ++i) {
-    const Eigen::Vector3d p = align_of[map_objects[i].id.robot_id].S * map_objects[i].T_world_object.t;
+    const Eigen::Vector3d p = copied.S_world_map * map_objects[i].T_world_object.t;
     top << "<circle cx='" << X(p.x()) << "' cy='" << Y(p.y()) << "' r='4' fill='"
         << (map_objects[i].observed_by.size() > 1 ? "#000" : "#666") << "'><title>" << map_objects[i].class_name
         << "</title></circle>";
@@ -403,7 +407,7 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
           ".headline{font-size:1.3em;font-weight:bold}.bad,.warning{color:#b00}.warning{font-weight:bold;margin:0.2em 0}"
           "tr.alone td{color:#b00}details pre{font-size:0.8em}</style></head><body>"
        << "<h1>" << HtmlEscape(r_now.Find("experiment")->AsString()) << "</h1>" << TeamsHeadlineHtml(r_now)
-       << "<p>Objects: " << match.matched << " of " << map_objects.size() << " mapped matched one-to-one to "
+       << "<p>Objects (" << HtmlEscape(r_now.Find("map_source")->AsString()) << "): " << match.matched << " of " << map_objects.size() << " mapped matched one-to-one to "
        << truth.size() << " true objects of their class (within " << match_params.gate_m << " m): precision "
        << Number(match.precision, 3) << ", recall " << Number(match.recall, 3) << ", position RMSE "
        << Number(match.rmse_m, 3) << " m; " << d.graph.NumInterRobotFactors() << " inter-robot constraints.</p>"
@@ -433,7 +437,8 @@ void EvaluateAndExport(const ObjectRunData& d, double octomap_resolution_m, Json
   }
   html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates in colour, each team aligned to the "
           "world on its own (a lone robot's map is aligned alone: it looks right but is in no shared frame); "
-          "grey boxes are the true objects, dots the mapped ones (black: mapped by several robots).</p>"
+          "grey boxes are the true objects, dots the objects of the copied map (" << HtmlEscape(report->Find("map_source")->AsString())
+       << "; black: mapped by several robots).</p>"
        << Svg(W, H, top.str()) << "<h2>Bytes per link</h2>" << Svg(520, 30 + 18 * row, bars.str())
        << "<h2>Bytes per second per link over time</h2>" << Svg(520, 220, timeline.str())
        << "<h2>Convergence of the Distributed Gauss-Seidel teams</h2><p>Each robot's largest update per round.</p>"

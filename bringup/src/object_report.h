@@ -1,6 +1,6 @@
-// Evaluation and exports of an object experiment: the team's estimate against the simulator's
-// ground truth, the object map (landmarks that inter-robot constraints join are one object),
-// the OctoMap, trajectories, and the HTML report with SVG plots.
+// Evaluation of an object experiment: the team's estimate against the simulator's ground truth,
+// each robot's own map (robotK/map.bt, objects.json, written by its map_export component)
+// against the true objects, trajectories, and the HTML report with SVG plots.
 #pragma once
 
 #include <map>
@@ -30,12 +30,19 @@ struct ObjectRunData {
 };
 
 /// Adds ate_m, ate_centralized_m, objects, memory_bytes, exchange and the link set-up numbers to
-/// `report` (measured at the radios; see WriteLinkSetup in object_report.cpp), and
-/// the object metrics: mapped objects matched one-to-one to true objects of their class within
-/// 1 m (eval::MatchObjects), objects_evaluated (matched pairs), objects_mapped, objects_true,
-/// object_precision, object_recall, object_position_rmse_m (over the matched pairs). Adds
-/// inter_robot_constraints to each of report.teams. Writes robotK.tum, objects.json,
-/// objects.ply, map.bt and report.html (teams first: see report_teams.h) into data.out.
-void EvaluateAndExport(const ObjectRunData& data, double octomap_resolution_m, Json* report);
+/// `report` (measured at the radios; see WriteLinkSetup in object_report.cpp). Reads every
+/// robot's map files (robotK/map.bt, objects.json, map_trajectory.tum, map_export.json), aligns
+/// each map's frame to the world through the robot's own trajectory in it, and adds per robot
+/// maps.robotK (frame, object metrics, OctoMap size). The top-level files map.bt, objects.json
+/// and objects.ply are a copy of one robot's map (map_source: the lowest id of the largest
+/// team), and the top-level object metrics are that map's: mapped objects matched one-to-one to
+/// true objects of their class within 1 m (eval::MatchObjects), objects_evaluated (matched
+/// pairs), objects_mapped, objects_true, object_precision, object_recall,
+/// object_position_rmse_m (over the matched pairs); octomap (robots, occupied_leaves,
+/// memory_bytes, resolution_m, frame_in_world, trajectories). Adds inter_robot_constraints to
+/// each of report.teams. Writes robotK.tum (the post-mission estimate) and report.html (teams
+/// first: see report_teams.h) into data.out. Throws IoError / ParseError naming a missing or
+/// malformed robot file.
+void EvaluateAndExport(const ObjectRunData& data, Json* report);
 
 }  // namespace rendezvous::cli

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 #include <set>
 #include <string>
 
@@ -18,16 +19,21 @@ using namespace rendezvous;
 
 namespace {
 
-const char* kHelp = R"(usage: rendezvous_check_map DIR [--min-objects F] [--min-walls F] [--max-free F]
+const char* kHelp = R"(usage: rendezvous_check_map DIR [--min-objects F] [--min-walls F] [--max-free F] [--robot-maps N]
 
 DIR is the output folder of an object experiment (rendezvous run): DIR/map.bt is read with
 octomap::OcTree::readBinary, DIR/ground_truth/objects_gt.json and DIR/report.json
-(team_frame_in_world, octomap.robots, the room size from the ground truth) give where surfaces
-are. Prints the fraction of true objects with an occupied voxel inside their box, the fraction
+(octomap.frame_in_world, else team_frame_in_world of the first of octomap.robots; octomap.robots;
+octomap.trajectories, else DIR/robotK.tum; the room size from the ground truth) give where
+surfaces are. Only objects observed by a robot of octomap.robots (report.json
+objects[].observed_by) count: the map holds those robots' clouds alone.
+Prints the fraction of true objects with an occupied voxel inside their box, the fraction
 of wall samples (1 m high, every 0.5 m, where the robots' trajectories came within 6 m) with an
 occupied voxel within one voxel, and the fraction of the robots' own positions (0.5 m above the
 floor) that are occupied. Exits 1 when a fraction is outside its limit (defaults: objects >= 0.8,
-walls >= 0.6, free <= 0.02), 2 on bad input.
+walls >= 0.6, free <= 0.02), 2 on bad input. With --robot-maps N it first checks that each of
+DIR/robot0 .. robotN-1 holds a map.bt that OcTree::readBinary reads and that has occupied
+leaves (the robots' own map_export files), and exits 1 when one does not.
 )";
 
 bool OccupiedNear(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius) {
@@ -44,10 +50,14 @@ bool OccupiedNear(const octomap::OcTree& tree, const Eigen::Vector3d& p, double 
 }
 
 Pose3 FrameOf(const Json& report, const std::string& robot) {
-  const Json* f = report.Find("team_frame_in_world");
-  if (!f || !f->Find(robot)) throw Error("report.json: team_frame_in_world." + robot + " missing");
-  const auto& R = f->Find(robot)->Find("rotation_row_major")->items();
-  const auto& t = f->Find(robot)->Find("translation")->items();
+  const Json* f = report.Find("octomap")->Find("frame_in_world");
+  if (!f) {
+    f = report.Find("team_frame_in_world");
+    if (!f || !f->Find(robot)) throw Error("report.json: team_frame_in_world." + robot + " missing");
+    f = f->Find(robot);
+  }
+  const auto& R = f->Find("rotation_row_major")->items();
+  const auto& t = f->Find("translation")->items();
   Pose3 T;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) T.R(i, j) = R[3 * i + j].AsNumber();
@@ -64,12 +74,18 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   double min_objects = 0.8, min_walls = 0.6, max_free = 0.02;
-  for (int i = 2; i + 1 < argc; i += 2) {
+  int robot_maps = 0;
+  for (int i = 2; i < argc; i += 2) {
     const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "rendezvous_check_map: %s needs a value\n", a.c_str());
+      return 2;
+    }
     const double v = std::atof(argv[i + 1]);
     if (a == "--min-objects") min_objects = v;
     else if (a == "--min-walls") min_walls = v;
     else if (a == "--max-free") max_free = v;
+    else if (a == "--robot-maps") robot_maps = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "rendezvous_check_map: unknown option %s\n", a.c_str());
       return 2;
@@ -77,6 +93,21 @@ int main(int argc, char** argv) {
   }
   const std::string dir = argv[1];
   try {
+    bool robots_ok = true;
+    for (int r = 0; r < robot_maps; ++r) {
+      const std::string path = dir + "/robot" + std::to_string(r) + "/map.bt";
+      octomap::OcTree own(0.1);
+      if (!own.readBinary(path)) throw Error(path + ": OcTree::readBinary failed");
+      size_t occupied = 0;
+      for (auto it = own.begin_leafs(); it != own.end_leafs(); ++it) occupied += own.isNodeOccupied(*it);
+      std::printf("%s: resolution %.3f m, %zu leaves, %zu occupied\n", path.c_str(), own.getResolution(),
+                  own.getNumLeafNodes(), occupied);
+      robots_ok = robots_ok && occupied > 0;
+    }
+    if (!robots_ok) {
+      std::fprintf(stderr, "rendezvous_check_map: a robot's map.bt has no occupied leaf\n");
+      return 1;
+    }
     octomap::OcTree tree(0.1);
     if (!tree.readBinary(dir + "/map.bt")) throw Error(dir + "/map.bt: OcTree::readBinary failed");
     const Json report = ReadJsonFile(dir + "/report.json");
@@ -89,9 +120,15 @@ int main(int argc, char** argv) {
     const double res = tree.getResolution();
     // Objects: every true object that the team mapped (report.json objects[].truth_object) must
     // have an occupied voxel inside its (slightly grown) box.
+    std::set<long> in_map;
+    for (const auto& r : robots) in_map.insert(static_cast<long>(r.AsNumber()));
     std::set<long> mapped;
     for (const auto& o : report.Find("objects")->items()) {
-      if (o.Find("position_error_m")->AsNumber() < 1.0) mapped.insert(static_cast<long>(o.Find("truth_object")->AsNumber()));
+      bool seen = !o.Find("observed_by");
+      if (!seen) {
+        for (const auto& b : o.Find("observed_by")->items()) seen = seen || in_map.count(static_cast<long>(b.AsNumber()));
+      }
+      if (seen && o.Find("position_error_m")->AsNumber() < 1.0) mapped.insert(static_cast<long>(o.Find("truth_object")->AsNumber()));
     }
     int objects = 0, objects_hit = 0;
     for (const auto& o : truth.Find("objects")->items()) {
@@ -126,10 +163,15 @@ int main(int argc, char** argv) {
       wall_sample(0.0, s);
       wall_sample(room_x, s);
     }
-    // Free space: the robots' positions in the map (TUM files, team frame), 0.5 m up.
+    // Free space: the robots' positions in the map (TUM files in the map's frame), 0.5 m up.
     int free_samples = 0, free_occupied = 0;
-    for (const auto& r : robots) {
-      const std::string path = dir + "/robot" + std::to_string(static_cast<int>(r.AsNumber())) + ".tum";
+    std::vector<std::string> paths;
+    if (const Json* tr = report.Find("octomap")->Find("trajectories")) {
+      for (const auto& p : tr->items()) paths.push_back(dir + "/" + p.AsString());
+    } else {
+      for (const auto& r : robots) paths.push_back(dir + "/robot" + std::to_string(static_cast<int>(r.AsNumber())) + ".tum");
+    }
+    for (const auto& path : paths) {
       FILE* f = std::fopen(path.c_str(), "r");
       if (!f) throw IoError("cannot open " + path);
       char line[512];

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <random>
 
 #include "rendezvous/interfaces/keys.h"
@@ -21,6 +22,17 @@ std::vector<Vector3d> SampleRotationVectors() {
     out.push_back(w.normalized() * std::uniform_real_distribution<double>(0, M_PI - 1e-3)(rng));
   }
   return out;
+}
+
+TEST(Se3, FitRigidRecoversTheMotionOfNonCollinearPoints) {
+  const Pose3 T = Pose3::FromPlanar(1.5, -2.0, 0.8) * Pose3(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix(), Eigen::Vector3d(0, 0, 0.3));
+  const std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {1, 1, 1}};
+  std::vector<Eigen::Vector3d> q;
+  for (const auto& x : p) q.push_back(T * x);
+  const Pose3 fit = se3::FitRigid(p, q);
+  EXPECT_NEAR((fit.R - T.R).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((fit.t - T.t).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(fit.R.determinant(), 1.0, 1e-12);
 }
 
 TEST(So3, ExpLogRoundTrip) {

@@ -56,6 +56,7 @@ msg::dds_::TeamBeacon_ ToIdl(const TeamBeacon& b) {
   m.in_run(b.in_run);
   m.run(b.run);
   m.has_estimate(b.has_estimate);
+  m.declined(b.declined);
   return m;
 }
 
@@ -74,6 +75,7 @@ TeamBeacon FromIdl(const msg::dds_::TeamBeacon_& m) {
   b.in_run = m.in_run();
   b.run = m.run();
   b.has_estimate = m.has_estimate();
+  b.declined = m.declined();
   return b;
 }
 

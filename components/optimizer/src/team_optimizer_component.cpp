@@ -97,6 +97,7 @@ struct TeamOptimizerComponent::Impl {
   std::map<uint32_t, TeamBeacon> peers;
   double last_beacon_s = -1e18;
   bool beacon_due = false;
+  uint32_t declined = 0;  // the last run call this robot declined
 
   struct Run {
     TeamRunCall call;
@@ -172,6 +173,7 @@ struct TeamOptimizerComponent::Impl {
     b.in_run = run.has_value();
     b.run = run ? run->call.run : 0;
     b.has_estimate = !estimate.empty();
+    b.declined = declined;
     return b;
   }
 
@@ -365,9 +367,12 @@ struct TeamOptimizerComponent::Impl {
         peers[x.robot] = x;
         // A member that is busy with another run will not join ours (it declined our call).
         // (A run we abandoned ourselves does not count: the member has not heard our new call yet.)
-        if (run && x.in_run && x.run != run->call.run && !over.count(x.run) &&
-            std::count(run->call.team.begin(), run->call.team.end(), x.robot)) {
+        const bool member = run && std::count(run->call.team.begin(), run->call.team.end(), x.robot);
+        if (member && x.in_run && x.run != run->call.run && !over.count(x.run)) {
           End(false, "robot " + std::to_string(x.robot) + " is in run " + std::to_string(x.run), t);
+        } else if (member && x.declined == run->call.run) {
+          // It will never take part: its constraint sets or graph differ from the call's.
+          End(false, "robot " + std::to_string(x.robot) + " declined the run", t);
         }
       } catch (const std::exception& e) {
         Reject(e.what());
@@ -392,6 +397,7 @@ struct TeamOptimizerComponent::Impl {
       if (!why.empty()) {
         std::fprintf(stderr, "[team_optimizer %u] t = %.2f s: declined run %u: %s\n", robot, t, call.run, why.c_str());
         over.insert(call.run);
+        declined = call.run;
         beacon_due = true;  // the coordinator learns from our beacon that we are not in its run
         continue;
       }

@@ -38,6 +38,7 @@ TEST(TeamConversions, BeaconAndCallRoundTrip) {
   b.in_run = true;
   b.run = 4;
   b.has_estimate = true;
+  b.declined = 300002;
   const TeamBeacon back = FromIdl(ToIdl(b));
   EXPECT_EQ(back.robot, 2u);
   EXPECT_DOUBLE_EQ(back.t_s, 3.5);
@@ -48,6 +49,7 @@ TEST(TeamConversions, BeaconAndCallRoundTrip) {
   EXPECT_TRUE(back.in_run);
   EXPECT_EQ(back.run, 4u);
   EXPECT_TRUE(back.has_estimate);
+  EXPECT_EQ(back.declined, 300002u);
   const TeamRunCall c = FromIdl(ToIdl(Call()));
   EXPECT_EQ(c.run, 100003u);
   EXPECT_EQ(c.team, Call().team);

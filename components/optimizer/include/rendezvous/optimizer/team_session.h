@@ -38,6 +38,7 @@ struct TeamBeacon {
   bool in_run = false;
   uint32_t run = 0;  ///< the run it is in (0: none)
   bool has_estimate = false;  ///< holds a team estimate of its own variables from an earlier run
+  uint32_t declined = 0;      ///< the last run it was called to and declined (0: none)
 };
 
 struct TeamRunCall {

@@ -261,7 +261,6 @@ struct MapperComponent::Impl {
   std::map<uint32_t, std::vector<SharedObject>> latest_theirs;  // other robots' latest lists
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;  // by the other robot
   std::map<uint32_t, int> alignments_accepted, alignments_rejected;
-  std::ofstream clouds;
   uint64_t cloud_bytes = 0, cloud_points = 0;
   size_t detections = 0, aligned = 0, rejected_alignments = 0, rejected_samples = 0;
   size_t maps_sent = 0;
@@ -309,8 +308,6 @@ struct MapperComponent::Impl {
       symmetry.push_back(c.symmetry);
       limits.class_names.push_back(c.name);
     }
-    clouds.open(out_dir + "/clouds.bin", std::ios::binary);
-    if (!clouds) throw IoError("cannot write " + out_dir + "/clouds.bin");
   }
 
   // An object list is worth sending again only when it says something new: another set of
@@ -484,12 +481,8 @@ struct MapperComponent::Impl {
     static const std::vector<Eigen::Vector3f> kNoPoints;
     const std::vector<Eigen::Vector3f>& points = in.points ? *in.points : kNoPoints;
     mapper.AddKeyframe(k, kf.T_prev_this, kf.information);
-    // clouds.bin: per keyframe uint64 index, uint32 count, count x 3 float32 (camera frame).
-    const uint64_t index = k;
+    // The clouds themselves go to map_export on rt/rendezvous/point_cloud; here only their size.
     const uint32_t n = static_cast<uint32_t>(points.size());
-    clouds.write(reinterpret_cast<const char*>(&index), sizeof(index));
-    clouds.write(reinterpret_cast<const char*>(&n), sizeof(n));
-    clouds.write(reinterpret_cast<const char*>(points.data()), static_cast<std::streamsize>(n * 3 * sizeof(float)));
     cloud_bytes += n * 3 * sizeof(float);
     cloud_points += n;
 
@@ -702,7 +695,6 @@ struct MapperComponent::Impl {
   }
 
   void WriteResults() {
-    clouds.close();
     PoseGraph g = mapper.Graph();
     size_t inter = 0;
     for (const auto& [other, fs] : constraints) {

@@ -9,7 +9,7 @@
 // With each graph (rt/rendezvous/local_graph) it writes its own objects
 // (rt/rendezvous/own_objects, robot domain only) for the map export.
 // At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
-// objects.json, clouds.bin and mission.json into its output folder.
+// objects.json and mission.json into its output folder.
 #pragma once
 
 #include <memory>

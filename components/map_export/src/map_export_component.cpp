@@ -15,6 +15,7 @@
 #include "export_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
+#include "rendezvous/dds/inbox.h"
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/idl/graph_conversions.h"
@@ -57,18 +58,9 @@ std::vector<std::string> ClassNames(const std::string& path, const ParamNode& n)
   }
 }
 
-template <class Sample>
-struct Inbox {
-  std::deque<Sample> samples;
-  std::deque<Sample> Take(std::mutex* m) {
-    std::lock_guard<std::mutex> lock(*m);
-    std::deque<Sample> out;
-    out.swap(samples);
-    return out;
-  }
-};
-
 }  // namespace
+
+using dds::Inbox;
 
 struct MapExportComponent::Impl {
   uint32_t robot;
@@ -99,11 +91,7 @@ struct MapExportComponent::Impl {
 
   template <class Sample>
   void Push(Inbox<Sample>* box, const Sample& s) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      box->samples.push_back(s);
-    }
-    if (wake) wake();
+    box->Push(&mutex, s, wake);
   }
 
   explicit Impl(const ComponentOptions& o)

@@ -18,6 +18,7 @@
 #include "team_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
+#include "rendezvous/dds/inbox.h"
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/idl/graph_conversions.h"
 #include "rendezvous/interfaces/errors.h"
@@ -43,25 +44,9 @@ namespace {
 constexpr size_t kMaxEarlyMessages = 100000;
 constexpr auto kAckTimeout = std::chrono::seconds(60);
 
-template <class Sample>
-struct Inbox {
-  std::deque<Sample> samples;
-  void Push(std::mutex* m, const Sample& s, const std::function<void()>& wake) {
-    {
-      std::lock_guard<std::mutex> lock(*m);
-      samples.push_back(s);
-    }
-    if (wake) wake();
-  }
-  std::deque<Sample> Take(std::mutex* m) {
-    std::lock_guard<std::mutex> lock(*m);
-    std::deque<Sample> out;
-    out.swap(samples);
-    return out;
-  }
-};
-
 }  // namespace
+
+using dds::Inbox;
 
 struct TeamOptimizerComponent::Impl {
   uint32_t robot;

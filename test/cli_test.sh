@@ -69,8 +69,10 @@ assert abs(r['cost'] - 18.51936646) / 18.51936646 < 1e-6 and r['robots'] == 3, r
 elif [ "${CI:-}" = "true" ]; then
   echo "FAIL dataset missing under CI: $data"; fail=$((fail + 1))
 else
-  echo "skip tinyGrid3D: dataset missing at $data"
+  echo "skip tinyGrid3D: dataset missing at $data"; skipped=1
 fi
 
 echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+[ "$fail" -eq 0 ] || exit 1
+# A part that could not run makes the whole test a skip (ctest SKIP_RETURN_CODE), not a pass.
+[ "${skipped:-0}" -eq 0 ] || exit 77

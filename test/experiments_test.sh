@@ -13,7 +13,7 @@ case_name=$1
 need_data() {
   if [ ! -e "$data/$1" ]; then
     if [ "${CI:-}" = "true" ]; then echo "FAIL dataset missing under CI: $data/$1"; exit 1; fi
-    echo "skip: dataset missing at $data/$1 (set RENDEZVOUS_DATA)"; exit 0
+    echo "skip: dataset missing at $data/$1 (set RENDEZVOUS_DATA)"; exit 77
   fi
 }
 
@@ -85,7 +85,10 @@ PY
     ;;
   netns)
     # A fresh network namespace with nothing but loopback: the experiment still succeeds.
-    if ! unshare -n true 2>/dev/null; then echo "skip: unshare -n not permitted (needs root)"; exit 0; fi
+    if ! unshare -n true 2>/dev/null; then
+      if [ "${CI:-}" = "true" ]; then echo "FAIL unshare -n not permitted under CI (needs root)"; exit 1; fi
+      echo "skip: unshare -n not permitted (needs root)"; exit 77
+    fi
     cat > "$tmp/e.yaml" <<YAML
 experiment:
   name: netns
@@ -122,10 +125,12 @@ experiment:
   domain_base: 27
   timeout_s: 60
 YAML
-    ( sleep 1.5; pkill -KILL -f "rendezvous_container --robot 1 --domain 28 --components optimizer" ) &
+    # The kill follows the robot's process as soon as it exists, so the team cannot finish first.
+    victim="rendezvous_container --robot 1 --domain 28 --components optimizer"
+    ( for _ in $(seq 300); do pkill -KILL -f "$victim" && break; sleep 0.02; done ) &
     timeout 90 "$bin" run "$tmp/e.yaml" --out "$tmp/out" > "$tmp/stdout.txt" 2>&1; rc=$?
     wait
-    if grep -q "relative difference" "$tmp/stdout.txt"; then echo "skip: the team finished before the kill"; exit 0; fi
+    if grep -q "relative difference" "$tmp/stdout.txt"; then echo "skip: the team finished before the kill"; exit 77; fi
     [ $rc -eq 1 ] || { echo "FAIL crashed robot gave exit code $rc"; cat "$tmp/stdout.txt"; exit 1; }
     grep -q "exited with code" "$tmp/stdout.txt" || { echo "FAIL no crash message"; cat "$tmp/stdout.txt"; exit 1; }
     pgrep -f "domain 27 --components" > /dev/null && { echo "FAIL processes left behind"; exit 1; }

@@ -5,7 +5,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/params.h"
-#include "rendezvous/interfaces/test_temp_dir.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::cli {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/interfaces/data_root.h"
 
 #ifndef RENDEZVOUS_DEFAULT_DATA
 #define RENDEZVOUS_DEFAULT_DATA "../shared/data"

@@ -22,7 +22,7 @@
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/objective.h"

@@ -29,7 +29,7 @@
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/objective.h"
 
@@ -413,7 +413,7 @@ int Main(int argc, char** argv) {
   if (files.empty()) {
     std::printf("skipped: no pose-graph data under %s (set RENDEZVOUS_DATA or --data)\n",
                 data_root.c_str());
-    return 0;
+    return kSkipExitCode;
   }
 
   std::vector<FileResult> results;

@@ -20,7 +20,7 @@
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/trajectory_export.h"
 #include "rendezvous/optimizer/centralized_solver.h"
@@ -195,7 +195,7 @@ int Run(int argc, char** argv) {
       return 1;
     }
     std::cout << "SKIP: dataset missing: " << dataset << " (set RENDEZVOUS_DATA)\n";
-    return 0;
+    return kSkipExitCode;
   }
   std::filesystem::create_directories(out);
   const auto t_start = Clock::now();

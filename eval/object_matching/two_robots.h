@@ -169,17 +169,13 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
 ///    with the view's depth, normalised by max(points, 300); mean of the best view_pairs pairs,
 ///    both directions). score = view score (use_view_score) else scene overlap * free space.
 ///    scene_icp: the candidate is first refined by point-to-point ICP on object + scene (off by
-///    default: on fr3/cabinet it moved the near-true candidate from 3.3 to 10.5 deg);
+///    default, see README.md);
 ///    With use_frame_object_score (default) the score is the junction frame-to-frame object
 ///    consistency (see VerifiedMatchParams), which replaces the context scores on fr3/cabinet.
 /// 4. accepted when the best gated score >= min_score and >= min_ratio * the best score of the
 ///    kept candidates whose transform differs from it by more than dedupe_deg / dedupe_m.
-/// Measured on fr3/cabinet (split 29/29): every context score ranks the 180-degree flip above
-/// the near-true candidate; robot 1 sees almost no context beyond the cabinet and the floor
-/// within 6 m (see the issue 6 report). The junction frame-to-frame object score (default,
-/// see use_frame_object_score) ranks the near-true candidate first (0.460 vs 0.218, ratio
-/// 2.11; the flip 0.024): the match is accepted at 0.121 m / 3.3 deg. Split 34: accepted,
-/// 0.133 m / 3.8 deg, ratio 3.95; split 24: no near-true gated candidate, rejected.
+/// README.md (this folder) gives the scores measured on fr3/cabinet and why the frame-to-frame
+/// object score is the default.
 struct VerifiedMatchParams {
   objects::AlignParams align;  ///< RANSAC/ICP settings of the candidate search
   double max_tilt_rad = 0.2;
@@ -198,8 +194,8 @@ struct VerifiedMatchParams {
   int view_pairs = 3;  ///< top view pairs averaged into view_score
   bool use_view_score = true;  ///< rank by view_score (else by the scene score)
   bool scene_icp = false;      ///< refine by ICP on object + scene before scoring
-  /// View-aware verification on the object (thesis defence part 3: the object-object closure
-  /// verified by what each robot's cameras should have seen of the other's model). Per
+  /// View-aware verification on the object: the object-object closure verified by what each
+  /// robot's cameras should have seen of the other's model. Per
   /// hypothesis, a's model (2 cm voxels, PCA normals oriented towards the a-cameras that
   /// measured it) is moved into b's camera frames and z-buffered at the depth views'
   /// resolution; a point is expected visible when in front (z > 0.3 m), inside the image,
@@ -215,13 +211,8 @@ struct VerifiedMatchParams {
   /// Rank by frame_object_free (default): the per-frame object segments of b's first
   /// object_view_frames frames against a's last object_view_frames depth views and vice versa,
   /// (consistent - seen-through) / points per pair, mean of the best view_pairs pairs.
-  /// Measured on fr3/cabinet split 29 (object_view_frames 10, tol 0.04 m): near-true hyp
-  /// 0.460, next (75 deg off) 0.218, the 180-degree flip 0.024 -> ratio 2.11. With all frames
-  /// (object_view_frames 0) the flip scores 0.977 (a robot-1 frame under the flip agrees with
-  /// some robot-0 frame: the cabinet is 180-degree symmetric within 4 cm), so the ranking rests
-  /// on the junction: the two runs are consecutive and meet at a's end / b's start.
-  /// The model-vs-depth scores (object_view_ab/ba) rank the flip first (0.333 vs 0.127): the
-  /// models are smeared by robot 1's drift and robot 0's drift at the junction.
+  /// It compares the frames around the robots' junction (a's end, b's start), where the two
+  /// trajectories have drifted least from each other.
   bool use_frame_object_score = true;
   bool junction_icp_diagnostic = true;  ///< also fill frame_object_*_icp (not used to rank)
   int object_view_frames = 10;

@@ -11,7 +11,7 @@
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/trajectory_io.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 
 namespace rendezvous::eval {
 namespace {

@@ -13,7 +13,7 @@
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/octomap_builder.h"
 
@@ -21,7 +21,6 @@ namespace {
 
 using namespace rendezvous;
 
-constexpr int kSkip = 77;  // ctest SKIP_RETURN_CODE: dataset missing
 
 eval::Trajectory ToTrajectory(const frontend::DatasetPlayer& player,
                               const std::vector<Pose3>& poses) {
@@ -64,7 +63,7 @@ int Run(int argc, char** argv) {
     dataset = DataPath("rgbd/tum_fr3_cabinet");
     if (!DataAvailable("rgbd/tum_fr3_cabinet")) {
       std::cerr << "dataset missing: " << dataset << " (set RENDEZVOUS_DATA)\n";
-      return UnderCi() ? 1 : kSkip;
+      return UnderCi() ? 1 : kSkipExitCode;
     }
   }
   std::filesystem::create_directories(out);

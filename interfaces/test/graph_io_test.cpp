@@ -11,7 +11,7 @@
 #include <string>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 
 namespace rendezvous {
 namespace {

@@ -99,6 +99,7 @@ case "$case_name" in
     ;;
   netns)
     if ! unshare -n true 2>/dev/null; then
+      if [ "${CI:-}" = "true" ]; then echo "FAIL: unshare -n not permitted under CI"; exit 1; fi
       echo "SKIP: unshare -n is not permitted here (needs root or unprivileged user namespaces)"
       exit 77
     fi

@@ -3,9 +3,9 @@
 
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/discovery/discovery.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 #include "segment_match.h"
-#include "temp_dir.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::discovery {
 namespace {
@@ -36,7 +36,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Mosd,
                          ::testing::Values("test/test0.pcd", "test/test16.pcd", "test/test31.pcd",
                                            "learn/learn0.pcd"));
 
-using MosdIo = test::TempDirTest;
+using MosdIo = ::rendezvous::TempDirTest;
 
 TEST_F(MosdIo, BinaryCompressedRoundTripKeepsEveryPoint) {
   RENDEZVOUS_REQUIRE_DATA("point_clouds/mosd/test/test0.pcd");

@@ -7,12 +7,12 @@
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/interfaces/errors.h"
 #include "synthetic.h"
-#include "temp_dir.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::discovery {
 namespace {
 
-using PcdIo = test::TempDirTest;
+using PcdIo = ::rendezvous::TempDirTest;
 
 const char* kAsciiHeader =
     "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb label\nSIZE 4 4 4 4 4\nTYPE F F F F U\n"

@@ -6,7 +6,7 @@
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/frontend/pipeline.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 
 namespace rendezvous::frontend {
 namespace {

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/test_data.h"
-#include "temp_dir.h"
+#include "rendezvous/test_support/data.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::frontend {
 namespace {

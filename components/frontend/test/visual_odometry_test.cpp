@@ -8,7 +8,7 @@
 
 #include "rendezvous/frontend/dataset_player.h"
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 #include "synthetic_scene.h"
 
 namespace rendezvous::frontend {

@@ -17,7 +17,7 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/map_export/map_export_component.h"
 #include "rendezvous/objects/catalogue.h"
-#include "temp_dir_test.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::map_export {
 namespace {

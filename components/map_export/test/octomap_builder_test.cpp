@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_dir_test.h"
+#include "rendezvous/test_support/temp_dir.h"
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
@@ -20,7 +20,7 @@
 #include <random>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 
 namespace rendezvous::map_export {
 namespace {

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "rendezvous/interfaces/errors.h"
-#include "temp_dir_test.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::map_export {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "temp_dir_test.h"
+#include "rendezvous/test_support/temp_dir.h"
 #include <unistd.h>
 
 #include <filesystem>

@@ -8,7 +8,7 @@
 #include <functional>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/test_temp_dir.h"
+#include "rendezvous/test_support/temp_dir.h"
 #include "rendezvous/objects/point_cloud_io.h"
 
 namespace rendezvous::objects {

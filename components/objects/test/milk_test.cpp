@@ -4,7 +4,7 @@
 #include <Eigen/Geometry>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 #include "rendezvous/objects/model_alignment.h"
 #include "rendezvous/objects/point_cloud_io.h"
 #include "rendezvous/objects/segmentation.h"

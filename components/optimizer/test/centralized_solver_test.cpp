@@ -4,7 +4,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 
 namespace rendezvous::optimizer {

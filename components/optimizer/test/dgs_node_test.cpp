@@ -7,7 +7,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/test_support/data.h"
 #include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/simulator/grid_world.h"

@@ -1,23 +1,11 @@
-// Test helper: where the shared datasets are (RENDEZVOUS_DATA), and skip-or-fail when missing.
+// In a gtest body: skip when a shared dataset is missing, fail under CI=true.
 #pragma once
 
-#include <cstdlib>
-#include <string>
+#include <gtest/gtest.h>
 
-namespace rendezvous {
+#include "rendezvous/interfaces/data_root.h"
 
-/// $RENDEZVOUS_DATA, else $RENDEZVOUS_DATA_DEFAULT, else "../shared/data".
-std::string DataRoot();
-/// Full path of a file or folder under the data root.
-std::string DataPath(const std::string& relative);
-/// True when the path exists.
-bool DataAvailable(const std::string& relative);
-/// True when running under CI (CI=true): missing data must fail, not skip.
-bool UnderCi();
-
-}  // namespace rendezvous
-
-/// In a gtest body: skip with a message when the dataset is missing, fail under CI=true.
+/// Skips the test with a message when the dataset is missing; under CI=true fails instead.
 #define RENDEZVOUS_REQUIRE_DATA(relative)                                                   \
   do {                                                                                       \
     if (!::rendezvous::DataAvailable(relative)) {                                            \

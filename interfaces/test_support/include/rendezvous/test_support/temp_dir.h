@@ -1,5 +1,5 @@
 // Test fixture: a fresh temporary folder per test (named after the process, suite and test),
-// removed afterwards. Header-only; include from tests only (needs gtest).
+// removed afterwards. Header-only, in the test-only library rendezvous_test_support.
 #pragma once
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "rendezvous/interfaces/test_data.h"
+#include "rendezvous/interfaces/data_root.h"
 
 #include <filesystem>
 

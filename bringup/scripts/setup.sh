@@ -18,6 +18,8 @@ PACKAGES=(
   libcli11-dev
   # tests and benchmarks
   libgtest-dev libceres-dev python3 iproute2 util-linux
+  # the format check of .ci/run
+  clang-format
 )
 
 missing=()

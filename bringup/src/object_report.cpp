@@ -13,7 +13,7 @@
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/object_metrics.h"
-#include "rendezvous/eval/trajectory_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/octomap_builder.h"
@@ -42,8 +42,8 @@ RobotMapFiles ReadRobotMap(const simulator::ObjectWorld& world, uint32_t r, cons
   m.summary = ReadJsonFile(m.dir + "/map_export.json");
   m.objects = map_export::ReadObjectMapJson(m.dir + "/objects.json");
   m.octomap = map_export::OctomapBuilder::ReadOctomap(m.dir + "/map.bt").Stats();
-  const eval::Trajectory est = eval::ReadTum(m.dir + "/map_trajectory.tum");
-  eval::Trajectory ref;
+  const Trajectory est = ReadTum(m.dir + "/map_trajectory.tum");
+  Trajectory ref;
   const auto& run = world.robots.at(r);
   for (size_t k = 0; k < run.keyframes.size(); ++k) ref.push_back({run.keyframes[k].stamp_s, run.T_world_robot[k]});
   if (est.size() >= 3) {
@@ -79,7 +79,7 @@ struct TeamAlignment {
 };
 
 TeamAlignment AlignTeam(const ObjectRunData& d, const std::vector<Pose3>& est, const std::set<uint32_t>& members) {
-  eval::Trajectory ref, e;
+  Trajectory ref, e;
   std::vector<uint32_t> robot_of;
   for (size_t v = 0; v < d.graph.NumVariables(); ++v) {
     const Key& k = d.graph.KeyAt(v);

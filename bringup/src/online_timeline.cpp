@@ -22,7 +22,7 @@ struct MemberRun {
 
 // Team ATE (one SE(3) alignment for all members' keyframes) of `est` (indexed like g).
 double TeamAte(const PoseGraph& g, const std::vector<Pose3>& est, const simulator::ObjectWorld& world) {
-  eval::Trajectory ref, e;
+  Trajectory ref, e;
   for (size_t v = 0; v < g.NumVariables(); ++v) {
     const Key& k = g.KeyAt(v);
     if (k.kind != KeyKind::kPose) continue;

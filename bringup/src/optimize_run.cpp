@@ -133,7 +133,7 @@ void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& pose
                           const std::vector<Pose3>& ground_truth, Json* report) {
   // One SE(3) Umeyama alignment for the whole team (its map shares one frame), then the
   // translation errors grouped per robot.
-  eval::Trajectory est, ref;
+  Trajectory est, ref;
   for (size_t v = 0; v < poses.size(); ++v) {
     est.push_back({static_cast<double>(v), poses[v]});
     ref.push_back({static_cast<double>(v), ground_truth[v]});

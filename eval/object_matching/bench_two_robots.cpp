@@ -59,9 +59,9 @@ Json ToJson(const Pose3& T) {
   return j;
 }
 
-eval::Trajectory Trajectory(const frontend::DatasetPlayer& player, std::size_t first,
-                            const std::vector<Pose3>& poses) {
-  eval::Trajectory t;
+Trajectory StampedTrajectory(const frontend::DatasetPlayer& player, std::size_t first,
+                             const std::vector<Pose3>& poses) {
+  Trajectory t;
   for (std::size_t k = 0; k < poses.size(); ++k) t.push_back({player.frame(first + k).stamp, poses[k]});
   return t;
 }
@@ -256,8 +256,8 @@ int Run(int argc, char** argv) {
     j["model_observations"] = m ? m->num_observations() : 0;
     j["observation_factors_aligned"] = os.aligned;
     j["observation_factors_odometry"] = os.fallback;
-    const auto ate = eval::ComputeAte(Trajectory(player, r.first, r.robot == 0 ? G0 : G1),
-                                      Trajectory(player, r.first, r.T_odom_camera));
+    const auto ate = eval::ComputeAte(StampedTrajectory(player, r.first, r.robot == 0 ? G0 : G1),
+                                      StampedTrajectory(player, r.first, r.T_odom_camera));
     for (std::size_t k : {std::size_t(3), std::size_t(10), std::size_t(20), r.size() - 1}) {
       const Pose3& g = (r.robot == 0 ? G0 : G1)[k];
       const Pose3 g_rel = (r.robot == 0 ? G0 : G1)[0].Inverse() * g;
@@ -537,16 +537,16 @@ int Run(int argc, char** argv) {
     const auto p1 = RobotPoses(graph, *x, 1, runs[1].size());
     const PoseError rel = Difference(p1[0], T_true_0_1);
     if (std::string(name) == "centralized") central_rel = rel;
-    const auto a0 = eval::ComputeAte(Trajectory(player, 0, G0), Trajectory(player, 0, p0));
-    const auto a1 = eval::ComputeAte(Trajectory(player, K, G1), Trajectory(player, K, p1));
+    const auto a0 = eval::ComputeAte(StampedTrajectory(player, 0, G0), StampedTrajectory(player, 0, p0));
+    const auto a1 = eval::ComputeAte(StampedTrajectory(player, K, G1), StampedTrajectory(player, K, p1));
     std::vector<Pose3> all = p0, gall = G;
     all.insert(all.end(), p1.begin(), p1.end());
-    const auto team = eval::ComputeAte(Trajectory(player, 0, gall), Trajectory(player, 0, all));
+    const auto team = eval::ComputeAte(StampedTrajectory(player, 0, gall), StampedTrajectory(player, 0, all));
     eval::AteParams none;
     none.alignment = eval::Alignment::kNone;
     const auto team_none =
-        eval::ComputeAte(Trajectory(player, 0, gall), Trajectory(player, 0, all), none);
-    const auto r1_none = eval::ComputeAte(Trajectory(player, K, G1), Trajectory(player, K, p1), none);
+        eval::ComputeAte(StampedTrajectory(player, 0, gall), StampedTrajectory(player, 0, all), none);
+    const auto r1_none = eval::ComputeAte(StampedTrajectory(player, K, G1), StampedTrajectory(player, K, p1), none);
     std::printf("%-11s T_robot0_robot1 error %.3f m, %.2f deg; ATE RMSE robot 0 %.3f m, robot 1 "
                 "%.3f m (each SE(3) aligned); team %.3f m (one SE(3) alignment), %.3f m "
                 "(unaligned, robot 0's frame); robot 1 unaligned in robot 0's frame %.3f m\n",

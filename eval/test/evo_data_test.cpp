@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "rendezvous/eval/metrics.h"
-#include "rendezvous/eval/trajectory_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/test_support/data.h"
 
 namespace rendezvous::eval {

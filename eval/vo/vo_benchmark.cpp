@@ -8,7 +8,7 @@
 #include <string>
 
 #include "rendezvous/eval/metrics.h"
-#include "rendezvous/eval/trajectory_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/frontend/pipeline.h"
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
@@ -22,9 +22,9 @@ namespace {
 using namespace rendezvous;
 
 
-eval::Trajectory ToTrajectory(const frontend::DatasetPlayer& player,
+Trajectory ToTrajectory(const frontend::DatasetPlayer& player,
                               const std::vector<Pose3>& poses) {
-  eval::Trajectory t;
+  Trajectory t;
   for (std::size_t i = 0; i < poses.size(); ++i) t.push_back({player.frame(i).stamp, poses[i]});
   return t;
 }
@@ -90,7 +90,7 @@ int Run(int argc, char** argv) {
             << "time: " << run.track_ms_mean << " ms per frame tracking, " << run.total_ms_mean
             << " ms with image loading\n";
 
-  eval::WriteTum((std::filesystem::path(out) / "trajectory.tum").string(),
+  WriteTum((std::filesystem::path(out) / "trajectory.tum").string(),
                  ToTrajectory(player, poses));
   double ate_rmse = 0.0;
   const frontend::ObjectLandmarkMap vo_map = frontend::MapObjects(player, poses);
@@ -151,7 +151,7 @@ int Run(int argc, char** argv) {
 
   int rc = 0;
   if (check) {
-    const auto back = eval::ReadTum((std::filesystem::path(out) / "trajectory.tum").string());
+    const auto back = ReadTum((std::filesystem::path(out) / "trajectory.tum").string());
     const auto tree =
         map_export::OctomapBuilder::ReadOctomap((std::filesystem::path(out) / "map.bt").string());
     const auto objs =

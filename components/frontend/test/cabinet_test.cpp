@@ -17,8 +17,8 @@ namespace {
 constexpr double kMaxAteRmseM = 0.25;
 constexpr double kMaxCabinetErrorM = 0.35;
 
-eval::Trajectory ToTrajectory(const DatasetPlayer& player, const std::vector<Pose3>& poses) {
-  eval::Trajectory t;
+Trajectory ToTrajectory(const DatasetPlayer& player, const std::vector<Pose3>& poses) {
+  Trajectory t;
   for (std::size_t i = 0; i < poses.size(); ++i) t.push_back({player.frame(i).stamp, poses[i]});
   return t;
 }

@@ -7,11 +7,10 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 
 namespace rendezvous::map_export {
 
-// eval/ has a TUM writer, but components never link eval (STYLE.md); this is the same format,
-// and the tests read our files back with eval::ReadTum.
 std::size_t WriteRobotTum(const PoseGraph& estimate, uint32_t robot, const std::string& path,
                           const StampOf& stamp_of) {
   std::vector<size_t> rows;
@@ -24,20 +23,13 @@ std::size_t WriteRobotTum(const PoseGraph& estimate, uint32_t robot, const std::
   std::sort(rows.begin(), rows.end(),
             [&](size_t a, size_t b) { return estimate.KeyAt(a).index < estimate.KeyAt(b).index; });
 
-  std::ofstream out(path);
-  if (!out) throw IoError("cannot write " + path);
-  out.precision(std::numeric_limits<double>::max_digits10);
-  out << "# timestamp tx ty tz qx qy qz qw\n";
+  Trajectory trajectory;
   for (size_t i : rows) {
     const Key& key = estimate.KeyAt(i);
-    const Pose3& T = estimate.Estimate(i);
-    const Eigen::Quaterniond q = T.Quaternion();
     const double stamp = stamp_of ? stamp_of(key) : static_cast<double>(key.index);
-    out << stamp << ' ' << T.t.x() << ' ' << T.t.y() << ' ' << T.t.z() << ' ' << q.x() << ' '
-        << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+    trajectory.push_back({stamp, estimate.Estimate(i)});
   }
-  out.flush();
-  if (!out) throw IoError("error while writing " + path);
+  WriteTum(path, trajectory);
   return rows.size();
 }
 

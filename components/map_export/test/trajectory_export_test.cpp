@@ -8,7 +8,7 @@
 
 #include <filesystem>
 
-#include "rendezvous/eval/trajectory_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 
@@ -52,19 +52,19 @@ TEST_F(TrajectoryExportTest, TeamTumFilesReadBackWithEvalsReader) {
   const auto paths = WriteTeamTum(g, dir_.string(), [](const Key& k) { return 10.0 + k.index; });
   ASSERT_EQ(paths, (std::vector<std::string>{Path("robot0.tum"), Path("robot3.tum")}));
 
-  const eval::Trajectory robot0 = eval::ReadTum(paths[0]);
+  const Trajectory robot0 = ReadTum(paths[0]);
   ASSERT_EQ(robot0.size(), 3u);
   for (uint64_t i = 0; i < 3; ++i) {
     EXPECT_DOUBLE_EQ(robot0[i].stamp, 10.0 + i);
     EXPECT_LT((robot0[i].pose.t - PoseOf(0, i).t).norm(), 1e-15);
     EXPECT_LT((robot0[i].pose.R - PoseOf(0, i).R).cwiseAbs().maxCoeff(), 1e-14);
   }
-  EXPECT_EQ(eval::ReadTum(paths[1]).size(), 2u);  // the pose without an estimate is left out
+  EXPECT_EQ(ReadTum(paths[1]).size(), 2u);  // the pose without an estimate is left out
 }
 
 TEST_F(TrajectoryExportTest, TumStampsDefaultToThePoseIndex) {
   EXPECT_EQ(WriteRobotTum(TeamEstimate(), 0, Path("r0.tum")), 3u);
-  const eval::Trajectory t = eval::ReadTum(Path("r0.tum"));
+  const Trajectory t = ReadTum(Path("r0.tum"));
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[2].stamp, 2.0);
 }

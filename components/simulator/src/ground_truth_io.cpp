@@ -6,6 +6,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 
 namespace rendezvous::simulator {
 
@@ -17,18 +18,12 @@ Json Array(const Eigen::VectorXd& v) {
   return a;
 }
 
-void WriteTum(const RobotRun& run, double period_s, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw IoError("cannot write " + path);
-  out.precision(std::numeric_limits<double>::max_digits10);
-  out << "# timestamp tx ty tz qx qy qz qw\n";
+void WriteRunTum(const RobotRun& run, double period_s, const std::string& path) {
+  Trajectory trajectory;
   for (size_t k = 0; k < run.T_world_robot.size(); ++k) {
-    const Pose3& T = run.T_world_robot[k];
-    const Eigen::Quaterniond q = T.Quaternion();
-    out << k * period_s << ' ' << T.t.x() << ' ' << T.t.y() << ' ' << T.t.z() << ' ' << q.x() << ' '
-        << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+    trajectory.push_back({k * period_s, run.T_world_robot[k]});
   }
-  if (!out) throw IoError("cannot write " + path);
+  WriteTum(path, trajectory);
 }
 
 }  // namespace
@@ -39,7 +34,7 @@ void WriteGroundTruth(const ObjectWorld& world, const std::string& dir) {
   if (ec) throw IoError("cannot create " + dir + ": " + ec.message());
   const std::filesystem::path base(dir);
   for (const RobotRun& run : world.robots) {
-    WriteTum(run, world.params.keyframe_period_s,
+    WriteRunTum(run, world.params.keyframe_period_s,
              (base / ("robot" + std::to_string(run.robot_id) + "_gt.tum")).string());
   }
 

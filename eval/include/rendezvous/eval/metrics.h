@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "rendezvous/eval/trajectory_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 
 namespace rendezvous::eval {
 

@@ -15,7 +15,7 @@ using StampOf = std::function<double(const Key&)>;
 
 /// Writes robot `robot`'s pose estimates T_world_body in TUM RGB-D format
 /// (`# timestamp tx ty tz qx qy qz qw` header, then `t tx ty tz qx qy qz qw` per line, full
-/// precision), sorted by pose index; the format eval::ReadTum reads. Poses without an estimate
+/// precision), sorted by pose index; the format ReadTum reads. Poses without an estimate
 /// are left out. Returns the number of poses written. Throws IoError naming the path.
 std::size_t WriteRobotTum(const PoseGraph& estimate, uint32_t robot, const std::string& path,
                           const StampOf& stamp_of = {});

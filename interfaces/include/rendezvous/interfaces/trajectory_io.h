@@ -7,7 +7,7 @@
 
 #include "rendezvous/interfaces/se3.h"
 
-namespace rendezvous::eval {
+namespace rendezvous {
 
 /// One pose of a trajectory: T_world_body at time `stamp` (seconds, or an index for formats
 /// without time).
@@ -56,4 +56,4 @@ void WriteG2oVertices(std::ostream& out, const Trajectory& trajectory);
 Trajectory ReadEurocCsv(const std::string& path);
 Trajectory ReadEurocCsv(std::istream& in, const std::string& source);
 
-}  // namespace rendezvous::eval
+}  // namespace rendezvous

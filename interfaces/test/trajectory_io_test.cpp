@@ -1,5 +1,5 @@
 // Trajectory readers and writers: parsing, round trips, and the messages of malformed input.
-#include "rendezvous/eval/trajectory_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 
-namespace rendezvous::eval {
+namespace rendezvous {
 namespace {
 
 // A trajectory with rotations about all axes, so that a transposed matrix would show.
@@ -272,4 +272,4 @@ TEST(EurocCsv, FractionalTimestampIsRejected) {
 }
 
 }  // namespace
-}  // namespace rendezvous::eval
+}  // namespace rendezvous

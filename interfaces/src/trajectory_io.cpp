@@ -1,4 +1,4 @@
-#include "rendezvous/eval/trajectory_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -15,7 +15,7 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/so3.h"
 
-namespace rendezvous::eval {
+namespace rendezvous {
 namespace {
 
 constexpr double kUnitTolerance = 1e-3;  // quaternion norm and KITTI orthonormality
@@ -324,4 +324,4 @@ Trajectory ReadEurocCsv(const std::string& path) {
   return ReadEurocCsv(in, path);
 }
 
-}  // namespace rendezvous::eval
+}  // namespace rendezvous

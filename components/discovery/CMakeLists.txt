@@ -12,7 +12,6 @@ foreach(lib pcl_io pcl_sample_consensus pcl_search pcl_kdtree pcl_common flann_c
 endforeach()
 
 add_library(discovery_core
-  src/pcd_io.cpp
   src/discovery.cpp
   src/plane_fit.cpp
   src/clustering.cpp
@@ -21,7 +20,7 @@ add_library(discovery_core
 target_include_directories(discovery_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(discovery_core SYSTEM PRIVATE ${DISCOVERY_PCL_INCLUDE_DIR})
-target_link_libraries(discovery_core PUBLIC rendezvous_interfaces Eigen3::Eigen PRIVATE ${DISCOVERY_PCL_LIBRARIES})
+target_link_libraries(discovery_core PUBLIC objects_core rendezvous_interfaces Eigen3::Eigen PRIVATE ${DISCOVERY_PCL_LIBRARIES})
 install(TARGETS discovery_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 # The `object_discovery` component: Discover() on the robot's clouds, one ObjectDetection_ per

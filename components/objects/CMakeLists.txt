@@ -19,6 +19,7 @@ add_library(objects_core
   src/cloud_ops.cpp
   src/icp.cpp
   src/model_alignment.cpp
+  src/pcd_io.cpp
   src/point_cloud_io.cpp
   src/catalogue.cpp
 )

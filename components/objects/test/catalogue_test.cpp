@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/test_support/temp_dir.h"
@@ -151,20 +153,25 @@ TEST_F(CatalogueTest, NonFiniteModelPointIsNamed) {
 
 TEST_F(CatalogueTest, UnreadableModelIsNamed) {
   const std::string yaml = WriteOne(kGood);
-  Write("models/m.pcd", "this is not a point cloud\n");
+  const std::string pcd = Write("models/m.pcd", "this is not a point cloud\n");
   const std::string message = ErrorOf(yaml);
   EXPECT_NE(message.find(yaml + ":5: classes[0].model"), std::string::npos) << message;
-  EXPECT_NE(message.find("cannot read"), std::string::npos) << message;
+  EXPECT_NE(message.find(pcd + ":1: unknown header keyword"), std::string::npos) << message;
 }
 
 TEST_F(CatalogueTest, TruncatedOrFieldlessModelsAreNamed) {
   const std::string yaml = WriteOne(kGood);
   WritePcdPoints(Path("models/m.pcd"), std::vector<Eigen::Vector3f>(100, Eigen::Vector3f(1, 2, 3)));
-  std::filesystem::resize_file(Path("models/m.pcd"),
-                               std::filesystem::file_size(Path("models/m.pcd")) - 600);
+  {  // cut the file inside its compressed data section
+    std::ifstream in(Path("models/m.pcd"), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string data_line = "DATA binary_compressed\n";
+    ASSERT_NE(text.find(data_line), std::string::npos);
+    std::filesystem::resize_file(Path("models/m.pcd"), text.find(data_line) + data_line.size() + 12);
+  }
   std::string message = ErrorOf(yaml);
   EXPECT_NE(message.find(yaml + ":5: classes[0].model"), std::string::npos) << message;
-  EXPECT_NE(message.find("cannot read"), std::string::npos) << message;
+  EXPECT_NE(message.find(Path("models/m.pcd")), std::string::npos) << message;
   std::string pcd = kAsciiPcd;
   pcd.replace(pcd.find("FIELDS x y z"), 12, "FIELDS x y w");
   Write("models/m.pcd", pcd);

@@ -9,10 +9,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "rendezvous/discovery/cloud.h"
+#include "rendezvous/objects/cloud.h"
 #include "rendezvous/interfaces/errors.h"
 
-namespace rendezvous::discovery {
+namespace rendezvous::objects {
 namespace {
 
 struct Header {
@@ -188,10 +188,16 @@ Cloud ReadPcd(const std::string& path) {
 void WriteLabelledPcd(const std::string& path, const Cloud& cloud,
                       const std::vector<uint32_t>& labels) {
   if (labels.size() != cloud.size()) {
-    std::fprintf(stderr, "WriteLabelledPcd: %zu labels for %zu points\n", labels.size(),
-                 cloud.size());
-    std::abort();
+    throw ProblemError(path + ": " + std::to_string(labels.size()) + " labels for " +
+                       std::to_string(cloud.size()) + " points");
   }
+  Cloud labelled = cloud;
+  labelled.labels = labels;
+  WritePcd(path, labelled);
+}
+
+void WritePcd(const std::string& path, const Cloud& cloud) {
+  const bool labelled = cloud.labels.size() == cloud.size() && !cloud.empty();
   const bool colour = cloud.rgba.size() == cloud.size() && !cloud.empty();
   pcl::PCLPointCloud2 raw;
   raw.height = cloud.empty() ? 0 : cloud.height;
@@ -213,7 +219,7 @@ void WriteLabelledPcd(const std::string& path, const Cloud& cloud,
   add_field("y", pcl::PCLPointField::FLOAT32);
   add_field("z", pcl::PCLPointField::FLOAT32);
   if (colour) add_field("rgba", pcl::PCLPointField::UINT32);
-  add_field("label", pcl::PCLPointField::UINT32);
+  if (labelled) add_field("label", pcl::PCLPointField::UINT32);
   raw.row_step = raw.point_step * raw.width;
   raw.is_dense = cloud.NumValid() == cloud.size();
   raw.data.resize(cloud.size() * raw.point_step);
@@ -225,7 +231,7 @@ void WriteLabelledPcd(const std::string& path, const Cloud& cloud,
       std::memcpy(p + off, &cloud.rgba[i], 4);
       off += 4;
     }
-    std::memcpy(p + off, &labels[i], 4);
+    if (labelled) std::memcpy(p + off, &cloud.labels[i], 4);
   }
   pcl::PCDWriter writer;
   int rc = -1;
@@ -238,4 +244,4 @@ void WriteLabelledPcd(const std::string& path, const Cloud& cloud,
   if (rc < 0) throw IoError(path + ": cannot write PCD file");
 }
 
-}  // namespace rendezvous::discovery
+}  // namespace rendezvous::objects

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <unordered_map>
-#include <Eigen/SVD>
 #include <Eigen/Geometry>
 #include <cstdio>
 
@@ -728,28 +727,18 @@ Pose3 PointIcp(const Points& source, const Points& target, Pose3 T, double max_d
     const double d = max_d * std::pow(min_d / max_d, stage / 2.0);
     const GridIndex index(target, d);
     for (int it = 0; it < iterations; ++it) {
-      Eigen::Vector3d ms = Eigen::Vector3d::Zero(), mt = Eigen::Vector3d::Zero();
-      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+      std::vector<Eigen::Vector3d> moved, matched;
       for (const auto& pf : source) {
         const Eigen::Vector3d p = T * pf.cast<double>();
         const int j = index.Nearest(p.cast<float>(), d);
         if (j < 0) continue;
-        pairs.emplace_back(p, target[static_cast<size_t>(j)].cast<double>());
-        ms += p;
-        mt += pairs.back().second;
+        moved.push_back(p);
+        matched.push_back(target[static_cast<size_t>(j)].cast<double>());
       }
-      if (pairs.size() < 10) break;
-      ms /= pairs.size();
-      mt /= pairs.size();
-      Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-      for (const auto& [p, q] : pairs) H += (p - ms) * (q - mt).transpose();
-      Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-      if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
-      const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
-      const Pose3 step(R, mt - R * ms);
+      if (moved.size() < 10) break;
+      const Pose3 step = se3::FitRigid(moved, matched).T_q_p;
       T = step * T;
-      if (Eigen::AngleAxisd(R).angle() < 1e-5 && step.t.norm() < 1e-5) break;
+      if (Eigen::AngleAxisd(step.R).angle() < 1e-5 && step.t.norm() < 1e-5) break;
     }
   }
   return T;

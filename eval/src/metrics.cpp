@@ -96,7 +96,7 @@ AteResult ComputeAte(const Trajectory& reference, const Trajectory& estimate,
   Eigen::Matrix3Xd p_ref, p_est;
   AssociatedPositions(reference, estimate, result.pairs, &p_ref, &p_est);
   if (params.alignment != Alignment::kNone) {
-    result.S_ref_est = UmeyamaAlignment(p_est, p_ref, params.alignment == Alignment::kSim3);
+    result.S_ref_est = AlignPositions(p_est, p_ref, params.alignment == Alignment::kSim3);
   }
   result.errors.resize(result.pairs.size());
   for (std::size_t k = 0; k < result.pairs.size(); ++k) {
@@ -119,7 +119,7 @@ RpeResult ComputeRpe(const Trajectory& reference, const Trajectory& estimate,
   if (params.correct_scale) {
     Eigen::Matrix3Xd p_ref, p_est;
     AssociatedPositions(reference, estimate, pairs, &p_ref, &p_est);
-    result.scale = UmeyamaAlignment(p_est, p_ref, /*with_scale=*/true).s;
+    result.scale = AlignPositions(p_est, p_ref, /*with_scale=*/true).s;
   }
   // Relative motions do not depend on the estimate's frame, only on its scale.
   auto scaled = [&](const Pose3& T) { return Pose3(T.R, result.scale * T.t); };

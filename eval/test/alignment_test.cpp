@@ -1,4 +1,5 @@
-// Umeyama alignment: recovery of known transforms, reflections, degenerate input.
+// Trajectory alignment: the similarity between position sets, degenerate input, and the
+// alignment kind's string round trip.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -27,57 +28,31 @@ Eigen::Matrix3Xd Transform(const Eigen::Matrix3Xd& p, double s, const Eigen::Mat
   return ((s * R * p).colwise() + t).eval();
 }
 
-TEST(Umeyama, RecoversARigidTransform) {
+TEST(AlignPositions, RecoversASimilarityWithScale) {
   const Eigen::Vector3d t(1, -2, 0.5);
-  const Sim3 S = UmeyamaAlignment(Points(), Transform(Points(), 1.0, SomeRotation(), t), false);
-  EXPECT_LT((S.R - SomeRotation()).norm(), 1e-12);
-  EXPECT_LT((S.t - t).norm(), 1e-12);
-  EXPECT_EQ(S.s, 1.0);
-}
-
-TEST(Umeyama, RecoversASimilarityWithScale) {
-  const Eigen::Vector3d t(1, -2, 0.5);
-  const Sim3 S = UmeyamaAlignment(Points(), Transform(Points(), 2.5, SomeRotation(), t), true);
+  const Sim3 S = AlignPositions(Points(), Transform(Points(), 2.5, SomeRotation(), t), true);
   EXPECT_NEAR(S.s, 2.5, 1e-12);
   EXPECT_LT((S.R - SomeRotation()).norm(), 1e-12);
   EXPECT_LT((S.t - t).norm(), 1e-12);
+  EXPECT_EQ(AlignPositions(Points(), Transform(Points(), 2.5, SomeRotation(), t), false).s, 1.0);
 }
 
-TEST(Umeyama, ReturnsARotationForMirroredPoints) {
-  // The best orthogonal map is the mirror itself; Eq. 39 must give a proper rotation instead.
-  Eigen::Matrix3Xd mirrored = Points();
-  mirrored.row(2) *= -1.0;
-  const Sim3 S = UmeyamaAlignment(Points(), mirrored, true);
-  EXPECT_NEAR(S.R.determinant(), 1.0, 1e-12);
-  EXPECT_LT((S.R.transpose() * S.R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
-}
-
-TEST(Umeyama, AgreesWithEigensImplementationOnNoisyPoints) {
-  // Eigen::umeyama implements the same paper independently.
-  std::srand(7);
-  const Eigen::Matrix3Xd from = Eigen::Matrix3Xd::Random(3, 50);
-  const Eigen::Matrix3Xd to = Transform(from, 0.8, SomeRotation(), Eigen::Vector3d(3, 2, 1)) +
-                              0.05 * Eigen::Matrix3Xd::Random(3, 50);
-  const Sim3 S = UmeyamaAlignment(from, to, true);
-  const Eigen::Matrix4d T = Eigen::umeyama(from, to, true);
-  EXPECT_LT((S.s * S.R - T.topLeftCorner<3, 3>()).norm(), 1e-12);
-  EXPECT_LT((S.t - T.topRightCorner<3, 1>()).norm(), 1e-12);
-}
-
-TEST(Umeyama, FewerThanThreePointsThrow) {
+TEST(AlignPositions, FewerThanThreePointsThrowProblemError) {
   const Eigen::Matrix3Xd p = Points().leftCols(2);
-  try {
-    UmeyamaAlignment(p, p, false);
-    FAIL() << "no Error thrown";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "Umeyama alignment needs at least 3 point pairs, got 2");
-  }
+  EXPECT_THROW(AlignPositions(p, p, false), ProblemError);
 }
 
-TEST(Umeyama, CollinearPointsThrow) {
+TEST(AlignPositions, CollinearPointsThrowProblemError) {
   Eigen::Matrix3Xd line(3, 4);
   line << 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3;
-  EXPECT_THROW(UmeyamaAlignment(line, line, false), Error);
+  try {
+    AlignPositions(line, line, false);
+    FAIL() << "no ProblemError thrown";
+  } catch (const ProblemError& e) {
+    EXPECT_STREQ(e.what(),
+                 "trajectory alignment: 4 positions are collinear or coincident, so the "
+                 "rotation is not unique");
+  }
 }
 
 TEST(Alignment, StringRoundTrip) {

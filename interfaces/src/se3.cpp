@@ -1,7 +1,11 @@
 #include "rendezvous/interfaces/se3.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <cmath>
+#include <string>
+
+#include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous {
 
@@ -46,22 +50,37 @@ Matrix6 Adjoint(const Pose3& T) {
   return ad;
 }
 
-}  // namespace se3
-Pose3 se3::FitRigid(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q) {
-  Eigen::Vector3d mp = Eigen::Vector3d::Zero(), mq = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < p.size(); ++i) {
-    mp += p[i];
-    mq += q[i];
+
+RigidFit FitRigid(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& q, bool with_scale) {
+  if (p.cols() != q.cols()) {
+    throw ProblemError("FitRigid: " + std::to_string(p.cols()) + " points paired with " +
+                       std::to_string(q.cols()));
   }
-  mp /= static_cast<double>(p.size());
-  mq /= static_cast<double>(q.size());
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < p.size(); ++i) H += (p[i] - mp) * (q[i] - mq).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
-  return Pose3(R, mq - R * mp);
+  const Eigen::Index n = p.cols();
+  if (n < 3) {
+    throw ProblemError("FitRigid needs at least 3 point pairs, got " + std::to_string(n));
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(p, q, with_scale);
+  RigidFit fit;
+  fit.scale = with_scale ? T.topLeftCorner<3, 3>().col(0).norm() : 1.0;
+  fit.T_q_p = Pose3(T.topLeftCorner<3, 3>() / fit.scale, T.topRightCorner<3, 1>());
+  // Umeyama Sec. III: the rotation is unique iff rank(Sigma_pq) >= m - 1 = 2 (m = 3).
+  const Eigen::Matrix3Xd p0 = p.colwise() - p.rowwise().mean();
+  const Eigen::Matrix3Xd q0 = q.colwise() - q.rowwise().mean();
+  const Eigen::Vector3d d = Eigen::JacobiSVD<Eigen::Matrix3d>(q0 * p0.transpose()).singularValues();
+  fit.unique = d(1) > 1e-12 * d(0);
+  return fit;
 }
 
+RigidFit FitRigid(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q,
+                  bool with_scale) {
+  const auto matrix = [](const std::vector<Eigen::Vector3d>& v) {
+    Eigen::Matrix3Xd m(3, static_cast<Eigen::Index>(v.size()));
+    for (size_t i = 0; i < v.size(); ++i) m.col(static_cast<Eigen::Index>(i)) = v[i];
+    return m;
+  };
+  return FitRigid(matrix(p), matrix(q), with_scale);
+}
+
+}  // namespace se3
 }  // namespace rendezvous

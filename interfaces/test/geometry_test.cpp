@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/keys.h"
 #include "rendezvous/interfaces/se3.h"
 
@@ -29,10 +30,86 @@ TEST(Se3, FitRigidRecoversTheMotionOfNonCollinearPoints) {
   const std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {1, 1, 1}};
   std::vector<Eigen::Vector3d> q;
   for (const auto& x : p) q.push_back(T * x);
-  const Pose3 fit = se3::FitRigid(p, q);
-  EXPECT_NEAR((fit.R - T.R).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((fit.t - T.t).norm(), 0.0, 1e-9);
-  EXPECT_NEAR(fit.R.determinant(), 1.0, 1e-12);
+  const se3::RigidFit fit = se3::FitRigid(p, q);
+  EXPECT_NEAR((fit.T_q_p.R - T.R).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((fit.T_q_p.t - T.t).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(fit.T_q_p.R.determinant(), 1.0, 1e-12);
+  EXPECT_EQ(fit.scale, 1.0);
+  EXPECT_TRUE(fit.unique);
+}
+
+// Five points that span 3D, as columns.
+Eigen::Matrix3Xd SpanningPoints() {
+  Eigen::Matrix3Xd p(3, 5);
+  p << 0, 1, 0, 0, 2,  //
+      0, 0, 1, 0, 1,   //
+      0, 0, 0, 1, -1;
+  return p;
+}
+
+TEST(Se3, FitRigidWithScaleRecoversASimilarity) {
+  const Matrix3d R = Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Vector3d t(1, -2, 0.5);
+  const Eigen::Matrix3Xd q = ((2.5 * R * SpanningPoints()).colwise() + t).eval();
+  const se3::RigidFit fit = se3::FitRigid(SpanningPoints(), q, /*with_scale=*/true);
+  EXPECT_NEAR(fit.scale, 2.5, 1e-12);
+  EXPECT_LT((fit.T_q_p.R - R).norm(), 1e-12);
+  EXPECT_LT((fit.T_q_p.t - t).norm(), 1e-12);
+  // Without the scale option the same points give a rotation and scale 1.
+  const se3::RigidFit rigid = se3::FitRigid(SpanningPoints(), q);
+  EXPECT_EQ(rigid.scale, 1.0);
+  EXPECT_LT((rigid.T_q_p.R - R).norm(), 1e-12);
+}
+
+TEST(Se3, FitRigidReturnsARotationForMirroredPoints) {
+  // The best orthogonal map is the mirror itself (det -1); Umeyama Eq. 43 gives the best
+  // proper rotation instead: here the identity with its smallest axis flipped away.
+  Eigen::Matrix3Xd mirrored = SpanningPoints();
+  mirrored.row(2) *= -1.0;
+  const se3::RigidFit fit = se3::FitRigid(SpanningPoints(), mirrored);
+  EXPECT_NEAR(fit.T_q_p.R.determinant(), 1.0, 1e-12);
+  EXPECT_LT(so3::OrthonormalityError(fit.T_q_p.R), 1e-12);
+  EXPECT_TRUE(fit.unique);
+  // A proper rotation cannot reproduce a mirror image: the residual stays large.
+  double residual = 0;
+  for (int i = 0; i < 5; ++i) {
+    residual += (mirrored.col(i) - fit.T_q_p * Vector3d(SpanningPoints().col(i))).squaredNorm();
+  }
+  EXPECT_GT(residual, 0.1);
+}
+
+TEST(Se3, FitRigidThrowsProblemErrorForFewerThanThreePoints) {
+  const Eigen::Matrix3Xd p = SpanningPoints().leftCols(2);
+  try {
+    se3::FitRigid(p, p);
+    FAIL() << "no ProblemError thrown";
+  } catch (const ProblemError& e) {
+    EXPECT_STREQ(e.what(), "FitRigid needs at least 3 point pairs, got 2");
+  }
+}
+
+TEST(Se3, FitRigidThrowsProblemErrorForUnpairedPoints) {
+  try {
+    se3::FitRigid(SpanningPoints(), SpanningPoints().leftCols(4));
+    FAIL() << "no ProblemError thrown";
+  } catch (const ProblemError& e) {
+    EXPECT_STREQ(e.what(), "FitRigid: 5 points paired with 4");
+  }
+}
+
+TEST(Se3, FitRigidFlagsCollinearPointsAsNotUnique) {
+  Eigen::Matrix3Xd line(3, 4);
+  line << 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3;
+  const Vector3d t(0.5, 0, -1);
+  const se3::RigidFit fit = se3::FitRigid(line, (line.colwise() + t).eval());
+  EXPECT_FALSE(fit.unique);
+  // Still a minimiser: a proper rotation that maps the line onto its translate.
+  EXPECT_LT(so3::OrthonormalityError(fit.T_q_p.R), 1e-12);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT((fit.T_q_p * Vector3d(line.col(i)) - (line.col(i) + t)).norm(), 1e-9);
+  }
+  const Eigen::Matrix3Xd same = Eigen::Matrix3Xd::Ones(3, 4);
+  EXPECT_FALSE(se3::FitRigid(same, same).unique);  // coincident points
 }
 
 TEST(So3, ExpLogRoundTrip) {

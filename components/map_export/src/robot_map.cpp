@@ -210,7 +210,7 @@ std::vector<MapObject> RobotMap::Objects() const {
   std::map<uint32_t, Pose3> T_map_odom;
   for (const auto& [r, x] : pairs) {
     if (x.chains.size() >= 3) {
-      T_map_odom[r] = se3::FitRigid(x.theirs, x.ours);
+      T_map_odom[r] = se3::FitRigid(x.theirs, x.ours).T_q_p;
       continue;
     }
     Eigen::Matrix3d R = Eigen::Matrix3d::Zero();

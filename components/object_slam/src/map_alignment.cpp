@@ -149,7 +149,7 @@ MapAlignment AlignObjectMaps(const std::vector<SharedObject>& a, const std::vect
       for (const auto& o : b) if (o.index == pr.b) p.push_back(o.T_odom_object.t);
       for (const auto& o : a) if (o.index == pr.a) q.push_back(o.T_odom_object.t);
     }
-    return p.size() >= 3 ? se3::FitRigid(p, q) : s.T_a_b;
+    return p.size() >= 3 ? se3::FitRigid(p, q).T_q_p : s.T_a_b;
   };
   Pose3 T = refine(best);
   Scored final_set = Consensus(T, a, b, sym, params);

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "rendezvous/interfaces/so3.h"
+
 namespace rendezvous::objects {
 namespace {
 
@@ -79,11 +81,10 @@ std::vector<Pose3> GlobalRegistrationCandidates(const Points& source, const Poin
     if (!align.hasConverged()) continue;
     const Eigen::Matrix4f T = align.getFinalTransformation();
     if (!T.allFinite()) continue;
-    Eigen::Matrix3d R = T.topLeftCorner<3, 3>().cast<double>();
+    const Eigen::Matrix3d R_float = T.topLeftCorner<3, 3>().cast<double>();
+    if (R_float.determinant() < 0) continue;
     // Re-orthonormalise: the float SVD result drifts slightly from SO(3).
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    R = svd.matrixU() * svd.matrixV().transpose();
-    if (R.determinant() < 0) continue;
+    const Eigen::Matrix3d R = so3::Project(R_float);
     found.push_back({align.getInliers().size(), Pose3(R, T.topRightCorner<3, 1>().cast<double>())});
   }
   std::stable_sort(found.begin(), found.end(),

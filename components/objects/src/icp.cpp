@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rendezvous/interfaces/se3.h"
 #include "rendezvous/interfaces/so3.h"
 
 namespace rendezvous::objects {
@@ -63,9 +64,8 @@ Pose3 RefineIcp(const Points& source, const Points& target, const Points& target
           ++n;
         }
         if (n < 3) break;
-        const Eigen::Matrix4d step = Eigen::umeyama(src.leftCols(n), dst.leftCols(n), false);
-        if (!step.allFinite()) break;
-        dT = Pose3(step.topLeftCorner<3, 3>(), step.topRightCorner<3, 1>());
+        dT = se3::FitRigid(src.leftCols(n), dst.leftCols(n)).T_q_p;
+        if (!dT.R.allFinite() || !dT.t.allFinite()) break;
       } else {
         Matrix6 A = Matrix6::Zero();
         Vector6 b = Vector6::Zero();

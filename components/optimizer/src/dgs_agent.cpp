@@ -7,6 +7,7 @@
 #include <set>
 
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/se3.h"
 #include "rendezvous/optimizer/linearization.h"
 
 namespace rendezvous::optimizer {
@@ -390,8 +391,7 @@ bool DgsAgent::AlignTo(const std::vector<SeparatorMessage>& messages) {
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(centred * centred.transpose());
   const Eigen::Vector3d sv = svd.singularValues();
   if (n >= 3 && sv(1) > 1e-6 * std::max(sv(0), 1e-300) && sv(1) > 1e-4) {
-    const Eigen::Matrix4d t = Eigen::umeyama(src, dst, false);
-    c = Pose3(so3::Project(t.topLeftCorner<3, 3>()), t.topRightCorner<3, 1>());
+    c = se3::FitRigid(src, dst).T_q_p;
   } else {
     c.R = so3::Project(rotations);
     c.t = (dst - c.R * src).rowwise().mean();

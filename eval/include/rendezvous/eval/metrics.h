@@ -52,12 +52,11 @@ std::string ToString(Alignment alignment);
 /// "none", "se3" or "sim3"; anything else throws ConfigError naming `field`.
 Alignment AlignmentFromString(const std::string& text, const std::string& field);
 
-/// Least-squares similarity (or rigid transform when !with_scale) taking the columns of `from`
-/// onto those of `to`: minimises sum_i |to_i - (s R from_i + t)|^2 (Umeyama, "Least-squares
-/// estimation of transformation parameters between two point patterns", PAMI 1991, Eqs. 40-42).
-/// Throws Error with fewer than 3 points or when the points are collinear (rotation not
-/// unique). Sizes must match.
-Sim3 UmeyamaAlignment(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to, bool with_scale);
+/// The similarity (rigid transform when !with_scale) taking the columns of `from` onto those
+/// of `to` in the least-squares sense (se3::FitRigid, Umeyama PAMI 1991). Throws ProblemError
+/// with fewer than 3 positions, unpaired positions, or collinear positions (rotation not
+/// unique).
+Sim3 AlignPositions(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to, bool with_scale);
 
 // ---- Error statistics ----
 

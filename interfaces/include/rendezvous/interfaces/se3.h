@@ -43,9 +43,26 @@ Pose3 Exp(const Vector6& xi);
 Vector6 Log(const Pose3& T);
 /// Adjoint: T Exp(xi) T^-1 = Exp(Ad(T) xi).
 Matrix6 Adjoint(const Pose3& T);
-/// Least-squares rigid motion T with q_i ~ T p_i (Horn 1987 / Kabsch via SVD, det +1). Needs
-/// p.size() == q.size() >= 3 points that are not collinear for a unique answer.
-Pose3 FitRigid(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q);
+/// The least-squares transform q_i ~ scale * R p_i + t of FitRigid. T_q_p maps points of p's
+/// frame into q's: q = scale * (T_q_p.R p) + T_q_p.t.
+struct RigidFit {
+  Pose3 T_q_p;
+  double scale = 1.0;  ///< 1 unless estimated
+  /// False when the rotation is not determined by the points: p or q collinear or coincident
+  /// (rank of the cross-covariance below 2, Umeyama Sec. III). T_q_p is then one minimiser
+  /// among many (any extra rotation about the points' line fits as well).
+  bool unique = true;
+};
+
+/// Least-squares rigid motion (or similarity, with_scale) minimising
+/// sum_i |q_i - (s R p_i + t)|^2 with det R = +1: Umeyama, "Least-squares estimation of
+/// transformation parameters between two point patterns", PAMI 1991, Eqs. 40-42 (a
+/// reflection is never returned, Eq. 43), computed by Eigen::umeyama. Throws ProblemError
+/// when p and q differ in size or hold fewer than 3 points.
+RigidFit FitRigid(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& q, bool with_scale = false);
+/// As above, for points held in vectors.
+RigidFit FitRigid(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q,
+                  bool with_scale = false);
 }  // namespace se3
 
 }  // namespace rendezvous

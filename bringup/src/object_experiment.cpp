@@ -277,7 +277,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   if (cfg.robots > 0) wp.num_robots = cfg.robots;
   wp.seed = static_cast<uint64_t>(cfg.seed);
   object_slam::MapperParams::FromParams(root.Section("mapper"));        // validate before starting
-  object_slam::AlignmentParams::FromParams(root.Section("alignment"));  // anything
+  object_slam::MapAlignmentParams::FromParams(root.Section("alignment"));  // anything
   const ObjectsSection objs = ObjectsSection::FromParams(root.Section("objects"));
   if (root.Has("team_optimizer")) optimizer::TeamOptimizerParams::FromParams(root.Section("team_optimizer"));
   const auto t_start = Clock::now();

@@ -116,7 +116,7 @@ int Run(int argc, char** argv) {
   long split = -1;
   double max_rel_m = -1, max_rel_deg = -1;
   om::RobotParams params;
-  double min_match_overlap = objects::AlignParams().min_match_overlap;
+  double min_match_overlap = objects::ModelAlignmentParams().min_match_overlap;
   const om::VerifiedMatchParams vdefaults;
   double min_object_overlap = vdefaults.min_object_overlap, min_ratio = vdefaults.min_ratio,
          min_score = vdefaults.min_score;
@@ -149,7 +149,7 @@ int Run(int argc, char** argv) {
       ->option_text("D")
       ->check(cli::kFinite);
   app.add_option("--min-match-overlap", min_match_overlap,
-                 "AlignParams::min_match_overlap of the candidate search")
+                 "ModelAlignmentParams::min_match_overlap of the candidate search")
       ->option_text("F")
       ->check(cli::kFinite);
   app.add_option("--min-object-overlap", min_object_overlap,
@@ -282,7 +282,7 @@ int Run(int argc, char** argv) {
   const om::Points model0 = runs[0].ModelPoints(), model1 = runs[1].ModelPoints();
 
   // Object-object match with hypothesis verification on the robots' scenes.
-  objects::AlignParams ap;
+  objects::ModelAlignmentParams ap;
   ap.min_match_overlap = min_match_overlap;
   om::VerifiedMatchParams vp;
   vp.align = ap;

@@ -203,8 +203,8 @@ RobotRun RunRobot(const frontend::DatasetPlayer& player, uint32_t robot, std::si
         above.push_back(p);
     const objects::Segment s = objects::SegmentDetection(
         above, {det->box.u_min, det->box.v_min, det->box.u_max, det->box.v_max}, cam, sp);
-    if (!s.ok) {
-      run.segment_reasons.back() = s.reason;
+    if (s.termination != objects::SegmentationTermination::kSegmented) {
+      run.segment_reasons.back() = s.message;
       continue;
     }
     Points seg;
@@ -232,7 +232,7 @@ std::vector<RelativePoseFactor> ObservationFactors(const RobotRun& run, const Ro
   const auto* model = run.Model();
   if (!model) return out;
   const Points model_points = model->Points();
-  objects::AlignParams ap;
+  objects::ModelAlignmentParams ap;
   ap.use_global = false;
   ap.yaw_hypotheses = 0;                 // the model's axes are the odometry's, not upright
   ap.max_tilt_from_guess_rad = M_PI;
@@ -251,9 +251,9 @@ std::vector<RelativePoseFactor> ObservationFactors(const RobotRun& run, const Ro
     f.T_from_to = guess;
     f.information = fallback;
     if (params.align_observations) {
-      const objects::Alignment a = objects::AlignModel(model_points, seg, ap,
+      const objects::ModelAlignmentSummary a = objects::AlignModel(model_points, seg, ap,
                                                        objects::InitialGuess{guess, {0, 0, 0}});
-      if (a.accepted) {
+      if (a.termination == objects::ModelAlignmentTermination::kAligned) {
         f.T_from_to = a.T_scene_model;
         f.information = a.information;
         ++local.aligned;
@@ -352,26 +352,26 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
   out.method = "upright";
   const Pose3 T_a_ua = UprightFrame(model_a, up_a), T_b_ub = UprightFrame(model_b, up_b);
   const Points ua = Transform(T_a_ua.Inverse(), model_a), ub = Transform(T_b_ub.Inverse(), model_b);
-  objects::AlignParams search = params.align;
+  objects::ModelAlignmentParams search = params.align;
   search.use_global = false;
   search.yaw_hypotheses = params.yaw_hypotheses;
   search.max_tilt_from_guess_rad = params.max_tilt_rad;
   search.min_model_coverage = 0.0;  // two partial models: the overlap test below decides
   search.min_inlier_ratio = params.align.min_match_overlap;
-  objects::AlignParams rescore = search;
+  objects::ModelAlignmentParams rescore = search;
   rescore.yaw_hypotheses = 0;
   // Voxel, inlier distance from the larger model, as ObjectObjectMatch does (a, b alike).
   int best_dir = -1;
   double best_overlap = -1;
-  objects::Alignment best_fwd, best_back;
+  objects::ModelAlignmentSummary best_fwd, best_back;
   Pose3 best_T_ua_ub;
   for (int dir = 0; dir < 2; ++dir) {
     const Points& scene = dir == 0 ? ua : ub;
     const Points& model = dir == 0 ? ub : ua;
     // Origins at the centroids: the guess is identity up to the yaw.
-    const objects::Alignment fwd = objects::AlignModel(model, scene, search,
+    const objects::ModelAlignmentSummary fwd = objects::AlignModel(model, scene, search,
                                                        objects::InitialGuess{Pose3(), {0, 0, 0}});
-    const objects::Alignment back = objects::AlignModel(
+    const objects::ModelAlignmentSummary back = objects::AlignModel(
         scene, model, rescore, objects::InitialGuess{fwd.T_scene_model.Inverse(), {0, 0, 0}});
     const double overlap = std::min(fwd.inlier_ratio, back.inlier_ratio);
     if (overlap > best_overlap) {
@@ -403,9 +403,11 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
   out.tilt_rad = Tilt(m.T_a_b, up_a, up_b);
   if (best_dir < 0) {
     m.reason = "no upright candidate";
-  } else if (!best_fwd.accepted || !best_back.accepted) {
+  } else if (best_fwd.termination != objects::ModelAlignmentTermination::kAligned ||
+             best_back.termination != objects::ModelAlignmentTermination::kAligned) {
     m.reason = "upright alignment rejected (" +
-               (!best_fwd.accepted ? best_fwd.reason : best_back.reason) + ")";
+               (best_fwd.termination != objects::ModelAlignmentTermination::kAligned ? best_fwd.message : best_back.message) +
+               ")";
   } else if (out.tilt_rad > params.max_tilt_rad) {
     m.reason = "tilt above max_tilt_rad";
   } else {
@@ -909,7 +911,7 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, 
   // 1. Candidates from the yaws about the floor normal, objects only.
   const Pose3 T_a_ua = UprightFrame(model_a, up_a), T_b_ub = UprightFrame(model_b, up_b);
   const Points ua = Transform(T_a_ua.Inverse(), model_a), ub = Transform(T_b_ub.Inverse(), model_b);
-  objects::AlignParams search = params.align;
+  objects::ModelAlignmentParams search = params.align;
   search.use_global = false;
   search.yaw_hypotheses = 1;
   search.max_tilt_from_guess_rad = params.max_tilt_rad;
@@ -921,7 +923,7 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, 
   std::vector<Hypothesis> all;
   for (int k = 0; k < params.yaw_hypotheses; ++k) {
     const double yaw = 2.0 * M_PI * k / params.yaw_hypotheses;
-    const objects::Alignment fwd = objects::AlignModel(
+    const objects::ModelAlignmentSummary fwd = objects::AlignModel(
         ub, ua, search, objects::InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}});
     if (!fwd.T_scene_model.R.allFinite() || !fwd.T_scene_model.t.allFinite()) continue;
     Hypothesis h;

@@ -101,7 +101,7 @@ PoseGraph BuildTeamGraph(const RobotRun& r0, const RobotRun& r1,
 /// Accepted when both directions pass AlignModel's fitness RMSE and their inlier ratios (the
 /// overlap) reach min_match_overlap, and the tilt is within max_tilt_rad.
 struct UprightMatchParams {
-  objects::AlignParams align;  ///< min_match_overlap, fitness, RANSAC settings
+  objects::ModelAlignmentParams align;  ///< min_match_overlap, fitness, RANSAC settings
   double max_tilt_rad = 0.2;   ///< largest disagreement of the two robots' up directions
   int yaw_hypotheses = 24;     ///< evenly spaced yaws of the upright search
 };
@@ -181,7 +181,7 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
 /// 2.11; the flip 0.024): the match is accepted at 0.121 m / 3.3 deg. Split 34: accepted,
 /// 0.133 m / 3.8 deg, ratio 3.95; split 24: no near-true gated candidate, rejected.
 struct VerifiedMatchParams {
-  objects::AlignParams align;  ///< RANSAC/ICP settings of the candidate search
+  objects::ModelAlignmentParams align;  ///< RANSAC/ICP settings of the candidate search
   double max_tilt_rad = 0.2;
   int yaw_hypotheses = 24;
   double object_inlier_m = 0.03;

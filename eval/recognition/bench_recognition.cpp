@@ -60,16 +60,16 @@ void PrintPose(const Pose3& T) {
 // Best accepted alignment of the model over the scene's object candidates (plane removed,
 // Euclidean clusters). Returns the cluster index or -1.
 int FindInScene(const Points& model, const Points& scene, const std::vector<obj::Segment>& clusters,
-                obj::Alignment* best, double* ms) {
+                obj::ModelAlignmentSummary* best, double* ms) {
   int found = -1;
   const auto t0 = std::chrono::steady_clock::now();
   for (size_t c = 0; c < clusters.size(); ++c) {
     // milk.pcd is one view of the carton from this scene's sensor: nearly all of it must be
     // seen (the default 0.5 is for full models seen partly).
-    obj::AlignParams p;
+    obj::ModelAlignmentParams p;
     p.min_model_coverage = 0.9;
-    const obj::Alignment a = obj::AlignModel(model, Select(scene, clusters[c].indices), p);
-    if (a.accepted && (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
+    const obj::ModelAlignmentSummary a = obj::AlignModel(model, Select(scene, clusters[c].indices), p);
+    if (a.termination == obj::ModelAlignmentTermination::kAligned && (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
       *best = a;
       found = static_cast<int>(c);
     }
@@ -90,7 +90,7 @@ bool Milk(const Options& o) {
   const double seg_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("  scene segmentation: %zu clusters in %.0f ms\n", clusters.size(), seg_ms);
   bool ok = true;
-  obj::Alignment a;
+  obj::ModelAlignmentSummary a;
   double ms = 0;
   const int c = FindInScene(model, scene, clusters, &a, &ms);
   if (c < 0) {
@@ -107,7 +107,7 @@ bool Milk(const Options& o) {
                       Eigen::Vector3d(0.3, -0.2, 0.5));
   Points moved;
   for (const Eigen::Vector3f& p : model) moved.push_back((T_moved * p.cast<double>()).cast<float>());
-  obj::Alignment b;
+  obj::ModelAlignmentSummary b;
   const int c2 = FindInScene(moved, scene, clusters, &b, &ms);
   if (c2 < 0) {
     std::printf("  FAIL: moved milk model not found\n");
@@ -131,7 +131,7 @@ bool Milk(const Options& o) {
       }
   for (double z = -0.15; z <= 0.15; z += 0.005)
     for (int k = 0; k < 60; ++k) cyl.emplace_back(0.04 * std::cos(k * kPi / 30), 0.04 * std::sin(k * kPi / 30), z);
-  obj::Alignment w;
+  obj::ModelAlignmentSummary w;
   for (const auto& [name, m] : {std::pair<const char*, const Points*>{"box 0.40x0.30x0.05", &box},
                                 {"cylinder d0.08 h0.3", &cyl}}) {
     const int cw = FindInScene(*m, scene, clusters, &w, &ms);
@@ -189,7 +189,7 @@ void Simulator(const Options& o) {
     const obj::CameraIntrinsics K{w.camera.fx, w.camera.fy, w.camera.cx, w.camera.cy};
     obj::SegmentParams sp;
     sp.up_camera = w.T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
-    obj::AlignParams ap;
+    obj::ModelAlignmentParams ap;
     ap.use_global = false;
     for (const sim::RobotRun& run : w.robots) {
       for (size_t k = 0; k < run.keyframes.size(); k += static_cast<size_t>(o.stride)) {
@@ -199,15 +199,15 @@ void Simulator(const Options& o) {
           (truth ? n_true : n_fp)++;
           const obj::Segment s =
               obj::SegmentDetection(kf.points, {d.box.u_min, d.box.v_min, d.box.u_max, d.box.v_max}, K, sp);
-          if (!s.ok) {
+          if (s.termination != obj::SegmentationTermination::kSegmented) {
             seg_fail += truth;
             continue;
           }
           obj::InitialGuess g;
           g.T_scene_model = Pose3(w.T_robot_camera.R.transpose(), s.centroid_camera);
-          const obj::Alignment a = obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices), ap, g);
+          const obj::ModelAlignmentSummary a = obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices), ap, g);
           ms.push_back(a.time_ms);
-          if (!a.accepted) continue;
+          if (a.termination != obj::ModelAlignmentTermination::kAligned) continue;
           if (!truth) {
             ++acc_fp;
             continue;

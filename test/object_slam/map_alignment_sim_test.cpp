@@ -35,9 +35,9 @@ TEST(MapAlignmentOnSimulatedWorld, AlignsEveryPairThatSharesObjects) {
       for (const auto& o : lb) {
         if (ids_a.count(truth[b].at(o.index))) common.insert(truth[b].at(o.index));
       }
-      const MapAlignment m = AlignObjectMaps(la, lb, sym);
+      const MapAlignmentSummary m = AlignObjectMaps(la, lb, sym);
       if (common.size() < 3) continue;
-      ASSERT_TRUE(m.accepted) << a << "-" << b << ": " << m.reason;
+      ASSERT_EQ(m.termination, MapAlignmentTermination::kAligned) << a << "-" << b << ": " << m.message;
       ++accepted;
       const Pose3 truth_ab = w.robots[a].T_world_robot[0].Inverse() * w.robots[b].T_world_robot[0];
       // The frames' origins are far from the shared objects: odometry drift between them
@@ -62,11 +62,11 @@ TEST(MapAlignmentOnSimulatedWorld, RejectsUnrelatedMaps) {
   std::uniform_real_distribution<double> u(-15, 15), yaw(-M_PI, M_PI);
   std::vector<SharedObject> lb = la;
   for (auto& o : lb) o.T_odom_object = Pose3(Rz(yaw(rng)), Eigen::Vector3d(u(rng), u(rng), o.T_odom_object.t.z()));
-  const MapAlignment m = AlignObjectMaps(la, lb, sym);
-  EXPECT_FALSE(m.accepted);
-  EXPECT_FALSE(m.reason.empty());
+  const MapAlignmentSummary m = AlignObjectMaps(la, lb, sym);
+  EXPECT_EQ(m.termination, MapAlignmentTermination::kTooFewInliers) << m.message;
+  EXPECT_FALSE(m.message.empty());
   EXPECT_TRUE(ObjectConstraints(0, la, 1, lb, m, sym).empty());
-  EXPECT_FALSE(AlignObjectMaps({}, {}, sym).accepted);
+  EXPECT_EQ(AlignObjectMaps({}, {}, sym).termination, MapAlignmentTermination::kNoCandidates);
 }
 
 TEST(MapAlignmentOnSimulatedWorld, ObjectConstraintsJoinTheRobotsFrames) {
@@ -76,8 +76,8 @@ TEST(MapAlignmentOnSimulatedWorld, ObjectConstraintsJoinTheRobotsFrames) {
   const auto sym = Symmetries(w);
   const LandmarkMapper m0 = testing::BuildMap(w, 0, 21), m1 = testing::BuildMap(w, 1, 22);
   const auto l0 = testing::Shared(m0), l1 = testing::Shared(m1);
-  const MapAlignment al = AlignObjectMaps(l0, l1, sym);
-  ASSERT_TRUE(al.accepted) << al.reason;
+  const MapAlignmentSummary al = AlignObjectMaps(l0, l1, sym);
+  ASSERT_EQ(al.termination, MapAlignmentTermination::kAligned) << al.message;
   const auto constraints = ObjectConstraints(0, l0, 1, l1, al, sym);
   ASSERT_EQ(constraints.size(), al.inliers.size());
   PoseGraph team = m0.Graph();

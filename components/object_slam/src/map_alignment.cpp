@@ -20,7 +20,7 @@ struct Scored {
 
 // Candidates consistent with T_a_b, greedily one-to-one (closest first).
 Scored Consensus(const Pose3& T_a_b, const std::vector<SharedObject>& a, const std::vector<SharedObject>& b,
-                 const std::vector<YawSymmetry>& sym, const AlignmentParams& params) {
+                 const std::vector<YawSymmetry>& sym, const MapAlignmentParams& params) {
   struct C {
     double d;
     size_t i, j;
@@ -54,7 +54,19 @@ Scored Consensus(const Pose3& T_a_b, const std::vector<SharedObject>& a, const s
 
 }  // namespace
 
-bool AlignmentParams::IsValid(std::string* why) const {
+std::string ToString(MapAlignmentTermination termination) {
+  switch (termination) {
+    case MapAlignmentTermination::kAligned:
+      return "aligned";
+    case MapAlignmentTermination::kNoCandidates:
+      return "no_candidates";
+    case MapAlignmentTermination::kTooFewInliers:
+      return "too_few_inliers";
+  }
+  return "unknown";
+}
+
+bool MapAlignmentParams::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
@@ -67,10 +79,10 @@ bool AlignmentParams::IsValid(std::string* why) const {
   return true;
 }
 
-AlignmentParams AlignmentParams::FromParams(const ParamNode& n) {
+MapAlignmentParams MapAlignmentParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"inlier_distance_m", "inlier_angle_rad", "min_inliers", "max_tilt_rad",
                      "constraint_sigma_t_m", "constraint_sigma_r_rad"});
-  AlignmentParams p;
+  MapAlignmentParams p;
   p.inlier_distance_m = n.GetDouble("inlier_distance_m", p.inlier_distance_m);
   p.inlier_angle_rad = n.GetDouble("inlier_angle_rad", p.inlier_angle_rad);
   p.min_inliers = static_cast<int>(n.GetInt("min_inliers", p.min_inliers));
@@ -82,14 +94,14 @@ AlignmentParams AlignmentParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-MapAlignment AlignObjectMaps(const std::vector<SharedObject>& a, const std::vector<SharedObject>& b,
-                             const std::vector<YawSymmetry>& sym, const AlignmentParams& params) {
-  MapAlignment out;
+MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a, const std::vector<SharedObject>& b,
+                             const std::vector<YawSymmetry>& sym, const MapAlignmentParams& params) {
+  MapAlignmentSummary out;
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("alignment", why);
   for (const auto* list : {&a, &b}) {
     for (const auto& o : *list) {
-      if (o.class_id >= sym.size()) throw std::invalid_argument("object of unknown class " + std::to_string(o.class_id));
+      if (o.class_id >= sym.size()) throw ProblemError("object of unknown class " + std::to_string(o.class_id));
     }
   }
   // Lazaro et al. Sec. IV-C: each candidate edge, made exact, is a hypothesis; its score is the
@@ -136,8 +148,13 @@ MapAlignment AlignObjectMaps(const std::vector<SharedObject>& a, const std::vect
       consider(Pose3(R, mid_a - R * mid_b));
     }
   }
+  if (candidates.empty()) {
+    out.message = "no object class mapped by both robots";
+    return out;
+  }
   if (static_cast<int>(best.inliers.size()) < params.min_inliers) {
-    out.reason = "best hypothesis explains " + std::to_string(best.inliers.size()) + " objects, " +
+    out.termination = MapAlignmentTermination::kTooFewInliers;
+    out.message = "best hypothesis explains " + std::to_string(best.inliers.size()) + " objects, " +
                  std::to_string(params.min_inliers) + " needed";
     out.inliers = best.inliers;
     return out;
@@ -154,7 +171,7 @@ MapAlignment AlignObjectMaps(const std::vector<SharedObject>& a, const std::vect
   Pose3 T = refine(best);
   Scored final_set = Consensus(T, a, b, sym, params);
   if (final_set.inliers.size() < best.inliers.size()) final_set = best;
-  out.accepted = true;
+  out.termination = MapAlignmentTermination::kAligned;
   out.T_a_b = refine(final_set);
   out.inliers = final_set.inliers;
   return out;
@@ -162,16 +179,16 @@ MapAlignment AlignObjectMaps(const std::vector<SharedObject>& a, const std::vect
 
 std::vector<RelativePoseFactor> ObjectConstraints(uint32_t robot_a, const std::vector<SharedObject>& a,
                                                   uint32_t robot_b, const std::vector<SharedObject>& b,
-                                                  const MapAlignment& alignment,
+                                                  const MapAlignmentSummary& alignment,
                                                   const std::vector<YawSymmetry>& sym,
-                                                  const AlignmentParams& params) {
+                                                  const MapAlignmentParams& params) {
   std::vector<RelativePoseFactor> out;
-  if (!alignment.accepted) return out;
+  if (alignment.termination != MapAlignmentTermination::kAligned) return out;
   auto find = [](const std::vector<SharedObject>& list, uint64_t index) -> const SharedObject& {
     for (const auto& o : list) {
       if (o.index == index) return o;
     }
-    throw std::invalid_argument("alignment refers to unknown object " + std::to_string(index));
+    throw ProblemError("alignment refers to unknown object " + std::to_string(index));
   };
   for (const auto& pr : alignment.inliers) {
     const SharedObject& oa = find(a, pr.a);

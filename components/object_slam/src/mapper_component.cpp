@@ -60,7 +60,7 @@ struct Params {
   std::string catalogue_path;   ///< `catalogue`: catalogue.yaml or its folder (required)
   objects::ObjectCatalogue catalogue;  ///< read from catalogue_path
   MapperParams mapper;
-  AlignmentParams alignment;
+  MapAlignmentParams alignment;
   int optimize_every = 20;      ///< keyframes between local optimisations
   double share_period_s = 2.0;  ///< clock seconds between object lists while a link is up
   int expect_readers = 1;       ///< readers of the object lists and loop closures (the radio)
@@ -81,7 +81,7 @@ struct Params {
       throw ConfigError(n.Where("catalogue"), e.what());
     }
     p.mapper = MapperParams::FromParams(n.Section("mapper"));
-    p.alignment = AlignmentParams::FromParams(n.Section("alignment"));
+    p.alignment = MapAlignmentParams::FromParams(n.Section("alignment"));
     p.optimize_every = static_cast<int>(n.GetInt("optimize_every", p.optimize_every));
     p.share_period_s = n.GetDouble("share_period_s", p.share_period_s);
     p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
@@ -327,10 +327,10 @@ struct MapperComponent::Impl {
   void Align(uint32_t other) {
     const std::vector<SharedObject>& theirs = latest_theirs.at(other);
     const std::vector<SharedObject> mine = OwnObjects();
-    const MapAlignment al = AlignObjectMaps(mine, theirs, symmetry, params.alignment);
-    if (!al.accepted) {
+    const MapAlignmentSummary al = AlignObjectMaps(mine, theirs, symmetry, params.alignment);
+    if (al.termination != MapAlignmentTermination::kAligned) {
       ++alignments_rejected[other];
-      std::fprintf(stderr, "[object_mapper %u] objects of robot %u: no alignment (%s)\n", robot, other, al.reason.c_str());
+      std::fprintf(stderr, "[object_mapper %u] objects of robot %u: no alignment (%s)\n", robot, other, al.message.c_str());
       return;
     }
     std::fprintf(stderr, "[object_mapper %u] objects of robot %u: aligned, %zu shared objects\n", robot, other,
@@ -494,7 +494,7 @@ struct MapperComponent::Impl {
       ++detections;
       const auto t0 = Clock::now();
       const objects::Segment seg = objects::SegmentDetection(points, d.box, cam, sp);
-      if (!seg.ok) {
+      if (seg.termination != objects::SegmentationTermination::kSegmented) {
         ++rejected_alignments;
         continue;
       }
@@ -506,12 +506,12 @@ struct MapperComponent::Impl {
       const objects::CatalogueClass& cls = catalogue.classes[d.class_id];
       objects::InitialGuess guess;
       guess.T_scene_model = Pose3(T_robot_camera.R.transpose(), seg.centroid_camera);
-      objects::AlignParams ap;
+      objects::ModelAlignmentParams ap;
       ap.use_global = false;  // the upright guess and yaw hypotheses suffice here
       ap.max_scene_points = 600;
-      const objects::Alignment al = objects::AlignModel(cls.model_points, pts, ap, guess);
+      const objects::ModelAlignmentSummary al = objects::AlignModel(cls.model_points, pts, ap, guess);
       align_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      if (!al.accepted) {
+      if (al.termination != objects::ModelAlignmentTermination::kAligned) {
         ++rejected_alignments;
         continue;
       }

@@ -29,8 +29,8 @@ TEST(MapAlignment, RecoversTheFramesOfTwoListsOfTheSameObjects) {
     const int order = testing::SyntheticClasses()[o.class_id].symmetry.order;
     if (order != 1) o.T_odom_object.R = o.T_odom_object.R * Rz(order == 0 ? 1.1 : M_PI);
   }
-  const MapAlignment m = AlignObjectMaps(la, lb, Symmetries());
-  ASSERT_TRUE(m.accepted) << m.reason;
+  const MapAlignmentSummary m = AlignObjectMaps(la, lb, Symmetries());
+  ASSERT_EQ(m.termination, MapAlignmentTermination::kAligned) << m.message;
   const Pose3 truth_ab = T_world_a.Inverse() * T_world_b;
   EXPECT_LT((m.T_a_b.t - truth_ab.t).norm(), 1e-6);
   EXPECT_LT(AngleOf(m.T_a_b.R.transpose() * truth_ab.R), 1e-6);
@@ -52,20 +52,50 @@ TEST(MapAlignment, RejectsUnrelatedMaps) {
   std::uniform_real_distribution<double> u(-15, 15), yaw(-M_PI, M_PI);
   std::vector<SharedObject> lb = la;
   for (auto& o : lb) o.T_odom_object = Pose3(Rz(yaw(rng)), Eigen::Vector3d(u(rng), u(rng), o.T_odom_object.t.z()));
-  const MapAlignment m = AlignObjectMaps(la, lb, Symmetries());
-  EXPECT_FALSE(m.accepted);
-  EXPECT_FALSE(m.reason.empty());
+  const MapAlignmentSummary m = AlignObjectMaps(la, lb, Symmetries());
+  EXPECT_EQ(m.termination, MapAlignmentTermination::kTooFewInliers) << m.message;
+  EXPECT_NE(m.message.find("3 needed"), std::string::npos) << m.message;
   EXPECT_TRUE(ObjectConstraints(0, la, 1, lb, m, Symmetries()).empty());
-  EXPECT_FALSE(AlignObjectMaps({}, {}, Symmetries()).accepted);
+}
+
+TEST(MapAlignment, ListsWithoutACommonClassHaveNoCandidates) {
+  EXPECT_EQ(AlignObjectMaps({}, {}, Symmetries()).termination,
+            MapAlignmentTermination::kNoCandidates);
+  // a holds only class 0, b only class 1: no pair to hypothesise from.
+  auto la = testing::ListIn(Pose3(), {0, 1, 2, 3, 4, 5, 6});
+  auto lb = la;
+  for (auto& o : la) o.class_id = 0;
+  for (auto& o : lb) o.class_id = 1;
+  const MapAlignmentSummary m = AlignObjectMaps(la, lb, Symmetries());
+  EXPECT_EQ(m.termination, MapAlignmentTermination::kNoCandidates);
+  EXPECT_EQ(m.candidates, 0);
+  EXPECT_EQ(m.message, "no object class mapped by both robots");
+  EXPECT_TRUE(ObjectConstraints(0, la, 1, lb, m, Symmetries()).empty());
+}
+
+TEST(MapAlignment, TerminationNames) {
+  EXPECT_EQ(ToString(MapAlignmentTermination::kAligned), "aligned");
+  EXPECT_EQ(ToString(MapAlignmentTermination::kNoCandidates), "no_candidates");
+  EXPECT_EQ(ToString(MapAlignmentTermination::kTooFewInliers), "too_few_inliers");
 }
 
 TEST(MapAlignment, BadParamsAndClasses) {
-  AlignmentParams p;
+  MapAlignmentParams p;
   p.min_inliers = 0;
   EXPECT_THROW(AlignObjectMaps({}, {}, {}, p), ConfigError);
   SharedObject o;
   o.class_id = 9;
-  EXPECT_THROW(AlignObjectMaps({o}, {}, {YawSymmetry{}}), std::invalid_argument);
+  EXPECT_THROW(AlignObjectMaps({o}, {}, {YawSymmetry{}}), ProblemError);
+  // Constraints of an alignment that names an object the lists do not hold.
+  MapAlignmentSummary m;
+  m.termination = MapAlignmentTermination::kAligned;
+  m.inliers.push_back({7, 7, Matrix3::Identity()});
+  try {
+    ObjectConstraints(0, {}, 1, {}, m, {YawSymmetry{}});
+    FAIL() << "no ProblemError thrown";
+  } catch (const ProblemError& e) {
+    EXPECT_STREQ(e.what(), "alignment refers to unknown object 7");
+  }
 }
 
 }  // namespace

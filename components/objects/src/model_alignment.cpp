@@ -37,14 +37,14 @@ std::string Format(const char* fmt, double a, double b) {
   return buf;
 }
 
-void CheckParams(const AlignParams& params) {
+void CheckParams(const ModelAlignmentParams& params) {
   std::string why;
   if (params.IsValid(&why)) return;
   const size_t colon = why.find(": ");
   throw ConfigError("align." + why.substr(0, colon), why.substr(colon + 2));
 }
 
-Resolved Resolve(const AlignParams& p, double model_diagonal) {
+Resolved Resolve(const ModelAlignmentParams& p, double model_diagonal) {
   Resolved r;
   r.voxel = p.voxel_m > 0 ? p.voxel_m : std::clamp(model_diagonal / 40.0, 0.005, 0.05);
   r.inlier = p.inlier_distance_m > 0 ? p.inlier_distance_m : std::max(0.015, 1.5 * r.voxel);
@@ -135,7 +135,7 @@ struct Best {
   double coverage = 1.0;
 };
 
-Best AlignPrepared(const Prepared& model, const Prepared& scene, const AlignParams& p,
+Best AlignPrepared(const Prepared& model, const Prepared& scene, const ModelAlignmentParams& p,
                    const Resolved& r, const std::optional<InitialGuess>& guess) {
   std::vector<Pose3> candidates;  // T_model_scene
   if (guess) {
@@ -199,14 +199,14 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-Matrix6 PriorInformation(const AlignParams& p) {
+Matrix6 PriorInformation(const ModelAlignmentParams& p) {
   Matrix6 prior = Matrix6::Zero();
   prior.diagonal() << Eigen::Vector3d::Constant(1.0 / (p.information_prior_sigma_m * p.information_prior_sigma_m)),
       Eigen::Vector3d::Constant(1.0 / (p.information_prior_sigma_rad * p.information_prior_sigma_rad));
   return prior;
 }
 
-Matrix6 Information(const Prepared& model, const Prepared& scene, const AlignParams& p,
+Matrix6 Information(const Prepared& model, const Prepared& scene, const ModelAlignmentParams& p,
                     const Resolved& r, const Best& best) {
   return AlignmentInformation(scene.points, *model.index, model.points, model.normals,
                               best.T_model_scene, r.inlier, NeighbourRadius(r, model),
@@ -216,33 +216,62 @@ Matrix6 Information(const Prepared& model, const Prepared& scene, const AlignPar
 
 }  // namespace
 
-Alignment AlignModel(const std::vector<Eigen::Vector3f>& model_points,
-                     const std::vector<Eigen::Vector3f>& scene_points, const AlignParams& params,
-                     const std::optional<InitialGuess>& guess) {
+std::string ToString(ModelAlignmentTermination termination) {
+  using T = ModelAlignmentTermination;
+  switch (termination) {
+    case T::kAligned:
+      return "aligned";
+    case T::kInvalidGuess:
+      return "invalid_guess";
+    case T::kTooFewPoints:
+      return "too_few_points";
+    case T::kNoExtent:
+      return "no_extent";
+    case T::kNoHypothesis:
+      return "no_hypothesis";
+    case T::kTooFewInliers:
+      return "too_few_inliers";
+    case T::kLowInlierRatio:
+      return "low_inlier_ratio";
+    case T::kHighFitnessRmse:
+      return "high_fitness_rmse";
+    case T::kTiltedFromGuess:
+      return "tilted_from_guess";
+    case T::kLowModelCoverage:
+      return "low_model_coverage";
+  }
+  return "unknown";
+}
+
+ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_points,
+                                 const std::vector<Eigen::Vector3f>& scene_points,
+                                 const ModelAlignmentParams& params,
+                                 const std::optional<InitialGuess>& guess) {
+  using T = ModelAlignmentTermination;
   CheckParams(params);
   const Clock::time_point t0 = Clock::now();
-  Alignment out;
+  ModelAlignmentSummary out;
   out.information = PriorInformation(params);
   if (guess) out.T_scene_model = guess->T_scene_model;
-  auto reject = [&](const std::string& reason) {
-    out.accepted = false;
-    out.reason = reason;
+  auto reject = [&](T termination, const std::string& message) {
+    out.termination = termination;
+    out.message = message;
     out.time_ms = MsSince(t0);
     return out;
   };
   if (guess && (!guess->T_scene_model.R.allFinite() || !guess->T_scene_model.t.allFinite() ||
                 !guess->viewpoint_scene.allFinite()))
-    return reject("initial guess is not finite");
+    return reject(T::kInvalidGuess, "initial guess is not finite");
   const Points model_finite = FinitePoints(model_points);
   const Points scene_finite = FinitePoints(scene_points);
   if (static_cast<int>(model_finite.size()) < params.min_scene_points)
-    return reject("too few finite model points (" + std::to_string(model_finite.size()) + " < " +
+    return reject(T::kTooFewPoints, "too few finite model points (" + std::to_string(model_finite.size()) + " < " +
                   std::to_string(params.min_scene_points) + ")");
   if (static_cast<int>(scene_finite.size()) < params.min_scene_points)
-    return reject("too few finite scene points (" + std::to_string(scene_finite.size()) + " < " +
+    return reject(T::kTooFewPoints, "too few finite scene points (" + std::to_string(scene_finite.size()) + " < " +
                   std::to_string(params.min_scene_points) + ")");
   const double diagonal = BoundingDiagonal(model_finite);
-  if (!(diagonal > 1e-6)) return reject("model has no extent");
+  if (!(diagonal > 1e-6)) return reject(T::kNoExtent, "model has no extent");
   const Resolved r = Resolve(params, diagonal);
   const Eigen::Vector3f viewpoint =
       guess ? Eigen::Vector3f(guess->viewpoint_scene.cast<float>()) : Eigen::Vector3f::Zero();
@@ -252,37 +281,38 @@ Alignment AlignModel(const std::vector<Eigen::Vector3f>& model_points,
                                  normal_radius, &viewpoint);
   out.scene_points = static_cast<int>(scene.points.size());
   if (out.scene_points < params.min_scene_points)
-    return reject("too few scene points after voxelisation (" + std::to_string(out.scene_points) +
+    return reject(T::kTooFewPoints, "too few scene points after voxelisation (" + std::to_string(out.scene_points) +
                   ")");
-  if (BoundingDiagonal(scene.points) < 1e-6) return reject("scene has no extent");
+  if (BoundingDiagonal(scene.points) < 1e-6) return reject(T::kNoExtent, "scene has no extent");
 
   const Best best = AlignPrepared(model, scene, params, r, guess);
-  if (!best.found) return reject("no alignment hypothesis (RANSAC found no consensus)");
+  if (!best.found) return reject(T::kNoHypothesis, "no alignment hypothesis (RANSAC found no consensus)");
   out.T_scene_model = best.T_model_scene.Inverse();
   out.fitness_rmse_m = best.score.rmse_m;
   out.inlier_ratio = best.score.inlier_ratio;
   out.information = Information(model, scene, params, r, best);
   out.model_coverage = best.coverage;
   if (best.score.inliers < params.min_scene_points)
-    return reject("too few inliers (" + std::to_string(best.score.inliers) + ")");
+    return reject(T::kTooFewInliers, "too few inliers (" + std::to_string(best.score.inliers) + ")");
   if (out.inlier_ratio < params.min_inlier_ratio)
-    return reject(Format("inlier ratio %.3f below %.3f", out.inlier_ratio, params.min_inlier_ratio));
+    return reject(T::kLowInlierRatio, Format("inlier ratio %.3f below %.3f", out.inlier_ratio, params.min_inlier_ratio));
   if (out.fitness_rmse_m > r.max_rmse)
-    return reject(Format("fitness RMSE %.4f m above %.4f m", out.fitness_rmse_m, r.max_rmse));
+    return reject(T::kHighFitnessRmse,
+                  Format("fitness RMSE %.4f m above %.4f m", out.fitness_rmse_m, r.max_rmse));
   if (guess && Tilt(out.T_scene_model, *guess) > params.max_tilt_from_guess_rad)
-    return reject(Format("model tilted %.3f rad from the guess's up axis (limit %.3f)",
+    return reject(T::kTiltedFromGuess, Format("model tilted %.3f rad from the guess's up axis (limit %.3f)",
                          Tilt(out.T_scene_model, *guess), params.max_tilt_from_guess_rad));
   if (params.min_model_coverage > 0 && out.model_coverage < params.min_model_coverage)
-    return reject(Format("model coverage %.3f below %.3f (the model is larger than the segment)",
+    return reject(T::kLowModelCoverage, Format("model coverage %.3f below %.3f (the model is larger than the segment)",
                          out.model_coverage, params.min_model_coverage));
-  out.accepted = true;
+  out.termination = T::kAligned;
   out.time_ms = MsSince(t0);
   return out;
 }
 
 ObjectMatch ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
                               const std::vector<Eigen::Vector3f>& model_b,
-                              const AlignParams& params) {
+                              const ModelAlignmentParams& params) {
   CheckParams(params);
   ObjectMatch out;
   out.information = PriorInformation(params);

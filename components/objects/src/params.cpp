@@ -32,7 +32,7 @@ bool SegmentParams::IsValid(std::string* why) const {
          Check(NonNegative(max_depth_m), "max_depth_m", "must be >= 0", why);
 }
 
-bool AlignParams::IsValid(std::string* why) const {
+bool ModelAlignmentParams::IsValid(std::string* why) const {
   return Check(NonNegative(voxel_m), "voxel_m", "must be >= 0", why) &&
          Check(max_scene_points >= 16, "max_scene_points", "must be >= 16", why) &&
          Check(Positive(normal_radius_factor), "normal_radius_factor", "must be > 0", why) &&

@@ -95,19 +95,42 @@ double AutoTolerance(const SegmentParams& params, const Points& points) {
 
 }  // namespace
 
+std::string ToString(SegmentationTermination termination) {
+  using T = SegmentationTermination;
+  switch (termination) {
+    case T::kSegmented:
+      return "segmented";
+    case T::kInvalidCamera:
+      return "invalid_camera";
+    case T::kInvalidBox:
+      return "invalid_box";
+    case T::kTooFewBoxPoints:
+      return "too_few_box_points";
+    case T::kTooFewOffPlanePoints:
+      return "too_few_off_plane_points";
+    case T::kNoCluster:
+      return "no_cluster";
+  }
+  return "unknown";
+}
+
 Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, const PixelBox& box,
                          const CameraIntrinsics& camera, const SegmentParams& params) {
+  using T = SegmentationTermination;
   CheckParams(params);
   Segment out;
-  if (!(camera.fx > 0) || !(camera.fy > 0) || !std::isfinite(camera.cx) || !std::isfinite(camera.cy)) {
-    out.reason = "invalid camera intrinsics";
+  auto fail = [&](T termination, const std::string& message) {
+    out.termination = termination;
+    out.message = message;
     return out;
+  };
+  if (!(camera.fx > 0) || !(camera.fy > 0) || !std::isfinite(camera.cx) || !std::isfinite(camera.cy)) {
+    return fail(T::kInvalidCamera, "invalid camera intrinsics");
   }
   const double m = params.box_margin_px;
   const double u0 = box.u_min - m, u1 = box.u_max + m, v0 = box.v_min - m, v1 = box.v_max + m;
   if (!(u1 > u0) || !(v1 > v0)) {
-    out.reason = "empty or invalid image box";
-    return out;
+    return fail(T::kInvalidBox, "empty or invalid image box");
   }
   // 1. Points that project into the box.
   std::vector<int> in_box;
@@ -123,9 +146,9 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
   }
   out.box_points = static_cast<int>(in_box.size());
   if (out.box_points < params.min_points) {
-    out.reason = "too few points in the box (" + std::to_string(out.box_points) + " < " +
-                 std::to_string(params.min_points) + ")";
-    return out;
+    return fail(T::kTooFewBoxPoints, "too few points in the box (" +
+                                         std::to_string(out.box_points) + " < " +
+                                         std::to_string(params.min_points) + ")");
   }
   // 2. The support plane (floor, table top), when it holds enough of the box.
   const std::vector<bool> plane = SupportPlane(box_points, params);
@@ -140,9 +163,9 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
   }
   out.plane_points = remove_plane ? static_cast<int>(n_plane) : 0;
   if (static_cast<int>(kept.size()) < params.min_points) {
-    out.reason = "too few points off the support plane (" + std::to_string(kept.size()) + " < " +
-                 std::to_string(params.min_points) + ")";
-    return out;
+    return fail(T::kTooFewOffPlanePoints, "too few points off the support plane (" +
+                                              std::to_string(kept.size()) + " < " +
+                                              std::to_string(params.min_points) + ")");
   }
   // 3. Euclidean clusters; keep the large one nearest the box centre ray at the median depth.
   const std::vector<std::vector<int>> clusters =
@@ -178,8 +201,8 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
     }
   }
   if (best < 0) {
-    out.reason = "no cluster of at least " + std::to_string(params.min_points) + " points";
-    return out;
+    return fail(T::kNoCluster,
+                "no cluster of at least " + std::to_string(params.min_points) + " points");
   }
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (int i : clusters[best]) {
@@ -188,7 +211,7 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
   }
   std::sort(out.indices.begin(), out.indices.end());
   out.centroid_camera = centroid / clusters[best].size();
-  out.ok = true;
+  out.termination = T::kSegmented;
   return out;
 }
 
@@ -218,7 +241,7 @@ std::vector<Segment> SegmentScene(const std::vector<Eigen::Vector3f>& points,
   for (const std::vector<int>& c : EuclideanClusters(kept_points, AutoTolerance(params, kept_points))) {
     if (static_cast<int>(c.size()) < params.min_points) continue;
     Segment s;
-    s.ok = true;
+    s.termination = SegmentationTermination::kSegmented;
     s.box_points = static_cast<int>(pts.size());
     s.plane_points = remove_plane ? static_cast<int>(n_plane) : 0;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();

@@ -41,7 +41,7 @@ Points Select(const Points& p, const std::vector<int>& idx) {
 // The best accepted alignment over the clusters; cluster index or -1. With skip >= 0, the
 // scene is cropped: clusters within 0.2 m of cluster `skip` (the carton and its fragments) are
 // left out.
-int Find(const Points& model, const Scene& s, Alignment* best, int skip = -1) {
+int Find(const Points& model, const Scene& s, ModelAlignmentSummary* best, int skip = -1) {
   int found = -1;
   for (size_t c = 0; c < s.clusters.size(); ++c) {
     if (skip >= 0 &&
@@ -49,10 +49,10 @@ int Find(const Points& model, const Scene& s, Alignment* best, int skip = -1) {
       continue;
     // milk.pcd is one view of the carton from this scene's sensor: nearly all of it must be
     // seen (the default 0.5 is for full models seen partly).
-    AlignParams p;
+    ModelAlignmentParams p;
     p.min_model_coverage = 0.9;
-    const Alignment a = AlignModel(model, Select(s.scene, s.clusters[c].indices), p);
-    if (a.accepted && (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
+    const ModelAlignmentSummary a = AlignModel(model, Select(s.scene, s.clusters[c].indices), p);
+    if (a.termination == ModelAlignmentTermination::kAligned && (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
       *best = a;
       found = static_cast<int>(c);
     }
@@ -74,7 +74,7 @@ TEST(Milk, CartonIsFoundInTheScene) {
                       Eigen::Vector3d(0.3, -0.2, 0.5));
   Points moved;
   for (const Eigen::Vector3f& p : s.model) moved.push_back((T_moved * p.cast<double>()).cast<float>());
-  Alignment a;
+  ModelAlignmentSummary a;
   ASSERT_GE(Find(moved, s, &a), 0);
   EXPECT_LT(a.fitness_rmse_m, 0.003);
   EXPECT_GT(a.inlier_ratio, 0.95);
@@ -86,11 +86,11 @@ TEST(Milk, CartonIsFoundInTheScene) {
 TEST(Milk, WrongModelsAreRejected) {
   RENDEZVOUS_REQUIRE_DATA("point_clouds/pcl_test/milk.pcd");
   const Scene& s = MilkScene();
-  Alignment a;
+  ModelAlignmentSummary a;
   const int carton = Find(s.model, s, &a);
   ASSERT_GE(carton, 0);
   // The scene cropped to exclude the carton: the milk model fits nothing else.
-  Alignment w;
+  ModelAlignmentSummary w;
   EXPECT_LT(Find(s.model, s, &w, carton), 0) << "accepted: fitness " << w.fitness_rmse_m << " inliers " << w.inlier_ratio
       << " coverage " << w.model_coverage << " scene points " << w.scene_points << " carton fitness "
       << a.fitness_rmse_m;

@@ -16,6 +16,7 @@ namespace rendezvous::objects {
 namespace {
 
 using Points = std::vector<Eigen::Vector3f>;
+using T = ModelAlignmentTermination;
 
 // Points on the surface of a box of full sizes `size` centred at the origin, `spacing` apart.
 Points BoxSurface(const Eigen::Vector3d& size, double spacing) {
@@ -106,18 +107,18 @@ InitialGuess UprightGuess(const Points& scene) {
   return g;
 }
 
-std::string Describe(const Alignment& a) {
+std::string Describe(const ModelAlignmentSummary& a) {
   return "fitness " + std::to_string(a.fitness_rmse_m) + " inliers " + std::to_string(a.inlier_ratio) +
          " coverage " + std::to_string(a.model_coverage) + " points " + std::to_string(a.scene_points);
 }
 
-TEST(AlignParams, DefaultsAreValid) {
+TEST(ModelAlignmentParams, DefaultsAreValid) {
   std::string why;
-  EXPECT_TRUE(AlignParams().IsValid(&why)) << why;
+  EXPECT_TRUE(ModelAlignmentParams().IsValid(&why)) << why;
 }
 
-TEST(AlignParams, InvalidFieldIsNamed) {
-  AlignParams p;
+TEST(ModelAlignmentParams, InvalidFieldIsNamed) {
+  ModelAlignmentParams p;
   p.min_inlier_ratio = 1.5;
   std::string why;
   EXPECT_FALSE(p.IsValid(&why));
@@ -134,10 +135,10 @@ TEST(AlignModel, GuidedBoxViewIsAlignedUpToSymmetry) {
   const Points model = BoxSurface({0.6, 0.4, 0.4}, 0.03);
   const Pose3 truth = ObjectInCamera(0.5, {0.3, 0.2, 2.5});
   const Points scene = View(model, truth, 0.005, 1, {0.3, 0.2, 0.2});
-  AlignParams p;
+  ModelAlignmentParams p;
   p.use_global = false;
-  const Alignment a = AlignModel(model, scene, p, UprightGuess(scene));
-  ASSERT_TRUE(a.accepted) << a.reason;
+  const ModelAlignmentSummary a = AlignModel(model, scene, p, UprightGuess(scene));
+  ASSERT_EQ(a.termination, T::kAligned) << a.message;
   EXPECT_LT((a.T_scene_model.t - truth.t).norm(), 0.02);
   // The box is symmetric under a half turn about its z.
   const Pose3 flipped = truth * Pose3(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
@@ -155,8 +156,8 @@ TEST(AlignModel, GlobalAlignmentWithoutGuess) {
                     Eigen::Vector3d(0.5, -0.2, 1.5));
   Points scene;
   for (const Eigen::Vector3f& p : model) scene.push_back((truth * p.cast<double>()).cast<float>());
-  const Alignment a = AlignModel(model, scene);
-  ASSERT_TRUE(a.accepted) << a.reason << " " << Describe(a);
+  const ModelAlignmentSummary a = AlignModel(model, scene);
+  ASSERT_EQ(a.termination, T::kAligned) << a.message << " " << Describe(a);
   EXPECT_LT((a.T_scene_model.t - truth.t).norm(), 0.01);
   EXPECT_LT(RotationErrorDeg(a.T_scene_model, truth), 2.0);
 }
@@ -164,9 +165,9 @@ TEST(AlignModel, GlobalAlignmentWithoutGuess) {
 TEST(AlignModel, InformationIsSymmetricPositiveDefinite) {
   const Points model = BoxSurface({0.6, 0.4, 0.4}, 0.03);
   const Points scene = View(model, ObjectInCamera(0.3, {0, 0.1, 2.0}), 0.005, 2, {0.3, 0.2, 0.2});
-  AlignParams p;
+  ModelAlignmentParams p;
   p.use_global = false;
-  const Alignment a = AlignModel(model, scene, p, UprightGuess(scene));
+  const ModelAlignmentSummary a = AlignModel(model, scene, p, UprightGuess(scene));
   ASSERT_TRUE(a.information.allFinite());
   EXPECT_LT((a.information - a.information.transpose()).norm(), 1e-9 * a.information.norm());
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix6>(a.information).eigenvalues().minCoeff(), 0.0);
@@ -177,54 +178,121 @@ TEST(AlignModel, InformationIsSymmetricPositiveDefinite) {
 TEST(AlignModel, BoxModelOnCylinderSegmentIsRejected) {
   const Points cylinder = CylinderSurface(0.4, 0.6, 0.02);
   const Points scene = View(cylinder, ObjectInCamera(0.0, {0, 0.1, 2.0}), 0.003, 3, {0.2, 0.2, 0.3}, true);
-  AlignParams p;
+  ModelAlignmentParams p;
   p.use_global = false;
-  const Alignment a = AlignModel(BoxSurface({0.6, 0.4, 0.4}, 0.03), scene, p, UprightGuess(scene));
-  EXPECT_FALSE(a.accepted) << Describe(a);
-  EXPECT_FALSE(a.reason.empty());
+  const ModelAlignmentSummary a = AlignModel(BoxSurface({0.6, 0.4, 0.4}, 0.03), scene, p, UprightGuess(scene));
+  EXPECT_NE(a.termination, T::kAligned) << Describe(a);
+  EXPECT_FALSE(a.message.empty());
   // And the right model is accepted on the same segment.
-  const Alignment b = AlignModel(cylinder, scene, p, UprightGuess(scene));
-  EXPECT_TRUE(b.accepted) << b.reason;
+  const ModelAlignmentSummary b = AlignModel(cylinder, scene, p, UprightGuess(scene));
+  EXPECT_EQ(b.termination, T::kAligned) << b.message;
 }
 
 TEST(AlignModel, LargerModelOnSmallSegmentIsRejected) {
   const Points small = BoxSurface({0.3, 0.3, 0.3}, 0.02);
   const Points scene = View(small, ObjectInCamera(0.4, {0, 0, 2.0}), 0.003, 4, {0.15, 0.15, 0.15});
-  AlignParams p;
+  ModelAlignmentParams p;
   p.use_global = false;
-  const Alignment a = AlignModel(BoxSurface({0.8, 0.4, 1.2}, 0.03), scene, p, UprightGuess(scene));
-  EXPECT_FALSE(a.accepted) << Describe(a);
-  EXPECT_NE(a.reason.find("coverage"), std::string::npos) << a.reason;
+  const ModelAlignmentSummary a = AlignModel(BoxSurface({0.8, 0.4, 1.2}, 0.03), scene, p, UprightGuess(scene));
+  EXPECT_EQ(a.termination, T::kLowModelCoverage) << a.message << " " << Describe(a);
+  EXPECT_NE(a.message.find("coverage"), std::string::npos) << a.message;
 }
 
-TEST(AlignModel, DegenerateInputIsRejectedWithReason) {
+TEST(AlignModel, DegenerateInputEndsWithTooFewPoints) {
   const Points model = BoxSurface({0.4, 0.4, 0.4}, 0.05);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const std::vector<Points> scenes = {
       {},
       Points(50, Eigen::Vector3f(nan, nan, nan)),
       {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(0.1f, 0, 1), Eigen::Vector3f(0, 0.1f, 1)},
-      Points(30, Eigen::Vector3f(0, 0, 1)),  // one point repeated
+      Points(30, Eigen::Vector3f(0, 0, 1)),  // one point repeated: one voxel
   };
   for (const Points& scene : scenes) {
     for (bool guided : {false, true}) {
       std::optional<InitialGuess> g;
       if (guided) g = InitialGuess{};
-      const Alignment a = AlignModel(model, scene, AlignParams(), g);
-      EXPECT_FALSE(a.accepted);
-      EXPECT_FALSE(a.reason.empty());
+      const ModelAlignmentSummary a = AlignModel(model, scene, ModelAlignmentParams(), g);
+      EXPECT_EQ(a.termination, T::kTooFewPoints) << a.message;
+      EXPECT_FALSE(a.message.empty());
       EXPECT_TRUE(a.information.allFinite());
       EXPECT_TRUE(a.T_scene_model.R.allFinite());
     }
   }
-  // An empty or NaN model, and a non-finite guess.
-  EXPECT_FALSE(AlignModel({}, model).accepted);
-  EXPECT_FALSE(AlignModel(Points(20, Eigen::Vector3f(nan, 0, 0)), model).accepted);
+  EXPECT_EQ(AlignModel({}, model).termination, T::kTooFewPoints);
+  EXPECT_EQ(AlignModel(Points(20, Eigen::Vector3f(nan, 0, 0)), model).termination,
+            T::kTooFewPoints);
+}
+
+TEST(AlignModel, ModelWithoutExtentEndsWithNoExtent) {
+  const ModelAlignmentSummary a =
+      AlignModel(Points(20, Eigen::Vector3f(0.1f, 0, 0)), BoxSurface({0.4, 0.4, 0.4}, 0.05));
+  EXPECT_EQ(a.termination, T::kNoExtent);
+  EXPECT_EQ(a.message, "model has no extent");
+}
+
+TEST(AlignModel, NonFiniteGuessEndsWithInvalidGuess) {
+  const Points model = BoxSurface({0.4, 0.4, 0.4}, 0.05);
   InitialGuess bad;
   bad.T_scene_model.t.x() = std::numeric_limits<double>::infinity();
-  const Alignment a = AlignModel(model, model, AlignParams(), bad);
-  EXPECT_FALSE(a.accepted);
-  EXPECT_NE(a.reason.find("guess"), std::string::npos);
+  const ModelAlignmentSummary a = AlignModel(model, model, ModelAlignmentParams(), bad);
+  EXPECT_EQ(a.termination, T::kInvalidGuess);
+  EXPECT_NE(a.message.find("guess"), std::string::npos);
+}
+
+// A guided box view that passes every test with the defaults: each test below tightens one.
+struct GuidedBox {
+  Points model = BoxSurface({0.6, 0.4, 0.4}, 0.03);
+  Pose3 truth = ObjectInCamera(0.5, {0.3, 0.2, 2.5});
+  Points scene = View(model, truth, 0.005, 1, {0.3, 0.2, 0.2});
+  ModelAlignmentParams params;
+  GuidedBox() { params.use_global = false; }
+  ModelAlignmentSummary Align() const { return AlignModel(model, scene, params, UprightGuess(scene)); }
+};
+
+TEST(AlignModel, TightFitnessLimitEndsWithHighFitnessRmse) {
+  GuidedBox box;
+  ASSERT_EQ(box.Align().termination, T::kAligned);
+  box.params.max_fitness_rmse_m = 1e-6;  // below the 5 mm noise
+  const ModelAlignmentSummary a = box.Align();
+  EXPECT_EQ(a.termination, T::kHighFitnessRmse) << a.message;
+  EXPECT_NE(a.message.find("fitness RMSE"), std::string::npos) << a.message;
+}
+
+TEST(AlignModel, OutliersEndWithLowInlierRatio) {
+  GuidedBox box;
+  // Half as many points again, scattered 0.5 m behind the box: explained by no pose.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  const size_t n = box.scene.size() / 2;
+  for (size_t k = 0; k < n; ++k) box.scene.emplace_back(u(rng) + 0.3, u(rng) + 0.2, 3.3 + u(rng));
+  const ModelAlignmentSummary a = box.Align();
+  EXPECT_EQ(a.termination, T::kLowInlierRatio) << a.message << " " << Describe(a);
+  EXPECT_LT(a.inlier_ratio, box.params.min_inlier_ratio);
+}
+
+TEST(AlignModel, ZeroTiltLimitEndsWithTiltedFromGuess) {
+  GuidedBox box;
+  box.params.max_tilt_from_guess_rad = 0.0;  // ICP on noisy points always tilts a little
+  const ModelAlignmentSummary a = box.Align();
+  EXPECT_EQ(a.termination, T::kTiltedFromGuess) << a.message;
+}
+
+TEST(AlignModel, FewExplainedPointsEndWithTooFewInliers) {
+  GuidedBox box;
+  // A wide wall of points where the box should be: the box explains only a patch of it.
+  box.scene.clear();
+  for (double x = -1.5; x <= 1.5; x += 0.05) {
+    for (double y = -1.0; y <= 1.0; y += 0.05) box.scene.emplace_back(x, y, 2.5);
+  }
+  box.params.min_scene_points = 400;
+  box.params.max_scene_points = 4000;
+  const ModelAlignmentSummary a = box.Align();
+  EXPECT_EQ(a.termination, T::kTooFewInliers) << a.message << " " << Describe(a);
+}
+
+TEST(AlignModel, TerminationNames) {
+  EXPECT_EQ(ToString(T::kAligned), "aligned");
+  EXPECT_EQ(ToString(T::kLowModelCoverage), "low_model_coverage");
 }
 
 TEST(ObjectObjectMatch, SameObjectInTwoFramesMatches) {

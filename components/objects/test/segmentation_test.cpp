@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <random>
 
 #include "rendezvous/interfaces/errors.h"
 
@@ -11,6 +12,7 @@ namespace rendezvous::objects {
 namespace {
 
 using Points = std::vector<Eigen::Vector3f>;
+using T = SegmentationTermination;
 
 // Camera frame (y down): a floor at y = 0.5, a 0.3 m cube standing on it at z = 2, a wall at
 // z = 4. Object points come first.
@@ -40,7 +42,7 @@ TEST(SegmentDetection, KeepsTheObjectWithoutFloorAndWall) {
   SegmentParams params;
   params.up_camera = Eigen::Vector3d(0, -1, 0);
   const Segment s = SegmentDetection(p, {38, 55, 62, 82}, kCamera, params);
-  ASSERT_TRUE(s.ok) << s.reason;
+  ASSERT_EQ(s.termination, T::kSegmented) << s.message;
   int object = 0;
   for (int i : s.indices) object += i < n_object;
   EXPECT_EQ(object, static_cast<int>(s.indices.size())) << "background kept";
@@ -49,19 +51,55 @@ TEST(SegmentDetection, KeepsTheObjectWithoutFloorAndWall) {
   EXPECT_NEAR(s.centroid_camera.z(), 1.85, 0.02);
 }
 
-TEST(SegmentDetection, BadInputGivesAReason) {
-  int n = 0;
-  const Points p = Scene(&n);
-  EXPECT_FALSE(SegmentDetection({}, {0, 0, 10, 10}, kCamera).ok);
+TEST(SegmentDetection, TooFewPointsInTheBox) {
+  EXPECT_EQ(SegmentDetection({}, {0, 0, 10, 10}, kCamera).termination, T::kTooFewBoxPoints);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const Segment s = SegmentDetection(Points(100, Eigen::Vector3f(nan, 0, 1)), {0, 0, 100, 100}, kCamera);
-  EXPECT_FALSE(s.ok);
-  EXPECT_NE(s.reason.find("too few"), std::string::npos);
-  EXPECT_FALSE(SegmentDetection(p, {10, 10, 5, 5}, kCamera).ok);        // empty box
-  EXPECT_FALSE(SegmentDetection(p, {0, 0, 10, 10}, CameraIntrinsics{}).ok);  // no intrinsics
+  EXPECT_EQ(s.termination, T::kTooFewBoxPoints);
+  EXPECT_EQ(s.message, "too few points in the box (0 < 10)");
+}
+
+TEST(SegmentDetection, EmptyBoxAndMissingIntrinsics) {
+  int n = 0;
+  const Points p = Scene(&n);
+  EXPECT_EQ(SegmentDetection(p, {10, 10, 5, 5}, kCamera).termination, T::kInvalidBox);
+  EXPECT_EQ(SegmentDetection(p, {0, 0, 10, 10}, CameraIntrinsics{}).termination,
+            T::kInvalidCamera);
+}
+
+TEST(SegmentDetection, BoxOnTheFloorOnlyLeavesTooFewOffPlanePoints) {
+  int n = 0;
+  const Points p = Scene(&n);
+  // v >= 85: the floor nearer than 1.43 m, below the cube and the wall.
+  const Segment s = SegmentDetection(p, {0, 85, 100, 100}, kCamera);
+  EXPECT_EQ(s.termination, T::kTooFewOffPlanePoints) << s.message;
+  EXPECT_GT(s.plane_points, 0);
+}
+
+TEST(SegmentDetection, ScatteredPointsFormNoCluster) {
+  // Isolated points, no plane among them, far apart compared with the cluster distance.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> x(-0.9f, 0.9f), z(2.0f, 4.0f);
+  Points p;
+  for (int k = 0; k < 60; ++k) p.emplace_back(x(rng), x(rng), z(rng));
+  SegmentParams params;
+  params.cluster_tolerance_m = 0.02;
+  const Segment s = SegmentDetection(p, {0, 0, 100, 100}, kCamera, params);
+  EXPECT_EQ(s.termination, T::kNoCluster) << s.message;
+  EXPECT_EQ(s.message, "no cluster of at least 10 points");
+}
+
+TEST(SegmentDetection, InvalidParamsThrowConfigError) {
+  int n = 0;
+  const Points p = Scene(&n);
   SegmentParams bad;
   bad.plane_distance_m = 0;
   EXPECT_THROW(SegmentDetection(p, {0, 0, 10, 10}, kCamera, bad), ConfigError);
+}
+
+TEST(SegmentDetection, TerminationNames) {
+  EXPECT_EQ(ToString(T::kSegmented), "segmented");
+  EXPECT_EQ(ToString(T::kNoCluster), "no_cluster");
 }
 
 TEST(SegmentScene, FindsTheClusters) {
@@ -69,7 +107,7 @@ TEST(SegmentScene, FindsTheClusters) {
   const Points p = Scene(&n);
   const std::vector<Segment> c = SegmentScene(p);
   ASSERT_FALSE(c.empty());
-  for (const Segment& s : c) EXPECT_TRUE(s.ok);
+  for (const Segment& s : c) EXPECT_EQ(s.termination, T::kSegmented);
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ struct Outcome {
 // Segments and aligns detections of every `stride`-th keyframe; `wrong_class` aligns the model
 // of another class instead of the detected one.
 std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t max_true, bool wrong_class,
-                         const AlignParams& params) {
+                         const ModelAlignmentParams& params) {
   std::vector<Outcome> out;
   size_t n_true = 0;
   for (const simulator::RobotRun& run : w.robots) {
@@ -48,17 +48,17 @@ std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t m
         Outcome o;
         o.true_detection = d.object_id >= 0;
         n_true += o.true_detection;
-        if (!seg.ok) {
-          o.reason = "segment: " + seg.reason;
+        if (seg.termination != SegmentationTermination::kSegmented) {
+          o.reason = "segment: " + seg.message;
           out.push_back(o);
           continue;
         }
         const uint32_t cls = wrong_class ? (d.class_id + 2) % w.classes.size() : d.class_id;
-        const Alignment a =
+        const ModelAlignmentSummary a =
             AlignModel(w.classes[cls].model_points, testing::Select(kf.points, seg.indices), params,
                        testing::UprightGuess(w.T_robot_camera, seg.centroid_camera));
-        o.accepted = a.accepted;
-        o.reason = a.reason;
+        o.accepted = a.termination == ModelAlignmentTermination::kAligned;
+        o.reason = a.message;
         if (o.true_detection) {
           const simulator::ObjectInstance& obj = w.objects[d.object_id];
           const Pose3 T_world_object = run.T_world_robot[k] * w.T_robot_camera * a.T_scene_model;
@@ -69,8 +69,8 @@ std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t m
         if (std::getenv("OBJECTS_TEST_VERBOSE"))
           std::printf("%s cls=%s pts=%zu acc=%d t=%.3f r=%.1f fit=%.4f in=%.2f cov=%.2f %s\n",
                       o.true_detection ? "TRUE" : "FP  ", w.classes[cls].name.c_str(),
-                      seg.indices.size(), a.accepted, o.t_err, o.r_err * 180 / M_PI,
-                      a.fitness_rmse_m, a.inlier_ratio, a.model_coverage, a.reason.c_str());
+                      seg.indices.size(), o.accepted, o.t_err, o.r_err * 180 / M_PI,
+                      a.fitness_rmse_m, a.inlier_ratio, a.model_coverage, a.message.c_str());
         out.push_back(o);
       }
     }
@@ -78,8 +78,8 @@ std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t m
   return out;
 }
 
-AlignParams GuidedParams() {
-  AlignParams p;
+ModelAlignmentParams GuidedParams() {
+  ModelAlignmentParams p;
   p.use_global = false;  // the guess and its yaw hypotheses suffice for upright objects
   return p;
 }

@@ -22,7 +22,7 @@ struct SharedObject {
   Eigen::Vector3d extent = Eigen::Vector3d::Zero();
 };
 
-struct AlignmentParams {
+struct MapAlignmentParams {
   double inlier_distance_m = 0.5;  ///< a candidate pair agrees with a hypothesis within this
   double inlier_angle_rad = 0.35;  ///< and with its rotation (up to the class symmetry) within this
   int min_inliers = 3;             ///< distinct objects needed to accept an alignment
@@ -31,7 +31,7 @@ struct AlignmentParams {
   double constraint_sigma_r_rad = 0.05;
 
   bool IsValid(std::string* why) const;
-  static AlignmentParams FromParams(const ParamNode& node);
+  static MapAlignmentParams FromParams(const ParamNode& node);
 };
 
 struct ObjectPair {
@@ -39,9 +39,18 @@ struct ObjectPair {
   Matrix3 R_a_b = Matrix3::Identity();  ///< object frame b in object frame a (symmetry element)
 };
 
-struct MapAlignment {
-  bool accepted = false;
-  std::string reason;
+/// How AlignObjectMaps ended.
+enum class MapAlignmentTermination {
+  kAligned,        ///< at least min_inliers objects agree on one transform
+  kNoCandidates,   ///< no class mapped by both robots: nothing to pair
+  kTooFewInliers,  ///< the best hypothesis explains fewer than min_inliers objects
+};
+/// "aligned", "no_candidates", "too_few_inliers" (for logs).
+std::string ToString(MapAlignmentTermination termination);
+
+struct MapAlignmentSummary {
+  MapAlignmentTermination termination = MapAlignmentTermination::kNoCandidates;
+  std::string message;  ///< the counts behind the termination (empty when aligned)
   Pose3 T_a_b;  ///< robot b's odometry frame in robot a's
   std::vector<ObjectPair> inliers;
   int candidates = 0;
@@ -50,18 +59,20 @@ struct MapAlignment {
 /// Robust map alignment in the spirit of Lazaro et al. (IROS 2013, Sec. IV-C): every candidate
 /// pair (same class) hypothesises the transformation that makes it exact; the hypothesis most
 /// candidates agree with wins (each object used once), then it is refined on its inliers by
-/// least squares (Horn/Kabsch on the positions). Accepted with at least min_inliers objects.
-MapAlignment AlignObjectMaps(const std::vector<SharedObject>& a, const std::vector<SharedObject>& b,
+/// least squares (se3::FitRigid on the positions). Aligned with at least min_inliers objects.
+/// Throws ProblemError for an object whose class has no entry in symmetry_of_class.
+MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a, const std::vector<SharedObject>& b,
                              const std::vector<YawSymmetry>& symmetry_of_class,
-                             const AlignmentParams& params = {});
+                             const MapAlignmentParams& params = {});
 
-/// The inter-robot factors of an accepted alignment: Key::Object(robot_a, pair.a) ->
+/// The inter-robot factors of an alignment that ended kAligned (none otherwise): Key::Object(robot_a, pair.a) ->
 /// Key::Object(robot_b, pair.b) with zero translation and the pair's symmetry rotation; the
-/// information is the inverse of both objects' summed covariances (floored).
+/// information is the inverse of both objects' summed covariances (floored). Throws
+/// ProblemError when the alignment names an object missing from a or b.
 std::vector<RelativePoseFactor> ObjectConstraints(uint32_t robot_a, const std::vector<SharedObject>& a,
                                                   uint32_t robot_b, const std::vector<SharedObject>& b,
-                                                  const MapAlignment& alignment,
+                                                  const MapAlignmentSummary& alignment,
                                                   const std::vector<YawSymmetry>& symmetry_of_class,
-                                                  const AlignmentParams& params = {});
+                                                  const MapAlignmentParams& params = {});
 
 }  // namespace rendezvous::object_slam

@@ -11,7 +11,7 @@
 
 namespace rendezvous::objects {
 
-struct AlignParams {
+struct ModelAlignmentParams {
   // Preprocessing (both clouds).
   double voxel_m = 0.0;      ///< voxel-grid leaf; 0: from the model's size (diagonal / 40,
                              ///< clamped to [0.005, 0.05] m)
@@ -71,14 +71,31 @@ struct InitialGuess {
   Eigen::Vector3d viewpoint_scene = Eigen::Vector3d::Zero();
 };
 
-struct Alignment {
-  bool accepted = false;
-  std::string reason;  ///< why rejected (empty when accepted)
+/// How AlignModel ended: aligned, or the first test the best candidate failed.
+enum class ModelAlignmentTermination {
+  kAligned,           ///< every acceptance test passed
+  kInvalidGuess,      ///< the initial guess is not finite
+  kTooFewPoints,      ///< fewer than min_scene_points finite model or scene points (also
+                      ///< after voxelisation)
+  kNoExtent,          ///< the model or the scene is a single point
+  kNoHypothesis,      ///< no candidate pose survived (RANSAC found no consensus)
+  kTooFewInliers,     ///< fewer than min_scene_points scene points explained by the model
+  kLowInlierRatio,    ///< inlier ratio below min_inlier_ratio
+  kHighFitnessRmse,   ///< inlier RMSE above max_fitness_rmse_m
+  kTiltedFromGuess,   ///< the model's z leaves the guess's by more than max_tilt_from_guess_rad
+  kLowModelCoverage,  ///< model coverage below min_model_coverage
+};
+/// "aligned", "invalid_guess", ... (for logs).
+std::string ToString(ModelAlignmentTermination termination);
+
+struct ModelAlignmentSummary {
+  ModelAlignmentTermination termination = ModelAlignmentTermination::kNoHypothesis;
+  std::string message;  ///< the numbers behind the termination (empty when aligned)
   /// Maps model points into the scene: p_scene = T_scene_model * p_model.
   Pose3 T_scene_model;
   double fitness_rmse_m = 0.0;  ///< RMSE of scene inliers to the aligned model, metres
   double inlier_ratio = 0.0;    ///< fraction of scene points within inlier_distance
-  double model_coverage = 1.0;  ///< see AlignParams::min_model_coverage (1 when unchecked)
+  double model_coverage = 1.0;  ///< see ModelAlignmentParams::min_model_coverage (1 when unchecked)
   /// Information of T_scene_model in tangent order (x y z rx ry rz), perturbation on the right
   /// (T_scene_model * Exp(xi), xi in the model frame), as the pose graph's factors: point-to-
   /// plane ICP Jacobians J^T J / sigma^2 (sigma = max(rmse, information_sigma_m)) plus the weak
@@ -91,12 +108,12 @@ struct Alignment {
 /// Aligns a known model (object frame) to scene points (e.g. a Segment, camera frame).
 /// Without a guess: FPFH + RANSAC, then ICP. With a guess: yaw hypotheses around it + ICP, and
 /// the global result too when params.use_global; the best-fitting candidate is kept. Never
-/// throws on bad data (empty, NaN, too few points): returns a rejected Alignment with a reason.
-/// Throws ConfigError for invalid params.
-Alignment AlignModel(const std::vector<Eigen::Vector3f>& model_points,
-                     const std::vector<Eigen::Vector3f>& scene_points,
-                     const AlignParams& params = {},
-                     const std::optional<InitialGuess>& guess = std::nullopt);
+/// throws on bad data (empty, NaN, too few points): returns a summary whose termination says
+/// why it was rejected. Throws ConfigError for invalid params.
+ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_points,
+                                 const std::vector<Eigen::Vector3f>& scene_points,
+                                 const ModelAlignmentParams& params = {},
+                                 const std::optional<InitialGuess>& guess = std::nullopt);
 
 /// Object-object matching for loop closures between modelled objects (thesis defence,
 /// "object-object loop closure thread ... matches the modeled objects"): aligns model_b onto
@@ -110,11 +127,11 @@ struct ObjectMatch {
   Pose3 T_a_b;                  ///< p_a = T_a_b * p_b
   double fitness_rmse_m = 0.0;  ///< symmetric: worse of the two directions' RMSE
   double overlap = 0.0;         ///< smaller of the two inlier ratios
-  Matrix6 information = Matrix6::Identity();  ///< of T_a_b, as Alignment::information
+  Matrix6 information = Matrix6::Identity();  ///< of T_a_b, as ModelAlignmentSummary::information
 };
 
 ObjectMatch ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
                               const std::vector<Eigen::Vector3f>& model_b,
-                              const AlignParams& params = {});
+                              const ModelAlignmentParams& params = {});
 
 }  // namespace rendezvous::objects

@@ -38,9 +38,21 @@ struct SegmentParams {
   bool IsValid(std::string* why) const;
 };
 
+/// How SegmentDetection ended.
+enum class SegmentationTermination {
+  kSegmented,             ///< a cluster of at least min_points was kept
+  kInvalidCamera,         ///< focal lengths not positive or principal point not finite
+  kInvalidBox,            ///< the box (with its margin) is empty
+  kTooFewBoxPoints,       ///< fewer than min_points finite points project into the box
+  kTooFewOffPlanePoints,  ///< fewer than min_points left after removing the support plane
+  kNoCluster,             ///< no Euclidean cluster of at least min_points
+};
+/// "segmented", "invalid_camera", ... (for logs).
+std::string ToString(SegmentationTermination termination);
+
 struct Segment {
-  bool ok = false;
-  std::string reason;            ///< why not ok
+  SegmentationTermination termination = SegmentationTermination::kNoCluster;
+  std::string message;           ///< the numbers behind the termination (empty when segmented)
   std::vector<int> indices;      ///< into points_camera
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();
   int box_points = 0;            ///< finite points that project into the box
@@ -52,14 +64,14 @@ struct Segment {
 /// background). Steps: points projecting into the box (z > 0, finite), minus the dominant
 /// support plane found by RANSAC, then Euclidean clusters; the kept cluster is the one nearest
 /// to the box centre ray and the median depth, large clusters preferred. Never throws on bad
-/// input (empty cloud, NaN, empty box): returns ok = false with a reason. Throws ConfigError
+/// input (empty cloud, NaN, empty box): the termination says why nothing was kept. Throws ConfigError
 /// for invalid params.
 Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, const PixelBox& box,
                          const CameraIntrinsics& camera, const SegmentParams& params = {});
 
 /// Object candidates in a whole cloud without a detector (real scenes: the PCL milk-carton
 /// scene): minus the dominant support plane, the Euclidean clusters of at least min_points,
-/// largest first (box_points counts the finite points, centroid_camera is the cluster's).
+/// largest first, each kSegmented (box_points counts the finite points, centroid_camera is the cluster's).
 /// max_depth_m applies to the distance from the origin. Throws ConfigError for invalid params.
 std::vector<Segment> SegmentScene(const std::vector<Eigen::Vector3f>& points,
                                   const SegmentParams& params = {});

@@ -101,7 +101,7 @@ PoseGraph BuildTeamGraph(const RobotRun& r0, const RobotRun& r1,
 /// Accepted when both directions pass AlignModel's fitness RMSE and their inlier ratios (the
 /// overlap) reach min_match_overlap, and the tilt is within max_tilt_rad.
 struct UprightMatchParams {
-  objects::AlignParams align;  ///< min_match_overlap, fitness, RANSAC settings
+  objects::ModelAlignmentParams align;  ///< min_match_overlap, fitness, RANSAC settings
   double max_tilt_rad = 0.2;   ///< largest disagreement of the two robots' up directions
   int yaw_hypotheses = 24;     ///< evenly spaced yaws of the upright search
 };
@@ -177,7 +177,7 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
 /// README.md (this folder) gives the scores measured on fr3/cabinet and why the frame-to-frame
 /// object score is the default.
 struct VerifiedMatchParams {
-  objects::AlignParams align;  ///< RANSAC/ICP settings of the candidate search
+  objects::ModelAlignmentParams align;  ///< RANSAC/ICP settings of the candidate search
   double max_tilt_rad = 0.2;
   int yaw_hypotheses = 24;
   double object_inlier_m = 0.03;

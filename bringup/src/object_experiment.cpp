@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iostream>
 #include <map>
 #include <numeric>
@@ -23,6 +22,7 @@
 #include "simulator_catalogue.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/union_find.h"
 #include "rendezvous/object_slam/landmark_mapper.h"
 #include "rendezvous/object_slam/map_alignment.h"
 #include "rendezvous/optimizer/centralized_solver.h"
@@ -244,17 +244,13 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   return failure;
 }
 
-// Robots joined by inter-robot factors, as a component id per robot.
-std::vector<int> Components(const PoseGraph& g, size_t num_robots) {
-  std::vector<int> parent(num_robots);
-  std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+// Robots joined by inter-robot factors: per robot id, the number of its connected team.
+std::vector<int> ConnectedTeams(const PoseGraph& g, size_t num_robots) {
+  UnionFind teams(num_robots);
   for (const auto& f : g.factors()) {
-    if (f.IsInterRobot()) parent[find(static_cast<int>(f.from.robot_id))] = find(static_cast<int>(f.to.robot_id));
+    if (f.IsInterRobot()) teams.Union(f.from.robot_id, f.to.robot_id);
   }
-  std::vector<int> out(num_robots);
-  for (size_t r = 0; r < num_robots; ++r) out[r] = find(static_cast<int>(r));
-  return out;
+  return teams.Labels();
 }
 
 PoseGraph Subgraph(const PoseGraph& g, const std::set<uint32_t>& robots) {
@@ -337,7 +333,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
       data.links.push_back(y);
     }
   }
-  data.component = Components(data.graph, world.robots.size());
+  data.team = ConnectedTeams(data.graph, world.robots.size());
   // The team's graph as mapped (each robot's own estimates): `rendezvous optimize` reads it.
   WriteG2o(data.graph, out + "/team_graph.g2o", G2oKeyFormat::kGtsamSymbol);
 
@@ -367,10 +363,10 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   }
   std::set<int> done;
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
-    if (!done.insert(data.component[r]).second) continue;
+    if (!done.insert(data.team[r]).second) continue;
     std::set<uint32_t> members;
     for (uint32_t q = 0; q < world.robots.size(); ++q) {
-      if (data.component[q] == data.component[r]) members.insert(q);
+      if (data.team[q] == data.team[r]) members.insert(q);
     }
     const PoseGraph sub = Subgraph(data.graph, members);
     std::vector<Pose3> central = optimizer::ChordalInitialization(sub);

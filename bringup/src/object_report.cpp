@@ -127,10 +127,10 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   std::vector<TeamAlignment> align_of(num_robots), align_central_of(num_robots);
   std::set<int> done;
   for (uint32_t r = 0; r < num_robots; ++r) {
-    if (!done.insert(d.component[r]).second) continue;
+    if (!done.insert(d.team[r]).second) continue;
     std::set<uint32_t> members;
     for (uint32_t q = 0; q < num_robots; ++q) {
-      if (d.component[q] == d.component[r]) members.insert(q);
+      if (d.team[q] == d.team[r]) members.insert(q);
     }
     const TeamAlignment a = AlignTeam(d, d.distributed, members);
     const TeamAlignment c = AlignTeam(d, d.centralized, members);
@@ -195,10 +195,10 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   // The files at the top level are a copy of one robot's map: the lowest id (the team frame's
   // anchor) of the largest team; the top-level object metrics are that map's.
   std::map<int, int> size_of;
-  for (uint32_t r = 0; r < num_robots; ++r) ++size_of[d.component[r]];
+  for (uint32_t r = 0; r < num_robots; ++r) ++size_of[d.team[r]];
   uint32_t chosen = 0;
   for (uint32_t r = 0; r < num_robots; ++r) {
-    if (size_of[d.component[r]] > size_of[d.component[chosen]]) chosen = r;
+    if (size_of[d.team[r]] > size_of[d.team[chosen]]) chosen = r;
   }
   const RobotMapFiles& copied = maps[chosen];
   const eval::ObjectMatch& match = matches[chosen];
@@ -424,7 +424,7 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     const bool alone = std::count(lone.begin(), lone.end(), r) > 0;
     std::set<uint32_t> team;
     for (uint32_t q = 0; q < num_robots; ++q) {
-      if (d.component[q] == d.component[r]) team.insert(q);
+      if (d.team[q] == d.team[r]) team.insert(q);
     }
     html << "<tr" << (alone ? " class='alone'" : "") << "><td>" << k << "</td><td>"
          << (alone ? std::string("alone") : RobotSet(team)) << "</td><td>" << Number(ate_r.Find(k)->AsNumber(), 4)

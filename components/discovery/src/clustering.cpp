@@ -5,29 +5,22 @@
 #include <pcl/search/kdtree.h>
 
 #include <algorithm>
-#include <numeric>
 
 #include "discovery_internal.h"
+#include "rendezvous/interfaces/union_find.h"
 
 namespace rendezvous::discovery::internal {
 namespace {
 
-uint32_t Find(std::vector<uint32_t>& parent, uint32_t i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
-std::vector<std::vector<uint32_t>> OrganisedComponents(const Cloud& cloud,
-                                                       const std::vector<uint32_t>& indices,
-                                                       float tolerance) {
+// Neighbouring pixels (right, below) closer than the tolerance are joined; the clusters come in
+// order of their first pixel in `indices`.
+std::vector<std::vector<uint32_t>> OrganisedClusters(const Cloud& cloud,
+                                                     const std::vector<uint32_t>& indices,
+                                                     float tolerance) {
   // slot[pixel] = position in `indices` + 1, 0 when the pixel is not in the set.
   std::vector<uint32_t> slot(cloud.size(), 0);
   for (size_t k = 0; k < indices.size(); ++k) slot[indices[k]] = static_cast<uint32_t>(k + 1);
-  std::vector<uint32_t> parent(indices.size());
-  std::iota(parent.begin(), parent.end(), 0u);
+  UnionFind joined(indices.size());
   const float tol2 = tolerance * tolerance;
   const uint32_t w = cloud.width;
   for (size_t k = 0; k < indices.size(); ++k) {
@@ -38,25 +31,19 @@ std::vector<std::vector<uint32_t>> OrganisedComponents(const Cloud& cloud,
     for (uint32_t j : {right, down}) {
       if (j == 0 || slot[j] == 0) continue;
       if ((cloud.points[i] - cloud.points[j]).squaredNorm() > tol2) continue;
-      const uint32_t a = Find(parent, static_cast<uint32_t>(k));
-      const uint32_t b = Find(parent, slot[j] - 1);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      joined.Union(k, slot[j] - 1);
     }
   }
-  std::vector<int> group_of_root(indices.size(), -1);
   std::vector<std::vector<uint32_t>> groups;
-  for (size_t k = 0; k < indices.size(); ++k) {
-    const uint32_t r = Find(parent, static_cast<uint32_t>(k));
-    if (group_of_root[r] < 0) {
-      group_of_root[r] = static_cast<int>(groups.size());
-      groups.emplace_back();
-    }
-    groups[group_of_root[r]].push_back(indices[k]);
+  for (const std::vector<size_t>& members : joined.Groups()) {
+    std::vector<uint32_t>& group = groups.emplace_back();
+    group.reserve(members.size());
+    for (size_t k : members) group.push_back(indices[k]);
   }
   return groups;
 }
 
-std::vector<std::vector<uint32_t>> KdTreeComponents(const Cloud& cloud,
+std::vector<std::vector<uint32_t>> KdTreeClusters(const Cloud& cloud,
                                                     const std::vector<uint32_t>& indices,
                                                     float tolerance) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
@@ -102,11 +89,11 @@ std::vector<std::vector<uint32_t>> ClusterPoints(const Cloud& cloud,
   const bool organised =
       cloud.IsOrganized() && static_cast<size_t>(cloud.width) * cloud.height == cloud.size();
   if (organised) {
-    auto groups = OrganisedComponents(cloud, indices, static_cast<float>(tolerance));
+    auto groups = OrganisedClusters(cloud, indices, static_cast<float>(tolerance));
     for (auto& g : groups) std::sort(g.begin(), g.end());
     return groups;
   }
-  return KdTreeComponents(cloud, indices, static_cast<float>(tolerance));
+  return KdTreeClusters(cloud, indices, static_cast<float>(tolerance));
 }
 
 }  // namespace rendezvous::discovery::internal

@@ -4,13 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <functional>
-#include <numeric>
 #include <set>
 
 #include "rendezvous/cloud_exchange/voxel_filter.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/so3.h"
+#include "rendezvous/interfaces/union_find.h"
 #include "rendezvous/map_export/trajectory_export.h"
 
 namespace rendezvous::map_export {
@@ -229,17 +228,13 @@ std::vector<MapObject> RobotMap::Objects() const {
     }
   }
   // One object per group of constraint-joined objects (union-find).
-  std::vector<size_t> parent(members.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  std::function<size_t(size_t)> find = [&](size_t x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  UnionFind joined(members.size());
   for (const auto& f : constraints_) {
     auto a = slot.find(f.from), b = slot.find(f.to);
-    if (a != slot.end() && b != slot.end()) parent[find(a->second)] = find(b->second);
+    if (a != slot.end() && b != slot.end()) joined.Union(a->second, b->second);
   }
-  std::map<size_t, std::vector<size_t>> groups;
-  for (size_t i = 0; i < members.size(); ++i) groups[find(i)].push_back(i);
   std::vector<MapObject> out;
-  for (const auto& [root, group] : groups) {
+  for (const std::vector<size_t>& group : joined.Groups()) {
     const Member* lead = nullptr;  // an own member if any, else the first placed one
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     int placed = 0;

@@ -1,8 +1,7 @@
 #include "graph_indexing.h"
 
-#include <numeric>
-
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/union_find.h"
 
 namespace rendezvous::optimizer {
 
@@ -34,16 +33,11 @@ std::vector<std::pair<int, int>> FreeCouplings(const std::vector<std::pair<int, 
 
 void RequireConnected(const PoseGraph& graph, const std::vector<std::pair<int, int>>& ends) {
   const size_t n = graph.NumVariables();
-  std::vector<size_t> parent(n);
-  std::iota(parent.begin(), parent.end(), size_t{0});
-  auto find = [&](size_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (auto [i, j] : ends) parent[find(i)] = find(j);
+  UnionFind linked(n);
+  for (auto [i, j] : ends) linked.Union(i, j);
   size_t unreached = 0, first = n;
   for (size_t i = 0; i < n; ++i) {
-    if (find(i) != find(0)) {
+    if (!linked.Connected(i, 0)) {
       ++unreached;
       if (first == n) first = i;
     }

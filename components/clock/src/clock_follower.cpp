@@ -95,6 +95,14 @@ bool ClockFollower::said_hello() const {
   return impl_->hello;
 }
 
+std::optional<Tick> ClockFollower::PendingWhenReady(const std::function<bool()>& ready) {
+  if (!said_hello()) {
+    if (!ready()) return std::nullopt;
+    SayHello();
+  }
+  return Pending();
+}
+
 std::optional<Tick> ClockFollower::Pending() {
   std::unique_lock<std::mutex> lock(impl_->mutex);
   if (!impl_->hello) return std::nullopt;

@@ -91,5 +91,41 @@ TEST(ClockOverDds, ATickNobodyAcknowledgesHoldsTheClock) {
   EXPECT_FALSE(clock->Done());
 }
 
+TEST(ClockOverDds, NoHelloAndNoTickUntilTheFollowerIsReady) {
+  constexpr uint32_t kDomain = 174;
+  auto p = MakeParticipant(kDomain);
+  ComponentOptions o;
+  o.name = "clock";
+  o.participant = p.get();
+  o.output_dir = ::testing::TempDir();
+  o.params = ParamNode::Parse("step_s: 1\nend_s: 1\nconsumers: [0/late]\n");
+  auto clock = ComponentRegistry::Create("clock", o);
+  ClockFollower late(*p, 0, "late", {ClockPhase::kSense}, {});
+  bool ready = false;
+  int asked = 0;
+  auto is_ready = [&] {
+    ++asked;
+    return ready;
+  };
+  for (int i = 0; i < 50; ++i) {
+    clock->Spin();
+    EXPECT_FALSE(late.PendingWhenReady(is_ready));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  EXPECT_FALSE(late.said_hello());
+  EXPECT_EQ(asked, 50);
+  ready = true;
+  std::optional<Tick> first;
+  for (int i = 0; i < 500 && !first; ++i) {
+    clock->Spin();
+    first = late.PendingWhenReady(is_ready);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  EXPECT_TRUE(late.said_hello());
+  EXPECT_EQ(asked, 51);  // once it has said hello, readiness is not asked again
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->step, 0u);
+}
+
 }  // namespace
 }  // namespace rendezvous::clock

@@ -126,5 +126,14 @@ TEST(ClockParams, SubstepsAreChecked) {
   EXPECT_NO_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nsubsteps: 10\n")));
 }
 
+TEST(Tick, ReachedComparesWholeNanoseconds) {
+  Tick t;
+  t.stamp_ns = 250'000'000;
+  EXPECT_TRUE(t.Reached(0.25));
+  EXPECT_TRUE(t.Reached(0.2499999999));    // rounds to the tick's nanosecond
+  EXPECT_FALSE(t.Reached(0.250000001));
+  EXPECT_TRUE(t.Reached(0.0));
+}
+
 }  // namespace
 }  // namespace rendezvous::clock

@@ -224,12 +224,9 @@ struct CloudExchangeComponent::Impl {
   }
 
   void Spin() {
-    if (!clock.said_hello()) {
-      // The writer also matches our own reader.
-      if (static_cast<int>(chunk_writer.matched_readers()) < params.expect_readers + 1) return;
-      clock.SayHello();
-    }
-    const auto tick = clock.Pending();
+    // The writer also matches our own reader.
+    const auto tick = clock.PendingWhenReady(
+        [this] { return static_cast<int>(chunk_writer.matched_readers()) >= params.expect_readers + 1; });
     if (!tick) return;
     Step(*tick);
     clock.Ack(*tick);

@@ -211,17 +211,14 @@ struct MapExportComponent::Impl {
   }
 
   void Spin() {
-    if (!clock.said_hello() && Matched()) clock.SayHello();
-    if (clock.said_hello()) {
-      if (const auto tick = clock.Pending()) {
-        stamp_ns = tick->stamp_ns;
-        TakeInputs();
-        if (tick->step == tick->last_step) {
-          Export("end of the mission");
-          final_written = true;
-        }
-        clock.Ack(*tick);
+    if (const auto tick = clock.PendingWhenReady([this] { return Matched(); })) {
+      stamp_ns = tick->stamp_ns;
+      TakeInputs();
+      if (tick->step == tick->last_step) {
+        Export("end of the mission");
+        final_written = true;
       }
+      clock.Ack(*tick);
     }
     ServeRequests();
   }

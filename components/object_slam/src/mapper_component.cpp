@@ -619,9 +619,8 @@ struct MapperComponent::Impl {
     TakeCameraInfo();
     // Without the camera no sample can be checked: they wait in their queues.
     if (camera) TakeFrontendSamples();
-    for (auto it = pending.find(next_keyframe); it != pending.end() && it->second.keyframe &&
-                                                std::llround(it->second.keyframe->stamp_s * 1e9) <=
-                                                    static_cast<long long>(tick.stamp_ns);
+    for (auto it = pending.find(next_keyframe);
+         it != pending.end() && it->second.keyframe && tick.Reached(it->second.keyframe->stamp_s);
          it = pending.find(next_keyframe)) {
       // Everything for this keyframe that the front-end sent is in; what is missing is lost.
       ProcessKeyframe(next_keyframe++, it->second);
@@ -684,11 +683,7 @@ struct MapperComponent::Impl {
   }
 
   void Spin() {
-    if (!clock.said_hello()) {
-      if (!Matched()) return;
-      clock.SayHello();
-    }
-    const auto tick = clock.Pending();
+    const auto tick = clock.PendingWhenReady([this] { return Matched(); });
     if (!tick) return;
     Step(*tick);
     clock.Ack(*tick);

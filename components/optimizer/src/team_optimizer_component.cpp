@@ -435,11 +435,7 @@ struct TeamOptimizerComponent::Impl {
   }
 
   void Spin() {
-    if (!clock.said_hello()) {
-      if (!Matched()) return;
-      clock.SayHello();
-    }
-    const auto tick = clock.Pending();
+    const auto tick = clock.PendingWhenReady([this] { return Matched(); });
     if (!tick) return;
     Step(*tick);
     clock.Ack(*tick, run.has_value());

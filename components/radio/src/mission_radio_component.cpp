@@ -385,17 +385,13 @@ struct MissionRadioComponent::Impl {
   }
 
   void Spin() {
-    if (!clock.said_hello()) {
+    const auto tick = clock.PendingWhenReady([this] {
       const int o = params.expect_optimizer;
-      if (!maps.Matched(params.expect_readers) || !closures.Matched(params.expect_readers) ||
-          (chunks && !chunks->Matched(params.expect_readers)) || !iterates.Matched(o) || !statuses.Matched(o) ||
-          !beacons.Matched(o) || !runs.Matched(o) ||
-          static_cast<int>(link_writer.matched_readers()) < params.expect_readers + o) {
-        return;
-      }
-      clock.SayHello();
-    }
-    const auto tick = clock.Pending();
+      return maps.Matched(params.expect_readers) && closures.Matched(params.expect_readers) &&
+             (!chunks || chunks->Matched(params.expect_readers)) && iterates.Matched(o) && statuses.Matched(o) &&
+             beacons.Matched(o) && runs.Matched(o) &&
+             static_cast<int>(link_writer.matched_readers()) >= params.expect_readers + o;
+    });
     if (!tick) return;
     if (tick->phase == ClockPhase::kDeliver) {
       Deliver(tick->t_s());

@@ -70,10 +70,10 @@ struct SimFrontendComponent::Impl {
         params(SimFrontendParams::FromParams(o.params)),
         world(MakeObjectWorld(params.world)),
         camera(idl::ToIdl(robot, WorldCameraInfo(world))),
-        camera_writer(*o.participant, kSimFrontendCameraInfoTopic),
-        cloud_writer(*o.participant, kSimFrontendPointCloudTopic),
-        detection_writer(*o.participant, kSimFrontendDetectionsTopic),
-        keyframe_writer(*o.participant, kSimFrontendKeyframesTopic),
+        camera_writer(*o.participant, dds::kCameraInfoTopic),
+        cloud_writer(*o.participant, dds::kPointCloudTopic),
+        detection_writer(*o.participant, dds::kDetectionsTopic),
+        keyframe_writer(*o.participant, dds::kKeyframesTopic),
         clock(*o.participant, robot, "sim_frontend", {clock::ClockPhase::kSense}, o.wake) {
     if (robot >= world.robots.size()) {
       throw ConfigError("sim_frontend", "robot " + std::to_string(robot) + " is not in a world of " +
@@ -111,15 +111,10 @@ struct SimFrontendComponent::Impl {
   }
 
   void Spin() {
-    if (!clock.said_hello()) {
-      if (!Matched()) return;
-      clock.SayHello();
-    }
-    const auto tick = clock.Pending();
+    const auto tick = clock.PendingWhenReady([this] { return Matched(); });
     if (!tick) return;
     const bool keyframes_due =
-        next_keyframe < run->keyframes.size() &&
-        std::llround(run->keyframes[next_keyframe].stamp_s * 1e9) <= static_cast<long long>(tick->stamp_ns);
+        next_keyframe < run->keyframes.size() && tick->Reached(run->keyframes[next_keyframe].stamp_s);
     // The camera before any keyframe, and again with each tick's keyframes: transient-local
     // history alone does not always reach a reader that matched late (Fast DDS 2.9, readers on
     // another participant in the same process).
@@ -127,8 +122,7 @@ struct SimFrontendComponent::Impl {
       Check(camera_writer.Write(camera), "camera info", next_keyframe);
       ++camera_sent;
     }
-    while (next_keyframe < run->keyframes.size() &&
-           std::llround(run->keyframes[next_keyframe].stamp_s * 1e9) <= static_cast<long long>(tick->stamp_ns)) {
+    while (next_keyframe < run->keyframes.size() && tick->Reached(run->keyframes[next_keyframe].stamp_s)) {
       Publish(next_keyframe++);
     }
     // The mapper acts on this tick's keyframes in the next phase: they must be in its queues.

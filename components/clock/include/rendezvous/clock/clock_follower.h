@@ -1,7 +1,8 @@
 // A component's side of the lockstep clock: reads rt/rendezvous/clock on the component's
 // participant and acknowledges ticks on rt/rendezvous/clock_ack. Pattern in Spin():
-//   if (!clock.said_hello() && my writers are matched) clock.SayHello();
-//   if (auto tick = clock.Pending()) { act at tick->t_s(); wait for my writers' acks; clock.Ack(*tick); }
+//   if (auto tick = clock.PendingWhenReady([&] { return my writers are matched; })) {
+//     act at tick->t_s(); wait for my writers' acks; clock.Ack(*tick);
+//   }
 #pragma once
 
 #include <functional>
@@ -35,6 +36,9 @@ class ClockFollower {
   /// The tick to act on now: the clock's current tick when it is one of this component's
   /// phases and not yet acknowledged. Call it often: until the first tick it repeats the hello.
   std::optional<Tick> Pending();
+  /// Pending() once the component is ready: while it has not said hello, asks `ready` (e.g. "my
+  /// endpoints are matched") and returns nullopt unless it holds, then says hello.
+  std::optional<Tick> PendingWhenReady(const std::function<bool()>& ready);
   /// `busy`: this component has work in flight and wants the next step even between main ticks.
   void Ack(const Tick& tick, bool busy = false);
   /// Time of the latest tick acknowledged, seconds (0 before the first).

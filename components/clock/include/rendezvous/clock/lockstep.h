@@ -4,6 +4,7 @@
 // so what each component sees at a tick is the same however fast the machine is.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -42,6 +43,9 @@ struct Tick {
   bool main = true;  ///< a main tick (step % substeps == 0), with sense and map phases
   uint64_t step_ns = 0;  ///< from one step to the next (the next step, if issued, is at stamp_ns + step_ns)
   double t_s() const { return static_cast<double>(stamp_ns) * 1e-9; }
+  /// True when time `t_s` (seconds, e.g. a keyframe's stamp) has come by this tick. Compared in
+  /// whole nanoseconds, so a stamp equal to a tick's time is reached at that tick on any machine.
+  bool Reached(double t_s) const { return std::llround(t_s * 1e9) <= static_cast<long long>(stamp_ns); }
   bool operator==(const Tick& o) const { return step == o.step && phase == o.phase; }
 };
 

@@ -145,8 +145,8 @@ struct ObjectDiscoveryComponent::Impl {
       : robot(o.robot_id),
         params(ObjectDiscoveryParams::FromParams(o.params)),
         wake(o.wake),
-        writer(*o.participant, kObjectDiscoveryObjectsTopic),
-        reader(*o.participant, kObjectDiscoveryCloudTopic,
+        writer(*o.participant, dds::kDiscoveredObjectsTopic),
+        reader(*o.participant, dds::kPointCloudTopic,
                [this](const msg::dds_::PointCloud_& s) { Enqueue(s); }) {}
 
   void Enqueue(const msg::dds_::PointCloud_& s) {

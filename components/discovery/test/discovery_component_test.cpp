@@ -90,12 +90,12 @@ struct Rig {
   std::unique_ptr<dds::Participant> participant = MakeParticipant();
   std::mutex mutex;
   std::vector<msg::dds_::ObjectDetection_> got;
-  dds::Reader<DetectionType> reader{*participant, kObjectDiscoveryObjectsTopic,
+  dds::Reader<DetectionType> reader{*participant, dds::kDiscoveredObjectsTopic,
                                     [this](const msg::dds_::ObjectDetection_& s) {
                                       std::lock_guard<std::mutex> lock(mutex);
                                       got.push_back(s);
                                     }};
-  dds::Writer<CloudType> writer{*participant, kObjectDiscoveryCloudTopic};
+  dds::Writer<CloudType> writer{*participant, dds::kPointCloudTopic};
   std::unique_ptr<Component> component;
 
   explicit Rig(const std::string& params) {

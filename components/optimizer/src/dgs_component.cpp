@@ -93,7 +93,7 @@ struct DgsComponent::Impl {
                                        Key::Pose(params.anchor_robot, params.anchor_index),
                                        params.dgs)),
         iterate_writer(*o.participant, dds::kDgsIterateTopic),
-        status_writer(*o.participant, kDgsStatusTopic),
+        status_writer(*o.participant, dds::kDgsStatusTopic),
         iterate_reader(*o.participant, dds::kDgsIterateTopic,
                        [this](const msg::dds_::DgsIterate_& s) {
                          if (s.to_robot() != robot) return;  // ours, or another robot's
@@ -103,7 +103,7 @@ struct DgsComponent::Impl {
                          }
                          if (wake) wake();
                        }),
-        status_reader(*o.participant, kDgsStatusTopic, [this](const msg::dds_::DgsStatus_& s) {
+        status_reader(*o.participant, dds::kDgsStatusTopic, [this](const msg::dds_::DgsStatus_& s) {
           if (s.robot_id() == robot) return;
           {
             std::lock_guard<std::mutex> lock(mutex);

@@ -25,7 +25,6 @@ using IterateType = msg::dds_::DgsIterate_PubSubType;
 using StatusType = msg::dds_::DgsStatus_PubSubType;
 using Iterate = msg::dds_::DgsIterate_;
 using StatusMsg = msg::dds_::DgsStatus_;
-using dds::kDgsStatusTopic;
 
 namespace {
 // Team-domain partitions: "<session>/robot_<id>", one per robot.
@@ -45,7 +44,7 @@ dds::ParticipantOptions TeamParticipant(uint32_t robot, const RadioParams& p) {
   dds::ParticipantOptions o;
   o.domain_id = p.team_domain;
   o.name = "rendezvous_radio" + std::to_string(robot);
-  o.profile = "rendezvous_localhost_radio";
+  o.profile = dds::kLocalhostRadioParticipantProfile;
   if (p.bytes_per_second > 0) {
     const double period_ms =
         std::max<double>(p.period_ms, std::ceil(1000.0 * kMinBudgetBytes / p.bytes_per_second));
@@ -183,9 +182,9 @@ struct RadioComponent::Impl {
         model(robot, params),
         team(TeamParticipant(robot, params)),
         robot_iterates_out(*o.participant, dds::kDgsIterateTopic),
-        robot_statuses_out(*o.participant, kDgsStatusTopic),
+        robot_statuses_out(*o.participant, dds::kDgsStatusTopic),
         team_iterates_out(team, dds::kDgsIterateTopic, LimitedWriter(robot, params)),
-        team_statuses_out(team, kDgsStatusTopic, LimitedWriter(robot, params)),
+        team_statuses_out(team, dds::kDgsStatusTopic, LimitedWriter(robot, params)),
         robot_iterates_in(*o.participant, dds::kDgsIterateTopic,
                           [this](const Iterate& s) {
                             if (s.robot_id() != robot) return;  // forwarded in by us
@@ -193,7 +192,7 @@ struct RadioComponent::Impl {
                             iterates_to_team.push_back(s);
                             if (wake) wake();
                           }),
-        robot_statuses_in(*o.participant, kDgsStatusTopic,
+        robot_statuses_in(*o.participant, dds::kDgsStatusTopic,
                           [this](const StatusMsg& s) {
                             if (s.robot_id() != robot) return;
                             std::lock_guard<std::mutex> lock(mutex);
@@ -208,7 +207,7 @@ struct RadioComponent::Impl {
                             if (wake) wake();
                          },
                          IterateReader(robot, params)),
-        team_statuses_in(team, kDgsStatusTopic,
+        team_statuses_in(team, dds::kDgsStatusTopic,
                          [this](const StatusMsg& s) {
                            if (s.robot_id() == robot) return;
                            std::lock_guard<std::mutex> lock(mutex);

@@ -151,25 +151,25 @@ struct Collector {
   dds::Reader<KeyframeType> keyframe_reader;
 
   explicit Collector(const dds::Participant& p)
-      : camera_reader(p, kSimFrontendCameraInfoTopic,
+      : camera_reader(p, dds::kCameraInfoTopic,
                       [this](const msg::dds_::CameraInfo_& s) {
                         std::lock_guard<std::mutex> lock(mutex);
                         events.push_back("camera");
                         cameras.push_back(s);
                       }),
-        cloud_reader(p, kSimFrontendPointCloudTopic,
+        cloud_reader(p, dds::kPointCloudTopic,
                      [this](const msg::dds_::PointCloud_& s) {
                        std::lock_guard<std::mutex> lock(mutex);
                        events.push_back("cloud " + std::to_string(s.keyframe()));
                        clouds[s.keyframe()] = s;
                      }),
-        detection_reader(p, kSimFrontendDetectionsTopic,
+        detection_reader(p, dds::kDetectionsTopic,
                          [this](const msg::dds_::ObjectDetection_& s) {
                            std::lock_guard<std::mutex> lock(mutex);
                            events.push_back("detection " + std::to_string(s.keyframe()));
                            ++detections[s.keyframe()];
                          }),
-        keyframe_reader(p, kSimFrontendKeyframesTopic, [this](const msg::dds_::Keyframe_& s) {
+        keyframe_reader(p, dds::kKeyframesTopic, [this](const msg::dds_::Keyframe_& s) {
           std::lock_guard<std::mutex> lock(mutex);
           events.push_back("keyframe " + std::to_string(s.index()));
           keyframes[s.index()] = s;
@@ -246,12 +246,12 @@ TEST(PointCloudTopic, DeliversBurstsOfFullFramesInOneProcess) {
   constexpr size_t kClouds = 1500, kPoints = 64 * 48;  // a full 64 x 48 frame: 37 kB
   std::mutex mutex;
   std::vector<uint64_t> sizes;
-  dds::Reader<CloudType> reader(*participant, kSimFrontendPointCloudTopic, [&](const msg::dds_::PointCloud_& s) {
+  dds::Reader<CloudType> reader(*participant, dds::kPointCloudTopic, [&](const msg::dds_::PointCloud_& s) {
     std::lock_guard<std::mutex> lock(mutex);
     sizes.push_back(s.xyz().size());
   });
-  dds::Writer<CloudType> writer(*participant, kSimFrontendPointCloudTopic);
-  EXPECT_EQ(writer.profile(), kSimFrontendPointCloudTopic);
+  dds::Writer<CloudType> writer(*participant, dds::kPointCloudTopic);
+  EXPECT_EQ(writer.profile(), dds::kPointCloudTopic);
   msg::dds_::PointCloud_ m;
   m.xyz().assign(3 * kPoints, 1.5f);
   for (size_t k = 0; k < kClouds; ++k) {
@@ -294,7 +294,7 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   auto mapper = ComponentRegistry::Create("object_mapper", o);
   // The camera: one that is not a camera (refused), one of another robot (refused), the
   // world's (taken), another one (refused: the first stays).
-  dds::Writer<CameraType> cameras(*participant, kSimFrontendCameraInfoTopic);
+  dds::Writer<CameraType> cameras(*participant, dds::kCameraInfoTopic);
   const CameraInfo camera = WorldCameraInfo(world);
   auto write_camera = [&](const msg::dds_::CameraInfo_& m) {
     ASSERT_TRUE(cameras.Write(m));
@@ -310,9 +310,9 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   CameraInfo other = camera;
   other.width /= 2;
   write_camera(idl::ToIdl(0, other));
-  dds::Writer<CloudType> clouds(*participant, kSimFrontendPointCloudTopic);
-  dds::Writer<DetectionType> detections(*participant, kSimFrontendDetectionsTopic);
-  dds::Writer<KeyframeType> keyframes(*participant, kSimFrontendKeyframesTopic);
+  dds::Writer<CloudType> clouds(*participant, dds::kPointCloudTopic);
+  dds::Writer<DetectionType> detections(*participant, dds::kDetectionsTopic);
+  dds::Writer<KeyframeType> keyframes(*participant, dds::kKeyframesTopic);
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
   // Keyframe 0: a cloud with a NaN (refused: the keyframe goes on without points), one good
@@ -425,8 +425,8 @@ TEST(ObjectMapperInput, WaitsForTheCamera) {
   o.participant = participant.get();
   o.output_dir = out;
   auto mapper = ComponentRegistry::Create("object_mapper", o);
-  dds::Writer<CloudType> clouds(*participant, kSimFrontendPointCloudTopic);
-  dds::Writer<KeyframeType> keyframes(*participant, kSimFrontendKeyframesTopic);
+  dds::Writer<CloudType> clouds(*participant, dds::kPointCloudTopic);
+  dds::Writer<KeyframeType> keyframes(*participant, dds::kKeyframesTopic);
   clouds.Write(ToPointCloudIdl(0, 0, world.robots[0].keyframes[0]));
   keyframes.Write(ToKeyframeIdl(0, 0, Keyframe{}, Pose3()));
   auto clock = MakeClock(participant.get(), "0/object_mapper", 0.5, 1.0, 0.0);

@@ -15,11 +15,8 @@
 
 namespace rendezvous::discovery {
 
-// Topics, keyed by the robot id (rendezvous/dds/topics.h).
-inline constexpr const char* kObjectDiscoveryCloudTopic =
-    dds::kPointCloudTopic;  // read: PointCloud_
-inline constexpr const char* kObjectDiscoveryObjectsTopic =
-    dds::kDiscoveredObjectsTopic;  // written: ObjectDetection_
+// Topics, keyed by the robot id (rendezvous/dds/topics.h): reads dds::kPointCloudTopic
+// (PointCloud_), writes dds::kDiscoveredObjectsTopic (ObjectDetection_).
 
 /// Pinhole intrinsics of the camera the clouds come from (optical frame: z forward, x right,
 /// y down). fx = fy = 0 (the default) means unknown: detections then carry an all-zero box.

@@ -14,8 +14,6 @@
 
 namespace rendezvous::optimizer {
 
-using dds::kDgsStatusTopic;
-
 struct DgsComponentParams {
   std::string graph;                 ///< the robot's g2o file (GTSAM symbol keys), required
   std::vector<uint32_t> team;        ///< every robot id of the team, required

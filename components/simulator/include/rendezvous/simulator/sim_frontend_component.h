@@ -15,11 +15,9 @@
 
 namespace rendezvous::simulator {
 
-// Topics written, all keyed by the robot id (rendezvous/dds/topics.h).
-inline constexpr const char* kSimFrontendCameraInfoTopic = dds::kCameraInfoTopic;  // CameraInfo_
-inline constexpr const char* kSimFrontendPointCloudTopic = dds::kPointCloudTopic;  // PointCloud_
-inline constexpr const char* kSimFrontendDetectionsTopic = dds::kDetectionsTopic;  // ObjectDetection_
-inline constexpr const char* kSimFrontendKeyframesTopic = dds::kKeyframesTopic;    // Keyframe_
+// Topics written, all keyed by the robot id (rendezvous/dds/topics.h): dds::kCameraInfoTopic
+// (CameraInfo_), dds::kPointCloudTopic (PointCloud_), dds::kDetectionsTopic (ObjectDetection_),
+// dds::kKeyframesTopic (Keyframe_).
 
 /// The `sim_frontend` YAML section.
 struct SimFrontendParams {

@@ -13,7 +13,6 @@ inline constexpr char kPointCloudTopic[] = "rt/rendezvous/point_cloud";         
 inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";            // ObjectMapUpdate_
 inline constexpr char kLoopClosuresTopic[] = "rt/rendezvous/loop_closures";      // LoopClosures_
 inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_
-inline constexpr char kStatusTopic[] = "rt/rendezvous/status";                   // Status_
 inline constexpr char kClockTopic[] = "rt/rendezvous/clock";                     // Clock_
 inline constexpr char kClockAckTopic[] = "rt/rendezvous/clock_ack";              // ClockAck_
 inline constexpr char kLinkStatusTopic[] = "rt/rendezvous/link_status";          // LinkStatus_
@@ -34,9 +33,10 @@ inline constexpr char kExportReplyTopic[] = "rt/rendezvous/export_reply";       
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";
 // UDPv4 on 127.0.0.1 only, no shared memory: for participants whose wire bytes are counted.
 inline constexpr char kLocalhostUdpParticipantProfile[] = "rendezvous_localhost_udp";
+// Localhost with small messages (1400 bytes), for the radios' team-domain participants.
+inline constexpr char kLocalhostRadioParticipantProfile[] = "rendezvous_localhost_radio";
 inline constexpr char kDefaultWriterProfile[] = "rendezvous_default_writer";
 inline constexpr char kDefaultReaderProfile[] = "rendezvous_default_reader";
-inline constexpr char kRadioWriterProfile[] = "rendezvous_radio_writer";
 
 // Environment variable naming the QoS file (overrides the installed and source copies).
 inline constexpr char kQosFileEnv[] = "RENDEZVOUS_QOS_FILE";

@@ -65,7 +65,7 @@ Key KeyOfId(uint64_t id, const G2oReadOptions& options, const Where& w) {
   if (options.key_format == G2oKeyFormat::kPlain) return Key::Pose(options.default_robot, id);
   try {
     return KeyFromGtsamSymbol(id, options.default_robot);
-  } catch (const std::invalid_argument&) {
+  } catch (const ValueError&) {
     Fail(w, "vertex id " + std::to_string(id) + " is not a GTSAM symbol (top byte not a letter)");
   }
 }
@@ -277,8 +277,8 @@ void WriteG2o(const PoseGraph& graph, const std::string& path, G2oKeyFormat key_
   for (const Key& key : graph.keys()) {
     const uint64_t id = key_format == G2oKeyFormat::kPlain ? key.index : GtsamSymbolFromKey(key);
     if (!used.insert(id).second) {
-      throw std::invalid_argument("WriteG2o: variable " + key.ToString() + " collides with id " +
-                                  std::to_string(id) + "; use G2oKeyFormat::kGtsamSymbol");
+      throw ValueError("WriteG2o: variable " + key.ToString() + " collides with id " + std::to_string(id) +
+                       "; use G2oKeyFormat::kGtsamSymbol");
     }
     ids.emplace(key, id);
   }

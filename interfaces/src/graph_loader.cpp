@@ -100,8 +100,8 @@ PoseGraph LoadGraph(const std::string& path) {
 PoseGraph SplitIntoRobots(const PoseGraph& graph, uint32_t num_robots) {
   const size_t n = graph.NumVariables();
   if (num_robots == 0 || num_robots > n) {
-    throw std::invalid_argument("SplitIntoRobots: cannot split " + std::to_string(n) +
-                                " variables into " + std::to_string(num_robots) + " robots");
+    throw ValueError("SplitIntoRobots: cannot split " + std::to_string(n) + " variables into " +
+                     std::to_string(num_robots) + " robots");
   }
   std::vector<size_t> order(n);
   for (size_t i = 0; i < n; ++i) order[i] = i;

@@ -1,5 +1,7 @@
 #include "rendezvous/interfaces/keys.h"
 
+#include "rendezvous/interfaces/errors.h"
+
 #include <stdexcept>
 
 namespace rendezvous {
@@ -22,14 +24,13 @@ Key KeyFromGtsamSymbol(uint64_t symbol, uint32_t default_robot) {
   if (chr == 0) return Key::Pose(default_robot, index);
   if (chr >= 'a' && chr <= 'z') return make(static_cast<uint32_t>(chr - 'a'));
   if (chr >= 'A' && chr <= 'Z') return make(static_cast<uint32_t>(chr - 'A' + 26));
-  throw std::invalid_argument("GTSAM symbol " + std::to_string(symbol) +
-                              " has a top byte that is not a letter");
+  throw ValueError("GTSAM symbol " + std::to_string(symbol) + " has a top byte that is not a letter");
 }
 
 uint64_t GtsamSymbolFromKey(const Key& key) {
-  if (key.robot_id >= 52) throw std::invalid_argument("robot id too large for a GTSAM symbol");
+  if (key.robot_id >= 52) throw ValueError("robot id " + std::to_string(key.robot_id) + " too large for a GTSAM symbol");
   const uint64_t chr = key.robot_id < 26 ? 'a' + key.robot_id : 'A' + (key.robot_id - 26);
-  if (key.index >= kObjectSymbolBit) throw std::invalid_argument("key index too large for a GTSAM symbol");
+  if (key.index >= kObjectSymbolBit) throw ValueError("key " + key.ToString() + ": index too large for a GTSAM symbol");
   const uint64_t object = key.kind == KeyKind::kObject ? kObjectSymbolBit : 0;
   return (chr << 56) | object | key.index;
 }

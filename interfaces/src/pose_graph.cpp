@@ -1,5 +1,7 @@
 #include "rendezvous/interfaces/pose_graph.h"
 
+#include "rendezvous/interfaces/errors.h"
+
 #include <algorithm>
 #include <set>
 #include <stdexcept>
@@ -19,7 +21,7 @@ void RelativePoseFactor::ComputeIsotropicWeights() {
 }
 
 size_t PoseGraph::AddVariable(const Key& key, std::optional<Pose3> estimate) {
-  if (index_.count(key)) throw std::invalid_argument("duplicate variable " + key.ToString());
+  if (index_.count(key)) throw ValueError("duplicate variable " + key.ToString());
   const size_t i = keys_.size();
   keys_.push_back(key);
   estimates_.push_back(estimate.value_or(Pose3()));
@@ -41,7 +43,7 @@ void PoseGraph::AddFactor(const RelativePoseFactor& factor) {
 
 size_t PoseGraph::IndexOf(const Key& key) const {
   auto it = index_.find(key);
-  if (it == index_.end()) throw std::out_of_range("no variable " + key.ToString());
+  if (it == index_.end()) throw ValueError("no variable " + key.ToString());
   return it->second;
 }
 
@@ -55,7 +57,9 @@ void PoseGraph::SetEstimate(size_t i, const Pose3& pose) {
 }
 
 void PoseGraph::SetEstimates(const std::vector<Pose3>& poses) {
-  if (poses.size() != keys_.size()) throw std::invalid_argument("estimate count mismatch");
+  if (poses.size() != keys_.size()) {
+    throw ValueError(std::to_string(poses.size()) + " estimates for " + std::to_string(keys_.size()) + " variables");
+  }
   estimates_ = poses;
   std::fill(has_estimate_.begin(), has_estimate_.end(), true);
 }

@@ -3,7 +3,9 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/keys.h"
+#include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/se3.h"
 
 namespace rendezvous {
@@ -151,12 +153,35 @@ TEST(Keys, ObjectKeysRoundTripThroughGtsamSymbols) {
     EXPECT_EQ(KeyFromGtsamSymbol(GtsamSymbolFromKey(k)), k) << k.ToString();
   }
   EXPECT_NE(GtsamSymbolFromKey(Key::Object(1, 2)), GtsamSymbolFromKey(Key::Pose(1, 2)));
-  EXPECT_THROW(GtsamSymbolFromKey(Key::Pose(0, kObjectSymbolBit)), std::invalid_argument);
+  EXPECT_THROW(GtsamSymbolFromKey(Key::Pose(0, kObjectSymbolBit)), ValueError);
 }
 
 TEST(Keys, PoseAndObjectKeysDiffer) {
   EXPECT_NE(Key::Pose(0, 1), Key::Object(0, 1));
   EXPECT_NE(KeyHash()(Key::Pose(0, 1)), KeyHash()(Key::Object(0, 1)));
+}
+
+TEST(Keys, SymbolWithANonLetterTopByteIsAValueError) {
+  EXPECT_THROW(KeyFromGtsamSymbol(uint64_t{'!'} << 56), ValueError);
+  EXPECT_THROW(GtsamSymbolFromKey(Key::Pose(52, 0)), ValueError);
+}
+
+TEST(PoseGraph, DuplicateOrMissingVariablesAreValueErrors) {
+  PoseGraph g;
+  g.AddVariable(Key::Pose(0, 0));
+  try {
+    g.AddVariable(Key::Pose(0, 0));
+    FAIL() << "expected ValueError";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("duplicate variable"), std::string::npos);
+  }
+  EXPECT_THROW(g.IndexOf(Key::Pose(1, 0)), ValueError);
+  try {
+    g.SetEstimates(std::vector<Pose3>(2));
+    FAIL() << "expected ValueError";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 estimates for 1 variables"), std::string::npos);
+  }
 }
 
 }  // namespace

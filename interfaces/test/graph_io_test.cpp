@@ -365,7 +365,7 @@ TEST_F(GraphIoTest, WritePlainIdsRejectsCollidingRobots) {
   PoseGraph g;
   g.AddVariable(Key::Pose(0, 4));
   g.AddVariable(Key::Pose(1, 4));
-  EXPECT_THROW(WriteG2o(g, Path("out.g2o"), G2oKeyFormat::kPlain), std::invalid_argument);
+  EXPECT_THROW(WriteG2o(g, Path("out.g2o"), G2oKeyFormat::kPlain), ValueError);
 }
 
 TEST_F(GraphIoTest, WriteToMissingFolderThrowsIoError) {
@@ -558,8 +558,8 @@ TEST_F(GraphIoTest, SplitIntoRobotsMakesContiguousBlocks) {
 TEST_F(GraphIoTest, SplitIntoRobotsRejectsBadCounts) {
   PoseGraph g;
   g.AddVariable(Key::Pose(0, 0));
-  EXPECT_THROW(SplitIntoRobots(g, 0), std::invalid_argument);
-  EXPECT_THROW(SplitIntoRobots(g, 2), std::invalid_argument);
+  EXPECT_THROW(SplitIntoRobots(g, 0), ValueError);
+  EXPECT_THROW(SplitIntoRobots(g, 2), ValueError);
 }
 
 // Loads a dataset and reports how long it took.

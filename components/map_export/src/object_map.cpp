@@ -17,15 +17,15 @@ constexpr const char* kFormat = "rendezvous.object_map";
 void CheckObject(const MapObject& o) {
   const std::string who = "object " + o.id.ToString();
   if (o.id.kind != KeyKind::kObject) {
-    throw std::invalid_argument("object id " + o.id.ToString() + " is not an object key");
+    throw ValueError("object id " + o.id.ToString() + " is not an object key");
   }
   if (!o.T_world_object.R.allFinite() || !o.T_world_object.t.allFinite()) {
-    throw std::invalid_argument(who + ": non-finite pose");
+    throw ValueError(who + ": non-finite pose");
   }
   if (!o.extent_m.allFinite() || (o.extent_m.array() < 0).any()) {
-    throw std::invalid_argument(who + ": extent must be finite and >= 0");
+    throw ValueError(who + ": extent must be finite and >= 0");
   }
-  if (!o.covariance.allFinite()) throw std::invalid_argument(who + ": non-finite covariance");
+  if (!o.covariance.allFinite()) throw ValueError(who + ": non-finite covariance");
 }
 
 Json Vector(const Eigen::VectorXd& v) {

@@ -187,10 +187,10 @@ TEST_F(ObjectMapTest, JsonSyntaxErrorHasItsLine) {
 TEST_F(ObjectMapTest, WritingNonObjectKeyOrNonFiniteValuesIsRejected) {
   auto objects = Sample();
   objects[0].id = Key::Pose(0, 1);
-  EXPECT_THROW(ObjectMapToJson(objects), std::invalid_argument);
+  EXPECT_THROW(ObjectMapToJson(objects), ValueError);
   objects = Sample();
   objects[1].extent_m.x() = std::nan("");
-  EXPECT_THROW(WriteObjectsPly(objects, Path("x.ply")), std::invalid_argument);
+  EXPECT_THROW(WriteObjectsPly(objects, Path("x.ply")), ValueError);
 }
 
 TEST_F(ObjectMapTest, UnwritablePathsThrowIoErrorNamingThem) {

@@ -122,7 +122,8 @@ Summary SolveCentralized(const PoseGraph& graph, std::vector<Pose3>* poses,
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("solver", why);
   if (poses->size() != graph.NumVariables()) {
-    throw std::invalid_argument("SolveCentralized: estimate size differs from the graph");
+    throw ValueError("SolveCentralized: " + std::to_string(poses->size()) + " estimates for " +
+                     std::to_string(graph.NumVariables()) + " variables");
   }
   const auto ends = FactorEndpoints(graph);
   const Objective objective = params.objective;

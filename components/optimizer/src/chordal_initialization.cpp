@@ -30,7 +30,10 @@ Eigen::MatrixXd SolveSpd(const BlockSymmetricMatrix& h, const Eigen::MatrixXd& b
 std::vector<Pose3> ChordalInitialization(const PoseGraph& graph, const ChordalParams& params) {
   const size_t n = graph.NumVariables();
   if (n == 0) return {};
-  if (params.anchor >= n) throw std::invalid_argument("anchor index out of range");
+  if (params.anchor >= n) {
+    throw ConfigError("anchor", "index " + std::to_string(params.anchor) + " out of range for " +
+                                    std::to_string(n) + " variables");
+  }
   const auto ends = FactorEndpoints(graph);
   RequireConnected(graph, ends);
   const Pose3 anchor_pose = graph.HasEstimate(params.anchor) ? graph.Estimate(params.anchor) : Pose3();

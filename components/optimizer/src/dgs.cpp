@@ -274,7 +274,7 @@ std::vector<uint32_t> FlaggedOrder(const PoseGraph& graph, uint32_t first) {
 
 uint32_t SeparatorIndexOfKey(const Key& key) {
   constexpr uint64_t kObjectBit = uint64_t{1} << 31;
-  if (key.index >= kObjectBit) throw std::invalid_argument("variable " + key.ToString() + ": index too large for a message");
+  if (key.index >= kObjectBit) throw ValueError("variable " + key.ToString() + ": index too large for a message");
   return static_cast<uint32_t>(key.kind == KeyKind::kObject ? key.index | kObjectBit : key.index);
 }
 

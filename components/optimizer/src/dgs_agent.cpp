@@ -213,9 +213,9 @@ bool DgsAgent::CanUpdate() const {
 void DgsAgent::Receive(const SeparatorMessage& m) {
   const size_t per = static_cast<size_t>(bs_ * k_);
   if (m.values.size() != m.indices.size() * per) {
-    throw std::invalid_argument("separator message from robot " + std::to_string(m.from_robot) +
-                                " has " + std::to_string(m.values.size()) + " values for " +
-                                std::to_string(m.indices.size()) + " poses");
+    throw MessageError("separator message from robot " + std::to_string(m.from_robot) + " has " +
+                       std::to_string(m.values.size()) + " values for " +
+                       std::to_string(m.indices.size()) + " poses");
   }
   if (neighbour_initialized_.count(m.from_robot)) {
     neighbour_initialized_[m.from_robot] = neighbour_initialized_[m.from_robot] || m.initialized;
@@ -285,8 +285,8 @@ std::vector<SeparatorMessage> DgsAgent::OutgoingOf(const MatrixXd& values, uint3
 
 void DgsAgent::SetOwnPoses(std::vector<Pose3> poses) {
   if (poses.size() != own_poses_.size()) {
-    throw std::invalid_argument("robot " + std::to_string(robot_) + ": " + std::to_string(poses.size()) +
-                                " warm-start poses for " + std::to_string(own_poses_.size()) + " own variables");
+    throw ValueError("robot " + std::to_string(robot_) + ": " + std::to_string(poses.size()) +
+                     " warm-start poses for " + std::to_string(own_poses_.size()) + " own variables");
   }
   own_poses_ = std::move(poses);
 }

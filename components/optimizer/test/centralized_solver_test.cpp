@@ -72,6 +72,32 @@ TEST(ChordalInitialization, DisconnectedGraphIsRejected) {
   }
 }
 
+TEST(ChordalInitialization, AnchorOutOfRangeIsAConfigError) {
+  std::vector<Pose3> truth;
+  const PoseGraph g = NoisyGrid(2, 0.0, 1, &truth);
+  ChordalParams params;
+  params.anchor = 8;
+  try {
+    ChordalInitialization(g, params);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "anchor");
+    EXPECT_NE(std::string(e.what()).find("index 8 out of range for 8 variables"), std::string::npos);
+  }
+}
+
+TEST(CentralizedSolver, EstimateCountMismatchIsAValueError) {
+  std::vector<Pose3> truth;
+  const PoseGraph g = NoisyGrid(2, 0.0, 1, &truth);
+  std::vector<Pose3> poses(3);
+  try {
+    SolveCentralized(g, &poses);
+    FAIL() << "expected ValueError";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("3 estimates for 8 variables"), std::string::npos);
+  }
+}
+
 TEST(CentralizedSolver, ReducesCostOnNoisyGrid) {
   for (Objective obj : {Objective::kChordal, Objective::kGeodesic}) {
     std::vector<Pose3> truth;

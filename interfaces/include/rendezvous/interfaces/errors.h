@@ -51,4 +51,24 @@ class ProblemError : public Error {
   using Error::Error;
 };
 
+/// A value handed to a function cannot be used or represented: a non-finite pose, a key
+/// outside its format's range, a duplicate or missing variable, sizes that disagree.
+class ValueError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A message from another process (a DDS sample, an in-process message built from one) is
+/// inconsistent: wrong lengths, non-finite values, a robot or variable it cannot name.
+class MessageError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A numerical library failed on a well-formed problem (e.g. CHOLMOD out of memory).
+class SolverError : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace rendezvous

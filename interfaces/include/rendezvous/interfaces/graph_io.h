@@ -35,7 +35,7 @@ PoseGraph ReadG2o(const std::string& path, const G2oReadOptions& options = {});
 /// are written at the identity. kAuto writes plain ids for a robot-0 graph, symbols otherwise.
 /// With `vertices_of_robot` >= 0 only that robot's vertices are written (distributed-mapper's
 /// per-robot layout, whose edges may name other robots' keys).
-/// Throws IoError, or std::invalid_argument when keys collide in `key_format`.
+/// Throws IoError, or ValueError when keys collide in `key_format`.
 void WriteG2o(const PoseGraph& graph, const std::string& path,
               G2oKeyFormat key_format = G2oKeyFormat::kPlain, int vertices_of_robot = -1);
 
@@ -57,7 +57,7 @@ PoseGraph LoadGraph(const std::string& path);
 
 /// Re-assigns the variables of a single-robot graph to `num_robots` contiguous blocks in the
 /// order of their original index (block k = robot k); indices are kept. Throws
-/// std::invalid_argument when num_robots is 0 or exceeds the number of variables.
+/// ValueError when num_robots is 0 or exceeds the number of variables.
 PoseGraph SplitIntoRobots(const PoseGraph& graph, uint32_t num_robots);
 
 }  // namespace rendezvous

@@ -37,8 +37,10 @@ struct Key {
 /// robot `default_robot`. Object landmarks set bit 55 of the index (kObjectSymbolBit), so
 /// pose indices stay below 2^55.
 inline constexpr uint64_t kObjectSymbolBit = uint64_t{1} << 55;
+/// Throws ValueError when the top byte is neither 0 nor a letter.
 Key KeyFromGtsamSymbol(uint64_t symbol, uint32_t default_robot = 0);
 /// Inverse of KeyFromGtsamSymbol for robots 0..51 ('a'..'z', 'A'..'Z'), poses and objects.
+/// Throws ValueError for a robot id >= 52 or an index >= kObjectSymbolBit.
 uint64_t GtsamSymbolFromKey(const Key& key);
 
 struct KeyHash {

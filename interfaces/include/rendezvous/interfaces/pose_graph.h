@@ -37,7 +37,7 @@ struct RelativePoseFactor {
 /// order; lookup by key is O(1).
 class PoseGraph {
  public:
-  /// Adds a variable; returns its dense index. Throws std::invalid_argument on a duplicate key.
+  /// Adds a variable; returns its dense index. Throws ValueError on a duplicate key.
   size_t AddVariable(const Key& key, std::optional<Pose3> estimate = std::nullopt);
   /// Adds a variable if it is missing; returns its dense index.
   size_t EnsureVariable(const Key& key);
@@ -46,7 +46,7 @@ class PoseGraph {
   size_t NumVariables() const { return keys_.size(); }
   size_t NumFactors() const { return factors_.size(); }
   bool HasVariable(const Key& key) const { return index_.count(key) != 0; }
-  /// Dense index of a key; throws std::out_of_range when absent.
+  /// Dense index of a key; throws ValueError when absent.
   size_t IndexOf(const Key& key) const;
   const Key& KeyAt(size_t i) const { return keys_[i]; }
   const std::vector<Key>& keys() const { return keys_; }

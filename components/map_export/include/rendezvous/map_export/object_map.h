@@ -32,7 +32,7 @@ inline constexpr int kObjectMapJsonVersion = 1;
 /// {"format": "rendezvous.object_map", "version": 1, "frame": "world", "objects": [{"id":
 /// {"robot", "index"}, "class", "pose": {"position": [x, y, z], "quaternion_xyzw": [x, y, z,
 /// w]}, "extent": [x, y, z], "covariance": 6 rows of 6, "observed_by": [robots]}, ...]}.
-/// Throws std::invalid_argument naming the object for a non-object key, a non-finite value or
+/// Throws ValueError naming the object for a non-object key, a non-finite value or
 /// a negative extent.
 Json ObjectMapToJson(const std::vector<MapObject>& objects);
 /// Inverse of ObjectMapToJson. Throws ParseError(source, 0, "objects[2].pose.position: ...")
@@ -47,7 +47,7 @@ std::vector<MapObject> ReadObjectMapJson(const std::string& path);
 
 /// ASCII PLY mesh: per object 8 vertices (x y z, red green blue by class) and 12 triangles
 /// wound counter-clockwise seen from outside; a `comment` line per class names its colour.
-/// Throws IoError naming the path, std::invalid_argument as ObjectMapToJson.
+/// Throws IoError naming the path, ValueError as ObjectMapToJson.
 void WriteObjectsPly(const std::vector<MapObject>& objects, const std::string& path);
 
 /// The colour of a class in every export (stable across runs and platforms): a fixed palette

@@ -28,7 +28,7 @@ std::vector<std::string> WriteTeamTum(const PoseGraph& estimate, const std::stri
 /// The team's poses and the factors between poses as one g2o file with GTSAM symbol ids
 /// (robot character in the top 8 bits, as in distributed-mapper; interfaces' WriteG2o). Object
 /// variables and their factors are left out: their keys share the symbol space with poses.
-/// Throws IoError naming the path, std::invalid_argument for robot ids >= 52.
+/// Throws IoError naming the path, ValueError for robot ids >= 52.
 void WriteTeamG2o(const PoseGraph& estimate, const std::string& path);
 
 }  // namespace rendezvous::map_export

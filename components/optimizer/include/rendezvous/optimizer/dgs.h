@@ -35,8 +35,8 @@ struct SeparatorMessage {
 };
 
 /// A separator's variable in a message: its index, with bit 31 set for an object landmark
-/// (pose and object indices of one robot are separate sequences). Throws std::invalid_argument
-/// for an index >= 2^31.
+/// (pose and object indices of one robot are separate sequences). Throws ValueError for an
+/// index >= 2^31.
 uint32_t SeparatorIndexOfKey(const Key& key);
 Key KeyOfSeparatorIndex(uint32_t robot, uint32_t index);
 

@@ -13,6 +13,7 @@
   <depend>octomap</depend>
   <depend>libpcl-all-dev</depend>
   <depend>libopencv-dev</depend>
+  <depend>nlohmann-json-dev</depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -15,7 +15,7 @@ PACKAGES=(
   # libraries
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libsuitesparse-dev liboctomap-dev libopencv-dev libpcl-dev libyaml-cpp-dev
-  libcli11-dev
+  libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libceres-dev python3 iproute2 util-linux
 )

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "optimize_run.h"
@@ -102,7 +103,7 @@ int Demo(const DemoArgs& args) {
       central.method = "centralized";
       central.verbose = false;
       const OptimizeResult ref = RunOptimization(world.graph, central);
-      result.report["centralized_cost"] = *ref.report.Find("cost");
+      result.report["centralized_cost"] = ref.report.at("cost");
     }
     AddGroundTruthErrors(world.graph, result.poses, world.ground_truth, &result.report);
     PrintSummary(result.report, std::cout);

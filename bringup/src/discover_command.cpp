@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "rendezvous/discovery/cloud.h"
@@ -32,8 +33,8 @@ struct DiscoverArgs {
 };
 
 Json Vec(const Eigen::Vector3f& v) {
-  Json a = Json::Array();
-  for (int i = 0; i < 3; ++i) a.Push(static_cast<double>(v[i]));
+  Json a = Json::array();
+  for (int i = 0; i < 3; ++i) a.push_back(static_cast<double>(v[i]));
   return a;
 }
 
@@ -50,23 +51,23 @@ int Discover(const DiscoverArgs& args) {
     discovery::WriteLabelledPcd(args.labels, cloud,
                                 discovery::SegmentLabels(result.segments, cloud.size()));
     if (!args.objects.empty()) {
-      Json report = Json::Object();
+      Json report = Json::object();
       report["input"] = input;
       report["points"] = cloud.size();
       report["valid_points"] = result.num_valid;
-      Json planes = Json::Array();
+      Json planes = Json::array();
       for (const auto& plane : result.planes) {
-        Json j = Json::Object();
+        Json j = Json::object();
         j["normal"] = Vec(plane.normal);
         j["d"] = static_cast<double>(plane.d);
         j["num_inliers"] = plane.num_inliers;
-        planes.Push(j);
+        planes.push_back(std::move(j));
       }
-      report["planes"] = planes;
-      Json objects = Json::Array();
+      report["planes"] = std::move(planes);
+      Json objects = Json::array();
       for (size_t k = 0; k < result.segments.size(); ++k) {
         const auto& s = result.segments[k];
-        Json j = Json::Object();
+        Json j = Json::object();
         j["label"] = k + 1;
         j["num_points"] = s.size();
         j["centroid"] = Vec(s.centroid);
@@ -74,9 +75,9 @@ int Discover(const DiscoverArgs& args) {
         j["bbox_max"] = Vec(s.bbox_max);
         j["extent"] = Vec(s.extent());
         j["support_plane"] = s.support_plane;
-        objects.Push(j);
+        objects.push_back(std::move(j));
       }
-      report["objects"] = objects;
+      report["objects"] = std::move(objects);
       WriteJsonFile(report, args.objects);
     }
     if (!args.quiet) {

@@ -15,6 +15,7 @@
 #include <numeric>
 #include <set>
 #include <thread>
+#include <nlohmann/json.hpp>
 
 #include "object_report.h"
 #include "online_timeline.h"
@@ -328,14 +329,15 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   }
   data.exchange = ToString(objs.exchange);
   for (const auto& m : robots) {
-    const Json l = ReadJsonFile(m.dir + "/radio_links.json");
-    data.radio_links[m.id] = l;
+    const std::string links_file = m.dir + "/radio_links.json";
+    const Json l = ReadJsonFile(links_file);
     if (objs.exchange == Exchange::kPointClouds) data.cloud_exchanges[m.id] = ReadJsonFile(m.dir + "/cloud_exchange.json");
-    for (const auto& x : l.items()) {
+    for (const auto& x : JsonArray(l, links_file)) {
       Json y = x;
       y["phase"] = "mapping";
-      data.links.push_back(y);
+      data.links.push_back(std::move(y));
     }
+    data.radio_links[m.id] = std::move(l);
   }
   data.component = Components(data.graph, world.robots.size());
   // The team's graph as mapped (each robot's own estimates): `rendezvous optimize` reads it.
@@ -349,21 +351,20 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   report["experiment"] = cfg.name;
   report["method"] = cfg.method;
   report["robots"] = world.robots.size();
-  report["seed"] = static_cast<double>(wp.seed);
+  report["seed"] = wp.seed;
   report["poses"] = data.graph.NumVariables();
   report["edges"] = data.graph.NumFactors();
   report["inter_robot_edges"] = data.graph.NumInterRobotFactors();
   report["mapping_time_s"] = mapping_s;
-  // Json objects keep members in a vector: build these apart and add them at the end.
-  Json teams = Json::Array();
-  Json procs = Json::Array();
+  Json teams = Json::array();
+  Json procs = Json::array();
   for (auto* c : all) {
     Json p;
     p["name"] = c->name;
     p["exit_code"] = c->exit_code;
     p["wall_s"] = c->wall_s;
-    p["max_rss_bytes"] = static_cast<double>(c->max_rss_kb) * 1024.0;
-    procs.Push(p);
+    p["max_rss_bytes"] = static_cast<int64_t>(c->max_rss_kb) * 1024;
+    procs.push_back(std::move(p));
   }
   std::set<int> done;
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
@@ -377,8 +378,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
     optimizer::SolveCentralized(sub, &central);
     std::vector<Pose3> dist = sub.estimates();
     Json t;
-    t["robots"] = Json::Array();
-    for (uint32_t q : members) t["robots"].Push(q);
+    t["robots"] = members;
     if (members.size() >= 2) {
       const std::string dir = out + "/optimizer/team" + std::to_string(r);
       std::filesystem::create_directories(dir);
@@ -390,25 +390,24 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
       }
       dist = run.poses;
       for (const char* k : {"iterations", "messages", "bytes_sent", "wall_time_s", "startup_time_s", "robot_results"}) {
-        if (const Json* v = run.report.Find(k)) t[k] = *v;
+        if (run.report.contains(k)) t[k] = std::move(run.report[k]);
       }
-      for (const auto& p : run.report.Find("processes")->items()) procs.Push(p);
-      for (const auto& l : run.report.Find("links")->items()) {
-        Json y = l;
-        y["phase"] = "optimizing";
-        data.links.push_back(y);
+      for (Json& p : run.report["processes"]) procs.push_back(std::move(p));
+      for (Json& l : run.report["links"]) {
+        l["phase"] = "optimizing";
+        data.links.push_back(std::move(l));
       }
     }
     t["cost_distributed"] = optimizer::ChordalCost(sub, dist);
     t["cost_centralized"] = optimizer::ChordalCost(sub, central);
-    teams.Push(t);
+    teams.push_back(std::move(t));
     for (size_t i = 0; i < sub.NumVariables(); ++i) {
       data.distributed[data.graph.IndexOf(sub.KeyAt(i))] = dist[i];
       data.centralized[data.graph.IndexOf(sub.KeyAt(i))] = central[i];
     }
   }
-  report["teams"] = teams;
-  report["processes"] = procs;
+  report["teams"] = std::move(teams);
+  report["processes"] = std::move(procs);
   // The team runs during the mission, each evaluated against its centralized optimum.
   const OnlineTimeline online = EvaluateOnlineRuns(out, world);
   report["timeline"] = online.timeline;
@@ -424,21 +423,26 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
               "object map B", "cloud map B");
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
     const std::string k = "robot" + std::to_string(r);
+    // report.json is this run's own; a number it lacks (or holds as null) prints as 0.
     auto num = [&](const char* a, const char* b = nullptr) {
-      const Json* j = report.Find(a);
-      if (j) j = j->Find(b ? b : k.c_str());
-      if (j && b) j = j->Find(k.c_str());
-      return j ? j->AsNumber() : 0.0;
+      const Json* j = JsonFind(report, a);
+      if (j) j = JsonFind(*j, b ? b : k.c_str());
+      if (j && b) j = JsonFind(*j, k.c_str());
+      return j && j->is_number() ? j->get<double>() : 0.0;
     };
     const Json& mission = data.missions[r];
-    const double sent = mission.Find("object_list_bytes_sent")->AsNumber() + mission.Find("loop_closure_bytes_sent")->AsNumber();
+    const std::string file = out + "/" + k + "/mission.json";
+    auto count = [&](const char* key) {
+      return static_cast<double>(JsonInteger(JsonField(mission, key, file + ":"), file + ": " + key));
+    };
+    const double sent = count("object_list_bytes_sent") + count("loop_closure_bytes_sent");
     std::printf("%-7s %9.3f %9.3f %9.0f %11.0f %13.0f %13.0f\n", k.c_str(), num("ate_m"), num("ate_centralized_m"),
-                mission.Find("landmarks")->AsNumber(), sent, num("memory_bytes", "object_map"),
-                num("memory_bytes", "point_cloud_map"));
+                count("landmarks"), sent, num("memory_bytes", "object_map"), num("memory_bytes", "point_cloud_map"));
   }
-  std::printf("object position RMSE %.3f m over %d objects; inter-robot constraints %zu; wall time %.0f s\n",
-              report.Find("object_position_rmse_m")->AsNumber(), static_cast<int>(report.Find("objects_evaluated")->AsNumber()),
-              data.graph.NumInterRobotFactors(), report.Find("wall_time_s")->AsNumber());
+  const double rmse = report["object_position_rmse_m"].is_number() ? report["object_position_rmse_m"].get<double>() : 0.0;
+  std::printf("object position RMSE %.3f m over %d objects; inter-robot constraints %zu; wall time %.0f s\n", rmse,
+              report["objects_evaluated"].get<int>(), data.graph.NumInterRobotFactors(),
+              report["wall_time_s"].get<double>());
   std::printf("results in %s/ (report.json, report.html, map.bt, objects.json, objects.ply, robotK.tum)\n", out.c_str());
   return 0;
 }

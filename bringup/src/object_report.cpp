@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/object_metrics.h"
@@ -61,14 +62,32 @@ uint32_t ClassIdOf(const simulator::ObjectWorld& world, const map_export::MapObj
   throw ParseError(file, 0, "object " + o.id.ToString() + ": class '" + o.class_name + "' is not in the world's catalogue");
 }
 
+// The number j[key], or 0 when it is missing or not a number: the HTML only shows what the
+// results files hold.
+double NumberIn(const Json& j, const std::string& key) {
+  const Json* v = JsonFind(j, key);
+  return v && v->is_number() ? v->get<double>() : 0.0;
+}
+
+// j[key] as JSON text (a robot id, or "team"), "?" when missing.
+std::string TextIn(const Json& j, const std::string& key) {
+  const Json* v = JsonFind(j, key);
+  return v ? DumpJson(*v) : "?";
+}
+
+std::string StringIn(const Json& j, const std::string& key) {
+  const Json* v = JsonFind(j, key);
+  return v && v->is_string() ? v->get<std::string>() : "?";
+}
+
 Json FrameJson(const eval::Sim3& S) {
-  Json f;
-  f["rotation_row_major"] = Json::Array();
+  Json rotation = Json::array();
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) f["rotation_row_major"].Push(S.R(i, j));
+    for (int j = 0; j < 3; ++j) rotation.push_back(S.R(i, j));
   }
-  f["translation"] = Json::Array();
-  for (int i = 0; i < 3; ++i) f["translation"].Push(S.t[i]);
+  Json f;
+  f["rotation_row_major"] = std::move(rotation);
+  f["translation"] = {S.t[0], S.t[1], S.t[2]};
   return f;
 }
 
@@ -150,10 +169,10 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   // is written) sits in the simulator's world frame.
   Json frames;
   for (uint32_t r = 0; r < num_robots; ++r) frames["robot" + std::to_string(r)] = FrameJson(align_of[r].S);
-  (*report)["team_frame_in_world"] = frames;
-  (*report)["ate_m"] = ate;
-  (*report)["ate_centralized_m"] = ate_c;
-  (*report)["ate_distributed_over_centralized"] = ratio;
+  (*report)["team_frame_in_world"] = std::move(frames);
+  (*report)["ate_m"] = std::move(ate);
+  (*report)["ate_centralized_m"] = std::move(ate_c);
+  (*report)["ate_distributed_over_centralized"] = std::move(ratio);
 
   // ---- The robots' own maps (written by their map_export components), against the truth. ----
   // Each map is in its robot's frame (the team frame of its last online team run, else its
@@ -173,9 +192,10 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     matches.push_back(eval::MatchObjects(in_world, truth, match_params));
     const eval::ObjectMatch& x = matches.back();
     Json j;
-    j["frame"] = *m.summary.Find("frame");
-    j["frame_anchor"] = *m.summary.Find("frame_anchor");
-    j["team_run"] = *m.summary.Find("team_run");
+    const std::string summary_file = m.dir + "/map_export.json";
+    j["frame"] = JsonString(JsonField(m.summary, "frame", summary_file + ":"), summary_file + ": frame");
+    j["frame_anchor"] = JsonInteger(JsonField(m.summary, "frame_anchor", summary_file + ":"), summary_file + ": frame_anchor");
+    j["team_run"] = JsonInteger(JsonField(m.summary, "team_run", summary_file + ":"), summary_file + ": team_run");
     j["frame_in_world"] = FrameJson(m.S_world_map);
     j["trajectory_alignment_rmse_m"] = m.trajectory_rmse_m;
     j["objects_mapped"] = m.objects.size();
@@ -189,9 +209,9 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     j["occupied_leaves"] = m.octomap.occupied_leaves;
     j["memory_bytes"] = m.octomap.memory_bytes;
     j["resolution_m"] = m.octomap.resolution_m;
-    per_robot["robot" + std::to_string(r)] = j;
+    per_robot["robot" + std::to_string(r)] = std::move(j);
   }
-  (*report)["maps"] = per_robot;
+  (*report)["maps"] = std::move(per_robot);
   // The files at the top level are a copy of one robot's map: the lowest id (the team frame's
   // anchor) of the largest team; the top-level object metrics are that map's.
   std::map<int, int> size_of;
@@ -210,23 +230,22 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   }
   (*report)["map_source"] = "robot" + std::to_string(chosen) +
                             "'s map (map.bt, objects.json, objects.ply copied): the lowest id of the largest team";
-  Json objects = Json::Array();
+  Json objects = Json::array();
   int inter_robot_objects = 0;
   for (size_t i = 0; i < map_objects.size(); ++i) {
     const int t = match.truth_of_mapped[i];
     Json j;
     j["id"] = map_objects[i].id.ToString();
     j["class"] = map_objects[i].class_name;
-    j["observed_by"] = Json::Array();
-    for (uint32_t r : map_objects[i].observed_by) j["observed_by"].Push(r);
+    j["observed_by"] = map_objects[i].observed_by;
     inter_robot_objects += map_objects[i].observed_by.size() >= 2;
-    j["truth_object"] = t >= 0 ? static_cast<double>(world.objects[t].id) : -1.0;
+    j["truth_object"] = t >= 0 ? static_cast<int64_t>(world.objects[t].id) : int64_t{-1};
     j["assigned"] = t >= 0;
     // To its assigned true object; for a false positive, to the nearest of its class.
     j["position_error_m"] = match.error_m[i];
-    objects.Push(j);
+    objects.push_back(std::move(j));
   }
-  (*report)["objects"] = objects;
+  (*report)["objects"] = std::move(objects);
   (*report)["objects_evaluated"] = match.matched;
   (*report)["objects_mapped"] = map_objects.size();
   (*report)["objects_true"] = truth.size();
@@ -237,19 +256,22 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
 
   // ---- Memory, and what establishing the links cost (measured at the radios). ----
   Json mem;
-  double total_obj = 0, total_cloud = 0;
+  int64_t total_obj = 0, total_cloud = 0;
   for (uint32_t r = 0; r < num_robots; ++r) {
     const std::string k = "robot" + std::to_string(r);
-    const Json& m = d.missions.at(r);
-    const double om = m.Find("memory_bytes")->Find("object_map")->AsNumber();
-    const double pc = m.Find("memory_bytes")->Find("point_cloud_map")->AsNumber();
+    const std::string file = d.out + "/" + k + "/mission.json";
+    const Json& memory = JsonField(d.missions.at(r), "memory_bytes", file + ":");
+    const std::string at = file + ": memory_bytes";
+    const int64_t om = JsonInteger(JsonField(memory, "object_map", at), at + ".object_map");
+    const int64_t pc = JsonInteger(JsonField(memory, "point_cloud_map", at), at + ".point_cloud_map");
     mem["object_map"][k] = om;
     mem["point_cloud_map"][k] = pc;
     total_obj += om;
     total_cloud += pc;
   }
-  (*report)["memory_bytes"] = mem;
-  (*report)["memory_ratio_point_cloud_over_object"] = total_obj > 0 ? total_cloud / total_obj : 0.0;
+  (*report)["memory_bytes"] = std::move(mem);
+  (*report)["memory_ratio_point_cloud_over_object"] =
+      total_obj > 0 ? static_cast<double>(total_cloud) / static_cast<double>(total_obj) : 0.0;
   WriteLinkSetup(d, report);
 
   // ---- Trajectories (TUM, keyframe stamps) of the post-mission estimate. ----
@@ -261,31 +283,28 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
                               [&](const Key& k) { return run.keyframes.at(k.index).stamp_s; });
   }
   // The OctoMap of the copied map: its robot's own clouds at its estimate.
-  (*report)["octomap"]["robots"] = Json::Array();
-  (*report)["octomap"]["robots"].Push(chosen);
-  (*report)["octomap"]["occupied_leaves"] = copied.octomap.occupied_leaves;
-  (*report)["octomap"]["memory_bytes"] = copied.octomap.memory_bytes;
-  (*report)["octomap"]["resolution_m"] = copied.octomap.resolution_m;
-  (*report)["octomap"]["frame_in_world"] = FrameJson(copied.S_world_map);
-  (*report)["octomap"]["trajectories"] = Json::Array();
-  (*report)["octomap"]["trajectories"].Push("robot" + std::to_string(chosen) + "/map_trajectory.tum");
+  Json octomap;
+  octomap["robots"] = {chosen};
+  octomap["occupied_leaves"] = copied.octomap.occupied_leaves;
+  octomap["memory_bytes"] = copied.octomap.memory_bytes;
+  octomap["resolution_m"] = copied.octomap.resolution_m;
+  octomap["frame_in_world"] = FrameJson(copied.S_world_map);
+  octomap["trajectories"] = {"robot" + std::to_string(chosen) + "/map_trajectory.tum"};
+  (*report)["octomap"] = std::move(octomap);
 
-  // Inter-robot constraints within each team (Json arrays are rebuilt, not edited in place).
-  if (const Json* teams = report->Find("teams"); teams && teams->type() == Json::Type::kArray) {
-    Json counted = Json::Array();
-    for (Json t : teams->items()) {
+  // Inter-robot constraints within each team.
+  if (report->contains("teams") && (*report)["teams"].is_array()) {
+    for (Json& t : (*report)["teams"]) {
       std::set<uint32_t> members;
-      if (const Json* r = t.Find("robots")) {
-        for (const auto& v : r->items()) members.insert(static_cast<uint32_t>(v.AsNumber()));
+      if (t.contains("robots")) {
+        for (const Json& v : t["robots"]) members.insert(v.get<uint32_t>());
       }
       long n = 0;
       for (const auto& f : d.graph.factors()) {
         n += f.from.robot_id != f.to.robot_id && members.count(f.from.robot_id) && members.count(f.to.robot_id);
       }
       t["inter_robot_constraints"] = n;
-      counted.Push(t);
     }
-    (*report)["teams"] = counted;
   }
 
   // ---- report.html: teams first, then the top view, bytes per link, convergence. ----
@@ -318,22 +337,21 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   }
   std::ostringstream bars;
   double max_bytes = 1;
-  for (const auto& l : d.links) max_bytes = std::max(max_bytes, l.Find("bytes")->AsNumber());
+  for (const auto& l : d.links) max_bytes = std::max(max_bytes, NumberIn(l, "bytes"));
   int row = 0;
   for (const auto& l : d.links) {
-    const double b = l.Find("bytes")->AsNumber();
+    const double b = NumberIn(l, "bytes");
     const double y = 20 + 18 * row++;
     std::ostringstream label;
-    label << l.Find("phase")->AsString() << " " << l.Find("from")->Dump() << "&#8594;" << l.Find("to")->Dump();
+    label << StringIn(l, "phase") << " " << TextIn(l, "from") << "&#8594;" << TextIn(l, "to");
     bars << "<text x='5' y='" << y + 11 << "'>" << label.str() << "</text><rect x='170' y='" << y << "' width='"
          << 300 * b / max_bytes << "' height='13' fill='#1f77b4'/><text x='" << 175 + 300 * b / max_bytes << "' y='"
          << y + 11 << "'>" << static_cast<long>(b) << " B</text>";
   }
-  // (References into `report` may dangle once keys were added: look them up again.)
-  const Json& ate_r = *report->Find("ate_m");
-  const Json& ate_cr = *report->Find("ate_centralized_m");
-  const Json& mem_r = *report->Find("memory_bytes");
-  const Json& setup_r = *report->Find("link_setup_bytes");
+  const Json& ate_r = (*report)["ate_m"];
+  const Json& ate_cr = (*report)["ate_centralized_m"];
+  const Json& mem_r = (*report)["memory_bytes"];
+  const Json& setup_r = (*report)["link_setup_bytes"];
   // Bytes per second on each link over time (the radios' clock), one polyline per link.
   std::ostringstream timeline;
   {
@@ -341,10 +359,10 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     size_t max_t = 1;
     double max_b = 1;
     for (const auto& link : d.links) {
-      const Json* tl = link.Find("bytes_per_second_timeline");
-      if (!tl) continue;
-      max_t = std::max(max_t, tl->items().size());
-      for (const auto& v : tl->items()) max_b = std::max(max_b, v.AsNumber());
+      const Json* tl = JsonFind(link, "bytes_per_second_timeline");
+      if (!tl || !tl->is_array()) continue;
+      max_t = std::max(max_t, tl->size());
+      for (const auto& v : *tl) max_b = std::max(max_b, v.is_number() ? v.get<double>() : 0.0);
     }
     timeline << "<line x1='" << l << "' y1='" << h - b << "' x2='" << w - 10 << "' y2='" << h - b << "' stroke='#444'/>"
              << "<line x1='" << l << "' y1='10' x2='" << l << "' y2='" << h - b << "' stroke='#444'/>"
@@ -352,40 +370,41 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
              << " s</text><text x='2' y='20'>" << static_cast<long>(max_b) << " B/s</text>";
     int li = 0;
     for (const auto& link : d.links) {
-      const Json* tl = link.Find("bytes_per_second_timeline");
-      if (!tl || tl->items().empty()) continue;
+      const Json* tl = JsonFind(link, "bytes_per_second_timeline");
+      if (!tl || !tl->is_array() || tl->empty()) continue;
       std::ostringstream pts;
-      for (size_t i = 0; i < tl->items().size(); ++i) {
+      for (size_t i = 0; i < tl->size(); ++i) {
+        const double v = (*tl)[i].is_number() ? (*tl)[i].get<double>() : 0.0;
         pts << l + (w - 10 - l) * (static_cast<double>(i) + 0.5) / static_cast<double>(max_t) << ","
-            << (h - b) - (h - b - 10) * tl->items()[i].AsNumber() / max_b << " ";
+            << (h - b) - (h - b - 10) * v / max_b << " ";
       }
       timeline << "<polyline points='" << pts.str() << "' fill='none' stroke='" << kColors[li++ % 8] << "'><title>"
-               << link.Find("phase")->AsString() << " " << link.Find("from")->Dump() << " to " << link.Find("to")->Dump()
+               << StringIn(link, "phase") << " " << TextIn(link, "from") << " to " << TextIn(link, "to")
                << "</title></polyline>";
     }
   }
   // Convergence of each DGS team: every robot's largest change per round (log scale).
   std::ostringstream conv;
   int conv_rows = 0;
-  for (const auto& team : report->Find("teams")->items()) {
-    const Json* rr = team.Find("robot_results");
-    if (!rr) continue;
+  for (const auto& team : (*report)["teams"]) {
+    const Json* rr = JsonFind(team, "robot_results");
+    if (!rr || !rr->is_object()) continue;
     const double w = 520, h = 200, l = 50, b = 25, y0 = 10 + 210.0 * conv_rows++;
     size_t max_n = 1;
-    for (const auto& [name, res] : rr->members()) {
-      if (const Json* c = res.Find("convergence")) max_n = std::max(max_n, c->items().size());
+    for (const auto& [name, res] : rr->items()) {
+      if (const Json* c = JsonFind(res, "convergence"); c && c->is_array()) max_n = std::max(max_n, c->size());
     }
     const double lo = -8, hi = 1;  // log10 of the change
     conv << "<line x1='" << l << "' y1='" << y0 + h - b << "' x2='" << w - 10 << "' y2='" << y0 + h - b << "' stroke='#444'/>"
          << "<text x='2' y='" << y0 + 12 << "'>1e1</text><text x='2' y='" << y0 + h - b << "'>1e-8</text>"
          << "<text x='" << w - 160 << "' y='" << y0 + h - 8 << "'>rounds (rotation, then pose)</text>";
     int ri = 0;
-    for (const auto& [name, res] : rr->members()) {
-      const Json* c = res.Find("convergence");
-      if (!c) continue;
+    for (const auto& [name, res] : rr->items()) {
+      const Json* c = JsonFind(res, "convergence");
+      if (!c || !c->is_array()) continue;
       std::ostringstream pts;
-      for (size_t i = 0; i < c->items().size(); ++i) {
-        const double v = std::clamp(std::log10(std::max(1e-12, c->items()[i].Find("change")->AsNumber())), lo, hi);
+      for (size_t i = 0; i < c->size(); ++i) {
+        const double v = std::clamp(std::log10(std::max(1e-12, NumberIn((*c)[i], "change"))), lo, hi);
         pts << l + (w - 10 - l) * static_cast<double>(i) / static_cast<double>(std::max<size_t>(1, max_n - 1)) << ","
             << y0 + (h - b) - (h - b - 10) * (v - lo) / (hi - lo) << " ";
       }
@@ -404,8 +423,8 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
           "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td{white-space:nowrap}td:first-child{text-align:left}"
           ".headline{font-size:1.3em;font-weight:bold}.bad,.warning{color:#b00}.warning{font-weight:bold;margin:0.2em 0}"
           "tr.alone td{color:#b00}details pre{font-size:0.8em}</style></head><body>"
-       << "<h1>" << HtmlEscape(r_now.Find("experiment")->AsString()) << "</h1>" << TeamsHeadlineHtml(r_now)
-       << "<p>Objects (" << HtmlEscape(r_now.Find("map_source")->AsString()) << "): " << match.matched << " of " << map_objects.size() << " mapped matched one-to-one to "
+       << "<h1>" << HtmlEscape(StringIn(r_now, "experiment")) << "</h1>" << TeamsHeadlineHtml(r_now)
+       << "<p>Objects (" << HtmlEscape(StringIn(r_now, "map_source")) << "): " << match.matched << " of " << map_objects.size() << " mapped matched one-to-one to "
        << truth.size() << " true objects of their class (within " << match_params.gate_m << " m): precision "
        << Number(match.precision, 3) << ", recall " << Number(match.recall, 3) << ", position RMSE "
        << Number(match.rmse_m, 3) << " m; " << d.graph.NumInterRobotFactors() << " inter-robot constraints.</p>"
@@ -420,28 +439,28 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
        << "</th><th>link setup: wire B</th></tr>";
   for (uint32_t r = 0; r < num_robots; ++r) {
     const std::string k = "robot" + std::to_string(r);
-    auto at = [&](const Json& j, const char* a) { return Number(j.Find(a)->Find(k)->AsNumber(), 12); };
+    auto at = [&](const Json& j, const char* a) { return Number(j.contains(a) ? NumberIn(j[a], k) : 0.0, 12); };
     const bool alone = std::count(lone.begin(), lone.end(), r) > 0;
     std::set<uint32_t> team;
     for (uint32_t q = 0; q < num_robots; ++q) {
       if (d.component[q] == d.component[r]) team.insert(q);
     }
     html << "<tr" << (alone ? " class='alone'" : "") << "><td>" << k << "</td><td>"
-         << (alone ? std::string("alone") : RobotSet(team)) << "</td><td>" << Number(ate_r.Find(k)->AsNumber(), 4)
-         << "</td><td>" << Number(ate_cr.Find(k)->AsNumber(), 4) << "</td><td>" << at(mem_r, "object_map")
+         << (alone ? std::string("alone") : RobotSet(team)) << "</td><td>" << Number(NumberIn(ate_r, k), 4)
+         << "</td><td>" << Number(NumberIn(ate_cr, k), 4) << "</td><td>" << at(mem_r, "object_map")
          << "</td><td>" << at(mem_r, "point_cloud_map") << "</td><td>" << at(setup_r, "objects") << "</td><td>"
          << at(setup_r, d.exchange == "point_clouds" ? "point_clouds" : "point_clouds_estimate") << "</td><td>"
-         << Number(report->Find("link_setup_wire_bytes")->Find(k)->AsNumber(), 12) << "</td></tr>";
+         << Number(NumberIn((*report)["link_setup_wire_bytes"], k), 12) << "</td></tr>";
   }
   html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates in colour, each team aligned to the "
           "world on its own (a lone robot's map is aligned alone: it looks right but is in no shared frame); "
-          "grey boxes are the true objects, dots the objects of the copied map (" << HtmlEscape(report->Find("map_source")->AsString())
+          "grey boxes are the true objects, dots the objects of the copied map (" << HtmlEscape(StringIn(*report, "map_source"))
        << "; black: mapped by several robots).</p>"
        << Svg(W, H, top.str()) << "<h2>Bytes per link</h2>" << Svg(520, 30 + 18 * row, bars.str())
        << "<h2>Bytes per second per link over time</h2>" << Svg(520, 220, timeline.str())
        << "<h2>Convergence of the Distributed Gauss-Seidel teams</h2><p>Each robot's largest update per round.</p>"
        << Svg(520, std::max(30, 210 * conv_rows), conv.str())
-       << "<details><summary>teams as in report.json</summary><pre>" << HtmlEscape(r_now.Find("teams")->Dump())
+       << "<details><summary>teams as in report.json</summary><pre>" << HtmlEscape(DumpJson(r_now["teams"]))
        << "</pre></details></body></html>\n";
   if (!html) throw IoError("cannot write " + d.out + "/report.html");
 }

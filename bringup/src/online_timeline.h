@@ -4,6 +4,7 @@
 // both costs, and the team ATE of both estimates. The robots never see any of this.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -13,8 +14,8 @@
 namespace rendezvous::cli {
 
 struct OnlineTimeline {
-  Json timeline = Json::Array();  ///< report.json "timeline": one entry per completed run, by time
-  Json abandoned = Json::Array();  ///< runs some member did not complete, with the reasons
+  Json timeline = Json::array();  ///< report.json "timeline": one entry per completed run, by time
+  Json abandoned = Json::array();  ///< runs some member did not complete, with the reasons
   double worst_ate_ratio = 0.0;    ///< max over the timeline of ate_m / ate_centralized_m
 };
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/errors.h"
@@ -49,27 +50,31 @@ OptimizeResult RunDgs(const PoseGraph& graph, const OptimizeOptions& options) {
   r["cost"] = s.final_cost;
   r["two_stage_cost"] = s.two_stage_cost;
   r["geodesic_cost"] = optimizer::GeodesicCost(graph, result.poses);
-  Json& it = r["iterations"];
-  it["rotation"] = s.rotation_iterations;
-  it["pose"] = s.pose_iterations;
-  it["refine"] = s.refine_steps;
-  it["refine_inner"] = s.refine_inner_iterations;
+  Json iterations;
+  iterations["rotation"] = s.rotation_iterations;
+  iterations["pose"] = s.pose_iterations;
+  iterations["refine"] = s.refine_steps;
+  iterations["refine_inner"] = s.refine_inner_iterations;
+  r["iterations"] = std::move(iterations);
   r["order"] = options.jacobi ? "jacobi" : "gauss-seidel";
   r["sor_gamma"] = options.sor_gamma;
   r["pose_passes"] = options.pose_passes;
   r["tolerance"] = options.tolerance;
   r["flagged_init"] = options.flagged_init;
   r["messages"] = s.messages;
-  Json& bytes = r["bytes_sent"];
-  bytes["total"] = s.bytes_sent;
-  Json& robots = bytes["robots"];
+  Json robots;
   for (const auto& rs : s.robots) {
-    Json& one = robots["robot" + std::to_string(rs.robot)];
+    Json one;
     one["bytes"] = rs.bytes_sent;
     one["messages"] = rs.messages_sent;
     one["separators"] = rs.separators;
     one["poses"] = rs.poses;
+    robots["robot" + std::to_string(rs.robot)] = std::move(one);
   }
+  Json bytes;
+  bytes["total"] = s.bytes_sent;
+  bytes["robots"] = std::move(robots);
+  r["bytes_sent"] = std::move(bytes);
   r["payload_min_bytes"] = s.payload_min_bytes;
   r["bytes_over_payload"] = s.payload_min_bytes ? double(s.bytes_sent) / s.payload_min_bytes : 0.0;
   r["wall_time_s"] = s.wall_time_s;
@@ -145,50 +150,49 @@ void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& pose
     acc.first += ate_all.errors[k] * ate_all.errors[k];
     acc.second += 1;
   }
-  Json& ate = (*report)["ate_m"];
+  Json ate;
   for (const auto& [robot, acc] : per_robot) {
     ate["robot" + std::to_string(robot)] = std::sqrt(acc.first / acc.second);
   }
+  (*report)["ate_m"] = std::move(ate);
   (*report)["ate_rmse_m"] = ate_all.translation.rmse;
 }
 
 void PrintSummary(const Json& report, std::ostream& out) {
-  auto num = [&](const char* key) {
-    const Json* j = report.Find(key);
-    return j ? j->AsNumber() : 0.0;
-  };
+  // The report is this program's own: a missing or mistyped field prints as 0 or "?".
+  auto num = [&](const Json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0; };
   char line[256];
-  const Json* method = report.Find("method");
   std::snprintf(line, sizeof(line), "%-12s %8s %8s %8s %16s %8s %10s %9s\n", "method", "robots",
                 "poses", "edges", "cost (SE-Sync)", "iters", "time [s]", "converged");
   out << line;
-  const Json* iters = report.Find("iterations");
   double total_iters = 0;
-  if (iters && iters->type() == Json::Type::kObject) {
-    for (const auto& [k, v] : iters->members()) {
-      if (k != "refine_inner") total_iters += v.AsNumber();
+  if (report.contains("iterations") && report["iterations"].is_object()) {
+    for (const auto& [k, v] : report["iterations"].items()) {
+      if (k != "refine_inner" && v.is_number()) total_iters += v.get<double>();
     }
   } else {
-    total_iters = num("iterations");
+    total_iters = num(report, "iterations");
   }
+  const std::string method = report.contains("method") && report["method"].is_string() ? report["method"].get<std::string>() : "?";
+  const bool converged = report.contains("converged") && report["converged"].is_boolean() && report["converged"].get<bool>();
   std::snprintf(line, sizeof(line), "%-12s %8.0f %8.0f %8.0f %16.10g %8.0f %10.3f %9s\n",
-                method ? method->AsString().c_str() : "?", num("robots"), num("poses"),
-                num("edges"), num("cost"), total_iters, num("wall_time_s"),
-                report.Find("converged") && report.Find("converged")->AsBool() ? "yes" : "no");
+                method.c_str(), num(report, "robots"), num(report, "poses"),
+                num(report, "edges"), num(report, "cost"), total_iters, num(report, "wall_time_s"),
+                converged ? "yes" : "no");
   out << line;
-  if (const Json* central = report.Find("centralized_cost")) {
-    std::snprintf(line, sizeof(line), "centralized optimum of the same graph: %.10g\n", central->AsNumber());
+  if (report.contains("centralized_cost")) {
+    std::snprintf(line, sizeof(line), "centralized optimum of the same graph: %.10g\n", num(report, "centralized_cost"));
     out << line;
   }
-  if (const Json* bytes = report.Find("bytes_sent")) {
+  if (report.contains("bytes_sent")) {
     std::snprintf(line, sizeof(line), "exchanged %.0f bytes in %.0f messages (payload minimum %.0f)\n",
-                  bytes->Find("total")->AsNumber(), num("messages"), num("payload_min_bytes"));
+                  num(report["bytes_sent"], "total"), num(report, "messages"), num(report, "payload_min_bytes"));
     out << line;
   }
-  if (const Json* ate = report.Find("ate_m")) {
+  if (report.contains("ate_m")) {
     out << "ATE against ground truth (translation RMSE, m):\n";
-    for (const auto& [robot, value] : ate->members()) {
-      std::snprintf(line, sizeof(line), "  %-10s %10.4f\n", robot.c_str(), value.AsNumber());
+    for (const auto& [robot, value] : report["ate_m"].items()) {
+      std::snprintf(line, sizeof(line), "  %-10s %10.4f\n", robot.c_str(), value.is_number() ? value.get<double>() : 0.0);
       out << line;
     }
   }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <sstream>
 #include <utility>
+#include <nlohmann/json.hpp>
 
 namespace rendezvous::cli {
 namespace {
@@ -20,25 +21,25 @@ const char* kTeamColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
 
 double NumberOr(const Json* j, const std::string& key, double fallback = kNan) {
   if (!j) return fallback;
-  const Json* v = j->Find(key);
-  return v && v->type() == Json::Type::kNumber ? v->AsNumber() : fallback;
+  const Json* v = JsonFind(*j, key);
+  return v && v->is_number() ? v->get<double>() : fallback;
 }
 
 std::set<uint32_t> RobotsOf(const Json& entry) {
   std::set<uint32_t> out;
-  const Json* r = entry.Find("robots");
-  if (!r || r->type() != Json::Type::kArray) return out;
-  for (const auto& v : r->items()) {
-    if (v.type() == Json::Type::kNumber && v.AsNumber() >= 0)
-      out.insert(static_cast<uint32_t>(v.AsNumber()));
+  const Json* r = JsonFind(entry, "robots");
+  if (!r || !r->is_array()) return out;
+  for (const auto& v : *r) {
+    if (v.is_number() && v.get<double>() >= 0) out.insert(static_cast<uint32_t>(v.get<double>()));
   }
   return out;
 }
 
-const std::vector<Json>& ItemsOf(const Json& report, const std::string& key) {
-  static const std::vector<Json> kNone;
-  const Json* j = report.Find(key);
-  return j && j->type() == Json::Type::kArray ? j->items() : kNone;
+// The array report[key], or an empty one.
+const Json& ItemsOf(const Json& report, const std::string& key) {
+  static const Json kNone = Json::array();
+  const Json* j = JsonFind(report, key);
+  return j && j->is_array() ? *j : kNone;
 }
 
 // Timeline entries with a clock time and robots, in time order.
@@ -100,13 +101,14 @@ double ConstraintsOf(const Json& report, const std::set<uint32_t>& robots) {
 
 // DGS iterations: a number, or {rotation, pose, refine} as "12 rotation + 30 pose".
 std::string IterationsOf(const Json* team) {
-  const Json* it = team ? team->Find("iterations") : nullptr;
+  const Json* it = team ? JsonFind(*team, "iterations") : nullptr;
   if (!it) return "&#8211;";
-  if (it->type() == Json::Type::kNumber) return Number(it->AsNumber());
+  if (it->is_number()) return Number(it->get<double>());
+  if (!it->is_object()) return "&#8211;";
   std::string out;
-  for (const auto& [name, v] : it->members()) {
-    if (v.type() != Json::Type::kNumber || (name == "refine" && v.AsNumber() == 0)) continue;
-    out += (out.empty() ? "" : " + ") + Number(v.AsNumber()) + " " + name;
+  for (const auto& [name, v] : it->items()) {
+    if (!v.is_number() || (name == "refine" && v.get<double>() == 0)) continue;
+    out += (out.empty() ? "" : " + ") + Number(v.get<double>()) + " " + name;
   }
   return out.empty() ? "&#8211;" : out;
 }
@@ -293,9 +295,8 @@ std::string TeamsTableHtml(const Json& report) {
   for (const auto& f : TeamFormations(report)) {
     const Json* rec = TeamRecord(report, f.robots);
     const bool alone = f.robots.size() < 2;
-    const Json* bytes = rec ? rec->Find("bytes_sent") : nullptr;
-    const double b = bytes && bytes->type() == Json::Type::kNumber ? bytes->AsNumber()
-                                                                   : NumberOr(bytes, "total");
+    const Json* bytes = rec ? JsonFind(*rec, "bytes_sent") : nullptr;
+    const double b = bytes && bytes->is_number() ? bytes->get<double>() : NumberOr(bytes, "total");
     h << "<tr" << (alone ? " class='alone'" : "") << "><td>" << RobotSet(f.robots)
       << (alone ? " alone" : "") << "</td><td>"
       << (alone                ? "never"
@@ -322,18 +323,18 @@ std::string OnlineRunsTableHtml(const Json& report) {
          "<th>ATE m</th><th>ATE ratio</th></tr>";
     for (const auto& [t, e] : timeline) {
       std::set<uint32_t> robots;
-      if (const Json* r = e->Find("robots"); r && r->type() == Json::Type::kArray) {
-        for (const auto& v : r->items()) {
-          if (v.type() == Json::Type::kNumber) robots.insert(static_cast<uint32_t>(v.AsNumber()));
+      if (const Json* r = JsonFind(*e, "robots"); r && r->is_array()) {
+        for (const auto& v : *r) {
+          if (v.is_number()) robots.insert(static_cast<uint32_t>(v.get<double>()));
         }
       }
-      const Json* rounds = e->Find("rounds");
-      const Json* warm = e->Find("warm_start");
+      const Json* rounds = JsonFind(*e, "rounds");
+      const Json* warm = JsonFind(*e, "warm_start");
       const double ratio = NumberOr(e, "ate_ratio");
       h << "<tr" << (ratio > 1.01 ? " class='alone'" : "") << "><td>" << Number(NumberOr(e, "run")) << "</td><td>"
         << Seconds(t) << "</td><td>" << Seconds(NumberOr(e, "t_end_s")) << "</td><td>" << RobotSet(robots) << "</td><td>"
         << Number(NumberOr(e, "constraints")) << "</td><td>"
-        << (warm && warm->type() == Json::Type::kBool && warm->AsBool() ? "warm" : "two stages") << "</td><td>"
+        << (warm && warm->is_boolean() && warm->get<bool>() ? "warm" : "two stages") << "</td><td>"
         << Number(NumberOr(rounds, "rotation")) << " + " << Number(NumberOr(rounds, "pose")) << "</td><td>"
         << Number(NumberOr(rounds, "refine_steps")) << " / " << Number(NumberOr(rounds, "refine_exchanges"))
         << "</td><td>" << Number(NumberOr(e, "cost")) << "</td><td>" << Number(NumberOr(e, "cost_centralized"))
@@ -341,13 +342,13 @@ std::string OnlineRunsTableHtml(const Json& report) {
     }
     h << "</table>";
   }
-  const auto abandoned = ItemsOf(report, "online_runs_abandoned");
+  const Json& abandoned = ItemsOf(report, "online_runs_abandoned");
   if (!abandoned.empty()) {
     h << "<p>Abandoned runs (a member left radio range or joined another run):</p><ul>";
     for (const auto& a : abandoned) {
-      const Json* why = a.Find("reason");
+      const Json* why = JsonFind(a, "reason");
       h << "<li>run " << Number(NumberOr(&a, "run")) << " at t = " << Seconds(NumberOr(&a, "t_s")) << " s: "
-        << HtmlEscape(why && why->type() == Json::Type::kString ? why->AsString() : "?") << "</li>";
+        << HtmlEscape(why && why->is_string() ? why->get<std::string>() : "?") << "</li>";
     }
     h << "</ul>";
   }

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "experiment.h"
@@ -113,7 +114,7 @@ int Run(const RunArgs& args) {
     report["geodesic_cost"] = optimizer::GeodesicCost(graph, poses);
     report["payload_min_bytes"] = ref.payload_min_bytes;
     report["converged"] = true;
-    const size_t num_processes = report.Find("processes")->items().size();
+    const size_t num_processes = report["processes"].size();
     if (!truth.empty()) AddGroundTruthErrors(graph, poses, truth, &report);
     PoseGraph solved = graph;
     solved.SetEstimates(poses);

@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 #include <thread>
+#include <nlohmann/json.hpp>
 
 #include "process.h"
 #include "rendezvous/interfaces/errors.h"
@@ -173,9 +174,9 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   report["poses"] = graph.NumVariables();
   report["edges"] = graph.NumFactors();
   report["inter_robot_edges"] = graph.NumInterRobotFactors();
-  Json& per_robot = report["robot_results"];
-  int max_rot = 0, max_pose = 0, max_refine = 0;
-  double messages = 0, bytes = 0;
+  Json per_robot;
+  int64_t max_rot = 0, max_pose = 0, max_refine = 0;
+  uint64_t messages = 0, bytes = 0;
   for (auto& r : robots) {
     const PoseGraph result = ReadG2o(r.dir + "/result.g2o", {G2oKeyFormat::kGtsamSymbol, r.id});
     for (size_t v = 0; v < result.NumVariables(); ++v) {
@@ -183,41 +184,49 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
         poses[graph.IndexOf(result.KeyAt(v))] = result.Estimate(v);
       }
     }
-    const Json res = ReadJsonFile(r.dir + "/result.json");
-    max_rot = std::max(max_rot, static_cast<int>(res.Find("iterations")->Find("rotation")->AsNumber()));
-    max_pose = std::max(max_pose, static_cast<int>(res.Find("iterations")->Find("pose")->AsNumber()));
-    if (const Json* s = res.Find("iterations")->Find("refine_steps")) max_refine = std::max(max_refine, static_cast<int>(s->AsNumber()));
-    messages += res.Find("messages_sent")->AsNumber();
-    bytes += res.Find("bytes_sent")->AsNumber();
-    per_robot["robot" + std::to_string(r.id)] = res;
+    const std::string path = r.dir + "/result.json";
+    Json res = ReadJsonFile(path);
+    const Json& iterations = JsonField(res, "iterations", path + ":");
+    const std::string it_at = path + ": iterations";
+    max_rot = std::max(max_rot, JsonInteger(JsonField(iterations, "rotation", it_at), it_at + ".rotation"));
+    max_pose = std::max(max_pose, JsonInteger(JsonField(iterations, "pose", it_at), it_at + ".pose"));
+    if (const Json* s = JsonFind(iterations, "refine_steps")) {
+      max_refine = std::max(max_refine, JsonInteger(*s, it_at + ".refine_steps"));
+    }
+    messages += static_cast<uint64_t>(JsonInteger(JsonField(res, "messages_sent", path + ":"), path + ": messages_sent"));
+    bytes += static_cast<uint64_t>(JsonInteger(JsonField(res, "bytes_sent", path + ":"), path + ": bytes_sent"));
+    per_robot["robot" + std::to_string(r.id)] = std::move(res);
   }
+  report["robot_results"] = std::move(per_robot);
   report["wall_time_s"] = wall;
   report["startup_time_s"] = startup_s;
-  Json& it = report["iterations"];
-  it["rotation"] = max_rot;
-  it["pose"] = max_pose;
-  it["refine"] = max_refine;
+  Json iterations;
+  iterations["rotation"] = max_rot;
+  iterations["pose"] = max_pose;
+  iterations["refine"] = max_refine;
+  report["iterations"] = std::move(iterations);
   report["messages"] = messages;
   report["bytes_sent"]["total"] = bytes;
-  Json& procs = report["processes"];
-  procs = Json::Array();
+  Json procs = Json::array();
   for (auto* c : all) {
     Json p;
     p["name"] = c->name;
     p["pid"] = static_cast<long>(c->pid);
     p["exit_code"] = c->exit_code;
     p["wall_s"] = c->wall_s;
-    p["max_rss_bytes"] = static_cast<double>(c->max_rss_kb) * 1024.0;
-    procs.Push(p);
+    p["max_rss_bytes"] = static_cast<int64_t>(c->max_rss_kb) * 1024;
+    procs.push_back(std::move(p));
   }
-  Json& links = report["links"];
-  links = Json::Array();
+  report["processes"] = std::move(procs);
+  Json links = Json::array();
   for (auto& r : robots) {
     const std::string path = r.dir + "/radio_links.json";
     if (!std::filesystem::exists(path)) continue;
-    const Json robot_links = ReadJsonFile(path);  // keep it alive for the loop
-    for (const auto& l : robot_links.items()) links.Push(l);
+    Json robot_links = ReadJsonFile(path);
+    JsonArray(robot_links, path);
+    for (Json& l : robot_links) links.push_back(std::move(l));
   }
+  report["links"] = std::move(links);
   result.poses = std::move(poses);
   return result;
 }

@@ -2,6 +2,7 @@
 #include "report_teams.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace rendezvous::cli {
 namespace {

@@ -16,6 +16,7 @@
 #include <set>
 #include <string>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "bench_common.h"
 #include "rendezvous/interfaces/command_line.h"
@@ -131,7 +132,7 @@ Traffic TrafficOf(const opt::DgsSummary& s) {
 }
 
 Json TrafficJson(const Traffic& t) {
-  Json j = Json::Object();
+  Json j = Json::object();
   j["messages"] = t.messages;
   j["bytes_sent"] = t.bytes;
   j["payload_min_bytes"] = t.payload;
@@ -290,9 +291,9 @@ void PrintDmTable(const std::vector<DmSetResult>& results) {
 }
 
 Json DmJson(const std::vector<DmSetResult>& results) {
-  Json sets = Json::Array();
+  Json sets = Json::array();
   for (const auto& r : results) {
-    Json j = Json::Object();
+    Json j = Json::object();
     j["set"] = r.name;
     j["path"] = r.path;
     j["robots"] = r.robots;
@@ -300,9 +301,9 @@ Json DmJson(const std::vector<DmSetResult>& results) {
     j["edges"] = r.edges;
     j["inter_robot_edges"] = r.links;
     j["load_s"] = r.load_s;
-    Json& rows = j["rows"] = Json::Array();
+    Json rows = Json::array();
     for (const auto& row : r.rows) {
-      Json o = Json::Object();
+      Json o = Json::object();
       o["config"] = row.config;
       o["flagged_init"] = row.flagged;
       o["pose_tolerance"] = row.pose_tolerance;
@@ -324,9 +325,10 @@ Json DmJson(const std::vector<DmSetResult>& results) {
       o["traffic"] = TrafficJson(row.traffic);
       o["message"] = row.message;
       o["ok"] = row.ok;
-      rows.Push(std::move(o));
+      rows.push_back(std::move(o));
     }
-    sets.Push(std::move(j));
+    j["rows"] = std::move(rows);
+    sets.push_back(std::move(j));
   }
   return sets;
 }
@@ -435,9 +437,9 @@ void PrintRefineTable(const std::vector<RefineRow>& rows) {
 }
 
 Json RefineJson(const std::vector<RefineRow>& rows) {
-  Json out = Json::Array();
+  Json out = Json::array();
   for (const auto& r : rows) {
-    Json o = Json::Object();
+    Json o = Json::object();
     o["graph"] = r.file;
     o["robots"] = r.robots;
     o["poses"] = r.poses;
@@ -455,7 +457,7 @@ Json RefineJson(const std::vector<RefineRow>& rows) {
     o["wall_time_s"] = r.wall_s;
     o["time_to_gap_s"] = NumberOrNull(r.time_to_gap_s);
     if (std::isfinite(r.dpgo_s)) {
-      Json ref = Json::Object();
+      Json ref = Json::object();
       ref["source"] = "dpgo (mit-acl/dpgo), external, measured separately on this machine";
       ref["time_to_gap_s"] = r.dpgo_s;
       ref["ratio_ours_over_dpgo"] = NumberOrNull(r.time_to_gap_s / r.dpgo_s);
@@ -465,7 +467,7 @@ Json RefineJson(const std::vector<RefineRow>& rows) {
     o["traffic"] = TrafficJson(r.traffic);
     o["message"] = r.message;
     o["ok"] = r.ok;
-    out.Push(std::move(o));
+    out.push_back(std::move(o));
   }
   return out;
 }
@@ -613,11 +615,11 @@ void PrintGridTable(const GridResult& g) {
 }
 
 Json GridJson(const GridResult& g) {
-  Json out = Json::Object();
+  Json out = Json::object();
   out["side"] = kGridSide;
-  Json& rows = out["rows"] = Json::Array();
+  Json rows = Json::array();
   for (const auto& r : g.rows) {
-    Json o = Json::Object();
+    Json o = Json::object();
     o["robots"] = r.robots;
     o["poses"] = r.poses;
     o["edges"] = r.edges;
@@ -632,10 +634,11 @@ Json GridJson(const GridResult& g) {
     o["bytes_per_link_per_iteration"] = NumberOrNull(r.BytesPerLinkIteration());
     o["message"] = r.message;
     o["ok"] = r.ok;
-    rows.Push(std::move(o));
+    rows.push_back(std::move(o));
   }
+  out["rows"] = std::move(rows);
   auto fit_json = [](const LinearFit& f) {
-    Json j = Json::Object();
+    Json j = Json::object();
     j["points"] = f.points;
     j["slope"] = NumberOrNull(f.slope);
     j["intercept"] = NumberOrNull(f.intercept);
@@ -700,14 +703,13 @@ int Main(int argc, char** argv) {
   }
 
   bool all_ok = true;
-  Json root = Json::Object();
+  Json root = Json::object();
   root["benchmark"] = kProgram;
   root["objective"] = "chordal (SE-Sync, Rosen et al. IJRR 2019)";
   root["data_root"] = data_root;
   root["quick"] = options.quick;
   root["gap_tolerance"] = kGapTolerance;
-  Json& skipped = root["missing_data"] = Json::Array();
-  for (const auto& path : missing) skipped.Push(path);
+  root["missing_data"] = missing;
 
   if (run_dm && !dm_sets.empty()) {
     std::vector<DmSetResult> results;

@@ -9,6 +9,7 @@
 #include <vector>
 #include <set>
 #include <string>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
@@ -48,18 +49,20 @@ bool OccupiedNear(const octomap::OcTree& tree, const Eigen::Vector3d& p, double 
 }
 
 Pose3 FrameOf(const Json& report, const std::string& robot) {
-  const Json* f = report.Find("octomap")->Find("frame_in_world");
+  std::string where = "report.json: octomap.frame_in_world";
+  const Json* f = JsonFind(JsonField(report, "octomap", "report.json:"), "frame_in_world");
   if (!f) {
-    f = report.Find("team_frame_in_world");
-    if (!f || !f->Find(robot)) throw Error("report.json: team_frame_in_world." + robot + " missing");
-    f = f->Find(robot);
+    where = "report.json: team_frame_in_world";
+    f = &JsonField(JsonField(report, "team_frame_in_world", "report.json:"), robot, where);
+    where = JsonPath(where, robot);
   }
-  const auto& R = f->Find("rotation_row_major")->items();
-  const auto& t = f->Find("translation")->items();
+  const std::string r_at = JsonPath(where, "rotation_row_major"), t_at = JsonPath(where, "translation");
+  const Json& R = JsonArray(JsonField(*f, "rotation_row_major", where), r_at, 9);
+  const Json& t = JsonArray(JsonField(*f, "translation", where), t_at, 3);
   Pose3 T;
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) T.R(i, j) = R[3 * i + j].AsNumber();
-    T.t[i] = t[i].AsNumber();
+    for (int j = 0; j < 3; ++j) T.R(i, j) = JsonNumber(R[3 * i + j], r_at);
+    T.t[i] = JsonNumber(t[i], t_at);
   }
   return T;
 }
@@ -108,38 +111,54 @@ int main(int argc, char** argv) {
     if (!tree.readBinary(dir + "/map.bt")) throw Error(dir + "/map.bt: OcTree::readBinary failed");
     const Json report = ReadJsonFile(dir + "/report.json");
     const Json truth = ReadJsonFile(dir + "/ground_truth/objects_gt.json");
-    const auto& robots = report.Find("octomap")->Find("robots")->items();
+    const std::string truth_file = dir + "/ground_truth/objects_gt.json";
+    const Json& octomap = JsonField(report, "octomap", "report.json:");
+    const Json& robots = JsonArray(JsonField(octomap, "robots", "report.json: octomap"), "report.json: octomap.robots");
     if (robots.empty()) throw Error("report.json: octomap.robots is empty");
+    auto robot_id = [](const Json& r) { return JsonInteger(r, "report.json: octomap.robots", 0, UINT32_MAX); };
     // The map is in the team frame of its robots: world -> team.
-    const Pose3 T_world_team = FrameOf(report, "robot" + std::to_string(static_cast<int>(robots[0].AsNumber())));
+    const Pose3 T_world_team = FrameOf(report, "robot" + std::to_string(robot_id(robots[0])));
     const Pose3 T_team_world = T_world_team.Inverse();
     const double res = tree.getResolution();
     // Objects: every true object that the team mapped (report.json objects[].truth_object) must
     // have an occupied voxel inside its (slightly grown) box.
     std::set<long> in_map;
-    for (const auto& r : robots) in_map.insert(static_cast<long>(r.AsNumber()));
+    for (const auto& r : robots) in_map.insert(robot_id(r));
     std::set<long> mapped;
-    for (const auto& o : report.Find("objects")->items()) {
-      bool seen = !o.Find("observed_by");
+    const Json& report_objects = JsonArray(JsonField(report, "objects", "report.json:"), "report.json: objects");
+    for (size_t i = 0; i < report_objects.size(); ++i) {
+      const Json& o = report_objects[i];
+      const std::string at = JsonPath("report.json: objects", i);
+      const Json* observers = JsonFind(o, "observed_by");
+      bool seen = !observers;
       if (!seen) {
-        for (const auto& b : o.Find("observed_by")->items()) seen = seen || in_map.count(static_cast<long>(b.AsNumber()));
+        for (const auto& b : JsonArray(*observers, JsonPath(at, "observed_by"))) {
+          seen = seen || in_map.count(JsonInteger(b, JsonPath(at, "observed_by")));
+        }
       }
-      if (seen && o.Find("position_error_m")->AsNumber() < 1.0) mapped.insert(static_cast<long>(o.Find("truth_object")->AsNumber()));
+      if (seen && JsonNumber(JsonField(o, "position_error_m", at), JsonPath(at, "position_error_m")) < 1.0) {
+        mapped.insert(JsonInteger(JsonField(o, "truth_object", at), JsonPath(at, "truth_object"), -1));
+      }
     }
     int objects = 0, objects_hit = 0;
-    for (const auto& o : truth.Find("objects")->items()) {
-      if (!mapped.count(static_cast<long>(o.Find("id")->AsNumber()))) continue;
-      const auto& p = o.Find("pose")->Find("position")->items();
-      const auto& e = o.Find("extent")->items();
-      const Eigen::Vector3d c(p[0].AsNumber(), p[1].AsNumber(), p[2].AsNumber());
-      const double radius = 0.5 * std::max(e[0].AsNumber(), e[1].AsNumber()) + res;
+    const Json& true_objects = JsonArray(JsonField(truth, "objects", truth_file + ":"), truth_file + ": objects");
+    for (size_t i = 0; i < true_objects.size(); ++i) {
+      const Json& o = true_objects[i];
+      const std::string at = JsonPath(truth_file + ": objects", i);
+      if (!mapped.count(JsonInteger(JsonField(o, "id", at), JsonPath(at, "id")))) continue;
+      const std::string p_at = JsonPath(at, "pose.position"), e_at = JsonPath(at, "extent");
+      const Json& p = JsonArray(JsonField(JsonField(o, "pose", at), "position", JsonPath(at, "pose")), p_at, 3);
+      const Json& e = JsonArray(JsonField(o, "extent", at), e_at, 3);
+      const Eigen::Vector3d c(JsonNumber(p[0], p_at), JsonNumber(p[1], p_at), JsonNumber(p[2], p_at));
+      const double radius = 0.5 * std::max(JsonNumber(e[0], e_at), JsonNumber(e[1], e_at)) + res;
       ++objects;
       objects_hit += OccupiedNear(tree, T_team_world * c, radius);
     }
     // Walls: samples 1 m above the floor along the four walls, where the map knows anything.
-    const Json* room = truth.Find("room");
-    if (!room) throw Error(dir + "/ground_truth/objects_gt.json: no room");
-    const double room_x = room->Find("size_x")->AsNumber(), room_y = room->Find("size_y")->AsNumber();
+    const Json& room = JsonField(truth, "room", truth_file + ":");
+    const std::string room_at = truth_file + ": room";
+    const double room_x = JsonNumber(JsonField(room, "size_x", room_at), room_at + ".size_x");
+    const double room_y = JsonNumber(JsonField(room, "size_y", room_at), room_at + ".size_y");
     int walls = 0, walls_hit = 0;
     auto wall_sample = [&](double x, double y) {
       const Eigen::Vector3d pt = T_team_world * Eigen::Vector3d(x, y, 1.0);
@@ -162,10 +181,11 @@ int main(int argc, char** argv) {
     // Free space: the robots' positions in the map (TUM files in the map's frame), 0.5 m up.
     int free_samples = 0, free_occupied = 0;
     std::vector<std::string> paths;
-    if (const Json* tr = report.Find("octomap")->Find("trajectories")) {
-      for (const auto& p : tr->items()) paths.push_back(dir + "/" + p.AsString());
+    if (const Json* tr = JsonFind(octomap, "trajectories")) {
+      const std::string at = "report.json: octomap.trajectories";
+      for (const auto& p : JsonArray(*tr, at)) paths.push_back(dir + "/" + JsonString(p, at));
     } else {
-      for (const auto& r : robots) paths.push_back(dir + "/robot" + std::to_string(static_cast<int>(r.AsNumber())) + ".tum");
+      for (const auto& r : robots) paths.push_back(dir + "/robot" + std::to_string(robot_id(r)) + ".tum");
     }
     for (const auto& path : paths) {
       FILE* f = std::fopen(path.c_str(), "r");

@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "bench_common.h"
 #include "rendezvous/interfaces/command_line.h"
@@ -336,7 +337,7 @@ void PrintTable(const std::vector<FileResult>& results) {
 
 Json ToJson(const std::vector<FileResult>& results, const std::string& data_root, int repeat,
             bool all_ok) {
-  Json root = Json::Object();
+  Json root = Json::object();
   root["benchmark"] = "rendezvous_bench_solvers";
   root["objective"] = "chordal (SE-Sync, Rosen et al. IJRR 2019)";
   root["data_root"] = data_root;
@@ -345,9 +346,9 @@ Json ToJson(const std::vector<FileResult>& results, const std::string& data_root
   root["repeat"] = repeat;
   root["gap_tolerance"] = kGapTolerance;
   root["all_within_tolerance"] = all_ok;
-  Json& files = root["files"] = Json::Array();
+  Json files = Json::array();
   for (const auto& r : results) {
-    Json f = Json::Object();
+    Json f = Json::object();
     f["file"] = r.file.name;
     f["path"] = r.file.path;
     f["poses"] = r.poses;
@@ -360,9 +361,9 @@ Json ToJson(const std::vector<FileResult>& results, const std::string& data_root
     for (const auto& run : r.runs) {
       if (run.solver == "ours") ours = &run;
     }
-    Json& runs = f["runs"] = Json::Array();
+    Json runs = Json::array();
     for (const auto& run : r.runs) {
-      Json j = Json::Object();
+      Json j = Json::object();
       j["solver"] = SolverLabel(run);
       j["threads"] = run.threads;
       j["solve_s"] = run.solve_s;
@@ -379,10 +380,12 @@ Json ToJson(const std::vector<FileResult>& results, const std::string& data_root
       j["termination"] = run.termination;
       j["message"] = run.message;
       j["within_tolerance"] = WithinTolerance(run, r.f_star);
-      runs.Push(std::move(j));
+      runs.push_back(std::move(j));
     }
-    files.Push(std::move(f));
+    f["runs"] = std::move(runs);
+    files.push_back(std::move(f));
   }
+  root["files"] = std::move(files);
   return root;
 }
 

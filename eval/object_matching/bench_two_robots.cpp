@@ -15,6 +15,7 @@
 #include <iostream>
 #include <string>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/command_line.h"
@@ -49,13 +50,13 @@ PoseError Difference(const Pose3& est, const Pose3& truth) {
 }
 
 Json ToJson(const Pose3& T) {
-  Json j = Json::Object();
-  Json t = Json::Array(), q = Json::Array();
-  for (int i = 0; i < 3; ++i) t.Push(T.t[i]);
+  Json j = Json::object();
+  Json t = Json::array(), q = Json::array();
+  for (int i = 0; i < 3; ++i) t.push_back(T.t[i]);
   const Eigen::Quaterniond qq = T.Quaternion();
-  for (double v : {qq.x(), qq.y(), qq.z(), qq.w()}) q.Push(v);
-  j["position"] = t;
-  j["quaternion_xyzw"] = q;
+  for (double v : {qq.x(), qq.y(), qq.z(), qq.w()}) q.push_back(v);
+  j["position"] = std::move(t);
+  j["quaternion_xyzw"] = std::move(q);
   return j;
 }
 
@@ -205,7 +206,7 @@ int Run(int argc, char** argv) {
   if (K < 3 || K + 3 > n) throw ConfigError("--split", "needs at least 3 frames per robot");
   if (!player.HasGroundTruth()) throw ConfigError("--dataset", "needs ground truth to evaluate");
 
-  Json report = Json::Object();
+  Json report = Json::object();
   report["dataset"] = dataset;
   report["frames"] = n;
   report["split"] = K;
@@ -225,7 +226,7 @@ int Run(int argc, char** argv) {
   runs.push_back(om::RunRobot(player, 0, 0, K, params));
   runs.push_back(om::RunRobot(player, 1, K, n, params));
   std::vector<std::vector<RelativePoseFactor>> obs(2);
-  Json robots_json = Json::Array();
+  Json robots_json = Json::array();
   for (auto& r : runs) {
     int lost = 0, segs = 0;
     for (const auto& f : r.odometry) lost += f.status == frontend::TrackingStatus::kLost;
@@ -245,7 +246,7 @@ int Run(int argc, char** argv) {
     for (std::size_t k = 0; k < r.size(); ++k)
       if (r.segments[k].empty())
         std::printf("  frame %zu: no segment (%s)\n", r.first + k, r.segment_reasons[k].c_str());
-    Json j = Json::Object();
+    Json j = Json::object();
     j["robot"] = r.robot;
     j["first_frame"] = r.first;
     j["frames"] = r.size();
@@ -271,9 +272,9 @@ int Run(int argc, char** argv) {
     j["vo_ate_rmse_m"] = ate.translation.rmse;
     j["vo_ms_per_frame"] = r.vo_ms / r.size();
     j["modeling_ms_per_frame"] = r.modeling_ms / r.size();
-    robots_json.Push(j);
+    robots_json.push_back(std::move(j));
   }
-  report["robots"] = robots_json;
+  report["robots"] = std::move(robots_json);
   if (!runs[0].Model() || !runs[1].Model()) {
     std::printf("FAIL: a robot has no object model\n");
     WriteJsonFile(report, (std::filesystem::path(out) / "report.json").string());
@@ -318,7 +319,7 @@ int Run(int argc, char** argv) {
                            runs[1].Model()->T_world_object();
   std::printf("object candidates: %zu kept (of %d yaws), %.0f ms; verification %.0f ms\n",
               vm.hypotheses.size(), vp.yaw_hypotheses, vm.candidates_ms, vm.verify_ms);
-  Json hj = Json::Array();
+  Json hj = Json::array();
   for (size_t i = 0; i < vm.hypotheses.size(); ++i) {
     const auto& h = vm.hypotheses[i];
     const PoseError eo = Difference(h.T_a_b_object, T_true_a_b), e = Difference(h.T_a_b, T_true_a_b);
@@ -339,7 +340,7 @@ int Run(int argc, char** argv) {
       std::printf("      frame-to-frame object (junction): %.3f (minus seen-through %.3f); after junction ICP %.3f (%.3f) (%.3f m %.1f deg vs truth)\n",
                   h.frame_object_score, h.frame_object_free, h.frame_object_score_icp, h.frame_object_free_icp, ej.t_m, ej.r_deg);
     }
-    Json j = Json::Object();
+    Json j = Json::object();
     j["frame_object_score"] = h.frame_object_score;
     j["frame_object_score_icp"] = h.frame_object_score_icp;
     j["seed_yaw_deg"] = h.yaw_deg;
@@ -368,7 +369,7 @@ int Run(int argc, char** argv) {
     j["error_vs_truth_deg"] = e.r_deg;
     j["chosen"] = static_cast<int>(i) == vm.chosen;
     j["runner_up"] = static_cast<int>(i) == vm.runner_up;
-    hj.Push(j);
+    hj.push_back(std::move(j));
   }
   std::printf("object-object match (%zu vs %zu points): %s%s%s; score ratio best / runner-up "
               "%.2f (needs %.2f), object overlap %.3f, %.0f ms\n",
@@ -422,11 +423,11 @@ int Run(int argc, char** argv) {
   std::printf("  match transform vs ground truth: %.3f m, %.2f deg (includes both robots' VO "
               "drift)\n",
               match_error.t_m, match_error.r_deg);
-  Json mj = Json::Object();
+  Json mj = Json::object();
   mj["error_vs_truth_m"] = match_error.t_m;
   mj["error_vs_truth_deg"] = match_error.r_deg;
   mj["method"] = "verified";
-  mj["hypotheses"] = hj;
+  mj["hypotheses"] = std::move(hj);
   mj["chosen"] = vm.chosen;
   mj["runner_up"] = vm.runner_up;
   mj["score_ratio"] = std::isfinite(vm.ratio) ? vm.ratio : -1.0;
@@ -444,7 +445,7 @@ int Run(int argc, char** argv) {
   mj["overlap"] = match.overlap;
   mj["time_ms"] = match_ms;
   mj["T_a_b"] = ToJson(match.T_a_b);
-  report["match"] = mj;
+  report["match"] = std::move(mj);
 
   // Wrong objects: must be rejected.
   // Each with its up direction: the floor patches are in the odometry frame of the robot that
@@ -466,7 +467,7 @@ int Run(int argc, char** argv) {
   wrong.push_back({"box 0.50 x 0.50 x 1.50 m (tall)", om::BoxSurface({0.50, 0.50, 1.50}, 0.01),
                    Eigen::Vector3d::UnitZ()});
   bool wrong_ok = true;
-  Json wj = Json::Array();
+  Json wj = Json::array();
   if (skip_wrong) wrong.clear();  // experiments only: the check then fails below
   if (skip_wrong) wrong_ok = false;
   for (const auto& [name, pts, up_w] : wrong) {
@@ -483,7 +484,7 @@ int Run(int argc, char** argv) {
                   r, name.c_str(), pts.size(), w.accepted ? "ACCEPTED" : "rejected",
                   w.reason.c_str(), w.fitness_rmse_m, w.overlap, ms);
       wrong_ok &= !w.accepted;
-      Json j = Json::Object();
+      Json j = Json::object();
       j["model_of_robot"] = r;
       j["object"] = name;
       j["points"] = pts.size();
@@ -492,7 +493,7 @@ int Run(int argc, char** argv) {
       j["fitness_rmse_m"] = w.fitness_rmse_m;
       j["overlap"] = w.overlap;
       j["method"] = "verified";
-      wj.Push(j);
+      wj.push_back(j);
     }
   }
   report["wrong_objects"] = wj;
@@ -528,7 +529,7 @@ int Run(int argc, char** argv) {
               ds.pose_iterations, ds.final_cost, optimizer::ChordalCost(graph, central),
               ds.messages, ds.bytes_sent, ds.wall_time_s * 1e3);
 
-  Json sol = Json::Object();
+  Json sol = Json::object();
   PoseError central_rel;
   for (const auto& [name, x] : {std::pair<const char*, const std::vector<Pose3>*>{"initial", &initial},
                                 {"centralized", &central},
@@ -552,7 +553,7 @@ int Run(int argc, char** argv) {
                 "(unaligned, robot 0's frame); robot 1 unaligned in robot 0's frame %.3f m\n",
                 name, rel.t_m, rel.r_deg, a0.translation.rmse, a1.translation.rmse,
                 team.translation.rmse, team_none.translation.rmse, r1_none.translation.rmse);
-    Json j = Json::Object();
+    Json j = Json::object();
     j["relative_error_m"] = rel.t_m;
     j["relative_error_deg"] = rel.r_deg;
     j["T_robot0_robot1"] = ToJson(p1[0]);

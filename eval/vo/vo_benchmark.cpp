@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/trajectory_io.h"
@@ -78,7 +79,7 @@ int Run(int argc, char** argv) {
   std::size_t icp_frames = 0;
   for (const auto& f : run.frames) icp_frames += f.used_icp ? 1 : 0;
 
-  Json report = Json::Object();
+  Json report = Json::object();
   report["dataset"] = dataset;
   report["frames"] = player.size();
   report["keyframes"] = run.num_keyframes;

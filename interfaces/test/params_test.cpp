@@ -78,38 +78,6 @@ TEST(Params, MissingFileIsAnIoError) {
 }  // namespace
 }  // namespace rendezvous
 
-#include "rendezvous/interfaces/json.h"
-
-namespace rendezvous {
-namespace {
-
-TEST(Json, RoundTripsThroughText) {
-  Json j;
-  j["name"] = "a \"quoted\" name";
-  j["value"] = 1.25;
-  j["list"].Push(1);
-  j["list"].Push(false);
-  j["nested"]["x"] = nullptr;
-  const Json back = ParseJson(j.Dump(), "t.json");
-  EXPECT_EQ(back.Find("name")->AsString(), "a \"quoted\" name");
-  EXPECT_DOUBLE_EQ(back.Find("value")->AsNumber(), 1.25);
-  EXPECT_EQ(back.Find("list")->size(), 2u);
-  EXPECT_EQ(back.Dump(), j.Dump());
-}
-
-TEST(Json, MalformedTextNamesSourceAndLine) {
-  try {
-    ParseJson("{\n  \"a\": 1,\n  \"b\" 2\n}", "r.json");
-    FAIL();
-  } catch (const ParseError& e) {
-    EXPECT_EQ(e.line(), 3);
-    EXPECT_NE(std::string(e.what()).find("r.json:3"), std::string::npos) << e.what();
-  }
-}
-
-}  // namespace
-}  // namespace rendezvous
-
 namespace rendezvous {
 namespace {
 TEST(Params, ToYamlRoundTrips) {

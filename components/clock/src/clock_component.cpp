@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <deque>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"

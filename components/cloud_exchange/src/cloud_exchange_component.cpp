@@ -16,6 +16,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <nlohmann/json.hpp>
 
 #include "chunk_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
@@ -242,25 +243,25 @@ struct CloudExchangeComponent::Impl {
     r["keyframes"] = sender.keyframes();
     r["map_points_at_end"] = sender.Snapshot().size();
     r["chunks_written"] = chunks_sent;
-    r["bytes_written"] = static_cast<double>(bytes_sent);
-    r["rejected_samples"] = static_cast<double>(rejected);
-    Json sent = Json::Array();
+    r["bytes_written"] = bytes_sent;
+    r["rejected_samples"] = rejected;
+    Json sent = Json::array();
     for (const auto& [peer, tr] : sender.transfers()) {
       Json j;
       j["to"] = peer;
       j["transfer"] = tr.id;
       j["points"] = tr.points;
       j["chunks"] = tr.chunks.size();
-      j["bytes"] = static_cast<double>(tr.bytes);
-      j["handed_chunks"] = static_cast<double>(tr.handed_chunks);
-      j["handed_bytes"] = static_cast<double>(tr.handed_bytes);
-      j["rewound_chunks"] = static_cast<double>(tr.rewound_chunks);
+      j["bytes"] = tr.bytes;
+      j["handed_chunks"] = tr.handed_chunks;
+      j["handed_bytes"] = tr.handed_bytes;
+      j["rewound_chunks"] = tr.rewound_chunks;
       j["first_up_s"] = tr.first_up_s;
       j["all_handed"] = tr.cursor == tr.chunks.size();
-      sent.Push(j);
+      sent.push_back(std::move(j));
     }
-    r["sent"] = sent;
-    Json received = Json::Array();
+    r["sent"] = std::move(sent);
+    Json received = Json::array();
     for (const auto& [from, in] : receiver.incoming()) {
       Json j;
       j["from"] = from;
@@ -268,10 +269,10 @@ struct CloudExchangeComponent::Impl {
       j["chunks_total"] = in.total;
       j["chunks_received"] = in.received;
       j["points"] = in.total_points;
-      j["bytes"] = static_cast<double>(in.bytes);
-      j["chunks_in"] = static_cast<double>(in.chunks_in);
-      j["duplicates"] = static_cast<double>(in.duplicates);
-      j["stale"] = static_cast<double>(in.stale);
+      j["bytes"] = in.bytes;
+      j["chunks_in"] = in.chunks_in;
+      j["duplicates"] = in.duplicates;
+      j["stale"] = in.stale;
       j["first_up_s"] = in.first_up_s;
       j["first_chunk_s"] = in.first_chunk_s;
       j["complete"] = in.complete();
@@ -281,9 +282,9 @@ struct CloudExchangeComponent::Impl {
       } else {
         j["link_setup_s"] = "incomplete";
       }
-      received.Push(j);
+      received.push_back(std::move(j));
     }
-    r["received"] = received;
+    r["received"] = std::move(received);
     WriteJsonFile(r, out_dir + "/cloud_exchange.json");
   }
 };

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <deque>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "export_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
@@ -167,8 +168,7 @@ struct MapExportComponent::Impl {
     j["frame"] = f.team ? "team" : "odometry";
     j["frame_anchor"] = f.anchor;
     j["team_run"] = f.run;
-    j["team"] = Json::Array();
-    for (uint32_t m : f.members) j["team"].Push(m);
+    j["team"] = f.members;
     j["keyframes_posed"] = s.keyframes_posed;
     j["keyframes_team"] = s.keyframes_team;
     j["clouds"] = s.clouds;
@@ -183,8 +183,7 @@ struct MapExportComponent::Impl {
     j["octomap"]["memory_bytes"] = r.octomap.memory_bytes;
     j["rejected_samples"] = rejected;
     r.files.push_back(out_dir + "/map_export.json");
-    j["files"] = Json::Array();
-    for (const auto& file : r.files) j["files"].Push(file);
+    j["files"] = r.files;
     WriteJsonFile(j, out_dir + "/map_export.json");
     ++exports;
     std::fprintf(stderr, "[map_export %u] t = %.2f s (%s): wrote", robot, static_cast<double>(stamp_ns) * 1e-9, why.c_str());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 
@@ -29,8 +30,8 @@ void CheckObject(const MapObject& o) {
 }
 
 Json Vector(const Eigen::VectorXd& v) {
-  Json a = Json::Array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.Push(v[i]);
+  Json a = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
   return a;
 }
 
@@ -43,29 +44,29 @@ class Fields {
     throw ParseError(source_, 0, path + ": " + why);
   }
   const Json& Member(const Json& object, const std::string& path, const std::string& key) const {
-    const Json* v = object.Find(key);
+    const Json* v = JsonFind(object, key);
     if (v == nullptr) Fail(Join(path, key), "missing");
     return *v;
   }
   void OnlyKeys(const Json& object, const std::string& path,
                 const std::set<std::string>& known) const {
-    for (const auto& [key, value] : object.members()) {
-      if (known.count(key) == 0) Fail(Join(path, key), "unknown field");
+    for (const auto& member : object.items()) {
+      if (known.count(member.key()) == 0) Fail(Join(path, member.key()), "unknown field");
     }
   }
   const Json& Object(const Json& v, const std::string& path) const {
-    if (v.type() != Json::Type::kObject) Fail(path, "expected an object");
+    if (!v.is_object()) Fail(path, "expected an object");
     return v;
   }
   const Json& Array(const Json& v, const std::string& path) const {
-    if (v.type() != Json::Type::kArray) Fail(path, "expected an array");
+    if (!v.is_array()) Fail(path, "expected an array");
     return v;
   }
   double Number(const Json& v, const std::string& path) const {
-    // The parser keeps "nan"-free numbers, but huge literals overflow to inf.
-    if (v.type() != Json::Type::kNumber) Fail(path, "expected a number");
-    if (!std::isfinite(v.AsNumber())) Fail(path, "non-finite number");
-    return v.AsNumber();
+    if (!v.is_number()) Fail(path, "expected a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) Fail(path, "non-finite number");
+    return d;
   }
   uint64_t Integer(const Json& v, const std::string& path, double max) const {
     const double d = Number(v, path);
@@ -77,15 +78,15 @@ class Fields {
     return static_cast<uint64_t>(d);
   }
   std::string String(const Json& v, const std::string& path) const {
-    if (v.type() != Json::Type::kString) Fail(path, "expected a string");
-    return v.AsString();
+    if (!v.is_string()) Fail(path, "expected a string");
+    return v.get<std::string>();
   }
   Eigen::VectorXd Numbers(const Json& v, const std::string& path, size_t n) const {
-    if (v.type() != Json::Type::kArray || v.size() != n) {
+    if (!v.is_array() || v.size() != n) {
       Fail(path, "expected an array of " + std::to_string(n) + " numbers");
     }
     Eigen::VectorXd out(static_cast<Eigen::Index>(n));
-    for (size_t i = 0; i < n; ++i) out[i] = Number(v.items()[i], Index(path, i));
+    for (size_t i = 0; i < n; ++i) out[i] = Number(v[i], Index(path, i));
     return out;
   }
   static std::string Join(const std::string& path, const std::string& key) {
@@ -137,12 +138,12 @@ MapObject ParseObject(const Json& j, const std::string& at, const Fields& f) {
 
   const std::string cov_at = Fields::Join(at, "covariance");
   const Json& cov = f.Member(j, at, "covariance");
-  if (cov.type() != Json::Type::kArray || cov.size() != 6) {
+  if (!cov.is_array() || cov.size() != 6) {
     f.Fail(cov_at, "expected 6 rows of 6 numbers");
   }
   for (size_t r = 0; r < 6; ++r) {
     o.covariance.row(static_cast<Eigen::Index>(r)) =
-        f.Numbers(cov.items()[r], Fields::Index(cov_at, r), 6).transpose();
+        f.Numbers(cov[r], Fields::Index(cov_at, r), 6).transpose();
   }
 
   const std::string seen_at = Fields::Join(at, "observed_by");
@@ -150,7 +151,7 @@ MapObject ParseObject(const Json& j, const std::string& at, const Fields& f) {
   std::set<uint32_t> robots;
   for (size_t i = 0; i < seen.size(); ++i) {
     const auto r =
-        static_cast<uint32_t>(f.Integer(seen.items()[i], Fields::Index(seen_at, i), 4294967295.0));
+        static_cast<uint32_t>(f.Integer(seen[i], Fields::Index(seen_at, i), 4294967295.0));
     if (!robots.insert(r).second) {
       f.Fail(Fields::Index(seen_at, i), "robot " + std::to_string(r) + " listed twice");
     }
@@ -162,27 +163,30 @@ MapObject ParseObject(const Json& j, const std::string& at, const Fields& f) {
 }  // namespace
 
 Json ObjectMapToJson(const std::vector<MapObject>& objects) {
-  Json root = Json::Object();
-  root["format"] = kFormat;
-  root["version"] = kObjectMapJsonVersion;
-  root["frame"] = "world";
-  Json& list = root["objects"] = Json::Array();
+  Json list = Json::array();
   for (const MapObject& o : objects) {
     CheckObject(o);
-    Json j = Json::Object();
+    Json j = Json::object();
     j["id"]["robot"] = o.id.robot_id;
-    j["id"]["index"] = static_cast<unsigned long long>(o.id.index);
+    j["id"]["index"] = o.id.index;
     j["class"] = o.class_name;
     const Eigen::Quaterniond q = o.T_world_object.Quaternion();
     j["pose"]["position"] = Vector(o.T_world_object.t);
     j["pose"]["quaternion_xyzw"] = Vector(Eigen::Vector4d(q.x(), q.y(), q.z(), q.w()));
     j["extent"] = Vector(o.extent_m);
-    Json& cov = j["covariance"] = Json::Array();
-    for (int r = 0; r < 6; ++r) cov.Push(Vector(o.covariance.row(r).transpose()));
-    Json& seen = j["observed_by"] = Json::Array();
-    for (uint32_t r : o.observed_by) seen.Push(r);
-    list.Push(std::move(j));
+    Json cov = Json::array();
+    for (int r = 0; r < 6; ++r) cov.push_back(Vector(o.covariance.row(r).transpose()));
+    j["covariance"] = std::move(cov);
+    Json seen = Json::array();
+    for (uint32_t r : o.observed_by) seen.push_back(r);
+    j["observed_by"] = std::move(seen);
+    list.push_back(std::move(j));
   }
+  Json root = Json::object();
+  root["format"] = kFormat;
+  root["version"] = kObjectMapJsonVersion;
+  root["frame"] = "world";
+  root["objects"] = std::move(list);
   return root;
 }
 
@@ -206,7 +210,7 @@ std::vector<MapObject> ObjectMapFromJson(const Json& json, const std::string& so
   std::set<Key> ids;
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string at = Fields::Index("objects", i);
-    objects.push_back(ParseObject(list.items()[i], at, f));
+    objects.push_back(ParseObject(list[i], at, f));
     if (!ids.insert(objects.back().id).second) {
       f.Fail(Fields::Join(at, "id"), "duplicate id " + objects.back().id.ToString());
     }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "rendezvous/interfaces/errors.h"
@@ -56,9 +57,8 @@ class ObjectMapTest : public TempDirTest {
   }
 };
 
-// Mutable access to objects[i] of a Json built by ObjectMapToJson (Json only hands out const
-// array items; the root itself is not const).
-Json& ObjectAt(Json& root, size_t i) { return const_cast<Json&>(root["objects"].items()[i]); }
+// objects[i] of a Json built by ObjectMapToJson.
+Json& ObjectAt(Json& root, size_t i) { return root["objects"][i]; }
 
 TEST_F(ObjectMapTest, JsonRoundTripKeepsEveryField) {
   const auto objects = Sample();
@@ -80,19 +80,20 @@ TEST_F(ObjectMapTest, JsonRoundTripKeepsEveryField) {
 
 TEST_F(ObjectMapTest, JsonHasTheDocumentedLayout) {
   const Json j = ObjectMapToJson(Sample());
-  ASSERT_NE(j.Find("format"), nullptr);
-  EXPECT_EQ(j.Find("format")->AsString(), "rendezvous.object_map");
-  EXPECT_EQ(j.Find("version")->AsNumber(), kObjectMapJsonVersion);
-  const Json& o = j.Find("objects")->items()[1];
-  EXPECT_EQ(o.Find("id")->Find("robot")->AsNumber(), 1);
-  EXPECT_EQ(o.Find("id")->Find("index")->AsNumber(), 11);
-  EXPECT_EQ(o.Find("class")->AsString(), "table");
-  EXPECT_EQ(o.Find("pose")->Find("position")->size(), 3u);
-  EXPECT_EQ(o.Find("pose")->Find("quaternion_xyzw")->size(), 4u);
-  EXPECT_EQ(o.Find("extent")->size(), 3u);
-  EXPECT_EQ(o.Find("covariance")->size(), 6u);
-  EXPECT_EQ(o.Find("covariance")->items()[5].size(), 6u);
-  EXPECT_EQ(o.Find("observed_by")->size(), 1u);
+  ASSERT_TRUE(j.contains("format"));
+  EXPECT_EQ(j["format"], "rendezvous.object_map");
+  EXPECT_EQ(j["version"], kObjectMapJsonVersion);
+  const Json& o = j.at("objects").at(1);
+  EXPECT_TRUE(o["id"]["robot"].is_number_integer());
+  EXPECT_EQ(o["id"]["robot"], 1);
+  EXPECT_EQ(o["id"]["index"], 11);
+  EXPECT_EQ(o["class"], "table");
+  EXPECT_EQ(o["pose"]["position"].size(), 3u);
+  EXPECT_EQ(o["pose"]["quaternion_xyzw"].size(), 4u);
+  EXPECT_EQ(o["extent"].size(), 3u);
+  EXPECT_EQ(o["covariance"].size(), 6u);
+  EXPECT_EQ(o["covariance"][5].size(), 6u);
+  EXPECT_EQ(o["observed_by"].size(), 1u);
 }
 
 TEST_F(ObjectMapTest, EmptyMapRoundTrips) {
@@ -102,12 +103,7 @@ TEST_F(ObjectMapTest, EmptyMapRoundTrips) {
 
 TEST_F(ObjectMapTest, MissingFieldIsNamed) {
   EXPECT_EQ(ReasonAfter([](Json& j) {
-              Json& o = ObjectAt(j, 1);
-              Json copy = Json::Object();
-              for (const auto& [k, v] : o.members()) {
-                if (k != "extent") copy[k] = v;
-              }
-              o = copy;
+              ObjectAt(j, 1).erase("extent");
             }),
             "objects[1].extent: missing");
 }
@@ -121,20 +117,18 @@ TEST_F(ObjectMapTest, WrongTypeIsNamed) {
 
 TEST_F(ObjectMapTest, BadNumberInsideAnArrayIsNamedWithItsIndex) {
   EXPECT_EQ(ReasonAfter([](Json& j) {
-              Json row = Json::Array();
-              for (int i = 0; i < 6; ++i) row.Push(i == 4 ? Json("x") : Json(0.0));
-              Json cov = Json::Array();
-              for (int r = 0; r < 6; ++r) cov.Push(row);
-              ObjectAt(j, 0)["covariance"] = cov;
+              Json row = Json::array();
+              for (int i = 0; i < 6; ++i) row.push_back(i == 4 ? Json("x") : Json(0.0));
+              Json cov = Json::array();
+              for (int r = 0; r < 6; ++r) cov.push_back(row);
+              ObjectAt(j, 0)["covariance"] = std::move(cov);
             }),
             "objects[0].covariance[0][4]: expected a number");
 }
 
 TEST_F(ObjectMapTest, NonUnitQuaternionIsNamed) {
   const std::string reason = ReasonAfter([](Json& j) {
-    Json q = Json::Array();
-    for (double v : {0.0, 0.0, 0.0, 2.0}) q.Push(v);
-    ObjectAt(j, 1)["pose"]["quaternion_xyzw"] = q;
+    ObjectAt(j, 1)["pose"]["quaternion_xyzw"] = {0.0, 0.0, 0.0, 2.0};
   });
   EXPECT_EQ(reason.rfind("objects[1].pose.quaternion_xyzw: quaternion norm", 0), 0u) << reason;
 }
@@ -152,15 +146,13 @@ TEST_F(ObjectMapTest, BadIdsAreNamed) {
               ObjectAt(j, 2)["id"]["index"] = 10;
             }),
             "objects[2].id: duplicate id o0:10");
-  EXPECT_EQ(ReasonAfter([](Json& j) { ObjectAt(j, 0)["observed_by"].Push(0); }),
+  EXPECT_EQ(ReasonAfter([](Json& j) { ObjectAt(j, 0)["observed_by"].push_back(0); }),
             "objects[0].observed_by[3]: robot 0 listed twice");
 }
 
 TEST_F(ObjectMapTest, NegativeExtentIsNamed) {
   EXPECT_EQ(ReasonAfter([](Json& j) {
-              Json e = Json::Array();
-              for (double v : {0.5, -0.1, 1.0}) e.Push(v);
-              ObjectAt(j, 0)["extent"] = e;
+              ObjectAt(j, 0)["extent"] = {0.5, -0.1, 1.0};
             }),
             "objects[0].extent[1]: extent must be >= 0");
 }

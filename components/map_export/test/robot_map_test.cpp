@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
 #include "temp_dir_test.h"

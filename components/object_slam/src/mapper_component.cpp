@@ -24,6 +24,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <nlohmann/json.hpp>
 
 #include "object_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
@@ -253,7 +254,7 @@ struct MapperComponent::Impl {
   clock::ClockFollower clock;
   std::set<uint32_t> peers_up;       // links up now (the radio's link events)
   std::set<uint32_t> peers_told;     // peers up that have our latest list
-  Json link_log = Json::Array();
+  Json link_log = Json::array();
   std::map<uint64_t, PendingKeyframe> pending;  // by keyframe index, all >= next_keyframe
   uint64_t next_keyframe = 0;
   double last_share_s = -1e9;
@@ -601,7 +602,7 @@ struct MapperComponent::Impl {
       j["t_s"] = static_cast<double>(e.stamp_ns()) * 1e-9;
       j["peer"] = e.peer();
       j["up"] = e.up();
-      link_log.Push(j);
+      link_log.push_back(std::move(j));
     }
   }
 
@@ -704,14 +705,14 @@ struct MapperComponent::Impl {
       }
     }
     WriteG2o(g, out_dir + "/graph.g2o", G2oKeyFormat::kGtsamSymbol, static_cast<int>(robot));
-    Json objs = Json::Array();
+    Json objs = Json::array();
     for (const auto& l : mapper.ConfirmedLandmarks()) {
       Json o;
       o["index"] = l.index;
       o["class"] = classes[l.class_id].name;
       o["class_id"] = l.class_id;
       o["observations"] = l.observations;
-      objs.Push(o);
+      objs.push_back(std::move(o));
     }
     Json r;
     r["robot"] = robot;
@@ -721,26 +722,26 @@ struct MapperComponent::Impl {
     r["rejected_detections"] = rejected_alignments;
     r["align_ms_per_detection"] = detections ? align_ms / static_cast<double>(detections) : 0.0;
     r["landmarks"] = mapper.ConfirmedLandmarks().size();
-    r["objects"] = objs;
+    r["objects"] = std::move(objs);
     r["inter_robot_constraints"] = inter;
-    Json& nb = r["neighbours"];
-    nb = Json::Array();
+    Json neighbours = Json::array();
     for (const auto& [other, fs] : constraints) {
       Json n;
       n["robot"] = other;
       n["constraints"] = fs.size();
       n["alignments_accepted"] = alignments_accepted[other];
       n["alignments_rejected"] = alignments_rejected[other];
-      nb.Push(n);
+      neighbours.push_back(std::move(n));
     }
+    r["neighbours"] = std::move(neighbours);
     // Memory of the two map representations of this run: the object-level map is what the
     // object list serialises to; the point-cloud map is every keyframe's cloud (float xyz).
-    r["memory_bytes"]["object_map"] = static_cast<double>(map_writer_sample_bytes());
-    r["memory_bytes"]["point_cloud_map"] = static_cast<double>(cloud_bytes);
-    r["point_cloud_points"] = static_cast<double>(cloud_points);
+    r["memory_bytes"]["object_map"] = map_writer_sample_bytes();
+    r["memory_bytes"]["point_cloud_map"] = cloud_bytes;
+    r["point_cloud_points"] = cloud_points;
     r["object_lists_sent"] = maps_sent;
-    r["object_list_bytes_sent"] = static_cast<double>(map_writer.bytes_sent());
-    r["loop_closure_bytes_sent"] = static_cast<double>(closure_writer.bytes_sent());
+    r["object_list_bytes_sent"] = map_writer.bytes_sent();
+    r["loop_closure_bytes_sent"] = closure_writer.bytes_sent();
     r["rejected_samples"] = rejected_samples;
     r["link_events"] = link_log;
     r["clock_ticks"] = clock.ticks();

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <deque>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "dgs_conversions.h"
 #include "rendezvous/dds/endpoints.h"
@@ -175,27 +176,28 @@ struct DgsComponent::Impl {
     Json r;
     r["robot"] = robot;
     r["poses"] = node->Estimate().size();
-    Json& it = r["iterations"];
-    it["rotation"] = node->rotation_rounds();
-    it["pose"] = node->pose_rounds();
-    it["refine_steps"] = node->refine_steps();
-    it["refine_inner_iterations"] = node->refine_inner_iterations();
-    it["refine_exchanges"] = node->refine_exchanges();
+    Json iterations;
+    iterations["rotation"] = node->rotation_rounds();
+    iterations["pose"] = node->pose_rounds();
+    iterations["refine_steps"] = node->refine_steps();
+    iterations["refine_inner_iterations"] = node->refine_inner_iterations();
+    iterations["refine_exchanges"] = node->refine_exchanges();
+    r["iterations"] = std::move(iterations);
     r["local_cost"] = node->LocalCost();
     r["messages_sent"] = iterate_writer.messages_sent() + status_writer.messages_sent();
     r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent();
     r["rejected_samples"] = rejected;
     r["republished"] = republished;
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
-    Json conv = Json::Array();
+    Json conv = Json::array();
     for (const auto& c : convergence) {
       Json j;
       j["stage"] = ToString(c.stage);
       j["round"] = c.round;
       j["change"] = c.change;
-      conv.Push(j);
+      conv.push_back(std::move(j));
     }
-    r["convergence"] = conv;
+    r["convergence"] = std::move(conv);
     WriteJsonFile(r, out_dir + "/result.json");
   }
 };

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <mutex>
 #include <set>
+#include <nlohmann/json.hpp>
 
 #include "dgs_conversions.h"
 #include "team_conversions.h"
@@ -96,7 +97,7 @@ struct TeamOptimizerComponent::Impl {
   std::deque<msg::dds_::DgsIterate_> early_iterates;
   std::deque<msg::dds_::DgsStatus_> early_statuses;
   std::deque<msg::dds_::LocalGraph_> pending_graphs;  // not yet read (this tick's, or arrived)
-  Json log = Json::Array();
+  Json log = Json::array();
   size_t rejected = 0, runs_done = 0, runs_failed = 0;
 
   explicit Impl(const ComponentOptions& o)
@@ -182,8 +183,7 @@ struct TeamOptimizerComponent::Impl {
     Json e;
     e["run"] = r.call.run;
     e["coordinator"] = r.call.coordinator;
-    e["team"] = Json::Array();
-    for (uint32_t m : r.call.team) e["team"].Push(m);
+    e["team"] = r.call.team;
     e["t_call_s"] = r.call.t_s;
     e["t_start_s"] = r.started_s;
     e["t_end_s"] = t;
@@ -197,7 +197,7 @@ struct TeamOptimizerComponent::Impl {
     e["refined"] = r.node && r.node->refined();
     e["warm"] = r.call.warm && params.dgs.refine;
     e["warm_waves"] = r.node ? r.node->warm_waves() : 0;
-    e["messages_sent"] = static_cast<double>(r.messages);
+    e["messages_sent"] = r.messages;
     e["graph_version"] = graph_version;
     e["inter_robot_factors"] = r.graph.NumInterRobotFactors();
     if (ok) {
@@ -233,7 +233,7 @@ struct TeamOptimizerComponent::Impl {
     } else {
       ++runs_failed;
     }
-    log.Push(e);
+    log.push_back(e);
     std::fprintf(stderr, "[team_optimizer %u] t = %.2f s: run %u with %zu robots %s (%s)\n", robot, t, r.call.run,
                  r.call.team.size(), ok ? "done" : "abandoned", reason.c_str());
     over.insert(r.call.run);
@@ -452,10 +452,10 @@ struct TeamOptimizerComponent::Impl {
     r["runs_done"] = runs_done;
     r["runs_abandoned"] = runs_failed;
     r["rejected_samples"] = rejected;
-    r["messages_sent"] = static_cast<double>(iterate_writer.messages_sent() + status_writer.messages_sent() +
-                                             beacon_writer.messages_sent() + run_writer.messages_sent());
-    r["bytes_sent"] = static_cast<double>(iterate_writer.bytes_sent() + status_writer.bytes_sent() +
-                                          beacon_writer.bytes_sent() + run_writer.bytes_sent());
+    r["messages_sent"] = iterate_writer.messages_sent() + status_writer.messages_sent() +
+                         beacon_writer.messages_sent() + run_writer.messages_sent();
+    r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent() + beacon_writer.bytes_sent() +
+                      run_writer.bytes_sent();
     WriteJsonFile(r, out_dir + "/runs.json");
   }
 };

@@ -1,7 +1,7 @@
 #include "rendezvous/radio/channel.h"
 
 #include <algorithm>
-#include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
@@ -19,65 +19,55 @@ Eigen::Vector3d PositionTrack::At(double t) const {
 
 namespace {
 
-double Number(const Json& j, const std::string& where) {
-  if (j.type() != Json::Type::kNumber || !std::isfinite(j.AsNumber())) throw ConfigError(where, "expected a finite number");
-  return j.AsNumber();
-}
-
-const Json& Field(const Json& j, const char* name, const std::string& where) {
-  const Json* f = j.Find(name);
-  if (!f) throw ConfigError(where + "." + name, "is required");
-  return *f;
-}
-
 uint32_t RobotId(const Json& j, const std::string& where) {
-  const double r = Number(j, where);
-  if (r < 0 || r > 1e6 || r != std::floor(r)) throw ConfigError(where, "expected a robot id (integer >= 0)");
-  return static_cast<uint32_t>(r);
+  return static_cast<uint32_t>(JsonInteger(j, where, 0, 1000000));
 }
 
 }  // namespace
 
 Channel Channel::FromFile(const std::string& path, double range_m) {
   const Json root = ReadJsonFile(path);
-  if (const Json* links = root.Find("links")) {
+  if (const Json* links = JsonFind(root, "links")) {
     std::vector<ScheduledLink> out;
-    size_t i = 0;
-    for (const Json& l : links->items()) {
-      const std::string where = path + ": links[" + std::to_string(i++) + "]";
-      const Json& robots = Field(l, "robots", where);
-      if (robots.type() != Json::Type::kArray || robots.items().size() != 2) throw ConfigError(where + ".robots", "expected two robot ids");
+    const std::string at = JsonPath(path + ":", "links");
+    const Json& list = JsonArray(*links, at);
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string where = JsonPath(at, i);
+      const Json& l = list[i];
+      const Json& robots = JsonArray(JsonField(l, "robots", where), JsonPath(where, "robots"), 2);
       ScheduledLink s;
-      s.robot_a = RobotId(robots.items()[0], where + ".robots[0]");
-      s.robot_b = RobotId(robots.items()[1], where + ".robots[1]");
-      s.start_s = Number(Field(l, "start_s", where), where + ".start_s");
-      s.end_s = Number(Field(l, "end_s", where), where + ".end_s");
-      if (!(s.end_s > s.start_s)) throw ConfigError(where + ".end_s", "must be after start_s");
+      s.robot_a = RobotId(robots[0], JsonPath(where, "robots") + "[0]");
+      s.robot_b = RobotId(robots[1], JsonPath(where, "robots") + "[1]");
+      s.start_s = JsonNumber(JsonField(l, "start_s", where), JsonPath(where, "start_s"));
+      s.end_s = JsonNumber(JsonField(l, "end_s", where), JsonPath(where, "end_s"));
+      if (!(s.end_s > s.start_s)) throw ConfigError(JsonPath(where, "end_s"), "must be after start_s");
       out.push_back(s);
     }
     return FromSchedule(std::move(out));
   }
-  const double r = range_m > 0 ? range_m : Number(Field(root, "range_m", path), path + ": range_m");
+  const double r = range_m > 0 ? range_m : JsonNumber(JsonField(root, "range_m", path + ":"), path + ": range_m");
   if (!(r > 0)) throw ConfigError(path + ": range_m", "must be > 0");
   std::map<uint32_t, PositionTrack> tracks;
-  size_t i = 0;
-  for (const Json& t : Field(root, "tracks", path).items()) {
-    const std::string where = path + ": tracks[" + std::to_string(i++) + "]";
-    const uint32_t robot = RobotId(Field(t, "robot", where), where + ".robot");
+  const std::string at = JsonPath(path + ":", "tracks");
+  const Json& list = JsonArray(JsonField(root, "tracks", path + ":"), at);
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string where = JsonPath(at, i);
+    const Json& t = list[i];
+    const uint32_t robot = RobotId(JsonField(t, "robot", where), JsonPath(where, "robot"));
     PositionTrack track;
-    for (const Json& x : Field(t, "t_s", where).items()) track.t_s.push_back(Number(x, where + ".t_s"));
-    for (const Json& p : Field(t, "position", where).items()) {
-      if (p.type() != Json::Type::kArray || p.items().size() != 3) throw ConfigError(where + ".position", "expected [x, y, z]");
-      track.position.emplace_back(Number(p.items()[0], where + ".position"), Number(p.items()[1], where + ".position"),
-                                  Number(p.items()[2], where + ".position"));
+    const std::string t_at = JsonPath(where, "t_s"), p_at = JsonPath(where, "position");
+    for (const Json& x : JsonArray(JsonField(t, "t_s", where), t_at)) track.t_s.push_back(JsonNumber(x, t_at));
+    for (const Json& p : JsonArray(JsonField(t, "position", where), p_at)) {
+      JsonArray(p, p_at, 3);
+      track.position.emplace_back(JsonNumber(p[0], p_at), JsonNumber(p[1], p_at), JsonNumber(p[2], p_at));
     }
     if (track.t_s.empty() || track.t_s.size() != track.position.size()) {
       throw ConfigError(where, "t_s and position must be non-empty and of one length");
     }
     for (size_t k = 1; k < track.t_s.size(); ++k) {
-      if (!(track.t_s[k] > track.t_s[k - 1])) throw ConfigError(where + ".t_s", "must increase");
+      if (!(track.t_s[k] > track.t_s[k - 1])) throw ConfigError(t_at, "must increase");
     }
-    if (!tracks.emplace(robot, std::move(track)).second) throw ConfigError(where + ".robot", "repeats robot " + std::to_string(robot));
+    if (!tracks.emplace(robot, std::move(track)).second) throw ConfigError(JsonPath(where, "robot"), "repeats robot " + std::to_string(robot));
   }
   return FromTracks(std::move(tracks), r);
 }
@@ -112,22 +102,22 @@ bool Channel::Up(uint32_t a, uint32_t b, double t) const {
 void WriteChannelFile(const std::map<uint32_t, PositionTrack>& tracks, double range_m, const std::string& path) {
   Json root;
   root["range_m"] = range_m;
-  Json list = Json::Array();
+  Json list = Json::array();
   for (const auto& [robot, track] : tracks) {
     Json t;
     t["robot"] = robot;
-    Json ts = Json::Array(), ps = Json::Array();
+    Json ts = Json::array(), ps = Json::array();
     for (size_t k = 0; k < track.t_s.size(); ++k) {
-      ts.Push(track.t_s[k]);
-      Json p = Json::Array();
-      for (int i = 0; i < 3; ++i) p.Push(track.position[k][i]);
-      ps.Push(p);
+      ts.push_back(track.t_s[k]);
+      Json p = Json::array();
+      for (int i = 0; i < 3; ++i) p.push_back(track.position[k][i]);
+      ps.push_back(std::move(p));
     }
-    t["t_s"] = ts;
-    t["position"] = ps;
-    list.Push(t);
+    t["t_s"] = std::move(ts);
+    t["position"] = std::move(ps);
+    list.push_back(std::move(t));
   }
-  root["tracks"] = list;
+  root["tracks"] = std::move(list);
   WriteJsonFile(root, path);
 }
 

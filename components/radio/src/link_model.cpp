@@ -1,6 +1,7 @@
 #include "rendezvous/radio/link_model.h"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
 
@@ -87,14 +88,14 @@ void LinkModel::Refused(int64_t to, uint64_t bytes, double t_s) {
 }
 
 Json LinkModel::LinksJson() const {
-  Json out = Json::Array();
+  Json out = Json::array();
   for (const auto& [to, l] : links_) {
     Json j;
     j["from"] = robot_;
     if (to < 0) {
       j["to"] = "team";
     } else {
-      j["to"] = static_cast<long long>(to);
+      j["to"] = to;
     }
     j["bytes"] = l.bytes;
     j["messages"] = l.messages;
@@ -102,10 +103,10 @@ Json LinkModel::LinksJson() const {
     j["refused"] = l.refused;
     j["seconds"] = l.first_s < 0 ? 0.0 : l.last_s - l.first_s;
     j["limit_bytes_per_s"] = params_.bytes_per_second;
-    Json timeline = Json::Array();
-    for (uint64_t b : l.bytes_per_second) timeline.Push(static_cast<double>(b));
-    j["bytes_per_second_timeline"] = timeline;
-    out.Push(j);
+    Json timeline = Json::array();
+    for (uint64_t b : l.bytes_per_second) timeline.push_back(b);
+    j["bytes_per_second_timeline"] = std::move(timeline);
+    out.push_back(std::move(j));
   }
   return out;
 }

@@ -17,6 +17,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
@@ -193,7 +194,7 @@ struct MissionRadioComponent::Impl {
   // Wire bytes to each peer's radio while the link was up (discovery and protocol traffic
   // flow on the team domain whether or not the simulated link is up).
   std::map<uint32_t, uint64_t> wire_while_up, wire_at_up;
-  Json events = Json::Array();
+  Json events = Json::array();
   uint64_t delivered = 0, lost = 0, dropped_down = 0, refused = 0;
 
   static RadioParams AccountingParams(const MissionRadioParams& p) {
@@ -279,7 +280,7 @@ struct MissionRadioComponent::Impl {
       e["t_s"] = t;
       e["peer"] = peer;
       e["up"] = now_up;
-      events.Push(e);
+      events.push_back(std::move(e));
       std::fprintf(stderr, "[mission_radio %u] t = %.2f s: link to robot %u %s\n", robot, t, peer, now_up ? "up" : "down");
     }
     ForEachPath([&](const char*, auto& path) { DeliverPath(&path, t); });
@@ -418,8 +419,8 @@ struct MissionRadioComponent::Impl {
     const auto& m = sent ? path.crossed : path.delivered;
     auto it = m.find(robot);
     Json j;
-    j["bytes"] = it == m.end() ? 0.0 : static_cast<double>(it->second.bytes);
-    j["samples"] = it == m.end() ? 0.0 : static_cast<double>(it->second.samples);
+    j["bytes"] = it == m.end() ? uint64_t{0} : it->second.bytes;
+    j["samples"] = it == m.end() ? uint64_t{0} : it->second.samples;
     j["first_s"] = it == m.end() ? -1.0 : it->second.first_s;
     return j;
   }
@@ -430,7 +431,7 @@ struct MissionRadioComponent::Impl {
     const dds::WireTraffic wire = team.wire_traffic();
     std::map<uint32_t, std::pair<uint64_t, uint64_t>> wire_to;  // peer: bytes, datagrams
     uint64_t wire_other = 0, wire_unknown = 0;
-    Json destinations = Json::Array();
+    Json destinations = Json::array();
     for (const auto& d : wire.destinations) {
       int64_t peer = -1;
       for (const auto& [p, u] : up) {
@@ -447,11 +448,11 @@ struct MissionRadioComponent::Impl {
       Json j;
       j["to"] = d.address + ":" + std::to_string(d.port);
       j["participant"] = d.participant;
-      j["bytes"] = static_cast<double>(d.bytes);
-      j["datagrams"] = static_cast<double>(d.datagrams);
-      destinations.Push(j);
+      j["bytes"] = d.bytes;
+      j["datagrams"] = d.datagrams;
+      destinations.push_back(std::move(j));
     }
-    Json links = Json::Array();
+    Json links = Json::array();
     std::set<uint32_t> listed;
     auto augment = [&](Json j, uint32_t peer) {
       Json sent, got;
@@ -459,24 +460,24 @@ struct MissionRadioComponent::Impl {
         sent[name] = CountJson(path, peer, true);
         got[name] = CountJson(path, peer, false);
       });
-      j["payload_sent"] = sent;
-      j["payload_received"] = got;
+      j["payload_sent"] = std::move(sent);
+      j["payload_received"] = std::move(got);
       j["first_up_s"] = first_up_s.count(peer) ? first_up_s.at(peer) : -1.0;
-      j["wire_bytes"] = static_cast<double>(wire_to[peer].first);
-      j["wire_datagrams"] = static_cast<double>(wire_to[peer].second);
+      j["wire_bytes"] = wire_to[peer].first;
+      j["wire_datagrams"] = wire_to[peer].second;
       uint64_t while_up = wire_while_up[peer];
       if (up.at(peer)) while_up += wire_to[peer].first - wire_at_up[peer];  // still up at the end
-      j["wire_bytes_while_up"] = static_cast<double>(while_up);
-      links.Push(j);
+      j["wire_bytes_while_up"] = while_up;
+      links.push_back(std::move(j));
       listed.insert(peer);
     };
-    const Json admitted = accounting.LinksJson();  // kept: items() refers into it
-    for (const Json& l : admitted.items()) {
-      const Json* to = l.Find("to");
-      if (to && to->type() == Json::Type::kNumber) {
-        augment(l, static_cast<uint32_t>(to->AsNumber()));
+    for (Json& l : accounting.LinksJson()) {
+      // "to" is a robot id, or "team" for what went to the whole team.
+      if (l["to"].is_number()) {
+        const auto peer = l["to"].get<uint32_t>();
+        augment(std::move(l), peer);
       } else {
-        links.Push(l);
+        links.push_back(std::move(l));
       }
     }
     for (const auto& [peer, u] : up) {
@@ -484,32 +485,32 @@ struct MissionRadioComponent::Impl {
       Json j;  // nothing admitted: only discovery and protocol traffic, if any
       j["from"] = robot;
       j["to"] = peer;
-      j["bytes"] = 0.0;
-      j["messages"] = 0.0;
-      j["dropped"] = 0.0;
-      j["refused"] = 0.0;
+      j["bytes"] = 0;
+      j["messages"] = 0;
+      j["dropped"] = 0;
+      j["refused"] = 0;
       j["seconds"] = 0.0;
       j["limit_bytes_per_s"] = params.bytes_per_second;
-      augment(j, peer);
+      augment(std::move(j), peer);
     }
     WriteJsonFile(links, out_dir + "/radio_links.json");
     Json w;
-    w["sent_bytes"] = static_cast<double>(wire.sent_bytes);
-    w["sent_datagrams"] = static_cast<double>(wire.sent_datagrams);
-    w["received_bytes"] = static_cast<double>(wire.received_bytes);
-    w["received_datagrams"] = static_cast<double>(wire.received_datagrams);
-    w["sent_to_other_participants_bytes"] = static_cast<double>(wire_other);
-    w["sent_to_unknown_bytes"] = static_cast<double>(wire_unknown);
-    w["destinations"] = destinations;
+    w["sent_bytes"] = wire.sent_bytes;
+    w["sent_datagrams"] = wire.sent_datagrams;
+    w["received_bytes"] = wire.received_bytes;
+    w["received_datagrams"] = wire.received_datagrams;
+    w["sent_to_other_participants_bytes"] = wire_other;
+    w["sent_to_unknown_bytes"] = wire_unknown;
+    w["destinations"] = std::move(destinations);
     w["note"] = "UDP payloads (RTPS messages); add 28 bytes per datagram for IPv4 and UDP headers";
     Json e;
     e["robot"] = robot;
-    e["events"] = events;
+    e["events"] = std::move(events);
     e["delivered"] = delivered;
     e["lost"] = lost;
     e["dropped_link_down"] = dropped_down;
     e["refused"] = refused;
-    e["wire"] = w;
+    e["wire"] = std::move(w);
     WriteJsonFile(e, out_dir + "/link_events.json");
   }
 };

@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/interfaces/errors.h"

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/radio/link_model.h"
@@ -59,13 +60,15 @@ TEST(LinkModel, LinksJsonHasTheReportFields) {
   m.Admit(-1, 10, 1.0);
   const Json j = m.LinksJson();
   ASSERT_EQ(j.size(), 2u);
-  const Json& link = j.items()[1];
+  const Json& link = j[1];
   for (const char* k : {"from", "to", "bytes", "messages", "seconds", "limit_bytes_per_s"}) {
-    EXPECT_NE(link.Find(k), nullptr) << k;
+    EXPECT_TRUE(link.contains(k)) << k;
   }
-  EXPECT_EQ(link.Find("bytes")->AsNumber(), 100);
-  EXPECT_EQ(link.Find("seconds")->AsNumber(), 2.0);
-  EXPECT_EQ(j.items()[0].Find("to")->AsString(), "team");
+  EXPECT_TRUE(link["bytes"].is_number_integer());
+  EXPECT_EQ(link["bytes"], 100);
+  EXPECT_EQ(link["to"], 1);
+  EXPECT_EQ(link["seconds"], 2.0);
+  EXPECT_EQ(j[0]["to"], "team");
 }
 
 }  // namespace

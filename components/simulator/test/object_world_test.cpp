@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
@@ -405,14 +406,15 @@ TEST(GroundTruth, WritesTrajectoriesObjectsAndSchedule) {
     EXPECT_EQ(poses, run.keyframes.size());
   }
   const Json objects = ReadJsonFile(dir + "/objects_gt.json");
-  ASSERT_NE(objects.Find("objects"), nullptr);
-  const auto& items = objects.Find("objects")->items();
+  ASSERT_TRUE(objects.contains("objects"));
+  const Json& items = objects["objects"];
   ASSERT_EQ(items.size(), w.objects.size());
-  EXPECT_EQ(items[0].Find("class")->AsString(), w.classes[w.objects[0].class_id].name);
-  EXPECT_EQ(items[0].Find("extent")->items().size(), 3u);
-  EXPECT_EQ(items[0].Find("pose")->Find("quaternion_xyzw")->items().size(), 4u);
+  EXPECT_EQ(items[0]["id"], w.objects[0].id);
+  EXPECT_EQ(items[0]["class"], w.classes[w.objects[0].class_id].name);
+  EXPECT_EQ(items[0]["extent"].size(), 3u);
+  EXPECT_EQ(items[0]["pose"]["quaternion_xyzw"].size(), 4u);
   const Json schedule = ReadJsonFile(dir + "/rendezvous_gt.json");
-  EXPECT_EQ(schedule.Find("windows")->items().size(), w.rendezvous.size());
+  EXPECT_EQ(schedule["windows"].size(), w.rendezvous.size());
 }
 
 TEST(ObjectWorld, DefaultWorldIsQuickToGenerate) {

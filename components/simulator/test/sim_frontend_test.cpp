@@ -19,6 +19,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <nlohmann/json.hpp>
 
 #include "frontend_messages.h"
 #include "rendezvous/dds/endpoints.h"
@@ -382,8 +383,8 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   }
   EXPECT_NE(err.find("never completed"), std::string::npos) << err;
   const Json mission = ReadJsonFile(out + "/mission.json");
-  EXPECT_EQ(mission.Find("keyframes")->AsNumber(), 1.0);  // keyframe 0 only
-  EXPECT_EQ(mission.Find("rejected_samples")->AsNumber(), 14.0) << err;
+  EXPECT_EQ(mission["keyframes"], 1);  // keyframe 0 only
+  EXPECT_EQ(mission["rejected_samples"], 14) << err;
   std::filesystem::remove_all(out);
 }
 
@@ -441,7 +442,7 @@ TEST(ObjectMapperInput, WaitsForTheCamera) {
   EXPECT_NE(mapper->Status().find("waiting for the camera info"), std::string::npos) << mapper->Status();
   mapper->Shutdown();
   EXPECT_NE(err.find("no valid CameraInfo_ received"), std::string::npos) << err;
-  EXPECT_EQ(ReadJsonFile(out + "/mission.json").Find("keyframes")->AsNumber(), 0.0);
+  EXPECT_EQ(ReadJsonFile(out + "/mission.json")["keyframes"], 0);
   std::filesystem::remove_all(out);
 }
 #endif  // RENDEZVOUS_HAS_OBJECT_MAPPER

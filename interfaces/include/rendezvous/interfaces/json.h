@@ -1,70 +1,55 @@
-// Minimal JSON values for reports: build, serialise (pretty, full double precision).
+// The project's JSON value (nlohmann::ordered_json) and the functions that turn file, syntax and
+// type problems into the project's typed errors.
+//
+// This header only forward-declares nlohmann's types: files that build or read values include
+// <nlohmann/json.hpp> themselves (it costs seconds per translation unit).
 #pragma once
 
 #include <cstdint>
-#include <map>
-#include <memory>
+#include <limits>
 #include <string>
-#include <utility>
-#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 namespace rendezvous {
 
-class Json {
- public:
-  enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
-
-  Json() = default;
-  Json(std::nullptr_t) {}
-  Json(bool b) : type_(Type::kBool), bool_(b) {}
-  Json(double d) : type_(Type::kNumber), number_(d) {}
-  Json(int i) : Json(static_cast<double>(i)) {}
-  Json(long i) : Json(static_cast<double>(i)) {}
-  Json(long long i) : Json(static_cast<double>(i)) {}
-  Json(unsigned i) : Json(static_cast<double>(i)) {}
-  Json(unsigned long i) : Json(static_cast<double>(i)) {}
-  Json(unsigned long long i) : Json(static_cast<double>(i)) {}
-  Json(const char* s) : type_(Type::kString), string_(s) {}
-  Json(std::string s) : type_(Type::kString), string_(std::move(s)) {}
-
-  static Json Array() { Json j; j.type_ = Type::kArray; return j; }
-  static Json Object() { Json j; j.type_ = Type::kObject; return j; }
-
-  /// Object member (creates the object / member as needed). Keys keep insertion order.
-  Json& operator[](const std::string& key);
-  /// Appends to an array (turns null into an array).
-  Json& Push(Json value);
-
-  Type type() const { return type_; }
-  /// Element count of an array or object.
-  size_t size() const { return type_ == Type::kArray ? array_.size() : object_.size(); }
-  /// Member of an object, or nullptr.
-  const Json* Find(const std::string& key) const;
-  double AsNumber() const { return number_; }
-  bool AsBool() const { return bool_; }
-  const std::string& AsString() const { return string_; }
-  const std::vector<Json>& items() const { return array_; }
-  const std::vector<std::pair<std::string, Json>>& members() const { return object_; }
-  /// Pretty-printed text with two-space indentation; non-finite numbers become null.
-  std::string Dump(int indent = 2) const;
-
- private:
-  void DumpTo(std::string* out, int indent, int depth) const;
-
-  Type type_ = Type::kNull;
-  bool bool_ = false;
-  double number_ = 0.0;
-  std::string string_;
-  std::vector<Json> array_;
-  std::vector<std::pair<std::string, Json>> object_;
-};
+/// A JSON value whose object members keep insertion order (reports are read by people).
+using Json = nlohmann::ordered_json;
 
 /// Parses JSON text; throws ParseError naming `source`, the line and the reason.
 Json ParseJson(const std::string& text, const std::string& source = "<string>");
 /// Reads and parses a file; throws IoError or ParseError.
 Json ReadJsonFile(const std::string& path);
 
-/// Writes `json.Dump()` to `path`; throws IoError.
+/// Pretty text, two-space indentation: integers print as integers, doubles with round-trip
+/// precision, non-finite numbers as null, invalid UTF-8 in strings as U+FFFD.
+std::string DumpJson(const Json& json);
+/// Writes DumpJson(json) and a newline to `path`; throws IoError.
 void WriteJsonFile(const Json& json, const std::string& path);
+
+// Typed reading of JSON that came from a file or the network. Each throws ConfigError naming
+// `where`, the path of the value (e.g. "radio.json: links[2].robots"), instead of nlohmann's
+// exceptions.
+
+/// Member `key` of `object`, or nullptr when `object` is not an object or has no such member.
+const Json* JsonFind(const Json& object, const std::string& key);
+/// Member `key` of the object at `where`; the error names `where.key` when it is missing.
+const Json& JsonField(const Json& object, const std::string& key, const std::string& where);
+/// `value` itself, checked to be an object.
+const Json& JsonObject(const Json& value, const std::string& where);
+/// `value` itself, checked to be an array (of `size` elements unless size is -1).
+const Json& JsonArray(const Json& value, const std::string& where, int64_t size = -1);
+/// A finite number.
+double JsonNumber(const Json& value, const std::string& where);
+/// An integer in [min, max] (a whole floating-point number counts).
+int64_t JsonInteger(const Json& value, const std::string& where, int64_t min = 0,
+                    int64_t max = std::numeric_limits<int64_t>::max());
+bool JsonBool(const Json& value, const std::string& where);
+const std::string& JsonString(const Json& value, const std::string& where);
+
+/// Paths for the functions above: "where.key", "where[i]". A document's root is "FILE:", so
+/// JsonPath("radio.json:", "links") is "radio.json: links"; an empty `where` gives "key".
+std::string JsonPath(const std::string& where, const std::string& key);
+std::string JsonPath(const std::string& where, size_t index);
 
 }  // namespace rendezvous

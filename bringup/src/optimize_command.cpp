@@ -4,7 +4,6 @@
 #include <iostream>
 #include <memory>
 #include <string>
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "optimize_run.h"

@@ -7,7 +7,6 @@
 #include <functional>
 #include <numeric>
 #include <set>
-#include <nlohmann/json.hpp>
 
 #include "rendezvous/cloud_exchange/voxel_filter.h"
 #include "rendezvous/interfaces/errors.h"

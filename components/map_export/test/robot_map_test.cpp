@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <limits>
-#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
 #include "temp_dir_test.h"

@@ -102,7 +102,7 @@ int Demo(const DemoArgs& args) {
       central.method = "centralized";
       central.verbose = false;
       const OptimizeResult ref = RunOptimization(world.graph, central);
-      result.report["centralized_cost"] = *ref.report.Find("cost");
+      result.report["centralized_cost"] = ref.report.at("cost");
     }
     AddGroundTruthErrors(world.graph, result.poses, world.ground_truth, &result.report);
     PrintSummary(result.report, std::cout);

@@ -11,7 +11,7 @@ add_library(frontend_core
   src/visual_odometry.cpp
   src/depth_icp.cpp
   src/backprojection.cpp
-  src/object_landmarks.cpp
+  src/centroid_landmarks.cpp
   src/pipeline.cpp
 )
 target_include_directories(frontend_core PUBLIC
@@ -27,7 +27,7 @@ if(BUILD_TESTING)
       test/dataset_player_test.cpp
       test/visual_odometry_test.cpp
       test/backprojection_test.cpp
-      test/object_landmarks_test.cpp
+      test/centroid_landmarks_test.cpp
       test/cabinet_test.cpp
     LIBS frontend_core rendezvous_eval)
 endif()

@@ -8,7 +8,8 @@ add_library(object_slam_core
 )
 target_include_directories(object_slam_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(object_slam_core PUBLIC rendezvous_interfaces Eigen3::Eigen PRIVATE optimizer_core)
+# Public: LandmarkMapper::Optimize returns the solver's Summary.
+target_link_libraries(object_slam_core PUBLIC rendezvous_interfaces optimizer_core Eigen3::Eigen)
 install(TARGETS object_slam_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)

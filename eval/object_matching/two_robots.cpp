@@ -25,8 +25,7 @@ double MsSince(Clock::time_point t0) {
 }
 
 // Organised camera-frame cloud (every stride-th pixel, NaN where there is no depth).
-discovery::Cloud OrganisedCloud(const frontend::DepthImage& depth,
-                                const frontend::CameraIntrinsics& K, int stride,
+discovery::Cloud OrganisedCloud(const frontend::DepthImage& depth, const CameraInfo& K, int stride,
                                 double max_depth_m) {
   discovery::Cloud cloud;
   cloud.width = static_cast<uint32_t>((depth.width + stride - 1) / stride);
@@ -148,7 +147,7 @@ RobotRun RunRobot(const frontend::DatasetPlayer& player, uint32_t robot, std::si
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("two_robots." + why.substr(0, why.find(':')), why);
   if (!(first < last && last <= player.size())) throw ConfigError("split", "empty frame range");
-  const frontend::CameraIntrinsics& K = player.params().intrinsics;
+  const CameraInfo& K = player.params().camera;
   RobotRun run{robot, first, last, {}, {}, Eigen::Vector4d::Zero(),
                discovery::ObjectModeler(params.modeler), -1, {}, {}, 0.0, 0.0};
 
@@ -169,7 +168,6 @@ RobotRun RunRobot(const frontend::DatasetPlayer& player, uint32_t robot, std::si
   sp.plane_iterations = 0;  // the floor is removed beforehand, from the whole image
   sp.min_points = 200;
   sp.max_depth_m = params.max_depth_m;
-  const objects::CameraIntrinsics cam{K.fx, K.fy, K.cx, K.cy};
   for (std::size_t k = 0; k < run.size(); ++k) {
     const std::size_t i = first + k;
     const discovery::Cloud cloud =
@@ -201,8 +199,7 @@ RobotRun RunRobot(const frontend::DatasetPlayer& player, uint32_t robot, std::si
     for (const auto& p : points)
       if (floor_c.head<3>().dot(p.cast<double>()) + floor_c[3] > params.floor_band_m)
         above.push_back(p);
-    const objects::Segment s = objects::SegmentDetection(
-        above, {det->box.u_min, det->box.v_min, det->box.u_max, det->box.v_max}, cam, sp);
+    const objects::Segment s = objects::SegmentDetection(above, det->box, K, sp);
     if (s.termination != objects::SegmentationTermination::kSegmented) {
       run.segment_reasons.back() = s.message;
       continue;
@@ -662,7 +659,8 @@ ObjectViewCounts ObjectView(const OrientedPoints& src, const Pose3& T_dst_src, c
       pu[i] = u;
       pv[i] = w;
       // Splat the 2 cm voxel over its footprint at this depth.
-      const int r = std::clamp(static_cast<int>(std::lround(0.6 * 0.02 * dst.K.fx / (s * c[i].z()))), 0, 3);
+      const int r =
+          std::clamp(static_cast<int>(std::lround(0.6 * 0.02 * dst.K.fx() / (s * c[i].z()))), 0, 3);
       for (int dv = -r; dv <= r; ++dv)
         for (int du = -r; du <= r; ++du) {
           const int uu = u + du, vv = w + dv;
@@ -758,7 +756,7 @@ bool Near(const Pose3& A, const Pose3& B, double deg, double m) {
 Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
                  const RobotParams& robot_params, const SceneParams& params) {
   Scene scene;
-  scene.K = player.params().intrinsics;
+  scene.K = player.params().camera;
   scene.view_stride = params.view_stride;
   const auto* model = run.Model();
   if (!model) return scene;
@@ -1051,9 +1049,9 @@ Points BoxSurface(const Eigen::Vector3d& sides_m, double spacing_m) {
 Points FloorPatch(const frontend::DatasetPlayer& player, const RobotRun& run, std::size_t k,
                   const RobotParams& params, double radius_m) {
   const Pose3& T_oc = run.T_odom_camera[k];
-  const Points points = ValidPoints(OrganisedCloud(player.LoadDepth(run.first + k),
-                                                   player.params().intrinsics,
-                                                   params.cloud_stride, params.max_depth_m));
+  const Points points =
+      ValidPoints(OrganisedCloud(player.LoadDepth(run.first + k), player.params().camera,
+                                 params.cloud_stride, params.max_depth_m));
   const Eigen::Vector4d floor_c = RefitPlane(points, TransformPlane(T_oc.Inverse(), run.floor_odom),
                                              params.floor_refit_band_m);
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();

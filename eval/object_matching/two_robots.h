@@ -141,7 +141,7 @@ struct Scene {
   std::vector<Pose3> T_object_camera;
   std::vector<frontend::DepthImage> views;  ///< subsampled, pixel (u, v) = full (s u, s v)
   int view_stride = 1;
-  frontend::CameraIntrinsics K;
+  CameraInfo K;
   /// Per frame (same order as the views): its above-floor depth points, object frame.
   std::vector<Points> frame_points;
   /// Per frame: the object's segment of that frame (at most 2000 points), object frame.

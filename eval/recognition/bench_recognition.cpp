@@ -186,9 +186,8 @@ void Simulator(const Options& o) {
     p.objects_per_class = 2;
     p.hub_visits = 1;
     const sim::ObjectWorld w = sim::MakeObjectWorld(p);
-    const obj::CameraIntrinsics K{w.camera.fx, w.camera.fy, w.camera.cx, w.camera.cy};
     obj::SegmentParams sp;
-    sp.up_camera = w.T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
+    sp.up_camera = w.camera.T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
     obj::ModelAlignmentParams ap;
     ap.use_global = false;
     for (const sim::RobotRun& run : w.robots) {
@@ -197,14 +196,13 @@ void Simulator(const Options& o) {
         for (const sim::Detection& d : kf.detections) {
           const bool truth = d.object_id >= 0;
           (truth ? n_true : n_fp)++;
-          const obj::Segment s =
-              obj::SegmentDetection(kf.points, {d.box.u_min, d.box.v_min, d.box.u_max, d.box.v_max}, K, sp);
+          const obj::Segment s = obj::SegmentDetection(kf.points, d.box, w.camera, sp);
           if (s.termination != obj::SegmentationTermination::kSegmented) {
             seg_fail += truth;
             continue;
           }
           obj::InitialGuess g;
-          g.T_scene_model = Pose3(w.T_robot_camera.R.transpose(), s.centroid_camera);
+          g.T_scene_model = Pose3(w.camera.T_robot_camera.R.transpose(), s.centroid_camera);
           const obj::ModelAlignmentSummary a = obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices), ap, g);
           ms.push_back(a.time_ms);
           if (a.termination != obj::ModelAlignmentTermination::kAligned) continue;
@@ -214,7 +212,7 @@ void Simulator(const Options& o) {
           }
           ++acc_true;
           const sim::ObjectInstance& inst = w.objects[d.object_id];
-          const Pose3 T = run.T_world_robot[k] * w.T_robot_camera * a.T_scene_model;
+          const Pose3 T = run.T_world_robot[k] * w.camera.T_robot_camera * a.T_scene_model;
           t_err.push_back((T.t - inst.T_world_object.t).norm());
           r_err.push_back(RotationError(T.R, inst.T_world_object.R, w.classes[inst.class_id]) * 180 / kPi);
         }

@@ -30,7 +30,7 @@ Trajectory ToTrajectory(const frontend::DatasetPlayer& player,
   return t;
 }
 
-map_export::MapObject ToMapObject(const frontend::ObjectLandmark& l) {
+map_export::MapObject ToMapObject(const frontend::CentroidLandmark& l) {
   map_export::MapObject o;
   o.id = Key::Object(0, l.index);
   o.class_name = l.class_name;
@@ -94,7 +94,7 @@ int Run(int argc, char** argv) {
   WriteTum((std::filesystem::path(out) / "trajectory.tum").string(),
                  ToTrajectory(player, poses));
   double ate_rmse = 0.0;
-  const frontend::ObjectLandmarkMap vo_map = frontend::MapObjects(player, poses);
+  const frontend::CentroidLandmarkMap vo_map = frontend::MapObjects(player, poses);
   const auto vo_objects = vo_map.Confirmed();
   if (player.HasGroundTruth()) {
     std::vector<Pose3> truth;
@@ -137,8 +137,7 @@ int Run(int argc, char** argv) {
   frontend::CloudParams cloud;
   cloud.stride = 8;
   for (std::size_t i = 0; i < player.size(); ++i) {
-    builder.InsertCloud(frontend::DepthToCloud(player.LoadDepth(i), player.params().intrinsics,
-                                               cloud),
+    builder.InsertCloud(frontend::DepthToCloud(player.LoadDepth(i), player.params().camera, cloud),
                         poses[i]);
   }
   builder.WriteOctomap((std::filesystem::path(out) / "map.bt").string());

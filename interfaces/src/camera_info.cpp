@@ -61,17 +61,6 @@ bool CameraInfo::HasDistortion() const {
   return false;
 }
 
-Eigen::Vector2d CameraInfo::Project(const Eigen::Vector3d& p_camera) const {
-  const double x = p_camera.x() / p_camera.z(), y = p_camera.y() / p_camera.z();
-  return Eigen::Vector2d(k[0] * x + k[1] * y + k[2], k[4] * y + k[5]);
-}
-
-Eigen::Vector3d CameraInfo::Ray(double u, double v) const {
-  const double y = (v - k[5]) / k[4];
-  const double x = (u - k[2] - k[1] * y) / k[0];
-  return Eigen::Vector3d(x, y, 1.0).normalized();
-}
-
 bool CameraInfo::InImage(const Eigen::Vector2d& uv) const {
   return uv.x() >= 0 && uv.y() >= 0 && uv.x() < width && uv.y() < height;
 }

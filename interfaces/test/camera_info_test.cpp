@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "rendezvous/interfaces/pixel_box.h"
+
 namespace rendezvous {
 namespace {
 
@@ -43,6 +45,27 @@ TEST(CameraInfo, ProjectAndRayAreInverse) {
   EXPECT_TRUE(c.InImage(uv));
   EXPECT_FALSE(c.InImage(Eigen::Vector2d(64.0, 10.0)));
   EXPECT_FALSE(c.InImage(Eigen::Vector2d(-0.1, 10.0)));
+}
+
+TEST(CameraInfo, BackprojectIsProjectInverseAtTheDepth) {
+  CameraInfo c = Camera();
+  c.k[1] = 2.0;  // with skew too
+  const Eigen::Vector3d p(0.3, -0.2, 2.5);
+  const Eigen::Vector2d uv = c.Project(p);
+  EXPECT_LT((c.Backproject(uv.x(), uv.y(), p.z()) - p).norm(), 1e-12);
+  EXPECT_LT((c.Backproject(uv.x(), uv.y(), 1.0).normalized() - c.Ray(uv.x(), uv.y())).norm(),
+            1e-15);
+}
+
+TEST(PixelBox, IsHalfOpen) {
+  const PixelBox b{10, 20, 30, 25};
+  EXPECT_EQ(b.Width(), 20.0);
+  EXPECT_EQ(b.Height(), 5.0);
+  EXPECT_TRUE(b.Contains({10, 20}));
+  EXPECT_TRUE(b.Contains({29.999, 24.999}));
+  EXPECT_FALSE(b.Contains({30, 22}));
+  EXPECT_FALSE(b.Contains({15, 25}));
+  EXPECT_FALSE(b.Contains({9.999, 22}));
 }
 
 TEST(CameraInfo, RayThroughPrincipalPointIsTheOpticalAxis) {

@@ -14,6 +14,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <set>
 
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/interfaces/errors.h"
@@ -24,27 +25,32 @@ using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using Clock = std::chrono::steady_clock;
 
+// The camera's keys in the section: all of them or none.
+constexpr const char* kCameraKeys[] = {"width", "height", "fx", "fy", "cx", "cy"};
+
 bool ObjectDiscoveryParams::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
-  const PinholeIntrinsics& k = intrinsics;
-  if (!(std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) && std::isfinite(k.cy))) {
-    return fail("fx, fy, cx, cy must be finite");
+  if (camera) {
+    std::string camera_why;
+    if (!camera->IsValid(&camera_why)) return fail("camera: " + camera_why);
+    if (camera->HasDistortion()) return fail("camera: distortion is not supported");
   }
-  if (k.fx < 0 || k.fy < 0) return fail("fx and fy must be >= 0");
-  if ((k.fx > 0) != (k.fy > 0)) return fail("fx and fy must both be given (> 0) or both be 0");
   if (max_pending_clouds < 1) return fail("max_pending_clouds must be >= 1");
   if (!(idle_exit_s >= 0)) return fail("idle_exit_s must be >= 0");
   return discovery.IsValid(why);
 }
 
 ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"plane_distance_m", "min_plane_fraction", "max_planes", "ransac_iterations",
-                     "min_height_m", "max_height_m", "cluster_tolerance_m", "split_stacks",
-                     "min_points", "max_points", "min_extent_m", "max_extent_m", "fx", "fy", "cx",
-                     "cy", "max_pending_clouds", "idle_exit_s"});
+  std::set<std::string> known = {"plane_distance_m",    "min_plane_fraction", "max_planes",
+                                 "ransac_iterations",   "min_height_m",       "max_height_m",
+                                 "cluster_tolerance_m", "split_stacks",       "min_points",
+                                 "max_points",          "min_extent_m",       "max_extent_m",
+                                 "max_pending_clouds",  "idle_exit_s"};
+  known.insert(std::begin(kCameraKeys), std::end(kCameraKeys));
+  n.RequireOnlyKeys(known);
   ObjectDiscoveryParams p;
   DiscoveryParams& d = p.discovery;
   auto count = [&](const char* name, size_t fallback) {
@@ -64,10 +70,27 @@ ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
   d.max_points = count("max_points", d.max_points);
   d.min_extent_m = n.GetDouble("min_extent_m", d.min_extent_m);
   d.max_extent_m = n.GetDouble("max_extent_m", d.max_extent_m);
-  p.intrinsics.fx = n.GetDouble("fx", p.intrinsics.fx);
-  p.intrinsics.fy = n.GetDouble("fy", p.intrinsics.fy);
-  p.intrinsics.cx = n.GetDouble("cx", p.intrinsics.cx);
-  p.intrinsics.cy = n.GetDouble("cy", p.intrinsics.cy);
+  if (std::any_of(std::begin(kCameraKeys), std::end(kCameraKeys),
+                  [&](const char* k) { return n.Has(k); })) {
+    for (const char* k : kCameraKeys) {
+      if (!n.Has(k)) {
+        throw ConfigError(n.Where(k),
+                          "missing: the camera needs width, height, fx, fy, cx and cy "
+                          "(or none of them)");
+      }
+    }
+    auto side = [&](const char* name) {
+      const long v = n.GetInt(name, 0);
+      if (v < 1 || v > static_cast<long>(CameraInfo::kMaxImageSide)) {
+        throw ConfigError(n.Where(name),
+                          "must be in [1, " + std::to_string(CameraInfo::kMaxImageSide) + "]");
+      }
+      return static_cast<uint32_t>(v);
+    };
+    p.camera =
+        CameraInfo::Pinhole(side("width"), side("height"), n.GetDouble("fx", 0),
+                            n.GetDouble("fy", 0), n.GetDouble("cx", 0), n.GetDouble("cy", 0));
+  }
   p.max_pending_clouds = static_cast<int>(n.GetInt("max_pending_clouds", p.max_pending_clouds));
   p.idle_exit_s = n.GetDouble("idle_exit_s", p.idle_exit_s);
   std::string why;
@@ -79,29 +102,25 @@ ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-std::array<double, 4> ProjectBox(const Eigen::Vector3f& bbox_min, const Eigen::Vector3f& bbox_max,
-                                 const PinholeIntrinsics& k) {
-  std::array<double, 4> box{0, 0, 0, 0};
-  if (!k.Known()) return box;
+PixelBox ProjectBox(const Eigen::Vector3f& bbox_min, const Eigen::Vector3f& bbox_max,
+                    const std::optional<CameraInfo>& camera) {
+  if (!camera) return PixelBox();
   constexpr double kMinDepth = 1e-3;  // corners closer than 1 mm (or behind) do not project
-  double u_min = std::numeric_limits<double>::max(), v_min = u_min;
-  double u_max = -u_min, v_max = -u_min;
+  constexpr double kBig = std::numeric_limits<double>::max();
+  PixelBox box{kBig, kBig, -kBig, -kBig};
   bool any = false;
   for (int c = 0; c < 8; ++c) {
     const double x = (c & 1) ? bbox_max.x() : bbox_min.x();
     const double y = (c & 2) ? bbox_max.y() : bbox_min.y();
     const double z = (c & 4) ? bbox_max.z() : bbox_min.z();
     if (!(z > kMinDepth)) continue;
-    const double u = k.fx * x / z + k.cx, v = k.fy * y / z + k.cy;
-    if (!std::isfinite(u) || !std::isfinite(v)) continue;
-    u_min = std::min(u_min, u);
-    u_max = std::max(u_max, u);
-    v_min = std::min(v_min, v);
-    v_max = std::max(v_max, v);
+    const Eigen::Vector2d uv = camera->Project(Eigen::Vector3d(x, y, z));
+    if (!uv.allFinite()) continue;
+    box = {std::min(box.u_min, uv.x()), std::min(box.v_min, uv.y()), std::max(box.u_max, uv.x()),
+           std::max(box.v_max, uv.y())};
     any = true;
   }
-  if (any) box = {u_min, v_min, u_max, v_max};
-  return box;
+  return any ? box : PixelBox();
 }
 
 Eigen::Matrix3d CentroidCovariance(const Cloud& cloud, const Segment& segment) {
@@ -227,7 +246,8 @@ struct ObjectDiscoveryComponent::Impl {
       out.class_id(0);
       out.class_name("unknown");
       out.score(1.0f);
-      out.box(ProjectBox(seg.bbox_min, seg.bbox_max, params.intrinsics));
+      const PixelBox box = ProjectBox(seg.bbox_min, seg.bbox_max, params.camera);
+      out.box({box.u_min, box.v_min, box.u_max, box.v_max});
       out.position({seg.centroid.x(), seg.centroid.y(), seg.centroid.z()});
       const Eigen::Matrix3d c = CentroidCovariance(*cloud, seg);
       out.covariance({c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)});

@@ -132,19 +132,21 @@ struct Rig {
 TEST(ObjectDiscoveryParams, DefaultsAreValid) {
   std::string why;
   EXPECT_TRUE(ObjectDiscoveryParams().IsValid(&why)) << why;
-  EXPECT_FALSE(ObjectDiscoveryParams().intrinsics.Known());
+  EXPECT_FALSE(ObjectDiscoveryParams().camera.has_value());
 }
 
 TEST(ObjectDiscoveryParams, ReadsTheSection) {
-  const auto p =
-      ObjectDiscoveryParams::FromParams(Section("  cluster_tolerance_m: 0.02\n  min_points: 100\n  "
-                                                "split_stacks: false\n  fx: 500\n  fy: 510\n"
-                                                "  cx: 320\n  cy: 240\n"));
+  const auto p = ObjectDiscoveryParams::FromParams(
+      Section("  cluster_tolerance_m: 0.02\n  min_points: 100\n  "
+              "split_stacks: false\n  fx: 500\n  fy: 510\n"
+              "  cx: 320\n  cy: 240\n  width: 640\n  height: 480\n"));
   EXPECT_DOUBLE_EQ(p.discovery.cluster_tolerance_m, 0.02);
   EXPECT_EQ(p.discovery.min_points, 100u);
   EXPECT_FALSE(p.discovery.split_stacks);
-  EXPECT_TRUE(p.intrinsics.Known());
-  EXPECT_DOUBLE_EQ(p.intrinsics.cy, 240);
+  ASSERT_TRUE(p.camera.has_value());
+  EXPECT_DOUBLE_EQ(p.camera->fy(), 510);
+  EXPECT_DOUBLE_EQ(p.camera->cy(), 240);
+  EXPECT_EQ(p.camera->width, 640u);
 }
 
 TEST(ObjectDiscoveryParams, UnknownKeyIsRejectedNamingIt) {
@@ -169,18 +171,21 @@ TEST(ObjectDiscoveryParams, InvalidValueNamesTheField) {
   }
 }
 
-TEST(ProjectBox, ProjectsTheCornersInFrontAndIsZeroWithoutIntrinsics) {
+const CameraInfo kCamera = CameraInfo::Pinhole(640, 480, 500, 500, 320, 240);
+
+bool IsZero(const PixelBox& b) {
+  return b.u_min == 0 && b.v_min == 0 && b.u_max == 0 && b.v_max == 0;
+}
+
+TEST(ProjectBox, ProjectsTheCornersInFrontAndIsZeroWithoutCamera) {
   const Eigen::Vector3f lo(-0.1f, -0.2f, 1.f), hi(0.1f, 0.2f, 2.f);
-  const auto none = ProjectBox(lo, hi, {});
-  EXPECT_TRUE(std::all_of(none.begin(), none.end(), [](double v) { return v == 0; }));
-  const PinholeIntrinsics k{500, 500, 320, 240};
-  const auto box = ProjectBox(lo, hi, k);
-  EXPECT_NEAR(box[0], 320 - 50, 1e-4);   // x = -0.1 at z = 1
-  EXPECT_NEAR(box[1], 240 - 100, 1e-4);  // y = -0.2 at z = 1
-  EXPECT_NEAR(box[2], 320 + 50, 1e-4);
-  EXPECT_NEAR(box[3], 240 + 100, 1e-4);
-  const auto behind = ProjectBox(Eigen::Vector3f(-1, -1, -2), Eigen::Vector3f(1, 1, -1), k);
-  EXPECT_TRUE(std::all_of(behind.begin(), behind.end(), [](double v) { return v == 0; }));
+  EXPECT_TRUE(IsZero(ProjectBox(lo, hi, std::nullopt)));
+  const PixelBox box = ProjectBox(lo, hi, kCamera);
+  EXPECT_NEAR(box.u_min, 320 - 50, 1e-4);   // x = -0.1 at z = 1
+  EXPECT_NEAR(box.v_min, 240 - 100, 1e-4);  // y = -0.2 at z = 1
+  EXPECT_NEAR(box.u_max, 320 + 50, 1e-4);
+  EXPECT_NEAR(box.v_max, 240 + 100, 1e-4);
+  EXPECT_TRUE(IsZero(ProjectBox(Eigen::Vector3f(-1, -1, -2), Eigen::Vector3f(1, 1, -1), kCamera)));
 }
 
 TEST(CentroidCovariance, ShrinksWithPointCountAndIsFlooredWhenFlat) {
@@ -199,7 +204,7 @@ TEST(CentroidCovariance, ShrinksWithPointCountAndIsFlooredWhenFlat) {
 }
 
 TEST(ObjectDiscovery, PublishesOneUnknownObjectPerBoxInOneProcess) {
-  Rig rig("  fx: 500\n  fy: 500\n  cx: 320\n  cy: 240\n");
+  Rig rig("  fx: 500\n  fy: 500\n  cx: 320\n  cy: 240\n  width: 640\n  height: 480\n");
   ASSERT_TRUE(rig.writer.Write(CloudSample(7, FloorWithBoxes(kBoxes))));
   const auto got = rig.SpinUntil(2);
   ASSERT_EQ(got.size(), 2u) << rig.component->Status();
@@ -226,8 +231,11 @@ TEST(ObjectDiscovery, PublishesOneUnknownObjectPerBoxInOneProcess) {
     EXPECT_GT(d.box()[2], u);
     EXPECT_LT(d.box()[1], v);
     EXPECT_GT(d.box()[3], v);
-    const auto truth = ProjectBox(b.min, b.max, PinholeIntrinsics{500, 500, 320, 240});
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(d.box()[i], truth[i], 3.0) << i;
+    const PixelBox truth = ProjectBox(b.min, b.max, kCamera);
+    EXPECT_NEAR(d.box()[0], truth.u_min, 3.0);
+    EXPECT_NEAR(d.box()[1], truth.v_min, 3.0);
+    EXPECT_NEAR(d.box()[2], truth.u_max, 3.0);
+    EXPECT_NEAR(d.box()[3], truth.v_max, 3.0);
   }
   EXPECT_NE(rig.component->Status().find("1 clouds, 2 objects"), std::string::npos)
       << rig.component->Status();

@@ -43,7 +43,7 @@ bool BoxPointsParams::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<Eigen::Vector3f> DepthToCloud(const DepthImage& depth, const CameraIntrinsics& K,
+std::vector<Eigen::Vector3f> DepthToCloud(const DepthImage& depth, const CameraInfo& K,
                                           const CloudParams& params) {
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("cloud", why);
@@ -59,7 +59,7 @@ std::vector<Eigen::Vector3f> DepthToCloud(const DepthImage& depth, const CameraI
   return cloud;
 }
 
-std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const CameraIntrinsics& K,
+std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const CameraInfo& K,
                                                const Detection& detection,
                                                const BoxPointsParams& params, std::string* why) {
   std::string bad;

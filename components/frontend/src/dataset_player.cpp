@@ -34,8 +34,10 @@ bool DatasetParams::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  std::string intrinsics_why;
-  if (!intrinsics.IsValid(&intrinsics_why)) return fail("intrinsics." + intrinsics_why);
+  std::string camera_why;
+  if (!camera.IsValid(&camera_why)) return fail("camera." + camera_why);
+  if (camera.HasDistortion())
+    return fail("camera.d: distortion is not supported (rectified images only)");
   if (!(depth_units_per_m > 0 && std::isfinite(depth_units_per_m))) {
     return fail("depth_units_per_m must be > 0");
   }

@@ -48,8 +48,8 @@ bool ValidDepth(double z, const IcpParams& p) {
 
 /// Target point and normal at pixel (u, v) from central differences; false near holes and
 /// depth discontinuities.
-bool TargetNormal(const DepthImage& d, const CameraIntrinsics& K, int u, int v,
-                  const IcpParams& p, Normal* out) {
+bool TargetNormal(const DepthImage& d, const CameraInfo& K, int u, int v, const IcpParams& p,
+                  Normal* out) {
   const int s = p.normal_step_px;
   if (u < s || v < s || u >= d.width - s || v >= d.height - s) return false;
   const double z = d.at(u, v), zl = d.at(u - s, v), zr = d.at(u + s, v), zu = d.at(u, v - s),
@@ -82,8 +82,7 @@ struct Accumulated {
 /// sign), so a large floor does not drown the few points that fix the sliding directions
 /// (normal-space balancing, after Rusinkiewicz & Levoy's normal-space sampling, 3DIM 2001).
 Accumulated Linearise(const std::vector<Eigen::Vector3d>& source, const DepthImage& target,
-                      const CameraIntrinsics& K, const Pose3& T, double gate,
-                      const IcpParams& p) {
+                      const CameraInfo& K, const Pose3& T, double gate, const IcpParams& p) {
   struct Row {
     Eigen::Matrix<double, 1, 6> J;
     double r;
@@ -130,7 +129,7 @@ Accumulated Linearise(const std::vector<Eigen::Vector3d>& source, const DepthIma
 
 }  // namespace
 
-IcpResult AlignDepth(const DepthImage& source, const DepthImage& target, const CameraIntrinsics& K,
+IcpResult AlignDepth(const DepthImage& source, const DepthImage& target, const CameraInfo& K,
                      const Pose3& T_target_source_guess, const IcpParams& params) {
   IcpResult result;
   result.T_target_source = T_target_source_guess;

@@ -1,19 +1,9 @@
-#include <cmath>
-
 #include "rendezvous/frontend/image.h"
 
 namespace rendezvous::frontend {
 
-bool CameraIntrinsics::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (!(fx > 0 && std::isfinite(fx))) return fail("fx must be > 0");
-  if (!(fy > 0 && std::isfinite(fy))) return fail("fy must be > 0");
-  if (!std::isfinite(cx)) return fail("cx must be finite");
-  if (!std::isfinite(cy)) return fail("cy must be finite");
-  return true;
+CameraInfo TumFreiburg3Camera() {
+  return CameraInfo::Pinhole(640, 480, 535.4, 539.2, 320.1, 247.6);
 }
 
 }  // namespace rendezvous::frontend

@@ -1,7 +1,8 @@
 #include "rendezvous/frontend/pipeline.h"
 
 #include <chrono>
-#include <stdexcept>
+
+#include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous::frontend {
 
@@ -13,7 +14,7 @@ std::vector<Pose3> OdometryRun::Poses() const {
 
 OdometryRun RunOdometry(const DatasetPlayer& player, const VoParams& params,
                         const Pose3& T_world_first) {
-  VisualOdometry vo(params, player.params().intrinsics, T_world_first);
+  VisualOdometry vo(params, player.params().camera, T_world_first);
   OdometryRun run;
   double track_ms = 0.0, total_ms = 0.0;
   for (std::size_t i = 0; i < player.size(); ++i) {
@@ -36,19 +37,21 @@ OdometryRun RunOdometry(const DatasetPlayer& player, const VoParams& params,
   return run;
 }
 
-ObjectLandmarkMap MapObjects(const DatasetPlayer& player, const std::vector<Pose3>& T_world_cameras,
-                             const BoxPointsParams& box_params,
-                             const LandmarkParams& landmark_params) {
+CentroidLandmarkMap MapObjects(const DatasetPlayer& player,
+                               const std::vector<Pose3>& T_world_cameras,
+                               const BoxPointsParams& box_params,
+                               const CentroidLandmarkParams& landmark_params) {
   if (T_world_cameras.size() != player.size()) {
-    throw std::invalid_argument("MapObjects: one camera pose per frame expected");
+    throw ValueError("MapObjects: T_world_cameras has " + std::to_string(T_world_cameras.size()) +
+                     " poses for " + std::to_string(player.size()) + " frames");
   }
-  ObjectLandmarkMap map(landmark_params);
+  CentroidLandmarkMap map(landmark_params);
   for (std::size_t i = 0; i < player.size(); ++i) {
     const Frame& f = player.frame(i);
     if (f.detections.empty()) continue;
     const DepthImage depth = player.LoadDepth(i);
     for (const Detection& d : f.detections) {
-      const auto obs = ObserveObject(depth, player.params().intrinsics, d, box_params);
+      const auto obs = ObserveObject(depth, player.params().camera, d, box_params);
       if (obs) map.Add(i, T_world_cameras[i], *obs);
     }
   }

@@ -83,7 +83,7 @@ std::optional<double> SmoothDepth(const DepthImage& depth, double u, double v,
 
 struct VisualOdometry::Impl {
   VoParams params;
-  CameraIntrinsics intrinsics;
+  CameraInfo camera;
   Pose3 T_world_first;
   cv::Ptr<cv::ORB> orb;
   cv::BFMatcher matcher{cv::NORM_HAMMING, false};
@@ -112,7 +112,7 @@ Features VisualOdometry::Impl::Extract(const GrayImage& gray, const DepthImage& 
     const cv::Point2f& px = f.keypoints[i].pt;
     const auto z = SmoothDepth(depth, px.x, px.y, params);
     if (!z) continue;
-    const Eigen::Vector3d p = intrinsics.Backproject(px.x, px.y, *z);
+    const Eigen::Vector3d p = camera.Backproject(px.x, px.y, *z);
     f.points_3d.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                              static_cast<float>(p.z()));
     f.descriptors_3d.push_back(f.descriptors.row(static_cast<int>(i)));
@@ -203,7 +203,7 @@ PnpOutcome VisualOdometry::Impl::Pnp(const Features& features) const {
     for (std::size_t i = 0; i < object.size(); ++i) {
       const Eigen::Vector3d p = T * Eigen::Vector3d(object[i].x, object[i].y, object[i].z);
       if (p.z() <= 1e-6) continue;
-      const Eigen::Vector2d r = intrinsics.Project(p) - Eigen::Vector2d(image[i].x, image[i].y);
+      const Eigen::Vector2d r = camera.Project(p) - Eigen::Vector2d(image[i].x, image[i].y);
       if (r.squaredNorm() <= th2) selected->push_back(static_cast<int>(i));
     }
   };
@@ -244,14 +244,15 @@ PnpOutcome VisualOdometry::Impl::Pnp(const Features& features) const {
         T_this_keyframe * Eigen::Vector3d(object[i].x, object[i].y, object[i].z);
     const double iz = 1.0 / p.z();
     Eigen::Matrix<double, 2, 3> J_u_p;
-    J_u_p << intrinsics.fx * iz, 0, -intrinsics.fx * p.x() * iz * iz,  //
-        0, intrinsics.fy * iz, -intrinsics.fy * p.y() * iz * iz;
+    const double fx = camera.fx(), skew = camera.k[1], fy = camera.fy();
+    J_u_p << fx * iz, skew * iz, -(fx * p.x() + skew * p.y()) * iz * iz,  //
+        0, fy * iz, -fy * p.y() * iz * iz;
     Eigen::Matrix<double, 3, 6> J_p_eps;
     J_p_eps.leftCols<3>().setIdentity();
     J_p_eps.rightCols<3>() = -so3::Hat(p);
     const Eigen::Matrix<double, 2, 6> J = J_u_p * J_p_eps;
     H += J.transpose() * J;
-    sum_r2 += (intrinsics.Project(p) - Eigen::Vector2d(image[i].x, image[i].y)).squaredNorm();
+    sum_r2 += (camera.Project(p) - Eigen::Vector2d(image[i].x, image[i].y)).squaredNorm();
   }
   const int n = static_cast<int>(inliers.size());
   const double sigma2 = std::max(params.pixel_sigma_px * params.pixel_sigma_px,
@@ -295,7 +296,7 @@ std::string VisualOdometry::Impl::Measure(const Features& features, const DepthI
     std::optional<IcpResult> best;
     std::string icp_reason;
     for (const Pose3& start : starts) {
-      IcpResult icp = AlignDepth(depth, keyframe->depth, intrinsics, start, params.icp);
+      IcpResult icp = AlignDepth(depth, keyframe->depth, camera, start, params.icp);
       if (!icp.converged) {
         icp_reason = icp.reason;
         continue;
@@ -326,21 +327,23 @@ std::string VisualOdometry::Impl::Measure(const Features& features, const DepthI
   return "";
 }
 
-VisualOdometry::VisualOdometry(const VoParams& params, const CameraIntrinsics& intrinsics,
+VisualOdometry::VisualOdometry(const VoParams& params, const CameraInfo& camera,
                                const Pose3& T_world_first)
     : impl_(std::make_unique<Impl>()) {
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("vo", why);
-  if (!intrinsics.IsValid(&why)) throw ConfigError("intrinsics", why);
+  if (!camera.IsValid(&why)) throw ConfigError("camera", why);
+  if (camera.HasDistortion()) {
+    throw ConfigError("camera.d", "distortion is not supported (rectified images only)");
+  }
   impl_->params = params;
-  impl_->intrinsics = intrinsics;
+  impl_->camera = camera;
   impl_->T_world_first = T_world_first;
   impl_->T_world_last = T_world_first;
   impl_->orb = cv::ORB::create(params.num_features, static_cast<float>(params.scale_factor),
                                params.num_levels, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31,
                                params.fast_threshold);
-  impl_->K = (cv::Mat_<double>(3, 3) << intrinsics.fx, 0, intrinsics.cx, 0, intrinsics.fy,
-              intrinsics.cy, 0, 0, 1);
+  impl_->K = cv::Mat(3, 3, CV_64F, const_cast<double*>(camera.k.data())).clone();
 }
 
 VisualOdometry::~VisualOdometry() = default;

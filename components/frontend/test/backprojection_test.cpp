@@ -15,14 +15,14 @@ TEST(BackprojectionParams, DefaultsAreValid) {
   c.stride = 0;
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_NE(why.find("stride"), std::string::npos);
-  EXPECT_THROW(DepthToCloud(DepthImage(4, 4, 1.0f), CameraIntrinsics(), c), ConfigError);
+  EXPECT_THROW(DepthToCloud(DepthImage(4, 4, 1.0f), TumFreiburg3Camera(), c), ConfigError);
 }
 
 TEST(DepthToCloud, SubsamplesAndBackprojects) {
   DepthImage depth(64, 48, 2.0f);
   depth.at(0, 0) = 0.0f;    // hole
   depth.at(4, 0) = 9.0f;    // beyond max_depth_m
-  const CameraIntrinsics K;
+  const CameraInfo K = TumFreiburg3Camera();
   CloudParams p;
   p.stride = 4;
   const auto cloud = DepthToCloud(depth, K, p);
@@ -36,7 +36,7 @@ TEST(DepthToCloud, SubsamplesAndBackprojects) {
 }
 
 /// A 1 m wide box face at 2 m in front of a wall at 4 m, boxed by a loose detection.
-DepthImage BoxScene(const CameraIntrinsics& K, PixelBox* face) {
+DepthImage BoxScene(const CameraInfo& K, PixelBox* face) {
   DepthImage depth(640, 480, 4.0f);
   const Eigen::Vector2d lo = K.Project({-0.5, -0.4, 2.0});
   const Eigen::Vector2d hi = K.Project({0.5, 0.4, 2.0});
@@ -50,7 +50,7 @@ DepthImage BoxScene(const CameraIntrinsics& K, PixelBox* face) {
 }
 
 TEST(ObserveObject, MedianDepthGateDropsBackground) {
-  const CameraIntrinsics K;
+  const CameraInfo K = TumFreiburg3Camera();
   PixelBox face;
   const DepthImage depth = BoxScene(K, &face);
   Detection d;
@@ -77,7 +77,7 @@ TEST(ObserveObject, MedianDepthGateDropsBackground) {
 }
 
 TEST(ObserveObject, MissingDepthOrBoxGivesNoObservation) {
-  const CameraIntrinsics K;
+  const CameraInfo K = TumFreiburg3Camera();
   Detection d;
   d.box = {100, 100, 200, 200};
   std::string why;

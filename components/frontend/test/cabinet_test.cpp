@@ -50,8 +50,8 @@ TEST(Fr3Cabinet, OdometryAteIsBelowThreshold) {
   const auto gt_confirmed = gt_map.Confirmed();
   ASSERT_EQ(vo_confirmed.size(), 1u);
   ASSERT_EQ(gt_confirmed.size(), 1u);
-  const ObjectLandmark& vo_cabinet = vo_confirmed[0];
-  const ObjectLandmark& gt_cabinet = gt_confirmed[0];
+  const CentroidLandmark& vo_cabinet = vo_confirmed[0];
+  const CentroidLandmark& gt_cabinet = gt_confirmed[0];
   const double error = (vo_cabinet.position_world - gt_cabinet.position_world).norm();
   std::cout << "cabinet: " << vo_cabinet.frames.size() << " observations, VO "
             << vo_cabinet.position_world.transpose() << ", ground-truth poses "

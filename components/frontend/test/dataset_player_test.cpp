@@ -34,9 +34,13 @@ TEST(DatasetParams, DefaultsAreValid) {
   EXPECT_FALSE(p.IsValid(&why));
   EXPECT_NE(why.find("depth_units_per_m"), std::string::npos);
   p = DatasetParams();
-  p.intrinsics.fx = -1;
+  p.camera.k[0] = -1;
   EXPECT_FALSE(p.IsValid(&why));
-  EXPECT_NE(why.find("intrinsics.fx"), std::string::npos);
+  EXPECT_NE(why.find("camera.k[0] (fx)"), std::string::npos) << why;
+  p = DatasetParams();
+  p.camera.d[0] = 0.1;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_NE(why.find("camera.d"), std::string::npos) << why;
 }
 
 TEST(DatasetParams, LayoutRoundTrips) {

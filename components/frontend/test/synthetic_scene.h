@@ -37,9 +37,8 @@ inline double Texture(double a, double b, uint64_t salt) {
 /// World frame = optical frame of the reference camera: wall z = 3, floor y = 1.2 (y down),
 /// side wall x = side_wall_x
 /// (-1.8: just outside the reference view; nearer makes all 6 DoF observable for ICP). Renders with 2x2 supersampling.
-inline void RenderRoom(const Pose3& T_world_camera, const CameraIntrinsics& K, int width,
-                       int height, GrayImage* gray, DepthImage* depth,
-                       double side_wall_x = -1.8) {
+inline void RenderRoom(const Pose3& T_world_camera, const CameraInfo& K, int width, int height,
+                       GrayImage* gray, DepthImage* depth, double side_wall_x = -1.8) {
   *gray = GrayImage(width, height);
   *depth = DepthImage(width, height);
   struct Plane {
@@ -59,7 +58,7 @@ inline void RenderRoom(const Pose3& T_world_camera, const CameraIntrinsics& K, i
         // Four sub-pixel samples for the grey value, the pixel centre (s = 4) for depth.
         const double du = s == 4 ? 0.0 : ((s & 1) ? 0.25 : -0.25);
         const double dv = s == 4 ? 0.0 : ((s & 2) ? 0.25 : -0.25);
-        const Eigen::Vector3d d_cam((u + du - K.cx) / K.fx, (v + dv - K.cy) / K.fy, 1.0);
+        const Eigen::Vector3d d_cam = K.Backproject(u + du, v + dv, 1.0);
         const Eigen::Vector3d d = T_world_camera.R * d_cam;
         double best = std::numeric_limits<double>::infinity();
         double value = 0.0;

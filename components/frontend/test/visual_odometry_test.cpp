@@ -47,7 +47,7 @@ VoParams PnpOnly() {
 
 View Render(const Pose3& T_world_camera, double side_wall_x = -1.8) {
   View v;
-  test::RenderRoom(T_world_camera, CameraIntrinsics(), kWidth, kHeight, &v.gray, &v.depth,
+  test::RenderRoom(T_world_camera, TumFreiburg3Camera(), kWidth, kHeight, &v.gray, &v.depth,
                    side_wall_x);
   return v;
 }
@@ -69,7 +69,18 @@ TEST(VoParams, InvalidFieldIsNamed) {
   std::string why;
   EXPECT_FALSE(p.IsValid(&why));
   EXPECT_NE(why.find("ratio_test"), std::string::npos);
-  EXPECT_THROW(VisualOdometry(p, CameraIntrinsics()), ConfigError);
+  EXPECT_THROW(VisualOdometry(p, TumFreiburg3Camera()), ConfigError);
+}
+
+TEST(VisualOdometry, RejectsADistortedCamera) {
+  CameraInfo camera = TumFreiburg3Camera();
+  camera.d[0] = 0.1;
+  try {
+    VisualOdometry vo(VoParams(), camera);
+    FAIL() << "no exception";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "camera.d");
+  }
 }
 
 TEST(VoParams, EnumsRoundTrip) {
@@ -83,7 +94,7 @@ TEST(VisualOdometry, RecoversKnownMotionOfSyntheticRoom) {
   const Pose3 T_world_2 = Motion(0.08, -0.02, 0.10, 0.02, -0.06, 0.01);
   const View a = Render(Pose3());
   const View b = Render(T_world_2);
-  VisualOdometry vo{PnpOnly(), CameraIntrinsics()};
+  VisualOdometry vo{PnpOnly(), TumFreiburg3Camera()};
   const FrameResult r0 = vo.Track(a.gray, a.depth, 0.0);
   EXPECT_EQ(r0.status, TrackingStatus::kFirstFrame);
   EXPECT_TRUE(r0.is_keyframe);
@@ -108,8 +119,8 @@ TEST(VisualOdometry, InformationShrinksWithFewerFeatures) {
   VoParams few = PnpOnly();
   few.num_features = 300;
   few.keyframe_min_inliers = 20;
-  VisualOdometry vo_many{PnpOnly(), CameraIntrinsics()};
-  VisualOdometry vo_few(few, CameraIntrinsics());
+  VisualOdometry vo_many{PnpOnly(), TumFreiburg3Camera()};
+  VisualOdometry vo_few(few, TumFreiburg3Camera());
   vo_many.Track(a.gray, a.depth, 0);
   vo_few.Track(a.gray, a.depth, 0);
   const FrameResult many = vo_many.Track(b.gray, b.depth, 1);
@@ -123,7 +134,7 @@ TEST(VisualOdometry, BlackImageIsLostWithConstantVelocity) {
   const Pose3 step = Motion(0.04, 0.0, 0.03, 0.0, 0.02, 0.0);
   const View a = Render(Pose3());
   const View b = Render(step);
-  VisualOdometry vo{VoParams(), CameraIntrinsics()};
+  VisualOdometry vo{VoParams(), TumFreiburg3Camera()};
   vo.Track(a.gray, a.depth, 0);
   const FrameResult r1 = vo.Track(b.gray, b.depth, 1);
   ASSERT_EQ(r1.status, TrackingStatus::kTracked) << r1.reason;
@@ -148,7 +159,7 @@ TEST(VisualOdometry, IdentityFallbackKeepsThePose) {
   p.fallback = FallbackMotion::kIdentity;
   const View a = Render(Pose3());
   const View b = Render(Motion(0.04, 0, 0, 0, 0, 0));
-  VisualOdometry vo(p, CameraIntrinsics());
+  VisualOdometry vo(p, TumFreiburg3Camera());
   vo.Track(a.gray, a.depth, 0);
   const FrameResult r1 = vo.Track(b.gray, b.depth, 1);
   const FrameResult r2 = vo.Track(GrayImage(kWidth, kHeight, 128), DepthImage(), 2);
@@ -159,7 +170,7 @@ TEST(VisualOdometry, IdentityFallbackKeepsThePose) {
 TEST(VisualOdometry, EmptyDepthIsFlaggedNotFatal) {
   const View a = Render(Pose3());
   const View b = Render(Motion(0.03, 0, 0.02, 0, 0.01, 0));
-  VisualOdometry vo{VoParams(), CameraIntrinsics()};
+  VisualOdometry vo{VoParams(), TumFreiburg3Camera()};
   // A first frame without depth cannot be a keyframe.
   const FrameResult r0 = vo.Track(a.gray, DepthImage(kWidth, kHeight, 0.0f), 0);
   EXPECT_EQ(r0.status, TrackingStatus::kLost);
@@ -190,7 +201,7 @@ TEST(VisualOdometry, IcpTracksATexturelessRoom) {
   View b = Render(T_world_2, -1.2);
   a.gray = GrayImage(kWidth, kHeight, 128);
   b.gray = GrayImage(kWidth, kHeight, 128);
-  VisualOdometry vo{VoParams(), CameraIntrinsics()};
+  VisualOdometry vo{VoParams(), TumFreiburg3Camera()};
   EXPECT_TRUE(vo.Track(a.gray, a.depth, 0).is_keyframe);
   const FrameResult r1 = vo.Track(b.gray, b.depth, 1);
   ASSERT_EQ(r1.status, TrackingStatus::kTracked) << r1.reason;
@@ -205,7 +216,7 @@ TEST(VisualOdometry, IcpTracksATexturelessRoom) {
 }
 
 TEST(VisualOdometry, KeyframeLinksChainTheTrajectory) {
-  VisualOdometry vo{VoParams(), CameraIntrinsics()};
+  VisualOdometry vo{VoParams(), TumFreiburg3Camera()};
   Pose3 T_world_this;
   std::vector<FrameResult> results;
   for (int k = 0; k < 6; ++k) {
@@ -228,7 +239,7 @@ TEST(VisualOdometry, KeyframeLinksChainTheTrajectory) {
 TEST(VisualOdometry, TwoCabinetFramesMatchGroundTruthMotion) {
   RENDEZVOUS_REQUIRE_DATA("rgbd/tum_fr3_cabinet");
   const auto player = DatasetPlayer::Open(DataPath("rgbd/tum_fr3_cabinet"));
-  VisualOdometry vo(VoParams(), player.params().intrinsics);
+  VisualOdometry vo(VoParams(), player.params().camera);
   vo.Track(player.LoadGray(0), player.LoadDepth(0), player.frame(0).stamp);
   const FrameResult r = vo.Track(player.LoadGray(1), player.LoadDepth(1), player.frame(1).stamp);
   ASSERT_EQ(r.status, TrackingStatus::kTracked) << r.reason;

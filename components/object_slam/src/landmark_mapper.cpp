@@ -3,11 +3,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <cmath>
-#include <stdexcept>
+#include <limits>
 
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/landmarks.h"
 #include "rendezvous/interfaces/so3.h"
-#include "rendezvous/optimizer/centralized_solver.h"
 
 namespace rendezvous::object_slam {
 namespace {
@@ -48,6 +48,7 @@ bool MapperParams::IsValid(std::string* why) const {
   if (min_observations < 1) return fail("min_observations must be >= 1");
   if (!(min_sigma_t_m > 0) || !(min_sigma_r_rad > 0)) return fail("sigma floors must be > 0");
   if (!(rotation_gate_rad > 0)) return fail("rotation_gate_rad must be > 0");
+  if (solver_max_iterations < 1) return fail("solver_max_iterations must be >= 1");
   if (!(continuous_rotation_scale >= 0 && continuous_rotation_scale <= 1)) {
     return fail("continuous_rotation_scale must be in [0, 1]");
   }
@@ -55,8 +56,9 @@ bool MapperParams::IsValid(std::string* why) const {
 }
 
 MapperParams MapperParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"association_distance_m", "min_observations", "min_sigma_t_m", "min_sigma_r_rad",
-                     "continuous_rotation_scale", "rotation_gate_rad"});
+  n.RequireOnlyKeys({"association_distance_m", "min_observations", "min_sigma_t_m",
+                     "min_sigma_r_rad", "continuous_rotation_scale", "rotation_gate_rad",
+                     "solver_max_iterations"});
   MapperParams p;
   p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
   p.min_observations = static_cast<int>(n.GetInt("min_observations", p.min_observations));
@@ -64,6 +66,8 @@ MapperParams MapperParams::FromParams(const ParamNode& n) {
   p.min_sigma_r_rad = n.GetDouble("min_sigma_r_rad", p.min_sigma_r_rad);
   p.continuous_rotation_scale = n.GetDouble("continuous_rotation_scale", p.continuous_rotation_scale);
   p.rotation_gate_rad = n.GetDouble("rotation_gate_rad", p.rotation_gate_rad);
+  p.solver_max_iterations =
+      static_cast<int>(n.GetInt("solver_max_iterations", p.solver_max_iterations));
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
@@ -77,15 +81,15 @@ LandmarkMapper::LandmarkMapper(uint32_t robot, std::vector<ObjectClassInfo> clas
 
 void LandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information) {
   if (index != odom_poses_.size()) {
-    throw std::invalid_argument("keyframe " + std::to_string(index) + " out of order (expected " +
-                                std::to_string(odom_poses_.size()) + ")");
+    throw ValueError("keyframe " + std::to_string(index) + " out of order (expected " +
+                     std::to_string(odom_poses_.size()) + ")");
   }
   if (odom_poses_.empty()) {
     odom_poses_.push_back(Pose3());
     return;
   }
   if (!Finite(T_prev_this) || !information.allFinite()) {
-    throw std::invalid_argument("keyframe " + std::to_string(index) + ": non-finite odometry");
+    throw ValueError("keyframe " + std::to_string(index) + ": non-finite odometry");
   }
   odom_poses_.push_back(odom_poses_.back() * T_prev_this);
   RelativePoseFactor f;
@@ -99,41 +103,37 @@ void LandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this, const
 
 uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
   if (obs.keyframe >= odom_poses_.size()) {
-    throw std::invalid_argument("observation in unknown keyframe " + std::to_string(obs.keyframe));
+    throw ValueError("observation in unknown keyframe " + std::to_string(obs.keyframe));
   }
   if (obs.class_id >= classes_.size()) {
-    throw std::invalid_argument("observation of unknown class " + std::to_string(obs.class_id));
+    throw ValueError("observation of unknown class " + std::to_string(obs.class_id));
   }
   if (!Finite(obs.T_robot_object) || !obs.information.allFinite()) {
-    throw std::invalid_argument("non-finite object observation in keyframe " + std::to_string(obs.keyframe));
+    throw ValueError("non-finite object observation in keyframe " + std::to_string(obs.keyframe));
   }
   const Pose3 T_odom_object = odom_poses_[obs.keyframe] * obs.T_robot_object;
-  // Nearest landmark of the same class within the association gate.
-  int64_t best = -1;
-  double best_d = params_.association_distance_m;
-  // Odometry drifts between sightings: compare with the landmark's estimate and with where it
-  // was seen last (only the drift since then separates the two).
+  // Nearest landmark of the same class within the association gate. Odometry drifts between
+  // sightings: compare with the landmark's estimate and with where it was seen last (only the
+  // drift since then separates the two).
   std::vector<Eigen::Vector3d> last(landmarks_.size());
   for (const auto& o : observations_) {
     last[o.landmark] = (odom_poses_[o.observation.keyframe] * o.observation.T_robot_object).t;
   }
-  for (const auto& l : landmarks_) {
-    if (l.class_id != obs.class_id) continue;
-    const double d = std::min((l.T_odom_object.t - T_odom_object.t).norm(), (last[l.index] - T_odom_object.t).norm());
-    if (d < best_d) {
-      best_d = d;
-      best = static_cast<int64_t>(l.index);
-    }
-  }
+  const size_t best =
+      NearestWithinGate(landmarks_.size(), params_.association_distance_m, [&](size_t i) {
+        const Landmark& l = landmarks_[i];
+        if (l.class_id != obs.class_id) return std::numeric_limits<double>::infinity();
+        return std::min((l.T_odom_object.t - T_odom_object.t).norm(),
+                        (last[i] - T_odom_object.t).norm());
+      });
   const YawSymmetry& sym = classes_[obs.class_id].symmetry;
-  Stored s{obs, 0};
-  if (best < 0) {
+  Stored s{obs, best};
+  if (best == landmarks_.size()) {
     Landmark l;
     l.index = landmarks_.size();
     l.class_id = obs.class_id;
     l.T_odom_object = T_odom_object;
     landmarks_.push_back(l);
-    best = static_cast<int64_t>(l.index);
   } else {
     // The equivalent rotation of a symmetric object nearest the landmark's (Sec. "objects
     // as landmarks": one frame per object; symmetric classes define it up to their group).
@@ -141,13 +141,11 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
     const Matrix3 R_odom = NearestEquivalent(T_odom_object.R, l.T_odom_object.R, sym);
     s.observation.T_robot_object.R = odom_poses_[obs.keyframe].R.transpose() * R_odom;
   }
-  s.landmark = static_cast<uint64_t>(best);
   observations_.push_back(s);
 
   // Running estimate: mean position; rotation by consensus: the snapped measurement that most
   // others agree with (within rotation_gate_rad), then the chordal mean of those that agree.
   Landmark& l = landmarks_[best];
-  Eigen::Vector3d sum_t = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> positions;
   std::vector<Matrix3> rotations;
   l.keyframes.clear();
@@ -156,12 +154,12 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
     const Pose3 T = odom_poses_[o.observation.keyframe] * o.observation.T_robot_object;
     positions.push_back(T.t);
     rotations.push_back(T.R);
-    sum_t += T.t;
     l.keyframes.push_back(o.observation.keyframe);
   }
-  const double n = static_cast<double>(positions.size());
-  l.observations = static_cast<int>(positions.size());
-  l.T_odom_object.t = sum_t / n;
+  const PointStatistics stats = Statistics(positions);
+  const double n = static_cast<double>(stats.count);
+  l.observations = static_cast<int>(stats.count);
+  l.T_odom_object.t = stats.mean;
   size_t medoid = 0;
   int most = -1;
   for (size_t i = 0; i < rotations.size(); ++i) {
@@ -180,11 +178,10 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
     if (so3::Log(Rs.transpose() * rotations[medoid]).norm() < params_.rotation_gate_rad) sum_R += Rs;
   }
   l.T_odom_object.R = ProjectToRotation(sum_R);
-  Matrix3 scatter = Matrix3::Zero();
-  for (const auto& p : positions) scatter += (p - l.T_odom_object.t) * (p - l.T_odom_object.t).transpose();
   const double st = params_.min_sigma_t_m, sr = params_.min_sigma_r_rad;
   l.covariance.setZero();
-  l.covariance.topLeftCorner<3, 3>() = (scatter / std::max(1.0, n - 1.0) + st * st * Matrix3::Identity()) / n;
+  l.covariance.topLeftCorner<3, 3>() =
+      (stats.SampleCovariance() + st * st * Matrix3::Identity()) / n;
   l.covariance.bottomRightCorner<3, 3>() =
       (sym.continuous() ? M_PI * M_PI : sr * sr / n) * Matrix3::Identity();
   l.confirmed = l.observations >= params_.min_observations;
@@ -248,19 +245,23 @@ void LandmarkMapper::UpdateEstimates(const PoseGraph& optimized) {
   }
 }
 
-double LandmarkMapper::Optimize() {
+optimizer::Summary LandmarkMapper::Optimize() {
   PoseGraph g = Graph();
-  if (g.NumFactors() == 0) return 0.0;
   std::vector<Pose3> poses = g.estimates();
   optimizer::SolverParams sp;
-  sp.max_iterations = 20;
-  const optimizer::Summary summary = optimizer::SolveCentralized(g, &poses, sp);
+  sp.max_iterations = params_.solver_max_iterations;
+  optimizer::Summary summary = optimizer::SolveCentralized(g, &poses, sp);
   for (const auto& p : poses) {
-    if (!p.R.allFinite() || !p.t.allFinite()) return -1.0;
+    if (!p.R.allFinite() || !p.t.allFinite()) {
+      summary.termination = optimizer::TerminationType::kFailure;
+      summary.message = "non-finite estimate after " + std::to_string(summary.iterations) +
+                        " iterations (" + summary.message + "); the estimates stay";
+      return summary;
+    }
   }
   g.SetEstimates(poses);
   UpdateEstimates(g);
-  return summary.final_cost;
+  return summary;
 }
 
 }  // namespace rendezvous::object_slam

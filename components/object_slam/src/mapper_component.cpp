@@ -37,6 +37,7 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/pixel_box.h"
 #include "rendezvous/object_slam/landmark_mapper.h"
 #include "rendezvous/object_slam/map_alignment.h"
 #include "rendezvous/objects/catalogue.h"
@@ -120,7 +121,7 @@ struct FrontendKeyframe {
 struct FrontendDetection {
   uint32_t class_id = 0;
   double score = 0.0;
-  objects::PixelBox box;
+  PixelBox box;
 };
 
 // What the mapper knows about its sensors (the catalogue, then the camera once it arrived), to
@@ -266,6 +267,9 @@ struct MapperComponent::Impl {
   size_t detections = 0, aligned = 0, rejected_alignments = 0, rejected_samples = 0;
   size_t maps_sent = 0;
   double align_ms = 0.0;
+  // Local optimisations: how many, how many did not converge, and the last one's summary.
+  size_t optimizations = 0, optimizations_not_converged = 0;
+  optimizer::Summary last_optimization;
   bool finished = false;
 
   explicit Impl(const ComponentOptions& o)
@@ -488,13 +492,12 @@ struct MapperComponent::Impl {
     cloud_points += n;
 
     const Pose3& T_robot_camera = camera->T_robot_camera;
-    objects::CameraIntrinsics cam{camera->fx(), camera->fy(), camera->cx(), camera->cy()};
     objects::SegmentParams sp;
     sp.up_camera = T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
     for (const FrontendDetection& d : in.detections) {
       ++detections;
       const auto t0 = Clock::now();
-      const objects::Segment seg = objects::SegmentDetection(points, d.box, cam, sp);
+      const objects::Segment seg = objects::SegmentDetection(points, d.box, *camera, sp);
       if (seg.termination != objects::SegmentationTermination::kSegmented) {
         ++rejected_alignments;
         continue;
@@ -525,10 +528,21 @@ struct MapperComponent::Impl {
       obs.score = d.score;
       mapper.AddObservation(obs);
     }
-    if ((k + 1) % static_cast<uint64_t>(params.optimize_every) == 0) {
-      mapper.Optimize();
-      graph_changed = true;
-    }
+    if ((k + 1) % static_cast<uint64_t>(params.optimize_every) == 0) Optimize();
+  }
+
+  // One local optimisation, kept and logged in one line.
+  void Optimize() {
+    last_optimization = mapper.Optimize();
+    const optimizer::Summary& s = last_optimization;
+    ++optimizations;
+    if (!s.converged()) ++optimizations_not_converged;
+    std::fprintf(stderr,
+                 "[object_mapper %u] local optimisation over %zu keyframes: %s after %d "
+                 "iterations, cost %.6g -> %.6g, %.3f s (%s)\n",
+                 robot, mapper.num_keyframes(), optimizer::ToString(s.termination).c_str(),
+                 s.iterations, s.initial_cost, s.final_cost, s.wall_time_s, s.message.c_str());
+    graph_changed = true;
   }
 
   // The robot's graph with the inter-robot constraints (other robots' objects as variables).
@@ -662,8 +676,7 @@ struct MapperComponent::Impl {
                      static_cast<unsigned long long>(next_keyframe));
       }
       if (mapper.num_keyframes() == 0) std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
-      mapper.Optimize();
-      graph_changed = true;
+      Optimize();
       finished = true;
     }
     if (graph_changed && mapper.num_keyframes() > 0) {
@@ -738,6 +751,18 @@ struct MapperComponent::Impl {
     r["object_list_bytes_sent"] = map_writer.bytes_sent();
     r["loop_closure_bytes_sent"] = closure_writer.bytes_sent();
     r["rejected_samples"] = rejected_samples;
+    Json last;
+    last["termination"] = optimizer::ToString(last_optimization.termination);
+    last["message"] = last_optimization.message;
+    last["iterations"] = last_optimization.iterations;
+    last["initial_cost"] = last_optimization.initial_cost;
+    last["final_cost"] = last_optimization.final_cost;
+    last["wall_time_s"] = last_optimization.wall_time_s;
+    Json local;
+    local["count"] = optimizations;
+    local["not_converged"] = optimizations_not_converged;
+    local["last"] = std::move(last);
+    r["local_optimizations"] = std::move(local);
     r["link_events"] = link_log;
     r["clock_ticks"] = clock.ticks();
     r["graph_versions"] = graph_version;

@@ -115,7 +115,7 @@ std::string ToString(SegmentationTermination termination) {
 }
 
 Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, const PixelBox& box,
-                         const CameraIntrinsics& camera, const SegmentParams& params) {
+                         const CameraInfo& camera, const SegmentParams& params) {
   using T = SegmentationTermination;
   CheckParams(params);
   Segment out;
@@ -124,12 +124,11 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
     out.message = message;
     return out;
   };
-  if (!(camera.fx > 0) || !(camera.fy > 0) || !std::isfinite(camera.cx) || !std::isfinite(camera.cy)) {
-    return fail(T::kInvalidCamera, "invalid camera intrinsics");
-  }
+  std::string why;
+  if (!camera.IsValid(&why)) return fail(T::kInvalidCamera, "invalid camera: " + why);
   const double m = params.box_margin_px;
-  const double u0 = box.u_min - m, u1 = box.u_max + m, v0 = box.v_min - m, v1 = box.v_max + m;
-  if (!(u1 > u0) || !(v1 > v0)) {
+  const PixelBox grown{box.u_min - m, box.v_min - m, box.u_max + m, box.v_max + m};
+  if (!(grown.Width() > 0) || !(grown.Height() > 0)) {
     return fail(T::kInvalidBox, "empty or invalid image box");
   }
   // 1. Points that project into the box.
@@ -139,8 +138,7 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
     const Eigen::Vector3f& p = points_camera[i];
     if (!p.allFinite() || p.z() <= 0) continue;
     if (params.max_depth_m > 0 && p.z() > params.max_depth_m) continue;
-    const double u = camera.fx * p.x() / p.z() + camera.cx, v = camera.fy * p.y() / p.z() + camera.cy;
-    if (u < u0 || u >= u1 || v < v0 || v >= v1) continue;
+    if (!grown.Contains(camera.Project(p.cast<double>()))) continue;
     in_box.push_back(static_cast<int>(i));
     box_points.push_back(p);
   }
@@ -174,11 +172,10 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
   for (const Eigen::Vector3f& p : kept_points) depths.push_back(p.norm());
   const double median_depth = Median(depths);
   const Eigen::Vector3d centre_ray =
-      Eigen::Vector3d((0.5 * (u0 + u1) - camera.cx) / camera.fx, (0.5 * (v0 + v1) - camera.cy) / camera.fy, 1.0)
-          .normalized();
+      camera.Ray(0.5 * (grown.u_min + grown.u_max), 0.5 * (grown.v_min + grown.v_max));
   // Lateral scale: half the box's diagonal at the median depth.
-  const double lateral = 0.5 * median_depth *
-                         std::hypot((u1 - u0) / camera.fx, (v1 - v0) / camera.fy);
+  const double lateral =
+      0.5 * median_depth * std::hypot(grown.Width() / camera.fx(), grown.Height() / camera.fy());
   double best_score = -1;
   int best = -1;
   for (size_t c = 0; c < clusters.size(); ++c) {

@@ -28,7 +28,7 @@ Points Scene(int* n_object) {
   return p;
 }
 
-const CameraIntrinsics kCamera{100, 100, 50, 50};
+const CameraInfo kCamera = CameraInfo::Pinhole(100, 100, 100, 100, 50, 50);
 
 TEST(SegmentParams, DefaultsAreValid) {
   std::string why;
@@ -59,12 +59,14 @@ TEST(SegmentDetection, TooFewPointsInTheBox) {
   EXPECT_EQ(s.message, "too few points in the box (0 < 10)");
 }
 
-TEST(SegmentDetection, EmptyBoxAndMissingIntrinsics) {
+TEST(SegmentDetection, EmptyBoxAndInvalidCamera) {
   int n = 0;
   const Points p = Scene(&n);
   EXPECT_EQ(SegmentDetection(p, {10, 10, 5, 5}, kCamera).termination, T::kInvalidBox);
-  EXPECT_EQ(SegmentDetection(p, {0, 0, 10, 10}, CameraIntrinsics{}).termination,
-            T::kInvalidCamera);
+  const Segment no_camera = SegmentDetection(p, {0, 0, 10, 10}, CameraInfo{});
+  EXPECT_EQ(no_camera.termination, T::kInvalidCamera);
+  EXPECT_NE(no_camera.message.find("invalid camera: width"), std::string::npos)
+      << no_camera.message;
 }
 
 TEST(SegmentDetection, BoxOnTheFloorOnlyLeavesTooFewOffPlanePoints) {

@@ -12,11 +12,6 @@
 
 namespace rendezvous::objects::testing {
 
-inline CameraIntrinsics Intrinsics(const simulator::PinholeCamera& c) {
-  return {c.fx, c.fy, c.cx, c.cy};
-}
-inline PixelBox Box(const simulator::ImageBox& b) { return {b.u_min, b.v_min, b.u_max, b.v_max}; }
-
 /// Yaws (about the object's z) that map the class's parts onto themselves; `continuous` when
 /// every yaw does (a single upright cylinder centred on the axis).
 struct YawSymmetry {

@@ -42,9 +42,8 @@ std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t m
       const simulator::Keyframe& kf = run.keyframes[k];
       for (const Detection& d : kf.detections) {
         if (d.object_id >= 0 && n_true >= max_true) continue;
-        const Segment seg = SegmentDetection(kf.points, testing::Box(d.box),
-                                             testing::Intrinsics(w.camera),
-                                             testing::SimSegmentParams(w.T_robot_camera));
+        const Segment seg = SegmentDetection(kf.points, d.box, w.camera,
+                                             testing::SimSegmentParams(w.camera.T_robot_camera));
         Outcome o;
         o.true_detection = d.object_id >= 0;
         n_true += o.true_detection;
@@ -56,12 +55,13 @@ std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t m
         const uint32_t cls = wrong_class ? (d.class_id + 2) % w.classes.size() : d.class_id;
         const ModelAlignmentSummary a =
             AlignModel(w.classes[cls].model_points, testing::Select(kf.points, seg.indices), params,
-                       testing::UprightGuess(w.T_robot_camera, seg.centroid_camera));
+                       testing::UprightGuess(w.camera.T_robot_camera, seg.centroid_camera));
         o.accepted = a.termination == ModelAlignmentTermination::kAligned;
         o.reason = a.message;
         if (o.true_detection) {
           const simulator::ObjectInstance& obj = w.objects[d.object_id];
-          const Pose3 T_world_object = run.T_world_robot[k] * w.T_robot_camera * a.T_scene_model;
+          const Pose3 T_world_object =
+              run.T_world_robot[k] * w.camera.T_robot_camera * a.T_scene_model;
           o.t_err = (T_world_object.t - obj.T_world_object.t).norm();
           o.r_err = testing::RotationError(T_world_object.R, obj.T_world_object.R,
                                            testing::SymmetryOf(w.classes[obj.class_id]));

@@ -6,25 +6,11 @@
 
 namespace rendezvous::simulator {
 
-Eigen::Vector3d PinholeCamera::Ray(int u, int v) const {
-  return Eigen::Vector3d((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0).normalized();
-}
-
-Eigen::Vector2d PinholeCamera::Project(const Eigen::Vector3d& p) const {
-  return Eigen::Vector2d(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy);
-}
-
-CameraInfo WorldCameraInfo(const ObjectWorld& world) {
-  const PinholeCamera& c = world.camera;
-  return CameraInfo::Pinhole(static_cast<uint32_t>(c.width), static_cast<uint32_t>(c.height), c.fx,
-                             c.fy, c.cx, c.cy, world.T_robot_camera);
-}
-
 RayCaster::RayCaster(const ObjectWorld& world) : world_(world) {
-  const PinholeCamera& c = world.camera;
+  const CameraInfo& c = world.camera;
   rays_camera_.reserve(static_cast<size_t>(c.width) * c.height);
-  for (int v = 0; v < c.height; ++v) {
-    for (int u = 0; u < c.width; ++u) rays_camera_.push_back(c.Ray(u, v));
+  for (uint32_t v = 0; v < c.height; ++v) {
+    for (uint32_t u = 0; u < c.width; ++u) rays_camera_.push_back(c.Ray(u + 0.5, v + 0.5));
   }
 }
 

@@ -87,14 +87,10 @@ Pose3 RobotToCamera(const CameraParams& c) {
   return Pose3(pitch * R_optical, Eigen::Vector3d(0, 0, c.height_m));
 }
 
-PinholeCamera MakeCamera(const CameraParams& c) {
-  PinholeCamera cam;
-  cam.width = c.width;
-  cam.height = c.height;
-  cam.fx = cam.fy = 0.5 * c.width / std::tan(0.5 * c.hfov_rad);
-  cam.cx = 0.5 * c.width;
-  cam.cy = 0.5 * c.height;
-  return cam;
+CameraInfo MakeCamera(const CameraParams& c) {
+  const double f = 0.5 * c.width / std::tan(0.5 * c.hfov_rad);
+  return CameraInfo::Pinhole(static_cast<uint32_t>(c.width), static_cast<uint32_t>(c.height), f, f,
+                             0.5 * c.width, 0.5 * c.height, RobotToCamera(c));
 }
 
 void AddOdometry(const ObjectWorldParams& p, RobotRun* run) {
@@ -123,12 +119,12 @@ class Sensor {
 
   void Observe(const Pose3& T_world_camera, Keyframe* kf) {
     const ObjectWorldParams& p = world_.params;
-    const PinholeCamera& cam = world_.camera;
+    const uint32_t width = world_.camera.width;
     caster_.Cast(T_world_camera, &range_, &label_);
     const size_t n_obj = world_.objects.size();
     std::vector<int> count(n_obj, 0);
     std::vector<Eigen::Vector3d> sum(n_obj, Eigen::Vector3d::Zero());
-    std::vector<ImageBox> box(n_obj, ImageBox{1e9, 1e9, -1e9, -1e9});
+    std::vector<PixelBox> box(n_obj, PixelBox{1e9, 1e9, -1e9, -1e9});
     pixel_point_.assign(range_.size(), -1);
     std::normal_distribution<double> noise(0.0, p.camera.range_sigma_m);
     for (size_t i = 0; i < range_.size(); ++i) {
@@ -140,7 +136,7 @@ class Sensor {
       kf->labels.push_back(label_[i]);
       if (label_[i] == 0) continue;
       const size_t k = label_[i] - 1;
-      const double u = static_cast<double>(i % cam.width), v = static_cast<double>(i / cam.width);
+      const double u = static_cast<double>(i % width), v = static_cast<double>(i / width);
       ++count[k];
       sum[k] += pt;
       box[k] = {std::min(box[k].u_min, u), std::min(box[k].v_min, v), std::max(box[k].u_max, u + 1),
@@ -170,15 +166,16 @@ class Sensor {
   // centroid is what the cloud holds inside that box.
   void AddFalsePositive(Keyframe* kf) {
     const ObjectWorldParams& p = world_.params;
-    const PinholeCamera& cam = world_.camera;
+    const CameraInfo& cam = world_.camera;
+    const int width = static_cast<int>(cam.width), height = static_cast<int>(cam.height);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     const bool happens = unit(fp_rng_) < p.detector.false_positive_rate;
     const uint32_t cls = std::min<uint32_t>(
         static_cast<uint32_t>(unit(fp_rng_) * world_.classes.size()), world_.classes.size() - 1);
-    const int w = std::min(cam.width, 6 + static_cast<int>(unit(fp_rng_) * 15));
-    const int h = std::min(cam.height, 6 + static_cast<int>(unit(fp_rng_) * 15));
-    const int u0 = static_cast<int>(unit(fp_rng_) * (cam.width - w + 1));
-    const int v0 = static_cast<int>(unit(fp_rng_) * (cam.height - h + 1));
+    const int w = std::min(width, 6 + static_cast<int>(unit(fp_rng_) * 15));
+    const int h = std::min(height, 6 + static_cast<int>(unit(fp_rng_) * 15));
+    const int u0 = static_cast<int>(unit(fp_rng_) * (width - w + 1));
+    const int v0 = static_cast<int>(unit(fp_rng_) * (height - h + 1));
     const double score = 0.3 + 0.4 * unit(fp_rng_);
     const double depth =
         p.camera.min_range_m + unit(fp_rng_) * (p.camera.max_range_m - p.camera.min_range_m);
@@ -190,14 +187,15 @@ class Sensor {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (int v = v0; v < v0 + h; ++v) {
       for (int u = u0; u < u0 + w; ++u) {
-        const int i = pixel_point_[static_cast<size_t>(v) * cam.width + u];
+        const int i = pixel_point_[static_cast<size_t>(v) * width + u];
         if (i < 0) continue;
         sum += kf->points[i].cast<double>();
         ++d.num_points;
       }
     }
-    d.centroid_camera = d.num_points > 0 ? Eigen::Vector3d(sum / d.num_points)
-                                         : Eigen::Vector3d(cam.Ray(u0 + w / 2, v0 + h / 2) * depth);
+    d.centroid_camera = d.num_points > 0
+                            ? Eigen::Vector3d(sum / d.num_points)
+                            : Eigen::Vector3d(cam.Ray(u0 + w / 2 + 0.5, v0 + h / 2 + 0.5) * depth);
     kf->detections.push_back(d);
   }
 
@@ -228,7 +226,6 @@ ObjectWorld MakeObjectWorld(const ObjectWorldParams& params) {
     throw ConfigError("object_world." + field, reason);
   ObjectWorld world;
   world.params = params;
-  world.T_robot_camera = RobotToCamera(params.camera);
   world.camera = MakeCamera(params.camera);
   for (const ObjectClassSpec& spec : params.classes) {
     world.classes.push_back(BuildObjectClass(spec, params.model_points));
@@ -246,7 +243,7 @@ ObjectWorld MakeObjectWorld(const ObjectWorldParams& params) {
     Sensor sensor(world, run.robot_id);
     for (size_t k = 0; k < run.keyframes.size(); ++k) {
       run.keyframes[k].stamp_s = k * params.keyframe_period_s;
-      sensor.Observe(run.T_world_robot[k] * world.T_robot_camera, &run.keyframes[k]);
+      sensor.Observe(run.T_world_robot[k] * world.camera.T_robot_camera, &run.keyframes[k]);
     }
     AddOdometry(params, &run);
     world.robots.push_back(std::move(run));

@@ -69,7 +69,7 @@ struct SimFrontendComponent::Impl {
       : robot(o.robot_id),
         params(SimFrontendParams::FromParams(o.params)),
         world(MakeObjectWorld(params.world)),
-        camera(idl::ToIdl(robot, WorldCameraInfo(world))),
+        camera(idl::ToIdl(robot, world.camera)),
         camera_writer(*o.participant, dds::kCameraInfoTopic),
         cloud_writer(*o.participant, dds::kPointCloudTopic),
         detection_writer(*o.participant, dds::kDetectionsTopic),

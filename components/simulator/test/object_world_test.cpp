@@ -39,7 +39,7 @@ template <typename F>
 void ForEachWorldPoint(const ObjectWorld& w, F f) {
   for (const RobotRun& run : w.robots) {
     for (size_t k = 0; k < run.keyframes.size(); ++k) {
-      const Pose3 T_world_camera = run.T_world_robot[k] * w.T_robot_camera;
+      const Pose3 T_world_camera = run.T_world_robot[k] * w.camera.T_robot_camera;
       const Keyframe& kf = run.keyframes[k];
       for (size_t i = 0; i < kf.points.size(); ++i) {
         f(T_world_camera * kf.points[i].cast<double>(), kf.labels[i]);
@@ -236,7 +236,7 @@ TEST(Detector, TruePositivesDescribeTheirObject) {
   int checked = 0;
   for (const RobotRun& run : w.robots) {
     for (size_t k = 0; k < run.keyframes.size(); ++k) {
-      const Pose3 T_camera_world = (run.T_world_robot[k] * w.T_robot_camera).Inverse();
+      const Pose3 T_camera_world = (run.T_world_robot[k] * w.camera.T_robot_camera).Inverse();
       for (const Detection& d : run.keyframes[k].detections) {
         if (d.object_id < 0) continue;
         const ObjectInstance& o = w.objects[d.object_id];
@@ -436,22 +436,27 @@ TEST(ObjectWorld, DefaultWorldIsQuickToGenerate) {
   EXPECT_LT(seconds, 1.0);  // typically about 0.1 s
 }
 
-TEST(ObjectWorld, CameraInfoIsTheWorldsCamera) {
+TEST(ObjectWorld, CameraIsTheCameraParams) {
   const ObjectWorld& w = DefaultWorld();
-  const CameraInfo info = WorldCameraInfo(w);
+  const CameraParams& p = w.params.camera;
+  const CameraInfo& c = w.camera;
   std::string why;
-  ASSERT_TRUE(info.IsValid(&why)) << why;
-  EXPECT_EQ(info.width, static_cast<uint32_t>(w.camera.width));
-  EXPECT_EQ(info.height, static_cast<uint32_t>(w.camera.height));
-  EXPECT_LT((info.T_robot_camera.R - w.T_robot_camera.R).norm(), 1e-15);
-  EXPECT_LT((info.T_robot_camera.t - w.T_robot_camera.t).norm(), 1e-15);
-  for (int v = 0; v < w.camera.height; v += 7) {
-    for (int u = 0; u < w.camera.width; u += 5) {
-      EXPECT_LT((info.Ray(u + 0.5, v + 0.5) - w.camera.Ray(u, v)).norm(), 1e-12) << u << " " << v;
-    }
+  ASSERT_TRUE(c.IsValid(&why)) << why;
+  EXPECT_FALSE(c.HasDistortion());
+  EXPECT_EQ(c.width, static_cast<uint32_t>(p.width));
+  EXPECT_EQ(c.height, static_cast<uint32_t>(p.height));
+  EXPECT_EQ(c.cx(), 0.5 * p.width);
+  EXPECT_EQ(c.cy(), 0.5 * p.height);
+  EXPECT_EQ(c.fx(), c.fy());  // square pixels
+  // The image's left and right edges are hfov / 2 off the optical axis.
+  for (double u : {0.0, static_cast<double>(p.width)}) {
+    EXPECT_NEAR(std::acos(c.Ray(u, c.cy()).z()), 0.5 * p.hfov_rad, 1e-12) << u;
   }
-  const Eigen::Vector3d p(0.4, -0.3, 2.5);
-  EXPECT_LT((info.Project(p) - w.camera.Project(p)).norm(), 1e-12);
+  // Optical axis ahead and pitched down, the camera height_m above the robot's frame.
+  const Eigen::Vector3d axis_robot = c.T_robot_camera.R.col(2);
+  EXPECT_NEAR(axis_robot.z(), -std::sin(p.pitch_down_rad), 1e-12);
+  EXPECT_GT(axis_robot.x(), 0.0);
+  EXPECT_NEAR(c.T_robot_camera.t.z(), p.height_m, 1e-15);
 }
 
 }  // namespace

@@ -222,9 +222,9 @@ TEST(SimFrontend, PublishesEveryKeyframeCloudFirstKeyframeLastInOneProcess) {
   // The camera before anything else, always the world's camera.
   ASSERT_FALSE(got.cameras.empty());
   EXPECT_EQ(got.events.front(), "camera");
-  const msg::dds_::CameraInfo_ want = idl::ToIdl(0, WorldCameraInfo(world));
+  const msg::dds_::CameraInfo_ want = idl::ToIdl(0, world.camera);
   for (const auto& c : got.cameras) EXPECT_TRUE(c == want);
-  EXPECT_EQ(idl::CheckedCameraInfo(got.cameras.front(), "camera").width, static_cast<uint32_t>(world.camera.width));
+  EXPECT_EQ(idl::CheckedCameraInfo(got.cameras.front(), "camera").width, world.camera.width);
   // Per keyframe: its cloud first, its keyframe last.
   std::map<uint64_t, size_t> first_event, keyframe_event;
   for (size_t i = 0; i < got.events.size(); ++i) {
@@ -296,7 +296,7 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   // The camera: one that is not a camera (refused), one of another robot (refused), the
   // world's (taken), another one (refused: the first stays).
   dds::Writer<CameraType> cameras(*participant, dds::kCameraInfoTopic);
-  const CameraInfo camera = WorldCameraInfo(world);
+  const CameraInfo& camera = world.camera;
   auto write_camera = [&](const msg::dds_::CameraInfo_& m) {
     ASSERT_TRUE(cameras.Write(m));
     ASSERT_TRUE(cameras.WaitForAcknowledgments(std::chrono::seconds(5)));
@@ -385,6 +385,14 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   const Json mission = ReadJsonFile(out + "/mission.json");
   EXPECT_EQ(mission["keyframes"], 1);  // keyframe 0 only
   EXPECT_EQ(mission["rejected_samples"], 14) << err;
+  // The final local optimisation, of one keyframe and no factor: logged in one line, kept.
+  EXPECT_NE(err.find("local optimisation over 1 keyframes: convergence after 0 iterations"),
+            std::string::npos)
+      << err;
+  const Json& optimizations = mission.at("local_optimizations");
+  EXPECT_EQ(optimizations.at("count"), 1);
+  EXPECT_EQ(optimizations.at("not_converged"), 0);
+  EXPECT_EQ(optimizations.at("last").at("message"), "nothing to optimise");
   std::filesystem::remove_all(out);
 }
 

@@ -11,11 +11,15 @@
 
 namespace rendezvous {
 
-/// A calibrated camera on a robot. The fields mean what they mean in ROS 2
-/// sensor_msgs/msg/CameraInfo (header.frame_id is `frame_id`; the region of interest is
-/// omitted: images are always full frames). Camera frame (optical): origin at the centre of
-/// projection, z forward along the optical axis, x right, y down in the image. Image
-/// coordinates (u, v): u along rows to the right, v down, in pixels as K maps them.
+/// A calibrated camera on a robot: the one camera model of the project (front-ends, the
+/// simulator, segmentation, discovery, the mapper and eval all take this type). The fields mean
+/// what they mean in ROS 2 sensor_msgs/msg/CameraInfo (header.frame_id is `frame_id`; the region
+/// of interest is omitted: images are always full frames). Camera frame (optical): origin at
+/// the centre of projection, z forward along the optical axis, x right, y down in the image.
+/// Image coordinates (u, v): u along rows to the right, v down, in pixels as K maps them (a
+/// dataset's K fixes where pixel centres lie: TUM and OpenCV put them at integer coordinates,
+/// the simulator at integer + 0.5). Project, Ray and Backproject are the pinhole through K and
+/// ignore d: callers that cannot handle distortion check HasDistortion().
 struct CameraInfo {
   /// Largest width, height or binning accepted: anything above is a corrupt sample.
   static constexpr uint32_t kMaxImageSide = 100000;
@@ -50,9 +54,18 @@ struct CameraInfo {
   bool HasDistortion() const;
 
   /// Image coordinates of a camera-frame point with z > 0 (pinhole through K, no distortion).
-  Eigen::Vector2d Project(const Eigen::Vector3d& p_camera) const;
+  Eigen::Vector2d Project(const Eigen::Vector3d& p_camera) const {
+    return Eigen::Vector2d((k[0] * p_camera.x() + k[1] * p_camera.y()) / p_camera.z() + k[2],
+                           k[4] * p_camera.y() / p_camera.z() + k[5]);
+  }
   /// Unit camera-frame ray through image coordinates (u, v): the inverse of Project.
-  Eigen::Vector3d Ray(double u, double v) const;
+  Eigen::Vector3d Ray(double u, double v) const { return Backproject(u, v, 1.0).normalized(); }
+  /// The camera-frame point at depth z (along the optical axis, not the ray) seen at image
+  /// coordinates (u, v): what a depth image's pixel holds.
+  Eigen::Vector3d Backproject(double u, double v, double z) const {
+    const double y = (v - k[5]) / k[4];
+    return Eigen::Vector3d((u - k[2] - k[1] * y) / k[0] * z, y * z, z);
+  }
   /// Whether image coordinates fall on the image: [0, width) x [0, height).
   bool InImage(const Eigen::Vector2d& uv) const;
 

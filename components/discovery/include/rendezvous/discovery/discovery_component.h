@@ -4,41 +4,35 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/discovery/discovery.h"
+#include "rendezvous/interfaces/camera_info.h"
 #include "rendezvous/interfaces/component.h"
+#include "rendezvous/interfaces/pixel_box.h"
 
 namespace rendezvous::discovery {
 
 // Topics, keyed by the robot id (rendezvous/dds/topics.h): reads dds::kPointCloudTopic
 // (PointCloud_), writes dds::kDiscoveredObjectsTopic (ObjectDetection_).
 
-/// Pinhole intrinsics of the camera the clouds come from (optical frame: z forward, x right,
-/// y down). fx = fy = 0 (the default) means unknown: detections then carry an all-zero box.
-struct PinholeIntrinsics {
-  double fx = 0.0;  ///< focal length, pixels; 0: unknown
-  double fy = 0.0;  ///< focal length, pixels; 0: unknown
-  double cx = 0.0;  ///< principal point, pixels
-  double cy = 0.0;  ///< principal point, pixels
-
-  bool Known() const { return fx > 0 && fy > 0; }
-};
-
 /// The `object_discovery` YAML section. Every key is optional; defaults are those of
 /// DiscoveryParams and below:
 ///   plane_distance_m 0.01, min_plane_fraction 0.10, max_planes 3, ransac_iterations 300,
 ///   min_height_m 0.012, max_height_m 1.0, cluster_tolerance_m 0.015, split_stacks true,
 ///   min_points 500, max_points 200000, min_extent_m 0.03, max_extent_m 1.0,
-///   fx fy cx cy 0 (no box), max_pending_clouds 16, idle_exit_s 0.
+///   max_pending_clouds 16, idle_exit_s 0; the camera: width, height (pixels), fx, fy, cx, cy
+///   (pixels), all six or none (no camera: no box).
 struct ObjectDiscoveryParams {
-  DiscoveryParams discovery;     ///< the keys above that DiscoveryParams has
-  PinholeIntrinsics intrinsics;  ///< fx, fy, cx, cy
-  int max_pending_clouds = 16;   ///< clouds queued between spins; the oldest is dropped beyond
+  DiscoveryParams discovery;  ///< the keys above that DiscoveryParams has
+  /// The camera the clouds come from (optical frame), a pinhole without distortion; none:
+  /// detections carry an all-zero box.
+  std::optional<CameraInfo> camera;
+  int max_pending_clouds = 16;  ///< clouds queued between spins; the oldest is dropped beyond
   double idle_exit_s =
       0.0;  ///< > 0: Done() once a cloud was processed and none came for this long (s)
 
@@ -47,11 +41,11 @@ struct ObjectDiscoveryParams {
   static ObjectDiscoveryParams FromParams(const ParamNode& node);
 };
 
-/// Image box {u_min, v_min, u_max, v_max} (pixels) of the axis-aligned camera-frame box
-/// [bbox_min, bbox_max]: its corners in front of the camera projected. All zeros when the
-/// intrinsics are unknown or no corner is in front of the camera.
-std::array<double, 4> ProjectBox(const Eigen::Vector3f& bbox_min, const Eigen::Vector3f& bbox_max,
-                                 const PinholeIntrinsics& intrinsics);
+/// Image box of the axis-aligned camera-frame box [bbox_min, bbox_max]: the bounds of its
+/// corners in front of the camera, projected. All zeros when there is no camera or no corner is
+/// in front of it.
+PixelBox ProjectBox(const Eigen::Vector3f& bbox_min, const Eigen::Vector3f& bbox_max,
+                    const std::optional<CameraInfo>& camera);
 
 /// Covariance of a segment's centroid (camera frame, m^2): the sample covariance of its points
 /// divided by their count (the standard error of the mean), each variance floored at 1e-6.

@@ -21,7 +21,7 @@ struct CloudParams {
 };
 
 /// Camera-frame points (optical frame) of the valid depth pixels on the stride grid.
-std::vector<Eigen::Vector3f> DepthToCloud(const DepthImage& depth, const CameraIntrinsics& K,
+std::vector<Eigen::Vector3f> DepthToCloud(const DepthImage& depth, const CameraInfo& K,
                                           const CloudParams& params = {});
 
 struct BoxPointsParams {
@@ -58,7 +58,7 @@ struct ObjectObservation {
 /// The depth points inside the (shrunk) box whose depth is within depth_gate_m of the box's
 /// median depth. Returns nullopt with `why` set when the box misses the image or too few points
 /// remain. Throws ConfigError for invalid params.
-std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const CameraIntrinsics& K,
+std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const CameraInfo& K,
                                                const Detection& detection,
                                                const BoxPointsParams& params = {},
                                                std::string* why = nullptr);

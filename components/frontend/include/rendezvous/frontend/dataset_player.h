@@ -1,5 +1,5 @@
 // Plays RGB-D datasets from disk: frames (rgb, depth, optional ground truth, optional 2D
-// detections) in time order, with the intrinsics and depth scale from params.
+// detections) in time order, with the camera and depth scale from params.
 #pragma once
 
 #include <cstddef>
@@ -8,16 +8,10 @@
 #include <vector>
 
 #include "rendezvous/frontend/image.h"
+#include "rendezvous/interfaces/pixel_box.h"
 #include "rendezvous/interfaces/se3.h"
 
 namespace rendezvous::frontend {
-
-/// Axis-aligned image box, 0-based pixels: [u_min, u_max) x [v_min, v_max).
-struct PixelBox {
-  double u_min = 0, v_min = 0, u_max = 0, v_max = 0;
-  double Width() const { return u_max - u_min; }
-  double Height() const { return v_max - v_min; }
-};
 
 /// One 2D object detection of a frame.
 struct Detection {
@@ -50,7 +44,8 @@ DatasetLayout DatasetLayoutFromString(const std::string& text, const std::string
 
 struct DatasetParams {
   DatasetLayout layout = DatasetLayout::kAuto;
-  CameraIntrinsics intrinsics;     ///< defaults: TUM freiburg3
+  /// Pinhole without distortion (the images are rectified); T_robot_camera is not used.
+  CameraInfo camera = TumFreiburg3Camera();
   double depth_units_per_m = 5000;  ///< depth PNG value per metre (TUM 5000, Redwood 1000)
   /// Class given to the detections of the keyframe layout (its files carry no class; in
   /// fr3/cabinet every box is the cabinet).

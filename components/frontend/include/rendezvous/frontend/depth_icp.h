@@ -55,7 +55,7 @@ struct IcpResult {
 /// into the target image (projective association, Newcombe et al., "KinectFusion", ISMAR 2011;
 /// point-to-plane error, Chen & Medioni, IVC 1992), by Gauss-Newton with Huber weights, starting
 /// from `T_target_source_guess`. Never throws for bad images (not converged, with a reason).
-IcpResult AlignDepth(const DepthImage& source, const DepthImage& target, const CameraIntrinsics& K,
+IcpResult AlignDepth(const DepthImage& source, const DepthImage& target, const CameraInfo& K,
                      const Pose3& T_target_source_guess, const IcpParams& params = {});
 
 }  // namespace rendezvous::frontend

@@ -1,4 +1,4 @@
-// Images and the pinhole camera as plain structs (no OpenCV in headers), and their loaders.
+// Images as plain structs (no OpenCV in headers), their loaders, and the TUM camera.
 #pragma once
 
 #include <Eigen/Core>
@@ -6,26 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/interfaces/camera_info.h"
+
 namespace rendezvous::frontend {
 
-/// Pinhole intrinsics. Camera frame: z forward, x right, y down (optical);
-/// pixel (u, v) = (fx x / z + cx, fy y / z + cy), pixel centres at integer coordinates.
-/// Defaults: TUM RGB-D freiburg3 (Sturm et al., IROS 2012), the fr3/cabinet keyframes.
-struct CameraIntrinsics {
-  double fx = 535.4;  ///< focal length along u, pixels
-  double fy = 539.2;  ///< focal length along v, pixels
-  double cx = 320.1;  ///< principal point u, pixels
-  double cy = 247.6;  ///< principal point v, pixels
-
-  bool IsValid(std::string* why) const;
-  Eigen::Vector2d Project(const Eigen::Vector3d& p_camera) const {
-    return {fx * p_camera.x() / p_camera.z() + cx, fy * p_camera.y() / p_camera.z() + cy};
-  }
-  /// The point at depth z (along the optical axis) seen at pixel (u, v).
-  Eigen::Vector3d Backproject(double u, double v, double z) const {
-    return {(u - cx) / fx * z, (v - cy) / fy * z, z};
-  }
-};
+/// The TUM RGB-D freiburg3 camera (Sturm et al., IROS 2012; the fr3/cabinet keyframes): 640 x 480,
+/// fx 535.4, fy 539.2, cx 320.1, cy 247.6 pixels, pixel centres at integer coordinates, images
+/// already undistorted.
+CameraInfo TumFreiburg3Camera();
 
 /// 8-bit grey image, row-major; empty when width or height is 0.
 struct GrayImage {

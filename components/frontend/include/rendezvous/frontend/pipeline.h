@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "rendezvous/frontend/backprojection.h"
+#include "rendezvous/frontend/centroid_landmarks.h"
 #include "rendezvous/frontend/dataset_player.h"
-#include "rendezvous/frontend/object_landmarks.h"
 #include "rendezvous/frontend/visual_odometry.h"
 
 namespace rendezvous::frontend {
@@ -31,9 +31,11 @@ OdometryRun RunOdometry(const DatasetPlayer& player, const VoParams& params,
                         const Pose3& T_world_first = Pose3());
 
 /// Object landmarks from every frame's detections, with T_world_cameras[i] the pose of frame i
-/// (size must equal the dataset's). Detections without enough depth points are skipped.
-ObjectLandmarkMap MapObjects(const DatasetPlayer& player, const std::vector<Pose3>& T_world_cameras,
-                             const BoxPointsParams& box_params = {},
-                             const LandmarkParams& landmark_params = {});
+/// (size must equal the dataset's, else ValueError). Detections without enough depth points are
+/// skipped.
+CentroidLandmarkMap MapObjects(const DatasetPlayer& player,
+                               const std::vector<Pose3>& T_world_cameras,
+                               const BoxPointsParams& box_params = {},
+                               const CentroidLandmarkParams& landmark_params = {});
 
 }  // namespace rendezvous::frontend

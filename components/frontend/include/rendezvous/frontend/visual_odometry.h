@@ -123,8 +123,9 @@ struct KeyframeLink {
 /// Frame-to-keyframe RGB-D odometry. Not thread-safe.
 class VisualOdometry {
  public:
-  /// Throws ConfigError naming the field when params or intrinsics are invalid.
-  VisualOdometry(const VoParams& params, const CameraIntrinsics& intrinsics,
+  /// Throws ConfigError naming the field when params or the camera are invalid, or the camera
+  /// has distortion.
+  VisualOdometry(const VoParams& params, const CameraInfo& camera,
                  const Pose3& T_world_first = Pose3());
   ~VisualOdometry();
   VisualOdometry(VisualOdometry&&) noexcept;

@@ -1,7 +1,8 @@
-// One robot's object-level map: keyframes chained by odometry, object landmarks of known
+// One robot's object-level map: keyframes chained by odometry, 6-DoF object landmarks of known
 // classes, and pose-object factors from model alignment (Choudhary et al., ISER 2016 /
 // IJRR 2017 Sec. 5: objects with known models as landmarks). DDS-free and PCL-free: the
 // measurements come from objects_core's model alignment, the graph goes to the optimizer.
+// (frontend::CentroidLandmarkMap is the position-only map for objects without known models.)
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/object_slam/symmetry.h"
+#include "rendezvous/optimizer/centralized_solver.h"
 
 namespace rendezvous::object_slam {
 
@@ -35,6 +37,7 @@ struct MapperParams {
   /// consensus rotation keeps its position but loses its rotation information (scaled by
   /// continuous_rotation_scale).
   double rotation_gate_rad = 0.35;
+  int solver_max_iterations = 20;  ///< Gauss-Newton / LM iterations of each Optimize(), >= 1
 
   bool IsValid(std::string* why) const;
   /// Reads the `mapper` fields above by name; errors name the field.
@@ -65,11 +68,12 @@ class LandmarkMapper {
   LandmarkMapper(uint32_t robot, std::vector<ObjectClassInfo> classes, MapperParams params = {});
 
   /// Keyframe `index` with odometry from keyframe index - 1 (ignored for the first keyframe,
-  /// which defines the odometry frame). Keyframes must come in order without gaps.
+  /// which defines the odometry frame). Keyframes must come in order without gaps. Throws
+  /// ValueError for a keyframe out of order or non-finite odometry.
   void AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information);
   /// Associates the measurement to a landmark (nearest of its class within the gate) or starts
-  /// a new one; returns the landmark index. Throws std::invalid_argument for an unknown keyframe
-  /// or class, or a non-finite measurement.
+  /// a new one; returns the landmark index. Throws ValueError for an unknown keyframe or class,
+  /// or a non-finite measurement.
   uint64_t AddObservation(const ObjectObservation& observation);
 
   uint32_t robot() const { return robot_; }
@@ -83,10 +87,13 @@ class LandmarkMapper {
   PoseGraph Graph() const;
   /// Replaces the running estimates with an optimised graph's (same keys).
   void UpdateEstimates(const PoseGraph& optimized);
-  /// Solves the local graph (Gauss-Newton / LM from the current estimates) and takes the
-  /// result: re-sighted objects close loops, so later associations see less drift. Returns the
-  /// final cost, or -1 when the solver failed (estimates then stay).
-  double Optimize();
+  /// Solves the local graph (Gauss-Newton / LM from the current estimates, at most
+  /// solver_max_iterations) and takes the result: re-sighted objects close loops, so later
+  /// associations see less drift. The summary says how the solver ended: kConvergence (also
+  /// "nothing to optimise" for a graph without factors), kNoConvergence when the iterations ran
+  /// out (the estimates are still taken: they are no worse), kFailure when the result is not
+  /// finite (the estimates then stay).
+  optimizer::Summary Optimize();
 
  private:
   RelativePoseFactor ObservationFactor(size_t observation) const;

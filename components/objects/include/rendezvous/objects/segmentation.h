@@ -6,18 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/interfaces/camera_info.h"
+#include "rendezvous/interfaces/pixel_box.h"
+
 namespace rendezvous::objects {
-
-/// Pinhole intrinsics of the camera that produced the cloud. Camera frame: z forward, x right,
-/// y down (optical); pixel (u, v) = (fx x / z + cx, fy y / z + cy).
-struct CameraIntrinsics {
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-};
-
-/// Axis-aligned image box, pixels: [u_min, u_max) x [v_min, v_max).
-struct PixelBox {
-  double u_min = 0, v_min = 0, u_max = 0, v_max = 0;
-};
 
 struct SegmentParams {
   double box_margin_px = 0.0;        ///< grows the box on every side, pixels
@@ -41,7 +33,7 @@ struct SegmentParams {
 /// How SegmentDetection ended.
 enum class SegmentationTermination {
   kSegmented,             ///< a cluster of at least min_points was kept
-  kInvalidCamera,         ///< focal lengths not positive or principal point not finite
+  kInvalidCamera,         ///< CameraInfo::IsValid fails
   kInvalidBox,            ///< the box (with its margin) is empty
   kTooFewBoxPoints,       ///< fewer than min_points finite points project into the box
   kTooFewOffPlanePoints,  ///< fewer than min_points left after removing the support plane
@@ -63,11 +55,12 @@ struct Segment {
 /// image become landmarks; their points are the box's points without the floor and the
 /// background). Steps: points projecting into the box (z > 0, finite), minus the dominant
 /// support plane found by RANSAC, then Euclidean clusters; the kept cluster is the one nearest
-/// to the box centre ray and the median depth, large clusters preferred. Never throws on bad
-/// input (empty cloud, NaN, empty box): the termination says why nothing was kept. Throws ConfigError
-/// for invalid params.
+/// to the box centre ray and the median depth, large clusters preferred. `camera` took the
+/// cloud (optical frame) and the box (its distortion, if any, is ignored). Never throws on bad
+/// input (empty cloud, NaN, empty box, invalid camera): the termination says why nothing was
+/// kept. Throws ConfigError for invalid params.
 Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, const PixelBox& box,
-                         const CameraIntrinsics& camera, const SegmentParams& params = {});
+                         const CameraInfo& camera, const SegmentParams& params = {});
 
 /// Object candidates in a whole cloud without a detector (real scenes: the PCL milk-carton
 /// scene): minus the dominant support plane, the Euclidean clusters of at least min_points,

@@ -10,13 +10,15 @@
 
 #include "rendezvous/interfaces/camera_info.h"
 #include "rendezvous/interfaces/params.h"
+#include "rendezvous/interfaces/pixel_box.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/se3.h"
 #include "rendezvous/simulator/object_models.h"
 
 namespace rendezvous::simulator {
 
-/// Depth camera on each robot, looking along the robot's heading.
+/// Depth camera on each robot, looking along the robot's heading: what MakeObjectWorld turns
+/// into ObjectWorld::camera (the intrinsics and T_robot_camera), and the sensor's range and noise.
 struct CameraParams {
   int width = 64;                ///< rays per image row (pixels)
   int height = 48;               ///< rays per image column (pixels)
@@ -68,25 +70,10 @@ struct ObjectWorldParams {
   static ObjectWorldParams FromParams(const ParamNode& node);
 };
 
-/// Pinhole model of the depth camera. Camera frame: z forward, x right, y down (optical).
-struct PinholeCamera {
-  int width = 0, height = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-  /// Unit ray through the centre of pixel (u, v), camera frame.
-  Eigen::Vector3d Ray(int u, int v) const;
-  /// Pixel coordinates of a camera-frame point in front of the camera.
-  Eigen::Vector2d Project(const Eigen::Vector3d& p_camera) const;
-};
-
-/// Axis-aligned image box, pixels: [u_min, u_max) x [v_min, v_max).
-struct ImageBox {
-  double u_min = 0, v_min = 0, u_max = 0, v_max = 0;
-};
-
 struct Detection {
   uint32_t class_id = 0;  ///< index into ObjectWorld::classes
   double score = 0.0;     ///< true objects in [0.6, 1], false positives in [0.3, 0.7]
-  ImageBox box;           ///< pixels of the rays that hit the object (or a random box)
+  PixelBox box;           ///< pixels of the rays that hit the object (or a random box)
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();  ///< mean of the box's points
   int num_points = 0;      ///< cloud points on the object (false positive: in the box)
   int64_t object_id = -1;  ///< ground truth for evaluation only; -1 for false positives
@@ -127,19 +114,17 @@ struct ObjectWorld {
   std::vector<ObjectClass> classes;
   std::vector<ObjectInstance> objects;
   std::vector<RobotRun> robots;
-  Pose3 T_robot_camera;  ///< the same on every robot
-  PinholeCamera camera;
+  /// The depth camera, the same on every robot, as a front-end publishes it
+  /// (rt/rendezvous/camera_info): pinhole without distortion, cx = width / 2, cy = height / 2,
+  /// T_robot_camera from CameraParams, frame_id empty. The depth image's pixel (i, j) covers
+  /// [i, i + 1) x [j, j + 1) in image coordinates: its ray is camera.Ray(i + 0.5, j + 0.5).
+  CameraInfo camera;
   std::vector<RendezvousWindow> rendezvous;  ///< RendezvousSchedule(*this, params.comm_range_m)
 };
 
 /// Generates the world. Throws ConfigError naming the invalid field, also when the objects do
 /// not fit beside the robots' paths.
 ObjectWorld MakeObjectWorld(const ObjectWorldParams& params);
-
-/// The world's camera as a front-end publishes it (rt/rendezvous/camera_info): world.camera and
-/// world.T_robot_camera, no distortion, frame_id left empty. The simulator's pixel (u, v) covers
-/// [u, u + 1) x [v, v + 1): camera.Ray(u, v) is CameraInfo::Ray(u + 0.5, v + 0.5).
-CameraInfo WorldCameraInfo(const ObjectWorld& world);
 
 /// Time windows in which two robots are within `range_m` (keyframes at the fixed period; a
 /// robot that has finished stays at its last pose). Sorted by start, then robots.

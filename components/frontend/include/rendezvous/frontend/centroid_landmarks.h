@@ -1,5 +1,8 @@
-// Object landmarks from per-frame object observations: nearest-landmark association per class
-// in the world frame, position = mean of the per-frame centroids with its covariance.
+// Position-only object landmarks from per-frame box observations at given camera poses:
+// nearest-landmark association per class in the world frame, position = mean of the per-frame
+// centroids with its covariance, extent from the pooled points. No graph and no orientation:
+// for objects without known models (TUM fr3/cabinet); object_slam::LandmarkMapper is the
+// robot's mapper (6-DoF landmarks of catalogue classes, pose-object factors, optimisation).
 #pragma once
 
 #include <Eigen/Core>
@@ -13,9 +16,9 @@
 
 namespace rendezvous::frontend {
 
-struct LandmarkParams {
-  /// An observation joins the nearest landmark of its class whose mean is within this
-  /// distance (world frame), else starts a new landmark, m.
+struct CentroidLandmarkParams {
+  /// An observation joins the nearest landmark of its class whose mean is closer than this
+  /// (world frame), else starts a new landmark, m.
   double association_distance_m = 1.0;
   int min_observations = 3;  ///< landmarks seen fewer times are not Confirmed()
   /// Floor of the position standard deviation added to the covariance of the mean (the
@@ -23,13 +26,13 @@ struct LandmarkParams {
   double position_sigma_floor_m = 0.02;
   /// Position standard deviation of a landmark seen once (no scatter to measure), m.
   double single_observation_sigma_m = 0.5;
-  double extent_quantile = 0.02;  ///< extent quantiles of the pooled world points, [0, 0.5)
+  double extent_quantile = 0.02;   ///< extent quantiles of the pooled world points, [0, 0.5)
   std::size_t max_points = 50000;  ///< world points pooled per landmark for its extent
 
   bool IsValid(std::string* why) const;
 };
 
-struct ObjectLandmark {
+struct CentroidLandmark {
   std::size_t index = 0;  ///< 0-based, in creation order
   std::string class_name;
   /// Mean of the per-frame centroids, world frame, m.
@@ -47,24 +50,24 @@ struct ObjectLandmark {
 };
 
 /// Builds object landmarks from observations and camera poses. Not thread-safe.
-class ObjectLandmarkMap {
+class CentroidLandmarkMap {
  public:
   /// Throws ConfigError naming the field for invalid params.
-  explicit ObjectLandmarkMap(const LandmarkParams& params = {});
+  explicit CentroidLandmarkMap(const CentroidLandmarkParams& params = {});
 
   /// Adds one observation made from T_world_camera; returns the index of its landmark.
   std::size_t Add(std::size_t frame, const Pose3& T_world_camera,
                   const ObjectObservation& observation);
 
-  const std::vector<ObjectLandmark>& landmarks() const { return landmarks_; }
+  const std::vector<CentroidLandmark>& landmarks() const { return landmarks_; }
   /// Landmarks with at least min_observations observations.
-  std::vector<ObjectLandmark> Confirmed() const;
+  std::vector<CentroidLandmark> Confirmed() const;
 
  private:
-  void Update(ObjectLandmark* landmark, std::vector<Eigen::Vector3d>* points) const;
+  void Update(CentroidLandmark* landmark, std::vector<Eigen::Vector3d>* points) const;
 
-  LandmarkParams params_;
-  std::vector<ObjectLandmark> landmarks_;
+  CentroidLandmarkParams params_;
+  std::vector<CentroidLandmark> landmarks_;
   std::vector<std::vector<Eigen::Vector3d>> points_world_;  // per landmark, pooled
   std::vector<double> score_sum_;
   std::vector<std::size_t> points_seen_;

@@ -1,14 +1,15 @@
-#include "rendezvous/frontend/object_landmarks.h"
+#include "rendezvous/frontend/centroid_landmarks.h"
 
 #include <cmath>
 #include <limits>
 
 #include "quantiles.h"
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/landmarks.h"
 
 namespace rendezvous::frontend {
 
-bool LandmarkParams::IsValid(std::string* why) const {
+bool CentroidLandmarkParams::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
@@ -25,26 +26,22 @@ bool LandmarkParams::IsValid(std::string* why) const {
   return true;
 }
 
-ObjectLandmarkMap::ObjectLandmarkMap(const LandmarkParams& params) : params_(params) {
+CentroidLandmarkMap::CentroidLandmarkMap(const CentroidLandmarkParams& params) : params_(params) {
   std::string why;
   if (!params_.IsValid(&why)) throw ConfigError("landmarks", why);
 }
 
-std::size_t ObjectLandmarkMap::Add(std::size_t frame, const Pose3& T_world_camera,
-                                   const ObjectObservation& observation) {
+std::size_t CentroidLandmarkMap::Add(std::size_t frame, const Pose3& T_world_camera,
+                                     const ObjectObservation& observation) {
   const Eigen::Vector3d centroid_world = T_world_camera * observation.centroid_camera;
-  std::size_t best = landmarks_.size();
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < landmarks_.size(); ++i) {
-    if (landmarks_[i].class_name != observation.class_name) continue;
-    const double d = (landmarks_[i].position_world - centroid_world).norm();
-    if (d <= params_.association_distance_m && d < best_distance) {
-      best = i;
-      best_distance = d;
-    }
-  }
+  const std::size_t best =
+      NearestWithinGate(landmarks_.size(), params_.association_distance_m, [&](std::size_t i) {
+        return landmarks_[i].class_name == observation.class_name
+                   ? (landmarks_[i].position_world - centroid_world).norm()
+                   : std::numeric_limits<double>::infinity();
+      });
   if (best == landmarks_.size()) {
-    ObjectLandmark landmark;
+    CentroidLandmark landmark;
     landmark.index = landmarks_.size();
     landmark.class_name = observation.class_name;
     landmarks_.push_back(landmark);
@@ -52,7 +49,7 @@ std::size_t ObjectLandmarkMap::Add(std::size_t frame, const Pose3& T_world_camer
     score_sum_.push_back(0.0);
     points_seen_.push_back(0);
   }
-  ObjectLandmark& landmark = landmarks_[best];
+  CentroidLandmark& landmark = landmarks_[best];
   landmark.frames.push_back(frame);
   landmark.centroids_world.push_back(centroid_world);
   score_sum_[best] += observation.score;
@@ -73,18 +70,13 @@ std::size_t ObjectLandmarkMap::Add(std::size_t frame, const Pose3& T_world_camer
   return best;
 }
 
-void ObjectLandmarkMap::Update(ObjectLandmark* landmark,
-                               std::vector<Eigen::Vector3d>* points) const {
-  const auto& c = landmark->centroids_world;
-  const double n = static_cast<double>(c.size());
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& x : c) mean += x;
-  mean /= n;
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const auto& x : c) scatter += (x - mean) * (x - mean).transpose();
-  landmark->position_world = mean;
-  if (c.size() > 1) {
-    landmark->scatter = scatter / (n - 1.0);
+void CentroidLandmarkMap::Update(CentroidLandmark* landmark,
+                                 std::vector<Eigen::Vector3d>* points) const {
+  const PointStatistics stats = Statistics(landmark->centroids_world);
+  const double n = static_cast<double>(stats.count);
+  landmark->position_world = stats.mean;
+  if (stats.count > 1) {
+    landmark->scatter = stats.SampleCovariance();
     const double f = params_.position_sigma_floor_m;
     landmark->covariance = landmark->scatter / n + f * f * Eigen::Matrix3d::Identity();
   } else {
@@ -98,8 +90,8 @@ void ObjectLandmarkMap::Update(ObjectLandmark* landmark,
   }
 }
 
-std::vector<ObjectLandmark> ObjectLandmarkMap::Confirmed() const {
-  std::vector<ObjectLandmark> out;
+std::vector<CentroidLandmark> CentroidLandmarkMap::Confirmed() const {
+  std::vector<CentroidLandmark> out;
   for (const auto& l : landmarks_) {
     if (static_cast<int>(l.frames.size()) >= params_.min_observations) out.push_back(l);
   }

@@ -13,7 +13,8 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout = R"(Writes the object catalogue of the simulator's world: DIR/catalogue.yaml lists the classes in
+const char* kAbout =
+    R"(Writes the object catalogue of the simulator's world: DIR/catalogue.yaml lists the classes in
 class-id order (name, extent x y z in metres, yaw_symmetry order: 0 continuous, 1 none, 2, 4,
 ...; model: the PCD file), DIR/models/NAME.pcd holds each class's model points (binary, x y z
 float32, object frame: bounding-box centre, z up). Robots read this folder instead of building
@@ -61,8 +62,8 @@ void AddCatalogueCommand(CLI::App* app, CommandRun* run) {
       ->option_text("DIR")
       ->required()
       ->check(CLI::Validator(
-          [](std::string& dir) { return dir.empty() ? std::string("must not be empty") : ""; },
-          "", "NONEMPTY"));
+          [](std::string& dir) { return dir.empty() ? std::string("must not be empty") : ""; }, "",
+          "NONEMPTY"));
   sub->add_option("--experiment", a->experiment,
                   "an experiment file: its simulator section (classes, model_points) sets the\n"
                   "world; without it, the built-in classes")

@@ -2,11 +2,11 @@
 // (the robot's domain) and spins them until they are done or SIGINT/SIGTERM arrives.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <condition_variable>
 #include <mutex>
 #include <thread>
 
@@ -20,7 +20,8 @@ namespace {
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
-const char* kAbout = R"(Loads the named components into this process, all on one DDS participant in domain D (the
+const char* kAbout =
+    R"(Loads the named components into this process, all on one DDS participant in domain D (the
 localhost-only transport profile), and spins them until every component is done or the process
 receives SIGINT/SIGTERM. Exit codes: 0 done or stopped, 1 a component failed, 2 bad arguments.)";
 
@@ -128,7 +129,8 @@ int main(int argc, char** argv) {
       }
       const auto now = std::chrono::steady_clock::now();
       if (status_period > 0 && now - last_status > std::chrono::duration<double>(status_period)) {
-        for (auto& c : components) std::fprintf(stderr, "[robot %ld] %s\n", robot, c->Status().c_str());
+        for (auto& c : components)
+          std::fprintf(stderr, "[robot %ld] %s\n", robot, c->Status().c_str());
         last_status = now;
       }
       if (all_done) break;

@@ -15,11 +15,13 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kDemoAbout = R"(Generates a multi-robot 3D grid world (as in the Distributed Gauss-Seidel papers), optimises
+const char* kDemoAbout =
+    R"(Generates a multi-robot 3D grid world (as in the Distributed Gauss-Seidel papers), optimises
 the team's pose graph and writes DIR/report.json, DIR/graph/K.g2o (per-robot input),
 DIR/result.g2o and DIR/ground_truth.g2o.)";
 
-const char* kGridAbout = R"(Writes a multi-robot grid world as DIR/K.g2o per robot (GTSAM symbol keys, inter-robot edges
+const char* kGridAbout =
+    R"(Writes a multi-robot grid world as DIR/K.g2o per robot (GTSAM symbol keys, inter-robot edges
 in both robots' files), DIR/fullGraph.g2o and DIR/ground_truth.g2o.)";
 
 // --robots, --side and --seed of both commands.
@@ -90,8 +92,8 @@ int Demo(const DemoArgs& args) {
     const auto world = simulator::MakeGridWorld(args.grid);
     WriteWorld(world, out + "/graph");
     std::printf("grid world: %zu robots, %zu poses, %zu edges (%zu inter-robot)\n",
-                world.graph.RobotIds().size(), world.graph.NumVariables(),
-                world.graph.NumFactors(), world.graph.NumInterRobotFactors());
+                world.graph.RobotIds().size(), world.graph.NumVariables(), world.graph.NumFactors(),
+                world.graph.NumInterRobotFactors());
     OptimizeOptions opt;
     opt.method = args.method;
     opt.verbose = !args.quiet;
@@ -115,7 +117,8 @@ int Demo(const DemoArgs& args) {
       WriteG2o(truth, out + "/ground_truth.g2o", G2oKeyFormat::kGtsamSymbol);
     }
     WriteJsonFile(result.report, out + "/report.json");
-    std::printf("results in %s/ (report.json, result.g2o, ground_truth.g2o, graph/)\n", out.c_str());
+    std::printf("results in %s/ (report.json, result.g2o, ground_truth.g2o, graph/)\n",
+                out.c_str());
     return result.converged ? 0 : 1;
   } catch (const Error& e) {
     std::cerr << "rendezvous demo: " << e.what() << "\n";

@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "commands.h"
 #include "rendezvous/discovery/cloud.h"
@@ -15,7 +15,8 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout = R"(Discovers objects in one point cloud (Choudhary et al., IROS 2014): the dominant planes are
+const char* kAbout =
+    R"(Discovers objects in one point cloud (Choudhary et al., IROS 2014): the dominant planes are
 removed by RANSAC, what stands on them is clustered, stacks are split, clusters of object size are
 kept. INPUT.pcd is any PCD file (ascii, binary or binary_compressed; organised or not).
 

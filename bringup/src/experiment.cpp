@@ -10,8 +10,8 @@ ExperimentConfig ExperimentConfig::Load(const std::string& path) {
 
 ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   // simulator, mapper, alignment and objects are read by the object experiment (dataset: objects).
-  root.RequireOnlyKeys({"experiment", "radio", "optimizer", "simulator", "mapper", "alignment", "objects",
-                        "team_optimizer"});
+  root.RequireOnlyKeys({"experiment", "radio", "optimizer", "simulator", "mapper", "alignment",
+                        "objects", "team_optimizer"});
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
   e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s"});
@@ -25,7 +25,8 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   if (c.robots < 0 || c.robots > 52) throw ConfigError(e.Where("robots"), "must be in [0, 52]");
   if (c.grid_side < 2) throw ConfigError(e.Where("grid_side"), "must be >= 2");
   // Robot k uses domain_base + k, the team domain_base + 100; DDS domain ids end at 232.
-  if (c.domain_base < 0 || c.domain_base > 130) throw ConfigError(e.Where("domain_base"), "must be in [0, 130]");
+  if (c.domain_base < 0 || c.domain_base > 130)
+    throw ConfigError(e.Where("domain_base"), "must be in [0, 130]");
   if (!(c.timeout_s > 0)) throw ConfigError(e.Where("timeout_s"), "must be > 0");
 
   const ParamNode r = root.Section("radio");

@@ -17,13 +17,14 @@ struct RendezvousWindow {
 
 struct ExperimentConfig {
   std::string name = "experiment";
-  std::string dataset = "grid";   ///< "grid" (built-in pose-graph world), "objects" (built-in object
-                                  ///< world, see the simulator section) or a path (relative: under RENDEZVOUS_DATA)
-  int robots = 0;                 ///< split a single g2o file into N robots; grid: robot count
-  int grid_side = 4;              ///< grid world: poses per robot = side^3
-  long seed = 1;                  ///< grid world seed
-  int domain_base = 0;            ///< the k-th robot uses domain domain_base + k, the team domain_base + 100
-  double timeout_s = 600.0;       ///< stop everything after this long
+  std::string dataset =
+      "grid";  ///< "grid" (built-in pose-graph world), "objects" (built-in object
+               ///< world, see the simulator section) or a path (relative: under RENDEZVOUS_DATA)
+  int robots = 0;       ///< split a single g2o file into N robots; grid: robot count
+  int grid_side = 4;    ///< grid world: poses per robot = side^3
+  long seed = 1;        ///< grid world seed
+  int domain_base = 0;  ///< the k-th robot uses domain domain_base + k, the team domain_base + 100
+  double timeout_s = 600.0;  ///< stop everything after this long
   // Radio (between robots only).
   double bytes_per_second = 0.0;  ///< per robot's outgoing link, 0 = unlimited
   int period_ms = 100;            ///< flow-controller period
@@ -32,8 +33,8 @@ struct ExperimentConfig {
                                   ///< 0: the simulator's comm_range_m
   std::vector<RendezvousWindow> windows;  ///< when links are up (default: always)
   // Optimizer.
-  std::string method = "dgs";     ///< dgs (two stages)
-  optimizer::DgsParams dgs;       ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations
+  std::string method = "dgs";  ///< dgs (two stages)
+  optimizer::DgsParams dgs;    ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations
 
   /// Reads and validates; every error names the file, line and field.
   static ExperimentConfig Load(const std::string& path);

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <cstdint>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 namespace rendezvous::cli {
 namespace {
@@ -62,7 +62,8 @@ void WriteLinkSetup(const ObjectRunData& d, Json* report) {
     for (uint32_t q = 0; q < n; ++q) {
       const Json* l = q == r ? nullptr : LinkTo(d, r, q);
       if (!l) continue;
-      const uint64_t o = CountAt(l, {"payload_sent", "object_map", "bytes"}) + CountAt(l, {"payload_sent", "loop_closures", "bytes"});
+      const uint64_t o = CountAt(l, {"payload_sent", "object_map", "bytes"}) +
+                         CountAt(l, {"payload_sent", "loop_closures", "bytes"});
       const uint64_t c = CountAt(l, {"payload_sent", "cloud_chunk", "bytes"});
       obj += o;
       pc += c;
@@ -90,7 +91,8 @@ void WriteLinkSetup(const ObjectRunData& d, Json* report) {
       } else {
         // Until q's radio handed q the first object list of r.
         const Json* back = LinkTo(d, q, r);
-        const double first = back ? NumberAt(back, {"payload_received", "object_map", "first_s"}, -1) : -1;
+        const double first =
+            back ? NumberAt(back, {"payload_received", "object_map", "first_s"}, -1) : -1;
         const double q_up = back ? NumberAt(back, {"first_up_s"}, -1) : -1;
         s = first >= 0 && q_up >= 0 ? Json(first - q_up) : Json("never");
       }
@@ -102,7 +104,8 @@ void WriteLinkSetup(const ObjectRunData& d, Json* report) {
     if (clouds) {
       setup["point_clouds"][k] = pc;
     } else {
-      const uint64_t estimate = CountAt(&d.missions.at(r), {"memory_bytes", "point_cloud_map"}) * met.size();
+      const uint64_t estimate =
+          CountAt(&d.missions.at(r), {"memory_bytes", "point_cloud_map"}) * met.size();
       setup["point_clouds_estimate"][k] = estimate;
       total_estimate += estimate;
     }

@@ -11,16 +11,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <set>
 #include <thread>
-#include <nlohmann/json.hpp>
 
 #include "object_report.h"
 #include "online_timeline.h"
-#include "report_teams.h"
 #include "process.h"
-#include "simulator_catalogue.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/union_find.h"
@@ -32,6 +30,8 @@
 #include "rendezvous/radio/channel.h"
 #include "rendezvous/simulator/ground_truth_io.h"
 #include "rendezvous/simulator/object_world.h"
+#include "report_teams.h"
+#include "simulator_catalogue.h"
 #include "team_run.h"
 
 namespace rendezvous::cli {
@@ -52,36 +52,47 @@ Exchange ExchangeFromString(const std::string& s, const std::string& where) {
 }
 
 struct ObjectsSection {
-  double speedup = 0.0;            ///< upper bound on simulated seconds per wall second; 0: as
-                                   ///< fast as the robots' processing allows (the clock is lockstep)
-  double clock_step_s = 0.25;      ///< simulated seconds between main clock ticks (sense, map)
-  int clock_substeps = 20;         ///< clock steps per main tick while the team optimizer works (12.5 ms: a
-                                   ///< round of iterate and status, ~300 B at 10 kB/s, takes 3)
-  double tail_s = 10.0;            ///< simulated seconds the mission runs after the last keyframe
-  double share_period_s = 2.0;     ///< simulated seconds between object lists while a link is up
-  int optimize_every = 20;         ///< keyframes between a robot's local optimisations
+  /// Upper bound on simulated seconds per wall second; 0: as fast as the robots' processing
+  /// allows (the clock is lockstep).
+  double speedup = 0.0;
+  /// Simulated seconds between main clock ticks (sense, map).
+  double clock_step_s = 0.25;
+  /// Clock steps per main tick while the team optimizer works (12.5 ms: a round of iterate and
+  /// status, ~300 B at 10 kB/s, takes 3).
+  int clock_substeps = 20;
+  /// Simulated seconds the mission runs after the last keyframe.
+  double tail_s = 10.0;
+  /// Simulated seconds between object lists while a link is up.
+  double share_period_s = 2.0;
+  /// Keyframes between a robot's local optimisations.
+  int optimize_every = 20;
   double octomap_resolution_m = 0.1;
-  Exchange exchange = Exchange::kObjects;  ///< objects | point_clouds (5 cm voxels, 1400-byte chunks)
+  /// objects | point_clouds (5 cm voxels, 1400-byte chunks).
+  Exchange exchange = Exchange::kObjects;
 
   static ObjectsSection FromParams(const ParamNode& n) {
-    n.RequireOnlyKeys({"speedup", "clock_step_s", "clock_substeps", "tail_s", "share_period_s", "optimize_every",
-                       "octomap_resolution_m", "exchange"});
+    n.RequireOnlyKeys({"speedup", "clock_step_s", "clock_substeps", "tail_s", "share_period_s",
+                       "optimize_every", "octomap_resolution_m", "exchange"});
     ObjectsSection s;
-    s.exchange = ExchangeFromString(n.GetString("exchange", ToString(s.exchange)), n.Where("exchange"));
+    s.exchange =
+        ExchangeFromString(n.GetString("exchange", ToString(s.exchange)), n.Where("exchange"));
     s.speedup = n.GetDouble("speedup", s.speedup);
     s.clock_step_s = n.GetDouble("clock_step_s", s.clock_step_s);
     s.clock_substeps = static_cast<int>(n.GetInt("clock_substeps", s.clock_substeps));
-    if (s.clock_substeps < 1 || s.clock_substeps > 1000) throw ConfigError(n.Where("clock_substeps"), "must be in [1, 1000]");
+    if (s.clock_substeps < 1 || s.clock_substeps > 1000)
+      throw ConfigError(n.Where("clock_substeps"), "must be in [1, 1000]");
     s.tail_s = n.GetDouble("tail_s", s.tail_s);
     s.share_period_s = n.GetDouble("share_period_s", s.share_period_s);
     s.optimize_every = static_cast<int>(n.GetInt("optimize_every", s.optimize_every));
     s.octomap_resolution_m = n.GetDouble("octomap_resolution_m", s.octomap_resolution_m);
-    if (!(s.speedup >= 0)) throw ConfigError(n.Where("speedup"), "must be >= 0 (0: as fast as possible)");
+    if (!(s.speedup >= 0))
+      throw ConfigError(n.Where("speedup"), "must be >= 0 (0: as fast as possible)");
     if (!(s.clock_step_s > 0)) throw ConfigError(n.Where("clock_step_s"), "must be > 0");
     if (!(s.tail_s >= 0)) throw ConfigError(n.Where("tail_s"), "must be >= 0");
     if (!(s.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
     if (s.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
-    if (!(s.octomap_resolution_m > 0)) throw ConfigError(n.Where("octomap_resolution_m"), "must be > 0");
+    if (!(s.octomap_resolution_m > 0))
+      throw ConfigError(n.Where("octomap_resolution_m"), "must be > 0");
     return s;
   }
 };
@@ -107,9 +118,10 @@ void WriteChannel(const simulator::ObjectWorld& world, double range_m, const std
 }
 
 // Phase 1: every robot maps on its own; object lists cross the radio during rendezvous.
-std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const ObjectsSection& objs,
-                       const simulator::ObjectWorld& world, const std::string& out, bool verbose,
-                       std::vector<MappingRobot>* robots, std::vector<ChildProcess*>* all, ChildProcess* clock_out) {
+std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root,
+                       const ObjectsSection& objs, const simulator::ObjectWorld& world,
+                       const std::string& out, bool verbose, std::vector<MappingRobot>* robots,
+                       std::vector<ChildProcess*>* all, ChildProcess* clock_out) {
   const std::string session = cfg.name + "-map-" + std::to_string(::getpid());
   const bool clouds = objs.exchange == Exchange::kPointClouds;
   std::vector<uint32_t> team(world.robots.size());
@@ -120,12 +132,14 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   WriteChannel(world, cfg.range_m > 0 ? cfg.range_m : world.params.comm_range_m, channel);
   double last_keyframe_s = 0.0;
   for (const auto& run : world.robots) {
-    if (!run.keyframes.empty()) last_keyframe_s = std::max(last_keyframe_s, run.keyframes.back().stamp_s);
+    if (!run.keyframes.empty())
+      last_keyframe_s = std::max(last_keyframe_s, run.keyframes.back().stamp_s);
   }
   std::vector<std::string> consumers;
   std::vector<uint32_t> domains;
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
-    for (const char* c : {"sim_frontend", "object_mapper", "team_optimizer", "mission_radio", "map_export"}) {
+    for (const char* c :
+         {"sim_frontend", "object_mapper", "team_optimizer", "mission_radio", "map_export"}) {
       consumers.push_back(std::to_string(r) + "/" + c);
     }
     if (clouds) consumers.push_back(std::to_string(r) + "/cloud_exchange");
@@ -141,8 +155,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   {
     std::ofstream p(clock_dir + "/params.yaml");
     p << "clock:\n  step_s: " << objs.clock_step_s << "\n  substeps: " << objs.clock_substeps
-      << "\n  end_s: " << last_keyframe_s + objs.tail_s
-      << "\n  speedup: " << objs.speedup << "\n  consumers: [";
+      << "\n  end_s: " << last_keyframe_s + objs.tail_s << "\n  speedup: " << objs.speedup
+      << "\n  consumers: [";
     for (size_t i = 0; i < consumers.size(); ++i) p << (i ? ", " : "") << consumers[i];
     p << "]\n  domains: " << YamlList(domains) << "\n";
     if (!p) throw IoError("cannot write " + clock_dir + "/params.yaml");
@@ -154,8 +168,10 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     std::filesystem::create_directories(m.dir);
     std::filesystem::remove(m.dir + "/mission.json");
     std::ofstream p(m.dir + "/params.yaml");
-    p << "object_mapper:\n  catalogue: " << catalogue << "\n  mapper: " << root.Section("mapper").ToYaml()
-      << "\n  alignment: " << root.Section("alignment").ToYaml() << "\n  share_period_s: " << objs.share_period_s
+    p << "object_mapper:\n  catalogue: " << catalogue
+      << "\n  mapper: " << root.Section("mapper").ToYaml()
+      << "\n  alignment: " << root.Section("alignment").ToYaml()
+      << "\n  share_period_s: " << objs.share_period_s
       << "\n  optimize_every: " << objs.optimize_every << "\n  expect_optimizer: 1\n";
     if (clouds) p << "  share_objects: false\n";  // no object lists: no object constraints
     // The online team optimizer: the experiment's solver settings, or its own section.
@@ -165,18 +181,20 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       p << "team_optimizer:\n" << optimizer::DgsParamsYaml(cfg.dgs, "  ");
     }
     // The same world for the front-end, which plays the robot's sensors.
-    p << "sim_frontend:\n  simulator: " << root.Section("simulator").ToYaml() << "\n  seed: " << world.params.seed
-      << "\n  robots: " << world.params.num_robots << "\n";
+    p << "sim_frontend:\n  simulator: " << root.Section("simulator").ToYaml()
+      << "\n  seed: " << world.params.seed << "\n  robots: " << world.params.num_robots << "\n";
     p << "mission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
-      << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  loss: " << cfg.loss
-      << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel << "\n  expect_optimizer: 1\n";
+      << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
+      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r)
+      << "\n  channel: " << channel << "\n  expect_optimizer: 1\n";
     if (clouds) {
       // The baseline: clouds instead of object lists, over the same radio. The camera's
       // extrinsics come from the front-end's rt/rendezvous/camera_info.
       p << "  cloud_chunks: true\ncloud_exchange:\n  horizon_s: " << objs.clock_step_s << "\n";
     }
     // The robot's own map files (map.bt, objects.json, ...), kept during the mission.
-    p << "map_export:\n  catalogue: " << catalogue << "\n  resolution_m: " << objs.octomap_resolution_m
+    p << "map_export:\n  catalogue: " << catalogue
+      << "\n  resolution_m: " << objs.octomap_resolution_m
       << "\n  max_range_m: " << world.params.camera.max_range_m << "\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
@@ -184,9 +202,21 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   {
     ChildProcess& clock = *clock_out;
     clock.name = "clock";
-    clock.argv = {bin + "/rendezvous_container", "--robot", "0", "--domain", std::to_string(cfg.domain_base + 100),
-                  "--components", "clock", "--params", clock_dir + "/params.yaml", "--out", clock_dir,
-                  "--status-period", "10", "--partition", session};
+    clock.argv = {bin + "/rendezvous_container",
+                  "--robot",
+                  "0",
+                  "--domain",
+                  std::to_string(cfg.domain_base + 100),
+                  "--components",
+                  "clock",
+                  "--params",
+                  clock_dir + "/params.yaml",
+                  "--out",
+                  clock_dir,
+                  "--status-period",
+                  "10",
+                  "--partition",
+                  session};
     clock.log_path = clock_dir + "/clock.log";
     Spawn(&clock);
     all->push_back(&clock);
@@ -195,9 +225,21 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   for (auto& m : *robots) {
     auto configure = [&](ChildProcess* c, const std::string& name, const std::string& components) {
       c->name = name + std::to_string(m.id);
-      c->argv = {bin + "/rendezvous_container", "--robot", std::to_string(m.id), "--domain",
-                 std::to_string(cfg.domain_base + static_cast<int>(m.id)), "--components", components,
-                 "--params", m.dir + "/params.yaml", "--out", m.dir, "--status-period", "10", "--partition", session};
+      c->argv = {bin + "/rendezvous_container",
+                 "--robot",
+                 std::to_string(m.id),
+                 "--domain",
+                 std::to_string(cfg.domain_base + static_cast<int>(m.id)),
+                 "--components",
+                 components,
+                 "--params",
+                 m.dir + "/params.yaml",
+                 "--out",
+                 m.dir,
+                 "--status-period",
+                 "10",
+                 "--partition",
+                 session};
       c->log_path = m.dir + "/" + name + ".log";
     };
     configure(&m.radio, "radio", "mission_radio");
@@ -219,22 +261,26 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       if (Poll(&m.mapper)) {
         ++running;
       } else if (m.mapper.exit_code != 0) {
-        failure = m.mapper.name + " exited with code " + std::to_string(m.mapper.exit_code) + " (see " + m.mapper.log_path + ")";
+        failure = m.mapper.name + " exited with code " + std::to_string(m.mapper.exit_code) +
+                  " (see " + m.mapper.log_path + ")";
       }
       if (!Poll(&m.radio) && m.radio.exit_code != 0 && failure.empty()) {
-        failure = m.radio.name + " exited with code " + std::to_string(m.radio.exit_code) + " (see " + m.radio.log_path + ")";
+        failure = m.radio.name + " exited with code " + std::to_string(m.radio.exit_code) +
+                  " (see " + m.radio.log_path + ")";
       }
     }
     if (!Poll(clock_process) && clock_process->exit_code != 0 && failure.empty()) {
-      failure = "the clock exited with code " + std::to_string(clock_process->exit_code) + " (see " + clock_process->log_path + ")";
+      failure = "the clock exited with code " + std::to_string(clock_process->exit_code) +
+                " (see " + clock_process->log_path + ")";
     }
     if (running == 0) break;
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     if (Interrupted()) failure = "interrupted";
-    if (elapsed > cfg.timeout_s) failure = "mapping timed out after " + std::to_string(cfg.timeout_s) + " s";
+    if (elapsed > cfg.timeout_s)
+      failure = "mapping timed out after " + std::to_string(cfg.timeout_s) + " s";
     if (verbose && Clock::now() - last > std::chrono::seconds(5)) {
-      std::fprintf(stderr, "[run] mapping %.0f s: %zu/%zu robots still mapping (clock: see %s)\n", elapsed, running,
-                   robots->size(), clock_process->log_path.c_str());
+      std::fprintf(stderr, "[run] mapping %.0f s: %zu/%zu robots still mapping (clock: see %s)\n",
+                   elapsed, running, robots->size(), clock_process->log_path.c_str());
       last = Clock::now();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -267,23 +313,27 @@ PoseGraph Subgraph(const PoseGraph& g, const std::set<uint32_t>& robots) {
 
 }  // namespace
 
-int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experiment_path, const std::string& out,
-                        bool verbose, bool reuse_mapping) {
+int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experiment_path,
+                        const std::string& out, bool verbose, bool reuse_mapping) {
   const ParamNode root = ParamNode::LoadFile(experiment_path);
-  simulator::ObjectWorldParams wp = simulator::ObjectWorldParams::FromParams(root.Section("simulator"));
+  simulator::ObjectWorldParams wp =
+      simulator::ObjectWorldParams::FromParams(root.Section("simulator"));
   if (cfg.robots > 0) wp.num_robots = cfg.robots;
   wp.seed = static_cast<uint64_t>(cfg.seed);
-  object_slam::MapperParams::FromParams(root.Section("mapper"));        // validate before starting
+  object_slam::MapperParams::FromParams(root.Section("mapper"));  // validate before starting
   object_slam::MapAlignmentParams::FromParams(root.Section("alignment"));  // anything
   const ObjectsSection objs = ObjectsSection::FromParams(root.Section("objects"));
-  if (root.Has("team_optimizer")) optimizer::TeamOptimizerParams::FromParams(root.Section("team_optimizer"));
+  if (root.Has("team_optimizer"))
+    optimizer::TeamOptimizerParams::FromParams(root.Section("team_optimizer"));
   const auto t_start = Clock::now();
   const simulator::ObjectWorld world = simulator::MakeObjectWorld(wp);
   simulator::WriteGroundTruth(world, out + "/ground_truth");
   if (verbose) {
-    std::fprintf(stderr, "[run] %s: object world seed %llu, %zu robots, %zu objects, %zu rendezvous windows\n",
-                 cfg.name.c_str(), static_cast<unsigned long long>(wp.seed), world.robots.size(), world.objects.size(),
-                 world.rendezvous.size());
+    std::fprintf(
+        stderr,
+        "[run] %s: object world seed %llu, %zu robots, %zu objects, %zu rendezvous windows\n",
+        cfg.name.c_str(), static_cast<unsigned long long>(wp.seed), world.robots.size(),
+        world.objects.size(), world.rendezvous.size());
   }
   InstallInterruptHandlers();
   std::vector<MappingRobot> robots;
@@ -291,7 +341,8 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   ChildProcess clock_process;
   std::string failure;
   if (reuse_mapping) {
-    for (uint32_t r = 0; r < world.robots.size(); ++r) robots.push_back({r, out + "/robot" + std::to_string(r), {}, {}});
+    for (uint32_t r = 0; r < world.robots.size(); ++r)
+      robots.push_back({r, out + "/robot" + std::to_string(r), {}, {}});
   } else {
     failure = RunMapping(cfg, root, objs, world, out, verbose, &robots, &all, &clock_process);
   }
@@ -318,7 +369,8 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   }
   for (const auto& g : locals) {
     for (const auto& f : g.factors()) {
-      if (!data.graph.HasVariable(f.from) || !data.graph.HasVariable(f.to)) continue;  // unknown landmark
+      if (!data.graph.HasVariable(f.from) || !data.graph.HasVariable(f.to))
+        continue;  // unknown landmark
       if (f.IsInterRobot() && !seen.insert({f.from, f.to}).second) continue;
       data.graph.AddFactor(f);
     }
@@ -327,7 +379,8 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   for (const auto& m : robots) {
     const std::string links_file = m.dir + "/radio_links.json";
     const Json l = ReadJsonFile(links_file);
-    if (objs.exchange == Exchange::kPointClouds) data.cloud_exchanges[m.id] = ReadJsonFile(m.dir + "/cloud_exchange.json");
+    if (objs.exchange == Exchange::kPointClouds)
+      data.cloud_exchanges[m.id] = ReadJsonFile(m.dir + "/cloud_exchange.json");
     for (const auto& x : JsonArray(l, links_file)) {
       Json y = x;
       y["phase"] = "mapping";
@@ -378,14 +431,19 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
     if (members.size() >= 2) {
       const std::string dir = out + "/optimizer/team" + std::to_string(r);
       std::filesystem::create_directories(dir);
-      if (verbose) std::fprintf(stderr, "[run] optimizing team %s over DDS\n", YamlList({members.begin(), members.end()}).c_str());
-      TeamRun run = RunTeamOverDds(sub, cfg, dir, cfg.name + "-dgs" + std::to_string(r) + "-" + std::to_string(::getpid()), verbose);
+      if (verbose)
+        std::fprintf(stderr, "[run] optimizing team %s over DDS\n",
+                     YamlList({members.begin(), members.end()}).c_str());
+      TeamRun run = RunTeamOverDds(
+          sub, cfg, dir, cfg.name + "-dgs" + std::to_string(r) + "-" + std::to_string(::getpid()),
+          verbose);
       if (!run.failure.empty()) {
         std::fprintf(stderr, "[run] failed: %s\n", run.failure.c_str());
         return 1;
       }
       dist = run.poses;
-      for (const char* k : {"iterations", "messages", "bytes_sent", "wall_time_s", "startup_time_s", "robot_results"}) {
+      for (const char* k : {"iterations", "messages", "bytes_sent", "wall_time_s", "startup_time_s",
+                            "robot_results"}) {
         if (run.report.contains(k)) t[k] = std::move(run.report[k]);
       }
       for (Json& p : run.report["processes"]) procs.push_back(std::move(p));
@@ -415,8 +473,8 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
 
   // Summary: who met whom, then the table.
   std::printf("%s", TeamSummary(report).c_str());
-  std::printf("%-7s %9s %9s %9s %11s %13s %13s\n", "robot", "ATE m", "ATE cent", "objects", "bytes sent",
-              "object map B", "cloud map B");
+  std::printf("%-7s %9s %9s %9s %11s %13s %13s\n", "robot", "ATE m", "ATE cent", "objects",
+              "bytes sent", "object map B", "cloud map B");
   for (uint32_t r = 0; r < world.robots.size(); ++r) {
     const std::string k = "robot" + std::to_string(r);
     // report.json is this run's own; a number it lacks (or holds as null) prints as 0.
@@ -429,17 +487,25 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
     const Json& mission = data.missions[r];
     const std::string file = out + "/" + k + "/mission.json";
     auto count = [&](const char* key) {
-      return static_cast<double>(JsonInteger(JsonField(mission, key, file + ":"), file + ": " + key));
+      return static_cast<double>(
+          JsonInteger(JsonField(mission, key, file + ":"), file + ": " + key));
     };
     const double sent = count("object_list_bytes_sent") + count("loop_closure_bytes_sent");
-    std::printf("%-7s %9.3f %9.3f %9.0f %11.0f %13.0f %13.0f\n", k.c_str(), num("ate_m"), num("ate_centralized_m"),
-                count("landmarks"), sent, num("memory_bytes", "object_map"), num("memory_bytes", "point_cloud_map"));
+    std::printf("%-7s %9.3f %9.3f %9.0f %11.0f %13.0f %13.0f\n", k.c_str(), num("ate_m"),
+                num("ate_centralized_m"), count("landmarks"), sent,
+                num("memory_bytes", "object_map"), num("memory_bytes", "point_cloud_map"));
   }
-  const double rmse = report["object_position_rmse_m"].is_number() ? report["object_position_rmse_m"].get<double>() : 0.0;
-  std::printf("object position RMSE %.3f m over %d objects; inter-robot constraints %zu; wall time %.0f s\n", rmse,
-              report["objects_evaluated"].get<int>(), data.graph.NumInterRobotFactors(),
-              report["wall_time_s"].get<double>());
-  std::printf("results in %s/ (report.json, report.html, map.bt, objects.json, objects.ply, robotK.tum)\n", out.c_str());
+  const double rmse = report["object_position_rmse_m"].is_number()
+                          ? report["object_position_rmse_m"].get<double>()
+                          : 0.0;
+  std::printf(
+      "object position RMSE %.3f m over %d objects; inter-robot constraints %zu; wall time %.0f "
+      "s\n",
+      rmse, report["objects_evaluated"].get<int>(), data.graph.NumInterRobotFactors(),
+      report["wall_time_s"].get<double>());
+  std::printf(
+      "results in %s/ (report.json, report.html, map.bt, objects.json, objects.ply, robotK.tum)\n",
+      out.c_str());
   return 0;
 }
 

@@ -14,7 +14,7 @@ namespace rendezvous::cli {
 /// `reuse_mapping`: take DIR/robotK/ from an earlier run's mapping phase (same experiment and
 /// seed) and only optimise and export again. Returns the process exit code (0 success, 1 a
 /// process failed or timed out).
-int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experiment_path, const std::string& out,
-                        bool verbose, bool reuse_mapping);
+int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experiment_path,
+                        const std::string& out, bool verbose, bool reuse_mapping);
 
 }  // namespace rendezvous::cli

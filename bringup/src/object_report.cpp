@@ -1,21 +1,20 @@
 // Evaluation and exports of an object experiment (see object_report.h).
 #include "object_report.h"
 
-#include "link_setup.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
+#include "link_setup.h"
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/object_metrics.h"
-#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/octomap_builder.h"
 #include "rendezvous/map_export/trajectory_export.h"
@@ -30,14 +29,15 @@ using simulator::ObjectWorld;
 // map's estimate against their true poses (Umeyama, SE(3)). Objects never enter the alignment.
 struct RobotMapFiles {
   std::string dir;
-  Json summary;                               // map_export.json
+  Json summary;                                // map_export.json
   std::vector<map_export::MapObject> objects;  // map frame
   map_export::OctomapStats octomap;
   eval::Sim3 S_world_map;
   double trajectory_rmse_m = 0.0;  // of the alignment: the map's own trajectory against the truth
 };
 
-RobotMapFiles ReadRobotMap(const simulator::ObjectWorld& world, uint32_t r, const std::string& out) {
+RobotMapFiles ReadRobotMap(const simulator::ObjectWorld& world, uint32_t r,
+                           const std::string& out) {
   RobotMapFiles m;
   m.dir = out + "/robot" + std::to_string(r);
   m.summary = ReadJsonFile(m.dir + "/map_export.json");
@@ -46,7 +46,8 @@ RobotMapFiles ReadRobotMap(const simulator::ObjectWorld& world, uint32_t r, cons
   const Trajectory est = ReadTum(m.dir + "/map_trajectory.tum");
   Trajectory ref;
   const auto& run = world.robots.at(r);
-  for (size_t k = 0; k < run.keyframes.size(); ++k) ref.push_back({run.keyframes[k].stamp_s, run.T_world_robot[k]});
+  for (size_t k = 0; k < run.keyframes.size(); ++k)
+    ref.push_back({run.keyframes[k].stamp_s, run.T_world_robot[k]});
   if (est.size() >= 3) {
     const eval::AteResult ate = eval::ComputeAte(ref, est);
     m.S_world_map = ate.S_ref_est;
@@ -55,11 +56,14 @@ RobotMapFiles ReadRobotMap(const simulator::ObjectWorld& world, uint32_t r, cons
   return m;
 }
 
-uint32_t ClassIdOf(const simulator::ObjectWorld& world, const map_export::MapObject& o, const std::string& file) {
+uint32_t ClassIdOf(const simulator::ObjectWorld& world, const map_export::MapObject& o,
+                   const std::string& file) {
   for (size_t c = 0; c < world.classes.size(); ++c) {
     if (world.classes[c].name == o.class_name) return static_cast<uint32_t>(c);
   }
-  throw ParseError(file, 0, "object " + o.id.ToString() + ": class '" + o.class_name + "' is not in the world's catalogue");
+  throw ParseError(file, 0,
+                   "object " + o.id.ToString() + ": class '" + o.class_name +
+                       "' is not in the world's catalogue");
 }
 
 // The number j[key], or 0 when it is missing or not a number: the HTML only shows what the
@@ -97,7 +101,8 @@ struct TeamAlignment {
   std::map<uint32_t, double> ate;
 };
 
-TeamAlignment AlignTeam(const ObjectRunData& d, const std::vector<Pose3>& est, const std::set<uint32_t>& members) {
+TeamAlignment AlignTeam(const ObjectRunData& d, const std::vector<Pose3>& est,
+                        const std::set<uint32_t>& members) {
   Trajectory ref, e;
   std::vector<uint32_t> robot_of;
   for (size_t v = 0; v < d.graph.NumVariables(); ++v) {
@@ -121,12 +126,14 @@ TeamAlignment AlignTeam(const ObjectRunData& d, const std::vector<Pose3>& est, c
   return out;
 }
 
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                         "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 std::string Svg(double w, double h, const std::string& body) {
   std::ostringstream s;
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << " " << h
-    << "' font-family='sans-serif' font-size='12'>" << body << "</svg>\n";
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
+    << "' viewBox='0 0 " << w << " " << h << "' font-family='sans-serif' font-size='12'>" << body
+    << "</svg>\n";
   return s.str();
 }
 
@@ -168,7 +175,8 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   // Evaluation aid: where each robot's team frame (its team's anchor frame, in which robotK.tum
   // is written) sits in the simulator's world frame.
   Json frames;
-  for (uint32_t r = 0; r < num_robots; ++r) frames["robot" + std::to_string(r)] = FrameJson(align_of[r].S);
+  for (uint32_t r = 0; r < num_robots; ++r)
+    frames["robot" + std::to_string(r)] = FrameJson(align_of[r].S);
   (*report)["team_frame_in_world"] = std::move(frames);
   (*report)["ate_m"] = std::move(ate);
   (*report)["ate_centralized_m"] = std::move(ate_c);
@@ -187,15 +195,20 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     maps.push_back(ReadRobotMap(world, r, d.out));
     const RobotMapFiles& m = maps.back();
     std::vector<eval::ClassifiedPoint> in_world;
-    for (const auto& o : m.objects) in_world.push_back({ClassIdOf(world, o, m.dir + "/objects.json"), m.S_world_map * o.T_world_object.t});
+    for (const auto& o : m.objects)
+      in_world.push_back(
+          {ClassIdOf(world, o, m.dir + "/objects.json"), m.S_world_map * o.T_world_object.t});
     // One-to-one against the true objects of the same class: a duplicate is a false positive.
     matches.push_back(eval::MatchObjects(in_world, truth, match_params));
     const eval::ObjectMatch& x = matches.back();
     Json j;
     const std::string summary_file = m.dir + "/map_export.json";
-    j["frame"] = JsonString(JsonField(m.summary, "frame", summary_file + ":"), summary_file + ": frame");
-    j["frame_anchor"] = JsonInteger(JsonField(m.summary, "frame_anchor", summary_file + ":"), summary_file + ": frame_anchor");
-    j["team_run"] = JsonInteger(JsonField(m.summary, "team_run", summary_file + ":"), summary_file + ": team_run");
+    j["frame"] =
+        JsonString(JsonField(m.summary, "frame", summary_file + ":"), summary_file + ": frame");
+    j["frame_anchor"] = JsonInteger(JsonField(m.summary, "frame_anchor", summary_file + ":"),
+                                    summary_file + ": frame_anchor");
+    j["team_run"] = JsonInteger(JsonField(m.summary, "team_run", summary_file + ":"),
+                                summary_file + ": team_run");
     j["frame_in_world"] = FrameJson(m.S_world_map);
     j["trajectory_alignment_rmse_m"] = m.trajectory_rmse_m;
     j["objects_mapped"] = m.objects.size();
@@ -225,11 +238,14 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   const std::vector<map_export::MapObject>& map_objects = copied.objects;
   for (const char* f : {"map.bt", "objects.json", "objects.ply"}) {
     std::error_code ec;
-    std::filesystem::copy_file(copied.dir + "/" + f, d.out + "/" + f, std::filesystem::copy_options::overwrite_existing, ec);
-    if (ec) throw IoError("cannot copy " + copied.dir + "/" + f + " to " + d.out + ": " + ec.message());
+    std::filesystem::copy_file(copied.dir + "/" + f, d.out + "/" + f,
+                               std::filesystem::copy_options::overwrite_existing, ec);
+    if (ec)
+      throw IoError("cannot copy " + copied.dir + "/" + f + " to " + d.out + ": " + ec.message());
   }
-  (*report)["map_source"] = "robot" + std::to_string(chosen) +
-                            "'s map (map.bt, objects.json, objects.ply copied): the lowest id of the largest team";
+  (*report)["map_source"] =
+      "robot" + std::to_string(chosen) +
+      "'s map (map.bt, objects.json, objects.ply copied): the lowest id of the largest team";
   Json objects = Json::array();
   int inter_robot_objects = 0;
   for (size_t i = 0; i < map_objects.size(); ++i) {
@@ -263,7 +279,8 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     const Json& memory = JsonField(d.missions.at(r), "memory_bytes", file + ":");
     const std::string at = file + ": memory_bytes";
     const int64_t om = JsonInteger(JsonField(memory, "object_map", at), at + ".object_map");
-    const int64_t pc = JsonInteger(JsonField(memory, "point_cloud_map", at), at + ".point_cloud_map");
+    const int64_t pc =
+        JsonInteger(JsonField(memory, "point_cloud_map", at), at + ".point_cloud_map");
     mem["object_map"][k] = om;
     mem["point_cloud_map"][k] = pc;
     total_obj += om;
@@ -301,7 +318,8 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
       }
       long n = 0;
       for (const auto& f : d.graph.factors()) {
-        n += f.from.robot_id != f.to.robot_id && members.count(f.from.robot_id) && members.count(f.to.robot_id);
+        n += f.from.robot_id != f.to.robot_id && members.count(f.from.robot_id) &&
+             members.count(f.to.robot_id);
       }
       t["inter_robot_constraints"] = n;
     }
@@ -309,31 +327,36 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
 
   // ---- report.html: teams first, then the top view, bytes per link, convergence. ----
   const double W = 520, H = 520, margin = 20;
-  const double sx = (W - 2 * margin) / world.params.room_x_m, sy = (H - 2 * margin) / world.params.room_y_m;
+  const double sx = (W - 2 * margin) / world.params.room_x_m,
+               sy = (H - 2 * margin) / world.params.room_y_m;
   auto X = [&](double x) { return margin + x * sx; };
   auto Y = [&](double y) { return H - margin - y * sy; };
   std::ostringstream top;
-  top << "<rect x='" << margin << "' y='" << margin << "' width='" << W - 2 * margin << "' height='" << H - 2 * margin
-      << "' fill='none' stroke='#444'/>";
+  top << "<rect x='" << margin << "' y='" << margin << "' width='" << W - 2 * margin << "' height='"
+      << H - 2 * margin << "' fill='none' stroke='#444'/>";
   for (const auto& o : world.objects) {
-    top << "<rect x='" << X(o.T_world_object.t.x() - o.extent.x() / 2) << "' y='" << Y(o.T_world_object.t.y() + o.extent.y() / 2)
-        << "' width='" << o.extent.x() * sx << "' height='" << o.extent.y() * sy << "' fill='#ddd' stroke='#999'/>";
+    top << "<rect x='" << X(o.T_world_object.t.x() - o.extent.x() / 2) << "' y='"
+        << Y(o.T_world_object.t.y() + o.extent.y() / 2) << "' width='" << o.extent.x() * sx
+        << "' height='" << o.extent.y() * sy << "' fill='#ddd' stroke='#999'/>";
   }
   for (uint32_t r = 0; r < num_robots; ++r) {
     std::ostringstream gt, es;
-    for (const auto& T : world.robots[r].T_world_robot) gt << X(T.t.x()) << "," << Y(T.t.y()) << " ";
+    for (const auto& T : world.robots[r].T_world_robot)
+      gt << X(T.t.x()) << "," << Y(T.t.y()) << " ";
     for (size_t k = 0; k < world.robots[r].T_world_robot.size(); ++k) {
       const Eigen::Vector3d p = align_of[r].S * d.distributed[d.graph.IndexOf(Key::Pose(r, k))].t;
       es << X(p.x()) << "," << Y(p.y()) << " ";
     }
-    top << "<polyline points='" << gt.str() << "' fill='none' stroke='#bbb' stroke-dasharray='3,3'/>";
-    top << "<polyline points='" << es.str() << "' fill='none' stroke='" << kColors[r % 8] << "' stroke-width='1.5'/>";
+    top << "<polyline points='" << gt.str()
+        << "' fill='none' stroke='#bbb' stroke-dasharray='3,3'/>";
+    top << "<polyline points='" << es.str() << "' fill='none' stroke='" << kColors[r % 8]
+        << "' stroke-width='1.5'/>";
   }
   for (size_t i = 0; i < map_objects.size(); ++i) {
     const Eigen::Vector3d p = copied.S_world_map * map_objects[i].T_world_object.t;
     top << "<circle cx='" << X(p.x()) << "' cy='" << Y(p.y()) << "' r='4' fill='"
-        << (map_objects[i].observed_by.size() > 1 ? "#000" : "#666") << "'><title>" << map_objects[i].class_name
-        << "</title></circle>";
+        << (map_objects[i].observed_by.size() > 1 ? "#000" : "#666") << "'><title>"
+        << map_objects[i].class_name << "</title></circle>";
   }
   std::ostringstream bars;
   double max_bytes = 1;
@@ -344,9 +367,10 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     const double y = 20 + 18 * row++;
     std::ostringstream label;
     label << StringIn(l, "phase") << " " << TextIn(l, "from") << "&#8594;" << TextIn(l, "to");
-    bars << "<text x='5' y='" << y + 11 << "'>" << label.str() << "</text><rect x='170' y='" << y << "' width='"
-         << 300 * b / max_bytes << "' height='13' fill='#1f77b4'/><text x='" << 175 + 300 * b / max_bytes << "' y='"
-         << y + 11 << "'>" << static_cast<long>(b) << " B</text>";
+    bars << "<text x='5' y='" << y + 11 << "'>" << label.str() << "</text><rect x='170' y='" << y
+         << "' width='" << 300 * b / max_bytes << "' height='13' fill='#1f77b4'/><text x='"
+         << 175 + 300 * b / max_bytes << "' y='" << y + 11 << "'>" << static_cast<long>(b)
+         << " B</text>";
   }
   const Json& ate_r = (*report)["ate_m"];
   const Json& ate_cr = (*report)["ate_centralized_m"];
@@ -364,10 +388,13 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
       max_t = std::max(max_t, tl->size());
       for (const auto& v : *tl) max_b = std::max(max_b, v.is_number() ? v.get<double>() : 0.0);
     }
-    timeline << "<line x1='" << l << "' y1='" << h - b << "' x2='" << w - 10 << "' y2='" << h - b << "' stroke='#444'/>"
-             << "<line x1='" << l << "' y1='10' x2='" << l << "' y2='" << h - b << "' stroke='#444'/>"
-             << "<text x='" << l << "' y='" << h - 8 << "'>0 s</text><text x='" << w - 60 << "' y='" << h - 8 << "'>" << max_t
-             << " s</text><text x='2' y='20'>" << static_cast<long>(max_b) << " B/s</text>";
+    timeline << "<line x1='" << l << "' y1='" << h - b << "' x2='" << w - 10 << "' y2='" << h - b
+             << "' stroke='#444'/>"
+             << "<line x1='" << l << "' y1='10' x2='" << l << "' y2='" << h - b
+             << "' stroke='#444'/>"
+             << "<text x='" << l << "' y='" << h - 8 << "'>0 s</text><text x='" << w - 60 << "' y='"
+             << h - 8 << "'>" << max_t << " s</text><text x='2' y='20'>" << static_cast<long>(max_b)
+             << " B/s</text>";
     int li = 0;
     for (const auto& link : d.links) {
       const Json* tl = JsonFind(link, "bytes_per_second_timeline");
@@ -378,9 +405,9 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
         pts << l + (w - 10 - l) * (static_cast<double>(i) + 0.5) / static_cast<double>(max_t) << ","
             << (h - b) - (h - b - 10) * v / max_b << " ";
       }
-      timeline << "<polyline points='" << pts.str() << "' fill='none' stroke='" << kColors[li++ % 8] << "'><title>"
-               << StringIn(link, "phase") << " " << TextIn(link, "from") << " to " << TextIn(link, "to")
-               << "</title></polyline>";
+      timeline << "<polyline points='" << pts.str() << "' fill='none' stroke='" << kColors[li++ % 8]
+               << "'><title>" << StringIn(link, "phase") << " " << TextIn(link, "from") << " to "
+               << TextIn(link, "to") << "</title></polyline>";
     }
   }
   // Convergence of each DGS team: every robot's largest change per round (log scale).
@@ -392,76 +419,98 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
     const double w = 520, h = 200, l = 50, b = 25, y0 = 10 + 210.0 * conv_rows++;
     size_t max_n = 1;
     for (const auto& [name, res] : rr->items()) {
-      if (const Json* c = JsonFind(res, "convergence"); c && c->is_array()) max_n = std::max(max_n, c->size());
+      if (const Json* c = JsonFind(res, "convergence"); c && c->is_array())
+        max_n = std::max(max_n, c->size());
     }
     const double lo = -8, hi = 1;  // log10 of the change
-    conv << "<line x1='" << l << "' y1='" << y0 + h - b << "' x2='" << w - 10 << "' y2='" << y0 + h - b << "' stroke='#444'/>"
-         << "<text x='2' y='" << y0 + 12 << "'>1e1</text><text x='2' y='" << y0 + h - b << "'>1e-8</text>"
-         << "<text x='" << w - 160 << "' y='" << y0 + h - 8 << "'>rounds (rotation, then pose)</text>";
+    conv << "<line x1='" << l << "' y1='" << y0 + h - b << "' x2='" << w - 10 << "' y2='"
+         << y0 + h - b << "' stroke='#444'/>"
+         << "<text x='2' y='" << y0 + 12 << "'>1e1</text><text x='2' y='" << y0 + h - b
+         << "'>1e-8</text>"
+         << "<text x='" << w - 160 << "' y='" << y0 + h - 8
+         << "'>rounds (rotation, then pose)</text>";
     int ri = 0;
     for (const auto& [name, res] : rr->items()) {
       const Json* c = JsonFind(res, "convergence");
       if (!c || !c->is_array()) continue;
       std::ostringstream pts;
       for (size_t i = 0; i < c->size(); ++i) {
-        const double v = std::clamp(std::log10(std::max(1e-12, NumberIn((*c)[i], "change"))), lo, hi);
-        pts << l + (w - 10 - l) * static_cast<double>(i) / static_cast<double>(std::max<size_t>(1, max_n - 1)) << ","
-            << y0 + (h - b) - (h - b - 10) * (v - lo) / (hi - lo) << " ";
+        const double v =
+            std::clamp(std::log10(std::max(1e-12, NumberIn((*c)[i], "change"))), lo, hi);
+        pts << l + (w - 10 - l) * static_cast<double>(i) /
+                       static_cast<double>(std::max<size_t>(1, max_n - 1))
+            << "," << y0 + (h - b) - (h - b - 10) * (v - lo) / (hi - lo) << " ";
       }
-      conv << "<polyline points='" << pts.str() << "' fill='none' stroke='" << kColors[ri++ % 8] << "'><title>" << name
-           << "</title></polyline>";
+      conv << "<polyline points='" << pts.str() << "' fill='none' stroke='" << kColors[ri++ % 8]
+           << "'><title>" << name << "</title></polyline>";
     }
   }
   if (conv_rows == 0) {
-    conv << "<text x='10' y='20' font-size='14' fill='#b00'>no team formed: no Distributed Gauss-Seidel ran</text>";
+    conv << "<text x='10' y='20' font-size='14' fill='#b00'>no team formed: no Distributed "
+            "Gauss-Seidel ran</text>";
   }
   const std::vector<uint32_t> lone = LoneRobots(*report);
   const Json& r_now = *report;
   std::ofstream html(d.out + "/report.html");
   html << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>rendezvous report</title>"
-       << "<style>body{font-family:sans-serif;margin:2em;max-width:60em}table{border-collapse:collapse}"
-          "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td{white-space:nowrap}td:first-child{text-align:left}"
-          ".headline{font-size:1.3em;font-weight:bold}.bad,.warning{color:#b00}.warning{font-weight:bold;margin:0.2em 0}"
+       << "<style>body{font-family:sans-serif;margin:2em;max-width:60em}table{border-collapse:"
+          "collapse}"
+          "td,th{border:1px solid #ccc;padding:3px "
+          "8px;text-align:right}td{white-space:nowrap}td:first-child{text-align:left}"
+          ".headline{font-size:1.3em;font-weight:bold}.bad,.warning{color:#b00}.warning{font-"
+          "weight:bold;margin:0.2em 0}"
           "tr.alone td{color:#b00}details pre{font-size:0.8em}</style></head><body>"
        << "<h1>" << HtmlEscape(StringIn(r_now, "experiment")) << "</h1>" << TeamsHeadlineHtml(r_now)
-       << "<p>Objects (" << HtmlEscape(StringIn(r_now, "map_source")) << "): " << match.matched << " of " << map_objects.size() << " mapped matched one-to-one to "
-       << truth.size() << " true objects of their class (within " << match_params.gate_m << " m): precision "
+       << "<p>Objects (" << HtmlEscape(StringIn(r_now, "map_source")) << "): " << match.matched
+       << " of " << map_objects.size() << " mapped matched one-to-one to " << truth.size()
+       << " true objects of their class (within " << match_params.gate_m << " m): precision "
        << Number(match.precision, 3) << ", recall " << Number(match.recall, 3) << ", position RMSE "
-       << Number(match.rmse_m, 3) << " m; " << d.graph.NumInterRobotFactors() << " inter-robot constraints.</p>"
+       << Number(match.rmse_m, 3) << " m; " << d.graph.NumInterRobotFactors()
+       << " inter-robot constraints.</p>"
        << "<h2>Teams</h2>" << TeamsTableHtml(r_now)
-       << "<h2>Timeline</h2><p>Per team over the clock: its size, its inter-robot constraints, its cost and its ATE; "
+       << "<h2>Timeline</h2><p>Per team over the clock: its size, its inter-robot constraints, its "
+          "cost and its ATE; "
           "dashed lines where a team reached its final membership.</p>"
        << TimelineSvg(r_now) << "<h2>Online team runs</h2>" << OnlineRunsTableHtml(r_now)
-       << "<h2>Robots</h2><table><tr><th>robot</th><th>team</th><th>ATE m</th><th>ATE centralized m</th>"
+       << "<h2>Robots</h2><table><tr><th>robot</th><th>team</th><th>ATE m</th><th>ATE centralized "
+          "m</th>"
           "<th>object map B</th><th>point-cloud map B</th><th>link setup: objects B</th>"
           "<th>link setup: "
-       << (d.exchange == "point_clouds" ? "point clouds B (measured)" : "point clouds B (estimate: cloud map x robots met)")
+       << (d.exchange == "point_clouds" ? "point clouds B (measured)"
+                                        : "point clouds B (estimate: cloud map x robots met)")
        << "</th><th>link setup: wire B</th></tr>";
   for (uint32_t r = 0; r < num_robots; ++r) {
     const std::string k = "robot" + std::to_string(r);
-    auto at = [&](const Json& j, const char* a) { return Number(j.contains(a) ? NumberIn(j[a], k) : 0.0, 12); };
+    auto at = [&](const Json& j, const char* a) {
+      return Number(j.contains(a) ? NumberIn(j[a], k) : 0.0, 12);
+    };
     const bool alone = std::count(lone.begin(), lone.end(), r) > 0;
     std::set<uint32_t> team;
     for (uint32_t q = 0; q < num_robots; ++q) {
       if (d.team[q] == d.team[r]) team.insert(q);
     }
     html << "<tr" << (alone ? " class='alone'" : "") << "><td>" << k << "</td><td>"
-         << (alone ? std::string("alone") : RobotSet(team)) << "</td><td>" << Number(NumberIn(ate_r, k), 4)
-         << "</td><td>" << Number(NumberIn(ate_cr, k), 4) << "</td><td>" << at(mem_r, "object_map")
-         << "</td><td>" << at(mem_r, "point_cloud_map") << "</td><td>" << at(setup_r, "objects") << "</td><td>"
-         << at(setup_r, d.exchange == "point_clouds" ? "point_clouds" : "point_clouds_estimate") << "</td><td>"
-         << Number(NumberIn((*report)["link_setup_wire_bytes"], k), 12) << "</td></tr>";
+         << (alone ? std::string("alone") : RobotSet(team)) << "</td><td>"
+         << Number(NumberIn(ate_r, k), 4) << "</td><td>" << Number(NumberIn(ate_cr, k), 4)
+         << "</td><td>" << at(mem_r, "object_map") << "</td><td>" << at(mem_r, "point_cloud_map")
+         << "</td><td>" << at(setup_r, "objects") << "</td><td>"
+         << at(setup_r, d.exchange == "point_clouds" ? "point_clouds" : "point_clouds_estimate")
+         << "</td><td>" << Number(NumberIn((*report)["link_setup_wire_bytes"], k), 12)
+         << "</td></tr>";
   }
-  html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates in colour, each team aligned to the "
-          "world on its own (a lone robot's map is aligned alone: it looks right but is in no shared frame); "
-          "grey boxes are the true objects, dots the objects of the copied map (" << HtmlEscape(StringIn(*report, "map_source"))
-       << "; black: mapped by several robots).</p>"
+  html << "</table><h2>Top view</h2><p>Ground truth dashed grey, estimates in colour, each team "
+          "aligned to the "
+          "world on its own (a lone robot's map is aligned alone: it looks right but is in no "
+          "shared frame); "
+          "grey boxes are the true objects, dots the objects of the copied map ("
+       << HtmlEscape(StringIn(*report, "map_source")) << "; black: mapped by several robots).</p>"
        << Svg(W, H, top.str()) << "<h2>Bytes per link</h2>" << Svg(520, 30 + 18 * row, bars.str())
        << "<h2>Bytes per second per link over time</h2>" << Svg(520, 220, timeline.str())
-       << "<h2>Convergence of the Distributed Gauss-Seidel teams</h2><p>Each robot's largest update per round.</p>"
+       << "<h2>Convergence of the Distributed Gauss-Seidel teams</h2><p>Each robot's largest "
+          "update per round.</p>"
        << Svg(520, std::max(30, 210 * conv_rows), conv.str())
-       << "<details><summary>teams as in report.json</summary><pre>" << HtmlEscape(DumpJson(r_now["teams"]))
-       << "</pre></details></body></html>\n";
+       << "<details><summary>teams as in report.json</summary><pre>"
+       << HtmlEscape(DumpJson(r_now["teams"])) << "</pre></details></body></html>\n";
   if (!html) throw IoError("cannot write " + d.out + "/report.html");
 }
 

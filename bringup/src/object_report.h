@@ -18,15 +18,16 @@ namespace rendezvous::cli {
 
 struct ObjectRunData {
   const simulator::ObjectWorld* world = nullptr;
-  PoseGraph graph;                      ///< the team's graph (poses and objects, all robots)
-  std::vector<Pose3> distributed;       ///< estimate per graph variable (DGS or own map)
-  std::vector<Pose3> centralized;       ///< the same graph solved centrally
-  std::vector<int> team;                ///< per robot id: the number of its connected team
-  std::map<uint32_t, Json> missions;    ///< robotK/mission.json
-  std::vector<Json> links;              ///< radio links of the mapping and optimizing phases
-  std::string exchange = "objects";     ///< what crossed the links while mapping: objects | point_clouds
-  std::map<uint32_t, Json> radio_links;     ///< robotK/radio_links.json of the mapping phase
-  std::map<uint32_t, Json> cloud_exchanges; ///< robotK/cloud_exchange.json (point_clouds only)
+  PoseGraph graph;                    ///< the team's graph (poses and objects, all robots)
+  std::vector<Pose3> distributed;     ///< estimate per graph variable (DGS or own map)
+  std::vector<Pose3> centralized;     ///< the same graph solved centrally
+  std::vector<int> team;              ///< per robot id: the number of its connected team
+  std::map<uint32_t, Json> missions;  ///< robotK/mission.json
+  std::vector<Json> links;            ///< radio links of the mapping and optimizing phases
+  std::string exchange =
+      "objects";  ///< what crossed the links while mapping: objects | point_clouds
+  std::map<uint32_t, Json> radio_links;      ///< robotK/radio_links.json of the mapping phase
+  std::map<uint32_t, Json> cloud_exchanges;  ///< robotK/cloud_exchange.json (point_clouds only)
   std::string out;
 };
 

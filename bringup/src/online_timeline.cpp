@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/errors.h"
@@ -24,7 +24,8 @@ struct MemberRun {
 };
 
 // Team ATE (one SE(3) alignment for all members' keyframes) of `est` (indexed like g).
-double TeamAte(const PoseGraph& g, const std::vector<Pose3>& est, const simulator::ObjectWorld& world) {
+double TeamAte(const PoseGraph& g, const std::vector<Pose3>& est,
+               const simulator::ObjectWorld& world) {
   Trajectory ref, e;
   for (size_t v = 0; v < g.NumVariables(); ++v) {
     const Key& k = g.KeyAt(v);
@@ -40,9 +41,10 @@ double TeamAte(const PoseGraph& g, const std::vector<Pose3>& est, const simulato
 
 // One completed run: the team graph (each member's own variables at its estimate, factors
 // once each), its centralized optimum, both costs and both team ATEs.
-Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, const std::vector<MemberRun>& members,
-              const std::string& out, const simulator::ObjectWorld& world,
-              std::map<uint32_t, size_t>* last_constraints_of, OnlineTimeline* result) {
+Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team,
+              const std::vector<MemberRun>& members, const std::string& out,
+              const simulator::ObjectWorld& world, std::map<uint32_t, size_t>* last_constraints_of,
+              OnlineTimeline* result) {
   std::map<uint32_t, size_t>& last_constraints = *last_constraints_of;
   // The team graph: each member's own variables at its estimate; factors once each.
   PoseGraph g;
@@ -55,10 +57,12 @@ Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, c
     const Json* v = JsonFind(m.entry, key);
     return v ? JsonInteger(*v, JsonPath(m.where, key)) : 0;
   };
-  auto field = [](const MemberRun& m, const char* key) -> const Json& { return JsonField(m.entry, key, m.where); };
+  auto field = [](const MemberRun& m, const char* key) -> const Json& {
+    return JsonField(m.entry, key, m.where);
+  };
   for (const auto& m : members) {
-    const std::string file =
-        out + "/robot" + std::to_string(m.robot) + "/" + JsonString(field(m, "estimate"), JsonPath(m.where, "estimate"));
+    const std::string file = out + "/robot" + std::to_string(m.robot) + "/" +
+                             JsonString(field(m, "estimate"), JsonPath(m.where, "estimate"));
     parts.push_back(ReadG2o(file, {G2oKeyFormat::kGtsamSymbol, m.robot}));
     for (size_t i = 0; i < parts.back().NumVariables(); ++i) {
       const Key& k = parts.back().KeyAt(i);
@@ -66,7 +70,8 @@ Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, c
     }
     t_end = std::max(t_end, JsonNumber(field(m, "t_end_s"), JsonPath(m.where, "t_end_s")));
     messages += JsonInteger(field(m, "messages_sent"), JsonPath(m.where, "messages_sent"));
-    rotation = std::max(rotation, JsonInteger(field(m, "rotation_rounds"), JsonPath(m.where, "rotation_rounds")));
+    rotation = std::max(
+        rotation, JsonInteger(field(m, "rotation_rounds"), JsonPath(m.where, "rotation_rounds")));
     pose = std::max(pose, JsonInteger(field(m, "pose_rounds"), JsonPath(m.where, "pose_rounds")));
     refine = std::max(refine, count(m, "refine_steps"));
     exchanges = std::max(exchanges, count(m, "refine_exchanges"));
@@ -78,7 +83,8 @@ Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, c
   for (const auto& p : parts) {
     for (const auto& f : p.factors()) {
       if (!g.HasVariable(f.from) || !g.HasVariable(f.to)) continue;
-      if (f.IsInterRobot() && !seen.insert({std::min(f.from, f.to), std::max(f.from, f.to)}).second) continue;
+      if (f.IsInterRobot() && !seen.insert({std::min(f.from, f.to), std::max(f.from, f.to)}).second)
+        continue;
       g.AddFactor(f);
     }
   }
@@ -93,7 +99,8 @@ Json Evaluate(uint32_t run, const Json& first, const std::set<uint32_t>& team, c
   const uint32_t coordinator = *team.begin();
   const size_t constraints = g.NumInterRobotFactors();
   e["constraints"] = constraints;
-  e["constraints_added"] = static_cast<int64_t>(constraints) - static_cast<int64_t>(last_constraints[coordinator]);
+  e["constraints_added"] =
+      static_cast<int64_t>(constraints) - static_cast<int64_t>(last_constraints[coordinator]);
   last_constraints[coordinator] = constraints;
   e["keyframes_and_objects"] = g.NumVariables();
   e["cost"] = optimizer::ChordalCost(g, dist);
@@ -126,7 +133,8 @@ OnlineTimeline EvaluateOnlineRuns(const std::string& out, const simulator::Objec
     const Json& runs = JsonArray(JsonField(j, "runs", path + ":"), path + ": runs");
     for (size_t i = 0; i < runs.size(); ++i) {
       const std::string where = JsonPath(path + ": runs", i);
-      const auto run = static_cast<uint32_t>(JsonInteger(JsonField(runs[i], "run", where), JsonPath(where, "run"), 0, UINT32_MAX));
+      const auto run = static_cast<uint32_t>(
+          JsonInteger(JsonField(runs[i], "run", where), JsonPath(where, "run"), 0, UINT32_MAX));
       // The fields read below without a check (t_call_s, ok, reason, team) are checked here.
       JsonNumber(JsonField(runs[i], "t_call_s", where), JsonPath(where, "t_call_s"));
       JsonBool(JsonField(runs[i], "ok", where), JsonPath(where, "ok"));
@@ -154,7 +162,8 @@ OnlineTimeline EvaluateOnlineRuns(const std::string& out, const simulator::Objec
       }
     }
     for (uint32_t m : team) {
-      if (!completed.count(m) && failure.empty()) failure = "robot " + std::to_string(m) + " never started it";
+      if (!completed.count(m) && failure.empty())
+        failure = "robot " + std::to_string(m) + " never started it";
     }
     if (!failure.empty()) {
       Json a;
@@ -176,7 +185,8 @@ OnlineTimeline EvaluateOnlineRuns(const std::string& out, const simulator::Objec
       result.abandoned.push_back(std::move(a));
     }
   }
-  std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [t, e] : entries) result.timeline.push_back(std::move(e));
   return result;
 }

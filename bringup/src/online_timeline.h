@@ -14,7 +14,7 @@
 namespace rendezvous::cli {
 
 struct OnlineTimeline {
-  Json timeline = Json::array();  ///< report.json "timeline": one entry per completed run, by time
+  Json timeline = Json::array();   ///< report.json "timeline": one entry per completed run, by time
   Json abandoned = Json::array();  ///< runs some member did not complete, with the reasons
   double worst_ate_ratio = 0.0;    ///< max over the timeline of ate_m / ate_centralized_m
 };

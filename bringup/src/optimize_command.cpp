@@ -14,7 +14,8 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout = R"(INPUT is a g2o file (2D or 3D), a folder of per-robot g2o files (0.g2o, 1.g2o, ...; GTSAM symbol
+const char* kAbout =
+    R"(INPUT is a g2o file (2D or 3D), a folder of per-robot g2o files (0.g2o, 1.g2o, ...; GTSAM symbol
 keys), or a Kimera-Multi folder (robotK/measurements.csv).)";
 
 struct OptimizeArgs {
@@ -91,8 +92,7 @@ void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_flag("--jacobi", o.jacobi,
                 "Jacobi iterations (all robots in parallel) instead of Gauss-Seidel");
-  sub->add_option("--sor", o.sor_gamma,
-                  "successive over-relaxation factor in (0, 2) (default 1)")
+  sub->add_option("--sor", o.sor_gamma, "successive over-relaxation factor in (0, 2) (default 1)")
       ->option_text("GAMMA")
       ->check(kFinite);
   sub->add_option("--pose-passes", o.pose_passes,

@@ -2,9 +2,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "rendezvous/eval/metrics.h"
@@ -33,7 +33,8 @@ OptimizeResult RunDgs(const PoseGraph& graph, const OptimizeOptions& options) {
   params.rotation_tolerance = options.tolerance;
   params.pose_tolerance = options.tolerance;
   OptimizeResult result;
-  const optimizer::DgsSummary s = optimizer::RunDistributedGaussSeidel(graph, params, &result.poses);
+  const optimizer::DgsSummary s =
+      optimizer::RunDistributedGaussSeidel(graph, params, &result.poses);
   if (options.verbose) {
     for (const auto& [t, cost] : s.cost_trace) {
       std::fprintf(stderr, "[rendezvous] %.3f s: cost %.10g\n", t, cost);
@@ -98,7 +99,8 @@ OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& op
   const double init_s = Since(t0);
   const double init_cost = optimizer::ChordalCost(graph, result.poses);
   if (options.verbose) {
-    std::fprintf(stderr, "[rendezvous] chordal initialisation: cost %.10g (%.3f s)\n", init_cost, init_s);
+    std::fprintf(stderr, "[rendezvous] chordal initialisation: cost %.10g (%.3f s)\n", init_cost,
+                 init_s);
   }
   optimizer::SolverParams params;
   params.objective = options.objective;
@@ -160,7 +162,9 @@ void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& pose
 
 void PrintSummary(const Json& report, std::ostream& out) {
   // The report is this program's own: a missing or mistyped field prints as 0 or "?".
-  auto num = [&](const Json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0; };
+  auto num = [&](const Json& j, const char* key) {
+    return j.contains(key) && j[key].is_number() ? j[key].get<double>() : 0.0;
+  };
   char line[256];
   std::snprintf(line, sizeof(line), "%-12s %8s %8s %8s %16s %8s %10s %9s\n", "method", "robots",
                 "poses", "edges", "cost (SE-Sync)", "iters", "time [s]", "converged");
@@ -173,26 +177,33 @@ void PrintSummary(const Json& report, std::ostream& out) {
   } else {
     total_iters = num(report, "iterations");
   }
-  const std::string method = report.contains("method") && report["method"].is_string() ? report["method"].get<std::string>() : "?";
-  const bool converged = report.contains("converged") && report["converged"].is_boolean() && report["converged"].get<bool>();
+  const std::string method = report.contains("method") && report["method"].is_string()
+                                 ? report["method"].get<std::string>()
+                                 : "?";
+  const bool converged = report.contains("converged") && report["converged"].is_boolean() &&
+                         report["converged"].get<bool>();
   std::snprintf(line, sizeof(line), "%-12s %8.0f %8.0f %8.0f %16.10g %8.0f %10.3f %9s\n",
-                method.c_str(), num(report, "robots"), num(report, "poses"),
-                num(report, "edges"), num(report, "cost"), total_iters, num(report, "wall_time_s"),
+                method.c_str(), num(report, "robots"), num(report, "poses"), num(report, "edges"),
+                num(report, "cost"), total_iters, num(report, "wall_time_s"),
                 converged ? "yes" : "no");
   out << line;
   if (report.contains("centralized_cost")) {
-    std::snprintf(line, sizeof(line), "centralized optimum of the same graph: %.10g\n", num(report, "centralized_cost"));
+    std::snprintf(line, sizeof(line), "centralized optimum of the same graph: %.10g\n",
+                  num(report, "centralized_cost"));
     out << line;
   }
   if (report.contains("bytes_sent")) {
-    std::snprintf(line, sizeof(line), "exchanged %.0f bytes in %.0f messages (payload minimum %.0f)\n",
-                  num(report["bytes_sent"], "total"), num(report, "messages"), num(report, "payload_min_bytes"));
+    std::snprintf(line, sizeof(line),
+                  "exchanged %.0f bytes in %.0f messages (payload minimum %.0f)\n",
+                  num(report["bytes_sent"], "total"), num(report, "messages"),
+                  num(report, "payload_min_bytes"));
     out << line;
   }
   if (report.contains("ate_m")) {
     out << "ATE against ground truth (translation RMSE, m):\n";
     for (const auto& [robot, value] : report["ate_m"].items()) {
-      std::snprintf(line, sizeof(line), "  %-10s %10.4f\n", robot.c_str(), value.is_number() ? value.get<double>() : 0.0);
+      std::snprintf(line, sizeof(line), "  %-10s %10.4f\n", robot.c_str(),
+                    value.is_number() ? value.get<double>() : 0.0);
       out << line;
     }
   }

@@ -2,8 +2,8 @@
 // optimize and demo commands).
 #pragma once
 
-#include <ostream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -21,8 +21,8 @@ struct OptimizeOptions {
   // Distributed Gauss-Seidel (methods dgs and dgs-refine).
   bool jacobi = false;
   double sor_gamma = 1.0;
-  int pose_passes = 1;          ///< dgs: Gauss-Newton passes of the pose stage
-  double tolerance = 0.1;       ///< dgs: rotation and pose stage tolerance (max |dy| of a round)
+  int pose_passes = 1;     ///< dgs: Gauss-Newton passes of the pose stage
+  double tolerance = 0.1;  ///< dgs: rotation and pose stage tolerance (max |dy| of a round)
   bool flagged_init = true;
   std::vector<uint32_t> order;
 };

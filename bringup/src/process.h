@@ -16,8 +16,8 @@ struct ChildProcess {
   std::string log_path;
   pid_t pid = -1;
   bool running = false;
-  int exit_code = -1;       ///< exit status, or 128 + signal
-  long max_rss_kb = 0;      ///< peak resident memory
+  int exit_code = -1;   ///< exit status, or 128 + signal
+  long max_rss_kb = 0;  ///< peak resident memory
   double wall_s = 0.0;
   std::chrono::steady_clock::time_point started;
 };

@@ -7,10 +7,10 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
 #include <utility>
-#include <nlohmann/json.hpp>
 
 namespace rendezvous::cli {
 namespace {
@@ -318,8 +318,10 @@ std::string OnlineRunsTableHtml(const Json& report) {
   if (timeline.empty()) {
     h << "<p class='bad'>No team run completed during the mission.</p>";
   } else {
-    h << "<table><tr><th>run</th><th>t start s</th><th>t end s</th><th>robots</th><th>constraints</th><th>start</th>"
-         "<th>rounds: rotation + pose</th><th>refinement: steps / exchanges</th><th>cost</th><th>cost centralized</th>"
+    h << "<table><tr><th>run</th><th>t start s</th><th>t end "
+         "s</th><th>robots</th><th>constraints</th><th>start</th>"
+         "<th>rounds: rotation + pose</th><th>refinement: steps / "
+         "exchanges</th><th>cost</th><th>cost centralized</th>"
          "<th>ATE m</th><th>ATE ratio</th></tr>";
     for (const auto& [t, e] : timeline) {
       std::set<uint32_t> robots;
@@ -331,14 +333,17 @@ std::string OnlineRunsTableHtml(const Json& report) {
       const Json* rounds = JsonFind(*e, "rounds");
       const Json* warm = JsonFind(*e, "warm_start");
       const double ratio = NumberOr(e, "ate_ratio");
-      h << "<tr" << (ratio > 1.01 ? " class='alone'" : "") << "><td>" << Number(NumberOr(e, "run")) << "</td><td>"
-        << Seconds(t) << "</td><td>" << Seconds(NumberOr(e, "t_end_s")) << "</td><td>" << RobotSet(robots) << "</td><td>"
-        << Number(NumberOr(e, "constraints")) << "</td><td>"
-        << (warm && warm->is_boolean() && warm->get<bool>() ? "warm" : "two stages") << "</td><td>"
-        << Number(NumberOr(rounds, "rotation")) << " + " << Number(NumberOr(rounds, "pose")) << "</td><td>"
-        << Number(NumberOr(rounds, "refine_steps")) << " / " << Number(NumberOr(rounds, "refine_exchanges"))
-        << "</td><td>" << Number(NumberOr(e, "cost")) << "</td><td>" << Number(NumberOr(e, "cost_centralized"))
-        << "</td><td>" << Number(NumberOr(e, "ate_m")) << "</td><td>" << Number(ratio) << "</td></tr>";
+      h << "<tr" << (ratio > 1.01 ? " class='alone'" : "") << "><td>" << Number(NumberOr(e, "run"))
+        << "</td><td>" << Seconds(t) << "</td><td>" << Seconds(NumberOr(e, "t_end_s"))
+        << "</td><td>" << RobotSet(robots) << "</td><td>" << Number(NumberOr(e, "constraints"))
+        << "</td><td>" << (warm && warm->is_boolean() && warm->get<bool>() ? "warm" : "two stages")
+        << "</td><td>" << Number(NumberOr(rounds, "rotation")) << " + "
+        << Number(NumberOr(rounds, "pose")) << "</td><td>"
+        << Number(NumberOr(rounds, "refine_steps")) << " / "
+        << Number(NumberOr(rounds, "refine_exchanges")) << "</td><td>"
+        << Number(NumberOr(e, "cost")) << "</td><td>" << Number(NumberOr(e, "cost_centralized"))
+        << "</td><td>" << Number(NumberOr(e, "ate_m")) << "</td><td>" << Number(ratio)
+        << "</td></tr>";
     }
     h << "</table>";
   }
@@ -347,8 +352,8 @@ std::string OnlineRunsTableHtml(const Json& report) {
     h << "<p>Abandoned runs (a member left radio range or joined another run):</p><ul>";
     for (const auto& a : abandoned) {
       const Json* why = JsonFind(a, "reason");
-      h << "<li>run " << Number(NumberOr(&a, "run")) << " at t = " << Seconds(NumberOr(&a, "t_s")) << " s: "
-        << HtmlEscape(why && why->is_string() ? why->get<std::string>() : "?") << "</li>";
+      h << "<li>run " << Number(NumberOr(&a, "run")) << " at t = " << Seconds(NumberOr(&a, "t_s"))
+        << " s: " << HtmlEscape(why && why->is_string() ? why->get<std::string>() : "?") << "</li>";
     }
     h << "</ul>";
   }

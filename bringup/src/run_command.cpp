@@ -11,31 +11,32 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "experiment.h"
-#include "optimize_run.h"
 #include "object_experiment.h"
+#include "optimize_run.h"
 #include "process.h"
-#include "team_run.h"
 #include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
-#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/simulator/grid_world.h"
+#include "team_run.h"
 
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout = R"(Runs a multi-robot experiment over DDS on this host: one container process per robot (its
+const char* kAbout =
+    R"(Runs a multi-robot experiment over DDS on this host: one container process per robot (its
 optimizer component on the robot's own DDS domain) and one radio process per robot that bridges
 to the shared team domain while a rendezvous is on, limited to the configured bytes per second.
 Writes DIR/report.json, DIR/result.g2o (the team's estimate) and per-robot folders DIR/robotK/
@@ -55,7 +56,8 @@ std::string ResolveDataset(const std::string& dataset) {
   if (std::filesystem::exists(dataset)) return dataset;
   const std::string under = DataPath(dataset);
   if (std::filesystem::exists(under)) return under;
-  throw ConfigError("experiment.dataset", "'" + dataset + "' is neither a path nor under " + DataRoot());
+  throw ConfigError("experiment.dataset",
+                    "'" + dataset + "' is neither a path nor under " + DataRoot());
 }
 
 int Run(const RunArgs& args) {
@@ -68,7 +70,8 @@ int Run(const RunArgs& args) {
     const std::string out = args.out.value_or("out/" + cfg.name);
     std::filesystem::create_directories(out);
 
-    if (cfg.dataset == "objects") return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);
+    if (cfg.dataset == "objects")
+      return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);
 
     // The team's graph.
     PoseGraph graph;
@@ -87,13 +90,14 @@ int Run(const RunArgs& args) {
         graph = SplitIntoRobots(graph, static_cast<uint32_t>(cfg.robots));
       }
     }
-    if (graph.RobotIds().size() < 2) throw ConfigError("experiment.robots", "a team needs at least 2 robots");
+    if (graph.RobotIds().size() < 2)
+      throw ConfigError("experiment.robots", "a team needs at least 2 robots");
     // A partition of its own keeps this run apart from any other on the same domain ids.
     const std::string session = cfg.name + "-" + std::to_string(::getpid());
     if (verbose) {
       std::fprintf(stderr, "[run] %s: %zu robots, %zu poses, %zu edges (%zu inter-robot)\n",
-                   cfg.name.c_str(), graph.RobotIds().size(), graph.NumVariables(), graph.NumFactors(),
-                   graph.NumInterRobotFactors());
+                   cfg.name.c_str(), graph.RobotIds().size(), graph.NumVariables(),
+                   graph.NumFactors(), graph.NumInterRobotFactors());
     }
     InstallInterruptHandlers();
     TeamRun run = RunTeamOverDds(graph, cfg, out, session, verbose);
@@ -107,7 +111,8 @@ int Run(const RunArgs& args) {
     optimizer::DgsParams ref_params = cfg.dgs;
     ref_params.robot_order = run.order;
     std::vector<Pose3> ref_poses;
-    const optimizer::DgsSummary ref = optimizer::RunDistributedGaussSeidel(graph, ref_params, &ref_poses);
+    const optimizer::DgsSummary ref =
+        optimizer::RunDistributedGaussSeidel(graph, ref_params, &ref_poses);
     report["cost"] = cost;
     report["in_process_cost"] = ref.final_cost;
     report["cost_relative_difference"] = (cost - ref.final_cost) / ref.final_cost;
@@ -121,8 +126,9 @@ int Run(const RunArgs& args) {
     WriteG2o(solved, out + "/result.g2o", G2oKeyFormat::kGtsamSymbol);
     WriteJsonFile(report, out + "/report.json");
     PrintSummary(report, std::cout);
-    std::printf("over DDS: cost %.10g, in process %.10g (relative difference %.2e); %zu processes\n",
-                cost, ref.final_cost, (cost - ref.final_cost) / ref.final_cost, num_processes);
+    std::printf(
+        "over DDS: cost %.10g, in process %.10g (relative difference %.2e); %zu processes\n", cost,
+        ref.final_cost, (cost - ref.final_cost) / ref.final_cost, num_processes);
     std::printf("results in %s/ (report.json, result.g2o, robotK/)\n", out.c_str());
     return 0;
   } catch (const Error& e) {

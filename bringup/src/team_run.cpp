@@ -9,23 +9,22 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
-#include <nlohmann/json.hpp>
 
 #include "process.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
-#include "rendezvous/optimizer/dgs_node.h"
-#include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/optimizer/dgs.h"
+#include "rendezvous/optimizer/dgs_node.h"
 
 namespace rendezvous::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
 void OnInterrupt(int) { g_interrupted = true; }
-
 
 // Resending a round is a safety net for lossy links; on a slow link it must not crowd out the
 // first copies: wait at least as long as ~20 kB take to cross.
@@ -90,16 +89,18 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     std::ofstream p(r.dir + "/params.yaml");
     p << "optimizer:\n  graph: " << r.dir << "/graph.g2o\n  team: " << YamlList(team)
       << "\n  anchor_robot: " << anchor.robot_id << "\n  anchor_index: " << anchor.index
-      << "\n  order: " << YamlList(order) << "\n" << optimizer::DgsParamsYaml(cfg.dgs, "  ")
-      << "  resend_period_ms: " << ResendPeriodMs(cfg) << "\n";
+      << "\n  order: " << YamlList(order) << "\n"
+      << optimizer::DgsParamsYaml(cfg.dgs, "  ") << "  resend_period_ms: " << ResendPeriodMs(cfg)
+      << "\n";
     p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
-      << "\n  team: " << YamlList(team)
-      << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  period_ms: " << cfg.period_ms
-      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r.id)
+      << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
+      << "\n  period_ms: " << cfg.period_ms << "\n  loss: " << cfg.loss
+      << "\n  seed: " << (cfg.seed * 1000 + r.id)
       << "\n  neighbours: " << YamlList({neighbours[r.id].begin(), neighbours[r.id].end()}) << "\n";
     if (!cfg.windows.empty()) {
       p << "  rendezvous:\n";
-      for (const auto& w : cfg.windows) p << "    - {start_s: " << w.start_s << ", end_s: " << w.end_s << "}\n";
+      for (const auto& w : cfg.windows)
+        p << "    - {start_s: " << w.start_s << ", end_s: " << w.end_s << "}\n";
     }
     if (!p) throw IoError("cannot write " + r.dir + "/params.yaml");
     robots.push_back(r);
@@ -112,10 +113,21 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     // The same container executable, loading one component: the optimizer or the radio.
     auto configure = [&](ChildProcess* c, const std::string& name, const std::string& component) {
       c->name = name + std::to_string(r.id);
-      c->argv = {bin + "/rendezvous_container", "--robot", std::to_string(r.id), "--domain",
-                 std::to_string(r.domain), "--components", component, "--params",
-                 r.dir + "/params.yaml", "--out", r.dir, "--status-period", "2",
-                 "--partition", session};
+      c->argv = {bin + "/rendezvous_container",
+                 "--robot",
+                 std::to_string(r.id),
+                 "--domain",
+                 std::to_string(r.domain),
+                 "--components",
+                 component,
+                 "--params",
+                 r.dir + "/params.yaml",
+                 "--out",
+                 r.dir,
+                 "--status-period",
+                 "2",
+                 "--partition",
+                 session};
       c->log_path = r.dir + "/" + component + ".log";
     };
     configure(&r.container, "robot", "optimizer");
@@ -125,7 +137,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     all.push_back(&r.container);
     all.push_back(&r.radio);
   }
-  const double startup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double startup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::string failure;
   auto last_progress = t0;
@@ -134,7 +147,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     for (auto& r : robots) done += std::filesystem::exists(r.dir + "/result.json");
     for (auto* c : all) {
       if (!Poll(c) && c->exit_code != 0 && failure.empty()) {
-        failure = c->name + " exited with code " + std::to_string(c->exit_code) + " (see its log " + c->log_path + ")";
+        failure = c->name + " exited with code " + std::to_string(c->exit_code) + " (see its log " +
+                  c->log_path + ")";
       }
     }
     const auto now = std::chrono::steady_clock::now();
@@ -146,8 +160,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
       break;
     }
     if (elapsed > cfg.timeout_s) {
-      failure = "timed out after " + std::to_string(cfg.timeout_s) + " s with " + std::to_string(done) + "/" +
-                std::to_string(robots.size()) + " robots done";
+      failure = "timed out after " + std::to_string(cfg.timeout_s) + " s with " +
+                std::to_string(done) + "/" + std::to_string(robots.size()) + " robots done";
       break;
     }
     if (verbose && now - last_progress > std::chrono::seconds(1)) {
@@ -188,13 +202,17 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     Json res = ReadJsonFile(path);
     const Json& iterations = JsonField(res, "iterations", path + ":");
     const std::string it_at = path + ": iterations";
-    max_rot = std::max(max_rot, JsonInteger(JsonField(iterations, "rotation", it_at), it_at + ".rotation"));
-    max_pose = std::max(max_pose, JsonInteger(JsonField(iterations, "pose", it_at), it_at + ".pose"));
+    max_rot = std::max(max_rot,
+                       JsonInteger(JsonField(iterations, "rotation", it_at), it_at + ".rotation"));
+    max_pose =
+        std::max(max_pose, JsonInteger(JsonField(iterations, "pose", it_at), it_at + ".pose"));
     if (const Json* s = JsonFind(iterations, "refine_steps")) {
       max_refine = std::max(max_refine, JsonInteger(*s, it_at + ".refine_steps"));
     }
-    messages += static_cast<uint64_t>(JsonInteger(JsonField(res, "messages_sent", path + ":"), path + ": messages_sent"));
-    bytes += static_cast<uint64_t>(JsonInteger(JsonField(res, "bytes_sent", path + ":"), path + ": bytes_sent"));
+    messages += static_cast<uint64_t>(
+        JsonInteger(JsonField(res, "messages_sent", path + ":"), path + ": messages_sent"));
+    bytes += static_cast<uint64_t>(
+        JsonInteger(JsonField(res, "bytes_sent", path + ":"), path + ": bytes_sent"));
     per_robot["robot" + std::to_string(r.id)] = std::move(res);
   }
   report["robot_results"] = std::move(per_robot);

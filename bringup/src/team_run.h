@@ -22,8 +22,8 @@ std::atomic<bool>& Interrupted();
 void InstallInterruptHandlers();
 
 struct TeamRun {
-  std::string failure;        ///< empty when every robot finished
-  std::vector<Pose3> poses;   ///< the team's estimate, indexed as the graph's variables
+  std::string failure;          ///< empty when every robot finished
+  std::vector<Pose3> poses;     ///< the team's estimate, indexed as the graph's variables
   std::vector<uint32_t> order;  ///< the Gauss-Seidel order used
   Json report;  ///< robot_results, iterations, messages, bytes_sent, processes, links, times
 };

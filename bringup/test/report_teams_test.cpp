@@ -2,6 +2,7 @@
 #include "report_teams.h"
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 namespace rendezvous::cli {
@@ -131,7 +132,8 @@ TEST(ReportTeams, OnlineRunsTableShowsWarmStartsRefinementAndMarksBadRatios) {
   EXPECT_TRUE(Contains(h, "class='alone'")) << "a ratio above 1.01 is red: " << h;
   EXPECT_LT(h.find("<td>20</td>"), h.find("<td>50</td>")) << "in clock order: " << h;
   EXPECT_TRUE(Contains(h, "run 3 at t = 60 s: robot 0: the link to robot 1 went down")) << h;
-  EXPECT_TRUE(Contains(OnlineRunsTableHtml(ParseJson(kNobody)), "No team run completed")) << "empty timeline";
+  EXPECT_TRUE(Contains(OnlineRunsTableHtml(ParseJson(kNobody)), "No team run completed"))
+      << "empty timeline";
 }
 
 }  // namespace

@@ -12,18 +12,18 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
 
 #include "bench_common.h"
 #include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
-#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/objective.h"
@@ -90,14 +90,16 @@ struct BenchOptions {
 std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* options) {
   CLI::App app("", kProgram);
   char footer[512];
-  std::snprintf(footer, sizeof footer,
-                "Tables go to stdout, progress to stderr. Exits 1 when a refined result ends farther\n"
-                "than %g (relative) from F* or a run fails, or when data is missing under CI=true;\n"
-                "skips missing data otherwise.",
-                kGapTolerance);
-  cli::Describe(&app,
-                std::string(kProgram) + " [--quick] [--tables dm,refine,grid] [--data DIR] [--json OUT.json]",
-                "", footer);
+  std::snprintf(
+      footer, sizeof footer,
+      "Tables go to stdout, progress to stderr. Exits 1 when a refined result ends farther\n"
+      "than %g (relative) from F* or a run fails, or when data is missing under CI=true;\n"
+      "skips missing data otherwise.",
+      kGapTolerance);
+  cli::Describe(
+      &app,
+      std::string(kProgram) + " [--quick] [--tables dm,refine,grid] [--data DIR] [--json OUT.json]",
+      "", footer);
   app.add_flag("--quick", options->quick,
                "small subset: the distributed-mapper sets (milliseconds each),\n"
                "smallGrid3D among 5 robots, grid worlds of 2, 4, 9 robots");

@@ -20,17 +20,17 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
 
 #include "bench_common.h"
 #include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
-#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/objective.h"
 
@@ -62,10 +62,11 @@ std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* options) {
                 "Exits 1 when a solver ends farther than %g (relative) from F*, or when data is\n"
                 "missing under CI=true; skips missing data otherwise.",
                 kGapTolerance);
-  cli::Describe(&app,
-                "rendezvous_bench_solvers [--files a,b,c] [--data DIR] [--json OUT.json]\n"
-                "                                [--ceres-threads 1,2] [--repeat N] [--ceres-report]",
-                "", footer);
+  cli::Describe(
+      &app,
+      "rendezvous_bench_solvers [--files a,b,c] [--data DIR] [--json OUT.json]\n"
+      "                                [--ceres-threads 1,2] [--repeat N] [--ceres-report]",
+      "", footer);
   app.add_option("--files", options->files,
                  "pose graphs under DIR/pose_graphs (name without .g2o, or a\n"
                  "path to a .g2o file); default sphere2500,torus3D,cubicle,\n"

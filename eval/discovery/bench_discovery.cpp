@@ -16,18 +16,21 @@
 
 namespace {
 
-const char* kAbout = R"(Runs object discovery on the mOSD scenes test0, test16, test31 and learn0, matches segments to the
+const char* kAbout =
+    R"(Runs object discovery on the mOSD scenes test0, test16, test31 and learn0, matches segments to the
 labelled objects (found when IoU >= 0.5 over valid point indices) and prints recall and precision
 per scene and overall, the median time of discovery on one 640x480 frame, and the memory of the
 segments (point indices) and of 5 mm voxel models against the raw cloud.)";
 
-const char* kScenes[] = {"test/test0.pcd", "test/test16.pcd", "test/test31.pcd", "learn/learn0.pcd"};
+const char* kScenes[] = {"test/test0.pcd", "test/test16.pcd", "test/test31.pcd",
+                         "learn/learn0.pcd"};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace rendezvous;
-  std::string data = std::getenv("RENDEZVOUS_DATA") ? std::getenv("RENDEZVOUS_DATA") : "../shared/data";
+  std::string data =
+      std::getenv("RENDEZVOUS_DATA") ? std::getenv("RENDEZVOUS_DATA") : "../shared/data";
   int runs = 10;
   double min_recall = 0.9, min_precision = 0.9;
   CLI::App app("", "rendezvous_bench_discovery");
@@ -61,7 +64,8 @@ int main(int argc, char** argv) {
     const discovery::Cloud& cloud = clouds.back();
     const auto t0 = std::chrono::steady_clock::now();
     const auto result = discovery::Discover(cloud, params);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const auto score = eval::MatchSegments(result.segments, eval::MosdObjects(cloud));
     std::printf("%-18s %7zu %8zu %7.3f %9.3f %6.1f ", scene, score.num_objects, score.num_segments,
                 score.Recall(), score.Precision(), ms);
@@ -83,27 +87,37 @@ int main(int argc, char** argv) {
   for (int r = 0; r < runs; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     result = discovery::Discover(frame, params);
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(ms.begin(), ms.end());
-  std::printf("discovery time, %ux%u frame (%zu valid points): median %.1f ms, min %.1f ms, max %.1f ms over %d runs\n",
-              frame.width, frame.height, frame.NumValid(), ms[ms.size() / 2], ms.front(), ms.back(), runs);
+  std::printf(
+      "discovery time, %ux%u frame (%zu valid points): median %.1f ms, min %.1f ms, max %.1f ms "
+      "over %d runs\n",
+      frame.width, frame.height, frame.NumValid(), ms[ms.size() / 2], ms.front(), ms.back(), runs);
 
   // Memory: the raw cloud as stored (x y z rgba, 16 bytes a point) vs what discovery keeps.
   const size_t raw_bytes = frame.size() * 16;
   size_t index_bytes = 0, model_bytes = 0;
   for (const auto& s : result.segments) {
     index_bytes += s.indices.size() * sizeof(uint32_t) + sizeof(discovery::Segment);
-    model_bytes += discovery::VoxelGridFilter([&] {
-                     std::vector<Eigen::Vector3f> pts;
-                     for (uint32_t i : s.indices) pts.push_back(frame.points[i]);
-                     return pts;
-                   }(), 0.005).size() * sizeof(Eigen::Vector3f);
+    model_bytes += discovery::VoxelGridFilter(
+                       [&] {
+                         std::vector<Eigen::Vector3f> pts;
+                         for (uint32_t i : s.indices) pts.push_back(frame.points[i]);
+                         return pts;
+                       }(),
+                       0.005)
+                       .size() *
+                   sizeof(Eigen::Vector3f);
   }
-  std::printf("memory: raw cloud %.2f MB; segments as indices %.3f MB (%.1f%%); 5 mm voxel models %.3f MB (%.2f%%)\n",
-              raw_bytes / 1e6, index_bytes / 1e6, 100.0 * index_bytes / raw_bytes, model_bytes / 1e6,
-              100.0 * model_bytes / raw_bytes);
+  std::printf(
+      "memory: raw cloud %.2f MB; segments as indices %.3f MB (%.1f%%); 5 mm voxel models %.3f MB "
+      "(%.2f%%)\n",
+      raw_bytes / 1e6, index_bytes / 1e6, 100.0 * index_bytes / raw_bytes, model_bytes / 1e6,
+      100.0 * model_bytes / raw_bytes);
   const bool ok = recall >= min_recall && precision >= min_precision;
-  std::printf("targets: recall >= %.2f, precision >= %.2f: %s\n", min_recall, min_precision, ok ? "met" : "NOT met");
+  std::printf("targets: recall >= %.2f, precision >= %.2f: %s\n", min_recall, min_precision,
+              ok ? "met" : "NOT met");
   return ok ? 0 : 1;
 }

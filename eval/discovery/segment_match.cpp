@@ -49,7 +49,8 @@ MatchScore MatchSegments(const std::vector<discovery::Segment>& segments,
     score.best_iou.push_back(best);
     score.objects_found += best >= threshold ? 1 : 0;
   }
-  score.segments_matched = static_cast<size_t>(std::count(segment_matched.begin(), segment_matched.end(), 1));
+  score.segments_matched =
+      static_cast<size_t>(std::count(segment_matched.begin(), segment_matched.end(), 1));
   return score;
 }
 

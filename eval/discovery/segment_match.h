@@ -18,8 +18,8 @@ std::map<uint32_t, std::vector<uint32_t>> MosdObjects(const discovery::Cloud& cl
 struct MatchScore {
   size_t num_objects = 0;
   size_t num_segments = 0;
-  size_t objects_found = 0;    ///< objects with a segment of IoU >= threshold
-  size_t segments_matched = 0; ///< segments with IoU >= threshold against an object
+  size_t objects_found = 0;      ///< objects with a segment of IoU >= threshold
+  size_t segments_matched = 0;   ///< segments with IoU >= threshold against an object
   std::vector<double> best_iou;  ///< per object (in id order), the best IoU of any segment
   double Recall() const { return num_objects ? double(objects_found) / num_objects : 1.0; }
   double Precision() const { return num_segments ? double(segments_matched) / num_segments : 1.0; }

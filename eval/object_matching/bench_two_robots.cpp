@@ -13,15 +13,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
 
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
-#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/trajectory_export.h"
 #include "rendezvous/optimizer/centralized_solver.h"
@@ -63,7 +63,8 @@ Json ToJson(const Pose3& T) {
 Trajectory StampedTrajectory(const frontend::DatasetPlayer& player, std::size_t first,
                              const std::vector<Pose3>& poses) {
   Trajectory t;
-  for (std::size_t k = 0; k < poses.size(); ++k) t.push_back({player.frame(first + k).stamp, poses[k]});
+  for (std::size_t k = 0; k < poses.size(); ++k)
+    t.push_back({player.frame(first + k).stamp, poses[k]});
   return t;
 }
 
@@ -138,7 +139,8 @@ int Run(int argc, char** argv) {
                  "writes robot0.tum, robot1.tum (team frame = robot 0's first camera),\n"
                  "objects.json, report.json (default: out/bench_two_robots)")
       ->option_text("DIR");
-  app.add_option("--split", split, "robot 0: frames [0, K), robot 1: frames [K, N) (default: N / 2)")
+  app.add_option("--split", split,
+                 "robot 0: frames [0, K), robot 1: frames [K, N) (default: N / 2)")
       ->option_text("K");
   app.add_option("--max-relative-m", max_rel_m,
                  "exit 1 unless the match is accepted, robot 1's frame in robot 0's\n"
@@ -157,7 +159,8 @@ int Run(int argc, char** argv) {
                  "object gate of a hypothesis (default 0.45)")
       ->option_text("F")
       ->check(cli::kFinite);
-  app.add_option("--min-score", min_score, "verification score of the best hypothesis (default 0.3)")
+  app.add_option("--min-score", min_score,
+                 "verification score of the best hypothesis (default 0.3)")
       ->option_text("F")
       ->check(cli::kFinite);
   app.add_option("--min-ratio", min_ratio, "best / runner-up verification score (default 1.5)")
@@ -169,18 +172,24 @@ int Run(int argc, char** argv) {
       ->check(cli::kFinite);
   app.add_flag("--no-wrong-objects", skip_wrong,
                "skip the wrong-object checks (experiments; fails them)");
-  app.add_flag_callback("--keep-floor", [&] { scene_params.remove_floor = false; },
-                        "keep the floor in the scene clouds");
-  app.add_flag_callback("--keep-object", [&] { scene_params.exclude_object_m = 0.0; },
-                        "keep the object in the scene clouds");
-  app.add_flag_callback("--no-align-observations", [&] { params.align_observations = false; },
-                        "pose-object factors from the odometry only");
-  app.add_flag_callback("--object-view-score", [&] { vopt.use_object_view_score = true; },
-                        "rank by the model-vs-depth visibility score");
-  app.add_flag_callback("--no-object-view-score", [&] { vopt.use_object_view_score = false; },
-                        "do not rank by the model-vs-depth visibility score");
-  app.add_flag_callback("--no-frame-object-score", [&] { vopt.use_frame_object_score = false; },
-                        "do not rank by the junction frame-to-frame object score");
+  app.add_flag_callback(
+      "--keep-floor", [&] { scene_params.remove_floor = false; },
+      "keep the floor in the scene clouds");
+  app.add_flag_callback(
+      "--keep-object", [&] { scene_params.exclude_object_m = 0.0; },
+      "keep the object in the scene clouds");
+  app.add_flag_callback(
+      "--no-align-observations", [&] { params.align_observations = false; },
+      "pose-object factors from the odometry only");
+  app.add_flag_callback(
+      "--object-view-score", [&] { vopt.use_object_view_score = true; },
+      "rank by the model-vs-depth visibility score");
+  app.add_flag_callback(
+      "--no-object-view-score", [&] { vopt.use_object_view_score = false; },
+      "do not rank by the model-vs-depth visibility score");
+  app.add_flag_callback(
+      "--no-frame-object-score", [&] { vopt.use_frame_object_score = false; },
+      "do not rank by the junction frame-to-frame object score");
   app.add_option("--object-view-frames", vopt.object_view_frames,
                  "frames of each robot at the junction (default 10, 0: all)")
       ->option_text("N");
@@ -210,8 +219,8 @@ int Run(int argc, char** argv) {
   report["dataset"] = dataset;
   report["frames"] = n;
   report["split"] = K;
-  std::printf("fr3/cabinet, two robots: robot 0 frames [0, %zu), robot 1 frames [%zu, %zu)\n", K,
-              K, n);
+  std::printf("fr3/cabinet, two robots: robot 0 frames [0, %zu), robot 1 frames [%zu, %zu)\n", K, K,
+              n);
 
   // Ground truth relative to robot 0's first camera; robot 1's odometry frame is its first
   // camera, so its true pose in the team frame is G[K].
@@ -236,13 +245,14 @@ int Run(int argc, char** argv) {
     obs[r.robot] = om::ObservationFactors(r, params, &os);
     const double obs_ms = MsSince(t0);
     const auto* m = r.Model();
-    std::printf("robot %u: %zu frames, %d lost; VO %.1f ms/frame; %d object segments -> %zu "
-                "models; object model %zu voxels from %d segments (modeling %.1f ms/frame); "
-                "pose-object factors %d (%d aligned onto the model, %d from the odometry, "
-                "%.1f ms)\n",
-                r.robot, r.size(), lost, r.vo_ms / r.size(), segs, r.modeler.models().size(),
-                m ? m->NumVoxels() : 0, m ? m->num_observations() : 0,
-                r.modeling_ms / r.size(), os.frames, os.aligned, os.fallback, obs_ms);
+    std::printf(
+        "robot %u: %zu frames, %d lost; VO %.1f ms/frame; %d object segments -> %zu "
+        "models; object model %zu voxels from %d segments (modeling %.1f ms/frame); "
+        "pose-object factors %d (%d aligned onto the model, %d from the odometry, "
+        "%.1f ms)\n",
+        r.robot, r.size(), lost, r.vo_ms / r.size(), segs, r.modeler.models().size(),
+        m ? m->NumVoxels() : 0, m ? m->num_observations() : 0, r.modeling_ms / r.size(), os.frames,
+        os.aligned, os.fallback, obs_ms);
     for (std::size_t k = 0; k < r.size(); ++k)
       if (r.segments[k].empty())
         std::printf("  frame %zu: no segment (%s)\n", r.first + k, r.segment_reasons[k].c_str());
@@ -262,10 +272,11 @@ int Run(int argc, char** argv) {
     for (std::size_t k : {std::size_t(3), std::size_t(10), std::size_t(20), r.size() - 1}) {
       const Pose3& g = (r.robot == 0 ? G0 : G1)[k];
       const Pose3 g_rel = (r.robot == 0 ? G0 : G1)[0].Inverse() * g;
-      std::printf("  diag robot %u frame %zu: VO rot %.1f deg, truth rot %.1f deg, diff %.1f deg\n",
-                  r.robot, k, Eigen::AngleAxisd(r.T_odom_camera[k].R).angle() * kRadToDeg,
-                  Eigen::AngleAxisd(g_rel.R).angle() * kRadToDeg,
-                  Eigen::AngleAxisd(g_rel.R.transpose() * r.T_odom_camera[k].R).angle() * kRadToDeg);
+      std::printf(
+          "  diag robot %u frame %zu: VO rot %.1f deg, truth rot %.1f deg, diff %.1f deg\n",
+          r.robot, k, Eigen::AngleAxisd(r.T_odom_camera[k].R).angle() * kRadToDeg,
+          Eigen::AngleAxisd(g_rel.R).angle() * kRadToDeg,
+          Eigen::AngleAxisd(g_rel.R.transpose() * r.T_odom_camera[k].R).angle() * kRadToDeg);
     }
     std::printf("  robot %u VO alone: ATE RMSE %.3f m (SE(3) aligned, own frame)\n", r.robot,
                 ate.translation.rmse);
@@ -304,41 +315,51 @@ int Run(int argc, char** argv) {
     for (const auto& f : sc.frame_points) std::printf(" %zu", f.size());
     std::printf("\n");
   }
-  std::printf("scenes (radius %.1f m, floor %s, object %s): robot 0 %zu points, robot 1 %zu "
-              "points, %zu + %zu depth views, %.0f ms\n",
-              scene_params.radius_m, scene_params.remove_floor ? "removed" : "kept",
-              scene_params.exclude_object_m > 0 ? "excluded" : "kept", scenes[0].points.size(),
-              scenes[1].points.size(), scenes[0].views.size(), scenes[1].views.size(), scene_ms);
+  std::printf(
+      "scenes (radius %.1f m, floor %s, object %s): robot 0 %zu points, robot 1 %zu "
+      "points, %zu + %zu depth views, %.0f ms\n",
+      scene_params.radius_m, scene_params.remove_floor ? "removed" : "kept",
+      scene_params.exclude_object_m > 0 ? "excluded" : "kept", scenes[0].points.size(),
+      scenes[1].points.size(), scenes[0].views.size(), scenes[1].views.size(), scene_ms);
   t0 = Clock::now();
   const om::VerifiedMatch vm =
       om::MatchVerified(model0, up0, scenes[0], model1, up1, scenes[1], vp);
   const objects::ObjectMatch& match = vm.match;
   const double match_ms = MsSince(t0);
   // Evaluation only: the ground truth of T_a_b.
-  const Pose3 T_true_a_b = runs[0].Model()->T_world_object().Inverse() * T_true_0_1 *
-                           runs[1].Model()->T_world_object();
+  const Pose3 T_true_a_b =
+      runs[0].Model()->T_world_object().Inverse() * T_true_0_1 * runs[1].Model()->T_world_object();
   std::printf("object candidates: %zu kept (of %d yaws), %.0f ms; verification %.0f ms\n",
               vm.hypotheses.size(), vp.yaw_hypotheses, vm.candidates_ms, vm.verify_ms);
   Json hj = Json::array();
   for (size_t i = 0; i < vm.hypotheses.size(); ++i) {
     const auto& h = vm.hypotheses[i];
-    const PoseError eo = Difference(h.T_a_b_object, T_true_a_b), e = Difference(h.T_a_b, T_true_a_b);
-    std::printf("  hyp %zu%s yaw0 %5.1f: object overlap %.3f/%.3f fit %.4f tilt %.1f %s | "
-                "scene overlap %.3f/%.3f free %.3f/%.3f view %.3f (pair a%d/b%d %.3f) score %.3f (before ICP %.3f) | vs truth: "
-                "object %.3f m %.1f deg, after ICP %.3f m %.1f deg\n",
-                i, static_cast<int>(i) == vm.chosen ? "*" : (static_cast<int>(i) == vm.runner_up ? "'" : " "),
-                h.yaw_deg, h.overlap_a, h.overlap_b, h.fitness_rmse_m, h.tilt_rad * kRadToDeg,
-                h.gated ? "gated" : "-----", h.scene_overlap_ab, h.scene_overlap_ba, h.free_space_ab,
-                h.free_space_ba, h.view_score, h.best_pair_a, h.best_pair_b, h.best_pair_share, h.score, h.score_before_icp, eo.t_m, eo.r_deg, e.t_m, e.r_deg);
-    std::printf("      object view: a in b's cameras %.3f (free %.3f; %ld consistent, %ld violations, "
-                "%ld occluded), b in a's %.3f (free %.3f; %ld/%ld/%ld)\n",
-                h.object_view_ab, h.object_free_ab, h.object_consistent_ab, h.object_violations_ab,
-                h.object_occluded_ab, h.object_view_ba, h.object_free_ba, h.object_consistent_ba,
-                h.object_violations_ba, h.object_occluded_ba);
+    const PoseError eo = Difference(h.T_a_b_object, T_true_a_b),
+                    e = Difference(h.T_a_b, T_true_a_b);
+    std::printf(
+        "  hyp %zu%s yaw0 %5.1f: object overlap %.3f/%.3f fit %.4f tilt %.1f %s | "
+        "scene overlap %.3f/%.3f free %.3f/%.3f view %.3f (pair a%d/b%d %.3f) score %.3f (before "
+        "ICP %.3f) | vs truth: "
+        "object %.3f m %.1f deg, after ICP %.3f m %.1f deg\n",
+        i,
+        static_cast<int>(i) == vm.chosen ? "*" : (static_cast<int>(i) == vm.runner_up ? "'" : " "),
+        h.yaw_deg, h.overlap_a, h.overlap_b, h.fitness_rmse_m, h.tilt_rad * kRadToDeg,
+        h.gated ? "gated" : "-----", h.scene_overlap_ab, h.scene_overlap_ba, h.free_space_ab,
+        h.free_space_ba, h.view_score, h.best_pair_a, h.best_pair_b, h.best_pair_share, h.score,
+        h.score_before_icp, eo.t_m, eo.r_deg, e.t_m, e.r_deg);
+    std::printf(
+        "      object view: a in b's cameras %.3f (free %.3f; %ld consistent, %ld violations, "
+        "%ld occluded), b in a's %.3f (free %.3f; %ld/%ld/%ld)\n",
+        h.object_view_ab, h.object_free_ab, h.object_consistent_ab, h.object_violations_ab,
+        h.object_occluded_ab, h.object_view_ba, h.object_free_ba, h.object_consistent_ba,
+        h.object_violations_ba, h.object_occluded_ba);
     {
       const PoseError ej = Difference(h.T_a_b_junction_icp, T_true_a_b);
-      std::printf("      frame-to-frame object (junction): %.3f (minus seen-through %.3f); after junction ICP %.3f (%.3f) (%.3f m %.1f deg vs truth)\n",
-                  h.frame_object_score, h.frame_object_free, h.frame_object_score_icp, h.frame_object_free_icp, ej.t_m, ej.r_deg);
+      std::printf(
+          "      frame-to-frame object (junction): %.3f (minus seen-through %.3f); after junction "
+          "ICP %.3f (%.3f) (%.3f m %.1f deg vs truth)\n",
+          h.frame_object_score, h.frame_object_free, h.frame_object_score_icp,
+          h.frame_object_free_icp, ej.t_m, ej.r_deg);
     }
     Json j = Json::object();
     j["frame_object_score"] = h.frame_object_score;
@@ -371,23 +392,26 @@ int Run(int argc, char** argv) {
     j["runner_up"] = static_cast<int>(i) == vm.runner_up;
     hj.push_back(std::move(j));
   }
-  std::printf("object-object match (%zu vs %zu points): %s%s%s; score ratio best / runner-up "
-              "%.2f (needs %.2f), object overlap %.3f, %.0f ms\n",
-              model0.size(), model1.size(), match.accepted ? "ACCEPTED" : "rejected",
-              match.reason.empty() ? "" : ": ", match.reason.c_str(), vm.ratio, vp.min_ratio,
-              match.overlap, match_ms);
+  std::printf(
+      "object-object match (%zu vs %zu points): %s%s%s; score ratio best / runner-up "
+      "%.2f (needs %.2f), object overlap %.3f, %.0f ms\n",
+      model0.size(), model1.size(), match.accepted ? "ACCEPTED" : "rejected",
+      match.reason.empty() ? "" : ": ", match.reason.c_str(), vm.ratio, vp.min_ratio, match.overlap,
+      match_ms);
   {
     om::Hypothesis ht;
     om::ScoreAt(model0, scenes[0], model1, scenes[1], T_true_a_b, vp, &ht);
-    std::printf("  diagnostic (ground truth, evaluation only): scores at the true T_a_b: scene "
-                "overlap %.3f/%.3f free %.3f/%.3f view %.3f (pair a%d/b%d %.3f) score %.3f\n",
-                ht.scene_overlap_ab, ht.scene_overlap_ba, ht.free_space_ab, ht.free_space_ba,
-                ht.view_score, ht.best_pair_a, ht.best_pair_b, ht.best_pair_share, ht.score);
-    std::printf("      object view at the true T_a_b: a in b's cameras %.3f (free %.3f; %ld/%ld/%ld), "
-                "b in a's %.3f (free %.3f; %ld/%ld/%ld)\n",
-                ht.object_view_ab, ht.object_free_ab, ht.object_consistent_ab, ht.object_violations_ab,
-                ht.object_occluded_ab, ht.object_view_ba, ht.object_free_ba, ht.object_consistent_ba,
-                ht.object_violations_ba, ht.object_occluded_ba);
+    std::printf(
+        "  diagnostic (ground truth, evaluation only): scores at the true T_a_b: scene "
+        "overlap %.3f/%.3f free %.3f/%.3f view %.3f (pair a%d/b%d %.3f) score %.3f\n",
+        ht.scene_overlap_ab, ht.scene_overlap_ba, ht.free_space_ab, ht.free_space_ba, ht.view_score,
+        ht.best_pair_a, ht.best_pair_b, ht.best_pair_share, ht.score);
+    std::printf(
+        "      object view at the true T_a_b: a in b's cameras %.3f (free %.3f; %ld/%ld/%ld), "
+        "b in a's %.3f (free %.3f; %ld/%ld/%ld)\n",
+        ht.object_view_ab, ht.object_free_ab, ht.object_consistent_ab, ht.object_violations_ab,
+        ht.object_occluded_ab, ht.object_view_ba, ht.object_free_ba, ht.object_consistent_ba,
+        ht.object_violations_ba, ht.object_occluded_ba);
     std::printf("      frame-to-frame object at the true T_a_b: %.3f; after junction ICP %.3f\n",
                 ht.frame_object_score, ht.frame_object_score_icp);
   }
@@ -412,7 +436,8 @@ int Run(int argc, char** argv) {
     dump("a_scene.xyz", Pose3(), scenes[0].points);
     dump("a_cams.xyz", Pose3(), cams(scenes[0]));
     std::vector<std::pair<std::string, Pose3>> Ts = {{"truth", T_true_a_b}};
-    for (size_t i = 0; i < vm.hypotheses.size(); ++i) Ts.push_back({"hyp" + std::to_string(i), vm.hypotheses[i].T_a_b_object});
+    for (size_t i = 0; i < vm.hypotheses.size(); ++i)
+      Ts.push_back({"hyp" + std::to_string(i), vm.hypotheses[i].T_a_b_object});
     for (const auto& [nm, T] : Ts) {
       dump("b_model_" + nm + ".xyz", T, model1);
       dump("b_scene_" + nm + ".xyz", T, scenes[1].points);
@@ -420,9 +445,10 @@ int Run(int argc, char** argv) {
     }
   }
   const PoseError match_error = Difference(match.T_a_b, T_true_a_b);
-  std::printf("  match transform vs ground truth: %.3f m, %.2f deg (includes both robots' VO "
-              "drift)\n",
-              match_error.t_m, match_error.r_deg);
+  std::printf(
+      "  match transform vs ground truth: %.3f m, %.2f deg (includes both robots' VO "
+      "drift)\n",
+      match_error.t_m, match_error.r_deg);
   Json mj = Json::object();
   mj["error_vs_truth_m"] = match_error.t_m;
   mj["error_vs_truth_deg"] = match_error.r_deg;
@@ -479,10 +505,11 @@ int Run(int argc, char** argv) {
                                                      scenes[r], pts, up_w, scenes[1 - r], vp);
       const objects::ObjectMatch& w = wu.match;
       const double ms = MsSince(t0);
-      std::printf("wrong object: robot %d's model vs %s (%zu points): %s (%s); fitness %.4f m, "
-                  "overlap %.3f, %.0f ms\n",
-                  r, name.c_str(), pts.size(), w.accepted ? "ACCEPTED" : "rejected",
-                  w.reason.c_str(), w.fitness_rmse_m, w.overlap, ms);
+      std::printf(
+          "wrong object: robot %d's model vs %s (%zu points): %s (%s); fitness %.4f m, "
+          "overlap %.3f, %.0f ms\n",
+          r, name.c_str(), pts.size(), w.accepted ? "ACCEPTED" : "rejected", w.reason.c_str(),
+          w.fitness_rmse_m, w.overlap, ms);
       wrong_ok &= !w.accepted;
       Json j = Json::object();
       j["model_of_robot"] = r;
@@ -523,36 +550,43 @@ int Run(int argc, char** argv) {
   std::printf("centralized: %s, %d iterations, cost %.4g -> %.4g, %.1f ms\n",
               optimizer::ToString(cs.termination).c_str(), cs.iterations, cs.initial_cost,
               cs.final_cost, cs.wall_time_s * 1e3);
-  std::printf("DGS (2 robots): %s, %d rotation + %d pose iterations, cost %.6g (centralized "
-              "%.6g), %zu messages, %zu bytes, %.1f ms\n",
-              ds.converged ? "converged" : "not converged", ds.rotation_iterations,
-              ds.pose_iterations, ds.final_cost, optimizer::ChordalCost(graph, central),
-              ds.messages, ds.bytes_sent, ds.wall_time_s * 1e3);
+  std::printf(
+      "DGS (2 robots): %s, %d rotation + %d pose iterations, cost %.6g (centralized "
+      "%.6g), %zu messages, %zu bytes, %.1f ms\n",
+      ds.converged ? "converged" : "not converged", ds.rotation_iterations, ds.pose_iterations,
+      ds.final_cost, optimizer::ChordalCost(graph, central), ds.messages, ds.bytes_sent,
+      ds.wall_time_s * 1e3);
 
   Json sol = Json::object();
   PoseError central_rel;
-  for (const auto& [name, x] : {std::pair<const char*, const std::vector<Pose3>*>{"initial", &initial},
-                                {"centralized", &central},
-                                {"dgs", &dgs}}) {
+  for (const auto& [name, x] :
+       {std::pair<const char*, const std::vector<Pose3>*>{"initial", &initial},
+        {"centralized", &central},
+        {"dgs", &dgs}}) {
     const auto p0 = RobotPoses(graph, *x, 0, runs[0].size());
     const auto p1 = RobotPoses(graph, *x, 1, runs[1].size());
     const PoseError rel = Difference(p1[0], T_true_0_1);
     if (std::string(name) == "centralized") central_rel = rel;
-    const auto a0 = eval::ComputeAte(StampedTrajectory(player, 0, G0), StampedTrajectory(player, 0, p0));
-    const auto a1 = eval::ComputeAte(StampedTrajectory(player, K, G1), StampedTrajectory(player, K, p1));
+    const auto a0 =
+        eval::ComputeAte(StampedTrajectory(player, 0, G0), StampedTrajectory(player, 0, p0));
+    const auto a1 =
+        eval::ComputeAte(StampedTrajectory(player, K, G1), StampedTrajectory(player, K, p1));
     std::vector<Pose3> all = p0, gall = G;
     all.insert(all.end(), p1.begin(), p1.end());
-    const auto team = eval::ComputeAte(StampedTrajectory(player, 0, gall), StampedTrajectory(player, 0, all));
+    const auto team =
+        eval::ComputeAte(StampedTrajectory(player, 0, gall), StampedTrajectory(player, 0, all));
     eval::AteParams none;
     none.alignment = eval::Alignment::kNone;
-    const auto team_none =
-        eval::ComputeAte(StampedTrajectory(player, 0, gall), StampedTrajectory(player, 0, all), none);
-    const auto r1_none = eval::ComputeAte(StampedTrajectory(player, K, G1), StampedTrajectory(player, K, p1), none);
-    std::printf("%-11s T_robot0_robot1 error %.3f m, %.2f deg; ATE RMSE robot 0 %.3f m, robot 1 "
-                "%.3f m (each SE(3) aligned); team %.3f m (one SE(3) alignment), %.3f m "
-                "(unaligned, robot 0's frame); robot 1 unaligned in robot 0's frame %.3f m\n",
-                name, rel.t_m, rel.r_deg, a0.translation.rmse, a1.translation.rmse,
-                team.translation.rmse, team_none.translation.rmse, r1_none.translation.rmse);
+    const auto team_none = eval::ComputeAte(StampedTrajectory(player, 0, gall),
+                                            StampedTrajectory(player, 0, all), none);
+    const auto r1_none =
+        eval::ComputeAte(StampedTrajectory(player, K, G1), StampedTrajectory(player, K, p1), none);
+    std::printf(
+        "%-11s T_robot0_robot1 error %.3f m, %.2f deg; ATE RMSE robot 0 %.3f m, robot 1 "
+        "%.3f m (each SE(3) aligned); team %.3f m (one SE(3) alignment), %.3f m "
+        "(unaligned, robot 0's frame); robot 1 unaligned in robot 0's frame %.3f m\n",
+        name, rel.t_m, rel.r_deg, a0.translation.rmse, a1.translation.rmse, team.translation.rmse,
+        team_none.translation.rmse, r1_none.translation.rmse);
     Json j = Json::object();
     j["relative_error_m"] = rel.t_m;
     j["relative_error_deg"] = rel.r_deg;
@@ -580,22 +614,25 @@ int Run(int argc, char** argv) {
 
   // Outputs in the team frame (robot 0's first camera), centralized solution.
   graph.SetEstimates(central);
-  auto stamp_of = [&](const Key& k) { return player.frame((k.robot_id == 0 ? 0 : K) + k.index).stamp; };
+  auto stamp_of = [&](const Key& k) {
+    return player.frame((k.robot_id == 0 ? 0 : K) + k.index).stamp;
+  };
   for (uint32_t r = 0; r < 2; ++r)
-    map_export::WriteRobotTum(graph, r,
-                              (std::filesystem::path(out) / ("robot" + std::to_string(r) + ".tum")).string(),
-                              stamp_of);
+    map_export::WriteRobotTum(
+        graph, r, (std::filesystem::path(out) / ("robot" + std::to_string(r) + ".tum")).string(),
+        stamp_of);
   std::vector<map_export::MapObject> objects;
   for (uint32_t r = 0; r < 2; ++r) {
     const Pose3 T_team_object = central[graph.IndexOf(Key::Object(r, 0))];
     const Pose3 T_team_odom = T_team_object * runs[r].Model()->T_world_object().Inverse();
     objects.push_back(ObjectOf(runs[r], T_team_odom));
     objects.back().observed_by = {0, 1};
-    std::printf("cabinet as modelled by robot %u: extent %.2f x %.2f x %.2f m, centre [%.3f %.3f "
-                "%.3f] m (team frame)\n",
-                r, objects.back().extent_m.x(), objects.back().extent_m.y(),
-                objects.back().extent_m.z(), objects.back().T_world_object.t.x(),
-                objects.back().T_world_object.t.y(), objects.back().T_world_object.t.z());
+    std::printf(
+        "cabinet as modelled by robot %u: extent %.2f x %.2f x %.2f m, centre [%.3f %.3f "
+        "%.3f] m (team frame)\n",
+        r, objects.back().extent_m.x(), objects.back().extent_m.y(), objects.back().extent_m.z(),
+        objects.back().T_world_object.t.x(), objects.back().T_world_object.t.y(),
+        objects.back().T_world_object.t.z());
   }
   map_export::WriteObjectMapJson(objects, (std::filesystem::path(out) / "objects.json").string());
   const double total_s = MsSince(t_start) / 1e3;
@@ -619,9 +656,10 @@ int Run(int argc, char** argv) {
       rc = 1;
     }
     if (rc == 0)
-      std::printf("PASS: match accepted, relative-transform error %.3f m / %.2f deg within "
-                  "%.3f m / %.2f deg, wrong objects rejected\n",
-                  central_rel.t_m, central_rel.r_deg, max_rel_m, max_rel_deg);
+      std::printf(
+          "PASS: match accepted, relative-transform error %.3f m / %.2f deg within "
+          "%.3f m / %.2f deg, wrong objects rejected\n",
+          central_rel.t_m, central_rel.r_deg, max_rel_m, max_rel_deg);
   }
   return rc;
 }

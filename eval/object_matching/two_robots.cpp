@@ -3,13 +3,13 @@
 #include "two_robots.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <unordered_map>
-#include <Eigen/Geometry>
-#include <cstdio>
 
 #include "rendezvous/discovery/discovery.h"
 #include "rendezvous/frontend/backprojection.h"
@@ -148,14 +148,25 @@ RobotRun RunRobot(const frontend::DatasetPlayer& player, uint32_t robot, std::si
   if (!params.IsValid(&why)) throw ConfigError("two_robots." + why.substr(0, why.find(':')), why);
   if (!(first < last && last <= player.size())) throw ConfigError("split", "empty frame range");
   const CameraInfo& K = player.params().camera;
-  RobotRun run{robot, first, last, {}, {}, Eigen::Vector4d::Zero(),
-               discovery::ObjectModeler(params.modeler), -1, {}, {}, 0.0, 0.0};
+  RobotRun run{robot,
+               first,
+               last,
+               {},
+               {},
+               Eigen::Vector4d::Zero(),
+               discovery::ObjectModeler(params.modeler),
+               -1,
+               {},
+               {},
+               0.0,
+               0.0};
 
   // 1. Odometry in the robot's own frame (first camera = identity; no ground truth).
   auto t0 = Clock::now();
   frontend::VisualOdometry vo(params.vo, K, Pose3());
   for (std::size_t i = first; i < last; ++i) {
-    run.odometry.push_back(vo.Track(player.LoadGray(i), player.LoadDepth(i), player.frame(i).stamp));
+    run.odometry.push_back(
+        vo.Track(player.LoadGray(i), player.LoadDepth(i), player.frame(i).stamp));
     run.T_odom_camera.push_back(run.odometry.back().T_world_this);
   }
   run.vo_ms = MsSince(t0);
@@ -192,9 +203,8 @@ RobotRun RunRobot(const frontend::DatasetPlayer& player, uint32_t robot, std::si
       run.segment_reasons.back() = "no detection";
       continue;
     }
-    const auto det = std::max_element(dets.begin(), dets.end(), [](const auto& a, const auto& b) {
-      return a.score < b.score;
-    });
+    const auto det = std::max_element(
+        dets.begin(), dets.end(), [](const auto& a, const auto& b) { return a.score < b.score; });
     Points above;
     for (const auto& p : points)
       if (floor_c.head<3>().dot(p.cast<double>()) + floor_c[3] > params.floor_band_m)
@@ -231,9 +241,9 @@ std::vector<RelativePoseFactor> ObservationFactors(const RobotRun& run, const Ro
   const Points model_points = model->Points();
   objects::ModelAlignmentParams ap;
   ap.use_global = false;
-  ap.yaw_hypotheses = 0;                 // the model's axes are the odometry's, not upright
+  ap.yaw_hypotheses = 0;  // the model's axes are the odometry's, not upright
   ap.max_tilt_from_guess_rad = M_PI;
-  ap.min_model_coverage = 0.0;           // a full model seen from one side
+  ap.min_model_coverage = 0.0;  // a full model seen from one side
   Matrix6 fallback = Matrix6::Zero();
   fallback.diagonal() << Eigen::Vector3d::Constant(std::pow(params.observation_sigma_t_m, -2)),
       Eigen::Vector3d::Constant(std::pow(params.observation_sigma_r_rad, -2));
@@ -244,12 +254,13 @@ std::vector<RelativePoseFactor> ObservationFactors(const RobotRun& run, const Ro
     RelativePoseFactor f;
     f.from = Key::Pose(run.robot, static_cast<uint64_t>(k));
     f.to = Key::Object(run.robot, 0);
-    const Pose3 guess = run.T_odom_camera[static_cast<size_t>(k)].Inverse() * model->T_world_object();
+    const Pose3 guess =
+        run.T_odom_camera[static_cast<size_t>(k)].Inverse() * model->T_world_object();
     f.T_from_to = guess;
     f.information = fallback;
     if (params.align_observations) {
-      const objects::ModelAlignmentSummary a = objects::AlignModel(model_points, seg, ap,
-                                                       objects::InitialGuess{guess, {0, 0, 0}});
+      const objects::ModelAlignmentSummary a =
+          objects::AlignModel(model_points, seg, ap, objects::InitialGuess{guess, {0, 0, 0}});
       if (a.termination == objects::ModelAlignmentTermination::kAligned) {
         f.T_from_to = a.T_scene_model;
         f.information = a.information;
@@ -366,8 +377,8 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
     const Points& scene = dir == 0 ? ua : ub;
     const Points& model = dir == 0 ? ub : ua;
     // Origins at the centroids: the guess is identity up to the yaw.
-    const objects::ModelAlignmentSummary fwd = objects::AlignModel(model, scene, search,
-                                                       objects::InitialGuess{Pose3(), {0, 0, 0}});
+    const objects::ModelAlignmentSummary fwd =
+        objects::AlignModel(model, scene, search, objects::InitialGuess{Pose3(), {0, 0, 0}});
     const objects::ModelAlignmentSummary back = objects::AlignModel(
         scene, model, rescore, objects::InitialGuess{fwd.T_scene_model.Inverse(), {0, 0, 0}});
     const double overlap = std::min(fwd.inlier_ratio, back.inlier_ratio);
@@ -402,9 +413,11 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
     m.reason = "no upright candidate";
   } else if (best_fwd.termination != objects::ModelAlignmentTermination::kAligned ||
              best_back.termination != objects::ModelAlignmentTermination::kAligned) {
-    m.reason = "upright alignment rejected (" +
-               (best_fwd.termination != objects::ModelAlignmentTermination::kAligned ? best_fwd.message : best_back.message) +
-               ")";
+    m.reason =
+        "upright alignment rejected (" +
+        (best_fwd.termination != objects::ModelAlignmentTermination::kAligned ? best_fwd.message
+                                                                              : best_back.message) +
+        ")";
   } else if (out.tilt_rad > params.max_tilt_rad) {
     m.reason = "tilt above max_tilt_rad";
   } else {
@@ -447,7 +460,8 @@ class GridIndex {
 
  private:
   Eigen::Vector3i Cell(const Eigen::Vector3f& p) const {
-    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
+    return {static_cast<int>(std::floor(p.x() / cell_)),
+            static_cast<int>(std::floor(p.y() / cell_)),
             static_cast<int>(std::floor(p.z() / cell_))};
   }
   static int64_t KeyOf(const Eigen::Vector3i& c) {
@@ -473,8 +487,7 @@ Points Thin(const Points& points, size_t n) {
 double OverlapShare(const Points& source, const Pose3& T, const GridIndex& target, double r) {
   if (source.empty()) return 0.0;
   size_t in = 0;
-  for (const auto& p : source)
-    in += target.Nearest((T * p.cast<double>()).cast<float>(), r) >= 0;
+  for (const auto& p : source) in += target.Nearest((T * p.cast<double>()).cast<float>(), r) >= 0;
   return static_cast<double>(in) / source.size();
 }
 
@@ -491,7 +504,8 @@ double FreeSpaceShare(const Points& points, const Pose3& T, const Scene& views, 
       const Eigen::Vector3d c = T_c_o[v] * p;
       if (c.z() < 0.3) continue;
       const Eigen::Vector2d uv = views.K.Project(c);
-      const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+      const int u = static_cast<int>(std::lround(uv.x() / s)),
+                w = static_cast<int>(std::lround(uv.y() / s));
       const auto& img = views.views[v];
       if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
       const float z = img.at(u, w);
@@ -503,7 +517,8 @@ double FreeSpaceShare(const Points& points, const Pose3& T, const Scene& views, 
       }
     }
   }
-  return consistent + violations > 0 ? static_cast<double>(consistent) / (consistent + violations) : 0.0;
+  return consistent + violations > 0 ? static_cast<double>(consistent) / (consistent + violations)
+                                     : 0.0;
 }
 
 // Best view pairs: frame j of `frames` (its points moved by T into the views' object frame)
@@ -512,7 +527,8 @@ struct PairScore {
   double share = 0.0;
   int frame = -1, view = -1;
 };
-std::vector<PairScore> ViewPairs(const Scene& frames, const Pose3& T, const Scene& views, double tol) {
+std::vector<PairScore> ViewPairs(const Scene& frames, const Pose3& T, const Scene& views,
+                                 double tol) {
   std::vector<PairScore> out;
   std::vector<Pose3> T_c_o;
   for (const auto& T_oc : views.T_object_camera) T_c_o.push_back(T_oc.Inverse());
@@ -530,29 +546,34 @@ std::vector<PairScore> ViewPairs(const Scene& frames, const Pose3& T, const Scen
         const Eigen::Vector3d c = T_c_o[i] * p;
         if (c.z() < 0.3) continue;
         const Eigen::Vector2d uv = views.K.Project(c);
-        const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+        const int u = static_cast<int>(std::lround(uv.x() / s)),
+                  w = static_cast<int>(std::lround(uv.y() / s));
         if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
         const float z = img.at(u, w);
         in += z > 0 && std::abs(c.z() - z) <= tol;
       }
-      out.push_back({static_cast<double>(in) / std::max<size_t>(pts.size(), 300), static_cast<int>(j), static_cast<int>(i)});
+      out.push_back({static_cast<double>(in) / std::max<size_t>(pts.size(), 300),
+                     static_cast<int>(j), static_cast<int>(i)});
     }
   }
-  std::sort(out.begin(), out.end(), [](const PairScore& a, const PairScore& b) { return a.share > b.share; });
+  std::sort(out.begin(), out.end(),
+            [](const PairScore& a, const PairScore& b) { return a.share > b.share; });
   return out;
 }
 
 // Mean of the top k pair shares over both directions; *best the best pair (a frame, b frame).
 double ViewScore(const Scene& scene_a, const Scene& scene_b, const Pose3& T_a_b, double tol, int k,
                  PairScore* best_ab) {
-  std::vector<PairScore> ab = ViewPairs(scene_b, T_a_b, scene_a, tol);      // b frames in a views
-  std::vector<PairScore> ba = ViewPairs(scene_a, T_a_b.Inverse(), scene_b, tol);  // a frames in b views
+  std::vector<PairScore> ab = ViewPairs(scene_b, T_a_b, scene_a, tol);  // b frames in a views
+  std::vector<PairScore> ba =
+      ViewPairs(scene_a, T_a_b.Inverse(), scene_b, tol);  // a frames in b views
   for (auto& p : ba) {
     std::swap(p.frame, p.view);  // (view = a frame, frame = b frame) like ab
   }
   std::vector<PairScore> all = ab;
   all.insert(all.end(), ba.begin(), ba.end());
-  std::sort(all.begin(), all.end(), [](const PairScore& a, const PairScore& b) { return a.share > b.share; });
+  std::sort(all.begin(), all.end(),
+            [](const PairScore& a, const PairScore& b) { return a.share > b.share; });
   if (all.empty()) return 0.0;
   if (best_ab) *best_ab = all.front();
   double sum = 0;
@@ -620,7 +641,8 @@ OrientedPoints OrientedModel(const Points& model, const Scene& own, double radiu
       const Eigen::Vector3d q = T_c_o[v] * p;
       if (q.z() < 0.3) continue;
       const Eigen::Vector2d uv = own.K.Project(q);
-      const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+      const int u = static_cast<int>(std::lround(uv.x() / s)),
+                w = static_cast<int>(std::lround(uv.y() / s));
       const auto& img = own.views[v];
       if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
       const float z = img.at(u, w);
@@ -648,13 +670,15 @@ ObjectViewCounts ObjectView(const OrientedPoints& src, const Pose3& T_dst_src, c
   for (size_t v = f0; v < f1 && v < dst.views.size(); ++v) {
     const Pose3 T = dst.T_object_camera[v].Inverse() * T_dst_src;
     const auto& img = dst.views[v];
-    std::vector<float> zbuf(static_cast<size_t>(img.width) * img.height, std::numeric_limits<float>::infinity());
+    std::vector<float> zbuf(static_cast<size_t>(img.width) * img.height,
+                            std::numeric_limits<float>::infinity());
     for (size_t i = 0; i < src.points.size(); ++i) {
       c[i] = T * src.points[i].cast<double>();
       pu[i] = -1;
       if (c[i].z() < 0.3) continue;
       const Eigen::Vector2d uv = dst.K.Project(c[i]);
-      const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+      const int u = static_cast<int>(std::lround(uv.x() / s)),
+                w = static_cast<int>(std::lround(uv.y() / s));
       if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
       pu[i] = u;
       pv[i] = w;
@@ -673,7 +697,9 @@ ObjectViewCounts ObjectView(const OrientedPoints& src, const Pose3& T_dst_src, c
       if (pu[i] < 0) continue;
       const Eigen::Vector3d n = T.R * src.normals[i];
       if (n.dot(-c[i].normalized()) < params.object_view_min_facing) continue;
-      if (c[i].z() > zbuf[static_cast<size_t>(pv[i]) * img.width + pu[i]] + params.object_view_occlusion_m) continue;
+      if (c[i].z() >
+          zbuf[static_cast<size_t>(pv[i]) * img.width + pu[i]] + params.object_view_occlusion_m)
+        continue;
       const float d = img.at(pu[i], pv[i]);
       if (!(d > 0)) continue;
       if (std::abs(d - c[i].z()) <= params.object_view_tol_m) {
@@ -707,13 +733,15 @@ std::vector<double> FrameObjectPairs(const Scene& frames, size_t j0, size_t j1, 
         const Eigen::Vector3d c = Tc * pf.cast<double>();
         if (c.z() < 0.3) continue;
         const Eigen::Vector2d uv = views.K.Project(c);
-        const int u = static_cast<int>(std::lround(uv.x() / s)), w = static_cast<int>(std::lround(uv.y() / s));
+        const int u = static_cast<int>(std::lround(uv.x() / s)),
+                  w = static_cast<int>(std::lround(uv.y() / s));
         if (u < 0 || w < 0 || u >= img.width || w >= img.height) continue;
         const float z = img.at(u, w);
         in += z > 0 && std::abs(c.z() - z) <= tol;
         through += z > 0 && z > c.z() + tol;  // the view saw through the point
       }
-      out.push_back((static_cast<double>(in) - violation_weight * static_cast<double>(through)) / pts.size());
+      out.push_back((static_cast<double>(in) - violation_weight * static_cast<double>(through)) /
+                    pts.size());
     }
   }
   return out;
@@ -744,7 +772,9 @@ Pose3 PointIcp(const Points& source, const Points& target, Pose3 T, double max_d
   return T;
 }
 
-Eigen::Matrix3d RotZ(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d RotZ(double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
 
 bool Near(const Pose3& A, const Pose3& B, double deg, double m) {
   const Pose3 e = A.Inverse() * B;
@@ -766,7 +796,8 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
   std::optional<GridIndex> object_index;
   if (params.exclude_object_m > 0) {
     Points world;
-    for (const auto& p : model->Points()) world.push_back((model->T_world_object() * p.cast<double>()).cast<float>());
+    for (const auto& p : model->Points())
+      world.push_back((model->T_world_object() * p.cast<double>()).cast<float>());
     object_index.emplace(world, params.exclude_object_m);
   }
   frontend::CloudParams cp;
@@ -783,7 +814,8 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
       if (params.remove_floor && h < params.floor_band_m) continue;
       const Eigen::Vector3d d = (q - centre) - n * n.dot(q - centre);
       if (d.norm() > params.radius_m) continue;
-      if (object_index && object_index->Nearest(q.cast<float>(), params.exclude_object_m) >= 0) continue;
+      if (object_index && object_index->Nearest(q.cast<float>(), params.exclude_object_m) >= 0)
+        continue;
       frame.push_back((T_object_odom * q).cast<float>());
     }
     frame = discovery::VoxelGridFilter(frame, params.voxel_m);
@@ -796,7 +828,8 @@ Scene SceneCloud(const frontend::DatasetPlayer& player, const RobotRun& run,
       for (const auto& pc : frontend::DepthToCloud(depth, scene.K, fp)) {
         const Eigen::Vector3d q = T_oc * pc.cast<double>();
         if (n.dot(q) + run.floor_odom[3] < params.floor_band_m) continue;
-        if (object_index && object_index->Nearest(q.cast<float>(), params.exclude_object_m) >= 0) continue;
+        if (object_index && object_index->Nearest(q.cast<float>(), params.exclude_object_m) >= 0)
+          continue;
         fpts.push_back((T_object_odom * q).cast<float>());
       }
       scene.frame_points.push_back(std::move(fpts));
@@ -826,17 +859,24 @@ double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_
   Points comb_a = scene_a.points, comb_b = scene_b.points;
   comb_a.insert(comb_a.end(), model_a.begin(), model_a.end());
   comb_b.insert(comb_b.end(), model_b.begin(), model_b.end());
-  comb_a = Thin(discovery::VoxelGridFilter(comb_a, 0.02), static_cast<size_t>(params.max_score_points));
-  comb_b = Thin(discovery::VoxelGridFilter(comb_b, 0.02), static_cast<size_t>(params.max_score_points));
-  const GridIndex ia(scene_a.points, params.scene_inlier_m), ib(scene_b.points, params.scene_inlier_m);
+  comb_a =
+      Thin(discovery::VoxelGridFilter(comb_a, 0.02), static_cast<size_t>(params.max_score_points));
+  comb_b =
+      Thin(discovery::VoxelGridFilter(comb_b, 0.02), static_cast<size_t>(params.max_score_points));
+  const GridIndex ia(scene_a.points, params.scene_inlier_m),
+      ib(scene_b.points, params.scene_inlier_m);
   const size_t n = static_cast<size_t>(params.max_score_points);
   h->scene_overlap_ab = OverlapShare(Thin(scene_b.points, n), T_a_b, ia, params.scene_inlier_m);
-  h->scene_overlap_ba = OverlapShare(Thin(scene_a.points, n), T_a_b.Inverse(), ib, params.scene_inlier_m);
+  h->scene_overlap_ba =
+      OverlapShare(Thin(scene_a.points, n), T_a_b.Inverse(), ib, params.scene_inlier_m);
   h->free_space_ab = FreeSpaceShare(comb_b, T_a_b, scene_a, params.free_space_tolerance_m);
-  h->free_space_ba = FreeSpaceShare(comb_a, T_a_b.Inverse(), scene_b, params.free_space_tolerance_m);
-  h->score = std::min(h->scene_overlap_ab, h->scene_overlap_ba) * std::min(h->free_space_ab, h->free_space_ba);
+  h->free_space_ba =
+      FreeSpaceShare(comb_a, T_a_b.Inverse(), scene_b, params.free_space_tolerance_m);
+  h->score = std::min(h->scene_overlap_ab, h->scene_overlap_ba) *
+             std::min(h->free_space_ab, h->free_space_ba);
   PairScore best;
-  h->view_score = ViewScore(scene_a, scene_b, T_a_b, params.free_space_tolerance_m, params.view_pairs, &best);
+  h->view_score =
+      ViewScore(scene_a, scene_b, T_a_b, params.free_space_tolerance_m, params.view_pairs, &best);
   h->best_pair_a = best.view;
   h->best_pair_b = best.frame;
   h->best_pair_share = best.share;
@@ -850,7 +890,8 @@ double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_
                                                    : std::numeric_limits<size_t>::max();
     const size_t na = scene_a.views.size(), nb = scene_b.views.size();
     // a's model in b's first N frames; b's model in a's last N frames.
-    const ObjectViewCounts ab = ObjectView(oa, T_a_b.Inverse(), scene_b, 0, std::min(N, nb), params);
+    const ObjectViewCounts ab =
+        ObjectView(oa, T_a_b.Inverse(), scene_b, 0, std::min(N, nb), params);
     const ObjectViewCounts ba = ObjectView(ob, T_a_b, scene_a, na - std::min(N, na), na, params);
     auto frac = [](const ObjectViewCounts& k) {
       const long all = k.consistent + k.violations + k.occluded;
@@ -874,8 +915,10 @@ double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_
     // Frame-to-frame: b's first N frames against a's last N.
     const size_t jb = std::min(N, nb), ia0 = na - std::min(N, na);
     auto frame_score = [&](const Pose3& T, double vw) {
-      std::vector<double> all = FrameObjectPairs(scene_b, 0, jb, T, scene_a, ia0, na, params.object_view_tol_m, vw);
-      const std::vector<double> ba2 = FrameObjectPairs(scene_a, ia0, na, T.Inverse(), scene_b, 0, jb, params.object_view_tol_m, vw);
+      std::vector<double> all =
+          FrameObjectPairs(scene_b, 0, jb, T, scene_a, ia0, na, params.object_view_tol_m, vw);
+      const std::vector<double> ba2 = FrameObjectPairs(scene_a, ia0, na, T.Inverse(), scene_b, 0,
+                                                       jb, params.object_view_tol_m, vw);
       all.insert(all.end(), ba2.begin(), ba2.end());
       std::sort(all.begin(), all.end(), std::greater<double>());
       double sum = 0;
@@ -886,8 +929,10 @@ double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_
     h->frame_object_score = frame_score(T_a_b, 0.0);
     h->frame_object_free = frame_score(T_a_b, 1.0);
     Points src, dst;
-    for (size_t j = 0; j < jb; ++j) src.insert(src.end(), scene_b.frame_object[j].begin(), scene_b.frame_object[j].end());
-    for (size_t i = ia0; i < na; ++i) dst.insert(dst.end(), scene_a.frame_object[i].begin(), scene_a.frame_object[i].end());
+    for (size_t j = 0; j < jb; ++j)
+      src.insert(src.end(), scene_b.frame_object[j].begin(), scene_b.frame_object[j].end());
+    for (size_t i = ia0; i < na; ++i)
+      dst.insert(dst.end(), scene_a.frame_object[i].begin(), scene_a.frame_object[i].end());
     src = Thin(discovery::VoxelGridFilter(src, 0.01), 6000);
     dst = discovery::VoxelGridFilter(dst, 0.01);
     h->T_a_b_junction_icp = T_a_b;
@@ -900,8 +945,9 @@ double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_
   return h->score;
 }
 
-VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, const Scene& scene_a,
-                            const Points& model_b, const Eigen::Vector3d& up_b, const Scene& scene_b,
+VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
+                            const Scene& scene_a, const Points& model_b,
+                            const Eigen::Vector3d& up_b, const Scene& scene_b,
                             const VerifiedMatchParams& params) {
   auto t0 = Clock::now();
   VerifiedMatch out;
@@ -917,12 +963,14 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, 
   search.min_inlier_ratio = 0.0;  // the gate below decides
   const Points thin_a = Thin(model_a, static_cast<size_t>(params.max_score_points));
   const Points thin_b = Thin(model_b, static_cast<size_t>(params.max_score_points));
-  const GridIndex index_a(model_a, params.object_inlier_m), index_b(model_b, params.object_inlier_m);
+  const GridIndex index_a(model_a, params.object_inlier_m),
+      index_b(model_b, params.object_inlier_m);
   std::vector<Hypothesis> all;
   for (int k = 0; k < params.yaw_hypotheses; ++k) {
     const double yaw = 2.0 * M_PI * k / params.yaw_hypotheses;
     const objects::ModelAlignmentSummary fwd = objects::AlignModel(
-        ub, ua, search, objects::InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}});
+        ub, ua, search,
+        objects::InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}});
     if (!fwd.T_scene_model.R.allFinite() || !fwd.T_scene_model.t.allFinite()) continue;
     Hypothesis h;
     h.yaw_deg = yaw * 180.0 / M_PI;
@@ -938,12 +986,15 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, 
     all.push_back(h);
   }
   auto object_rank = [](const Hypothesis& h) { return std::min(h.overlap_a, h.overlap_b); };
-  std::sort(all.begin(), all.end(),
-            [&](const Hypothesis& x, const Hypothesis& y) { return object_rank(x) > object_rank(y); });
+  std::sort(all.begin(), all.end(), [&](const Hypothesis& x, const Hypothesis& y) {
+    return object_rank(x) > object_rank(y);
+  });
   for (const auto& h : all) {
     bool dup = false;
-    for (const auto& k : out.hypotheses) dup |= Near(h.T_a_b_object, k.T_a_b_object, params.dedupe_deg, params.dedupe_m);
-    if (!dup && static_cast<int>(out.hypotheses.size()) < params.max_hypotheses) out.hypotheses.push_back(h);
+    for (const auto& k : out.hypotheses)
+      dup |= Near(h.T_a_b_object, k.T_a_b_object, params.dedupe_deg, params.dedupe_m);
+    if (!dup && static_cast<int>(out.hypotheses.size()) < params.max_hypotheses)
+      out.hypotheses.push_back(h);
   }
   out.candidates_ms = MsSince(t0);
   if (out.hypotheses.empty()) {
@@ -996,7 +1047,8 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, 
   // 4. Best gated candidate against the best other one.
   for (int i = 0; i < static_cast<int>(out.hypotheses.size()); ++i) {
     const auto& h = out.hypotheses[static_cast<size_t>(i)];
-    if (h.gated && (out.chosen < 0 || h.score > out.hypotheses[static_cast<size_t>(out.chosen)].score))
+    if (h.gated &&
+        (out.chosen < 0 || h.score > out.hypotheses[static_cast<size_t>(out.chosen)].score))
       out.chosen = i;
   }
   const Hypothesis& best = out.hypotheses[static_cast<size_t>(out.chosen)];
@@ -1006,7 +1058,8 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, 
     if (out.runner_up < 0 || h.score > out.hypotheses[static_cast<size_t>(out.runner_up)].score)
       out.runner_up = i;
   }
-  const double second = out.runner_up < 0 ? 0.0 : out.hypotheses[static_cast<size_t>(out.runner_up)].score;
+  const double second =
+      out.runner_up < 0 ? 0.0 : out.hypotheses[static_cast<size_t>(out.runner_up)].score;
   out.ratio = second > 0 ? best.score / second : std::numeric_limits<double>::infinity();
   m.T_a_b = best.T_a_b;
   m.overlap = object_rank(best);
@@ -1015,7 +1068,8 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, 
   out.verify_ms = MsSince(t0);
   char buf[200];
   if (best.score < params.min_score) {
-    std::snprintf(buf, sizeof buf, "verification: best score %.3f below %.3f", best.score, params.min_score);
+    std::snprintf(buf, sizeof buf, "verification: best score %.3f below %.3f", best.score,
+                  params.min_score);
     m.reason = buf;
   } else if (out.ratio < params.min_ratio) {
     std::snprintf(buf, sizeof buf, "verification: best score %.3f not %.2fx the runner-up's %.3f",
@@ -1052,8 +1106,8 @@ Points FloorPatch(const frontend::DatasetPlayer& player, const RobotRun& run, st
   const Points points =
       ValidPoints(OrganisedCloud(player.LoadDepth(run.first + k), player.params().camera,
                                  params.cloud_stride, params.max_depth_m));
-  const Eigen::Vector4d floor_c = RefitPlane(points, TransformPlane(T_oc.Inverse(), run.floor_odom),
-                                             params.floor_refit_band_m);
+  const Eigen::Vector4d floor_c =
+      RefitPlane(points, TransformPlane(T_oc.Inverse(), run.floor_odom), params.floor_refit_band_m);
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   if (const auto* m = run.Model()) centre = m->CentroidWorld();
   Points out;

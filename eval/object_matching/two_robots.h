@@ -23,20 +23,20 @@ using Points = std::vector<Eigen::Vector3f>;
 
 struct RobotParams {
   frontend::VoParams vo;
-  int cloud_stride = 2;  ///< depth pixels used for segmentation, every stride-th in u and v
+  int cloud_stride = 2;      ///< depth pixels used for segmentation, every stride-th in u and v
   double max_depth_m = 4.0;  ///< farther depth is dropped (noise grows as z^2), m
   /// Floor: the near-horizontal plane farthest below the camera in the robot's first frame
   /// (the camera is assumed roughly upright: the floor's normal has a component along the
   /// optical frame's -y), tracked frame to frame through the odometry and refitted locally.
-  double floor_min_up = 0.5;        ///< |n . (-y_camera)| at least this for a floor candidate
-  double floor_band_m = 0.03;       ///< points closer to the floor than this are floor, m
+  double floor_min_up = 0.5;         ///< |n . (-y_camera)| at least this for a floor candidate
+  double floor_band_m = 0.03;        ///< points closer to the floor than this are floor, m
   double floor_refit_band_m = 0.08;  ///< predicted-floor band the per-frame refit uses, m
   double box_margin_px = 0.0;        ///< grows the detector box on every side, pixels
   discovery::ModelerParams modeler;  ///< voxel size, association of segments to models
   /// Pose-object factors measured by aligning each frame's segment onto the robot's own model
   /// (guided ICP from the odometry's guess); false: the odometry-consistent measurement only.
   bool align_observations = true;
-  double observation_sigma_t_m = 0.05;   ///< fallback sigma of a pose-object factor, m
+  double observation_sigma_t_m = 0.05;    ///< fallback sigma of a pose-object factor, m
   double observation_sigma_r_rad = 0.05;  ///< fallback sigma of a pose-object factor, rad
 
   RobotParams();
@@ -47,9 +47,9 @@ struct RobotParams {
 /// camera at identity).
 struct RobotRun {
   uint32_t robot = 0;
-  std::size_t first = 0, last = 0;  ///< dataset frame range
-  std::vector<frontend::FrameResult> odometry;  ///< one per frame of the range
-  std::vector<Pose3> T_odom_camera;             ///< VO estimate per frame of the range
+  std::size_t first = 0, last = 0;                       ///< dataset frame range
+  std::vector<frontend::FrameResult> odometry;           ///< one per frame of the range
+  std::vector<Pose3> T_odom_camera;                      ///< VO estimate per frame of the range
   Eigen::Vector4d floor_odom = Eigen::Vector4d::Zero();  ///< n, d of the floor, odom frame
   discovery::ObjectModeler modeler;
   int object_model = -1;  ///< index into modeler.models() of the object (most voxels)
@@ -102,16 +102,16 @@ PoseGraph BuildTeamGraph(const RobotRun& r0, const RobotRun& r1,
 /// overlap) reach min_match_overlap, and the tilt is within max_tilt_rad.
 struct UprightMatchParams {
   objects::ModelAlignmentParams align;  ///< min_match_overlap, fitness, RANSAC settings
-  double max_tilt_rad = 0.2;   ///< largest disagreement of the two robots' up directions
-  int yaw_hypotheses = 24;     ///< evenly spaced yaws of the upright search
+  double max_tilt_rad = 0.2;            ///< largest disagreement of the two robots' up directions
+  int yaw_hypotheses = 24;              ///< evenly spaced yaws of the upright search
 };
 struct UprightMatch {
-  objects::ObjectMatch match;         ///< the result (T_a_b between the model frames)
-  objects::ObjectMatch global;        ///< step 1's ObjectObjectMatch, as it came
-  double global_tilt_rad = 0.0;       ///< of step 1's T_a_b
-  double tilt_rad = 0.0;              ///< of the result
+  objects::ObjectMatch match;               ///< the result (T_a_b between the model frames)
+  objects::ObjectMatch global;              ///< step 1's ObjectObjectMatch, as it came
+  double global_tilt_rad = 0.0;             ///< of step 1's T_a_b
+  double tilt_rad = 0.0;                    ///< of the result
   double overlap_a = 0.0, overlap_b = 0.0;  ///< inlier ratios of a on b and b on a
-  std::string method;                 ///< "global" or "upright"
+  std::string method;                       ///< "global" or "upright"
   double time_ms = 0.0;
 };
 UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, const Points& model_b,
@@ -132,8 +132,8 @@ struct SceneParams {
   /// Drop scene points within this distance of the robot's own object model (0: keep): the
   /// scene is then the context beyond the object, m.
   double exclude_object_m = 0.05;
-  int view_stride = 4;  ///< depth views kept at every view_stride-th pixel
-  int frame_points_stride = 8;  ///< per-frame clouds (above the floor, off the object), pixels
+  int view_stride = 4;             ///< depth views kept at every view_stride-th pixel
+  int frame_points_stride = 8;     ///< per-frame clouds (above the floor, off the object), pixels
   double frame_max_depth_m = 6.0;  ///< per-frame clouds and depth views: farther dropped, m
 };
 struct Scene {
@@ -188,10 +188,10 @@ struct VerifiedMatchParams {
   double free_space_tolerance_m = 0.08;
   int max_score_points = 6000;  ///< points per cloud used by the scores (evenly thinned)
   double icp_max_m = 0.20, icp_min_m = 0.05;  ///< combined ICP, three stages
-  int icp_iterations = 15;                     ///< per stage
+  int icp_iterations = 15;                    ///< per stage
   double min_score = 0.3;
   double min_ratio = 1.5;
-  int view_pairs = 3;  ///< top view pairs averaged into view_score
+  int view_pairs = 3;          ///< top view pairs averaged into view_score
   bool use_view_score = true;  ///< rank by view_score (else by the scene score)
   bool scene_icp = false;      ///< refine by ICP on object + scene before scoring
   /// View-aware verification on the object: the object-object closure verified by what each
@@ -222,17 +222,17 @@ struct VerifiedMatchParams {
   double object_view_normal_radius_m = 0.05;
 };
 struct Hypothesis {
-  double yaw_deg = 0.0;             ///< seed yaw of the candidate search
-  Pose3 T_a_b_object;               ///< after the object ICP
-  Pose3 T_a_b;                      ///< after the combined ICP (= object one when not verified)
+  double yaw_deg = 0.0;  ///< seed yaw of the candidate search
+  Pose3 T_a_b_object;    ///< after the object ICP
+  Pose3 T_a_b;           ///< after the combined ICP (= object one when not verified)
   double overlap_a = 0.0, overlap_b = 0.0;  ///< object overlaps at T_a_b_object
-  double fitness_rmse_m = 0.0;      ///< of the object alignment
+  double fitness_rmse_m = 0.0;              ///< of the object alignment
   double tilt_rad = 0.0;
-  bool gated = false;               ///< passed the object gate
+  bool gated = false;                                     ///< passed the object gate
   double scene_overlap_ab = 0.0, scene_overlap_ba = 0.0;  ///< after the combined ICP
-  double free_space_ab = 0.0, free_space_ba = 0.0;  ///< b in a's views, a in b's views
+  double free_space_ab = 0.0, free_space_ba = 0.0;        ///< b in a's views, a in b's views
   double score = 0.0;
-  double score_before_icp = 0.0;    ///< the same score at T_a_b_object
+  double score_before_icp = 0.0;  ///< the same score at T_a_b_object
   /// View-pair consistency: for a frame j of one robot and a depth view i of the other, the
   /// share of j's above-floor points within free_space_tolerance_m of i's measured depth;
   /// the best pairs (both directions) and their mean over the top view_pairs.
@@ -262,8 +262,9 @@ struct VerifiedMatch {
   double ratio = 0.0;                  ///< best score / runner-up score
   double candidates_ms = 0.0, verify_ms = 0.0;
 };
-VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a, const Scene& scene_a,
-                            const Points& model_b, const Eigen::Vector3d& up_b, const Scene& scene_b,
+VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
+                            const Scene& scene_a, const Points& model_b,
+                            const Eigen::Vector3d& up_b, const Scene& scene_b,
                             const VerifiedMatchParams& params = {});
 
 /// The verification scores of one transform (fills h's scene and free-space fields and score).

@@ -50,11 +50,14 @@ void PrintPose(const Pose3& T) {
   const Eigen::Quaterniond q = T.Quaternion();
   // Z-Y-X (yaw, pitch, roll) angles.
   const Eigen::Matrix3d& R = T.R;
-  const Eigen::Vector3d ypr = Eigen::Vector3d(std::atan2(R(1, 0), R(0, 0)),
-                                              std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-                                              std::atan2(R(2, 1), R(2, 2))) * 180 / kPi;
-  std::printf("  t = [%.4f %.4f %.4f] m, q_xyzw = [%.4f %.4f %.4f %.4f], yaw/pitch/roll = %.2f %.2f %.2f deg\n",
-              T.t.x(), T.t.y(), T.t.z(), q.x(), q.y(), q.z(), q.w(), ypr[0], ypr[1], ypr[2]);
+  const Eigen::Vector3d ypr =
+      Eigen::Vector3d(std::atan2(R(1, 0), R(0, 0)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                      std::atan2(R(2, 1), R(2, 2))) *
+      180 / kPi;
+  std::printf(
+      "  t = [%.4f %.4f %.4f] m, q_xyzw = [%.4f %.4f %.4f %.4f], yaw/pitch/roll = %.2f %.2f %.2f "
+      "deg\n",
+      T.t.x(), T.t.y(), T.t.z(), q.x(), q.y(), q.z(), q.w(), ypr[0], ypr[1], ypr[2]);
 }
 
 // Best accepted alignment of the model over the scene's object candidates (plane removed,
@@ -68,8 +71,10 @@ int FindInScene(const Points& model, const Points& scene, const std::vector<obj:
     // seen (the default 0.5 is for full models seen partly).
     obj::ModelAlignmentParams p;
     p.min_model_coverage = 0.9;
-    const obj::ModelAlignmentSummary a = obj::AlignModel(model, Select(scene, clusters[c].indices), p);
-    if (a.termination == obj::ModelAlignmentTermination::kAligned && (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
+    const obj::ModelAlignmentSummary a =
+        obj::AlignModel(model, Select(scene, clusters[c].indices), p);
+    if (a.termination == obj::ModelAlignmentTermination::kAligned &&
+        (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
       *best = a;
       found = static_cast<int>(c);
     }
@@ -87,7 +92,8 @@ bool Milk(const Options& o) {
   sp.min_points = 200;
   auto t0 = std::chrono::steady_clock::now();
   const std::vector<obj::Segment> clusters = obj::SegmentScene(scene, sp);
-  const double seg_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double seg_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::printf("  scene segmentation: %zu clusters in %.0f ms\n", clusters.size(), seg_ms);
   bool ok = true;
   obj::ModelAlignmentSummary a;
@@ -97,16 +103,19 @@ bool Milk(const Options& o) {
     std::printf("  FAIL: milk carton not found\n");
     return false;
   }
-  std::printf("  found in cluster %d (%zu points): fitness RMSE %.4f m, inlier ratio %.3f, %.0f ms "
-              "(all clusters), %.0f ms for the accepted alignment\n",
-              c, clusters[c].indices.size(), a.fitness_rmse_m, a.inlier_ratio, ms, a.time_ms);
+  std::printf(
+      "  found in cluster %d (%zu points): fitness RMSE %.4f m, inlier ratio %.3f, %.0f ms "
+      "(all clusters), %.0f ms for the accepted alignment\n",
+      c, clusters[c].indices.size(), a.fitness_rmse_m, a.inlier_ratio, ms, a.time_ms);
   std::printf("  T_scene_model (model frame = the PCD's own frame):\n");
   PrintPose(a.T_scene_model);
   // The same model moved by a known transform must be found at the inverse of that transform.
-  const Pose3 T_moved(Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix(),
-                      Eigen::Vector3d(0.3, -0.2, 0.5));
+  const Pose3 T_moved(
+      Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix(),
+      Eigen::Vector3d(0.3, -0.2, 0.5));
   Points moved;
-  for (const Eigen::Vector3f& p : model) moved.push_back((T_moved * p.cast<double>()).cast<float>());
+  for (const Eigen::Vector3f& p : model)
+    moved.push_back((T_moved * p.cast<double>()).cast<float>());
   obj::ModelAlignmentSummary b;
   const int c2 = FindInScene(moved, scene, clusters, &b, &ms);
   if (c2 < 0) {
@@ -114,8 +123,10 @@ bool Milk(const Options& o) {
     ok = false;
   } else {
     const Pose3 err = (b.T_scene_model * T_moved).Inverse() * a.T_scene_model;
-    std::printf("  moved model: found, fitness %.4f m, consistency with the unmoved pose %.4f m, %.2f deg\n",
-                b.fitness_rmse_m, err.t.norm(), Eigen::AngleAxisd(err.R).angle() * 180 / kPi);
+    std::printf(
+        "  moved model: found, fitness %.4f m, consistency with the unmoved pose %.4f m, %.2f "
+        "deg\n",
+        b.fitness_rmse_m, err.t.norm(), Eigen::AngleAxisd(err.R).angle() * 180 / kPi);
   }
   // Wrong models: a box and a cylinder of other sizes, and the milk without its cluster.
   Points box, cyl;
@@ -130,48 +141,57 @@ bool Milk(const Options& o) {
         box.push_back(p.cwiseProduct(Eigen::Vector3d(0.40, 0.30, 0.05)).cast<float>());
       }
   for (double z = -0.15; z <= 0.15; z += 0.005)
-    for (int k = 0; k < 60; ++k) cyl.emplace_back(0.04 * std::cos(k * kPi / 30), 0.04 * std::sin(k * kPi / 30), z);
+    for (int k = 0; k < 60; ++k)
+      cyl.emplace_back(0.04 * std::cos(k * kPi / 30), 0.04 * std::sin(k * kPi / 30), z);
   obj::ModelAlignmentSummary w;
   for (const auto& [name, m] : {std::pair<const char*, const Points*>{"box 0.40x0.30x0.05", &box},
                                 {"cylinder d0.08 h0.3", &cyl}}) {
     const int cw = FindInScene(*m, scene, clusters, &w, &ms);
     std::printf("  wrong model %s: %s (%.0f ms)\n", name,
                 cw < 0 ? "rejected on every cluster" : "ACCEPTED", ms);
-    if (cw >= 0) std::printf("    on cluster %d: fitness %.4f, inliers %.3f, coverage %.3f\n", cw,
-                             w.fitness_rmse_m, w.inlier_ratio, w.model_coverage);
+    if (cw >= 0)
+      std::printf("    on cluster %d: fitness %.4f, inliers %.3f, coverage %.3f\n", cw,
+                  w.fitness_rmse_m, w.inlier_ratio, w.model_coverage);
     ok &= cw < 0;
   }
   std::vector<obj::Segment> without;
   for (size_t i = 0; i < clusters.size(); ++i) {
     // Crop the carton: its cluster and any fragment within 0.2 m of it.
-    if ((clusters[i].centroid_camera - clusters[c].centroid_camera).norm() >= 0.2) without.push_back(clusters[i]);
+    if ((clusters[i].centroid_camera - clusters[c].centroid_camera).norm() >= 0.2)
+      without.push_back(clusters[i]);
   }
   const int cw = FindInScene(model, scene, without, &w, &ms);
-  std::printf("  milk model on the scene cropped to exclude the carton (%zu of %zu clusters left): %s\n",
-              without.size(), clusters.size(), cw < 0 ? "rejected on every cluster" : "ACCEPTED");
+  std::printf(
+      "  milk model on the scene cropped to exclude the carton (%zu of %zu clusters left): %s\n",
+      without.size(), clusters.size(), cw < 0 ? "rejected on every cluster" : "ACCEPTED");
   ok &= cw < 0;
   return ok;
 }
 
 // Yaw symmetries of a class from its parts (see objects_test's sim_helpers.h).
-double RotationError(const Eigen::Matrix3d& R_est, const Eigen::Matrix3d& R_true, const sim::ObjectClass& cls) {
-  const bool continuous = std::all_of(cls.parts.begin(), cls.parts.end(), [](const sim::Primitive& p) {
-    return p.shape == sim::Shape::kCylinder && p.center.head<2>().norm() < 1e-6;
-  });
+double RotationError(const Eigen::Matrix3d& R_est, const Eigen::Matrix3d& R_true,
+                     const sim::ObjectClass& cls) {
+  const bool continuous =
+      std::all_of(cls.parts.begin(), cls.parts.end(), [](const sim::Primitive& p) {
+        return p.shape == sim::Shape::kCylinder && p.center.head<2>().norm() < 1e-6;
+      });
   if (continuous) return std::acos(std::clamp(R_est.col(2).dot(R_true.col(2)), -1.0, 1.0));
   double best = kPi;
   for (int k = 0; k < 4; ++k) {
-    const Eigen::Matrix3d Rk = Eigen::AngleAxisd(k * kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d Rk =
+        Eigen::AngleAxisd(k * kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     bool symmetric = true;
     for (const sim::Primitive& p : cls.parts) {
       const Eigen::Vector3d c = Rk * p.center;
-      const Eigen::Vector3d s = k % 2 ? Eigen::Vector3d(p.size.y(), p.size.x(), p.size.z()) : p.size;
+      const Eigen::Vector3d s =
+          k % 2 ? Eigen::Vector3d(p.size.y(), p.size.x(), p.size.z()) : p.size;
       bool found = false;
       for (const sim::Primitive& q : cls.parts)
         found |= q.shape == p.shape && (q.center - c).norm() < 1e-6 && (q.size - s).norm() < 1e-6;
       symmetric &= found;
     }
-    if (symmetric) best = std::min(best, Eigen::AngleAxisd((R_true * Rk).transpose() * R_est).angle());
+    if (symmetric)
+      best = std::min(best, Eigen::AngleAxisd((R_true * Rk).transpose() * R_est).angle());
   }
   return best;
 }
@@ -203,7 +223,8 @@ void Simulator(const Options& o) {
           }
           obj::InitialGuess g;
           g.T_scene_model = Pose3(w.camera.T_robot_camera.R.transpose(), s.centroid_camera);
-          const obj::ModelAlignmentSummary a = obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices), ap, g);
+          const obj::ModelAlignmentSummary a = obj::AlignModel(w.classes[d.class_id].model_points,
+                                                               Select(kf.points, s.indices), ap, g);
           ms.push_back(a.time_ms);
           if (a.termination != obj::ModelAlignmentTermination::kAligned) continue;
           if (!truth) {
@@ -214,34 +235,45 @@ void Simulator(const Options& o) {
           const sim::ObjectInstance& inst = w.objects[d.object_id];
           const Pose3 T = run.T_world_robot[k] * w.camera.T_robot_camera * a.T_scene_model;
           t_err.push_back((T.t - inst.T_world_object.t).norm());
-          r_err.push_back(RotationError(T.R, inst.T_world_object.R, w.classes[inst.class_id]) * 180 / kPi);
+          r_err.push_back(RotationError(T.R, inst.T_world_object.R, w.classes[inst.class_id]) *
+                          180 / kPi);
         }
       }
     }
   }
-  std::printf("simulator: %d worlds, every %d-th keyframe, guided alignment (yaw hypotheses + ICP)\n", o.seeds, o.stride);
-  std::printf("  true detections: %d, accepted %d (%.1f%%), segmentation failed %d\n", n_true, acc_true,
-              n_true ? 100.0 * acc_true / n_true : 0.0, seg_fail);
-  std::printf("  false positives: %d, rejected %d (%.1f%%)\n", n_fp, n_fp - acc_fp, n_fp ? 100.0 * (n_fp - acc_fp) / n_fp : 0.0);
-  std::printf("  accepted pose error: translation median %.3f m, p95 %.3f m; rotation median %.2f deg, p95 %.2f deg\n",
-              Percentile(t_err, 0.5), Percentile(t_err, 0.95), Percentile(r_err, 0.5), Percentile(r_err, 0.95));
+  std::printf(
+      "simulator: %d worlds, every %d-th keyframe, guided alignment (yaw hypotheses + ICP)\n",
+      o.seeds, o.stride);
+  std::printf("  true detections: %d, accepted %d (%.1f%%), segmentation failed %d\n", n_true,
+              acc_true, n_true ? 100.0 * acc_true / n_true : 0.0, seg_fail);
+  std::printf("  false positives: %d, rejected %d (%.1f%%)\n", n_fp, n_fp - acc_fp,
+              n_fp ? 100.0 * (n_fp - acc_fp) / n_fp : 0.0);
+  std::printf(
+      "  accepted pose error: translation median %.3f m, p95 %.3f m; rotation median %.2f deg, p95 "
+      "%.2f deg\n",
+      Percentile(t_err, 0.5), Percentile(t_err, 0.95), Percentile(r_err, 0.5),
+      Percentile(r_err, 0.95));
   int good = 0;
   for (size_t i = 0; i < t_err.size(); ++i) good += t_err[i] < 0.05 && r_err[i] < 5.0;
   std::printf("  accepted within 5 cm and 5 deg: %d of %zu\n", good, t_err.size());
-  std::printf("  time per alignment: median %.2f ms, p95 %.2f ms\n", Percentile(ms, 0.5), Percentile(ms, 0.95));
+  std::printf("  time per alignment: median %.2f ms, p95 %.2f ms\n", Percentile(ms, 0.5),
+              Percentile(ms, 0.95));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  if (const char* d = std::getenv("RENDEZVOUS_DATA")) o.data = d;
-  else if (const char* d2 = std::getenv("RENDEZVOUS_DATA_DEFAULT")) o.data = d2;
+  if (const char* d = std::getenv("RENDEZVOUS_DATA"))
+    o.data = d;
+  else if (const char* d2 = std::getenv("RENDEZVOUS_DATA_DEFAULT"))
+    o.data = d2;
   std::string data_flag;
   CLI::App app("", "rendezvous_bench_recognition");
   rendezvous::cli::Describe(
-      &app, "rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
-            "                                    [--no-milk] [--no-sim]",
+      &app,
+      "rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
+      "                                    [--no-milk] [--no-sim]",
       "", "Exit code 1 when the milk carton is not found or a wrong model is accepted.");
   app.add_option("--data", data_flag,
                  "shared datasets (default $RENDEZVOUS_DATA, then\n"
@@ -253,7 +285,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-milk", o.skip_milk, "skip the PCL milk-carton scene");
   app.add_flag("--no-sim", o.skip_sim, "skip the simulator worlds");
   if (const auto code = rendezvous::cli::Parse(app, argc, argv)) return *code;
-  if (!data_flag.empty() && !std::getenv("RENDEZVOUS_DATA")) o.data = data_flag;  // the environment wins, as in tests
+  if (!data_flag.empty() && !std::getenv("RENDEZVOUS_DATA"))
+    o.data = data_flag;  // the environment wins, as in tests
   o.stride = std::max(1, o.stride);
   bool ok = true;
   try {

@@ -5,16 +5,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "rendezvous/eval/metrics.h"
-#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/frontend/pipeline.h"
 #include "rendezvous/interfaces/command_line.h"
+#include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
-#include "rendezvous/interfaces/data_root.h"
+#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/map_export/object_map.h"
 #include "rendezvous/map_export/octomap_builder.h"
 
@@ -22,9 +22,7 @@ namespace {
 
 using namespace rendezvous;
 
-
-Trajectory ToTrajectory(const frontend::DatasetPlayer& player,
-                              const std::vector<Pose3>& poses) {
+Trajectory ToTrajectory(const frontend::DatasetPlayer& player, const std::vector<Pose3>& poses) {
   Trajectory t;
   for (std::size_t i = 0; i < poses.size(); ++i) t.push_back({player.frame(i).stamp, poses[i]});
   return t;
@@ -72,8 +70,8 @@ int Run(int argc, char** argv) {
   const auto player = frontend::DatasetPlayer::Open(dataset);
   const Pose3 T_world_first =
       player.frame(0).T_world_camera ? *player.frame(0).T_world_camera : Pose3();
-  const frontend::OdometryRun run = frontend::RunOdometry(player, frontend::VoParams(),
-                                                          T_world_first);
+  const frontend::OdometryRun run =
+      frontend::RunOdometry(player, frontend::VoParams(), T_world_first);
   const std::vector<Pose3> poses = run.Poses();
   std::size_t icp_frames = 0;
   for (const auto& f : run.frames) icp_frames += f.used_icp ? 1 : 0;
@@ -91,8 +89,7 @@ int Run(int argc, char** argv) {
             << "time: " << run.track_ms_mean << " ms per frame tracking, " << run.total_ms_mean
             << " ms with image loading\n";
 
-  WriteTum((std::filesystem::path(out) / "trajectory.tum").string(),
-                 ToTrajectory(player, poses));
+  WriteTum((std::filesystem::path(out) / "trajectory.tum").string(), ToTrajectory(player, poses));
   double ate_rmse = 0.0;
   const frontend::CentroidLandmarkMap vo_map = frontend::MapObjects(player, poses);
   const auto vo_objects = vo_map.Confirmed();

@@ -23,7 +23,8 @@ Pose3 CheckedPose(const msg::dds_::Pose_& p, const std::string& where) {
   if (!std::isfinite(quat.norm()) || std::abs(quat.norm() - 1.0) > 1e-6) {
     throw Error(where + ".quaternion: norm " + std::to_string(quat.norm()) + " is not 1");
   }
-  return Pose3::FromQuaternion(quat, Eigen::Vector3d(p.position()[0], p.position()[1], p.position()[2]));
+  return Pose3::FromQuaternion(quat,
+                               Eigen::Vector3d(p.position()[0], p.position()[1], p.position()[2]));
 }
 
 void PutUpperTriangle(const Matrix6& m, std::array<double, 21>* out) {

@@ -19,7 +19,8 @@ Key GetKey(const msg::dds_::GraphKey_& k) {
 
 }  // namespace
 
-msg::dds_::LocalGraph_ ToIdl(const PoseGraph& graph, uint32_t robot, uint32_t version, uint64_t stamp_ns) {
+msg::dds_::LocalGraph_ ToIdl(const PoseGraph& graph, uint32_t robot, uint32_t version,
+                             uint64_t stamp_ns) {
   msg::dds_::LocalGraph_ m;
   m.robot_id(robot);
   m.version(version);
@@ -45,8 +46,10 @@ msg::dds_::LocalGraph_ ToIdl(const PoseGraph& graph, uint32_t robot, uint32_t ve
 
 PoseGraph CheckedGraph(const msg::dds_::LocalGraph_& m) {
   const std::string where = "LocalGraph_ of robot " + std::to_string(m.robot_id());
-  if (m.variables().size() > kMaxGraphVariables) throw Error(where + ": variables: more than " + std::to_string(kMaxGraphVariables));
-  if (m.factors().size() > kMaxGraphFactors) throw Error(where + ": factors: more than " + std::to_string(kMaxGraphFactors));
+  if (m.variables().size() > kMaxGraphVariables)
+    throw Error(where + ": variables: more than " + std::to_string(kMaxGraphVariables));
+  if (m.factors().size() > kMaxGraphFactors)
+    throw Error(where + ": factors: more than " + std::to_string(kMaxGraphFactors));
   PoseGraph g;
   for (size_t i = 0; i < m.variables().size(); ++i) {
     const auto& v = m.variables()[i];
@@ -61,7 +64,8 @@ PoseGraph CheckedGraph(const msg::dds_::LocalGraph_& m) {
     RelativePoseFactor f;
     f.from = GetKey(c.from_key());
     f.to = GetKey(c.to_key());
-    if (!g.HasVariable(f.from) || !g.HasVariable(f.to)) throw Error(w + ": joins a variable the graph does not have");
+    if (!g.HasVariable(f.from) || !g.HasVariable(f.to))
+      throw Error(w + ": joins a variable the graph does not have");
     if (f.from == f.to) throw Error(w + ": joins a variable to itself");
     f.T_from_to = CheckedPose(c.mean(), w + ".mean");
     f.information = CheckedUpperTriangle(c.information(), w + ".information", true);

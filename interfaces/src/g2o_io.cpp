@@ -277,8 +277,8 @@ void WriteG2o(const PoseGraph& graph, const std::string& path, G2oKeyFormat key_
   for (const Key& key : graph.keys()) {
     const uint64_t id = key_format == G2oKeyFormat::kPlain ? key.index : GtsamSymbolFromKey(key);
     if (!used.insert(id).second) {
-      throw ValueError("WriteG2o: variable " + key.ToString() + " collides with id " + std::to_string(id) +
-                       "; use G2oKeyFormat::kGtsamSymbol");
+      throw ValueError("WriteG2o: variable " + key.ToString() + " collides with id " +
+                       std::to_string(id) + "; use G2oKeyFormat::kGtsamSymbol");
     }
     ids.emplace(key, id);
   }

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "rendezvous/interfaces/errors.h"
 
@@ -124,7 +123,8 @@ double JsonNumber(const Json& value, const std::string& where) {
 }
 
 int64_t JsonInteger(const Json& value, const std::string& where, int64_t min, int64_t max) {
-  const std::string range = "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  const std::string range =
+      "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (value.is_number_unsigned()) {
     const uint64_t u = value.get<uint64_t>();
     if (u > static_cast<uint64_t>(max)) throw ConfigError(where, range);
@@ -146,7 +146,8 @@ int64_t JsonInteger(const Json& value, const std::string& where, int64_t min, in
 }
 
 bool JsonBool(const Json& value, const std::string& where) {
-  if (!value.is_boolean()) throw ConfigError(where, "expected true or false, got " + TypeName(value));
+  if (!value.is_boolean())
+    throw ConfigError(where, "expected true or false, got " + TypeName(value));
   return value.get<bool>();
 }
 

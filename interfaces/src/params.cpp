@@ -68,7 +68,9 @@ std::string ParamNode::Where(const std::string& name) const {
   return where + (field.empty() ? "" : ": " + field);
 }
 
-bool ParamNode::IsEmpty() const { return !impl_->node || impl_->node.IsNull() || impl_->node.size() == 0; }
+bool ParamNode::IsEmpty() const {
+  return !impl_->node || impl_->node.IsNull() || impl_->node.size() == 0;
+}
 
 bool ParamNode::Has(const std::string& name) const {
   return impl_->node && impl_->node.IsMap() && impl_->node[name];
@@ -93,7 +95,8 @@ std::vector<ParamNode> ParamNode::Items(const std::string& name) const {
   for (size_t i = 0; i < n.size(); ++i) {
     ParamNode p;
     p.impl_->source = impl_->source;
-    p.impl_->path = (impl_->path.empty() ? name : impl_->path + "." + name) + "[" + std::to_string(i) + "]";
+    p.impl_->path =
+        (impl_->path.empty() ? name : impl_->path + "." + name) + "[" + std::to_string(i) + "]";
     p.impl_->node.reset(n[i]);
     out.push_back(p);
   }
@@ -147,13 +150,14 @@ std::vector<long> ParamNode::GetIntList(const std::string& name,
 }
 
 std::vector<std::string> ParamNode::GetStringList(const std::string& name,
-                                                 const std::vector<std::string>& fallback) const {
+                                                  const std::vector<std::string>& fallback) const {
   if (!Has(name)) return fallback;
   YAML::Node n = impl_->node[name];
   if (!n.IsSequence()) throw ConfigError(Where(name), "expected a list of strings");
   std::vector<std::string> out;
   for (size_t i = 0; i < n.size(); ++i) {
-    out.push_back(Convert<std::string>(n[i], Where(name) + "[" + std::to_string(i) + "]", "a string"));
+    out.push_back(
+        Convert<std::string>(n[i], Where(name) + "[" + std::to_string(i) + "]", "a string"));
   }
   return out;
 }

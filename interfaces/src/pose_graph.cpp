@@ -1,10 +1,10 @@
 #include "rendezvous/interfaces/pose_graph.h"
 
-#include "rendezvous/interfaces/errors.h"
-
 #include <algorithm>
 #include <set>
 #include <stdexcept>
+
+#include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous {
 
@@ -58,7 +58,8 @@ void PoseGraph::SetEstimate(size_t i, const Pose3& pose) {
 
 void PoseGraph::SetEstimates(const std::vector<Pose3>& poses) {
   if (poses.size() != keys_.size()) {
-    throw ValueError(std::to_string(poses.size()) + " estimates for " + std::to_string(keys_.size()) + " variables");
+    throw ValueError(std::to_string(poses.size()) + " estimates for " +
+                     std::to_string(keys_.size()) + " variables");
   }
   estimates_ = poses;
   std::fill(has_estimate_.begin(), has_estimate_.end(), true);

@@ -50,7 +50,6 @@ Matrix6 Adjoint(const Pose3& T) {
   return ad;
 }
 
-
 RigidFit FitRigid(const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& q, bool with_scale) {
   if (p.cols() != q.cols()) {
     throw ProblemError("FitRigid: " + std::to_string(p.cols()) + " points paired with " +

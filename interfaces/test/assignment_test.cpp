@@ -68,9 +68,7 @@ TEST(AssignmentParams, NanGateIsInvalid) {
 
 TEST(Assignment, KnownSquareOptimum) {
   Eigen::MatrixXd c(3, 3);
-  c << 4, 1, 3,
-       2, 0, 5,
-       3, 2, 2;
+  c << 4, 1, 3, 2, 0, 5, 3, 2, 2;
   const Assignment a = SolveAssignment(c);
   EXPECT_EQ(a.col_of_row, (std::vector<int>{1, 0, 2}));
   EXPECT_DOUBLE_EQ(a.total_cost, 5.0);
@@ -88,8 +86,7 @@ TEST(Assignment, EmptyMatricesAssignNothing) {
 
 TEST(Assignment, WideAndTallMatricesAssignTheShortSide) {
   Eigen::MatrixXd wide(2, 4);
-  wide << 9, 1, 9, 9,
-          9, 2, 3, 9;
+  wide << 9, 1, 9, 9, 9, 2, 3, 9;
   const Assignment w = SolveAssignment(wide);
   EXPECT_EQ(w.col_of_row, (std::vector<int>{1, 2}));
   EXPECT_DOUBLE_EQ(w.total_cost, 4.0);
@@ -101,9 +98,7 @@ TEST(Assignment, WideAndTallMatricesAssignTheShortSide) {
 
 TEST(Assignment, GatedPairsAreNeverAssigned) {
   Eigen::MatrixXd c(3, 3);
-  c << 0.2, 5.0, 5.0,
-       0.1, 5.0, 5.0,
-       5.0, 5.0, 0.9;
+  c << 0.2, 5.0, 5.0, 0.1, 5.0, 5.0, 5.0, 5.0, 0.9;
   AssignmentParams p;
   p.max_cost = 1.0;
   const Assignment a = SolveAssignment(c, p);
@@ -123,8 +118,7 @@ TEST(Assignment, CostAtTheGateIsAssignable) {
 TEST(Assignment, PrefersMorePairsOverLowerCost) {
   // Row 0 alone to column 0 costs 0, but then row 1 has nobody: two pairs at cost 2 win.
   Eigen::MatrixXd c(2, 2);
-  c << 0.0, 1.0,
-       1.0, kInf;
+  c << 0.0, 1.0, 1.0, kInf;
   const Assignment a = SolveAssignment(c);
   EXPECT_EQ(a.col_of_row, (std::vector<int>{1, 0}));
   EXPECT_DOUBLE_EQ(a.total_cost, 2.0);

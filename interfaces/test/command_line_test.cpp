@@ -1,9 +1,9 @@
+#include "rendezvous/interfaces/command_line.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
-
-#include "rendezvous/interfaces/command_line.h"
 
 namespace rendezvous::cli {
 namespace {
@@ -58,7 +58,8 @@ TEST(CommandLine, LastOfARepeatedOptionWins) {
 TEST(CommandLine, HelpShowsUsageAboutOptionsAndFooter) {
   const Outcome top = RunOn({"--help"});
   ASSERT_EQ(top.code, 0);
-  EXPECT_EQ(top.out.rfind("tool: does things\n\nusage: tool COMMAND [options]\n", 0), 0u) << top.out;
+  EXPECT_EQ(top.out.rfind("tool: does things\n\nusage: tool COMMAND [options]\n", 0), 0u)
+      << top.out;
   EXPECT_NE(top.out.find("go somewhere"), std::string::npos) << top.out;
   EXPECT_NE(top.out.find("Exit codes: 0 success, 2 usage."), std::string::npos) << top.out;
   const Outcome sub = RunOn({"go", "--help"});

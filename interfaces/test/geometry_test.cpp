@@ -27,7 +27,9 @@ std::vector<Vector3d> SampleRotationVectors() {
 }
 
 TEST(Se3, FitRigidRecoversTheMotionOfNonCollinearPoints) {
-  const Pose3 T = Pose3::FromPlanar(1.5, -2.0, 0.8) * Pose3(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix(), Eigen::Vector3d(0, 0, 0.3));
+  const Pose3 T = Pose3::FromPlanar(1.5, -2.0, 0.8) *
+                  Pose3(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                        Eigen::Vector3d(0, 0, 0.3));
   const std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {1, 1, 1}};
   std::vector<Eigen::Vector3d> q;
   for (const auto& x : p) q.push_back(T * x);
@@ -120,7 +122,8 @@ TEST(So3, ExpLogRoundTrip) {
 }
 
 TEST(So3, ExpIsRotation) {
-  for (const auto& w : SampleRotationVectors()) EXPECT_LT(so3::OrthonormalityError(so3::Exp(w)), 1e-12);
+  for (const auto& w : SampleRotationVectors())
+    EXPECT_LT(so3::OrthonormalityError(so3::Exp(w)), 1e-12);
 }
 
 TEST(So3, LogAtPiRecoversAxis) {
@@ -225,7 +228,8 @@ TEST(Keys, GtsamSymbolRoundTrip) {
 }
 
 TEST(Keys, ObjectKeysRoundTripThroughGtsamSymbols) {
-  for (const Key& k : {Key::Object(0, 0), Key::Object(3, 17), Key::Object(30, 5), Key::Pose(3, 17)}) {
+  for (const Key& k :
+       {Key::Object(0, 0), Key::Object(3, 17), Key::Object(30, 5), Key::Pose(3, 17)}) {
     EXPECT_EQ(KeyFromGtsamSymbol(GtsamSymbolFromKey(k)), k) << k.ToString();
   }
   EXPECT_NE(GtsamSymbolFromKey(Key::Object(1, 2)), GtsamSymbolFromKey(Key::Pose(1, 2)));

@@ -1,3 +1,5 @@
+#include "rendezvous/interfaces/json.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <string>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/json.h"
 
 namespace rendezvous {
 namespace {
@@ -66,7 +67,8 @@ TEST(Json, MalformedTextNamesSourceAndLine) {
 
 TEST(Json, ErrorAtTheEndOfALineNamesThatLine) {
   // The missing value of "b" is noticed at the '}' on line 5.
-  EXPECT_EQ(ParseErrorOf([] { ParseJson("{\n  \"a\": [1,\n   2],\n  \"b\":\n}", "s.json"); }).line(), 5);
+  EXPECT_EQ(
+      ParseErrorOf([] { ParseJson("{\n  \"a\": [1,\n   2],\n  \"b\":\n}", "s.json"); }).line(), 5);
   EXPECT_EQ(ParseErrorOf([] { ParseJson("{\n  \"a\": 1,\n", "t.json"); }).line(), 3);
   EXPECT_EQ(ParseErrorOf([] { ParseJson("[1, 2]\n\n  x", "u.json"); }).line(), 3);
 }
@@ -119,17 +121,23 @@ TEST(Json, InvalidUtf8IsReplacedNotThrown) {
 
 TEST(Json, TypeMismatchNamesTheField) {
   const Json j = ParseJson(R"({"links": [{"robots": [0, "one"], "start_s": "soon"}]})");
-  EXPECT_EQ(ConfigErrorOf([&] { JsonField(j, "tracks", "radio.json:"); }).field(), "radio.json: tracks");
+  EXPECT_EQ(ConfigErrorOf([&] { JsonField(j, "tracks", "radio.json:"); }).field(),
+            "radio.json: tracks");
   const Json& link = JsonArray(JsonField(j, "links", "radio.json:"), "radio.json: links")[0];
-  const ConfigError s = ConfigErrorOf([&] { JsonNumber(JsonField(link, "start_s", "links[0]"), "links[0].start_s"); });
+  const ConfigError s = ConfigErrorOf(
+      [&] { JsonNumber(JsonField(link, "start_s", "links[0]"), "links[0].start_s"); });
   EXPECT_EQ(s.field(), "links[0].start_s");
-  EXPECT_NE(std::string(s.what()).find("expected a number, got string"), std::string::npos) << s.what();
+  EXPECT_NE(std::string(s.what()).find("expected a number, got string"), std::string::npos)
+      << s.what();
   const Json& robots = JsonArray(JsonField(link, "robots", "links[0]"), "links[0].robots", 2);
   EXPECT_EQ(JsonInteger(robots[0], "links[0].robots[0]"), 0);
-  EXPECT_EQ(ConfigErrorOf([&] { JsonInteger(robots[1], "links[0].robots[1]"); }).field(), "links[0].robots[1]");
+  EXPECT_EQ(ConfigErrorOf([&] { JsonInteger(robots[1], "links[0].robots[1]"); }).field(),
+            "links[0].robots[1]");
   EXPECT_EQ(ConfigErrorOf([&] { JsonField(link, "end_s", "links[0]"); }).field(), "links[0].end_s");
-  EXPECT_EQ(ConfigErrorOf([&] { JsonArray(robots, "links[0].robots", 3); }).field(), "links[0].robots");
-  EXPECT_EQ(ConfigErrorOf([&] { JsonField(robots, "x", "links[0].robots"); }).field(), "links[0].robots");
+  EXPECT_EQ(ConfigErrorOf([&] { JsonArray(robots, "links[0].robots", 3); }).field(),
+            "links[0].robots");
+  EXPECT_EQ(ConfigErrorOf([&] { JsonField(robots, "x", "links[0].robots"); }).field(),
+            "links[0].robots");
   EXPECT_EQ(ConfigErrorOf([&] { JsonString(robots[0], "r"); }).field(), "r");
   EXPECT_EQ(ConfigErrorOf([&] { JsonBool(robots[0], "b"); }).field(), "b");
 }

@@ -1,7 +1,8 @@
+#include "rendezvous/interfaces/params.h"
+
 #include <gtest/gtest.h>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/interfaces/params.h"
 
 namespace rendezvous {
 namespace {
@@ -42,18 +43,22 @@ TEST(Params, WrongTypeNamesFileLineAndField) {
 }
 
 TEST(Params, DoubleListsAreCheckedPerElement) {
-  const ParamNode p = ParamNode::Parse("a: [1, 2.5, -3]\nb: [1, x]\nc: [1, .nan]\nd: 4\n", "l.yaml");
+  const ParamNode p =
+      ParamNode::Parse("a: [1, 2.5, -3]\nb: [1, x]\nc: [1, .nan]\nd: 4\n", "l.yaml");
   EXPECT_EQ(p.GetDoubleList("a", {}), (std::vector<double>{1, 2.5, -3}));
   EXPECT_EQ(p.GetDoubleList("missing", {7}), (std::vector<double>{7}));
   EXPECT_NE(MessageOf([&] { p.GetDoubleList("b", {}); }).find("l.yaml:2: b[1]"), std::string::npos);
   EXPECT_NE(MessageOf([&] { p.GetDoubleList("c", {}); }).find("l.yaml:3: c[1]"), std::string::npos);
   EXPECT_NE(MessageOf([&] { p.GetDoubleList("c", {}); }).find("must be finite"), std::string::npos);
-  EXPECT_NE(MessageOf([&] { p.GetDoubleList("d", {}); }).find("list of numbers"), std::string::npos);
+  EXPECT_NE(MessageOf([&] { p.GetDoubleList("d", {}); }).find("list of numbers"),
+            std::string::npos);
 }
 
 TEST(Params, UnknownKeyIsNamed) {
   const ParamNode p = ParamNode::Parse(kYaml, "exp.yaml");
-  const std::string m = MessageOf([&] { p.Section("optimizer").RequireOnlyKeys({"sor_gamma", "order"}); });
+  const std::string m = MessageOf([&] {
+    p.Section("optimizer").RequireOnlyKeys({"sor_gamma", "order"});
+  });
   EXPECT_NE(m.find("optimizer.flagged_init"), std::string::npos) << m;
   EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
 }

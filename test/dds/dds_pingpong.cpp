@@ -54,8 +54,9 @@ struct Args {
 // Returns the exit code when the program should stop (after --help or a usage error).
 std::optional<int> Parse(int argc, char** argv, Args* args) {
   CLI::App app("", "dds_pingpong");
-  rendezvous::cli::Describe(&app, "dds_pingpong MODE [options]", kModes,
-                            "Exit codes: 0 success, 1 check failed, 2 usage or configuration error.");
+  rendezvous::cli::Describe(
+      &app, "dds_pingpong MODE [options]", kModes,
+      "Exit codes: 0 success, 1 check failed, 2 usage or configuration error.");
   app.add_option("MODE", args->mode, "pub, sub, probe or sizes")
       ->required()
       ->check(CLI::IsMember({"pub", "sub", "probe", "sizes"}));
@@ -69,8 +70,8 @@ std::optional<int> Parse(int argc, char** argv, Args* args) {
   count("--separators", &args->separators, "separator indices per sample (default 10)", "K");
   count("--values-per-pose", &args->values_per_pose,
         "values per separator (default 9, the rotation stage)", "V");
-  count("--readers", &args->readers,
-        "pub: wait for R matched readers before writing (default 1)", "R");
+  count("--readers", &args->readers, "pub: wait for R matched readers before writing (default 1)",
+        "R");
   app.add_option("--partition", args->partition, "put the participant in this partition")
       ->option_text("NAME");
   app.add_option("--timeout-s", args->timeout_s, "give up after T seconds (default 20)")

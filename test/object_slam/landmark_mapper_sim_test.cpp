@@ -1,10 +1,9 @@
 // LandmarkMapper on the simulator's object world (ground-truth object poses with noise).
-#include "rendezvous/object_slam/landmark_mapper.h"
-
 #include <gtest/gtest.h>
 
 #include <set>
 
+#include "rendezvous/object_slam/landmark_mapper.h"
 #include "sim_fixture.h"
 
 namespace rendezvous::object_slam {
@@ -26,11 +25,13 @@ TEST(LandmarkMapperOnSimulatedWorld, OneLandmarkPerObjectSeen) {
     }
     std::set<int64_t> mapped;
     for (const auto& l : m.ConfirmedLandmarks()) {
-      EXPECT_TRUE(mapped.insert(truth.at(l.index)).second) << "robot " << r << ": object mapped twice";
+      EXPECT_TRUE(mapped.insert(truth.at(l.index)).second)
+          << "robot " << r << ": object mapped twice";
       // In the odometry frame (the first keyframe), within the drift of the odometry.
       const auto& obj = w.objects[truth.at(l.index)];
       const Pose3 T_truth = w.robots[r].T_world_robot[0].Inverse() * obj.T_world_object;
-      EXPECT_LT((l.T_odom_object.t - T_truth.t).norm(), 1.0) << "robot " << r << " landmark " << l.index;
+      EXPECT_LT((l.T_odom_object.t - T_truth.t).norm(), 1.0)
+          << "robot " << r << " landmark " << l.index;
     }
     EXPECT_EQ(mapped, seen_twice) << "robot " << r;
   }

@@ -1,11 +1,10 @@
 // Map alignment on the simulator's object world: every robot pair, unrelated maps, and the
 // constraints joining two robots' graphs.
-#include "rendezvous/object_slam/map_alignment.h"
-
 #include <gtest/gtest.h>
 
 #include <set>
 
+#include "rendezvous/object_slam/map_alignment.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "sim_fixture.h"
 
@@ -25,7 +24,8 @@ TEST(MapAlignmentOnSimulatedWorld, AlignsEveryPairThatSharesObjects) {
   const auto sym = Symmetries(w);
   std::vector<LandmarkMapper> maps;
   std::vector<std::map<uint64_t, int64_t>> truth(w.robots.size());
-  for (size_t r = 0; r < w.robots.size(); ++r) maps.push_back(testing::BuildMap(w, r, 11 + r, &truth[r]));
+  for (size_t r = 0; r < w.robots.size(); ++r)
+    maps.push_back(testing::BuildMap(w, r, 11 + r, &truth[r]));
   int accepted = 0;
   for (size_t a = 0; a < maps.size(); ++a) {
     for (size_t b = a + 1; b < maps.size(); ++b) {
@@ -37,7 +37,8 @@ TEST(MapAlignmentOnSimulatedWorld, AlignsEveryPairThatSharesObjects) {
       }
       const MapAlignmentSummary m = AlignObjectMaps(la, lb, sym);
       if (common.size() < 3) continue;
-      ASSERT_EQ(m.termination, MapAlignmentTermination::kAligned) << a << "-" << b << ": " << m.message;
+      ASSERT_EQ(m.termination, MapAlignmentTermination::kAligned)
+          << a << "-" << b << ": " << m.message;
       ++accepted;
       const Pose3 truth_ab = w.robots[a].T_world_robot[0].Inverse() * w.robots[b].T_world_robot[0];
       // The frames' origins are far from the shared objects: odometry drift between them
@@ -61,7 +62,8 @@ TEST(MapAlignmentOnSimulatedWorld, RejectsUnrelatedMaps) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-15, 15), yaw(-M_PI, M_PI);
   std::vector<SharedObject> lb = la;
-  for (auto& o : lb) o.T_odom_object = Pose3(Rz(yaw(rng)), Eigen::Vector3d(u(rng), u(rng), o.T_odom_object.t.z()));
+  for (auto& o : lb)
+    o.T_odom_object = Pose3(Rz(yaw(rng)), Eigen::Vector3d(u(rng), u(rng), o.T_odom_object.t.z()));
   const MapAlignmentSummary m = AlignObjectMaps(la, lb, sym);
   EXPECT_EQ(m.termination, MapAlignmentTermination::kTooFewInliers) << m.message;
   EXPECT_FALSE(m.message.empty());

@@ -14,7 +14,8 @@ namespace rendezvous::object_slam::testing {
 
 inline std::vector<ObjectClassInfo> ClassInfos(const simulator::ObjectWorld& w) {
   std::vector<ObjectClassInfo> out;
-  for (const auto& c : w.classes) out.push_back({c.name, c.extent, DetectYawSymmetry(c.model_points, 0.01)});
+  for (const auto& c : w.classes)
+    out.push_back({c.name, c.extent, DetectYawSymmetry(c.model_points, 0.01)});
   return out;
 }
 
@@ -46,11 +47,13 @@ inline LandmarkMapper BuildMap(const simulator::ObjectWorld& w, size_t r, uint64
       const auto& obj = w.objects[d.object_id];
       Pose3 T = run.T_world_robot[k].Inverse() * obj.T_world_object;
       Vector6 xi;
-      xi << 0.02 * n(rng), 0.02 * n(rng), 0.01 * n(rng), 0.01 * n(rng), 0.01 * n(rng), 0.03 * n(rng);
+      xi << 0.02 * n(rng), 0.02 * n(rng), 0.01 * n(rng), 0.01 * n(rng), 0.01 * n(rng),
+          0.03 * n(rng);
       T = T * se3::Exp(xi);
       const YawSymmetry& s = classes[obj.class_id].symmetry;
-      const double step = s.continuous() ? 2.0 * M_PI * std::uniform_real_distribution<>(0, 1)(rng)
-                                         : 2.0 * M_PI * static_cast<double>(rng() % s.order) / s.order;
+      const double step = s.continuous()
+                              ? 2.0 * M_PI * std::uniform_real_distribution<>(0, 1)(rng)
+                              : 2.0 * M_PI * static_cast<double>(rng() % s.order) / s.order;
       T.R = T.R * Rz(step);
       ObjectObservation o;
       o.keyframe = k;
@@ -79,7 +82,8 @@ inline LandmarkMapper BuildMap(const simulator::ObjectWorld& w, size_t r, uint64
 inline std::vector<SharedObject> Shared(const LandmarkMapper& m) {
   std::vector<SharedObject> out;
   for (const auto& l : m.ConfirmedLandmarks()) {
-    out.push_back({l.index, l.class_id, l.T_odom_object, l.covariance, m.classes()[l.class_id].extent});
+    out.push_back(
+        {l.index, l.class_id, l.T_odom_object, l.covariance, m.classes()[l.class_id].extent});
   }
   return out;
 }

@@ -1,8 +1,6 @@
 // DDS adapter of the lockstep clock (see clock_component.h).
 #include "rendezvous/clock/clock_component.h"
 
-#include "rendezvous/clock/lockstep.h"
-
 #include <rendezvous/msg/clockPubSubTypes.h>
 
 #include <chrono>
@@ -11,6 +9,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "rendezvous/clock/lockstep.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 #include "rendezvous/dds/topics.h"
@@ -41,7 +40,10 @@ struct ClockComponent::Impl {
   std::string failure;
 
   explicit Impl(const ComponentOptions& o)
-      : out_dir(o.output_dir), params(ClockParams::FromParams(o.params)), lockstep(params), wake(o.wake) {
+      : out_dir(o.output_dir),
+        params(ClockParams::FromParams(o.params)),
+        lockstep(params),
+        wake(o.wake) {
     Attach(*o.participant);
     for (uint32_t d : params.domains) {
       if (d == o.participant->domain_id()) continue;
@@ -56,13 +58,14 @@ struct ClockComponent::Impl {
 
   void Attach(const dds::Participant& p) {
     writers.push_back(std::make_unique<dds::Writer<ClockType>>(p, dds::kClockTopic));
-    readers.push_back(std::make_unique<dds::Reader<AckType>>(p, dds::kClockAckTopic, [this](const msg::dds_::ClockAck_& a) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        acks.push_back(a);
-      }
-      if (wake) wake();
-    }));
+    readers.push_back(std::make_unique<dds::Reader<AckType>>(
+        p, dds::kClockAckTopic, [this](const msg::dds_::ClockAck_& a) {
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            acks.push_back(a);
+          }
+          if (wake) wake();
+        }));
   }
 
   void TakeAcks() {
@@ -99,20 +102,27 @@ struct ClockComponent::Impl {
     TakeAcks();
     const auto now = WallClock::now();
     while (lockstep.ReadyToAdvance()) {
-      const auto next_step = lockstep.current() ? lockstep.current()->step + (lockstep.current()->phase == ClockPhase::kSend) : 0;
+      const auto next_step =
+          lockstep.current()
+              ? lockstep.current()->step + (lockstep.current()->phase == ClockPhase::kSend)
+              : 0;
       if (!started) {
         started = true;
         first_tick = now;
-        std::fprintf(stderr, "[clock] every consumer ready after %.1f s: %zu consumers, ticks of %.3f s to t = %.1f s\n",
-                     std::chrono::duration<double>(now - start).count(), params.consumers.size(), params.step_s,
-                     params.end_s);
+        std::fprintf(stderr,
+                     "[clock] every consumer ready after %.1f s: %zu consumers, ticks of %.3f s to "
+                     "t = %.1f s\n",
+                     std::chrono::duration<double>(now - start).count(), params.consumers.size(),
+                     params.step_s, params.end_s);
       }
       if (params.speedup > 0) {
         // Never ahead of wall time scaled by speedup (ticks of one step share its due time).
-        const double due = static_cast<double>(next_step) * static_cast<double>(params.step_ns()) * 1e-9 / params.speedup;
+        const double due = static_cast<double>(next_step) * static_cast<double>(params.step_ns()) *
+                           1e-9 / params.speedup;
         if (std::chrono::duration<double>(now - first_tick).count() < due) return;
       }
-      slowest_tick_s = std::max(slowest_tick_s, std::chrono::duration<double>(now - tick_issued).count());
+      slowest_tick_s =
+          std::max(slowest_tick_s, std::chrono::duration<double>(now - tick_issued).count());
       const Tick t = lockstep.Advance();
       tick_issued = now;
       Publish(t);
@@ -120,16 +130,17 @@ struct ClockComponent::Impl {
     const double waited = std::chrono::duration<double>(now - tick_issued).count();
     // The current tick again now and then: a follower whose reader matched after it was
     // written does not always get it (transient-local or not, inside one process).
-    if (lockstep.current() && !lockstep.Finished() && now - last_publish > std::chrono::milliseconds(200)) {
+    if (lockstep.current() && !lockstep.Finished() &&
+        now - last_publish > std::chrono::milliseconds(200)) {
       Publish(*lockstep.current());
     }
     if (!lockstep.Finished() && waited > params.timeout_s) {
       std::string who;
       for (const auto& w : lockstep.Waiting()) who += (who.empty() ? "" : ", ") + w;
       throw Error("clock: waited " + std::to_string(static_cast<int>(waited)) + " s for " + who +
-                  (lockstep.current() ? " at t = " + std::to_string(lockstep.current()->t_s()) + " s (" +
-                                         ToString(lockstep.current()->phase) + ")"
-                                   : std::string(" to start")));
+                  (lockstep.current() ? " at t = " + std::to_string(lockstep.current()->t_s()) +
+                                            " s (" + ToString(lockstep.current()->phase) + ")"
+                                      : std::string(" to start")));
     }
   }
 
@@ -140,7 +151,8 @@ struct ClockComponent::Impl {
     r["speedup"] = params.speedup;
     r["finished"] = lockstep.Finished();
     r["last_t_s"] = lockstep.current() ? lockstep.current()->t_s() : 0.0;
-    r["ticks_wall_s"] = started ? std::chrono::duration<double>(WallClock::now() - first_tick).count() : 0.0;
+    r["ticks_wall_s"] =
+        started ? std::chrono::duration<double>(WallClock::now() - first_tick).count() : 0.0;
     r["slowest_tick_wall_s"] = slowest_tick_s;
     r["unexpected_acks"] = lockstep.unexpected();
     WriteJsonFile(r, out_dir + "/clock.json");
@@ -163,8 +175,9 @@ std::string ClockComponent::Status() const {
   const auto& c = impl_->lockstep.current();
   std::string waiting;
   for (const auto& w : impl_->lockstep.Waiting()) waiting += (waiting.empty() ? "" : ",") + w;
-  std::snprintf(line, sizeof(line), "clock: t = %.2f s of %.1f (%s), waiting for %s", c ? c->t_s() : 0.0,
-                impl_->params.end_s, c ? ToString(c->phase) : "not started", waiting.empty() ? "nobody" : waiting.c_str());
+  std::snprintf(line, sizeof(line), "clock: t = %.2f s of %.1f (%s), waiting for %s",
+                c ? c->t_s() : 0.0, impl_->params.end_s, c ? ToString(c->phase) : "not started",
+                waiting.empty() ? "nobody" : waiting.c_str());
   return line;
 }
 

@@ -30,8 +30,8 @@ struct ClockFollower::Impl {
   dds::Writer<AckType> ack_writer;
   dds::Reader<ClockType> clock_reader;
 
-  Impl(const dds::Participant& p, uint32_t r, const std::string& c, const std::vector<ClockPhase>& phases,
-       std::function<void()> w)
+  Impl(const dds::Participant& p, uint32_t r, const std::string& c,
+       const std::vector<ClockPhase>& phases, std::function<void()> w)
       : robot(r),
         component(c),
         wake(std::move(w)),
@@ -74,8 +74,9 @@ struct ClockFollower::Impl {
   }
 };
 
-ClockFollower::ClockFollower(const dds::Participant& participant, uint32_t robot, const std::string& component,
-                             std::vector<ClockPhase> phases, std::function<void()> wake)
+ClockFollower::ClockFollower(const dds::Participant& participant, uint32_t robot,
+                             const std::string& component, std::vector<ClockPhase> phases,
+                             std::function<void()> wake)
     : impl_(std::make_unique<Impl>(participant, robot, component, phases, std::move(wake))) {}
 
 ClockFollower::~ClockFollower() = default;

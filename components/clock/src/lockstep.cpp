@@ -8,11 +8,16 @@ namespace rendezvous::clock {
 
 const char* ToString(ClockPhase phase) {
   switch (phase) {
-    case ClockPhase::kDeliver: return "deliver";
-    case ClockPhase::kSense: return "sense";
-    case ClockPhase::kMap: return "map";
-    case ClockPhase::kOptimize: return "optimize";
-    case ClockPhase::kSend: return "send";
+    case ClockPhase::kDeliver:
+      return "deliver";
+    case ClockPhase::kSense:
+      return "sense";
+    case ClockPhase::kMap:
+      return "map";
+    case ClockPhase::kOptimize:
+      return "optimize";
+    case ClockPhase::kSend:
+      return "send";
   }
   return "?";
 }
@@ -29,10 +34,12 @@ bool ClockParams::IsValid(std::string* why) const {
   if (!(step_s > 0 && std::isfinite(step_s))) return fail("step_s must be > 0");
   if (!(end_s >= 0 && std::isfinite(end_s))) return fail("end_s must be >= 0");
   if (end_s / step_s > 1e8) return fail("end_s / step_s is above 1e8 ticks");
-  if (!(speedup >= 0 && std::isfinite(speedup))) return fail("speedup must be >= 0 (0: as fast as possible)");
+  if (!(speedup >= 0 && std::isfinite(speedup)))
+    return fail("speedup must be >= 0 (0: as fast as possible)");
   if (!(timeout_s > 0)) return fail("timeout_s must be > 0");
   if (substeps < 1 || substeps > 1000) return fail("substeps must be in [1, 1000]");
-  if (step_ns() % static_cast<uint64_t>(substeps) != 0) return fail("step_s must be a whole number of nanoseconds per substep");
+  if (step_ns() % static_cast<uint64_t>(substeps) != 0)
+    return fail("step_s must be a whole number of nanoseconds per substep");
   if (consumers.empty()) return fail("consumers must name at least one robot/component");
   for (const auto& c : consumers) {
     const size_t slash = c.find('/');
@@ -47,7 +54,8 @@ bool ClockParams::IsValid(std::string* why) const {
 }
 
 ClockParams ClockParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"step_s", "substeps", "end_s", "speedup", "timeout_s", "consumers", "domains"});
+  n.RequireOnlyKeys(
+      {"step_s", "substeps", "end_s", "speedup", "timeout_s", "consumers", "domains"});
   ClockParams p;
   p.step_s = n.GetDouble("step_s", p.step_s);
   p.substeps = static_cast<int>(n.GetInt("substeps", p.substeps));
@@ -65,11 +73,13 @@ ClockParams ClockParams::FromParams(const ParamNode& n) {
 }
 
 uint64_t ClockParams::step_ns() const {
-  return static_cast<uint64_t>(std::llround(step_s * 1e9)) / static_cast<uint64_t>(std::max(substeps, 1));
+  return static_cast<uint64_t>(std::llround(step_s * 1e9)) /
+         static_cast<uint64_t>(std::max(substeps, 1));
 }
 
 uint64_t ClockParams::last_step() const {
-  return static_cast<uint64_t>(std::ceil(end_s / step_s - 1e-9)) * static_cast<uint64_t>(std::max(substeps, 1));
+  return static_cast<uint64_t>(std::ceil(end_s / step_s - 1e-9)) *
+         static_cast<uint64_t>(std::max(substeps, 1));
 }
 
 LockstepClock::LockstepClock(const ClockParams& params) : params_(params) {

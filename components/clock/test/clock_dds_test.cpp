@@ -1,10 +1,10 @@
 // The clock component and two followers on two domains over in-process DDS: every tick is
 // acknowledged before the next, in phase order, to the last step.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <thread>
-#include <unistd.h>
 
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/participant.h"
@@ -30,7 +30,8 @@ TEST(ClockOverDds, FollowersSeeEveryTickOfTheirPhasesInOrder) {
   o.name = "clock";
   o.participant = team.get();
   o.output_dir = ::testing::TempDir();
-  o.params = ParamNode::Parse("step_s: 0.5\nend_s: 2.0\nconsumers: [0/mapper, 0/radio]\ndomains: [171, 172]\n");
+  o.params = ParamNode::Parse(
+      "step_s: 0.5\nend_s: 2.0\nconsumers: [0/mapper, 0/radio]\ndomains: [171, 172]\n");
   auto clock = ComponentRegistry::Create("clock", o);
 
   ClockFollower mapper(*robot, 0, "mapper", {ClockPhase::kMap}, {});

@@ -33,7 +33,8 @@ TEST(ClockParams, BadFieldsAreNamed) {
     EXPECT_NE(std::string(e.what()).find("step_s"), std::string::npos) << e.what();
   }
   EXPECT_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [nobody]\n")), ConfigError);
-  EXPECT_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nspeed: 2\n")), ConfigError);
+  EXPECT_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nspeed: 2\n")),
+               ConfigError);
 }
 
 TEST(LockstepClock, WaitsForEveryHelloBeforeTheFirstTick) {
@@ -115,14 +116,17 @@ TEST(LockstepClock, SubstepsRunOnlyWhileSomeoneIsBusy) {
     // The optimizer is busy at step 4 and 5 only: steps 5 and 6 run, then the clock jumps to 8.
     c.Ack("0/optimizer", t.step, t.phase, t.step == 4 || t.step == 5);
   }
-  const std::vector<std::pair<uint64_t, ClockPhase>> want = {
-      {0, ClockPhase::kMap}, {4, ClockPhase::kMap}, {5, ClockPhase::kOptimize}, {6, ClockPhase::kOptimize},
-      {8, ClockPhase::kMap}};
+  const std::vector<std::pair<uint64_t, ClockPhase>> want = {{0, ClockPhase::kMap},
+                                                             {4, ClockPhase::kMap},
+                                                             {5, ClockPhase::kOptimize},
+                                                             {6, ClockPhase::kOptimize},
+                                                             {8, ClockPhase::kMap}};
   EXPECT_EQ(seen, want);
 }
 
 TEST(ClockParams, SubstepsAreChecked) {
-  EXPECT_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nsubsteps: 0\n")), ConfigError);
+  EXPECT_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nsubsteps: 0\n")),
+               ConfigError);
   EXPECT_NO_THROW(ClockParams::FromParams(ParamNode::Parse("consumers: [0/a]\nsubsteps: 10\n")));
 }
 
@@ -130,7 +134,7 @@ TEST(Tick, ReachedComparesWholeNanoseconds) {
   Tick t;
   t.stamp_ns = 250'000'000;
   EXPECT_TRUE(t.Reached(0.25));
-  EXPECT_TRUE(t.Reached(0.2499999999));    // rounds to the tick's nanosecond
+  EXPECT_TRUE(t.Reached(0.2499999999));  // rounds to the tick's nanosecond
   EXPECT_FALSE(t.Reached(0.250000001));
   EXPECT_TRUE(t.Reached(0.0));
 }

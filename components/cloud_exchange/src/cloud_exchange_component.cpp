@@ -15,8 +15,8 @@
 #include <deque>
 #include <map>
 #include <mutex>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "chunk_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
@@ -68,8 +68,8 @@ struct CloudExchangeComponent::Impl {
   std::deque<msg::dds_::LinkStatus_> links_in;
   std::deque<msg::dds_::CloudChunk_> chunks_in;
   std::optional<Pose3> T_robot_camera;
-  std::map<uint64_t, Pose3> poses;                             // T_odom_keyframe, waiting for a cloud
-  std::map<uint64_t, std::vector<Eigen::Vector3f>> clouds;     // camera frame, waiting for a pose
+  std::map<uint64_t, Pose3> poses;                          // T_odom_keyframe, waiting for a cloud
+  std::map<uint64_t, std::vector<Eigen::Vector3f>> clouds;  // camera frame, waiting for a pose
   dds::Writer<ChunkType> chunk_writer;
   dds::Reader<ChunkType> chunk_reader;
   dds::Reader<KeyframeType> keyframe_reader;
@@ -121,7 +121,8 @@ struct CloudExchangeComponent::Impl {
         clock(*o.participant, robot, "cloud_exchange", {clock::ClockPhase::kMap}, o.wake) {}
 
   void Reject(const std::string& why) {
-    if (++rejected <= 20) std::fprintf(stderr, "[cloud_exchange %u] rejected a sample: %s\n", robot, why.c_str());
+    if (++rejected <= 20)
+      std::fprintf(stderr, "[cloud_exchange %u] rejected a sample: %s\n", robot, why.c_str());
   }
 
   // Keyframe poses and clouds of this robot, paired by index, into the sender's map.
@@ -138,7 +139,8 @@ struct CloudExchangeComponent::Impl {
     for (const auto& k : kfs) {
       if (k.robot_id() != robot) continue;
       try {
-        poses[k.index()] = idl::CheckedPose(k.pose(), "Keyframe_ " + std::to_string(k.index()) + ": pose");
+        poses[k.index()] =
+            idl::CheckedPose(k.pose(), "Keyframe_ " + std::to_string(k.index()) + ": pose");
       } catch (const std::exception& e) {
         Reject(e.what());
       }
@@ -151,7 +153,8 @@ struct CloudExchangeComponent::Impl {
         continue;
       }
       std::vector<Eigen::Vector3f> pts(xyz.size() / 3);
-      for (size_t i = 0; i < pts.size(); ++i) pts[i] = Eigen::Vector3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+      for (size_t i = 0; i < pts.size(); ++i)
+        pts[i] = Eigen::Vector3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
       clouds[c.keyframe()] = std::move(pts);  // non-finite points: the voxel grid skips them
     }
     if (!T_rc) return;  // the camera's extrinsics first
@@ -180,8 +183,10 @@ struct CloudExchangeComponent::Impl {
         sender.LinkUp(e.peer(), t, e.bytes_per_second());
         receiver.LinkUp(e.peer(), t);
         const auto& tr = sender.transfers().at(e.peer());
-        std::fprintf(stderr, "[cloud_exchange %u] t = %.2f s: link to %u up, sending chunk %zu of %zu (%u points)\n",
-                     robot, t, e.peer(), tr.cursor, tr.chunks.size(), tr.points);
+        std::fprintf(
+            stderr,
+            "[cloud_exchange %u] t = %.2f s: link to %u up, sending chunk %zu of %zu (%u points)\n",
+            robot, t, e.peer(), tr.cursor, tr.chunks.size(), tr.points);
       } else {
         sender.LinkDown(e.peer(), t);
       }
@@ -200,8 +205,11 @@ struct CloudExchangeComponent::Impl {
         const uint64_t bytes = type.getSerializedSizeProvider(&m)();
         if (receiver.Add(FromIdl(m), bytes, t) == CloudReceiver::Added::kCompleted) {
           const auto& r = receiver.incoming().at(m.robot_id());
-          std::fprintf(stderr, "[cloud_exchange %u] t = %.2f s: cloud of robot %u complete (%u points, %llu bytes)\n",
-                       robot, t, m.robot_id(), r.total_points, static_cast<unsigned long long>(r.bytes));
+          std::fprintf(stderr,
+                       "[cloud_exchange %u] t = %.2f s: cloud of robot %u complete (%u points, "
+                       "%llu bytes)\n",
+                       robot, t, m.robot_id(), r.total_points,
+                       static_cast<unsigned long long>(r.bytes));
         }
       } catch (const std::exception& e) {
         Reject(e.what());
@@ -215,19 +223,22 @@ struct CloudExchangeComponent::Impl {
     TakeLinkEvents();
     TakeChunks(t);
     for (const Chunk& c : sender.Step(t)) {
-      if (!chunk_writer.Write(ToIdl(c))) throw Error("cloud_exchange " + std::to_string(robot) + ": DDS refused a chunk");
+      if (!chunk_writer.Write(ToIdl(c)))
+        throw Error("cloud_exchange " + std::to_string(robot) + ": DDS refused a chunk");
       ++chunks_sent;
       bytes_sent += ChunkSerializedBytes(c.xyz.size());
     }
     if (!chunk_writer.WaitForAcknowledgments(kAckTimeout)) {
-      throw Error("cloud_exchange " + std::to_string(robot) + ": the radio did not acknowledge within 60 s");
+      throw Error("cloud_exchange " + std::to_string(robot) +
+                  ": the radio did not acknowledge within 60 s");
     }
   }
 
   void Spin() {
     // The writer also matches our own reader.
-    const auto tick = clock.PendingWhenReady(
-        [this] { return static_cast<int>(chunk_writer.matched_readers()) >= params.expect_readers + 1; });
+    const auto tick = clock.PendingWhenReady([this] {
+      return static_cast<int>(chunk_writer.matched_readers()) >= params.expect_readers + 1;
+    });
     if (!tick) return;
     Step(*tick);
     clock.Ack(*tick);
@@ -301,8 +312,11 @@ std::string CloudExchangeComponent::Status() const {
   size_t complete = 0;
   for (const auto& [from, in] : impl_->receiver.incoming()) complete += in.complete();
   char line[200];
-  std::snprintf(line, sizeof(line), "cloud_exchange robot %u: %zu keyframes, %llu chunks sent, %zu clouds received complete",
-                impl_->robot, impl_->sender.keyframes(), static_cast<unsigned long long>(impl_->chunks_sent), complete);
+  std::snprintf(
+      line, sizeof(line),
+      "cloud_exchange robot %u: %zu keyframes, %llu chunks sent, %zu clouds received complete",
+      impl_->robot, impl_->sender.keyframes(), static_cast<unsigned long long>(impl_->chunks_sent),
+      complete);
   return line;
 }
 

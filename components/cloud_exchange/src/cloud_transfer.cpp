@@ -27,13 +27,15 @@ ExchangeParams ExchangeParams::FromParams(const ParamNode& n) {
 }
 
 ChunkError::ChunkError(const Chunk& c, const std::string& field, const std::string& reason)
-    : Error("CloudChunk_ from robot " + std::to_string(c.robot_id) + " (transfer " + std::to_string(c.transfer) +
-            ", index " + std::to_string(c.index) + "): " + field + ": " + reason),
+    : Error("CloudChunk_ from robot " + std::to_string(c.robot_id) + " (transfer " +
+            std::to_string(c.transfer) + ", index " + std::to_string(c.index) + "): " + field +
+            ": " + reason),
       field_(field) {}
 
 std::vector<Chunk> MakeChunks(uint32_t robot, uint32_t to_robot, uint32_t transfer,
                               const std::vector<Eigen::Vector3f>& points) {
-  const size_t total = std::max<size_t>(1, (points.size() + kMaxPointsPerChunk - 1) / kMaxPointsPerChunk);
+  const size_t total =
+      std::max<size_t>(1, (points.size() + kMaxPointsPerChunk - 1) / kMaxPointsPerChunk);
   std::vector<Chunk> out(total);
   for (size_t i = 0; i < total; ++i) {
     Chunk& c = out[i];
@@ -43,18 +45,22 @@ std::vector<Chunk> MakeChunks(uint32_t robot, uint32_t to_robot, uint32_t transf
     c.index = static_cast<uint32_t>(i);
     c.total = static_cast<uint32_t>(total);
     c.total_points = static_cast<uint32_t>(points.size());
-    const size_t begin = i * kMaxPointsPerChunk, end = std::min(points.size(), begin + kMaxPointsPerChunk);
+    const size_t begin = i * kMaxPointsPerChunk,
+                 end = std::min(points.size(), begin + kMaxPointsPerChunk);
     c.xyz.reserve(3 * (end - begin));
-    for (size_t k = begin; k < end; ++k) c.xyz.insert(c.xyz.end(), points[k].data(), points[k].data() + 3);
+    for (size_t k = begin; k < end; ++k)
+      c.xyz.insert(c.xyz.end(), points[k].data(), points[k].data() + 3);
   }
   return out;
 }
 
 // ---- Sender ----
 
-CloudSender::CloudSender(uint32_t robot, const ExchangeParams& params) : robot_(robot), params_(params) {}
+CloudSender::CloudSender(uint32_t robot, const ExchangeParams& params)
+    : robot_(robot), params_(params) {}
 
-void CloudSender::AddKeyframe(uint64_t index, const Pose3& T_odom_camera, std::vector<Eigen::Vector3f> points_camera) {
+void CloudSender::AddKeyframe(uint64_t index, const Pose3& T_odom_camera,
+                              std::vector<Eigen::Vector3f> points_camera) {
   keyframes_[index] = {T_odom_camera, std::move(points_camera)};
 }
 
@@ -102,7 +108,8 @@ std::vector<Chunk> CloudSender::Step(double t) {
     if (!tr.up) continue;
     tr.last_step_s = t;
     tr.free_at = std::max(tr.free_at, t);
-    while (tr.cursor < tr.chunks.size() && (tr.rate == 0 || tr.free_at < t + params_.horizon_s - 1e-9)) {
+    while (tr.cursor < tr.chunks.size() &&
+           (tr.rate == 0 || tr.free_at < t + params_.horizon_s - 1e-9)) {
       const Chunk& c = tr.chunks[tr.cursor++];
       const uint64_t bytes = ChunkSerializedBytes(c.xyz.size());
       if (tr.rate > 0) tr.free_at += static_cast<double>(bytes) / tr.rate;
@@ -124,29 +131,45 @@ void CloudReceiver::LinkUp(uint32_t peer, double t) {
 
 CloudReceiver::Added CloudReceiver::Add(const Chunk& c, uint64_t bytes, double t) {
   if (c.robot_id == robot_) throw ChunkError(c, "robot_id", "is this robot's own id");
-  if (c.to_robot != robot_) throw ChunkError(c, "to_robot", "is robot " + std::to_string(c.to_robot) + ", not this robot " + std::to_string(robot_));
+  if (c.to_robot != robot_)
+    throw ChunkError(
+        c, "to_robot",
+        "is robot " + std::to_string(c.to_robot) + ", not this robot " + std::to_string(robot_));
   if (c.transfer == 0) throw ChunkError(c, "transfer", "must be >= 1");
   if (c.total == 0 || c.total > kMaxChunksPerTransfer) {
-    throw ChunkError(c, "total", std::to_string(c.total) + " is not in [1, " + std::to_string(kMaxChunksPerTransfer) + "]");
+    throw ChunkError(
+        c, "total",
+        std::to_string(c.total) + " is not in [1, " + std::to_string(kMaxChunksPerTransfer) + "]");
   }
-  if (c.index >= c.total) throw ChunkError(c, "index", "must be below total " + std::to_string(c.total));
+  if (c.index >= c.total)
+    throw ChunkError(c, "index", "must be below total " + std::to_string(c.total));
   if (c.xyz.size() > kMaxFloatsPerChunk) {
-    throw ChunkError(c, "xyz", std::to_string(c.xyz.size()) + " floats, more than " + std::to_string(kMaxFloatsPerChunk));
+    throw ChunkError(
+        c, "xyz",
+        std::to_string(c.xyz.size()) + " floats, more than " + std::to_string(kMaxFloatsPerChunk));
   }
-  if (c.xyz.size() % 3 != 0) throw ChunkError(c, "xyz", std::to_string(c.xyz.size()) + " floats, not 3 per point");
+  if (c.xyz.size() % 3 != 0)
+    throw ChunkError(c, "xyz", std::to_string(c.xyz.size()) + " floats, not 3 per point");
   for (size_t i = 0; i < c.xyz.size(); ++i) {
-    if (!std::isfinite(c.xyz[i])) throw ChunkError(c, "xyz", "point " + std::to_string(i / 3) + " is not finite");
+    if (!std::isfinite(c.xyz[i]))
+      throw ChunkError(c, "xyz", "point " + std::to_string(i / 3) + " is not finite");
   }
   if (static_cast<uint64_t>(c.total_points) > static_cast<uint64_t>(c.total) * kMaxPointsPerChunk) {
-    throw ChunkError(c, "total_points", std::to_string(c.total_points) + " do not fit in " + std::to_string(c.total) + " chunks");
+    throw ChunkError(
+        c, "total_points",
+        std::to_string(c.total_points) + " do not fit in " + std::to_string(c.total) + " chunks");
   }
   Incoming& in = incoming_[c.robot_id];
   if (c.transfer == in.transfer) {
     if (c.total != in.total) {
-      throw ChunkError(c, "total", std::to_string(c.total) + " differs from the transfer's " + std::to_string(in.total));
+      throw ChunkError(
+          c, "total",
+          std::to_string(c.total) + " differs from the transfer's " + std::to_string(in.total));
     }
     if (c.total_points != in.total_points) {
-      throw ChunkError(c, "total_points", std::to_string(c.total_points) + " differs from the transfer's " + std::to_string(in.total_points));
+      throw ChunkError(c, "total_points",
+                       std::to_string(c.total_points) + " differs from the transfer's " +
+                           std::to_string(in.total_points));
     }
   }
   in.bytes += bytes;
@@ -180,7 +203,9 @@ CloudReceiver::Added CloudReceiver::Add(const Chunk& c, uint64_t bytes, double t
     in.pieces.assign(in.total, {});  // the transfer is corrupt: start it over
     in.have.assign(in.total, false);
     in.received = 0;
-    throw ChunkError(c, "total_points", std::to_string(announced) + " announced, the chunks hold " + std::to_string(floats / 3));
+    throw ChunkError(
+        c, "total_points",
+        std::to_string(announced) + " announced, the chunks hold " + std::to_string(floats / 3));
   }
   in.complete_s = t;
   return Added::kCompleted;

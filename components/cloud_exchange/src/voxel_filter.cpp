@@ -51,14 +51,16 @@ std::vector<Eigen::Vector3f> VoxelGrid::Points() const {
   std::vector<std::pair<uint64_t, const Cell*>> sorted;
   sorted.reserve(cells_.size());
   for (const auto& [k, c] : cells_) sorted.emplace_back(k, &c);
-  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Eigen::Vector3f> out;
   out.reserve(sorted.size());
   for (const auto& [k, c] : sorted) out.push_back((c->sum / c->count).cast<float>());
   return out;
 }
 
-std::vector<Eigen::Vector3f> VoxelFilter(const std::vector<Eigen::Vector3f>& points, double voxel_m) {
+std::vector<Eigen::Vector3f> VoxelFilter(const std::vector<Eigen::Vector3f>& points,
+                                         double voxel_m) {
   VoxelGrid g(voxel_m);
   g.Insert(points);
   return g.Points();

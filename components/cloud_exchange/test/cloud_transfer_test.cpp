@@ -14,7 +14,8 @@ namespace {
 
 std::vector<Eigen::Vector3f> Grid(int n) {  // n points, one per 5 cm voxel
   std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(0.025f + 0.05f * (i % 100), 0.025f + 0.05f * (i / 100), 0.025f);
+  for (int i = 0; i < n; ++i)
+    pts.emplace_back(0.025f + 0.05f * (i % 100), 0.025f + 0.05f * (i / 100), 0.025f);
   return pts;
 }
 

@@ -33,7 +33,8 @@ TEST(VoxelFilter, NonFinitePointsAreSkipped) {
   VoxelGrid g(0.05);
   g.Insert(std::vector<Eigen::Vector3f>{{std::numeric_limits<float>::quiet_NaN(), 0.f, 0.f},
                                         {std::numeric_limits<float>::infinity(), 0.f, 0.f},
-            {1e30f, 0.f, 0.f}, {0.f, 0.f, 0.f}});
+                                        {1e30f, 0.f, 0.f},
+                                        {0.f, 0.f, 0.f}});
   EXPECT_EQ(g.size(), 1u);
   EXPECT_EQ(g.skipped(), 3u);
 }

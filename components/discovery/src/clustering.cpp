@@ -44,8 +44,8 @@ std::vector<std::vector<uint32_t>> OrganisedClusters(const Cloud& cloud,
 }
 
 std::vector<std::vector<uint32_t>> KdTreeClusters(const Cloud& cloud,
-                                                    const std::vector<uint32_t>& indices,
-                                                    float tolerance) {
+                                                  const std::vector<uint32_t>& indices,
+                                                  float tolerance) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr pts(new pcl::PointCloud<pcl::PointXYZ>);
   pts->reserve(indices.size());
   for (uint32_t i : indices) {

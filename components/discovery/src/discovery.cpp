@@ -35,17 +35,19 @@ float Height(const Plane& plane, const Eigen::Vector3f& p) { return plane.normal
 float OverhangHeight(const Cloud& cloud, const Plane& plane, const std::vector<uint32_t>& cluster,
                      const std::vector<float>& h, float h_min, float h_max,
                      const DiscoveryParams& params) {
-  constexpr double kSlice = 0.01;       // slice thickness (m)
+  constexpr double kSlice = 0.01;  // slice thickness (m)
   constexpr size_t kMinSlicePoints = 30;
   const int slices = static_cast<int>((h_max - h_min) / kSlice) + 1;
   if (slices < 6) return std::numeric_limits<float>::quiet_NaN();
   std::vector<std::vector<uint32_t>> slice(slices);
-  for (size_t k = 0; k < cluster.size(); ++k) slice[static_cast<int>((h[k] - h_min) / kSlice)].push_back(cluster[k]);
+  for (size_t k = 0; k < cluster.size(); ++k)
+    slice[static_cast<int>((h[k] - h_min) / kSlice)].push_back(cluster[k]);
   std::vector<double> diameter(slices, 0.0);
   std::vector<size_t> cumulative(slices + 1, 0);
   for (int i = 0; i < slices; ++i) {
     cumulative[i + 1] = cumulative[i] + slice[i].size();
-    if (slice[i].size() >= kMinSlicePoints) diameter[i] = PlaneHull(plane, cloud, slice[i]).Diameter();
+    if (slice[i].size() >= kMinSlicePoints)
+      diameter[i] = PlaneHull(plane, cloud, slice[i]).Diameter();
   }
   const int min_slices = static_cast<int>(std::ceil(params.min_extent_m / kSlice));
   for (int i = std::max(2, min_slices - 1); i + 3 < slices; ++i) {
@@ -64,7 +66,8 @@ float OverhangHeight(const Cloud& cloud, const Plane& plane, const std::vector<u
 // Splits a cluster standing on `plane` at its lowest horizontal face that carries another
 // connected part (the part's base lying over the face's hull); recurses into the parts.
 void SplitStacks(const Cloud& cloud, const Plane& plane, std::vector<uint32_t> cluster,
-                 const DiscoveryParams& params, int depth, std::vector<std::vector<uint32_t>>* out) {
+                 const DiscoveryParams& params, int depth,
+                 std::vector<std::vector<uint32_t>>* out) {
   if (!params.split_stacks || depth >= kMaxStackDepth || cluster.size() < 2 * params.min_points) {
     out->push_back(std::move(cluster));
     return;
@@ -94,7 +97,8 @@ void SplitStacks(const Cloud& cloud, const Plane& plane, std::vector<uint32_t> c
     const size_t above = b + 2 * half + 1 < bins ? window(b + 2 * half + 1) : 0;
     if (w < params.min_face_points || w < window(std::max(0, b - 1)) ||
         w < window(std::min(bins - 1, b + 1)) ||
-        static_cast<double>(w) < params.face_peak_ratio * static_cast<double>(std::max(below, above))) {
+        static_cast<double>(w) <
+            params.face_peak_ratio * static_cast<double>(std::max(below, above))) {
       continue;
     }
     const float face_h = h_min + (b + 0.5f) * static_cast<float>(kFaceBin);
@@ -146,7 +150,8 @@ void SplitStacks(const Cloud& cloud, const Plane& plane, std::vector<uint32_t> c
   if (std::isfinite(cut)) {
     std::vector<uint32_t> upper, lower;
     for (size_t k = 0; k < cluster.size(); ++k) (h[k] > cut ? upper : lower).push_back(cluster[k]);
-    for (auto& part : ClusterPoints(cloud, lower, params.cluster_tolerance_m)) out->push_back(std::move(part));
+    for (auto& part : ClusterPoints(cloud, lower, params.cluster_tolerance_m))
+      out->push_back(std::move(part));
     for (auto& part : ClusterPoints(cloud, upper, params.cluster_tolerance_m)) {
       SplitStacks(cloud, plane, std::move(part), params, depth + 1, out);
     }
@@ -163,18 +168,22 @@ bool DiscoveryParams::IsValid(std::string* why) const {
     return false;
   };
   if (!(plane_distance_m > 0)) return fail("plane_distance_m must be > 0");
-  if (!(min_plane_fraction > 0 && min_plane_fraction <= 1)) return fail("min_plane_fraction must be in (0, 1]");
+  if (!(min_plane_fraction > 0 && min_plane_fraction <= 1))
+    return fail("min_plane_fraction must be in (0, 1]");
   if (max_planes < 0) return fail("max_planes must be >= 0");
   if (ransac_iterations < 1) return fail("ransac_iterations must be >= 1");
   if (ransac_sample_points < 3) return fail("ransac_sample_points must be >= 3");
-  if (!(min_height_m >= 0 && max_height_m > min_height_m)) return fail("need 0 <= min_height_m < max_height_m");
+  if (!(min_height_m >= 0 && max_height_m > min_height_m))
+    return fail("need 0 <= min_height_m < max_height_m");
   if (!(cluster_tolerance_m > 0)) return fail("cluster_tolerance_m must be > 0");
   if (!(face_band_m > 0)) return fail("face_band_m must be > 0");
   if (!(overhang_ratio > 1)) return fail("overhang_ratio must be > 1");
   if (!(face_peak_ratio >= 1)) return fail("face_peak_ratio must be >= 1");
-  if (!(min_face_inside >= 0 && min_face_inside <= 1)) return fail("min_face_inside must be in [0, 1]");
+  if (!(min_face_inside >= 0 && min_face_inside <= 1))
+    return fail("min_face_inside must be in [0, 1]");
   if (min_points < 1 || max_points < min_points) return fail("need 1 <= min_points <= max_points");
-  if (!(min_extent_m >= 0 && max_extent_m > min_extent_m)) return fail("need 0 <= min_extent_m < max_extent_m");
+  if (!(min_extent_m >= 0 && max_extent_m > min_extent_m))
+    return fail("need 0 <= min_extent_m < max_extent_m");
   return true;
 }
 
@@ -251,7 +260,8 @@ DiscoveryResult Discover(const Cloud& cloud, const DiscoveryParams& params) {
     if (cluster.size() < params.min_points) continue;
     std::vector<size_t> votes(result.planes.size(), 0);
     for (uint32_t i : cluster) ++votes[support[i]];
-    const int plane = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+    const int plane =
+        static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
     std::vector<std::vector<uint32_t>> parts;
     SplitStacks(cloud, result.planes[plane], std::move(cluster), params, 0, &parts);
     for (auto& part : parts) {

@@ -2,8 +2,8 @@
 #include "rendezvous/discovery/object_modeler.h"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <map>
 
@@ -64,8 +64,10 @@ int64_t ObjectModel::Key(const Eigen::Vector3d& p) const {
 std::vector<Eigen::Vector3f> ObjectModel::Points() const {
   std::vector<std::pair<int64_t, Eigen::Vector3f>> keyed;
   keyed.reserve(voxels_.size());
-  for (const auto& [key, cell] : voxels_) keyed.emplace_back(key, (cell.sum / cell.count).cast<float>());
-  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [key, cell] : voxels_)
+    keyed.emplace_back(key, (cell.sum / cell.count).cast<float>());
+  std::sort(keyed.begin(), keyed.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Eigen::Vector3f> out;
   out.reserve(keyed.size());
   for (const auto& kv : keyed) out.push_back(kv.second);
@@ -104,7 +106,8 @@ double ObjectModel::Overlap(const std::vector<Eigen::Vector3d>& points_world) co
     bool hit = false;
     for (int dx = -1; dx <= 1 && !hit; ++dx) {
       for (int dy = -1; dy <= 1 && !hit; ++dy) {
-        for (int dz = -1; dz <= 1 && !hit; ++dz) hit = voxels_.count(PackKey(x + dx, y + dy, z + dz)) > 0;
+        for (int dz = -1; dz <= 1 && !hit; ++dz)
+          hit = voxels_.count(PackKey(x + dx, y + dy, z + dz)) > 0;
       }
     }
     hits += hit ? 1 : 0;

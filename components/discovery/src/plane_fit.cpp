@@ -15,7 +15,8 @@ bool FitPlane(const Cloud& cloud, const std::vector<uint32_t>& indices,
               const DiscoveryParams& params, Plane* plane, std::vector<uint32_t>* inliers) {
   inliers->clear();
   if (indices.size() < 3) return false;
-  const size_t stride = std::max<size_t>(1, indices.size() / std::max<size_t>(1, params.ransac_sample_points));
+  const size_t stride =
+      std::max<size_t>(1, indices.size() / std::max<size_t>(1, params.ransac_sample_points));
   pcl::PointCloud<pcl::PointXYZ>::Ptr sample(new pcl::PointCloud<pcl::PointXYZ>);
   sample->reserve(indices.size() / stride + 1);
   for (size_t i = 0; i < indices.size(); i += stride) {

@@ -12,8 +12,8 @@ namespace rendezvous::discovery {
 namespace {
 
 using test::Box;
-using test::Square;
 using test::HeightImage;
+using test::Square;
 using test::TableWithBoxes;
 
 TEST(DiscoveryParams, DefaultsAreValid) {
@@ -32,9 +32,9 @@ TEST(DiscoveryParams, InvalidValueThrowsConfigError) {
 
 TEST(Discover, UnorganisedTableWithBoxesGivesExactlyTheBoxes) {
   std::vector<size_t> begin;
-  const Cloud cloud = TableWithBoxes({{{-0.3f, -0.2f, 0.9f}, {-0.2f, -0.1f, 1.f}},
-                                      {{0.1f, 0.1f, 0.85f}, {0.25f, 0.2f, 1.f}}},
-                                     &begin);
+  const Cloud cloud = TableWithBoxes(
+      {{{-0.3f, -0.2f, 0.9f}, {-0.2f, -0.1f, 1.f}}, {{0.1f, 0.1f, 0.85f}, {0.25f, 0.2f, 1.f}}},
+      &begin);
   const DiscoveryResult r = Discover(cloud);
   ASSERT_EQ(r.planes.size(), 1u);
   EXPECT_NEAR(std::abs(r.planes[0].normal.z()), 1.0, 1e-3);

@@ -4,8 +4,8 @@
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/discovery/discovery.h"
 #include "rendezvous/test_support/data.h"
-#include "segment_match.h"
 #include "rendezvous/test_support/temp_dir.h"
+#include "segment_match.h"
 
 namespace rendezvous::discovery {
 namespace {

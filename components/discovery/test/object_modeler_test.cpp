@@ -39,9 +39,8 @@ TEST(ModelerParams, DefaultsAreValid) {
 }
 
 TEST(VoxelGridFilter, OnePointPerVoxelAtTheCentroid) {
-  const auto out = VoxelGridFilter({{0.001f, 0.001f, 0.001f}, {0.003f, 0.003f, 0.003f},
-                                    {0.012f, 0, 0}, {NAN, 0, 0}},
-                                   0.01);
+  const auto out = VoxelGridFilter(
+      {{0.001f, 0.001f, 0.001f}, {0.003f, 0.003f, 0.003f}, {0.012f, 0, 0}, {NAN, 0, 0}}, 0.01);
   ASSERT_EQ(out.size(), 2u);
   EXPECT_TRUE(out[0].isApprox(Eigen::Vector3f(0.002f, 0.002f, 0.002f)));
   EXPECT_TRUE(out[1].isApprox(Eigen::Vector3f(0.012f, 0, 0)));

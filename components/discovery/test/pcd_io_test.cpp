@@ -6,8 +6,8 @@
 
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/interfaces/errors.h"
-#include "synthetic.h"
 #include "rendezvous/test_support/temp_dir.h"
+#include "synthetic.h"
 
 namespace rendezvous::discovery {
 namespace {
@@ -71,8 +71,9 @@ TEST_F(PcdIo, MissingFileThrowsIoErrorNamingIt) {
 TEST_F(PcdIo, FolderThrowsIoError) { EXPECT_THROW(ReadPcd(dir_.string()), IoError); }
 
 TEST_F(PcdIo, MalformedHeaderThrowsParseErrorWithLine) {
-  const std::string path = Write("bad.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\n"
-                                            "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  const std::string path = Write("bad.pcd",
+                                 "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\n"
+                                 "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
   try {
     ReadPcd(path);
     FAIL() << "no error";
@@ -85,8 +86,9 @@ TEST_F(PcdIo, MalformedHeaderThrowsParseErrorWithLine) {
 
 TEST_F(PcdIo, UnknownKeywordAndMissingXyzAreParseErrors) {
   EXPECT_THROW(ReadPcd(Write("k.pcd", "VERSION 0.7\nBOGUS 1\n")), ParseError);
-  EXPECT_THROW(ReadPcd(Write("x.pcd", "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n"
-                                      "DATA ascii\n1 2 3\n")),
+  EXPECT_THROW(ReadPcd(Write("x.pcd",
+                             "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n"
+                             "DATA ascii\n1 2 3\n")),
                ParseError);
   EXPECT_THROW(ReadPcd(Write("e.pcd", "")), ParseError);
   EXPECT_THROW(ReadPcd(Write("t.txt", "hello world\n")), ParseError);

@@ -37,7 +37,8 @@ inline std::vector<Eigen::Vector3f> BoxSurface(const Box& b, float pitch) {
 
 /// Unorganised scene, sensor frame (camera at the origin looking down +z at a table z = 1):
 /// the table is a 1 m square at 5 mm, boxes stand on it (their z runs from 1 - height to 1).
-inline Cloud TableWithBoxes(const std::vector<Box>& boxes, std::vector<size_t>* box_begin = nullptr) {
+inline Cloud TableWithBoxes(const std::vector<Box>& boxes,
+                            std::vector<size_t>* box_begin = nullptr) {
   std::vector<Eigen::Vector3f> pts;
   for (float x = -0.5f; x <= 0.5f; x += 0.005f) {
     for (float y = -0.5f; y <= 0.5f; y += 0.005f) pts.emplace_back(x, y, 1.f);

@@ -104,7 +104,8 @@ std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const Ca
   obs.median_depth_m = median;
   std::vector<Eigen::Vector3d> gated;
   for (const Pixel& p : pixels) {
-    if (std::abs(p.z - median) <= params.depth_gate_m) gated.push_back(K.Backproject(p.u, p.v, p.z));
+    if (std::abs(p.z - median) <= params.depth_gate_m)
+      gated.push_back(K.Backproject(p.u, p.v, p.z));
   }
   if (static_cast<int>(gated.size()) < params.min_points) {
     return none("too few points near the median depth (" + std::to_string(gated.size()) + ")");

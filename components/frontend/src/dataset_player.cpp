@@ -15,9 +15,12 @@ namespace fs = std::filesystem;
 
 std::string ToString(DatasetLayout layout) {
   switch (layout) {
-    case DatasetLayout::kAuto: return "auto";
-    case DatasetLayout::kKeyframes: return "keyframes";
-    case DatasetLayout::kTum: return "tum";
+    case DatasetLayout::kAuto:
+      return "auto";
+    case DatasetLayout::kKeyframes:
+      return "keyframes";
+    case DatasetLayout::kTum:
+      return "tum";
   }
   return "auto";
 }
@@ -72,8 +75,7 @@ void ForEachRow(const std::string& path, RowFn row) {
   }
 }
 
-double ParseNumber(const std::string& token, const std::string& path, int line,
-                   const char* what) {
+double ParseNumber(const std::string& token, const std::string& path, int line, const char* what) {
   try {
     std::size_t used = 0;
     const double value = std::stod(token, &used);
@@ -86,8 +88,9 @@ double ParseNumber(const std::string& token, const std::string& path, int line,
 void RequireColumns(const std::vector<std::string>& tokens, std::size_t n, const std::string& path,
                     int line, const char* format) {
   if (tokens.size() != n) {
-    throw ParseError(path, line, "expected " + std::to_string(n) + " columns (" + format +
-                                     "), got " + std::to_string(tokens.size()));
+    throw ParseError(path, line,
+                     "expected " + std::to_string(n) + " columns (" + format + "), got " +
+                         std::to_string(tokens.size()));
   }
 }
 
@@ -98,8 +101,8 @@ bool IsFile(const fs::path& p) {
 
 /// 4-digit frame number of CubeSLAM names (`0012_rgb_raw.jpg`), or -1.
 long FrameNumber(const std::string& name, const std::string& suffix) {
-  if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(),
-                                                   suffix) != 0) {
+  if (name.size() <= suffix.size() ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
     return -1;
   }
   const std::string digits = name.substr(0, name.size() - suffix.size());
@@ -289,8 +292,8 @@ DatasetPlayer DatasetPlayer::Open(const std::string& dir, const DatasetParams& p
 
 bool DatasetPlayer::HasGroundTruth() const {
   return !frames_.empty() && std::all_of(frames_.begin(), frames_.end(), [](const Frame& f) {
-           return f.T_world_camera.has_value();
-         });
+    return f.T_world_camera.has_value();
+  });
 }
 
 GrayImage DatasetPlayer::LoadGray(std::size_t i) const { return LoadGrayImage(frame(i).rgb_path); }

@@ -115,9 +115,9 @@ Accumulated Linearise(const std::vector<Eigen::Vector3d>& source, const DepthIma
   int bins_used = 0;
   for (int c : population) bins_used += c > 0 ? 1 : 0;
   for (const Row& row : rows) {
-    const double balance = p.balance_normals ? static_cast<double>(rows.size()) /
-                                                   (bins_used * population[row.bin])
-                                             : 1.0;
+    const double balance =
+        p.balance_normals ? static_cast<double>(rows.size()) / (bins_used * population[row.bin])
+                          : 1.0;
     const double w = balance * (std::abs(row.r) <= p.huber_m ? 1.0 : p.huber_m / std::abs(row.r));
     a.H += w * row.J.transpose() * row.J;
     a.g += w * row.J.transpose() * row.r;

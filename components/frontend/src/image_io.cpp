@@ -1,10 +1,9 @@
 // The only file that decodes and encodes images (OpenCV imgcodecs).
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "rendezvous/frontend/image.h"
 #include "rendezvous/interfaces/errors.h"

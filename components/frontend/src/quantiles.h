@@ -10,8 +10,8 @@ namespace rendezvous::frontend::internal {
 
 /// Value at quantile q in [0, 1] of `values` (nearest rank; reorders them). Requires non-empty.
 inline double Quantile(std::vector<double>* values, double q) {
-  const std::size_t k = static_cast<std::size_t>(
-      std::lround(q * static_cast<double>(values->size() - 1)));
+  const std::size_t k =
+      static_cast<std::size_t>(std::lround(q * static_cast<double>(values->size() - 1)));
   std::nth_element(values->begin(), values->begin() + k, values->end());
   return (*values)[k];
 }

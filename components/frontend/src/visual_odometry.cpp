@@ -7,17 +7,17 @@
 // information J^T J / sigma^2 of the reprojection error at the optimum (Gauss-Newton
 // covariance, Hartley & Zisserman, Multiple View Geometry, 2nd ed., ch. 5, backward
 // propagation of covariance).
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core.hpp>
-#include <opencv2/features2d.hpp>
+#include "rendezvous/frontend/visual_odometry.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
 #include <optional>
 
-#include "rendezvous/frontend/visual_odometry.h"
 #include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous::frontend {
@@ -34,8 +34,8 @@ double RotationAngleDeg(const Eigen::Matrix3d& R) {
 /// Features of one image that have valid depth: descriptors (rows) and camera-frame points.
 struct Features {
   std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;            // all keypoints
-  cv::Mat descriptors_3d;         // rows of keypoints with depth
+  cv::Mat descriptors;     // all keypoints
+  cv::Mat descriptors_3d;  // rows of keypoints with depth
   std::vector<cv::Point3f> points_3d;
 };
 
@@ -44,7 +44,7 @@ struct Keyframe {
   Pose3 T_world_keyframe;
   cv::Mat descriptors;  // features with depth only
   std::vector<cv::Point3f> points;
-  DepthImage depth;     // ICP target
+  DepthImage depth;  // ICP target
 };
 
 /// Result of matching against the keyframe and PnP.
@@ -59,8 +59,7 @@ struct PnpOutcome {
 };
 
 /// Depth of pixel (u, v) if it and its 3x3 neighbourhood are valid and smooth.
-std::optional<double> SmoothDepth(const DepthImage& depth, double u, double v,
-                                  const VoParams& p) {
+std::optional<double> SmoothDepth(const DepthImage& depth, double u, double v, const VoParams& p) {
   const int iu = static_cast<int>(std::lround(u));
   const int iv = static_cast<int>(std::lround(v));
   if (iu < 1 || iv < 1 || iu >= depth.width - 1 || iv >= depth.height - 1) return std::nullopt;
@@ -91,7 +90,7 @@ struct VisualOdometry::Impl {
 
   std::size_t frame_count = 0;
   std::optional<Keyframe> keyframe;
-  Pose3 T_world_last;           // pose of the previous frame
+  Pose3 T_world_last;             // pose of the previous frame
   std::optional<Pose3> velocity;  // T_previous_this of the last tracked frame pair
   std::vector<KeyframeLink> links;
 
@@ -100,8 +99,7 @@ struct VisualOdometry::Impl {
                     bool flagged);
   PnpOutcome Pnp(const Features& features) const;
   /// PnP, then ICP, against the keyframe; fills the result or returns why it failed.
-  std::string Measure(const Features& features, const DepthImage& depth,
-                      FrameResult* result) const;
+  std::string Measure(const Features& features, const DepthImage& depth, FrameResult* result) const;
 };
 
 Features VisualOdometry::Impl::Extract(const GrayImage& gray, const DepthImage& depth) const {
@@ -255,8 +253,8 @@ PnpOutcome VisualOdometry::Impl::Pnp(const Features& features) const {
     sum_r2 += (camera.Project(p) - Eigen::Vector2d(image[i].x, image[i].y)).squaredNorm();
   }
   const int n = static_cast<int>(inliers.size());
-  const double sigma2 = std::max(params.pixel_sigma_px * params.pixel_sigma_px,
-                                 sum_r2 / std::max(1, 2 * n - 6));
+  const double sigma2 =
+      std::max(params.pixel_sigma_px * params.pixel_sigma_px, sum_r2 / std::max(1, 2 * n - 6));
   Matrix6 information = H / sigma2;
   information = 0.5 * (information + information.transpose()).eval();
   if (!information.allFinite() || information.llt().info() != Eigen::Success) {
@@ -423,9 +421,8 @@ FrameResult VisualOdometry::Track(const GrayImage& gray, const DepthImage& depth
     }
     result.status = TrackingStatus::kLost;
     result.reason = lost_reason;
-    const Pose3 motion = p.fallback == FallbackMotion::kConstantVelocity && s.velocity
-                             ? *s.velocity
-                             : Pose3();
+    const Pose3 motion =
+        p.fallback == FallbackMotion::kConstantVelocity && s.velocity ? *s.velocity : Pose3();
     result.T_world_this = first ? s.T_world_first : s.T_world_last * motion;
     if (s.keyframe) {
       result.reference_frame = s.keyframe->frame_index;

@@ -17,9 +17,12 @@ FallbackMotion FallbackMotionFromString(const std::string& text, const std::stri
 
 std::string ToString(TrackingStatus status) {
   switch (status) {
-    case TrackingStatus::kFirstFrame: return "first_frame";
-    case TrackingStatus::kTracked: return "tracked";
-    case TrackingStatus::kLost: return "lost";
+    case TrackingStatus::kFirstFrame:
+      return "first_frame";
+    case TrackingStatus::kTracked:
+      return "tracked";
+    case TrackingStatus::kLost:
+      return "lost";
   }
   return "lost";
 }
@@ -33,7 +36,8 @@ bool VoParams::IsValid(std::string* why) const {
   if (num_features < 10) return fail("num_features must be >= 10");
   if (!(scale_factor > 1 && std::isfinite(scale_factor))) return fail("scale_factor must be > 1");
   if (num_levels < 1) return fail("num_levels must be >= 1");
-  if (fast_threshold <= 0 || fast_threshold >= 255) return fail("fast_threshold must be in (0, 255)");
+  if (fast_threshold <= 0 || fast_threshold >= 255)
+    return fail("fast_threshold must be in (0, 255)");
   if (!(ratio_test > 0 && ratio_test <= 1)) return fail("ratio_test must be in (0, 1]");
   if (max_descriptor_distance <= 0 || max_descriptor_distance > 256) {
     return fail("max_descriptor_distance must be in (0, 256]");

@@ -20,8 +20,8 @@ TEST(BackprojectionParams, DefaultsAreValid) {
 
 TEST(DepthToCloud, SubsamplesAndBackprojects) {
   DepthImage depth(64, 48, 2.0f);
-  depth.at(0, 0) = 0.0f;    // hole
-  depth.at(4, 0) = 9.0f;    // beyond max_depth_m
+  depth.at(0, 0) = 0.0f;  // hole
+  depth.at(4, 0) = 9.0f;  // beyond max_depth_m
   const CameraInfo K = TumFreiburg3Camera();
   CloudParams p;
   p.stride = 4;

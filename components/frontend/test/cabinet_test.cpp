@@ -34,9 +34,8 @@ TEST(Fr3Cabinet, OdometryAteIsBelowThreshold) {
   const auto rpe = eval::ComputeRpe(ToTrajectory(player, truth), ToTrajectory(player, run.Poses()));
   std::cout << "fr3/cabinet VO: ATE RMSE " << ate.translation.rmse << " m (max "
             << ate.translation.max << "), RPE " << rpe.translation.rmse << " m / "
-            << rpe.rotation_deg.rmse << " deg per keyframe, " << run.num_keyframes
-            << " keyframes, " << run.num_lost << " lost, " << run.track_ms_mean
-            << " ms per frame" << std::endl;
+            << rpe.rotation_deg.rmse << " deg per keyframe, " << run.num_keyframes << " keyframes, "
+            << run.num_lost << " lost, " << run.track_ms_mean << " ms per frame" << std::endl;
   EXPECT_LT(ate.translation.rmse, kMaxAteRmseM);
   EXPECT_EQ(run.num_lost, 0u);
   for (const FrameResult& f : run.frames) {

@@ -18,8 +18,7 @@ void ExpectParseError(Fn fn, const std::string& file_suffix, int line, const std
   } catch (const ParseError& e) {
     const std::string what = e.what();
     EXPECT_EQ(e.line(), line) << what;
-    EXPECT_NE(what.find(file_suffix + ":" + std::to_string(line) + ":"), std::string::npos)
-        << what;
+    EXPECT_NE(what.find(file_suffix + ":" + std::to_string(line) + ":"), std::string::npos) << what;
     EXPECT_NE(what.find(part), std::string::npos) << what;
   }
 }

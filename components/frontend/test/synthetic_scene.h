@@ -36,7 +36,8 @@ inline double Texture(double a, double b, uint64_t salt) {
 
 /// World frame = optical frame of the reference camera: wall z = 3, floor y = 1.2 (y down),
 /// side wall x = side_wall_x
-/// (-1.8: just outside the reference view; nearer makes all 6 DoF observable for ICP). Renders with 2x2 supersampling.
+/// (-1.8: just outside the reference view; nearer makes all 6 DoF observable for ICP). Renders with
+/// 2x2 supersampling.
 inline void RenderRoom(const Pose3& T_world_camera, const CameraInfo& K, int width, int height,
                        GrayImage* gray, DepthImage* depth, double side_wall_x = -1.8) {
   *gray = GrayImage(width, height);
@@ -47,9 +48,8 @@ inline void RenderRoom(const Pose3& T_world_camera, const CameraInfo& K, int wid
     int axis_a, axis_b;
     uint64_t salt;
   };
-  const Plane planes[3] = {{{0, 0, 1}, 3.0, 0, 1, 11},
-                           {{0, 1, 0}, 1.2, 0, 2, 23},
-                           {{1, 0, 0}, side_wall_x, 2, 1, 37}};
+  const Plane planes[3] = {
+      {{0, 0, 1}, 3.0, 0, 1, 11}, {{0, 1, 0}, 1.2, 0, 2, 23}, {{1, 0, 0}, side_wall_x, 2, 1, 37}};
   const Eigen::Vector3d o = T_world_camera.t;
   for (int v = 0; v < height; ++v) {
     for (int u = 0; u < width; ++u) {

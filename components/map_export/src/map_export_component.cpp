@@ -35,15 +35,18 @@ using RequestType = msg::dds_::ExportRequest_PubSubType;
 using ReplyType = msg::dds_::ExportReply_PubSubType;
 
 MapExportParams MapExportParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"catalogue", "resolution_m", "max_range_m", "max_points_per_keyframe", "output_dir",
-                     "expect_optimizer"});
+  n.RequireOnlyKeys({"catalogue", "resolution_m", "max_range_m", "max_points_per_keyframe",
+                     "output_dir", "expect_optimizer"});
   MapExportParams p;
   p.catalogue = n.RequireString("catalogue");
-  if (p.catalogue.empty()) throw ConfigError(n.Where("catalogue"), "must name the object catalogue (catalogue.yaml or its folder)");
+  if (p.catalogue.empty())
+    throw ConfigError(n.Where("catalogue"),
+                      "must name the object catalogue (catalogue.yaml or its folder)");
   p.map = RobotMapParams::FromParams(n);
   p.output_dir = n.GetString("output_dir", p.output_dir);
   p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
-  if (p.expect_optimizer < 0 || p.expect_optimizer > 1) throw ConfigError(n.Where("expect_optimizer"), "must be 0 or 1");
+  if (p.expect_optimizer < 0 || p.expect_optimizer > 1)
+    throw ConfigError(n.Where("expect_optimizer"), "must be 0 or 1");
   return p;
 }
 
@@ -102,25 +105,40 @@ struct MapExportComponent::Impl {
         map(robot, ClassNames(params.catalogue, o.params), params.map),
         reply_writer(*o.participant, dds::kExportReplyTopic),
         cloud_reader(*o.participant, dds::kPointCloudTopic,
-                     [this](const msg::dds_::PointCloud_& s) { if (s.robot_id() == robot) Push(&clouds_in, s); }),
+                     [this](const msg::dds_::PointCloud_& s) {
+                       if (s.robot_id() == robot) Push(&clouds_in, s);
+                     }),
         camera_reader(*o.participant, dds::kCameraInfoTopic,
-                      [this](const msg::dds_::CameraInfo_& s) { if (s.robot_id() == robot) Push(&cameras_in, s); }),
+                      [this](const msg::dds_::CameraInfo_& s) {
+                        if (s.robot_id() == robot) Push(&cameras_in, s);
+                      }),
         graph_reader(*o.participant, dds::kLocalGraphTopic,
-                     [this](const msg::dds_::LocalGraph_& s) { if (s.robot_id() == robot) Push(&graphs_in, s); }),
+                     [this](const msg::dds_::LocalGraph_& s) {
+                       if (s.robot_id() == robot) Push(&graphs_in, s);
+                     }),
         own_reader(*o.participant, dds::kOwnObjectsTopic,
-                   [this](const msg::dds_::ObjectMapUpdate_& s) { if (s.robot_id() == robot) Push(&own_in, s); }),
+                   [this](const msg::dds_::ObjectMapUpdate_& s) {
+                     if (s.robot_id() == robot) Push(&own_in, s);
+                   }),
         theirs_reader(*o.participant, dds::kObjectMapTopic,
-                      [this](const msg::dds_::ObjectMapUpdate_& s) { if (s.robot_id() != robot) Push(&theirs_in, s); }),
+                      [this](const msg::dds_::ObjectMapUpdate_& s) {
+                        if (s.robot_id() != robot) Push(&theirs_in, s);
+                      }),
         estimate_reader(*o.participant, dds::kTeamEstimateTopic,
-                        [this](const msg::dds_::TeamEstimate_& s) { if (s.robot_id() == robot) Push(&estimates_in, s); }),
+                        [this](const msg::dds_::TeamEstimate_& s) {
+                          if (s.robot_id() == robot) Push(&estimates_in, s);
+                        }),
         request_reader(*o.participant, dds::kExportRequestTopic,
-                       [this](const msg::dds_::ExportRequest_& s) { if (s.robot_id() == robot) Push(&requests_in, s); }),
+                       [this](const msg::dds_::ExportRequest_& s) {
+                         if (s.robot_id() == robot) Push(&requests_in, s);
+                       }),
         clock(*o.participant, robot, "map_export", {clock::ClockPhase::kSend}, o.wake) {
     out_dir = params.output_dir.empty() ? o.output_dir : params.output_dir;
   }
 
   void Reject(const std::string& why) {
-    if (++rejected <= 20) std::fprintf(stderr, "[map_export %u] rejected a sample: %s\n", robot, why.c_str());
+    if (++rejected <= 20)
+      std::fprintf(stderr, "[map_export %u] rejected a sample: %s\n", robot, why.c_str());
   }
 
   // Every input's writer is matched: nothing written once the clock runs is missed.
@@ -149,12 +167,16 @@ struct MapExportComponent::Impl {
     Each(&clouds_in, [&](const msg::dds_::PointCloud_& s) {
       map.AddCloud(s.keyframe(), static_cast<double>(s.stamp_ns()) * 1e-9, CloudFromIdl(s));
     });
-    Each(&graphs_in, [&](const msg::dds_::LocalGraph_& s) { map.SetLocalGraph(idl::CheckedGraph(s)); });
-    Each(&own_in, [&](const msg::dds_::ObjectMapUpdate_& s) { map.SetOwnObjects(ObjectsFromIdl(s, "own objects")); });
+    Each(&graphs_in,
+         [&](const msg::dds_::LocalGraph_& s) { map.SetLocalGraph(idl::CheckedGraph(s)); });
+    Each(&own_in, [&](const msg::dds_::ObjectMapUpdate_& s) {
+      map.SetOwnObjects(ObjectsFromIdl(s, "own objects"));
+    });
     Each(&theirs_in, [&](const msg::dds_::ObjectMapUpdate_& s) {
       map.SetReceivedObjects(s.robot_id(), ObjectsFromIdl(s, "ObjectMapUpdate_"));
     });
-    Each(&estimates_in, [&](const msg::dds_::TeamEstimate_& s) { map.SetTeamEstimate(TeamEstimateFromIdl(s)); });
+    Each(&estimates_in,
+         [&](const msg::dds_::TeamEstimate_& s) { map.SetTeamEstimate(TeamEstimateFromIdl(s)); });
   }
 
   ExportResult Export(const std::string& why) {
@@ -186,10 +208,11 @@ struct MapExportComponent::Impl {
     j["files"] = r.files;
     WriteJsonFile(j, out_dir + "/map_export.json");
     ++exports;
-    std::fprintf(stderr, "[map_export %u] t = %.2f s (%s): wrote", robot, static_cast<double>(stamp_ns) * 1e-9, why.c_str());
+    std::fprintf(stderr, "[map_export %u] t = %.2f s (%s): wrote", robot,
+                 static_cast<double>(stamp_ns) * 1e-9, why.c_str());
     for (const auto& file : r.files) std::fprintf(stderr, " %s", file.c_str());
-    std::fprintf(stderr, " (%zu occupied leaves, %zu objects, %s frame of robot %u)\n", r.octomap.occupied_leaves,
-                 r.objects, f.team ? "team" : "odometry", f.anchor);
+    std::fprintf(stderr, " (%zu occupied leaves, %zu objects, %s frame of robot %u)\n",
+                 r.octomap.occupied_leaves, r.objects, f.team ? "team" : "odometry", f.anchor);
     last = r;
     return r;
   }
@@ -199,13 +222,17 @@ struct MapExportComponent::Impl {
       msg::dds_::ExportReply_ reply;
       try {
         const ExportResult r = Export("request " + std::to_string(q.request()));
-        reply = ToIdl(robot, q.request(), stamp_ns, &r, std::to_string(r.octomap.occupied_leaves) + " occupied leaves, " +
-                                                          std::to_string(r.objects) + " objects");
+        reply = ToIdl(robot, q.request(), stamp_ns, &r,
+                      std::to_string(r.octomap.occupied_leaves) + " occupied leaves, " +
+                          std::to_string(r.objects) + " objects");
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "[map_export %u] request %u failed: %s\n", robot, q.request(), e.what());
+        std::fprintf(stderr, "[map_export %u] request %u failed: %s\n", robot, q.request(),
+                     e.what());
         reply = ToIdl(robot, q.request(), stamp_ns, nullptr, e.what());
       }
-      if (!reply_writer.Write(reply)) std::fprintf(stderr, "[map_export %u] DDS refused the reply to request %u\n", robot, q.request());
+      if (!reply_writer.Write(reply))
+        std::fprintf(stderr, "[map_export %u] DDS refused the reply to request %u\n", robot,
+                     q.request());
     }
   }
 
@@ -238,10 +265,11 @@ std::string MapExportComponent::Status() const {
   const RobotMapStats s = impl_->map.Stats();
   char line[240];
   std::snprintf(line, sizeof(line),
-                "map_export robot %u: t = %.2f s, %zu keyframes posed, %zu clouds (%zu points), %zu own and %zu received "
+                "map_export robot %u: t = %.2f s, %zu keyframes posed, %zu clouds (%zu points), "
+                "%zu own and %zu received "
                 "objects, %zu exports, %zu rejected samples",
-                impl_->robot, impl_->clock.now_s(), s.keyframes_posed, s.clouds, s.points_stored, s.own_objects,
-                s.received_objects, impl_->exports, impl_->rejected);
+                impl_->robot, impl_->clock.now_s(), s.keyframes_posed, s.clouds, s.points_stored,
+                s.own_objects, s.received_objects, impl_->exports, impl_->rejected);
   return line;
 }
 

@@ -20,7 +20,8 @@ bool RobotMapParams::IsValid(std::string* why) const {
     return false;
   };
   if (!(resolution_m > 0 && std::isfinite(resolution_m))) return fail("resolution_m must be > 0");
-  if (!(max_range_m >= 0 && std::isfinite(max_range_m))) return fail("max_range_m must be >= 0 (0: no limit)");
+  if (!(max_range_m >= 0 && std::isfinite(max_range_m)))
+    return fail("max_range_m must be >= 0 (0: no limit)");
   if (max_points_per_keyframe < 1) return fail("max_points_per_keyframe must be >= 1");
   return true;
 }
@@ -29,7 +30,8 @@ RobotMapParams RobotMapParams::FromParams(const ParamNode& n) {
   RobotMapParams p;
   p.resolution_m = n.GetDouble("resolution_m", p.resolution_m);
   p.max_range_m = n.GetDouble("max_range_m", p.max_range_m);
-  p.max_points_per_keyframe = static_cast<int>(n.GetInt("max_points_per_keyframe", p.max_points_per_keyframe));
+  p.max_points_per_keyframe =
+      static_cast<int>(n.GetInt("max_points_per_keyframe", p.max_points_per_keyframe));
   std::string why;
   if (!p.IsValid(&why)) {
     const std::string field = why.substr(0, why.find(' '));
@@ -46,7 +48,8 @@ OctomapParams RobotMapParams::Octomap() const {
   return o;
 }
 
-RobotMap::RobotMap(uint32_t robot, std::vector<std::string> class_names, const RobotMapParams& params)
+RobotMap::RobotMap(uint32_t robot, std::vector<std::string> class_names,
+                   const RobotMapParams& params)
     : robot_(robot), class_names_(std::move(class_names)), params_(params) {
   std::string why;
   if (!params_.IsValid(&why)) throw ConfigError("map_export", why);
@@ -54,17 +57,22 @@ RobotMap::RobotMap(uint32_t robot, std::vector<std::string> class_names, const R
 
 void RobotMap::SetCameraExtrinsics(const Pose3& T_robot_camera) {
   if (!T_robot_camera.t.allFinite() || !T_robot_camera.R.allFinite()) {
-    throw Error("robot " + std::to_string(robot_) + ": camera extrinsics: non-finite T_robot_camera");
+    throw Error("robot " + std::to_string(robot_) +
+                ": camera extrinsics: non-finite T_robot_camera");
   }
   T_robot_camera_ = T_robot_camera;
 }
 
-void RobotMap::AddCloud(uint64_t keyframe, double stamp_s, const std::vector<Eigen::Vector3f>& points) {
-  const std::string where = "robot " + std::to_string(robot_) + " cloud of keyframe " + std::to_string(keyframe);
-  if (clouds_.count(keyframe)) throw Error(where + ": duplicate (the keyframe already has a cloud)");
+void RobotMap::AddCloud(uint64_t keyframe, double stamp_s,
+                        const std::vector<Eigen::Vector3f>& points) {
+  const std::string where =
+      "robot " + std::to_string(robot_) + " cloud of keyframe " + std::to_string(keyframe);
+  if (clouds_.count(keyframe))
+    throw Error(where + ": duplicate (the keyframe already has a cloud)");
   if (!std::isfinite(stamp_s)) throw Error(where + ": stamp is not finite");
   for (size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) throw Error(where + ": point " + std::to_string(i) + " is not finite");
+    if (!points[i].allFinite())
+      throw Error(where + ": point " + std::to_string(i) + " is not finite");
   }
   Cloud c;
   c.stamp_s = stamp_s;
@@ -86,42 +94,55 @@ void RobotMap::SetLocalGraph(const PoseGraph& graph) {
     if (k.robot_id != robot_) continue;
     const Pose3& T = graph.Estimate(i);
     if (!T.t.allFinite() || !T.R.allFinite()) {
-      throw Error("robot " + std::to_string(robot_) + " local graph: variable " + k.ToString() + ": non-finite estimate");
+      throw Error("robot " + std::to_string(robot_) + " local graph: variable " + k.ToString() +
+                  ": non-finite estimate");
     }
     own[k] = T;
   }
   for (const auto& f : graph.factors()) {
-    if (f.IsInterRobot() && f.from.kind == KeyKind::kObject && f.to.kind == KeyKind::kObject) constraints.push_back(f);
+    if (f.IsInterRobot() && f.from.kind == KeyKind::kObject && f.to.kind == KeyKind::kObject)
+      constraints.push_back(f);
   }
   T_odom_own_ = std::move(own);
   constraints_ = std::move(constraints);
 }
 
 void RobotMap::SetTeamEstimate(const TeamEstimate& e) {
-  const std::string where = "robot " + std::to_string(robot_) + " team estimate of run " + std::to_string(e.run);
-  if (!std::count(e.team.begin(), e.team.end(), robot_)) throw Error(where + ": team does not hold robot " + std::to_string(robot_));
+  const std::string where =
+      "robot " + std::to_string(robot_) + " team estimate of run " + std::to_string(e.run);
+  if (!std::count(e.team.begin(), e.team.end(), robot_))
+    throw Error(where + ": team does not hold robot " + std::to_string(robot_));
   if (!std::is_sorted(e.team.begin(), e.team.end())) throw Error(where + ": team is not ascending");
   for (const auto& [k, T] : e.T_team_variable) {
-    if (k.robot_id != robot_) throw Error(where + ": variable " + k.ToString() + " is not robot " + std::to_string(robot_) + "'s");
-    if (!T.t.allFinite() || !T.R.allFinite()) throw Error(where + ": variable " + k.ToString() + ": non-finite pose");
+    if (k.robot_id != robot_)
+      throw Error(where + ": variable " + k.ToString() + " is not robot " + std::to_string(robot_) +
+                  "'s");
+    if (!T.t.allFinite() || !T.R.allFinite())
+      throw Error(where + ": variable " + k.ToString() + ": non-finite pose");
   }
   team_ = e;
 }
 
-void RobotMap::CheckObjects(const std::vector<ObjectEstimate>& objects, uint32_t owner, const std::string& what) const {
+void RobotMap::CheckObjects(const std::vector<ObjectEstimate>& objects, uint32_t owner,
+                            const std::string& what) const {
   std::set<Key> ids;
   for (size_t i = 0; i < objects.size(); ++i) {
     const ObjectEstimate& o = objects[i];
     const std::string where = what + ": objects[" + std::to_string(i) + "]";
-    if (o.id.kind != KeyKind::kObject) throw Error(where + ".id: " + o.id.ToString() + " is not an object key");
-    if (o.id.robot_id != owner) throw Error(where + ".id: " + o.id.ToString() + " is not robot " + std::to_string(owner) + "'s");
+    if (o.id.kind != KeyKind::kObject)
+      throw Error(where + ".id: " + o.id.ToString() + " is not an object key");
+    if (o.id.robot_id != owner)
+      throw Error(where + ".id: " + o.id.ToString() + " is not robot " + std::to_string(owner) +
+                  "'s");
     if (!ids.insert(o.id).second) throw Error(where + ".id: " + o.id.ToString() + " repeated");
     if (o.class_id >= class_names_.size()) {
-      throw Error(where + ".class_id: unknown class " + std::to_string(o.class_id) + " (the catalogue has " +
-                  std::to_string(class_names_.size()) + ")");
+      throw Error(where + ".class_id: unknown class " + std::to_string(o.class_id) +
+                  " (the catalogue has " + std::to_string(class_names_.size()) + ")");
     }
-    if (!o.T_odom_object.t.allFinite() || !o.T_odom_object.R.allFinite()) throw Error(where + ".pose: non-finite");
-    if (!o.extent_m.allFinite() || (o.extent_m.array() < 0).any()) throw Error(where + ".extent: not finite and >= 0");
+    if (!o.T_odom_object.t.allFinite() || !o.T_odom_object.R.allFinite())
+      throw Error(where + ".pose: non-finite");
+    if (!o.extent_m.allFinite() || (o.extent_m.array() < 0).any())
+      throw Error(where + ".extent: not finite and >= 0");
     if (!o.covariance.allFinite()) throw Error(where + ".covariance: non-finite");
   }
 }
@@ -132,7 +153,8 @@ void RobotMap::SetOwnObjects(const std::vector<ObjectEstimate>& objects) {
 }
 
 void RobotMap::SetReceivedObjects(uint32_t from, const std::vector<ObjectEstimate>& objects) {
-  const std::string what = "robot " + std::to_string(robot_) + " objects received from robot " + std::to_string(from);
+  const std::string what =
+      "robot " + std::to_string(robot_) + " objects received from robot " + std::to_string(from);
   if (from == robot_) throw Error(what + ": a robot does not receive its own list");
   CheckObjects(objects, from, what);
   received_[from] = objects;
@@ -140,7 +162,8 @@ void RobotMap::SetReceivedObjects(uint32_t from, const std::vector<ObjectEstimat
 
 Pose3 RobotMap::OwnToMap(const Key& key, const Pose3& T_odom) const {
   if (!team_ || team_->T_team_variable.empty()) return T_odom;
-  if (auto it = team_->T_team_variable.find(key); it != team_->T_team_variable.end()) return it->second;
+  if (auto it = team_->T_team_variable.find(key); it != team_->T_team_variable.end())
+    return it->second;
   // Carried by odometry from the last team-estimated keyframe (before `key` for a keyframe).
   const Key* anchor = nullptr;
   for (const auto& [k, T] : team_->T_team_variable) {
@@ -200,7 +223,8 @@ std::vector<MapObject> RobotMap::Objects() const {
     const Key& a = mine_first ? f.from : f.to;
     const Key& b = mine_first ? f.to : f.from;
     if (a.robot_id != robot_ || !slot.count(a) || !theirs.count(b)) continue;
-    const Pose3 T_map_b = *members[slot.at(a)].T_map * (mine_first ? f.T_from_to : f.T_from_to.Inverse());
+    const Pose3 T_map_b =
+        *members[slot.at(a)].T_map * (mine_first ? f.T_from_to : f.T_from_to.Inverse());
     Pairs& x = pairs[b.robot_id];
     x.theirs.push_back(theirs.at(b)->T_odom_object.t);
     x.ours.push_back(T_map_b.t);
@@ -224,7 +248,9 @@ std::vector<MapObject> RobotMap::Objects() const {
     for (const auto& o : list) {
       slot[o.id] = members.size();
       auto f = T_map_odom.find(from);
-      members.push_back({&o, f != T_map_odom.end() ? std::optional<Pose3>(f->second * o.T_odom_object) : std::nullopt});
+      members.push_back({&o, f != T_map_odom.end()
+                                 ? std::optional<Pose3>(f->second * o.T_odom_object)
+                                 : std::nullopt});
     }
   }
   // One object per group of constraint-joined objects (union-find).
@@ -247,7 +273,8 @@ std::vector<MapObject> RobotMap::Objects() const {
       if (!x.T_map) continue;
       mean += x.T_map->t;
       ++placed;
-      if (!lead || (x.object->id.robot_id == robot_ && lead->object->id.robot_id != robot_)) lead = &x;
+      if (!lead || (x.object->id.robot_id == robot_ && lead->object->id.robot_id != robot_))
+        lead = &x;
     }
     if (!lead) continue;  // nothing of it can be placed in our frame
     MapObject mo;
@@ -255,11 +282,13 @@ std::vector<MapObject> RobotMap::Objects() const {
     mo.class_name = class_names_[lead->object->class_id];
     mo.extent_m = lead->object->extent_m;
     mo.T_world_object = Pose3(lead->T_map->R, mean / placed);
-    mo.covariance = RotateCovariance(lead->object->covariance, lead->T_map->R * lead->object->T_odom_object.R.transpose());
+    mo.covariance = RotateCovariance(lead->object->covariance,
+                                     lead->T_map->R * lead->object->T_odom_object.R.transpose());
     mo.observed_by.assign(by.begin(), by.end());
     out.push_back(mo);
   }
-  std::sort(out.begin(), out.end(), [](const MapObject& a, const MapObject& b) { return a.id < b.id; });
+  std::sort(out.begin(), out.end(),
+            [](const MapObject& a, const MapObject& b) { return a.id < b.id; });
   return out;
 }
 
@@ -292,7 +321,8 @@ ExportResult RobotMap::Write(const std::string& dir) const {
     auto c = clouds_.find(k.index);
     return c != clouds_.end() ? c->second.stamp_s : static_cast<double>(k.index);
   });
-  r.files = {dir + "/map.bt", dir + "/objects.json", dir + "/objects.ply", dir + "/map_trajectory.tum"};
+  r.files = {dir + "/map.bt", dir + "/objects.json", dir + "/objects.ply",
+             dir + "/map_trajectory.tum"};
   return r;
 }
 

@@ -47,7 +47,8 @@ TEST(ExportConversions, ObjectListsAreChecked) {
   EXPECT_EQ(objects[0].class_id, 1u);
   EXPECT_NEAR(objects[0].T_odom_object.t.z(), 3.0, 1e-12);
   m.objects()[0].pose().position()[1] = NAN;
-  ExpectError([&] { ObjectsFromIdl(m, "ObjectMapUpdate_"); }, "ObjectMapUpdate_ from robot 3: objects[0].pose");
+  ExpectError([&] { ObjectsFromIdl(m, "ObjectMapUpdate_"); },
+              "ObjectMapUpdate_ from robot 3: objects[0].pose");
   idl::PutPose(Pose3(), &m.objects()[0].pose());
   m.objects()[0].covariance()[0] = -1;
   ExpectError([&] { ObjectsFromIdl(m, "ObjectMapUpdate_"); }, "objects[0].covariance");

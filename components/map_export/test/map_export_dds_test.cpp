@@ -1,9 +1,8 @@
 // The map_export component over in-process DDS: an ExportRequest_ gets the files written and an
 // ExportReply_ naming them; bad params are errors naming the field.
-#include <rendezvous/msg/exportPubSubTypes.h>
-
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <rendezvous/msg/exportPubSubTypes.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -37,14 +36,18 @@ class MapExportDdsTest : public TempDirTest {
 };
 
 TEST_F(MapExportDdsTest, UnknownKeyIsAnErrorNamingTheField) {
-  const ParamNode n = ParamNode::Parse("map_export:\n  catalogue: x\n  resolutoin_m: 0.1\n", "p.yaml").Section("map_export");
+  const ParamNode n =
+      ParamNode::Parse("map_export:\n  catalogue: x\n  resolutoin_m: 0.1\n", "p.yaml")
+          .Section("map_export");
   try {
     MapExportParams::FromParams(n);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("resolutoin_m"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(MapExportParams::FromParams(ParamNode::Parse("map_export: {}\n").Section("map_export")), ConfigError);
+  EXPECT_THROW(
+      MapExportParams::FromParams(ParamNode::Parse("map_export: {}\n").Section("map_export")),
+      ConfigError);
 }
 
 TEST_F(MapExportDdsTest, AnExportRequestWritesTheFilesAndIsAnswered) {

@@ -2,8 +2,6 @@
 #include "rendezvous/map_export/object_map.h"
 
 #include <gtest/gtest.h>
-
-#include "rendezvous/test_support/temp_dir.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -13,6 +11,7 @@
 #include <sstream>
 
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::map_export {
 namespace {
@@ -102,9 +101,7 @@ TEST_F(ObjectMapTest, EmptyMapRoundTrips) {
 }
 
 TEST_F(ObjectMapTest, MissingFieldIsNamed) {
-  EXPECT_EQ(ReasonAfter([](Json& j) {
-              ObjectAt(j, 1).erase("extent");
-            }),
+  EXPECT_EQ(ReasonAfter([](Json& j) { ObjectAt(j, 1).erase("extent"); }),
             "objects[1].extent: missing");
 }
 

@@ -3,8 +3,6 @@
 #include "rendezvous/map_export/octomap_builder.h"
 
 #include <gtest/gtest.h>
-
-#include "rendezvous/test_support/temp_dir.h"
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
@@ -21,6 +19,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/test_support/data.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::map_export {
 namespace {

@@ -59,7 +59,8 @@ TEST(RobotMapParams, DefaultsAreValid) {
 }
 
 TEST(RobotMapParams, BadValueNamesTheField) {
-  const ParamNode n = ParamNode::Parse("map_export:\n  resolution_m: -1\n", "p.yaml").Section("map_export");
+  const ParamNode n =
+      ParamNode::Parse("map_export:\n  resolution_m: -1\n", "p.yaml").Section("map_export");
   try {
     RobotMapParams::FromParams(n);
     FAIL() << "no error";
@@ -106,7 +107,8 @@ TEST_F(RobotMapTest, TeamEstimateWithAnotherRobotsVariableIsRejected) {
     map.SetTeamEstimate(e);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("run 3: variable a4 is not robot 1's"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("run 3: variable a4 is not robot 1's"), std::string::npos)
+        << e.what();
   }
   e.T_team_variable.clear();
   e.team = {0, 2};
@@ -122,7 +124,9 @@ TEST_F(RobotMapTest, NonFiniteCloudIsRejectedNamingKeyframeAndPoint) {
     map.AddCloud(4, 1.0, pts);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("cloud of keyframe 4: point 5 is not finite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cloud of keyframe 4: point 5 is not finite"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(map.Stats().clouds, 0u);
   map.AddCloud(4, 1.0, Wall(2.0f));
@@ -150,14 +154,17 @@ TEST_F(RobotMapTest, UnknownClassAndForeignIdsAreRejected) {
     map.SetOwnObjects({Object(0, 0, Pose3()), Object(0, 1, Pose3(), 5)});
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("own objects: objects[1].class_id: unknown class 5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("own objects: objects[1].class_id: unknown class 5"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(map.SetOwnObjects({Object(2, 0, Pose3())}), Error);
   try {
     map.SetReceivedObjects(1, {Object(3, 0, Pose3())});
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("received from robot 1: objects[0].id"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("received from robot 1: objects[0].id"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(map.SetReceivedObjects(0, {}), Error);
   EXPECT_TRUE(map.Objects().empty());
@@ -204,7 +211,7 @@ TEST_F(RobotMapTest, ThreePairsPlaceTheirObjectsByPositionsWhateverTheirOrientat
   PoseGraph g = Line(0, 2);
   std::vector<ObjectEstimate> mine, theirs;
   for (size_t i = 0; i < bins.size(); ++i) {
-    const Pose3 T_mine = bins[i] * At(0, 0, 0.7 * i);                     // our yaw of bin i
+    const Pose3 T_mine = bins[i] * At(0, 0, 0.7 * i);  // our yaw of bin i
     const Pose3 T_theirs = T_odom0_odom1.Inverse() * bins[i] * At(0, 0, -1.1 * i + 2);  // theirs
     g.AddVariable(Key::Object(0, i), T_mine);
     mine.push_back(Object(0, i, T_mine));
@@ -212,7 +219,8 @@ TEST_F(RobotMapTest, ThreePairsPlaceTheirObjectsByPositionsWhateverTheirOrientat
     RelativePoseFactor f;
     f.from = Key::Object(0, i);
     f.to = Key::Object(1, i);
-    f.T_from_to = Pose3(At(0, 0, 1.3 * i).R, Eigen::Vector3d::Zero());  // a symmetry element, not the truth
+    f.T_from_to =
+        Pose3(At(0, 0, 1.3 * i).R, Eigen::Vector3d::Zero());  // a symmetry element, not the truth
     g.EnsureVariable(f.to);
     g.AddFactor(f);
   }
@@ -247,8 +255,8 @@ TEST_F(RobotMapTest, WritesAnOctomapAtTheCurrentEstimateReadableByOctomap) {
     const octomap::OcTreeNode* n = tree.search(x, y, z);
     return n && tree.isNodeOccupied(n);
   };
-  EXPECT_TRUE(occupied(3.05, 0.0, 0.55));   // the wall, 3 m ahead of the camera
-  EXPECT_FALSE(occupied(1.5, 0.0, 0.55));   // free space before it
+  EXPECT_TRUE(occupied(3.05, 0.0, 0.55));  // the wall, 3 m ahead of the camera
+  EXPECT_FALSE(occupied(1.5, 0.0, 0.55));  // free space before it
   EXPECT_EQ(ReadObjectMapJson(Path("objects.json")).size(), 1u);
 
   // A team run moves the keyframe 4 m along y: the rebuilt map moves with it.

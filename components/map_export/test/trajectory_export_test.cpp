@@ -2,15 +2,14 @@
 #include "rendezvous/map_export/trajectory_export.h"
 
 #include <gtest/gtest.h>
-
-#include "rendezvous/test_support/temp_dir.h"
 #include <unistd.h>
 
 #include <filesystem>
 
-#include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/trajectory_io.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::map_export {
 namespace {

@@ -64,7 +64,8 @@ MapperParams MapperParams::FromParams(const ParamNode& n) {
   p.min_observations = static_cast<int>(n.GetInt("min_observations", p.min_observations));
   p.min_sigma_t_m = n.GetDouble("min_sigma_t_m", p.min_sigma_t_m);
   p.min_sigma_r_rad = n.GetDouble("min_sigma_r_rad", p.min_sigma_r_rad);
-  p.continuous_rotation_scale = n.GetDouble("continuous_rotation_scale", p.continuous_rotation_scale);
+  p.continuous_rotation_scale =
+      n.GetDouble("continuous_rotation_scale", p.continuous_rotation_scale);
   p.rotation_gate_rad = n.GetDouble("rotation_gate_rad", p.rotation_gate_rad);
   p.solver_max_iterations =
       static_cast<int>(n.GetInt("solver_max_iterations", p.solver_max_iterations));
@@ -73,13 +74,15 @@ MapperParams MapperParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-LandmarkMapper::LandmarkMapper(uint32_t robot, std::vector<ObjectClassInfo> classes, MapperParams params)
+LandmarkMapper::LandmarkMapper(uint32_t robot, std::vector<ObjectClassInfo> classes,
+                               MapperParams params)
     : robot_(robot), classes_(std::move(classes)), params_(params) {
   std::string why;
   if (!params_.IsValid(&why)) throw ConfigError("mapper", why);
 }
 
-void LandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information) {
+void LandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
+                                 const Matrix6& information) {
   if (index != odom_poses_.size()) {
     throw ValueError("keyframe " + std::to_string(index) + " out of order (expected " +
                      std::to_string(odom_poses_.size()) + ")");
@@ -165,7 +168,8 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
   for (size_t i = 0; i < rotations.size(); ++i) {
     int votes = 0;
     for (const auto& R : rotations) {
-      votes += so3::Log(NearestEquivalent(R, rotations[i], sym).transpose() * rotations[i]).norm() < params_.rotation_gate_rad;
+      votes += so3::Log(NearestEquivalent(R, rotations[i], sym).transpose() * rotations[i]).norm() <
+               params_.rotation_gate_rad;
     }
     if (votes > most) {
       most = votes;
@@ -175,7 +179,8 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
   Matrix3 sum_R = Matrix3::Zero();
   for (const auto& R : rotations) {
     const Matrix3 Rs = NearestEquivalent(R, rotations[medoid], sym);
-    if (so3::Log(Rs.transpose() * rotations[medoid]).norm() < params_.rotation_gate_rad) sum_R += Rs;
+    if (so3::Log(Rs.transpose() * rotations[medoid]).norm() < params_.rotation_gate_rad)
+      sum_R += Rs;
   }
   l.T_odom_object.R = ProjectToRotation(sum_R);
   const double st = params_.min_sigma_t_m, sr = params_.min_sigma_r_rad;
@@ -202,7 +207,8 @@ RelativePoseFactor LandmarkMapper::ObservationFactor(size_t i) const {
   f.from = Key::Pose(robot_, s.observation.keyframe);
   f.to = Key::Object(robot_, s.landmark);
   f.T_from_to = s.observation.T_robot_object;
-  Matrix6 info = FloorSigmas(s.observation.information, params_.min_sigma_t_m, params_.min_sigma_r_rad);
+  Matrix6 info =
+      FloorSigmas(s.observation.information, params_.min_sigma_t_m, params_.min_sigma_r_rad);
   const Landmark& l = landmarks_[s.landmark];
   const YawSymmetry& sym = classes_[l.class_id].symmetry;
   // Rotation consistent with the landmark's consensus (up to the class symmetry, which also
@@ -210,7 +216,8 @@ RelativePoseFactor LandmarkMapper::ObservationFactor(size_t i) const {
   const Matrix3 R_odom = odom_poses_[s.observation.keyframe].R * f.T_from_to.R;
   const Matrix3 R_snap = NearestEquivalent(R_odom, l.T_odom_object.R, sym);
   f.T_from_to.R = odom_poses_[s.observation.keyframe].R.transpose() * R_snap;
-  const bool outlier = so3::Log(R_snap.transpose() * l.T_odom_object.R).norm() > params_.rotation_gate_rad;
+  const bool outlier =
+      so3::Log(R_snap.transpose() * l.T_odom_object.R).norm() > params_.rotation_gate_rad;
   if (sym.continuous() || outlier) {
     info.bottomRightCorner<3, 3>() *= params_.continuous_rotation_scale;
     info.topRightCorner<3, 3>() *= std::sqrt(params_.continuous_rotation_scale);
@@ -223,7 +230,8 @@ RelativePoseFactor LandmarkMapper::ObservationFactor(size_t i) const {
 
 PoseGraph LandmarkMapper::Graph() const {
   PoseGraph g;
-  for (size_t k = 0; k < odom_poses_.size(); ++k) g.AddVariable(Key::Pose(robot_, k), odom_poses_[k]);
+  for (size_t k = 0; k < odom_poses_.size(); ++k)
+    g.AddVariable(Key::Pose(robot_, k), odom_poses_[k]);
   for (const auto& l : landmarks_) {
     if (l.confirmed) g.AddVariable(Key::Object(robot_, l.index), l.T_odom_object);
   }

@@ -11,7 +11,9 @@
 namespace rendezvous::object_slam {
 namespace {
 
-double AngleBetween(const Matrix3& A, const Matrix3& B) { return so3::Log(A.transpose() * B).norm(); }
+double AngleBetween(const Matrix3& A, const Matrix3& B) {
+  return so3::Log(A.transpose() * B).norm();
+}
 
 struct Scored {
   Pose3 T_a_b;
@@ -19,8 +21,9 @@ struct Scored {
 };
 
 // Candidates consistent with T_a_b, greedily one-to-one (closest first).
-Scored Consensus(const Pose3& T_a_b, const std::vector<SharedObject>& a, const std::vector<SharedObject>& b,
-                 const std::vector<YawSymmetry>& sym, const MapAlignmentParams& params) {
+Scored Consensus(const Pose3& T_a_b, const std::vector<SharedObject>& a,
+                 const std::vector<SharedObject>& b, const std::vector<YawSymmetry>& sym,
+                 const MapAlignmentParams& params) {
   struct C {
     double d;
     size_t i, j;
@@ -75,7 +78,8 @@ bool MapAlignmentParams::IsValid(std::string* why) const {
   if (!(inlier_angle_rad > 0)) return fail("inlier_angle_rad must be > 0");
   if (min_inliers < 1) return fail("min_inliers must be >= 1");
   if (!(max_tilt_rad > 0)) return fail("max_tilt_rad must be > 0");
-  if (!(constraint_sigma_t_m > 0) || !(constraint_sigma_r_rad > 0)) return fail("constraint sigmas must be > 0");
+  if (!(constraint_sigma_t_m > 0) || !(constraint_sigma_r_rad > 0))
+    return fail("constraint sigmas must be > 0");
   return true;
 }
 
@@ -94,14 +98,17 @@ MapAlignmentParams MapAlignmentParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a, const std::vector<SharedObject>& b,
-                             const std::vector<YawSymmetry>& sym, const MapAlignmentParams& params) {
+MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a,
+                                    const std::vector<SharedObject>& b,
+                                    const std::vector<YawSymmetry>& sym,
+                                    const MapAlignmentParams& params) {
   MapAlignmentSummary out;
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("alignment", why);
   for (const auto* list : {&a, &b}) {
     for (const auto& o : *list) {
-      if (o.class_id >= sym.size()) throw ProblemError("object of unknown class " + std::to_string(o.class_id));
+      if (o.class_id >= sym.size())
+        throw ProblemError("object of unknown class " + std::to_string(o.class_id));
     }
   }
   // Lazaro et al. Sec. IV-C: each candidate edge, made exact, is a hypothesis; its score is the
@@ -155,7 +162,7 @@ MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a, const st
   if (static_cast<int>(best.inliers.size()) < params.min_inliers) {
     out.termination = MapAlignmentTermination::kTooFewInliers;
     out.message = "best hypothesis explains " + std::to_string(best.inliers.size()) + " objects, " +
-                 std::to_string(params.min_inliers) + " needed";
+                  std::to_string(params.min_inliers) + " needed";
     out.inliers = best.inliers;
     return out;
   }
@@ -163,8 +170,10 @@ MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a, const st
   auto refine = [&](const Scored& s) {
     std::vector<Eigen::Vector3d> p, q;
     for (const auto& pr : s.inliers) {
-      for (const auto& o : b) if (o.index == pr.b) p.push_back(o.T_odom_object.t);
-      for (const auto& o : a) if (o.index == pr.a) q.push_back(o.T_odom_object.t);
+      for (const auto& o : b)
+        if (o.index == pr.b) p.push_back(o.T_odom_object.t);
+      for (const auto& o : a)
+        if (o.index == pr.a) q.push_back(o.T_odom_object.t);
     }
     return p.size() >= 3 ? se3::FitRigid(p, q).T_q_p : s.T_a_b;
   };
@@ -177,11 +186,10 @@ MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a, const st
   return out;
 }
 
-std::vector<RelativePoseFactor> ObjectConstraints(uint32_t robot_a, const std::vector<SharedObject>& a,
-                                                  uint32_t robot_b, const std::vector<SharedObject>& b,
-                                                  const MapAlignmentSummary& alignment,
-                                                  const std::vector<YawSymmetry>& sym,
-                                                  const MapAlignmentParams& params) {
+std::vector<RelativePoseFactor> ObjectConstraints(
+    uint32_t robot_a, const std::vector<SharedObject>& a, uint32_t robot_b,
+    const std::vector<SharedObject>& b, const MapAlignmentSummary& alignment,
+    const std::vector<YawSymmetry>& sym, const MapAlignmentParams& params) {
   std::vector<RelativePoseFactor> out;
   if (alignment.termination != MapAlignmentTermination::kAligned) return out;
   auto find = [](const std::vector<SharedObject>& list, uint64_t index) -> const SharedObject& {

@@ -22,17 +22,17 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
 
 #include "object_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
+#include "rendezvous/dds/endpoints.h"
+#include "rendezvous/dds/topics.h"
 #include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/idl/common_conversions.h"
 #include "rendezvous/idl/graph_conversions.h"
-#include "rendezvous/dds/endpoints.h"
-#include "rendezvous/dds/topics.h"
 #include "rendezvous/interfaces/camera_info.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
@@ -59,7 +59,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 struct Params {
-  std::string catalogue_path;   ///< `catalogue`: catalogue.yaml or its folder (required)
+  std::string catalogue_path;          ///< `catalogue`: catalogue.yaml or its folder (required)
   objects::ObjectCatalogue catalogue;  ///< read from catalogue_path
   MapperParams mapper;
   MapAlignmentParams alignment;
@@ -67,15 +67,17 @@ struct Params {
   double share_period_s = 2.0;  ///< clock seconds between object lists while a link is up
   int expect_readers = 1;       ///< readers of the object lists and loop closures (the radio)
   int expect_optimizer = 0;     ///< readers of the local graph (1 with a team_optimizer)
-  bool share_objects = true;    ///< false: send no object lists (the point-cloud baseline, cloud_exchange)
+  bool share_objects =
+      true;  ///< false: send no object lists (the point-cloud baseline, cloud_exchange)
 
   static Params FromParams(const ParamNode& n) {
-    n.RequireOnlyKeys({"catalogue", "mapper", "alignment", "optimize_every", "share_period_s", "expect_readers",
-                       "expect_optimizer", "share_objects"});
+    n.RequireOnlyKeys({"catalogue", "mapper", "alignment", "optimize_every", "share_period_s",
+                       "expect_readers", "expect_optimizer", "share_objects"});
     Params p;
     p.catalogue_path = n.RequireString("catalogue");
     if (p.catalogue_path.empty()) {
-      throw ConfigError(n.Where("catalogue"), "must name the object catalogue (catalogue.yaml or its folder)");
+      throw ConfigError(n.Where("catalogue"),
+                        "must name the object catalogue (catalogue.yaml or its folder)");
     }
     try {
       p.catalogue = objects::ReadCatalogue(p.catalogue_path);
@@ -99,7 +101,8 @@ struct Params {
 
 std::vector<ObjectClassInfo> ClassInfos(const objects::ObjectCatalogue& catalogue) {
   std::vector<ObjectClassInfo> out;
-  for (const auto& c : catalogue.classes) out.push_back({c.name, c.extent, YawSymmetry{c.yaw_symmetry_order}});
+  for (const auto& c : catalogue.classes)
+    out.push_back({c.name, c.extent, YawSymmetry{c.yaw_symmetry_order}});
   return out;
 }
 
@@ -146,7 +149,8 @@ FrontendKeyframe KeyframeFromIdl(const msg::dds_::Keyframe_& m) {
   idl::CheckedPose(m.pose(), where + ": pose");
   k.T_prev_this = idl::CheckedPose(m.odometry(), where + ": odometry");
   // Keyframe 0 starts the odometry frame: no motion, no information.
-  k.information = idl::CheckedUpperTriangle(m.information(), where + ": information", m.index() > 0);
+  k.information =
+      idl::CheckedUpperTriangle(m.information(), where + ": information", m.index() > 0);
   if (m.num_detections() > kMaxDetectionsPerKeyframe) {
     throw Error(where + ": num_detections " + std::to_string(m.num_detections()) + " is above " +
                 std::to_string(kMaxDetectionsPerKeyframe));
@@ -155,42 +159,49 @@ FrontendKeyframe KeyframeFromIdl(const msg::dds_::Keyframe_& m) {
   return k;
 }
 
-std::vector<Eigen::Vector3f> CloudFromIdl(const msg::dds_::PointCloud_& m, const SensorLimits& limits) {
+std::vector<Eigen::Vector3f> CloudFromIdl(const msg::dds_::PointCloud_& m,
+                                          const SensorLimits& limits) {
   const std::string where = "PointCloud_ " + std::to_string(m.keyframe());
   const auto& xyz = m.xyz();
-  if (xyz.size() % 3 != 0) throw Error(where + ": xyz has " + std::to_string(xyz.size()) + " floats, not 3 per point");
+  if (xyz.size() % 3 != 0)
+    throw Error(where + ": xyz has " + std::to_string(xyz.size()) + " floats, not 3 per point");
   const size_t n = xyz.size() / 3;
   if (n > limits.max_points) {
-    throw Error(where + ": " + std::to_string(n) + " points, more than the camera's " + std::to_string(limits.max_points) +
-                " pixels");
+    throw Error(where + ": " + std::to_string(n) + " points, more than the camera's " +
+                std::to_string(limits.max_points) + " pixels");
   }
   std::vector<Eigen::Vector3f> points(n);
   for (size_t i = 0; i < n; ++i) {
     points[i] = Eigen::Vector3f(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-    if (!points[i].allFinite()) throw Error(where + ": xyz: point " + std::to_string(i) + " is not finite");
+    if (!points[i].allFinite())
+      throw Error(where + ": xyz: point " + std::to_string(i) + " is not finite");
   }
   return points;
 }
 
-FrontendDetection DetectionFromIdl(const msg::dds_::ObjectDetection_& m, const SensorLimits& limits) {
+FrontendDetection DetectionFromIdl(const msg::dds_::ObjectDetection_& m,
+                                   const SensorLimits& limits) {
   const std::string where = "ObjectDetection_ of keyframe " + std::to_string(m.keyframe());
   if (m.class_id() >= limits.class_names.size()) {
     throw Error(where + ": class_id: unknown class " + std::to_string(m.class_id()));
   }
   if (m.class_name() != limits.class_names[m.class_id()]) {
-    throw Error(where + ": class_name '" + m.class_name() + "' is not class " + std::to_string(m.class_id()) + " ('" +
-                limits.class_names[m.class_id()] + "')");
+    throw Error(where + ": class_name '" + m.class_name() + "' is not class " +
+                std::to_string(m.class_id()) + " ('" + limits.class_names[m.class_id()] + "')");
   }
-  if (!(m.score() >= 0.0f && m.score() <= 1.0f)) throw Error(where + ": score " + std::to_string(m.score()) + " is not in [0, 1]");
+  if (!(m.score() >= 0.0f && m.score() <= 1.0f))
+    throw Error(where + ": score " + std::to_string(m.score()) + " is not in [0, 1]");
   const auto& b = m.box();
-  if (!AllFinite(b.data(), 4) || !(b[0] >= 0 && b[0] < b[2] && b[2] <= limits.width && b[1] >= 0 && b[1] < b[3] &&
-                                   b[3] <= limits.height)) {
-    throw Error(where + ": box is not a non-empty box inside the " + std::to_string(static_cast<int>(limits.width)) +
-                " x " + std::to_string(static_cast<int>(limits.height)) + " image");
+  if (!AllFinite(b.data(), 4) || !(b[0] >= 0 && b[0] < b[2] && b[2] <= limits.width && b[1] >= 0 &&
+                                   b[1] < b[3] && b[3] <= limits.height)) {
+    throw Error(where + ": box is not a non-empty box inside the " +
+                std::to_string(static_cast<int>(limits.width)) + " x " +
+                std::to_string(static_cast<int>(limits.height)) + " image");
   }
   if (!AllFinite(m.position().data(), 3)) throw Error(where + ": position: non-finite value");
   const auto& c = m.covariance();
-  if (!AllFinite(c.data(), 6) || c[0] < 0 || c[3] < 0 || c[5] < 0) throw Error(where + ": covariance: not a covariance");
+  if (!AllFinite(c.data(), 6) || c[0] < 0 || c[3] < 0 || c[5] < 0)
+    throw Error(where + ": covariance: not a covariance");
   FrontendDetection d;
   d.class_id = m.class_id();
   d.score = m.score();
@@ -209,7 +220,8 @@ struct PendingKeyframe {
   size_t detections_refused = 0;
 
   bool Complete() const {
-    return keyframe && (points || cloud_refused) && detections.size() + detections_refused >= keyframe->num_detections;
+    return keyframe && (points || cloud_refused) &&
+           detections.size() + detections_refused >= keyframe->num_detections;
   }
 };
 
@@ -224,8 +236,8 @@ struct MapperComponent::Impl {
   // camera (image size, intrinsics, T_robot_camera), keyframes, clouds and detections come from
   // the front-end over DDS; who is in range from the radio's link events.
   objects::ObjectCatalogue catalogue;
-  std::optional<CameraInfo> camera;          // none until the front-end's first valid CameraInfo_
-  msg::dds_::CameraInfo_ camera_sample;      // that sample, to tell repeats from changes
+  std::optional<CameraInfo> camera;      // none until the front-end's first valid CameraInfo_
+  msg::dds_::CameraInfo_ camera_sample;  // that sample, to tell repeats from changes
   SensorLimits limits;
   std::vector<ObjectClassInfo> classes;
   std::vector<YawSymmetry> symmetry;
@@ -253,14 +265,14 @@ struct MapperComponent::Impl {
   dds::Reader<DetectionType> detection_reader;
   dds::Reader<LinkType> link_reader;
   clock::ClockFollower clock;
-  std::set<uint32_t> peers_up;       // links up now (the radio's link events)
-  std::set<uint32_t> peers_told;     // peers up that have our latest list
+  std::set<uint32_t> peers_up;    // links up now (the radio's link events)
+  std::set<uint32_t> peers_told;  // peers up that have our latest list
   Json link_log = Json::array();
   std::map<uint64_t, PendingKeyframe> pending;  // by keyframe index, all >= next_keyframe
   uint64_t next_keyframe = 0;
   double last_share_s = -1e9;
   std::vector<SharedObject> last_sent;  // the last object list this robot sent
-  std::map<uint32_t, std::vector<SharedObject>> latest_theirs;  // other robots' latest lists
+  std::map<uint32_t, std::vector<SharedObject>> latest_theirs;      // other robots' latest lists
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;  // by the other robot
   std::map<uint32_t, int> alignments_accepted, alignments_rejected;
   uint64_t cloud_bytes = 0, cloud_points = 0;
@@ -304,8 +316,9 @@ struct MapperComponent::Impl {
                         [this](const msg::dds_::Keyframe_& s) { Queue(s, &keyframes_in); }),
         cloud_reader(*o.participant, dds::kPointCloudTopic,
                      [this](const msg::dds_::PointCloud_& s) { Queue(s, &clouds_in); }),
-        detection_reader(*o.participant, dds::kDetectionsTopic,
-                         [this](const msg::dds_::ObjectDetection_& s) { Queue(s, &detections_in); }),
+        detection_reader(
+            *o.participant, dds::kDetectionsTopic,
+            [this](const msg::dds_::ObjectDetection_& s) { Queue(s, &detections_in); }),
         link_reader(*o.participant, dds::kLinkStatusTopic,
                     [this](const msg::dds_::LinkStatus_& s) { Queue(s, &links_in); }),
         clock(*o.participant, robot, "object_mapper", {clock::ClockPhase::kMap}, o.wake) {
@@ -335,13 +348,15 @@ struct MapperComponent::Impl {
     const MapAlignmentSummary al = AlignObjectMaps(mine, theirs, symmetry, params.alignment);
     if (al.termination != MapAlignmentTermination::kAligned) {
       ++alignments_rejected[other];
-      std::fprintf(stderr, "[object_mapper %u] objects of robot %u: no alignment (%s)\n", robot, other, al.message.c_str());
+      std::fprintf(stderr, "[object_mapper %u] objects of robot %u: no alignment (%s)\n", robot,
+                   other, al.message.c_str());
       return;
     }
-    std::fprintf(stderr, "[object_mapper %u] objects of robot %u: aligned, %zu shared objects\n", robot, other,
-                 al.inliers.size());
+    std::fprintf(stderr, "[object_mapper %u] objects of robot %u: aligned, %zu shared objects\n",
+                 robot, other, al.inliers.size());
     ++alignments_accepted[other];
-    constraints[other] = ObjectConstraints(robot, mine, other, theirs, al, symmetry, params.alignment);
+    constraints[other] =
+        ObjectConstraints(robot, mine, other, theirs, al, symmetry, params.alignment);
     closure_writer.Write(ToIdl(robot, other, constraints[other]));
     graph_changed = true;
   }
@@ -358,8 +373,10 @@ struct MapperComponent::Impl {
   void Reject(const std::string& why) {
     constexpr size_t kShown = 20;
     ++rejected_samples;
-    if (rejected_samples <= kShown) std::fprintf(stderr, "[object_mapper %u] rejected a sample: %s\n", robot, why.c_str());
-    if (rejected_samples == kShown) std::fprintf(stderr, "[object_mapper %u] further rejections not shown\n", robot);
+    if (rejected_samples <= kShown)
+      std::fprintf(stderr, "[object_mapper %u] rejected a sample: %s\n", robot, why.c_str());
+    if (rejected_samples == kShown)
+      std::fprintf(stderr, "[object_mapper %u] further rejections not shown\n", robot);
   }
 
   // The buffer slot of a front-end sample of keyframe `index` from `sender`, or null (and the
@@ -367,16 +384,18 @@ struct MapperComponent::Impl {
   PendingKeyframe* Slot(const char* type, uint32_t sender, uint64_t index) {
     const std::string what = std::string(type) + " " + std::to_string(index);
     if (sender != robot) {
-      Reject(what + ": from robot " + std::to_string(sender) + " on robot " + std::to_string(robot) + "'s domain");
+      Reject(what + ": from robot " + std::to_string(sender) + " on robot " +
+             std::to_string(robot) + "'s domain");
       return nullptr;
     }
     if (index < next_keyframe) {
-      Reject(what + ": keyframe already processed (duplicate or out of order; next is " + std::to_string(next_keyframe) + ")");
+      Reject(what + ": keyframe already processed (duplicate or out of order; next is " +
+             std::to_string(next_keyframe) + ")");
       return nullptr;
     }
     if (index - next_keyframe >= kMaxKeyframesAhead) {
-      Reject(what + ": more than " + std::to_string(kMaxKeyframesAhead) + " keyframes ahead of keyframe " +
-             std::to_string(next_keyframe));
+      Reject(what + ": more than " + std::to_string(kMaxKeyframesAhead) +
+             " keyframes ahead of keyframe " + std::to_string(next_keyframe));
       return nullptr;
     }
     return &pending[index];
@@ -384,13 +403,15 @@ struct MapperComponent::Impl {
 
   // Drops detections beyond the announced number (the first ones in stay).
   void TrimDetections(uint64_t index, PendingKeyframe* p) {
-    while (p->keyframe && p->detections.size() + p->detections_refused > p->keyframe->num_detections) {
+    while (p->keyframe &&
+           p->detections.size() + p->detections_refused > p->keyframe->num_detections) {
       if (p->detections_refused > 0) {
         --p->detections_refused;
       } else {
         p->detections.pop_back();
       }
-      Reject("ObjectDetection_ of keyframe " + std::to_string(index) + ": more detections than Keyframe_.num_detections " +
+      Reject("ObjectDetection_ of keyframe " + std::to_string(index) +
+             ": more detections than Keyframe_.num_detections " +
              std::to_string(p->keyframe->num_detections));
     }
   }
@@ -405,18 +426,21 @@ struct MapperComponent::Impl {
     }
     for (const auto& m : in) {
       if (m.robot_id() != robot) {
-        Reject("CameraInfo_: from robot " + std::to_string(m.robot_id()) + " on robot " + std::to_string(robot) +
-               "'s domain");
+        Reject("CameraInfo_: from robot " + std::to_string(m.robot_id()) + " on robot " +
+               std::to_string(robot) + "'s domain");
         continue;
       }
       if (camera) {
-        if (!(m == camera_sample)) Reject("CameraInfo_: differs from the camera received first (kept that one)");
+        if (!(m == camera_sample))
+          Reject("CameraInfo_: differs from the camera received first (kept that one)");
         continue;
       }
       try {
         CameraInfo c = idl::CheckedCameraInfo(m, "CameraInfo_");
         // Segmentation projects the cloud through K alone: boxes must be in undistorted pixels.
-        if (c.HasDistortion()) throw Error("CameraInfo_.d: distortion is not supported (the mapper needs rectified images)");
+        if (c.HasDistortion())
+          throw Error(
+              "CameraInfo_.d: distortion is not supported (the mapper needs rectified images)");
         limits.max_points = static_cast<size_t>(c.width) * static_cast<size_t>(c.height);
         limits.width = c.width;
         limits.height = c.height;
@@ -513,7 +537,8 @@ struct MapperComponent::Impl {
       objects::ModelAlignmentParams ap;
       ap.use_global = false;  // the upright guess and yaw hypotheses suffice here
       ap.max_scene_points = 600;
-      const objects::ModelAlignmentSummary al = objects::AlignModel(cls.model_points, pts, ap, guess);
+      const objects::ModelAlignmentSummary al =
+          objects::AlignModel(cls.model_points, pts, ap, guess);
       align_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
       if (al.termination != objects::ModelAlignmentTermination::kAligned) {
         ++rejected_alignments;
@@ -561,7 +586,8 @@ struct MapperComponent::Impl {
   std::vector<SharedObject> OwnObjects() const {
     std::vector<SharedObject> out;
     for (const auto& l : mapper.ConfirmedLandmarks()) {
-      out.push_back({l.index, l.class_id, l.T_odom_object, l.covariance, classes[l.class_id].extent});
+      out.push_back(
+          {l.index, l.class_id, l.T_odom_object, l.covariance, classes[l.class_id].extent});
     }
     return out;
   }
@@ -602,8 +628,8 @@ struct MapperComponent::Impl {
     }
     for (const auto& e : in) {
       if (e.robot_id() != robot || e.peer() == robot) {
-        Reject("LinkStatus_: from robot " + std::to_string(e.robot_id()) + " about robot " + std::to_string(e.peer()) +
-               " on robot " + std::to_string(robot) + "'s domain");
+        Reject("LinkStatus_: from robot " + std::to_string(e.robot_id()) + " about robot " +
+               std::to_string(e.peer()) + " on robot " + std::to_string(robot) + "'s domain");
         continue;
       }
       if (e.up()) {
@@ -643,7 +669,8 @@ struct MapperComponent::Impl {
     }
     TakeLinkEvents();
     Receive();
-    if (params.share_objects && !peers_up.empty() && t - last_share_s >= params.share_period_s - 1e-9) {
+    if (params.share_objects && !peers_up.empty() &&
+        t - last_share_s >= params.share_period_s - 1e-9) {
       const auto mine = OwnObjects();
       const bool changed = Changed(mine, last_sent);
       bool someone_new = false;
@@ -653,8 +680,9 @@ struct MapperComponent::Impl {
         ++maps_sent;
         last_sent = mine;
         peers_told.insert(peers_up.begin(), peers_up.end());
-        std::fprintf(stderr, "[object_mapper %u] t = %.1f s: sent %zu objects to the robots in range\n", robot, t,
-                     mine.size());
+        std::fprintf(stderr,
+                     "[object_mapper %u] t = %.1f s: sent %zu objects to the robots in range\n",
+                     robot, t, mine.size());
         // Our map improved: align it again with the lists we hold from robots in range.
         if (changed) {
           for (const auto& [other, theirs] : latest_theirs) {
@@ -666,16 +694,20 @@ struct MapperComponent::Impl {
     }
     if (tick.step == tick.last_step) {
       if (!camera) {
-        std::fprintf(stderr, "[object_mapper %u] no valid CameraInfo_ received: no keyframe processed\n", robot);
+        std::fprintf(stderr,
+                     "[object_mapper %u] no valid CameraInfo_ received: no keyframe processed\n",
+                     robot);
       }
       if (!pending.empty()) {
         std::fprintf(stderr,
-                     "[object_mapper %u] %zu keyframes from %llu on never completed (a Keyframe_ missing): the map "
+                     "[object_mapper %u] %zu keyframes from %llu on never completed (a Keyframe_ "
+                     "missing): the map "
                      "ends before keyframe %llu\n",
                      robot, pending.size(), static_cast<unsigned long long>(pending.begin()->first),
                      static_cast<unsigned long long>(next_keyframe));
       }
-      if (mapper.num_keyframes() == 0) std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
+      if (mapper.num_keyframes() == 0)
+        std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
       Optimize();
       finished = true;
     }
@@ -685,14 +717,18 @@ struct MapperComponent::Impl {
       }
       auto own = ToIdl(robot, OwnObjects());
       own.stamp_ns(tick.stamp_ns);
-      if (!own_writer.Write(own)) throw Error("object_mapper " + std::to_string(robot) + ": DDS refused its own objects");
+      if (!own_writer.Write(own))
+        throw Error("object_mapper " + std::to_string(robot) + ": DDS refused its own objects");
       graph_changed = false;
     }
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!map_writer.WaitForAcknowledgments(kTimeout) || !closure_writer.WaitForAcknowledgments(kTimeout) ||
-        !graph_writer.WaitForAcknowledgments(kTimeout) || !own_writer.WaitForAcknowledgments(kTimeout)) {
-      throw Error("object_mapper " + std::to_string(robot) +
-                  ": the radio, the team optimizer or the map export did not acknowledge within 60 s");
+    if (!map_writer.WaitForAcknowledgments(kTimeout) ||
+        !closure_writer.WaitForAcknowledgments(kTimeout) ||
+        !graph_writer.WaitForAcknowledgments(kTimeout) ||
+        !own_writer.WaitForAcknowledgments(kTimeout)) {
+      throw Error(
+          "object_mapper " + std::to_string(robot) +
+          ": the radio, the team optimizer or the map export did not acknowledge within 60 s");
     }
   }
 
@@ -784,19 +820,20 @@ MapperComponent::MapperComponent(const ComponentOptions& options) {
 
 MapperComponent::~MapperComponent() = default;
 
-void MapperComponent::Spin() {
-  impl_->Spin();
-}
+void MapperComponent::Spin() { impl_->Spin(); }
 
 bool MapperComponent::Done() const { return impl_->clock.finished(); }
 
 std::string MapperComponent::Status() const {
   char line[200];
   std::snprintf(line, sizeof(line),
-                "object_mapper robot %u: %s%llu keyframes processed, %zu buffered, %zu landmarks, %zu aligned of %zu "
+                "object_mapper robot %u: %s%llu keyframes processed, %zu buffered, %zu landmarks, "
+                "%zu aligned of %zu "
                 "detections, %zu rejected samples",
-                impl_->robot, impl_->camera ? "" : "waiting for the camera info, ", static_cast<unsigned long long>(impl_->next_keyframe), impl_->pending.size(),
-                impl_->mapper.ConfirmedLandmarks().size(), impl_->aligned, impl_->detections, impl_->rejected_samples);
+                impl_->robot, impl_->camera ? "" : "waiting for the camera info, ",
+                static_cast<unsigned long long>(impl_->next_keyframe), impl_->pending.size(),
+                impl_->mapper.ConfirmedLandmarks().size(), impl_->aligned, impl_->detections,
+                impl_->rejected_samples);
   return line;
 }
 

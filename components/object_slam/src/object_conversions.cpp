@@ -44,13 +44,15 @@ std::vector<SharedObject> FromIdl(const msg::dds_::ObjectMapUpdate_& m, size_t n
     const auto& o = m.objects()[i];
     const std::string where = from + ": objects[" + std::to_string(i) + "]";
     if (o.id().robot_id() != m.robot_id()) throw Error(where + ".id.robot_id: not the sender");
-    if (o.class_id() >= num_classes) throw Error(where + ".class_id: unknown class " + std::to_string(o.class_id()));
+    if (o.class_id() >= num_classes)
+      throw Error(where + ".class_id: unknown class " + std::to_string(o.class_id()));
     SharedObject s;
     s.index = o.id().index();
     s.class_id = o.class_id();
     s.T_odom_object = CheckedPose(o.pose(), where + ".pose");
     for (int k = 0; k < 3; ++k) {
-      if (!(o.extent()[k] >= 0) || !std::isfinite(o.extent()[k])) throw Error(where + ".extent: invalid");
+      if (!(o.extent()[k] >= 0) || !std::isfinite(o.extent()[k]))
+        throw Error(where + ".extent: invalid");
       s.extent[k] = o.extent()[k];
     }
     s.covariance = GetUpper(o.covariance(), where + ".covariance");
@@ -59,7 +61,8 @@ std::vector<SharedObject> FromIdl(const msg::dds_::ObjectMapUpdate_& m, size_t n
   return out;
 }
 
-msg::dds_::LoopClosures_ ToIdl(uint32_t robot, uint32_t to_robot, const std::vector<RelativePoseFactor>& factors) {
+msg::dds_::LoopClosures_ ToIdl(uint32_t robot, uint32_t to_robot,
+                               const std::vector<RelativePoseFactor>& factors) {
   msg::dds_::LoopClosures_ out;
   out.robot_id(robot);
   out.to_robot(to_robot);

@@ -14,7 +14,8 @@ namespace rendezvous::object_slam {
 msg::dds_::ObjectMapUpdate_ ToIdl(uint32_t robot, const std::vector<SharedObject>& objects);
 std::vector<SharedObject> FromIdl(const msg::dds_::ObjectMapUpdate_& m, size_t num_classes);
 
-msg::dds_::LoopClosures_ ToIdl(uint32_t robot, uint32_t to_robot, const std::vector<RelativePoseFactor>& factors);
+msg::dds_::LoopClosures_ ToIdl(uint32_t robot, uint32_t to_robot,
+                               const std::vector<RelativePoseFactor>& factors);
 /// Factors from `m`, which must connect objects of m.robot_id() (from) and m.to_robot() (to).
 std::vector<RelativePoseFactor> FromIdl(const msg::dds_::LoopClosures_& m);
 

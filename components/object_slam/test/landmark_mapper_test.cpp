@@ -19,7 +19,8 @@ LandmarkMapper DriveBy(std::map<uint64_t, int>* object_of_landmark, std::map<int
   LandmarkMapper m(0, testing::SyntheticClasses());
   const Pose3 step(Matrix3::Identity(), Eigen::Vector3d(1, 0, 0));
   for (uint64_t k = 0; k < 12; ++k) {
-    const Matrix6 information = k == 0 ? Matrix6(Matrix6::Zero()) : Matrix6(Matrix6::Identity() * 1e4);
+    const Matrix6 information =
+        k == 0 ? Matrix6(Matrix6::Zero()) : Matrix6(Matrix6::Identity() * 1e4);
     m.AddKeyframe(k, k == 0 ? Pose3() : step, information);
     const Pose3 T_world_robot(Matrix3::Identity(), Eigen::Vector3d(static_cast<double>(k), 0, 0));
     for (size_t i = 0; i < objects.size(); ++i) {
@@ -29,7 +30,8 @@ LandmarkMapper DriveBy(std::map<uint64_t, int>* object_of_landmark, std::map<int
       o.T_robot_object = T_world_robot.Inverse() * objects[i].T_world_object;
       if (o.T_robot_object.t.head<2>().norm() > 3.5) continue;
       const int order = testing::SyntheticClasses()[o.class_id].symmetry.order;
-      if (order != 1) o.T_robot_object.R = o.T_robot_object.R * Rz(order == 0 ? 0.7 * k : M_PI * (k % 2));
+      if (order != 1)
+        o.T_robot_object.R = o.T_robot_object.R * Rz(order == 0 ? 0.7 * k : M_PI * (k % 2));
       o.information = Matrix6::Identity() * 400.0;
       (*object_of_landmark)[m.AddObservation(o)] = static_cast<int>(i);
       ++(*sightings)[static_cast<int>(i)];

@@ -51,7 +51,8 @@ TEST(MapAlignment, RejectsUnrelatedMaps) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-15, 15), yaw(-M_PI, M_PI);
   std::vector<SharedObject> lb = la;
-  for (auto& o : lb) o.T_odom_object = Pose3(Rz(yaw(rng)), Eigen::Vector3d(u(rng), u(rng), o.T_odom_object.t.z()));
+  for (auto& o : lb)
+    o.T_odom_object = Pose3(Rz(yaw(rng)), Eigen::Vector3d(u(rng), u(rng), o.T_odom_object.t.z()));
   const MapAlignmentSummary m = AlignObjectMaps(la, lb, Symmetries());
   EXPECT_EQ(m.termination, MapAlignmentTermination::kTooFewInliers) << m.message;
   EXPECT_NE(m.message.find("3 needed"), std::string::npos) << m.message;

@@ -65,16 +65,17 @@ Cloud Table() {
   Cloud c;
   AddBox(Eigen::Vector3f(0, 0, 0.35f), Eigen::Vector3f(0.6f, 0.4f, 0.02f), &c);
   for (float sx : {-1.0f, 1.0f}) {
-    for (float sy : {-1.0f, 1.0f}) AddBox(Eigen::Vector3f(sx * 0.55f, sy * 0.35f, 0), Eigen::Vector3f(0.02f, 0.02f, 0.33f), &c);
+    for (float sy : {-1.0f, 1.0f})
+      AddBox(Eigen::Vector3f(sx * 0.55f, sy * 0.35f, 0), Eigen::Vector3f(0.02f, 0.02f, 0.33f), &c);
   }
   return c;
 }
 
 TEST(Symmetry, ShapesOfKnownSymmetry) {
   EXPECT_TRUE(DetectYawSymmetry(Cylinder(0.2f, 0.5f), 0.01).continuous());  // a bin
-  EXPECT_EQ(DetectYawSymmetry(Chair(), 0.01).order, 1);                     // the backrest breaks every rotation
-  EXPECT_EQ(DetectYawSymmetry(Box(0.6f, 0.3f, 0.3f), 0.01).order, 2);       // a long box
-  EXPECT_EQ(DetectYawSymmetry(Box(0.4f, 0.4f, 0.3f), 0.01).order, 4);       // a square one
+  EXPECT_EQ(DetectYawSymmetry(Chair(), 0.01).order, 1);  // the backrest breaks every rotation
+  EXPECT_EQ(DetectYawSymmetry(Box(0.6f, 0.3f, 0.3f), 0.01).order, 2);  // a long box
+  EXPECT_EQ(DetectYawSymmetry(Box(0.4f, 0.4f, 0.3f), 0.01).order, 4);  // a square one
   EXPECT_EQ(DetectYawSymmetry(Table(), 0.01).order, 2);
 }
 

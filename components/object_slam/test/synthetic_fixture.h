@@ -26,7 +26,8 @@ inline std::vector<SyntheticObject> SyntheticObjects() {
   const double xy[7][2] = {{1, 3}, {4, 3.5}, {7, 2.5}, {10, 3}, {3, -2}, {6.5, -3}, {9, -2.5}};
   std::vector<SyntheticObject> out;
   for (int i = 0; i < 7; ++i) {
-    out.push_back({static_cast<uint32_t>(i % 3), Pose3(Rz(0.4 * i - 1.0), Eigen::Vector3d(xy[i][0], xy[i][1], 0.4))});
+    out.push_back({static_cast<uint32_t>(i % 3),
+                   Pose3(Rz(0.4 * i - 1.0), Eigen::Vector3d(xy[i][0], xy[i][1], 0.4))});
   }
   return out;
 }

@@ -35,7 +35,8 @@ Points VoxelDownsample(const Points& points, double leaf) {
   for (size_t a = 0; a < keys.size();) {
     size_t b = a;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    while (b < keys.size() && keys[b].first == keys[a].first) sum += points[keys[b++].second].cast<double>();
+    while (b < keys.size() && keys[b].first == keys[a].first)
+      sum += points[keys[b++].second].cast<double>();
     out.push_back((sum / static_cast<double>(b - a)).cast<float>());
     a = b;
   }
@@ -66,7 +67,8 @@ double BoundingDiagonal(const Points& points) {
 Eigen::Vector3f Centroid(const Points& points) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3f& p : points) sum += p.cast<double>();
-  return points.empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f((sum / points.size()).cast<float>());
+  return points.empty() ? Eigen::Vector3f::Zero()
+                        : Eigen::Vector3f((sum / points.size()).cast<float>());
 }
 
 double MedianSpacing(const Points& points, const PointIndex& index) {

@@ -71,8 +71,8 @@ std::vector<Pose3> GlobalRegistrationCandidates(const Points& source, const Poin
     align.setTargetFeatures(f_tgt);
     align.setMaximumIterations(params.iterations);
     align.setNumberOfSamples(3);
-    align.setCorrespondenceRandomness(std::min<int>(params.correspondence_randomness,
-                                                    static_cast<int>(target.size())));
+    align.setCorrespondenceRandomness(
+        std::min<int>(params.correspondence_randomness, static_cast<int>(target.size())));
     align.setSimilarityThreshold(static_cast<float>(params.similarity));
     align.setMaxCorrespondenceDistance(params.max_correspondence_m);
     align.setInlierFraction(static_cast<float>(params.inlier_fraction));

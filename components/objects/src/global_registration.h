@@ -11,7 +11,7 @@
 namespace rendezvous::objects {
 
 struct GlobalRegistrationParams {
-  double feature_radius_m = 0.1;   ///< FPFH neighbourhood
+  double feature_radius_m = 0.1;       ///< FPFH neighbourhood
   double max_correspondence_m = 0.05;  ///< inlier distance inside RANSAC
   int iterations = 20000;
   int correspondence_randomness = 3;

@@ -9,7 +9,7 @@
 namespace rendezvous::objects {
 
 struct IcpStages {
-  double max_distance_m = 0.2;  ///< correspondence distance of the first stage
+  double max_distance_m = 0.2;   ///< correspondence distance of the first stage
   double min_distance_m = 0.02;  ///< of the last stage (three stages, geometric spacing)
   int iterations = 40;           ///< per stage
   double convergence_m = 1e-5;   ///< a step that moves every point less ends the stage
@@ -45,6 +45,7 @@ Score ScoreAlignment(const Points& source, const PointIndex& target_index, const
 Matrix6 AlignmentInformation(const Points& source, const PointIndex& target_index,
                              const Points& target, const Points& target_normals,
                              const Pose3& T_target_source, double inlier_distance_m,
-                             double neighbour_radius_m, double sigma_m, double prior_sigma_m, double prior_sigma_rad);
+                             double neighbour_radius_m, double sigma_m, double prior_sigma_m,
+                             double prior_sigma_rad);
 
 }  // namespace rendezvous::objects

@@ -78,7 +78,9 @@ double NeighbourRadius(const Resolved& r, const Prepared& model) {
   return std::max(r.inlier, 1.5 * model.spacing);
 }
 
-double Rank(const Score& s, double inlier) { return s.inlier_ratio * (1.0 - 0.5 * s.rmse_m / inlier); }
+double Rank(const Score& s, double inlier) {
+  return s.inlier_ratio * (1.0 - 0.5 * s.rmse_m / inlier);
+}
 
 // Centroid of the model points that face the viewpoint once placed by T_scene_model.
 Eigen::Vector3d VisibleCentroid(const Prepared& model, const Pose3& T_scene_model,
@@ -125,7 +127,9 @@ double Tilt(const Pose3& T_scene_model, const InitialGuess& guess) {
   return std::acos(std::clamp(c, -1.0, 1.0));
 }
 
-Eigen::Matrix3d Rz(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d Rz(double yaw) {
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
 
 // Everything after preprocessing: candidates, ICP, the best candidate's scores.
 struct Best {
@@ -144,7 +148,8 @@ Best AlignPrepared(const Prepared& model, const Prepared& scene, const ModelAlig
     for (int k = 0; k < n; ++k) {
       Pose3 T(guess->T_scene_model.R * Rz(2.0 * kPi * k / n), guess->T_scene_model.t);
       // Put the model's visible side (not its centre) on the segment's centroid.
-      for (int it = 0; it < 2; ++it) T.t = c_scene - T.R * VisibleCentroid(model, T, guess->viewpoint_scene);
+      for (int it = 0; it < 2; ++it)
+        T.t = c_scene - T.R * VisibleCentroid(model, T, guess->viewpoint_scene);
       candidates.push_back(T.Inverse());
     }
   }
@@ -158,8 +163,8 @@ Best AlignPrepared(const Prepared& model, const Prepared& scene, const ModelAlig
     g.inlier_fraction = std::min(0.5, p.min_inlier_ratio);
     g.restarts = p.global_restarts;
     g.seed = p.seed;
-    for (const Pose3& T : GlobalRegistrationCandidates(scene.points, scene.normals, model.points,
-                                                       model.normals, g))
+    for (const Pose3& T :
+         GlobalRegistrationCandidates(scene.points, scene.normals, model.points, model.normals, g))
       candidates.push_back(T);
   }
   IcpStages stages;
@@ -201,8 +206,10 @@ double MsSince(Clock::time_point t0) {
 
 Matrix6 PriorInformation(const ModelAlignmentParams& p) {
   Matrix6 prior = Matrix6::Zero();
-  prior.diagonal() << Eigen::Vector3d::Constant(1.0 / (p.information_prior_sigma_m * p.information_prior_sigma_m)),
-      Eigen::Vector3d::Constant(1.0 / (p.information_prior_sigma_rad * p.information_prior_sigma_rad));
+  prior.diagonal() << Eigen::Vector3d::Constant(
+      1.0 / (p.information_prior_sigma_m * p.information_prior_sigma_m)),
+      Eigen::Vector3d::Constant(1.0 /
+                                (p.information_prior_sigma_rad * p.information_prior_sigma_rad));
   return prior;
 }
 
@@ -265,11 +272,13 @@ ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_point
   const Points model_finite = FinitePoints(model_points);
   const Points scene_finite = FinitePoints(scene_points);
   if (static_cast<int>(model_finite.size()) < params.min_scene_points)
-    return reject(T::kTooFewPoints, "too few finite model points (" + std::to_string(model_finite.size()) + " < " +
-                  std::to_string(params.min_scene_points) + ")");
+    return reject(T::kTooFewPoints, "too few finite model points (" +
+                                        std::to_string(model_finite.size()) + " < " +
+                                        std::to_string(params.min_scene_points) + ")");
   if (static_cast<int>(scene_finite.size()) < params.min_scene_points)
-    return reject(T::kTooFewPoints, "too few finite scene points (" + std::to_string(scene_finite.size()) + " < " +
-                  std::to_string(params.min_scene_points) + ")");
+    return reject(T::kTooFewPoints, "too few finite scene points (" +
+                                        std::to_string(scene_finite.size()) + " < " +
+                                        std::to_string(params.min_scene_points) + ")");
   const double diagonal = BoundingDiagonal(model_finite);
   if (!(diagonal > 1e-6)) return reject(T::kNoExtent, "model has no extent");
   const Resolved r = Resolve(params, diagonal);
@@ -277,33 +286,39 @@ ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_point
       guess ? Eigen::Vector3f(guess->viewpoint_scene.cast<float>()) : Eigen::Vector3f::Zero();
   const double normal_radius = params.normal_radius_factor * r.voxel;
   const Prepared model = Prepare(model_finite, r.voxel, 20000, normal_radius, nullptr);
-  const Prepared scene = Prepare(scene_finite, r.voxel, static_cast<size_t>(params.max_scene_points),
-                                 normal_radius, &viewpoint);
+  const Prepared scene =
+      Prepare(scene_finite, r.voxel, static_cast<size_t>(params.max_scene_points), normal_radius,
+              &viewpoint);
   out.scene_points = static_cast<int>(scene.points.size());
   if (out.scene_points < params.min_scene_points)
-    return reject(T::kTooFewPoints, "too few scene points after voxelisation (" + std::to_string(out.scene_points) +
-                  ")");
+    return reject(T::kTooFewPoints, "too few scene points after voxelisation (" +
+                                        std::to_string(out.scene_points) + ")");
   if (BoundingDiagonal(scene.points) < 1e-6) return reject(T::kNoExtent, "scene has no extent");
 
   const Best best = AlignPrepared(model, scene, params, r, guess);
-  if (!best.found) return reject(T::kNoHypothesis, "no alignment hypothesis (RANSAC found no consensus)");
+  if (!best.found)
+    return reject(T::kNoHypothesis, "no alignment hypothesis (RANSAC found no consensus)");
   out.T_scene_model = best.T_model_scene.Inverse();
   out.fitness_rmse_m = best.score.rmse_m;
   out.inlier_ratio = best.score.inlier_ratio;
   out.information = Information(model, scene, params, r, best);
   out.model_coverage = best.coverage;
   if (best.score.inliers < params.min_scene_points)
-    return reject(T::kTooFewInliers, "too few inliers (" + std::to_string(best.score.inliers) + ")");
+    return reject(T::kTooFewInliers,
+                  "too few inliers (" + std::to_string(best.score.inliers) + ")");
   if (out.inlier_ratio < params.min_inlier_ratio)
-    return reject(T::kLowInlierRatio, Format("inlier ratio %.3f below %.3f", out.inlier_ratio, params.min_inlier_ratio));
+    return reject(T::kLowInlierRatio, Format("inlier ratio %.3f below %.3f", out.inlier_ratio,
+                                             params.min_inlier_ratio));
   if (out.fitness_rmse_m > r.max_rmse)
     return reject(T::kHighFitnessRmse,
                   Format("fitness RMSE %.4f m above %.4f m", out.fitness_rmse_m, r.max_rmse));
   if (guess && Tilt(out.T_scene_model, *guess) > params.max_tilt_from_guess_rad)
-    return reject(T::kTiltedFromGuess, Format("model tilted %.3f rad from the guess's up axis (limit %.3f)",
+    return reject(T::kTiltedFromGuess,
+                  Format("model tilted %.3f rad from the guess's up axis (limit %.3f)",
                          Tilt(out.T_scene_model, *guess), params.max_tilt_from_guess_rad));
   if (params.min_model_coverage > 0 && out.model_coverage < params.min_model_coverage)
-    return reject(T::kLowModelCoverage, Format("model coverage %.3f below %.3f (the model is larger than the segment)",
+    return reject(T::kLowModelCoverage,
+                  Format("model coverage %.3f below %.3f (the model is larger than the segment)",
                          out.model_coverage, params.min_model_coverage));
   out.termination = T::kAligned;
   out.time_ms = MsSince(t0);
@@ -365,11 +380,10 @@ ObjectMatch ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
   out.fitness_rmse_m = std::max(chosen.a_on_b.rmse_m, chosen.b_on_a.rmse_m);
   out.overlap = std::min(chosen.a_on_b.inlier_ratio, chosen.b_on_a.inlier_ratio);
   // Information of T_a_b (xi in b's frame): a's points as the source against b.
-  out.information = AlignmentInformation(pa.points, *pb.index, pb.points, pb.normals,
-                                         chosen.T_a_b.Inverse(), r.inlier, NeighbourRadius(r, pb),
-                                         std::max(out.fitness_rmse_m, params.information_sigma_m),
-                                         params.information_prior_sigma_m,
-                                         params.information_prior_sigma_rad);
+  out.information = AlignmentInformation(
+      pa.points, *pb.index, pb.points, pb.normals, chosen.T_a_b.Inverse(), r.inlier,
+      NeighbourRadius(r, pb), std::max(out.fitness_rmse_m, params.information_sigma_m),
+      params.information_prior_sigma_m, params.information_prior_sigma_rad);
   if (out.overlap < params.min_match_overlap) {
     out.reason = Format("overlap %.3f below %.3f", out.overlap, params.min_match_overlap);
     return out;

@@ -44,7 +44,8 @@ bool ModelAlignmentParams::IsValid(std::string* why) const {
                "ransac_similarity", "must be in (0, 1)", why) &&
          Check(global_restarts >= 1, "global_restarts", "must be >= 1", why) &&
          Check(yaw_hypotheses >= 0, "yaw_hypotheses", "must be >= 0", why) &&
-         Check(NonNegative(max_tilt_from_guess_rad), "max_tilt_from_guess_rad", "must be >= 0", why) &&
+         Check(NonNegative(max_tilt_from_guess_rad), "max_tilt_from_guess_rad", "must be >= 0",
+               why) &&
          Check(icp_iterations >= 1, "icp_iterations", "must be >= 1", why) &&
          Check(NonNegative(icp_max_distance_m), "icp_max_distance_m", "must be >= 0", why) &&
          Check(NonNegative(icp_min_distance_m), "icp_min_distance_m", "must be >= 0", why) &&
@@ -58,8 +59,8 @@ bool ModelAlignmentParams::IsValid(std::string* why) const {
          Check(Positive(information_sigma_m), "information_sigma_m", "must be > 0", why) &&
          Check(Positive(information_prior_sigma_m), "information_prior_sigma_m", "must be > 0",
                why) &&
-         Check(Positive(information_prior_sigma_rad), "information_prior_sigma_rad",
-               "must be > 0", why);
+         Check(Positive(information_prior_sigma_rad), "information_prior_sigma_rad", "must be > 0",
+               why);
 }
 
 }  // namespace rendezvous::objects

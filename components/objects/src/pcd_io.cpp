@@ -9,8 +9,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "rendezvous/objects/cloud.h"
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/objects/cloud.h"
 
 namespace rendezvous::objects {
 namespace {
@@ -107,15 +107,48 @@ const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, const std::str
 // One scalar of any PCD type, as double (labels fit exactly up to 2^53).
 double ReadScalar(const uint8_t* p, uint8_t type) {
   switch (type) {
-    case pcl::PCLPointField::INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
-    case pcl::PCLPointField::UINT8: { uint8_t v; std::memcpy(&v, p, 1); return v; }
-    case pcl::PCLPointField::INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
-    default: return std::nan("");
+    case pcl::PCLPointField::INT8: {
+      int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::UINT8: {
+      uint8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::INT16: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::UINT16: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::UINT32: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    default:
+      return std::nan("");
   }
 }
 
@@ -149,7 +182,8 @@ Cloud ReadPcd(const std::string& path) {
   } catch (const std::exception& e) {
     throw ParseError(path, header.data_line, std::string("data section unreadable: ") + e.what());
   }
-  if (rc < 0) throw ParseError(path, header.data_line, "data section unreadable (truncated or corrupt)");
+  if (rc < 0)
+    throw ParseError(path, header.data_line, "data section unreadable (truncated or corrupt)");
   const size_t n = static_cast<size_t>(raw.width) * raw.height;
   if (raw.data.size() < n * raw.point_step) {
     throw ParseError(path, header.data_line, "data section shorter than WIDTH * HEIGHT points");

@@ -16,7 +16,8 @@ struct PointIndex::Impl {
 PointIndex::PointIndex(const std::vector<Eigen::Vector3f>& points)
     : impl_(std::make_unique<Impl>()), size_(points.size()) {
   impl_->cloud->reserve(points.size());
-  for (const Eigen::Vector3f& p : points) impl_->cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  for (const Eigen::Vector3f& p : points)
+    impl_->cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   if (!points.empty()) impl_->tree.setInputCloud(impl_->cloud);
 }
 

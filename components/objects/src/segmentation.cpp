@@ -50,7 +50,8 @@ std::vector<bool> SupportPlane(const Points& points, const SegmentParams& p) {
     }
   }
   if (best_count == 0) return best;
-  for (size_t i = 0; i < points.size(); ++i) best[i] = std::abs(best_n.dot(points[i]) + best_d) <= p.plane_distance_m;
+  for (size_t i = 0; i < points.size(); ++i)
+    best[i] = std::abs(best_n.dot(points[i]) + best_d) <= p.plane_distance_m;
   return best;
 }
 
@@ -235,7 +236,8 @@ std::vector<Segment> SegmentScene(const std::vector<Eigen::Vector3f>& points,
     kept.push_back(finite[i]);
     kept_points.push_back(pts[i]);
   }
-  for (const std::vector<int>& c : EuclideanClusters(kept_points, AutoTolerance(params, kept_points))) {
+  for (const std::vector<int>& c :
+       EuclideanClusters(kept_points, AutoTolerance(params, kept_points))) {
     if (static_cast<int>(c.size()) < params.min_points) continue;
     Segment s;
     s.termination = SegmentationTermination::kSegmented;

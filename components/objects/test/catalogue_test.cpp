@@ -10,8 +10,8 @@
 #include <iterator>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/test_support/temp_dir.h"
 #include "rendezvous/objects/point_cloud_io.h"
+#include "rendezvous/test_support/temp_dir.h"
 
 namespace rendezvous::objects {
 namespace {
@@ -167,7 +167,8 @@ TEST_F(CatalogueTest, TruncatedOrFieldlessModelsAreNamed) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::string data_line = "DATA binary_compressed\n";
     ASSERT_NE(text.find(data_line), std::string::npos);
-    std::filesystem::resize_file(Path("models/m.pcd"), text.find(data_line) + data_line.size() + 12);
+    std::filesystem::resize_file(Path("models/m.pcd"),
+                                 text.find(data_line) + data_line.size() + 12);
   }
   std::string message = ErrorOf(yaml);
   EXPECT_NE(message.find(yaml + ":5: classes[0].model"), std::string::npos) << message;

@@ -4,10 +4,10 @@
 #include <Eigen/Geometry>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/test_support/data.h"
 #include "rendezvous/objects/model_alignment.h"
 #include "rendezvous/objects/point_cloud_io.h"
 #include "rendezvous/objects/segmentation.h"
+#include "rendezvous/test_support/data.h"
 
 namespace rendezvous::objects {
 namespace {
@@ -52,7 +52,8 @@ int Find(const Points& model, const Scene& s, ModelAlignmentSummary* best, int s
     ModelAlignmentParams p;
     p.min_model_coverage = 0.9;
     const ModelAlignmentSummary a = AlignModel(model, Select(s.scene, s.clusters[c].indices), p);
-    if (a.termination == ModelAlignmentTermination::kAligned && (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
+    if (a.termination == ModelAlignmentTermination::kAligned &&
+        (found < 0 || a.fitness_rmse_m < best->fitness_rmse_m)) {
       *best = a;
       found = static_cast<int>(c);
     }
@@ -70,10 +71,12 @@ TEST(Milk, CartonIsFoundInTheScene) {
   ASSERT_GE(s.clusters.size(), 2u);
   // The model was segmented from this scene, so it sits at the identity; move it by a known
   // transform so that the alignment has to find it.
-  const Pose3 T_moved(Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix(),
-                      Eigen::Vector3d(0.3, -0.2, 0.5));
+  const Pose3 T_moved(
+      Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix(),
+      Eigen::Vector3d(0.3, -0.2, 0.5));
   Points moved;
-  for (const Eigen::Vector3f& p : s.model) moved.push_back((T_moved * p.cast<double>()).cast<float>());
+  for (const Eigen::Vector3f& p : s.model)
+    moved.push_back((T_moved * p.cast<double>()).cast<float>());
   ModelAlignmentSummary a;
   ASSERT_GE(Find(moved, s, &a), 0);
   EXPECT_LT(a.fitness_rmse_m, 0.003);
@@ -91,8 +94,9 @@ TEST(Milk, WrongModelsAreRejected) {
   ASSERT_GE(carton, 0);
   // The scene cropped to exclude the carton: the milk model fits nothing else.
   ModelAlignmentSummary w;
-  EXPECT_LT(Find(s.model, s, &w, carton), 0) << "accepted: fitness " << w.fitness_rmse_m << " inliers " << w.inlier_ratio
-      << " coverage " << w.model_coverage << " scene points " << w.scene_points << " carton fitness "
+  EXPECT_LT(Find(s.model, s, &w, carton), 0)
+      << "accepted: fitness " << w.fitness_rmse_m << " inliers " << w.inlier_ratio << " coverage "
+      << w.model_coverage << " scene points " << w.scene_points << " carton fitness "
       << a.fitness_rmse_m;
   // A flat board of another size fits no cluster.
   Points board;

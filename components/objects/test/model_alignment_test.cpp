@@ -45,7 +45,8 @@ Points CylinderSurface(double d, double h, double spacing) {
   const double r = 0.5 * d;
   const int n = static_cast<int>(std::ceil(2 * M_PI * r / spacing));
   for (double z = -0.5 * h; z <= 0.5 * h + 1e-9; z += spacing) {
-    for (int k = 0; k < n; ++k) out.emplace_back(r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n), z);
+    for (int k = 0; k < n; ++k)
+      out.emplace_back(r * std::cos(2 * M_PI * k / n), r * std::sin(2 * M_PI * k / n), z);
   }
   for (double x = -r; x <= r; x += spacing) {
     for (double y = -r; y <= r; y += spacing) {
@@ -59,10 +60,12 @@ Points CylinderSurface(double d, double h, double spacing) {
 
 // Outward normal of a box face (the dominant coordinate relative to the half sizes) or of a
 // cylinder (radial on the side, +-z on the caps).
-Eigen::Vector3d OutwardNormal(const Eigen::Vector3f& p, const Eigen::Vector3d& half, bool cylinder) {
+Eigen::Vector3d OutwardNormal(const Eigen::Vector3f& p, const Eigen::Vector3d& half,
+                              bool cylinder) {
   const Eigen::Vector3d q = p.cast<double>();
   if (cylinder) {
-    if (std::abs(std::abs(q.z()) - half.z()) < 1e-6) return Eigen::Vector3d(0, 0, q.z() > 0 ? 1 : -1);
+    if (std::abs(std::abs(q.z()) - half.z()) < 1e-6)
+      return Eigen::Vector3d(0, 0, q.z() > 0 ? 1 : -1);
     return Eigen::Vector3d(q.x(), q.y(), 0).normalized();
   }
   Eigen::Index i;
@@ -92,7 +95,8 @@ Points View(const Points& model, const Pose3& T_scene_model, double noise, uint6
 Pose3 ObjectInCamera(double yaw, const Eigen::Vector3d& t) {
   Eigen::Matrix3d R_camera_upright;
   R_camera_upright << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // object x -> camera x, z -> -y
-  return Pose3(R_camera_upright * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), t);
+  return Pose3(
+      R_camera_upright * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), t);
 }
 
 double RotationErrorDeg(const Pose3& a, const Pose3& b) {
@@ -108,8 +112,9 @@ InitialGuess UprightGuess(const Points& scene) {
 }
 
 std::string Describe(const ModelAlignmentSummary& a) {
-  return "fitness " + std::to_string(a.fitness_rmse_m) + " inliers " + std::to_string(a.inlier_ratio) +
-         " coverage " + std::to_string(a.model_coverage) + " points " + std::to_string(a.scene_points);
+  return "fitness " + std::to_string(a.fitness_rmse_m) + " inliers " +
+         std::to_string(a.inlier_ratio) + " coverage " + std::to_string(a.model_coverage) +
+         " points " + std::to_string(a.scene_points);
 }
 
 TEST(ModelAlignmentParams, DefaultsAreValid) {
@@ -141,8 +146,12 @@ TEST(AlignModel, GuidedBoxViewIsAlignedUpToSymmetry) {
   ASSERT_EQ(a.termination, T::kAligned) << a.message;
   EXPECT_LT((a.T_scene_model.t - truth.t).norm(), 0.02);
   // The box is symmetric under a half turn about its z.
-  const Pose3 flipped = truth * Pose3(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
-  EXPECT_LT(std::min(RotationErrorDeg(a.T_scene_model, truth), RotationErrorDeg(a.T_scene_model, flipped)), 2.0);
+  const Pose3 flipped =
+      truth * Pose3(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                    Eigen::Vector3d::Zero());
+  EXPECT_LT(std::min(RotationErrorDeg(a.T_scene_model, truth),
+                     RotationErrorDeg(a.T_scene_model, flipped)),
+            2.0);
   EXPECT_GT(a.model_coverage, 0.8);
   EXPECT_LT(a.fitness_rmse_m, 0.01);
   EXPECT_GT(a.inlier_ratio, 0.9);
@@ -151,9 +160,11 @@ TEST(AlignModel, GuidedBoxViewIsAlignedUpToSymmetry) {
 TEST(AlignModel, GlobalAlignmentWithoutGuess) {
   // An asymmetric model (box with a post) seen in full from an arbitrary pose.
   Points model = BoxSurface({0.5, 0.3, 0.2}, 0.02);
-  for (const Eigen::Vector3f& p : BoxSurface({0.06, 0.06, 0.3}, 0.02)) model.push_back(p + Eigen::Vector3f(0.15, 0.05, 0.25));
-  const Pose3 truth(Eigen::AngleAxisd(0.9, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix(),
-                    Eigen::Vector3d(0.5, -0.2, 1.5));
+  for (const Eigen::Vector3f& p : BoxSurface({0.06, 0.06, 0.3}, 0.02))
+    model.push_back(p + Eigen::Vector3f(0.15, 0.05, 0.25));
+  const Pose3 truth(
+      Eigen::AngleAxisd(0.9, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix(),
+      Eigen::Vector3d(0.5, -0.2, 1.5));
   Points scene;
   for (const Eigen::Vector3f& p : model) scene.push_back((truth * p.cast<double>()).cast<float>());
   const ModelAlignmentSummary a = AlignModel(model, scene);
@@ -177,10 +188,12 @@ TEST(AlignModel, InformationIsSymmetricPositiveDefinite) {
 
 TEST(AlignModel, BoxModelOnCylinderSegmentIsRejected) {
   const Points cylinder = CylinderSurface(0.4, 0.6, 0.02);
-  const Points scene = View(cylinder, ObjectInCamera(0.0, {0, 0.1, 2.0}), 0.003, 3, {0.2, 0.2, 0.3}, true);
+  const Points scene =
+      View(cylinder, ObjectInCamera(0.0, {0, 0.1, 2.0}), 0.003, 3, {0.2, 0.2, 0.3}, true);
   ModelAlignmentParams p;
   p.use_global = false;
-  const ModelAlignmentSummary a = AlignModel(BoxSurface({0.6, 0.4, 0.4}, 0.03), scene, p, UprightGuess(scene));
+  const ModelAlignmentSummary a =
+      AlignModel(BoxSurface({0.6, 0.4, 0.4}, 0.03), scene, p, UprightGuess(scene));
   EXPECT_NE(a.termination, T::kAligned) << Describe(a);
   EXPECT_FALSE(a.message.empty());
   // And the right model is accepted on the same segment.
@@ -193,7 +206,8 @@ TEST(AlignModel, LargerModelOnSmallSegmentIsRejected) {
   const Points scene = View(small, ObjectInCamera(0.4, {0, 0, 2.0}), 0.003, 4, {0.15, 0.15, 0.15});
   ModelAlignmentParams p;
   p.use_global = false;
-  const ModelAlignmentSummary a = AlignModel(BoxSurface({0.8, 0.4, 1.2}, 0.03), scene, p, UprightGuess(scene));
+  const ModelAlignmentSummary a =
+      AlignModel(BoxSurface({0.8, 0.4, 1.2}, 0.03), scene, p, UprightGuess(scene));
   EXPECT_EQ(a.termination, T::kLowModelCoverage) << a.message << " " << Describe(a);
   EXPECT_NE(a.message.find("coverage"), std::string::npos) << a.message;
 }
@@ -246,7 +260,9 @@ struct GuidedBox {
   Points scene = View(model, truth, 0.005, 1, {0.3, 0.2, 0.2});
   ModelAlignmentParams params;
   GuidedBox() { params.use_global = false; }
-  ModelAlignmentSummary Align() const { return AlignModel(model, scene, params, UprightGuess(scene)); }
+  ModelAlignmentSummary Align() const {
+    return AlignModel(model, scene, params, UprightGuess(scene));
+  }
 };
 
 TEST(AlignModel, TightFitnessLimitEndsWithHighFitnessRmse) {
@@ -297,11 +313,14 @@ TEST(AlignModel, TerminationNames) {
 
 TEST(ObjectObjectMatch, SameObjectInTwoFramesMatches) {
   Points a = BoxSurface({0.5, 0.3, 0.2}, 0.02);
-  for (const Eigen::Vector3f& p : BoxSurface({0.06, 0.06, 0.3}, 0.02)) a.push_back(p + Eigen::Vector3f(0.15, 0.05, 0.25));
-  const Pose3 T_a_b(Eigen::AngleAxisd(1.2, Eigen::Vector3d(0.1, 0.2, 1).normalized()).toRotationMatrix(),
-                    Eigen::Vector3d(0.2, -0.3, 0.1));
+  for (const Eigen::Vector3f& p : BoxSurface({0.06, 0.06, 0.3}, 0.02))
+    a.push_back(p + Eigen::Vector3f(0.15, 0.05, 0.25));
+  const Pose3 T_a_b(
+      Eigen::AngleAxisd(1.2, Eigen::Vector3d(0.1, 0.2, 1).normalized()).toRotationMatrix(),
+      Eigen::Vector3d(0.2, -0.3, 0.1));
   Points b;
-  for (const Eigen::Vector3f& p : a) b.push_back((T_a_b.Inverse() * p.cast<double>()).cast<float>());
+  for (const Eigen::Vector3f& p : a)
+    b.push_back((T_a_b.Inverse() * p.cast<double>()).cast<float>());
   const ObjectMatch m = ObjectObjectMatch(a, b);
   ASSERT_TRUE(m.accepted) << m.reason;
   EXPECT_LT((m.T_a_b.t - T_a_b.t).norm(), 0.01);
@@ -311,10 +330,12 @@ TEST(ObjectObjectMatch, SameObjectInTwoFramesMatches) {
 }
 
 TEST(ObjectObjectMatch, DifferentObjectsDoNotMatch) {
-  const ObjectMatch m = ObjectObjectMatch(BoxSurface({0.6, 0.4, 0.4}, 0.02), CylinderSurface(0.4, 0.6, 0.02));
+  const ObjectMatch m =
+      ObjectObjectMatch(BoxSurface({0.6, 0.4, 0.4}, 0.02), CylinderSurface(0.4, 0.6, 0.02));
   EXPECT_FALSE(m.accepted) << "fitness " << m.fitness_rmse_m << " overlap " << m.overlap;
   EXPECT_FALSE(m.reason.empty());
-  const ObjectMatch small = ObjectObjectMatch(BoxSurface({0.8, 0.4, 1.2}, 0.02), BoxSurface({0.3, 0.3, 0.3}, 0.02));
+  const ObjectMatch small =
+      ObjectObjectMatch(BoxSurface({0.8, 0.4, 1.2}, 0.02), BoxSurface({0.3, 0.3, 0.3}, 0.02));
   EXPECT_FALSE(small.accepted);
 }
 

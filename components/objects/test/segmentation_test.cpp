@@ -54,7 +54,8 @@ TEST(SegmentDetection, KeepsTheObjectWithoutFloorAndWall) {
 TEST(SegmentDetection, TooFewPointsInTheBox) {
   EXPECT_EQ(SegmentDetection({}, {0, 0, 10, 10}, kCamera).termination, T::kTooFewBoxPoints);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const Segment s = SegmentDetection(Points(100, Eigen::Vector3f(nan, 0, 1)), {0, 0, 100, 100}, kCamera);
+  const Segment s =
+      SegmentDetection(Points(100, Eigen::Vector3f(nan, 0, 1)), {0, 0, 100, 100}, kCamera);
   EXPECT_EQ(s.termination, T::kTooFewBoxPoints);
   EXPECT_EQ(s.message, "too few points in the box (0 < 10)");
 }

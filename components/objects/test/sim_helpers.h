@@ -25,14 +25,17 @@ inline YawSymmetry SymmetryOf(const simulator::ObjectClass& cls) {
     return p.shape == simulator::Shape::kCylinder && p.center.head<2>().norm() < 1e-6;
   });
   for (int k = 0; k < 4; ++k) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(k * M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(k * M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     bool all = true;
     for (const simulator::Primitive& p : cls.parts) {
       const Eigen::Vector3d c = R * p.center;
-      const Eigen::Vector3d size = (k % 2 == 0) ? p.size : Eigen::Vector3d(p.size.y(), p.size.x(), p.size.z());
+      const Eigen::Vector3d size =
+          (k % 2 == 0) ? p.size : Eigen::Vector3d(p.size.y(), p.size.x(), p.size.z());
       bool found = false;
       for (const simulator::Primitive& q : cls.parts) {
-        found |= q.shape == p.shape && (q.center - c).norm() < 1e-6 && (q.size - size).norm() < 1e-6;
+        found |=
+            q.shape == p.shape && (q.center - c).norm() < 1e-6 && (q.size - size).norm() < 1e-6;
       }
       all &= found;
     }
@@ -49,7 +52,8 @@ inline double RotationError(const Eigen::Matrix3d& R_est, const Eigen::Matrix3d&
   }
   double best = M_PI;
   for (double yaw : sym.yaws) {
-    const Eigen::Matrix3d R = R_true * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        R_true * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     best = std::min(best, Eigen::AngleAxisd(R.transpose() * R_est).angle());
   }
   return best;

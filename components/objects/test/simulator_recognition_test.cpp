@@ -33,8 +33,8 @@ struct Outcome {
 
 // Segments and aligns detections of every `stride`-th keyframe; `wrong_class` aligns the model
 // of another class instead of the detected one.
-std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t max_true, bool wrong_class,
-                         const ModelAlignmentParams& params) {
+std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t max_true,
+                                   bool wrong_class, const ModelAlignmentParams& params) {
   std::vector<Outcome> out;
   size_t n_true = 0;
   for (const simulator::RobotRun& run : w.robots) {
@@ -98,7 +98,8 @@ TEST(SimulatorRecognition, TrueDetectionsAreFoundWithinFewCentimetres) {
   EXPECT_GE(accepted, 0.6 * n) << accepted << " of " << n << " accepted";
   // Most accepted estimates are right. Known gap: sparse (64x48) views of a chair seen
   // diagonally, or of one face of a box, also fit a 90-degree yaw (measured: 40 of 56 good).
-  EXPECT_GE(good, 0.65 * accepted) << good << " of " << accepted << " accepted are within 5 cm, 5 deg";
+  EXPECT_GE(good, 0.65 * accepted)
+      << good << " of " << accepted << " accepted are within 5 cm, 5 deg";
 }
 
 TEST(SimulatorRecognition, FalsePositivesAreMostlyRejected) {

@@ -27,9 +27,12 @@ bool SolverParams::IsValid(std::string* why) const {
 
 std::string ToString(TerminationType type) {
   switch (type) {
-    case TerminationType::kConvergence: return "convergence";
-    case TerminationType::kNoConvergence: return "no_convergence";
-    case TerminationType::kFailure: return "failure";
+    case TerminationType::kConvergence:
+      return "convergence";
+    case TerminationType::kNoConvergence:
+      return "no_convergence";
+    case TerminationType::kFailure:
+      return "failure";
   }
   return "failure";
 }

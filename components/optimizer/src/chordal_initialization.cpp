@@ -36,7 +36,8 @@ std::vector<Pose3> ChordalInitialization(const PoseGraph& graph, const ChordalPa
   }
   const auto ends = FactorEndpoints(graph);
   RequireConnected(graph, ends);
-  const Pose3 anchor_pose = graph.HasEstimate(params.anchor) ? graph.Estimate(params.anchor) : Pose3();
+  const Pose3 anchor_pose =
+      graph.HasEstimate(params.anchor) ? graph.Estimate(params.anchor) : Pose3();
   std::vector<Pose3> poses(n);
   poses[params.anchor] = anchor_pose;
   if (n == 1) return poses;

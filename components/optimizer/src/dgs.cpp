@@ -4,28 +4,31 @@
 #include "rendezvous/optimizer/dgs.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <numeric>
 #include <set>
 #include <stdexcept>
-#include <algorithm>
 
 #include "dgs_agent.h"
-#include "rendezvous/optimizer/dgs_node.h"
 #include "graph_indexing.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/linearization.h"
 
 namespace rendezvous::optimizer {
 
 std::string ToString(DgsStage stage) {
   switch (stage) {
-    case DgsStage::kRotation: return "rotation";
-    case DgsStage::kPose: return "pose";
-    case DgsStage::kRefine: return "refine";
+    case DgsStage::kRotation:
+      return "rotation";
+    case DgsStage::kPose:
+      return "pose";
+    case DgsStage::kRefine:
+      return "refine";
   }
   return "?";
 }
@@ -45,7 +48,9 @@ bool DgsParams::IsValid(std::string* why) const {
   if (!(pose_tolerance > 0)) return fail("pose_tolerance must be > 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (pose_passes < 0 || pose_passes > 100) return fail("pose_passes must be in [0, 100]");
-  if (pose_passes == 0 && !refine) return fail("pose_passes must be >= 1 without refine (0: the refinement takes the pose stage's place)");
+  if (pose_passes == 0 && !refine)
+    return fail(
+        "pose_passes must be >= 1 without refine (0: the refinement takes the pose stage's place)");
   if (!(refine_relative_tolerance >= 0)) return fail("refine_relative_tolerance must be >= 0");
   if (max_refine_steps < 0) return fail("max_refine_steps must be >= 0");
   if (!(refine_inner_tolerance > 0)) return fail("refine_inner_tolerance must be > 0");
@@ -110,12 +115,14 @@ class Team {
       }
     }
     order_ = !params.robot_order.empty() ? params.robot_order
-             : params.flagged_init      ? FlaggedOrderOf(graph, robots, anchor_.robot_id)
-                                        : robots;
+             : params.flagged_init       ? FlaggedOrderOf(graph, robots, anchor_.robot_id)
+                                         : robots;
     for (uint32_t r : order_) {
-      if (!index_.count(r)) throw ConfigError("robot_order", "robot " + std::to_string(r) + " is not in the graph");
+      if (!index_.count(r))
+        throw ConfigError("robot_order", "robot " + std::to_string(r) + " is not in the graph");
     }
-    if (order_.size() != robots.size()) throw ConfigError("robot_order", "must list every robot once");
+    if (order_.size() != robots.size())
+      throw ConfigError("robot_order", "must list every robot once");
     stats_.resize(agents_.size());
     for (size_t i = 0; i < agents_.size(); ++i) {
       stats_[i].robot = agents_[i]->robot();
@@ -274,7 +281,8 @@ std::vector<uint32_t> FlaggedOrder(const PoseGraph& graph, uint32_t first) {
 
 uint32_t SeparatorIndexOfKey(const Key& key) {
   constexpr uint64_t kObjectBit = uint64_t{1} << 31;
-  if (key.index >= kObjectBit) throw ValueError("variable " + key.ToString() + ": index too large for a message");
+  if (key.index >= kObjectBit)
+    throw ValueError("variable " + key.ToString() + ": index too large for a message");
   return static_cast<uint32_t>(key.kind == KeyKind::kObject ? key.index | kObjectBit : key.index);
 }
 
@@ -302,7 +310,9 @@ PoseGraph LocalGraph(const PoseGraph& graph, uint32_t robot) {
   PoseGraph local;
   for (size_t v = 0; v < graph.NumVariables(); ++v) {
     if (graph.KeyAt(v).robot_id == robot) {
-      local.AddVariable(graph.KeyAt(v), graph.HasEstimate(v) ? std::optional<Pose3>(graph.Estimate(v)) : std::nullopt);
+      local.AddVariable(graph.KeyAt(v), graph.HasEstimate(v)
+                                            ? std::optional<Pose3>(graph.Estimate(v))
+                                            : std::nullopt);
     }
   }
   for (const auto& f : graph.factors()) {
@@ -326,13 +336,15 @@ DgsSummary RunDistributedGaussSeidel(const PoseGraph& graph, const DgsParams& pa
 
   bool ok = false;
   for (auto& a : team.agents()) a->StartRotationStage();
-  summary.rotation_iterations = team.Iterate(params.rotation_tolerance, false, params.max_iterations, &ok);
+  summary.rotation_iterations =
+      team.Iterate(params.rotation_tolerance, false, params.max_iterations, &ok);
   bool converged = ok;
   for (auto& a : team.agents()) a->FinishStage();
 
   for (int pass = 0; pass < params.pose_passes; ++pass) {
     for (auto& a : team.agents()) a->StartPoseStage(/*first_pass=*/pass == 0);
-    summary.pose_iterations += team.Iterate(params.pose_tolerance, false, params.max_iterations, &ok);
+    summary.pose_iterations +=
+        team.Iterate(params.pose_tolerance, false, params.max_iterations, &ok);
     converged = converged && ok;
     for (auto& a : team.agents()) a->FinishStage();
   }

@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-
 #include <algorithm>
 #include <set>
 
@@ -51,8 +50,10 @@ DgsAgent::DgsAgent(uint32_t robot, const PoseGraph& team, const Key& anchor,
   // Which own poses each neighbour references: those are the separators sent to it.
   std::map<uint32_t, std::set<int>> lists;
   for (const auto& [a, b] : ends_) {
-    if (a.own && !b.own && !slots_[b.index].fixed) lists[slots_[b.index].key.robot_id].insert(a.index);
-    if (b.own && !a.own && !slots_[a.index].fixed) lists[slots_[a.index].key.robot_id].insert(b.index);
+    if (a.own && !b.own && !slots_[b.index].fixed)
+      lists[slots_[b.index].key.robot_id].insert(a.index);
+    if (b.own && !a.own && !slots_[a.index].fixed)
+      lists[slots_[a.index].key.robot_id].insert(b.index);
   }
   for (auto& [n, l] : lists) send_lists_[n].assign(l.begin(), l.end());
   // The block system's pattern: own-own couplings.
@@ -287,7 +288,8 @@ std::vector<SeparatorMessage> DgsAgent::OutgoingOf(const MatrixXd& values, uint3
 void DgsAgent::SetOwnPoses(std::vector<Pose3> poses) {
   if (poses.size() != own_poses_.size()) {
     throw ValueError("robot " + std::to_string(robot_) + ": " + std::to_string(poses.size()) +
-                     " warm-start poses for " + std::to_string(own_poses_.size()) + " own variables");
+                     " warm-start poses for " + std::to_string(own_poses_.size()) +
+                     " own variables");
   }
   own_poses_ = std::move(poses);
 }
@@ -333,7 +335,8 @@ std::vector<SeparatorMessage> DgsAgent::OutgoingPoses(uint32_t iteration, bool i
 void DgsAgent::ReceivePoses(const SeparatorMessage& m) {
   if (m.values.size() != kPoseValues * m.indices.size()) {
     throw ProblemError("warm-start poses from robot " + std::to_string(m.from_robot) + ": " +
-                       std::to_string(m.values.size()) + " values for " + std::to_string(m.indices.size()) + " poses");
+                       std::to_string(m.values.size()) + " values for " +
+                       std::to_string(m.indices.size()) + " poses");
   }
   for (size_t i = 0; i < m.indices.size(); ++i) {
     auto it = slot_index_.find(KeyOfSeparatorIndex(m.from_robot, m.indices[i]));
@@ -348,7 +351,8 @@ bool DgsAgent::AlignTo(const std::vector<SeparatorMessage>& messages) {
   std::map<Key, Pose3> known;
   for (const auto& m : messages) {
     if (m.values.size() != kPoseValues * m.indices.size()) {
-      throw ProblemError("warm-start poses from robot " + std::to_string(m.from_robot) + ": wrong number of values");
+      throw ProblemError("warm-start poses from robot " + std::to_string(m.from_robot) +
+                         ": wrong number of values");
     }
     for (size_t i = 0; i < m.indices.size(); ++i) {
       Pose3 p = PoseFromValues(&m.values[kPoseValues * i]);
@@ -373,7 +377,8 @@ bool DgsAgent::AlignTo(const std::vector<SeparatorMessage>& messages) {
       continue;
     }
     // T_from^-1 T_to = Z: the own pose is other Z^-1 (own = from) or other Z (own = to).
-    const Pose3 predicted = a.own ? other * factors_[k].T_from_to.Inverse() : other * factors_[k].T_from_to;
+    const Pose3 predicted =
+        a.own ? other * factors_[k].T_from_to.Inverse() : other * factors_[k].T_from_to;
     const Pose3& shape = own_poses_[own.index];
     from.push_back(shape.t);
     to.push_back(predicted.t);
@@ -436,8 +441,8 @@ std::map<uint32_t, Matrix6> DgsAgent::CoarseRows() const {
     const Slot& s = slots_[cp.slot];
     if (s.fixed) continue;  // the anchor is not a variable
     auto it = rows.emplace(s.key.robot_id, Matrix6::Zero()).first;
-    it->second += z_basis_.middleRows<6>(6 * cp.own).transpose() * cp.h_os *
-                  RigidMotionBasis(s.linpoint);
+    it->second +=
+        z_basis_.middleRows<6>(6 * cp.own).transpose() * cp.h_os * RigidMotionBasis(s.linpoint);
   }
   return rows;
 }
@@ -470,7 +475,8 @@ double DgsAgent::PcgStep(double alpha) {
 void DgsAgent::FinishStage() {
   if (stage_ == DgsStage::kRotation) {
     for (size_t v = 0; v < own_keys_.size(); ++v) {
-      own_poses_[v] = Pose3(so3::Project(y_.middleRows<3>(3 * v).transpose()), Eigen::Vector3d::Zero());
+      own_poses_[v] =
+          Pose3(so3::Project(y_.middleRows<3>(3 * v).transpose()), Eigen::Vector3d::Zero());
     }
     for (auto& s : slots_) {
       if (!s.fixed) s.linpoint = Pose3(so3::Project(s.value.transpose()), Eigen::Vector3d::Zero());

@@ -120,9 +120,9 @@ class DgsAgent {
   struct Coupling {  // a factor between an own pose and a slot
     int own;
     int slot;
-    Eigen::MatrixXd h_os;    // H(own, slot), bs x bs
-    Eigen::MatrixXd h_oo;    // contribution to H(own, own)
-    Eigen::MatrixXd g_o;     // contribution to the right side, bs x k
+    Eigen::MatrixXd h_os;  // H(own, slot), bs x bs
+    Eigen::MatrixXd h_oo;  // contribution to H(own, own)
+    Eigen::MatrixXd g_o;   // contribution to the right side, bs x k
   };
 
   std::vector<SeparatorMessage> OutgoingOf(const Eigen::MatrixXd& values, uint32_t iteration,

@@ -36,7 +36,8 @@ bool DgsComponentParams::IsValid(std::string* why) const {
 
 DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
   std::set<std::string> keys = DgsParamKeys();
-  keys.insert({"graph", "team", "anchor_robot", "anchor_index", "order", "resend_period_ms", "linger_s"});
+  keys.insert(
+      {"graph", "team", "anchor_robot", "anchor_index", "order", "resend_period_ms", "linger_s"});
   n.RequireOnlyKeys(keys);
   DgsComponentParams p;
   p.dgs = ReadDgsParams(n);
@@ -122,7 +123,8 @@ struct DgsComponent::Impl {
 
   void Reject(const std::exception& e) {
     ++rejected;
-    if (rejected == 1) std::fprintf(stderr, "[optimizer %u] rejected a sample: %s\n", robot, e.what());
+    if (rejected == 1)
+      std::fprintf(stderr, "[optimizer %u] rejected a sample: %s\n", robot, e.what());
     last_rejection = e.what();
   }
 

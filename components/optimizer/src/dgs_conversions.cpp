@@ -26,7 +26,8 @@ SeparatorMessage FromIdl(const msg::dds_::DgsIterate_& m) {
   }
   // Rotation rows (9), tangent vectors (6), or, in a warm start's waves, whole poses (12).
   const size_t per = m.stage() == 0 ? 9 : 6;
-  const bool poses = m.stage() == static_cast<uint8_t>(DgsStage::kRefine) && m.values().size() == 12 * m.indices().size();
+  const bool poses = m.stage() == static_cast<uint8_t>(DgsStage::kRefine) &&
+                     m.values().size() == 12 * m.indices().size();
   if (m.values().size() != per * m.indices().size() && !poses) {
     throw Error(from + std::to_string(m.values().size()) + " values for " +
                 std::to_string(m.indices().size()) + " poses (expected " + std::to_string(per) +
@@ -69,7 +70,8 @@ DgsStatusMessage FromIdl(const msg::dds_::DgsStatus_& m) {
     if (!std::isfinite(v)) throw Error(from + "non-finite value");
   }
   if (!m.values().empty() && m.stage() != static_cast<uint8_t>(DgsStage::kRefine)) {
-    throw Error(from + "values in a " + ToString(static_cast<DgsStage>(m.stage())) + " status (only refinement sends them)");
+    throw Error(from + "values in a " + ToString(static_cast<DgsStage>(m.stage())) +
+                " status (only refinement sends them)");
   }
   DgsStatusMessage out;
   out.robot = m.robot_id();

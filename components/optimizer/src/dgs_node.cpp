@@ -28,7 +28,9 @@ DgsNode::DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector
   if (warm && params.refine) {
     auto pose_of = [&](const Key& k) {
       auto it = warm->find(k);
-      if (it == warm->end()) throw ProblemError("robot " + std::to_string(robot) + ": no warm-start estimate of " + k.ToString());
+      if (it == warm->end())
+        throw ProblemError("robot " + std::to_string(robot) + ": no warm-start estimate of " +
+                           k.ToString());
       return it->second;
     };
     std::vector<Pose3> own;
@@ -57,7 +59,7 @@ void DgsNode::Receive(const SeparatorMessage& m) {
   const int stage = static_cast<int>(m.stage);
   if (m.stage == DgsStage::kRefine) return refine_->Receive(m);
   if (m.to_robot != robot_ || stage > 1) return;  // not for this robot / not a two-stage round
-  if (stage < stage_) return;                      // a stage this robot has finished
+  if (stage < stage_) return;                     // a stage this robot has finished
   if (stage == stage_ && m.iteration + 1 < round_) return;  // older than any round still needed
   iterates_.emplace(std::make_tuple(stage, m.iteration, m.from_robot), m);  // keeps the first copy
 }
@@ -99,7 +101,8 @@ bool DgsNode::ReadyForRound() const {
   for (uint32_t n : agent_->neighbours()) {
     const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
     const uint32_t need = before ? next : round_;
-    if (need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, n))) return false;
+    if (need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, n)))
+      return false;
   }
   return true;
 }
@@ -162,18 +165,23 @@ DgsOutbox DgsNode::Step() {
         have_all = have_all && iterates_.count(std::make_tuple(stage_, round_, n));
       }
       if (!have_all) break;
-      for (uint32_t n : agent_->neighbours()) agent_->Receive(iterates_.at(std::make_tuple(stage_, round_, n)));
+      for (uint32_t n : agent_->neighbours())
+        agent_->Receive(iterates_.at(std::make_tuple(stage_, round_, n)));
       agent_->FinishStage();
       // Forget the finished stage's (or pass's) messages; a faster neighbour's messages of the
       // next pass (later rounds of the same stage) stay.
       const int finished = stage_;
       const uint32_t last = round_;
-      auto done_with = [&](int stage, uint32_t round) { return stage == finished && round <= last; };
+      auto done_with = [&](int stage, uint32_t round) {
+        return stage == finished && round <= last;
+      };
       for (auto it = iterates_.begin(); it != iterates_.end();) {
-        it = done_with(std::get<0>(it->first), std::get<1>(it->first)) ? iterates_.erase(it) : std::next(it);
+        it = done_with(std::get<0>(it->first), std::get<1>(it->first)) ? iterates_.erase(it)
+                                                                       : std::next(it);
       }
       for (auto it = statuses_.begin(); it != statuses_.end();) {
-        it = done_with(std::get<0>(it->first), std::get<1>(it->first)) ? statuses_.erase(it) : std::next(it);
+        it = done_with(std::get<0>(it->first), std::get<1>(it->first)) ? statuses_.erase(it)
+                                                                       : std::next(it);
       }
       if (stage_ == 1 && pose_pass_ + 1 < params_.pose_passes) {
         // Another Gauss-Newton pass: relinearize where the last one ended; rounds go on.
@@ -202,7 +210,8 @@ std::string DgsNode::WaitingFor() const {
   if (round_ > pass_start_round_) {
     for (uint32_t r : team_) {
       if (!statuses_.count(std::make_tuple(stage_, round_, r))) {
-        add("status of r" + std::to_string(r) + " (" + stage + " round " + std::to_string(round_) + ")");
+        add("status of r" + std::to_string(r) + " (" + stage + " round " + std::to_string(round_) +
+            ")");
       }
     }
   }
@@ -212,7 +221,8 @@ std::string DgsNode::WaitingFor() const {
     const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
     const uint32_t need = finishing ? round_ : (before ? round_ + 1 : round_);
     if (need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, n))) {
-      add("iterate of r" + std::to_string(n) + " (" + stage + " round " + std::to_string(need) + ")");
+      add("iterate of r" + std::to_string(n) + " (" + stage + " round " + std::to_string(need) +
+          ")");
     }
   }
   return out.empty() ? "nothing" : out;

@@ -6,9 +6,18 @@
 namespace rendezvous::optimizer {
 
 std::set<std::string> DgsParamKeys() {
-  return {"jacobi", "sor_gamma", "flagged_init", "rotation_tolerance", "pose_tolerance",
-          "max_iterations", "pose_passes", "refine", "refine_relative_tolerance", "max_refine_steps",
-          "refine_inner_tolerance", "max_inner_iterations"};
+  return {"jacobi",
+          "sor_gamma",
+          "flagged_init",
+          "rotation_tolerance",
+          "pose_tolerance",
+          "max_iterations",
+          "pose_passes",
+          "refine",
+          "refine_relative_tolerance",
+          "max_refine_steps",
+          "refine_inner_tolerance",
+          "max_inner_iterations"};
 }
 
 DgsParams ReadDgsParams(const ParamNode& n) {
@@ -21,10 +30,12 @@ DgsParams ReadDgsParams(const ParamNode& n) {
   p.max_iterations = static_cast<int>(n.GetInt("max_iterations", p.max_iterations));
   p.pose_passes = static_cast<int>(n.GetInt("pose_passes", p.pose_passes));
   p.refine = n.GetBool("refine", p.refine);
-  p.refine_relative_tolerance = n.GetDouble("refine_relative_tolerance", p.refine_relative_tolerance);
+  p.refine_relative_tolerance =
+      n.GetDouble("refine_relative_tolerance", p.refine_relative_tolerance);
   p.max_refine_steps = static_cast<int>(n.GetInt("max_refine_steps", p.max_refine_steps));
   p.refine_inner_tolerance = n.GetDouble("refine_inner_tolerance", p.refine_inner_tolerance);
-  p.max_inner_iterations = static_cast<int>(n.GetInt("max_inner_iterations", p.max_inner_iterations));
+  p.max_inner_iterations =
+      static_cast<int>(n.GetInt("max_inner_iterations", p.max_inner_iterations));
   std::string why;
   if (!p.IsValid(&why)) {
     // IsValid names the field first: "sor_gamma must be in (0, 2)".

@@ -9,7 +9,8 @@ std::vector<std::pair<int, int>> FactorEndpoints(const PoseGraph& graph) {
   std::vector<std::pair<int, int>> ends;
   ends.reserve(graph.NumFactors());
   for (const auto& f : graph.factors()) {
-    ends.emplace_back(static_cast<int>(graph.IndexOf(f.from)), static_cast<int>(graph.IndexOf(f.to)));
+    ends.emplace_back(static_cast<int>(graph.IndexOf(f.from)),
+                      static_cast<int>(graph.IndexOf(f.to)));
   }
   return ends;
 }
@@ -44,8 +45,7 @@ void RequireConnected(const PoseGraph& graph, const std::vector<std::pair<int, i
   }
   if (unreached > 0) {
     throw ProblemError("the pose graph is disconnected: " + std::to_string(unreached) + " of " +
-                       std::to_string(n) + " variables (first: " +
-                       graph.KeyAt(first).ToString() +
+                       std::to_string(n) + " variables (first: " + graph.KeyAt(first).ToString() +
                        ") are not linked to the anchor by any chain of factors");
   }
 }

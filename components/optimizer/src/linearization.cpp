@@ -121,8 +121,8 @@ void Linearize(Objective objective, const RelativePoseFactor& f, const Pose3& a,
   }
 }
 
-void AccumulateChordalRotationGradient(const RelativePoseFactor& f, const Pose3& a,
-                                       const Pose3& b, Matrix3d* E_i, Matrix3d* E_j) {
+void AccumulateChordalRotationGradient(const RelativePoseFactor& f, const Pose3& a, const Pose3& b,
+                                       Matrix3d* E_i, Matrix3d* E_j) {
   const Matrix3d dR = b.R - a.R * f.T_from_to.R;
   const Vector3d dt = b.t - a.t - a.R * f.T_from_to.t;
   *E_j += f.kappa * dR;

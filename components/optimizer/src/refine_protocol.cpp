@@ -21,7 +21,9 @@ RefineProtocol::RefineProtocol(uint32_t robot, DgsAgent* agent, std::vector<uint
   for (size_t i = 0; i < team_.size(); ++i) position_[team_[i]] = i;
 }
 
-bool RefineProtocol::NeedsSums(Phase p) const { return p != Phase::kFinal && p != Phase::kIdle && p != Phase::kDone; }
+bool RefineProtocol::NeedsSums(Phase p) const {
+  return p != Phase::kFinal && p != Phase::kIdle && p != Phase::kDone;
+}
 
 bool RefineProtocol::NeedsSeparators(Phase p) const {
   return p == Phase::kDirection || p == Phase::kFinal || p == Phase::kWarm;
@@ -31,21 +33,24 @@ void RefineProtocol::Receive(const SeparatorMessage& m) {
   if (m.stage != DgsStage::kRefine || m.to_robot != robot_) return;
   const auto& n = agent_->neighbours();
   if (std::find(n.begin(), n.end(), m.from_robot) == n.end()) {
-    throw ProblemError("refinement iterate from robot " + std::to_string(m.from_robot) + ", which is not a neighbour of robot " +
-                       std::to_string(robot_));
+    throw ProblemError("refinement iterate from robot " + std::to_string(m.from_robot) +
+                       ", which is not a neighbour of robot " + std::to_string(robot_));
   }
   if (m.values.size() != 6 * m.indices.size() && m.values.size() != 12 * m.indices.size()) {
     throw ProblemError("refinement iterate from robot " + std::to_string(m.from_robot) + ": " +
-                       std::to_string(m.values.size()) + " values for " + std::to_string(m.indices.size()) + " poses");
+                       std::to_string(m.values.size()) + " values for " +
+                       std::to_string(m.indices.size()) + " poses");
   }
-  if (m.iteration < seq_ || m.iteration > seq_ + 2) return;  // consumed already / cannot be meant yet
+  if (m.iteration < seq_ || m.iteration > seq_ + 2)
+    return;  // consumed already / cannot be meant yet
   separators_.emplace(std::make_pair(m.iteration, m.from_robot), m);
 }
 
 void RefineProtocol::Receive(const DgsStatusMessage& m) {
   if (m.stage != DgsStage::kRefine) return;
   if (!position_.count(m.robot)) {
-    throw ProblemError("refinement sums from robot " + std::to_string(m.robot) + ", which is not in the team");
+    throw ProblemError("refinement sums from robot " + std::to_string(m.robot) +
+                       ", which is not in the team");
   }
   if (m.round < seq_ || m.round > seq_ + 2) return;
   sums_.emplace(std::make_pair(m.round, m.robot), m);
@@ -71,8 +76,9 @@ double RefineProtocol::Sum(size_t index) const {
   for (uint32_t r : team_) {
     const auto& v = sums_.at({seq_, r}).values;
     if (index >= v.size()) {
-      throw ProblemError("refinement exchange " + std::to_string(seq_) + ": robot " + std::to_string(r) + " sent " +
-                         std::to_string(v.size()) + " values, expected more than " + std::to_string(index));
+      throw ProblemError("refinement exchange " + std::to_string(seq_) + ": robot " +
+                         std::to_string(r) + " sent " + std::to_string(v.size()) +
+                         " values, expected more than " + std::to_string(index));
     }
     s += v[index];
   }
@@ -81,7 +87,8 @@ double RefineProtocol::Sum(size_t index) const {
 
 void RefineProtocol::Post(Phase next, std::vector<double> sums, bool separators, DgsOutbox* out) {
   // Everything of the exchange just completed has been used.
-  for (auto it = sums_.begin(); it != sums_.end();) it = it->first.first <= seq_ ? sums_.erase(it) : std::next(it);
+  for (auto it = sums_.begin(); it != sums_.end();)
+    it = it->first.first <= seq_ ? sums_.erase(it) : std::next(it);
   for (auto it = separators_.begin(); it != separators_.end();) {
     it = it->first.first <= seq_ ? separators_.erase(it) : std::next(it);
   }
@@ -114,7 +121,8 @@ DgsOutbox RefineProtocol::Start() {
   return out;
 }
 
-DgsOutbox RefineProtocol::StartWarm(std::vector<Pose3> own_poses, bool holds_gauge, const Pose3& gauge_pose) {
+DgsOutbox RefineProtocol::StartWarm(std::vector<Pose3> own_poses, bool holds_gauge,
+                                    const Pose3& gauge_pose) {
   agent_->SetOwnPoses(std::move(own_poses));
   if (holds_gauge) agent_->Regauge(gauge_pose);
   initialized_ = holds_gauge;
@@ -150,7 +158,8 @@ void RefineProtocol::Precondition(DgsOutbox* out) {
   Eigen::VectorXd rc(6 * n);
   for (int i = 0; i < n; ++i) {
     const auto& v = sums_.at({seq_, team_[i]}).values;
-    if (v.size() < offset + 6) throw ProblemError("refinement exchange " + std::to_string(seq_) + ": too few values");
+    if (v.size() < offset + 6)
+      throw ProblemError("refinement exchange " + std::to_string(seq_) + ": too few values");
     for (int k = 0; k < 6; ++k) rc(6 * i + k) = v[offset + k];
   }
   const Eigen::VectorXd c = coarse_.solve(rc);
@@ -172,13 +181,15 @@ void RefineProtocol::Advance(DgsOutbox* out) {
         const SeparatorMessage& m = separators_.at({seq_, n});
         if (m.initialized) ready.push_back(m);
       }
-      if (Sum(0) == static_cast<double>(team_.size())) {  // everyone has an estimate in the gauge's frame
+      if (Sum(0) ==
+          static_cast<double>(team_.size())) {  // everyone has an estimate in the gauge's frame
         for (const auto& m : ready) agent_->ReceivePoses(m);
         Post(Phase::kCost0, {agent_->LocalCost()}, false, out);
         return;
       }
       if (waves_ > static_cast<int>(team_.size())) {
-        throw ProblemError("warm start: after " + std::to_string(waves_) + " waves some robots still have no " +
+        throw ProblemError("warm start: after " + std::to_string(waves_) +
+                           " waves some robots still have no " +
                            "estimate in the team's frame (robot " + std::to_string(robot_) +
                            (initialized_ ? " has one)" : " has none)"));
       }
@@ -203,7 +214,8 @@ void RefineProtocol::Advance(DgsOutbox* out) {
       // Team::Pcg: the inexact-Newton target (Eisenstat & Walker 1996), the coarse matrix.
       const double bb = Sum(1);
       if (g0_ <= 0) g0_ = std::sqrt(bb);
-      tol_ = std::max(params_.refine_inner_tolerance, std::min(0.1, std::sqrt(bb) / std::max(g0_, 1e-300)));
+      tol_ = std::max(params_.refine_inner_tolerance,
+                      std::min(0.1, std::sqrt(bb) / std::max(g0_, 1e-300)));
       target_ = tol_ * std::sqrt(bb);
       const int n = static_cast<int>(team_.size());
       Eigen::MatrixXd e = Eigen::MatrixXd::Zero(6 * n, 6 * n);
@@ -211,17 +223,19 @@ void RefineProtocol::Advance(DgsOutbox* out) {
         const auto& v = sums_.at({seq_, team_[i]}).values;
         const size_t rows = v.size() >= kStartHeader ? static_cast<size_t>(v[kStartHeader - 1]) : 0;
         if (v.size() != kStartHeader + kRowSize * rows) {
-          throw ProblemError("refinement start from robot " + std::to_string(team_[i]) + ": " + std::to_string(v.size()) +
-                             " values do not hold " + std::to_string(rows) + " coarse rows");
+          throw ProblemError("refinement start from robot " + std::to_string(team_[i]) + ": " +
+                             std::to_string(v.size()) + " values do not hold " +
+                             std::to_string(rows) + " coarse rows");
         }
         for (size_t k = 0; k < rows; ++k) {
           const double* row = &v[kStartHeader + kRowSize * k];
           const auto it = position_.find(static_cast<uint32_t>(row[0]));
           if (row[0] < 0 || it == position_.end()) {
-            throw ProblemError("refinement start from robot " + std::to_string(team_[i]) + ": coarse row of unknown robot " +
-                               std::to_string(row[0]));
+            throw ProblemError("refinement start from robot " + std::to_string(team_[i]) +
+                               ": coarse row of unknown robot " + std::to_string(row[0]));
           }
-          e.block<6, 6>(6 * i, 6 * static_cast<int>(it->second)) = Eigen::Map<const Matrix6>(row + 1);
+          e.block<6, 6>(6 * i, 6 * static_cast<int>(it->second)) =
+              Eigen::Map<const Matrix6>(row + 1);
         }
       }
       coarse_.compute(0.5 * (e + e.transpose()));
@@ -238,9 +252,11 @@ void RefineProtocol::Advance(DgsOutbox* out) {
         auto last = direction_.find(n);
         if (iteration_ > 0 && last != direction_.end()) {
           if (last->second.indices != p.indices) {
-            throw ProblemError("refinement iterate from robot " + std::to_string(n) + ": its separators changed");
+            throw ProblemError("refinement iterate from robot " + std::to_string(n) +
+                               ": its separators changed");
           }
-          for (size_t k = 0; k < p.values.size(); ++k) p.values[k] = p.values[k] + beta_ * last->second.values[k];
+          for (size_t k = 0; k < p.values.size(); ++k)
+            p.values[k] = p.values[k] + beta_ * last->second.values[k];
         }
         agent_->Receive(p);
         direction_[n] = std::move(p);

@@ -34,7 +34,8 @@ class RefineProtocol {
  public:
   /// `team` ascending; `agent` is the robot's agent, at the end of the two stages when Start()
   /// is called.
-  RefineProtocol(uint32_t robot, DgsAgent* agent, std::vector<uint32_t> team, const DgsParams& params);
+  RefineProtocol(uint32_t robot, DgsAgent* agent, std::vector<uint32_t> team,
+                 const DgsParams& params);
 
   /// Messages of stage kRefine (earlier ones are kept until Start). Throws ProblemError for a
   /// malformed one (wrong number of values, unknown robot).
@@ -94,7 +95,7 @@ class RefineProtocol {
   DgsParams params_;
   Phase phase_ = Phase::kIdle;
   uint32_t seq_ = 0;
-  std::map<std::pair<uint32_t, uint32_t>, DgsStatusMessage> sums_;         // (seq, robot)
+  std::map<std::pair<uint32_t, uint32_t>, DgsStatusMessage> sums_;        // (seq, robot)
   std::map<std::pair<uint32_t, uint32_t>, SeparatorMessage> separators_;  // (seq, neighbour)
   std::map<uint32_t, SeparatorMessage> direction_;  // each neighbour's p at its separators
   std::vector<DgsOutbox> recent_;

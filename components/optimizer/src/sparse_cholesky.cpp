@@ -52,7 +52,9 @@ void SparseCholesky::Analyze(const UpperCsc& a) {
   if (impl_->factor) cholmod_free_factor(&impl_->factor, &impl_->common);
   cholmod_sparse s = impl_->View(a);
   impl_->factor = cholmod_analyze(&s, &impl_->common);
-  if (!impl_->factor) throw SolverError("CHOLMOD analysis failed (status " + std::to_string(impl_->common.status) + ")");
+  if (!impl_->factor)
+    throw SolverError("CHOLMOD analysis failed (status " + std::to_string(impl_->common.status) +
+                      ")");
 }
 
 bool SparseCholesky::Factorize(const UpperCsc& a) {
@@ -79,7 +81,8 @@ Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& b) const {
   rhs.xtype = CHOLMOD_REAL;
   rhs.dtype = CHOLMOD_DOUBLE;
   cholmod_dense* x = cholmod_solve(CHOLMOD_A, impl_->factor, &rhs, &impl_->common);
-  if (!x) throw SolverError("CHOLMOD solve failed (status " + std::to_string(impl_->common.status) + ")");
+  if (!x)
+    throw SolverError("CHOLMOD solve failed (status " + std::to_string(impl_->common.status) + ")");
   Eigen::MatrixXd out = Eigen::Map<Eigen::MatrixXd>(static_cast<double*>(x->x), b.rows(), b.cols());
   cholmod_free_dense(&x, &impl_->common);
   return out;

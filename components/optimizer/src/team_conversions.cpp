@@ -26,21 +26,25 @@ std::vector<msg::dds_::PairVersion_> PutPairs(const std::vector<PairVersion>& v)
   return out;
 }
 
-std::vector<PairVersion> GetPairs(const std::vector<msg::dds_::PairVersion_>& v, const std::string& where) {
+std::vector<PairVersion> GetPairs(const std::vector<msg::dds_::PairVersion_>& v,
+                                  const std::string& where) {
   if (v.size() > kMaxRobots * kMaxRobots) throw Error(where + ": too many pairs");
   std::vector<PairVersion> out;
   for (size_t i = 0; i < v.size(); ++i) {
-    if (v[i].a() == v[i].b()) throw Error(where + "[" + std::to_string(i) + "]: a robot paired with itself");
+    if (v[i].a() == v[i].b())
+      throw Error(where + "[" + std::to_string(i) + "]: a robot paired with itself");
     out.push_back({v[i].a(), v[i].b(), v[i].count(), v[i].hash()});
   }
   return out;
 }
 
 std::vector<uint32_t> Robots(const std::vector<uint32_t>& v, const std::string& where) {
-  if (v.size() > kMaxRobots) throw Error(where + ": more than " + std::to_string(kMaxRobots) + " robots");
+  if (v.size() > kMaxRobots)
+    throw Error(where + ": more than " + std::to_string(kMaxRobots) + " robots");
   std::vector<uint32_t> s = v;
   std::sort(s.begin(), s.end());
-  if (std::adjacent_find(s.begin(), s.end()) != s.end()) throw Error(where + ": a robot appears twice");
+  if (std::adjacent_find(s.begin(), s.end()) != s.end())
+    throw Error(where + ": a robot appears twice");
   return v;
 }
 
@@ -92,7 +96,8 @@ msg::dds_::TeamRun_ ToIdl(const TeamRunCall& c) {
 }
 
 TeamRunCall FromIdl(const msg::dds_::TeamRun_& m) {
-  const std::string where = "TeamRun_ " + std::to_string(m.run()) + " from robot " + std::to_string(m.robot_id());
+  const std::string where =
+      "TeamRun_ " + std::to_string(m.run()) + " from robot " + std::to_string(m.robot_id());
   TeamRunCall c;
   c.coordinator = m.robot_id();
   c.run = m.run();

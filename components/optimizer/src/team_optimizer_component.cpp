@@ -12,11 +12,10 @@
 #include <deque>
 #include <filesystem>
 #include <mutex>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "dgs_conversions.h"
-#include "team_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/inbox.h"
@@ -26,6 +25,7 @@
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/optimizer/dgs_node.h"
+#include "team_conversions.h"
 
 namespace rendezvous::optimizer {
 
@@ -37,7 +37,6 @@ using IterateType = msg::dds_::DgsIterate_PubSubType;
 using StatusType = msg::dds_::DgsStatus_PubSubType;
 using EstimateType = msg::dds_::TeamEstimate_PubSubType;
 using clock::ClockPhase;
-
 
 namespace {
 
@@ -127,19 +126,22 @@ struct TeamOptimizerComponent::Impl {
                    }),
         iterate_reader(*o.participant, dds::kDgsIterateTopic,
                        [this](const msg::dds_::DgsIterate_& s) {
-                         if (s.robot_id() != robot && s.to_robot() == robot) iterates_in.Push(&mutex, s, wake);
+                         if (s.robot_id() != robot && s.to_robot() == robot)
+                           iterates_in.Push(&mutex, s, wake);
                        }),
         status_reader(*o.participant, dds::kDgsStatusTopic,
                       [this](const msg::dds_::DgsStatus_& s) {
                         if (s.robot_id() != robot) statuses_in.Push(&mutex, s, wake);
                       }),
-        clock(*o.participant, robot, "team_optimizer", {ClockPhase::kMap, ClockPhase::kOptimize}, o.wake) {
+        clock(*o.participant, robot, "team_optimizer", {ClockPhase::kMap, ClockPhase::kOptimize},
+              o.wake) {
     std::filesystem::create_directories(out_dir + "/runs");
   }
 
   void Reject(const std::string& why) {
     ++rejected;
-    if (rejected <= 20) std::fprintf(stderr, "[team_optimizer %u] rejected a sample: %s\n", robot, why.c_str());
+    if (rejected <= 20)
+      std::fprintf(stderr, "[team_optimizer %u] rejected a sample: %s\n", robot, why.c_str());
   }
 
   bool Matched() const {
@@ -234,8 +236,8 @@ struct TeamOptimizerComponent::Impl {
       ++runs_failed;
     }
     log.push_back(e);
-    std::fprintf(stderr, "[team_optimizer %u] t = %.2f s: run %u with %zu robots %s (%s)\n", robot, t, r.call.run,
-                 r.call.team.size(), ok ? "done" : "abandoned", reason.c_str());
+    std::fprintf(stderr, "[team_optimizer %u] t = %.2f s: run %u with %zu robots %s (%s)\n", robot,
+                 t, r.call.run, r.call.team.size(), ok ? "done" : "abandoned", reason.c_str());
     over.insert(r.call.run);
     run.reset();
     beacon_due = true;  // tell the others we are free again
@@ -261,10 +263,11 @@ struct TeamOptimizerComponent::Impl {
         auto it = warm.find(input.KeyAt(i));
         if (it != warm.end() && call.warm) input.SetEstimate(i, it->second);
       }
-      WriteG2o(input, out_dir + "/runs/run" + std::to_string(call.run) + ".input.g2o", G2oKeyFormat::kGtsamSymbol,
-               static_cast<int>(robot));
-      run->node = std::make_unique<DgsNode>(robot, run->graph, call.team, Key::Pose(call.team.front(), 0), p,
-                                            call.warm ? &warm : nullptr);
+      WriteG2o(input, out_dir + "/runs/run" + std::to_string(call.run) + ".input.g2o",
+               G2oKeyFormat::kGtsamSymbol, static_cast<int>(robot));
+      run->node =
+          std::make_unique<DgsNode>(robot, run->graph, call.team, Key::Pose(call.team.front(), 0),
+                                    p, call.warm ? &warm : nullptr);
     } catch (const std::exception& e) {
       End(false, std::string("cannot start: ") + e.what(), t);
       return;
@@ -331,7 +334,8 @@ struct TeamOptimizerComponent::Impl {
     }
     for (const auto& l : links_in.Take(&mutex)) {
       if (l.robot_id() != robot || l.peer() == robot) {
-        Reject("LinkStatus_ from robot " + std::to_string(l.robot_id()) + " on robot " + std::to_string(robot) + "'s domain");
+        Reject("LinkStatus_ from robot " + std::to_string(l.robot_id()) + " on robot " +
+               std::to_string(robot) + "'s domain");
         continue;
       }
       if (l.up()) {
@@ -352,7 +356,8 @@ struct TeamOptimizerComponent::Impl {
         peers[x.robot] = x;
         // A member that is busy with another run will not join ours (it declined our call).
         // (A run we abandoned ourselves does not count: the member has not heard our new call yet.)
-        const bool member = run && std::count(run->call.team.begin(), run->call.team.end(), x.robot);
+        const bool member =
+            run && std::count(run->call.team.begin(), run->call.team.end(), x.robot);
         if (member && x.in_run && x.run != run->call.run && !over.count(x.run)) {
           End(false, "robot " + std::to_string(x.robot) + " is in run " + std::to_string(x.run), t);
         } else if (member && x.declined == run->call.run) {
@@ -380,7 +385,8 @@ struct TeamOptimizerComponent::Impl {
       } else if (!HoldsCallPairs(local, robot, call, &why)) {
       }
       if (!why.empty()) {
-        std::fprintf(stderr, "[team_optimizer %u] t = %.2f s: declined run %u: %s\n", robot, t, call.run, why.c_str());
+        std::fprintf(stderr, "[team_optimizer %u] t = %.2f s: declined run %u: %s\n", robot, t,
+                     call.run, why.c_str());
         over.insert(call.run);
         declined = call.run;
         beacon_due = true;  // the coordinator learns from our beacon that we are not in its run
@@ -415,22 +421,30 @@ struct TeamOptimizerComponent::Impl {
       if (run->node->done()) {
         End(true, "converged", t);
       } else if (t - run->last_progress_s > params.team.run_timeout_s) {
-        End(false, "no progress for " + std::to_string(params.team.run_timeout_s) + " s, waiting for " +
-                       run->node->WaitingFor(), t);
-      } else if (t - run->last_progress_s >= params.team.resend_s && t - run->last_resend_s >= params.team.resend_s) {
+        End(false,
+            "no progress for " + std::to_string(params.team.run_timeout_s) + " s, waiting for " +
+                run->node->WaitingFor(),
+            t);
+      } else if (t - run->last_progress_s >= params.team.resend_s &&
+                 t - run->last_resend_s >= params.team.resend_s) {
         Publish(run->node->Republish());  // a lossy link may have dropped our last round
         run->last_resend_s = t;
       }
     }
-    if (tick.main && !links_up.empty() && (beacon_due || t - last_beacon_s >= params.team.beacon_period_s - 1e-9)) {
-      if (!beacon_writer.Write(ToIdl(MyBeacon(t)))) throw Error("team_optimizer: DDS refused a beacon");
+    if (tick.main && !links_up.empty() &&
+        (beacon_due || t - last_beacon_s >= params.team.beacon_period_s - 1e-9)) {
+      if (!beacon_writer.Write(ToIdl(MyBeacon(t))))
+        throw Error("team_optimizer: DDS refused a beacon");
       last_beacon_s = t;
       beacon_due = false;
     }
-    if (!beacon_writer.WaitForAcknowledgments(kAckTimeout) || !run_writer.WaitForAcknowledgments(kAckTimeout) ||
-        !iterate_writer.WaitForAcknowledgments(kAckTimeout) || !status_writer.WaitForAcknowledgments(kAckTimeout) ||
+    if (!beacon_writer.WaitForAcknowledgments(kAckTimeout) ||
+        !run_writer.WaitForAcknowledgments(kAckTimeout) ||
+        !iterate_writer.WaitForAcknowledgments(kAckTimeout) ||
+        !status_writer.WaitForAcknowledgments(kAckTimeout) ||
         !estimate_writer.WaitForAcknowledgments(kAckTimeout)) {
-      throw Error("team_optimizer " + std::to_string(robot) + ": the radio did not acknowledge within 60 s");
+      throw Error("team_optimizer " + std::to_string(robot) +
+                  ": the radio did not acknowledge within 60 s");
     }
   }
 
@@ -450,8 +464,8 @@ struct TeamOptimizerComponent::Impl {
     r["rejected_samples"] = rejected;
     r["messages_sent"] = iterate_writer.messages_sent() + status_writer.messages_sent() +
                          beacon_writer.messages_sent() + run_writer.messages_sent();
-    r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent() + beacon_writer.bytes_sent() +
-                      run_writer.bytes_sent();
+    r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent() +
+                      beacon_writer.bytes_sent() + run_writer.bytes_sent();
     WriteJsonFile(r, out_dir + "/runs.json");
   }
 };
@@ -469,7 +483,8 @@ bool TeamOptimizerComponent::Done() const { return impl_->clock.finished(); }
 
 std::string TeamOptimizerComponent::Status() const {
   char line[200];
-  std::snprintf(line, sizeof(line), "team_optimizer robot %u: t = %.2f s, %zu runs done, %zu abandoned%s", impl_->robot,
+  std::snprintf(line, sizeof(line),
+                "team_optimizer robot %u: t = %.2f s, %zu runs done, %zu abandoned%s", impl_->robot,
                 impl_->clock.now_s(), impl_->runs_done, impl_->runs_failed,
                 impl_->run ? (", in run " + std::to_string(impl_->run->call.run)).c_str() : "");
   return line;

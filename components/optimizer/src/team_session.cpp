@@ -21,7 +21,8 @@ uint64_t Mix(uint64_t h, uint64_t v) {
 }
 
 uint64_t KeyWord(const Key& k) {
-  return (static_cast<uint64_t>(k.kind) << 63) ^ (static_cast<uint64_t>(k.robot_id) << 40) ^ k.index;
+  return (static_cast<uint64_t>(k.kind) << 63) ^ (static_cast<uint64_t>(k.robot_id) << 40) ^
+         k.index;
 }
 
 uint32_t Other(const RelativePoseFactor& f, uint32_t owner) {
@@ -49,7 +50,8 @@ std::vector<PairVersion> ConstraintVersions(const PoseGraph& graph, uint32_t own
     std::sort(k.begin(), k.end());
     uint64_t h = 1469598103934665603ull;
     for (const auto& [x, y] : k) h = Mix(Mix(h, x), y);
-    out.push_back({owner, b, static_cast<uint32_t>(k.size()), static_cast<uint32_t>(h ^ (h >> 32))});
+    out.push_back(
+        {owner, b, static_cast<uint32_t>(k.size()), static_cast<uint32_t>(h ^ (h >> 32))});
   }
   return out;
 }
@@ -60,14 +62,16 @@ bool TeamSessionParams::IsValid(std::string* why) const {
     return false;
   };
   if (!(beacon_period_s > 0)) return fail("beacon_period_s must be > 0");
-  if (!(beacon_max_age_s >= beacon_period_s)) return fail("beacon_max_age_s must be >= beacon_period_s");
+  if (!(beacon_max_age_s >= beacon_period_s))
+    return fail("beacon_max_age_s must be >= beacon_period_s");
   if (!(run_timeout_s > 0)) return fail("run_timeout_s must be > 0");
   if (!(resend_s > 0)) return fail("resend_s must be > 0");
   return true;
 }
 
 TeamSessionParams TeamSessionParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"beacon_period_s", "beacon_max_age_s", "run_timeout_s", "resend_s", "warm_start"});
+  n.RequireOnlyKeys(
+      {"beacon_period_s", "beacon_max_age_s", "run_timeout_s", "resend_s", "warm_start"});
   TeamSessionParams p;
   p.beacon_period_s = n.GetDouble("beacon_period_s", p.beacon_period_s);
   p.beacon_max_age_s = n.GetDouble("beacon_max_age_s", p.beacon_max_age_s);
@@ -91,7 +95,8 @@ TeamOptimizerParams TeamOptimizerParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const std::map<uint32_t, TeamBeacon>& peers,
+std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine,
+                                                   const std::map<uint32_t, TeamBeacon>& peers,
                                                    double t) {
   why_not_.clear();
   auto no = [&](const std::string& why) {
@@ -101,7 +106,8 @@ std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const
   std::map<uint32_t, const TeamBeacon*> beacon = {{robot_, &mine}};
   for (uint32_t p : mine.links_up) {
     auto it = peers.find(p);
-    if (it != peers.end() && t - it->second.t_s <= params_.beacon_max_age_s + 1e-9) beacon[p] = &it->second;
+    if (it != peers.end() && t - it->second.t_s <= params_.beacon_max_age_s + 1e-9)
+      beacon[p] = &it->second;
   }
   auto linked = [&](uint32_t a, uint32_t b) {
     const auto& l = beacon.at(a)->links_up;
@@ -126,8 +132,8 @@ std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const
       const PairVersion* ba = Find(beacon.at(b)->constraints, a);
       if (!ab && !ba) continue;
       if (!ab || !ba || ab->count != ba->count || ab->hash != ba->hash) {
-        return no("the constraints between robots " + std::to_string(a) + " and " + std::to_string(b) +
-                  " are not the same at both ends yet");
+        return no("the constraints between robots " + std::to_string(a) + " and " +
+                  std::to_string(b) + " are not the same at both ends yet");
       }
       pairs.push_back(*ab);
       joined[a].insert(b);
@@ -143,7 +149,8 @@ std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const
     }
   }
   if (team.size() < 2) return no("no robot in range shares constraints with us");
-  if (*team.begin() != robot_) return no("robot " + std::to_string(*team.begin()) + " coordinates this team");
+  if (*team.begin() != robot_)
+    return no("robot " + std::to_string(*team.begin()) + " coordinates this team");
   for (uint32_t m : team) {
     if (beacon.at(m)->in_run) return no("robot " + std::to_string(m) + " is still in a run");
   }
@@ -158,7 +165,8 @@ std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const
   call.pairs = team_pairs;
   std::map<uint32_t, uint32_t> versions;
   for (uint32_t m : team) versions[m] = beacon.at(m)->graph_version;
-  if (last_ && last_->team == call.team && last_->pairs == call.pairs && last_versions_ == versions) {
+  if (last_ && last_->team == call.team && last_->pairs == call.pairs &&
+      last_versions_ == versions) {
     return no("nothing changed since run " + std::to_string(last_->run));
   }
   // The Gauss-Seidel order of flagged initialisation, from the constraint counts alone.
@@ -174,14 +182,16 @@ std::optional<TeamRunCall> TeamCoordinator::Decide(const TeamBeacon& mine, const
     }
   }
   call.order = FlaggedOrder(counts, robot_);
-  for (uint32_t m : team) call.warm = call.warm || (params_.warm_start && beacon.at(m)->has_estimate);
+  for (uint32_t m : team)
+    call.warm = call.warm || (params_.warm_start && beacon.at(m)->has_estimate);
   call.run = robot_ * 100000u + ++runs_;
   last_ = call;
   last_versions_ = versions;
   return call;
 }
 
-bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& call, std::string* why) {
+bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& call,
+                    std::string* why) {
   const std::vector<PairVersion> mine = ConstraintVersions(local, robot);
   const std::set<uint32_t> team(call.team.begin(), call.team.end());
   for (const auto& p : call.pairs) {
@@ -189,14 +199,17 @@ bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& c
     const uint32_t other = p.a == robot ? p.b : p.a;
     const PairVersion* m = Find(mine, other);
     if (!m || m->count != p.count || m->hash != p.hash) {
-      if (why) *why = "the constraints with robot " + std::to_string(other) + " differ from the call's";
+      if (why)
+        *why = "the constraints with robot " + std::to_string(other) + " differ from the call's";
       return false;
     }
   }
   for (const auto& m : mine) {
     if (!team.count(m.b)) continue;
     bool named = false;
-    for (const auto& p : call.pairs) named = named || (std::min(p.a, p.b) == std::min(m.a, m.b) && std::max(p.a, p.b) == std::max(m.a, m.b));
+    for (const auto& p : call.pairs)
+      named = named || (std::min(p.a, p.b) == std::min(m.a, m.b) &&
+                        std::max(p.a, p.b) == std::max(m.a, m.b));
     if (!named) {
       if (why) *why = "the call does not name our constraints with robot " + std::to_string(m.b);
       return false;
@@ -205,14 +218,16 @@ bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& c
   return true;
 }
 
-std::map<Key, Pose3> WarmStart(const PoseGraph& local, uint32_t robot, const std::map<Key, Pose3>& estimate) {
+std::map<Key, Pose3> WarmStart(const PoseGraph& local, uint32_t robot,
+                               const std::map<Key, Pose3>& estimate) {
   std::optional<size_t> newest;
   for (size_t i = 0; i < local.NumVariables(); ++i) {
     const Key k = local.KeyAt(i);
     if (k.robot_id != robot || k.kind != KeyKind::kPose || !estimate.count(k)) continue;
     if (!newest || k.index > local.KeyAt(*newest).index) newest = i;
   }
-  const Pose3 carry = newest ? estimate.at(local.KeyAt(*newest)) * local.Estimate(*newest).Inverse() : Pose3();
+  const Pose3 carry =
+      newest ? estimate.at(local.KeyAt(*newest)) * local.Estimate(*newest).Inverse() : Pose3();
   std::map<Key, Pose3> out;
   for (size_t i = 0; i < local.NumVariables(); ++i) {
     const Key k = local.KeyAt(i);

@@ -1,3 +1,5 @@
+#include "rendezvous/optimizer/centralized_solver.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -5,7 +7,6 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/test_support/data.h"
-#include "rendezvous/optimizer/centralized_solver.h"
 
 namespace rendezvous::optimizer {
 namespace {
@@ -20,8 +21,8 @@ PoseGraph NoisyGrid(int side, double noise, unsigned seed, std::vector<Pose3>* t
     for (int y = 0; y < side; ++y)
       for (int x = 0; x < side; ++x) {
         const double yaw = 0.3 * (x + y + z);
-        truth->push_back(Pose3(so3::Exp(Eigen::Vector3d(0.1 * z, 0.05 * y, yaw)),
-                               Eigen::Vector3d(x, y, z)));
+        truth->push_back(
+            Pose3(so3::Exp(Eigen::Vector3d(0.1 * z, 0.05 * y, yaw)), Eigen::Vector3d(x, y, z)));
         g.AddVariable(Key::Pose(0, truth->size() - 1));
       }
   auto add = [&](int i, int j) {
@@ -82,7 +83,8 @@ TEST(ChordalInitialization, AnchorOutOfRangeIsAConfigError) {
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "anchor");
-    EXPECT_NE(std::string(e.what()).find("index 8 out of range for 8 variables"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("index 8 out of range for 8 variables"),
+              std::string::npos);
   }
 }
 
@@ -174,21 +176,17 @@ TEST_P(CertifiedOptimum, ReachesFStar) {
 
 INSTANTIATE_TEST_SUITE_P(
     SeSyncBenchmarks, CertifiedOptimum,
-    ::testing::Values(Certified{"tinyGrid3D", 18.51936646, 1e-6},
-                      Certified{"smallGrid3D", 1025.398056, 1e-6},
-                      Certified{"sphere2500", 1687.005822, 1e-6},
-                      Certified{"torus3D", 24227.04558, 1e-6},
-                      Certified{"parking-garage", 1.262525713, 1e-6},
-                      Certified{"cubicle", 717.1259948, 1e-6},
-                      Certified{"CSAIL", 31.70371599, 5e-5},
-                      Certified{"intel", 52.34822759, 5e-5},
-                      Certified{"MIT", 61.15411609, 5e-5},
-                      Certified{"manhattan", 6431.39139, 5e-5},
-                      Certified{"kitti_00", 125.6935145, 5e-5},
-                      Certified{"city10000", 638.6246219, 5e-5}),
+    ::testing::Values(
+        Certified{"tinyGrid3D", 18.51936646, 1e-6}, Certified{"smallGrid3D", 1025.398056, 1e-6},
+        Certified{"sphere2500", 1687.005822, 1e-6}, Certified{"torus3D", 24227.04558, 1e-6},
+        Certified{"parking-garage", 1.262525713, 1e-6}, Certified{"cubicle", 717.1259948, 1e-6},
+        Certified{"CSAIL", 31.70371599, 5e-5}, Certified{"intel", 52.34822759, 5e-5},
+        Certified{"MIT", 61.15411609, 5e-5}, Certified{"manhattan", 6431.39139, 5e-5},
+        Certified{"kitti_00", 125.6935145, 5e-5}, Certified{"city10000", 638.6246219, 5e-5}),
     [](const auto& info) {
       std::string n = info.param.file;
-      for (auto& ch : n) if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      for (auto& ch : n)
+        if (!isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return n;
     });
 

@@ -1,8 +1,9 @@
+#include "dgs_conversions.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
 
-#include "dgs_conversions.h"
 #include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous::optimizer {
@@ -61,7 +62,8 @@ TEST(DgsConversions, RefinementSumsRoundTripAndHostileOnesAreRejected) {
     FromIdl(idl);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("robot 1: non-finite value"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("robot 1: non-finite value"), std::string::npos)
+        << e.what();
   }
   s.stage = DgsStage::kPose;  // only the refinement sends sums
   EXPECT_THROW(FromIdl(ToIdl(s)), Error);

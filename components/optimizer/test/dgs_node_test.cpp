@@ -1,5 +1,7 @@
 // The message-driven DgsNode team over a simulated unreliable network reproduces the
 // in-process Distributed Gauss-Seidel exactly.
+#include "rendezvous/optimizer/dgs_node.h"
+
 #include <gtest/gtest.h>
 
 #include <queue>
@@ -7,10 +9,9 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
-#include "rendezvous/test_support/data.h"
-#include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/simulator/grid_world.h"
+#include "rendezvous/test_support/data.h"
 
 namespace rendezvous::optimizer {
 namespace {
@@ -80,7 +81,8 @@ std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const 
   for (auto& [r, n] : nodes) post(n->Step());
   int ticks = 0;
   auto all_done = [&] {
-    for (auto& [r, n] : nodes) if (!n->done()) return false;
+    for (auto& [r, n] : nodes)
+      if (!n->done()) return false;
     return true;
   };
   while (!all_done() && ticks < 200000) {
@@ -90,8 +92,10 @@ std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const 
     while (!queue.empty() && queue.top().time <= now) {
       Envelope e = queue.top();
       queue.pop();
-      if (e.is_status) nodes[e.to]->Receive(e.status);
-      else nodes[e.to]->Receive(e.iterate);
+      if (e.is_status)
+        nodes[e.to]->Receive(e.status);
+      else
+        nodes[e.to]->Receive(e.iterate);
     }
     bool progressed = false;
     for (auto& [r, n] : nodes) {

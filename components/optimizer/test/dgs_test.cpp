@@ -1,12 +1,13 @@
+#include "rendezvous/optimizer/dgs.h"
+
 #include <gtest/gtest.h>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
-#include "rendezvous/test_support/data.h"
 #include "rendezvous/optimizer/centralized_solver.h"
-#include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/simulator/grid_world.h"
+#include "rendezvous/test_support/data.h"
 
 namespace rendezvous::optimizer {
 namespace {
@@ -52,7 +53,8 @@ TEST(Dgs, ObjectLandmarksAsSeparators) {
   const PoseGraph grid = g;
   // Each robot observes one object of its own from its first poses; the two objects are the
   // same physical one (an object-object inter-robot factor).
-  const Pose3 T_world_object(Eigen::Matrix3d(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(1, 2, 0.5));
+  const Pose3 T_world_object(Eigen::Matrix3d(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
+                             Eigen::Vector3d(1, 2, 0.5));
   std::vector<Pose3> truth_poses = ChordalInitialization(grid);
   SolveCentralized(grid, &truth_poses);
   for (uint32_t r = 0; r < 2; ++r) {
@@ -98,7 +100,8 @@ TEST(Dgs, GaussNewtonPassesApproachTheOptimum) {
   p.pose_passes = 4;
   const double four = RunDistributedGaussSeidel(g, p, &poses).two_stage_cost;
   EXPECT_LE(four, one * (1 + 1e-9));
-  EXPECT_LT(four - optimum, 1e-4 * optimum) << "one pass " << one << ", four " << four << ", optimum " << optimum;
+  EXPECT_LT(four - optimum, 1e-4 * optimum)
+      << "one pass " << one << ", four " << four << ", optimum " << optimum;
   p.pose_passes = 0;
   std::string why;
   EXPECT_FALSE(p.IsValid(&why));

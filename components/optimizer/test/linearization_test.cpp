@@ -1,8 +1,8 @@
+#include "rendezvous/optimizer/linearization.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
-
-#include "rendezvous/optimizer/linearization.h"
 
 namespace rendezvous::optimizer {
 namespace {
@@ -32,8 +32,10 @@ Eigen::MatrixXd NumericJacobian(Objective obj, const RelativePoseFactor& f, cons
   for (int k = 0; k < 6; ++k) {
     Vector6 d = Vector6::Zero();
     d[k] = h;
-    const Eigen::VectorXd rp = wrt_i ? Residual(obj, f, Retract(a, d), b) : Residual(obj, f, a, Retract(b, d));
-    const Eigen::VectorXd rm = wrt_i ? Residual(obj, f, Retract(a, -d), b) : Residual(obj, f, a, Retract(b, -d));
+    const Eigen::VectorXd rp =
+        wrt_i ? Residual(obj, f, Retract(a, d), b) : Residual(obj, f, a, Retract(b, d));
+    const Eigen::VectorXd rm =
+        wrt_i ? Residual(obj, f, Retract(a, -d), b) : Residual(obj, f, a, Retract(b, -d));
     J.col(k) = (rp - rm) / (2 * h);
   }
   return J;
@@ -50,7 +52,8 @@ void CheckJacobians(Objective obj) {
     EXPECT_LT((r - Residual(obj, f, a, b)).norm(), 1e-12);
     const double scale = 1.0 + Ji.norm() + Jj.norm();
     EXPECT_LT((Ji - NumericJacobian(obj, f, a, b, true)).norm() / scale, 1e-6) << "trial " << trial;
-    EXPECT_LT((Jj - NumericJacobian(obj, f, a, b, false)).norm() / scale, 1e-6) << "trial " << trial;
+    EXPECT_LT((Jj - NumericJacobian(obj, f, a, b, false)).norm() / scale, 1e-6)
+        << "trial " << trial;
   }
 }
 

@@ -1,8 +1,9 @@
 // Team beacons and run calls through their IDL types, and what hostile samples are told.
+#include "team_conversions.h"
+
 #include <gtest/gtest.h>
 
 #include "rendezvous/interfaces/errors.h"
-#include "team_conversions.h"
 
 namespace rendezvous::optimizer {
 namespace {

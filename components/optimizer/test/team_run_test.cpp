@@ -38,7 +38,8 @@ TeamBeacon BeaconOf(uint32_t r, const PoseGraph& local, const std::vector<uint32
 }
 
 // `messy`: every message is delivered twice, and odd robots' mail one exchange late.
-void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 3, bool messy = false) {
+void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 3,
+                                     bool messy = false) {
   const PoseGraph team_graph = Grid(robots);
   const std::vector<uint32_t> team = team_graph.RobotIds();
   std::map<uint32_t, PoseGraph> local;
@@ -60,7 +61,8 @@ void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 
     TeamCoordinator other(r, {});
     std::map<uint32_t, TeamBeacon> theirs = peers;
     theirs.erase(r);
-    EXPECT_FALSE(other.Decide(peers.at(r), theirs, 1.0)) << "robot " << r << " must not call a run of its own";
+    EXPECT_FALSE(other.Decide(peers.at(r), theirs, 1.0))
+        << "robot " << r << " must not call a run of its own";
   }
 
   // The run, by messages between the members' nodes.
@@ -68,11 +70,13 @@ void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 
   p.robot_order = call->order;
   std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
   for (uint32_t r : team) {
-    nodes[r] = std::make_unique<DgsNode>(r, RunGraph(local[r], r, call->team), call->team, Key::Pose(call->team[0], 0), p);
+    nodes[r] = std::make_unique<DgsNode>(r, RunGraph(local[r], r, call->team), call->team,
+                                         Key::Pose(call->team[0], 0), p);
   }
   // Synchronous exchanges: every node does what it can, then everything it sent is delivered.
   std::vector<std::pair<uint32_t, DgsOutbox>> late;
-  for (int exchange = 0; std::any_of(nodes.begin(), nodes.end(), [](const auto& n) { return !n.second->done(); });
+  for (int exchange = 0;
+       std::any_of(nodes.begin(), nodes.end(), [](const auto& n) { return !n.second->done(); });
        ++exchange) {
     ASSERT_LT(exchange, 100000) << "the run did not finish";
     std::vector<std::pair<uint32_t, DgsOutbox>> mail = late;
@@ -97,7 +101,8 @@ void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 
       }
     }
     if (!any) {
-      for (auto& [r, n] : nodes) ASSERT_TRUE(n->done()) << "robot " << r << " waits for " << n->WaitingFor();
+      for (auto& [r, n] : nodes)
+        ASSERT_TRUE(n->done()) << "robot " << r << " waits for " << n->WaitingFor();
     }
   }
   std::vector<Pose3> poses = team_graph.estimates();
@@ -107,9 +112,11 @@ void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 
   std::vector<Pose3> reference;
   RunDistributedGaussSeidel(team_graph, p, &reference);
   double d = 0.0;
-  for (size_t i = 0; i < poses.size(); ++i) d = std::max(d, (poses[i].Matrix() - reference[i].Matrix()).norm());
+  for (size_t i = 0; i < poses.size(); ++i)
+    d = std::max(d, (poses[i].Matrix() - reference[i].Matrix()).norm());
   EXPECT_LT(d, 1e-9);
-  EXPECT_NEAR(ChordalCost(team_graph, poses), ChordalCost(team_graph, reference), 1e-9 * ChordalCost(team_graph, reference));
+  EXPECT_NEAR(ChordalCost(team_graph, poses), ChordalCost(team_graph, reference),
+              1e-9 * ChordalCost(team_graph, reference));
   if (p.refine) {
     // Refined over messages: at the centralized optimum of the same graph.
     std::vector<Pose3> optimum = ChordalInitialization(team_graph);
@@ -124,7 +131,9 @@ void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 
   }
 }
 
-TEST(TeamRun, CalledRunMatchesInProcessGaussSeidel) { ExpectCalledRunMatchesInProcess(DgsParams()); }
+TEST(TeamRun, CalledRunMatchesInProcessGaussSeidel) {
+  ExpectCalledRunMatchesInProcess(DgsParams());
+}
 
 TEST(TeamRun, CalledJacobiRunWithPassesMatchesInProcess) {
   DgsParams p;
@@ -169,7 +178,8 @@ TEST(TeamRun, JacobiRunWithLateMessagesMatchesInProcess) {
 
 // Runs `nodes` by synchronous exchanges until all are done.
 void RunToEnd(std::map<uint32_t, std::unique_ptr<DgsNode>>* nodes) {
-  for (int exchange = 0; std::any_of(nodes->begin(), nodes->end(), [](const auto& n) { return !n.second->done(); });
+  for (int exchange = 0;
+       std::any_of(nodes->begin(), nodes->end(), [](const auto& n) { return !n.second->done(); });
        ++exchange) {
     ASSERT_LT(exchange, 100000) << "the run did not finish";
     std::vector<std::pair<uint32_t, DgsOutbox>> mail;
@@ -195,12 +205,14 @@ TEST(TeamRun, WarmStartFromEstimatesInOwnFramesReachesTheOptimum) {
   const double best = ChordalCost(team_graph, optimum);
   std::map<uint32_t, std::map<Key, Pose3>> warm;
   for (uint32_t r : team) {
-    const Pose3 frame = se3::Exp((Vector6() << 3.0 * r, -2.0, 0.5, 0.1, -0.2, 0.7 * r + 0.3).finished());
+    const Pose3 frame =
+        se3::Exp((Vector6() << 3.0 * r, -2.0, 0.5, 0.1, -0.2, 0.7 * r + 0.3).finished());
     for (size_t v = 0; v < team_graph.NumVariables(); ++v) {
       const Key k = team_graph.KeyAt(v);
       if (k.robot_id != r) continue;
       const double e = 0.02 * std::sin(1.7 * static_cast<double>(v));
-      warm[r][k] = frame * optimum[v] * se3::Exp((Vector6() << e, -e, e, e, 0.5 * e, -e).finished());
+      warm[r][k] =
+          frame * optimum[v] * se3::Exp((Vector6() << e, -e, e, e, 0.5 * e, -e).finished());
     }
   }
   DgsParams p = Refining();
@@ -221,7 +233,8 @@ TEST(TeamRun, WarmStartFromEstimatesInOwnFramesReachesTheOptimum) {
   // Same gauge (the anchor at the identity): the same poses.
   const Pose3 g = optimum[team_graph.IndexOf(anchor)].Inverse();
   double d = 0.0;
-  for (size_t i = 0; i < poses.size(); ++i) d = std::max(d, (poses[i].Matrix() - (g * optimum[i]).Matrix()).norm());
+  for (size_t i = 0; i < poses.size(); ++i)
+    d = std::max(d, (poses[i].Matrix() - (g * optimum[i]).Matrix()).norm());
   EXPECT_LT(d, 1e-4);
 }
 
@@ -230,7 +243,9 @@ TEST(TeamRun, MalformedRefinementSumsAreNamedNotTrusted) {
   const std::vector<uint32_t> team = team_graph.RobotIds();
   DgsParams p = Refining();
   std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
-  for (uint32_t r : team) nodes[r] = std::make_unique<DgsNode>(r, LocalGraph(team_graph, r), team, TeamAnchor(team_graph), p);
+  for (uint32_t r : team)
+    nodes[r] =
+        std::make_unique<DgsNode>(r, LocalGraph(team_graph, r), team, TeamAnchor(team_graph), p);
   DgsStatusMessage stranger;
   stranger.robot = 9;
   stranger.stage = DgsStage::kRefine;
@@ -259,4 +274,3 @@ TEST(TeamRun, MalformedRefinementSumsAreNamedNotTrusted) {
 
 }  // namespace
 }  // namespace rendezvous::optimizer
-

@@ -31,7 +31,8 @@ PoseGraph RobotGraph(uint32_t r, const std::vector<std::pair<uint32_t, uint64_t>
   return g;
 }
 
-TeamBeacon Beacon(uint32_t r, const PoseGraph& g, std::vector<uint32_t> links, double t = 0.0, uint32_t version = 1) {
+TeamBeacon Beacon(uint32_t r, const PoseGraph& g, std::vector<uint32_t> links, double t = 0.0,
+                  uint32_t version = 1) {
   TeamBeacon b;
   b.robot = r;
   b.t_s = t;
@@ -56,7 +57,8 @@ TEST(ConstraintVersions, BothEndsOfTheSameSetAgree) {
 }
 
 TEST(TeamCoordinator, LowestIdOfALinkedConstrainedTeamCallsOnceUntilSomethingChanges) {
-  const PoseGraph g0 = RobotGraph(0, {{1, 0}}), g1 = RobotGraph(1, {{0, 0}, {2, 0}}), g2 = RobotGraph(2, {{1, 0}});
+  const PoseGraph g0 = RobotGraph(0, {{1, 0}}), g1 = RobotGraph(1, {{0, 0}, {2, 0}}),
+                  g2 = RobotGraph(2, {{1, 0}});
   std::map<uint32_t, TeamBeacon> peers = {{1, Beacon(1, g1, {0, 2})}, {2, Beacon(2, g2, {0, 1})}};
   TeamCoordinator c0(0, {});
   auto call = c0.Decide(Beacon(0, g0, {1, 2}), peers, 1.0);
@@ -66,7 +68,7 @@ TEST(TeamCoordinator, LowestIdOfALinkedConstrainedTeamCallsOnceUntilSomethingCha
   EXPECT_EQ(call->pairs.size(), 2u);
   EXPECT_FALSE(call->warm) << "nobody has an estimate yet: the two stages";
   EXPECT_FALSE(c0.Decide(Beacon(0, g0, {1, 2}), peers, 2.0)) << "nothing changed";
-  peers[2].graph_version = 2;  // robot 2 mapped more
+  peers[2].graph_version = 2;    // robot 2 mapped more
   peers[2].has_estimate = true;  // and was in a team before
   call = c0.Decide(Beacon(0, g0, {1, 2}), peers, 3.0);
   ASSERT_TRUE(call);
@@ -115,12 +117,16 @@ TEST(RunGraph, KeepsOwnFactorsAndConstraintsToTheTeamOnly) {
 
 TEST(WarmStart, EarlierEstimateWhereThereIsOneAndNewKeyframesCarriedByOdometry) {
   PoseGraph local;
-  for (uint64_t k = 0; k < 3; ++k) local.AddVariable(Key::Pose(4, k), Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(k, 0, 0)));
-  local.AddVariable(Key::Object(4, 0), Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2, 1, 0)));
+  for (uint64_t k = 0; k < 3; ++k)
+    local.AddVariable(Key::Pose(4, k),
+                      Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(k, 0, 0)));
+  local.AddVariable(Key::Object(4, 0),
+                    Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2, 1, 0)));
   local.AddVariable(Key::Object(7, 3), Pose3());  // another robot's: not ours to start
   // The team estimate of keyframes 0 and 1 (in the team's frame: shifted by 10 in y).
   const Pose3 shift(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 10, 0));
-  std::map<Key, Pose3> estimate = {{Key::Pose(4, 0), shift * local.Estimate(0)}, {Key::Pose(4, 1), shift * local.Estimate(1)}};
+  std::map<Key, Pose3> estimate = {{Key::Pose(4, 0), shift * local.Estimate(0)},
+                                   {Key::Pose(4, 1), shift * local.Estimate(1)}};
   const auto warm = WarmStart(local, 4, estimate);
   ASSERT_EQ(warm.size(), 4u);
   EXPECT_FALSE(warm.count(Key::Object(7, 3)));

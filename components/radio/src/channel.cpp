@@ -40,12 +40,15 @@ Channel Channel::FromFile(const std::string& path, double range_m) {
       s.robot_b = RobotId(robots[1], JsonPath(where, "robots") + "[1]");
       s.start_s = JsonNumber(JsonField(l, "start_s", where), JsonPath(where, "start_s"));
       s.end_s = JsonNumber(JsonField(l, "end_s", where), JsonPath(where, "end_s"));
-      if (!(s.end_s > s.start_s)) throw ConfigError(JsonPath(where, "end_s"), "must be after start_s");
+      if (!(s.end_s > s.start_s))
+        throw ConfigError(JsonPath(where, "end_s"), "must be after start_s");
       out.push_back(s);
     }
     return FromSchedule(std::move(out));
   }
-  const double r = range_m > 0 ? range_m : JsonNumber(JsonField(root, "range_m", path + ":"), path + ": range_m");
+  const double r = range_m > 0
+                       ? range_m
+                       : JsonNumber(JsonField(root, "range_m", path + ":"), path + ": range_m");
   if (!(r > 0)) throw ConfigError(path + ": range_m", "must be > 0");
   std::map<uint32_t, PositionTrack> tracks;
   const std::string at = JsonPath(path + ":", "tracks");
@@ -56,10 +59,12 @@ Channel Channel::FromFile(const std::string& path, double range_m) {
     const uint32_t robot = RobotId(JsonField(t, "robot", where), JsonPath(where, "robot"));
     PositionTrack track;
     const std::string t_at = JsonPath(where, "t_s"), p_at = JsonPath(where, "position");
-    for (const Json& x : JsonArray(JsonField(t, "t_s", where), t_at)) track.t_s.push_back(JsonNumber(x, t_at));
+    for (const Json& x : JsonArray(JsonField(t, "t_s", where), t_at))
+      track.t_s.push_back(JsonNumber(x, t_at));
     for (const Json& p : JsonArray(JsonField(t, "position", where), p_at)) {
       JsonArray(p, p_at, 3);
-      track.position.emplace_back(JsonNumber(p[0], p_at), JsonNumber(p[1], p_at), JsonNumber(p[2], p_at));
+      track.position.emplace_back(JsonNumber(p[0], p_at), JsonNumber(p[1], p_at),
+                                  JsonNumber(p[2], p_at));
     }
     if (track.t_s.empty() || track.t_s.size() != track.position.size()) {
       throw ConfigError(where, "t_s and position must be non-empty and of one length");
@@ -67,7 +72,8 @@ Channel Channel::FromFile(const std::string& path, double range_m) {
     for (size_t k = 1; k < track.t_s.size(); ++k) {
       if (!(track.t_s[k] > track.t_s[k - 1])) throw ConfigError(t_at, "must increase");
     }
-    if (!tracks.emplace(robot, std::move(track)).second) throw ConfigError(JsonPath(where, "robot"), "repeats robot " + std::to_string(robot));
+    if (!tracks.emplace(robot, std::move(track)).second)
+      throw ConfigError(JsonPath(where, "robot"), "repeats robot " + std::to_string(robot));
   }
   return FromTracks(std::move(tracks), r);
 }
@@ -99,7 +105,8 @@ bool Channel::Up(uint32_t a, uint32_t b, double t) const {
   return false;
 }
 
-void WriteChannelFile(const std::map<uint32_t, PositionTrack>& tracks, double range_m, const std::string& path) {
+void WriteChannelFile(const std::map<uint32_t, PositionTrack>& tracks, double range_m,
+                      const std::string& path) {
   Json root;
   root["range_m"] = range_m;
   Json list = Json::array();

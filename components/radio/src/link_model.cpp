@@ -24,8 +24,8 @@ bool RadioParams::IsValid(std::string* why) const {
 }
 
 RadioParams RadioParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "period_ms", "loss", "seed",
-                     "rendezvous", "epoch_unix_s", "neighbours"});
+  n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "period_ms", "loss",
+                     "seed", "rendezvous", "epoch_unix_s", "neighbours"});
   RadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -84,7 +84,8 @@ void LinkModel::Refused(int64_t to, uint64_t bytes, double t_s) {
   if (l.messages > 0) --l.messages;
   ++l.refused;
   const size_t second = t_s > 0 ? static_cast<size_t>(t_s) : 0;
-  if (second < l.bytes_per_second.size()) l.bytes_per_second[second] -= std::min(l.bytes_per_second[second], bytes);
+  if (second < l.bytes_per_second.size())
+    l.bytes_per_second[second] -= std::min(l.bytes_per_second[second], bytes);
 }
 
 Json LinkModel::LinksJson() const {

@@ -16,8 +16,8 @@
 #include <deque>
 #include <map>
 #include <mutex>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
@@ -56,8 +56,8 @@ bool MissionRadioParams::IsValid(std::string* why) const {
 }
 
 MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed", "channel", "range_m",
-                     "expect_readers", "cloud_chunks", "expect_optimizer"});
+  n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed",
+                     "channel", "range_m", "expect_readers", "cloud_chunks", "expect_optimizer"});
   MissionRadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -112,8 +112,9 @@ struct Path {
   std::map<uint32_t, Count> crossed, delivered;
   dds::Reader<Type> robot_in, team_in;
 
-  Path(const char* topic, uint32_t robot, const dds::Participant& robot_domain, const dds::Participant& team,
-       const MissionRadioParams& p, std::map<uint32_t, std::shared_ptr<double>>* link_free_at, std::mutex* mutex,
+  Path(const char* topic, uint32_t robot, const dds::Participant& robot_domain,
+       const dds::Participant& team, const MissionRadioParams& p,
+       std::map<uint32_t, std::shared_ptr<double>>* link_free_at, std::mutex* mutex,
        std::function<void()> wake)
       : to_robot(robot_domain, topic),
         robot_in(robot_domain, topic,
@@ -123,13 +124,14 @@ struct Path {
                    from_robot.push_back(s);
                    if (wake) wake();
                  }),
-        team_in(team, topic,
-                [this, robot, mutex, wake](const Sample& s) {
-                  std::lock_guard<std::mutex> lock(*mutex);
-                  from_team.push_back(s);
-                  if (wake) wake();
-                },
-                dds::ReaderOptions{"", {InboxPartition(p, robot)}}) {
+        team_in(
+            team, topic,
+            [this, robot, mutex, wake](const Sample& s) {
+              std::lock_guard<std::mutex> lock(*mutex);
+              from_team.push_back(s);
+              if (wake) wake();
+            },
+            dds::ReaderOptions{"", {InboxPartition(p, robot)}}) {
     for (uint32_t peer : p.team) {
       if (peer == robot) continue;
       dds::WriterOptions w;
@@ -177,7 +179,8 @@ struct MissionRadioComponent::Impl {
   LinkModel accounting;  // bytes, messages and drops per link (always up: the channel decides)
   dds::Participant team;
   std::mutex mutex;
-  std::map<uint32_t, std::shared_ptr<double>> link_free_at;  // one transmitter per link, all kinds share it
+  std::map<uint32_t, std::shared_ptr<double>>
+      link_free_at;  // one transmitter per link, all kinds share it
   Path<MapType> maps;
   Path<ClosureType> closures;
   std::unique_ptr<Path<ChunkType>> chunks;  // params.cloud_chunks
@@ -189,7 +192,7 @@ struct MissionRadioComponent::Impl {
   bool solver_sent = false;  // solver samples left for a peer in this step
   dds::Writer<LinkType> link_writer;
   clock::ClockFollower clock;
-  std::map<uint32_t, bool> up;  // by peer
+  std::map<uint32_t, bool> up;            // by peer
   std::map<uint32_t, double> first_up_s;  // by peer
   // Wire bytes to each peer's radio while the link was up (discovery and protocol traffic
   // flow on the team domain whether or not the simulated link is up).
@@ -223,17 +226,25 @@ struct MissionRadioComponent::Impl {
         channel(Channel::FromFile(params.channel, params.range_m)),
         accounting(robot, AccountingParams(params)),
         team(TeamOptions(robot, params)),
-        maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
-        closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
-        chunks(params.cloud_chunks ? std::make_unique<Path<ChunkType>>(dds::kCloudChunkTopic, robot, *o.participant, team,
-                                                                        params, &link_free_at, &mutex, o.wake)
-                                   : nullptr),
-        iterates(dds::kDgsIterateTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
-        statuses(dds::kDgsStatusTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
-        beacons(dds::kTeamBeaconTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
-        runs(dds::kTeamRunTopic, robot, *o.participant, team, params, &link_free_at, &mutex, o.wake),
+        maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
+             o.wake),
+        closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &link_free_at,
+                 &mutex, o.wake),
+        chunks(params.cloud_chunks
+                   ? std::make_unique<Path<ChunkType>>(dds::kCloudChunkTopic, robot, *o.participant,
+                                                       team, params, &link_free_at, &mutex, o.wake)
+                   : nullptr),
+        iterates(dds::kDgsIterateTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
+                 o.wake),
+        statuses(dds::kDgsStatusTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
+                 o.wake),
+        beacons(dds::kTeamBeaconTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
+                o.wake),
+        runs(dds::kTeamRunTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
+             o.wake),
         link_writer(*o.participant, dds::kLinkStatusTopic),
-        clock(*o.participant, robot, "mission_radio", {ClockPhase::kDeliver, ClockPhase::kSend}, o.wake) {
+        clock(*o.participant, robot, "mission_radio", {ClockPhase::kDeliver, ClockPhase::kSend},
+              o.wake) {
     for (uint32_t peer : params.team) {
       if (peer != robot) up[peer] = false;
     }
@@ -251,7 +262,9 @@ struct MissionRadioComponent::Impl {
     f("team_run", runs);
   }
 
-  void Fail(const std::string& what) { throw Error("mission_radio " + std::to_string(robot) + ": " + what); }
+  void Fail(const std::string& what) {
+    throw Error("mission_radio " + std::to_string(robot) + ": " + what);
+  }
 
   void Deliver(double t) {
     for (auto& [peer, is_up] : up) {
@@ -281,11 +294,14 @@ struct MissionRadioComponent::Impl {
       e["peer"] = peer;
       e["up"] = now_up;
       events.push_back(std::move(e));
-      std::fprintf(stderr, "[mission_radio %u] t = %.2f s: link to robot %u %s\n", robot, t, peer, now_up ? "up" : "down");
+      std::fprintf(stderr, "[mission_radio %u] t = %.2f s: link to robot %u %s\n", robot, t, peer,
+                   now_up ? "up" : "down");
     }
     ForEachPath([&](const char*, auto& path) { DeliverPath(&path, t); });
     bool acked = link_writer.WaitForAcknowledgments(kAckTimeout);
-    ForEachPath([&](const char*, auto& path) { acked = acked && path.to_robot.WaitForAcknowledgments(kAckTimeout); });
+    ForEachPath([&](const char*, auto& path) {
+      acked = acked && path.to_robot.WaitForAcknowledgments(kAckTimeout);
+    });
     if (!acked) Fail("the robot's readers did not acknowledge within 60 s");
   }
 
@@ -317,7 +333,9 @@ struct MissionRadioComponent::Impl {
   static int64_t Addressee(const msg::dds_::CloudChunk_& s) { return s.to_robot(); }
   static int64_t Addressee(const msg::dds_::DgsIterate_& s) { return s.to_robot(); }
   template <class S>
-  static int64_t Addressee(const S&) { return -1; }  // statuses, beacons, run calls: every robot in range
+  static int64_t Addressee(const S&) {
+    return -1;
+  }  // statuses, beacons, run calls: every robot in range
 
   // What has crossed by `until` (the next step: a sample handed over now whose bytes take less
   // than one step arrives at the next step's deliver phase) leaves for the peer. Returns whether
@@ -347,7 +365,8 @@ struct MissionRadioComponent::Impl {
           ++lost;
           continue;
         }
-        if (!path->to_peer.at(peer)->Write(item.sample)) Fail("DDS refused a sample for robot " + std::to_string(peer));
+        if (!path->to_peer.at(peer)->Write(item.sample))
+          Fail("DDS refused a sample for robot " + std::to_string(peer));
         auto& c = path->crossed[peer];
         c.bytes += item.bytes;
         ++c.samples;
@@ -382,15 +401,16 @@ struct MissionRadioComponent::Impl {
   }
 
   bool Busy() {
-    return solver_sent || iterates.InFlight(&mutex) || statuses.InFlight(&mutex) || runs.InFlight(&mutex);
+    return solver_sent || iterates.InFlight(&mutex) || statuses.InFlight(&mutex) ||
+           runs.InFlight(&mutex);
   }
 
   void Spin() {
     const auto tick = clock.PendingWhenReady([this] {
       const int o = params.expect_optimizer;
       return maps.Matched(params.expect_readers) && closures.Matched(params.expect_readers) &&
-             (!chunks || chunks->Matched(params.expect_readers)) && iterates.Matched(o) && statuses.Matched(o) &&
-             beacons.Matched(o) && runs.Matched(o) &&
+             (!chunks || chunks->Matched(params.expect_readers)) && iterates.Matched(o) &&
+             statuses.Matched(o) && beacons.Matched(o) && runs.Matched(o) &&
              static_cast<int>(link_writer.matched_readers()) >= params.expect_readers + o;
     });
     if (!tick) return;
@@ -528,8 +548,10 @@ std::string MissionRadioComponent::Status() const {
     if (u) links += (links.empty() ? "" : ",") + std::to_string(peer);
   }
   char line[256];
-  std::snprintf(line, sizeof(line), "mission_radio robot %u: t = %.2f s, links up to [%s], %llu delivered, %llu lost",
-                impl_->robot, impl_->clock.now_s(), links.c_str(), static_cast<unsigned long long>(impl_->delivered),
+  std::snprintf(line, sizeof(line),
+                "mission_radio robot %u: t = %.2f s, links up to [%s], %llu delivered, %llu lost",
+                impl_->robot, impl_->clock.now_s(), links.c_str(),
+                static_cast<unsigned long long>(impl_->delivered),
                 static_cast<unsigned long long>(impl_->lost));
   return line;
 }

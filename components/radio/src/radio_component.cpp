@@ -8,9 +8,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <functional>
-#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -111,8 +111,9 @@ struct Bridge {
   dds::Writer<Type> robot_out, team_out;
   dds::Reader<Type> robot_in, team_in;
 
-  Bridge(const char* topic, uint32_t robot, const dds::Participant& robot_domain, const dds::Participant& team,
-         const RadioParams& p, std::mutex* mutex, std::function<void()> wake, Addressee to)
+  Bridge(const char* topic, uint32_t robot, const dds::Participant& robot_domain,
+         const dds::Participant& team, const RadioParams& p, std::mutex* mutex,
+         std::function<void()> wake, Addressee to)
       : addressee(std::move(to)),
         robot_out(robot_domain, topic),
         team_out(team, topic, LimitedWriter(robot, p)),
@@ -123,15 +124,16 @@ struct Bridge {
                    to_team.push_back(s);
                    if (wake) wake();
                  }),
-        team_in(team, topic,
-                [this, robot, mutex, wake](const Sample& s) {
-                  const int64_t to = addressee(s);
-                  if (s.robot_id() == robot || (to >= 0 && to != robot)) return;
-                  std::lock_guard<std::mutex> lock(*mutex);
-                  to_robot.push_back(s);
-                  if (wake) wake();
-                },
-                TeamReader(p)) {}
+        team_in(
+            team, topic,
+            [this, robot, mutex, wake](const Sample& s) {
+              const int64_t to = addressee(s);
+              if (s.robot_id() == robot || (to >= 0 && to != robot)) return;
+              std::lock_guard<std::mutex> lock(*mutex);
+              to_robot.push_back(s);
+              if (wake) wake();
+            },
+            TeamReader(p)) {}
 };
 }  // namespace
 
@@ -169,7 +171,8 @@ struct RadioComponent::Impl {
 
   double Now() const {
     if (params.epoch_unix_s > 0) {
-      return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() -
+      return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+                 .count() -
              params.epoch_unix_s;
     }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -200,29 +203,33 @@ struct RadioComponent::Impl {
                             statuses_to_team.push_back(s);
                             if (wake) wake();
                           }),
-        team_iterates_in(team, dds::kDgsIterateTopic,
-                         [this](const Iterate& s) {
-                           if (s.to_robot() != robot || s.robot_id() == robot) return;
-                           std::lock_guard<std::mutex> lock(mutex);
-                           iterates_to_robot.push_back(s);
-                            if (wake) wake();
-                         },
-                         IterateReader(robot, params)),
-        team_statuses_in(team, dds::kDgsStatusTopic,
-                         [this](const StatusMsg& s) {
-                           if (s.robot_id() == robot) return;
-                           std::lock_guard<std::mutex> lock(mutex);
-                           statuses_to_robot.push_back(s);
-                            if (wake) wake();
-                         },
-                         TeamReader(params)),
+        team_iterates_in(
+            team, dds::kDgsIterateTopic,
+            [this](const Iterate& s) {
+              if (s.to_robot() != robot || s.robot_id() == robot) return;
+              std::lock_guard<std::mutex> lock(mutex);
+              iterates_to_robot.push_back(s);
+              if (wake) wake();
+            },
+            IterateReader(robot, params)),
+        team_statuses_in(
+            team, dds::kDgsStatusTopic,
+            [this](const StatusMsg& s) {
+              if (s.robot_id() == robot) return;
+              std::lock_guard<std::mutex> lock(mutex);
+              statuses_to_robot.push_back(s);
+              if (wake) wake();
+            },
+            TeamReader(params)),
         object_maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, wake,
                     [](const msg::dds_::ObjectMapUpdate_&) { return int64_t{-1}; }),
-        loop_closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, wake,
-                      [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }) {
+        loop_closures(
+            dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, wake,
+            [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }) {
     for (uint32_t to : params.neighbours) {
       if (to != robot && !iterates_out_to.count(to)) {
-        iterates_out_to[to] = std::make_unique<dds::Writer<IterateType>>(team, dds::kDgsIterateTopic, IterateWriter(to, params));
+        iterates_out_to[to] = std::make_unique<dds::Writer<IterateType>>(
+            team, dds::kDgsIterateTopic, IterateWriter(to, params));
       }
     }
   }
@@ -337,9 +344,10 @@ std::string RadioComponent::Status() const {
   std::snprintf(line, sizeof(line),
                 "radio robot %u: %llu out, %llu dropped, %llu in, %llu write failures, link %s, "
                 "team writers matched %zu/%zu",
-                impl_->robot, static_cast<unsigned long long>(out), static_cast<unsigned long long>(dropped),
-                static_cast<unsigned long long>(in), static_cast<unsigned long long>(failures), up ? "up" : "down",
-                matched_iterates, matched_statuses);
+                impl_->robot, static_cast<unsigned long long>(out),
+                static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(in),
+                static_cast<unsigned long long>(failures), up ? "up" : "down", matched_iterates,
+                matched_statuses);
   return line;
 }
 

@@ -1,10 +1,10 @@
 #include "rendezvous/radio/channel.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "rendezvous/interfaces/errors.h"
 
@@ -12,7 +12,8 @@ namespace rendezvous::radio {
 namespace {
 
 std::string TempFile(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / ("channel_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("channel_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
@@ -60,12 +61,18 @@ TEST(Channel, MalformedFilesNameTheField) {
     return std::string("no error");
   };
   EXPECT_NE(error(R"({"tracks": []})").find("range_m"), std::string::npos);
-  EXPECT_NE(error(R"({"range_m": 3, "tracks": [{"robot": 0, "t_s": [0, 0], "position": [[0,0,0],[1,1,1]]}]})").find("must increase"),
+  EXPECT_NE(
+      error(
+          R"({"range_m": 3, "tracks": [{"robot": 0, "t_s": [0, 0], "position": [[0,0,0],[1,1,1]]}]})")
+          .find("must increase"),
+      std::string::npos);
+  EXPECT_NE(error(R"({"range_m": 3, "tracks": [{"robot": -1, "t_s": [0], "position": [[0,0,0]]}]})")
+                .find("robot"),
             std::string::npos);
-  EXPECT_NE(error(R"({"range_m": 3, "tracks": [{"robot": -1, "t_s": [0], "position": [[0,0,0]]}]})").find("robot"),
+  EXPECT_NE(error(R"({"links": [{"robots": [0], "start_s": 0, "end_s": 1}]})").find("robots"),
             std::string::npos);
-  EXPECT_NE(error(R"({"links": [{"robots": [0], "start_s": 0, "end_s": 1}]})").find("robots"), std::string::npos);
-  EXPECT_NE(error(R"({"links": [{"robots": [0, 1], "start_s": 2, "end_s": 1}]})").find("end_s"), std::string::npos);
+  EXPECT_NE(error(R"({"links": [{"robots": [0, 1], "start_s": 2, "end_s": 1}]})").find("end_s"),
+            std::string::npos);
   EXPECT_NE(error("{").find("bad.json"), std::string::npos);
 }
 

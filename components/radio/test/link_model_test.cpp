@@ -1,8 +1,10 @@
+#include "rendezvous/radio/link_model.h"
+
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/radio/link_model.h"
 
 namespace rendezvous::radio {
 namespace {

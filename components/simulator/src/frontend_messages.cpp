@@ -8,7 +8,9 @@
 namespace rendezvous::simulator {
 using idl::PutPose;
 
-uint64_t StampNs(double stamp_s) { return static_cast<uint64_t>(std::llround(std::max(0.0, stamp_s) * 1e9)); }
+uint64_t StampNs(double stamp_s) {
+  return static_cast<uint64_t>(std::llround(std::max(0.0, stamp_s) * 1e9));
+}
 
 msg::dds_::PointCloud_ ToPointCloudIdl(uint32_t robot, uint64_t keyframe, const Keyframe& kf) {
   msg::dds_::PointCloud_ out;
@@ -39,7 +41,8 @@ Eigen::Matrix3d DetectionCovariance(const Detection& d, const CameraParams& came
 }
 
 msg::dds_::ObjectDetection_ ToDetectionIdl(uint32_t robot, uint64_t keyframe, const Detection& d,
-                                           const std::string& class_name, const CameraParams& camera) {
+                                           const std::string& class_name,
+                                           const CameraParams& camera) {
   msg::dds_::ObjectDetection_ out;
   out.robot_id(robot);
   out.keyframe(keyframe);

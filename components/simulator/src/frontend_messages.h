@@ -23,7 +23,8 @@ msg::dds_::PointCloud_ ToPointCloudIdl(uint32_t robot, uint64_t keyframe, const 
 Eigen::Matrix3d DetectionCovariance(const Detection& d, const CameraParams& camera);
 
 msg::dds_::ObjectDetection_ ToDetectionIdl(uint32_t robot, uint64_t keyframe, const Detection& d,
-                                           const std::string& class_name, const CameraParams& camera);
+                                           const std::string& class_name,
+                                           const CameraParams& camera);
 
 /// T_odom_keyframe: the dead-reckoned pose (the composed odometry, identity at keyframe 0).
 msg::dds_::Keyframe_ ToKeyframeIdl(uint32_t robot, uint64_t index, const Keyframe& kf,

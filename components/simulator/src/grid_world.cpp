@@ -19,7 +19,8 @@ bool GridWorldParams::IsValid(std::string* why) const {
   if (!(spacing_m > 0)) return fail("spacing_m must be > 0");
   if (!(translation_sigma_m > 0)) return fail("translation_sigma_m must be > 0");
   if (!(rotation_sigma_rad > 0)) return fail("rotation_sigma_rad must be > 0");
-  if (!(loop_probability >= 0 && loop_probability <= 1)) return fail("loop_probability must be in [0, 1]");
+  if (!(loop_probability >= 0 && loop_probability <= 1))
+    return fail("loop_probability must be in [0, 1]");
   if (!(inter_robot_probability >= 0 && inter_robot_probability <= 1))
     return fail("inter_robot_probability must be in [0, 1]");
   return true;

@@ -36,7 +36,7 @@ void WriteGroundTruth(const ObjectWorld& world, const std::string& dir) {
   const std::filesystem::path base(dir);
   for (const RobotRun& run : world.robots) {
     WriteRunTum(run, world.params.keyframe_period_s,
-             (base / ("robot" + std::to_string(run.robot_id) + "_gt.tum")).string());
+                (base / ("robot" + std::to_string(run.robot_id) + "_gt.tum")).string());
   }
 
   Json objects = Json::array();

@@ -76,7 +76,8 @@ struct SimFrontendComponent::Impl {
         keyframe_writer(*o.participant, dds::kKeyframesTopic),
         clock(*o.participant, robot, "sim_frontend", {clock::ClockPhase::kSense}, o.wake) {
     if (robot >= world.robots.size()) {
-      throw ConfigError("sim_frontend", "robot " + std::to_string(robot) + " is not in a world of " +
+      throw ConfigError("sim_frontend", "robot " + std::to_string(robot) +
+                                            " is not in a world of " +
                                             std::to_string(world.robots.size()) + " robots");
     }
     run = &world.robots[robot];
@@ -85,7 +86,8 @@ struct SimFrontendComponent::Impl {
   void Check(bool written, const char* what, size_t k) {
     if (written) return;
     if (write_failures++ == 0) {
-      std::fprintf(stderr, "[sim_frontend %u] keyframe %zu: DDS refused the %s (history full?)\n", robot, k, what);
+      std::fprintf(stderr, "[sim_frontend %u] keyframe %zu: DDS refused the %s (history full?)\n",
+                   robot, k, what);
     }
   }
 
@@ -97,7 +99,8 @@ struct SimFrontendComponent::Impl {
     Check(cloud_writer.Write(ToPointCloudIdl(robot, k, kf)), "point cloud", k);
     for (const Detection& d : kf.detections) {
       // Detection::object_id (ground truth) stays here.
-      Check(detection_writer.Write(ToDetectionIdl(robot, k, d, world.classes[d.class_id].name, world.params.camera)),
+      Check(detection_writer.Write(
+                ToDetectionIdl(robot, k, d, world.classes[d.class_id].name, world.params.camera)),
             "detection", k);
       ++detections_sent;
     }
@@ -106,15 +109,15 @@ struct SimFrontendComponent::Impl {
 
   bool Matched() const {
     const size_t n = static_cast<size_t>(params.expect_readers);
-    return camera_writer.matched_readers() >= n && cloud_writer.matched_readers() >= n && detection_writer.matched_readers() >= n &&
-           keyframe_writer.matched_readers() >= n;
+    return camera_writer.matched_readers() >= n && cloud_writer.matched_readers() >= n &&
+           detection_writer.matched_readers() >= n && keyframe_writer.matched_readers() >= n;
   }
 
   void Spin() {
     const auto tick = clock.PendingWhenReady([this] { return Matched(); });
     if (!tick) return;
-    const bool keyframes_due =
-        next_keyframe < run->keyframes.size() && tick->Reached(run->keyframes[next_keyframe].stamp_s);
+    const bool keyframes_due = next_keyframe < run->keyframes.size() &&
+                               tick->Reached(run->keyframes[next_keyframe].stamp_s);
     // The camera before any keyframe, and again with each tick's keyframes: transient-local
     // history alone does not always reach a reader that matched late (Fast DDS 2.9, readers on
     // another participant in the same process).
@@ -122,14 +125,18 @@ struct SimFrontendComponent::Impl {
       Check(camera_writer.Write(camera), "camera info", next_keyframe);
       ++camera_sent;
     }
-    while (next_keyframe < run->keyframes.size() && tick->Reached(run->keyframes[next_keyframe].stamp_s)) {
+    while (next_keyframe < run->keyframes.size() &&
+           tick->Reached(run->keyframes[next_keyframe].stamp_s)) {
       Publish(next_keyframe++);
     }
     // The mapper acts on this tick's keyframes in the next phase: they must be in its queues.
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!camera_writer.WaitForAcknowledgments(kTimeout) || !cloud_writer.WaitForAcknowledgments(kTimeout) || !detection_writer.WaitForAcknowledgments(kTimeout) ||
+    if (!camera_writer.WaitForAcknowledgments(kTimeout) ||
+        !cloud_writer.WaitForAcknowledgments(kTimeout) ||
+        !detection_writer.WaitForAcknowledgments(kTimeout) ||
         !keyframe_writer.WaitForAcknowledgments(kTimeout)) {
-      throw Error("sim_frontend " + std::to_string(robot) + ": the readers did not acknowledge within 60 s");
+      throw Error("sim_frontend " + std::to_string(robot) +
+                  ": the readers did not acknowledge within 60 s");
     }
     clock.Ack(*tick);
   }
@@ -148,9 +155,11 @@ bool SimFrontendComponent::Done() const { return impl_->clock.finished(); }
 
 std::string SimFrontendComponent::Status() const {
   char line[200];
-  std::snprintf(line, sizeof(line), "sim_frontend robot %u: published keyframe %zu/%zu, %zu detections, camera info %zu times, %zu write failures",
-                impl_->robot, impl_->next_keyframe, impl_->run->keyframes.size(), impl_->detections_sent,
-                impl_->camera_sent, impl_->write_failures);
+  std::snprintf(line, sizeof(line),
+                "sim_frontend robot %u: published keyframe %zu/%zu, %zu detections, camera info "
+                "%zu times, %zu write failures",
+                impl_->robot, impl_->next_keyframe, impl_->run->keyframes.size(),
+                impl_->detections_sent, impl_->camera_sent, impl_->write_failures);
   return line;
 }
 

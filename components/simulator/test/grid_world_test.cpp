@@ -1,7 +1,8 @@
+#include "rendezvous/simulator/grid_world.h"
+
 #include <gtest/gtest.h>
 
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/simulator/grid_world.h"
 
 namespace rendezvous::simulator {
 namespace {

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"

@@ -17,9 +17,9 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-#include <nlohmann/json.hpp>
 
 #include "frontend_messages.h"
 #include "rendezvous/dds/endpoints.h"
@@ -65,18 +65,21 @@ std::unique_ptr<dds::Participant> MakeParticipant() {
 }
 
 // The lockstep clock for the components under test, in this process.
-std::unique_ptr<Component> MakeClock(dds::Participant* p, const std::string& consumer, double step_s, double end_s,
-                                     double speedup) {
+std::unique_ptr<Component> MakeClock(dds::Participant* p, const std::string& consumer,
+                                     double step_s, double end_s, double speedup) {
   ComponentOptions o;
   o.name = "clock";
   o.participant = p;
   o.output_dir = ::testing::TempDir();
-  o.params = ParamNode::Parse("step_s: " + std::to_string(step_s) + "\nend_s: " + std::to_string(end_s) +
-                              "\nspeedup: " + std::to_string(speedup) + "\nconsumers: [" + consumer + "]\n");
+  o.params = ParamNode::Parse(
+      "step_s: " + std::to_string(step_s) + "\nend_s: " + std::to_string(end_s) +
+      "\nspeedup: " + std::to_string(speedup) + "\nconsumers: [" + consumer + "]\n");
   return ComponentRegistry::Create("clock", o);
 }
 
-ObjectWorld SmallWorld() { return MakeObjectWorld(SimFrontendParams::FromParams(Section("sim_frontend", "")).world); }
+ObjectWorld SmallWorld() {
+  return MakeObjectWorld(SimFrontendParams::FromParams(Section("sim_frontend", "")).world);
+}
 
 TEST(SimFrontendParams, DefaultsAreValid) {
   std::string why;
@@ -90,14 +93,16 @@ TEST(SimFrontendParams, MalformedFieldsAreNamed) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("expect_readers"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(SimFrontendParams::FromParams(Section("sim_frontend", "  ground_truth: true\n")), ConfigError);
+  EXPECT_THROW(SimFrontendParams::FromParams(Section("sim_frontend", "  ground_truth: true\n")),
+               ConfigError);
 }
 
 TEST(FrontendMessages, KeyframeCarriesOdometryInformationAndDetectionCount) {
   Keyframe kf;
   kf.stamp_s = 12.5;
-  kf.T_prev_this = Pose3::FromQuaternion(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())),
-                                         Eigen::Vector3d(0.4, -0.1, 0.02));
+  kf.T_prev_this = Pose3::FromQuaternion(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d(0.4, -0.1, 0.02));
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) kf.information(i, j) = i == j ? 100.0 + i : 0.5;
   }
@@ -189,14 +194,13 @@ TEST(SimFrontend, PublishesEveryKeyframeCloudFirstKeyframeLastInOneProcess) {
   o.participant = participant.get();
   auto frontend = ComponentRegistry::Create("sim_frontend", o);
   // The whole mission as fast as the acknowledgements allow.
-  auto clock = MakeClock(participant.get(), "0/sim_frontend", 0.5, run.keyframes.back().stamp_s, 0.0);
+  auto clock =
+      MakeClock(participant.get(), "0/sim_frontend", 0.5, run.keyframes.back().stamp_s, 0.0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (std::chrono::steady_clock::now() < deadline && !frontend->Done()) {
     clock->Spin();
     frontend->Spin();
-    {
-      std::lock_guard<std::mutex> lock(got.mutex);
-    }
+    { std::lock_guard<std::mutex> lock(got.mutex); }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   EXPECT_TRUE(frontend->Done()) << frontend->Status();
@@ -239,7 +243,8 @@ TEST(SimFrontend, PublishesEveryKeyframeCloudFirstKeyframeLastInOneProcess) {
       EXPECT_EQ(first_event[k], i) << got.events[i];
     }
   }
-  for (const auto& [k, i] : keyframe_event) EXPECT_EQ(i, first_event[k] + 1 + got.detections[k]) << k;
+  for (const auto& [k, i] : keyframe_event)
+    EXPECT_EQ(i, first_event[k] + 1 + got.detections[k]) << k;
 }
 
 TEST(PointCloudTopic, DeliversBurstsOfFullFramesInOneProcess) {
@@ -247,10 +252,11 @@ TEST(PointCloudTopic, DeliversBurstsOfFullFramesInOneProcess) {
   constexpr size_t kClouds = 1500, kPoints = 64 * 48;  // a full 64 x 48 frame: 37 kB
   std::mutex mutex;
   std::vector<uint64_t> sizes;
-  dds::Reader<CloudType> reader(*participant, dds::kPointCloudTopic, [&](const msg::dds_::PointCloud_& s) {
-    std::lock_guard<std::mutex> lock(mutex);
-    sizes.push_back(s.xyz().size());
-  });
+  dds::Reader<CloudType> reader(*participant, dds::kPointCloudTopic,
+                                [&](const msg::dds_::PointCloud_& s) {
+                                  std::lock_guard<std::mutex> lock(mutex);
+                                  sizes.push_back(s.xyz().size());
+                                });
   dds::Writer<CloudType> writer(*participant, dds::kPointCloudTopic);
   EXPECT_EQ(writer.profile(), dds::kPointCloudTopic);
   msg::dds_::PointCloud_ m;
@@ -278,18 +284,21 @@ TEST(PointCloudTopic, DeliversBurstsOfFullFramesInOneProcess) {
 TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   const ObjectWorld world = SmallWorld();
   const std::string out =
-      (std::filesystem::temp_directory_path() / ("sim_frontend_test_" + std::to_string(::getpid()))).string();
+      (std::filesystem::temp_directory_path() / ("sim_frontend_test_" + std::to_string(::getpid())))
+          .string();
   std::filesystem::create_directories(out);
   // The robot's catalogue: the world's classes (symmetry does not matter here).
   objects::ObjectCatalogue catalogue;
-  for (const ObjectClass& c : world.classes) catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
+  for (const ObjectClass& c : world.classes)
+    catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
   objects::WriteCatalogue(catalogue, out + "/catalogue");
   auto participant = MakeParticipant();
   ComponentOptions o;
   o.robot_id = 0;
   o.name = "object_mapper";
-  o.params = ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out + "/catalogue\n")
-                 .Section("object_mapper");
+  o.params =
+      ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out + "/catalogue\n")
+          .Section("object_mapper");
   o.participant = participant.get();
   o.output_dir = out;
   auto mapper = ComponentRegistry::Create("object_mapper", o);
@@ -300,7 +309,8 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   auto write_camera = [&](const msg::dds_::CameraInfo_& m) {
     ASSERT_TRUE(cameras.Write(m));
     ASSERT_TRUE(cameras.WaitForAcknowledgments(std::chrono::seconds(5)));
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the mapper's reader keeps the latest only
+    std::this_thread::sleep_for(
+        std::chrono::milliseconds(50));  // the mapper's reader keeps the latest only
   };
   msg::dds_::CameraInfo_ bad_camera = idl::ToIdl(0, camera);
   bad_camera.k()[0] = -1.0;
@@ -358,7 +368,9 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   // Ticks every 0.5 s of wall time to t = 2 s: keyframe 0 is processed at the first.
   auto clock = MakeClock(participant.get(), "0/object_mapper", 0.5, 2.0, 1.0);
   testing::internal::CaptureStderr();
-  for (int i = 0; i < 3000 && !mapper->Done() && mapper->Status().find(": 1 keyframes processed") == std::string::npos; ++i) {
+  for (int i = 0; i < 3000 && !mapper->Done() &&
+                  mapper->Status().find(": 1 keyframes processed") == std::string::npos;
+       ++i) {
     clock->Spin();
     mapper->Spin();
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -373,12 +385,14 @@ TEST(ObjectMapperInput, RejectsHostileFrontendSamplesAndKeepsMapping) {
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_TRUE(mapper->Done()) << mapper->Status();
   mapper->Shutdown();
-  for (const char* why : {"CameraInfo_.k[0] (fx)", "CameraInfo_: from robot 5",
-                          "CameraInfo_: differs from the camera received first", "PointCloud_ 0: xyz: point 1 is not finite", "class_id: unknown class 99",
-                          "class_name 'not_a_class'", "more detections than Keyframe_.num_detections 3",
-                          "Keyframe_ 0: duplicate", "PointCloud_ 1: xyz has 7 floats", "Keyframe_ 1: odometry.quaternion",
-                          "from robot 5", "keyframes ahead", "Keyframe_ 2: information: non-finite",
-                          "Keyframe_ 0: keyframe already processed"}) {
+  for (const char* why :
+       {"CameraInfo_.k[0] (fx)", "CameraInfo_: from robot 5",
+        "CameraInfo_: differs from the camera received first",
+        "PointCloud_ 0: xyz: point 1 is not finite", "class_id: unknown class 99",
+        "class_name 'not_a_class'", "more detections than Keyframe_.num_detections 3",
+        "Keyframe_ 0: duplicate", "PointCloud_ 1: xyz has 7 floats",
+        "Keyframe_ 1: odometry.quaternion", "from robot 5", "keyframes ahead",
+        "Keyframe_ 2: information: non-finite", "Keyframe_ 0: keyframe already processed"}) {
     EXPECT_NE(err.find(why), std::string::npos) << why << "\n" << err;
   }
   EXPECT_NE(err.find("never completed"), std::string::npos) << err;
@@ -403,33 +417,40 @@ TEST(ObjectMapperParams, CatalogueIsRequiredAndNamed) {
   o.name = "object_mapper";
   o.participant = participant.get();
   o.output_dir = ::testing::TempDir();
-  for (const std::string& yaml : {std::string("object_mapper:\n  expect_readers: 0\n"),
-                                  std::string("object_mapper:\n  catalogue: /nonexistent/catalogue\n"),
-                                  std::string("object_mapper:\n  catalogue: \"\"\n")}) {
+  for (const std::string& yaml :
+       {std::string("object_mapper:\n  expect_readers: 0\n"),
+        std::string("object_mapper:\n  catalogue: /nonexistent/catalogue\n"),
+        std::string("object_mapper:\n  catalogue: \"\"\n")}) {
     o.params = ParamNode::Parse(yaml).Section("object_mapper");
     try {
       ComponentRegistry::Create("object_mapper", o);
       ADD_FAILURE() << "no exception for " << yaml;
     } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("object_mapper.catalogue"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("object_mapper.catalogue"), std::string::npos)
+          << e.what();
     }
   }
-  o.params = ParamNode::Parse("object_mapper:\n  catalogue: x\n  simulator: {}\n").Section("object_mapper");
-  EXPECT_THROW(ComponentRegistry::Create("object_mapper", o), ConfigError);  // no simulator any more
+  o.params = ParamNode::Parse("object_mapper:\n  catalogue: x\n  simulator: {}\n")
+                 .Section("object_mapper");
+  EXPECT_THROW(ComponentRegistry::Create("object_mapper", o),
+               ConfigError);  // no simulator any more
 }
 
 // Without a camera no keyframe can be checked: the mapper processes none and says why.
 TEST(ObjectMapperInput, WaitsForTheCamera) {
   const ObjectWorld world = SmallWorld();
-  const std::string out =
-      (std::filesystem::temp_directory_path() / ("sim_frontend_test_cam_" + std::to_string(::getpid()))).string();
+  const std::string out = (std::filesystem::temp_directory_path() /
+                           ("sim_frontend_test_cam_" + std::to_string(::getpid())))
+                              .string();
   objects::ObjectCatalogue catalogue;
-  for (const ObjectClass& c : world.classes) catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
+  for (const ObjectClass& c : world.classes)
+    catalogue.classes.push_back({c.name, c.extent, 1, c.model_points});
   objects::WriteCatalogue(catalogue, out + "/catalogue");
   auto participant = MakeParticipant();
   ComponentOptions o;
   o.name = "object_mapper";
-  o.params = ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out + "/catalogue/catalogue.yaml\n")
+  o.params = ParamNode::Parse("object_mapper:\n  expect_readers: 0\n  catalogue: " + out +
+                              "/catalogue/catalogue.yaml\n")
                  .Section("object_mapper");
   o.participant = participant.get();
   o.output_dir = out;
@@ -447,7 +468,8 @@ TEST(ObjectMapperInput, WaitsForTheCamera) {
   }
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_TRUE(mapper->Done()) << mapper->Status();
-  EXPECT_NE(mapper->Status().find("waiting for the camera info"), std::string::npos) << mapper->Status();
+  EXPECT_NE(mapper->Status().find("waiting for the camera info"), std::string::npos)
+      << mapper->Status();
   mapper->Shutdown();
   EXPECT_NE(err.find("no valid CameraInfo_ received"), std::string::npos) << err;
   EXPECT_EQ(ReadJsonFile(out + "/mission.json")["keyframes"], 0);

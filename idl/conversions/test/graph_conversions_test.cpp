@@ -11,9 +11,11 @@ namespace {
 
 PoseGraph TwoPosesAndAnObject() {
   PoseGraph g;
-  const Key a = Key::Pose(3, 0), b = Key::Pose(3, 1), o = Key::Object(3, 7), theirs = Key::Object(5, 2);
+  const Key a = Key::Pose(3, 0), b = Key::Pose(3, 1), o = Key::Object(3, 7),
+            theirs = Key::Object(5, 2);
   g.AddVariable(a, Pose3());
-  g.AddVariable(b, Pose3(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d(1, 2, 0)));
+  g.AddVariable(b, Pose3(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                         Eigen::Vector3d(1, 2, 0)));
   g.AddVariable(o, Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2, 0, 0.5)));
   g.AddVariable(theirs, Pose3());
   for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, o}, std::pair{o, theirs}}) {

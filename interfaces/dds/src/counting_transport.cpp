@@ -1,10 +1,10 @@
 #include "counting_transport.h"
 
-#include <fastdds/rtps/common/LocatorsIterator.hpp>
 #include <fastdds/rtps/network/SenderResource.h>
 #include <fastdds/rtps/transport/TransportReceiverInterface.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <fastdds/rtps/common/LocatorsIterator.hpp>
 #include <vector>
 
 namespace rendezvous::dds::detail {
@@ -40,7 +40,9 @@ class CountingTransport : public rtps::ChainingTransport {
       : ChainingTransport(d), counter_(d.counter) {}
 
   // The UDP transport's own settings (whitelist, message size), as Fast DDS expects them.
-  rtps::TransportDescriptorInterface* get_configuration() override { return low_level_transport_->get_configuration(); }
+  rtps::TransportDescriptorInterface* get_configuration() override {
+    return low_level_transport_->get_configuration();
+  }
 
   bool send(eprosima::fastrtps::rtps::SenderResource* low, const octet* buffer, uint32_t size,
             rtps::LocatorsIterator* begin, rtps::LocatorsIterator* end,
@@ -57,8 +59,8 @@ class CountingTransport : public rtps::ChainingTransport {
     return ok;
   }
 
-  void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size, const Locator_t& local,
-               const Locator_t& remote) override {
+  void receive(rtps::TransportReceiverInterface* next, const octet* buffer, uint32_t size,
+               const Locator_t& local, const Locator_t& remote) override {
     counter_->Received(size);
     next->OnDataReceived(buffer, size, local, remote);
   }
@@ -84,6 +86,8 @@ void WireCounter::Received(uint32_t bytes) {
   ++received.datagrams;
 }
 
-rtps::TransportInterface* CountingTransportDescriptor::create_transport() const { return new CountingTransport(*this); }
+rtps::TransportInterface* CountingTransportDescriptor::create_transport() const {
+  return new CountingTransport(*this);
+}
 
 }  // namespace rendezvous::dds::detail

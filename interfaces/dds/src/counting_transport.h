@@ -23,7 +23,8 @@ struct WireCounter {
   std::mutex mutex;
   Counts sent, received;
   std::map<std::pair<std::string, uint32_t>, Counts> sent_to;  // (address, port)
-  std::map<std::pair<std::string, uint32_t>, std::string> listener_of;  // discovered participants' locators
+  std::map<std::pair<std::string, uint32_t>, std::string>
+      listener_of;  // discovered participants' locators
 
   void Sent(const std::string& address, uint32_t port, uint32_t bytes);
   void Received(uint32_t bytes);
@@ -31,8 +32,9 @@ struct WireCounter {
 
 class CountingTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
  public:
-  CountingTransportDescriptor(std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level,
-                              std::shared_ptr<WireCounter> counter)
+  CountingTransportDescriptor(
+      std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level,
+      std::shared_ptr<WireCounter> counter)
       : ChainingTransportDescriptor(std::move(low_level)), counter(std::move(counter)) {}
   eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
 

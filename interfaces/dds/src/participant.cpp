@@ -138,14 +138,18 @@ void CheckLoopbackUp() {
 // datagrams.
 class DiscoveryListener : public fdds::DomainParticipantListener {
  public:
-  explicit DiscoveryListener(std::shared_ptr<detail::WireCounter> counter) : counter_(std::move(counter)) {}
-  void on_participant_discovery(fdds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  explicit DiscoveryListener(std::shared_ptr<detail::WireCounter> counter)
+      : counter_(std::move(counter)) {}
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     const std::string name = info.info.m_participantName.to_string();
     std::lock_guard<std::mutex> lock(counter_->mutex);
-    for (const auto* list : {&info.info.metatraffic_locators.unicast, &info.info.default_locators.unicast}) {
+    for (const auto* list :
+         {&info.info.metatraffic_locators.unicast, &info.info.default_locators.unicast}) {
       for (const Locator_t& l : *list) {
-        if (l.kind == LOCATOR_KIND_UDPv4) counter_->listener_of[{IPLocator::toIPv4string(l), l.port}] = name;
+        if (l.kind == LOCATOR_KIND_UDPv4)
+          counter_->listener_of[{IPLocator::toIPv4string(l), l.port}] = name;
       }
     }
   }
@@ -156,13 +160,16 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
 
 // Wraps each UDPv4 transport of `qos` in a counting transport; throws when shared memory (not
 // counted) is among the transports.
-std::shared_ptr<detail::WireCounter> CountWireBytes(fdds::DomainParticipantQos* qos, const std::string& where) {
+std::shared_ptr<detail::WireCounter> CountWireBytes(fdds::DomainParticipantQos* qos,
+                                                    const std::string& where) {
   auto counter = std::make_shared<detail::WireCounter>();
   for (auto& descriptor : qos->transport().user_transports) {
-    if (dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(descriptor.get()) != nullptr) {
-      throw ConfigError(where + " userTransports",
-                        "count_wire_bytes needs a profile without SHM (its bytes would bypass the count): use " +
-                            std::string(kLocalhostUdpParticipantProfile));
+    if (dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+            descriptor.get()) != nullptr) {
+      throw ConfigError(
+          where + " userTransports",
+          "count_wire_bytes needs a profile without SHM (its bytes would bypass the count): use " +
+              std::string(kLocalhostUdpParticipantProfile));
     }
     descriptor = std::make_shared<detail::CountingTransportDescriptor>(descriptor, counter);
   }
@@ -254,8 +261,8 @@ Participant::Participant(const ParticipantOptions& options) {
   }
   // The profile's transports and discovery, the caller's domain. The listener gets participant
   // discovery only (no status in the mask: readers' data stays with their own listeners).
-  state->participant = state->factory->create_participant(options.domain_id, qos, state->discovery_listener.get(),
-                                                          fdds::StatusMask::none());
+  state->participant = state->factory->create_participant(
+      options.domain_id, qos, state->discovery_listener.get(), fdds::StatusMask::none());
   if (state->participant == nullptr) {
     throw ConfigError(where, "Fast DDS could not create a participant on domain " +
                                  std::to_string(options.domain_id) + " (see its log)");

@@ -1,13 +1,12 @@
 // The counting transport: participants with count_wire_bytes count real datagrams (RTPS
 // headers, discovery, heartbeats, acknacks), at least the payload they carry, per destination.
 // Domains 160..169. Run inside `unshare -n` (loopback only).
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 
 #include <atomic>
-
 #include <chrono>
 #include <string>
 #include <thread>
@@ -65,7 +64,8 @@ TEST(WireCount, CountsAtLeastThePayloadPerDestination) {
   Participant a(Counted(162, "wire_a")), b(Counted(162, "wire_b"));
   std::atomic<int> received{0};
   Writer<ObjectMapUpdate_PubSubType> w(a, kObjectMapTopic);
-  Reader<ObjectMapUpdate_PubSubType> r(b, kObjectMapTopic, [&](const ObjectMapUpdate_&) { ++received; });
+  Reader<ObjectMapUpdate_PubSubType> r(b, kObjectMapTopic,
+                                       [&](const ObjectMapUpdate_&) { ++received; });
   ASSERT_TRUE(w.WaitForReaders(1, std::chrono::seconds(10)));
   const WireTraffic before = a.wire_traffic();
   constexpr int kSamples = 50;

@@ -18,10 +18,10 @@ class Participant;
 
 struct ComponentOptions {
   uint32_t robot_id = 0;
-  std::string name;                       ///< registered name, e.g. "optimizer"
-  ParamNode params;                       ///< this component's YAML section
+  std::string name;                         ///< registered name, e.g. "optimizer"
+  ParamNode params;                         ///< this component's YAML section
   dds::Participant* participant = nullptr;  ///< the process's participant (robot domain)
-  std::string output_dir = ".";           ///< where results go
+  std::string output_dir = ".";             ///< where results go
   /// Call from any thread (e.g. a DDS callback) when Spin() has work: the container then spins
   /// at once instead of at its next idle tick. May be empty.
   std::function<void()> wake;
@@ -46,7 +46,8 @@ class ComponentRegistry {
  public:
   static bool Register(const std::string& name, ComponentFactory factory);
   /// Throws ConfigError naming the unknown component (and listing the known ones).
-  static std::unique_ptr<Component> Create(const std::string& name, const ComponentOptions& options);
+  static std::unique_ptr<Component> Create(const std::string& name,
+                                           const ComponentOptions& options);
   static std::vector<std::string> Names();
 };
 
@@ -55,12 +56,14 @@ class ComponentRegistry {
 #define RENDEZVOUS_COMPONENT_CONCAT2(a, b) a##b
 #define RENDEZVOUS_COMPONENT_CONCAT(a, b) RENDEZVOUS_COMPONENT_CONCAT2(a, b)
 
-/// In the component's .cpp, at namespace scope: RENDEZVOUS_REGISTER_COMPONENT(ns::MyComponent, "name")
-#define RENDEZVOUS_REGISTER_COMPONENT(Class, name)                                          \
-  namespace {                                                                               \
-  const bool RENDEZVOUS_COMPONENT_CONCAT(registered_component_, __LINE__) =                 \
-      ::rendezvous::ComponentRegistry::Register(                                            \
-          name, [](const ::rendezvous::ComponentOptions& o) -> std::unique_ptr<::rendezvous::Component> { \
-            return std::make_unique<Class>(o);                                              \
-          });                                                                               \
+/// In the component's .cpp, at namespace scope: RENDEZVOUS_REGISTER_COMPONENT(ns::MyComponent,
+/// "name")
+#define RENDEZVOUS_REGISTER_COMPONENT(Class, name)                                                \
+  namespace {                                                                                     \
+  const bool RENDEZVOUS_COMPONENT_CONCAT(registered_component_, __LINE__) =                       \
+      ::rendezvous::ComponentRegistry::Register(name,                                             \
+                                                [](const ::rendezvous::ComponentOptions& o)       \
+                                                    -> std::unique_ptr<::rendezvous::Component> { \
+                                                  return std::make_unique<Class>(o);              \
+                                                });                                               \
   }

@@ -17,7 +17,9 @@ class ParseError : public Error {
  public:
   ParseError(const std::string& file, int line, const std::string& reason)
       : Error(file + ":" + std::to_string(line) + ": " + reason),
-        file_(file), line_(line), reason_(reason) {}
+        file_(file),
+        line_(line),
+        reason_(reason) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& reason() const { return reason_; }

@@ -32,9 +32,11 @@ class ParamNode {
   bool GetBool(const std::string& name, bool fallback) const;
   std::string GetString(const std::string& name, const std::string& fallback) const;
   std::vector<long> GetIntList(const std::string& name, const std::vector<long>& fallback) const;
-  std::vector<std::string> GetStringList(const std::string& name, const std::vector<std::string>& fallback) const;
+  std::vector<std::string> GetStringList(const std::string& name,
+                                         const std::vector<std::string>& fallback) const;
   /// A list of finite numbers.
-  std::vector<double> GetDoubleList(const std::string& name, const std::vector<double>& fallback) const;
+  std::vector<double> GetDoubleList(const std::string& name,
+                                    const std::vector<double>& fallback) const;
   /// As GetX, but a missing key is an error.
   double RequireDouble(const std::string& name) const;
   long RequireInt(const std::string& name) const;

@@ -2,8 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <vector>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "rendezvous/interfaces/so3.h"
 

@@ -41,21 +41,27 @@ struct Tick {
   uint64_t stamp_ns = 0;  ///< step * step_ns
   uint64_t last_step = 0;
   bool main = true;  ///< a main tick (step % substeps == 0), with sense and map phases
-  uint64_t step_ns = 0;  ///< from one step to the next (the next step, if issued, is at stamp_ns + step_ns)
+  uint64_t step_ns =
+      0;  ///< from one step to the next (the next step, if issued, is at stamp_ns + step_ns)
   double t_s() const { return static_cast<double>(stamp_ns) * 1e-9; }
   /// True when time `t_s` (seconds, e.g. a keyframe's stamp) has come by this tick. Compared in
   /// whole nanoseconds, so a stamp equal to a tick's time is reached at that tick on any machine.
-  bool Reached(double t_s) const { return std::llround(t_s * 1e9) <= static_cast<long long>(stamp_ns); }
+  bool Reached(double t_s) const {
+    return std::llround(t_s * 1e9) <= static_cast<long long>(stamp_ns);
+  }
   bool operator==(const Tick& o) const { return step == o.step && phase == o.phase; }
 };
 
 /// The `clock` YAML section.
 struct ClockParams {
-  double step_s = 0.25;   ///< simulated seconds between main ticks, > 0
-  int substeps = 1;       ///< steps per main tick (>= 1); those between main ticks run only while someone is busy
-  double end_s = 0.0;     ///< simulated time of the last tick (the mission's end), >= 0
-  double speedup = 0.0;   ///< upper bound on simulated seconds per wall second; 0: as fast as possible
-  double timeout_s = 300; ///< wall seconds one tick may wait for its acknowledgements before the clock fails
+  double step_s = 0.25;  ///< simulated seconds between main ticks, > 0
+  int substeps =
+      1;  ///< steps per main tick (>= 1); those between main ticks run only while someone is busy
+  double end_s = 0.0;  ///< simulated time of the last tick (the mission's end), >= 0
+  double speedup =
+      0.0;  ///< upper bound on simulated seconds per wall second; 0: as fast as possible
+  double timeout_s =
+      300;  ///< wall seconds one tick may wait for its acknowledgements before the clock fails
   /// Components that must acknowledge, as "robot/component" (e.g. "0/object_mapper").
   std::vector<std::string> consumers;
   /// DDS domains to publish the clock on besides the clock process's own (the robots' domains).
@@ -111,7 +117,7 @@ class LockstepClock {
     bool hello = false;
     uint8_t mask = 0;
     std::optional<std::pair<uint64_t, int>> acked;  ///< latest (step, phase) acknowledged
-    bool busy = false;                               ///< with that acknowledgement
+    bool busy = false;                              ///< with that acknowledgement
   };
   std::map<std::string, Consumer> consumers_;
   uint8_t phases_in_use_ = 0;

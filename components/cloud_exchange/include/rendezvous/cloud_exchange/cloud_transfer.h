@@ -23,12 +23,15 @@ inline constexpr uint32_t kMaxChunksPerTransfer = 1u << 20;
 
 /// CDR size of a CloudChunk_ with `floats` floats: 4-byte encapsulation, six uint32, the
 /// sequence length, the floats. At most 1392 bytes (kMaxFloatsPerChunk).
-inline uint64_t ChunkSerializedBytes(size_t floats) { return 4 + 6 * 4 + 4 + 4 * static_cast<uint64_t>(floats); }
+inline uint64_t ChunkSerializedBytes(size_t floats) {
+  return 4 + 6 * 4 + 4 + 4 * static_cast<uint64_t>(floats);
+}
 
 /// The `cloud_exchange` YAML section.
 struct ExchangeParams {
-  double voxel_m = 0.05;    ///< voxel edge of the map filter, metres
-  double horizon_s = 0.25;  ///< hand the radio what the link carries until this far ahead, s (the clock step)
+  double voxel_m = 0.05;  ///< voxel edge of the map filter, metres
+  double horizon_s =
+      0.25;  ///< hand the radio what the link carries until this far ahead, s (the clock step)
 
   bool IsValid(std::string* why) const;
   /// Reads voxel_m and horizon_s of `node` (other keys are the adapter's); throws ConfigError.
@@ -40,7 +43,7 @@ struct Chunk {
   uint32_t robot_id = 0;  ///< sender
   uint32_t to_robot = 0;
   uint32_t transfer = 0;  ///< >= 1
-  uint32_t index = 0;  ///< < total
+  uint32_t index = 0;     ///< < total
   uint32_t total = 0;
   uint32_t total_points = 0;
   std::vector<float> xyz;  ///< sender's odometry frame, 3 floats per point, <= kMaxFloatsPerChunk
@@ -78,20 +81,23 @@ class CloudSender {
     std::vector<double> done_s;  ///< modelled clock time each handed chunk has crossed
     size_t cursor = 0;           ///< next chunk to hand over
     bool up = false;
-    double rate = 0.0;           ///< bytes per second of the link, 0: unlimited
-    double free_at = 0.0;        ///< when the link is free again (the radio's queue)
-    double last_step_s = -1.0;   ///< latest Step while up
+    double rate = 0.0;          ///< bytes per second of the link, 0: unlimited
+    double free_at = 0.0;       ///< when the link is free again (the radio's queue)
+    double last_step_s = -1.0;  ///< latest Step while up
     double first_up_s = -1.0;
     uint32_t points = 0;
-    uint64_t bytes = 0;          ///< serialized bytes of the whole transfer
+    uint64_t bytes = 0;                            ///< serialized bytes of the whole transfer
     uint64_t handed_chunks = 0, handed_bytes = 0;  ///< resent chunks included
     uint64_t rewound_chunks = 0;                   ///< handed over again after a link went down
-    bool AllAcross(double t) const { return cursor == chunks.size() && (done_s.empty() || done_s.back() <= t + 1e-9); }
+    bool AllAcross(double t) const {
+      return cursor == chunks.size() && (done_s.empty() || done_s.back() <= t + 1e-9);
+    }
   };
 
   CloudSender(uint32_t robot, const ExchangeParams& params);
   /// A keyframe's cloud (camera frame) and where the camera was: T_odom_camera.
-  void AddKeyframe(uint64_t index, const Pose3& T_odom_camera, std::vector<Eigen::Vector3f> points_camera);
+  void AddKeyframe(uint64_t index, const Pose3& T_odom_camera,
+                   std::vector<Eigen::Vector3f> points_camera);
   /// The map as it is now: every keyframe's cloud in the odometry frame, voxel filtered.
   std::vector<Eigen::Vector3f> Snapshot() const;
   void LinkUp(uint32_t peer, double t, double bytes_per_second);
@@ -122,12 +128,12 @@ class CloudReceiver {
     uint32_t transfer = 0, total = 0, total_points = 0;
     std::vector<std::vector<float>> pieces;  ///< by index
     std::vector<bool> have;
-    uint32_t received = 0;       ///< distinct chunks of `transfer`
-    uint64_t bytes = 0;          ///< every chunk that crossed, duplicates and stale ones included
+    uint32_t received = 0;  ///< distinct chunks of `transfer`
+    uint64_t bytes = 0;     ///< every chunk that crossed, duplicates and stale ones included
     uint64_t chunks_in = 0, duplicates = 0, stale = 0;
-    double first_up_s = -1.0;    ///< first link up with the sender
+    double first_up_s = -1.0;  ///< first link up with the sender
     double first_chunk_s = -1.0;
-    double complete_s = -1.0;    ///< clock time the last missing chunk arrived; -1: incomplete
+    double complete_s = -1.0;  ///< clock time the last missing chunk arrived; -1: incomplete
     bool complete() const { return complete_s >= 0; }
   };
 

@@ -34,6 +34,7 @@ class VoxelGrid {
 };
 
 /// One-shot: VoxelGrid(voxel_m) over `points`.
-std::vector<Eigen::Vector3f> VoxelFilter(const std::vector<Eigen::Vector3f>& points, double voxel_m);
+std::vector<Eigen::Vector3f> VoxelFilter(const std::vector<Eigen::Vector3f>& points,
+                                         double voxel_m);
 
 }  // namespace rendezvous::cloud_exchange

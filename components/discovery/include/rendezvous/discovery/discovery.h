@@ -16,10 +16,11 @@ namespace rendezvous::discovery {
 
 struct DiscoveryParams {
   // Support planes (RANSAC, pcl::SampleConsensusModelPlane).
-  double plane_distance_m = 0.01;     ///< RANSAC inlier distance to a plane
-  double min_plane_fraction = 0.10;   ///< stop when a plane holds fewer than this share of valid points
-  int max_planes = 3;                 ///< planes removed at most
-  int ransac_iterations = 300;        ///< RANSAC iterations at most per plane
+  double plane_distance_m = 0.01;  ///< RANSAC inlier distance to a plane
+  double min_plane_fraction =
+      0.10;                     ///< stop when a plane holds fewer than this share of valid points
+  int max_planes = 3;           ///< planes removed at most
+  int ransac_iterations = 300;  ///< RANSAC iterations at most per plane
   size_t ransac_sample_points = 20000;  ///< RANSAC runs on this many evenly strided points
   // Object candidates: points on the sensor side of a support plane, inside its convex hull.
   double min_height_m = 0.012;  ///< closer to the support plane than this is background
@@ -28,16 +29,16 @@ struct DiscoveryParams {
   double cluster_tolerance_m = 0.015;  ///< neighbours closer than this join one cluster
   // Stacks: a cluster with a horizontal face that supports another component is split there.
   bool split_stacks = true;
-  double face_band_m = 0.01;       ///< half thickness of a horizontal face, along the plane normal
-  size_t min_face_points = 1000;   ///< a supporting face has at least this many points
-  double face_peak_ratio = 2.0;    ///< and this many times the points of the slices next to it
-  double min_face_inside = 0.5;    ///< share of the upper part's base that must lie over the face
-  double overhang_ratio = 2.5;     ///< or: split where the horizontal diameter grows this much upwards
+  double face_band_m = 0.01;      ///< half thickness of a horizontal face, along the plane normal
+  size_t min_face_points = 1000;  ///< a supporting face has at least this many points
+  double face_peak_ratio = 2.0;   ///< and this many times the points of the slices next to it
+  double min_face_inside = 0.5;   ///< share of the upper part's base that must lie over the face
+  double overhang_ratio = 2.5;  ///< or: split where the horizontal diameter grows this much upwards
   // Size filter: one segment per object candidate within these bounds.
-  size_t min_points = 500;         ///< fewer points is noise
-  size_t max_points = 200000;      ///< more points is structure, not an object
-  double min_extent_m = 0.03;      ///< largest bounding-box side at least this
-  double max_extent_m = 1.0;       ///< largest bounding-box side at most this
+  size_t min_points = 500;     ///< fewer points is noise
+  size_t max_points = 200000;  ///< more points is structure, not an object
+  double min_extent_m = 0.03;  ///< largest bounding-box side at least this
+  double max_extent_m = 1.0;   ///< largest bounding-box side at most this
 
   /// False (and the reason in `why`) when a value is out of range.
   bool IsValid(std::string* why) const;

@@ -25,7 +25,8 @@ struct ModelerParams {
 
 /// Voxel grid filter: one point per occupied voxel of side `leaf` (the centroid of its points).
 /// NaN points are skipped; the output is sorted by voxel.
-std::vector<Eigen::Vector3f> VoxelGridFilter(const std::vector<Eigen::Vector3f>& points, double leaf);
+std::vector<Eigen::Vector3f> VoxelGridFilter(const std::vector<Eigen::Vector3f>& points,
+                                             double leaf);
 
 /// One aggregated object. Its frame has the world's axes and its origin at the centroid of the
 /// first segment (T_world_object = (I, centroid_world)), so the model never moves under merges.

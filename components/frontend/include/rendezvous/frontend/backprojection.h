@@ -13,9 +13,9 @@
 namespace rendezvous::frontend {
 
 struct CloudParams {
-  int stride = 4;             ///< every stride-th pixel in u and v, >= 1
-  double min_depth_m = 0.2;   ///< nearer depth is dropped, m
-  double max_depth_m = 5.0;   ///< farther depth is dropped (noise grows as z^2), m
+  int stride = 4;            ///< every stride-th pixel in u and v, >= 1
+  double min_depth_m = 0.2;  ///< nearer depth is dropped, m
+  double max_depth_m = 5.0;  ///< farther depth is dropped (noise grows as z^2), m
 
   bool IsValid(std::string* why) const;
 };
@@ -51,7 +51,7 @@ struct ObjectObservation {
   /// Quantile range of the gated points along the camera axes (visible surfaces only), m.
   Eigen::Vector3d extent_camera_m = Eigen::Vector3d::Zero();
   double median_depth_m = 0.0;
-  int num_points = 0;  ///< gated points
+  int num_points = 0;                          ///< gated points
   std::vector<Eigen::Vector3d> points_camera;  ///< at most params.max_points of them
 };
 

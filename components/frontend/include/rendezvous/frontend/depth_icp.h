@@ -11,15 +11,15 @@
 namespace rendezvous::frontend {
 
 struct IcpParams {
-  int levels = 3;          ///< coarse-to-fine levels, >= 1
-  int finest_stride = 3;   ///< source pixel stride at the finest level (doubles per coarser level)
-  int iterations = 10;     ///< Gauss-Newton iterations per level, >= 1
+  int levels = 3;         ///< coarse-to-fine levels, >= 1
+  int finest_stride = 3;  ///< source pixel stride at the finest level (doubles per coarser level)
+  int iterations = 10;    ///< Gauss-Newton iterations per level, >= 1
   /// Correspondence gate |T p - q| at the finest level (doubles per coarser level), m.
   double max_correspondence_m = 0.04;
-  double huber_m = 0.01;   ///< Huber threshold of the point-to-plane residual, m
+  double huber_m = 0.01;     ///< Huber threshold of the point-to-plane residual, m
   double min_depth_m = 0.2;  ///< m
   double max_depth_m = 5.0;  ///< m
-  int normal_step_px = 2;  ///< target normals from neighbours this many pixels away, >= 1
+  int normal_step_px = 2;    ///< target normals from neighbours this many pixels away, >= 1
   /// Weights correspondences by the inverse population of their normal direction so a
   /// dominant plane (the floor) does not hide the few surfaces that fix its sliding directions.
   bool balance_normals = true;

@@ -25,27 +25,27 @@ FallbackMotion FallbackMotionFromString(const std::string& text, const std::stri
 
 struct VoParams {
   // Features (ORB, Rublee et al., ICCV 2011; OpenCV's cv::ORB).
-  int num_features = 3000;      ///< ORB keypoints per image
-  double scale_factor = 1.2;    ///< pyramid decimation ratio, > 1
-  int num_levels = 8;           ///< pyramid levels, >= 1
+  int num_features = 3000;    ///< ORB keypoints per image
+  double scale_factor = 1.2;  ///< pyramid decimation ratio, > 1
+  int num_levels = 8;         ///< pyramid levels, >= 1
   /// FAST corner threshold, grey levels (0, 255); low because textureless scenes (fr3/cabinet)
   /// have only faint corners.
   int fast_threshold = 5;
-  double ratio_test = 0.9;      ///< Lowe's ratio (IJCV 2004): best / second best distance, (0, 1]
+  double ratio_test = 0.9;  ///< Lowe's ratio (IJCV 2004): best / second best distance, (0, 1]
   int max_descriptor_distance = 64;  ///< Hamming distance above which a match is dropped, bits
   // Depth of keyframe features.
-  double min_depth_m = 0.2;     ///< nearer depth is ignored, m
-  double max_depth_m = 6.0;     ///< farther depth is ignored (Kinect noise grows as z^2), m
+  double min_depth_m = 0.2;  ///< nearer depth is ignored, m
+  double max_depth_m = 6.0;  ///< farther depth is ignored (Kinect noise grows as z^2), m
   /// A feature is dropped when its 3x3 depth neighbourhood spans more than this fraction of its
   /// depth (an occlusion edge: the pixel may belong to either surface).
   double max_depth_step_ratio = 0.05;
   // Pose (PnP inside RANSAC: Fischler & Bolles, CACM 1981; EPnP minimal solver, Lepetit et al.,
   // IJCV 2009; cv::solvePnPRansac).
-  int min_matches = 12;               ///< fewer 2D-3D matches: no PnP pose
-  int min_inliers = 10;               ///< fewer RANSAC inliers: no PnP pose
+  int min_matches = 12;                 ///< fewer 2D-3D matches: no PnP pose
+  int min_inliers = 10;                 ///< fewer RANSAC inliers: no PnP pose
   double ransac_reprojection_px = 3.0;  ///< inlier threshold of RANSAC, pixels
-  int ransac_iterations = 300;        ///< max RANSAC iterations
-  double ransac_confidence = 0.999;   ///< RANSAC stops early at this confidence, (0, 1)
+  int ransac_iterations = 300;          ///< max RANSAC iterations
+  double ransac_confidence = 0.999;     ///< RANSAC stops early at this confidence, (0, 1)
   bool refine = true;  ///< Levenberg-Marquardt on the inliers after RANSAC (cv::solvePnPRefineLM)
   /// Floor of the reprojection noise used for the information matrix (the measured inlier RMS
   /// is used when larger), pixels. The PnP Jacobian ignores depth noise, so this floor keeps
@@ -93,22 +93,22 @@ struct FrameResult {
   std::size_t frame_index = 0;  ///< 0-based count of frames given to Track
   double stamp = 0.0;
   TrackingStatus status = TrackingStatus::kFirstFrame;
-  std::string reason;         ///< why the frame is lost (empty otherwise)
-  bool is_keyframe = false;   ///< this frame became the reference for the following ones
+  std::string reason;               ///< why the frame is lost (empty otherwise)
+  bool is_keyframe = false;         ///< this frame became the reference for the following ones
   std::size_t reference_frame = 0;  ///< frame index of the keyframe it was measured against
-  Pose3 T_reference_this;     ///< motion from the reference keyframe to this frame
+  Pose3 T_reference_this;           ///< motion from the reference keyframe to this frame
   /// Information of T_reference_this (6x6 inverse covariance, tangent order x y z rx ry rz,
   /// right perturbation T_reference_this * Exp(xi) as in g2o's EDGE_SE3:QUAT); SPD and finite.
   Matrix6 information = Matrix6::Identity();
-  Pose3 T_world_this;         ///< world = the first frame's pose given to the constructor
-  int num_features = 0;       ///< ORB keypoints of this frame
-  int num_matches = 0;        ///< 2D-3D matches with the reference keyframe after the ratio test
-  int num_inliers = 0;        ///< PnP inliers
+  Pose3 T_world_this;    ///< world = the first frame's pose given to the constructor
+  int num_features = 0;  ///< ORB keypoints of this frame
+  int num_matches = 0;   ///< 2D-3D matches with the reference keyframe after the ratio test
+  int num_inliers = 0;   ///< PnP inliers
   double rms_reprojection_px = 0.0;  ///< over the PnP inliers at the PnP pose
-  bool used_icp = false;      ///< the pose (and information) come from ICP
+  bool used_icp = false;             ///< the pose (and information) come from ICP
   int num_icp_correspondences = 0;
   double icp_rms_m = 0.0;
-  double time_ms = 0.0;       ///< wall time of Track (features, matching, PnP)
+  double time_ms = 0.0;  ///< wall time of Track (features, matching, PnP)
 };
 
 /// One keyframe of the odometry chain: the factor between consecutive keyframes.
@@ -117,7 +117,7 @@ struct KeyframeLink {
   std::size_t previous_frame = 0;  ///< the keyframe before it
   Pose3 T_previous_this;           ///< convention as FrameResult::T_reference_this
   Matrix6 information = Matrix6::Identity();
-  bool flagged = false;            ///< the motion came from the fallback (tracking was lost)
+  bool flagged = false;  ///< the motion came from the fallback (tracking was lost)
 };
 
 /// Frame-to-keyframe RGB-D odometry. Not thread-safe.

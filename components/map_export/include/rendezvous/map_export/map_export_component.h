@@ -21,10 +21,11 @@ namespace rendezvous::map_export {
 
 /// The `map_export` YAML section. Unknown keys are errors naming the field.
 struct MapExportParams {
-  std::string catalogue;    ///< catalogue.yaml or its folder (required): the class names
-  RobotMapParams map;       ///< resolution_m (0.1 m), max_range_m (6 m), max_points_per_keyframe (5000)
-  std::string output_dir;   ///< where the files go; empty (default): the container's --out
-  int expect_optimizer = 1; ///< team optimizers (0 or 1) whose estimates to wait for before the clock starts
+  std::string catalogue;  ///< catalogue.yaml or its folder (required): the class names
+  RobotMapParams map;  ///< resolution_m (0.1 m), max_range_m (6 m), max_points_per_keyframe (5000)
+  std::string output_dir;  ///< where the files go; empty (default): the container's --out
+  int expect_optimizer =
+      1;  ///< team optimizers (0 or 1) whose estimates to wait for before the clock starts
 
   /// Throws ConfigError naming the field (and the catalogue's own errors).
   static MapExportParams FromParams(const ParamNode& node);

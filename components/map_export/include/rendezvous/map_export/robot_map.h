@@ -20,7 +20,8 @@ namespace rendezvous::map_export {
 /// The `map_export` YAML section's map part.
 struct RobotMapParams {
   double resolution_m = 0.1;  ///< OctoMap leaf edge and voxel filter of the stored clouds, m, > 0
-  double max_range_m = 6.0;   ///< rays longer than this add free space up to here only; 0 = no limit, m
+  double max_range_m =
+      6.0;  ///< rays longer than this add free space up to here only; 0 = no limit, m
   /// Stored points per keyframe after the voxel filter (bounds memory: a 64 x 48 depth image
   /// keeps a few hundred at 0.1 m); more are dropped, evenly. >= 1.
   int max_points_per_keyframe = 5000;
@@ -44,7 +45,7 @@ struct ObjectEstimate {
 /// The team optimizer's result for this robot after one team run.
 struct TeamEstimate {
   uint32_t run = 0;
-  std::vector<uint32_t> team;           ///< ascending; the frame is team[0]'s first keyframe
+  std::vector<uint32_t> team;            ///< ascending; the frame is team[0]'s first keyframe
   std::map<Key, Pose3> T_team_variable;  ///< this robot's keyframes and objects, team frame
 };
 
@@ -57,11 +58,11 @@ struct MapFrame {
 };
 
 struct RobotMapStats {
-  std::size_t keyframes_posed = 0;   ///< own keyframes with an estimate
-  std::size_t keyframes_team = 0;    ///< of those, estimated by the last team run
-  std::size_t clouds = 0;            ///< clouds stored
-  std::size_t clouds_waiting = 0;    ///< of those, without a pose yet (left out of the map)
-  std::size_t points_stored = 0;     ///< after the voxel filter
+  std::size_t keyframes_posed = 0;  ///< own keyframes with an estimate
+  std::size_t keyframes_team = 0;   ///< of those, estimated by the last team run
+  std::size_t clouds = 0;           ///< clouds stored
+  std::size_t clouds_waiting = 0;   ///< of those, without a pose yet (left out of the map)
+  std::size_t points_stored = 0;    ///< after the voxel filter
   std::size_t own_objects = 0;
   std::size_t received_objects = 0;  ///< in the lists of other robots, latest list each
   std::size_t unplaced_objects = 0;  ///< received, of robots without a constraint to us: left out
@@ -86,9 +87,11 @@ class RobotMap {
   void SetCameraExtrinsics(const Pose3& T_robot_camera);
   /// One keyframe's cloud in the camera frame; stored voxel-filtered. Throws for a non-finite
   /// point (naming the keyframe and the point) and for a second cloud of the same keyframe.
-  void AddCloud(uint64_t keyframe, double stamp_s, const std::vector<Eigen::Vector3f>& points_camera);
+  void AddCloud(uint64_t keyframe, double stamp_s,
+                const std::vector<Eigen::Vector3f>& points_camera);
   /// The mapper's graph: own keyframes and objects at odometry-frame estimates, and the
-  /// inter-robot constraints. Other robots' variables are only endpoints (their estimates are ignored).
+  /// inter-robot constraints. Other robots' variables are only endpoints (their estimates are
+  /// ignored).
   void SetLocalGraph(const PoseGraph& graph);
   /// Throws for a variable that is not this robot's or a team that does not hold this robot.
   void SetTeamEstimate(const TeamEstimate& estimate);
@@ -127,14 +130,15 @@ class RobotMap {
   };
   // Map-frame pose of an own variable whose odometry-frame estimate is `T_odom`.
   Pose3 OwnToMap(const Key& key, const Pose3& T_odom) const;
-  void CheckObjects(const std::vector<ObjectEstimate>& objects, uint32_t owner, const std::string& what) const;
+  void CheckObjects(const std::vector<ObjectEstimate>& objects, uint32_t owner,
+                    const std::string& what) const;
 
   uint32_t robot_;
   std::vector<std::string> class_names_;
   RobotMapParams params_;
   std::optional<Pose3> T_robot_camera_;
   std::map<uint64_t, Cloud> clouds_;
-  std::map<Key, Pose3> T_odom_own_;             // own keyframes and objects, from the local graph
+  std::map<Key, Pose3> T_odom_own_;              // own keyframes and objects, from the local graph
   std::vector<RelativePoseFactor> constraints_;  // object-object, between robots
   std::optional<TeamEstimate> team_;
   std::vector<ObjectEstimate> own_objects_;

@@ -15,8 +15,8 @@ struct Cloud {
   uint32_t width = 0;   ///< points per row (organised) or the point count (height == 1)
   uint32_t height = 0;  ///< rows; 1 for an unorganised cloud, 0 for an empty one
   std::vector<Eigen::Vector3f> points;  ///< metres, sensor frame; NaN marks an invalid point
-  std::vector<uint32_t> labels;         ///< per-point `label` field, or empty when the file has none
-  std::vector<uint32_t> rgba;           ///< packed 0xAARRGGBB per point, or empty without rgb/rgba
+  std::vector<uint32_t> labels;  ///< per-point `label` field, or empty when the file has none
+  std::vector<uint32_t> rgba;    ///< packed 0xAARRGGBB per point, or empty without rgb/rgba
 
   size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }

@@ -13,13 +13,13 @@ namespace rendezvous::objects {
 
 struct ModelAlignmentParams {
   // Preprocessing (both clouds).
-  double voxel_m = 0.0;      ///< voxel-grid leaf; 0: from the model's size (diagonal / 40,
-                             ///< clamped to [0.005, 0.05] m)
+  double voxel_m = 0.0;         ///< voxel-grid leaf; 0: from the model's size (diagonal / 40,
+                                ///< clamped to [0.005, 0.05] m)
   int max_scene_points = 2000;  ///< scene segments are voxelised further above this
 
   // Global alignment: FPFH + RANSAC over correspondences (Rusu et al. ICRA 2009; Buch et al.
   // ICRA 2013 pre-rejective RANSAC).
-  bool use_global = true;           ///< run FPFH + RANSAC (always when there is no guess)
+  bool use_global = true;              ///< run FPFH + RANSAC (always when there is no guess)
   double normal_radius_factor = 2.5;   ///< normal radius = factor * voxel
   double feature_radius_factor = 5.0;  ///< FPFH radius = factor * voxel
   int ransac_iterations = 20000;       ///< RANSAC hypotheses
@@ -34,14 +34,14 @@ struct ModelAlignmentParams {
   double max_tilt_from_guess_rad = 0.2;
 
   // ICP refinement (scene -> model, point-to-point, trimmed).
-  int icp_iterations = 40;              ///< per stage
-  double icp_max_distance_m = 0.0;      ///< first stage; 0: 0.25 * model diagonal
-  double icp_min_distance_m = 0.0;      ///< last stage; 0: 2 * voxel
-  double icp_convergence_m = 1e-5;      ///< stop a stage when the step moves points less
+  int icp_iterations = 40;          ///< per stage
+  double icp_max_distance_m = 0.0;  ///< first stage; 0: 0.25 * model diagonal
+  double icp_min_distance_m = 0.0;  ///< last stage; 0: 2 * voxel
+  double icp_convergence_m = 1e-5;  ///< stop a stage when the step moves points less
 
   // Acceptance.
-  double inlier_distance_m = 0.0;  ///< scene point explained by the model; 0: 1.5 * voxel,
-                                   ///< at least 0.015 m
+  double inlier_distance_m = 0.0;   ///< scene point explained by the model; 0: 1.5 * voxel,
+                                    ///< at least 0.015 m
   double max_fitness_rmse_m = 0.0;  ///< RMSE of the inliers; 0: 0.6 * inlier_distance
   double min_inlier_ratio = 0.8;    ///< fraction of scene points within inlier_distance
   /// Fraction of the model points the sensor should see (facing the viewpoint, not hidden by
@@ -49,7 +49,7 @@ struct ModelAlignmentParams {
   /// spacing): rejects a model larger than the segment. The viewpoint is the guess's, else the
   /// scene frame's origin (a sensor frame); 0 disables. Candidates are also ranked by it.
   double min_model_coverage = 0.5;
-  int min_scene_points = 8;     ///< fewer usable scene (or model) points: rejected
+  int min_scene_points = 8;  ///< fewer usable scene (or model) points: rejected
   /// ObjectObjectMatch: the smaller of the two clouds' inlier ratios needed to accept.
   double min_match_overlap = 0.75;
   double information_sigma_m = 0.01;  ///< floor of the per-point noise in `information`
@@ -124,9 +124,9 @@ ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_point
 struct ObjectMatch {
   bool accepted = false;
   std::string reason;
-  Pose3 T_a_b;                  ///< p_a = T_a_b * p_b
-  double fitness_rmse_m = 0.0;  ///< symmetric: worse of the two directions' RMSE
-  double overlap = 0.0;         ///< smaller of the two inlier ratios
+  Pose3 T_a_b;                                ///< p_a = T_a_b * p_b
+  double fitness_rmse_m = 0.0;                ///< symmetric: worse of the two directions' RMSE
+  double overlap = 0.0;                       ///< smaller of the two inlier ratios
   Matrix6 information = Matrix6::Identity();  ///< of T_a_b, as ModelAlignmentSummary::information
 };
 

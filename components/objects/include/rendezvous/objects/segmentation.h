@@ -44,11 +44,11 @@ std::string ToString(SegmentationTermination termination);
 
 struct Segment {
   SegmentationTermination termination = SegmentationTermination::kNoCluster;
-  std::string message;           ///< the numbers behind the termination (empty when segmented)
-  std::vector<int> indices;      ///< into points_camera
+  std::string message;       ///< the numbers behind the termination (empty when segmented)
+  std::vector<int> indices;  ///< into points_camera
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();
-  int box_points = 0;            ///< finite points that project into the box
-  int plane_points = 0;          ///< of those, removed as the support plane
+  int box_points = 0;    ///< finite points that project into the box
+  int plane_points = 0;  ///< of those, removed as the support plane
 };
 
 /// Segments a detection (Choudhary et al., ISER 2016 / thesis defence: objects detected in the
@@ -64,8 +64,9 @@ Segment SegmentDetection(const std::vector<Eigen::Vector3f>& points_camera, cons
 
 /// Object candidates in a whole cloud without a detector (real scenes: the PCL milk-carton
 /// scene): minus the dominant support plane, the Euclidean clusters of at least min_points,
-/// largest first, each kSegmented (box_points counts the finite points, centroid_camera is the cluster's).
-/// max_depth_m applies to the distance from the origin. Throws ConfigError for invalid params.
+/// largest first, each kSegmented (box_points counts the finite points, centroid_camera is the
+/// cluster's). max_depth_m applies to the distance from the origin. Throws ConfigError for invalid
+/// params.
 std::vector<Segment> SegmentScene(const std::vector<Eigen::Vector3f>& points,
                                   const SegmentParams& params = {});
 

@@ -23,8 +23,8 @@ struct SeparatorMessage {
   uint32_t to_robot = 0;
   DgsStage stage = DgsStage::kRotation;
   uint32_t iteration = 0;
-  bool initialized = false;  ///< flagged initialisation: the sender has an estimate
-  bool converged = false;    ///< the sender's last change was below the stage threshold
+  bool initialized = false;       ///< flagged initialisation: the sender has an estimate
+  bool converged = false;         ///< the sender's last change was below the stage threshold
   std::vector<uint32_t> indices;  ///< indices of the sender's separators (SeparatorIndexOfKey)
   std::vector<double> values;     ///< indices.size() * values_per_pose entries
   /// Bytes of the CDR-style encoding: header (from, to, stage, iteration, flags, count),
@@ -44,11 +44,12 @@ enum class DgsOrder { kGaussSeidel, kJacobi };
 
 struct DgsParams {
   DgsOrder order = DgsOrder::kGaussSeidel;  ///< Gauss-Seidel (sequential) or Jacobi (parallel)
-  double sor_gamma = 1.0;       ///< successive over-relaxation factor, in (0, 2)
-  bool flagged_init = true;     ///< use neighbours' values only once they are initialised
-  double rotation_tolerance = 1e-1;  ///< stop the rotation stage when every robot's |dy| is below (distributed-mapper's default)
+  double sor_gamma = 1.0;                   ///< successive over-relaxation factor, in (0, 2)
+  bool flagged_init = true;          ///< use neighbours' values only once they are initialised
+  double rotation_tolerance = 1e-1;  ///< stop the rotation stage when every robot's |dy| is below
+                                     ///< (distributed-mapper's default)
   double pose_tolerance = 1e-1;      ///< same for the pose stage
-  int max_iterations = 1000;    ///< per stage
+  int max_iterations = 1000;         ///< per stage
   /// Gauss-Newton passes of the pose stage. The paper does one (Choudhary et al. IJRR 2017,
   /// Sec. 4: one Gauss-Newton iteration from the chordal rotations); each further pass
   /// relinearizes every robot at the previous pass's estimate and runs the same distributed
@@ -57,12 +58,12 @@ struct DgsParams {
   /// with zero translations, so its first step solves the pose stage's system, by
   /// preconditioned conjugate gradients instead of Jacobi/Gauss-Seidel sweeps.
   int pose_passes = 1;
-  bool refine = false;          ///< continue to the exact optimum after the two stages
+  bool refine = false;                       ///< continue to the exact optimum after the two stages
   double refine_relative_tolerance = 1e-10;  ///< stop refining when |dF| / F is below
-  int max_refine_steps = 50;    ///< outer (Newton) steps of the refinement
-  double refine_inner_tolerance = 1e-8;  ///< conjugate gradients stop at |r| <= this * |b|
-  int max_inner_iterations = 2000;       ///< conjugate-gradient iterations per refinement step
-  std::vector<uint32_t> robot_order;     ///< Gauss-Seidel order (default: ascending ids)
+  int max_refine_steps = 50;                 ///< outer (Newton) steps of the refinement
+  double refine_inner_tolerance = 1e-8;      ///< conjugate gradients stop at |r| <= this * |b|
+  int max_inner_iterations = 2000;           ///< conjugate-gradient iterations per refinement step
+  std::vector<uint32_t> robot_order;         ///< Gauss-Seidel order (default: ascending ids)
 
   bool IsValid(std::string* why) const;
 };

@@ -15,13 +15,13 @@
 namespace rendezvous::optimizer {
 
 struct DgsComponentParams {
-  std::string graph;                 ///< the robot's g2o file (GTSAM symbol keys), required
-  std::vector<uint32_t> team;        ///< every robot id of the team, required
-  uint32_t anchor_robot = 0;         ///< gauge pose: robot ...
-  uint64_t anchor_index = 0;         ///< ... and index
-  DgsParams dgs;                     ///< solver settings (robot_order = the team's order)
-  int resend_period_ms = 200;        ///< republish the latest round when nothing arrives, ms
-  double linger_s = 30.0;            ///< keep answering this long after finishing, s
+  std::string graph;           ///< the robot's g2o file (GTSAM symbol keys), required
+  std::vector<uint32_t> team;  ///< every robot id of the team, required
+  uint32_t anchor_robot = 0;   ///< gauge pose: robot ...
+  uint64_t anchor_index = 0;   ///< ... and index
+  DgsParams dgs;               ///< solver settings (robot_order = the team's order)
+  int resend_period_ms = 200;  ///< republish the latest round when nothing arrives, ms
+  double linger_s = 30.0;      ///< keep answering this long after finishing, s
 
   bool IsValid(std::string* why) const;
   /// Reads the "optimizer" section; throws ConfigError naming the field.

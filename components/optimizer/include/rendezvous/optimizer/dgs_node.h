@@ -49,8 +49,7 @@ class DgsNode {
   /// frame (the robot's latest team estimate, or its odometry), instead of the two stages
   /// (see RefineProtocol::StartWarm); the robot that holds `anchor` also gives its pose.
   DgsNode(uint32_t robot, const PoseGraph& local_graph, const std::vector<uint32_t>& team,
-          const Key& anchor, const DgsParams& params,
-          const std::map<Key, Pose3>* warm = nullptr);
+          const Key& anchor, const DgsParams& params, const std::map<Key, Pose3>* warm = nullptr);
   ~DgsNode();
 
   void Receive(const SeparatorMessage& message);
@@ -96,8 +95,8 @@ class DgsNode {
   DgsParams params_;
   std::unique_ptr<DgsAgent> agent_;
   std::unique_ptr<RefineProtocol> refine_;
-  DgsOutbox pending_;  // sent by the first Step (a warm start's first wave)
-  int stage_ = 0;   // 0 rotation, 1 pose, kRefine, kDone
+  DgsOutbox pending_;   // sent by the first Step (a warm start's first wave)
+  int stage_ = 0;       // 0 rotation, 1 pose, kRefine, kDone
   uint32_t round_ = 0;  // last round done in this stage
   // Gauss-Newton passes of the pose stage (DgsParams::pose_passes): rounds keep counting across
   // passes, so a late message of an earlier pass is never taken for one of this pass.

@@ -51,8 +51,8 @@ double FactorCost(Objective objective, const RelativePoseFactor& factor, const P
                   const Pose3& pose_j);
 
 /// Residual only.
-Eigen::VectorXd Residual(Objective objective, const RelativePoseFactor& factor,
-                         const Pose3& pose_i, const Pose3& pose_j);
+Eigen::VectorXd Residual(Objective objective, const RelativePoseFactor& factor, const Pose3& pose_i,
+                         const Pose3& pose_j);
 
 /// The retraction of the tangent convention above.
 Pose3 Retract(const Pose3& pose, const Vector6& delta);

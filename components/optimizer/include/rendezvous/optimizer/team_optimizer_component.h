@@ -18,7 +18,6 @@
 
 namespace rendezvous::optimizer {
 
-
 class TeamOptimizerComponent : public Component {
  public:
   explicit TeamOptimizerComponent(const ComponentOptions& options);

@@ -22,8 +22,11 @@ namespace rendezvous::optimizer {
 struct PairVersion {
   uint32_t a = 0, b = 0;
   uint32_t count = 0;
-  uint32_t hash = 0;  ///< of the factors' keys (both ends hold the same keys; values may differ in the last bits)
-  bool operator==(const PairVersion& o) const { return a == o.a && b == o.b && count == o.count && hash == o.hash; }
+  uint32_t hash = 0;  ///< of the factors' keys (both ends hold the same keys; values may differ in
+                      ///< the last bits)
+  bool operator==(const PairVersion& o) const {
+    return a == o.a && b == o.b && count == o.count && hash == o.hash;
+  }
 };
 
 /// Robot `owner`'s constraint sets in `graph`, one per other robot, ascending.
@@ -36,7 +39,7 @@ struct TeamBeacon {
   std::vector<PairVersion> constraints;  ///< a == robot
   uint32_t graph_version = 0;
   bool in_run = false;
-  uint32_t run = 0;  ///< the run it is in (0: none)
+  uint32_t run = 0;           ///< the run it is in (0: none)
   bool has_estimate = false;  ///< holds a team estimate of its own variables from an earlier run
   uint32_t declined = 0;      ///< the last run it was called to and declined (0: none)
 };
@@ -45,8 +48,9 @@ struct TeamRunCall {
   uint32_t coordinator = 0;
   uint32_t run = 0;
   double t_s = 0.0;
-  std::vector<uint32_t> team;   ///< ascending; team[0] == coordinator
-  std::vector<uint32_t> order;  ///< Gauss-Seidel order (flagged: most constraints to those placed first)
+  std::vector<uint32_t> team;  ///< ascending; team[0] == coordinator
+  std::vector<uint32_t>
+      order;  ///< Gauss-Seidel order (flagged: most constraints to those placed first)
   std::vector<PairVersion> pairs;  ///< with a < b, every pair of the team that has constraints
   /// Start from the members' current estimates (DgsNode's warm start) instead of the two
   /// stages: some member holds a team estimate from an earlier run.
@@ -76,15 +80,18 @@ struct TeamOptimizerParams {
   static TeamOptimizerParams FromParams(const ParamNode& node);
 };
 
-/// The coordinator's side: remembers its last call so that an unchanged team is not optimised twice.
+/// The coordinator's side: remembers its last call so that an unchanged team is not optimised
+/// twice.
 class TeamCoordinator {
  public:
-  TeamCoordinator(uint32_t robot, const TeamSessionParams& params) : robot_(robot), params_(params) {}
+  TeamCoordinator(uint32_t robot, const TeamSessionParams& params)
+      : robot_(robot), params_(params) {}
 
   /// At clock time t, with this robot's own beacon and the latest beacon from each peer: a run
   /// to call, or nullopt (not the coordinator, nobody to optimise with, a constraint set still
   /// in flight, or nothing changed since the last run of the same team).
-  std::optional<TeamRunCall> Decide(const TeamBeacon& mine, const std::map<uint32_t, TeamBeacon>& peers, double t);
+  std::optional<TeamRunCall> Decide(const TeamBeacon& mine,
+                                    const std::map<uint32_t, TeamBeacon>& peers, double t);
   /// Why the last Decide returned nullopt (diagnostics).
   const std::string& why_not() const { return why_not_; }
 
@@ -99,13 +106,15 @@ class TeamCoordinator {
 
 /// Whether `local` (this robot's graph) holds exactly the constraint sets `call` names for the
 /// pairs this robot is part of; else `why` says which differs.
-bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& call, std::string* why);
+bool HoldsCallPairs(const PoseGraph& local, uint32_t robot, const TeamRunCall& call,
+                    std::string* why);
 
 /// Where a warm-started run begins (DgsNode's `warm`): each own variable of `local` at
 /// `estimate` (the robot's latest team estimate) when it is there; the others (keyframes and
 /// objects mapped since) carried by the local graph's estimates from the newest keyframe in
 /// both. Without an estimate: the local graph's estimates (the robot's odometry frame).
-std::map<Key, Pose3> WarmStart(const PoseGraph& local, uint32_t robot, const std::map<Key, Pose3>& estimate);
+std::map<Key, Pose3> WarmStart(const PoseGraph& local, uint32_t robot,
+                               const std::map<Key, Pose3>& estimate);
 
 /// The part of robot `robot`'s graph a run uses: its own variables and factors, and the
 /// inter-robot factors to team members (their keys as variables at the identity).

@@ -19,7 +19,7 @@ namespace rendezvous::radio {
 /// One robot's true position over time, piecewise linear between samples (held before the
 /// first and after the last).
 struct PositionTrack {
-  std::vector<double> t_s;               ///< increasing
+  std::vector<double> t_s;                ///< increasing
   std::vector<Eigen::Vector3d> position;  ///< world frame, metres
   Eigen::Vector3d At(double t) const;
 };
@@ -51,7 +51,8 @@ class Channel {
 };
 
 /// Writes the range-model channel file that Channel::FromFile reads.
-void WriteChannelFile(const std::map<uint32_t, PositionTrack>& tracks, double range_m, const std::string& path);
+void WriteChannelFile(const std::map<uint32_t, PositionTrack>& tracks, double range_m,
+                      const std::string& path);
 
 /// One direction of one link, for one kind of sample: samples wait in FIFO order and each leaves
 /// once its bytes have been transmitted at `bytes_per_second` after the previous one (0: at

@@ -20,14 +20,14 @@ struct Window {
 };
 
 struct RadioParams {
-  uint32_t team_domain = 100;       ///< DDS domain shared by the team's radios
-  std::string session;              ///< partition prefix that isolates one experiment's team
-  std::vector<uint32_t> team;       ///< every robot id
-  double bytes_per_second = 0.0;    ///< outgoing limit of this robot's radio, 0 = unlimited
-  int period_ms = 100;              ///< flow-controller period, ms
-  double loss = 0.0;                ///< probability of dropping a sample, [0, 1)
-  uint64_t seed = 1;                ///< loss randomness
-  std::vector<Window> windows;      ///< rendezvous windows (empty: always up)
+  uint32_t team_domain = 100;     ///< DDS domain shared by the team's radios
+  std::string session;            ///< partition prefix that isolates one experiment's team
+  std::vector<uint32_t> team;     ///< every robot id
+  double bytes_per_second = 0.0;  ///< outgoing limit of this robot's radio, 0 = unlimited
+  int period_ms = 100;            ///< flow-controller period, ms
+  double loss = 0.0;              ///< probability of dropping a sample, [0, 1)
+  uint64_t seed = 1;              ///< loss randomness
+  std::vector<Window> windows;    ///< rendezvous windows (empty: always up)
   /// Robots this radio sends solver iterates to. Each gets its own team-domain writer on the
   /// partition "<session>/iterates_to_<id>", and this radio reads only "<session>/iterates_to_
   /// <own id>", so no radio receives (and acknowledges) the iterates of links it is not on:

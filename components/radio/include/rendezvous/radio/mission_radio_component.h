@@ -29,8 +29,9 @@ struct MissionRadioParams {
   std::string channel;            ///< channel file (radio::Channel::FromFile), required
   double range_m = 0.0;           ///< > 0: overrides the channel file's range
   int expect_readers = 1;         ///< robot-domain readers (the mapper) to match before starting
-  int expect_optimizer = 0;       ///< robot-domain team optimizers (0 or 1) to match before starting
-  bool cloud_chunks = false;      ///< also carry rt/rendezvous/cloud_chunk (objects.exchange: point_clouds)
+  int expect_optimizer = 0;  ///< robot-domain team optimizers (0 or 1) to match before starting
+  bool cloud_chunks =
+      false;  ///< also carry rt/rendezvous/cloud_chunk (objects.exchange: point_clouds)
 
   bool IsValid(std::string* why) const;
   static MissionRadioParams FromParams(const ParamNode& node);

@@ -12,14 +12,14 @@
 namespace rendezvous::simulator {
 
 struct GridWorldParams {
-  uint32_t num_robots = 4;          ///< robots, each owning one block of the lattice
-  uint32_t side = 5;                ///< lattice block of each robot: side x side x side poses
-  double spacing_m = 1.0;           ///< lattice spacing, metres
-  double translation_sigma_m = 0.1; ///< measurement noise, metres (per axis)
-  double rotation_sigma_rad = 0.05; ///< measurement noise, radians (per axis)
-  double loop_probability = 0.3;    ///< chance that a lattice-neighbour pair gets a loop closure
+  uint32_t num_robots = 4;           ///< robots, each owning one block of the lattice
+  uint32_t side = 5;                 ///< lattice block of each robot: side x side x side poses
+  double spacing_m = 1.0;            ///< lattice spacing, metres
+  double translation_sigma_m = 0.1;  ///< measurement noise, metres (per axis)
+  double rotation_sigma_rad = 0.05;  ///< measurement noise, radians (per axis)
+  double loop_probability = 0.3;     ///< chance that a lattice-neighbour pair gets a loop closure
   double inter_robot_probability = 0.5;  ///< same, for pairs owned by two robots
-  uint64_t seed = 1;                ///< random seed; the world is a pure function of params
+  uint64_t seed = 1;                     ///< random seed; the world is a pure function of params
 
   bool IsValid(std::string* why) const;
 };

@@ -21,8 +21,8 @@ namespace rendezvous::simulator {
 
 /// The `sim_frontend` YAML section.
 struct SimFrontendParams {
-  ObjectWorldParams world;   ///< `simulator` section, with `seed` and `robots` applied
-  int expect_readers = 1;    ///< readers of each stream (the mapper) to match before starting
+  ObjectWorldParams world;  ///< `simulator` section, with `seed` and `robots` applied
+  int expect_readers = 1;   ///< readers of each stream (the mapper) to match before starting
 
   bool IsValid(std::string* why) const;
   /// Reads simulator, seed, robots (overrides of the world's) and expect_readers. Throws

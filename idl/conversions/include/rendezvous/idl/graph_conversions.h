@@ -15,7 +15,8 @@ namespace rendezvous::idl {
 inline constexpr size_t kMaxGraphVariables = 1000000;
 inline constexpr size_t kMaxGraphFactors = 4000000;
 
-msg::dds_::LocalGraph_ ToIdl(const PoseGraph& graph, uint32_t robot, uint32_t version, uint64_t stamp_ns);
+msg::dds_::LocalGraph_ ToIdl(const PoseGraph& graph, uint32_t robot, uint32_t version,
+                             uint64_t stamp_ns);
 /// Every variable of the graph keeps its estimate (identity where it has none).
 PoseGraph CheckedGraph(const msg::dds_::LocalGraph_& m);
 

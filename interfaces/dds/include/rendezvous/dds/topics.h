@@ -5,11 +5,12 @@ namespace rendezvous::dds {
 
 // Topics. Each carries one IDL type (idl/<area>.idl) keyed by the sender's robot id; its XML
 // data_writer / data_reader profiles in bringup/qos/rendezvous_qos.xml carry the same name.
-inline constexpr char kDgsIterateTopic[] = "rt/rendezvous/dgs_iterate";          // DgsIterate_
-inline constexpr char kDetectionsTopic[] = "rt/rendezvous/detections";           // ObjectDetection_
-inline constexpr char kDiscoveredObjectsTopic[] = "rt/rendezvous/discovered_objects";  // ObjectDetection_
+inline constexpr char kDgsIterateTopic[] = "rt/rendezvous/dgs_iterate";  // DgsIterate_
+inline constexpr char kDetectionsTopic[] = "rt/rendezvous/detections";   // ObjectDetection_
+inline constexpr char kDiscoveredObjectsTopic[] =
+    "rt/rendezvous/discovered_objects";                                          // ObjectDetection_
 inline constexpr char kKeyframesTopic[] = "rt/rendezvous/keyframes";             // Keyframe_
-inline constexpr char kPointCloudTopic[] = "rt/rendezvous/point_cloud";         // PointCloud_
+inline constexpr char kPointCloudTopic[] = "rt/rendezvous/point_cloud";          // PointCloud_
 inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";            // ObjectMapUpdate_
 inline constexpr char kLoopClosuresTopic[] = "rt/rendezvous/loop_closures";      // LoopClosures_
 inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_
@@ -25,9 +26,9 @@ inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";           
 inline constexpr char kCloudChunkTopic[] = "rt/rendezvous/cloud_chunk";          // CloudChunk_
 // The mapper's own confirmed objects with each local graph, for its map export (robot domain
 // only; the radio carries object_map, not this).
-inline constexpr char kOwnObjectsTopic[] = "rt/rendezvous/own_objects";          // ObjectMapUpdate_
-inline constexpr char kExportRequestTopic[] = "rt/rendezvous/export_request";    // ExportRequest_
-inline constexpr char kExportReplyTopic[] = "rt/rendezvous/export_reply";        // ExportReply_
+inline constexpr char kOwnObjectsTopic[] = "rt/rendezvous/own_objects";        // ObjectMapUpdate_
+inline constexpr char kExportRequestTopic[] = "rt/rendezvous/export_request";  // ExportRequest_
+inline constexpr char kExportReplyTopic[] = "rt/rendezvous/export_reply";      // ExportReply_
 
 // Profiles in the QoS file.
 inline constexpr char kLocalhostParticipantProfile[] = "rendezvous_localhost";

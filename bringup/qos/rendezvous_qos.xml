@@ -526,38 +526,9 @@
       </qos>
     </data_reader>
 
-    <!-- Status / heartbeat: only the latest matters; losing one is harmless. -->
-    <data_writer profile_name="rt/rendezvous/status">
-      <topic>
-        <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>1</depth>
-        </historyQos>
-      </topic>
-      <qos>
-        <reliability>
-          <kind>BEST_EFFORT</kind>
-        </reliability>
-      </qos>
-    </data_writer>
-    <data_reader profile_name="rt/rendezvous/status">
-      <topic>
-        <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>1</depth>
-        </historyQos>
-      </topic>
-      <qos>
-        <reliability>
-          <kind>BEST_EFFORT</kind>
-        </reliability>
-      </qos>
-    </data_reader>
-
     <!--
       The radio: the inter-robot link is a shared, slow channel. Writers of what crosses it
-      publish asynchronously through a byte-limited flow controller: here 12500 bytes per
-      100 ms (1 Mbit/s).
+      publish asynchronously through a byte-limited flow controller, set up from C++ (below).
 
       Fast DDS 2.9.1 XML has no <flow_controller_descriptor_list> and no <flow_controller_name>
       (that syntax arrived in 2.14.2 / 2.6.9 / 3.0): 2.9 rejects the whole file for the first
@@ -585,22 +556,6 @@
           <flow_controller_name>radio</flow_controller_name>
         </publishMode></qos></data_writer>
     -->
-    <data_writer profile_name="rendezvous_radio_writer">
-      <topic>
-        <historyQos>
-          <kind>KEEP_LAST</kind>
-          <depth>1</depth>
-        </historyQos>
-      </topic>
-      <qos>
-        <reliability>
-          <kind>RELIABLE</kind>
-        </reliability>
-        <durability>
-          <kind>TRANSIENT_LOCAL</kind>
-        </durability>
-      </qos>
-    </data_writer>
 
     <!-- Condensed graphs and object maps cross the radio: latest per robot, for late joiners. -->
     <data_writer profile_name="rt/rendezvous/condensed_graph">

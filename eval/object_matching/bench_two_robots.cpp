@@ -324,7 +324,7 @@ int Run(int argc, char** argv) {
   t0 = Clock::now();
   const om::VerifiedMatch vm =
       om::MatchVerified(model0, up0, scenes[0], model1, up1, scenes[1], vp);
-  const objects::ObjectMatch& match = vm.match;
+  const objects::ObjectMatchSummary& match = vm.match;
   const double match_ms = MsSince(t0);
   // Evaluation only: the ground truth of T_a_b.
   const Pose3 T_true_a_b =
@@ -395,9 +395,9 @@ int Run(int argc, char** argv) {
   std::printf(
       "object-object match (%zu vs %zu points): %s%s%s; score ratio best / runner-up "
       "%.2f (needs %.2f), object overlap %.3f, %.0f ms\n",
-      model0.size(), model1.size(), match.accepted ? "ACCEPTED" : "rejected",
-      match.reason.empty() ? "" : ": ", match.reason.c_str(), vm.ratio, vp.min_ratio, match.overlap,
-      match_ms);
+      model0.size(), model1.size(), match.matched() ? "ACCEPTED" : "rejected",
+      match.message.empty() ? "" : ": ", match.message.c_str(), vm.ratio, vp.min_ratio,
+      match.overlap, match_ms);
   {
     om::Hypothesis ht;
     om::ScoreAt(model0, scenes[0], model1, scenes[1], T_true_a_b, vp, &ht);
@@ -465,8 +465,9 @@ int Run(int argc, char** argv) {
   mj["scene_ms"] = scene_ms;
   mj["candidates_ms"] = vm.candidates_ms;
   mj["verify_ms"] = vm.verify_ms;
-  mj["accepted"] = match.accepted;
-  mj["reason"] = match.reason;
+  mj["accepted"] = match.matched();
+  mj["termination"] = objects::ToString(match.termination);
+  mj["reason"] = match.message;
   mj["fitness_rmse_m"] = match.fitness_rmse_m;
   mj["overlap"] = match.overlap;
   mj["time_ms"] = match_ms;
@@ -503,20 +504,21 @@ int Run(int argc, char** argv) {
       // the object gate has to reject it (the scene would fit).
       const om::VerifiedMatch wu = om::MatchVerified(r == 0 ? model0 : model1, r == 0 ? up0 : up1,
                                                      scenes[r], pts, up_w, scenes[1 - r], vp);
-      const objects::ObjectMatch& w = wu.match;
+      const objects::ObjectMatchSummary& w = wu.match;
       const double ms = MsSince(t0);
       std::printf(
           "wrong object: robot %d's model vs %s (%zu points): %s (%s); fitness %.4f m, "
           "overlap %.3f, %.0f ms\n",
-          r, name.c_str(), pts.size(), w.accepted ? "ACCEPTED" : "rejected", w.reason.c_str(),
+          r, name.c_str(), pts.size(), w.matched() ? "ACCEPTED" : "rejected", w.message.c_str(),
           w.fitness_rmse_m, w.overlap, ms);
-      wrong_ok &= !w.accepted;
+      wrong_ok &= !w.matched();
       Json j = Json::object();
       j["model_of_robot"] = r;
       j["object"] = name;
       j["points"] = pts.size();
-      j["accepted"] = w.accepted;
-      j["reason"] = w.reason;
+      j["accepted"] = w.matched();
+      j["termination"] = objects::ToString(w.termination);
+      j["reason"] = w.message;
       j["fitness_rmse_m"] = w.fitness_rmse_m;
       j["overlap"] = w.overlap;
       j["method"] = "verified";
@@ -527,7 +529,7 @@ int Run(int argc, char** argv) {
   report["wrong_objects_rejected"] = wrong_ok;
 
   int rc = 0;
-  if (!match.accepted) {
+  if (!match.matched()) {
     std::printf("FAIL: the two cabinet models did not match; no team graph\n");
     WriteJsonFile(report, (std::filesystem::path(out) / "report.json").string());
     return 1;
@@ -576,7 +578,7 @@ int Run(int argc, char** argv) {
     const auto team =
         eval::ComputeAte(StampedTrajectory(player, 0, gall), StampedTrajectory(player, 0, all));
     eval::AteParams none;
-    none.alignment = eval::Alignment::kNone;
+    none.alignment = eval::TrajectoryAlignment::kNone;
     const auto team_none = eval::ComputeAte(StampedTrajectory(player, 0, gall),
                                             StampedTrajectory(player, 0, all), none);
     const auto r1_none =

@@ -281,7 +281,7 @@ std::vector<RelativePoseFactor> ObservationFactors(const RobotRun& run, const Ro
 PoseGraph BuildTeamGraph(const RobotRun& r0, const RobotRun& r1,
                          const std::vector<RelativePoseFactor>& obs0,
                          const std::vector<RelativePoseFactor>& obs1,
-                         const objects::ObjectMatch& match) {
+                         const objects::ObjectMatchSummary& match) {
   PoseGraph graph;
   const Pose3 T_o1_b = r1.Model()->T_world_object();
   const Pose3 T_o0_a = r0.Model()->T_world_object();
@@ -349,7 +349,7 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
   UprightMatch out;
   out.global = objects::ObjectObjectMatch(model_a, model_b, params.align);
   out.global_tilt_rad = Tilt(out.global.T_a_b, up_a, up_b);
-  if (out.global.accepted && out.global_tilt_rad <= params.max_tilt_rad) {
+  if (out.global.matched() && out.global_tilt_rad <= params.max_tilt_rad) {
     out.match = out.global;
     out.tilt_rad = out.global_tilt_rad;
     out.overlap_a = out.overlap_b = out.global.overlap;
@@ -393,7 +393,7 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
       best_dir = dir;
     }
   }
-  objects::ObjectMatch& m = out.match;
+  objects::ObjectMatchSummary& m = out.match;
   m.T_a_b = T_a_ua * best_T_ua_ub * T_b_ub.Inverse();
   m.fitness_rmse_m = std::max(best_fwd.fitness_rmse_m, best_back.fitness_rmse_m);
   m.overlap = std::min(out.overlap_a, out.overlap_b);
@@ -410,18 +410,21 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
   m.information = (0.5 * (m.information + m.information.transpose())).eval();
   out.tilt_rad = Tilt(m.T_a_b, up_a, up_b);
   if (best_dir < 0) {
-    m.reason = "no upright candidate";
+    m.termination = objects::ObjectMatchTermination::kNoUprightCandidate;
+    m.message = "no upright candidate";
   } else if (best_fwd.termination != objects::ModelAlignmentTermination::kAligned ||
              best_back.termination != objects::ModelAlignmentTermination::kAligned) {
-    m.reason =
+    m.termination = objects::ObjectMatchTermination::kUprightRejected;
+    m.message =
         "upright alignment rejected (" +
         (best_fwd.termination != objects::ModelAlignmentTermination::kAligned ? best_fwd.message
                                                                               : best_back.message) +
         ")";
   } else if (out.tilt_rad > params.max_tilt_rad) {
-    m.reason = "tilt above max_tilt_rad";
+    m.termination = objects::ObjectMatchTermination::kTilted;
+    m.message = "tilt above max_tilt_rad";
   } else {
-    m.accepted = true;
+    m.termination = objects::ObjectMatchTermination::kMatched;
   }
   out.time_ms = MsSince(t0);
   return out;
@@ -951,7 +954,7 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
                             const VerifiedMatchParams& params) {
   auto t0 = Clock::now();
   VerifiedMatch out;
-  objects::ObjectMatch& m = out.match;
+  objects::ObjectMatchSummary& m = out.match;
   // 1. Candidates from the yaws about the floor normal, objects only.
   const Pose3 T_a_ua = UprightFrame(model_a, up_a), T_b_ub = UprightFrame(model_b, up_b);
   const Points ua = Transform(T_a_ua.Inverse(), model_a), ub = Transform(T_b_ub.Inverse(), model_b);
@@ -998,7 +1001,8 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
   }
   out.candidates_ms = MsSince(t0);
   if (out.hypotheses.empty()) {
-    m.reason = "no object candidate";
+    m.termination = objects::ObjectMatchTermination::kNoUprightCandidate;
+    m.message = "no object candidate";
     return out;
   }
   // 2. Object gate.
@@ -1016,11 +1020,13 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
     char buf[160];
     std::snprintf(buf, sizeof buf, "object gate: best object overlap %.3f below %.3f", m.overlap,
                   params.min_object_overlap);
-    m.reason = buf;
+    m.termination = objects::ObjectMatchTermination::kLowOverlap;
+    m.message = buf;
     return out;
   }
   if (scene_a.points.empty() || scene_b.points.empty()) {
-    m.reason = "no scene to verify the object candidates";
+    m.termination = objects::ObjectMatchTermination::kNoScene;
+    m.message = "no scene to verify the object candidates";
     const auto& h = out.hypotheses.front();
     m.T_a_b = h.T_a_b_object;
     m.overlap = object_rank(h);
@@ -1070,15 +1076,18 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
   if (best.score < params.min_score) {
     std::snprintf(buf, sizeof buf, "verification: best score %.3f below %.3f", best.score,
                   params.min_score);
-    m.reason = buf;
+    m.termination = objects::ObjectMatchTermination::kLowScore;
+    m.message = buf;
   } else if (out.ratio < params.min_ratio) {
     std::snprintf(buf, sizeof buf, "verification: best score %.3f not %.2fx the runner-up's %.3f",
                   best.score, params.min_ratio, second);
-    m.reason = buf;
+    m.termination = objects::ObjectMatchTermination::kAmbiguous;
+    m.message = buf;
   } else if (Tilt(m.T_a_b, up_a, up_b) > params.max_tilt_rad) {
-    m.reason = "tilt above max_tilt_rad after the scene ICP";
+    m.termination = objects::ObjectMatchTermination::kTilted;
+    m.message = "tilt above max_tilt_rad after the scene ICP";
   } else {
-    m.accepted = true;
+    m.termination = objects::ObjectMatchTermination::kMatched;
   }
   return out;
 }

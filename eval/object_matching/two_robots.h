@@ -85,7 +85,7 @@ std::vector<RelativePoseFactor> ObservationFactors(const RobotRun& run, const Ro
 PoseGraph BuildTeamGraph(const RobotRun& r0, const RobotRun& r1,
                          const std::vector<RelativePoseFactor>& obs0,
                          const std::vector<RelativePoseFactor>& obs1,
-                         const objects::ObjectMatch& match);
+                         const objects::ObjectMatchSummary& match);
 
 /// Object-object match of two robots' models when both know gravity (each robot's floor normal
 /// in its own odometry frame, which is also its model's axes). The thesis defence's
@@ -106,8 +106,8 @@ struct UprightMatchParams {
   int yaw_hypotheses = 24;              ///< evenly spaced yaws of the upright search
 };
 struct UprightMatch {
-  objects::ObjectMatch match;               ///< the result (T_a_b between the model frames)
-  objects::ObjectMatch global;              ///< step 1's ObjectObjectMatch, as it came
+  objects::ObjectMatchSummary match;        ///< the result (T_a_b between the model frames)
+  objects::ObjectMatchSummary global;       ///< step 1's ObjectObjectMatch, as it came
   double global_tilt_rad = 0.0;             ///< of step 1's T_a_b
   double tilt_rad = 0.0;                    ///< of the result
   double overlap_a = 0.0, overlap_b = 0.0;  ///< inlier ratios of a on b and b on a
@@ -256,7 +256,7 @@ struct Hypothesis {
   Matrix6 information = Matrix6::Identity();  ///< of T_a_b (object alignment), frame b
 };
 struct VerifiedMatch {
-  objects::ObjectMatch match;
+  objects::ObjectMatchSummary match;
   std::vector<Hypothesis> hypotheses;  ///< kept candidates, best object overlap first
   int chosen = -1, runner_up = -1;     ///< into hypotheses
   double ratio = 0.0;                  ///< best score / runner-up score

@@ -6,22 +6,23 @@
 
 namespace rendezvous::eval {
 
-std::string ToString(Alignment alignment) {
+std::string ToString(TrajectoryAlignment alignment) {
   switch (alignment) {
-    case Alignment::kNone:
+    case TrajectoryAlignment::kNone:
       return "none";
-    case Alignment::kSe3:
+    case TrajectoryAlignment::kSe3:
       return "se3";
-    case Alignment::kSim3:
+    case TrajectoryAlignment::kSim3:
       return "sim3";
   }
   return "unknown";
 }
 
-Alignment AlignmentFromString(const std::string& text, const std::string& field) {
-  if (text == "none") return Alignment::kNone;
-  if (text == "se3") return Alignment::kSe3;
-  if (text == "sim3") return Alignment::kSim3;
+TrajectoryAlignment TrajectoryAlignmentFromString(const std::string& text,
+                                                  const std::string& field) {
+  if (text == "none") return TrajectoryAlignment::kNone;
+  if (text == "se3") return TrajectoryAlignment::kSe3;
+  if (text == "sim3") return TrajectoryAlignment::kSim3;
   throw ConfigError(field, "unknown alignment '" + text + "' (expected none, se3 or sim3)");
 }
 

@@ -88,15 +88,15 @@ AteResult ComputeAte(const Trajectory& reference, const Trajectory& estimate,
   if (std::string why; !params.IsValid(&why)) throw ConfigError("ate", why);
   AteResult result;
   result.pairs = Associate(reference, estimate, params.association);
-  const std::size_t need = params.alignment == Alignment::kNone ? 1 : 3;
+  const std::size_t need = params.alignment == TrajectoryAlignment::kNone ? 1 : 3;
   if (result.pairs.size() < need) {
     throw Error(TooFew("ATE", result.pairs.size(), need, reference, estimate, params.association));
   }
 
   Eigen::Matrix3Xd p_ref, p_est;
   AssociatedPositions(reference, estimate, result.pairs, &p_ref, &p_est);
-  if (params.alignment != Alignment::kNone) {
-    result.S_ref_est = AlignPositions(p_est, p_ref, params.alignment == Alignment::kSim3);
+  if (params.alignment != TrajectoryAlignment::kNone) {
+    result.S_ref_est = AlignPositions(p_est, p_ref, params.alignment == TrajectoryAlignment::kSim3);
   }
   result.errors.resize(result.pairs.size());
   for (std::size_t k = 0; k < result.pairs.size(); ++k) {

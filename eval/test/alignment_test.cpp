@@ -55,15 +55,16 @@ TEST(AlignPositions, CollinearPointsThrowProblemError) {
   }
 }
 
-TEST(Alignment, StringRoundTrip) {
-  for (Alignment a : {Alignment::kNone, Alignment::kSe3, Alignment::kSim3}) {
-    EXPECT_EQ(AlignmentFromString(ToString(a), "alignment"), a);
+TEST(TrajectoryAlignment, StringRoundTrip) {
+  for (TrajectoryAlignment a :
+       {TrajectoryAlignment::kNone, TrajectoryAlignment::kSe3, TrajectoryAlignment::kSim3}) {
+    EXPECT_EQ(TrajectoryAlignmentFromString(ToString(a), "alignment"), a);
   }
 }
 
-TEST(Alignment, UnknownNameThrowsConfigErrorNamingTheField) {
+TEST(TrajectoryAlignment, UnknownNameThrowsConfigErrorNamingTheField) {
   try {
-    AlignmentFromString("affine", "ate.alignment");
+    TrajectoryAlignmentFromString("affine", "ate.alignment");
     FAIL() << "no ConfigError thrown";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "ate.alignment");

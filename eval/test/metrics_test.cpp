@@ -43,7 +43,7 @@ Trajectory Transformed(const Trajectory& trajectory, const Pose3& T, double scal
   return out;
 }
 
-AteParams AteWith(Alignment alignment) {
+AteParams AteWith(TrajectoryAlignment alignment) {
   AteParams params;
   params.alignment = alignment;
   return params;
@@ -108,7 +108,8 @@ TEST(Ate, WithoutAlignmentOneDisplacedPoseGivesItsDistance) {
   // Pose 2 is off by (0.3, 0.4, 0): errors {0, 0, 0.5, 0, 0, 0}.
   Trajectory estimate = Star();
   estimate[2].pose.t += Eigen::Vector3d(0.3, 0.4, 0.0);
-  const ErrorStats s = ComputeAte(Star(), estimate, AteWith(Alignment::kNone)).translation;
+  const ErrorStats s =
+      ComputeAte(Star(), estimate, AteWith(TrajectoryAlignment::kNone)).translation;
   EXPECT_NEAR(s.rmse, std::sqrt(0.25 / 6.0), 1e-15);
   EXPECT_NEAR(s.mean, 0.5 / 6.0, 1e-15);
   EXPECT_EQ(s.median, 0.0);
@@ -134,7 +135,7 @@ TEST(Ate, AlignmentSpreadsOneDisplacedPoseOverAll) {
 TEST(Ate, Sim3RecoversScaleWhereSe3CannotAlign) {
   // A monocular-like estimate: moved and shrunk to 40 %.
   const Trajectory estimate = Transformed(Star(), kSomeTransform, 0.4);
-  const AteResult sim3 = ComputeAte(Star(), estimate, AteWith(Alignment::kSim3));
+  const AteResult sim3 = ComputeAte(Star(), estimate, AteWith(TrajectoryAlignment::kSim3));
   EXPECT_LT(sim3.translation.rmse, 1e-12);
   EXPECT_NEAR(sim3.S_ref_est.s, 2.5, 1e-12);
   // Rigidly aligned, each point stays 0.6 m short of its unit-distance reference.
@@ -165,7 +166,7 @@ TEST(Ate, TooFewAssociatedPosesThrowsWithCounts) {
 TEST(Ate, WithoutAlignmentOnePoseIsEnough) {
   const Trajectory star = Star();
   const Trajectory one(star.begin(), star.begin() + 1);
-  EXPECT_EQ(ComputeAte(one, one, AteWith(Alignment::kNone)).translation.count, 1u);
+  EXPECT_EQ(ComputeAte(one, one, AteWith(TrajectoryAlignment::kNone)).translation.count, 1u);
 }
 
 TEST(Ate, InvalidParamsThrowConfigError) {

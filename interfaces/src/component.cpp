@@ -24,6 +24,7 @@ std::unique_ptr<Component> ComponentRegistry::Create(const std::string& name,
     for (const auto& [n, f] : Table()) known += (known.empty() ? "" : ", ") + n;
     throw ConfigError("components", "unknown component '" + name + "' (known: " + known + ")");
   }
+  if (options.participant == nullptr) throw ConfigError(name, "needs a DDS participant");
   return it->second(options);
 }
 

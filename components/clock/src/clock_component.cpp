@@ -1,6 +1,8 @@
-// DDS adapter of the lockstep clock (see clock_component.h).
-#include "rendezvous/clock/clock_component.h"
-
+// The `clock` component: the experiment's simulated clock (LockstepClock) on DDS. Runs in its
+// own container on the team domain and opens one more participant per robot domain
+// (ClockParams::domains); publishes each tick on all of them (rt/rendezvous/clock) and reads
+// the consumers' acknowledgements (rt/rendezvous/clock_ack). Ticks come no faster than
+// `speedup` simulated seconds per wall second (0: as fast as the acknowledgements allow).
 #include <rendezvous/msg/clockPubSubTypes.h>
 
 #include <chrono>
@@ -13,6 +15,7 @@
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 #include "rendezvous/dds/topics.h"
+#include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 
@@ -22,7 +25,10 @@ using ClockType = msg::dds_::Clock_PubSubType;
 using AckType = msg::dds_::ClockAck_PubSubType;
 using WallClock = std::chrono::steady_clock;
 
-struct ClockComponent::Impl {
+namespace {
+
+class ClockComponent : public Component {
+ public:
   std::string out_dir;
   ClockParams params;
   LockstepClock lockstep;
@@ -39,7 +45,7 @@ struct ClockComponent::Impl {
   bool started = false;
   std::string failure;
 
-  explicit Impl(const ComponentOptions& o)
+  explicit ClockComponent(const ComponentOptions& o)
       : out_dir(o.output_dir),
         params(ClockParams::FromParams(o.params)),
         lockstep(params),
@@ -98,7 +104,7 @@ struct ClockComponent::Impl {
     }
   }
 
-  void Spin() {
+  void Spin() override {
     TakeAcks();
     const auto now = WallClock::now();
     while (lockstep.ReadyToAdvance()) {
@@ -157,31 +163,24 @@ struct ClockComponent::Impl {
     r["unexpected_acks"] = lockstep.unexpected();
     WriteJsonFile(r, out_dir + "/clock.json");
   }
+
+  bool Done() const override { return lockstep.Finished(); }
+
+  std::string Status() const override {
+    char line[256];
+    const auto& c = lockstep.current();
+    std::string waiting;
+    for (const auto& w : lockstep.Waiting()) waiting += (waiting.empty() ? "" : ",") + w;
+    std::snprintf(line, sizeof(line), "clock: t = %.2f s of %.1f (%s), waiting for %s",
+                  c ? c->t_s() : 0.0, params.end_s, c ? ToString(c->phase) : "not started",
+                  waiting.empty() ? "nobody" : waiting.c_str());
+    return line;
+  }
+
+  void Shutdown() override { WriteResult(); }
 };
 
-ClockComponent::ClockComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("clock", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-ClockComponent::~ClockComponent() = default;
-
-void ClockComponent::Spin() { impl_->Spin(); }
-
-bool ClockComponent::Done() const { return impl_->lockstep.Finished(); }
-
-std::string ClockComponent::Status() const {
-  char line[256];
-  const auto& c = impl_->lockstep.current();
-  std::string waiting;
-  for (const auto& w : impl_->lockstep.Waiting()) waiting += (waiting.empty() ? "" : ",") + w;
-  std::snprintf(line, sizeof(line), "clock: t = %.2f s of %.1f (%s), waiting for %s",
-                c ? c->t_s() : 0.0, impl_->params.end_s, c ? ToString(c->phase) : "not started",
-                waiting.empty() ? "nobody" : waiting.c_str());
-  return line;
-}
-
-void ClockComponent::Shutdown() { impl_->WriteResult(); }
+}  // namespace
 
 }  // namespace rendezvous::clock
 

@@ -1,7 +1,12 @@
-// DDS adapter of cloud_exchange (see cloud_exchange_component.h): front-end samples and link
-// events in, chunks out to the radio and in from it; the policy is CloudSender / CloudReceiver.
-#include "rendezvous/cloud_exchange/cloud_exchange_component.h"
-
+// The `cloud_exchange` component: the point-cloud baseline of the object exchange
+// (objects.exchange: point_clouds). It reads its robot's keyframes (rt/rendezvous/keyframes:
+// T_odom_keyframe), depth clouds (rt/rendezvous/point_cloud), camera extrinsics
+// (rt/rendezvous/camera_info) and link events (rt/rendezvous/link_status) on the robot's
+// domain; when a link comes up it sends the robot's voxel-filtered map to that peer as
+// CloudChunk_s (rt/rendezvous/cloud_chunk, at most 1400 bytes each) through the mission_radio,
+// paced at the link's rate (CloudSender), and reassembles what the peers send (CloudReceiver).
+// Acts in the clock's map phase. Writes cloud_exchange.json: per peer what was sent, and per
+// sender what arrived and when the transfer completed.
 #include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/cloud_chunkPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
@@ -24,6 +29,7 @@
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/idl/common_conversions.h"
+#include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/json.h"
 
@@ -55,7 +61,13 @@ constexpr auto kAckTimeout = std::chrono::seconds(60);
 
 }  // namespace
 
-struct CloudExchangeComponent::Impl {
+namespace {
+
+/// YAML section `cloud_exchange`: voxel_m (0.05 m), horizon_s (0.25 s: the clock step),
+/// expect_readers (1: the radio), see ExchangeParams. The camera's extrinsics come from the
+/// front-end's rt/rendezvous/camera_info; clouds wait for one.
+class CloudExchangeComponent : public Component {
+ public:
   uint32_t robot;
   std::string out_dir;
   std::function<void()> wake;
@@ -88,7 +100,7 @@ struct CloudExchangeComponent::Impl {
     if (wake) wake();
   }
 
-  explicit Impl(const ComponentOptions& o)
+  explicit CloudExchangeComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
         wake(o.wake),
@@ -234,7 +246,7 @@ struct CloudExchangeComponent::Impl {
     }
   }
 
-  void Spin() {
+  void Spin() override {
     // The writer also matches our own reader.
     const auto tick = clock.PendingWhenReady([this] {
       return static_cast<int>(chunk_writer.matched_readers()) >= params.expect_readers + 1;
@@ -295,32 +307,24 @@ struct CloudExchangeComponent::Impl {
     r["received"] = std::move(received);
     WriteJsonFile(r, out_dir + "/cloud_exchange.json");
   }
+
+  bool Done() const override { return clock.finished(); }
+
+  std::string Status() const override {
+    size_t complete = 0;
+    for (const auto& [from, in] : receiver.incoming()) complete += in.complete();
+    char line[200];
+    std::snprintf(
+        line, sizeof(line),
+        "cloud_exchange robot %u: %zu keyframes, %llu chunks sent, %zu clouds received complete",
+        robot, sender.keyframes(), static_cast<unsigned long long>(chunks_sent), complete);
+    return line;
+  }
+
+  void Shutdown() override { WriteResults(); }
 };
 
-CloudExchangeComponent::CloudExchangeComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("cloud_exchange", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-CloudExchangeComponent::~CloudExchangeComponent() = default;
-
-void CloudExchangeComponent::Spin() { impl_->Spin(); }
-
-bool CloudExchangeComponent::Done() const { return impl_->clock.finished(); }
-
-std::string CloudExchangeComponent::Status() const {
-  size_t complete = 0;
-  for (const auto& [from, in] : impl_->receiver.incoming()) complete += in.complete();
-  char line[200];
-  std::snprintf(
-      line, sizeof(line),
-      "cloud_exchange robot %u: %zu keyframes, %llu chunks sent, %zu clouds received complete",
-      impl_->robot, impl_->sender.keyframes(), static_cast<unsigned long long>(impl_->chunks_sent),
-      complete);
-  return line;
-}
-
-void CloudExchangeComponent::Shutdown() { impl_->WriteResults(); }
+}  // namespace
 
 }  // namespace rendezvous::cloud_exchange
 

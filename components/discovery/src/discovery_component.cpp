@@ -141,7 +141,10 @@ Eigen::Matrix3d CentroidCovariance(const Cloud& cloud, const Segment& segment) {
   return cov;
 }
 
-struct ObjectDiscoveryComponent::Impl {
+namespace {
+
+class ObjectDiscoveryComponent : public Component {
+ public:
   uint32_t robot;
   ObjectDiscoveryParams params;
   std::function<void()> wake;
@@ -160,7 +163,7 @@ struct ObjectDiscoveryComponent::Impl {
 
   dds::Reader<CloudType> reader;  // last: destroyed first, so no callback outlives the queue
 
-  explicit Impl(const ComponentOptions& o)
+  explicit ObjectDiscoveryComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         params(ObjectDiscoveryParams::FromParams(o.params)),
         wake(o.wake),
@@ -269,7 +272,7 @@ struct ObjectDiscoveryComponent::Impl {
     write_failures += failed;
   }
 
-  void Spin() {
+  void Spin() override {
     for (;;) {
       msg::dds_::PointCloud_ s;
       {
@@ -281,39 +284,30 @@ struct ObjectDiscoveryComponent::Impl {
       Process(s);
     }
   }
+
+  bool Done() const override {
+    if (!(params.idle_exit_s > 0)) return false;
+    std::lock_guard<std::mutex> lock(mutex);
+    return any_arrival && pending.empty() &&
+           Clock::now() - last_arrival > std::chrono::duration<double>(params.idle_exit_s);
+  }
+
+  std::string Status() const override {
+    std::lock_guard<std::mutex> lock(mutex);
+    char line[400];
+    std::snprintf(
+        line, sizeof(line),
+        "object_discovery robot %u: %zu clouds, %zu objects published; rejected clouds: %zu "
+        "malformed, "
+        "%zu empty, %zu without finite points, %zu from other robots, %zu discovery failures, "
+        "%zu dropped (queue full); %zu non-finite points skipped, %zu write failures",
+        robot, clouds, objects, malformed, empty, no_valid, other_robot, discover_failures, dropped,
+        non_finite_points, write_failures);
+    return line;
+  }
 };
 
-ObjectDiscoveryComponent::ObjectDiscoveryComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("object_discovery", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-ObjectDiscoveryComponent::~ObjectDiscoveryComponent() = default;
-
-void ObjectDiscoveryComponent::Spin() { impl_->Spin(); }
-
-bool ObjectDiscoveryComponent::Done() const {
-  if (!(impl_->params.idle_exit_s > 0)) return false;
-  std::lock_guard<std::mutex> lock(impl_->mutex);
-  return impl_->any_arrival && impl_->pending.empty() &&
-         Clock::now() - impl_->last_arrival >
-             std::chrono::duration<double>(impl_->params.idle_exit_s);
-}
-
-std::string ObjectDiscoveryComponent::Status() const {
-  const Impl& m = *impl_;
-  std::lock_guard<std::mutex> lock(m.mutex);
-  char line[400];
-  std::snprintf(
-      line, sizeof(line),
-      "object_discovery robot %u: %zu clouds, %zu objects published; rejected clouds: %zu "
-      "malformed, "
-      "%zu empty, %zu without finite points, %zu from other robots, %zu discovery failures, "
-      "%zu dropped (queue full); %zu non-finite points skipped, %zu write failures",
-      m.robot, m.clouds, m.objects, m.malformed, m.empty, m.no_valid, m.other_robot,
-      m.discover_failures, m.dropped, m.non_finite_points, m.write_failures);
-  return line;
-}
+}  // namespace
 
 }  // namespace rendezvous::discovery
 

@@ -59,12 +59,12 @@ std::vector<Eigen::Vector3f> DepthToCloud(const DepthImage& depth, const CameraI
   return cloud;
 }
 
-std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const CameraInfo& K,
-                                               const Detection& detection,
-                                               const BoxPointsParams& params, std::string* why) {
+std::optional<BoxPoints> ObserveObject(const DepthImage& depth, const CameraInfo& K,
+                                       const Detection& detection, const BoxPointsParams& params,
+                                       std::string* why) {
   std::string bad;
   if (!params.IsValid(&bad)) throw ConfigError("box_points", bad);
-  auto none = [&](const std::string& reason) -> std::optional<ObjectObservation> {
+  auto none = [&](const std::string& reason) -> std::optional<BoxPoints> {
     if (why) *why = reason;
     return std::nullopt;
   };
@@ -98,7 +98,7 @@ std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const Ca
   for (const Pixel& p : pixels) zs.push_back(p.z);
   const double median = internal::Quantile(&zs, 0.5);
 
-  ObjectObservation obs;
+  BoxPoints obs;
   obs.class_name = detection.class_name;
   obs.score = detection.score;
   obs.median_depth_m = median;

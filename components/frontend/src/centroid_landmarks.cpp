@@ -32,7 +32,7 @@ CentroidLandmarkMap::CentroidLandmarkMap(const CentroidLandmarkParams& params) :
 }
 
 std::size_t CentroidLandmarkMap::Add(std::size_t frame, const Pose3& T_world_camera,
-                                     const ObjectObservation& observation) {
+                                     const BoxPoints& observation) {
   const Eigen::Vector3d centroid_world = T_world_camera * observation.centroid_camera;
   const std::size_t best =
       NearestWithinGate(landmarks_.size(), params_.association_distance_m, [&](std::size_t i) {

@@ -7,8 +7,8 @@
 namespace rendezvous::frontend {
 namespace {
 
-ObjectObservation Seen(const std::string& cls, const Eigen::Vector3d& centroid_camera) {
-  ObjectObservation o;
+BoxPoints Seen(const std::string& cls, const Eigen::Vector3d& centroid_camera) {
+  BoxPoints o;
   o.class_name = cls;
   o.score = 0.5;
   o.centroid_camera = centroid_camera;

@@ -66,7 +66,10 @@ std::vector<std::string> ClassNames(const std::string& path, const ParamNode& n)
 
 using dds::Inbox;
 
-struct MapExportComponent::Impl {
+namespace {
+
+class MapExportComponent : public Component {
+ public:
   uint32_t robot;
   std::string out_dir;
   std::function<void()> wake;
@@ -98,7 +101,7 @@ struct MapExportComponent::Impl {
     box->Push(&mutex, s, wake);
   }
 
-  explicit Impl(const ComponentOptions& o)
+  explicit MapExportComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         wake(o.wake),
         params(MapExportParams::FromParams(o.params)),
@@ -236,7 +239,7 @@ struct MapExportComponent::Impl {
     }
   }
 
-  void Spin() {
+  void Spin() override {
     if (const auto tick = clock.PendingWhenReady([this] { return Matched(); })) {
       stamp_ns = tick->stamp_ns;
       TakeInputs();
@@ -248,35 +251,28 @@ struct MapExportComponent::Impl {
     }
     ServeRequests();
   }
+
+  bool Done() const override { return clock.finished(); }
+
+  std::string Status() const override {
+    const RobotMapStats s = map.Stats();
+    char line[240];
+    std::snprintf(line, sizeof(line),
+                  "map_export robot %u: t = %.2f s, %zu keyframes posed, %zu clouds (%zu points), "
+                  "%zu own and %zu received "
+                  "objects, %zu exports, %zu rejected samples",
+                  robot, clock.now_s(), s.keyframes_posed, s.clouds, s.points_stored, s.own_objects,
+                  s.received_objects, exports, rejected);
+    return line;
+  }
+
+  void Shutdown() override {
+    // A mission cut short still leaves its map.
+    if (!final_written) Export("shutdown before the end of the mission");
+  }
 };
 
-MapExportComponent::MapExportComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("map_export", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-MapExportComponent::~MapExportComponent() = default;
-
-void MapExportComponent::Spin() { impl_->Spin(); }
-
-bool MapExportComponent::Done() const { return impl_->clock.finished(); }
-
-std::string MapExportComponent::Status() const {
-  const RobotMapStats s = impl_->map.Stats();
-  char line[240];
-  std::snprintf(line, sizeof(line),
-                "map_export robot %u: t = %.2f s, %zu keyframes posed, %zu clouds (%zu points), "
-                "%zu own and %zu received "
-                "objects, %zu exports, %zu rejected samples",
-                impl_->robot, impl_->clock.now_s(), s.keyframes_posed, s.clouds, s.points_stored,
-                s.own_objects, s.received_objects, impl_->exports, impl_->rejected);
-  return line;
-}
-
-void MapExportComponent::Shutdown() {
-  // A mission cut short still leaves its map.
-  if (!impl_->final_written) impl_->Export("shutdown before the end of the mission");
-}
+}  // namespace
 
 }  // namespace rendezvous::map_export
 

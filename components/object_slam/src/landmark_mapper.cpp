@@ -1,7 +1,6 @@
 #include "rendezvous/object_slam/landmark_mapper.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 
@@ -13,14 +12,6 @@ namespace rendezvous::object_slam {
 namespace {
 
 bool Finite(const Pose3& T) { return T.R.allFinite() && T.t.allFinite(); }
-
-// Projection onto SO(3) (nearest rotation in the Frobenius norm).
-Matrix3 ProjectToRotation(const Matrix3& M) {
-  Eigen::JacobiSVD<Matrix3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Matrix3 D = Matrix3::Identity();
-  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixU() * D * svd.matrixV().transpose();
-}
 
 // Caps the information so that no direction is trusted more than the sigma floors allow.
 Matrix6 FloorSigmas(const Matrix6& info, double sigma_t, double sigma_r) {
@@ -182,7 +173,7 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
     if (so3::Log(Rs.transpose() * rotations[medoid]).norm() < params_.rotation_gate_rad)
       sum_R += Rs;
   }
-  l.T_odom_object.R = ProjectToRotation(sum_R);
+  l.T_odom_object.R = so3::Project(sum_R);
   const double st = params_.min_sigma_t_m, sr = params_.min_sigma_r_rad;
   l.covariance.setZero();
   l.covariance.topLeftCorner<3, 3>() =

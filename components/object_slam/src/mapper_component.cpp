@@ -1,9 +1,15 @@
-// DDS adapter of the object mapper (see mapper_component.h): takes its robot's camera,
-// keyframes, clouds and detections from the front-end's topics, and exchanges object lists and
-// loop closures. The map logic is in LandmarkMapper / AlignObjectMaps; model alignment in
-// objects_core; the classes come from the object catalogue.
-#include "rendezvous/object_slam/mapper_component.h"
-
+// The object mapper component: takes one robot's camera (rt/rendezvous/camera_info), keyframes,
+// depth clouds and detections from the robot's own DDS domain (published by the sim_frontend
+// component, or any front-end; keyframes wait until a valid camera arrived), turns detections
+// into pose-object factors by aligning the class models of the object catalogue (param
+// `catalogue`: catalogue.yaml or its folder, objects::ReadCatalogue) with objects_core, keeps
+// the robot's landmark map, and during rendezvous exchanges object lists (never point clouds)
+// over the radio; the lower id of each pair aligns the two lists and sends the resulting
+// inter-robot constraints to the other.
+// With each graph (rt/rendezvous/local_graph) it writes its own objects
+// (rt/rendezvous/own_objects, robot domain only) for the map export.
+// At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
+// objects.json and mission.json into its output folder.
 #include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
@@ -34,6 +40,7 @@
 #include "rendezvous/idl/common_conversions.h"
 #include "rendezvous/idl/graph_conversions.h"
 #include "rendezvous/interfaces/camera_info.h"
+#include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
@@ -227,7 +234,10 @@ struct PendingKeyframe {
 
 }  // namespace
 
-struct MapperComponent::Impl {
+namespace {
+
+class MapperComponent : public Component {
+ public:
   uint32_t robot;
   std::string out_dir;
   std::function<void()> wake;
@@ -284,7 +294,7 @@ struct MapperComponent::Impl {
   optimizer::Summary last_optimization;
   bool finished = false;
 
-  explicit Impl(const ComponentOptions& o)
+  explicit MapperComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
         wake(o.wake),
@@ -732,7 +742,7 @@ struct MapperComponent::Impl {
     }
   }
 
-  void Spin() {
+  void Spin() override {
     const auto tick = clock.PendingWhenReady([this] { return Matched(); });
     if (!tick) return;
     Step(*tick);
@@ -811,36 +821,29 @@ struct MapperComponent::Impl {
     auto sample = ToIdl(robot, OwnObjects());
     return type.getSerializedSizeProvider(&sample)();
   }
+
+  bool Done() const override { return clock.finished(); }
+
+  std::string Status() const override {
+    char line[200];
+    std::snprintf(
+        line, sizeof(line),
+        "object_mapper robot %u: %s%llu keyframes processed, %zu buffered, %zu landmarks, "
+        "%zu aligned of %zu "
+        "detections, %zu rejected samples",
+        robot, camera ? "" : "waiting for the camera info, ",
+        static_cast<unsigned long long>(next_keyframe), pending.size(),
+        mapper.ConfirmedLandmarks().size(), aligned, detections, rejected_samples);
+    return line;
+  }
+
+  void Shutdown() override {
+    // After lingering: late loop closures belong in the graph too.
+    WriteResults();
+  }
 };
 
-MapperComponent::MapperComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("object_mapper", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-MapperComponent::~MapperComponent() = default;
-
-void MapperComponent::Spin() { impl_->Spin(); }
-
-bool MapperComponent::Done() const { return impl_->clock.finished(); }
-
-std::string MapperComponent::Status() const {
-  char line[200];
-  std::snprintf(line, sizeof(line),
-                "object_mapper robot %u: %s%llu keyframes processed, %zu buffered, %zu landmarks, "
-                "%zu aligned of %zu "
-                "detections, %zu rejected samples",
-                impl_->robot, impl_->camera ? "" : "waiting for the camera info, ",
-                static_cast<unsigned long long>(impl_->next_keyframe), impl_->pending.size(),
-                impl_->mapper.ConfirmedLandmarks().size(), impl_->aligned, impl_->detections,
-                impl_->rejected_samples);
-  return line;
-}
-
-void MapperComponent::Shutdown() {
-  // After lingering: late loop closures belong in the graph too.
-  impl_->WriteResults();
-}
+}  // namespace
 
 }  // namespace rendezvous::object_slam
 

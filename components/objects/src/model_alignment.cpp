@@ -325,23 +325,55 @@ ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_point
   return out;
 }
 
-ObjectMatch ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
-                              const std::vector<Eigen::Vector3f>& model_b,
-                              const ModelAlignmentParams& params) {
+std::string ToString(ObjectMatchTermination termination) {
+  using T = ObjectMatchTermination;
+  switch (termination) {
+    case T::kMatched:
+      return "matched";
+    case T::kTooFewPoints:
+      return "too_few_points";
+    case T::kNoExtent:
+      return "no_extent";
+    case T::kNoHypothesis:
+      return "no_hypothesis";
+    case T::kLowOverlap:
+      return "low_overlap";
+    case T::kHighFitnessRmse:
+      return "high_fitness_rmse";
+    case T::kNoUprightCandidate:
+      return "no_upright_candidate";
+    case T::kUprightRejected:
+      return "upright_rejected";
+    case T::kTilted:
+      return "tilted";
+    case T::kNoScene:
+      return "no_scene";
+    case T::kLowScore:
+      return "low_score";
+    case T::kAmbiguous:
+      return "ambiguous";
+  }
+  return "unknown";
+}
+
+ObjectMatchSummary ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
+                                     const std::vector<Eigen::Vector3f>& model_b,
+                                     const ModelAlignmentParams& params) {
+  using T = ObjectMatchTermination;
   CheckParams(params);
-  ObjectMatch out;
+  ObjectMatchSummary out;
+  auto reject = [&](T termination, std::string message) {
+    out.termination = termination;
+    out.message = std::move(message);
+    return out;
+  };
   out.information = PriorInformation(params);
   const Points a = FinitePoints(model_a), b = FinitePoints(model_b);
-  if (static_cast<int>(std::min(a.size(), b.size())) < params.min_scene_points) {
-    out.reason = "too few finite points (" + std::to_string(a.size()) + ", " +
-                 std::to_string(b.size()) + ")";
-    return out;
-  }
+  if (static_cast<int>(std::min(a.size(), b.size())) < params.min_scene_points)
+    return reject(T::kTooFewPoints, "too few finite points (" + std::to_string(a.size()) + ", " +
+                                        std::to_string(b.size()) + ")");
   const double diagonal = std::max(BoundingDiagonal(a), BoundingDiagonal(b));
-  if (!(diagonal > 1e-6)) {
-    out.reason = "models have no extent";
-    return out;
-  }
+  if (!(diagonal > 1e-6)) return reject(T::kNoExtent, "models have no extent");
   const Resolved r = Resolve(params, diagonal);
   const double normal_radius = params.normal_radius_factor * r.voxel;
   const size_t cap = static_cast<size_t>(std::max(params.max_scene_points, 16));
@@ -372,10 +404,8 @@ ObjectMatch ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
     if (!chosen.found || o > std::min(chosen.a_on_b.inlier_ratio, chosen.b_on_a.inlier_ratio))
       chosen = x;
   }
-  if (!chosen.found) {
-    out.reason = "no alignment hypothesis (RANSAC found no consensus)";
-    return out;
-  }
+  if (!chosen.found)
+    return reject(T::kNoHypothesis, "no alignment hypothesis (RANSAC found no consensus)");
   out.T_a_b = chosen.T_a_b;
   out.fitness_rmse_m = std::max(chosen.a_on_b.rmse_m, chosen.b_on_a.rmse_m);
   out.overlap = std::min(chosen.a_on_b.inlier_ratio, chosen.b_on_a.inlier_ratio);
@@ -384,15 +414,13 @@ ObjectMatch ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
       pa.points, *pb.index, pb.points, pb.normals, chosen.T_a_b.Inverse(), r.inlier,
       NeighbourRadius(r, pb), std::max(out.fitness_rmse_m, params.information_sigma_m),
       params.information_prior_sigma_m, params.information_prior_sigma_rad);
-  if (out.overlap < params.min_match_overlap) {
-    out.reason = Format("overlap %.3f below %.3f", out.overlap, params.min_match_overlap);
-    return out;
-  }
-  if (out.fitness_rmse_m > r.max_rmse) {
-    out.reason = Format("fitness RMSE %.4f m above %.4f m", out.fitness_rmse_m, r.max_rmse);
-    return out;
-  }
-  out.accepted = true;
+  if (out.overlap < params.min_match_overlap)
+    return reject(T::kLowOverlap,
+                  Format("overlap %.3f below %.3f", out.overlap, params.min_match_overlap));
+  if (out.fitness_rmse_m > r.max_rmse)
+    return reject(T::kHighFitnessRmse,
+                  Format("fitness RMSE %.4f m above %.4f m", out.fitness_rmse_m, r.max_rmse));
+  out.termination = T::kMatched;
   return out;
 }
 

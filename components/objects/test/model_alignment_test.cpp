@@ -306,6 +306,23 @@ TEST(AlignModel, FewExplainedPointsEndWithTooFewInliers) {
   EXPECT_EQ(a.termination, T::kTooFewInliers) << a.message << " " << Describe(a);
 }
 
+TEST(AlignModel, ScatteredSceneWithoutGuessEndsWithNoHypothesis) {
+  // No guess, so only RANSAC proposes poses; a uniform scatter has no surface a box fits, and
+  // with a near-exact edge-length similarity test RANSAC accepts no sample.
+  const Points model = BoxSurface({0.5, 0.3, 0.2}, 0.02);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  Points scene;
+  for (int k = 0; k < 2000; ++k) scene.emplace_back(u(rng), u(rng), 2.0f + u(rng));
+  ModelAlignmentParams params;
+  params.ransac_similarity = 0.9999;
+  params.ransac_iterations = 200;
+  const ModelAlignmentSummary a = AlignModel(model, scene, params);
+  EXPECT_EQ(a.termination, T::kNoHypothesis) << a.message << " " << Describe(a);
+  EXPECT_NE(a.message.find("RANSAC"), std::string::npos) << a.message;
+  EXPECT_TRUE(a.information.allFinite());
+}
+
 TEST(AlignModel, TerminationNames) {
   EXPECT_EQ(ToString(T::kAligned), "aligned");
   EXPECT_EQ(ToString(T::kLowModelCoverage), "low_model_coverage");
@@ -321,8 +338,9 @@ TEST(ObjectObjectMatch, SameObjectInTwoFramesMatches) {
   Points b;
   for (const Eigen::Vector3f& p : a)
     b.push_back((T_a_b.Inverse() * p.cast<double>()).cast<float>());
-  const ObjectMatch m = ObjectObjectMatch(a, b);
-  ASSERT_TRUE(m.accepted) << m.reason;
+  const ObjectMatchSummary m = ObjectObjectMatch(a, b);
+  ASSERT_TRUE(m.matched()) << m.message;
+  EXPECT_TRUE(m.message.empty());
   EXPECT_LT((m.T_a_b.t - T_a_b.t).norm(), 0.01);
   EXPECT_LT(RotationErrorDeg(m.T_a_b, T_a_b), 2.0);
   EXPECT_GT(m.overlap, 0.9);
@@ -330,13 +348,49 @@ TEST(ObjectObjectMatch, SameObjectInTwoFramesMatches) {
 }
 
 TEST(ObjectObjectMatch, DifferentObjectsDoNotMatch) {
-  const ObjectMatch m =
+  const ObjectMatchSummary m =
       ObjectObjectMatch(BoxSurface({0.6, 0.4, 0.4}, 0.02), CylinderSurface(0.4, 0.6, 0.02));
-  EXPECT_FALSE(m.accepted) << "fitness " << m.fitness_rmse_m << " overlap " << m.overlap;
-  EXPECT_FALSE(m.reason.empty());
-  const ObjectMatch small =
+  EXPECT_FALSE(m.matched()) << "fitness " << m.fitness_rmse_m << " overlap " << m.overlap;
+  EXPECT_FALSE(m.message.empty());
+  const ObjectMatchSummary small =
       ObjectObjectMatch(BoxSurface({0.8, 0.4, 1.2}, 0.02), BoxSurface({0.3, 0.3, 0.3}, 0.02));
-  EXPECT_FALSE(small.accepted);
+  EXPECT_FALSE(small.matched());
+  // A large box against a small one overlaps too little, whatever the fit.
+  EXPECT_EQ(small.termination, ObjectMatchTermination::kLowOverlap) << small.message;
+}
+
+TEST(ObjectObjectMatch, DegenerateModelsEndWithTooFewPointsOrNoExtent) {
+  const Points box = BoxSurface({0.4, 0.4, 0.4}, 0.05);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(ObjectObjectMatch({}, box).termination, ObjectMatchTermination::kTooFewPoints);
+  EXPECT_EQ(ObjectObjectMatch(box, Points(50, Eigen::Vector3f(nan, 0, 0))).termination,
+            ObjectMatchTermination::kTooFewPoints);
+  const ObjectMatchSummary point =
+      ObjectObjectMatch(Points(50, Eigen::Vector3f(1, 2, 3)), Points(50, Eigen::Vector3f(1, 2, 3)));
+  EXPECT_EQ(point.termination, ObjectMatchTermination::kNoExtent) << point.message;
+  EXPECT_TRUE(point.information.allFinite());
+}
+
+TEST(ObjectObjectMatch, TightFitnessLimitEndsWithHighFitnessRmse) {
+  // The same box with 3 mm of noise on one copy: it overlaps fully, but its RMSE can not reach
+  // a micrometre.
+  const Points a = BoxSurface({0.5, 0.3, 0.2}, 0.02);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<float> noise(0.0f, 0.003f);
+  Points b;
+  for (const Eigen::Vector3f& p : a)
+    b.push_back(p + Eigen::Vector3f(noise(rng), noise(rng), noise(rng)));
+  ModelAlignmentParams params;
+  params.max_fitness_rmse_m = 1e-6;
+  const ObjectMatchSummary m = ObjectObjectMatch(a, b, params);
+  EXPECT_EQ(m.termination, ObjectMatchTermination::kHighFitnessRmse) << m.message;
+  EXPECT_NE(m.message.find("fitness RMSE"), std::string::npos) << m.message;
+}
+
+TEST(ObjectObjectMatch, TerminationNames) {
+  EXPECT_EQ(ToString(ObjectMatchTermination::kMatched), "matched");
+  EXPECT_EQ(ToString(ObjectMatchTermination::kLowOverlap), "low_overlap");
+  EXPECT_EQ(ToString(ObjectMatchTermination::kAmbiguous), "ambiguous");
 }
 
 }  // namespace

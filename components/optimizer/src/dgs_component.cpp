@@ -57,7 +57,10 @@ DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-struct DgsComponent::Impl {
+namespace {
+
+class DgsComponent : public Component {
+ public:
   uint32_t robot;
   std::string out_dir;
   std::function<void()> wake;
@@ -85,7 +88,7 @@ struct DgsComponent::Impl {
   };
   std::vector<Round> convergence;  // this robot's change (max |dy|) after each of its rounds
 
-  Impl(const ComponentOptions& o)
+  explicit DgsComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
         wake(o.wake),
@@ -128,7 +131,7 @@ struct DgsComponent::Impl {
     last_rejection = e.what();
   }
 
-  void Spin() {
+  void Spin() override {
     std::deque<msg::dds_::DgsIterate_> its;
     std::deque<msg::dds_::DgsStatus_> sts;
     {
@@ -202,35 +205,27 @@ struct DgsComponent::Impl {
     r["convergence"] = std::move(conv);
     WriteJsonFile(r, out_dir + "/result.json");
   }
+
+  bool Done() const override {
+    // Stay a while after finishing: neighbours may still need our last round (republished on
+    // lossy links). The experiment runner stops every process once all robots are done.
+    return written && Clock::now() - written_at > std::chrono::duration<double>(params.linger_s);
+  }
+
+  std::string Status() const override {
+    char line[160];
+    std::snprintf(line, sizeof(line), "optimizer robot %u: %s, rotation rounds %d, pose rounds %d",
+                  robot, node->done() ? "done" : "running", node->rotation_rounds(),
+                  node->pose_rounds());
+    std::string s = line;
+    if (!node->done()) s += "; waiting for " + node->WaitingFor();
+    return s;
+  }
+
+  void Shutdown() override {}
 };
 
-DgsComponent::DgsComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("optimizer", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-DgsComponent::~DgsComponent() = default;
-
-void DgsComponent::Spin() { impl_->Spin(); }
-
-bool DgsComponent::Done() const {
-  // Stay a while after finishing: neighbours may still need our last round (republished on
-  // lossy links). The experiment runner stops every process once all robots are done.
-  return impl_->written &&
-         Clock::now() - impl_->written_at > std::chrono::duration<double>(impl_->params.linger_s);
-}
-
-std::string DgsComponent::Status() const {
-  char line[160];
-  std::snprintf(line, sizeof(line), "optimizer robot %u: %s, rotation rounds %d, pose rounds %d",
-                impl_->robot, impl_->node->done() ? "done" : "running",
-                impl_->node->rotation_rounds(), impl_->node->pose_rounds());
-  std::string s = line;
-  if (!impl_->node->done()) s += "; waiting for " + impl_->node->WaitingFor();
-  return s;
-}
-
-void DgsComponent::Shutdown() {}
+}  // namespace
 
 }  // namespace rendezvous::optimizer
 

@@ -1,7 +1,12 @@
-// DDS adapter of the online team optimizer (see team_optimizer_component.h). The decisions are
-// in team_session.h (TeamCoordinator), the solver in DgsNode; this file moves samples.
-#include "rendezvous/optimizer/team_optimizer_component.h"
-
+// The online team optimizer, one per robot, on the lockstep clock (optimize phase). It holds
+// the robot's latest graph from its mapper (rt/rendezvous/local_graph) and the radio's link
+// events, sends beacons to the robots in range (rt/rendezvous/team_beacon), and, as the lowest
+// id of a team (see team_session.h), calls team runs (rt/rendezvous/team_run). In a run each
+// robot is a DgsNode: its iterates and round statuses (rt/rendezvous/dgs_iterate, dgs_status,
+// tagged with the run) cross the radio links like every other inter-robot sample, one hop per
+// clock step, at the links' byte rate. While a run is in flight the component says busy, so
+// the clock issues the steps between main ticks. Writes runs.json and runs/run<N>.g2o (the
+// robot's part of the team graph with the run's estimate, in the team frame).
 #include <rendezvous/msg/link_statusPubSubTypes.h>
 #include <rendezvous/msg/solverPubSubTypes.h>
 #include <rendezvous/msg/teamPubSubTypes.h>
@@ -21,6 +26,7 @@
 #include "rendezvous/dds/inbox.h"
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/idl/graph_conversions.h"
+#include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
@@ -48,7 +54,10 @@ constexpr auto kAckTimeout = std::chrono::seconds(60);
 
 using dds::Inbox;
 
-struct TeamOptimizerComponent::Impl {
+namespace {
+
+class TeamOptimizerComponent : public Component {
+ public:
   uint32_t robot;
   std::string out_dir;
   std::function<void()> wake;
@@ -99,7 +108,7 @@ struct TeamOptimizerComponent::Impl {
   Json log = Json::array();
   size_t rejected = 0, runs_done = 0, runs_failed = 0;
 
-  explicit Impl(const ComponentOptions& o)
+  explicit TeamOptimizerComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
         wake(o.wake),
@@ -448,7 +457,7 @@ struct TeamOptimizerComponent::Impl {
     }
   }
 
-  void Spin() {
+  void Spin() override {
     const auto tick = clock.PendingWhenReady([this] { return Matched(); });
     if (!tick) return;
     Step(*tick);
@@ -468,29 +477,22 @@ struct TeamOptimizerComponent::Impl {
                       beacon_writer.bytes_sent() + run_writer.bytes_sent();
     WriteJsonFile(r, out_dir + "/runs.json");
   }
+
+  bool Done() const override { return clock.finished(); }
+
+  std::string Status() const override {
+    char line[200];
+    std::snprintf(line, sizeof(line),
+                  "team_optimizer robot %u: t = %.2f s, %zu runs done, %zu abandoned%s", robot,
+                  clock.now_s(), runs_done, runs_failed,
+                  run ? (", in run " + std::to_string(run->call.run)).c_str() : "");
+    return line;
+  }
+
+  void Shutdown() override { WriteResults(); }
 };
 
-TeamOptimizerComponent::TeamOptimizerComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("team_optimizer", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-TeamOptimizerComponent::~TeamOptimizerComponent() = default;
-
-void TeamOptimizerComponent::Spin() { impl_->Spin(); }
-
-bool TeamOptimizerComponent::Done() const { return impl_->clock.finished(); }
-
-std::string TeamOptimizerComponent::Status() const {
-  char line[200];
-  std::snprintf(line, sizeof(line),
-                "team_optimizer robot %u: t = %.2f s, %zu runs done, %zu abandoned%s", impl_->robot,
-                impl_->clock.now_s(), impl_->runs_done, impl_->runs_failed,
-                impl_->run ? (", in run " + std::to_string(impl_->run->call.run)).c_str() : "");
-  return line;
-}
-
-void TeamOptimizerComponent::Shutdown() { impl_->WriteResults(); }
+}  // namespace
 
 }  // namespace rendezvous::optimizer
 

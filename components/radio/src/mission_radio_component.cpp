@@ -171,7 +171,10 @@ struct Path {
 
 }  // namespace
 
-struct MissionRadioComponent::Impl {
+namespace {
+
+class MissionRadioComponent : public Component {
+ public:
   uint32_t robot;
   std::string out_dir;
   MissionRadioParams params;
@@ -219,7 +222,7 @@ struct MissionRadioComponent::Impl {
     return o;
   }
 
-  explicit Impl(const ComponentOptions& o)
+  explicit MissionRadioComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
         params(MissionRadioParams::FromParams(o.params)),
@@ -405,7 +408,7 @@ struct MissionRadioComponent::Impl {
            runs.InFlight(&mutex);
   }
 
-  void Spin() {
+  void Spin() override {
     const auto tick = clock.PendingWhenReady([this] {
       const int o = params.expect_optimizer;
       return maps.Matched(params.expect_readers) && closures.Matched(params.expect_readers) &&
@@ -529,34 +532,26 @@ struct MissionRadioComponent::Impl {
     e["wire"] = std::move(w);
     WriteJsonFile(e, out_dir + "/link_events.json");
   }
+
+  bool Done() const override { return clock.finished(); }
+
+  std::string Status() const override {
+    std::string links;
+    for (const auto& [peer, u] : up) {
+      if (u) links += (links.empty() ? "" : ",") + std::to_string(peer);
+    }
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "mission_radio robot %u: t = %.2f s, links up to [%s], %llu delivered, %llu lost",
+                  robot, clock.now_s(), links.c_str(), static_cast<unsigned long long>(delivered),
+                  static_cast<unsigned long long>(lost));
+    return line;
+  }
+
+  void Shutdown() override { WriteLinks(); }
 };
 
-MissionRadioComponent::MissionRadioComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("mission_radio", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-MissionRadioComponent::~MissionRadioComponent() = default;
-
-void MissionRadioComponent::Spin() { impl_->Spin(); }
-
-bool MissionRadioComponent::Done() const { return impl_->clock.finished(); }
-
-std::string MissionRadioComponent::Status() const {
-  std::string links;
-  for (const auto& [peer, u] : impl_->up) {
-    if (u) links += (links.empty() ? "" : ",") + std::to_string(peer);
-  }
-  char line[256];
-  std::snprintf(line, sizeof(line),
-                "mission_radio robot %u: t = %.2f s, links up to [%s], %llu delivered, %llu lost",
-                impl_->robot, impl_->clock.now_s(), links.c_str(),
-                static_cast<unsigned long long>(impl_->delivered),
-                static_cast<unsigned long long>(impl_->lost));
-  return line;
-}
-
-void MissionRadioComponent::Shutdown() { impl_->WriteLinks(); }
+}  // namespace
 
 }  // namespace rendezvous::radio
 

@@ -1,7 +1,7 @@
-// DDS side of the radio. Robot domain -> team domain: this robot's own iterates and statuses.
-// Team domain -> robot domain: iterates addressed to this robot and the other robots' statuses.
-#include "rendezvous/radio/radio_component.h"
-
+// The radio component: bridges one robot's DDS domain to the team domain (one partition per
+// robot) for the Distributed Gauss-Seidel topics, only while a rendezvous is on, through a
+// byte-limited asynchronous writer (Fast DDS flow control), with optional random loss. Writes
+// radio_links.json (bytes and messages per link and direction) on shutdown.
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/solverPubSubTypes.h>
@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rendezvous/dds/endpoints.h"
+#include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/radio/link_model.h"
 
@@ -137,7 +138,10 @@ struct Bridge {
 };
 }  // namespace
 
-struct RadioComponent::Impl {
+namespace {
+
+class RadioComponent : public Component {
+ public:
   uint32_t robot;
   std::string out_dir;
   std::function<void()> wake;
@@ -147,7 +151,7 @@ struct RadioComponent::Impl {
   dds::Participant team;
   IterateType iterate_type;
   StatusType status_type;
-  std::mutex mutex;
+  mutable std::mutex mutex;
   // Robot domain.
   dds::Writer<IterateType> robot_iterates_out;
   dds::Writer<StatusType> robot_statuses_out;
@@ -178,7 +182,7 @@ struct RadioComponent::Impl {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
-  Impl(const ComponentOptions& o)
+  explicit RadioComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
         wake(o.wake),
@@ -312,46 +316,41 @@ struct RadioComponent::Impl {
     std::lock_guard<std::mutex> lock(mutex);
     WriteJsonFile(model.LinksJson(), out_dir + "/radio_links.json");
   }
+
+  std::string Status() const override {
+    // DDS calls (matched_writers) take the reader's lock, which the DDS thread holds while our
+    // callback waits for `mutex`: never call into DDS with `mutex` held.
+    uint64_t out = 0, dropped = 0, in = 0, failures = 0;
+    bool up = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (const auto& [to, l] : model.links()) {
+        out += l.messages;
+        dropped += l.dropped;
+      }
+      in = forwarded_in;
+      failures = write_failures;
+      up = model.LinkUp(Now());
+    }
+    const size_t matched_iterates = team_iterates_in.matched_writers();
+    const size_t matched_statuses = team_statuses_in.matched_writers();
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "radio robot %u: %llu out, %llu dropped, %llu in, %llu write failures, link %s, "
+                  "team writers matched %zu/%zu",
+                  robot, static_cast<unsigned long long>(out),
+                  static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(in),
+                  static_cast<unsigned long long>(failures), up ? "up" : "down", matched_iterates,
+                  matched_statuses);
+    return line;
+  }
+
+  void Shutdown() override { WriteLinks(); }
+
+  void Spin() override { Forward(); }
 };
 
-RadioComponent::RadioComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("radio", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-RadioComponent::~RadioComponent() = default;
-
-void RadioComponent::Spin() { impl_->Forward(); }
-
-std::string RadioComponent::Status() const {
-  // DDS calls (matched_writers) take the reader's lock, which the DDS thread holds while our
-  // callback waits for `mutex`: never call into DDS with `mutex` held.
-  uint64_t out = 0, dropped = 0, in = 0, failures = 0;
-  bool up = false;
-  {
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    for (const auto& [to, l] : impl_->model.links()) {
-      out += l.messages;
-      dropped += l.dropped;
-    }
-    in = impl_->forwarded_in;
-    failures = impl_->write_failures;
-    up = impl_->model.LinkUp(impl_->Now());
-  }
-  const size_t matched_iterates = impl_->team_iterates_in.matched_writers();
-  const size_t matched_statuses = impl_->team_statuses_in.matched_writers();
-  char line[256];
-  std::snprintf(line, sizeof(line),
-                "radio robot %u: %llu out, %llu dropped, %llu in, %llu write failures, link %s, "
-                "team writers matched %zu/%zu",
-                impl_->robot, static_cast<unsigned long long>(out),
-                static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(in),
-                static_cast<unsigned long long>(failures), up ? "up" : "down", matched_iterates,
-                matched_statuses);
-  return line;
-}
-
-void RadioComponent::Shutdown() { impl_->WriteLinks(); }
+}  // namespace
 
 }  // namespace rendezvous::radio
 

@@ -49,7 +49,10 @@ SimFrontendParams SimFrontendParams::FromParams(const ParamNode& n) {
   return p;
 }
 
-struct SimFrontendComponent::Impl {
+namespace {
+
+class SimFrontendComponent : public Component {
+ public:
   uint32_t robot;
   SimFrontendParams params;
   ObjectWorld world;
@@ -65,7 +68,7 @@ struct SimFrontendComponent::Impl {
   Pose3 T_odom_keyframe;  // dead reckoning: the composed odometry
   size_t detections_sent = 0, write_failures = 0;
 
-  explicit Impl(const ComponentOptions& o)
+  explicit SimFrontendComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         params(SimFrontendParams::FromParams(o.params)),
         world(MakeObjectWorld(params.world)),
@@ -113,7 +116,7 @@ struct SimFrontendComponent::Impl {
            detection_writer.matched_readers() >= n && keyframe_writer.matched_readers() >= n;
   }
 
-  void Spin() {
+  void Spin() override {
     const auto tick = clock.PendingWhenReady([this] { return Matched(); });
     if (!tick) return;
     const bool keyframes_due = next_keyframe < run->keyframes.size() &&
@@ -140,28 +143,21 @@ struct SimFrontendComponent::Impl {
     }
     clock.Ack(*tick);
   }
+
+  bool Done() const override { return clock.finished(); }
+
+  std::string Status() const override {
+    char line[200];
+    std::snprintf(line, sizeof(line),
+                  "sim_frontend robot %u: published keyframe %zu/%zu, %zu detections, camera info "
+                  "%zu times, %zu write failures",
+                  robot, next_keyframe, run->keyframes.size(), detections_sent, camera_sent,
+                  write_failures);
+    return line;
+  }
 };
 
-SimFrontendComponent::SimFrontendComponent(const ComponentOptions& options) {
-  if (!options.participant) throw ConfigError("sim_frontend", "needs a DDS participant");
-  impl_ = std::make_unique<Impl>(options);
-}
-
-SimFrontendComponent::~SimFrontendComponent() = default;
-
-void SimFrontendComponent::Spin() { impl_->Spin(); }
-
-bool SimFrontendComponent::Done() const { return impl_->clock.finished(); }
-
-std::string SimFrontendComponent::Status() const {
-  char line[200];
-  std::snprintf(line, sizeof(line),
-                "sim_frontend robot %u: published keyframe %zu/%zu, %zu detections, camera info "
-                "%zu times, %zu write failures",
-                impl_->robot, impl_->next_keyframe, impl_->run->keyframes.size(),
-                impl_->detections_sent, impl_->camera_sent, impl_->write_failures);
-  return line;
-}
+}  // namespace
 
 }  // namespace rendezvous::simulator
 

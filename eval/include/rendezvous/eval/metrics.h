@@ -43,14 +43,15 @@ struct Sim3 {
   Eigen::Vector3d operator*(const Eigen::Vector3d& p) const { return s * (R * p) + t; }
 };
 
-enum class Alignment {
+enum class TrajectoryAlignment {
   kNone,  ///< compare positions as they are
   kSe3,   ///< rotation and translation
   kSim3,  ///< rotation, translation and scale (monocular estimates)
 };
-std::string ToString(Alignment alignment);
+std::string ToString(TrajectoryAlignment alignment);
 /// "none", "se3" or "sim3"; anything else throws ConfigError naming `field`.
-Alignment AlignmentFromString(const std::string& text, const std::string& field);
+TrajectoryAlignment TrajectoryAlignmentFromString(const std::string& text,
+                                                  const std::string& field);
 
 /// The similarity (rigid transform when !with_scale) taking the columns of `from` onto those
 /// of `to` in the least-squares sense (se3::FitRigid, Umeyama PAMI 1991). Throws ProblemError
@@ -75,7 +76,8 @@ ErrorStats ComputeStats(const std::vector<double>& errors);
 // ---- Absolute trajectory error ----
 
 struct AteParams {
-  Alignment alignment = Alignment::kSe3;  ///< how the estimate is aligned before comparing
+  TrajectoryAlignment alignment =
+      TrajectoryAlignment::kSe3;  ///< how the estimate is aligned before comparing
   AssociationParams association;
 
   bool IsValid(std::string* why) const;

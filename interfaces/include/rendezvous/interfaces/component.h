@@ -1,5 +1,8 @@
 // The component contract: a class with one options argument, registered by name with one
 // macro, loadable into a container process with others or alone (as rclcpp_components).
+// Components are reached only through the registry, so a component's class lives in its .cpp
+// (in an unnamed namespace); its header, if any, holds what tests and tools share with it
+// (its Params).
 #pragma once
 
 #include <cstdint>
@@ -45,7 +48,8 @@ using ComponentFactory = std::function<std::unique_ptr<Component>(const Componen
 class ComponentRegistry {
  public:
   static bool Register(const std::string& name, ComponentFactory factory);
-  /// Throws ConfigError naming the unknown component (and listing the known ones).
+  /// Throws ConfigError naming the unknown component (and listing the known ones), or the
+  /// component when `options.participant` is null (every component talks DDS).
   static std::unique_ptr<Component> Create(const std::string& name,
                                            const ComponentOptions& options);
   static std::vector<std::string> Names();

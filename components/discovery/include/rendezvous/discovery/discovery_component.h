@@ -51,19 +51,4 @@ PixelBox ProjectBox(const Eigen::Vector3f& bbox_min, const Eigen::Vector3f& bbox
 /// divided by their count (the standard error of the mean), each variance floored at 1e-6.
 Eigen::Matrix3d CentroidCovariance(const Cloud& cloud, const Segment& segment);
 
-class ObjectDiscoveryComponent : public Component {
- public:
-  explicit ObjectDiscoveryComponent(const ComponentOptions& options);
-  ~ObjectDiscoveryComponent() override;
-  /// Runs Discover() on every queued cloud and publishes its segments.
-  void Spin() override;
-  bool Done() const override;
-  /// Clouds processed, objects published, and rejected samples by reason.
-  std::string Status() const override;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 }  // namespace rendezvous::discovery

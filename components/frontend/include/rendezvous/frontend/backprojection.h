@@ -38,13 +38,13 @@ struct BoxPointsParams {
   /// Extent = range between these lower / upper quantiles of the gated points per axis, so a
   /// few stray points do not inflate it, [0, 0.5).
   double extent_quantile = 0.02;
-  std::size_t max_points = 2000;  ///< kept in ObjectObservation::points_camera (evenly thinned)
+  std::size_t max_points = 2000;  ///< kept in BoxPoints::points_camera (evenly thinned)
 
   bool IsValid(std::string* why) const;
 };
 
-/// One object seen in one frame, in that frame's camera (optical) frame.
-struct ObjectObservation {
+/// The depth points of one detection box in one frame, in that frame's camera (optical) frame.
+struct BoxPoints {
   std::string class_name;
   double score = 0.0;
   Eigen::Vector3d centroid_camera = Eigen::Vector3d::Zero();  ///< mean of the gated points, m
@@ -58,9 +58,9 @@ struct ObjectObservation {
 /// The depth points inside the (shrunk) box whose depth is within depth_gate_m of the box's
 /// median depth. Returns nullopt with `why` set when the box misses the image or too few points
 /// remain. Throws ConfigError for invalid params.
-std::optional<ObjectObservation> ObserveObject(const DepthImage& depth, const CameraInfo& K,
-                                               const Detection& detection,
-                                               const BoxPointsParams& params = {},
-                                               std::string* why = nullptr);
+std::optional<BoxPoints> ObserveObject(const DepthImage& depth, const CameraInfo& K,
+                                       const Detection& detection,
+                                       const BoxPointsParams& params = {},
+                                       std::string* why = nullptr);
 
 }  // namespace rendezvous::frontend

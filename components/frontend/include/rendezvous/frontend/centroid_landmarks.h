@@ -56,8 +56,7 @@ class CentroidLandmarkMap {
   explicit CentroidLandmarkMap(const CentroidLandmarkParams& params = {});
 
   /// Adds one observation made from T_world_camera; returns the index of its landmark.
-  std::size_t Add(std::size_t frame, const Pose3& T_world_camera,
-                  const ObjectObservation& observation);
+  std::size_t Add(std::size_t frame, const Pose3& T_world_camera, const BoxPoints& observation);
 
   const std::vector<CentroidLandmark>& landmarks() const { return landmarks_; }
   /// Landmarks with at least min_observations observations.

@@ -31,18 +31,4 @@ struct MapExportParams {
   static MapExportParams FromParams(const ParamNode& node);
 };
 
-class MapExportComponent : public Component {
- public:
-  explicit MapExportComponent(const ComponentOptions& options);
-  ~MapExportComponent() override;
-  void Spin() override;
-  bool Done() const override;
-  std::string Status() const override;
-  void Shutdown() override;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 }  // namespace rendezvous::map_export

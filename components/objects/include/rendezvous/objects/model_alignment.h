@@ -121,17 +121,38 @@ ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_point
 /// keeps the better one. Accepted when the RMSE of both directions passes max_fitness_rmse_m
 /// and both clouds overlap the other by min_match_overlap (a small object is not matched to a
 /// part of a large one).
-struct ObjectMatch {
-  bool accepted = false;
-  std::string reason;
+/// How an object-object match ended: matched, or the first test it failed. The first six are
+/// ObjectObjectMatch's; the others belong to the matchers built on it (upright candidates about
+/// the floor normal, verification in the scenes).
+enum class ObjectMatchTermination {
+  kMatched,             ///< every acceptance test passed
+  kTooFewPoints,        ///< fewer than min_scene_points finite points in a model
+  kNoExtent,            ///< a model is a single point
+  kNoHypothesis,        ///< no candidate pose survived (RANSAC found no consensus)
+  kLowOverlap,          ///< overlap below min_match_overlap
+  kHighFitnessRmse,     ///< symmetric RMSE above max_fitness_rmse_m
+  kNoUprightCandidate,  ///< no candidate rotation about the floor normal
+  kUprightRejected,     ///< a direction's upright alignment failed
+  kTilted,              ///< the match tilts one floor normal away from the other
+  kNoScene,             ///< nothing to verify the candidates against
+  kLowScore,            ///< the best verification score is below the minimum
+  kAmbiguous,           ///< the best score does not stand out from the runner-up's
+};
+/// "matched", "too_few_points", ... (for logs and reports).
+std::string ToString(ObjectMatchTermination termination);
+
+struct ObjectMatchSummary {
+  ObjectMatchTermination termination = ObjectMatchTermination::kNoHypothesis;
+  std::string message;  ///< the numbers behind the termination (empty when matched)
+  bool matched() const { return termination == ObjectMatchTermination::kMatched; }
   Pose3 T_a_b;                                ///< p_a = T_a_b * p_b
   double fitness_rmse_m = 0.0;                ///< symmetric: worse of the two directions' RMSE
   double overlap = 0.0;                       ///< smaller of the two inlier ratios
   Matrix6 information = Matrix6::Identity();  ///< of T_a_b, as ModelAlignmentSummary::information
 };
 
-ObjectMatch ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
-                              const std::vector<Eigen::Vector3f>& model_b,
-                              const ModelAlignmentParams& params = {});
+ObjectMatchSummary ObjectObjectMatch(const std::vector<Eigen::Vector3f>& model_a,
+                                     const std::vector<Eigen::Vector3f>& model_b,
+                                     const ModelAlignmentParams& params = {});
 
 }  // namespace rendezvous::objects

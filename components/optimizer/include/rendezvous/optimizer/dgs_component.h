@@ -28,19 +28,4 @@ struct DgsComponentParams {
   static DgsComponentParams FromParams(const ParamNode& node);
 };
 
-class DgsComponent : public Component {
- public:
-  explicit DgsComponent(const ComponentOptions& options);
-  ~DgsComponent() override;
-
-  void Spin() override;
-  bool Done() const override;
-  std::string Status() const override;
-  void Shutdown() override;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 }  // namespace rendezvous::optimizer

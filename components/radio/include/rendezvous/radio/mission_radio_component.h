@@ -37,18 +37,4 @@ struct MissionRadioParams {
   static MissionRadioParams FromParams(const ParamNode& node);
 };
 
-class MissionRadioComponent : public Component {
- public:
-  explicit MissionRadioComponent(const ComponentOptions& options);
-  ~MissionRadioComponent() override;
-  void Spin() override;
-  bool Done() const override;
-  std::string Status() const override;
-  void Shutdown() override;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 }  // namespace rendezvous::radio

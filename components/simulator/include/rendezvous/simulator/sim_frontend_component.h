@@ -30,17 +30,4 @@ struct SimFrontendParams {
   static SimFrontendParams FromParams(const ParamNode& node);
 };
 
-class SimFrontendComponent : public Component {
- public:
-  explicit SimFrontendComponent(const ComponentOptions& options);
-  ~SimFrontendComponent() override;
-  void Spin() override;
-  bool Done() const override;
-  std::string Status() const override;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 }  // namespace rendezvous::simulator

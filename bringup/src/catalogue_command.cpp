@@ -13,7 +13,7 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout =
+const char* kCatalogueAbout =
     R"(Writes the object catalogue of the simulator's world: DIR/catalogue.yaml lists the classes in
 class-id order (name, extent x y z in metres, yaw_symmetry order: 0 continuous, 1 none, 2, 4,
 ...; model: the PCD file), DIR/models/NAME.pcd holds each class's model points (binary, x y z
@@ -54,7 +54,7 @@ int Catalogue(const CatalogueArgs& args) {
 void AddCatalogueCommand(CLI::App* app, CommandRun* run) {
   CLI::App* sub = app->add_subcommand(
       "catalogue", "write the object catalogue of the simulator's world (YAML + PCD models)");
-  Describe(sub, "rendezvous catalogue --out DIR [--experiment FILE]", kAbout,
+  Describe(sub, "rendezvous catalogue --out DIR [--experiment FILE]", kCatalogueAbout,
            "Exit codes: 0 success, 2 bad input or usage (the message names the file, line and "
            "field).");
   auto a = std::make_shared<CatalogueArgs>();

@@ -15,7 +15,7 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout =
+const char* kDiscoverAbout =
     R"(Discovers objects in one point cloud (Choudhary et al., IROS 2014): the dominant planes are
 removed by RANSAC, what stands on them is clustered, stacks are split, clusters of object size are
 kept. INPUT.pcd is any PCD file (ascii, binary or binary_compressed; organised or not).
@@ -101,7 +101,8 @@ void AddDiscoverCommand(CLI::App* app, CommandRun* run) {
   CLI::App* sub = app->add_subcommand(
       "discover", "discover objects in a point cloud (labelled PCD, object list JSON)");
   Describe(sub, "rendezvous discover INPUT.pcd --labels OUT.pcd [--objects OUT.json] [options]",
-           kAbout, "Exit codes: 0 success, 2 bad input or usage (the message names the file).");
+           kDiscoverAbout,
+           "Exit codes: 0 success, 2 bad input or usage (the message names the file).");
   sub->get_formatter()->column_width(29);
   auto a = std::make_shared<DiscoverArgs>();
   discovery::DiscoveryParams& p = a->params;

@@ -14,7 +14,7 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout =
+const char* kOptimizeAbout =
     R"(INPUT is a g2o file (2D or 3D), a folder of per-robot g2o files (0.g2o, 1.g2o, ...; GTSAM symbol
 keys), or a Kimera-Multi folder (robotK/measurements.csv).)";
 
@@ -73,7 +73,7 @@ int Optimize(OptimizeArgs args) {
 void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
   CLI::App* sub = app->add_subcommand(
       "optimize", "optimise a pose graph (g2o file, per-robot g2o folder, Kimera-Multi folder)");
-  Describe(sub, "rendezvous optimize INPUT [options]", kAbout,
+  Describe(sub, "rendezvous optimize INPUT [options]", kOptimizeAbout,
            "'cost' in the report is always the SE-Sync objective of the result, whatever was "
            "optimised.");
   auto a = std::make_shared<OptimizeArgs>();

@@ -35,7 +35,7 @@
 namespace rendezvous::cli {
 namespace {
 
-const char* kAbout =
+const char* kRunAbout =
     R"(Runs a multi-robot experiment over DDS on this host: one container process per robot (its
 optimizer component on the robot's own DDS domain) and one radio process per robot that bridges
 to the shared team domain while a rendezvous is on, limited to the configured bytes per second.
@@ -145,7 +145,7 @@ int Run(const RunArgs& args) {
 void AddRunCommand(CLI::App* app, CommandRun* run) {
   CLI::App* sub = app->add_subcommand(
       "run", "run a multi-robot experiment over DDS (one process per robot + radios)");
-  Describe(sub, "rendezvous run EXPERIMENT.yaml [options]", kAbout,
+  Describe(sub, "rendezvous run EXPERIMENT.yaml [options]", kRunAbout,
            "Example experiments: bringup/experiments/*.yaml. Exit codes: 0 converged, 1 a process "
            "crashed,\nthe team did not finish or timed out, 2 bad input.");
   auto a = std::make_shared<RunArgs>();

@@ -21,7 +21,7 @@ const std::string kEvo = "trajectories/evo_test_data/";
 
 Trajectory Tum(const std::string& name) { return ReadTum(DataPath(kEvo + name)); }
 
-AteParams AteWith(TrajectoryAlignment alignment) {
+AteParams EvoAteParams(TrajectoryAlignment alignment) {
   AteParams params;
   params.alignment = alignment;
   return params;
@@ -65,7 +65,7 @@ TEST(EvoData, Fr2DeskOrbSe3AteMatchesEvoAndPython) {
 TEST(EvoData, Fr2DeskOrbSim3AteMatchesPython) {
   RENDEZVOUS_REQUIRE_DATA(kEvo);
   const AteResult ate = ComputeAte(Tum("fr2_desk_groundtruth.txt"), Tum("fr2_desk_ORB.txt"),
-                                   AteWith(TrajectoryAlignment::kSim3));
+                                   EvoAteParams(TrajectoryAlignment::kSim3));
   EXPECT_NEAR(ate.translation.rmse, 0.006123163030157362, kTol);
   EXPECT_NEAR(ate.S_ref_est.s, 0.9969698308032575, kTol);
 }
@@ -83,7 +83,7 @@ TEST(EvoData, Fr1XyzMonocularSim3AteMatchesPython) {
   RENDEZVOUS_REQUIRE_DATA(kEvo);
   const AteResult ate =
       ComputeAte(Tum("freiburg1_xyz-groundtruth.txt"), Tum("freiburg1_xyz-ORB_kf_mono.txt"),
-                 AteWith(TrajectoryAlignment::kSim3));
+                 EvoAteParams(TrajectoryAlignment::kSim3));
   EXPECT_EQ(ate.pairs.size(), 32u);
   EXPECT_NEAR(ate.translation.rmse, 0.009754581898685114, kTol);
   EXPECT_NEAR(ate.S_ref_est.s, 1.105622363737034, kTol);

@@ -13,22 +13,16 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "text_records.h"
 
 namespace rendezvous {
 namespace {
 
-constexpr double kQuaternionNormTolerance = 1e-3;
+using text::Fail;
+using text::kQuaternionNormTolerance;
+using text::Where;
+
 constexpr int kPlanarAxes[3] = {0, 1, 5};  // x, y, yaw in the 6D tangent order
-
-// Where a value came from, for error messages.
-struct Where {
-  const std::string& file;
-  int line;
-};
-
-[[noreturn]] void Fail(const Where& w, const std::string& reason) {
-  throw ParseError(w.file, w.line, reason);
-}
 
 // Splits on spaces, tabs and '\r' (Windows line endings) without allocating per token.
 void SplitFields(std::string_view line, std::vector<std::string_view>* fields) {

@@ -8,6 +8,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "text_records.h"
 
 namespace rendezvous {
 namespace {
@@ -28,11 +29,6 @@ std::map<uint64_t, std::string> RobotG2oFiles(const std::string& dir) {
     }
   }
   return files;
-}
-
-bool SameMeasurement(const RelativePoseFactor& a, const RelativePoseFactor& b) {
-  return a.from == b.from && a.to == b.to && a.T_from_to.R == b.T_from_to.R &&
-         a.T_from_to.t == b.T_from_to.t && a.information == b.information;
 }
 
 }  // namespace
@@ -71,7 +67,7 @@ PoseGraph ReadG2oFolder(const std::string& dir) {
         const auto range = inter_robot.equal_range({f.from, f.to});
         const auto copy = std::find_if(range.first, range.second, [&](auto& item) {
           const Seen& s = item.second;
-          return s.part != p && !s.absorbed_copy && SameMeasurement(*s.factor, f);
+          return s.part != p && !s.absorbed_copy && text::SameMeasurement(*s.factor, f);
         });
         if (copy != range.second) {
           copy->second.absorbed_copy = true;

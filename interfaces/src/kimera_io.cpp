@@ -12,6 +12,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "text_records.h"
 
 namespace rendezvous {
 namespace {
@@ -21,16 +22,10 @@ namespace fs = std::filesystem;
 constexpr std::string_view kHeader =
     "robot_src,pose_src,robot_dst,pose_dst,qx,qy,qz,qw,tx,ty,tz,kappa,tau,is_known_inlier,weight";
 constexpr size_t kNumColumns = 15;
-constexpr double kQuaternionNormTolerance = 1e-3;
-
-struct Where {
-  const std::string& file;
-  int line;
-};
-
-[[noreturn]] void Fail(const Where& w, const std::string& reason) {
-  throw ParseError(w.file, w.line, reason);
-}
+using text::Fail;
+using text::kQuaternionNormTolerance;
+using text::SameMeasurement;
+using text::Where;
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -123,11 +118,6 @@ std::vector<RelativePoseFactor> ReadMeasurementsCsv(const std::string& path) {
   }
   if (!seen_header) Fail({path, 1}, "empty file, expected the header line");
   return factors;
-}
-
-bool SameMeasurement(const RelativePoseFactor& a, const RelativePoseFactor& b) {
-  return a.from == b.from && a.to == b.to && a.T_from_to.R == b.T_from_to.R &&
-         a.T_from_to.t == b.T_from_to.t && a.information == b.information;
 }
 
 }  // namespace

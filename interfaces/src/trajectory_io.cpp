@@ -14,20 +14,14 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/so3.h"
+#include "text_records.h"
 
 namespace rendezvous {
 namespace {
 
 constexpr double kUnitTolerance = 1e-3;  // quaternion norm and KITTI orthonormality
 
-// Location of the current line, for error messages.
-struct Where {
-  const std::string& source;
-  int line;
-  [[noreturn]] void Fail(const std::string& reason) const {
-    throw ParseError(source, line, reason);
-  }
-};
+using text::Where;
 
 // Calls `fn(text, where)` for every line that is not blank or a '#' comment.
 template <typename Fn>

@@ -26,7 +26,7 @@ Pose3 PoseOf(uint32_t robot, uint64_t index) {
 
 // Two robots, poses added out of order, an object landmark with a pose-object factor, and one
 // pose without an estimate.
-PoseGraph TeamEstimate() {
+PoseGraph TeamEstimateGraph() {
   PoseGraph g;
   for (uint64_t i : {2, 0, 1}) g.AddVariable(Key::Pose(0, i), PoseOf(0, i));
   for (uint64_t i : {0, 1}) g.AddVariable(Key::Pose(3, i), PoseOf(3, i));
@@ -47,7 +47,7 @@ PoseGraph TeamEstimate() {
 }
 
 TEST_F(TrajectoryExportTest, TeamTumFilesReadBackWithEvalsReader) {
-  const PoseGraph g = TeamEstimate();
+  const PoseGraph g = TeamEstimateGraph();
   const auto paths = WriteTeamTum(g, dir_.string(), [](const Key& k) { return 10.0 + k.index; });
   ASSERT_EQ(paths, (std::vector<std::string>{Path("robot0.tum"), Path("robot3.tum")}));
 
@@ -62,14 +62,14 @@ TEST_F(TrajectoryExportTest, TeamTumFilesReadBackWithEvalsReader) {
 }
 
 TEST_F(TrajectoryExportTest, TumStampsDefaultToThePoseIndex) {
-  EXPECT_EQ(WriteRobotTum(TeamEstimate(), 0, Path("r0.tum")), 3u);
+  EXPECT_EQ(WriteRobotTum(TeamEstimateGraph(), 0, Path("r0.tum")), 3u);
   const Trajectory t = ReadTum(Path("r0.tum"));
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[2].stamp, 2.0);
 }
 
 TEST_F(TrajectoryExportTest, TeamG2oKeepsPosesAndPoseFactorsOnly) {
-  WriteTeamG2o(TeamEstimate(), Path("team.g2o"));
+  WriteTeamG2o(TeamEstimateGraph(), Path("team.g2o"));
   const PoseGraph back = ReadG2o(Path("team.g2o"));
   EXPECT_EQ(back.NumVariables(), 6u);
   EXPECT_EQ(back.NumFactors(), 2u);
@@ -83,14 +83,14 @@ TEST_F(TrajectoryExportTest, TeamG2oKeepsPosesAndPoseFactorsOnly) {
 TEST_F(TrajectoryExportTest, UnwritablePathsThrowIoErrorNamingThem) {
   const std::string tum = Path("no/dir/robot0.tum");
   try {
-    WriteRobotTum(TeamEstimate(), 0, tum);
+    WriteRobotTum(TeamEstimateGraph(), 0, tum);
     FAIL() << "no IoError";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find(tum), std::string::npos) << e.what();
   }
   const std::string g2o = Path("no/dir/team.g2o");
   try {
-    WriteTeamG2o(TeamEstimate(), g2o);
+    WriteTeamG2o(TeamEstimateGraph(), g2o);
     FAIL() << "no IoError";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find(g2o), std::string::npos) << e.what();

@@ -16,11 +16,11 @@ namespace rendezvous::objects {
 namespace {
 
 using PointN = pcl::PointNormal;
-using Cloud = pcl::PointCloud<PointN>;
+using NormalCloud = pcl::PointCloud<PointN>;
 using Features = pcl::PointCloud<pcl::FPFHSignature33>;
 
-Cloud::Ptr ToCloud(const Points& p, const Points& n) {
-  Cloud::Ptr c(new Cloud);
+NormalCloud::Ptr ToCloud(const Points& p, const Points& n) {
+  NormalCloud::Ptr c(new NormalCloud);
   c->resize(p.size());
   for (size_t i = 0; i < p.size(); ++i) {
     PointN& q = (*c)[i];
@@ -34,7 +34,7 @@ Cloud::Ptr ToCloud(const Points& p, const Points& n) {
   return c;
 }
 
-Features::Ptr Fpfh(const Cloud::Ptr& cloud, double radius) {
+Features::Ptr Fpfh(const NormalCloud::Ptr& cloud, double radius) {
   pcl::FPFHEstimation<PointN, PointN, pcl::FPFHSignature33> est;
   est.setInputCloud(cloud);
   est.setInputNormals(cloud);
@@ -58,7 +58,8 @@ std::vector<Pose3> GlobalRegistrationCandidates(const Points& source, const Poin
                                                 const GlobalRegistrationParams& params) {
   std::vector<std::pair<size_t, Pose3>> found;
   if (source.size() < 3 || target.size() < 3) return {};
-  const Cloud::Ptr src = ToCloud(source, source_normals), tgt = ToCloud(target, target_normals);
+  const NormalCloud::Ptr src = ToCloud(source, source_normals),
+                         tgt = ToCloud(target, target_normals);
   const Features::Ptr f_src = Fpfh(src, params.feature_radius_m);
   const Features::Ptr f_tgt = Fpfh(tgt, params.feature_radius_m);
   for (int r = 0; r < params.restarts; ++r) {
@@ -76,7 +77,7 @@ std::vector<Pose3> GlobalRegistrationCandidates(const Points& source, const Poin
     align.setSimilarityThreshold(static_cast<float>(params.similarity));
     align.setMaxCorrespondenceDistance(params.max_correspondence_m);
     align.setInlierFraction(static_cast<float>(params.inlier_fraction));
-    Cloud aligned;
+    NormalCloud aligned;
     align.align(aligned);
     if (!align.hasConverged()) continue;
     const Eigen::Matrix4f T = align.getFinalTransformation();

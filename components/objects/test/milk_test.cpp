@@ -14,14 +14,14 @@ namespace {
 
 using Points = std::vector<Eigen::Vector3f>;
 
-struct Scene {
+struct MilkData {
   Points model, scene;
   std::vector<Segment> clusters;
 };
 
-const Scene& MilkScene() {
-  static const Scene s = [] {
-    Scene x;
+const MilkData& MilkScene() {
+  static const MilkData s = [] {
+    MilkData x;
     x.model = ReadPcdPoints(DataPath("point_clouds/pcl_test/milk.pcd"));
     x.scene = ReadPcdPoints(DataPath("point_clouds/pcl_test/milk_cartoon_all_small_clorox.pcd"));
     SegmentParams p;
@@ -41,7 +41,7 @@ Points Select(const Points& p, const std::vector<int>& idx) {
 // The best accepted alignment over the clusters; cluster index or -1. With skip >= 0, the
 // scene is cropped: clusters within 0.2 m of cluster `skip` (the carton and its fragments) are
 // left out.
-int Find(const Points& model, const Scene& s, ModelAlignmentSummary* best, int skip = -1) {
+int Find(const Points& model, const MilkData& s, ModelAlignmentSummary* best, int skip = -1) {
   int found = -1;
   for (size_t c = 0; c < s.clusters.size(); ++c) {
     if (skip >= 0 &&
@@ -67,7 +67,7 @@ TEST(Milk, UnreadableFileThrowsIoError) {
 
 TEST(Milk, CartonIsFoundInTheScene) {
   RENDEZVOUS_REQUIRE_DATA("point_clouds/pcl_test/milk.pcd");
-  const Scene& s = MilkScene();
+  const MilkData& s = MilkScene();
   ASSERT_GE(s.clusters.size(), 2u);
   // The model was segmented from this scene, so it sits at the identity; move it by a known
   // transform so that the alignment has to find it.
@@ -88,7 +88,7 @@ TEST(Milk, CartonIsFoundInTheScene) {
 
 TEST(Milk, WrongModelsAreRejected) {
   RENDEZVOUS_REQUIRE_DATA("point_clouds/pcl_test/milk.pcd");
-  const Scene& s = MilkScene();
+  const MilkData& s = MilkScene();
   ModelAlignmentSummary a;
   const int carton = Find(s.model, s, &a);
   ASSERT_GE(carton, 0);

@@ -12,11 +12,11 @@ namespace rendezvous::objects {
 namespace {
 
 using Points = std::vector<Eigen::Vector3f>;
-using T = SegmentationTermination;
+using ST = SegmentationTermination;
 
 // Camera frame (y down): a floor at y = 0.5, a 0.3 m cube standing on it at z = 2, a wall at
 // z = 4. Object points come first.
-Points Scene(int* n_object) {
+Points TableScene(int* n_object) {
   Points p;
   for (double x = -0.15; x <= 0.15; x += 0.02)
     for (double y = 0.2; y <= 0.5; y += 0.02) p.emplace_back(x, y, 1.85);  // front face
@@ -37,12 +37,12 @@ TEST(SegmentParams, DefaultsAreValid) {
 
 TEST(SegmentDetection, KeepsTheObjectWithoutFloorAndWall) {
   int n_object = 0;
-  const Points p = Scene(&n_object);
+  const Points p = TableScene(&n_object);
   // The cube's front face projects to u in [42, 58], v in [60, 77]; a generous box.
   SegmentParams params;
   params.up_camera = Eigen::Vector3d(0, -1, 0);
   const Segment s = SegmentDetection(p, {38, 55, 62, 82}, kCamera, params);
-  ASSERT_EQ(s.termination, T::kSegmented) << s.message;
+  ASSERT_EQ(s.termination, ST::kSegmented) << s.message;
   int object = 0;
   for (int i : s.indices) object += i < n_object;
   EXPECT_EQ(object, static_cast<int>(s.indices.size())) << "background kept";
@@ -52,30 +52,30 @@ TEST(SegmentDetection, KeepsTheObjectWithoutFloorAndWall) {
 }
 
 TEST(SegmentDetection, TooFewPointsInTheBox) {
-  EXPECT_EQ(SegmentDetection({}, {0, 0, 10, 10}, kCamera).termination, T::kTooFewBoxPoints);
+  EXPECT_EQ(SegmentDetection({}, {0, 0, 10, 10}, kCamera).termination, ST::kTooFewBoxPoints);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const Segment s =
       SegmentDetection(Points(100, Eigen::Vector3f(nan, 0, 1)), {0, 0, 100, 100}, kCamera);
-  EXPECT_EQ(s.termination, T::kTooFewBoxPoints);
+  EXPECT_EQ(s.termination, ST::kTooFewBoxPoints);
   EXPECT_EQ(s.message, "too few points in the box (0 < 10)");
 }
 
 TEST(SegmentDetection, EmptyBoxAndInvalidCamera) {
   int n = 0;
-  const Points p = Scene(&n);
-  EXPECT_EQ(SegmentDetection(p, {10, 10, 5, 5}, kCamera).termination, T::kInvalidBox);
+  const Points p = TableScene(&n);
+  EXPECT_EQ(SegmentDetection(p, {10, 10, 5, 5}, kCamera).termination, ST::kInvalidBox);
   const Segment no_camera = SegmentDetection(p, {0, 0, 10, 10}, CameraInfo{});
-  EXPECT_EQ(no_camera.termination, T::kInvalidCamera);
+  EXPECT_EQ(no_camera.termination, ST::kInvalidCamera);
   EXPECT_NE(no_camera.message.find("invalid camera: width"), std::string::npos)
       << no_camera.message;
 }
 
 TEST(SegmentDetection, BoxOnTheFloorOnlyLeavesTooFewOffPlanePoints) {
   int n = 0;
-  const Points p = Scene(&n);
+  const Points p = TableScene(&n);
   // v >= 85: the floor nearer than 1.43 m, below the cube and the wall.
   const Segment s = SegmentDetection(p, {0, 85, 100, 100}, kCamera);
-  EXPECT_EQ(s.termination, T::kTooFewOffPlanePoints) << s.message;
+  EXPECT_EQ(s.termination, ST::kTooFewOffPlanePoints) << s.message;
   EXPECT_GT(s.plane_points, 0);
 }
 
@@ -88,29 +88,29 @@ TEST(SegmentDetection, ScatteredPointsFormNoCluster) {
   SegmentParams params;
   params.cluster_tolerance_m = 0.02;
   const Segment s = SegmentDetection(p, {0, 0, 100, 100}, kCamera, params);
-  EXPECT_EQ(s.termination, T::kNoCluster) << s.message;
+  EXPECT_EQ(s.termination, ST::kNoCluster) << s.message;
   EXPECT_EQ(s.message, "no cluster of at least 10 points");
 }
 
 TEST(SegmentDetection, InvalidParamsThrowConfigError) {
   int n = 0;
-  const Points p = Scene(&n);
+  const Points p = TableScene(&n);
   SegmentParams bad;
   bad.plane_distance_m = 0;
   EXPECT_THROW(SegmentDetection(p, {0, 0, 10, 10}, kCamera, bad), ConfigError);
 }
 
 TEST(SegmentDetection, TerminationNames) {
-  EXPECT_EQ(ToString(T::kSegmented), "segmented");
-  EXPECT_EQ(ToString(T::kNoCluster), "no_cluster");
+  EXPECT_EQ(ToString(ST::kSegmented), "segmented");
+  EXPECT_EQ(ToString(ST::kNoCluster), "no_cluster");
 }
 
 TEST(SegmentScene, FindsTheClusters) {
   int n = 0;
-  const Points p = Scene(&n);
+  const Points p = TableScene(&n);
   const std::vector<Segment> c = SegmentScene(p);
   ASSERT_FALSE(c.empty());
-  for (const Segment& s : c) EXPECT_EQ(s.termination, T::kSegmented);
+  for (const Segment& s : c) EXPECT_EQ(s.termination, ST::kSegmented);
 }
 
 }  // namespace

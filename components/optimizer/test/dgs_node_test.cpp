@@ -117,14 +117,6 @@ std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const 
   return poses;
 }
 
-PoseGraph Grid(uint32_t robots) {
-  simulator::GridWorldParams p;
-  p.num_robots = robots;
-  p.side = 3;
-  p.seed = 5;
-  return simulator::MakeGridWorld(p).graph;
-}
-
 double MaxPoseDifference(const std::vector<Pose3>& a, const std::vector<Pose3>& b) {
   double d = 0.0;
   for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i].Matrix() - b[i].Matrix()).norm());
@@ -140,35 +132,35 @@ void ExpectSameAsInProcess(const PoseGraph& g, const DgsParams& p, const Network
 }
 
 TEST(DgsNode, PerfectNetworkMatchesInProcessGaussSeidel) {
-  ExpectSameAsInProcess(Grid(4), DgsParams(), Network{});
+  ExpectSameAsInProcess(simulator::GridGraph(4, 3, 5), DgsParams(), Network{});
 }
 
 TEST(DgsNode, ReorderedDelayedMessagesMatchInProcess) {
-  ExpectSameAsInProcess(Grid(4), DgsParams(), Network{0.0, 0.0, 5.0});
+  ExpectSameAsInProcess(simulator::GridGraph(4, 3, 5), DgsParams(), Network{0.0, 0.0, 5.0});
 }
 
 TEST(DgsNode, DuplicatedAndLostMessagesMatchInProcess) {
-  ExpectSameAsInProcess(Grid(4), DgsParams(), Network{0.2, 0.3, 3.0});
+  ExpectSameAsInProcess(simulator::GridGraph(4, 3, 5), DgsParams(), Network{0.2, 0.3, 3.0});
 }
 
 TEST(DgsNode, JacobiOverLossyNetworkMatchesInProcess) {
   DgsParams p;
   p.order = DgsOrder::kJacobi;
-  ExpectSameAsInProcess(Grid(3), p, Network{0.1, 0.1, 2.0});
+  ExpectSameAsInProcess(simulator::GridGraph(3, 3, 5), p, Network{0.1, 0.1, 2.0});
 }
 
 TEST(DgsNode, GaussNewtonPassesOverLossyNetworkMatchInProcess) {
   DgsParams p;
   p.pose_passes = 3;
-  ExpectSameAsInProcess(Grid(4), p, Network{0.2, 0.3, 3.0});
+  ExpectSameAsInProcess(simulator::GridGraph(4, 3, 5), p, Network{0.2, 0.3, 3.0});
   p.order = DgsOrder::kJacobi;
-  ExpectSameAsInProcess(Grid(3), p, Network{0.1, 0.1, 2.0});
+  ExpectSameAsInProcess(simulator::GridGraph(3, 3, 5), p, Network{0.1, 0.1, 2.0});
 }
 
 TEST(DgsNode, WithoutFlaggedInitMatchesInProcess) {
   DgsParams p;
   p.flagged_init = false;
-  ExpectSameAsInProcess(Grid(3), p, Network{0.0, 0.0, 2.0});
+  ExpectSameAsInProcess(simulator::GridGraph(3, 3, 5), p, Network{0.0, 0.0, 2.0});
 }
 
 TEST(DgsNode, SixteenRobotSetOverLossyNetworkMatchesInProcess) {
@@ -178,7 +170,7 @@ TEST(DgsNode, SixteenRobotSetOverLossyNetworkMatchesInProcess) {
 }
 
 TEST(DgsNode, RobotWithoutInterRobotEdgeIsRejected) {
-  PoseGraph g = Grid(2);
+  PoseGraph g = simulator::GridGraph(2, 3, 5);
   RelativePoseFactor f;
   f.from = Key::Pose(5, 0);
   f.to = Key::Pose(5, 1);

@@ -12,14 +12,6 @@
 namespace rendezvous::optimizer {
 namespace {
 
-PoseGraph Grid(uint32_t robots, uint64_t seed = 3) {
-  simulator::GridWorldParams p;
-  p.num_robots = robots;
-  p.side = 4;
-  p.seed = seed;
-  return simulator::MakeGridWorld(p).graph;
-}
-
 double Optimum(const PoseGraph& g) {
   auto poses = ChordalInitialization(g);
   return SolveCentralized(g, &poses).final_cost;
@@ -35,7 +27,7 @@ TEST(DgsParams, DefaultsAreValid) {
 }
 
 TEST(Dgs, TwoStagesMatchCentralizedTwoStage) {
-  const PoseGraph g = Grid(4);
+  const PoseGraph g = simulator::GridGraph(4, 4, 3);
   std::vector<Pose3> poses;
   DgsParams p;
   p.rotation_tolerance = p.pose_tolerance = 1e-7;
@@ -49,7 +41,7 @@ TEST(Dgs, TwoStagesMatchCentralizedTwoStage) {
 // Object landmarks share index numbers with poses (Object(r, 0) and Pose(r, 0)); separator
 // messages must keep them apart, and the anchor must be a pose.
 TEST(Dgs, ObjectLandmarksAsSeparators) {
-  PoseGraph g = Grid(2);
+  PoseGraph g = simulator::GridGraph(2, 4, 3);
   const PoseGraph grid = g;
   // Each robot observes one object of its own from its first poses; the two objects are the
   // same physical one (an object-object inter-robot factor).
@@ -91,7 +83,7 @@ TEST(Dgs, ObjectLandmarksAsSeparators) {
 TEST(Dgs, GaussNewtonPassesApproachTheOptimum) {
   // Beyond the paper's single Gauss-Newton pass: each pass relinearizes, so the two-stage gap
   // to the optimum of the same objective shrinks.
-  const PoseGraph g = Grid(4);
+  const PoseGraph g = simulator::GridGraph(4, 4, 3);
   const double optimum = Optimum(g);
   DgsParams p;
   p.rotation_tolerance = p.pose_tolerance = 1e-6;
@@ -109,7 +101,7 @@ TEST(Dgs, GaussNewtonPassesApproachTheOptimum) {
 }
 
 TEST(Dgs, JacobiAndGaussSeidelBothConverge) {
-  const PoseGraph g = Grid(3);
+  const PoseGraph g = simulator::GridGraph(3, 4, 3);
   const double reference = ChordalCost(g, TwoStageCentralized(g));
   for (DgsOrder order : {DgsOrder::kGaussSeidel, DgsOrder::kJacobi}) {
     std::vector<Pose3> poses;
@@ -124,7 +116,7 @@ TEST(Dgs, JacobiAndGaussSeidelBothConverge) {
 }
 
 TEST(Dgs, FlaggedInitializationCutsIterations) {
-  const PoseGraph g = Grid(4);
+  const PoseGraph g = simulator::GridGraph(4, 4, 3);
   std::vector<Pose3> poses;
   DgsParams p;
   const DgsSummary flagged = RunDistributedGaussSeidel(g, p, &poses);
@@ -135,7 +127,7 @@ TEST(Dgs, FlaggedInitializationCutsIterations) {
 }
 
 TEST(Dgs, RefinementReachesCentralizedOptimum) {
-  const PoseGraph g = Grid(4);
+  const PoseGraph g = simulator::GridGraph(4, 4, 3);
   std::vector<Pose3> poses;
   DgsParams p;
   p.refine = true;
@@ -147,7 +139,7 @@ TEST(Dgs, RefinementReachesCentralizedOptimum) {
 }
 
 TEST(Dgs, CountsMessagesAndBytes) {
-  const PoseGraph g = Grid(2);
+  const PoseGraph g = simulator::GridGraph(2, 4, 3);
   std::vector<Pose3> poses;
   const DgsSummary s = RunDistributedGaussSeidel(g, DgsParams(), &poses);
   EXPECT_GT(s.messages, 0u);
@@ -158,7 +150,7 @@ TEST(Dgs, CountsMessagesAndBytes) {
 }
 
 TEST(Dgs, RobotWithoutInterRobotEdgeIsNamed) {
-  PoseGraph g = Grid(2);
+  PoseGraph g = simulator::GridGraph(2, 4, 3);
   // A third robot linked to nobody else.
   RelativePoseFactor f;
   f.from = Key::Pose(7, 0);

@@ -17,14 +17,6 @@
 namespace rendezvous::optimizer {
 namespace {
 
-PoseGraph Grid(uint32_t robots) {
-  simulator::GridWorldParams p;
-  p.num_robots = robots;
-  p.side = 3;
-  p.seed = 7;
-  return simulator::MakeGridWorld(p).graph;
-}
-
 TeamBeacon BeaconOf(uint32_t r, const PoseGraph& local, const std::vector<uint32_t>& team) {
   TeamBeacon b;
   b.robot = r;
@@ -40,7 +32,7 @@ TeamBeacon BeaconOf(uint32_t r, const PoseGraph& local, const std::vector<uint32
 // `messy`: every message is delivered twice, and odd robots' mail one exchange late.
 void ExpectCalledRunMatchesInProcess(const DgsParams& params, uint32_t robots = 3,
                                      bool messy = false) {
-  const PoseGraph team_graph = Grid(robots);
+  const PoseGraph team_graph = simulator::GridGraph(robots, 3, 7);
   const std::vector<uint32_t> team = team_graph.RobotIds();
   std::map<uint32_t, PoseGraph> local;
   for (uint32_t r : team) local[r] = LocalGraph(team_graph, r);
@@ -198,7 +190,7 @@ void RunToEnd(std::map<uint32_t, std::unique_ptr<DgsNode>>* nodes) {
 TEST(TeamRun, WarmStartFromEstimatesInOwnFramesReachesTheOptimum) {
   // Each robot starts from the team optimum seen in a frame of its own, disturbed: what a robot
   // holds after an earlier run with others, or its odometry.
-  const PoseGraph team_graph = Grid(4);
+  const PoseGraph team_graph = simulator::GridGraph(4, 3, 7);
   const std::vector<uint32_t> team = team_graph.RobotIds();
   std::vector<Pose3> optimum = ChordalInitialization(team_graph);
   SolveCentralized(team_graph, &optimum, SolverParams());
@@ -239,7 +231,7 @@ TEST(TeamRun, WarmStartFromEstimatesInOwnFramesReachesTheOptimum) {
 }
 
 TEST(TeamRun, MalformedRefinementSumsAreNamedNotTrusted) {
-  const PoseGraph team_graph = Grid(2);
+  const PoseGraph team_graph = simulator::GridGraph(2, 3, 7);
   const std::vector<uint32_t> team = team_graph.RobotIds();
   DgsParams p = Refining();
   std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;

@@ -94,4 +94,12 @@ GridWorld MakeGridWorld(const GridWorldParams& p) {
   return world;
 }
 
+PoseGraph GridGraph(uint32_t robots, uint32_t side, uint64_t seed) {
+  GridWorldParams p;
+  p.num_robots = robots;
+  p.side = side;
+  p.seed = seed;
+  return MakeGridWorld(p).graph;
+}
+
 }  // namespace rendezvous::simulator

@@ -64,7 +64,7 @@ class ComponentRegistry {
 /// "name")
 #define RENDEZVOUS_REGISTER_COMPONENT(Class, name)                                                \
   namespace {                                                                                     \
-  const bool RENDEZVOUS_COMPONENT_CONCAT(registered_component_, __LINE__) =                       \
+  const bool RENDEZVOUS_COMPONENT_CONCAT(registered_component_, __COUNTER__) =                    \
       ::rendezvous::ComponentRegistry::Register(name,                                             \
                                                 [](const ::rendezvous::ComponentOptions& o)       \
                                                     -> std::unique_ptr<::rendezvous::Component> { \

@@ -32,4 +32,7 @@ struct GridWorld {
 /// Generates the world. Throws ConfigError naming the invalid field.
 GridWorld MakeGridWorld(const GridWorldParams& params);
 
+/// The graph of the world with `robots` blocks of side^3 poses and the other defaults.
+PoseGraph GridGraph(uint32_t robots, uint32_t side, uint64_t seed);
+
 }  // namespace rendezvous::simulator

@@ -30,6 +30,13 @@ target_link_libraries(objects_core PUBLIC rendezvous_interfaces Eigen3::Eigen
   PRIVATE ${OBJECTS_PCL_LIBRARIES})
 install(TARGETS objects_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
+# The object-object match without known models (candidates about the floor normal, overlap gate,
+# verification in the robots' scenes): on discovery's models and the front-end's depth images.
+add_library(objects_match src/unknown_object_match.cpp)
+target_link_libraries(objects_match PUBLIC objects_core discovery_core frontend_core
+                      rendezvous_interfaces Eigen3::Eigen)
+install(TARGETS objects_match LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
 if(BUILD_TESTING)
   # Simulator clouds are test input only: objects_core does not link simulator_core.
   rendezvous_add_test(objects_test
@@ -40,4 +47,5 @@ if(BUILD_TESTING)
       test/milk_test.cpp
     LIBS objects_core simulator_core)
   rendezvous_add_test(objects_catalogue_test SOURCES test/catalogue_test.cpp LIBS objects_core)
+  rendezvous_add_test(objects_match_test SOURCES test/unknown_object_match_test.cpp LIBS objects_match)
 endif()

@@ -1,7 +1,7 @@
 # object_matching: two robots without known models on TUM fr3/cabinet (VO per half, object
 # models, object-object match, team graph solved centralized and by Distributed Gauss-Seidel).
 add_executable(rendezvous_bench_two_robots bench_two_robots.cpp two_robots.cpp)
-target_link_libraries(rendezvous_bench_two_robots PRIVATE frontend_core discovery_core objects_core
+target_link_libraries(rendezvous_bench_two_robots PRIVATE frontend_core discovery_core objects_core objects_match
                       optimizer_core map_export_core rendezvous_eval rendezvous_interfaces)
 install(TARGETS rendezvous_bench_two_robots RUNTIME DESTINATION bin)
 

@@ -13,12 +13,20 @@ add_library(frontend_core
   src/backprojection.cpp
   src/centroid_landmarks.cpp
   src/pipeline.cpp
+  src/rgbd_player.cpp
 )
 target_include_directories(frontend_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(frontend_core PUBLIC rendezvous_interfaces Eigen3::Eigen
                       PRIVATE opencv_core opencv_imgcodecs opencv_features2d opencv_calib3d)
 install(TARGETS frontend_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
+# The `rgbd_player` component: one robot's share of a recorded RGB-D sequence on the lockstep
+# clock (camera, clouds, detections, keyframes with the visual odometry).
+add_library(frontend_component src/rgbd_player_component.cpp)
+target_link_libraries(frontend_component PUBLIC frontend_core rendezvous_dds rendezvous_interfaces
+  PRIVATE clock_follower rendezvous_idl rendezvous_idl_conversions)
+install(TARGETS frontend_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)
   # The cabinet test scores VO with eval's ATE (a test-only link).
@@ -29,5 +37,6 @@ if(BUILD_TESTING)
       test/backprojection_test.cpp
       test/centroid_landmarks_test.cpp
       test/cabinet_test.cpp
+      test/rgbd_player_test.cpp
     LIBS frontend_core rendezvous_eval)
 endif()

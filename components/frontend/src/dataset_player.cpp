@@ -207,8 +207,14 @@ std::vector<Frame> ReadTumLayout(const fs::path& dir, const DatasetParams& param
     f.stamp = r.stamp;
     f.rgb_path = (dir / r.path).string();
     f.depth_path = (dir / depth[d].path).string();
-    if (!IsFile(f.rgb_path)) throw IoError("missing image " + f.rgb_path);
-    if (!IsFile(f.depth_path)) throw IoError("missing depth image " + f.depth_path);
+    if (!IsFile(f.rgb_path)) {
+      throw IoError((dir / "rgb.txt").string() + ":" + std::to_string(r.line) + ": missing image " +
+                    f.rgb_path);
+    }
+    if (!IsFile(f.depth_path)) {
+      throw IoError((dir / "depth.txt").string() + ":" + std::to_string(depth[d].line) +
+                    ": missing depth image " + f.depth_path);
+    }
     const long g = Nearest(truth_stamps, r.stamp, params.max_association_dt_s);
     if (g >= 0) f.T_world_camera = truth[g].T_world_camera;
     frames.push_back(std::move(f));
@@ -262,7 +268,7 @@ std::vector<StampedFile> ReadFileList(const std::string& path) {
   std::vector<StampedFile> out;
   ForEachRow(path, [&](const std::vector<std::string>& t, int line) {
     RequireColumns(t, 2, path, line, "stamp path");
-    out.push_back({ParseNumber(t[0], path, line, "stamp"), t[1]});
+    out.push_back({ParseNumber(t[0], path, line, "stamp"), t[1], line});
   });
   return out;
 }

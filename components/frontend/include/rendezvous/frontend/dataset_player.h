@@ -62,8 +62,8 @@ struct DatasetParams {
 class DatasetPlayer {
  public:
   /// Throws ConfigError for invalid params, IoError naming the path for a missing folder, list
-  /// or image file, ParseError naming file and line for a malformed list, pose or detection
-  /// line.
+  /// or image file (TUM layout: `rgb.txt:LINE: missing image PATH`), ParseError naming file and
+  /// line for a malformed (truncated, non-finite) list, pose or detection line.
   static DatasetPlayer Open(const std::string& dir, const DatasetParams& params = {});
 
   std::size_t size() const { return frames_.size(); }
@@ -103,6 +103,7 @@ std::vector<StampedCameraPose> ReadCameraPoses(const std::string& path);
 struct StampedFile {
   double stamp = 0.0;
   std::string path;  ///< as written in the list (relative to the dataset folder)
+  int line = 0;      ///< line of the list it was read from (1-based)
 };
 std::vector<StampedFile> ReadFileList(const std::string& path);
 

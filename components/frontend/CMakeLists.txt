@@ -39,4 +39,9 @@ if(BUILD_TESTING)
       test/cabinet_test.cpp
       test/rgbd_player_test.cpp
     LIBS frontend_core rendezvous_eval)
+  # The component over in-process DDS with the lockstep clock (linked whole: registration).
+  rendezvous_add_test(rgbd_player_component_test
+    SOURCES test/rgbd_player_component_test.cpp
+    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,frontend_component,clock_component>" frontend_core
+         clock_follower rendezvous_dds rendezvous_idl)
 endif()

@@ -27,8 +27,8 @@ CameraInfo ReadCameraFile(const std::string& path) {
     const long r = m.RequireInt("rows"), c = m.RequireInt("cols");
     std::vector<double> data = m.GetDoubleList("data", {});
     if (rows > 0 && (r != static_cast<long>(rows) || c != static_cast<long>(cols))) {
-      throw ConfigError(m.Where("rows"), "must be " + std::to_string(rows) + " x " +
-                                             std::to_string(cols));
+      throw ConfigError(m.Where("rows"),
+                        "must be " + std::to_string(rows) + " x " + std::to_string(cols));
     }
     if (r < 0 || c < 0 || data.size() != static_cast<size_t>(r * c)) {
       throw ConfigError(m.Where("data"), "has " + std::to_string(data.size()) +
@@ -39,8 +39,8 @@ CameraInfo ReadCameraFile(const std::string& path) {
   const long width = n.RequireInt("image_width"), height = n.RequireInt("image_height");
   auto side = [&](long v, const char* name) {
     if (v < 1 || v > static_cast<long>(CameraInfo::kMaxImageSide))
-      throw ConfigError(n.Where(name), "must be in [1, " +
-                                           std::to_string(CameraInfo::kMaxImageSide) + "]");
+      throw ConfigError(n.Where(name),
+                        "must be in [1, " + std::to_string(CameraInfo::kMaxImageSide) + "]");
     return static_cast<uint32_t>(v);
   };
   const std::vector<double> K = matrix("camera_matrix", 3, 3, true);

@@ -12,7 +12,6 @@
 namespace rendezvous::frontend {
 namespace {
 
-
 constexpr char kCamera[] = R"(image_width: 64
 image_height: 48
 camera_name: test
@@ -34,7 +33,8 @@ class RgbdPlayerFiles : public TempDirTest {
     std::string rgb, depth;
     for (int i = 1; i <= n; ++i) {
       const std::string s = std::to_string(i) + ".0";
-      SaveGrayImage(GrayImage(64, 48, static_cast<uint8_t>(40 * i)), Write("rgb/" + s + ".png", ""));
+      SaveGrayImage(GrayImage(64, 48, static_cast<uint8_t>(40 * i)),
+                    Write("rgb/" + s + ".png", ""));
       SaveDepthImage(DepthImage(64, 48, 1.0f), 5000, Write("depth/" + s + ".png", ""));
       rgb += s + " rgb/" + s + ".png\n";
       depth += s + " depth/" + s + ".png\n";
@@ -52,8 +52,9 @@ void ExpectError(Fn fn, const std::vector<std::string>& parts) {
     fn();
     FAIL() << "no exception";
   } catch (const E& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
-        << e.what() << " lacks '" << p << "'";
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos)
+          << e.what() << " lacks '" << p << "'";
   }
 }
 
@@ -72,7 +73,9 @@ TEST(RgbdPlayerParams, DefaultsAreValid) {
 
 TEST(RgbdPlayerParams, FromParamsNamesTheField) {
   ExpectError<ConfigError>(
-      [] { RgbdPlayerParams::FromParams(ParamNode::Parse("dataset: x\nfirst_fram: 2\n", "p.yaml")); },
+      [] {
+        RgbdPlayerParams::FromParams(ParamNode::Parse("dataset: x\nfirst_fram: 2\n", "p.yaml"));
+      },
       {"first_fram"});
   ExpectError<ConfigError>(
       [] {
@@ -81,7 +84,9 @@ TEST(RgbdPlayerParams, FromParamsNamesTheField) {
       },
       {"p.yaml:3", "last_frame"});
   ExpectError<ConfigError>(
-      [] { RgbdPlayerParams::FromParams(ParamNode::Parse("dataset: x\nlayout: kitti\n", "p.yaml")); },
+      [] {
+        RgbdPlayerParams::FromParams(ParamNode::Parse("dataset: x\nlayout: kitti\n", "p.yaml"));
+      },
       {"layout", "kitti"});
 }
 

@@ -90,8 +90,8 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
     // Origins at the centroids: the guess is identity up to the yaw.
     const ModelAlignmentSummary fwd =
         AlignModel(model, scene, search, InitialGuess{Pose3(), {0, 0, 0}});
-    const ModelAlignmentSummary back = AlignModel(
-        scene, model, rescore, InitialGuess{fwd.T_scene_model.Inverse(), {0, 0, 0}});
+    const ModelAlignmentSummary back =
+        AlignModel(scene, model, rescore, InitialGuess{fwd.T_scene_model.Inverse(), {0, 0, 0}});
     const double overlap = std::min(fwd.inlier_ratio, back.inlier_ratio);
     if (overlap > best_overlap) {
       best_overlap = overlap;
@@ -126,11 +126,10 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
   } else if (best_fwd.termination != ModelAlignmentTermination::kAligned ||
              best_back.termination != ModelAlignmentTermination::kAligned) {
     m.termination = ObjectMatchTermination::kUprightRejected;
-    m.message =
-        "upright alignment rejected (" +
-        (best_fwd.termination != ModelAlignmentTermination::kAligned ? best_fwd.message
-                                                                              : best_back.message) +
-        ")";
+    m.message = "upright alignment rejected (" +
+                (best_fwd.termination != ModelAlignmentTermination::kAligned ? best_fwd.message
+                                                                             : best_back.message) +
+                ")";
   } else if (out.tilt_rad > params.max_tilt_rad) {
     m.termination = ObjectMatchTermination::kTilted;
     m.message = "tilt above max_tilt_rad";
@@ -519,7 +518,8 @@ Scene BuildScene(const discovery::ObjectModel& model_in, const Eigen::Vector4d& 
   cp.max_depth_m = params.cloud_max_depth_m;
   Points all;
   for (std::size_t k = 0; k < frames.size(); k += static_cast<std::size_t>(params.frame_step)) {
-    if (!frames[k].depth) throw ProblemError("BuildScene: frame " + std::to_string(k) + " has no depth");
+    if (!frames[k].depth)
+      throw ProblemError("BuildScene: frame " + std::to_string(k) + " has no depth");
     const frontend::DepthImage& depth = *frames[k].depth;
     const Pose3& T_oc = frames[k].T_odom_camera;
     Points frame;
@@ -684,8 +684,7 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
   for (int k = 0; k < params.yaw_hypotheses; ++k) {
     const double yaw = 2.0 * M_PI * k / params.yaw_hypotheses;
     const ModelAlignmentSummary fwd = AlignModel(
-        ub, ua, search,
-        InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}});
+        ub, ua, search, InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}});
     if (!fwd.T_scene_model.R.allFinite() || !fwd.T_scene_model.t.allFinite()) continue;
     Hypothesis h;
     h.yaw_deg = yaw * 180.0 / M_PI;

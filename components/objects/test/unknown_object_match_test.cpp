@@ -29,6 +29,22 @@ Points Moved(const Pose3& T, const Points& points) {
   return out;
 }
 
+// Fewer RANSAC draws and yaws than the defaults: the models are small and noise-free.
+UprightMatchParams FastUpright() {
+  UprightMatchParams p;
+  p.align.ransac_iterations = 2000;
+  p.align.global_restarts = 1;
+  p.yaw_hypotheses = 12;
+  return p;
+}
+VerifiedMatchParams FastVerified() {
+  VerifiedMatchParams p;
+  p.align.ransac_iterations = 2000;
+  p.align.global_restarts = 1;
+  p.yaw_hypotheses = 12;
+  return p;
+}
+
 Pose3 Yaw(double rad, const Eigen::Vector3d& t) {
   return Pose3(Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitZ()).toRotationMatrix(), t);
 }
@@ -54,7 +70,8 @@ TEST(MatchUpright, FindsTheYawOfAMovedCopy) {
   // p_b = T_b_a p_a: b's frame is a's turned by 70 degrees and shifted.
   const Pose3 T_b_a = Yaw(70.0 * M_PI / 180.0, {1.0, -0.5, 0.0});
   const Points b = Moved(T_b_a, a);
-  const UprightMatch m = MatchUpright(a, Eigen::Vector3d::UnitZ(), b, Eigen::Vector3d::UnitZ());
+  const UprightMatch m =
+      MatchUpright(a, Eigen::Vector3d::UnitZ(), b, Eigen::Vector3d::UnitZ(), FastUpright());
   ASSERT_TRUE(m.match.matched()) << ToString(m.match.termination) << ": " << m.match.message;
   EXPECT_LT(AngleDeg(m.match.T_a_b, T_b_a.Inverse()), 3.0);
   EXPECT_LT((m.match.T_a_b.t - T_b_a.Inverse().t).norm(), 0.05);
@@ -65,7 +82,7 @@ TEST(MatchVerified, WrongObjectFailsTheOverlapGate) {
   const Points a = Stepped();
   const Points wrong = BoxSurface({1.2, 0.2, 0.2}, 0.05);
   const VerifiedMatch m = MatchVerified(a, Eigen::Vector3d::UnitZ(), Scene{}, wrong,
-                                        Eigen::Vector3d::UnitZ(), Scene{});
+                                        Eigen::Vector3d::UnitZ(), Scene{}, FastVerified());
   EXPECT_FALSE(m.match.matched());
   EXPECT_EQ(m.match.termination, ObjectMatchTermination::kLowOverlap) << m.match.message;
   EXPECT_NE(m.match.message.find("object gate"), std::string::npos);
@@ -74,15 +91,15 @@ TEST(MatchVerified, WrongObjectFailsTheOverlapGate) {
 TEST(MatchVerified, NoSceneIsNotAMatch) {
   const Points a = Stepped();
   const Points b = Moved(Yaw(0.4, {0.2, 0.1, 0.0}), a);
-  const VerifiedMatch m =
-      MatchVerified(a, Eigen::Vector3d::UnitZ(), Scene{}, b, Eigen::Vector3d::UnitZ(), Scene{});
+  const VerifiedMatch m = MatchVerified(a, Eigen::Vector3d::UnitZ(), Scene{}, b,
+                                        Eigen::Vector3d::UnitZ(), Scene{}, FastVerified());
   EXPECT_EQ(m.match.termination, ObjectMatchTermination::kNoScene) << m.match.message;
   EXPECT_FALSE(m.hypotheses.empty());
 }
 
 TEST(MatchVerified, EmptyModelHasNoCandidate) {
   const VerifiedMatch m = MatchVerified(Points{}, Eigen::Vector3d::UnitZ(), Scene{}, Stepped(),
-                                        Eigen::Vector3d::UnitZ(), Scene{});
+                                        Eigen::Vector3d::UnitZ(), Scene{}, FastVerified());
   EXPECT_FALSE(m.match.matched());
 }
 

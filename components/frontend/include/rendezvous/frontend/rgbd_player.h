@@ -33,15 +33,15 @@ struct RgbdPlayerParams {
   /// `camera`: a camera file (ReadCameraFile); empty: `camera.yaml` in the dataset folder when
   /// it exists, else the TUM freiburg3 camera.
   std::string camera_file;
-  double depth_units_per_m = 5000;  ///< depth PNG value per metre (TUM 5000)
+  double depth_units_per_m = 5000;          ///< depth PNG value per metre (TUM 5000)
   std::string detection_class = "cabinet";  ///< class of the keyframe layout's boxes
   double min_detection_score = 0.0;         ///< weaker boxes are dropped, [0, 1]
   long first_frame = 0;                     ///< first frame this robot plays, >= 0
   long last_frame = -1;                     ///< last frame it plays (inclusive); -1: the last
   /// Clock seconds between keyframes; 0: the dataset's stamps, relative to first_frame's.
   double frame_period_s = 1.0;
-  double start_s = 0.0;  ///< clock time of the first keyframe, s
-  int cloud_stride = 2;  ///< every stride-th depth pixel in u and v goes into the cloud
+  double start_s = 0.0;      ///< clock time of the first keyframe, s
+  int cloud_stride = 2;      ///< every stride-th depth pixel in u and v goes into the cloud
   double max_depth_m = 4.0;  ///< farther depth is left out of the cloud (NaN), m
   int expect_readers = 1;    ///< readers each writer waits for before the first tick
   VoParams vo;               ///< the odometry (VoParams' defaults; not read from YAML)
@@ -54,11 +54,11 @@ struct RgbdPlayerParams {
 
 /// One played keyframe, in the robot's own odometry frame (its first frame at identity).
 struct PlayedKeyframe {
-  uint64_t index = 0;        ///< robot keyframe index: 0 for first_frame
-  std::size_t frame = 0;     ///< dataset frame
-  double stamp_s = 0.0;      ///< clock time of the keyframe, s
-  Pose3 T_odom_camera;       ///< the odometry's estimate (never the ground truth)
-  Pose3 T_previous_this;     ///< motion since keyframe index - 1 (identity for 0)
+  uint64_t index = 0;                         ///< robot keyframe index: 0 for first_frame
+  std::size_t frame = 0;                      ///< dataset frame
+  double stamp_s = 0.0;                       ///< clock time of the keyframe, s
+  Pose3 T_odom_camera;                        ///< the odometry's estimate (never the ground truth)
+  Pose3 T_previous_this;                      ///< motion since keyframe index - 1 (identity for 0)
   Matrix6 information = Matrix6::Identity();  ///< of T_previous_this (g2o order)
   TrackingStatus status = TrackingStatus::kFirstFrame;
   /// Organised camera-frame cloud on the stride grid (row-major, NaN: no depth).

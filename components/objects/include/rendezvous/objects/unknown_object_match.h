@@ -33,12 +33,12 @@ using Points = std::vector<Eigen::Vector3f>;
 /// overlap) reach min_match_overlap, and the tilt is within max_tilt_rad.
 struct UprightMatchParams {
   ModelAlignmentParams align;  ///< min_match_overlap, fitness, RANSAC settings
-  double max_tilt_rad = 0.2;            ///< largest disagreement of the two robots' up directions
-  int yaw_hypotheses = 24;              ///< evenly spaced yaws of the upright search
+  double max_tilt_rad = 0.2;   ///< largest disagreement of the two robots' up directions
+  int yaw_hypotheses = 24;     ///< evenly spaced yaws of the upright search
 };
 struct UprightMatch {
-  ObjectMatchSummary match;        ///< the result (T_a_b between the model frames)
-  ObjectMatchSummary global;       ///< step 1's ObjectObjectMatch, as it came
+  ObjectMatchSummary match;                 ///< the result (T_a_b between the model frames)
+  ObjectMatchSummary global;                ///< step 1's ObjectObjectMatch, as it came
   double global_tilt_rad = 0.0;             ///< of step 1's T_a_b
   double tilt_rad = 0.0;                    ///< of the result
   double overlap_a = 0.0, overlap_b = 0.0;  ///< inlier ratios of a on b and b on a
@@ -118,8 +118,8 @@ Scene BuildScene(const discovery::ObjectModel& model, const Eigen::Vector4d& flo
 ///    consistency (see VerifiedMatchParams), which replaces the context scores on fr3/cabinet.
 /// 4. accepted when the best gated score >= min_score and >= min_ratio * the best score of the
 ///    kept candidates whose transform differs from it by more than dedupe_deg / dedupe_m.
-/// eval/object_matching/README.md gives the scores measured on fr3/cabinet and why the frame-to-frame
-/// object score is the default.
+/// eval/object_matching/README.md gives the scores measured on fr3/cabinet and why the
+/// frame-to-frame object score is the default.
 struct VerifiedMatchParams {
   ModelAlignmentParams align;  ///< RANSAC/ICP settings of the candidate search
   double max_tilt_rad = 0.2;

@@ -1,6 +1,8 @@
 // The rgbd_player component over in-process DDS on the lockstep clock: a small self-made TUM
 // folder split between two robots by frame range; per keyframe its cloud, its detections and
 // then the keyframe, with the odometry's pose; and a corrupt image stopping it with its name.
+#include "rendezvous/frontend/rgbd_player_component.h"
+
 #include <gtest/gtest.h>
 #include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
@@ -16,7 +18,6 @@
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 #include "rendezvous/frontend/image.h"
-#include "rendezvous/frontend/rgbd_player_component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/test_support/temp_dir.h"
 
@@ -70,12 +71,12 @@ struct Collector {
                        events[s.robot_id()].push_back("cloud " + std::to_string(s.keyframe()) +
                                                       " " + std::to_string(s.xyz().size()));
                      }),
-        detection_reader(p, dds::kDetectionsTopic,
-                         [this](const msg::dds_::ObjectDetection_& s) {
-                           std::lock_guard<std::mutex> lock(mutex);
-                           events[s.robot_id()].push_back("detection " +
-                                                          std::to_string(s.keyframe()));
-                         }),
+        detection_reader(
+            p, dds::kDetectionsTopic,
+            [this](const msg::dds_::ObjectDetection_& s) {
+              std::lock_guard<std::mutex> lock(mutex);
+              events[s.robot_id()].push_back("detection " + std::to_string(s.keyframe()));
+            }),
         keyframe_reader(p, dds::kKeyframesTopic, [this](const msg::dds_::Keyframe_& s) {
           std::lock_guard<std::mutex> lock(mutex);
           events[s.robot_id()].push_back("keyframe " + std::to_string(s.index()));
@@ -91,7 +92,8 @@ class RgbdPlayerComponentTest : public TempDirTest {
       const std::string n = "000" + std::to_string(i);
       SaveGrayImage(GrayImage(64, 48, static_cast<uint8_t>(50 + 30 * i)),
                     Write("raw_imgs/" + n + "_rgb_raw.jpg", ""));
-      SaveDepthImage(DepthImage(64, 48, 1.5f), 5000, Write("depth_imgs/" + n + "_depth_raw.png", ""));
+      SaveDepthImage(DepthImage(64, 48, 1.5f), 5000,
+                     Write("depth_imgs/" + n + "_depth_raw.png", ""));
     }
     Write("filter_2d_obj_txts/0002_yolo2_0.15.txt", "11 11 20 20 0.9\n");
     Write("camera.yaml",
@@ -128,14 +130,13 @@ TEST_F(RgbdPlayerComponentTest, TwoRobotsShareOneSequenceOnTheClock) {
   ASSERT_TRUE(r0->Done() && r1->Done()) << r0->Status() << "\n" << r1->Status();
   std::lock_guard<std::mutex> lock(got.mutex);
   const size_t cloud = 3 * 32 * 24;  // every second pixel
-  EXPECT_EQ(got.events[0], (std::vector<std::string>{"cloud 0 " + std::to_string(cloud),
-                                                     "keyframe 0", "cloud 1 " + std::to_string(cloud),
-                                                     "keyframe 1"}));
+  EXPECT_EQ(got.events[0],
+            (std::vector<std::string>{"cloud 0 " + std::to_string(cloud), "keyframe 0",
+                                      "cloud 1 " + std::to_string(cloud), "keyframe 1"}));
   // Robot 1's first keyframe is dataset frame 2, the one with a box: cloud, detection, keyframe.
-  EXPECT_EQ(got.events[1], (std::vector<std::string>{"cloud 0 " + std::to_string(cloud),
-                                                     "detection 0", "keyframe 0",
-                                                     "cloud 1 " + std::to_string(cloud),
-                                                     "keyframe 1"}));
+  EXPECT_EQ(got.events[1], (std::vector<std::string>{
+                               "cloud 0 " + std::to_string(cloud), "detection 0", "keyframe 0",
+                               "cloud 1 " + std::to_string(cloud), "keyframe 1"}));
   ASSERT_EQ(got.keyframes[1].size(), 2u);
   EXPECT_EQ(got.keyframes[1][0].num_detections(), 1u);
   EXPECT_EQ(got.keyframes[1][1].stamp_ns(), 1000000000ull);

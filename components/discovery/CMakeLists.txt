@@ -16,6 +16,8 @@ add_library(discovery_core
   src/plane_fit.cpp
   src/clustering.cpp
   src/object_modeler.cpp
+  src/keyframe_objects.cpp
+  src/model_descriptor.cpp
 )
 target_include_directories(discovery_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -37,6 +39,8 @@ if(BUILD_TESTING)
       test/pcd_io_test.cpp
       test/discovery_test.cpp
       test/object_modeler_test.cpp
+      test/keyframe_objects_test.cpp
+      test/model_descriptor_test.cpp
       test/mosd_test.cpp
     LIBS discovery_core discovery_eval)
   # The component over in-process DDS (linked whole so that its registration runs).

@@ -2,7 +2,6 @@
 // team's graph through the object-object match.
 #include "two_robots.h"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -12,9 +11,9 @@
 #include <unordered_map>
 
 #include "rendezvous/discovery/discovery.h"
+#include "rendezvous/discovery/keyframe_objects.h"
 #include "rendezvous/frontend/backprojection.h"
 #include "rendezvous/interfaces/errors.h"
-#include "rendezvous/objects/segmentation.h"
 
 namespace rendezvous::object_matching {
 namespace {
@@ -50,63 +49,6 @@ Points ValidPoints(const discovery::Cloud& cloud) {
   for (const auto& p : cloud.points)
     if (p.allFinite()) out.push_back(p);
   return out;
-}
-
-// Plane n . p + d = 0 with the camera origin on its positive side (d > 0).
-Eigen::Vector4d Oriented(Eigen::Vector3d n, double d) {
-  const double s = n.norm();
-  n /= s;
-  d /= s;
-  if (d < 0) return {-n.x(), -n.y(), -n.z(), -d};
-  return {n.x(), n.y(), n.z(), d};
-}
-
-// The plane of camera frame `T_a_c`'s frame a, given the plane in camera frame c.
-Eigen::Vector4d TransformPlane(const Pose3& T_a_c, const Eigen::Vector4d& plane_c) {
-  const Eigen::Vector3d n = T_a_c.R * plane_c.head<3>();
-  return {n.x(), n.y(), n.z(), plane_c[3] - n.dot(T_a_c.t)};
-}
-
-// Least-squares plane (PCA) through the points within `band` of `plane`; twice, the second
-// time with half the band. Returns `plane` unchanged when fewer than 500 points support it.
-Eigen::Vector4d RefitPlane(const Points& points, Eigen::Vector4d plane, double band) {
-  for (int pass = 0; pass < 2; ++pass, band *= 0.5) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-    size_t n = 0;
-    for (const auto& pf : points) {
-      const Eigen::Vector3d p = pf.cast<double>();
-      if (std::abs(plane.head<3>().dot(p) + plane[3]) > band) continue;
-      sum += p;
-      outer += p * p.transpose();
-      ++n;
-    }
-    if (n < 500) return plane;
-    const Eigen::Vector3d mean = sum / n;
-    const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    Eigen::Vector3d normal = es.eigenvectors().col(0);
-    if (normal.dot(plane.head<3>()) < 0) normal = -normal;
-    plane = Oriented(normal, -normal.dot(mean));
-  }
-  return plane;
-}
-
-// The floor in the first frame: among the dominant planes (discovery's RANSAC plane removal),
-// those facing up in a roughly upright camera; the one farthest below the camera.
-std::optional<Eigen::Vector4d> FindFloor(const discovery::Cloud& cloud, const RobotParams& params) {
-  discovery::DiscoveryParams dp;
-  dp.min_plane_fraction = 0.05;
-  dp.max_planes = 4;
-  dp.plane_distance_m = 0.02;
-  const discovery::DiscoveryResult r = discovery::Discover(cloud, dp);
-  std::optional<Eigen::Vector4d> best;
-  for (const auto& plane : r.planes) {
-    const Eigen::Vector4d p = Oriented(plane.normal.cast<double>(), plane.d);
-    if (-p.y() < params.floor_min_up) continue;  // optical y points down
-    if (!best || p[3] > (*best)[3]) best = p;
-  }
-  return best;
 }
 
 }  // namespace
@@ -171,63 +113,31 @@ RobotRun RunRobot(const frontend::DatasetPlayer& player, uint32_t robot, std::si
   }
   run.vo_ms = MsSince(t0);
 
-  // 2. Floor, object segments (detector box minus floor, nearest Euclidean cluster), model.
+  // 2. Floor, object segments (detector box minus floor, nearest Euclidean cluster), model:
+  // the object_discovery component's per-keyframe modelling.
   t0 = Clock::now();
-  std::optional<Eigen::Vector4d> floor_odom;
-  objects::SegmentParams sp;
-  sp.box_margin_px = params.box_margin_px;
-  sp.plane_iterations = 0;  // the floor is removed beforehand, from the whole image
-  sp.min_points = 200;
-  sp.max_depth_m = params.max_depth_m;
+  discovery::KeyframeObjectsParams kp;
+  kp.floor_min_up = params.floor_min_up;
+  kp.floor_band_m = params.floor_band_m;
+  kp.floor_refit_band_m = params.floor_refit_band_m;
+  kp.box_margin_px = params.box_margin_px;
+  kp.max_depth_m = params.max_depth_m;
+  kp.modeler = params.modeler;
+  discovery::KeyframeObjects keyframe_objects(K, kp);
   for (std::size_t k = 0; k < run.size(); ++k) {
     const std::size_t i = first + k;
     const discovery::Cloud cloud =
         OrganisedCloud(player.LoadDepth(i), K, params.cloud_stride, params.max_depth_m);
-    const Points points = ValidPoints(cloud);
-    const Pose3& T_oc = run.T_odom_camera[k];
-    if (!floor_odom) {
-      if (const auto f = FindFloor(cloud, params)) floor_odom = TransformPlane(T_oc, *f);
-    }
-    run.segments.emplace_back();
-    run.segment_reasons.emplace_back();
-    if (!floor_odom) {
-      run.segment_reasons.back() = "no floor found yet";
-      continue;
-    }
-    // Track the floor: predicted from the odometry, refitted in this frame.
-    const Eigen::Vector4d floor_c =
-        RefitPlane(points, TransformPlane(T_oc.Inverse(), *floor_odom), params.floor_refit_band_m);
-    floor_odom = TransformPlane(T_oc, floor_c);
-    const auto& dets = player.frame(i).detections;
-    if (dets.empty()) {
-      run.segment_reasons.back() = "no detection";
-      continue;
-    }
-    const auto det = std::max_element(
-        dets.begin(), dets.end(), [](const auto& a, const auto& b) { return a.score < b.score; });
-    Points above;
-    for (const auto& p : points)
-      if (floor_c.head<3>().dot(p.cast<double>()) + floor_c[3] > params.floor_band_m)
-        above.push_back(p);
-    const objects::Segment s = objects::SegmentDetection(above, det->box, K, sp);
-    if (s.termination != objects::SegmentationTermination::kSegmented) {
-      run.segment_reasons.back() = s.message;
-      continue;
-    }
-    Points seg;
-    seg.reserve(s.indices.size());
-    for (int j : s.indices) seg.push_back(above[static_cast<size_t>(j)]);
-    run.modeler.AddSegment(T_oc, seg, static_cast<int>(k));
-    run.segments.back() = std::move(seg);
+    std::vector<discovery::BoxDetection> boxes;
+    for (const auto& d : player.frame(i).detections) boxes.push_back({d.box, d.score});
+    discovery::KeyframeOutcome o =
+        keyframe_objects.Add(run.T_odom_camera[k], cloud, boxes, static_cast<int>(k));
+    run.segments.push_back(std::move(o.segment));
+    run.segment_reasons.push_back(std::move(o.reason));
   }
-  if (floor_odom) run.floor_odom = *floor_odom;
-  size_t best = 0;
-  for (size_t m = 0; m < run.modeler.models().size(); ++m) {
-    if (run.modeler.models()[m].NumVoxels() > best) {
-      best = run.modeler.models()[m].NumVoxels();
-      run.object_model = static_cast<int>(m);
-    }
-  }
+  if (keyframe_objects.floor_odom()) run.floor_odom = *keyframe_objects.floor_odom();
+  run.modeler = keyframe_objects.modeler();
+  run.object_model = keyframe_objects.LargestModel();
   run.modeling_ms = MsSince(t0);
   return run;
 }
@@ -344,8 +254,8 @@ Points FloorPatch(const frontend::DatasetPlayer& player, const RobotRun& run, st
   const Points points =
       ValidPoints(OrganisedCloud(player.LoadDepth(run.first + k), player.params().camera,
                                  params.cloud_stride, params.max_depth_m));
-  const Eigen::Vector4d floor_c =
-      RefitPlane(points, TransformPlane(T_oc.Inverse(), run.floor_odom), params.floor_refit_band_m);
+  const Eigen::Vector4d floor_c = discovery::RefitPlane(
+      points, discovery::TransformPlane(T_oc.Inverse(), run.floor_odom), params.floor_refit_band_m);
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   if (const auto* m = run.Model()) centre = m->CentroidWorld();
   Points out;

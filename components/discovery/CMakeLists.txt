@@ -27,9 +27,9 @@ install(TARGETS discovery_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 # The `object_discovery` component: Discover() on the robot's clouds, one ObjectDetection_ per
 # segment on rt/rendezvous/discovered_objects.
-add_library(discovery_component src/discovery_component.cpp)
+add_library(discovery_component src/discovery_component.cpp src/model_conversions.cpp)
 target_link_libraries(discovery_component PUBLIC discovery_core rendezvous_dds rendezvous_interfaces
-  PRIVATE rendezvous_idl)
+  PRIVATE rendezvous_idl rendezvous_idl_conversions)
 install(TARGETS discovery_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)
@@ -45,6 +45,7 @@ if(BUILD_TESTING)
     LIBS discovery_core discovery_eval)
   # The component over in-process DDS (linked whole so that its registration runs).
   rendezvous_add_test(discovery_component_test
-    SOURCES test/discovery_component_test.cpp
-    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,discovery_component>" discovery_core rendezvous_dds rendezvous_idl)
+    SOURCES test/discovery_component_test.cpp test/discovery_models_test.cpp
+    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,discovery_component>" discovery_core rendezvous_dds rendezvous_idl
+         rendezvous_idl_conversions)
 endif()

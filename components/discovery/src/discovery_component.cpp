@@ -2,7 +2,10 @@
 // callback (a Fast DDS thread) and discovered in Spin(), so a slow Discover() never blocks DDS.
 #include "rendezvous/discovery/discovery_component.h"
 
+#include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
+#include <rendezvous/msg/keyframesPubSubTypes.h>
+#include <rendezvous/msg/object_modelsPubSubTypes.h>
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
 
 #include <algorithm>
@@ -12,27 +15,54 @@
 #include <deque>
 #include <exception>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <set>
 
+#include "model_conversions.h"
 #include "rendezvous/dds/endpoints.h"
+#include "rendezvous/discovery/model_descriptor.h"
+#include "rendezvous/idl/camera_info_conversions.h"
+#include "rendezvous/idl/common_conversions.h"
 #include "rendezvous/interfaces/errors.h"
 
 namespace rendezvous::discovery {
 
 using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
+using KeyframeType = msg::dds_::Keyframe_PubSubType;
+using CameraType = msg::dds_::CameraInfo_PubSubType;
+using ModelListType = msg::dds_::ObjectModelList_PubSubType;
 using Clock = std::chrono::steady_clock;
 
 // The camera's keys in the section: all of them or none.
 constexpr const char* kCameraKeys[] = {"width", "height", "fx", "fy", "cx", "cy"};
+
+std::string ToString(DiscoveryMode mode) {
+  return mode == DiscoveryMode::kModels ? "models" : "candidates";
+}
+
+DiscoveryMode ParseDiscoveryMode(const std::string& text, const std::string& field) {
+  if (text == "candidates") return DiscoveryMode::kCandidates;
+  if (text == "models") return DiscoveryMode::kModels;
+  throw ConfigError(field, "'" + text + "' is not one of candidates, models");
+}
 
 bool ObjectDiscoveryParams::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
+  if (!modeling.IsValid(why)) return false;
+  if (!(descriptor_voxel_m > 0 && descriptor_voxel_m <= 1))
+    return fail("descriptor_voxel_m must be in (0, 1]");
+  if (descriptor_max_points < 1 ||
+      static_cast<size_t>(descriptor_max_points) > kMaxDescriptorPoints)
+    return fail("descriptor_max_points must be in [1, " + std::to_string(kMaxDescriptorPoints) +
+                "]");
+  if (max_models < 1 || static_cast<size_t>(max_models) > kMaxListObjects)
+    return fail("max_models must be in [1, " + std::to_string(kMaxListObjects) + "]");
   if (camera) {
     std::string camera_why;
     if (!camera->IsValid(&camera_why)) return fail("camera: " + camera_why);
@@ -44,11 +74,32 @@ bool ObjectDiscoveryParams::IsValid(std::string* why) const {
 }
 
 ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
-  std::set<std::string> known = {"plane_distance_m",    "min_plane_fraction", "max_planes",
-                                 "ransac_iterations",   "min_height_m",       "max_height_m",
-                                 "cluster_tolerance_m", "split_stacks",       "min_points",
-                                 "max_points",          "min_extent_m",       "max_extent_m",
-                                 "max_pending_clouds",  "idle_exit_s"};
+  std::set<std::string> known = {"plane_distance_m",
+                                 "min_plane_fraction",
+                                 "max_planes",
+                                 "ransac_iterations",
+                                 "min_height_m",
+                                 "max_height_m",
+                                 "cluster_tolerance_m",
+                                 "split_stacks",
+                                 "min_points",
+                                 "max_points",
+                                 "min_extent_m",
+                                 "max_extent_m",
+                                 "max_pending_clouds",
+                                 "idle_exit_s",
+                                 "mode",
+                                 "floor_min_up",
+                                 "floor_band_m",
+                                 "floor_refit_band_m",
+                                 "box_margin_px",
+                                 "min_segment_points",
+                                 "max_depth_m",
+                                 "model_voxel_m",
+                                 "association_distance_m",
+                                 "descriptor_voxel_m",
+                                 "descriptor_max_points",
+                                 "max_models"};
   known.insert(std::begin(kCameraKeys), std::end(kCameraKeys));
   n.RequireOnlyKeys(known);
   ObjectDiscoveryParams p;
@@ -91,6 +142,21 @@ ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
         CameraInfo::Pinhole(side("width"), side("height"), n.GetDouble("fx", 0),
                             n.GetDouble("fy", 0), n.GetDouble("cx", 0), n.GetDouble("cy", 0));
   }
+  if (n.Has("mode")) p.mode = ParseDiscoveryMode(n.GetString("mode", ""), n.Where("mode"));
+  KeyframeObjectsParams& m = p.modeling;
+  m.floor_min_up = n.GetDouble("floor_min_up", m.floor_min_up);
+  m.floor_band_m = n.GetDouble("floor_band_m", m.floor_band_m);
+  m.floor_refit_band_m = n.GetDouble("floor_refit_band_m", m.floor_refit_band_m);
+  m.box_margin_px = n.GetDouble("box_margin_px", m.box_margin_px);
+  m.min_segment_points = static_cast<int>(n.GetInt("min_segment_points", m.min_segment_points));
+  m.max_depth_m = n.GetDouble("max_depth_m", m.max_depth_m);
+  m.modeler.voxel_size_m = n.GetDouble("model_voxel_m", m.modeler.voxel_size_m);
+  m.modeler.association_distance_m =
+      n.GetDouble("association_distance_m", m.modeler.association_distance_m);
+  p.descriptor_voxel_m = n.GetDouble("descriptor_voxel_m", p.descriptor_voxel_m);
+  p.descriptor_max_points =
+      static_cast<int>(n.GetInt("descriptor_max_points", p.descriptor_max_points));
+  p.max_models = static_cast<int>(n.GetInt("max_models", p.max_models));
   p.max_pending_clouds = static_cast<int>(n.GetInt("max_pending_clouds", p.max_pending_clouds));
   p.idle_exit_s = n.GetDouble("idle_exit_s", p.idle_exit_s);
   std::string why;
@@ -161,7 +227,30 @@ class ObjectDiscoveryComponent : public Component {
   size_t clouds = 0, objects = 0, write_failures = 0, discover_failures = 0;
   size_t malformed = 0, empty = 0, no_valid = 0, other_robot = 0, non_finite_points = 0;
 
-  dds::Reader<CloudType> reader;  // last: destroyed first, so no callback outlives the queue
+  // Mode models: one keyframe's samples until it is complete.
+  struct PendingKeyframe {
+    std::optional<msg::dds_::Keyframe_> keyframe;
+    bool cloud_arrived = false;
+    std::optional<Cloud> cloud;            // none: the cloud was refused
+    std::vector<BoxDetection> detections;  // the valid ones
+    size_t detections_seen = 0;            // refused ones included: completes the keyframe
+  };
+  std::deque<msg::dds_::Keyframe_> keyframes_in;          // under the mutex
+  std::deque<msg::dds_::ObjectDetection_> detections_in;  // under the mutex
+  std::deque<msg::dds_::CameraInfo_> cameras_in;          // under the mutex
+  std::map<uint64_t, PendingKeyframe> slots;              // Spin() thread
+  std::optional<KeyframeObjects> modeling;                // once a valid camera arrived
+  std::optional<Pose3> T_robot_camera;
+  uint64_t next_keyframe = 0;  // keyframes below this were processed or dropped
+  size_t keyframes_modelled = 0, segments = 0, lists_published = 0, refused_samples = 0;
+  size_t incomplete_dropped = 0, list_write_failures = 0, models_count = 0, open_slots = 0;
+  std::string last_refusal;
+  std::optional<dds::Writer<ModelListType>> model_writer;
+
+  dds::Reader<CloudType> reader;  // the readers last: destroyed first, so no callback outlives
+  std::optional<dds::Reader<KeyframeType>> keyframe_reader;  // the queues
+  std::optional<dds::Reader<DetectionType>> detection_reader;
+  std::optional<dds::Reader<CameraType>> camera_reader;
 
   explicit ObjectDiscoveryComponent(const ComponentOptions& o)
       : robot(o.robot_id),
@@ -169,7 +258,183 @@ class ObjectDiscoveryComponent : public Component {
         wake(o.wake),
         writer(*o.participant, dds::kDiscoveredObjectsTopic),
         reader(*o.participant, dds::kPointCloudTopic,
-               [this](const msg::dds_::PointCloud_& s) { Enqueue(s); }) {}
+               [this](const msg::dds_::PointCloud_& s) { Enqueue(s); }) {
+    if (params.mode != DiscoveryMode::kModels) return;
+    model_writer.emplace(*o.participant, dds::kObjectModelsTopic);
+    keyframe_reader.emplace(*o.participant, dds::kKeyframesTopic,
+                            [this](const msg::dds_::Keyframe_& s) { Push(s, &keyframes_in); });
+    detection_reader.emplace(
+        *o.participant, dds::kDetectionsTopic,
+        [this](const msg::dds_::ObjectDetection_& s) { Push(s, &detections_in); });
+    camera_reader.emplace(*o.participant, dds::kCameraInfoTopic,
+                          [this](const msg::dds_::CameraInfo_& s) { Push(s, &cameras_in); });
+  }
+
+  template <typename Sample>
+  void Push(const Sample& s, std::deque<Sample>* queue) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      queue->push_back(s);
+      last_arrival = Clock::now();
+      any_arrival = true;
+    }
+    if (wake) wake();
+  }
+
+  // Mode models: counts a refused sample, reports the first on stderr.
+  void Refuse(const std::string& why) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (refused_samples++ == 0)
+      std::fprintf(stderr, "[object_discovery %u] %s\n", robot, why.c_str());
+    last_refusal = why;
+  }
+
+  // The slot of keyframe `index`, or null (refused) when it was already processed.
+  PendingKeyframe* SlotOf(const char* what, uint32_t sender, uint64_t index) {
+    if (sender != robot) {
+      Refuse(std::string(what) + ": from robot " + std::to_string(sender) + " on robot " +
+             std::to_string(robot) + "'s domain");
+      return nullptr;
+    }
+    if (index < next_keyframe) {
+      Refuse(std::string(what) + " of keyframe " + std::to_string(index) +
+             ": that keyframe was already processed");
+      return nullptr;
+    }
+    return &slots[index];
+  }
+
+  void TakeModelSamples() {
+    std::deque<msg::dds_::Keyframe_> kfs;
+    std::deque<msg::dds_::ObjectDetection_> dets;
+    std::deque<msg::dds_::CameraInfo_> cams;
+    std::deque<msg::dds_::PointCloud_> clouds_in;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      kfs.swap(keyframes_in);
+      dets.swap(detections_in);
+      cams.swap(cameras_in);
+      clouds_in.swap(pending);
+    }
+    for (const auto& m : cams) {
+      if (modeling) continue;  // the first valid camera is kept
+      if (m.robot_id() != robot) {
+        Refuse("CameraInfo_: from robot " + std::to_string(m.robot_id()));
+        continue;
+      }
+      try {
+        const CameraInfo c = idl::CheckedCameraInfo(m, "CameraInfo_");
+        if (c.HasDistortion()) throw ConfigError("CameraInfo_.d", "distortion is not supported");
+        modeling.emplace(c, params.modeling);
+        T_robot_camera = c.T_robot_camera;
+      } catch (const Error& e) {
+        Refuse(e.what());
+      }
+    }
+    for (const auto& m : kfs) {
+      PendingKeyframe* p = SlotOf("Keyframe_", m.robot_id(), m.index());
+      if (!p) continue;
+      try {
+        idl::CheckedPose(m.pose(), "Keyframe_.pose");
+      } catch (const Error& e) {
+        Refuse(std::string("Keyframe_ ") + std::to_string(m.index()) + ": " + e.what());
+        p->keyframe.reset();
+        slots.erase(m.index());
+        continue;
+      }
+      p->keyframe = m;
+    }
+    for (const auto& m : clouds_in) {
+      PendingKeyframe* p = SlotOf("PointCloud_", m.robot_id(), m.keyframe());
+      if (!p) continue;
+      p->cloud_arrived = true;
+      p->cloud = ToCloud(m);
+    }
+    for (const auto& m : dets) {
+      PendingKeyframe* p = SlotOf("ObjectDetection_", m.robot_id(), m.keyframe());
+      if (!p) continue;
+      ++p->detections_seen;
+      const PixelBox box{m.box()[0], m.box()[1], m.box()[2], m.box()[3]};
+      if (!std::isfinite(box.u_min) || !std::isfinite(box.v_min) || !std::isfinite(box.u_max) ||
+          !std::isfinite(box.v_max) || !std::isfinite(m.score())) {
+        Refuse("ObjectDetection_ of keyframe " + std::to_string(m.keyframe()) +
+               ": non-finite box or score");
+        continue;
+      }
+      p->detections.push_back({box, m.score()});
+    }
+    // Bounded: beyond max_pending_clouds keyframes, the oldest (incomplete) ones go.
+    while (slots.size() > static_cast<size_t>(params.max_pending_clouds)) {
+      next_keyframe = slots.begin()->first + 1;
+      slots.erase(slots.begin());
+      ++incomplete_dropped;
+    }
+  }
+
+  bool Complete(const PendingKeyframe& p) const {
+    return modeling && p.keyframe && p.cloud_arrived &&
+           p.detections_seen >= p.keyframe->num_detections();
+  }
+
+  void ModelKeyframes() {
+    TakeModelSamples();
+    while (!slots.empty() && Complete(slots.begin()->second)) {
+      const uint64_t index = slots.begin()->first;
+      PendingKeyframe p = std::move(slots.begin()->second);
+      slots.erase(slots.begin());
+      next_keyframe = index + 1;
+      if (p.detections_seen > p.keyframe->num_detections()) {
+        Refuse("keyframe " + std::to_string(index) + ": more detections than num_detections " +
+               std::to_string(p.keyframe->num_detections()));
+        continue;
+      }
+      if (!p.cloud) continue;  // refused (counted by ToCloud)
+      const Pose3 T_odom_camera =
+          idl::CheckedPose(p.keyframe->pose(), "Keyframe_.pose") * *T_robot_camera;
+      KeyframeOutcome out;
+      try {
+        out = modeling->Add(T_odom_camera, *p.cloud, p.detections, static_cast<int>(index));
+      } catch (const Error& e) {
+        Refuse("keyframe " + std::to_string(index) + ": modelling failed: " + e.what());
+        continue;
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++keyframes_modelled;
+        if (out.segmented) ++segments;
+      }
+      if (out.segmented) PublishModels(*p.keyframe);
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    open_slots = slots.size();
+    models_count = modeling ? modeling->modeler().models().size() : 0;
+  }
+
+  void PublishModels(const msg::dds_::Keyframe_& kf) {
+    ModelList list;
+    list.robot = robot;
+    list.keyframe = kf.index();
+    list.stamp_ns = kf.stamp_ns();
+    list.floor_odom = *modeling->floor_odom();
+    std::vector<const ObjectModel*> models;
+    for (const ObjectModel& m : modeling->modeler().models()) models.push_back(&m);
+    std::stable_sort(models.begin(), models.end(), [](const ObjectModel* a, const ObjectModel* b) {
+      return a->NumVoxels() > b->NumVoxels();
+    });
+    if (models.size() > static_cast<size_t>(params.max_models))
+      models.resize(static_cast<size_t>(params.max_models));
+    for (const ObjectModel* m : models) {
+      list.objects.push_back(Describe(*m, list.floor_odom.head<3>(), params.descriptor_voxel_m,
+                                      static_cast<size_t>(params.descriptor_max_points)));
+    }
+    const bool ok = model_writer->Write(ToIdl(list));
+    std::lock_guard<std::mutex> lock(mutex);
+    if (ok) {
+      ++lists_published;
+    } else {
+      ++list_write_failures;
+    }
+  }
 
   void Enqueue(const msg::dds_::PointCloud_& s) {
     {
@@ -228,7 +493,15 @@ class ObjectDiscoveryComponent : public Component {
       std::lock_guard<std::mutex> lock(mutex);
       non_finite_points += bad;
     }
-    return MakeCloud(std::move(points));
+    Cloud cloud = MakeCloud(std::move(points));
+    // An organised cloud (width * height points) keeps its grid: Discover() clusters it by
+    // pixel neighbours and strides its RANSAC sample over the rows.
+    if (s.width() > 0 && s.height() > 1 &&
+        static_cast<size_t>(s.width()) * s.height() == cloud.points.size()) {
+      cloud.width = s.width();
+      cloud.height = s.height();
+    }
+    return cloud;
   }
 
   void Process(const msg::dds_::PointCloud_& s) {
@@ -273,6 +546,10 @@ class ObjectDiscoveryComponent : public Component {
   }
 
   void Spin() override {
+    if (params.mode == DiscoveryMode::kModels) {
+      ModelKeyframes();
+      return;
+    }
     for (;;) {
       msg::dds_::PointCloud_ s;
       {
@@ -288,7 +565,7 @@ class ObjectDiscoveryComponent : public Component {
   bool Done() const override {
     if (!(params.idle_exit_s > 0)) return false;
     std::lock_guard<std::mutex> lock(mutex);
-    return any_arrival && pending.empty() &&
+    return any_arrival && pending.empty() && keyframes_in.empty() && open_slots == 0 &&
            Clock::now() - last_arrival > std::chrono::duration<double>(params.idle_exit_s);
   }
 
@@ -303,7 +580,15 @@ class ObjectDiscoveryComponent : public Component {
         "%zu dropped (queue full); %zu non-finite points skipped, %zu write failures",
         robot, clouds, objects, malformed, empty, no_valid, other_robot, discover_failures, dropped,
         non_finite_points, write_failures);
-    return line;
+    if (params.mode != DiscoveryMode::kModels) return line;
+    char models[400];
+    std::snprintf(models, sizeof(models),
+                  "; models: %zu keyframes modelled, %zu segments, %zu models, %zu lists "
+                  "published (%zu write failures), %zu incomplete keyframes dropped, %zu samples "
+                  "refused%s",
+                  keyframes_modelled, segments, models_count, lists_published, list_write_failures,
+                  incomplete_dropped, refused_samples, last_refusal.empty() ? "" : " (last: ");
+    return std::string(line) + models + (last_refusal.empty() ? "" : last_refusal + ")");
   }
 };
 

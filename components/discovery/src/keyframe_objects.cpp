@@ -123,9 +123,9 @@ KeyframeOutcome KeyframeObjects::Add(const Pose3& T_odom_camera, const Cloud& cl
     out.reason = "no detection";
     return out;
   }
-  const auto det =
-      std::max_element(detections.begin(), detections.end(),
-                       [](const BoxDetection& a, const BoxDetection& b) { return a.score < b.score; });
+  const auto det = std::max_element(
+      detections.begin(), detections.end(),
+      [](const BoxDetection& a, const BoxDetection& b) { return a.score < b.score; });
   std::vector<Eigen::Vector3f> above;
   for (const auto& p : points)
     if (floor_c.head<3>().dot(p.cast<double>()) + floor_c[3] > params_.floor_band_m)

@@ -12,8 +12,8 @@ ModelDescriptor Describe(const ObjectModel& model, const Eigen::Vector3d& up_odo
                          std::size_t max_points) {
   if (!(voxel_m > 0)) throw ValueError("Describe: voxel_m must be > 0");
   if (max_points == 0 || max_points > kMaxDescriptorPoints)
-    throw ValueError("Describe: max_points must be in [1, " +
-                     std::to_string(kMaxDescriptorPoints) + "]");
+    throw ValueError("Describe: max_points must be in [1, " + std::to_string(kMaxDescriptorPoints) +
+                     "]");
   ModelDescriptor d;
   d.id = model.id();
   d.T_odom_object = model.T_world_object();

@@ -35,6 +35,8 @@ msg::dds_::PointCloud_ ToCloudIdl(uint32_t robot, const PlayedKeyframe& kf) {
   out.robot_id(robot);
   out.keyframe(kf.index);
   out.stamp_ns(StampNs(kf.stamp_s));
+  out.width(kf.cloud_width);
+  out.height(kf.cloud_height);
   std::vector<float>& xyz = out.xyz();
   xyz.resize(kf.cloud.size() * 3);
   for (size_t i = 0; i < kf.cloud.size(); ++i) {

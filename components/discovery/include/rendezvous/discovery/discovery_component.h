@@ -11,14 +11,29 @@
 #include "rendezvous/dds/topics.h"
 #include "rendezvous/discovery/cloud.h"
 #include "rendezvous/discovery/discovery.h"
+#include "rendezvous/discovery/keyframe_objects.h"
 #include "rendezvous/interfaces/camera_info.h"
 #include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/pixel_box.h"
 
 namespace rendezvous::discovery {
 
-// Topics, keyed by the robot id (rendezvous/dds/topics.h): reads dds::kPointCloudTopic
-// (PointCloud_), writes dds::kDiscoveredObjectsTopic (ObjectDetection_).
+// Topics, keyed by the robot id (rendezvous/dds/topics.h). Mode `candidates`: reads
+// dds::kPointCloudTopic (PointCloud_), writes dds::kDiscoveredObjectsTopic (ObjectDetection_).
+// Mode `models`: reads dds::kCameraInfoTopic, dds::kKeyframesTopic, dds::kPointCloudTopic and
+// dds::kDetectionsTopic; once a keyframe is complete (its Keyframe_, its cloud and its
+// num_detections detections) it goes through KeyframeObjects, and after each keyframe that
+// added a segment the robot's models are published as compact descriptors on
+// dds::kObjectModelsTopic (ObjectModelList_, largest model first).
+
+/// What the component does with the front-end's data.
+enum class DiscoveryMode {
+  kCandidates,  ///< `candidates`: Discover() on every cloud, one detection per candidate
+  kModels,      ///< `models`: per-keyframe object modelling (KeyframeObjects)
+};
+/// "candidates" / "models"; ParseDiscoveryMode throws ConfigError naming `field` otherwise.
+std::string ToString(DiscoveryMode mode);
+DiscoveryMode ParseDiscoveryMode(const std::string& text, const std::string& field);
 
 /// The `object_discovery` YAML section. Every key is optional; defaults are those of
 /// DiscoveryParams and below:
@@ -26,9 +41,18 @@ namespace rendezvous::discovery {
 ///   min_height_m 0.012, max_height_m 1.0, cluster_tolerance_m 0.015, split_stacks true,
 ///   min_points 500, max_points 200000, min_extent_m 0.03, max_extent_m 1.0,
 ///   max_pending_clouds 16, idle_exit_s 0; the camera: width, height (pixels), fx, fy, cx, cy
-///   (pixels), all six or none (no camera: no box).
+///   (pixels), all six or none (no camera: no box); mode candidates; for mode models (the
+///   camera comes from camera_info): floor_min_up 0.5, floor_band_m 0.03, floor_refit_band_m
+///   0.08, box_margin_px 0, min_segment_points 200, max_depth_m 4, model_voxel_m 0.01,
+///   association_distance_m 0.5, descriptor_voxel_m 0.02, descriptor_max_points 4000,
+///   max_models 16.
 struct ObjectDiscoveryParams {
-  DiscoveryParams discovery;  ///< the keys above that DiscoveryParams has
+  DiscoveryMode mode = DiscoveryMode::kCandidates;
+  DiscoveryParams discovery;         ///< the keys above that DiscoveryParams has
+  KeyframeObjectsParams modeling;    ///< mode models: floor, segmentation, ObjectModeler
+  double descriptor_voxel_m = 0.02;  ///< voxel of the published model points, m
+  int descriptor_max_points = 4000;  ///< points per published model at most
+  int max_models = 16;               ///< models per ObjectModelList_ (the largest), <= 16
   /// The camera the clouds come from (optical frame), a pinhole without distortion; none:
   /// detections carry an all-zero box.
   std::optional<CameraInfo> camera;

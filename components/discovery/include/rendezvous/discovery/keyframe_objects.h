@@ -56,9 +56,9 @@ struct BoxDetection {
 /// What one keyframe gave.
 struct KeyframeOutcome {
   bool segmented = false;
-  std::string reason;                         ///< why not segmented ("no detection", ...)
-  std::vector<Eigen::Vector3f> segment;       ///< camera-frame points of the segment
-  int model = -1;                             ///< the model it joined, or -1
+  std::string reason;                             ///< why not segmented ("no detection", ...)
+  std::vector<Eigen::Vector3f> segment;           ///< camera-frame points of the segment
+  int model = -1;                                 ///< the model it joined, or -1
   std::optional<PlaneCoefficients> floor_camera;  ///< this keyframe's floor, camera frame
 };
 

@@ -19,15 +19,24 @@ inline constexpr std::size_t kMaxDescriptorKeyframes = 4096;
 inline constexpr std::size_t kMaxListObjects = 16;
 
 struct ModelDescriptor {
-  int id = 0;                                    ///< the model's id at its robot
-  Pose3 T_odom_object;                           ///< the model frame in the robot's odometry
+  int id = 0;                                          ///< the model's id at its robot
+  Pose3 T_odom_object;                                 ///< the model frame in the robot's odometry
   Eigen::Vector3d up_odom = Eigen::Vector3d::UnitZ();  ///< floor normal, odometry frame
-  double voxel_m = 0.02;                         ///< voxel of the points below, m
-  std::vector<int16_t> xyz_mm;                   ///< object-frame points, x y z interleaved, mm
+  double voxel_m = 0.02;                               ///< voxel of the points below, m
+  std::vector<int16_t> xyz_mm;  ///< object-frame points, x y z interleaved, mm
   uint32_t num_observations = 0;
   std::vector<uint32_t> keyframes;  ///< the robot's keyframes that saw it, ascending
 
   std::size_t NumPoints() const { return xyz_mm.size() / 3; }
+};
+
+/// One robot's object models after one of its keyframes (what ObjectModelList_ carries).
+struct ModelList {
+  uint32_t robot = 0;
+  uint64_t keyframe = 0;  ///< the latest keyframe aggregated
+  uint64_t stamp_ns = 0;
+  Eigen::Vector4d floor_odom = Eigen::Vector4d::Zero();  ///< n, d of the floor, n up
+  std::vector<ModelDescriptor> objects;                  ///< largest first
 };
 
 /// The descriptor of `model`: its points re-voxelised at `voxel_m` (at most max_points, evenly

@@ -24,6 +24,8 @@ inline constexpr char kTeamRunTopic[] = "rt/rendezvous/team_run";               
 inline constexpr char kTeamEstimateTopic[] = "rt/rendezvous/team_estimate";      // TeamEstimate_
 inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";            // DgsStatus_
 inline constexpr char kCloudChunkTopic[] = "rt/rendezvous/cloud_chunk";          // CloudChunk_
+// Object models built from the robot's keyframes (object_discovery, mode models).
+inline constexpr char kObjectModelsTopic[] = "rt/rendezvous/object_models";  // ObjectModelList_
 // The mapper's own confirmed objects with each local graph, for its map export (robot domain
 // only; the radio carries object_map, not this).
 inline constexpr char kOwnObjectsTopic[] = "rt/rendezvous/own_objects";        // ObjectMapUpdate_

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/discovery/model_descriptor.h"
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/data_root.h"
@@ -125,6 +126,7 @@ int Run(int argc, char** argv) {
   om::SceneParams scene_params;
   om::VerifiedMatchParams vopt;  // object-view options from the command line
   bool skip_wrong = false;
+  double descriptor_voxel_m = 0.0;
   CLI::App app("", "rendezvous_bench_two_robots");
   cli::Describe(&app,
                 "rendezvous_bench_two_robots [--dataset DIR] [--out DIR] [--split K]\n"
@@ -168,6 +170,11 @@ int Run(int argc, char** argv) {
       ->check(cli::kFinite);
   app.add_option("--scene-radius", scene_params.radius_m,
                  "scene context around the object, m (default 3)")
+      ->option_text("M")
+      ->check(cli::kFinite);
+  app.add_option("--descriptor-voxel", descriptor_voxel_m,
+                 "match the compact descriptors (discovery::Describe at M metres, what\n"
+                 "object_discovery publishes) instead of the full models (default 0: full)")
       ->option_text("M")
       ->check(cli::kFinite);
   app.add_flag("--no-wrong-objects", skip_wrong,
@@ -291,7 +298,27 @@ int Run(int argc, char** argv) {
     WriteJsonFile(report, (std::filesystem::path(out) / "report.json").string());
     return 1;
   }
-  const om::Points model0 = runs[0].ModelPoints(), model1 = runs[1].ModelPoints();
+  // What would cross the radio: each model's compact descriptor (object_discovery's
+  // ObjectModelList_ payload), and the junction frames the verification reads.
+  Json wire = Json::object();
+  const double wire_voxel = descriptor_voxel_m > 0 ? descriptor_voxel_m : 0.02;
+  std::vector<discovery::ModelDescriptor> descriptors;
+  for (const auto& r : runs) {
+    descriptors.push_back(discovery::Describe(*r.Model(), r.floor_odom.head<3>(), wire_voxel,
+                                              discovery::kMaxDescriptorPoints));
+    std::printf("robot %u model descriptor at %.3f m: %zu points, %zu bytes\n", r.robot, wire_voxel,
+                descriptors.back().NumPoints(), discovery::PayloadBytes(descriptors.back()));
+    Json j = Json::object();
+    j["voxel_m"] = wire_voxel;
+    j["points"] = descriptors.back().NumPoints();
+    j["payload_bytes"] = discovery::PayloadBytes(descriptors.back());
+    wire["robot" + std::to_string(r.robot)] = std::move(j);
+  }
+  wire["used_by_match"] = descriptor_voxel_m > 0;
+  const om::Points model0 =
+      descriptor_voxel_m > 0 ? discovery::DescriptorPoints(descriptors[0]) : runs[0].ModelPoints();
+  const om::Points model1 =
+      descriptor_voxel_m > 0 ? discovery::DescriptorPoints(descriptors[1]) : runs[1].ModelPoints();
 
   // Object-object match with hypothesis verification on the robots' scenes.
   objects::ModelAlignmentParams ap;
@@ -321,6 +348,25 @@ int Run(int argc, char** argv) {
       scene_params.radius_m, scene_params.remove_floor ? "removed" : "kept",
       scene_params.exclude_object_m > 0 ? "excluded" : "kept", scenes[0].points.size(),
       scenes[1].points.size(), scenes[0].views.size(), scenes[1].views.size(), scene_ms);
+  // The verification's junction data per robot (robot 0's last, robot 1's first
+  // object_view_frames frames): uint16 millimetre depth views, int16 millimetre object
+  // segments (xyz), a pose each.
+  for (std::size_t r = 0; r < scenes.size(); ++r) {
+    const om::Scene& sc = scenes[r];
+    const std::size_t nf = sc.views.size(),
+                      use = std::min<std::size_t>(nf,
+                                                  static_cast<std::size_t>(vp.object_view_frames));
+    std::size_t bytes = 0;
+    for (std::size_t i = 0; i < use; ++i) {
+      const std::size_t k = r == 0 ? nf - use + i : i;
+      bytes += static_cast<std::size_t>(sc.views[k].width) * sc.views[k].height * 2 +
+               (k < sc.frame_object.size() ? sc.frame_object[k].size() * 6 : 0) + 56;
+    }
+    std::printf("robot %zu junction verification data: %zu frames, %zu bytes\n", r, use, bytes);
+    wire["robot" + std::to_string(r)]["junction_frames"] = use;
+    wire["robot" + std::to_string(r)]["junction_bytes"] = bytes;
+  }
+  report["wire"] = wire;
   t0 = Clock::now();
   const om::VerifiedMatch vm =
       om::MatchVerified(model0, up0, scenes[0], model1, up1, scenes[1], vp);

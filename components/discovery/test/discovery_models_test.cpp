@@ -30,9 +30,12 @@ namespace {
 
 constexpr uint32_t kModelsDomain = 142;
 constexpr int kModelsWidth = 160, kModelsHeight = 120;
-const Eigen::Vector3d kModelsBoxMin(-0.25, 0.4, 2.0), kModelsBoxMax(0.25, 1.0, 2.5);  // on the floor y = 1
+const Eigen::Vector3d kModelsBoxMin(-0.25, 0.4, 2.0),
+    kModelsBoxMax(0.25, 1.0, 2.5);  // on the floor y = 1
 
-CameraInfo ModelsCamera() { return CameraInfo::Pinhole(kModelsWidth, kModelsHeight, 100, 100, 80, 60); }
+CameraInfo ModelsCamera() {
+  return CameraInfo::Pinhole(kModelsWidth, kModelsHeight, 100, 100, 80, 60);
+}
 
 // Organised camera-frame xyz of the floor and the box from T_odom_camera (ray cast).
 std::vector<float> RayCastXyz(const Pose3& T) {
@@ -101,12 +104,12 @@ struct ModelsRig {
           std::lock_guard<std::mutex> lock(mutex);
           got.push_back(s);
         });
-    camera = std::make_unique<dds::Writer<msg::dds_::CameraInfo_PubSubType>>(
-        *participant, dds::kCameraInfoTopic);
-    keyframes = std::make_unique<dds::Writer<msg::dds_::Keyframe_PubSubType>>(
-        *participant, dds::kKeyframesTopic);
-    clouds = std::make_unique<dds::Writer<msg::dds_::PointCloud_PubSubType>>(
-        *participant, dds::kPointCloudTopic);
+    camera = std::make_unique<dds::Writer<msg::dds_::CameraInfo_PubSubType>>(*participant,
+                                                                             dds::kCameraInfoTopic);
+    keyframes = std::make_unique<dds::Writer<msg::dds_::Keyframe_PubSubType>>(*participant,
+                                                                              dds::kKeyframesTopic);
+    clouds = std::make_unique<dds::Writer<msg::dds_::PointCloud_PubSubType>>(*participant,
+                                                                             dds::kPointCloudTopic);
     detections = std::make_unique<dds::Writer<msg::dds_::ObjectDetection_PubSubType>>(
         *participant, dds::kDetectionsTopic);
     ComponentOptions c;
@@ -177,8 +180,9 @@ TEST(ObjectDiscoveryModels, ReadsTheModelKeys) {
   EXPECT_DOUBLE_EQ(p.modeling.modeler.voxel_size_m, 0.02);
   EXPECT_DOUBLE_EQ(p.descriptor_voxel_m, 0.03);
   EXPECT_EQ(p.max_models, 4);
-  EXPECT_THROW(ObjectDiscoveryParams::FromParams(ParamNode::Parse("d:\n  mode: boxes\n").Section("d")),
-               ConfigError);
+  EXPECT_THROW(
+      ObjectDiscoveryParams::FromParams(ParamNode::Parse("d:\n  mode: boxes\n").Section("d")),
+      ConfigError);
   try {
     ObjectDiscoveryParams::FromParams(ParamNode::Parse("d:\n  max_models: 17\n").Section("d"));
     FAIL() << "no ConfigError";

@@ -49,3 +49,18 @@ if(BUILD_TESTING)
     LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,discovery_component>" discovery_core rendezvous_dds rendezvous_idl
          rendezvous_idl_conversions)
 endif()
+
+if(BUILD_TESTING)
+  # rgbd_player -> object_discovery (mode models) on the lockstep clock over in-process DDS on
+  # the first fr3/cabinet frames (about a minute; needs the dataset: skipped without it, fails
+  # under CI=true). Its own executable so that the short suites stay short.
+  add_executable(discovery_cabinet_test test/discovery_cabinet_test.cpp)
+  target_link_libraries(discovery_cabinet_test PRIVATE
+    "$<LINK_LIBRARY:WHOLE_ARCHIVE,discovery_component,frontend_component,clock_component>"
+    discovery_core frontend_core clock_follower rendezvous_dds rendezvous_idl
+    rendezvous_idl_conversions rendezvous_test_support GTest::gtest GTest::gtest_main)
+  add_test(NAME discovery_cabinet_test COMMAND discovery_cabinet_test)
+  set_tests_properties(discovery_cabinet_test PROPERTIES
+    ENVIRONMENT "RENDEZVOUS_DATA_DEFAULT=${RENDEZVOUS_DEFAULT_DATA}"
+    TIMEOUT 600 LABELS long)
+endif()

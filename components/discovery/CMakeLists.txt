@@ -29,7 +29,7 @@ install(TARGETS discovery_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 # segment on rt/rendezvous/discovered_objects.
 add_library(discovery_component src/discovery_component.cpp src/model_conversions.cpp)
 target_link_libraries(discovery_component PUBLIC discovery_core rendezvous_dds rendezvous_interfaces
-  PRIVATE rendezvous_idl rendezvous_idl_conversions)
+  PRIVATE clock_follower rendezvous_idl rendezvous_idl_conversions)
 install(TARGETS discovery_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)

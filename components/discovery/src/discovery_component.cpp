@@ -21,6 +21,7 @@
 #include <set>
 
 #include "model_conversions.h"
+#include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/discovery/model_descriptor.h"
 #include "rendezvous/idl/camera_info_conversions.h"
@@ -55,6 +56,7 @@ bool ObjectDiscoveryParams::IsValid(std::string* why) const {
     return false;
   };
   if (!modeling.IsValid(why)) return false;
+  if (clocked && mode != DiscoveryMode::kModels) return fail("clocked needs mode models");
   if (!(descriptor_voxel_m > 0 && descriptor_voxel_m <= 1))
     return fail("descriptor_voxel_m must be in (0, 1]");
   if (descriptor_max_points < 1 ||
@@ -99,7 +101,8 @@ ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
                                  "association_distance_m",
                                  "descriptor_voxel_m",
                                  "descriptor_max_points",
-                                 "max_models"};
+                                 "max_models",
+                                 "clocked"};
   known.insert(std::begin(kCameraKeys), std::end(kCameraKeys));
   n.RequireOnlyKeys(known);
   ObjectDiscoveryParams p;
@@ -157,6 +160,7 @@ ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
   p.descriptor_max_points =
       static_cast<int>(n.GetInt("descriptor_max_points", p.descriptor_max_points));
   p.max_models = static_cast<int>(n.GetInt("max_models", p.max_models));
+  p.clocked = n.GetBool("clocked", p.clocked);
   p.max_pending_clouds = static_cast<int>(n.GetInt("max_pending_clouds", p.max_pending_clouds));
   p.idle_exit_s = n.GetDouble("idle_exit_s", p.idle_exit_s);
   std::string why;
@@ -246,6 +250,7 @@ class ObjectDiscoveryComponent : public Component {
   size_t incomplete_dropped = 0, list_write_failures = 0, models_count = 0, open_slots = 0;
   std::string last_refusal;
   std::optional<dds::Writer<ModelListType>> model_writer;
+  std::unique_ptr<clock::ClockFollower> clock;  // clocked: the map phase
 
   dds::Reader<CloudType> reader;  // the readers last: destroyed first, so no callback outlives
   std::optional<dds::Reader<KeyframeType>> keyframe_reader;  // the queues
@@ -261,6 +266,11 @@ class ObjectDiscoveryComponent : public Component {
                [this](const msg::dds_::PointCloud_& s) { Enqueue(s); }) {
     if (params.mode != DiscoveryMode::kModels) return;
     model_writer.emplace(*o.participant, dds::kObjectModelsTopic);
+    if (params.clocked) {
+      clock = std::make_unique<clock::ClockFollower>(
+          *o.participant, robot, "object_discovery",
+          std::vector<clock::ClockPhase>{clock::ClockPhase::kMap}, o.wake);
+    }
     keyframe_reader.emplace(*o.participant, dds::kKeyframesTopic,
                             [this](const msg::dds_::Keyframe_& s) { Push(s, &keyframes_in); });
     detection_reader.emplace(
@@ -546,6 +556,18 @@ class ObjectDiscoveryComponent : public Component {
   }
 
   void Spin() override {
+    if (params.mode == DiscoveryMode::kModels && clock) {
+      // What the front-end sensed this tick was acknowledged before the map phase: model it,
+      // publish, and acknowledge once the lists are delivered.
+      const auto tick = clock->PendingWhenReady([] { return true; });
+      if (!tick) return;
+      ModelKeyframes();
+      if (!model_writer->WaitForAcknowledgments(std::chrono::seconds(60)))
+        throw Error("object_discovery " + std::to_string(robot) +
+                    ": the model readers did not acknowledge within 60 s");
+      clock->Ack(*tick);
+      return;
+    }
     if (params.mode == DiscoveryMode::kModels) {
       ModelKeyframes();
       return;
@@ -563,6 +585,7 @@ class ObjectDiscoveryComponent : public Component {
   }
 
   bool Done() const override {
+    if (clock) return clock->finished();
     if (!(params.idle_exit_s > 0)) return false;
     std::lock_guard<std::mutex> lock(mutex);
     return any_arrival && pending.empty() && keyframes_in.empty() && open_slots == 0 &&

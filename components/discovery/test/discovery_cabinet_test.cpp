@@ -32,7 +32,8 @@ TEST(DiscoveryCabinet, OnlineModelMatchesTheInProcessOne) {
                                   std::to_string(kCabinetFrames - 1) + "\n";
 
   // In process: the same player core, keyframe by keyframe into KeyframeObjects.
-  frontend::RgbdPlayer offline(frontend::RgbdPlayerParams::FromParams(ParamNode::Parse(player_yaml)));
+  frontend::RgbdPlayer offline(
+      frontend::RgbdPlayerParams::FromParams(ParamNode::Parse(player_yaml)));
   KeyframeObjects reference(offline.camera());
   while (!offline.done()) {
     const frontend::PlayedKeyframe kf = offline.Next();
@@ -63,19 +64,18 @@ TEST(DiscoveryCabinet, OnlineModelMatchesTheInProcessOne) {
   o.output_dir = ::testing::TempDir();
   o.robot_id = 0;
   o.name = "object_discovery";
-  o.params = ParamNode::Parse("mode: models\nmax_pending_clouds: 64\n");
+  o.params = ParamNode::Parse("mode: models\nclocked: true\n");
   auto discovery = ComponentRegistry::Create("object_discovery", o);
   o.name = "rgbd_player";
   o.params = ParamNode::Parse(player_yaml);
   auto player = ComponentRegistry::Create("rgbd_player", o);
   o.name = "clock";
   o.params = ParamNode::Parse("step_s: 0.5\nend_s: " + std::to_string(kCabinetFrames + 1) +
-                              "\nspeedup: 0\nconsumers: [0/rgbd_player]\n");
+                              "\nspeedup: 0\nconsumers: [0/rgbd_player, 0/object_discovery]\n");
   auto clock = ComponentRegistry::Create("clock", o);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
   const std::string done = std::to_string(kCabinetFrames) + " keyframes modelled";
-  while (std::chrono::steady_clock::now() < deadline &&
-         discovery->Status().find(done) == std::string::npos) {
+  while (std::chrono::steady_clock::now() < deadline && !discovery->Done()) {
     clock->Spin();
     player->Spin();
     discovery->Spin();
@@ -98,8 +98,14 @@ TEST(DiscoveryCabinet, OnlineModelMatchesTheInProcessOne) {
               0.01 * w.NumPoints());
   EXPECT_LT((d.T_odom_object.t - w.T_odom_object.t).norm(), 1e-4);
   EXPECT_GT(d.NumPoints(), 500u);
-  std::printf("cabinet model over DDS: %zu points at %.3f m, %zu bytes, %zu keyframes\n",
-              d.NumPoints(), d.voxel_m, PayloadBytes(d), d.keyframes.size());
+  long long checksum = 0;  // machine-speed independence: the same points on every run
+  for (size_t i = 0; i < d.xyz_mm.size(); ++i)
+    checksum += (static_cast<long long>(i % 97) + 1) * d.xyz_mm[i];
+  std::printf(
+      "cabinet model over DDS: %zu points at %.3f m, %zu bytes, %zu keyframes, %zu lists, "
+      "origin %.6f %.6f %.6f, checksum %lld\n",
+      d.NumPoints(), d.voxel_m, PayloadBytes(d), d.keyframes.size(), got.size(),
+      d.T_odom_object.t.x(), d.T_odom_object.t.y(), d.T_odom_object.t.z(), checksum);
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ DiscoveryMode ParseDiscoveryMode(const std::string& text, const std::string& fie
 ///   camera comes from camera_info): floor_min_up 0.5, floor_band_m 0.03, floor_refit_band_m
 ///   0.08, box_margin_px 0, min_segment_points 200, max_depth_m 4, model_voxel_m 0.01,
 ///   association_distance_m 0.5, descriptor_voxel_m 0.02, descriptor_max_points 4000,
-///   max_models 16.
+///   max_models 16, clocked false.
 struct ObjectDiscoveryParams {
   DiscoveryMode mode = DiscoveryMode::kCandidates;
   DiscoveryParams discovery;         ///< the keys above that DiscoveryParams has
@@ -53,6 +53,10 @@ struct ObjectDiscoveryParams {
   double descriptor_voxel_m = 0.02;  ///< voxel of the published model points, m
   int descriptor_max_points = 4000;  ///< points per published model at most
   int max_models = 16;               ///< models per ObjectModelList_ (the largest), <= 16
+  /// Mode models: follow the lockstep clock (rt/rendezvous/clock), modelling what arrived in
+  /// the map phase of each tick and acknowledging once the lists are delivered (results then
+  /// do not depend on machine speed); false: model keyframes as they complete.
+  bool clocked = false;
   /// The camera the clouds come from (optical frame), a pinhole without distortion; none:
   /// detections carry an all-zero box.
   std::optional<CameraInfo> camera;

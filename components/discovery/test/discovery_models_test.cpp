@@ -183,6 +183,14 @@ TEST(ObjectDiscoveryModels, ReadsTheModelKeys) {
   EXPECT_THROW(
       ObjectDiscoveryParams::FromParams(ParamNode::Parse("d:\n  mode: boxes\n").Section("d")),
       ConfigError);
+  EXPECT_FALSE(p.clocked);
+  try {
+    ObjectDiscoveryParams::FromParams(ParamNode::Parse("d:\n  clocked: true\n").Section("d"));
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("clocked needs mode models"), std::string::npos)
+        << e.what();
+  }
   try {
     ObjectDiscoveryParams::FromParams(ParamNode::Parse("d:\n  max_models: 17\n").Section("d"));
     FAIL() << "no ConfigError";

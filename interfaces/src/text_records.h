@@ -20,9 +20,7 @@ struct Where {
   [[noreturn]] void Fail(const std::string& reason) const { throw ParseError(file, line, reason); }
 };
 
-[[noreturn]] inline void Fail(const Where& where, const std::string& reason) {
-  where.Fail(reason);
-}
+[[noreturn]] inline void Fail(const Where& where, const std::string& reason) { where.Fail(reason); }
 
 /// The same measurement: both robots' files list an inter-robot factor once each.
 inline bool SameMeasurement(const RelativePoseFactor& a, const RelativePoseFactor& b) {

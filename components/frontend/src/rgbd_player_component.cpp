@@ -143,10 +143,8 @@ class RgbdPlayerComponent : public Component {
     }
     while (!player.done() && tick->Reached(player.StampOf(player.next()))) PlayNext();
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!camera_writer.WaitForAcknowledgments(kTimeout) ||
-        !cloud_writer.WaitForAcknowledgments(kTimeout) ||
-        !detection_writer.WaitForAcknowledgments(kTimeout) ||
-        !keyframe_writer.WaitForAcknowledgments(kTimeout)) {
+    if (!dds::AllAcknowledged(kTimeout, camera_writer, cloud_writer, detection_writer,
+                              keyframe_writer)) {
       throw Error("rgbd_player " + std::to_string(robot) +
                   ": the readers did not acknowledge within 60 s");
     }

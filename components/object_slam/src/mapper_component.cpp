@@ -732,10 +732,7 @@ class MapperComponent : public Component {
       graph_changed = false;
     }
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!map_writer.WaitForAcknowledgments(kTimeout) ||
-        !closure_writer.WaitForAcknowledgments(kTimeout) ||
-        !graph_writer.WaitForAcknowledgments(kTimeout) ||
-        !own_writer.WaitForAcknowledgments(kTimeout)) {
+    if (!dds::AllAcknowledged(kTimeout, map_writer, closure_writer, graph_writer, own_writer)) {
       throw Error(
           "object_mapper " + std::to_string(robot) +
           ": the radio, the team optimizer or the map export did not acknowledge within 60 s");

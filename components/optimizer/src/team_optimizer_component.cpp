@@ -447,11 +447,8 @@ class TeamOptimizerComponent : public Component {
       last_beacon_s = t;
       beacon_due = false;
     }
-    if (!beacon_writer.WaitForAcknowledgments(kAckTimeout) ||
-        !run_writer.WaitForAcknowledgments(kAckTimeout) ||
-        !iterate_writer.WaitForAcknowledgments(kAckTimeout) ||
-        !status_writer.WaitForAcknowledgments(kAckTimeout) ||
-        !estimate_writer.WaitForAcknowledgments(kAckTimeout)) {
+    if (!dds::AllAcknowledged(kAckTimeout, beacon_writer, run_writer, iterate_writer, status_writer,
+                              estimate_writer)) {
       throw Error("team_optimizer " + std::to_string(robot) +
                   ": the radio did not acknowledge within 60 s");
     }

@@ -134,10 +134,8 @@ class SimFrontendComponent : public Component {
     }
     // The mapper acts on this tick's keyframes in the next phase: they must be in its queues.
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!camera_writer.WaitForAcknowledgments(kTimeout) ||
-        !cloud_writer.WaitForAcknowledgments(kTimeout) ||
-        !detection_writer.WaitForAcknowledgments(kTimeout) ||
-        !keyframe_writer.WaitForAcknowledgments(kTimeout)) {
+    if (!dds::AllAcknowledged(kTimeout, camera_writer, cloud_writer, detection_writer,
+                              keyframe_writer)) {
       throw Error("sim_frontend " + std::to_string(robot) +
                   ": the readers did not acknowledge within 60 s");
     }

@@ -136,6 +136,14 @@ class Writer {
   detail::WriterCore core_;
 };
 
+/// Reliable writers: true once every matched reader of each writer acknowledged every sample,
+/// each writer waited for in turn for up to `timeout`. Components on the lockstep clock call it
+/// before acknowledging a tick, so the next phase finds their samples in its readers' queues.
+template <class... Writers>
+bool AllAcknowledged(std::chrono::milliseconds timeout, const Writers&... writers) {
+  return (writers.WaitForAcknowledgments(timeout) && ...);
+}
+
 /// Reads samples of `PubSubType::type` from one topic: pass a callback to get every sample as it
 /// arrives (on a Fast DDS thread; keep it short and do not destroy the reader from it), or none
 /// and call Take().

@@ -10,8 +10,10 @@ ExperimentConfig ExperimentConfig::Load(const std::string& path) {
 
 ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   // simulator, mapper, alignment and objects are read by the object experiment (dataset: objects).
+  // player and pyfg are read by the PyFG experiment (a .pyfg dataset); its mapper section holds
+  // the point-landmark mapper's keys.
   root.RequireOnlyKeys({"experiment", "radio", "optimizer", "simulator", "mapper", "alignment",
-                        "objects", "team_optimizer"});
+                        "objects", "team_optimizer", "player", "pyfg"});
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
   e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s"});
@@ -30,7 +32,9 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   if (!(c.timeout_s > 0)) throw ConfigError(e.Where("timeout_s"), "must be > 0");
 
   const ParamNode r = root.Section("radio");
-  r.RequireOnlyKeys({"bytes_per_second", "period_ms", "loss", "rendezvous", "range_m"});
+  // links and measured_hold_s: the PyFG experiment's (range model or measured ranges).
+  r.RequireOnlyKeys({"bytes_per_second", "period_ms", "loss", "rendezvous", "range_m", "links",
+                     "measured_hold_s"});
   c.range_m = r.GetDouble("range_m", c.range_m);
   if (!(c.range_m >= 0)) throw ConfigError(r.Where("range_m"), "must be >= 0");
   c.bytes_per_second = r.GetDouble("bytes_per_second", c.bytes_per_second);

@@ -21,6 +21,7 @@
 #include "object_experiment.h"
 #include "optimize_run.h"
 #include "process.h"
+#include "pyfg_experiment.h"
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/interfaces/errors.h"
@@ -72,6 +73,7 @@ int Run(const RunArgs& args) {
 
     if (cfg.dataset == "objects")
       return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);
+    if (IsPyfgDataset(cfg.dataset)) return RunPyfgExperiment(cfg, args.experiment, out, verbose);
 
     // The team's graph.
     PoseGraph graph;
@@ -151,8 +153,10 @@ void AddRunCommand(CLI::App* app, CommandRun* run) {
   auto a = std::make_shared<RunArgs>();
   sub->add_option("EXPERIMENT.yaml", a->experiment, "the experiment file")->required();
   sub->add_option("--dataset", a->dataset,
-                  "override experiment.dataset (\"grid\" or a g2o file / folder)")
-      ->option_text("PATH");
+                  "override experiment.dataset: \"grid\", \"objects\", a g2o file / folder, or a\n"
+                  "PyFG log (.pyfg, e.g. MR.CLAM) or a folder holding one; relative paths that\n"
+                  "do not exist are taken under RENDEZVOUS_DATA")
+      ->option_text("DIR");
   sub->add_option("--robots", a->robots, "override experiment.robots")->option_text("N");
   sub->add_option("--seed", a->seed, "override experiment.seed (grid world)")->option_text("N");
   sub->add_option("--out", a->out, "output folder (default out/<experiment name>)")

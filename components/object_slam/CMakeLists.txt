@@ -5,6 +5,7 @@ add_library(object_slam_core
   src/symmetry.cpp
   src/landmark_mapper.cpp
   src/map_alignment.cpp
+  src/point_landmark_mapper.cpp
 )
 target_include_directories(object_slam_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -19,6 +20,7 @@ if(BUILD_TESTING)
       test/symmetry_test.cpp
       test/landmark_mapper_test.cpp
       test/map_alignment_test.cpp
+      test/point_landmark_mapper_test.cpp
     LIBS object_slam_core optimizer_core)
 endif()
 
@@ -29,3 +31,9 @@ if(TARGET objects_core)
     PRIVATE object_slam_core objects_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
   install(TARGETS object_slam_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 endif()
+
+# The point-landmark mapper component (DDS; no PCL): the mapper of the PyFG logs (pyfg_player).
+add_library(point_mapper_component src/point_mapper_component.cpp)
+target_link_libraries(point_mapper_component PUBLIC rendezvous_interfaces
+  PRIVATE object_slam_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
+install(TARGETS point_mapper_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)

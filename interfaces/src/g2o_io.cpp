@@ -114,20 +114,6 @@ void CheckInformation(Matrix6* info, const Where& w) {
   info->bottomLeftCorner<3, 3>().setZero();
 }
 
-// A 2D file says nothing about z, roll and pitch. Give them the stiffness of the observed
-// directions (mean x/y information for z, the yaw information for roll and pitch): a 3D solver
-// then keeps the graph planar without the ill-conditioning a huge constant would cause. The
-// planar isotropic weights ignore these entries.
-Matrix6 LiftPlanarInformation(const Eigen::Matrix3d& info2) {
-  Matrix6 info = Matrix6::Zero();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) info(kPlanarAxes[i], kPlanarAxes[j]) = info2(i, j);
-  }
-  info(2, 2) = 0.5 * (info2(0, 0) + info2(1, 1));
-  info(3, 3) = info(4, 4) = info2(2, 2);
-  return info;
-}
-
 void ExpectFieldCount(const std::vector<std::string_view>& f, size_t values, const Where& w) {
   if (f.size() - 1 == values) return;
   Fail(w, std::string(f.size() - 1 < values ? "short line: " : "too many values: ") +

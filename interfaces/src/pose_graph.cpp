@@ -20,6 +20,17 @@ void RelativePoseFactor::ComputeIsotropicWeights() {
   }
 }
 
+Matrix6 LiftPlanarInformation(const Eigen::Matrix3d& info2) {
+  constexpr int kPlanarAxes[3] = {0, 1, 5};  // x, y, yaw in the 6D tangent order
+  Matrix6 info = Matrix6::Zero();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) info(kPlanarAxes[i], kPlanarAxes[j]) = info2(i, j);
+  }
+  info(2, 2) = 0.5 * (info2(0, 0) + info2(1, 1));
+  info(3, 3) = info(4, 4) = info2(2, 2);
+  return info;
+}
+
 size_t PoseGraph::AddVariable(const Key& key, std::optional<Pose3> estimate) {
   if (index_.count(key)) throw ValueError("duplicate variable " + key.ToString());
   const size_t i = keys_.size();

@@ -33,6 +33,13 @@ struct RelativePoseFactor {
   bool IsInterRobot() const { return from.robot_id != to.robot_id; }
 };
 
+/// The information of a planar measurement (order x y theta) lifted to 3D (tangent order x y z rx
+/// ry rz), as the g2o reader lifts EDGE_SE2: a 2D measurement says nothing about z, roll and
+/// pitch, so they get the stiffness of the observed directions (the mean x/y information for z,
+/// the yaw information for roll and pitch). A 3D solver then keeps the graph planar without the
+/// ill-conditioning a huge constant would cause; the planar isotropic weights ignore them.
+Matrix6 LiftPlanarInformation(const Eigen::Matrix3d& info_xy_theta);
+
 /// Variables (with optional initial estimates) and factors of a pose graph. Keeps insertion
 /// order; lookup by key is O(1).
 class PoseGraph {

@@ -1,0 +1,34 @@
+# Real recorded data through the same component graph as the simulator: the five robots of
+# UTIAS MR.CLAM (dataset 5a as a PyFG log, Leung et al. IJRR 2011) play their odometry and
+# landmark sightings (15 landmarks of known identity) on the lockstep clock, share landmark lists
+# over a 10 kB/s radio while in range, and optimise with Distributed Gauss-Seidel over DDS.
+# `rendezvous run bringup/experiments/mrclam_5robots.yaml --dataset DIR` plays DIR's .pyfg file.
+experiment:
+  name: mrclam_5robots
+  # Under RENDEZVOUS_DATA (a folder holding one .pyfg file, or the file itself).
+  dataset: multi_robot/mrclam
+  domain_base: 40
+  timeout_s: 900
+radio:
+  bytes_per_second: 10000
+  # range: links from a range model on the motion-capture positions (range_m); measured: from
+  # the log's own EDGE_RANGE times, each keeping its pair's link up for measured_hold_s.
+  links: range
+  range_m: 2.0
+  measured_hold_s: 1.0
+optimizer:
+  # After the mission: each team's graph, the two stages and then the refinement to the
+  # centralized optimum, over DDS.
+  method: dgs-refine
+player:
+  # true: observations without landmark ids (the mapper associates by distance; no
+  # inter-robot constraints then).
+  strip_ids: false
+mapper:
+  association_distance_m: 0.5
+  rotation_information: 1.0e-6
+  same_landmark_sigma_m: 0.01
+pyfg:
+  clock_step_s: 0.2
+  tail_s: 2.0
+  share_period_s: 2.0

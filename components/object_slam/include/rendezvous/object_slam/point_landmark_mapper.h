@@ -1,0 +1,99 @@
+// One robot's map of point landmarks (MR.CLAM-style logs: a landmark's x/y seen from a planar
+// robot): keyframes chained by odometry, landmarks keyed by their id when the front-end knows it
+// (else associated to the nearest landmark), and the same-landmark constraints that join two
+// robots' copies of a landmark both observed. DDS-free; the graph goes to the optimizer.
+//
+// The pose graph is Pose3, so a point landmark is an object node whose orientation nothing
+// observes: a pose-landmark factor T_robot_landmark = (I, [x, y, 0]) has the measurement's x/y
+// information, the yaw information `rotation_information` (tiny: the orientation is free), and
+// z, roll and pitch from LiftPlanarInformation as the g2o reader lifts EDGE_SE2. With R_ij = I
+// the factor's translation error R_i^T (t_j - t_i) - t_ij does not involve R_j, so the
+// landmark's free orientation does not bias its position. In the SE-Sync / DGS objective
+// (Rosen et al. IJRR 2019 Eq. 11-12; Choudhary et al. IJRR 2017 Eq. 3) its weights are
+// tau = 2 / tr(Sigma_xy) and kappa = rotation_information.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rendezvous/interfaces/params.h"
+#include "rendezvous/interfaces/pose_graph.h"
+
+namespace rendezvous::object_slam {
+
+struct PointMapperParams {
+  /// Observations without an id: the nearest landmark (in the odometry frame) within this
+  /// distance is the one seen, else a new landmark starts. Metres.
+  double association_distance_m = 0.5;
+  /// Information of a landmark's orientation in its factors (rad^-2): tiny, nothing observes it.
+  double rotation_information = 1e-6;
+  /// Sigma of a same-landmark constraint between two robots' copies of one landmark id: small,
+  /// the two nodes are one landmark. Metres.
+  double same_landmark_sigma_m = 0.01;
+
+  bool IsValid(std::string* why) const;
+  /// Reads the fields above by name; errors name the field.
+  static PointMapperParams FromParams(const ParamNode& node);
+};
+
+/// A landmark seen from keyframe `keyframe`: its position in the robot frame.
+struct PointObservation {
+  uint64_t keyframe = 0;
+  std::string label;  ///< the landmark's id (decimal digits) or empty: unknown
+  Eigen::Vector2d t_robot_landmark = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();  ///< m^2
+};
+
+struct PointLandmark {
+  uint64_t index = 0;  ///< Key::Object(robot, index): the id for labelled landmarks
+  Eigen::Vector2d t_odom = Eigen::Vector2d::Zero();  ///< mean of the observations, odom frame
+  int observations = 0;
+};
+
+/// Landmarks without an id get indices from here on; indices below are landmark ids.
+inline constexpr uint64_t kUnlabelledLandmarkBase = uint64_t{1} << 40;
+
+class PointLandmarkMapper {
+ public:
+  explicit PointLandmarkMapper(uint32_t robot, PointMapperParams params = {});
+
+  /// Keyframe `index` with odometry from keyframe index - 1 (ignored for keyframe 0, which
+  /// defines the odometry frame). Keyframes come in order without gaps. Throws ValueError for a
+  /// keyframe out of order or non-finite odometry.
+  void AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information);
+  /// Returns the landmark index. Throws ValueError for an unknown keyframe, a label that is not a
+  /// decimal id below kUnlabelledLandmarkBase, a non-finite position or a covariance that is not
+  /// positive definite.
+  uint64_t AddObservation(const PointObservation& observation);
+
+  uint32_t robot() const { return robot_; }
+  size_t num_keyframes() const { return odom_poses_.size(); }
+  size_t num_observations() const { return observations_.size(); }
+  const std::vector<PointLandmark>& landmarks() const { return landmarks_; }
+  const Pose3& OdomPose(uint64_t keyframe) const { return odom_poses_.at(keyframe); }
+
+  /// Poses and landmarks (odometry-frame estimates), odometry and pose-landmark factors.
+  PoseGraph Graph() const;
+  /// The same-landmark constraints with a peer's landmark indices: for every landmark id both
+  /// robots hold, Object(lower robot, id) -> Object(higher robot, id), identity, translation
+  /// sigma same_landmark_sigma_m, rotation information rotation_information. The same factors
+  /// whichever of the two computes them.
+  std::vector<RelativePoseFactor> SameLandmarkConstraints(
+      uint32_t peer, const std::vector<uint64_t>& peer_landmarks) const;
+
+ private:
+  uint32_t robot_;
+  PointMapperParams params_;
+  std::vector<Pose3> odom_poses_;
+  std::vector<RelativePoseFactor> odometry_;
+  std::vector<PointLandmark> landmarks_;
+  struct Stored {
+    PointObservation observation;
+    size_t landmark;  // into landmarks_
+  };
+  std::vector<Stored> observations_;
+};
+
+}  // namespace rendezvous::object_slam

@@ -1,0 +1,159 @@
+// Point-landmark map of one robot (see point_landmark_mapper.h).
+#include "rendezvous/object_slam/point_landmark_mapper.h"
+
+#include <Eigen/Cholesky>
+#include <charconv>
+#include <cmath>
+
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::object_slam {
+
+bool PointMapperParams::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(association_distance_m > 0)) return fail("association_distance_m must be > 0");
+  if (!(rotation_information > 0)) return fail("rotation_information must be > 0");
+  if (!(same_landmark_sigma_m > 0)) return fail("same_landmark_sigma_m must be > 0");
+  return true;
+}
+
+PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
+  n.RequireOnlyKeys({"association_distance_m", "rotation_information", "same_landmark_sigma_m"});
+  PointMapperParams p;
+  p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
+  p.rotation_information = n.GetDouble("rotation_information", p.rotation_information);
+  p.same_landmark_sigma_m = n.GetDouble("same_landmark_sigma_m", p.same_landmark_sigma_m);
+  if (!(p.association_distance_m > 0))
+    throw ConfigError(n.Where("association_distance_m"), "must be > 0");
+  if (!(p.rotation_information > 0))
+    throw ConfigError(n.Where("rotation_information"), "must be > 0");
+  if (!(p.same_landmark_sigma_m > 0))
+    throw ConfigError(n.Where("same_landmark_sigma_m"), "must be > 0");
+  return p;
+}
+
+PointLandmarkMapper::PointLandmarkMapper(uint32_t robot, PointMapperParams params)
+    : robot_(robot), params_(params) {
+  std::string why;
+  if (!params_.IsValid(&why)) throw ConfigError("point_landmark_mapper.mapper", why);
+}
+
+void PointLandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
+                                      const Matrix6& information) {
+  if (index != odom_poses_.size()) {
+    throw ValueError("keyframe " + std::to_string(index) + " out of order (expected " +
+                     std::to_string(odom_poses_.size()) + ")");
+  }
+  if (index == 0) {
+    odom_poses_.push_back(Pose3());
+    return;
+  }
+  if (!T_prev_this.t.allFinite() || !T_prev_this.R.allFinite() || !information.allFinite())
+    throw ValueError("keyframe " + std::to_string(index) + ": non-finite odometry");
+  odom_poses_.push_back(odom_poses_.back() * T_prev_this);
+  RelativePoseFactor f;
+  f.from = Key::Pose(robot_, index - 1);
+  f.to = Key::Pose(robot_, index);
+  f.T_from_to = T_prev_this;
+  f.information = information;
+  f.planar = true;
+  f.ComputeIsotropicWeights();
+  odometry_.push_back(f);
+}
+
+uint64_t PointLandmarkMapper::AddObservation(const PointObservation& o) {
+  const std::string where = "observation from keyframe " + std::to_string(o.keyframe);
+  if (o.keyframe >= odom_poses_.size()) throw ValueError(where + ": unknown keyframe");
+  if (!o.t_robot_landmark.allFinite()) throw ValueError(where + ": non-finite position");
+  if (!o.covariance.allFinite() ||
+      Eigen::LLT<Eigen::Matrix2d>(o.covariance).info() != Eigen::Success)
+    throw ValueError(where + ": covariance is not positive definite");
+  const Pose3& T = odom_poses_[o.keyframe];
+  const Eigen::Vector2d t_odom =
+      (T * Eigen::Vector3d(o.t_robot_landmark.x(), o.t_robot_landmark.y(), 0.0)).head<2>();
+  size_t slot = landmarks_.size();
+  if (!o.label.empty()) {
+    uint64_t id = 0;
+    const auto [end, ec] = std::from_chars(o.label.data(), o.label.data() + o.label.size(), id);
+    if (ec != std::errc() || end != o.label.data() + o.label.size() ||
+        id >= kUnlabelledLandmarkBase)
+      throw ValueError(where + ": label '" + o.label + "' is not a landmark id (decimal, < 2^40)");
+    for (size_t i = 0; i < landmarks_.size(); ++i) {
+      if (landmarks_[i].index == id) slot = i;
+    }
+    if (slot == landmarks_.size()) landmarks_.push_back({id, t_odom, 0});
+  } else {
+    double best = params_.association_distance_m;
+    for (size_t i = 0; i < landmarks_.size(); ++i) {
+      if (landmarks_[i].index < kUnlabelledLandmarkBase) continue;
+      const double d = (landmarks_[i].t_odom - t_odom).norm();
+      if (d <= best) {
+        best = d;
+        slot = i;
+      }
+    }
+    if (slot == landmarks_.size()) {
+      uint64_t next = kUnlabelledLandmarkBase;
+      for (const auto& l : landmarks_) next += l.index >= kUnlabelledLandmarkBase;
+      landmarks_.push_back({next, t_odom, 0});
+    }
+  }
+  PointLandmark& l = landmarks_[slot];
+  ++l.observations;
+  l.t_odom += (t_odom - l.t_odom) / static_cast<double>(l.observations);
+  observations_.push_back({o, slot});
+  return l.index;
+}
+
+PoseGraph PointLandmarkMapper::Graph() const {
+  PoseGraph g;
+  for (size_t k = 0; k < odom_poses_.size(); ++k) g.AddVariable(Key::Pose(robot_, k), odom_poses_[k]);
+  for (const auto& l : landmarks_) {
+    g.AddVariable(Key::Object(robot_, l.index), Pose3(Eigen::Matrix3d::Identity(),
+                                                      Eigen::Vector3d(l.t_odom.x(), l.t_odom.y(), 0)));
+  }
+  for (const auto& f : odometry_) g.AddFactor(f);
+  for (const auto& s : observations_) {
+    const PointObservation& o = s.observation;
+    RelativePoseFactor f;
+    f.from = Key::Pose(robot_, o.keyframe);
+    f.to = Key::Object(robot_, landmarks_[s.landmark].index);
+    f.T_from_to = Pose3(Eigen::Matrix3d::Identity(),
+                        Eigen::Vector3d(o.t_robot_landmark.x(), o.t_robot_landmark.y(), 0.0));
+    Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+    info.topLeftCorner<2, 2>() = o.covariance.inverse();
+    info(2, 2) = params_.rotation_information;
+    f.information = LiftPlanarInformation(info);
+    f.planar = true;
+    f.ComputeIsotropicWeights();
+    g.AddFactor(f);
+  }
+  return g;
+}
+
+std::vector<RelativePoseFactor> PointLandmarkMapper::SameLandmarkConstraints(
+    uint32_t peer, const std::vector<uint64_t>& peer_landmarks) const {
+  std::vector<RelativePoseFactor> out;
+  if (peer == robot_) return out;
+  const double w = 1.0 / (params_.same_landmark_sigma_m * params_.same_landmark_sigma_m);
+  const Eigen::Matrix3d info = Eigen::Vector3d(w, w, params_.rotation_information).asDiagonal();
+  for (const auto& l : landmarks_) {
+    if (l.index >= kUnlabelledLandmarkBase) continue;
+    bool shared = false;
+    for (uint64_t p : peer_landmarks) shared = shared || p == l.index;
+    if (!shared) continue;
+    RelativePoseFactor f;
+    f.from = Key::Object(std::min(robot_, peer), l.index);
+    f.to = Key::Object(std::max(robot_, peer), l.index);
+    f.information = LiftPlanarInformation(info);
+    f.planar = true;
+    f.ComputeIsotropicWeights();
+    out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace rendezvous::object_slam

@@ -20,6 +20,12 @@ optimizer:
   # After the mission: each team's graph, the two stages and then the refinement to the
   # centralized optimum, over DDS.
   method: dgs-refine
+  # Truncated refinement: the same-landmark constraints are stiff next to the landmarks' free
+  # orientations, and exact conjugate-gradient solves take thousands of radio exchanges (over
+  # 20 minutes over DDS) for ATE changes far below 1%.
+  refine_relative_tolerance: 1.0e-6
+  max_refine_steps: 20
+  max_inner_iterations: 60
 player:
   # true: observations without landmark ids (the mapper associates by distance; no
   # inter-robot constraints then).
@@ -28,6 +34,7 @@ mapper:
   association_distance_m: 0.5
   rotation_information: 1.0e-6
   same_landmark_sigma_m: 0.01
+  min_shared_landmarks: 3
 pyfg:
   clock_step_s: 0.2
   tail_s: 2.0

@@ -43,10 +43,10 @@ std::string ResolvePath(const std::string& dataset) {
 
 // The `pyfg` section: the clock and the sharing of landmark lists.
 struct PyfgSection {
-  double speedup = 0.0;       ///< upper bound on clock seconds per wall second; 0: unbounded
-  double clock_step_s = 0.2;  ///< clock seconds between main ticks (MR.CLAM poses: ~0.2 s apart)
-  int clock_substeps = 20;    ///< fine steps per main tick while the radio carries samples
-  double tail_s = 2.0;        ///< clock seconds after the last pose
+  double speedup = 0.0;         ///< upper bound on clock seconds per wall second; 0: unbounded
+  double clock_step_s = 0.2;    ///< clock seconds between main ticks (MR.CLAM poses: ~0.2 s apart)
+  int clock_substeps = 20;      ///< fine steps per main tick while the radio carries samples
+  double tail_s = 2.0;          ///< clock seconds after the last pose
   double share_period_s = 2.0;  ///< clock seconds between landmark lists while a link is up
 
   static PyfgSection FromParams(const ParamNode& n) {
@@ -183,11 +183,11 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
     p << "pyfg_player:\n  dataset: " << std::filesystem::absolute(file).string()
       << "\n  strip_ids: " << (strip_ids ? "true" : "false")
       << "\npoint_landmark_mapper:\n  mapper: " << root.Section("mapper").ToYaml()
-      << "\n  share_period_s: " << ps.share_period_s << "\nmission_radio:\n  team_domain: "
-      << cfg.domain_base + 100 << "\n  session: " << session << "\n  team: " << YamlList(team)
-      << "\n  bytes_per_second: " << cfg.bytes_per_second << "\n  loss: " << cfg.loss
-      << "\n  seed: " << (cfg.seed * 1000 + r) << "\n  channel: " << channel
-      << "\n  expect_optimizer: 0\n";
+      << "\n  share_period_s: " << ps.share_period_s
+      << "\nmission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
+      << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
+      << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r)
+      << "\n  channel: " << channel << "\n  expect_optimizer: 0\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
   auto configure = [&](ChildProcess* c, const std::string& name, uint32_t robot, int domain,
@@ -276,8 +276,8 @@ PoseGraph Subgraph(const PoseGraph& g, const std::set<uint32_t>& robots, bool in
 
 // An estimate of the whole graph, scored against the motion capture.
 struct Scored {
-  std::map<uint32_t, double> ate;         // per robot
-  std::map<uint32_t, eval::Sim3> frame;   // world <- estimate frame, per robot
+  std::map<uint32_t, double> ate;        // per robot
+  std::map<uint32_t, eval::Sim3> frame;  // world <- estimate frame, per robot
 };
 
 // ATE per robot after one SE(3) alignment per group (Umeyama on all of a group's poses, as the
@@ -335,14 +335,13 @@ Json ScoreLandmarks(const PoseGraph& g, const std::vector<Pose3>& est, const Pyf
       const bool labelled = mapped[i].first < object_slam::kUnlabelledLandmarkBase;
       const double dist = (mapped[i].second - truth[j].second).norm();
       cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          labelled ? (mapped[i].first == truth[j].first ? dist
-                                                        : std::numeric_limits<double>::infinity())
-                   : dist;
+          labelled
+              ? (mapped[i].first == truth[j].first ? dist : std::numeric_limits<double>::infinity())
+              : dist;
     }
   }
   AssignmentParams ap;
-  const bool labelled =
-      !mapped.empty() && mapped[0].first < object_slam::kUnlabelledLandmarkBase;
+  const bool labelled = !mapped.empty() && mapped[0].first < object_slam::kUnlabelledLandmarkBase;
   if (!labelled) ap.max_cost = 1.0;
   const Assignment a = SolveAssignment(cost, ap);
   double sum = 0.0;
@@ -410,11 +409,12 @@ void WriteHtml(const Json& report, const PoseGraph& g, const std::vector<Pose3>&
         << " (mapped)</title></circle>";
   }
   std::ostringstream html;
-  html << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>" << report["experiment"].get<std::string>()
+  html << "<!DOCTYPE html><html><head><meta charset='utf-8'><title>"
+       << report["experiment"].get<std::string>()
        << "</title><style>body{font-family:sans-serif}td,th{padding:2px 8px;text-align:right}"
           "</style></head><body><h1>"
-       << report["experiment"].get<std::string>() << "</h1><p>" << d.path << ": "
-       << d.robots.size() << " robots, " << d.landmarks.size()
+       << report["experiment"].get<std::string>() << "</h1><p>" << d.path << ": " << d.robots.size()
+       << " robots, " << d.landmarks.size()
        << " landmarks. ATE against the motion capture after SE(3) alignment (each connected "
           "team as one; odometry and alone: each robot on its own).</p>"
        << "<table><tr><th>robot</th><th>ATE m</th><th>ATE centralized m</th><th>ATE alone m</th>"

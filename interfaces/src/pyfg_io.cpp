@@ -232,8 +232,8 @@ PyfgDataset ReadPyfg(const std::string& path) {
     }
     for (const auto& [to, o] : p.odometry) {
       if (to >= r.poses.size())
-        Fail({path, o.line}, std::string("odometry into missing pose ") + letter +
-                                 std::to_string(to));
+        Fail({path, o.line},
+             std::string("odometry into missing pose ") + letter + std::to_string(to));
     }
     for (uint64_t k = 1; k < r.poses.size(); ++k) {
       auto it = p.odometry.find(k);

@@ -76,8 +76,8 @@ TEST_F(PyfgIoTest, TruncatedLineIsRejected) {
   ExpectParseError("VERTEX_SE2 10.0 A0 1 2 0.1\nVERTEX_SE2 10.5 A1 1.5 2\n", 2, "short line");
   ExpectParseError("VERTEX_SE2 10.0 A0 1 2 0.1\nVERTEX_SE2 10.5 A1 1.5 2 0 0\n", 2,
                    "too many values");
-  ExpectParseError("VERTEX_SE2 1 A0 1 2 0.1\nVERTEX_SE2 2 A1 1 2 0\nEDGE_SE2 2 A0 A1 1 0 0 1 0\n", 3,
-                   "short line: EDGE_SE2 needs 12 values, got 8");
+  ExpectParseError("VERTEX_SE2 1 A0 1 2 0.1\nVERTEX_SE2 2 A1 1 2 0\nEDGE_SE2 2 A0 A1 1 0 0 1 0\n",
+                   3, "short line: EDGE_SE2 needs 12 values, got 8");
 }
 
 TEST_F(PyfgIoTest, UnknownRobotLetterIsRejected) {
@@ -119,8 +119,9 @@ TEST_F(PyfgIoTest, BrokenOdometryChainIsRejected) {
   ExpectParseError(
       "VERTEX_SE2 1 A0 0 0 0\nVERTEX_SE2 2 A1 0 0 0\nEDGE_SE2 2 A1 A0 1 0 0 1 0 0 1 0 1\n", 3,
       "must join pose k-1 to pose k");
-  ExpectParseError("VERTEX_SE2 2 A0 0 0 0\nVERTEX_SE2 1 A1 0 0 0\nEDGE_SE2 2 A0 A1 1 0 0 1 0 0 1 0 1\n",
-                   2, "time goes backwards");
+  ExpectParseError(
+      "VERTEX_SE2 2 A0 0 0 0\nVERTEX_SE2 1 A1 0 0 0\nEDGE_SE2 2 A0 A1 1 0 0 1 0 0 1 0 1\n", 2,
+      "time goes backwards");
 }
 
 TEST_F(PyfgIoTest, MissingPoseAndBadRangeAreRejected) {

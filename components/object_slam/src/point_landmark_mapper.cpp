@@ -17,11 +17,13 @@ bool PointMapperParams::IsValid(std::string* why) const {
   if (!(association_distance_m > 0)) return fail("association_distance_m must be > 0");
   if (!(rotation_information > 0)) return fail("rotation_information must be > 0");
   if (!(same_landmark_sigma_m > 0)) return fail("same_landmark_sigma_m must be > 0");
+  if (min_shared_landmarks < 1) return fail("min_shared_landmarks must be >= 1");
   return true;
 }
 
 PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"association_distance_m", "rotation_information", "same_landmark_sigma_m"});
+  n.RequireOnlyKeys({"association_distance_m", "rotation_information", "same_landmark_sigma_m",
+                     "min_shared_landmarks"});
   PointMapperParams p;
   p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
   p.rotation_information = n.GetDouble("rotation_information", p.rotation_information);
@@ -32,6 +34,10 @@ PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
     throw ConfigError(n.Where("rotation_information"), "must be > 0");
   if (!(p.same_landmark_sigma_m > 0))
     throw ConfigError(n.Where("same_landmark_sigma_m"), "must be > 0");
+  p.min_shared_landmarks =
+      static_cast<int>(n.GetInt("min_shared_landmarks", p.min_shared_landmarks));
+  if (p.min_shared_landmarks < 1)
+    throw ConfigError(n.Where("min_shared_landmarks"), "must be >= 1");
   return p;
 }
 
@@ -110,10 +116,12 @@ uint64_t PointLandmarkMapper::AddObservation(const PointObservation& o) {
 
 PoseGraph PointLandmarkMapper::Graph() const {
   PoseGraph g;
-  for (size_t k = 0; k < odom_poses_.size(); ++k) g.AddVariable(Key::Pose(robot_, k), odom_poses_[k]);
+  for (size_t k = 0; k < odom_poses_.size(); ++k)
+    g.AddVariable(Key::Pose(robot_, k), odom_poses_[k]);
   for (const auto& l : landmarks_) {
-    g.AddVariable(Key::Object(robot_, l.index), Pose3(Eigen::Matrix3d::Identity(),
-                                                      Eigen::Vector3d(l.t_odom.x(), l.t_odom.y(), 0)));
+    g.AddVariable(
+        Key::Object(robot_, l.index),
+        Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(l.t_odom.x(), l.t_odom.y(), 0)));
   }
   for (const auto& f : odometry_) g.AddFactor(f);
   for (const auto& s : observations_) {
@@ -153,6 +161,7 @@ std::vector<RelativePoseFactor> PointLandmarkMapper::SameLandmarkConstraints(
     f.ComputeIsotropicWeights();
     out.push_back(f);
   }
+  if (out.size() < static_cast<size_t>(params_.min_shared_landmarks)) out.clear();
   return out;
 }
 

@@ -90,6 +90,7 @@ class PointMapperComponent : public Component {
   std::set<uint32_t> peers_up, peers_told;
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;
   std::map<uint32_t, size_t> lists_received;
+  std::map<uint32_t, std::vector<uint64_t>> peer_ids;  // the latest list of each peer
   std::vector<uint64_t> last_sent;
   double last_share_s = -1e9;
   size_t lists_sent = 0, rejected = 0;
@@ -235,6 +236,7 @@ class PointMapperComponent : public Component {
         if (o.id().robot_id() == m.robot_id()) ids.push_back(o.id().index());
       }
       ++lists_received[m.robot_id()];
+      peer_ids[m.robot_id()] = ids;
       const auto fs = mapper.SameLandmarkConstraints(m.robot_id(), ids);
       if (fs.size() != constraints[m.robot_id()].size()) {
         std::fprintf(stderr,
@@ -254,8 +256,9 @@ class PointMapperComponent : public Component {
       o.id().robot_id(robot);
       o.id().index(l.index);
       o.class_id(0);
-      idl::PutPose(Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(l.t_odom.x(), l.t_odom.y(), 0)),
-                   &o.pose());
+      idl::PutPose(
+          Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(l.t_odom.x(), l.t_odom.y(), 0)),
+          &o.pose());
       out.objects().push_back(o);
     }
     return out;
@@ -312,9 +315,8 @@ class PointMapperComponent : public Component {
     std::snprintf(line, sizeof(line),
                   "point_landmark_mapper robot %u: %llu keyframes, %zu observations, %zu "
                   "landmarks, %zu peers in range, %zu rejected samples",
-                  robot, static_cast<unsigned long long>(next_keyframe),
-                  mapper.num_observations(), mapper.landmarks().size(), peers_up.size(),
-                  rejected);
+                  robot, static_cast<unsigned long long>(next_keyframe), mapper.num_observations(),
+                  mapper.landmarks().size(), peers_up.size(), rejected);
     return line;
   }
 
@@ -325,6 +327,10 @@ class PointMapperComponent : public Component {
                    "map ends before keyframe %llu\n",
                    robot, pending.size(), static_cast<unsigned long long>(pending.begin()->first),
                    static_cast<unsigned long long>(next_keyframe));
+    // What a peer said it observed stays true: landmarks this robot saw after the peer's last
+    // list was received join too.
+    for (const auto& [peer, ids] : peer_ids)
+      constraints[peer] = mapper.SameLandmarkConstraints(peer, ids);
     PoseGraph g = mapper.Graph();
     size_t inter = 0;
     Json neighbours = Json::array();

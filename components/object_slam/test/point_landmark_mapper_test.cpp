@@ -63,7 +63,9 @@ TEST(PointLandmarkMapper, UnlabelledObservationsAssociateByDistance) {
 }
 
 TEST(PointLandmarkMapper, SameLandmarkConstraintsAgreeAtBothEnds) {
-  PointLandmarkMapper a(0), b(1);
+  PointMapperParams p;
+  p.min_shared_landmarks = 2;
+  PointLandmarkMapper a(0, p), b(1, p);
   for (auto* m : {&a, &b}) {
     m->AddKeyframe(0, Pose3(), Matrix6::Zero());
     m->AddObservation(Seen(0, "3", 1, 0));
@@ -74,6 +76,7 @@ TEST(PointLandmarkMapper, SameLandmarkConstraintsAgreeAtBothEnds) {
   const auto ba = b.SameLandmarkConstraints(0, {3, 4});
   ASSERT_EQ(ab.size(), 2u);
   ASSERT_EQ(ba.size(), 2u);
+  EXPECT_TRUE(a.SameLandmarkConstraints(1, {3}).empty());  // one shared point: no constraint
   for (size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(ab[i].from, ba[i].from);
     EXPECT_EQ(ab[i].to, ba[i].to);
@@ -100,7 +103,8 @@ TEST(PointLandmarkMapper, TwoRobotTeamSolvesCentrallyAndDistributed) {
       for (size_t l = 0; l < landmarks.size(); ++l) {
         const Eigen::Vector3d p =
             T.Inverse() * Eigen::Vector3d(landmarks[l].x(), landmarks[l].y(), 0);
-        if (p.head<2>().norm() < 4) mappers[r].AddObservation(Seen(k, std::to_string(l), p.x(), p.y()));
+        if (p.head<2>().norm() < 4)
+          mappers[r].AddObservation(Seen(k, std::to_string(l), p.x(), p.y()));
       }
     }
   }
@@ -125,8 +129,8 @@ TEST(PointLandmarkMapper, TwoRobotTeamSolvesCentrallyAndDistributed) {
   const double fc = optimizer::ChordalCost(team, central), fd = optimizer::ChordalCost(team, dist);
   EXPECT_NEAR(fd, fc, 1e-6 * fc);
   // Robot 1's start, in robot 0's frame (the gauge), is recovered from the shared landmarks.
-  const Pose3 rel = central[team.IndexOf(Key::Pose(0, 0))].Inverse() *
-                    central[team.IndexOf(Key::Pose(1, 0))];
+  const Pose3 rel =
+      central[team.IndexOf(Key::Pose(0, 0))].Inverse() * central[team.IndexOf(Key::Pose(1, 0))];
   const Pose3 true_rel = starts[0].Inverse() * starts[1];
   EXPECT_NEAR((rel.t - true_rel.t).norm(), 0.0, 0.05);
 }

@@ -28,7 +28,9 @@ namespace {
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
 
-uint64_t StampNs(double t_s) { return static_cast<uint64_t>(std::llround(std::max(0.0, t_s) * 1e9)); }
+uint64_t StampNs(double t_s) {
+  return static_cast<uint64_t>(std::llround(std::max(0.0, t_s) * 1e9));
+}
 
 msg::dds_::ObjectDetection_ ToDetectionIdl(uint32_t robot, uint64_t keyframe,
                                            const PlayedObservation& o) {

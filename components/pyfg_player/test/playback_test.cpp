@@ -64,7 +64,9 @@ TEST_F(PlaybackTest, StrippedIdsLeaveTheLabelEmpty) {
   EXPECT_TRUE(kfs[1].observations[0].label.empty());
 }
 
-TEST_F(PlaybackTest, UnknownRobotIsAConfigError) { EXPECT_THROW(MakePlayback(Log(), 2, false), ConfigError); }
+TEST_F(PlaybackTest, UnknownRobotIsAConfigError) {
+  EXPECT_THROW(MakePlayback(Log(), 2, false), ConfigError);
+}
 
 }  // namespace
 }  // namespace rendezvous::pyfg_player

@@ -50,14 +50,15 @@ struct PyfgRange {
 
 struct PyfgRobot {
   char letter = 'A';
-  std::vector<PyfgPose> poses;                         ///< by pose index 0..n-1
-  std::vector<PyfgOdometry> odometry;                  ///< odometry[k-1] ends at pose k
+  std::vector<PyfgPose> poses;                        ///< by pose index 0..n-1
+  std::vector<PyfgOdometry> odometry;                 ///< odometry[k-1] ends at pose k
   std::vector<PyfgLandmarkObservation> observations;  ///< in file order
 };
 
 struct PyfgDataset {
   std::string path;
-  /// Robot id = rank of its letter among the letters with VERTEX_SE2 lines (A, B, ... -> 0, 1, ...).
+  /// Robot id = rank of its letter among the letters with VERTEX_SE2 lines (A, B, ... -> 0, 1,
+  /// ...).
   std::vector<PyfgRobot> robots;
   std::map<uint64_t, Eigen::Vector2d> landmarks;  ///< `VERTEX_XY L6 x y`: true positions
   std::vector<PyfgRange> ranges;

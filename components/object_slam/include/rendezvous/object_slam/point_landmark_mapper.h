@@ -32,6 +32,10 @@ struct PointMapperParams {
   /// Sigma of a same-landmark constraint between two robots' copies of one landmark id: small,
   /// the two nodes are one landmark. Metres.
   double same_landmark_sigma_m = 0.01;
+  /// Same-landmark constraints with a peer only once this many landmark ids are shared: one
+  /// shared point leaves the rotation between the two maps free (only the landmarks' tiny
+  /// orientation information would fix it).
+  int min_shared_landmarks = 3;
 
   bool IsValid(std::string* why) const;
   /// Reads the fields above by name; errors name the field.
@@ -77,9 +81,9 @@ class PointLandmarkMapper {
   /// Poses and landmarks (odometry-frame estimates), odometry and pose-landmark factors.
   PoseGraph Graph() const;
   /// The same-landmark constraints with a peer's landmark indices: for every landmark id both
-  /// robots hold, Object(lower robot, id) -> Object(higher robot, id), identity, translation
-  /// sigma same_landmark_sigma_m, rotation information rotation_information. The same factors
-  /// whichever of the two computes them.
+  /// robots hold (none when fewer than min_shared_landmarks), Object(lower robot, id) ->
+  /// Object(higher robot, id), identity, translation sigma same_landmark_sigma_m, rotation
+  /// information rotation_information. The same factors whichever of the two computes them.
   std::vector<RelativePoseFactor> SameLandmarkConstraints(
       uint32_t peer, const std::vector<uint64_t>& peer_landmarks) const;
 

@@ -2,6 +2,7 @@
 #include "rendezvous/object_slam/point_landmark_mapper.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -18,12 +19,13 @@ bool PointMapperParams::IsValid(std::string* why) const {
   if (!(rotation_information > 0)) return fail("rotation_information must be > 0");
   if (!(same_landmark_sigma_m > 0)) return fail("same_landmark_sigma_m must be > 0");
   if (min_shared_landmarks < 1) return fail("min_shared_landmarks must be >= 1");
+  if (!(min_shared_spread_m >= 0)) return fail("min_shared_spread_m must be >= 0");
   return true;
 }
 
 PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"association_distance_m", "rotation_information", "same_landmark_sigma_m",
-                     "min_shared_landmarks"});
+                     "min_shared_landmarks", "min_shared_spread_m"});
   PointMapperParams p;
   p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
   p.rotation_information = n.GetDouble("rotation_information", p.rotation_information);
@@ -145,6 +147,7 @@ PoseGraph PointLandmarkMapper::Graph() const {
 std::vector<RelativePoseFactor> PointLandmarkMapper::SameLandmarkConstraints(
     uint32_t peer, const std::vector<uint64_t>& peer_landmarks) const {
   std::vector<RelativePoseFactor> out;
+  std::vector<Eigen::Vector2d> where;
   if (peer == robot_) return out;
   const double w = 1.0 / (params_.same_landmark_sigma_m * params_.same_landmark_sigma_m);
   const Eigen::Matrix3d info = Eigen::Vector3d(w, w, params_.rotation_information).asDiagonal();
@@ -153,6 +156,7 @@ std::vector<RelativePoseFactor> PointLandmarkMapper::SameLandmarkConstraints(
     bool shared = false;
     for (uint64_t p : peer_landmarks) shared = shared || p == l.index;
     if (!shared) continue;
+    where.push_back(l.t_odom);
     RelativePoseFactor f;
     f.from = Key::Object(std::min(robot_, peer), l.index);
     f.to = Key::Object(std::max(robot_, peer), l.index);
@@ -161,7 +165,14 @@ std::vector<RelativePoseFactor> PointLandmarkMapper::SameLandmarkConstraints(
     f.ComputeIsotropicWeights();
     out.push_back(f);
   }
-  if (out.size() < static_cast<size_t>(params_.min_shared_landmarks)) out.clear();
+  double spread = 0.0;
+  for (size_t i = 0; i < where.size(); ++i) {
+    for (size_t j = i + 1; j < where.size(); ++j)
+      spread = std::max(spread, (where[i] - where[j]).norm());
+  }
+  if (out.size() < static_cast<size_t>(params_.min_shared_landmarks) ||
+      spread < params_.min_shared_spread_m)
+    out.clear();
   return out;
 }
 

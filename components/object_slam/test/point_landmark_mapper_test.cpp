@@ -65,6 +65,7 @@ TEST(PointLandmarkMapper, UnlabelledObservationsAssociateByDistance) {
 TEST(PointLandmarkMapper, SameLandmarkConstraintsAgreeAtBothEnds) {
   PointMapperParams p;
   p.min_shared_landmarks = 2;
+  p.min_shared_spread_m = 1.0;
   PointLandmarkMapper a(0, p), b(1, p);
   for (auto* m : {&a, &b}) {
     m->AddKeyframe(0, Pose3(), Matrix6::Zero());
@@ -77,6 +78,13 @@ TEST(PointLandmarkMapper, SameLandmarkConstraintsAgreeAtBothEnds) {
   ASSERT_EQ(ab.size(), 2u);
   ASSERT_EQ(ba.size(), 2u);
   EXPECT_TRUE(a.SameLandmarkConstraints(1, {3}).empty());  // one shared point: no constraint
+  p.min_shared_spread_m = 2.0;                             // landmarks 3 and 4 are 1.4 m apart
+  EXPECT_TRUE(PointLandmarkMapper(a).SameLandmarkConstraints(1, {3, 4}).size() == 2u);
+  PointLandmarkMapper c(0, p);
+  c.AddKeyframe(0, Pose3(), Matrix6::Zero());
+  c.AddObservation(Seen(0, "3", 1, 0));
+  c.AddObservation(Seen(0, "4", 0, 1));
+  EXPECT_TRUE(c.SameLandmarkConstraints(1, {3, 4}).empty());
   for (size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(ab[i].from, ba[i].from);
     EXPECT_EQ(ab[i].to, ba[i].to);
@@ -89,7 +97,9 @@ TEST(PointLandmarkMapper, SameLandmarkConstraintsAgreeAtBothEnds) {
 TEST(PointLandmarkMapper, TwoRobotTeamSolvesCentrallyAndDistributed) {
   const std::vector<Eigen::Vector2d> landmarks = {{0, 3}, {3, 3}, {3, 0}, {1.5, -1}};
   const Pose3 starts[2] = {Pose3::FromPlanar(0, 0, 0), Pose3::FromPlanar(2, 2, 1.0)};
-  PointLandmarkMapper mappers[2] = {PointLandmarkMapper(0), PointLandmarkMapper(1)};
+  PointMapperParams mp;
+  mp.min_shared_landmarks = 2;
+  PointLandmarkMapper mappers[2] = {PointLandmarkMapper(0, mp), PointLandmarkMapper(1, mp)};
   std::vector<Pose3> truth[2];
   for (int r = 0; r < 2; ++r) {
     Pose3 T = starts[r];

@@ -36,6 +36,10 @@ struct PointMapperParams {
   /// shared point leaves the rotation between the two maps free (only the landmarks' tiny
   /// orientation information would fix it).
   int min_shared_landmarks = 3;
+  /// ... and only when the shared landmarks span at least this distance (the largest distance
+  /// between two of them in this robot's odometry frame): landmarks in one tight cluster leave
+  /// the rotation between the maps as poorly fixed as a single point. Metres.
+  double min_shared_spread_m = 1.0;
 
   bool IsValid(std::string* why) const;
   /// Reads the fields above by name; errors name the field.
@@ -81,9 +85,10 @@ class PointLandmarkMapper {
   /// Poses and landmarks (odometry-frame estimates), odometry and pose-landmark factors.
   PoseGraph Graph() const;
   /// The same-landmark constraints with a peer's landmark indices: for every landmark id both
-  /// robots hold (none when fewer than min_shared_landmarks), Object(lower robot, id) ->
-  /// Object(higher robot, id), identity, translation sigma same_landmark_sigma_m, rotation
-  /// information rotation_information. The same factors whichever of the two computes them.
+  /// robots hold (none when fewer than min_shared_landmarks, or closer together than
+  /// min_shared_spread_m), Object(lower robot, id) -> Object(higher robot, id), identity,
+  /// translation sigma same_landmark_sigma_m, rotation information rotation_information. The same
+  /// factors whichever of the two computes them.
   std::vector<RelativePoseFactor> SameLandmarkConstraints(
       uint32_t peer, const std::vector<uint64_t>& peer_landmarks) const;
 

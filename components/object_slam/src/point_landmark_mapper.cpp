@@ -20,12 +20,15 @@ bool PointMapperParams::IsValid(std::string* why) const {
   if (!(same_landmark_sigma_m > 0)) return fail("same_landmark_sigma_m must be > 0");
   if (min_shared_landmarks < 1) return fail("min_shared_landmarks must be >= 1");
   if (!(min_shared_spread_m >= 0)) return fail("min_shared_spread_m must be >= 0");
+  if (!(odometry_rotation_variance_scale > 0) || !std::isfinite(odometry_rotation_variance_scale))
+    return fail("odometry_rotation_variance_scale must be finite and > 0");
   return true;
 }
 
 PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"association_distance_m", "rotation_information", "same_landmark_sigma_m",
-                     "min_shared_landmarks", "min_shared_spread_m"});
+                     "min_shared_landmarks", "min_shared_spread_m",
+                     "odometry_rotation_variance_scale"});
   PointMapperParams p;
   p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
   p.rotation_information = n.GetDouble("rotation_information", p.rotation_information);
@@ -40,6 +43,14 @@ PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
       static_cast<int>(n.GetInt("min_shared_landmarks", p.min_shared_landmarks));
   if (p.min_shared_landmarks < 1)
     throw ConfigError(n.Where("min_shared_landmarks"), "must be >= 1");
+  p.min_shared_spread_m = n.GetDouble("min_shared_spread_m", p.min_shared_spread_m);
+  if (!(p.min_shared_spread_m >= 0))
+    throw ConfigError(n.Where("min_shared_spread_m"), "must be >= 0");
+  p.odometry_rotation_variance_scale =
+      n.GetDouble("odometry_rotation_variance_scale", p.odometry_rotation_variance_scale);
+  if (!(p.odometry_rotation_variance_scale > 0) ||
+      !std::isfinite(p.odometry_rotation_variance_scale))
+    throw ConfigError(n.Where("odometry_rotation_variance_scale"), "must be finite and > 0");
   return p;
 }
 
@@ -66,7 +77,11 @@ void PointLandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
   f.from = Key::Pose(robot_, index - 1);
   f.to = Key::Pose(robot_, index);
   f.T_from_to = T_prev_this;
-  f.information = information;
+  // Sigma' = D Sigma D with D = diag(1, 1, 1, c, c, c), c = sqrt(scale) (tangent order x y z
+  // rx ry rz): the rotation variances times scale, the correlations kept; Omega' = D^-1 Omega D^-1.
+  Vector6 d_inv = Vector6::Ones();
+  d_inv.tail<3>().setConstant(1.0 / std::sqrt(params_.odometry_rotation_variance_scale));
+  f.information = d_inv.asDiagonal() * information * d_inv.asDiagonal();
   f.planar = true;
   f.ComputeIsotropicWeights();
   odometry_.push_back(f);

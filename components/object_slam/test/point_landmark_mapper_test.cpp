@@ -41,6 +41,55 @@ TEST(PointMapperParams, FromParamsNamesTheField) {
   }
 }
 
+TEST(PointMapperParams, ReadsEveryField) {
+  const PointMapperParams p = PointMapperParams::FromParams(
+      ParamNode::Parse("min_shared_spread_m: 2.5\nodometry_rotation_variance_scale: 14\n"));
+  EXPECT_EQ(p.min_shared_spread_m, 2.5);
+  EXPECT_EQ(p.odometry_rotation_variance_scale, 14.0);
+  for (const char* bad : {"odometry_rotation_variance_scale: 0\n",
+                          "odometry_rotation_variance_scale: -1\n", "min_shared_spread_m: -1\n"}) {
+    try {
+      PointMapperParams::FromParams(ParamNode::Parse(bad));
+      FAIL() << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(bad).substr(0, 10)), std::string::npos)
+          << e.what();
+    }
+  }
+  PointMapperParams q;
+  q.odometry_rotation_variance_scale = 0;
+  EXPECT_THROW(PointLandmarkMapper(0, q), ConfigError);
+}
+
+// The odometry's rotation variance times the scale: the information's rotation block over it,
+// the rotation-translation coupling over its square root, the translation block unchanged.
+TEST(PointLandmarkMapper, OdometryRotationVarianceScale) {
+  PointMapperParams p;
+  p.odometry_rotation_variance_scale = 4.0;
+  PointLandmarkMapper m(0, p), plain(0);
+  Matrix6 info = OdometryInformation();
+  info(0, 5) = info(5, 0) = 100.0;  // a coupling of x and yaw
+  for (auto* mapper : {&m, &plain}) {
+    mapper->AddKeyframe(0, Pose3(), Matrix6::Zero());
+    mapper->AddKeyframe(1, Pose3::FromPlanar(1, 0, 0.1), info);
+  }
+  const PoseGraph g = m.Graph(), h = plain.Graph();
+  ASSERT_EQ(g.factors().size(), 1u);
+  ASSERT_EQ(h.factors().size(), 1u);
+  const Matrix6& a = g.factors()[0].information;
+  const Matrix6& b = h.factors()[0].information;
+  const Eigen::Matrix3d a_t = a.topLeftCorner<3, 3>(), a_r = a.bottomRightCorner<3, 3>();
+  const Eigen::Matrix3d i_t = info.topLeftCorner<3, 3>(), i_r = info.bottomRightCorner<3, 3>();
+  EXPECT_TRUE(b.isApprox(info));
+  EXPECT_TRUE(a_t.isApprox(i_t));
+  EXPECT_TRUE(a_r.isApprox(i_r / 4.0));
+  EXPECT_DOUBLE_EQ(a(0, 5), 50.0);
+  EXPECT_DOUBLE_EQ(a(5, 0), 50.0);
+  // The weights follow: the rotation weight a quarter, the translation weight unchanged.
+  EXPECT_NEAR(g.factors()[0].kappa, h.factors()[0].kappa / 4.0, 1e-9 * h.factors()[0].kappa);
+  EXPECT_NEAR(g.factors()[0].tau, h.factors()[0].tau, 1e-9 * h.factors()[0].tau);
+}
+
 TEST(PointLandmarkMapper, LabelsAreLandmarkIds) {
   PointLandmarkMapper m(0);
   m.AddKeyframe(0, Pose3(), Matrix6::Zero());

@@ -40,6 +40,14 @@ struct PointMapperParams {
   /// between two of them in this robot's odometry frame): landmarks in one tight cluster leave
   /// the rotation between the maps as poorly fixed as a single point. Metres.
   double min_shared_spread_m = 1.0;
+  /// The odometry factors' rotation covariance is multiplied by this (their information's
+  /// rotation rows and columns by 1/sqrt of it; translation untouched): a recalibration of the
+  /// log's heading noise when it is overconfident. 1 keeps the log's covariance. On MR.CLAM 5a
+  /// the log's odometry headings have a normalised innovation squared of 13.8 per factor
+  /// against the motion capture (0.012 and 0.022 per dof for the odometry and landmark
+  /// translations): the optimum then bends the trajectories at the landmarks instead of turning
+  /// them, and the team estimate is worse than dead reckoning (see mrclam_5robots.yaml).
+  double odometry_rotation_variance_scale = 1.0;
 
   bool IsValid(std::string* why) const;
   /// Reads the fields above by name; errors name the field.
@@ -69,7 +77,8 @@ class PointLandmarkMapper {
 
   /// Keyframe `index` with odometry from keyframe index - 1 (ignored for keyframe 0, which
   /// defines the odometry frame). Keyframes come in order without gaps. Throws ValueError for a
-  /// keyframe out of order or non-finite odometry.
+  /// keyframe out of order or non-finite odometry. The factor's information is `information`
+  /// with its rotation part scaled by odometry_rotation_variance_scale.
   void AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information);
   /// Returns the landmark index. Throws ValueError for an unknown keyframe, a label that is not a
   /// decimal id below kUnlabelledLandmarkBase, a non-finite position or a covariance that is not

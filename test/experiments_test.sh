@@ -354,10 +354,9 @@ for k in ["ate_m", "ate_centralized_m", "ate_odometry_m", "ate_alone_m", "landma
 assert r["inter_robot_edges"] > 0, "no inter-robot constraint through landmark ids"
 s = r["summary"]
 assert s["ate_m"] <= 1.01 * s["ate_centralized_m"], s
-# Known gap: on MR.CLAM 5a the team's joint estimate (one alignment per team) is still worse
-# than dead reckoning; printed, not yet enforced.
-if not s["ate_m"] < s["ate_odometry_m"]:
-    print(f"KNOWN GAP: team ATE {s['ate_m']:.4f} m is not below odometry {s['ate_odometry_m']:.4f} m")
+# The team (one alignment per team) better than dead reckoning (one alignment per robot), over
+# all poses.
+assert s["ate_m"] < s["ate_odometry_m"], f"team ATE {s['ate_m']:.4f} m not below odometry {s['ate_odometry_m']:.4f} m"
 for k in robots:
     for m in ["ate_m", "ate_centralized_m", "ate_odometry_m", "ate_alone_m"]:
         assert r[m][k] > 0, (m, k)

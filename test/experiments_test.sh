@@ -357,6 +357,9 @@ assert s["ate_m"] <= 1.01 * s["ate_centralized_m"], s
 # The team (one alignment per team) better than dead reckoning (one alignment per robot), over
 # all poses.
 assert s["ate_m"] < s["ate_odometry_m"], f"team ATE {s['ate_m']:.4f} m not below odometry {s['ate_odometry_m']:.4f} m"
+# Aligned per robot like alone, the team's trajectories beat the robots alone (the team ATE
+# proper does not yet: the robots' placement in the team frame costs more than it gains).
+assert s["ate_per_robot_alignment_m"] < s["ate_alone_m"], s
 for k in robots:
     for m in ["ate_m", "ate_centralized_m", "ate_odometry_m", "ate_alone_m"]:
         assert r[m][k] > 0, (m, k)

@@ -576,6 +576,9 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   // ---- Scores against the motion capture. ----
   const Scored sd = Score(graph, distributed, d, teams), sc = Score(graph, centralized, d, teams),
                sa = Score(graph, alone, d, singles), so = Score(graph, odometry, d, singles);
+  // The team's estimate scored like alone and odometry (one alignment per robot): the shape of
+  // each trajectory without the error of the robots' placement in the team frame.
+  const Scored sp = Score(graph, distributed, d, singles);
   Json report;
   report["experiment"] = cfg.name;
   report["dataset"] = file;
@@ -588,7 +591,7 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   report["inter_robot_edges"] = graph.NumInterRobotFactors();
   report["mapping_time_s"] = mapping_s;
   report["teams"] = std::move(teams_json);
-  double team_sq = 0, central_sq = 0, alone_sq = 0, odo_sq = 0;
+  double team_sq = 0, central_sq = 0, alone_sq = 0, odo_sq = 0, per_robot_sq = 0;
   size_t poses = 0;
   for (uint32_t r = 0; r < n; ++r) {
     const std::string k = "robot" + std::to_string(r);
@@ -602,6 +605,8 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
     central_sq += np * sc.ate.at(r) * sc.ate.at(r);
     alone_sq += np * sa.ate.at(r) * sa.ate.at(r);
     odo_sq += np * so.ate.at(r) * so.ate.at(r);
+    per_robot_sq += np * sp.ate.at(r) * sp.ate.at(r);
+    report["ate_per_robot_alignment_m"][k] = sp.ate.at(r);
     poses += d.robots[r].poses.size();
     report["inter_robot_constraints"][k] = missions[r]["inter_robot_constraints"];
     report["landmark_list_bytes_sent"][k] = missions[r]["landmark_list_bytes_sent"];
@@ -611,7 +616,8 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   report["summary"] = {{"ate_m", std::sqrt(team_sq / np)},
                        {"ate_centralized_m", std::sqrt(central_sq / np)},
                        {"ate_alone_m", std::sqrt(alone_sq / np)},
-                       {"ate_odometry_m", std::sqrt(odo_sq / np)}};
+                       {"ate_odometry_m", std::sqrt(odo_sq / np)},
+                       {"ate_per_robot_alignment_m", std::sqrt(per_robot_sq / np)}};
   // Landmarks of the largest team (lowest id first among equals), in its aligned frame.
   std::set<uint32_t> largest;
   for (const auto& t : teams) {
@@ -649,10 +655,12 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   const Json& s = report["summary"];
   const Json& lm = report["landmarks"];
   std::printf(
-      "all poses: ATE %.4f m (centralized %.4f, alone %.4f, odometry %.4f); landmark RMSE %s m "
-      "over %zu landmarks; %zu team(s); wall time %.0f s\n",
+      "all poses: ATE %.4f m (centralized %.4f, alone %.4f, odometry %.4f; the team's estimate "
+      "aligned per robot %.4f); landmark RMSE %s m over %zu landmarks; %zu team(s); wall time "
+      "%.0f s\n",
       s["ate_m"].get<double>(), s["ate_centralized_m"].get<double>(),
       s["ate_alone_m"].get<double>(), s["ate_odometry_m"].get<double>(),
+      s["ate_per_robot_alignment_m"].get<double>(),
       lm["landmark_position_rmse_m"].is_number()
           ? Fixed(lm["landmark_position_rmse_m"].get<double>(), 4).c_str()
           : "-",

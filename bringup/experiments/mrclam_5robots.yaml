@@ -33,7 +33,8 @@ player:
 mapper:
   association_distance_m: 0.5
   rotation_information: 1.0e-6
-  # 0.1 m instead of 0.01 m: the same ATE within 1 mm, a third of the refinement's radio time.
+  # 0.1 m instead of 0.01 m: a third of the refinement's radio time; with the heading scale
+  # below, team ATE 0.126 m (0.01 m: 0.134 m; with the log's heading sigmas both within 1 mm).
   same_landmark_sigma_m: 0.1
   min_shared_landmarks: 3
   min_shared_spread_m: 1.0

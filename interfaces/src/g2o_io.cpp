@@ -18,33 +18,14 @@
 namespace rendezvous {
 namespace {
 
+using text::ExpectFieldCount;
 using text::Fail;
 using text::kQuaternionNormTolerance;
+using text::ParseDouble;
+using text::SplitFields;
 using text::Where;
 
 constexpr int kPlanarAxes[3] = {0, 1, 5};  // x, y, yaw in the 6D tangent order
-
-// Splits on spaces, tabs and '\r' (Windows line endings) without allocating per token.
-void SplitFields(std::string_view line, std::vector<std::string_view>* fields) {
-  fields->clear();
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) fields->push_back(line.substr(start, i - start));
-  }
-}
-
-double ParseDouble(std::string_view s, const Where& w) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size()) {
-    Fail(w, "bad number '" + std::string(s) + "'");
-  }
-  if (!std::isfinite(v)) Fail(w, "non-finite value '" + std::string(s) + "'");
-  return v;
-}
 
 uint64_t ParseId(std::string_view s, const Where& w) {
   uint64_t v = 0;
@@ -106,13 +87,6 @@ void CheckInformation(Matrix6* info, const Where& w) {
   }
   info->topRightCorner<3, 3>().setZero();
   info->bottomLeftCorner<3, 3>().setZero();
-}
-
-void ExpectFieldCount(const std::vector<std::string_view>& f, size_t values, const Where& w) {
-  if (f.size() - 1 == values) return;
-  Fail(w, std::string(f.size() - 1 < values ? "short line: " : "too many values: ") +
-              std::string(f[0]) + " needs " + std::to_string(values) + " values, got " +
-              std::to_string(f.size() - 1));
 }
 
 struct Vertex {

@@ -11,39 +11,16 @@
 #include <string_view>
 
 #include "rendezvous/interfaces/errors.h"
+#include "text_records.h"
 
 namespace rendezvous {
 namespace {
 
-struct Where {
-  const std::string& file;
-  int line;
-};
-
-[[noreturn]] void Fail(const Where& w, const std::string& reason) {
-  throw ParseError(w.file, w.line, reason);
-}
-
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> f;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) f.push_back(line.substr(start, i - start));
-  }
-  return f;
-}
-
-double ParseDouble(std::string_view s, const Where& w) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size())
-    Fail(w, "bad number '" + std::string(s) + "'");
-  if (!std::isfinite(v)) Fail(w, "non-finite value '" + std::string(s) + "'");
-  return v;
-}
+using text::ExpectFieldCount;
+using text::Fail;
+using text::ParseDouble;
+using text::SplitFields;
+using text::Where;
 
 // A key: one letter and a decimal index ("A12", "L6").
 struct PyfgKey {
@@ -72,13 +49,6 @@ PyfgKey ParseLandmarkKey(std::string_view s, const Where& w) {
   const PyfgKey k = ParseKey(s, w);
   if (k.letter != 'L') Fail(w, "'" + std::string(s) + "' is not a landmark key (L<id>)");
   return k;
-}
-
-void ExpectFieldCount(const std::vector<std::string_view>& f, size_t values, const Where& w) {
-  if (f.size() - 1 == values) return;
-  Fail(w, std::string(f.size() - 1 < values ? "short line: " : "too many values: ") +
-              std::string(f[0]) + " needs " + std::to_string(values) + " values, got " +
-              std::to_string(f.size() - 1));
 }
 
 template <int N>

@@ -18,6 +18,7 @@ add_library(discovery_core
   src/object_modeler.cpp
   src/keyframe_objects.cpp
   src/model_descriptor.cpp
+  src/keyframe_view.cpp
 )
 target_include_directories(discovery_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -27,9 +28,16 @@ install(TARGETS discovery_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 # The `object_discovery` component: Discover() on the robot's clouds, one ObjectDetection_ per
 # segment on rt/rendezvous/discovered_objects.
-add_library(discovery_component src/discovery_component.cpp src/model_conversions.cpp)
-target_link_libraries(discovery_component PUBLIC discovery_core rendezvous_dds rendezvous_interfaces
-  PRIVATE clock_follower rendezvous_idl rendezvous_idl_conversions)
+# ObjectModelList_ / ObjectView_ conversions: object_discovery writes them, model_matcher
+# (components/objects) reads them.
+add_library(discovery_conversions src/model_conversions.cpp)
+target_link_libraries(discovery_conversions PUBLIC discovery_core rendezvous_idl
+  PRIVATE rendezvous_idl_conversions)
+install(TARGETS discovery_conversions LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
+add_library(discovery_component src/discovery_component.cpp)
+target_link_libraries(discovery_component PUBLIC discovery_core discovery_conversions rendezvous_dds
+  rendezvous_interfaces PRIVATE clock_follower rendezvous_idl rendezvous_idl_conversions)
 install(TARGETS discovery_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)

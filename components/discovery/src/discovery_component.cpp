@@ -20,9 +20,10 @@
 #include <optional>
 #include <set>
 
-#include "model_conversions.h"
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
+#include "rendezvous/discovery/keyframe_view.h"
+#include "rendezvous/discovery/model_conversions.h"
 #include "rendezvous/discovery/model_descriptor.h"
 #include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/idl/common_conversions.h"
@@ -35,6 +36,7 @@ using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using KeyframeType = msg::dds_::Keyframe_PubSubType;
 using CameraType = msg::dds_::CameraInfo_PubSubType;
 using ModelListType = msg::dds_::ObjectModelList_PubSubType;
+using ViewType = msg::dds_::ObjectView_PubSubType;
 using Clock = std::chrono::steady_clock;
 
 // The camera's keys in the section: all of them or none.
@@ -70,6 +72,9 @@ bool ObjectDiscoveryParams::IsValid(std::string* why) const {
     if (!camera->IsValid(&camera_why)) return fail("camera: " + camera_why);
     if (camera->HasDistortion()) return fail("camera: distortion is not supported");
   }
+  if (view_stride < 0) return fail("view_stride must be >= 0");
+  if (!(view_max_depth_m > 0.2 && std::isfinite(view_max_depth_m)))
+    return fail("view_max_depth_m must be > 0.2");
   if (max_pending_clouds < 1) return fail("max_pending_clouds must be >= 1");
   if (!(idle_exit_s >= 0)) return fail("idle_exit_s must be >= 0");
   return discovery.IsValid(why);
@@ -102,7 +107,9 @@ ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
                                  "descriptor_voxel_m",
                                  "descriptor_max_points",
                                  "max_models",
-                                 "clocked"};
+                                 "clocked",
+                                 "view_stride",
+                                 "view_max_depth_m"};
   known.insert(std::begin(kCameraKeys), std::end(kCameraKeys));
   n.RequireOnlyKeys(known);
   ObjectDiscoveryParams p;
@@ -161,6 +168,8 @@ ObjectDiscoveryParams ObjectDiscoveryParams::FromParams(const ParamNode& n) {
       static_cast<int>(n.GetInt("descriptor_max_points", p.descriptor_max_points));
   p.max_models = static_cast<int>(n.GetInt("max_models", p.max_models));
   p.clocked = n.GetBool("clocked", p.clocked);
+  p.view_stride = static_cast<int>(n.GetInt("view_stride", p.view_stride));
+  p.view_max_depth_m = n.GetDouble("view_max_depth_m", p.view_max_depth_m);
   p.max_pending_clouds = static_cast<int>(n.GetInt("max_pending_clouds", p.max_pending_clouds));
   p.idle_exit_s = n.GetDouble("idle_exit_s", p.idle_exit_s);
   std::string why;
@@ -250,6 +259,8 @@ class ObjectDiscoveryComponent : public Component {
   size_t incomplete_dropped = 0, list_write_failures = 0, models_count = 0, open_slots = 0;
   std::string last_refusal;
   std::optional<dds::Writer<ModelListType>> model_writer;
+  std::optional<dds::Writer<ViewType>> view_writer;  // view_stride > 0
+  size_t views_published = 0, view_failures = 0;
   std::unique_ptr<clock::ClockFollower> clock;  // clocked: the map phase
 
   dds::Reader<CloudType> reader;  // the readers last: destroyed first, so no callback outlives
@@ -266,6 +277,7 @@ class ObjectDiscoveryComponent : public Component {
                [this](const msg::dds_::PointCloud_& s) { Enqueue(s); }) {
     if (params.mode != DiscoveryMode::kModels) return;
     model_writer.emplace(*o.participant, dds::kObjectModelsTopic);
+    if (params.view_stride > 0) view_writer.emplace(*o.participant, dds::kObjectViewsTopic);
     if (params.clocked) {
       clock = std::make_unique<clock::ClockFollower>(
           *o.participant, robot, "object_discovery",
@@ -403,7 +415,8 @@ class ObjectDiscoveryComponent : public Component {
           idl::CheckedPose(p.keyframe->pose(), "Keyframe_.pose") * *T_robot_camera;
       KeyframeOutcome out;
       try {
-        out = modeling->Add(T_odom_camera, *p.cloud, p.detections, static_cast<int>(index));
+        out = modeling->Add(T_odom_camera, ClippedCloud(*p.cloud), p.detections,
+                            static_cast<int>(index));
       } catch (const Error& e) {
         Refuse("keyframe " + std::to_string(index) + ": modelling failed: " + e.what());
         continue;
@@ -414,10 +427,42 @@ class ObjectDiscoveryComponent : public Component {
         if (out.segmented) ++segments;
       }
       if (out.segmented) PublishModels(*p.keyframe);
+      if (view_writer) PublishView(*p.keyframe, T_odom_camera, *p.cloud, out);
     }
     std::lock_guard<std::mutex> lock(mutex);
     open_slots = slots.size();
     models_count = modeling ? modeling->modeler().models().size() : 0;
+  }
+
+  // Modelling sees no point beyond modeling.max_depth_m (the floor included), whatever depth
+  // the front-end sends for the views.
+  Cloud ClippedCloud(const Cloud& cloud) const {
+    Cloud out = cloud;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float max_z = static_cast<float>(params.modeling.max_depth_m);
+    for (auto& p : out.points)
+      if (!(p.z() < max_z)) p = Eigen::Vector3f(nan, nan, nan);
+    return out;
+  }
+
+  // The keyframe as the object match's verification reads it (every modelled keyframe).
+  void PublishView(const msg::dds_::Keyframe_& kf, const Pose3& T_odom_camera, const Cloud& cloud,
+                   const KeyframeOutcome& out) {
+    bool ok = false;
+    try {
+      KeyframeView v = MakeKeyframeView(cloud, modeling->camera(), params.view_stride,
+                                        params.view_max_depth_m, out.segment);
+      v.robot = robot;
+      v.keyframe = kf.index();
+      v.stamp_ns = kf.stamp_ns();
+      v.model = out.segmented ? out.model : -1;
+      v.T_odom_camera = T_odom_camera;
+      ok = view_writer->Write(ToIdl(v));
+    } catch (const Error& e) {
+      Refuse("keyframe " + std::to_string(kf.index()) + ": no view: " + e.what());
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    ++(ok ? views_published : view_failures);
   }
 
   void PublishModels(const msg::dds_::Keyframe_& kf) {
@@ -607,10 +652,11 @@ class ObjectDiscoveryComponent : public Component {
     char models[400];
     std::snprintf(models, sizeof(models),
                   "; models: %zu keyframes modelled, %zu segments, %zu models, %zu lists "
-                  "published (%zu write failures), %zu incomplete keyframes dropped, %zu samples "
-                  "refused%s",
+                  "published (%zu write failures), %zu views published (%zu failures), %zu "
+                  "incomplete keyframes dropped, %zu samples refused%s",
                   keyframes_modelled, segments, models_count, lists_published, list_write_failures,
-                  incomplete_dropped, refused_samples, last_refusal.empty() ? "" : " (last: ");
+                  views_published, view_failures, incomplete_dropped, refused_samples,
+                  last_refusal.empty() ? "" : " (last: ");
     return std::string(line) + models + (last_refusal.empty() ? "" : last_refusal + ")");
   }
 };

@@ -1,5 +1,5 @@
-// ObjectModelList_ <-> ModelList (see model_conversions.h).
-#include "model_conversions.h"
+// ObjectModelList_ <-> ModelList, ObjectView_ <-> KeyframeView (see model_conversions.h).
+#include "rendezvous/discovery/model_conversions.h"
 
 #include <cmath>
 #include <string>
@@ -67,6 +67,58 @@ ModelList CheckedModelList(const msg::dds_::ObjectModelList_& m) {
     list.objects.push_back(std::move(d));
   }
   return list;
+}
+
+msg::dds_::ObjectView_ ToIdl(const KeyframeView& view) {
+  try {
+    Validate(view);
+  } catch (const MessageError& e) {
+    throw ValueError(std::string("ObjectView_: ") + e.what());
+  }
+  msg::dds_::ObjectView_ m;
+  m.robot_id(view.robot);
+  m.keyframe(view.keyframe);
+  m.stamp_ns(view.stamp_ns);
+  m.model(view.model);
+  idl::PutPose(view.T_odom_camera, &m.pose());
+  m.intrinsics() = {view.fx, view.fy, view.cx, view.cy};
+  m.stride(view.stride);
+  m.width(view.width);
+  m.height(view.height);
+  m.depth_mm(view.depth_mm);
+  m.segment_mm(view.segment_mm);
+  return m;
+}
+
+KeyframeView CheckedKeyframeView(const msg::dds_::ObjectView_& m) {
+  const std::string where = "ObjectView_ of robot " + std::to_string(m.robot_id()) + ", keyframe " +
+                            std::to_string(m.keyframe());
+  KeyframeView v;
+  v.robot = m.robot_id();
+  v.keyframe = m.keyframe();
+  v.stamp_ns = m.stamp_ns();
+  v.model = m.model();
+  try {
+    v.T_odom_camera = idl::CheckedPose(m.pose(), where + ".pose");
+  } catch (const Error& e) {
+    throw MessageError(e.what());
+  }
+  v.fx = m.intrinsics()[0];
+  v.fy = m.intrinsics()[1];
+  v.cx = m.intrinsics()[2];
+  v.cy = m.intrinsics()[3];
+  v.stride = m.stride();
+  v.width = m.width();
+  v.height = m.height();
+  v.depth_mm = m.depth_mm();
+  v.segment_mm = m.segment_mm();
+  if (v.model < -1) throw MessageError(where + ": model " + std::to_string(v.model) + " < -1");
+  try {
+    Validate(v);
+  } catch (const MessageError& e) {
+    throw MessageError(where + ": " + e.what());
+  }
+  return v;
 }
 
 }  // namespace rendezvous::discovery

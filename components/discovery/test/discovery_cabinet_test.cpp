@@ -10,10 +10,10 @@
 #include <mutex>
 #include <thread>
 
-#include "../src/model_conversions.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 #include "rendezvous/discovery/keyframe_objects.h"
+#include "rendezvous/discovery/model_conversions.h"
 #include "rendezvous/discovery/model_descriptor.h"
 #include "rendezvous/frontend/rgbd_player.h"
 #include "rendezvous/interfaces/component.h"

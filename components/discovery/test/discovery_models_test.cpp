@@ -16,10 +16,10 @@
 #include <thread>
 #include <vector>
 
-#include "../src/model_conversions.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 #include "rendezvous/discovery/discovery_component.h"
+#include "rendezvous/discovery/model_conversions.h"
 #include "rendezvous/idl/camera_info_conversions.h"
 #include "rendezvous/idl/common_conversions.h"
 #include "rendezvous/interfaces/component.h"
@@ -281,6 +281,72 @@ TEST(ModelConversions, RoundTripAndHostileSamples) {
   m = GoodList();
   m.objects().resize(kMaxListObjects + 1, m.objects()[0]);
   EXPECT_NE(RefusalOf(m).find("above the limit"), std::string::npos) << RefusalOf(m);
+}
+
+// A 8 x 6 camera seen at cloud stride 2 (4 x 3 cloud), view stride 2: one view pixel per cloud
+// point, intrinsics halved, depth in millimetres, beyond max depth dropped.
+KeyframeView SmallView() {
+  const CameraInfo K = CameraInfo::Pinhole(8, 6, 10.0, 12.0, 3.5, 2.5);
+  Cloud c;
+  c.width = 4;
+  c.height = 3;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 12; ++i)
+    c.points.emplace_back(0.f, 0.f, i == 5 ? nan : (i == 6 ? 9.0f : 1.0f + 0.001f * i));
+  KeyframeView v = MakeKeyframeView(c, K, 2, 6.0, {{0.1f, -0.2f, 1.5f}});
+  v.robot = 0;
+  v.keyframe = 4;
+  return v;
+}
+
+TEST(KeyframeViews, SubsampleTheCloudOnTheCameraGrid) {
+  const KeyframeView v = SmallView();
+  EXPECT_EQ(v.width, 4u);
+  EXPECT_EQ(v.height, 3u);
+  EXPECT_DOUBLE_EQ(v.fx, 5.0);
+  EXPECT_DOUBLE_EQ(v.cy, 1.25);
+  EXPECT_EQ(v.depth_mm[0], 1000);
+  EXPECT_EQ(v.depth_mm[4], 1004);
+  EXPECT_EQ(v.depth_mm[5], 0);  // no depth
+  EXPECT_EQ(v.depth_mm[6], 0);  // beyond 6 m
+  EXPECT_EQ(v.segment_mm, (std::vector<int16_t>{100, -200, 1500}));
+  EXPECT_NO_THROW(Validate(v));
+  EXPECT_EQ(PayloadBytes(v), 132u + 12u * 2u + 3u * 2u);
+}
+
+TEST(KeyframeViews, RoundTripAndHostileSamples) {
+  const KeyframeView v = SmallView();
+  const KeyframeView back = CheckedKeyframeView(ToIdl(v));
+  EXPECT_EQ(back.depth_mm, v.depth_mm);
+  EXPECT_EQ(back.segment_mm, v.segment_mm);
+  EXPECT_DOUBLE_EQ(back.fy, v.fy);
+  auto refusal = [](const msg::dds_::ObjectView_& m) -> std::string {
+    try {
+      CheckedKeyframeView(m);
+    } catch (const MessageError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto m = ToIdl(v);
+  m.depth_mm().pop_back();
+  EXPECT_NE(refusal(m).find("depth values"), std::string::npos) << refusal(m);
+  EXPECT_NE(refusal(m).find("keyframe 4"), std::string::npos) << refusal(m);
+  m = ToIdl(v);
+  m.segment_mm().pop_back();
+  EXPECT_NE(refusal(m).find("multiple of 3"), std::string::npos) << refusal(m);
+  m = ToIdl(v);
+  m.intrinsics()[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(refusal(m).find("focal"), std::string::npos) << refusal(m);
+  m = ToIdl(v);
+  m.pose().quaternion()[0] = 3;
+  EXPECT_NE(refusal(m).find("pose"), std::string::npos) << refusal(m);
+  m = ToIdl(v);
+  m.width(0);
+  EXPECT_NE(refusal(m).find("empty"), std::string::npos) << refusal(m);
+  m = ToIdl(v);
+  m.model(-7);
+  EXPECT_NE(refusal(m).find("model"), std::string::npos) << refusal(m);
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ namespace rendezvous::discovery {
 // dds::kDetectionsTopic; once a keyframe is complete (its Keyframe_, its cloud and its
 // num_detections detections) it goes through KeyframeObjects, and after each keyframe that
 // added a segment the robot's models are published as compact descriptors on
-// dds::kObjectModelsTopic (ObjectModelList_, largest model first).
+// dds::kObjectModelsTopic (ObjectModelList_, largest model first); with view_stride > 0 every
+// modelled keyframe is published on dds::kObjectViewsTopic (ObjectView_).
 
 /// What the component does with the front-end's data.
 enum class DiscoveryMode {
@@ -45,7 +46,7 @@ DiscoveryMode ParseDiscoveryMode(const std::string& text, const std::string& fie
 ///   camera comes from camera_info): floor_min_up 0.5, floor_band_m 0.03, floor_refit_band_m
 ///   0.08, box_margin_px 0, min_segment_points 200, max_depth_m 4, model_voxel_m 0.01,
 ///   association_distance_m 0.5, descriptor_voxel_m 0.02, descriptor_max_points 4000,
-///   max_models 16, clocked false.
+///   max_models 16, clocked false, view_stride 0 (no views), view_max_depth_m 6.
 struct ObjectDiscoveryParams {
   DiscoveryMode mode = DiscoveryMode::kCandidates;
   DiscoveryParams discovery;         ///< the keys above that DiscoveryParams has
@@ -57,6 +58,13 @@ struct ObjectDiscoveryParams {
   /// the map phase of each tick and acknowledging once the lists are delivered (results then
   /// do not depend on machine speed); false: model keyframes as they complete.
   bool clocked = false;
+  /// Mode models, > 0: every modelled keyframe is also published as a KeyframeView
+  /// (dds::kObjectViewsTopic, ObjectView_) at this many camera pixels per view pixel (a
+  /// multiple of the cloud's stride), for the object match's verification; 0: no views.
+  int view_stride = 0;
+  /// Depth beyond this is left out of the views, m. The modelling itself never sees points
+  /// beyond max_depth_m (the floor included).
+  double view_max_depth_m = 6.0;
   /// The camera the clouds come from (optical frame), a pinhole without distortion; none:
   /// detections carry an all-zero box.
   std::optional<CameraInfo> camera;

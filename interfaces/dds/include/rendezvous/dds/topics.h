@@ -26,6 +26,12 @@ inline constexpr char kDgsStatusTopic[] = "rt/rendezvous/dgs_status";           
 inline constexpr char kCloudChunkTopic[] = "rt/rendezvous/cloud_chunk";          // CloudChunk_
 // Object models built from the robot's keyframes (object_discovery, mode models).
 inline constexpr char kObjectModelsTopic[] = "rt/rendezvous/object_models";  // ObjectModelList_
+// Every keyframe object_discovery modelled, as the match's verification reads it (robot domain).
+inline constexpr char kObjectViewsTopic[] = "rt/rendezvous/object_views";  // ObjectView_
+// What a robot's model_matcher shares with the robots in range (the radio carries these two).
+inline constexpr char kSharedModelsTopic[] =
+    "rt/rendezvous/shared_object_models";  // ObjectModelList_
+inline constexpr char kSharedViewsTopic[] = "rt/rendezvous/shared_object_views";  // ObjectView_
 // The mapper's own confirmed objects with each local graph, for its map export (robot domain
 // only; the radio carries object_map, not this).
 inline constexpr char kOwnObjectsTopic[] = "rt/rendezvous/own_objects";        // ObjectMapUpdate_

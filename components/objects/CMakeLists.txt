@@ -32,7 +32,7 @@ install(TARGETS objects_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 # The object-object match without known models (candidates about the floor normal, overlap gate,
 # verification in the robots' scenes): on discovery's models and the front-end's depth images.
-add_library(objects_match src/unknown_object_match.cpp)
+add_library(objects_match src/unknown_object_match.cpp src/model_matcher.cpp)
 target_link_libraries(objects_match PUBLIC objects_core discovery_core frontend_core
                       rendezvous_interfaces Eigen3::Eigen)
 install(TARGETS objects_match LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
@@ -47,5 +47,12 @@ if(BUILD_TESTING)
       test/milk_test.cpp
     LIBS objects_core simulator_core)
   rendezvous_add_test(objects_catalogue_test SOURCES test/catalogue_test.cpp LIBS objects_core)
-  rendezvous_add_test(objects_match_test SOURCES test/unknown_object_match_test.cpp LIBS objects_match)
+  rendezvous_add_test(objects_match_test
+    SOURCES test/unknown_object_match_test.cpp test/model_matcher_test.cpp LIBS objects_match)
 endif()
+
+# The model_matcher component (DDS adapter of ModelMatcher).
+add_library(objects_component src/model_matcher_component.cpp)
+target_link_libraries(objects_component PUBLIC objects_match discovery_conversions rendezvous_dds
+  rendezvous_interfaces PRIVATE clock_follower rendezvous_idl rendezvous_idl_conversions)
+install(TARGETS objects_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)

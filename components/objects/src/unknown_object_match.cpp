@@ -496,21 +496,27 @@ bool Near(const Pose3& A, const Pose3& B, double deg, double m) {
 
 }  // namespace
 
-Scene BuildScene(const discovery::ObjectModel& model_in, const Eigen::Vector4d& floor_odom,
+Scene BuildScene(const discovery::ObjectModel& model, const Eigen::Vector4d& floor_odom,
+                 const CameraInfo& K, const std::vector<SceneFrame>& frames,
+                 const SceneParams& params) {
+  return BuildScene(model.Points(), model.T_world_object(), model.CentroidWorld(), floor_odom, K,
+                    frames, params);
+}
+
+Scene BuildScene(const Points& object_points, const Pose3& T_odom_object,
+                 const Eigen::Vector3d& centre, const Eigen::Vector4d& floor_odom,
                  const CameraInfo& K, const std::vector<SceneFrame>& frames,
                  const SceneParams& params) {
   Scene scene;
   scene.K = K;
   scene.view_stride = params.view_stride;
-  const discovery::ObjectModel* model = &model_in;
-  const Pose3 T_object_odom = model->T_world_object().Inverse();
-  const Eigen::Vector3d centre = model->CentroidWorld();
+  const Pose3 T_object_odom = T_odom_object.Inverse();
   const Eigen::Vector3d n = floor_odom.head<3>();
   std::optional<GridIndex> object_index;
   if (params.exclude_object_m > 0) {
     Points world;
-    for (const auto& p : model->Points())
-      world.push_back((model->T_world_object() * p.cast<double>()).cast<float>());
+    for (const auto& p : object_points)
+      world.push_back((T_odom_object * p.cast<double>()).cast<float>());
     object_index.emplace(world, params.exclude_object_m);
   }
   frontend::CloudParams cp;
@@ -566,6 +572,83 @@ Scene BuildScene(const discovery::ObjectModel& model_in, const Eigen::Vector4d& 
   }
   scene.points = discovery::VoxelGridFilter(all, params.voxel_m);
   return scene;
+}
+
+Scene SceneFromViews(const discovery::ModelDescriptor& object, const Eigen::Vector4d& floor_odom,
+                     const std::vector<discovery::KeyframeView>& views, const SceneParams& params) {
+  if (views.empty()) throw ProblemError("SceneFromViews: no views");
+  const discovery::KeyframeView& first = views.front();
+  const int s = static_cast<int>(first.stride);
+  for (const auto& v : views) {
+    if (v.stride != first.stride || v.width != first.width || v.height != first.height ||
+        v.fx != first.fx || v.fy != first.fy || v.cx != first.cx || v.cy != first.cy)
+      throw ProblemError("SceneFromViews: keyframe " + std::to_string(v.keyframe) +
+                         "'s view differs in size or camera from keyframe " +
+                         std::to_string(first.keyframe) + "'s");
+  }
+  for (const auto& [name, stride] : {std::pair<const char*, int>{"stride", params.stride},
+                                     {"view_stride", params.view_stride},
+                                     {"frame_points_stride", params.frame_points_stride}}) {
+    if (stride % s != 0)
+      throw ProblemError(std::string("SceneFromViews: scene ") + name + " " +
+                         std::to_string(stride) + " is not a multiple of the views' stride " +
+                         std::to_string(s));
+  }
+  // The same pixels BuildScene reads from the full images: every stride-th camera pixel is
+  // every (stride / s)-th view pixel, through the view's pinhole (the camera's divided by s).
+  SceneParams p = params;
+  p.stride /= s;
+  p.view_stride /= s;
+  p.frame_points_stride /= s;
+  std::vector<frontend::DepthImage> depths(views.size());
+  std::vector<SceneFrame> frames(views.size());
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    depths[k].width = static_cast<int>(views[k].width);
+    depths[k].height = static_cast<int>(views[k].height);
+    depths[k].depth_m = discovery::DepthMetres(views[k]);
+    frames[k].T_odom_camera = views[k].T_odom_camera;
+    frames[k].depth = &depths[k];
+    frames[k].segment = discovery::SegmentPoints(views[k]);
+  }
+  const Points points = discovery::DescriptorPoints(object);
+  Eigen::Vector3d centre_object = Eigen::Vector3d::Zero();
+  for (const auto& q : points) centre_object += q.cast<double>();
+  if (!points.empty()) centre_object /= static_cast<double>(points.size());
+  Scene scene = BuildScene(points, object.T_odom_object, object.T_odom_object * centre_object,
+                           floor_odom, discovery::ViewCamera(first), frames, p);
+  // The views' pixels are the scene's: stride 1 on the view camera.
+  return scene;
+}
+
+RelativePoseFactor ObservationFactor(const Points& model, const Pose3& T_odom_object,
+                                     const Pose3& T_odom_camera, const Points& segment,
+                                     const Key& pose, const Key& object,
+                                     const ObservationParams& params, bool* aligned) {
+  ModelAlignmentParams ap;
+  ap.use_global = false;
+  ap.yaw_hypotheses = 0;  // the model's axes are the odometry's, not upright
+  ap.max_tilt_from_guess_rad = M_PI;
+  ap.min_model_coverage = 0.0;  // a full model seen from one side
+  RelativePoseFactor f;
+  f.from = pose;
+  f.to = object;
+  const Pose3 guess = T_odom_camera.Inverse() * T_odom_object;
+  f.T_from_to = guess;
+  f.information = Matrix6::Zero();
+  f.information.diagonal() << Eigen::Vector3d::Constant(std::pow(params.sigma_t_m, -2)),
+      Eigen::Vector3d::Constant(std::pow(params.sigma_r_rad, -2));
+  bool ok = false;
+  if (params.align && !segment.empty()) {
+    const ModelAlignmentSummary a = AlignModel(model, segment, ap, InitialGuess{guess, {0, 0, 0}});
+    if (a.termination == ModelAlignmentTermination::kAligned) {
+      f.T_from_to = a.T_scene_model;
+      f.information = a.information;
+      ok = true;
+    }
+  }
+  if (aligned) *aligned = ok;
+  f.ComputeIsotropicWeights();
+  return f;
 }
 
 double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_b,

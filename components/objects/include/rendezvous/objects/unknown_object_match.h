@@ -8,9 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/discovery/keyframe_view.h"
+#include "rendezvous/discovery/model_descriptor.h"
 #include "rendezvous/discovery/object_modeler.h"
 #include "rendezvous/frontend/image.h"
 #include "rendezvous/interfaces/camera_info.h"
+#include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/se3.h"
 #include "rendezvous/objects/model_alignment.h"
 
@@ -93,6 +96,20 @@ struct SceneFrame {
 Scene BuildScene(const discovery::ObjectModel& model, const Eigen::Vector4d& floor_odom,
                  const CameraInfo& K, const std::vector<SceneFrame>& frames,
                  const SceneParams& params = {});
+/// The same from the object's points (object frame), its frame in the odometry frame and the
+/// centre the scene's radius is measured from (odometry frame).
+Scene BuildScene(const Points& object_points, const Pose3& T_odom_object,
+                 const Eigen::Vector3d& centre_odom, const Eigen::Vector4d& floor_odom,
+                 const CameraInfo& K, const std::vector<SceneFrame>& frames,
+                 const SceneParams& params = {});
+/// The scene of a robot from its keyframe views (as another robot receives them over the
+/// radio) about its model descriptor (centre: the mean of its points): BuildScene on the views'
+/// pixels, params' strides (camera pixels) divided by the views' stride, which must divide
+/// them, so that the same camera pixels are read as from the full images. Throws ProblemError
+/// when there are no views, they differ in size or camera, or a stride does not divide.
+Scene SceneFromViews(const discovery::ModelDescriptor& object, const Eigen::Vector4d& floor_odom,
+                     const std::vector<discovery::KeyframeView>& views,
+                     const SceneParams& params = {});
 
 /// Object-object match with hypothesis verification:
 /// 1. candidates: both models in gravity-aligned frames, AlignModel from each of
@@ -215,6 +232,21 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
 double ScoreAt(const Points& model_a, const Scene& scene_a, const Points& model_b,
                const Scene& scene_b, const Pose3& T_a_b, const VerifiedMatchParams& params,
                Hypothesis* h);
+
+/// The pose-object factor of a keyframe that saw a robot's own object (Choudhary et al. IROS
+/// 2014 Sec. IV: the object's pose in the camera frame as a relative-pose measurement): the
+/// keyframe's segment aligned onto the model (guided ICP from the odometry's guess
+/// T_odom_camera^-1 T_odom_object, AlignModel without global search; its information), or,
+/// when that fails or align is false, the guess with the fallback sigmas.
+struct ObservationParams {
+  bool align = true;          ///< align the segment onto the model
+  double sigma_t_m = 0.05;    ///< fallback sigma, m
+  double sigma_r_rad = 0.05;  ///< fallback sigma, rad
+};
+RelativePoseFactor ObservationFactor(const Points& model, const Pose3& T_odom_object,
+                                     const Pose3& T_odom_camera, const Points& segment,
+                                     const Key& pose, const Key& object,
+                                     const ObservationParams& params, bool* aligned = nullptr);
 
 /// Synthetic wrong objects for the negative check: a closed box surface of the given sides.
 Points BoxSurface(const Eigen::Vector3d& sides_m, double spacing_m);

@@ -7,6 +7,7 @@
 #include <rendezvous/msg/link_statusPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
+#include <rendezvous/msg/object_modelsPubSubTypes.h>
 #include <rendezvous/msg/solverPubSubTypes.h>
 #include <rendezvous/msg/teamPubSubTypes.h>
 
@@ -33,6 +34,8 @@ using MapType = msg::dds_::ObjectMapUpdate_PubSubType;
 using ClosureType = msg::dds_::LoopClosures_PubSubType;
 using LinkType = msg::dds_::LinkStatus_PubSubType;
 using ChunkType = msg::dds_::CloudChunk_PubSubType;
+using ModelListType = msg::dds_::ObjectModelList_PubSubType;
+using ViewType = msg::dds_::ObjectView_PubSubType;
 using IterateType = msg::dds_::DgsIterate_PubSubType;
 using StatusType = msg::dds_::DgsStatus_PubSubType;
 using BeaconType = msg::dds_::TeamBeacon_PubSubType;
@@ -57,7 +60,8 @@ bool MissionRadioParams::IsValid(std::string* why) const {
 
 MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed",
-                     "channel", "range_m", "expect_readers", "cloud_chunks", "expect_optimizer"});
+                     "channel", "range_m", "expect_readers", "cloud_chunks", "expect_optimizer",
+                     "object_models"});
   MissionRadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -72,6 +76,7 @@ MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   p.range_m = n.GetDouble("range_m", p.range_m);
   p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
   p.cloud_chunks = n.GetBool("cloud_chunks", p.cloud_chunks);
+  p.object_models = n.GetBool("object_models", p.object_models);
   p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
@@ -186,7 +191,9 @@ class MissionRadioComponent : public Component {
       link_free_at;  // one transmitter per link, all kinds share it
   Path<MapType> maps;
   Path<ClosureType> closures;
-  std::unique_ptr<Path<ChunkType>> chunks;  // params.cloud_chunks
+  std::unique_ptr<Path<ChunkType>> chunks;      // params.cloud_chunks
+  std::unique_ptr<Path<ModelListType>> models;  // params.object_models
+  std::unique_ptr<Path<ViewType>> views;        // params.object_models
   // The team optimizer's traffic (components/optimizer team_optimizer).
   Path<IterateType> iterates;
   Path<StatusType> statuses;
@@ -237,6 +244,14 @@ class MissionRadioComponent : public Component {
                    ? std::make_unique<Path<ChunkType>>(dds::kCloudChunkTopic, robot, *o.participant,
                                                        team, params, &link_free_at, &mutex, o.wake)
                    : nullptr),
+        models(params.object_models ? std::make_unique<Path<ModelListType>>(
+                                          dds::kSharedModelsTopic, robot, *o.participant, team,
+                                          params, &link_free_at, &mutex, o.wake)
+                                    : nullptr),
+        views(params.object_models
+                  ? std::make_unique<Path<ViewType>>(dds::kSharedViewsTopic, robot, *o.participant,
+                                                     team, params, &link_free_at, &mutex, o.wake)
+                  : nullptr),
         iterates(dds::kDgsIterateTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
                  o.wake),
         statuses(dds::kDgsStatusTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
@@ -259,6 +274,8 @@ class MissionRadioComponent : public Component {
     f("object_map", maps);
     f("loop_closures", closures);
     if (chunks) f("cloud_chunk", *chunks);
+    if (models) f("object_models", *models);
+    if (views) f("object_views", *views);
     f("dgs_iterate", iterates);
     f("dgs_status", statuses);
     f("team_beacon", beacons);
@@ -301,11 +318,12 @@ class MissionRadioComponent : public Component {
                    now_up ? "up" : "down");
     }
     ForEachPath([&](const char*, auto& path) { DeliverPath(&path, t); });
-    bool acked = link_writer.WaitForAcknowledgments(kAckTimeout);
-    ForEachPath([&](const char*, auto& path) {
-      acked = acked && path.to_robot.WaitForAcknowledgments(kAckTimeout);
+    if (!link_writer.WaitForAcknowledgments(kAckTimeout))
+      Fail("the robot's readers did not acknowledge link_status within 60 s");
+    ForEachPath([&](const char* name, auto& path) {
+      if (!path.to_robot.WaitForAcknowledgments(kAckTimeout))
+        Fail(std::string("the robot's readers did not acknowledge ") + name + " within 60 s");
     });
-    if (!acked) Fail("the robot's readers did not acknowledge within 60 s");
   }
 
   template <class P>
@@ -383,6 +401,10 @@ class MissionRadioComponent : public Component {
   static uint64_t Size(const msg::dds_::LoopClosures_& s) { return SerializedSize<ClosureType>(s); }
   static uint64_t Size(const msg::dds_::ObjectMapUpdate_& s) { return SerializedSize<MapType>(s); }
   static uint64_t Size(const msg::dds_::CloudChunk_& s) { return SerializedSize<ChunkType>(s); }
+  static uint64_t Size(const msg::dds_::ObjectModelList_& s) {
+    return SerializedSize<ModelListType>(s);
+  }
+  static uint64_t Size(const msg::dds_::ObjectView_& s) { return SerializedSize<ViewType>(s); }
   static uint64_t Size(const msg::dds_::DgsIterate_& s) { return SerializedSize<IterateType>(s); }
   static uint64_t Size(const msg::dds_::DgsStatus_& s) { return SerializedSize<StatusType>(s); }
   static uint64_t Size(const msg::dds_::TeamBeacon_& s) { return SerializedSize<BeaconType>(s); }
@@ -393,6 +415,8 @@ class MissionRadioComponent : public Component {
     SendPath(&maps, t, until);
     SendPath(&closures, t, until);
     if (chunks) SendPath(chunks.get(), t, until);
+    if (models) SendPath(models.get(), t, until);
+    if (views) SendPath(views.get(), t, until);
     SendPath(&beacons, t, until);
     // The team optimisation's samples keep the clock on its fine steps until they are across.
     solver_sent = SendPath(&runs, t, until);
@@ -412,7 +436,9 @@ class MissionRadioComponent : public Component {
     const auto tick = clock.PendingWhenReady([this] {
       const int o = params.expect_optimizer;
       return maps.Matched(params.expect_readers) && closures.Matched(params.expect_readers) &&
-             (!chunks || chunks->Matched(params.expect_readers)) && iterates.Matched(o) &&
+             (!chunks || chunks->Matched(params.expect_readers)) &&
+             (!models || models->Matched(params.expect_readers)) &&
+             (!views || views->Matched(params.expect_readers)) && iterates.Matched(o) &&
              statuses.Matched(o) && beacons.Matched(o) && runs.Matched(o) &&
              static_cast<int>(link_writer.matched_readers()) >= params.expect_readers + o;
     });

@@ -6,7 +6,9 @@
 // link at `bytes_per_second` on the clock, to the peer's radio on the team domain (one
 // partition per receiving robot), which hands it to its robot. With `cloud_chunks` it carries
 // the point-cloud baseline's chunks (rt/rendezvous/cloud_chunk, each to its addressee) the same
-// way. The team-domain participant runs on UDPv4 alone and counts its datagrams (RTPS headers,
+// way; with `object_models` the model matcher's shared models and keyframe views
+// (rt/rendezvous/shared_object_models, rt/rendezvous/shared_object_views, to every robot in
+// range). The team-domain participant runs on UDPv4 alone and counts its datagrams (RTPS headers,
 // discovery, heartbeats, acknacks, resends). Writes radio_links.json (per link: the bytes that
 // crossed, by topic, and the wire bytes to the peer's radio) and link_events.json.
 #pragma once
@@ -32,6 +34,8 @@ struct MissionRadioParams {
   int expect_optimizer = 0;  ///< robot-domain team optimizers (0 or 1) to match before starting
   bool cloud_chunks =
       false;  ///< also carry rt/rendezvous/cloud_chunk (objects.exchange: point_clouds)
+  /// Also carry the model_matcher's shared object models and keyframe views.
+  bool object_models = false;
 
   bool IsValid(std::string* why) const;
   static MissionRadioParams FromParams(const ParamNode& node);

@@ -22,7 +22,8 @@
 
 namespace rendezvous::frontend {
 
-namespace {
+// Named (not anonymous): Impl, a class with external linkage, holds these types.
+namespace vo_detail {
 
 constexpr double kDegPerRad = 180.0 / M_PI;
 
@@ -78,7 +79,9 @@ std::optional<double> SmoothDepth(const DepthImage& depth, double u, double v, c
   return z;
 }
 
-}  // namespace
+}  // namespace vo_detail
+
+using namespace vo_detail;
 
 struct VisualOdometry::Impl {
   VoParams params;

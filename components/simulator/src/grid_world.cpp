@@ -80,7 +80,7 @@ GridWorld MakeGridWorld(const GridWorldParams& p) {
   // Loop closures between lattice neighbours that are not consecutive on a path.
   for (const auto& [c, i] : cell_to_var) {
     const auto [x, y, z] = c;
-    for (const Cell n : {Cell{x + 1, y, z}, Cell{x, y + 1, z}, Cell{x, y, z + 1}}) {
+    for (const Cell& n : {Cell{x + 1, y, z}, Cell{x, y + 1, z}, Cell{x, y, z + 1}}) {
       auto it = cell_to_var.find(n);
       if (it == cell_to_var.end()) continue;
       const size_t j = it->second;

@@ -2,7 +2,7 @@
 # End-to-end experiments over DDS: real container and radio processes on loopback.
 # usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash |
 #                                    objects | objects_alone | objects_bad_config | mrclam |
-#                                    mrclam_bad_input)
+#                                    mrclam_bad_input | tum_cabinet | tum_bad_input)
 set -u
 bin="${RENDEZVOUS_BIN:?}"
 data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
@@ -376,6 +376,60 @@ PY
     code=$?
     [ "$code" = 2 ] || { echo "FAIL exit code $code, expected 2"; cat "$tmp/stderr.txt"; exit 1; }
     grep -q "mine.pyfg:3: short line" "$tmp/stderr.txt" || { echo "FAIL no file:line message"; cat "$tmp/stderr.txt"; exit 1; }
+    echo "ok: $(cat "$tmp/stderr.txt")"
+    ;;
+  tum_cabinet)
+    # Recorded RGB-D (fr3/cabinet split between two robots) through rgbd_player, object_discovery
+    # (models and views), model_matcher, the radio and DGS over DDS: the object match gives the
+    # robots' relative pose within 0.15 m / 5 deg of the ground truth (the benchmark's bound),
+    # distributed equal to centralized, the team ATE (one alignment) below 0.15 m.
+    need_data "rgbd/tum_fr3_cabinet/truth_cam_poses.txt"
+    exp="$(dirname "$0")/../bringup/experiments/tum_cabinet_2robots.yaml"
+    sed 's/domain_base: 60/domain_base: 65/' "$exp" > "$tmp/e.yaml"
+    if ! timeout 900 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    cat "$tmp/stdout.txt"
+    for f in report.json team_graph.g2o robot0.tum robot1.tum robot0/graph.g2o robot0/mission.json; do
+      [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }
+    done
+    python3 - "$tmp/out/report.json" "$tmp/out/robot0/mission.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+m = json.load(open(sys.argv[2]))
+assert r["inter_robot_edges"] == 1, r["inter_robot_edges"]
+rel = r["relative_pose"]["robot1"]
+assert rel["connected"], rel
+d, c = rel["distributed"], rel["centralized"]
+assert d["error_m"] <= 0.15 and d["error_deg"] <= 5.0, d
+assert abs(d["error_m"] - c["error_m"]) <= 0.01 * max(c["error_m"], 1e-3) + 1e-4, (d, c)
+s = r["summary"]
+assert s["ate_team_m"] <= 1.01 * s["ate_team_centralized_m"] + 1e-4, s
+assert s["ate_team_m"] < 0.15, s
+match = m["matches"][0]
+assert match["matched"] and match["termination"] == "matched", match
+assert m["peers"][0]["views_received"] == 10, m["peers"]
+assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
+print(f"ok: relative pose error {d['error_m']:.3f} m / {d['error_deg']:.2f} deg; team ATE {s['ate_team_m']:.3f} m")
+PY
+    ;;
+  tum_bad_input)
+    # A sequence without its images stops the run before any process starts, naming the file.
+    mkdir -p "$tmp/seq"
+    printf '# timestamp filename\n1.0 rgb/1.png\n2.0 rgb/2.png\n' > "$tmp/seq/rgb.txt"
+    printf '# timestamp filename\n1.0 depth/1.png\n2.0 depth/2.png\n' > "$tmp/seq/depth.txt"
+    printf '1.0 0 0 0 0 0 0 1\n2.0 0.1 0 0 0 0 0 1\n' > "$tmp/seq/groundtruth.txt"
+    exp="$(dirname "$0")/../bringup/experiments/tum_cabinet_2robots.yaml"
+    timeout 60 "$bin" run "$exp" --dataset "$tmp/seq" --out "$tmp/out" > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"
+    code=$?
+    [ "$code" = 2 ] || { echo "FAIL exit code $code, expected 2"; cat "$tmp/stderr.txt"; exit 1; }
+    grep -q "seq" "$tmp/stderr.txt" || { echo "FAIL no path in the message"; cat "$tmp/stderr.txt"; exit 1; }
+    printf 'experiment:\n  name: x\n  dataset: rgbd/tum_fr3_cabinet\nrgbd:\n  robots: 0\n' > "$tmp/bad.yaml"
+    timeout 60 "$bin" run "$tmp/bad.yaml" --out "$tmp/out" 2> "$tmp/err.txt"; code=$?
+    [ "$code" = 2 ] && grep -q "rgbd.robots" "$tmp/err.txt" || { echo "FAIL rc $code:"; cat "$tmp/err.txt"; exit 1; }
+    printf 'experiment:\n  name: x\n  dataset: rgbd/tum_fr3_cabinet\nrgbd: {}\nplayer:\n  first_frame: 3\n' > "$tmp/bad2.yaml"
+    timeout 60 "$bin" run "$tmp/bad2.yaml" --out "$tmp/out" 2> "$tmp/err2.txt"; code=$?
+    [ "$code" = 2 ] && grep -q "player.first_frame" "$tmp/err2.txt" || { echo "FAIL rc $code:"; cat "$tmp/err2.txt"; exit 1; }
     echo "ok: $(cat "$tmp/stderr.txt")"
     ;;
   objects_bad_config)

@@ -16,6 +16,7 @@
 #include <set>
 #include <thread>
 
+#include "mapping_run.h"
 #include "object_report.h"
 #include "online_timeline.h"
 #include "process.h"
@@ -126,7 +127,6 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root,
   const bool clouds = objs.exchange == Exchange::kPointClouds;
   std::vector<uint32_t> team(world.robots.size());
   std::iota(team.begin(), team.end(), 0u);
-  const std::string bin = ExecutableDir();
   robots->resize(world.robots.size());
   const std::string channel = out + "/channel.json";
   WriteChannel(world, cfg.range_m > 0 ? cfg.range_m : world.params.comm_range_m, channel);
@@ -198,97 +198,28 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root,
       << "\n  max_range_m: " << world.params.camera.max_range_m << "\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
-  ChildProcess* clock_process = clock_out;
-  {
-    ChildProcess& clock = *clock_out;
-    clock.name = "clock";
-    clock.argv = {bin + "/rendezvous_container",
-                  "--robot",
-                  "0",
-                  "--domain",
-                  std::to_string(cfg.domain_base + 100),
-                  "--components",
-                  "clock",
-                  "--params",
-                  clock_dir + "/params.yaml",
-                  "--out",
-                  clock_dir,
-                  "--status-period",
-                  "10",
-                  "--partition",
-                  session};
-    clock.log_path = clock_dir + "/clock.log";
-    Spawn(&clock);
-    all->push_back(&clock);
-    clock_process = &clock;
-  }
+  ConfigureContainer(clock_out, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session,
+                     "clock.log");
+  Spawn(clock_out);
+  all->push_back(clock_out);
+  std::vector<MissionProcesses> mission;
   for (auto& m : *robots) {
-    auto configure = [&](ChildProcess* c, const std::string& name, const std::string& components) {
-      c->name = name + std::to_string(m.id);
-      c->argv = {bin + "/rendezvous_container",
-                 "--robot",
-                 std::to_string(m.id),
-                 "--domain",
-                 std::to_string(cfg.domain_base + static_cast<int>(m.id)),
-                 "--components",
-                 components,
-                 "--params",
-                 m.dir + "/params.yaml",
-                 "--out",
-                 m.dir,
-                 "--status-period",
-                 "10",
-                 "--partition",
-                 session};
-      c->log_path = m.dir + "/" + name + ".log";
-    };
-    configure(&m.radio, "radio", "mission_radio");
+    const int domain = cfg.domain_base + static_cast<int>(m.id);
+    ConfigureContainer(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio",
+                       m.dir, session, "radio.log");
     // One process, one participant: the front-end's streams to the mapper stay intra-process.
-    configure(&m.mapper, "mapper",
-              clouds ? "sim_frontend,object_mapper,team_optimizer,map_export,cloud_exchange"
-                     : "sim_frontend,object_mapper,team_optimizer,map_export");
+    ConfigureContainer(&m.mapper, "mapper" + std::to_string(m.id), m.id, domain,
+                       clouds
+                           ? "sim_frontend,object_mapper,team_optimizer,map_export,cloud_exchange"
+                           : "sim_frontend,object_mapper,team_optimizer,map_export",
+                       m.dir, session, "mapper.log");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
     all->push_back(&m.radio);
+    mission.push_back({&m.mapper, &m.radio});
   }
-  const auto t0 = Clock::now();
-  auto last = t0;
-  std::string failure;
-  while (failure.empty()) {
-    size_t running = 0;
-    for (auto& m : *robots) {
-      if (Poll(&m.mapper)) {
-        ++running;
-      } else if (m.mapper.exit_code != 0) {
-        failure = m.mapper.name + " exited with code " + std::to_string(m.mapper.exit_code) +
-                  " (see " + m.mapper.log_path + ")";
-      }
-      if (!Poll(&m.radio) && m.radio.exit_code != 0 && failure.empty()) {
-        failure = m.radio.name + " exited with code " + std::to_string(m.radio.exit_code) +
-                  " (see " + m.radio.log_path + ")";
-      }
-    }
-    if (!Poll(clock_process) && clock_process->exit_code != 0 && failure.empty()) {
-      failure = "the clock exited with code " + std::to_string(clock_process->exit_code) +
-                " (see " + clock_process->log_path + ")";
-    }
-    if (running == 0) break;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (Interrupted()) failure = "interrupted";
-    if (elapsed > cfg.timeout_s)
-      failure = "mapping timed out after " + std::to_string(cfg.timeout_s) + " s";
-    if (verbose && Clock::now() - last > std::chrono::seconds(5)) {
-      std::fprintf(stderr, "[run] mapping %.0f s: %zu/%zu robots still mapping (clock: see %s)\n",
-                   elapsed, running, robots->size(), clock_process->log_path.c_str());
-      last = Clock::now();
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  for (auto& m : *robots) Stop(&m.mapper, std::chrono::milliseconds(5000));
-  for (auto& m : *robots) Stop(&m.radio, std::chrono::milliseconds(3000));
-  Stop(clock_process, std::chrono::milliseconds(3000));
-  return failure;
+  return WaitForMission(mission, clock_out, cfg.timeout_s, verbose);
 }
 
 // Robots joined by inter-robot factors: per robot id, the number of its connected team.

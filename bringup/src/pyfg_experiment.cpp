@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "mapping_run.h"
 #include "process.h"
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/assignment.h"
@@ -30,6 +31,7 @@
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/radio/channel.h"
 #include "team_run.h"
+#include "team_solve.h"
 
 namespace rendezvous::cli {
 namespace {
@@ -146,7 +148,6 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
   const uint32_t n = static_cast<uint32_t>(d.robots.size());
   std::vector<uint32_t> team(n);
   std::iota(team.begin(), team.end(), 0u);
-  const std::string bin = ExecutableDir();
   const std::string channel = std::filesystem::absolute(out + "/channel.json").string();
   WriteChannel(d, LinkSection::FromParams(root.Section("radio")), channel);
   std::vector<std::string> consumers;
@@ -190,88 +191,24 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\n  channel: " << channel << "\n  expect_optimizer: 0\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
-  auto configure = [&](ChildProcess* c, const std::string& name, uint32_t robot, int domain,
-                       const std::string& components, const std::string& dir) {
-    c->name = name;
-    c->argv = {bin + "/rendezvous_container",
-               "--robot",
-               std::to_string(robot),
-               "--domain",
-               std::to_string(domain),
-               "--components",
-               components,
-               "--params",
-               dir + "/params.yaml",
-               "--out",
-               dir,
-               "--status-period",
-               "10",
-               "--partition",
-               session};
-    c->log_path = dir + "/" + (name == "clock" ? std::string("clock") : name.substr(0, 5)) + ".log";
-  };
-  configure(clock, "clock", 0, cfg.domain_base + 100, "clock", clock_dir);
+  ConfigureContainer(clock, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session,
+                     "clock.log");
   Spawn(clock);
   all->push_back(clock);
   for (auto& m : *robots) {
     const int domain = cfg.domain_base + static_cast<int>(m.id);
-    configure(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio", m.dir);
-    configure(&m.mapper, "mapper" + std::to_string(m.id), m.id, domain,
-              "pyfg_player,point_landmark_mapper", m.dir);
-    m.radio.log_path = m.dir + "/radio.log";
-    m.mapper.log_path = m.dir + "/mapper.log";
+    ConfigureContainer(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio",
+                       m.dir, session, "radio.log");
+    ConfigureContainer(&m.mapper, "mapper" + std::to_string(m.id), m.id, domain,
+                       "pyfg_player,point_landmark_mapper", m.dir, session, "mapper.log");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);
     all->push_back(&m.radio);
   }
-  const auto t0 = Clock::now();
-  auto last = t0;
-  std::string failure;
-  while (failure.empty()) {
-    size_t running = 0;
-    for (auto& m : *robots) {
-      if (Poll(&m.mapper)) {
-        ++running;
-      } else if (m.mapper.exit_code != 0) {
-        failure = m.mapper.name + " exited with code " + std::to_string(m.mapper.exit_code) +
-                  " (see " + m.mapper.log_path + ")";
-      }
-      if (!Poll(&m.radio) && m.radio.exit_code != 0 && failure.empty())
-        failure = m.radio.name + " exited with code " + std::to_string(m.radio.exit_code) +
-                  " (see " + m.radio.log_path + ")";
-    }
-    if (!Poll(clock) && clock->exit_code != 0 && failure.empty())
-      failure = "the clock exited with code " + std::to_string(clock->exit_code) + " (see " +
-                clock->log_path + ")";
-    if (running == 0) break;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (Interrupted()) failure = "interrupted";
-    if (elapsed > cfg.timeout_s)
-      failure = "mapping timed out after " + std::to_string(cfg.timeout_s) + " s";
-    if (verbose && Clock::now() - last > std::chrono::seconds(5)) {
-      std::fprintf(stderr, "[run] mapping %.0f s: %zu/%zu robots still mapping (clock: see %s)\n",
-                   elapsed, running, robots->size(), clock->log_path.c_str());
-      last = Clock::now();
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  for (auto& m : *robots) Stop(&m.mapper, std::chrono::milliseconds(5000));
-  for (auto& m : *robots) Stop(&m.radio, std::chrono::milliseconds(3000));
-  Stop(clock, std::chrono::milliseconds(3000));
-  return failure;
-}
-
-PoseGraph Subgraph(const PoseGraph& g, const std::set<uint32_t>& robots, bool inter_robot) {
-  PoseGraph s;
-  for (size_t i = 0; i < g.NumVariables(); ++i) {
-    if (robots.count(g.KeyAt(i).robot_id)) s.AddVariable(g.KeyAt(i), g.Estimate(i));
-  }
-  for (const auto& f : g.factors()) {
-    if (!inter_robot && f.IsInterRobot()) continue;
-    if (robots.count(f.from.robot_id) && robots.count(f.to.robot_id)) s.AddFactor(f);
-  }
-  return s;
+  std::vector<MissionProcesses> mission;
+  for (auto& m : *robots) mission.push_back({&m.mapper, &m.radio});
+  return WaitForMission(mission, clock, cfg.timeout_s, verbose);
 }
 
 // An estimate of the whole graph, scored against the motion capture.
@@ -483,44 +420,21 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   }
   const double mapping_s = std::chrono::duration<double>(Clock::now() - t_start).count();
 
-  // The team's graph from the robots' files; a constraint in both robots' files counts once.
-  PoseGraph graph;
-  std::vector<PoseGraph> locals;
-  std::map<uint32_t, Json> missions;
-  for (const auto& m : robots) {
-    const PoseGraph g = ReadG2o(m.dir + "/graph.g2o", {G2oKeyFormat::kGtsamSymbol, m.id});
-    for (size_t i = 0; i < g.NumVariables(); ++i) {
-      if (g.KeyAt(i).robot_id == m.id) graph.AddVariable(g.KeyAt(i), g.Estimate(i));
-    }
-    missions[m.id] = ReadJsonFile(m.dir + "/mission.json");
-    locals.push_back(g);
+  std::vector<std::pair<uint32_t, std::string>> dirs;
+  for (const auto& m : robots) dirs.push_back({m.id, m.dir});
+  TeamSolve solved = SolveTeams(dirs, cfg, out, verbose);
+  if (!solved.failure.empty()) {
+    std::fprintf(stderr, "[run] failed: %s\n", solved.failure.c_str());
+    return 1;
   }
-  std::set<std::pair<Key, Key>> seen;
-  for (const auto& g : locals) {
-    for (const auto& f : g.factors()) {
-      if (!graph.HasVariable(f.from) || !graph.HasVariable(f.to)) continue;
-      if (f.IsInterRobot() && !seen.insert({f.from, f.to}).second) continue;
-      graph.AddFactor(f);
-    }
-  }
-  WriteG2o(graph, out + "/team_graph.g2o", G2oKeyFormat::kGtsamSymbol);
-  UnionFind uf(n);
-  for (const auto& f : graph.factors()) {
-    if (f.IsInterRobot()) uf.Union(f.from.robot_id, f.to.robot_id);
-  }
-  const std::vector<int> label = uf.Labels();
-  std::map<int, std::set<uint32_t>> team_of;
-  for (uint32_t r = 0; r < n; ++r) team_of[label[r]].insert(r);
-  std::vector<std::set<uint32_t>> teams, singles;
-  for (const auto& [l, members] : team_of) teams.push_back(members);
+  const PoseGraph& graph = solved.graph;
+  const std::vector<std::set<uint32_t>>& teams = solved.teams;
+  std::vector<std::set<uint32_t>> singles;
   for (uint32_t r = 0; r < n; ++r) singles.push_back({r});
-
-  // Each team: centralized optimum and Distributed Gauss-Seidel over DDS; a robot that met no
-  // one keeps its own optimum. Each robot alone: its own graph without inter-robot constraints.
-  std::vector<Pose3> distributed = graph.estimates(), centralized = graph.estimates(),
-                     alone = graph.estimates();
-  const std::vector<Pose3> odometry = graph.estimates();
-  Json teams_json = Json::array(), procs = Json::array();
+  const std::vector<Pose3>&distributed = solved.distributed, &centralized = solved.centralized,
+        &alone = solved.alone, &odometry = solved.odometry;
+  std::map<uint32_t, Json>& missions = solved.missions;
+  Json procs = Json::array();
   for (auto* c : all) {
     Json p;
     p["name"] = c->name;
@@ -529,49 +443,7 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
     p["max_rss_bytes"] = static_cast<int64_t>(c->max_rss_kb) * 1024;
     procs.push_back(std::move(p));
   }
-  for (const auto& members : teams) {
-    const PoseGraph sub = Subgraph(graph, members, true);
-    std::vector<Pose3> central = optimizer::ChordalInitialization(sub);
-    const optimizer::Summary cs = optimizer::SolveCentralized(sub, &central);
-    std::vector<Pose3> dist = central;
-    Json t;
-    t["robots"] = members;
-    t["inter_robot_constraints"] = sub.NumInterRobotFactors();
-    t["centralized_termination"] = optimizer::ToString(cs.termination);
-    if (members.size() >= 2) {
-      const uint32_t lead = *members.begin();
-      const std::string dir = out + "/optimizer/team" + std::to_string(lead);
-      std::filesystem::create_directories(dir);
-      if (verbose)
-        std::fprintf(stderr, "[run] optimizing team %s over DDS\n",
-                     YamlList({members.begin(), members.end()}).c_str());
-      TeamRun run = RunTeamOverDds(
-          sub, cfg, dir,
-          cfg.name + "-dgs" + std::to_string(lead) + "-" + std::to_string(::getpid()), verbose);
-      if (!run.failure.empty()) {
-        std::fprintf(stderr, "[run] failed: %s\n", run.failure.c_str());
-        return 1;
-      }
-      dist = run.poses;
-      for (const char* k : {"iterations", "messages", "bytes_sent", "wall_time_s"}) {
-        if (run.report.contains(k)) t[k] = std::move(run.report[k]);
-      }
-      for (Json& p : run.report["processes"]) procs.push_back(std::move(p));
-    }
-    t["cost_distributed"] = optimizer::ChordalCost(sub, dist);
-    t["cost_centralized"] = optimizer::ChordalCost(sub, central);
-    teams_json.push_back(std::move(t));
-    for (size_t i = 0; i < sub.NumVariables(); ++i) {
-      distributed[graph.IndexOf(sub.KeyAt(i))] = dist[i];
-      centralized[graph.IndexOf(sub.KeyAt(i))] = central[i];
-    }
-  }
-  for (uint32_t r = 0; r < n; ++r) {
-    const PoseGraph own = Subgraph(graph, {r}, false);
-    std::vector<Pose3> est = optimizer::ChordalInitialization(own);
-    optimizer::SolveCentralized(own, &est);
-    for (size_t i = 0; i < own.NumVariables(); ++i) alone[graph.IndexOf(own.KeyAt(i))] = est[i];
-  }
+  for (Json& p : solved.processes) procs.push_back(std::move(p));
 
   // ---- Scores against the motion capture. ----
   const Scored sd = Score(graph, distributed, d, teams), sc = Score(graph, centralized, d, teams),
@@ -590,7 +462,7 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   report["edges"] = graph.NumFactors();
   report["inter_robot_edges"] = graph.NumInterRobotFactors();
   report["mapping_time_s"] = mapping_s;
-  report["teams"] = std::move(teams_json);
+  report["teams"] = std::move(solved.teams_json);
   double team_sq = 0, central_sq = 0, alone_sq = 0, odo_sq = 0, per_robot_sq = 0;
   size_t poses = 0;
   for (uint32_t r = 0; r < n; ++r) {

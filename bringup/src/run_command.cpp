@@ -31,6 +31,7 @@
 #include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/simulator/grid_world.h"
+#include "rgbd_experiment.h"
 #include "team_run.h"
 
 namespace rendezvous::cli {
@@ -73,6 +74,8 @@ int Run(const RunArgs& args) {
 
     if (cfg.dataset == "objects")
       return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);
+    if (IsRgbdExperiment(ParamNode::LoadFile(args.experiment)))
+      return RunRgbdExperiment(cfg, args.experiment, out, verbose);
     if (IsPyfgDataset(cfg.dataset)) return RunPyfgExperiment(cfg, args.experiment, out, verbose);
 
     // The team's graph.

@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "mapping_run.h"
 #include "process.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
@@ -75,7 +76,6 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     neighbours[f.to.robot_id].insert(f.from.robot_id);
   }
   // Per-robot inputs.
-  const std::string bin = ExecutableDir();
   std::vector<Robot> robots;
   for (size_t i = 0; i < team.size(); ++i) {
     Robot r;
@@ -111,27 +111,10 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   std::vector<ChildProcess*> all;
   for (auto& r : robots) {
     // The same container executable, loading one component: the optimizer or the radio.
-    auto configure = [&](ChildProcess* c, const std::string& name, const std::string& component) {
-      c->name = name + std::to_string(r.id);
-      c->argv = {bin + "/rendezvous_container",
-                 "--robot",
-                 std::to_string(r.id),
-                 "--domain",
-                 std::to_string(r.domain),
-                 "--components",
-                 component,
-                 "--params",
-                 r.dir + "/params.yaml",
-                 "--out",
-                 r.dir,
-                 "--status-period",
-                 "2",
-                 "--partition",
-                 session};
-      c->log_path = r.dir + "/" + component + ".log";
-    };
-    configure(&r.container, "robot", "optimizer");
-    configure(&r.radio, "radio", "radio");
+    ConfigureContainer(&r.container, "robot" + std::to_string(r.id), r.id, r.domain, "optimizer",
+                       r.dir, session, "optimizer.log", 2);
+    ConfigureContainer(&r.radio, "radio" + std::to_string(r.id), r.id, r.domain, "radio", r.dir,
+                       session, "radio.log", 2);
     Spawn(&r.radio);
     Spawn(&r.container);
     all.push_back(&r.container);

@@ -149,40 +149,19 @@ std::vector<RelativePoseFactor> ObservationFactors(const RobotRun& run, const Ro
   const auto* model = run.Model();
   if (!model) return out;
   const Points model_points = model->Points();
-  objects::ModelAlignmentParams ap;
-  ap.use_global = false;
-  ap.yaw_hypotheses = 0;  // the model's axes are the odometry's, not upright
-  ap.max_tilt_from_guess_rad = M_PI;
-  ap.min_model_coverage = 0.0;  // a full model seen from one side
-  Matrix6 fallback = Matrix6::Zero();
-  fallback.diagonal() << Eigen::Vector3d::Constant(std::pow(params.observation_sigma_t_m, -2)),
-      Eigen::Vector3d::Constant(std::pow(params.observation_sigma_r_rad, -2));
+  objects::ObservationParams op;
+  op.align = params.align_observations;
+  op.sigma_t_m = params.observation_sigma_t_m;
+  op.sigma_r_rad = params.observation_sigma_r_rad;
   for (int k : model->keyframes()) {
     const auto& seg = run.segments[static_cast<size_t>(k)];
     if (seg.empty()) continue;
     ++local.frames;
-    RelativePoseFactor f;
-    f.from = Key::Pose(run.robot, static_cast<uint64_t>(k));
-    f.to = Key::Object(run.robot, 0);
-    const Pose3 guess =
-        run.T_odom_camera[static_cast<size_t>(k)].Inverse() * model->T_world_object();
-    f.T_from_to = guess;
-    f.information = fallback;
-    if (params.align_observations) {
-      const objects::ModelAlignmentSummary a =
-          objects::AlignModel(model_points, seg, ap, objects::InitialGuess{guess, {0, 0, 0}});
-      if (a.termination == objects::ModelAlignmentTermination::kAligned) {
-        f.T_from_to = a.T_scene_model;
-        f.information = a.information;
-        ++local.aligned;
-      } else {
-        ++local.fallback;
-      }
-    } else {
-      ++local.fallback;
-    }
-    f.ComputeIsotropicWeights();
-    out.push_back(f);
+    bool aligned = false;
+    out.push_back(objects::ObservationFactor(
+        model_points, model->T_world_object(), run.T_odom_camera[static_cast<size_t>(k)], seg,
+        Key::Pose(run.robot, static_cast<uint64_t>(k)), Key::Object(run.robot, 0), op, &aligned));
+    ++(aligned ? local.aligned : local.fallback);
   }
   if (stats) *stats = local;
   return out;

@@ -1,0 +1,36 @@
+// The mission's processes on this host, shared by the object, PyFG and RGB-D experiments: one
+// rendezvous_container per robot process (its folder holds params.yaml and its outputs), and
+// the wait for the robots' mapping containers with failures, time-out and progress.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "process.h"
+
+namespace rendezvous::cli {
+
+/// `c` runs `components` in a rendezvous_container for `robot` on DDS `domain`, reading
+/// dir/params.yaml, writing into dir (its log: dir/log_name), on the DDS partition `session`,
+/// printing its components' status every status_period_s.
+void ConfigureContainer(ChildProcess* c, const std::string& name, uint32_t robot, int domain,
+                        const std::string& components, const std::string& dir,
+                        const std::string& session, const std::string& log_name,
+                        int status_period_s = 10);
+
+/// One robot's mission processes: the mapping container (the mission ends when every robot's
+/// has exited) and its radio.
+struct MissionProcesses {
+  ChildProcess* mapper = nullptr;
+  ChildProcess* radio = nullptr;
+};
+
+/// Waits for every mapper to exit; a process that exits non-zero (the clock's too), an
+/// interrupt or timeout_s (from now) ends the wait. Then stops the mappers, the radios and the
+/// clock. Returns the failure ("" when every mapper finished).
+std::string WaitForMission(const std::vector<MissionProcesses>& robots, ChildProcess* clock,
+                           double timeout_s, bool verbose);
+
+}  // namespace rendezvous::cli

@@ -688,9 +688,9 @@
     <!-- Object models and keyframe views (object_discovery -> model_matcher on the robot's
          domain, and what the matchers share over the radio): samples of tens of kB, one
          instance per robot, every one needed: keep all, reliable, volatile; heartbeats every
-         5 ms for the lockstep acknowledgements; no data-sharing (measured: with Fast DDS 2.9's
-         automatic data-sharing between processes the radio's deliveries of these samples were
-         never acknowledged after the seventh). -->
+         5 ms for the lockstep acknowledgements. (Measured: with the default profile, keep last
+         10, and views keyed per keyframe, the radios' deliveries stopped being acknowledged
+         after the seventh sample.) -->
     <data_writer profile_name="rt/rendezvous/object_models">
       <times>
         <heartbeatPeriod>
@@ -718,9 +718,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/object_models">
@@ -741,9 +738,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_reader>
     <data_writer profile_name="rt/rendezvous/object_views">
@@ -773,9 +767,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/object_views">
@@ -796,9 +787,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_reader>
     <data_writer profile_name="rt/rendezvous/shared_object_models">
@@ -828,9 +816,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/shared_object_models">
@@ -851,9 +836,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_reader>
     <data_writer profile_name="rt/rendezvous/shared_object_views">
@@ -883,9 +865,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/shared_object_views">
@@ -906,9 +885,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <data_sharing>
-          <kind>OFF</kind>
-        </data_sharing>
       </qos>
     </data_reader>
     <!-- Loop closures addressed to one robot: each robot's latest sets, for late joiners too. -->

@@ -40,8 +40,8 @@ std::string WaitForMission(const std::vector<MissionProcesses>& robots, ChildPro
   std::string failure;
   auto exited = [&](const ChildProcess* c, const std::string& what) {
     if (failure.empty())
-      failure = what + " exited with code " + std::to_string(c->exit_code) + " (see " +
-                c->log_path + ")";
+      failure =
+          what + " exited with code " + std::to_string(c->exit_code) + " (see " + c->log_path + ")";
   };
   while (failure.empty()) {
     size_t running = 0;
@@ -57,7 +57,8 @@ std::string WaitForMission(const std::vector<MissionProcesses>& robots, ChildPro
     if (!failure.empty() || running == 0) break;
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     if (Interrupted()) failure = "interrupted";
-    if (elapsed > timeout_s) failure = "mapping timed out after " + std::to_string(timeout_s) + " s";
+    if (elapsed > timeout_s)
+      failure = "mapping timed out after " + std::to_string(timeout_s) + " s";
     if (verbose && Clock::now() - last > std::chrono::seconds(5)) {
       std::fprintf(stderr, "[run] mapping %.0f s: %zu/%zu robots still mapping%s%s%s\n", elapsed,
                    running, robots.size(), clock ? " (clock: see " : "",

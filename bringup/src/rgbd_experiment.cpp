@@ -82,11 +82,6 @@ void WriteFile(const std::string& path, const std::string& text) {
   if (!f) throw IoError("cannot write " + path);
 }
 
-Json PoseJson(const Pose3& T) {
-  const Eigen::Quaterniond q(T.R);
-  return Json{{"t", {T.t.x(), T.t.y(), T.t.z()}}, {"q_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
-}
-
 }  // namespace
 
 bool IsRgbdExperiment(const ParamNode& root) { return root.Has("rgbd"); }
@@ -103,8 +98,8 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   const ParamNode discovery = root.Section("discovery");
   for (const char* k : {"mode", "clocked"})
     if (discovery.Has(k)) throw ConfigError(discovery.Where(k), "set by the experiment");
-  const std::string dataset = std::filesystem::exists(cfg.dataset) ? cfg.dataset
-                                                                   : DataPath(cfg.dataset);
+  const std::string dataset =
+      std::filesystem::exists(cfg.dataset) ? cfg.dataset : DataPath(cfg.dataset);
   if (!std::filesystem::is_directory(dataset))
     throw ConfigError("experiment.dataset",
                       "'" + cfg.dataset + "' is not a folder (nor one under " + DataRoot() + ")");
@@ -116,8 +111,8 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   for (const frontend::Frame& f : truth.frames())
     for (const std::string& path : {f.rgb_path, f.depth_path})
       if (!std::filesystem::exists(path))
-        throw IoError(path + ": missing (frame " + std::to_string(f.index) + " of " +
-                      dataset_abs + ")");
+        throw IoError(path + ": missing (frame " + std::to_string(f.index) + " of " + dataset_abs +
+                      ")");
   const uint32_t n = static_cast<uint32_t>(rs.robots);
   if (frames < 3 * n)
     throw ConfigError("rgbd.robots", std::to_string(frames) + " frames are too few for " +
@@ -189,20 +184,22 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
         "\nmission_radio:\n  team_domain: " + std::to_string(cfg.domain_base + 100) +
         "\n  session: " + session + "\n  team: " + YamlList(team) +
         "\n  bytes_per_second: " + std::to_string(cfg.bytes_per_second) +
-        "\n  loss: " + std::to_string(cfg.loss) + "\n  seed: " + std::to_string(cfg.seed * 1000 + m.id) +
-        "\n  channel: " + channel + "\n  object_models: true\n  expect_optimizer: 0\n";
+        "\n  loss: " + std::to_string(cfg.loss) +
+        "\n  seed: " + std::to_string(cfg.seed * 1000 + m.id) + "\n  channel: " + channel +
+        "\n  object_models: true\n  expect_optimizer: 0\n";
     WriteFile(m.dir + "/params.yaml", p);
   }
   ChildProcess clock;
-  ConfigureContainer(&clock, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session, "clock.log");
+  ConfigureContainer(&clock, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session,
+                     "clock.log");
   Spawn(&clock);
   std::vector<ChildProcess*> all{&clock};
   for (auto& m : robots) {
     const int domain = cfg.domain_base + static_cast<int>(m.id);
-    ConfigureContainer(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio", m.dir,
-              session, "radio.log");
+    ConfigureContainer(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio",
+                       m.dir, session, "radio.log");
     ConfigureContainer(&m.mapper, "mapper" + std::to_string(m.id), m.id, domain,
-              "rgbd_player,object_discovery,model_matcher", m.dir, session, "mapper.log");
+                       "rgbd_player,object_discovery,model_matcher", m.dir, session, "mapper.log");
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all.push_back(&m.mapper);
@@ -239,7 +236,8 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   };
   auto truth_traj = [&](const SplitRobot& m) {
     Trajectory t;
-    for (std::size_t i = m.first; i <= m.last; ++i) t.push_back({truth.frame(i).stamp, truth_of(i)});
+    for (std::size_t i = m.first; i <= m.last; ++i)
+      t.push_back({truth.frame(i).stamp, truth_of(i)});
     return t;
   };
   Json report;
@@ -258,20 +256,20 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
     Json r;
     r["first_frame"] = m.first;
     r["last_frame"] = m.last;
-    for (const auto& [name, est] : {std::pair<const char*, const std::vector<Pose3>*>{
-                                        "ate_m", &solved.distributed},
-                                    {"ate_centralized_m", &solved.centralized},
-                                    {"ate_alone_m", &solved.alone},
-                                    {"ate_odometry_m", &solved.odometry}}) {
+    for (const auto& [name, est] :
+         {std::pair<const char*, const std::vector<Pose3>*>{"ate_m", &solved.distributed},
+          {"ate_centralized_m", &solved.centralized},
+          {"ate_alone_m", &solved.alone},
+          {"ate_odometry_m", &solved.odometry}}) {
       const Trajectory e = poses_of(*est, m);
-      report[name][k] = e.size() >= 3 ? eval::ComputeAte(truth_traj(m), e).translation.rmse
-                                      : std::nan("");
+      report[name][k] =
+          e.size() >= 3 ? eval::ComputeAte(truth_traj(m), e).translation.rmse : std::nan("");
     }
     const Json& mission = solved.missions[m.id];
-    for (const char* f : {"keyframes", "models", "observation_factors",
-                          "observation_factors_aligned", "inter_robot_constraints", "matches",
-                          "model_list_bytes_sent", "view_bytes_sent", "views_shared",
-                          "rejected_samples"})
+    for (const char* f :
+         {"keyframes", "models", "observation_factors", "observation_factors_aligned",
+          "inter_robot_constraints", "matches", "model_list_bytes_sent", "view_bytes_sent",
+          "views_shared", "rejected_samples"})
       if (mission.contains(f)) r[f] = mission[f];
     report["robot_results"][k] = std::move(r);
   }
@@ -284,17 +282,17 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
     const Key k = Key::Pose(m.id, 0);
     Json j;
     const Pose3 T_true = truth_of(m.first);
-    j["T_true"] = PoseJson(T_true);
+    j["T_true"] = PoseToJson(T_true);
     bool same_team = false;
     for (const auto& t : solved.teams) same_team = same_team || (t.count(0) && t.count(m.id));
     j["connected"] = same_team;
     if (same_team && graph.HasVariable(k0) && graph.HasVariable(k)) {
-      for (const auto& [name, est] : {std::pair<const char*, const std::vector<Pose3>*>{
-                                          "distributed", &solved.distributed},
-                                      {"centralized", &solved.centralized}}) {
+      for (const auto& [name, est] :
+           {std::pair<const char*, const std::vector<Pose3>*>{"distributed", &solved.distributed},
+            {"centralized", &solved.centralized}}) {
         const Pose3 T = (*est)[graph.IndexOf(k0)].Inverse() * (*est)[graph.IndexOf(k)];
         const Pose3 d = T_true.Inverse() * T;
-        j[name] = {{"T", PoseJson(T)},
+        j[name] = {{"T", PoseToJson(T)},
                    {"error_m", (T.t - T_true.t).norm()},
                    {"error_deg", Eigen::AngleAxisd(d.R).angle() * kRadToDeg}};
       }
@@ -306,9 +304,9 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   // placement of the robots counts, unlike the per-robot ATEs above).
   for (const auto& t : solved.teams) {
     if (!t.count(0) || t.size() < 2) continue;
-    for (const auto& [name, est] : {std::pair<const char*, const std::vector<Pose3>*>{
-                                        "ate_team_m", &solved.distributed},
-                                    {"ate_team_centralized_m", &solved.centralized}}) {
+    for (const auto& [name, est] :
+         {std::pair<const char*, const std::vector<Pose3>*>{"ate_team_m", &solved.distributed},
+          {"ate_team_centralized_m", &solved.centralized}}) {
       Trajectory ref, e;
       for (const auto& m : robots) {
         if (!t.count(m.id)) continue;
@@ -349,8 +347,8 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
     std::printf("%-7s %9.3f %9.3f %9.3f %9.3f %11lld\n", k.c_str(),
                 report["ate_m"][k].get<double>(), report["ate_centralized_m"][k].get<double>(),
                 report["ate_alone_m"][k].get<double>(), report["ate_odometry_m"][k].get<double>(),
-                static_cast<long long>(JsonInteger(
-                    solved.missions[m.id]["inter_robot_constraints"], "mission.json")));
+                static_cast<long long>(
+                    JsonInteger(solved.missions[m.id]["inter_robot_constraints"], "mission.json")));
   }
   for (const auto& [k, j] : report["relative_pose"].items()) {
     if (j.contains("distributed"))

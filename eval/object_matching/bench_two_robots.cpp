@@ -50,17 +50,6 @@ PoseError Difference(const Pose3& est, const Pose3& truth) {
   return {e.t.norm(), Eigen::AngleAxisd(e.R).angle() * kRadToDeg};
 }
 
-Json ToJson(const Pose3& T) {
-  Json j = Json::object();
-  Json t = Json::array(), q = Json::array();
-  for (int i = 0; i < 3; ++i) t.push_back(T.t[i]);
-  const Eigen::Quaterniond qq = T.Quaternion();
-  for (double v : {qq.x(), qq.y(), qq.z(), qq.w()}) q.push_back(v);
-  j["position"] = std::move(t);
-  j["quaternion_xyzw"] = std::move(q);
-  return j;
-}
-
 Trajectory StampedTrajectory(const frontend::DatasetPlayer& player, std::size_t first,
                              const std::vector<Pose3>& poses) {
   Trajectory t;
@@ -517,7 +506,7 @@ int Run(int argc, char** argv) {
   mj["fitness_rmse_m"] = match.fitness_rmse_m;
   mj["overlap"] = match.overlap;
   mj["time_ms"] = match_ms;
-  mj["T_a_b"] = ToJson(match.T_a_b);
+  mj["T_a_b"] = PoseToJson(match.T_a_b);
   report["match"] = std::move(mj);
 
   // Wrong objects: must be rejected.
@@ -638,7 +627,7 @@ int Run(int argc, char** argv) {
     Json j = Json::object();
     j["relative_error_m"] = rel.t_m;
     j["relative_error_deg"] = rel.r_deg;
-    j["T_robot0_robot1"] = ToJson(p1[0]);
+    j["T_robot0_robot1"] = PoseToJson(p1[0]);
     j["ate_robot0_m"] = a0.translation.rmse;
     j["ate_robot1_m"] = a1.translation.rmse;
     j["ate_team_m"] = team.translation.rmse;
@@ -646,7 +635,7 @@ int Run(int argc, char** argv) {
     j["ate_robot1_unaligned_m"] = r1_none.translation.rmse;
     sol[name] = j;
   }
-  sol["T_robot0_robot1_true"] = ToJson(T_true_0_1);
+  sol["T_robot0_robot1_true"] = PoseToJson(T_true_0_1);
   sol["centralized"]["termination"] = optimizer::ToString(cs.termination);
   sol["centralized"]["iterations"] = cs.iterations;
   sol["centralized"]["wall_time_s"] = cs.wall_time_s;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/interfaces/se3.h"
 
 namespace rendezvous {
 
@@ -163,6 +164,12 @@ std::string JsonPath(const std::string& where, const std::string& key) {
 
 std::string JsonPath(const std::string& where, size_t index) {
   return where + "[" + std::to_string(index) + "]";
+}
+
+Json PoseToJson(const Pose3& T) {
+  const Eigen::Quaterniond q = T.Quaternion();
+  return Json{{"position", {T.t.x(), T.t.y(), T.t.z()}},
+              {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
 }
 
 }  // namespace rendezvous

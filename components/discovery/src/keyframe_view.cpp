@@ -9,8 +9,7 @@
 
 namespace rendezvous::discovery {
 
-std::vector<Eigen::Vector3f> ThinEvenly(const std::vector<Eigen::Vector3f>& points,
-                                        std::size_t n) {
+std::vector<Eigen::Vector3f> ThinEvenly(const std::vector<Eigen::Vector3f>& points, std::size_t n) {
   if (points.size() <= n || n == 0) return points;
   std::vector<Eigen::Vector3f> out;
   out.reserve(n);
@@ -105,8 +104,7 @@ void Validate(const KeyframeView& v) {
                        " values, not a multiple of 3");
   if (v.NumSegmentPoints() > kMaxViewSegmentPoints)
     throw MessageError(what + std::to_string(v.NumSegmentPoints()) +
-                       " segment points, above the limit " +
-                       std::to_string(kMaxViewSegmentPoints));
+                       " segment points, above the limit " + std::to_string(kMaxViewSegmentPoints));
   for (double k : {v.fx, v.fy})
     if (!(std::isfinite(k) && k > 0)) throw MessageError(what + "focal length not finite and > 0");
   if (!std::isfinite(v.cx) || !std::isfinite(v.cy))

@@ -31,9 +31,9 @@ bool ModelMatcherParams::IsValid(std::string* why) const {
 
 ModelMatcherParams ModelMatcherParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"min_object_overlap", "min_score", "min_ratio", "min_match_overlap",
-                     "object_view_frames", "yaw_hypotheses", "scene_radius_m",
-                     "align_observations", "observation_sigma_t_m", "observation_sigma_r_rad",
-                     "share_views", "max_objects"});
+                     "object_view_frames", "yaw_hypotheses", "scene_radius_m", "align_observations",
+                     "observation_sigma_t_m", "observation_sigma_r_rad", "share_views",
+                     "max_objects"});
   ModelMatcherParams p;
   VerifiedMatchParams& m = p.match;
   m.min_object_overlap = n.GetDouble("min_object_overlap", m.min_object_overlap);
@@ -149,7 +149,8 @@ std::vector<ModelPairMatch> ModelMatcher::MatchPeer(uint32_t peer) const {
   const discovery::ModelList& theirs = pm->second;
   const std::vector<discovery::KeyframeView> own_views = Values(own_views_);
   const std::vector<discovery::KeyframeView> peer_views = Values(pv->second);
-  const std::size_t na = std::min(own_->objects.size(), static_cast<std::size_t>(params_.max_objects));
+  const std::size_t na =
+      std::min(own_->objects.size(), static_cast<std::size_t>(params_.max_objects));
   const std::size_t nb =
       std::min(theirs.objects.size(), static_cast<std::size_t>(params_.max_objects));
   for (std::size_t i = 0; i < na; ++i) {

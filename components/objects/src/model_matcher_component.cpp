@@ -17,8 +17,8 @@
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/object_modelsPubSubTypes.h>
 
-#include <chrono>
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -66,11 +66,6 @@ struct Params {
   }
 };
 
-Json PoseJson(const Pose3& T) {
-  const Eigen::Quaterniond q(T.R);
-  return Json{{"t", {T.t.x(), T.t.y(), T.t.z()}}, {"q_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
-}
-
 class ModelMatcherComponent : public Component {
  public:
   uint32_t robot;
@@ -115,10 +110,9 @@ class ModelMatcherComponent : public Component {
         view_writer(*o.participant, dds::kSharedViewsTopic),
         keyframe_reader(*o.participant, dds::kKeyframesTopic,
                         [this](const msg::dds_::Keyframe_& s) { Queue(s, &keyframes_in); }),
-        own_model_reader(*o.participant, dds::kObjectModelsTopic,
-                         [this](const msg::dds_::ObjectModelList_& s) {
-                           Queue(s, &own_models_in);
-                         }),
+        own_model_reader(
+            *o.participant, dds::kObjectModelsTopic,
+            [this](const msg::dds_::ObjectModelList_& s) { Queue(s, &own_models_in); }),
         peer_model_reader(*o.participant, dds::kSharedModelsTopic,
                           [this](const msg::dds_::ObjectModelList_& s) {
                             if (s.robot_id() != robot) Queue(s, &peer_models_in);
@@ -201,8 +195,8 @@ class ModelMatcherComponent : public Component {
     }
     for (const auto& m : lists) {
       try {
-        if (m.robot_id() != robot) throw MessageError("object models of robot " +
-                                                      std::to_string(m.robot_id()));
+        if (m.robot_id() != robot)
+          throw MessageError("object models of robot " + std::to_string(m.robot_id()));
         matcher.SetOwnModels(discovery::CheckedModelList(m));
       } catch (const Error& e) {
         Reject(e.what());
@@ -259,8 +253,8 @@ class ModelMatcherComponent : public Component {
         peers_up.erase(e.peer());
         peers_told.erase(e.peer());
       }
-      link_log.push_back(
-          Json{{"t_s", static_cast<double>(e.stamp_ns()) * 1e-9}, {"peer", e.peer()}, {"up", e.up()}});
+      link_log.push_back(Json{
+          {"t_s", static_cast<double>(e.stamp_ns()) * 1e-9}, {"peer", e.peer()}, {"up", e.up()}});
     }
   }
 
@@ -353,7 +347,7 @@ class ModelMatcherComponent : public Component {
                {"verify_ms", m.verified.verify_ms}};
         if (m.verified.chosen >= 0)
           j["score"] = m.verified.hypotheses[static_cast<size_t>(m.verified.chosen)].score;
-        if (m.matched()) j["T_own_peer_object"] = PoseJson(s.T_a_b);
+        if (m.matched()) j["T_own_peer_object"] = PoseToJson(s.T_a_b);
         pairs.push_back(std::move(j));
         matches.push_back(std::move(m));
       }

@@ -32,7 +32,8 @@ discovery::Cloud CloudOf(const frontend::DepthImage& d, const CameraInfo& K, int
   c.width = (kWidth + stride - 1) / stride;
   c.height = (kHeight + stride - 1) / stride;
   for (int v = 0; v < d.height; v += stride)
-    for (int u = 0; u < d.width; u += stride) c.points.push_back(K.Backproject(u, v, d.at(u, v)).cast<float>());
+    for (int u = 0; u < d.width; u += stride)
+      c.points.push_back(K.Backproject(u, v, d.at(u, v)).cast<float>());
   return c;
 }
 
@@ -117,8 +118,7 @@ TEST(SceneFromViewsTest, RefusesViewsThatDoNotFit) {
   EXPECT_THROW(SceneFromViews(object, Eigen::Vector4d(0, -1, 0, 1), {v}, odd), ProblemError);
   discovery::KeyframeView other = v;
   other.fx *= 2;
-  EXPECT_THROW(SceneFromViews(object, Eigen::Vector4d(0, -1, 0, 1), {v, other}, {}),
-               ProblemError);
+  EXPECT_THROW(SceneFromViews(object, Eigen::Vector4d(0, -1, 0, 1), {v, other}, {}), ProblemError);
   // The view's stride must be a multiple of the cloud's.
   EXPECT_THROW(discovery::MakeKeyframeView(CloudOf(d, K, 2), K, 3, 6.0, {}), ValueError);
   EXPECT_THROW(discovery::MakeKeyframeView(CloudOf(d, K, 3), Camera(), 4, 6.0, {}), ValueError);
@@ -141,8 +141,10 @@ TEST(ModelMatcherTest, GraphHoldsOdometryObjectsAndAlignedObservations) {
     // The segment: the model seen from the camera, exactly.
     std::vector<Eigen::Vector3f> segment;
     for (const auto& q : model)
-      segment.push_back((CameraPose(k).Inverse() * (T_odom_object * q.cast<double>())).cast<float>());
-    discovery::KeyframeView v = discovery::MakeKeyframeView(CloudOf(Depth(0), K, 2), K, 4, 6.0, segment);
+      segment.push_back(
+          (CameraPose(k).Inverse() * (T_odom_object * q.cast<double>())).cast<float>());
+    discovery::KeyframeView v =
+        discovery::MakeKeyframeView(CloudOf(Depth(0), K, 2), K, 4, 6.0, segment);
     v.robot = 0;
     v.keyframe = static_cast<uint64_t>(k);
     v.model = 3;

@@ -15,6 +15,10 @@ namespace rendezvous {
 /// A JSON value whose object members keep insertion order (reports are read by people).
 using Json = nlohmann::ordered_json;
 
+struct Pose3;
+/// {"position": [x, y, z], "quaternion_xyzw": [x, y, z, w]}: a pose in a report.
+Json PoseToJson(const Pose3& T);
+
 /// Parses JSON text; throws ParseError naming `source`, the line and the reason.
 Json ParseJson(const std::string& text, const std::string& source = "<string>");
 /// Reads and parses a file; throws IoError or ParseError.

@@ -23,13 +23,13 @@ struct KeyframeView {
   uint32_t robot = 0;
   uint64_t keyframe = 0;
   uint64_t stamp_ns = 0;
-  int model = -1;                   ///< the model the segment joined, -1: none
-  Pose3 T_odom_camera;              ///< camera pose in the robot's odometry frame
+  int model = -1;                         ///< the model the segment joined, -1: none
+  Pose3 T_odom_camera;                    ///< camera pose in the robot's odometry frame
   double fx = 0, fy = 0, cx = 0, cy = 0;  ///< pinhole of the view's pixels
-  uint32_t stride = 1;              ///< view pixel (u, v) = camera pixel (stride u, stride v)
-  uint32_t width = 0, height = 0;   ///< view pixels
-  std::vector<uint16_t> depth_mm;   ///< row-major, 0: no depth
-  std::vector<int16_t> segment_mm;  ///< camera frame, x y z interleaved
+  uint32_t stride = 1;                    ///< view pixel (u, v) = camera pixel (stride u, stride v)
+  uint32_t width = 0, height = 0;         ///< view pixels
+  std::vector<uint16_t> depth_mm;         ///< row-major, 0: no depth
+  std::vector<int16_t> segment_mm;        ///< camera frame, x y z interleaved
 
   std::size_t NumSegmentPoints() const { return segment_mm.size() / 3; }
 };

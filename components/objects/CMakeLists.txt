@@ -56,3 +56,12 @@ add_library(objects_component src/model_matcher_component.cpp)
 target_link_libraries(objects_component PUBLIC objects_match discovery_conversions rendezvous_dds
   rendezvous_interfaces PRIVATE clock_follower rendezvous_idl rendezvous_idl_conversions)
 install(TARGETS objects_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+
+if(BUILD_TESTING)
+  # The component over in-process DDS on the clock (linked whole so that the registrations run).
+  rendezvous_add_test(objects_component_test
+    SOURCES test/model_matcher_component_test.cpp
+    LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,objects_component,clock_component>" objects_match
+         discovery_conversions clock_follower rendezvous_dds rendezvous_idl
+         rendezvous_idl_conversions)
+endif()

@@ -6,6 +6,7 @@ add_library(object_slam_core
   src/landmark_mapper.cpp
   src/map_alignment.cpp
   src/point_landmark_mapper.cpp
+  src/noise_estimation.cpp
 )
 target_include_directories(object_slam_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -21,6 +22,7 @@ if(BUILD_TESTING)
       test/landmark_mapper_test.cpp
       test/map_alignment_test.cpp
       test/point_landmark_mapper_test.cpp
+      test/noise_estimation_test.cpp
     LIBS object_slam_core optimizer_core)
 endif()
 

@@ -22,6 +22,8 @@ bool PointMapperParams::IsValid(std::string* why) const {
   if (!(min_shared_spread_m >= 0)) return fail("min_shared_spread_m must be >= 0");
   if (!(odometry_rotation_variance_scale > 0) || !std::isfinite(odometry_rotation_variance_scale))
     return fail("odometry_rotation_variance_scale must be finite and > 0");
+  std::string noise_why;
+  if (!noise_estimation.IsValid(&noise_why)) return fail("noise_estimation: " + noise_why);
   return true;
 }
 
@@ -46,16 +48,23 @@ PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
   p.min_shared_spread_m = n.GetDouble("min_shared_spread_m", p.min_shared_spread_m);
   if (!(p.min_shared_spread_m >= 0))
     throw ConfigError(n.Where("min_shared_spread_m"), "must be >= 0");
-  p.odometry_rotation_variance_scale =
-      n.GetDouble("odometry_rotation_variance_scale", p.odometry_rotation_variance_scale);
+  // A number, or `auto`: estimated (EstimateNoiseScales).
+  if (n.Has("odometry_rotation_variance_scale") &&
+      n.GetString("odometry_rotation_variance_scale", "") == "auto") {
+    p.estimate_odometry_rotation_variance_scale = true;
+  } else {
+    p.odometry_rotation_variance_scale =
+        n.GetDouble("odometry_rotation_variance_scale", p.odometry_rotation_variance_scale);
+  }
   if (!(p.odometry_rotation_variance_scale > 0) ||
       !std::isfinite(p.odometry_rotation_variance_scale))
-    throw ConfigError(n.Where("odometry_rotation_variance_scale"), "must be finite and > 0");
+    throw ConfigError(n.Where("odometry_rotation_variance_scale"),
+                      "must be finite and > 0, or auto");
   return p;
 }
 
 PointLandmarkMapper::PointLandmarkMapper(uint32_t robot, PointMapperParams params)
-    : robot_(robot), params_(params) {
+    : robot_(robot), params_(params), rotation_scale_(params.odometry_rotation_variance_scale) {
   std::string why;
   if (!params_.IsValid(&why)) throw ConfigError("point_landmark_mapper.mapper", why);
 }
@@ -77,11 +86,7 @@ void PointLandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
   f.from = Key::Pose(robot_, index - 1);
   f.to = Key::Pose(robot_, index);
   f.T_from_to = T_prev_this;
-  // Sigma' = D Sigma D with D = diag(1, 1, 1, c, c, c), c = sqrt(scale) (tangent order x y z
-  // rx ry rz): the rotation variances times scale, the correlations kept; Omega' = D^-1 Omega D^-1.
-  Vector6 d_inv = Vector6::Ones();
-  d_inv.tail<3>().setConstant(1.0 / std::sqrt(params_.odometry_rotation_variance_scale));
-  f.information = d_inv.asDiagonal() * information * d_inv.asDiagonal();
+  f.information = information;  // the log's; Graph() scales the rotation
   f.planar = true;
   f.ComputeIsotropicWeights();
   odometry_.push_back(f);
@@ -131,7 +136,9 @@ uint64_t PointLandmarkMapper::AddObservation(const PointObservation& o) {
   return l.index;
 }
 
-PoseGraph PointLandmarkMapper::Graph() const {
+PoseGraph PointLandmarkMapper::Graph() const { return GraphWithScale(rotation_scale_); }
+
+PoseGraph PointLandmarkMapper::GraphWithScale(double rotation_scale) const {
   PoseGraph g;
   for (size_t k = 0; k < odom_poses_.size(); ++k)
     g.AddVariable(Key::Pose(robot_, k), odom_poses_[k]);
@@ -140,7 +147,10 @@ PoseGraph PointLandmarkMapper::Graph() const {
         Key::Object(robot_, l.index),
         Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(l.t_odom.x(), l.t_odom.y(), 0)));
   }
-  for (const auto& f : odometry_) g.AddFactor(f);
+  // Sigma' = D Sigma D with D = diag(1, 1, 1, c, c, c), c = sqrt(scale) (tangent order x y z
+  // rx ry rz): the rotation variances times scale, the correlations kept; Omega' = D^-1 Omega D^-1.
+  const std::vector<double> scales = {rotation_scale};
+  for (const auto& f : odometry_) g.AddFactor(ScaleCovariance(f, {-1, -1, -1, 0, 0, 0}, scales));
   for (const auto& s : observations_) {
     const PointObservation& o = s.observation;
     RelativePoseFactor f;
@@ -157,6 +167,42 @@ PoseGraph PointLandmarkMapper::Graph() const {
     g.AddFactor(f);
   }
   return g;
+}
+
+PointNoiseScales PointLandmarkMapper::EstimateNoiseScales() {
+  if (odometry_.empty() || observations_.empty())
+    throw ValueError("robot " + std::to_string(robot_) + ": " + std::to_string(odometry_.size()) +
+                     " odometry factors and " + std::to_string(observations_.size()) +
+                     " landmark observations: no noise to estimate");
+  const PoseGraph g = GraphWithScale(1.0);  // the log's covariances
+  // Components in tangent order x y z rx ry rz; z, roll and pitch are the planar lift's, and a
+  // landmark's yaw is its free orientation: in no group.
+  constexpr int kOdometryT = 0, kOdometryR = 1, kLandmark = 2, kTranslation = 0, kRotation = 1;
+  std::vector<ComponentGroups> per_group, pooled;
+  for (size_t k = 0; k < g.NumFactors(); ++k) {
+    if (k < odometry_.size()) {
+      per_group.push_back({kOdometryT, kOdometryT, -1, -1, -1, kOdometryR});
+      pooled.push_back({kTranslation, kTranslation, -1, -1, -1, kRotation});
+    } else {
+      per_group.push_back({kLandmark, kLandmark, -1, -1, -1, -1});
+      pooled.push_back({kTranslation, kTranslation, -1, -1, -1, -1});
+    }
+  }
+  PointNoiseScales out;
+  out.per_group = EstimateVarianceScales(g, per_group,
+                                         {"odometry_translation", "odometry_rotation", "landmark"},
+                                         params_.noise_estimation);
+  out.pooled = EstimateVarianceScales(g, pooled, {"translation", "odometry_rotation"},
+                                      params_.noise_estimation);
+  // Without redundancy in the headings there is no estimate to apply.
+  if (!out.pooled.groups[kRotation].estimated) return out;
+  out.rotation_variance_scale =
+      out.pooled.groups[kRotation].scale / out.pooled.groups[kTranslation].scale;
+  if (params_.estimate_odometry_rotation_variance_scale) {
+    rotation_scale_ = out.rotation_variance_scale;
+    out.applied = true;
+  }
+  return out;
 }
 
 std::vector<RelativePoseFactor> PointLandmarkMapper::SameLandmarkConstraints(

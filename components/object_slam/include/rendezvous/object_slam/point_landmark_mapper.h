@@ -20,6 +20,7 @@
 
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/object_slam/noise_estimation.h"
 
 namespace rendezvous::object_slam {
 
@@ -42,12 +43,14 @@ struct PointMapperParams {
   double min_shared_spread_m = 1.0;
   /// The odometry factors' rotation covariance is multiplied by this (their information's
   /// rotation rows and columns by 1/sqrt of it; translation untouched): a recalibration of the
-  /// log's heading noise when it is overconfident. 1 keeps the log's covariance. On MR.CLAM 5a
-  /// the log's odometry headings have a normalised innovation squared of 13.8 per factor
-  /// against the motion capture (0.012 and 0.022 per dof for the odometry and landmark
-  /// translations): the optimum then bends the trajectories at the landmarks instead of turning
-  /// them, and the team estimate is worse than dead reckoning (see mrclam_5robots.yaml).
+  /// log's heading noise when it is overconfident. Default 1: the log's covariance.
   double odometry_rotation_variance_scale = 1.0;
+  /// YAML `odometry_rotation_variance_scale: auto` (default false): the scale is estimated from
+  /// the robot's own graph by variance component estimation (EstimateNoiseScales, at the end of
+  /// the mission); until then the graph uses the log's covariance.
+  bool estimate_odometry_rotation_variance_scale = false;
+  /// The estimator's rounds, tolerance and minimum redundancy (defaults in noise_estimation.h).
+  NoiseEstimationParams noise_estimation;
 
   bool IsValid(std::string* why) const;
   /// Reads the fields above by name; errors name the field.
@@ -68,6 +71,20 @@ struct PointLandmark {
   int observations = 0;
 };
 
+/// What EstimateNoiseScales found on the robot's own graph (no inter-robot constraints).
+struct PointNoiseScales {
+  /// Three groups, each scale of the log's covariance: odometry translation (x, y), odometry
+  /// rotation (yaw), landmark observations (x, y). Reported, not applied.
+  NoiseEstimate per_group;
+  /// Two groups: the translations pooled (odometry and landmark x, y) and the odometry yaw.
+  NoiseEstimate pooled;
+  /// pooled rotation scale / pooled translation scale: the heading recalibration relative to
+  /// the log's translations, which stay as declared (see EstimateNoiseScales). 1 (and not
+  /// applied) when the headings have too little redundancy for an estimate.
+  double rotation_variance_scale = 1.0;
+  bool applied = false;  ///< the graph now uses rotation_variance_scale (params say auto)
+};
+
 /// Landmarks without an id get indices from here on; indices below are landmark ids.
 inline constexpr uint64_t kUnlabelledLandmarkBase = uint64_t{1} << 40;
 
@@ -77,8 +94,8 @@ class PointLandmarkMapper {
 
   /// Keyframe `index` with odometry from keyframe index - 1 (ignored for keyframe 0, which
   /// defines the odometry frame). Keyframes come in order without gaps. Throws ValueError for a
-  /// keyframe out of order or non-finite odometry. The factor's information is `information`
-  /// with its rotation part scaled by odometry_rotation_variance_scale.
+  /// keyframe out of order or non-finite odometry. The factor's information in Graph() is
+  /// `information` with its rotation part scaled by odometry_rotation_variance_scale().
   void AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information);
   /// Returns the landmark index. Throws ValueError for an unknown keyframe, a label that is not a
   /// decimal id below kUnlabelledLandmarkBase, a non-finite position or a covariance that is not
@@ -93,6 +110,19 @@ class PointLandmarkMapper {
 
   /// Poses and landmarks (odometry-frame estimates), odometry and pose-landmark factors.
   PoseGraph Graph() const;
+  /// The odometry rotation variance scale Graph() applies: the params' number, or the estimate.
+  double odometry_rotation_variance_scale() const { return rotation_scale_; }
+
+  /// Variance component estimation (noise_estimation.h) on the graph with the log's covariances:
+  /// the three groups of PointNoiseScales::per_group, and the two pooled groups whose ratio is
+  /// the rotation scale applied when params say auto. Only the ratio is applied: the solution of
+  /// the robot's own graph depends only on the ratios of its noise levels, and the translations
+  /// stay the reference in which same_landmark_sigma_m and the peers' graphs are stated; the
+  /// landmark and odometry translations keep the log's ratio (their scales are reported). A group
+  /// with too little redundancy keeps the log's covariance. Throws ValueError when the graph has
+  /// no odometry or no landmark observation (nothing to estimate against), as
+  /// EstimateVarianceScales does for bad input.
+  PointNoiseScales EstimateNoiseScales();
   /// The same-landmark constraints with a peer's landmark indices: for every landmark id both
   /// robots hold (none when fewer than min_shared_landmarks, or closer together than
   /// min_shared_spread_m), Object(lower robot, id) -> Object(higher robot, id), identity,
@@ -102,8 +132,11 @@ class PointLandmarkMapper {
       uint32_t peer, const std::vector<uint64_t>& peer_landmarks) const;
 
  private:
+  PoseGraph GraphWithScale(double rotation_scale) const;
+
   uint32_t robot_;
   PointMapperParams params_;
+  double rotation_scale_;
   std::vector<Pose3> odom_poses_;
   std::vector<RelativePoseFactor> odometry_;
   std::vector<PointLandmark> landmarks_;

@@ -1,0 +1,235 @@
+// Variance component estimation (see noise_estimation.h).
+#include "rendezvous/object_slam/noise_estimation.h"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+
+#include "rendezvous/interfaces/errors.h"
+#include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/linearization.h"
+
+namespace rendezvous::object_slam {
+
+bool NoiseEstimationParams::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(relative_tolerance > 0)) return fail("relative_tolerance must be > 0");
+  if (!(min_redundancy > 0)) return fail("min_redundancy must be > 0");
+  if (!(min_scale > 0) || !(max_scale >= min_scale) || !std::isfinite(max_scale))
+    return fail("need 0 < min_scale <= max_scale < inf");
+  if (max_solver_iterations < 1) return fail("max_solver_iterations must be >= 1");
+  return true;
+}
+
+RelativePoseFactor ScaleCovariance(const RelativePoseFactor& factor, const ComponentGroups& groups,
+                                   const std::vector<double>& scales) {
+  Vector6 d_inv = Vector6::Ones();
+  for (int a = 0; a < 6; ++a) {
+    if (groups[a] >= 0) d_inv(a) = 1.0 / std::sqrt(scales.at(static_cast<size_t>(groups[a])));
+  }
+  RelativePoseFactor f = factor;
+  f.information = d_inv.asDiagonal() * factor.information * d_inv.asDiagonal();
+  f.ComputeIsotropicWeights();
+  return f;
+}
+
+namespace {
+
+struct GroupSums {
+  std::vector<double> weighted_squares, redundancy;
+  std::vector<size_t> components;
+};
+
+std::string FactorName(const RelativePoseFactor& f, size_t k) {
+  return "factor " + std::to_string(k) + " (" + f.from.ToString() + " -> " + f.to.ToString() + ")";
+}
+
+// v^T P v and r_g per group at `poses` (a solution of `graph`), exactly: Sigma_x = H^-1 with
+// H = sum J^T P J (Gauss-Newton, variable 0 fixed) from a sparse LDL^T factorisation, and the
+// blocks of Sigma_x each factor needs (its two variables and their cross block) from solves for
+// the columns of every variable, a few variables at a time.
+GroupSums Sums(const PoseGraph& graph, const std::vector<ComponentGroups>& groups, size_t n_groups,
+               const std::vector<Pose3>& poses) {
+  const size_t n_vars = graph.NumVariables(), n_factors = graph.NumFactors();
+  const Eigen::Index dim = 6 * static_cast<Eigen::Index>(n_vars - 1);
+  auto block_of = [](size_t v) { return static_cast<Eigen::Index>(v) - 1; };  // -1: fixed
+  std::vector<std::pair<size_t, size_t>> ends(n_factors);
+  std::vector<optimizer::FactorLinearization<6>> lin(n_factors);
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (size_t k = 0; k < n_factors; ++k) {
+    const RelativePoseFactor& f = graph.factors()[k];
+    ends[k] = {graph.IndexOf(f.from), graph.IndexOf(f.to)};
+    // Unit information: the unwhitened error e and its Jacobians.
+    RelativePoseFactor unit = f;
+    unit.information = Matrix6::Identity();
+    optimizer::LinearizeGeodesic(unit, poses[ends[k].first], poses[ends[k].second], &lin[k]);
+    if (!lin[k].r.allFinite() || !lin[k].J_i.allFinite() || !lin[k].J_j.allFinite())
+      throw ValueError("EstimateVarianceScales: non-finite residual at " + FactorName(f, k));
+    const Eigen::Index b[2] = {block_of(ends[k].first), block_of(ends[k].second)};
+    const Eigen::Matrix<double, 6, 6>* J[2] = {&lin[k].J_i, &lin[k].J_j};
+    for (int x = 0; x < 2; ++x) {
+      for (int y = 0; y < 2; ++y) {
+        if (b[x] < 0 || b[y] < 0) continue;
+        const Matrix6 h = J[x]->transpose() * f.information * *J[y];
+        for (int r = 0; r < 6; ++r) {
+          for (int c = 0; c < 6; ++c) triplets.emplace_back(6 * b[x] + r, 6 * b[y] + c, h(r, c));
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> H(dim, dim);
+  H.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(H);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
+    throw SolverError("EstimateVarianceScales: the normal equations are not positive definite");
+
+  std::vector<Matrix6> diag(n_vars, Matrix6::Zero()), cross(n_factors, Matrix6::Zero());
+  std::vector<std::vector<size_t>> factors_to(n_vars);
+  for (size_t k = 0; k < n_factors; ++k) factors_to[ends[k].second].push_back(k);
+  // Columns per solve: a few megabytes of right-hand sides.
+  const size_t chunk = std::max<size_t>(1, std::min<size_t>(64, 500000 / (6 * n_vars)));
+  for (size_t v0 = 1; v0 < n_vars; v0 += chunk) {
+    const size_t v1 = std::min(n_vars, v0 + chunk);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(dim, 6 * static_cast<Eigen::Index>(v1 - v0));
+    for (size_t v = v0; v < v1; ++v)
+      rhs.block<6, 6>(6 * block_of(v), 6 * static_cast<Eigen::Index>(v - v0)).setIdentity();
+    const Eigen::MatrixXd cols = ldlt.solve(rhs);  // Sigma_x(:, variables v0..v1)
+    for (size_t v = v0; v < v1; ++v) {
+      const Eigen::Index c = 6 * static_cast<Eigen::Index>(v - v0);
+      diag[v] = cols.block<6, 6>(6 * block_of(v), c);
+      for (size_t k : factors_to[v]) {
+        if (block_of(ends[k].first) >= 0)
+          cross[k] = cols.block<6, 6>(6 * block_of(ends[k].first), c);
+      }
+    }
+  }
+
+  GroupSums s;
+  s.weighted_squares.assign(n_groups, 0.0);
+  s.redundancy.assign(n_groups, 0.0);
+  s.components.assign(n_groups, 0);
+  for (size_t k = 0; k < n_factors; ++k) {
+    const RelativePoseFactor& f = graph.factors()[k];
+    const auto& L = lin[k];
+    const Matrix6 ji_cross_jj = L.J_i * cross[k] * L.J_j.transpose();
+    // Covariance of the predicted error: J Sigma_x J^T over the factor's two variables.
+    const Matrix6 C = L.J_i * diag[ends[k].first] * L.J_i.transpose() +
+                      L.J_j * diag[ends[k].second] * L.J_j.transpose() + ji_cross_jj +
+                      ji_cross_jj.transpose();
+    const Matrix6 CP = C * f.information;
+    const Vector6 Pv = f.information * L.r;
+    for (int a = 0; a < 6; ++a) {
+      const int g = groups[k][a];
+      // A component without information is no measurement.
+      if (g < 0 || f.information.row(a).isZero(0.0)) continue;
+      s.weighted_squares[g] += L.r(a) * Pv(a);
+      s.redundancy[g] += 1.0 - CP(a, a);
+      s.components[g] += 1;
+    }
+  }
+  return s;
+}
+
+void CheckInput(const PoseGraph& graph, const std::vector<ComponentGroups>& groups,
+                size_t n_groups) {
+  const std::string where = "EstimateVarianceScales: ";
+  if (graph.NumVariables() < 2 || graph.NumFactors() == 0)
+    throw ValueError(where + "empty graph (" + std::to_string(graph.NumVariables()) +
+                     " variables, " + std::to_string(graph.NumFactors()) + " factors)");
+  if (n_groups == 0) throw ValueError(where + "no groups");
+  if (groups.size() != graph.NumFactors())
+    throw ValueError(where + std::to_string(groups.size()) + " group assignments for " +
+                     std::to_string(graph.NumFactors()) + " factors");
+  std::vector<bool> used(n_groups, false);
+  for (size_t k = 0; k < graph.NumFactors(); ++k) {
+    const RelativePoseFactor& f = graph.factors()[k];
+    if (!f.T_from_to.R.allFinite() || !f.T_from_to.t.allFinite() || !f.information.allFinite())
+      throw ValueError(where + "non-finite measurement or information at " + FactorName(f, k));
+    if (!graph.HasVariable(f.from) || !graph.HasVariable(f.to))
+      throw ValueError(where + FactorName(f, k) + " names a missing variable");
+    for (int g : groups[k]) {
+      if (g >= static_cast<int>(n_groups))
+        throw ValueError(where + "group " + std::to_string(g) + " out of range at " +
+                         FactorName(f, k));
+      if (g >= 0) used[static_cast<size_t>(g)] = true;
+    }
+  }
+  for (size_t g = 0; g < n_groups; ++g) {
+    if (!used[g]) throw ValueError(where + "group " + std::to_string(g) + " has no components");
+  }
+  for (size_t i = 0; i < graph.NumVariables(); ++i) {
+    if (!graph.Estimate(i).R.allFinite() || !graph.Estimate(i).t.allFinite())
+      throw ValueError(where + "non-finite estimate of " + graph.KeyAt(i).ToString());
+  }
+}
+
+}  // namespace
+
+NoiseEstimate EstimateVarianceScales(const PoseGraph& graph,
+                                     const std::vector<ComponentGroups>& groups,
+                                     const std::vector<std::string>& names,
+                                     const NoiseEstimationParams& params) {
+  std::string why;
+  if (!params.IsValid(&why)) throw ConfigError("noise_estimation", why);
+  CheckInput(graph, groups, names.size());
+  optimizer::SolverParams solver;
+  solver.objective = optimizer::Objective::kGeodesic;
+  solver.max_iterations = params.max_solver_iterations;
+
+  NoiseEstimate out;
+  out.groups.resize(names.size());
+  for (size_t g = 0; g < names.size(); ++g) out.groups[g].name = names[g];
+  std::vector<double> scales(names.size(), 1.0);
+  std::vector<Pose3> poses = graph.estimates();
+  auto scaled_graph = [&] {
+    PoseGraph s = graph;
+    for (size_t k = 0; k < s.NumFactors(); ++k)
+      s.mutable_factors()[k] = ScaleCovariance(graph.factors()[k], groups[k], scales);
+    return s;
+  };
+  out.message = "reached max_iterations";
+  for (int iter = 1; iter <= params.max_iterations; ++iter) {
+    const PoseGraph s = scaled_graph();
+    optimizer::SolveCentralized(s, &poses, solver);
+    const GroupSums sums = Sums(s, groups, names.size(), poses);
+    out.iterations = iter;
+    double change = 0.0;
+    for (size_t g = 0; g < names.size(); ++g) {
+      GroupScale& gs = out.groups[g];
+      gs.redundancy = sums.redundancy[g];
+      gs.components = sums.components[g];
+      gs.weighted_squares = sums.weighted_squares[g] * scales[g];  // with the declared covariance
+      if (!std::isfinite(sums.weighted_squares[g]) || !std::isfinite(sums.redundancy[g]))
+        throw ValueError("EstimateVarianceScales: non-finite residuals in group " + names[g]);
+      gs.estimated = sums.redundancy[g] >= params.min_redundancy;
+      if (!gs.estimated) {
+        scales[g] = 1.0;
+        continue;
+      }
+      // Foerstner's estimate with the current weights, s_hat = v^T P v / r, rescales the current
+      // covariance: Sigma_g <- s_hat s_g Sigma_g,
+      // iterated until s_hat = 1 (Foerstner 1979; Koch 1999, iterated variance components).
+      const double s_hat = sums.weighted_squares[g] / sums.redundancy[g];
+      const double next = std::clamp(scales[g] * s_hat, params.min_scale, params.max_scale);
+      change = std::max(change, std::abs(next / scales[g] - 1.0));
+      scales[g] = next;
+    }
+    for (size_t g = 0; g < names.size(); ++g) out.groups[g].scale = scales[g];
+    if (change < params.relative_tolerance) {
+      out.converged = true;
+      out.message = "scales changed by less than relative_tolerance";
+      break;
+    }
+  }
+  // The solution with the final scales.
+  optimizer::SolveCentralized(scaled_graph(), &poses, solver);
+  out.poses = std::move(poses);
+  return out;
+}
+
+}  // namespace rendezvous::object_slam

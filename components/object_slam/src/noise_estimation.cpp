@@ -185,47 +185,58 @@ NoiseEstimate EstimateVarianceScales(const PoseGraph& graph,
   out.groups.resize(names.size());
   for (size_t g = 0; g < names.size(); ++g) out.groups[g].name = names[g];
   std::vector<double> scales(names.size(), 1.0);
-  std::vector<Pose3> poses = graph.estimates();
+  std::vector<Pose3> poses;
   auto scaled_graph = [&] {
     PoseGraph s = graph;
     for (size_t k = 0; k < s.NumFactors(); ++k)
       s.mutable_factors()[k] = ScaleCovariance(graph.factors()[k], groups[k], scales);
     return s;
   };
-  out.message = "reached max_iterations";
-  for (int iter = 1; iter <= params.max_iterations; ++iter) {
-    const PoseGraph s = scaled_graph();
-    optimizer::SolveCentralized(s, &poses, solver);
-    const GroupSums sums = Sums(s, groups, names.size(), poses);
-    out.iterations = iter;
-    double change = 0.0;
-    for (size_t g = 0; g < names.size(); ++g) {
-      GroupScale& gs = out.groups[g];
-      gs.redundancy = sums.redundancy[g];
-      gs.components = sums.components[g];
-      gs.weighted_squares = sums.weighted_squares[g] * scales[g];  // with the declared covariance
-      if (!std::isfinite(sums.weighted_squares[g]) || !std::isfinite(sums.redundancy[g]))
-        throw ValueError("EstimateVarianceScales: non-finite residuals in group " + names[g]);
-      gs.estimated = sums.redundancy[g] >= params.min_redundancy;
-      if (!gs.estimated) {
-        scales[g] = 1.0;
-        continue;
+  // A group's redundancy depends on the weights (an understated covariance starts with little),
+  // so it is judged where the scales settle. A group that ends below min_redundancy keeps its
+  // declared covariance and the others are estimated again without it.
+  std::vector<bool> fixed(names.size(), false);
+  for (bool refit = true; refit;) {
+    std::fill(scales.begin(), scales.end(), 1.0);
+    poses = graph.estimates();
+    out.converged = false;
+    out.message = "reached max_iterations";
+    for (int iter = 1; iter <= params.max_iterations; ++iter) {
+      const PoseGraph s = scaled_graph();
+      optimizer::SolveCentralized(s, &poses, solver);
+      const GroupSums sums = Sums(s, groups, names.size(), poses);
+      out.iterations = iter;
+      double change = 0.0;
+      for (size_t g = 0; g < names.size(); ++g) {
+        GroupScale& gs = out.groups[g];
+        gs.redundancy = sums.redundancy[g];
+        gs.components = sums.components[g];
+        gs.weighted_squares = sums.weighted_squares[g] * scales[g];  // declared covariance
+        if (!std::isfinite(sums.weighted_squares[g]) || !std::isfinite(sums.redundancy[g]))
+          throw ValueError("EstimateVarianceScales: non-finite residuals in group " + names[g]);
+        if (fixed[g] || !(sums.redundancy[g] > 0) || !(sums.weighted_squares[g] > 0)) continue;
+        // Foerstner's estimate with the current weights, s_hat = v^T P v / r, rescales the
+        // current covariance, Sigma_g <- s_hat s_g Sigma_g, iterated until s_hat = 1
+        // (Foerstner 1979; Koch 1999, iterated estimates of variance components).
+        const double s_hat = sums.weighted_squares[g] / sums.redundancy[g];
+        const double next = std::clamp(scales[g] * s_hat, params.min_scale, params.max_scale);
+        change = std::max(change, std::abs(next / scales[g] - 1.0));
+        scales[g] = next;
       }
-      // Foerstner's estimate with the current weights, s_hat = v^T P v / r, rescales the current
-      // covariance: Sigma_g <- s_hat s_g Sigma_g,
-      // iterated until s_hat = 1 (Foerstner 1979; Koch 1999, iterated variance components).
-      const double s_hat = sums.weighted_squares[g] / sums.redundancy[g];
-      const double next = std::clamp(scales[g] * s_hat, params.min_scale, params.max_scale);
-      change = std::max(change, std::abs(next / scales[g] - 1.0));
-      scales[g] = next;
+      for (size_t g = 0; g < names.size(); ++g) out.groups[g].scale = scales[g];
+      if (params.progress) params.progress(iter, out.groups);
+      if (change < params.relative_tolerance) {
+        out.converged = true;
+        out.message = "scales changed by less than relative_tolerance";
+        break;
+      }
     }
-    for (size_t g = 0; g < names.size(); ++g) out.groups[g].scale = scales[g];
-    if (change < params.relative_tolerance) {
-      out.converged = true;
-      out.message = "scales changed by less than relative_tolerance";
-      break;
+    refit = false;
+    for (size_t g = 0; g < names.size(); ++g) {
+      if (!fixed[g] && out.groups[g].redundancy < params.min_redundancy) fixed[g] = refit = true;
     }
   }
+  for (size_t g = 0; g < names.size(); ++g) out.groups[g].estimated = !fixed[g];
   // The solution with the final scales.
   optimizer::SolveCentralized(scaled_graph(), &poses, solver);
   out.poses = std::move(poses);

@@ -70,8 +70,17 @@ TEST(EstimateVarianceScales, RedundancyIsMeasurementsMinusParameters) {
   EXPECT_NEAR(e.groups[0].redundancy, 6.0 * n - 6.0 * (n - 1), 1e-6);
   // Two groups: the shares still add up.
   std::vector<ComponentGroups> split(n, {0, 0, 0, 1, 1, 1});
+  int rounds = 0;
+  p.progress = [&](int, const std::vector<GroupScale>& gs) { rounds += gs.size() == 2; };
   const NoiseEstimate s = EstimateVarianceScales(g, split, {"t", "r"}, p);
   EXPECT_NEAR(s.groups[0].redundancy + s.groups[1].redundancy, 6.0, 1e-6);
+  EXPECT_EQ(rounds, 1);
+  // Six degrees of freedom are too few for the default min_redundancy: declared covariances.
+  const NoiseEstimate few = EstimateVarianceScales(g, split, {"t", "r"});
+  for (const auto& group : few.groups) {
+    EXPECT_FALSE(group.estimated) << group.name;
+    EXPECT_EQ(group.scale, 1.0) << group.name;
+  }
 }
 
 // A robot driving circles among point landmarks with known noise; the odometry's declared

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,12 +22,14 @@
 namespace rendezvous::object_slam {
 
 struct NoiseEstimationParams {
-  /// Rounds of re-weight, re-solve and re-estimate, >= 1.
-  int max_iterations = 10;
+  /// Rounds of re-weight, re-solve and re-estimate, >= 1. A scale whose group has little
+  /// redundancy moves a few percent per round near its fixed point.
+  int max_iterations = 20;
   /// Converged when no estimated scale changes by more than this fraction in a round.
   double relative_tolerance = 0.01;
-  /// A group with less redundancy (degrees of freedom) than this keeps its declared covariance
-  /// (scale 1, `estimated` false): too few residuals for an estimate worth applying.
+  /// A group with less redundancy (degrees of freedom) than this where the scales settle keeps
+  /// its declared covariance (scale 1, `estimated` false; the other groups are estimated again
+  /// without it): too few residuals for an estimate worth applying.
   double min_redundancy = 10.0;
   /// Estimates are clamped into [min_scale, max_scale] (a group whose residuals all vanish
   /// would otherwise get infinite information).
@@ -35,6 +38,8 @@ struct NoiseEstimationParams {
   /// Gauss-Newton iterations of each solve (geodesic objective: the declared information in
   /// full, the statistical model the scales belong to).
   int max_solver_iterations = 50;
+  /// Called after each round with (round, the groups' scales so far); for progress output.
+  std::function<void(int, const std::vector<struct GroupScale>&)> progress;
 
   bool IsValid(std::string* why) const;
 };
@@ -51,6 +56,7 @@ struct GroupScale {
   double weighted_squares = 0.0;  ///< v^T P v of the group, declared covariance, last round
   size_t components = 0;          ///< n_g: error components in the group
   bool estimated = false;         ///< false: redundancy below min_redundancy, scale 1
+                                  ///< (a scale at min_scale or max_scale did not settle inside)
 };
 
 struct NoiseEstimate {

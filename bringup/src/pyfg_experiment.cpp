@@ -610,6 +610,8 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
     poses += d.robots[r].poses.size();
     report["inter_robot_constraints"][k] = missions[r]["inter_robot_constraints"];
     report["landmark_list_bytes_sent"][k] = missions[r]["landmark_list_bytes_sent"];
+    // Each robot's own estimate of its noise model (the point mapper's mission.json).
+    report["noise_scales"][k] = missions[r].value("noise_scales", Json());
   }
   // Over every pose of every robot: the numbers the benchmark compares.
   const double np = static_cast<double>(poses);
@@ -651,6 +653,18 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
     std::printf("%-7s %9.3f %9.3f %9.3f %9.3f %11zu\n", ("robot" + std::to_string(r)).c_str(),
                 sd.ate.at(r), sc.ate.at(r), sa.ate.at(r), so.ate.at(r),
                 JsonInteger(missions[r]["inter_robot_constraints"], "mission.json"));
+  }
+  for (uint32_t r = 0; r < n; ++r) {
+    const Json& ns = report["noise_scales"]["robot" + std::to_string(r)];
+    if (!ns.is_object() || !ns.contains("groups")) continue;
+    const Json& g = ns["groups"];
+    std::printf(
+        "robot%u noise scales (own graph): odometry translation %.3g, rotation %.3g, landmarks "
+        "%.3g; odometry rotation variance scale used %.3g (%s)\n",
+        r, g["odometry_translation"]["scale"].get<double>(),
+        g["odometry_rotation"]["scale"].get<double>(), g["landmark"]["scale"].get<double>(),
+        ns["odometry_rotation_variance_scale"].get<double>(),
+        ns["mode"].get<std::string>().c_str());
   }
   const Json& s = report["summary"];
   const Json& lm = report["landmarks"];

@@ -6,7 +6,9 @@
 // ids and odometry-frame positions, rt/rendezvous/object_map, class 0) with the robots in
 // range. A peer's list gives the same-landmark constraints between the two robots' copies of
 // every landmark id both hold (the inter-robot constraints of known-id landmarks). At the end of
-// the mission it writes graph.g2o (own graph plus those constraints) and mission.json.
+// the mission it estimates the scales of its own noise model from its own graph (variance
+// component estimation; applied when the odometry rotation scale is `auto`), then writes
+// graph.g2o (own graph plus those constraints) and mission.json (with `noise_scales`).
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/link_statusPubSubTypes.h>
@@ -320,6 +322,43 @@ class PointMapperComponent : public Component {
     return line;
   }
 
+  static Json GroupsJson(const NoiseEstimate& e) {
+    Json j;
+    for (const auto& g : e.groups) {
+      j[g.name] = {{"scale", g.scale},
+                   {"redundancy", g.redundancy},
+                   {"components", g.components},
+                   {"estimated", g.estimated}};
+    }
+    return j;
+  }
+
+  // Variance component estimation on the robot's own graph; applied when params say auto. A
+  // graph it cannot use keeps the configured scale, and the reason goes to mission.json.
+  Json EstimateNoise() {
+    Json j;
+    j["mode"] = params.mapper.estimate_odometry_rotation_variance_scale ? "auto" : "fixed";
+    try {
+      const PointNoiseScales s = mapper.EstimateNoiseScales();
+      j["estimated_odometry_rotation_variance_scale"] = s.rotation_variance_scale;
+      j["groups"] = GroupsJson(s.per_group);
+      j["pooled"] = GroupsJson(s.pooled);
+      j["iterations"] = s.per_group.iterations + s.pooled.iterations;
+      j["converged"] = s.per_group.converged && s.pooled.converged;
+      std::fprintf(stderr,
+                   "[point_landmark_mapper %u] noise scales: odometry translation %.4g, odometry "
+                   "rotation %.4g, landmarks %.4g; rotation / pooled translation %.4g (%s)\n",
+                   robot, s.per_group.groups[0].scale, s.per_group.groups[1].scale,
+                   s.per_group.groups[2].scale, s.rotation_variance_scale,
+                   s.applied ? "applied" : "not applied");
+    } catch (const Error& e) {
+      std::fprintf(stderr, "[point_landmark_mapper %u] no noise estimate: %s\n", robot, e.what());
+      j["error"] = e.what();
+    }
+    j["odometry_rotation_variance_scale"] = mapper.odometry_rotation_variance_scale();
+    return j;
+  }
+
   void Shutdown() override {
     if (!pending.empty())
       std::fprintf(stderr,
@@ -331,6 +370,7 @@ class PointMapperComponent : public Component {
     // list was received join too.
     for (const auto& [peer, ids] : peer_ids)
       constraints[peer] = mapper.SameLandmarkConstraints(peer, ids);
+    Json noise = EstimateNoise();
     PoseGraph g = mapper.Graph();
     size_t inter = 0;
     Json neighbours = Json::array();
@@ -350,6 +390,7 @@ class PointMapperComponent : public Component {
     r["observations"] = mapper.num_observations();
     r["landmarks"] = mapper.landmarks().size();
     r["inter_robot_constraints"] = inter;
+    r["noise_scales"] = std::move(noise);
     r["neighbours"] = std::move(neighbours);
     r["landmark_lists_sent"] = lists_sent;
     r["landmark_list_bytes_sent"] = map_writer.bytes_sent();

@@ -364,6 +364,13 @@ for k in robots:
     for m in ["ate_m", "ate_centralized_m", "ate_odometry_m", "ate_alone_m"]:
         assert r[m][k] > 0, (m, k)
 assert r["landmarks"]["landmarks_evaluated"] == 15, r["landmarks"]
+# Each robot's own estimate of its noise model (the yaml's heading scale is auto).
+for k in robots:
+    ns = r["noise_scales"][k]
+    assert ns["mode"] == "auto", ns
+    assert ns["odometry_rotation_variance_scale"] > 0, ns
+    assert "groups" in ns and "pooled" in ns, ns
+print("noise scales:", {k: round(r["noise_scales"][k]["odometry_rotation_variance_scale"], 3) for k in robots})
 print("ok: ATE", s, "landmark RMSE", r["landmark_position_rmse_m"])
 PY
     ;;

@@ -33,20 +33,23 @@ player:
 mapper:
   association_distance_m: 0.5
   rotation_information: 1.0e-6
-  # 0.1 m instead of 0.01 m: a third of the refinement's radio time; with the heading scale
-  # below, team ATE 0.126 m (0.01 m: 0.134 m; with the log's heading sigmas both within 1 mm).
+  # 0.1 m instead of 0.01 m: a third of the refinement's radio time; with a fixed heading scale
+  # of 14, team ATE 0.126 m (0.01 m: 0.134 m; with the log's heading sigmas both within 1 mm).
   same_landmark_sigma_m: 0.1
   min_shared_landmarks: 3
   min_shared_spread_m: 1.0
-  # The log's odometry heading noise is overconfident: against the motion capture its normalised
-  # innovation squared is 13.8 per factor, pooled over the five robots (robots 3-5: 12-64),
-  # while the odometry and landmark translations are consistent with each other (0.012 and 0.022
-  # per dof, both conservative). With the log's sigmas the optimum keeps the headings and bends
-  # the trajectories at the landmarks: team ATE 0.223 m against 0.142 m for dead reckoning, the
-  # same optimum when started from the motion capture. Scaled by the pooled 13.8 (rounded):
-  # 0.126 m. Calibrated on this log's ground truth (a property of the log's noise model, not
-  # re-fitted per run); 5: 0.150 m, 25: 0.121 m, 100: 0.124 m.
-  odometry_rotation_variance_scale: 14
+  # auto: each robot estimates the scale of its odometry heading covariance from its own graph
+  # at the end of the mission (variance component estimation, noise_estimation.h), relative to
+  # its odometry and landmark translations pooled, which keep the log's covariances. On MR.CLAM
+  # 5a the robots find 138, 1 (robot 1: 47 landmark sightings leave its headings 2 degrees of
+  # freedom of redundancy, too few, so the log's covariance stays), 691, 7.7e3 and 155: the
+  # log's headings are overconfident next to its translations (pooled translation scales
+  # 0.002-0.014, heading 1.5-69). Estimated separately, the landmark scale runs to 1e-4-2e-3 (a
+  # pose seeing one landmark can fit it exactly) and odometry translation to 0.3-1.8: only the
+  # pooled ratio is applied. Team ATE 0.129 m (a fixed 14: 0.126 m; the log's sigmas: 0.223 m;
+  # dead reckoning 0.142 m), alone 0.120 m (14: 0.109 m). Scales per robot: report.json
+  # noise_scales, robotK/mission.json.
+  odometry_rotation_variance_scale: auto
 pyfg:
   clock_step_s: 0.2
   tail_s: 2.0

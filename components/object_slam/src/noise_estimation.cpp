@@ -49,10 +49,60 @@ std::string FactorName(const RelativePoseFactor& f, size_t k) {
   return "factor " + std::to_string(k) + " (" + f.from.ToString() + " -> " + f.to.ToString() + ")";
 }
 
+// The entries of H^-1 on the pattern of the factor of P H P^T = L D L^T (which holds the pattern
+// of H: every block the redundancies need), by Takahashi's recurrence (Takahashi, Fagan and Chen
+// 1973; Erisman and Tinney 1975): Z = D^-1 L^-1 + (I - L^T) Z gives, from the last column on,
+//   Z(i, j) = -sum_{k > j} Z(i, k) L(k, j) for i > j in the pattern of L(:, j),
+//   Z(j, j) = 1 / D(j) - sum_{k > j} L(k, j) Z(k, j),
+// where the pattern of L is closed under the products needed. O(sum_j nnz(L(:, j))^2).
+class SparseInverseSubset {
+ public:
+  explicit SparseInverseSubset(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& ldlt)
+      : l_(ldlt.matrixL().nestedExpression()), perm_(ldlt.permutationP().indices()) {
+    l_.makeCompressed();
+    const Eigen::Index n = l_.cols();
+    const Eigen::VectorXd d = ldlt.vectorD();
+    const int* outer = l_.outerIndexPtr();
+    const int* inner = l_.innerIndexPtr();
+    const double* value = l_.valuePtr();
+    z_.assign(static_cast<size_t>(l_.nonZeros()), 0.0);
+    z_diag_.assign(static_cast<size_t>(n), 0.0);
+    for (Eigen::Index j = n - 1; j >= 0; --j) {
+      for (int p = outer[j]; p < outer[j + 1]; ++p) {
+        double sum = 0.0;
+        for (int q = outer[j]; q < outer[j + 1]; ++q)
+          sum += value[q] * Permuted(inner[p], inner[q]);
+        z_[static_cast<size_t>(p)] = -sum;
+      }
+      double sum = 0.0;
+      for (int p = outer[j]; p < outer[j + 1]; ++p) sum += value[p] * z_[static_cast<size_t>(p)];
+      z_diag_[static_cast<size_t>(j)] = 1.0 / d(j) - sum;
+    }
+  }
+  /// H^-1 (a, b) in the original order; (a, b) must be in the pattern of H.
+  double operator()(Eigen::Index a, Eigen::Index b) const { return Permuted(perm_(a), perm_(b)); }
+
+ private:
+  double Permuted(int i, int j) const {
+    if (i == j) return z_diag_[static_cast<size_t>(i)];
+    if (i < j) std::swap(i, j);
+    const int* begin = l_.innerIndexPtr() + l_.outerIndexPtr()[j];
+    const int* end = l_.innerIndexPtr() + l_.outerIndexPtr()[j + 1];
+    const int* it = std::lower_bound(begin, end, i);
+    if (it == end || *it != i)
+      throw SolverError("EstimateVarianceScales: covariance entry outside the factor's pattern");
+    return z_[static_cast<size_t>(it - l_.innerIndexPtr())];
+  }
+
+  Eigen::SparseMatrix<double> l_;  // strictly lower part of the unit L, rows sorted per column
+  Eigen::VectorXi perm_;
+  std::vector<double> z_, z_diag_;
+};
+
 // v^T P v and r_g per group at `poses` (a solution of `graph`), exactly: Sigma_x = H^-1 with
 // H = sum J^T P J (Gauss-Newton, variable 0 fixed) from a sparse LDL^T factorisation, and the
-// blocks of Sigma_x each factor needs (its two variables and their cross block) from solves for
-// the columns of every variable, a few variables at a time.
+// blocks of Sigma_x each factor needs (its two variables and their cross block) from the
+// sparse inverse subset.
 GroupSums Sums(const PoseGraph& graph, const std::vector<ComponentGroups>& groups, size_t n_groups,
                const std::vector<Pose3>& poses) {
   const size_t n_vars = graph.NumVariables(), n_factors = graph.NumFactors();
@@ -88,26 +138,18 @@ GroupSums Sums(const PoseGraph& graph, const std::vector<ComponentGroups>& group
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0))
     throw SolverError("EstimateVarianceScales: the normal equations are not positive definite");
 
-  std::vector<Matrix6> diag(n_vars, Matrix6::Zero()), cross(n_factors, Matrix6::Zero());
-  std::vector<std::vector<size_t>> factors_to(n_vars);
-  for (size_t k = 0; k < n_factors; ++k) factors_to[ends[k].second].push_back(k);
-  // Columns per solve: a few megabytes of right-hand sides.
-  const size_t chunk = std::max<size_t>(1, std::min<size_t>(64, 500000 / (6 * n_vars)));
-  for (size_t v0 = 1; v0 < n_vars; v0 += chunk) {
-    const size_t v1 = std::min(n_vars, v0 + chunk);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(dim, 6 * static_cast<Eigen::Index>(v1 - v0));
-    for (size_t v = v0; v < v1; ++v)
-      rhs.block<6, 6>(6 * block_of(v), 6 * static_cast<Eigen::Index>(v - v0)).setIdentity();
-    const Eigen::MatrixXd cols = ldlt.solve(rhs);  // Sigma_x(:, variables v0..v1)
-    for (size_t v = v0; v < v1; ++v) {
-      const Eigen::Index c = 6 * static_cast<Eigen::Index>(v - v0);
-      diag[v] = cols.block<6, 6>(6 * block_of(v), c);
-      for (size_t k : factors_to[v]) {
-        if (block_of(ends[k].first) >= 0)
-          cross[k] = cols.block<6, 6>(6 * block_of(ends[k].first), c);
-      }
+  const SparseInverseSubset sigma(ldlt);
+  auto sigma_block = [&](size_t a, size_t b) {
+    Matrix6 out = Matrix6::Zero();
+    if (block_of(a) < 0 || block_of(b) < 0) return out;  // the fixed variable: no covariance
+    for (int r = 0; r < 6; ++r) {
+      for (int c = 0; c < 6; ++c) out(r, c) = sigma(6 * block_of(a) + r, 6 * block_of(b) + c);
     }
-  }
+    return out;
+  };
+  std::vector<Matrix6> diag(n_vars), cross(n_factors);
+  for (size_t v = 0; v < n_vars; ++v) diag[v] = sigma_block(v, v);
+  for (size_t k = 0; k < n_factors; ++k) cross[k] = sigma_block(ends[k].first, ends[k].second);
 
   GroupSums s;
   s.weighted_squares.assign(n_groups, 0.0);

@@ -21,6 +21,17 @@
 
 namespace rendezvous::object_slam {
 
+struct GroupScale {
+  std::string name;
+  /// Estimated factor of the group's declared covariance; at min_scale or max_scale: clamped,
+  /// the residuals asked for more.
+  double scale = 1.0;
+  double redundancy = 0.0;        ///< r_g at the last round (degrees of freedom)
+  double weighted_squares = 0.0;  ///< v^T P v of the group, declared covariance, last round
+  size_t components = 0;          ///< n_g: error components in the group
+  bool estimated = false;         ///< false: redundancy below min_redundancy, scale 1
+};
+
 struct NoiseEstimationParams {
   /// Rounds of re-weight, re-solve and re-estimate, >= 1. A scale whose group has little
   /// redundancy moves a few percent per round near its fixed point.
@@ -39,7 +50,7 @@ struct NoiseEstimationParams {
   /// full, the statistical model the scales belong to).
   int max_solver_iterations = 50;
   /// Called after each round with (round, the groups' scales so far); for progress output.
-  std::function<void(int, const std::vector<struct GroupScale>&)> progress;
+  std::function<void(int, const std::vector<GroupScale>&)> progress;
 
   bool IsValid(std::string* why) const;
 };
@@ -48,16 +59,6 @@ struct NoiseEstimationParams {
 /// of the geodesic error, linearization.h); -1: in no group (its covariance stays declared).
 using ComponentGroups = std::array<int, 6>;
 inline constexpr ComponentGroups kNoGroups = {-1, -1, -1, -1, -1, -1};
-
-struct GroupScale {
-  std::string name;
-  double scale = 1.0;             ///< estimated factor of the group's declared covariance
-  double redundancy = 0.0;        ///< r_g at the last round (degrees of freedom)
-  double weighted_squares = 0.0;  ///< v^T P v of the group, declared covariance, last round
-  size_t components = 0;          ///< n_g: error components in the group
-  bool estimated = false;         ///< false: redundancy below min_redundancy, scale 1
-                                  ///< (a scale at min_scale or max_scale did not settle inside)
-};
 
 struct NoiseEstimate {
   std::vector<GroupScale> groups;  ///< in the order of the names given

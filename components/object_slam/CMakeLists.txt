@@ -30,12 +30,12 @@ endif()
 if(TARGET objects_core)
   add_library(object_slam_component src/mapper_component.cpp src/object_conversions.cpp)
   target_link_libraries(object_slam_component PUBLIC rendezvous_interfaces
-    PRIVATE object_slam_core objects_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
+    PRIVATE object_slam_core objects_core radio_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
   install(TARGETS object_slam_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 endif()
 
 # The point-landmark mapper component (DDS; no PCL): the mapper of the PyFG logs (pyfg_player).
 add_library(point_mapper_component src/point_mapper_component.cpp)
 target_link_libraries(point_mapper_component PUBLIC rendezvous_interfaces
-  PRIVATE object_slam_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
+  PRIVATE object_slam_core radio_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
 install(TARGETS point_mapper_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)

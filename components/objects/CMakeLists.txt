@@ -54,7 +54,7 @@ endif()
 # The model_matcher component (DDS adapter of ModelMatcher).
 add_library(objects_component src/model_matcher_component.cpp)
 target_link_libraries(objects_component PUBLIC objects_match discovery_conversions rendezvous_dds
-  rendezvous_interfaces PRIVATE clock_follower rendezvous_idl rendezvous_idl_conversions)
+  rendezvous_interfaces PRIVATE radio_core clock_follower rendezvous_idl rendezvous_idl_conversions)
 install(TARGETS objects_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)

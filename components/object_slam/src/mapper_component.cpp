@@ -50,6 +50,7 @@
 #include "rendezvous/objects/catalogue.h"
 #include "rendezvous/objects/model_alignment.h"
 #include "rendezvous/objects/segmentation.h"
+#include "rendezvous/radio/link_events.h"
 
 namespace rendezvous::object_slam {
 
@@ -275,9 +276,7 @@ class MapperComponent : public Component {
   dds::Reader<DetectionType> detection_reader;
   dds::Reader<LinkType> link_reader;
   clock::ClockFollower clock;
-  std::set<uint32_t> peers_up;    // links up now (the radio's link events)
-  std::set<uint32_t> peers_told;  // peers up that have our latest list
-  Json link_log = Json::array();
+  radio::LinkEvents links;  // who is in range (the radio's link events), who has our list
   std::map<uint64_t, PendingKeyframe> pending;  // by keyframe index, all >= next_keyframe
   uint64_t next_keyframe = 0;
   double last_share_s = -1e9;
@@ -331,7 +330,8 @@ class MapperComponent : public Component {
             [this](const msg::dds_::ObjectDetection_& s) { Queue(s, &detections_in); }),
         link_reader(*o.participant, dds::kLinkStatusTopic,
                     [this](const msg::dds_::LinkStatus_& s) { Queue(s, &links_in); }),
-        clock(*o.participant, robot, "object_mapper", {clock::ClockPhase::kMap}, o.wake) {
+        clock(*o.participant, robot, "object_mapper", {clock::ClockPhase::kMap}, o.wake),
+        links(robot) {
     for (const auto& c : classes) {
       symmetry.push_back(c.symmetry);
       limits.class_names.push_back(c.name);
@@ -637,22 +637,9 @@ class MapperComponent : public Component {
       in.swap(links_in);
     }
     for (const auto& e : in) {
-      if (e.robot_id() != robot || e.peer() == robot) {
+      if (!links.Apply(e.robot_id(), e.peer(), e.up(), e.stamp_ns()))
         Reject("LinkStatus_: from robot " + std::to_string(e.robot_id()) + " about robot " +
                std::to_string(e.peer()) + " on robot " + std::to_string(robot) + "'s domain");
-        continue;
-      }
-      if (e.up()) {
-        peers_up.insert(e.peer());
-        peers_told.erase(e.peer());  // a new meeting: send the list again
-      } else {
-        peers_up.erase(e.peer());
-      }
-      Json j;
-      j["t_s"] = static_cast<double>(e.stamp_ns()) * 1e-9;
-      j["peer"] = e.peer();
-      j["up"] = e.up();
-      link_log.push_back(std::move(j));
     }
   }
 
@@ -679,24 +666,22 @@ class MapperComponent : public Component {
     }
     TakeLinkEvents();
     Receive();
-    if (params.share_objects && !peers_up.empty() &&
+    if (params.share_objects && links.AnyInRange() &&
         t - last_share_s >= params.share_period_s - 1e-9) {
       const auto mine = OwnObjects();
       const bool changed = Changed(mine, last_sent);
-      bool someone_new = false;
-      for (uint32_t p : peers_up) someone_new = someone_new || !peers_told.count(p);
-      if (!mine.empty() && (changed || someone_new)) {
+      if (!mine.empty() && (changed || links.SomeoneNew())) {
         map_writer.Write(ToIdl(robot, mine));
         ++maps_sent;
         last_sent = mine;
-        peers_told.insert(peers_up.begin(), peers_up.end());
+        links.ToldAll();
         std::fprintf(stderr,
                      "[object_mapper %u] t = %.1f s: sent %zu objects to the robots in range\n",
                      robot, t, mine.size());
         // Our map improved: align it again with the lists we hold from robots in range.
         if (changed) {
           for (const auto& [other, theirs] : latest_theirs) {
-            if (robot < other && peers_up.count(other)) Align(other);
+            if (robot < other && links.in_range().count(other)) Align(other);
           }
         }
       }
@@ -806,7 +791,7 @@ class MapperComponent : public Component {
     local["not_converged"] = optimizations_not_converged;
     local["last"] = std::move(last);
     r["local_optimizations"] = std::move(local);
-    r["link_events"] = link_log;
+    r["link_events"] = links.log();
     r["clock_ticks"] = clock.ticks();
     r["graph_versions"] = graph_version;
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();

@@ -33,6 +33,7 @@
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/object_slam/point_landmark_mapper.h"
+#include "rendezvous/radio/link_events.h"
 
 namespace rendezvous::object_slam {
 namespace {
@@ -89,14 +90,13 @@ class PointMapperComponent : public Component {
   clock::ClockFollower clock;
   std::map<uint64_t, PendingKeyframe> pending;
   uint64_t next_keyframe = 0;
-  std::set<uint32_t> peers_up, peers_told;
+  radio::LinkEvents links;
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;
   std::map<uint32_t, size_t> lists_received;
   std::map<uint32_t, std::vector<uint64_t>> peer_ids;  // the latest list of each peer
   std::vector<uint64_t> last_sent;
   double last_share_s = -1e9;
   size_t lists_sent = 0, rejected = 0;
-  Json link_log = Json::array();
   const Clock::time_point start = Clock::now();
 
   explicit PointMapperComponent(const ComponentOptions& o)
@@ -120,7 +120,8 @@ class PointMapperComponent : public Component {
                    }),
         closure_reader(*o.participant, dds::kLoopClosuresTopic,
                        [](const msg::dds_::LoopClosures_&) {}),
-        clock(*o.participant, robot, "point_landmark_mapper", {clock::ClockPhase::kMap}, o.wake) {}
+        clock(*o.participant, robot, "point_landmark_mapper", {clock::ClockPhase::kMap}, o.wake),
+        links(robot) {}
 
   template <class Sample>
   void Queue(const Sample& s, std::deque<Sample>* queue) {
@@ -208,20 +209,7 @@ class PointMapperComponent : public Component {
       std::lock_guard<std::mutex> lock(mutex);
       in.swap(links_in);
     }
-    for (const auto& e : in) {
-      if (e.robot_id() != robot || e.peer() == robot) continue;
-      if (e.up()) {
-        peers_up.insert(e.peer());
-        peers_told.erase(e.peer());
-      } else {
-        peers_up.erase(e.peer());
-      }
-      Json j;
-      j["t_s"] = static_cast<double>(e.stamp_ns()) * 1e-9;
-      j["peer"] = e.peer();
-      j["up"] = e.up();
-      link_log.push_back(std::move(j));
-    }
+    for (const auto& e : in) links.Apply(e.robot_id(), e.peer(), e.up(), e.stamp_ns());
   }
 
   // A peer's list: the same-landmark constraints with every id both robots hold. The latest
@@ -278,17 +266,15 @@ class PointMapperComponent : public Component {
     }
     TakeLinkEvents();
     ReceiveLists();
-    if (!peers_up.empty() && t - last_share_s >= params.share_period_s - 1e-9) {
+    if (links.AnyInRange() && t - last_share_s >= params.share_period_s - 1e-9) {
       std::vector<uint64_t> ids;
       for (const auto& l : mapper.landmarks()) ids.push_back(l.index);
-      bool someone_new = false;
-      for (uint32_t p : peers_up) someone_new = someone_new || !peers_told.count(p);
-      if (!ids.empty() && (ids != last_sent || someone_new)) {
+      if (!ids.empty() && (ids != last_sent || links.SomeoneNew())) {
         if (!map_writer.Write(OwnList(tick.stamp_ns)))
           throw Error("point_landmark_mapper " + std::to_string(robot) + ": DDS refused the list");
         ++lists_sent;
         last_sent = ids;
-        peers_told.insert(peers_up.begin(), peers_up.end());
+        links.ToldAll();
       }
       last_share_s = t;
     }
@@ -318,7 +304,7 @@ class PointMapperComponent : public Component {
                   "point_landmark_mapper robot %u: %llu keyframes, %zu observations, %zu "
                   "landmarks, %zu peers in range, %zu rejected samples",
                   robot, static_cast<unsigned long long>(next_keyframe), mapper.num_observations(),
-                  mapper.landmarks().size(), peers_up.size(), rejected);
+                  mapper.landmarks().size(), links.in_range().size(), rejected);
     return line;
   }
 
@@ -395,7 +381,7 @@ class PointMapperComponent : public Component {
     r["landmark_lists_sent"] = lists_sent;
     r["landmark_list_bytes_sent"] = map_writer.bytes_sent();
     r["rejected_samples"] = rejected;
-    r["link_events"] = link_log;
+    r["link_events"] = links.log();
     r["clock_ticks"] = clock.ticks();
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     WriteJsonFile(r, out_dir + "/mission.json");

@@ -38,6 +38,7 @@
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/objects/model_matcher.h"
+#include "rendezvous/radio/link_events.h"
 
 namespace rendezvous::objects {
 namespace {
@@ -91,13 +92,12 @@ class ModelMatcherComponent : public Component {
   clock::ClockFollower clock;
   std::map<uint64_t, msg::dds_::Keyframe_> pending_keyframes;
   uint64_t next_keyframe = 0;
-  std::set<uint32_t> peers_up, peers_told;
+  radio::LinkEvents links;
   std::set<uint64_t> views_sent;  // keyframes whose view was shared since the last new peer
   uint64_t list_sent_for = ~uint64_t(0);
   double last_share_s = -1e9;
   size_t lists_sent = 0, views_shared = 0, rejected = 0;
   std::map<uint32_t, size_t> lists_received, views_received;
-  Json link_log = Json::array();
   const Clock::time_point start = Clock::now();
 
   explicit ModelMatcherComponent(const ComponentOptions& o)
@@ -128,7 +128,8 @@ class ModelMatcherComponent : public Component {
         map_reader(*o.participant, dds::kObjectMapTopic, [](const msg::dds_::ObjectMapUpdate_&) {}),
         closure_reader(*o.participant, dds::kLoopClosuresTopic,
                        [](const msg::dds_::LoopClosures_&) {}),
-        clock(*o.participant, robot, "model_matcher", {clock::ClockPhase::kMap}, o.wake) {}
+        clock(*o.participant, robot, "model_matcher", {clock::ClockPhase::kMap}, o.wake),
+        links(robot) {}
 
   template <class Sample>
   void Queue(const Sample& s, std::deque<Sample>* queue) {
@@ -245,27 +246,15 @@ class ModelMatcherComponent : public Component {
       std::lock_guard<std::mutex> lock(mutex);
       in.swap(links_in);
     }
-    for (const auto& e : in) {
-      if (e.robot_id() != robot || e.peer() == robot) continue;
-      if (e.up()) {
-        peers_up.insert(e.peer());
-      } else {
-        peers_up.erase(e.peer());
-        peers_told.erase(e.peer());
-      }
-      link_log.push_back(Json{
-          {"t_s", static_cast<double>(e.stamp_ns()) * 1e-9}, {"peer", e.peer()}, {"up", e.up()}});
-    }
+    for (const auto& e : in) links.Apply(e.robot_id(), e.peer(), e.up(), e.stamp_ns());
   }
 
   // While a link is up: the latest models when they changed, and the views not yet shared; a
   // peer new in range gets everything again (what it missed while out of range).
   void Share(double t) {
-    if (peers_up.empty() || t - last_share_s < params.share_period_s - 1e-9) return;
+    if (!links.AnyInRange() || t - last_share_s < params.share_period_s - 1e-9) return;
     last_share_s = t;
-    bool someone_new = false;
-    for (uint32_t p : peers_up) someone_new = someone_new || !peers_told.count(p);
-    if (someone_new) {
+    if (links.SomeoneNew()) {
       views_sent.clear();
       list_sent_for = ~uint64_t(0);
     }
@@ -283,7 +272,7 @@ class ModelMatcherComponent : public Component {
       views_sent.insert(v->keyframe);
       ++views_shared;
     }
-    peers_told.insert(peers_up.begin(), peers_up.end());
+    links.ToldAll();
   }
 
   bool Matched() const {
@@ -315,7 +304,7 @@ class ModelMatcherComponent : public Component {
                   "models, %zu in range, %zu views shared, %zu rejected samples",
                   robot, static_cast<unsigned long long>(next_keyframe),
                   matcher.own_models() ? matcher.own_models()->objects.size() : 0,
-                  matcher.Peers().size(), peers_up.size(), views_shared, rejected);
+                  matcher.Peers().size(), links.in_range().size(), views_shared, rejected);
     return line;
   }
 
@@ -374,7 +363,7 @@ class ModelMatcherComponent : public Component {
     r["views_shared"] = views_shared;
     r["view_bytes_sent"] = view_writer.bytes_sent();
     r["rejected_samples"] = rejected;
-    r["link_events"] = link_log;
+    r["link_events"] = links.log();
     r["clock_ticks"] = clock.ticks();
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     WriteJsonFile(r, out_dir + "/mission.json");

@@ -34,7 +34,7 @@ using LinkType = msg::dds_::LinkStatus_PubSubType;
 using ModelListType = msg::dds_::ObjectModelList_PubSubType;
 using ViewType = msg::dds_::ObjectView_PubSubType;
 
-constexpr uint32_t kDomain = 87;
+constexpr uint32_t kDomain = 86;
 
 std::unique_ptr<dds::Participant> MakeParticipant() {
   dds::ParticipantOptions o;
@@ -85,7 +85,8 @@ discovery::KeyframeView View(uint32_t robot, uint64_t k) {
   v.height = 120;
   v.depth_mm.assign(160 * 120, 2500);
   for (int i = 0; i < 100; ++i)
-    for (int16_t c : {static_cast<int16_t>(i * 3), int16_t{0}, int16_t{2000}}) v.segment_mm.push_back(c);
+    for (int16_t c : {static_cast<int16_t>(i * 3), int16_t{0}, int16_t{2000}})
+      v.segment_mm.push_back(c);
   return v;
 }
 

@@ -2,7 +2,8 @@
 # End-to-end experiments over DDS: real container and radio processes on loopback.
 # usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash |
 #                                    objects | objects_alone | objects_bad_config | mrclam |
-#                                    mrclam_bad_input | tum_cabinet | tum_bad_input)
+#                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
+#                                    tum_cabinet | tum_bad_input)
 set -u
 bin="${RENDEZVOUS_BIN:?}"
 data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
@@ -372,6 +373,52 @@ for k in robots:
     assert "groups" in ns and "pooled" in ns, ns
 print("noise scales:", {k: round(r["noise_scales"][k]["odometry_rotation_variance_scale"], 3) for k in robots})
 print("ok: ATE", s, "landmark RMSE", r["landmark_position_rmse_m"])
+PY
+    ;;
+  mrclam_strip_ids)
+    # Sightings without landmark ids: each robot associates its own by distance, no
+    # inter-robot constraint is made up, the landmarks are scored by the Hungarian method.
+    need_data "multi_robot/mrclam/mrclam5a.pyfg"
+    exp="$(dirname "$0")/../bringup/experiments/mrclam_5robots.yaml"
+    sed 's/domain_base: 40/domain_base: 50/; s/strip_ids: false/strip_ids: true/' "$exp" > "$tmp/e.yaml"
+    if ! timeout 600 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; exit 1
+    fi
+    python3 - "$tmp/out/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["strip_ids"] is True, r["strip_ids"]
+assert r["inter_robot_edges"] == 0, r["inter_robot_edges"]
+assert len(r["teams"]) == 5, r["teams"]
+lm = r["landmarks"]
+assert lm["landmarks_evaluated"] > 0 and lm["landmark_position_rmse_m"] < 1.0, lm
+assert r["summary"]["ate_alone_m"] < r["summary"]["ate_odometry_m"], r["summary"]
+print("ok: no ids:", r["summary"], "landmark RMSE", lm["landmark_position_rmse_m"])
+PY
+    ;;
+  mrclam_measured)
+    # Links from the log's own EDGE_RANGE times: the radios' link events follow the measured
+    # ranges, teams form from them, distributed within 1 % of centralized.
+    need_data "multi_robot/mrclam/mrclam5a.pyfg"
+    exp="$(dirname "$0")/../bringup/experiments/mrclam_5robots.yaml"
+    sed 's/domain_base: 40/domain_base: 55/; s/links: range/links: measured/' "$exp" > "$tmp/e.yaml"
+    if ! timeout 900 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; exit 1
+    fi
+    python3 - "$tmp/out" <<'PY' || exit 1
+import json, sys
+out = sys.argv[1]
+r = json.load(open(out + "/report.json"))
+assert r["links"] == "measured", r["links"]
+assert r["inter_robot_edges"] > 0, r["inter_robot_edges"]
+channel = json.load(open(out + "/channel.json"))
+assert channel["links"], "no scheduled links"
+ups = sum(1 for k in range(5) for e in json.load(open(f"{out}/robot{k}/link_events.json"))["events"] if e["up"])
+assert ups > 0, "no link came up"
+s = r["summary"]
+assert s["ate_m"] <= 1.01 * s["ate_centralized_m"], s
+assert s["ate_m"] < s["ate_odometry_m"], s
+print(f"ok: measured links ({len(channel['links'])} scheduled, {ups} up events), teams {[t['robots'] for t in r['teams']]}, ATE {s['ate_m']:.4f} m")
 PY
     ;;
   mrclam_bad_input)

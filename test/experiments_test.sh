@@ -3,7 +3,7 @@
 # usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash |
 #                                    objects | objects_alone | objects_bad_config | mrclam |
 #                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
-#                                    tum_cabinet | tum_bad_input)
+#                                    tum_cabinet | tum_no_truth | tum_bad_input)
 set -u
 bin="${RENDEZVOUS_BIN:?}"
 data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
@@ -465,6 +465,29 @@ assert match["matched"] and match["termination"] == "matched", match
 assert m["peers"][0]["views_received"] == 10, m["peers"]
 assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
 print(f"ok: relative pose error {d['error_m']:.3f} m / {d['error_deg']:.2f} deg; team ATE {s['ate_team_m']:.3f} m")
+PY
+    ;;
+  tum_no_truth)
+    # A user's own keyframe folder without ground truth: links up all mission, the robots still
+    # match and join; report.json says there was nothing to score against.
+    need_data "rgbd/tum_fr3_cabinet/raw_imgs"
+    mkdir -p "$tmp/seq"
+    for d in raw_imgs depth_imgs filter_2d_obj_txts; do ln -s "$data/rgbd/tum_fr3_cabinet/$d" "$tmp/seq/$d"; done
+    exp="$(dirname "$0")/../bringup/experiments/tum_cabinet_2robots.yaml"
+    sed 's/domain_base: 60/domain_base: 75/' "$exp" > "$tmp/e.yaml"
+    if ! timeout 900 "$bin" run "$tmp/e.yaml" --dataset "$tmp/seq" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    grep -q "no ground truth" "$tmp/stderr.txt" || { echo "FAIL no notice"; cat "$tmp/stderr.txt"; exit 1; }
+    python3 - "$tmp/out/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["ground_truth"] is False, r["ground_truth"]
+assert r["inter_robot_edges"] == 1, r["inter_robot_edges"]
+rel = r["relative_pose"]["robot1"]
+assert rel["connected"] and "T" in rel["distributed"] and "error_m" not in rel["distributed"], rel
+assert "ate_m" not in r, "scored without ground truth"
+print("ok: robot1 relative to robot0 at", rel["distributed"]["T"]["position"])
 PY
     ;;
   tum_bad_input)

@@ -117,10 +117,10 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   if (frames < 3 * n)
     throw ConfigError("rgbd.robots", std::to_string(frames) + " frames are too few for " +
                                          std::to_string(n) + " robots");
-  for (std::size_t i = 0; i < frames; ++i)
-    if (!truth.frame(i).T_world_camera)
-      throw ConfigError("experiment.dataset", dataset_abs + ": frame " + std::to_string(i) +
-                                                  " has no ground-truth pose (needed to score)");
+  // Without ground truth for every frame (a user's own recording): the radio links stay up
+  // the whole mission and nothing is scored.
+  bool has_truth = true;
+  for (const frontend::Frame& f : truth.frames()) has_truth = has_truth && f.T_world_camera;
   if (verbose)
     std::fprintf(stderr, "[run] %s: %s, %zu frames, %u robots\n", cfg.name.c_str(),
                  dataset_abs.c_str(), frames, n);
@@ -136,21 +136,32 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
     robots[r].dir = out + "/robot" + std::to_string(r);
     team.push_back(r);
   }
-  // The channel: range model on the true camera positions at each robot's keyframe times.
+  std::size_t longest = 0;
+  for (const auto& m : robots) longest = std::max(longest, m.last - m.first + 1);
+  const double end_s = rs.frame_period_s * static_cast<double>(longest - 1) + rs.tail_s;
+  // The channel: range model on the true camera positions at each robot's keyframe times;
+  // without ground truth every pair's link is up from start to end.
   const std::string channel = std::filesystem::absolute(out + "/channel.json").string();
-  {
+  std::filesystem::create_directories(out);
+  if (!has_truth) {
+    Json links = Json::array();
+    for (uint32_t a = 0; a < n; ++a)
+      for (uint32_t b = a + 1; b < n; ++b)
+        links.push_back(Json{{"robots", {a, b}}, {"start_s", 0.0}, {"end_s", end_s + 1.0}});
+    WriteJsonFile(Json{{"links", std::move(links)}}, channel);
+    std::fprintf(stderr,
+                 "[run] %s has no ground truth for every frame: radio links always up, no "
+                 "scores\n",
+                 dataset_abs.c_str());
+  } else {
     std::map<uint32_t, radio::PositionTrack> tracks;
     for (const auto& m : robots)
       for (std::size_t i = m.first; i <= m.last; ++i) {
         tracks[m.id].t_s.push_back(rs.frame_period_s * static_cast<double>(i - m.first));
         tracks[m.id].position.push_back(truth.frame(i).T_world_camera->t);
       }
-    std::filesystem::create_directories(out);
     radio::WriteChannelFile(tracks, cfg.range_m > 0 ? cfg.range_m : 10.0, channel);
   }
-  std::size_t longest = 0;
-  for (const auto& m : robots) longest = std::max(longest, m.last - m.first + 1);
-  const double end_s = rs.frame_period_s * static_cast<double>(longest - 1) + rs.tail_s;
 
   std::vector<std::string> consumers;
   std::vector<uint32_t> domains;
@@ -224,7 +235,7 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   const PoseGraph& graph = solved.graph;
 
   // ---- Scores against the ground truth (robot 0's first camera is the team frame). ----
-  const Pose3 T_first_world = truth.frame(0).T_world_camera->Inverse();
+  const Pose3 T_first_world = has_truth ? truth.frame(0).T_world_camera->Inverse() : Pose3();
   auto truth_of = [&](std::size_t i) { return T_first_world * *truth.frame(i).T_world_camera; };
   auto poses_of = [&](const std::vector<Pose3>& est, const SplitRobot& m) {
     Trajectory t;
@@ -251,6 +262,7 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   report["inter_robot_edges"] = graph.NumInterRobotFactors();
   report["mapping_time_s"] = mapping_s;
   report["teams"] = solved.teams_json;
+  report["ground_truth"] = has_truth;
   for (const auto& m : robots) {
     const std::string k = "robot" + std::to_string(m.id);
     Json r;
@@ -262,6 +274,7 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
           {"ate_alone_m", &solved.alone},
           {"ate_odometry_m", &solved.odometry}}) {
       const Trajectory e = poses_of(*est, m);
+      if (!has_truth) continue;
       report[name][k] =
           e.size() >= 3 ? eval::ComputeAte(truth_traj(m), e).translation.rmse : std::nan("");
     }
@@ -281,20 +294,21 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
     if (m.id == 0) continue;
     const Key k = Key::Pose(m.id, 0);
     Json j;
-    const Pose3 T_true = truth_of(m.first);
-    j["T_true"] = PoseToJson(T_true);
     bool same_team = false;
     for (const auto& t : solved.teams) same_team = same_team || (t.count(0) && t.count(m.id));
     j["connected"] = same_team;
+    const Pose3 T_true = has_truth ? truth_of(m.first) : Pose3();
+    if (has_truth) j["T_true"] = PoseToJson(T_true);
     if (same_team && graph.HasVariable(k0) && graph.HasVariable(k)) {
       for (const auto& [name, est] :
            {std::pair<const char*, const std::vector<Pose3>*>{"distributed", &solved.distributed},
             {"centralized", &solved.centralized}}) {
         const Pose3 T = (*est)[graph.IndexOf(k0)].Inverse() * (*est)[graph.IndexOf(k)];
         const Pose3 d = T_true.Inverse() * T;
-        j[name] = {{"T", PoseToJson(T)},
-                   {"error_m", (T.t - T_true.t).norm()},
-                   {"error_deg", Eigen::AngleAxisd(d.R).angle() * kRadToDeg}};
+        j[name] = {{"T", PoseToJson(T)}};
+        if (!has_truth) continue;
+        j[name]["error_m"] = (T.t - T_true.t).norm();
+        j[name]["error_deg"] = Eigen::AngleAxisd(d.R).angle() * kRadToDeg;
       }
     }
     rel["robot" + std::to_string(m.id)] = std::move(j);
@@ -303,7 +317,7 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   // The team's map as one: every pose of robot 0's team, one SE(3) alignment (the relative
   // placement of the robots counts, unlike the per-robot ATEs above).
   for (const auto& t : solved.teams) {
-    if (!t.count(0) || t.size() < 2) continue;
+    if (!has_truth || !t.count(0) || t.size() < 2) continue;
     for (const auto& [name, est] :
          {std::pair<const char*, const std::vector<Pose3>*>{"ate_team_m", &solved.distributed},
           {"ate_team_centralized_m", &solved.centralized}}) {
@@ -317,7 +331,7 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
       report["summary"][name] = eval::ComputeAte(ref, e).translation.rmse;
     }
   }
-  if (report["relative_pose"].contains("robot1") &&
+  if (has_truth && report["relative_pose"].contains("robot1") &&
       report["relative_pose"]["robot1"].contains("distributed")) {
     report["summary"]["relative_error_m"] =
         report["relative_pose"]["robot1"]["distributed"]["error_m"];
@@ -340,25 +354,32 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
     WriteTum(out + "/robot" + std::to_string(m.id) + ".tum", tum);
   }
 
-  std::printf("%-7s %9s %9s %9s %9s %11s\n", "robot", "ATE m", "ATE cent", "ATE alone", "ATE odom",
-              "constraints");
-  for (const auto& m : robots) {
-    const std::string k = "robot" + std::to_string(m.id);
-    std::printf("%-7s %9.3f %9.3f %9.3f %9.3f %11lld\n", k.c_str(),
-                report["ate_m"][k].get<double>(), report["ate_centralized_m"][k].get<double>(),
-                report["ate_alone_m"][k].get<double>(), report["ate_odometry_m"][k].get<double>(),
-                static_cast<long long>(
-                    JsonInteger(solved.missions[m.id]["inter_robot_constraints"], "mission.json")));
+  if (has_truth) {
+    std::printf("%-7s %9s %9s %9s %9s %11s\n", "robot", "ATE m", "ATE cent", "ATE alone",
+                "ATE odom", "constraints");
+    for (const auto& m : robots) {
+      const std::string k = "robot" + std::to_string(m.id);
+      std::printf("%-7s %9.3f %9.3f %9.3f %9.3f %11lld\n", k.c_str(),
+                  report["ate_m"][k].get<double>(), report["ate_centralized_m"][k].get<double>(),
+                  report["ate_alone_m"][k].get<double>(), report["ate_odometry_m"][k].get<double>(),
+                  static_cast<long long>(JsonInteger(
+                      solved.missions[m.id]["inter_robot_constraints"], "mission.json")));
+    }
   }
   for (const auto& [k, j] : report["relative_pose"].items()) {
-    if (j.contains("distributed"))
+    if (!j.contains("distributed")) {
+      std::printf("%s: not connected to robot0 (no object match)\n", k.c_str());
+    } else if (!has_truth) {
+      const Json& t = j["distributed"]["T"]["position"];
+      std::printf("%s relative to robot0: [%.3f %.3f %.3f] m (no ground truth to score it)\n",
+                  k.c_str(), t[0].get<double>(), t[1].get<double>(), t[2].get<double>());
+    } else {
       std::printf("%s relative to robot0: error %.3f m, %.2f deg (centralized %.3f m, %.2f deg)\n",
                   k.c_str(), j["distributed"]["error_m"].get<double>(),
                   j["distributed"]["error_deg"].get<double>(),
                   j["centralized"]["error_m"].get<double>(),
                   j["centralized"]["error_deg"].get<double>());
-    else
-      std::printf("%s: not connected to robot0 (no object match)\n", k.c_str());
+    }
   }
   if (report.contains("summary") && report["summary"].contains("ate_team_m"))
     std::printf("team (one alignment): ATE %.3f m (centralized %.3f m)\n",

@@ -42,7 +42,11 @@ const char* kRunAbout =
 optimizer component on the robot's own DDS domain) and one radio process per robot that bridges
 to the shared team domain while a rendezvous is on, limited to the configured bytes per second.
 Writes DIR/report.json, DIR/result.g2o (the team's estimate) and per-robot folders DIR/robotK/
-(graph, params, logs, results). Ctrl-C stops every process cleanly.)";
+(graph, params, logs, results). Recorded data goes through the same component graph: a PyFG log
+(MR.CLAM: players, point-landmark mappers, radios) or, with an rgbd section, an RGB-D sequence
+split between robots (players, object discovery, model matchers, radios); see
+bringup/experiments/mrclam_5robots.yaml and tum_cabinet_2robots.yaml. Ctrl-C stops every process
+cleanly.)";
 
 struct RunArgs {
   std::string experiment;
@@ -156,9 +160,10 @@ void AddRunCommand(CLI::App* app, CommandRun* run) {
   auto a = std::make_shared<RunArgs>();
   sub->add_option("EXPERIMENT.yaml", a->experiment, "the experiment file")->required();
   sub->add_option("--dataset", a->dataset,
-                  "override experiment.dataset: \"grid\", \"objects\", a g2o file / folder, or a\n"
-                  "PyFG log (.pyfg, e.g. MR.CLAM) or a folder holding one; relative paths that\n"
-                  "do not exist are taken under RENDEZVOUS_DATA")
+                  "override experiment.dataset: \"grid\", \"objects\", a g2o file / folder, a\n"
+                  "PyFG log (.pyfg, e.g. MR.CLAM) or a folder holding one, or (experiments with\n"
+                  "an rgbd section) an RGB-D folder in the TUM or the keyframe layout; relative\n"
+                  "paths that do not exist are taken under RENDEZVOUS_DATA")
       ->option_text("DIR");
   sub->add_option("--robots", a->robots, "override experiment.robots")->option_text("N");
   sub->add_option("--seed", a->seed, "override experiment.seed (grid world)")->option_text("N");

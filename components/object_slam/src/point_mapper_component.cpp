@@ -18,9 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -31,6 +29,7 @@
 #include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/inbox.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/object_slam/point_landmark_mapper.h"
 #include "rendezvous/radio/link_events.h"
@@ -71,17 +70,16 @@ class PointMapperComponent : public Component {
  public:
   uint32_t robot;
   std::string out_dir;
-  std::function<void()> wake;
   Params params;
   PointLandmarkMapper mapper;
   dds::Writer<MapType> map_writer;
   // Unused but matched: the radio carries loop closures too and waits for both ends.
   dds::Writer<ClosureType> closure_writer;
-  std::mutex mutex;
-  std::deque<msg::dds_::Keyframe_> keyframes_in;
-  std::deque<msg::dds_::ObjectDetection_> detections_in;
-  std::deque<msg::dds_::LinkStatus_> links_in;
-  std::deque<msg::dds_::ObjectMapUpdate_> maps_in;
+  // Filled by the readers' callbacks, taken in Spin().
+  Inbox<msg::dds_::Keyframe_> keyframes_in;
+  Inbox<msg::dds_::ObjectDetection_> detections_in;
+  Inbox<msg::dds_::LinkStatus_> links_in;
+  Inbox<msg::dds_::ObjectMapUpdate_> maps_in;
   dds::Reader<KeyframeType> keyframe_reader;
   dds::Reader<DetectionType> detection_reader;
   dds::Reader<LinkType> link_reader;
@@ -102,35 +100,28 @@ class PointMapperComponent : public Component {
   explicit PointMapperComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
-        wake(o.wake),
         params(Params::FromParams(o.params)),
         mapper(robot, params.mapper),
         map_writer(*o.participant, dds::kObjectMapTopic),
         closure_writer(*o.participant, dds::kLoopClosuresTopic),
+        keyframes_in(o.wake),
+        detections_in(o.wake),
+        links_in(o.wake),
+        maps_in(o.wake),
         keyframe_reader(*o.participant, dds::kKeyframesTopic,
-                        [this](const msg::dds_::Keyframe_& s) { Queue(s, &keyframes_in); }),
-        detection_reader(
-            *o.participant, dds::kDetectionsTopic,
-            [this](const msg::dds_::ObjectDetection_& s) { Queue(s, &detections_in); }),
+                        [this](const msg::dds_::Keyframe_& s) { keyframes_in.Push(s); }),
+        detection_reader(*o.participant, dds::kDetectionsTopic,
+                         [this](const msg::dds_::ObjectDetection_& s) { detections_in.Push(s); }),
         link_reader(*o.participant, dds::kLinkStatusTopic,
-                    [this](const msg::dds_::LinkStatus_& s) { Queue(s, &links_in); }),
+                    [this](const msg::dds_::LinkStatus_& s) { links_in.Push(s); }),
         map_reader(*o.participant, dds::kObjectMapTopic,
                    [this](const msg::dds_::ObjectMapUpdate_& s) {
-                     if (s.robot_id() != robot) Queue(s, &maps_in);
+                     if (s.robot_id() != robot) maps_in.Push(s);
                    }),
         closure_reader(*o.participant, dds::kLoopClosuresTopic,
                        [](const msg::dds_::LoopClosures_&) {}),
         clock(*o.participant, robot, "point_landmark_mapper", {clock::ClockPhase::kMap}, o.wake),
         links(robot) {}
-
-  template <class Sample>
-  void Queue(const Sample& s, std::deque<Sample>* queue) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      queue->push_back(s);
-    }
-    if (wake) wake();
-  }
 
   void Reject(const std::string& why) {
     if (++rejected <= 20)
@@ -166,14 +157,7 @@ class PointMapperComponent : public Component {
   }
 
   void TakeFrontendSamples() {
-    std::deque<msg::dds_::Keyframe_> kfs;
-    std::deque<msg::dds_::ObjectDetection_> dets;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      kfs.swap(keyframes_in);
-      dets.swap(detections_in);
-    }
-    for (const auto& m : dets) {
+    for (const auto& m : detections_in.Take()) {
       PendingKeyframe* p = Slot("ObjectDetection_", m.robot_id(), m.keyframe());
       if (!p) continue;
       try {
@@ -182,7 +166,7 @@ class PointMapperComponent : public Component {
         Reject(e.what());
       }
     }
-    for (const auto& m : kfs) {
+    for (const auto& m : keyframes_in.Take()) {
       PendingKeyframe* p = Slot("Keyframe_", m.robot_id(), m.index());
       if (p) p->keyframe = m;
     }
@@ -204,23 +188,13 @@ class PointMapperComponent : public Component {
   }
 
   void TakeLinkEvents() {
-    std::deque<msg::dds_::LinkStatus_> in;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      in.swap(links_in);
-    }
-    for (const auto& e : in) links.Apply(e.robot_id(), e.peer(), e.up(), e.stamp_ns());
+    for (const auto& e : links_in.Take()) links.Apply(e.robot_id(), e.peer(), e.up(), e.stamp_ns());
   }
 
   // A peer's list: the same-landmark constraints with every id both robots hold. The latest
   // list replaces the earlier ones (a list only grows).
   void ReceiveLists() {
-    std::deque<msg::dds_::ObjectMapUpdate_> in;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      in.swap(maps_in);
-    }
-    for (const auto& m : in) {
+    for (const auto& m : maps_in.Take()) {
       std::vector<uint64_t> ids;
       for (const auto& o : m.objects()) {
         if (o.id().robot_id() == m.robot_id()) ids.push_back(o.id().index());

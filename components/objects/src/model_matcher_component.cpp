@@ -21,12 +21,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <type_traits>
 
 #include "rendezvous/clock/clock_follower.h"
 #include "rendezvous/dds/endpoints.h"
@@ -36,6 +33,7 @@
 #include "rendezvous/interfaces/component.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/inbox.h"
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/objects/model_matcher.h"
 #include "rendezvous/radio/link_events.h"
@@ -71,16 +69,15 @@ class ModelMatcherComponent : public Component {
  public:
   uint32_t robot;
   std::string out_dir;
-  std::function<void()> wake;
   Params params;
   ModelMatcher matcher;
   dds::Writer<ModelListType> model_writer;
   dds::Writer<ViewType> view_writer;
-  std::mutex mutex;
-  std::deque<msg::dds_::Keyframe_> keyframes_in;
-  std::deque<msg::dds_::ObjectModelList_> own_models_in, peer_models_in;
-  std::deque<msg::dds_::ObjectView_> own_views_in, peer_views_in;
-  std::deque<msg::dds_::LinkStatus_> links_in;
+  // Filled by the readers' callbacks, taken in Spin().
+  Inbox<msg::dds_::Keyframe_> keyframes_in;
+  Inbox<msg::dds_::ObjectModelList_> own_models_in, peer_models_in;
+  Inbox<msg::dds_::ObjectView_> own_views_in, peer_views_in;
+  Inbox<msg::dds_::LinkStatus_> links_in;
   dds::Reader<KeyframeType> keyframe_reader;
   dds::Reader<ModelListType> own_model_reader, peer_model_reader;
   dds::Reader<ViewType> own_view_reader, peer_view_reader;
@@ -103,42 +100,37 @@ class ModelMatcherComponent : public Component {
   explicit ModelMatcherComponent(const ComponentOptions& o)
       : robot(o.robot_id),
         out_dir(o.output_dir),
-        wake(o.wake),
         params(Params::FromParams(o.params)),
         matcher(robot, params.matcher),
         model_writer(*o.participant, dds::kSharedModelsTopic),
         view_writer(*o.participant, dds::kSharedViewsTopic),
+        keyframes_in(o.wake),
+        own_models_in(o.wake),
+        peer_models_in(o.wake),
+        own_views_in(o.wake),
+        peer_views_in(o.wake),
+        links_in(o.wake),
         keyframe_reader(*o.participant, dds::kKeyframesTopic,
-                        [this](const msg::dds_::Keyframe_& s) { Queue(s, &keyframes_in); }),
-        own_model_reader(
-            *o.participant, dds::kObjectModelsTopic,
-            [this](const msg::dds_::ObjectModelList_& s) { Queue(s, &own_models_in); }),
+                        [this](const msg::dds_::Keyframe_& s) { keyframes_in.Push(s); }),
+        own_model_reader(*o.participant, dds::kObjectModelsTopic,
+                         [this](const msg::dds_::ObjectModelList_& s) { own_models_in.Push(s); }),
         peer_model_reader(*o.participant, dds::kSharedModelsTopic,
                           [this](const msg::dds_::ObjectModelList_& s) {
-                            if (s.robot_id() != robot) Queue(s, &peer_models_in);
+                            if (s.robot_id() != robot) peer_models_in.Push(s);
                           }),
         own_view_reader(*o.participant, dds::kObjectViewsTopic,
-                        [this](const msg::dds_::ObjectView_& s) { Queue(s, &own_views_in); }),
+                        [this](const msg::dds_::ObjectView_& s) { own_views_in.Push(s); }),
         peer_view_reader(*o.participant, dds::kSharedViewsTopic,
                          [this](const msg::dds_::ObjectView_& s) {
-                           if (s.robot_id() != robot) Queue(s, &peer_views_in);
+                           if (s.robot_id() != robot) peer_views_in.Push(s);
                          }),
         link_reader(*o.participant, dds::kLinkStatusTopic,
-                    [this](const msg::dds_::LinkStatus_& s) { Queue(s, &links_in); }),
+                    [this](const msg::dds_::LinkStatus_& s) { links_in.Push(s); }),
         map_reader(*o.participant, dds::kObjectMapTopic, [](const msg::dds_::ObjectMapUpdate_&) {}),
         closure_reader(*o.participant, dds::kLoopClosuresTopic,
                        [](const msg::dds_::LoopClosures_&) {}),
         clock(*o.participant, robot, "model_matcher", {clock::ClockPhase::kMap}, o.wake),
         links(robot) {}
-
-  template <class Sample>
-  void Queue(const Sample& s, std::deque<Sample>* queue) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      queue->push_back(s);
-    }
-    if (wake) wake();
-  }
 
   void Reject(const std::string& why) {
     if (++rejected <= 20)
@@ -146,12 +138,7 @@ class ModelMatcherComponent : public Component {
   }
 
   void TakeKeyframes() {
-    std::deque<msg::dds_::Keyframe_> in;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      in.swap(keyframes_in);
-    }
-    for (const auto& m : in) {
+    for (const auto& m : keyframes_in.Take()) {
       if (m.robot_id() != robot) {
         Reject("Keyframe_ from robot " + std::to_string(m.robot_id()));
       } else if (m.index() < next_keyframe) {
@@ -182,19 +169,8 @@ class ModelMatcherComponent : public Component {
 
   // The robot's own models and views stamped before `before_ns` (all when `all`).
   void TakeOwn(uint64_t before_ns, bool all) {
-    std::deque<msg::dds_::ObjectModelList_> lists;
-    std::deque<msg::dds_::ObjectView_> views;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      auto split = [&](auto* in, auto* out) {
-        std::remove_reference_t<decltype(*in)> keep;
-        for (auto& s : *in) (all || s.stamp_ns() < before_ns ? out : &keep)->push_back(s);
-        in->swap(keep);
-      };
-      split(&own_models_in, &lists);
-      split(&own_views_in, &views);
-    }
-    for (const auto& m : lists) {
+    auto due = [&](const auto& s) { return all || s.stamp_ns() < before_ns; };
+    for (const auto& m : own_models_in.TakeIf(due)) {
       try {
         if (m.robot_id() != robot)
           throw MessageError("object models of robot " + std::to_string(m.robot_id()));
@@ -203,7 +179,7 @@ class ModelMatcherComponent : public Component {
         Reject(e.what());
       }
     }
-    for (const auto& m : views) {
+    for (const auto& m : own_views_in.TakeIf(due)) {
       try {
         if (m.robot_id() != robot)
           throw MessageError("a view of robot " + std::to_string(m.robot_id()));
@@ -215,14 +191,7 @@ class ModelMatcherComponent : public Component {
   }
 
   void TakePeers() {
-    std::deque<msg::dds_::ObjectModelList_> lists;
-    std::deque<msg::dds_::ObjectView_> views;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      lists.swap(peer_models_in);
-      views.swap(peer_views_in);
-    }
-    for (const auto& m : lists) {
+    for (const auto& m : peer_models_in.Take()) {
       try {
         matcher.SetPeerModels(discovery::CheckedModelList(m));
         ++lists_received[m.robot_id()];
@@ -230,7 +199,7 @@ class ModelMatcherComponent : public Component {
         Reject(e.what());
       }
     }
-    for (const auto& m : views) {
+    for (const auto& m : peer_views_in.Take()) {
       try {
         matcher.AddPeerView(discovery::CheckedKeyframeView(m));
         ++views_received[m.robot_id()];
@@ -241,12 +210,7 @@ class ModelMatcherComponent : public Component {
   }
 
   void TakeLinkEvents() {
-    std::deque<msg::dds_::LinkStatus_> in;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      in.swap(links_in);
-    }
-    for (const auto& e : in) links.Apply(e.robot_id(), e.peer(), e.up(), e.stamp_ns());
+    for (const auto& e : links_in.Take()) links.Apply(e.robot_id(), e.peer(), e.up(), e.stamp_ns());
   }
 
   // While a link is up: the latest models when they changed, and the views not yet shared; a

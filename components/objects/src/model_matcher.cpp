@@ -153,14 +153,21 @@ std::vector<ModelPairMatch> ModelMatcher::MatchPeer(uint32_t peer) const {
       std::min(own_->objects.size(), static_cast<std::size_t>(params_.max_objects));
   const std::size_t nb =
       std::min(theirs.objects.size(), static_cast<std::size_t>(params_.max_objects));
+  // Each peer model's points and scene once, not once per own model.
+  std::vector<Points> models_b(nb);
+  std::vector<Scene> scenes_b(nb);
+  for (std::size_t j = 0; j < nb; ++j) {
+    models_b[j] = discovery::DescriptorPoints(theirs.objects[j]);
+    scenes_b[j] = SceneFromViews(theirs.objects[j], theirs.floor_odom, peer_views, params_.scene);
+  }
   for (std::size_t i = 0; i < na; ++i) {
     const discovery::ModelDescriptor& a = own_->objects[i];
     const Points model_a = discovery::DescriptorPoints(a);
     const Scene scene_a = SceneFromViews(a, own_->floor_odom, own_views, params_.scene);
     for (std::size_t j = 0; j < nb; ++j) {
       const discovery::ModelDescriptor& b = theirs.objects[j];
-      const Points model_b = discovery::DescriptorPoints(b);
-      const Scene scene_b = SceneFromViews(b, theirs.floor_odom, peer_views, params_.scene);
+      const Points& model_b = models_b[j];
+      const Scene& scene_b = scenes_b[j];
       ModelPairMatch m;
       m.peer = peer;
       m.own_model = a.id;

@@ -1,0 +1,81 @@
+// The two messages of the condensed-measurement protocol (Lazaro et al., IROS 2013, Sec. IV-A)
+// as plain structs, their encoded size (the CDR bytes Fast DDS serialises for
+// idl/condensed.idl, encapsulation included) and their split into samples of at most one
+// Ethernet frame.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/optimizer/condensed.h"
+
+namespace rendezvous::optimizer {
+
+/// The paper's message bound: "possibly fitting within an Ethernet frame (1400 bytes)".
+inline constexpr size_t kEthernetPayloadBytes = 1400;
+
+/// One sample of CondensedGraph_.
+struct CondensedPart {
+  uint32_t from_robot = 0;
+  uint32_t to_robot = 0;
+  uint32_t version = 0;
+  uint16_t part = 0;
+  uint16_t parts = 1;
+  Key gauge;
+  std::vector<RelativePoseFactor> factors;
+};
+
+/// One sample of MatchedNodes_: pose indices of to_robot's graph that from_robot matched.
+struct MatchedNodesPart {
+  uint32_t from_robot = 0;
+  uint32_t to_robot = 0;
+  uint32_t version = 0;
+  uint16_t part = 0;
+  uint16_t parts = 1;
+  std::vector<uint64_t> indices;
+};
+
+/// CDR size of the sample (4-byte encapsulation header plus the aligned fields).
+size_t EncodedSize(const CondensedPart& part);
+size_t EncodedSize(const MatchedNodesPart& part);
+
+/// Splits a condensed graph into parts of at most max_bytes each (EncodedSize), in factor
+/// order; an empty graph is one part. Throws ValueError when max_bytes cannot hold one factor.
+std::vector<CondensedPart> SplitCondensed(const CondensedGraph& graph, uint32_t to_robot,
+                                          uint32_t version,
+                                          size_t max_bytes = kEthernetPayloadBytes);
+/// The same for a list of matched nodes.
+std::vector<MatchedNodesPart> SplitMatchedNodes(uint32_t from_robot, uint32_t to_robot,
+                                                uint32_t version,
+                                                const std::vector<uint64_t>& indices,
+                                                size_t max_bytes = kEthernetPayloadBytes);
+
+/// Collects parts into whole messages: a version is complete once all its parts arrived (in
+/// any order, duplicates ignored); an older version than the newest complete one is dropped.
+class CondensedAssembler {
+ public:
+  /// Adds one part; true when it completed a version newer than the last complete one. Throws
+  /// ValueError for an inconsistent part (part >= parts, parts changed within a version, a
+  /// factor that does not start at the gauge or whose ends are not from_robot's poses, a
+  /// non-finite or non-symmetric-positive information).
+  bool Add(const CondensedPart& part);
+  /// The newest complete condensed graph (empty factors before the first).
+  const CondensedGraph& latest() const { return latest_; }
+  uint32_t latest_version() const { return latest_version_; }
+  bool complete() const { return has_latest_; }
+
+ private:
+  struct Pending {
+    uint16_t parts = 0;
+    std::vector<bool> have;
+    std::vector<CondensedPart> got;
+  };
+  std::vector<std::pair<uint32_t, Pending>> pending_;  // by version
+  CondensedGraph latest_;
+  uint32_t latest_version_ = 0;
+  bool has_latest_ = false;
+};
+
+}  // namespace rendezvous::optimizer

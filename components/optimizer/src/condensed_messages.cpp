@@ -1,0 +1,196 @@
+#include "rendezvous/optimizer/condensed_messages.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <string>
+
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::optimizer {
+
+namespace {
+
+// Running size of a classic CDR stream: each primitive aligned to its own size, counted from
+// the first byte after the 4-byte encapsulation header (Fast CDR's rule).
+class CdrSize {
+ public:
+  void Add(size_t size, size_t count = 1) {
+    bytes_ = (bytes_ + size - 1) / size * size + size * count;
+  }
+  void KeyRef() {
+    Add(4);  // robot_id
+    Add(8);  // index
+  }
+  size_t total() const { return 4 + bytes_; }
+
+ private:
+  size_t bytes_ = 0;
+};
+
+void Header(CdrSize* s) {
+  s->Add(4, 3);  // robot_id, to_robot, version
+  s->Add(2, 2);  // part, parts
+}
+
+void Factor(CdrSize* s) {
+  s->KeyRef();
+  s->KeyRef();
+  s->Add(8, 3);   // position
+  s->Add(8, 4);   // quaternion
+  s->Add(8, 21);  // information
+}
+
+// The size of a condensed part with the first n factors.
+size_t CondensedSize(size_t n) {
+  CdrSize s;
+  Header(&s);
+  s.KeyRef();  // gauge
+  s.Add(4);    // sequence length
+  for (size_t k = 0; k < n; ++k) Factor(&s);
+  return s.total();
+}
+
+size_t MatchedSize(size_t n) {
+  CdrSize s;
+  Header(&s);
+  s.Add(4);  // sequence length
+  if (n > 0) s.Add(8, n);
+  return s.total();
+}
+
+// How many items fit from a list, given the size of a message with n of them (monotone).
+template <typename SizeFn>
+size_t Fit(SizeFn size, size_t max_bytes, const char* what) {
+  if (size(1) > max_bytes) {
+    throw ValueError(std::string("message bound of ") + std::to_string(max_bytes) +
+                     " bytes cannot hold one " + what + " (" + std::to_string(size(1)) + " bytes)");
+  }
+  size_t n = 1;
+  while (size(n + 1) <= max_bytes) ++n;
+  return n;
+}
+
+uint16_t PartCount(size_t items, size_t per_part) {
+  const size_t parts = std::max<size_t>(1, (items + per_part - 1) / per_part);
+  if (parts > 0xffff) throw ValueError("message needs " + std::to_string(parts) + " parts");
+  return static_cast<uint16_t>(parts);
+}
+
+}  // namespace
+
+size_t EncodedSize(const CondensedPart& part) { return CondensedSize(part.factors.size()); }
+size_t EncodedSize(const MatchedNodesPart& part) { return MatchedSize(part.indices.size()); }
+
+std::vector<CondensedPart> SplitCondensed(const CondensedGraph& graph, uint32_t to_robot,
+                                          uint32_t version, size_t max_bytes) {
+  const size_t per = Fit(CondensedSize, max_bytes, "condensed factor");
+  const uint16_t parts = PartCount(graph.factors.size(), per);
+  std::vector<CondensedPart> out(parts);
+  for (uint16_t p = 0; p < parts; ++p) {
+    CondensedPart& c = out[p];
+    c.from_robot = graph.robot;
+    c.to_robot = to_robot;
+    c.version = version;
+    c.part = p;
+    c.parts = parts;
+    c.gauge = graph.gauge;
+    const size_t begin = p * per, end = std::min(graph.factors.size(), begin + per);
+    if (begin < end) c.factors.assign(graph.factors.begin() + begin, graph.factors.begin() + end);
+  }
+  return out;
+}
+
+std::vector<MatchedNodesPart> SplitMatchedNodes(uint32_t from_robot, uint32_t to_robot,
+                                                uint32_t version,
+                                                const std::vector<uint64_t>& indices,
+                                                size_t max_bytes) {
+  const size_t per = Fit(MatchedSize, max_bytes, "matched node");
+  const uint16_t parts = PartCount(indices.size(), per);
+  std::vector<MatchedNodesPart> out(parts);
+  for (uint16_t p = 0; p < parts; ++p) {
+    MatchedNodesPart& m = out[p];
+    m.from_robot = from_robot;
+    m.to_robot = to_robot;
+    m.version = version;
+    m.part = p;
+    m.parts = parts;
+    const size_t begin = p * per, end = std::min(indices.size(), begin + per);
+    if (begin < end) m.indices.assign(indices.begin() + begin, indices.begin() + end);
+  }
+  return out;
+}
+
+namespace {
+
+void Validate(const CondensedPart& part) {
+  const std::string where = "condensed graph from robot " + std::to_string(part.from_robot) +
+                            " version " + std::to_string(part.version) + " part " +
+                            std::to_string(part.part);
+  if (part.parts == 0 || part.part >= part.parts) {
+    throw ValueError(where + ": part " + std::to_string(part.part) + " of " +
+                     std::to_string(part.parts));
+  }
+  if (part.gauge.robot_id != part.from_robot || part.gauge.kind != KeyKind::kPose) {
+    throw ValueError(where + ": gauge " + part.gauge.ToString() + " is not one of its poses");
+  }
+  for (size_t k = 0; k < part.factors.size(); ++k) {
+    const RelativePoseFactor& f = part.factors[k];
+    const std::string fk = where + " factor " + std::to_string(k);
+    if (!(f.from == part.gauge)) throw ValueError(fk + ": does not start at the gauge");
+    if (f.to.robot_id != part.from_robot || f.to.kind != KeyKind::kPose) {
+      throw ValueError(fk + ": " + f.to.ToString() + " is not one of the sender's poses");
+    }
+    if (!f.T_from_to.t.allFinite() || !f.T_from_to.R.allFinite()) {
+      throw ValueError(fk + ": non-finite mean");
+    }
+    if (!f.information.allFinite() ||
+        !(f.information - f.information.transpose()).isZero(1e-6 * (1 + f.information.norm()))) {
+      throw ValueError(fk + ": information is not finite and symmetric");
+    }
+    const Eigen::LLT<Matrix6> llt(f.information);
+    if (llt.info() != Eigen::Success)
+      throw ValueError(fk + ": information is not positive definite");
+  }
+}
+
+}  // namespace
+
+bool CondensedAssembler::Add(const CondensedPart& part) {
+  Validate(part);
+  if (has_latest_ && part.version <= latest_version_) return false;
+  auto it = std::find_if(pending_.begin(), pending_.end(),
+                         [&](const auto& p) { return p.first == part.version; });
+  if (it == pending_.end()) {
+    Pending p;
+    p.parts = part.parts;
+    p.have.assign(part.parts, false);
+    p.got.resize(part.parts);
+    pending_.emplace_back(part.version, std::move(p));
+    it = pending_.end() - 1;
+  }
+  Pending& p = it->second;
+  if (p.parts != part.parts) {
+    throw ValueError("condensed graph from robot " + std::to_string(part.from_robot) + " version " +
+                     std::to_string(part.version) + ": parts changed from " +
+                     std::to_string(p.parts) + " to " + std::to_string(part.parts));
+  }
+  if (p.have[part.part]) return false;
+  p.have[part.part] = true;
+  p.got[part.part] = part;
+  if (!std::all_of(p.have.begin(), p.have.end(), [](bool b) { return b; })) return false;
+  latest_ = CondensedGraph{};
+  latest_.robot = part.from_robot;
+  latest_.gauge = part.gauge;
+  for (const auto& g : p.got) {
+    latest_.factors.insert(latest_.factors.end(), g.factors.begin(), g.factors.end());
+  }
+  latest_version_ = part.version;
+  has_latest_ = true;
+  const uint32_t done = part.version;
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                [&](const auto& q) { return q.first <= done; }),
+                 pending_.end());
+  return true;
+}
+
+}  // namespace rendezvous::optimizer

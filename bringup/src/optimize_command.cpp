@@ -82,7 +82,9 @@ void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
       ->required();
   sub->add_option("--method", o.method,
                   "centralized (default), dgs (two-stage Distributed Gauss-Seidel, Choudhary\n"
-                  "et al. 2017) or dgs-refine (dgs, then distributed Newton steps to the optimum)")
+                  "et al. 2017), dgs-refine (dgs, then distributed Newton steps to the optimum),\n"
+                  "condensed (robots send condensed graphs, Lazaro et al. 2013) or\n"
+                  "condensed-ideal (robots send their whole graphs: the paper's reference)")
       ->option_text("M");
   sub->add_option("--order", o.order,
                   "Gauss-Seidel order of the robots (default: flagged-initialisation order)")
@@ -104,6 +106,10 @@ void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
                   "dgs: stop each stage when every robot's change is below T (default 0.1)")
       ->option_text("T")
       ->check(kFinite & CLI::PositiveNumber);
+  sub->add_option("--steps", o.steps,
+                  "condensed: the robots' maps grow and are exchanged in N steps (default 10)")
+      ->option_text("N")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--no-flagged-init", a->no_flagged_init,
                 "use neighbours' estimates before they are initialised");
   sub->add_option("--objective", a->objective,

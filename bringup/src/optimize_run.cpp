@@ -10,6 +10,7 @@
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/condensed_team.h"
 #include "rendezvous/optimizer/dgs.h"
 
 namespace rendezvous::cli {
@@ -85,13 +86,80 @@ OptimizeResult RunDgs(const PoseGraph& graph, const OptimizeOptions& options) {
   return result;
 }
 
+OptimizeResult RunCondensed(const PoseGraph& graph, const OptimizeOptions& options) {
+  optimizer::CondensedTeamParams params;
+  params.sharing = options.method == "condensed-ideal" ? optimizer::TeamSharing::kIdeal
+                                                       : optimizer::TeamSharing::kCondensed;
+  params.steps = options.steps;
+  params.max_iterations = options.max_iterations;
+  OptimizeResult result;
+  const optimizer::CondensedSummary s = optimizer::RunCondensedTeam(graph, params, &result.poses);
+  result.converged = s.converged;
+  Json& r = result.report;
+  r["method"] = options.method;
+  r["objective"] = "geodesic";  // each robot's solve; `cost` is the SE-Sync objective
+  r["robots"] = graph.RobotIds().size();
+  r["poses"] = graph.NumVariables();
+  r["edges"] = graph.NumFactors();
+  r["inter_robot_edges"] = graph.NumInterRobotFactors();
+  r["cost"] = s.cost;
+  r["geodesic_cost"] = s.geodesic_cost;
+  r["steps"] = options.steps;
+  r["messages"] = s.messages;
+  r["max_message_bytes"] = s.max_message_bytes;
+  Json robots;
+  for (const auto& rs : s.robots) {
+    Json one;
+    one["bytes"] = rs.bytes_sent;
+    one["messages"] = rs.messages_sent;
+    one["max_message_bytes"] = rs.max_message_bytes;
+    one["poses"] = rs.poses;
+    one["peers"] = rs.peers;
+    robots["robot" + std::to_string(rs.robot)] = std::move(one);
+  }
+  Json links;
+  for (const auto& [ab, bytes] : s.link_bytes) {
+    links[std::to_string(ab.first) + "->" + std::to_string(ab.second)] = bytes;
+  }
+  Json bytes;
+  bytes["total"] = s.bytes_sent;
+  bytes["robots"] = std::move(robots);
+  bytes["links"] = std::move(links);
+  r["bytes_sent"] = std::move(bytes);
+  Json timeline = Json::array();
+  for (const auto& st : s.timeline) {
+    timeline.push_back({{"step", st.step},
+                        {"robot", st.robot},
+                        {"own_poses", st.own_poses},
+                        {"variables", st.variables},
+                        {"factors", st.factors},
+                        {"solve_time_s", st.solve_time_s},
+                        {"condense_time_s", st.condense_time_s},
+                        {"bytes_received", st.bytes_received}});
+  }
+  r["timeline"] = std::move(timeline);
+  r["wall_time_s"] = s.wall_time_s;
+  r["converged"] = s.converged;
+  r["termination"] = s.converged ? "convergence" : "no_convergence";
+  r["message"] = s.message;
+  if (options.verbose) {
+    std::fprintf(stderr, "[rendezvous] %s: %zu messages, %zu bytes, largest %zu bytes\n",
+                 options.method.c_str(), s.messages, s.bytes_sent, s.max_message_bytes);
+  }
+  return result;
+}
+
 }  // namespace
 
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options) {
   if (options.method == "dgs" || options.method == "dgs-refine") return RunDgs(graph, options);
+  if (options.method == "condensed" || options.method == "condensed-ideal") {
+    return RunCondensed(graph, options);
+  }
   if (options.method != "centralized") {
     throw ConfigError("--method", "unknown method '" + options.method +
-                                      "' (expected centralized, dgs or dgs-refine)");
+                                      "' (expected centralized, dgs, dgs-refine, condensed or "
+                                      "condensed-ideal)");
   }
   OptimizeResult result;
   const auto t0 = std::chrono::steady_clock::now();
@@ -193,10 +261,20 @@ void PrintSummary(const Json& report, std::ostream& out) {
     out << line;
   }
   if (report.contains("bytes_sent")) {
-    std::snprintf(line, sizeof(line),
-                  "exchanged %.0f bytes in %.0f messages (payload minimum %.0f)\n",
-                  num(report["bytes_sent"], "total"), num(report, "messages"),
-                  num(report, "payload_min_bytes"));
+    if (report.contains("payload_min_bytes")) {
+      std::snprintf(line, sizeof(line),
+                    "exchanged %.0f bytes in %.0f messages (payload minimum %.0f)\n",
+                    num(report["bytes_sent"], "total"), num(report, "messages"),
+                    num(report, "payload_min_bytes"));
+    } else {
+      std::snprintf(line, sizeof(line), "exchanged %.0f bytes in %.0f messages\n",
+                    num(report["bytes_sent"], "total"), num(report, "messages"));
+    }
+    out << line;
+  }
+  if (report.contains("max_message_bytes")) {
+    std::snprintf(line, sizeof(line), "largest message: %.0f bytes\n",
+                  num(report, "max_message_bytes"));
     out << line;
   }
   if (report.contains("ate_m")) {

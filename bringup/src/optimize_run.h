@@ -25,6 +25,8 @@ struct OptimizeOptions {
   double tolerance = 0.1;  ///< dgs: rotation and pose stage tolerance (max |dy| of a round)
   bool flagged_init = true;
   std::vector<uint32_t> order;
+  // Condensed measurements (methods condensed and condensed-ideal).
+  int steps = 10;  ///< the robots' maps grow and are exchanged in this many steps
 };
 
 struct OptimizeResult {

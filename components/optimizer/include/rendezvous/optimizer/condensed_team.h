@@ -67,9 +67,11 @@ struct CondensedSummary {
 
 /// Runs the team on `graph` (pose variables only); `poses` receives the team estimate indexed
 /// like graph variables: each robot's own poses as its last optimisation left them, carried
-/// into the frame of the lowest robot id through the gauge nodes its peers sent (the chain of
-/// rendezvous from the lowest id). Throws ProblemError when the robots are not all joined by
-/// inter-robot edges or the graph has object variables, ConfigError for bad params.
+/// into the frame of the lowest robot id: each robot's frame first from the nodes it shares
+/// with the peer that reached it from the lowest id (a rigid fit), then all frames refined on
+/// the inter-robot edges with the robots' own poses held fixed. Throws ProblemError when the robots
+/// are not all joined by inter-robot edges or the graph has object variables, ConfigError for bad
+/// params.
 CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamParams& params,
                                   std::vector<Pose3>* poses);
 

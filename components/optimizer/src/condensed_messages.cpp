@@ -158,38 +158,17 @@ void Validate(const CondensedPart& part) {
 bool CondensedAssembler::Add(const CondensedPart& part) {
   Validate(part);
   if (has_latest_ && part.version <= latest_version_) return false;
-  auto it = std::find_if(pending_.begin(), pending_.end(),
-                         [&](const auto& p) { return p.first == part.version; });
-  if (it == pending_.end()) {
-    Pending p;
-    p.parts = part.parts;
-    p.have.assign(part.parts, false);
-    p.got.resize(part.parts);
-    pending_.emplace_back(part.version, std::move(p));
-    it = pending_.end() - 1;
-  }
-  Pending& p = it->second;
-  if (p.parts != part.parts) {
-    throw ValueError("condensed graph from robot " + std::to_string(part.from_robot) + " version " +
-                     std::to_string(part.version) + ": parts changed from " +
-                     std::to_string(p.parts) + " to " + std::to_string(part.parts));
-  }
-  if (p.have[part.part]) return false;
-  p.have[part.part] = true;
-  p.got[part.part] = part;
-  if (!std::all_of(p.have.begin(), p.have.end(), [](bool b) { return b; })) return false;
+  const auto parts = collector_.Add(part);
+  if (!parts) return false;
   latest_ = CondensedGraph{};
   latest_.robot = part.from_robot;
   latest_.gauge = part.gauge;
-  for (const auto& g : p.got) {
+  for (const auto& g : *parts) {
     latest_.factors.insert(latest_.factors.end(), g.factors.begin(), g.factors.end());
   }
   latest_version_ = part.version;
   has_latest_ = true;
-  const uint32_t done = part.version;
-  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
-                                [&](const auto& q) { return q.first <= done; }),
-                 pending_.end());
+  collector_.DropUpTo(part.version);
   return true;
 }
 

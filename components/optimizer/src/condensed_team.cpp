@@ -14,6 +14,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/condensed_node.h"
 #include "rendezvous/optimizer/linearization.h"
 #include "rendezvous/optimizer/objective.h"
 
@@ -63,101 +64,6 @@ PoseGraph OwnGraph(const PoseGraph& graph, const Robot& r) {
     if (own.HasVariable(f.from) && own.HasVariable(f.to)) own.AddFactor(f);
   }
   return own;
-}
-
-// Chordal initialisation, then Gauss-Newton on the g2o chi-square (the condensed factors carry
-// full information matrices, which the isotropic SE-Sync weights would discard).
-std::vector<Pose3> Optimise(const PoseGraph& g, int max_iterations, bool* converged) {
-  std::vector<Pose3> x = ChordalInitialization(g);
-  SolverParams p;
-  p.objective = Objective::kGeodesic;
-  p.max_iterations = max_iterations;
-  const Summary s = SolveCentralized(g, &x, p);
-  if (converged) *converged = s.converged();
-  return x;
-}
-
-// The robots' frames in the common one, refined by Gauss-Newton on the inter-robot edges'
-// chi-square with every robot's own poses held where its own optimisation left them:
-// min over T_r of sum e_f(T_a x_a, T_b x_b)^T Omega_f e_f (Eq. 2 restricted to the frames; the
-// root's frame fixed). Jacobians by central differences: 6 unknowns per robot, dense.
-void RefineFrames(const PoseGraph& graph, const std::vector<size_t>& inter,
-                  const std::map<uint32_t, Robot>& robots, uint32_t root,
-                  std::map<uint32_t, Pose3>* frame) {
-  std::map<uint32_t, int> column;
-  for (const auto& [id, r] : robots) {
-    if (id != root) column[id] = static_cast<int>(column.size());
-  }
-  if (column.empty() || inter.empty()) return;
-  const int n = 6 * static_cast<int>(column.size());
-  auto own = [&](const Key& k) -> const Pose3& {
-    const Robot& r = robots.at(k.robot_id);
-    return r.team_estimate[r.team_graph.IndexOf(k)];
-  };
-  auto cost_of = [&](const std::map<uint32_t, Pose3>& fr) {
-    double c = 0;
-    for (size_t k : inter) {
-      const auto& f = graph.factors()[k];
-      c += FactorCost(Objective::kGeodesic, f, fr.at(f.from.robot_id) * own(f.from),
-                      fr.at(f.to.robot_id) * own(f.to));
-    }
-    return c;
-  };
-  double cost = cost_of(*frame);
-  for (int iter = 0; iter < 20; ++iter) {
-    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-    const double eps = 1e-6;
-    for (size_t k : inter) {
-      const auto& f = graph.factors()[k];
-      const uint32_t ra = f.from.robot_id, rb = f.to.robot_id;
-      const Pose3 &xa = own(f.from), &xb = own(f.to);
-      const Pose3 &ta = frame->at(ra), &tb = frame->at(rb);
-      const Eigen::VectorXd r0 = Residual(Objective::kGeodesic, f, ta * xa, tb * xb);
-      Eigen::Matrix<double, 6, 12> j = Eigen::Matrix<double, 6, 12>::Zero();
-      for (int d = 0; d < 6; ++d) {
-        Vector6 delta = Vector6::Zero();
-        delta(d) = eps;
-        if (column.count(ra)) {
-          j.col(d) = (Residual(Objective::kGeodesic, f, Retract(ta, delta) * xa, tb * xb) -
-                      Residual(Objective::kGeodesic, f, Retract(ta, -delta) * xa, tb * xb)) /
-                     (2 * eps);
-        }
-        if (column.count(rb)) {
-          j.col(6 + d) = (Residual(Objective::kGeodesic, f, ta * xa, Retract(tb, delta) * xb) -
-                          Residual(Objective::kGeodesic, f, ta * xa, Retract(tb, -delta) * xb)) /
-                         (2 * eps);
-        }
-      }
-      const int ca = column.count(ra) ? 6 * column.at(ra) : -1;
-      const int cb = column.count(rb) ? 6 * column.at(rb) : -1;
-      const auto ja = j.leftCols<6>(), jb = j.rightCols<6>();
-      if (ca >= 0) {
-        h.block<6, 6>(ca, ca) += ja.transpose() * ja;
-        g.segment<6>(ca) += ja.transpose() * r0;
-      }
-      if (cb >= 0) {
-        h.block<6, 6>(cb, cb) += jb.transpose() * jb;
-        g.segment<6>(cb) += jb.transpose() * r0;
-      }
-      if (ca >= 0 && cb >= 0) {
-        h.block<6, 6>(ca, cb) += ja.transpose() * jb;
-        h.block<6, 6>(cb, ca) += jb.transpose() * ja;
-      }
-    }
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
-    if (ldlt.info() != Eigen::Success) return;
-    const Eigen::VectorXd dx = ldlt.solve(-g);
-    if (!dx.allFinite()) return;
-    std::map<uint32_t, Pose3> next = *frame;
-    for (const auto& [id, c] : column) next[id] = Retract(next[id], dx.segment<6>(6 * c));
-    const double next_cost = cost_of(next);
-    if (!(next_cost < cost)) return;
-    const double rel = (cost - next_cost) / std::max(cost, 1e-300);
-    *frame = std::move(next);
-    cost = next_cost;
-    if (rel < 1e-12) return;
-  }
 }
 
 }  // namespace
@@ -291,7 +197,7 @@ CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamPar
         out.robot = b;
         if (params.sharing == TeamSharing::kCondensed) {
           if (!solved) {
-            rb.own_estimate = Optimise(own, params.max_iterations, nullptr);
+            rb.own_estimate = OptimiseGraph(own, params.max_iterations, nullptr);
             solved = true;
           }
           std::vector<Key> keys;
@@ -351,7 +257,7 @@ CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamPar
         }
       }
       const auto t0 = Clock::now();
-      ra.team_estimate = Optimise(g, params.max_iterations, &ra.converged);
+      ra.team_estimate = OptimiseGraph(g, params.max_iterations, &ra.converged);
       CondensedStepStats st;
       st.step = step;
       st.robot = a;
@@ -366,46 +272,12 @@ CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamPar
     }
   }
 
-  // The team estimate in the lowest id's frame. Robot A's frame in it, reached from robot P:
-  // the rigid motion (Umeyama, se3::FitRigid) that best maps the positions of the nodes A and
-  // P both hold (P's nodes A matched, A's nodes P matched) as A estimates them onto P's
-  // estimates of them in the common frame; with fewer than 3 such nodes (or collinear ones),
-  // T_common_A = T_common_P x^P(g) x^A(g)^-1 at g, the gauge of P's condensed graph for A.
-  // RefineFrames then fits all frames to the inter-robot edges.
-  std::map<uint32_t, Pose3> frame;
-  const uint32_t root = robots.begin()->first;
-  frame[root] = Pose3();
-  std::deque<uint32_t> todo{root};
-  while (!todo.empty()) {
-    const uint32_t p = todo.front();
-    todo.pop_front();
-    const Robot& rp = robots.at(p);
-    for (uint32_t a : rp.peers) {
-      if (frame.count(a)) continue;
-      const Robot& ra = robots.at(a);
-      auto in = [&graph](const Robot& r, const Robot& owner, size_t pos) -> const Pose3& {
-        return r.team_estimate[r.team_graph.IndexOf(graph.KeyAt(owner.vars[pos]))];
-      };
-      const auto& shared = matched.at({a, p});
-      const size_t g = shared[shared.size() / 2];  // the gauge of P's condensed graph for A
-      frame[a] = frame[p] * in(rp, rp, g) * in(ra, rp, g).Inverse();
-      std::vector<Eigen::Vector3d> in_a, in_common;
-      for (size_t pos : matched.at({a, p})) {
-        in_a.push_back(in(ra, rp, pos).t);
-        in_common.push_back(frame[p] * in(rp, rp, pos).t);
-      }
-      for (size_t pos : matched.at({p, a})) {
-        in_a.push_back(in(ra, ra, pos).t);
-        in_common.push_back(frame[p] * in(rp, ra, pos).t);
-      }
-      if (in_a.size() >= 3) {
-        const se3::RigidFit fit = se3::FitRigid(in_a, in_common);
-        if (fit.unique) frame[a] = fit.T_q_p;
-      }
-      todo.push_back(a);
-    }
-  }
-  RefineFrames(graph, inter, robots, root, &frame);
+  // The team estimate in the lowest id's frame (FitTeamFrames).
+  std::map<uint32_t, RobotSolution> solutions;
+  for (const auto& [id, r] : robots) solutions[id] = {r.team_graph, r.team_estimate};
+  std::vector<RelativePoseFactor> inter_factors;
+  for (size_t k : inter) inter_factors.push_back(graph.factors()[k]);
+  const std::map<uint32_t, Pose3> frame = FitTeamFrames(inter_factors, solutions);
   poses->assign(graph.NumVariables(), Pose3());
   summary.converged = true;
   for (const auto& [id, r] : robots) {

@@ -6,8 +6,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/optimizer/condensed.h"
 
@@ -52,8 +56,51 @@ std::vector<MatchedNodesPart> SplitMatchedNodes(uint32_t from_robot, uint32_t to
                                                 const std::vector<uint64_t>& indices,
                                                 size_t max_bytes = kEthernetPayloadBytes);
 
-/// Collects parts into whole messages: a version is complete once all its parts arrived (in
-/// any order, duplicates ignored); an older version than the newest complete one is dropped.
+/// Collects the parts of one sender's messages by version: Add returns every part of a
+/// version once all of them arrived (in any order, duplicates ignored) and then forgets that
+/// version, so a complete resend completes it again. Throws ValueError for part >= parts or a
+/// part count that changed within a version.
+template <class Part>
+class PartCollector {
+ public:
+  std::optional<std::vector<Part>> Add(const Part& part) {
+    if (part.parts == 0 || part.part >= part.parts) {
+      throw ValueError("robot " + std::to_string(part.from_robot) + " version " +
+                       std::to_string(part.version) + ": part " + std::to_string(part.part) +
+                       " of " + std::to_string(part.parts));
+    }
+    Pending& p = pending_[part.version];
+    if (p.got.empty()) p.got.resize(part.parts);
+    if (p.got.size() != part.parts) {
+      throw ValueError("robot " + std::to_string(part.from_robot) + " version " +
+                       std::to_string(part.version) + ": parts changed from " +
+                       std::to_string(p.got.size()) + " to " + std::to_string(part.parts));
+    }
+    if (!p.got[part.part]) {
+      p.got[part.part] = part;
+      ++p.count;
+    }
+    if (p.count < p.got.size()) return std::nullopt;
+    std::vector<Part> out;
+    for (auto& g : p.got) out.push_back(std::move(*g));
+    pending_.erase(part.version);
+    return out;
+  }
+  /// Forgets the versions up to `version` (older than what the caller already holds).
+  void DropUpTo(uint32_t version) {
+    pending_.erase(pending_.begin(), pending_.upper_bound(version));
+  }
+
+ private:
+  struct Pending {
+    std::vector<std::optional<Part>> got;
+    size_t count = 0;
+  };
+  std::map<uint32_t, Pending> pending_;
+};
+
+/// Collects a sender's condensed-graph parts into the newest complete condensed graph; an
+/// older version than the newest complete one is dropped.
 class CondensedAssembler {
  public:
   /// Adds one part; true when it completed a version newer than the last complete one. Throws
@@ -67,12 +114,7 @@ class CondensedAssembler {
   bool complete() const { return has_latest_; }
 
  private:
-  struct Pending {
-    uint16_t parts = 0;
-    std::vector<bool> have;
-    std::vector<CondensedPart> got;
-  };
-  std::vector<std::pair<uint32_t, Pending>> pending_;  // by version
+  PartCollector<CondensedPart> collector_;
   CondensedGraph latest_;
   uint32_t latest_version_ = 0;
   bool has_latest_ = false;

@@ -7,6 +7,7 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/so3.h"
+#include "rendezvous/optimizer/consensus.h"
 
 namespace rendezvous::object_slam {
 namespace {
@@ -15,44 +16,65 @@ double AngleBetween(const Matrix3& A, const Matrix3& B) {
   return so3::Log(A.transpose() * B).norm();
 }
 
-struct Scored {
-  Pose3 T_a_b;
-  std::vector<ObjectPair> inliers;
-};
+// The pairs of objects that could be one object: same class.
+using ObjectCandidates = std::vector<std::pair<size_t, size_t>>;
 
-// Candidates consistent with T_a_b, greedily one-to-one (closest first).
-Scored Consensus(const Pose3& T_a_b, const std::vector<SharedObject>& a,
-                 const std::vector<SharedObject>& b, const std::vector<YawSymmetry>& sym,
-                 const MapAlignmentParams& params) {
+// Object b's frame in object a's frame under T_a_b; the same object means a symmetry element S
+// of its class: the measurement is the element nearest R_ab.
+Matrix3 SymmetryElement(const Pose3& T_a_b, const SharedObject& oa, const SharedObject& ob,
+                        const YawSymmetry& sym, double* angle) {
+  const Matrix3 R_ab = oa.T_odom_object.R.transpose() * (T_a_b.R * ob.T_odom_object.R);
+  const Matrix3 S = NearestEquivalent(Matrix3::Identity(), R_ab, sym);
+  if (angle) *angle = AngleBetween(S, R_ab);
+  return S;
+}
+
+// Candidates consistent with T_a_b, greedily one-to-one (closest first). The set holds indices
+// into `candidates` in that order; its cost stays 0, so of equally large sets the first
+// hypothesis wins.
+optimizer::ConsensusSet ObjectConsensus(const Pose3& T_a_b, const std::vector<SharedObject>& a,
+                                        const std::vector<SharedObject>& b,
+                                        const ObjectCandidates& candidates,
+                                        const std::vector<YawSymmetry>& sym,
+                                        const MapAlignmentParams& params) {
   struct C {
     double d;
-    size_t i, j;
-    Matrix3 R;
+    size_t k;
   };
   std::vector<C> cs;
-  for (size_t i = 0; i < a.size(); ++i) {
-    for (size_t j = 0; j < b.size(); ++j) {
-      if (a[i].class_id != b[j].class_id) continue;
-      const Pose3 Tb_in_a = T_a_b * b[j].T_odom_object;
-      const double d = (Tb_in_a.t - a[i].T_odom_object.t).norm();
-      if (d > params.inlier_distance_m) continue;
-      // Object b's frame in object a's frame; the same object means a symmetry element S of
-      // its class: the measurement is the element nearest R_ab.
-      const Matrix3 R_ab = a[i].T_odom_object.R.transpose() * Tb_in_a.R;
-      const Matrix3 S = NearestEquivalent(Matrix3::Identity(), R_ab, sym[a[i].class_id]);
-      if (AngleBetween(S, R_ab) > params.inlier_angle_rad) continue;
-      cs.push_back({d, i, j, S});
-    }
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const auto [i, j] = candidates[k];
+    const double d = (T_a_b * b[j].T_odom_object.t - a[i].T_odom_object.t).norm();
+    if (d > params.inlier_distance_m) continue;
+    double angle = 0.0;
+    SymmetryElement(T_a_b, a[i], b[j], sym[a[i].class_id], &angle);
+    if (angle > params.inlier_angle_rad) continue;
+    cs.push_back({d, k});
   }
-  std::sort(cs.begin(), cs.end(), [](const C& x, const C& y) { return x.d < y.d; });
+  std::stable_sort(cs.begin(), cs.end(), [](const C& x, const C& y) { return x.d < y.d; });
   std::vector<bool> used_a(a.size()), used_b(b.size());
-  Scored s{T_a_b, {}};
+  optimizer::ConsensusSet s;
   for (const auto& c : cs) {
-    if (used_a[c.i] || used_b[c.j]) continue;
-    used_a[c.i] = used_b[c.j] = true;
-    s.inliers.push_back({a[c.i].index, b[c.j].index, c.R});
+    const auto [i, j] = candidates[c.k];
+    if (used_a[i] || used_b[j]) continue;
+    used_a[i] = used_b[j] = true;
+    s.inliers.push_back(c.k);
   }
   return s;
+}
+
+std::vector<ObjectPair> PairsOf(const optimizer::ConsensusSet& set, const Pose3& T_a_b,
+                                const std::vector<SharedObject>& a,
+                                const std::vector<SharedObject>& b,
+                                const ObjectCandidates& candidates,
+                                const std::vector<YawSymmetry>& sym) {
+  std::vector<ObjectPair> pairs;
+  for (size_t k : set.inliers) {
+    const auto [i, j] = candidates[k];
+    pairs.push_back(
+        {a[i].index, b[j].index, SymmetryElement(T_a_b, a[i], b[j], sym[a[i].class_id], nullptr)});
+  }
+  return pairs;
 }
 
 }  // namespace
@@ -111,24 +133,30 @@ MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a,
         throw ProblemError("object of unknown class " + std::to_string(o.class_id));
     }
   }
-  // Lazaro et al. Sec. IV-C: each candidate edge, made exact, is a hypothesis; its score is the
-  // number of other candidates it makes consistent. A symmetric object gives one hypothesis per
-  // element of its group (a continuous one: yaw from the other candidates is unknown, so it
-  // only votes through pairs of candidates below).
-  Scored best;
-  auto consider = [&](const Pose3& T) {
-    // Robots drive on a floor: a hypothesis must keep gravity (z) nearly vertical.
-    if (std::acos(std::clamp(T.R(2, 2), -1.0, 1.0)) > params.max_tilt_rad) return;
-    Scored s = Consensus(T, a, b, sym, params);
-    if (s.inliers.size() > best.inliers.size()) best = std::move(s);
-  };
-  std::vector<std::pair<size_t, size_t>> candidates;
+  ObjectCandidates candidates;
   for (size_t i = 0; i < a.size(); ++i) {
     for (size_t j = 0; j < b.size(); ++j) {
       if (a[i].class_id == b[j].class_id) candidates.push_back({i, j});
     }
   }
   out.candidates = static_cast<int>(candidates.size());
+  if (candidates.empty()) {
+    out.message = "no object class mapped by both robots";
+    return out;
+  }
+  auto consensus = [&](const Pose3& T) {
+    return ObjectConsensus(T, a, b, candidates, sym, params);
+  };
+  // Lazaro et al. Sec. IV-C: each candidate edge, made exact, is a hypothesis; its score is the
+  // number of other candidates it makes consistent. A symmetric object gives one hypothesis per
+  // element of its group (a continuous one: yaw from the other candidates is unknown, so it
+  // only votes through pairs of candidates below).
+  optimizer::ConsensusSearch<Pose3> search(consensus);
+  auto consider = [&](const Pose3& T) {
+    // Robots drive on a floor: a hypothesis must keep gravity (z) nearly vertical.
+    if (std::acos(std::clamp(T.R(2, 2), -1.0, 1.0)) > params.max_tilt_rad) return;
+    search.Consider(T);
+  };
   for (const auto& [i, j] : candidates) {
     const YawSymmetry& s = sym[a[i].class_id];
     if (s.continuous()) continue;
@@ -155,34 +183,32 @@ MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a,
       consider(Pose3(R, mid_a - R * mid_b));
     }
   }
-  if (candidates.empty()) {
-    out.message = "no object class mapped by both robots";
-    return out;
-  }
+  const optimizer::ConsensusSet& best = search.best_set();
   if (static_cast<int>(best.inliers.size()) < params.min_inliers) {
     out.termination = MapAlignmentTermination::kTooFewInliers;
     out.message = "best hypothesis explains " + std::to_string(best.inliers.size()) + " objects, " +
                   std::to_string(params.min_inliers) + " needed";
-    out.inliers = best.inliers;
+    out.inliers = PairsOf(best, search.best(), a, b, candidates, sym);
     return out;
   }
   // Refine on the inliers' positions, then recollect the consensus once.
-  auto refine = [&](const Scored& s) {
+  auto refine = [&](const optimizer::ConsensusSet& s, const Pose3& T) {
     std::vector<Eigen::Vector3d> p, q;
-    for (const auto& pr : s.inliers) {
-      for (const auto& o : b)
-        if (o.index == pr.b) p.push_back(o.T_odom_object.t);
-      for (const auto& o : a)
-        if (o.index == pr.a) q.push_back(o.T_odom_object.t);
+    for (size_t k : s.inliers) {
+      p.push_back(b[candidates[k].second].T_odom_object.t);
+      q.push_back(a[candidates[k].first].T_odom_object.t);
     }
-    return p.size() >= 3 ? se3::FitRigid(p, q).T_q_p : s.T_a_b;
+    return p.size() >= 3 ? se3::FitRigid(p, q).T_q_p : T;
   };
-  Pose3 T = refine(best);
-  Scored final_set = Consensus(T, a, b, sym, params);
-  if (final_set.inliers.size() < best.inliers.size()) final_set = best;
+  Pose3 T = refine(best, search.best());
+  optimizer::ConsensusSet final_set = consensus(T);
+  if (final_set.inliers.size() < best.inliers.size()) {
+    final_set = best;
+    T = search.best();
+  }
   out.termination = MapAlignmentTermination::kAligned;
-  out.T_a_b = refine(final_set);
-  out.inliers = final_set.inliers;
+  out.T_a_b = refine(final_set, T);
+  out.inliers = PairsOf(final_set, T, a, b, candidates, sym);
   return out;
 }
 

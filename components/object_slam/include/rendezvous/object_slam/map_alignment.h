@@ -58,8 +58,9 @@ struct MapAlignmentSummary {
 
 /// Robust map alignment in the spirit of Lazaro et al. (IROS 2013, Sec. IV-C): every candidate
 /// pair (same class) hypothesises the transformation that makes it exact; the hypothesis most
-/// candidates agree with wins (each object used once), then it is refined on its inliers by
-/// least squares (se3::FitRigid on the positions). Aligned with at least min_inliers objects.
+/// candidates agree with wins (optimizer::ConsensusSearch; each object used once), then it is
+/// refined on its inliers by least squares (se3::FitRigid on the positions). Aligned with at
+/// least min_inliers objects.
 /// Throws ProblemError for an object whose class has no entry in symmetry_of_class.
 MapAlignmentSummary AlignObjectMaps(const std::vector<SharedObject>& a,
                                     const std::vector<SharedObject>& b,

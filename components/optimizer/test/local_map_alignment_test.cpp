@@ -7,6 +7,7 @@
 
 #include "local_map_fixture.h"
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/optimizer/linearization.h"
 
 namespace rendezvous::optimizer {
 namespace {
@@ -54,6 +55,48 @@ TEST(LocalMapAlignment, RecoversTheFramesFromExactCandidates) {
   EXPECT_TRUE(m.outliers.empty());
   EXPECT_LT(m.inlier_chi2, 1e-12);
   EXPECT_EQ(m.hypotheses, static_cast<int>(s.candidates.size()));
+}
+
+// Gauss-Newton on T_a_b ends at the least-squares optimum of the inliers' chi-square: no step
+// along any of the six tangent directions lowers it (a wrong Jacobian would stall elsewhere).
+TEST(LocalMapAlignment, RefinementReachesTheLeastSquaresMinimum) {
+  LocalMapSceneOptions o;
+  o.wrong_candidates = 0;
+  o.sigma_t_m = 0.05;
+  o.sigma_r_rad = 0.02;
+  const LocalMapScene s = MakeLocalMapScene(8, o);
+  const LocalMapAlignment m = AlignLocalMaps(s.a, s.b, s.candidates);
+  ASSERT_EQ(m.termination, LocalMapAlignmentTermination::kAligned) << m.message;
+  // The fixture numbers each map's nodes consecutively.
+  auto x_a = [&](const CandidateEdge& c) {
+    return s.a.nodes[c.a - s.a.nodes[0].index].T_odom_node;
+  };
+  auto x_b = [&](const CandidateEdge& c) {
+    return s.b.nodes[c.b - s.b.nodes[0].index].T_odom_node;
+  };
+  auto cost = [&](const Pose3& T) {
+    double sum = 0.0;
+    for (size_t k : m.inliers) {
+      const CandidateEdge& c = s.candidates[k];
+      RelativePoseFactor f;
+      f.T_from_to = c.T_a_b;
+      f.information = c.information;
+      sum += FactorCost(Objective::kGeodesic, f, x_a(c), T * x_b(c));
+    }
+    return sum;
+  };
+  const double at_optimum = cost(m.T_a_b);
+  EXPECT_NEAR(at_optimum, m.inlier_chi2, 1e-9 * at_optimum);
+  // The hypothesis of one noisy candidate is worse than the refined transform.
+  const CandidateEdge& c0 = s.candidates[0];
+  EXPECT_GT(cost(x_a(c0) * c0.T_a_b * x_b(c0).Inverse()), at_optimum);
+  for (int i = 0; i < 6; ++i) {
+    for (double h : {-1e-4, 1e-4}) {
+      Vector6 d = Vector6::Zero();
+      d(i) = h;
+      EXPECT_GE(cost(Retract(m.T_a_b, d)), at_optimum - 1e-9) << "direction " << i << " step " << h;
+    }
+  }
 }
 
 // 30 % wrong candidates (half wrong relative poses, half wrong node pairings) on noisy candidates

@@ -3,7 +3,8 @@
 # usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash |
 #                                    objects | objects_alone | objects_bad_config | mrclam |
 #                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
-#                                    tum_cabinet | tum_no_truth | tum_bad_input)
+#                                    tum_cabinet | tum_no_truth | tum_bad_input | condensed |
+#                                    condensed_lossy)
 set -u
 bin="${RENDEZVOUS_BIN:?}"
 data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
@@ -51,7 +52,63 @@ for k in ["method", "robots", "poses", "edges", "cost", "iterations", "wall_time
 PY
 }
 
+# check_condensed REPORT: the condensed team over DDS equals the in-process team, every sample
+# within one Ethernet frame (1400 bytes).
+check_condensed() {
+  python3 - "$1" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+d = abs(r["cost_relative_difference"])
+print(f"condensed over DDS: cost {r['cost']:.12g}, in process {r['in_process_cost']:.12g}, "
+      f"relative difference {d:.2e}, {r['messages']} messages, {r['bytes_sent']['total']} bytes, "
+      f"largest {r['max_message_bytes']} bytes")
+assert r["method"] == "condensed"
+assert d < 1e-9, d
+assert 0 < r["max_message_bytes"] <= 1400, r["max_message_bytes"]
+for name, res in r["robot_results"].items():
+    assert res["max_message_bytes"] <= 1400, (name, res["max_message_bytes"])
+    assert res["rejected_samples"] == 0, (name, res)
+    assert res["converged"] is True, (name, res)
+assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
+assert sum(l["bytes"] for l in r["links"]) > 0
+PY
+}
+
 case "$case_name" in
+  condensed)
+    exp="$(dirname "$0")/../bringup/experiments/condensed_grid_4robots.yaml"
+    if ! timeout 200 "$bin" run "$exp" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL condensed run"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    check_condensed "$tmp/out/report.json" || exit 1
+    ;;
+  condensed_lossy)
+    # distributed-mapper's 4 robots through a radio that drops 30 % of the samples: the
+    # unanswered requests are resent until every robot holds every peer's condensed graph.
+    need_data multi_robot/distributed_mapper/example_4robots
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: condensed_lossy
+  dataset: multi_robot/distributed_mapper/example_4robots
+  domain_base: 90
+  timeout_s: 200
+radio:
+  loss: 0.3
+optimizer:
+  method: condensed
+YAML
+    if ! timeout 260 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL condensed lossy run"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    check_condensed "$tmp/out/report.json" || exit 1
+    python3 - "$tmp/out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+dropped = sum(l.get("dropped", 0) for l in r["links"])
+print(f"dropped {dropped} samples")
+assert dropped > 0, "the radio dropped nothing"
+PY
+    ;;
   dm2) run_dm example_2robots 0 ;;
   dm4) run_dm example_4robots 3 ;;
   dm16) run_dm example_16robots 8 ;;

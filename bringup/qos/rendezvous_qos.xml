@@ -557,12 +557,20 @@
         </publishMode></qos></data_writer>
     -->
 
-    <!-- Condensed graphs and object maps cross the radio: latest per robot, for late joiners. -->
+    <!-- Condensed measurements cross the radio (Lazaro et al.): keyed by (sender, addressee);
+         a condensed graph larger than one Ethernet frame is several samples of one version,
+         so each instance keeps the last 64 (one graph of up to 64 parts, 320 factors). -->
     <data_writer profile_name="rt/rendezvous/condensed_graph">
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>1</depth>
+          <depth>64</depth>
         </historyQos>
       </topic>
       <qos>
@@ -578,7 +586,46 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>1</depth>
+          <depth>64</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
+
+    <data_writer profile_name="rt/rendezvous/matched_nodes">
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>64</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/matched_nodes">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>64</depth>
         </historyQos>
       </topic>
       <qos>

@@ -59,8 +59,9 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   keys.insert("method");
   o.RequireOnlyKeys(keys);
   c.method = o.GetString("method", c.method);
-  if (c.method != "dgs" && c.method != "dgs-refine") {
-    throw ConfigError(o.Where("method"), "must be dgs or dgs-refine (got '" + c.method + "')");
+  if (c.method != "dgs" && c.method != "dgs-refine" && c.method != "condensed") {
+    throw ConfigError(o.Where("method"),
+                      "must be dgs, dgs-refine or condensed (got '" + c.method + "')");
   }
   c.dgs = optimizer::ReadDgsParams(o);
   // dgs-refine: the two stages, then refinement to the optimum, over DDS like the stages.

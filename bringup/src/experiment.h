@@ -33,7 +33,7 @@ struct ExperimentConfig {
                                   ///< 0: the simulator's comm_range_m
   std::vector<RendezvousWindow> windows;  ///< when links are up (default: always)
   // Optimizer.
-  std::string method = "dgs";  ///< dgs (two stages)
+  std::string method = "dgs";  ///< dgs (two stages), dgs-refine or condensed (Lazaro et al.)
   optimizer::DgsParams dgs;    ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations
 
   /// Reads and validates; every error names the file, line and field.

@@ -27,6 +27,7 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/optimizer/condensed_team.h"
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
@@ -117,16 +118,26 @@ int Run(const RunArgs& args) {
     const std::vector<Pose3>& poses = run.poses;
     Json report = run.report;
     const double cost = optimizer::ChordalCost(graph, poses);
-    optimizer::DgsParams ref_params = cfg.dgs;
-    ref_params.robot_order = run.order;
+    // The same team in process: the reference the DDS result must reproduce.
     std::vector<Pose3> ref_poses;
-    const optimizer::DgsSummary ref =
-        optimizer::RunDistributedGaussSeidel(graph, ref_params, &ref_poses);
+    double ref_cost = 0.0;
+    if (cfg.method == "condensed") {
+      optimizer::CondensedTeamParams ref_params;
+      ref_params.steps = 1;  // the whole graph at once, as the components hold it
+      ref_params.max_iterations = cfg.dgs.max_iterations;
+      ref_cost = optimizer::RunCondensedTeam(graph, ref_params, &ref_poses).cost;
+    } else {
+      optimizer::DgsParams ref_params = cfg.dgs;
+      ref_params.robot_order = run.order;
+      const optimizer::DgsSummary ref =
+          optimizer::RunDistributedGaussSeidel(graph, ref_params, &ref_poses);
+      ref_cost = ref.final_cost;
+      report["payload_min_bytes"] = ref.payload_min_bytes;
+    }
     report["cost"] = cost;
-    report["in_process_cost"] = ref.final_cost;
-    report["cost_relative_difference"] = (cost - ref.final_cost) / ref.final_cost;
+    report["in_process_cost"] = ref_cost;
+    report["cost_relative_difference"] = (cost - ref_cost) / ref_cost;
     report["geodesic_cost"] = optimizer::GeodesicCost(graph, poses);
-    report["payload_min_bytes"] = ref.payload_min_bytes;
     report["converged"] = true;
     const size_t num_processes = report["processes"].size();
     if (!truth.empty()) AddGroundTruthErrors(graph, poses, truth, &report);
@@ -137,7 +148,7 @@ int Run(const RunArgs& args) {
     PrintSummary(report, std::cout);
     std::printf(
         "over DDS: cost %.10g, in process %.10g (relative difference %.2e); %zu processes\n", cost,
-        ref.final_cost, (cost - ref.final_cost) / ref.final_cost, num_processes);
+        ref_cost, (cost - ref_cost) / ref_cost, num_processes);
     std::printf("results in %s/ (report.json, result.g2o, robotK/)\n", out.c_str());
     return 0;
   } catch (const Error& e) {

@@ -18,6 +18,7 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/optimizer/condensed_node.h"
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/dgs_node.h"
 
@@ -67,6 +68,15 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   const auto order = cfg.dgs.flagged_init ? optimizer::FlaggedOrder(graph, anchor.robot_id) : team;
   result.order = order;
   const int team_domain = cfg.domain_base + 100;
+  const bool condensed = cfg.method == "condensed";
+  if (condensed) {
+    for (const Key& k : graph.keys()) {
+      if (k.kind != KeyKind::kPose) {
+        throw ConfigError("optimizer.method", "condensed works on pose graphs; " + k.ToString() +
+                                                  " is an object landmark (use dgs or dgs-refine)");
+      }
+    }
+  }
   // Who sends iterates to whom: robots that share an inter-robot factor (the radios give each
   // such link its own partition, see RadioParams::neighbours).
   std::map<uint32_t, std::set<uint32_t>> neighbours;
@@ -87,11 +97,17 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     const PoseGraph local = optimizer::LocalGraph(graph, r.id);
     WriteG2o(local, r.dir + "/graph.g2o", G2oKeyFormat::kGtsamSymbol, static_cast<int>(r.id));
     std::ofstream p(r.dir + "/params.yaml");
-    p << "optimizer:\n  graph: " << r.dir << "/graph.g2o\n  team: " << YamlList(team)
-      << "\n  anchor_robot: " << anchor.robot_id << "\n  anchor_index: " << anchor.index
-      << "\n  order: " << YamlList(order) << "\n"
-      << optimizer::DgsParamsYaml(cfg.dgs, "  ") << "  resend_period_ms: " << ResendPeriodMs(cfg)
-      << "\n";
+    if (condensed) {
+      p << "condensed:\n  graph: " << r.dir
+        << "/graph.g2o\n  max_iterations: " << cfg.dgs.max_iterations
+        << "\n  resend_period_ms: " << ResendPeriodMs(cfg) << "\n";
+    } else {
+      p << "optimizer:\n  graph: " << r.dir << "/graph.g2o\n  team: " << YamlList(team)
+        << "\n  anchor_robot: " << anchor.robot_id << "\n  anchor_index: " << anchor.index
+        << "\n  order: " << YamlList(order) << "\n"
+        << optimizer::DgsParamsYaml(cfg.dgs, "  ") << "  resend_period_ms: " << ResendPeriodMs(cfg)
+        << "\n";
+    }
     p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
       << "\n  period_ms: " << cfg.period_ms << "\n  loss: " << cfg.loss
@@ -111,8 +127,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   std::vector<ChildProcess*> all;
   for (auto& r : robots) {
     // The same container executable, loading one component: the optimizer or the radio.
-    ConfigureContainer(&r.container, "robot" + std::to_string(r.id), r.id, r.domain, "optimizer",
-                       r.dir, session, "optimizer.log", 2);
+    ConfigureContainer(&r.container, "robot" + std::to_string(r.id), r.id, r.domain,
+                       condensed ? "condensed" : "optimizer", r.dir, session, "optimizer.log", 2);
     ConfigureContainer(&r.radio, "radio" + std::to_string(r.id), r.id, r.domain, "radio", r.dir,
                        session, "radio.log", 2);
     Spawn(&r.radio);
@@ -173,8 +189,24 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   report["inter_robot_edges"] = graph.NumInterRobotFactors();
   Json per_robot;
   int64_t max_rot = 0, max_pose = 0, max_refine = 0;
-  uint64_t messages = 0, bytes = 0;
+  uint64_t messages = 0, bytes = 0, max_message = 0;
+  std::map<uint32_t, optimizer::RobotSolution> solutions;  // condensed
   for (auto& r : robots) {
+    if (condensed) {
+      const PoseGraph solved = ReadG2o(r.dir + "/result.g2o", {G2oKeyFormat::kGtsamSymbol, r.id});
+      solutions[r.id] = {solved, solved.estimates()};
+      const std::string path = r.dir + "/result.json";
+      Json res = ReadJsonFile(path);
+      messages += static_cast<uint64_t>(
+          JsonInteger(JsonField(res, "messages_sent", path + ":"), path + ": messages_sent"));
+      bytes += static_cast<uint64_t>(
+          JsonInteger(JsonField(res, "bytes_sent", path + ":"), path + ": bytes_sent"));
+      max_message = std::max<uint64_t>(max_message,
+                                       JsonInteger(JsonField(res, "max_message_bytes", path + ":"),
+                                                   path + ": max_message_bytes"));
+      per_robot["robot" + std::to_string(r.id)] = std::move(res);
+      continue;
+    }
     const PoseGraph result = ReadG2o(r.dir + "/result.g2o", {G2oKeyFormat::kGtsamSymbol, r.id});
     for (size_t v = 0; v < result.NumVariables(); ++v) {
       if (result.KeyAt(v).robot_id == r.id && graph.HasVariable(result.KeyAt(v))) {
@@ -197,6 +229,23 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     bytes += static_cast<uint64_t>(
         JsonInteger(JsonField(res, "bytes_sent", path + ":"), path + ": bytes_sent"));
     per_robot["robot" + std::to_string(r.id)] = std::move(res);
+  }
+  if (condensed) {
+    // Each robot's own poses as its optimisation left them, in the lowest id's frame.
+    std::vector<RelativePoseFactor> inter;
+    for (const auto& f : graph.factors()) {
+      if (f.IsInterRobot()) inter.push_back(f);
+    }
+    const auto frames = optimizer::FitTeamFrames(inter, solutions);
+    for (const auto& [id, s] : solutions) {
+      for (size_t v = 0; v < s.graph.NumVariables(); ++v) {
+        const Key& k = s.graph.KeyAt(v);
+        if (k.robot_id == id && graph.HasVariable(k)) {
+          poses[graph.IndexOf(k)] = frames.at(id) * s.estimate[v];
+        }
+      }
+    }
+    report["max_message_bytes"] = max_message;
   }
   report["robot_results"] = std::move(per_robot);
   report["wall_time_s"] = wall;

@@ -2,6 +2,7 @@
 // robot) for the Distributed Gauss-Seidel topics, only while a rendezvous is on, through a
 // byte-limited asynchronous writer (Fast DDS flow control), with optional random loss. Writes
 // radio_links.json (bytes and messages per link and direction) on shutdown.
+#include <rendezvous/msg/condensedPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/solverPubSubTypes.h>
@@ -172,6 +173,9 @@ class RadioComponent : public Component {
   // Object lists (to every robot in range) and loop closures (to one robot).
   Bridge<msg::dds_::ObjectMapUpdate_PubSubType> object_maps;
   Bridge<msg::dds_::LoopClosures_PubSubType> loop_closures;
+  // Condensed measurements (Lazaro et al.): requests and condensed graphs, to one robot each.
+  Bridge<msg::dds_::MatchedNodes_PubSubType> matched_nodes;
+  Bridge<msg::dds_::CondensedGraph_PubSubType> condensed_graphs;
 
   double Now() const {
     if (params.epoch_unix_s > 0) {
@@ -229,7 +233,14 @@ class RadioComponent : public Component {
                     [](const msg::dds_::ObjectMapUpdate_&) { return int64_t{-1}; }),
         loop_closures(
             dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, wake,
-            [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }) {
+            [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }),
+        matched_nodes(
+            dds::kMatchedNodesTopic, robot, *o.participant, team, params, &mutex, wake,
+            [](const msg::dds_::MatchedNodes_& s) { return static_cast<int64_t>(s.to_robot()); }),
+        condensed_graphs(dds::kCondensedGraphTopic, robot, *o.participant, team, params, &mutex,
+                         wake, [](const msg::dds_::CondensedGraph_& s) {
+                           return static_cast<int64_t>(s.to_robot());
+                         }) {
     for (uint32_t to : params.neighbours) {
       if (to != robot && !iterates_out_to.count(to)) {
         iterates_out_to[to] = std::make_unique<dds::Writer<IterateType>>(
@@ -278,6 +289,8 @@ class RadioComponent : public Component {
     const double t = Now();
     ForwardBridge(object_maps, t);
     ForwardBridge(loop_closures, t);
+    ForwardBridge(matched_nodes, t);
+    ForwardBridge(condensed_graphs, t);
     for (const auto& s : it_team) {
       bool admit;
       {

@@ -1,12 +1,14 @@
 #include "rendezvous/optimizer/local_map_alignment.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <unordered_map>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/so3.h"
+#include "rendezvous/optimizer/condensed.h"
 #include "rendezvous/optimizer/consensus.h"
 #include "rendezvous/optimizer/linearization.h"
 
@@ -24,13 +26,16 @@ void CheckAlignmentPose(const Pose3& T, const std::string& what) {
     throw ValueError(what + ": rotation is not orthonormal");
 }
 
+// Sets *uncertain when some node carries a non-zero covariance.
 std::unordered_map<uint64_t, size_t> IndexLocalMapNodes(const LocalMap& map,
-                                                        const std::string& name) {
+                                                        const std::string& name, bool* uncertain) {
   std::unordered_map<uint64_t, size_t> index;
   for (size_t i = 0; i < map.nodes.size(); ++i) {
     const LocalMapNode& n = map.nodes[i];
     const std::string what = "local map " + name + " node " + std::to_string(n.index);
     CheckAlignmentPose(n.T_odom_node, what);
+    CheckNodeCovariance(n.covariance, what);
+    if (!n.covariance.isZero(0.0)) *uncertain = true;
     if (!index.emplace(n.index, i).second) throw ValueError(what + ": listed twice");
   }
   return index;
@@ -38,10 +43,30 @@ std::unordered_map<uint64_t, size_t> IndexLocalMapNodes(const LocalMap& map,
 
 // A candidate with its two nodes looked up, as the factor x_a -> x_b whose error is scored.
 struct AlignmentTerm {
+  const LocalMapNode* node_a;
+  const LocalMapNode* node_b;
   const Pose3* x_a;
   const Pose3* x_b;
   RelativePoseFactor factor;
+  Matrix6 covariance;  // information^-1
 };
+
+// A hypothesis of Sec. IV-C and the candidate whose nodes it is held to.
+struct PivotedHypothesis {
+  size_t pivot = 0;
+  Pose3 T_a_b;
+};
+
+// J P J^T for the nodes (k, c) of one map, with their cross-covariance dropped (see
+// AlignLocalMaps); a shared node is one variable.
+Matrix6 PropagateNodes(const LocalMapNode* k, const LocalMapNode* c, const Matrix6& J_k,
+                       const Matrix6& J_c) {
+  if (k == c) {
+    const Matrix6 J = J_k + J_c;
+    return J * k->covariance * J.transpose();
+  }
+  return J_k * k->covariance * J_k.transpose() + J_c * c->covariance * J_c.transpose();
+}
 
 // Geodesic chi-square of term k when B's frame sits at T_a_b in A's frame (objective.h,
 // Objective::kGeodesic: the g2o error of the measured T_a_b against x_a^-1 T_a_b x_b).
@@ -49,11 +74,36 @@ double TermChi2(const AlignmentTerm& term, const Pose3& T_a_b) {
   return FactorCost(Objective::kGeodesic, term.factor, *term.x_a, T_a_b * *term.x_b);
 }
 
-ConsensusSet ConsistentTerms(const std::vector<AlignmentTerm>& terms, const Pose3& T_a_b,
-                             double max_chi2) {
+// Chi-square of term k at T_a_b pivoted at term p, and the information it was taken with: the
+// candidate's own without map uncertainty, else S^-1 of AlignLocalMaps' propagation.
+double PivotedChi2(const AlignmentTerm& k, const AlignmentTerm& p, const Pose3& T_a_b,
+                   bool uncertain, Matrix6* information) {
+  if (!uncertain) {
+    *information = k.factor.information;
+    return TermChi2(k, T_a_b);
+  }
+  PivotedErrorJacobians J;
+  const Vector6 e = PivotedError(k.factor.T_from_to, *k.x_a, *k.x_b, T_a_b, *p.x_a, *p.x_b, &J);
+  Matrix6 S = k.covariance + PropagateNodes(k.node_a, p.node_a, J.J_ak, J.J_ac) +
+              PropagateNodes(k.node_b, p.node_b, J.J_bk, J.J_bc);
+  S = 0.5 * (S + S.transpose()).eval();
+  // S >= Sigma_k, which is positive definite, so the solve is safe.
+  *information = S.ldlt().solve(Matrix6::Identity());
+  *information = 0.5 * (*information + information->transpose()).eval();
+  return e.dot(*information * e);
+}
+
+// The consistent set of the hypothesis; `informations` (when given) receives every term's
+// information of PivotedChi2.
+ConsensusSet ConsistentTerms(const std::vector<AlignmentTerm>& terms, const PivotedHypothesis& h,
+                             bool uncertain, double max_chi2,
+                             std::vector<Matrix6>* informations = nullptr) {
   ConsensusSet set;
+  if (informations) informations->resize(terms.size());
+  Matrix6 information;
   for (size_t k = 0; k < terms.size(); ++k) {
-    const double chi2 = TermChi2(terms[k], T_a_b);
+    const double chi2 = PivotedChi2(terms[k], terms[h.pivot], h.T_a_b, uncertain, &information);
+    if (informations) (*informations)[k] = information;
     if (chi2 <= max_chi2) {
       set.inliers.push_back(k);
       set.cost += chi2;
@@ -155,13 +205,100 @@ void CheckCandidateEdge(const CandidateEdge& edge, const std::string& name) {
     throw ValueError(name + ": information is not symmetric positive definite");
 }
 
+void CheckNodeCovariance(const Matrix6& covariance, const std::string& name) {
+  if (!covariance.allFinite()) throw ValueError(name + ": covariance is not finite");
+  const double scale = covariance.cwiseAbs().maxCoeff();
+  const double asymmetry = (covariance - covariance.transpose()).cwiseAbs().maxCoeff();
+  bool ok = asymmetry <= 1e-9 * scale;
+  if (ok && scale > 0) {
+    const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(covariance, Eigen::EigenvaluesOnly);
+    ok = eigen.eigenvalues().minCoeff() >= -1e-9 * scale;
+  }
+  if (!ok) throw ValueError(name + ": covariance is not symmetric positive semi-definite");
+}
+
+Vector6 PivotedError(const Pose3& z_k, const Pose3& x_ak, const Pose3& x_bk, const Pose3& T_a_b,
+                     const Pose3& x_ac, const Pose3& x_bc, PivotedErrorJacobians* jacobians) {
+  // h = x_ak^-1 y with y = T x_bk and T = x_ac Z x_bc^-1. LinearizeGeodesic with unit
+  // information gives e and its Jacobians wrt x_ak and y; the rest is the chain rule through
+  // the retraction (t <- t + dt, R <- R Exp(dtheta)):
+  //   y(x_bk):  dt_y = R_T dt,                     dtheta_y = dtheta
+  //   y(T):     dt_y = dt - R_T [t_bk]x dtheta,    dtheta_y = R_bk^T dtheta
+  //   T(x_ac), M = Z x_bc^-1:  dt_T = dt - R_ac [t_M]x dtheta,  dtheta_T = R_M^T dtheta
+  //   T(x_bc), N = x_ac Z:     dt_T = -R_T dt - R_N [R_bc^T t_bc]x dtheta,
+  //                            dtheta_T = -R_bc dtheta
+  const Pose3 y = T_a_b * x_bk;
+  RelativePoseFactor factor;
+  factor.T_from_to = z_k;
+  factor.information = Matrix6::Identity();
+  FactorLinearization<6> lin;
+  LinearizeGeodesic(factor, x_ak, y, &lin);
+  if (jacobians) {
+    const Pose3 Z = x_ac.Inverse() * T_a_b * x_bc;
+    const Pose3 M = Z * x_bc.Inverse();
+    const Pose3 N = x_ac * Z;
+    Matrix6 y_xbk = Matrix6::Identity();
+    y_xbk.topLeftCorner<3, 3>() = T_a_b.R;
+    Matrix6 y_T = Matrix6::Identity();
+    y_T.topRightCorner<3, 3>() = -T_a_b.R * so3::Hat(x_bk.t);
+    y_T.bottomRightCorner<3, 3>() = x_bk.R.transpose();
+    Matrix6 T_xac = Matrix6::Identity();
+    T_xac.topRightCorner<3, 3>() = -x_ac.R * so3::Hat(M.t);
+    T_xac.bottomRightCorner<3, 3>() = M.R.transpose();
+    Matrix6 T_xbc = Matrix6::Zero();
+    T_xbc.topLeftCorner<3, 3>() = -T_a_b.R;
+    T_xbc.topRightCorner<3, 3>() = -N.R * so3::Hat(x_bc.R.transpose() * x_bc.t);
+    T_xbc.bottomRightCorner<3, 3>() = -x_bc.R;
+    const Matrix6 e_T = lin.J_j * y_T;
+    jacobians->J_ak = lin.J_i;
+    jacobians->J_bk = lin.J_j * y_xbk;
+    jacobians->J_ac = e_T * T_xac;
+    jacobians->J_bc = e_T * T_xbc;
+  }
+  return lin.r;
+}
+
+LocalMap LocalMapFromGraph(const PoseGraph& graph, const std::vector<Pose3>& estimate,
+                           const std::vector<Key>& nodes, const Key& anchor) {
+  const std::string what = "LocalMapFromGraph: ";
+  if (!graph.HasVariable(anchor))
+    throw ValueError(what + "anchor " + anchor.ToString() + " is not in the graph");
+  std::vector<size_t> variables;
+  variables.reserve(nodes.size());
+  for (const Key& key : nodes) {
+    if (!graph.HasVariable(key))
+      throw ValueError(what + "node " + key.ToString() + " is not in the graph");
+    if (key.kind != KeyKind::kPose)
+      throw ValueError(what + "node " + key.ToString() + " is not a pose");
+    if (key.robot_id != nodes[0].robot_id) {
+      throw ValueError(what + "node " + key.ToString() + " is not robot " +
+                       std::to_string(nodes[0].robot_id) + "'s");
+    }
+    variables.push_back(graph.IndexOf(key));
+  }
+  LocalMap map;
+  if (nodes.empty()) return map;
+  const MarginalCovariances marginals(graph, estimate, graph.IndexOf(anchor));
+  const Eigen::MatrixXd joint = marginals.Joint(variables);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    LocalMapNode node;
+    node.index = nodes[i].index;
+    node.T_odom_node = estimate[variables[i]];
+    const Matrix6 block = joint.block<6, 6>(6 * i, 6 * i);
+    node.covariance = 0.5 * (block + block.transpose());
+    map.nodes.push_back(node);
+  }
+  return map;
+}
+
 LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
                                  const std::vector<CandidateEdge>& candidates,
                                  const LocalMapAlignmentParams& params) {
   std::string why;
   if (!params.IsValid(&why)) throw ConfigError("local_map_alignment", why);
-  const auto index_a = IndexLocalMapNodes(a, "a");
-  const auto index_b = IndexLocalMapNodes(b, "b");
+  bool uncertain = false;
+  const auto index_a = IndexLocalMapNodes(a, "a", &uncertain);
+  const auto index_b = IndexLocalMapNodes(b, "b", &uncertain);
   std::vector<AlignmentTerm> terms;
   terms.reserve(candidates.size());
   for (size_t k = 0; k < candidates.size(); ++k) {
@@ -174,9 +311,15 @@ LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
     const auto ib = index_b.find(c.b);
     if (ib == index_b.end())
       throw ValueError(name + ": node " + std::to_string(c.b) + " is not in local map b");
-    AlignmentTerm term{&a.nodes[ia->second].T_odom_node, &b.nodes[ib->second].T_odom_node, {}};
+    const LocalMapNode* na = &a.nodes[ia->second];
+    const LocalMapNode* nb = &b.nodes[ib->second];
+    AlignmentTerm term{na, nb, &na->T_odom_node, &nb->T_odom_node, {}, Matrix6::Zero()};
     term.factor.T_from_to = c.T_a_b;
     term.factor.information = c.information;
+    if (uncertain) {
+      term.covariance = c.information.ldlt().solve(Matrix6::Identity());
+      term.covariance = 0.5 * (term.covariance + term.covariance.transpose()).eval();
+    }
     terms.push_back(term);
   }
 
@@ -188,29 +331,40 @@ LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
   // Lazaro et al. Sec. IV-C: the transformation that makes candidate c exact,
   // x_a z_c = T_a_b x_b, is a hypothesis; its score is the set of candidates it makes
   // consistent (Fig. 5).
-  ConsensusSearch<Pose3> search(
-      [&](const Pose3& T) { return ConsistentTerms(terms, T, params.inlier_chi2); });
-  for (const AlignmentTerm& term : terms)
-    search.Consider(*term.x_a * term.factor.T_from_to * term.x_b->Inverse());
+  ConsensusSearch<PivotedHypothesis> search([&](const PivotedHypothesis& h) {
+    return ConsistentTerms(terms, h, uncertain, params.inlier_chi2);
+  });
+  for (size_t c = 0; c < terms.size(); ++c) {
+    const AlignmentTerm& term = terms[c];
+    search.Consider({c, *term.x_a * term.factor.T_from_to * term.x_b->Inverse()});
+  }
   out.hypotheses = search.considered();
 
   // Refine on the consensus set and collect it again until it stops changing: a hypothesis
   // carries the noise of its one candidate, which its lever arm magnifies at distant nodes, so
   // the refined transform can explain candidates the hypothesis could not. A refinement that
-  // loses inliers is not taken.
-  Pose3 T = search.best();
-  ConsensusSet set = search.best_set();
+  // loses inliers is not taken. With map uncertainty each inlier is weighed by the information
+  // of its consistency test, and the refined transform stays pivoted at the winning candidate.
+  PivotedHypothesis h = search.best();
+  std::vector<Matrix6> informations;
+  ConsensusSet set = ConsistentTerms(terms, h, uncertain, params.inlier_chi2, &informations);
+  std::vector<AlignmentTerm> weighted = terms;
   for (int round = 0; round < kMaxRefineRounds && params.refine_iterations > 0; ++round) {
-    const Pose3 refined = RefineAlignment(terms, set.inliers, T, params.refine_iterations);
-    ConsensusSet again = ConsistentTerms(terms, refined, params.inlier_chi2);
+    for (size_t k = 0; k < terms.size(); ++k) weighted[k].factor.information = informations[k];
+    PivotedHypothesis refined = h;
+    refined.T_a_b = RefineAlignment(weighted, set.inliers, h.T_a_b, params.refine_iterations);
+    std::vector<Matrix6> again_informations;
+    ConsensusSet again =
+        ConsistentTerms(terms, refined, uncertain, params.inlier_chi2, &again_informations);
     if (again.inliers.size() < set.inliers.size()) break;
     const bool same = again.inliers == set.inliers;
-    T = refined;
+    h = refined;
     set = std::move(again);
+    informations = std::move(again_informations);
     if (same) break;
   }
 
-  out.T_a_b = T;
+  out.T_a_b = h.T_a_b;
   out.inliers = set.inliers;
   out.inlier_chi2 = set.cost;
   for (size_t k = 0, next = 0; k < terms.size(); ++k) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "local_map_fixture.h"
 #include "rendezvous/interfaces/errors.h"
@@ -239,6 +240,167 @@ TEST(LocalMapAlignment, BadInputNamesTheNodeOrCandidate) {
   EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) { x->candidates[1].b = 9; }),
             "candidate 1 (a " + std::to_string(s.candidates[1].a) +
                 " -> b 9): node 9 is not in local map b");
+}
+
+// Local maps that drift by dead reckoning (odometry noise per step), candidates much more
+// precise than the drift over the maps' length, 30 % wrong.
+LocalMapSceneOptions Drifting(bool map_covariance) {
+  LocalMapSceneOptions o;
+  o.nodes = 30;
+  o.right_candidates = 14;
+  o.wrong_candidates = 6;
+  o.sigma_t_m = 0.02;
+  o.sigma_r_rad = 0.005;
+  o.odometry_sigma_t_m = 0.01;
+  o.odometry_sigma_r_rad = 0.005;
+  o.map_covariance = map_covariance;
+  return o;
+}
+
+// Without the maps' uncertainty the drift makes right candidates inconsistent with one another;
+// with it (the same scenes: the covariance does not change the estimates) they are kept, and
+// the wrong ones are still rejected.
+TEST(LocalMapAlignment, MapCovarianceKeepsRightCandidatesUnderDrift) {
+  Classification without, with;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const LocalMapScene s0 = MakeLocalMapScene(seed, Drifting(false));
+    const LocalMapScene s1 = MakeLocalMapScene(seed, Drifting(true));
+    ASSERT_EQ(s0.a.nodes[5].T_odom_node.t, s1.a.nodes[5].T_odom_node.t);
+    ASSERT_TRUE(s0.a.nodes[5].covariance.isZero(0.0));
+    ASSERT_FALSE(s1.a.nodes[5].covariance.isZero(0.0));
+    without.Add(s0, AlignLocalMaps(s0.a, s0.b, s0.candidates));
+    const LocalMapAlignment m = AlignLocalMaps(s1.a, s1.b, s1.candidates);
+    EXPECT_EQ(m.termination, LocalMapAlignmentTermination::kAligned) << "seed " << seed;
+    with.Add(s1, m);
+  }
+  EXPECT_LT(without.RightKept(), 0.9) << without.right_kept << " of " << without.right;
+  EXPECT_GE(with.RightKept(), 0.95) << with.right_kept << " of " << with.right;
+  EXPECT_GE(with.WrongRejected(), 0.95) << with.wrong_rejected << " of " << with.wrong;
+}
+
+Pose3 RandomPose(std::mt19937_64& rng, double spread) {
+  return se3::Exp(testing::Gaussian6(rng, spread, 1.0));
+}
+
+TEST(LocalMapAlignment, PivotedErrorJacobiansMatchFiniteDifferences) {
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Pose3 z_k = RandomPose(rng, 2.0), x_ak = RandomPose(rng, 5.0),
+                x_bk = RandomPose(rng, 5.0);
+    const Pose3 T = RandomPose(rng, 5.0), x_ac = RandomPose(rng, 5.0), x_bc = RandomPose(rng, 5.0);
+    PivotedErrorJacobians J;
+    const Vector6 e = PivotedError(z_k, x_ak, x_bk, T, x_ac, x_bc, &J);
+    // The pivoted transform follows x_ac and x_bc: T' = x_ac' Z x_bc'^-1.
+    const Pose3 Z = x_ac.Inverse() * T * x_bc;
+    auto error = [&](int which, const Vector6& d) {
+      Pose3 ak = x_ak, bk = x_bk, ac = x_ac, bc = x_bc;
+      Pose3* p[] = {&ak, &bk, &ac, &bc};
+      *p[which] = Retract(*p[which], d);
+      return PivotedError(z_k, ak, bk, ac * Z * bc.Inverse(), ac, bc, nullptr);
+    };
+    const Matrix6* analytic[] = {&J.J_ak, &J.J_bk, &J.J_ac, &J.J_bc};
+    constexpr double h = 1e-6;
+    for (int which = 0; which < 4; ++which) {
+      EXPECT_LT((error(which, Vector6::Zero()) - e).norm(), 1e-12);
+      Matrix6 numeric;
+      for (int i = 0; i < 6; ++i) {
+        Vector6 d = Vector6::Zero();
+        d(i) = h;
+        numeric.col(i) = (error(which, d) - error(which, -d)) / (2 * h);
+      }
+      EXPECT_LT((numeric - *analytic[which]).cwiseAbs().maxCoeff(), 1e-5)
+          << "trial " << trial << " node " << which << "\nnumeric\n"
+          << numeric << "\nanalytic\n"
+          << *analytic[which];
+    }
+  }
+}
+
+// The hypothesis' own candidate, whose nodes are the pivots, is exact whatever the nodes do.
+TEST(LocalMapAlignment, PivotedErrorOfThePivotDoesNotDependOnItsNodes) {
+  std::mt19937_64 rng(22);
+  const Pose3 z = RandomPose(rng, 2.0), x_a = RandomPose(rng, 5.0), x_b = RandomPose(rng, 5.0);
+  const Pose3 T = x_a * z * x_b.Inverse();
+  PivotedErrorJacobians J;
+  EXPECT_LT(PivotedError(z, x_a, x_b, T, x_a, x_b, &J).norm(), 1e-12);
+  EXPECT_LT((J.J_ak + J.J_ac).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((J.J_bk + J.J_bc).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(LocalMapAlignment, BadCovarianceNamesTheNode) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) { x->a.nodes[2].covariance(4, 4) = kNaN; }),
+            "local map a node 102: covariance is not finite");
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) {
+              x->b.nodes[3].covariance = Matrix6::Identity();
+              x->b.nodes[3].covariance(0, 1) = 0.5;
+            }),
+            "local map b node 503: covariance is not symmetric positive semi-definite");
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) {
+              x->a.nodes[4].covariance = Matrix6::Identity();
+              x->a.nodes[4].covariance(5, 5) = -1e-3;
+            }),
+            "local map a node 104: covariance is not symmetric positive semi-definite");
+  // Semi-definite (a rank-deficient covariance) is fine.
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) {
+              x->a.nodes[4].covariance.setZero();
+              x->a.nodes[4].covariance(0, 0) = 1e-4;
+              x->candidates[0].a = 7;
+            }),
+            "candidate 0 (a 7 -> b " + std::to_string(MakeLocalMapScene(6).candidates[0].b) +
+                "): node 7 is not in local map a");
+}
+
+// Two nodes joined by one odometry factor, the second held fixed: the first's covariance is
+// (J_i^T Omega J_i)^-1 of that factor; the anchor's is zero.
+TEST(LocalMapFromGraph, CovarianceIsTheMarginalRelativeToTheAnchor) {
+  PoseGraph graph;
+  const Pose3 x0 = se3::Exp((Vector6() << 1, 2, 0.1, 0.05, -0.02, 0.7).finished());
+  const Pose3 x1 = x0 * se3::Exp((Vector6() << 1, 0.2, 0, 0.01, 0.02, 0.3).finished());
+  graph.AddVariable(Key::Pose(3, 10), x0);
+  graph.AddVariable(Key::Pose(3, 11), x1);
+  RelativePoseFactor f;
+  f.from = Key::Pose(3, 10);
+  f.to = Key::Pose(3, 11);
+  f.T_from_to = x0.Inverse() * x1;
+  f.information.diagonal() << 100, 200, 300, 400, 500, 600;
+  graph.AddFactor(f);
+  const LocalMap map = LocalMapFromGraph(graph, graph.estimates(),
+                                         {Key::Pose(3, 10), Key::Pose(3, 11)}, Key::Pose(3, 11));
+  ASSERT_EQ(map.nodes.size(), 2u);
+  EXPECT_EQ(map.nodes[0].index, 10u);
+  EXPECT_EQ(map.nodes[1].index, 11u);
+  EXPECT_EQ(map.nodes[0].T_odom_node.t, x0.t);
+  EXPECT_TRUE(map.nodes[1].covariance.isZero(0.0));
+  FactorLinearization<6> lin;
+  LinearizeGeodesic(f, x0, x1, &lin);
+  const Matrix6 expected = (lin.J_i.transpose() * lin.J_i).inverse();
+  EXPECT_LT((map.nodes[0].covariance - expected).cwiseAbs().maxCoeff(),
+            1e-9 * expected.cwiseAbs().maxCoeff());
+}
+
+TEST(LocalMapFromGraph, BadKeysThrowValueError) {
+  PoseGraph graph;
+  graph.AddVariable(Key::Pose(0, 0), Pose3());
+  graph.AddVariable(Key::Pose(1, 0), Pose3());
+  RelativePoseFactor f;
+  f.from = Key::Pose(0, 0);
+  f.to = Key::Pose(1, 0);
+  graph.AddFactor(f);
+  auto message = [&](const std::vector<Key>& nodes, const Key& anchor) -> std::string {
+    try {
+      LocalMapFromGraph(graph, graph.estimates(), nodes, anchor);
+    } catch (const ValueError& e) {
+      return e.what();
+    }
+    return "no ValueError";
+  };
+  EXPECT_EQ(message({Key::Pose(0, 0)}, Key::Pose(0, 5)),
+            "LocalMapFromGraph: anchor " + Key::Pose(0, 5).ToString() + " is not in the graph");
+  EXPECT_EQ(message({Key::Pose(0, 7)}, Key::Pose(0, 0)),
+            "LocalMapFromGraph: node " + Key::Pose(0, 7).ToString() + " is not in the graph");
+  EXPECT_EQ(message({Key::Pose(0, 0), Key::Pose(1, 0)}, Key::Pose(0, 0)),
+            "LocalMapFromGraph: node " + Key::Pose(1, 0).ToString() + " is not robot 0's");
 }
 
 }  // namespace

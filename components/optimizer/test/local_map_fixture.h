@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/se3.h"
 #include "rendezvous/optimizer/local_map_alignment.h"
 
@@ -26,6 +27,13 @@ struct LocalMapSceneOptions {
   double sigma_r_rad = 0.02;
   double map_sigma_t_m = 0.0;  ///< independent error of each local-map estimate
   double map_sigma_r_rad = 0.0;
+  /// Drift: each local map is dead reckoning from its first node with this odometry noise per
+  /// step (0: none). Not part of the candidates' information.
+  double odometry_sigma_t_m = 0.0;
+  double odometry_sigma_r_rad = 0.0;
+  /// With drift: the nodes carry the dead-reckoning covariance relative to the newest node
+  /// (LocalMapFromGraph of the odometry graph).
+  bool map_covariance = false;
 };
 
 inline Vector6 Gaussian6(std::mt19937_64& rng, double sigma_t, double sigma_r) {
@@ -60,6 +68,38 @@ inline LocalMapScene MakeLocalMapScene(uint64_t seed, const LocalMapSceneOptions
     const Pose3 noise_b = se3::Exp(Gaussian6(rng, o.map_sigma_t_m, o.map_sigma_r_rad));
     s.a.nodes.push_back({100u + i, T_world_oa.Inverse() * world_a[i] * noise_a});
     s.b.nodes.push_back({500u + i, T_world_ob.Inverse() * world_b[i] * noise_b});
+  }
+  if (o.odometry_sigma_t_m > 0 || o.odometry_sigma_r_rad > 0) {
+    // Its own stream, so that the scenes without drift stay as they were.
+    std::mt19937_64 drift_rng(seed * 7919 + 17);
+    Matrix6 information = Matrix6::Zero();
+    information.diagonal() << Eigen::Vector3d::Constant(
+        1.0 / std::max(o.odometry_sigma_t_m * o.odometry_sigma_t_m, 1e-12)),
+        Eigen::Vector3d::Constant(1.0 /
+                                  std::max(o.odometry_sigma_r_rad * o.odometry_sigma_r_rad, 1e-12));
+    auto drift = [&](const std::vector<Pose3>& world, uint32_t robot, LocalMap* map) {
+      PoseGraph graph;
+      std::vector<Key> keys;
+      for (int i = 0; i < o.nodes; ++i) {
+        keys.push_back(Key::Pose(robot, map->nodes[i].index));
+        if (i == 0) {
+          graph.AddVariable(keys[0], map->nodes[0].T_odom_node);
+          continue;
+        }
+        RelativePoseFactor f;
+        f.from = keys[i - 1];
+        f.to = keys[i];
+        f.T_from_to = world[i - 1].Inverse() * world[i] *
+                      se3::Exp(Gaussian6(drift_rng, o.odometry_sigma_t_m, o.odometry_sigma_r_rad));
+        f.information = information;
+        map->nodes[i].T_odom_node = map->nodes[i - 1].T_odom_node * f.T_from_to;
+        graph.AddVariable(keys[i], map->nodes[i].T_odom_node);
+        graph.AddFactor(f);
+      }
+      if (o.map_covariance) *map = LocalMapFromGraph(graph, graph.estimates(), keys, keys.back());
+    };
+    drift(world_a, 0, &s.a);
+    drift(world_b, 1, &s.b);
   }
   // The information covers the candidate noise and, roughly, the local maps' own error seen
   // through a lever arm of 10 m (the walks span about 20 m).

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rendezvous/interfaces/params.h"
+#include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/se3.h"
 
 namespace rendezvous::optimizer {
@@ -15,12 +16,26 @@ namespace rendezvous::optimizer {
 struct LocalMapNode {
   uint64_t index = 0;  ///< Key::Pose(robot, index)
   Pose3 T_odom_node;
+  /// Marginal covariance of T_odom_node in its owner's graph with one reference node of the
+  /// local map held fixed (e.g. the newest; LocalMapFromGraph), tangent order x y z rx ry rz of
+  /// the retraction of linearization.h (t <- t + dt, R <- R Exp(dtheta)). Symmetric positive
+  /// semi-definite; zero (the default, and the reference node's own) means the node is taken
+  /// as exact relative to the map, which is the test without map uncertainty.
+  Matrix6 covariance = Matrix6::Zero();
 };
 
 /// The last nodes of one robot's pose graph (indices unique).
 struct LocalMap {
   std::vector<LocalMapNode> nodes;
 };
+
+/// The local map of `nodes` (pose keys of one robot in `graph`, in that order) at `estimate`
+/// (indexed like graph's variables), each node with its marginal covariance from
+/// MarginalCovariances (condensed.h) with `anchor` (a key of graph, typically the newest node)
+/// held fixed as the gauge. Throws ValueError for a key not in the graph, a non-pose key or keys
+/// of different robots, and what MarginalCovariances throws.
+LocalMap LocalMapFromGraph(const PoseGraph& graph, const std::vector<Pose3>& estimate,
+                           const std::vector<Key>& nodes, const Key& anchor);
 
 /// A candidate inter-robot edge (e.g. from scan or object matching), convention of
 /// RelativePoseFactor: T_a_b is the pose of node b (of map B) in the frame of node a (of map A).
@@ -67,14 +82,43 @@ struct LocalMapAlignment {
 /// information is not finite, symmetric and positive definite.
 void CheckCandidateEdge(const CandidateEdge& edge, const std::string& name);
 
+/// Throws ValueError naming `name` when the covariance is not finite, or not symmetric positive
+/// semi-definite.
+void CheckNodeCovariance(const Matrix6& covariance, const std::string& name);
+
+/// Geodesic error of candidate k, e = (R_z^T (t_h - t_z), Log(R_z^T R_h)) for z = z_k and the
+/// prediction h = x_ak^-1 T_a_b x_bk, when T_a_b is held rigidly to the pivot nodes of the
+/// hypothesis: T_a_b = x_ac Z x_bc^-1 with Z = x_ac^-1 T_a_b x_bc fixed (for the hypothesis of
+/// candidate c, Z = z_c). Fills the 6x6 Jacobians of e wrt the tangents of x_ak, x_bk, x_ac and
+/// x_bc (retraction of linearization.h), each as if the four nodes were distinct variables
+/// (exposed for tests).
+struct PivotedErrorJacobians {
+  Matrix6 J_ak, J_bk, J_ac, J_bc;
+};
+Vector6 PivotedError(const Pose3& z_k, const Pose3& x_ak, const Pose3& x_bk, const Pose3& T_a_b,
+                     const Pose3& x_ac, const Pose3& x_bc, PivotedErrorJacobians* jacobians);
+
 /// Lazaro et al. Sec. IV-C: each candidate c, made exact, gives T_a_b = x_a * z_c * x_b^-1; every
 /// candidate k then has the geodesic error of z_k against x_ak^-1 * T_a_b * x_bk (the g2o error
 /// of Objective::kGeodesic) and is an inlier when its chi-square is at most inlier_chi2. The
 /// hypothesis with the most inliers wins (ties: lower summed chi-square), is refined by
 /// Gauss-Newton on the 6-dof T_a_b over its inliers, and the inliers are collected again.
+///
+/// Map uncertainty (our addition to the paper's test): when the nodes carry covariances, the
+/// chi-square is e^T S^-1 e with the first-order propagation
+///   S = Sigma_k + J_a Sigma_{a_k|a_c} J_a^T + J_b Sigma_{b_k|b_c} J_b^T
+/// (PivotedError; c is the candidate whose hypothesis won, the pivot of the refined transform
+/// too), Sigma_k = information_k^-1. Only per-node marginals relative to one reference node are
+/// known, so the relative term is bounded by J_ak Sigma_ak J_ak^T + J_ac Sigma_ac J_ac^T, the
+/// propagation with the cross-covariance dropped. The true cross term subtracts when the two
+/// nodes' errors are positively correlated, as for nodes reached from the reference along a
+/// shared stretch of odometry, so the bound is conservative there; it is exact when one of them
+/// is the reference. A shared node (a_k == a_c) is one variable: its Jacobians add up (zero for
+/// k == c). The refinement weighs each inlier by S^-1.
 /// Throws ConfigError for invalid params, ValueError naming the node or candidate for a
-/// non-finite pose, a non-rotation, a duplicate node, an information that is not finite and
-/// positive definite, or a candidate naming a node missing from its map.
+/// non-finite pose, a non-rotation, a duplicate node, a covariance that is not finite and
+/// symmetric positive semi-definite, an information that is not finite and positive definite,
+/// or a candidate naming a node missing from its map.
 LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
                                  const std::vector<CandidateEdge>& candidates,
                                  const LocalMapAlignmentParams& params = {});

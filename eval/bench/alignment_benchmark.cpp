@@ -2,9 +2,11 @@
 // measurements", IROS 2013, Sec. IV-C; optimizer::AlignLocalMaps): two robots meet on one
 // corridor, each with a local map of its last N nodes (dead reckoning in its own odometry
 // frame), joined by true candidate edges with the GridWorld simulator's measurement noise and a
-// fraction of injected wrong ones (random relative poses, wrong node pairings). Over seeds: the
-// fraction of wrong candidates rejected, of right ones kept, and the alignment error against
-// the truth.
+// fraction of injected wrong ones (random relative poses, wrong node pairings). Each local map
+// carries its dead-reckoning covariance, the marginals of a pose graph of its odometry with the
+// odometry noise as information relative to its newest node (optimizer::LocalMapFromGraph), so
+// the consistency test accounts for the maps' drift. Over seeds: the fraction of wrong
+// candidates rejected, of right ones kept, and the alignment error against the truth.
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +20,7 @@
 
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/interfaces/se3.h"
 #include "rendezvous/optimizer/local_map_alignment.h"
 #include "rendezvous/simulator/grid_world.h"
@@ -33,12 +36,14 @@ constexpr const char* kProgram = "rendezvous_bench_alignment";
 constexpr double kCandidateRadiusM = 5.0;
 
 struct BenchOptions {
-  std::vector<int> nodes = {10, 20, 40};  ///< local-map sizes, one table row each
+  std::vector<int> nodes = {10, 20, 40, 80};  ///< local-map sizes, one table row each
   int seeds = 20;
   double wrong_fraction = 0.3;       ///< of all candidates
   double odometry_sigma_t_m = 0.01;  ///< per step, for the local maps' dead reckoning
   double odometry_sigma_r_rad = 0.005;
   double inlier_chi2 = opt::LocalMapAlignmentParams{}.inlier_chi2;
+  /// Give the local maps their dead-reckoning covariance (needs both odometry sigmas > 0).
+  bool map_covariance = true;
   std::string json_path;  ///< empty: no JSON
 };
 
@@ -53,11 +58,11 @@ std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* o) {
                 grid.translation_sigma_m, grid.rotation_sigma_rad);
   cli::Describe(&app,
                 std::string(kProgram) +
-                    " [--nodes 10,20,40] [--seeds 20] [--wrong-fraction 0.3] [--json OUT.json]",
+                    " [--nodes 10,20,40,80] [--seeds 20] [--wrong-fraction 0.3] [--json OUT.json]",
                 about,
                 "The table goes to stdout. Exits 0 after printing the numbers (no thresholds are "
                 "asserted), 1 on an error.");
-  app.add_option("--nodes", o->nodes, "local-map sizes N, one row each (default 10,20,40)")
+  app.add_option("--nodes", o->nodes, "local-map sizes N, one row each (default 10,20,40,80)")
       ->option_text("N,N,...")
       ->delimiter(',')
       ->check(CLI::Range(2, 100000));
@@ -80,9 +85,18 @@ std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* o) {
                  "LocalMapAlignmentParams::inlier_chi2 (default 16.81)")
       ->option_text("X")
       ->check(cli::kFinite & CLI::PositiveNumber);
+  bool no_map_covariance = false;
+  app.add_flag("--no-map-covariance", no_map_covariance,
+               "local maps without their dead-reckoning covariance (the test before it)");
   app.add_option("--json", o->json_path, "also write the table and every run as JSON")
       ->option_text("OUT.json");
-  return cli::Parse(app, argc, argv);
+  const auto code = cli::Parse(app, argc, argv);
+  o->map_covariance = !no_map_covariance;
+  return code;
+}
+
+bool UsesMapCovariance(const BenchOptions& o) {
+  return o.map_covariance && o.odometry_sigma_t_m > 0 && o.odometry_sigma_r_rad > 0;
 }
 
 Vector6 Gaussian6(std::mt19937_64& rng, double sigma_t, double sigma_r) {
@@ -121,19 +135,43 @@ Scene MakeScene(uint64_t seed, int n, const BenchOptions& o) {
   const Pose3 T_world_ob = Pose3::FromPlanar(20 * u(rng), 20 * u(rng), M_PI * u(rng));
   Scene s;
   s.T_a_b = T_world_oa.Inverse() * T_world_ob;
+  // The odometry as a pose graph (its estimate is the dead reckoning itself), whose marginals
+  // relative to the newest node are the local map's covariances.
+  Matrix6 odometry_information = Matrix6::Zero();
+  if (UsesMapCovariance(o)) {
+    odometry_information.diagonal()
+        << Eigen::Vector3d::Constant(1 / (o.odometry_sigma_t_m * o.odometry_sigma_t_m)),
+        Eigen::Vector3d::Constant(1 / (o.odometry_sigma_r_rad * o.odometry_sigma_r_rad));
+  }
   auto dead_reckoning = [&](const std::vector<Pose3>& world, const Pose3& T_world_odom,
-                            uint64_t first_index, opt::LocalMap* map) {
+                            uint32_t robot, uint64_t first_index, opt::LocalMap* map) {
+    PoseGraph graph;
+    std::vector<Key> keys;
     Pose3 x = T_world_odom.Inverse() * world[0];
     for (size_t k = 0; k < world.size(); ++k) {
+      keys.push_back(Key::Pose(robot, first_index + k));
+      Pose3 odometry;
       if (k > 0) {
-        x = x * (world[k - 1].Inverse() * world[k]) *
-            se3::Exp(Gaussian6(rng, o.odometry_sigma_t_m, o.odometry_sigma_r_rad));
+        odometry = (world[k - 1].Inverse() * world[k]) *
+                   se3::Exp(Gaussian6(rng, o.odometry_sigma_t_m, o.odometry_sigma_r_rad));
+        x = x * odometry;
+      }
+      graph.AddVariable(keys.back(), x);
+      if (k > 0) {
+        RelativePoseFactor f;
+        f.from = keys[k - 1];
+        f.to = keys[k];
+        f.T_from_to = odometry;
+        f.information = odometry_information;
+        graph.AddFactor(f);
       }
       map->nodes.push_back({first_index + k, x});
     }
+    if (UsesMapCovariance(o))
+      *map = opt::LocalMapFromGraph(graph, graph.estimates(), keys, keys.back());
   };
-  dead_reckoning(world_a, T_world_oa, 1000, &s.a);
-  dead_reckoning(world_b, T_world_ob, 2000, &s.b);
+  dead_reckoning(world_a, T_world_oa, 0, 1000, &s.a);
+  dead_reckoning(world_b, T_world_ob, 1, 2000, &s.b);
 
   // True candidates: node pairs within kCandidateRadiusM, at most n of them, measured with the
   // GridWorld's loop-closure noise and its information.
@@ -276,9 +314,10 @@ int Main(int argc, char** argv) {
   std::printf(
       "Local-map alignment (AlignLocalMaps, inlier_chi2 %g), %d seeds per row, %.0f %% "
       "wrong candidates,\ncandidate noise %g m / %g rad, local-map odometry noise %g m / "
-      "%g rad per step\n\n",
+      "%g rad per step,\nlocal maps %s their dead-reckoning covariance\n\n",
       o.inlier_chi2, o.seeds, 100 * o.wrong_fraction, grid.translation_sigma_m,
-      grid.rotation_sigma_rad, o.odometry_sigma_t_m, o.odometry_sigma_r_rad);
+      grid.rotation_sigma_rad, o.odometry_sigma_t_m, o.odometry_sigma_r_rad,
+      UsesMapCovariance(o) ? "with" : "without");
   std::printf(
       "T_a_b error: translation at B's odometry origin and rotation; map error: mean\n"
       "displacement of B's local-map nodes between the estimated and the true T_a_b.\n\n");
@@ -342,6 +381,7 @@ int Main(int argc, char** argv) {
     root["candidate_sigma_r_rad"] = grid.rotation_sigma_rad;
     root["odometry_sigma_t_m"] = o.odometry_sigma_t_m;
     root["odometry_sigma_r_rad"] = o.odometry_sigma_r_rad;
+    root["map_covariance"] = UsesMapCovariance(o);
     root["rows"] = json_rows;
     WriteJsonFile(root, o.json_path);
     std::fprintf(stderr, "[alignment] wrote %s\n", o.json_path.c_str());

@@ -4,9 +4,10 @@
 // frame), joined by true candidate edges with the GridWorld simulator's measurement noise and a
 // fraction of injected wrong ones (random relative poses, wrong node pairings). Each local map
 // carries its dead-reckoning covariance, the marginals of a pose graph of its odometry with the
-// odometry noise as information relative to its newest node (optimizer::LocalMapFromGraph), so
-// the consistency test accounts for the maps' drift. Over seeds: the fraction of wrong
-// candidates rejected, of right ones kept, and the alignment error against the truth.
+// odometry noise as information relative to its newest node (optimizer::LocalMapFromGraph,
+// jointly or per node), so the consistency test accounts for the maps' drift. Over seeds: the
+// fraction of wrong candidates rejected, of right ones kept, and the alignment error against the
+// truth.
 
 #include <algorithm>
 #include <cmath>
@@ -42,8 +43,10 @@ struct BenchOptions {
   double odometry_sigma_t_m = 0.01;  ///< per step, for the local maps' dead reckoning
   double odometry_sigma_r_rad = 0.005;
   double inlier_chi2 = opt::LocalMapAlignmentParams{}.inlier_chi2;
-  /// Give the local maps their dead-reckoning covariance (needs both odometry sigmas > 0).
-  bool map_covariance = true;
+  /// The local maps' dead-reckoning covariance (needs both odometry sigmas > 0): "joint" (the
+  /// exact relative uncertainty of two nodes), "marginal" (per node, relative to the newest) or
+  /// "none" (the test before it).
+  std::string map_covariance = "joint";
   std::string json_path;  ///< empty: no JSON
 };
 
@@ -85,18 +88,18 @@ std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* o) {
                  "LocalMapAlignmentParams::inlier_chi2 (default 16.81)")
       ->option_text("X")
       ->check(cli::kFinite & CLI::PositiveNumber);
-  bool no_map_covariance = false;
-  app.add_flag("--no-map-covariance", no_map_covariance,
-               "local maps without their dead-reckoning covariance (the test before it)");
+  app.add_option("--map-covariance", o->map_covariance,
+                 "the local maps' dead-reckoning covariance: joint, marginal (per node) or none "
+                 "(default joint)")
+      ->option_text("joint|marginal|none")
+      ->check(CLI::IsMember({"joint", "marginal", "none"}));
   app.add_option("--json", o->json_path, "also write the table and every run as JSON")
       ->option_text("OUT.json");
-  const auto code = cli::Parse(app, argc, argv);
-  o->map_covariance = !no_map_covariance;
-  return code;
+  return cli::Parse(app, argc, argv);
 }
 
 bool UsesMapCovariance(const BenchOptions& o) {
-  return o.map_covariance && o.odometry_sigma_t_m > 0 && o.odometry_sigma_r_rad > 0;
+  return o.map_covariance != "none" && o.odometry_sigma_t_m > 0 && o.odometry_sigma_r_rad > 0;
 }
 
 Vector6 Gaussian6(std::mt19937_64& rng, double sigma_t, double sigma_r) {
@@ -168,7 +171,8 @@ Scene MakeScene(uint64_t seed, int n, const BenchOptions& o) {
       map->nodes.push_back({first_index + k, x});
     }
     if (UsesMapCovariance(o))
-      *map = opt::LocalMapFromGraph(graph, graph.estimates(), keys, keys.back());
+      *map = opt::LocalMapFromGraph(graph, graph.estimates(), keys, keys.back(),
+                                    o.map_covariance == "joint");
   };
   dead_reckoning(world_a, T_world_oa, 0, 1000, &s.a);
   dead_reckoning(world_b, T_world_ob, 1, 2000, &s.b);
@@ -314,10 +318,10 @@ int Main(int argc, char** argv) {
   std::printf(
       "Local-map alignment (AlignLocalMaps, inlier_chi2 %g), %d seeds per row, %.0f %% "
       "wrong candidates,\ncandidate noise %g m / %g rad, local-map odometry noise %g m / "
-      "%g rad per step,\nlocal maps %s their dead-reckoning covariance\n\n",
+      "%g rad per step,\nlocal maps' dead-reckoning covariance: %s\n\n",
       o.inlier_chi2, o.seeds, 100 * o.wrong_fraction, grid.translation_sigma_m,
       grid.rotation_sigma_rad, o.odometry_sigma_t_m, o.odometry_sigma_r_rad,
-      UsesMapCovariance(o) ? "with" : "without");
+      UsesMapCovariance(o) ? o.map_covariance.c_str() : "none");
   std::printf(
       "T_a_b error: translation at B's odometry origin and rotation; map error: mean\n"
       "displacement of B's local-map nodes between the estimated and the true T_a_b.\n\n");
@@ -381,7 +385,7 @@ int Main(int argc, char** argv) {
     root["candidate_sigma_r_rad"] = grid.rotation_sigma_rad;
     root["odometry_sigma_t_m"] = o.odometry_sigma_t_m;
     root["odometry_sigma_r_rad"] = o.odometry_sigma_r_rad;
-    root["map_covariance"] = UsesMapCovariance(o);
+    root["map_covariance"] = UsesMapCovariance(o) ? o.map_covariance : "none";
     root["rows"] = json_rows;
     WriteJsonFile(root, o.json_path);
     std::fprintf(stderr, "[alignment] wrote %s\n", o.json_path.c_str());

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <unordered_map>
+#include <utility>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/pose_graph.h"
@@ -30,21 +31,55 @@ void CheckAlignmentPose(const Pose3& T, const std::string& what) {
 std::unordered_map<uint64_t, size_t> IndexLocalMapNodes(const LocalMap& map,
                                                         const std::string& name, bool* uncertain) {
   std::unordered_map<uint64_t, size_t> index;
+  const Eigen::MatrixXd& joint = map.joint_covariance;
+  const bool has_joint = joint.size() > 0;
+  const Eigen::Index n = static_cast<Eigen::Index>(map.nodes.size());
+  if (has_joint && (joint.rows() != 6 * n || joint.cols() != 6 * n)) {
+    throw ValueError("local map " + name + ": joint covariance is " + std::to_string(joint.rows()) +
+                     " x " + std::to_string(joint.cols()) + " for " + std::to_string(n) + " nodes");
+  }
   for (size_t i = 0; i < map.nodes.size(); ++i) {
-    const LocalMapNode& n = map.nodes[i];
-    const std::string what = "local map " + name + " node " + std::to_string(n.index);
-    CheckAlignmentPose(n.T_odom_node, what);
-    CheckNodeCovariance(n.covariance, what);
-    if (!n.covariance.isZero(0.0)) *uncertain = true;
-    if (!index.emplace(n.index, i).second) throw ValueError(what + ": listed twice");
+    const LocalMapNode& node = map.nodes[i];
+    const std::string what = "local map " + name + " node " + std::to_string(node.index);
+    CheckAlignmentPose(node.T_odom_node, what);
+    if (has_joint) {
+      const auto rows = joint.middleRows(6 * static_cast<Eigen::Index>(i), 6);
+      if (!rows.allFinite()) throw ValueError(what + ": joint covariance is not finite");
+      CheckNodeCovariance(rows.middleCols<6>(6 * static_cast<Eigen::Index>(i)), what);
+    } else {
+      CheckNodeCovariance(node.covariance, what);
+      if (!node.covariance.isZero(0.0)) *uncertain = true;
+    }
+    if (!index.emplace(node.index, i).second) throw ValueError(what + ": listed twice");
+  }
+  if (has_joint) {
+    const double scale = joint.cwiseAbs().maxCoeff();
+    const double asymmetry = (joint - joint.transpose()).cwiseAbs().maxCoeff();
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(joint);
+    if (asymmetry > 1e-9 * scale || ldlt.info() != Eigen::Success ||
+        (n > 0 && ldlt.vectorD().minCoeff() < -1e-9 * scale)) {
+      throw ValueError("local map " + name +
+                       ": joint covariance is not symmetric positive semi-definite");
+    }
+    if (scale > 0) *uncertain = true;
   }
   return index;
 }
 
+// Covariance blocks of one local map: the joint's, or the nodes' marginals with zero cross
+// blocks (a node is one variable, so Block(i, i) is its marginal either way).
+Matrix6 CovarianceBlock(const LocalMap& map, size_t i, size_t j) {
+  if (map.joint_covariance.size() > 0) {
+    return map.joint_covariance.block<6, 6>(6 * static_cast<Eigen::Index>(i),
+                                            6 * static_cast<Eigen::Index>(j));
+  }
+  return i == j ? map.nodes[i].covariance : Matrix6::Zero();
+}
+
 // A candidate with its two nodes looked up, as the factor x_a -> x_b whose error is scored.
 struct AlignmentTerm {
-  const LocalMapNode* node_a;
-  const LocalMapNode* node_b;
+  size_t node_a;  // positions in the local maps
+  size_t node_b;
   const Pose3* x_a;
   const Pose3* x_b;
   RelativePoseFactor factor;
@@ -57,15 +92,12 @@ struct PivotedHypothesis {
   Pose3 T_a_b;
 };
 
-// J P J^T for the nodes (k, c) of one map, with their cross-covariance dropped (see
-// AlignLocalMaps); a shared node is one variable.
-Matrix6 PropagateNodes(const LocalMapNode* k, const LocalMapNode* c, const Matrix6& J_k,
+// [J_k J_c] P [J_k J_c]^T for the nodes at positions k and c of one map (see AlignLocalMaps).
+Matrix6 PropagateNodes(const LocalMap& map, size_t k, size_t c, const Matrix6& J_k,
                        const Matrix6& J_c) {
-  if (k == c) {
-    const Matrix6 J = J_k + J_c;
-    return J * k->covariance * J.transpose();
-  }
-  return J_k * k->covariance * J_k.transpose() + J_c * c->covariance * J_c.transpose();
+  const Matrix6 cross = J_k * CovarianceBlock(map, k, c) * J_c.transpose();
+  return J_k * CovarianceBlock(map, k, k) * J_k.transpose() +
+         J_c * CovarianceBlock(map, c, c) * J_c.transpose() + cross + cross.transpose();
 }
 
 // Geodesic chi-square of term k when B's frame sits at T_a_b in A's frame (objective.h,
@@ -76,16 +108,17 @@ double TermChi2(const AlignmentTerm& term, const Pose3& T_a_b) {
 
 // Chi-square of term k at T_a_b pivoted at term p, and the information it was taken with: the
 // candidate's own without map uncertainty, else S^-1 of AlignLocalMaps' propagation.
-double PivotedChi2(const AlignmentTerm& k, const AlignmentTerm& p, const Pose3& T_a_b,
-                   bool uncertain, Matrix6* information) {
+double PivotedChi2(const LocalMap& a, const LocalMap& b, const AlignmentTerm& k,
+                   const AlignmentTerm& p, const Pose3& T_a_b, bool uncertain,
+                   Matrix6* information) {
   if (!uncertain) {
     *information = k.factor.information;
     return TermChi2(k, T_a_b);
   }
   PivotedErrorJacobians J;
   const Vector6 e = PivotedError(k.factor.T_from_to, *k.x_a, *k.x_b, T_a_b, *p.x_a, *p.x_b, &J);
-  Matrix6 S = k.covariance + PropagateNodes(k.node_a, p.node_a, J.J_ak, J.J_ac) +
-              PropagateNodes(k.node_b, p.node_b, J.J_bk, J.J_bc);
+  Matrix6 S = k.covariance + PropagateNodes(a, k.node_a, p.node_a, J.J_ak, J.J_ac) +
+              PropagateNodes(b, k.node_b, p.node_b, J.J_bk, J.J_bc);
   S = 0.5 * (S + S.transpose()).eval();
   // S >= Sigma_k, which is positive definite, so the solve is safe.
   *information = S.ldlt().solve(Matrix6::Identity());
@@ -95,14 +128,16 @@ double PivotedChi2(const AlignmentTerm& k, const AlignmentTerm& p, const Pose3& 
 
 // The consistent set of the hypothesis; `informations` (when given) receives every term's
 // information of PivotedChi2.
-ConsensusSet ConsistentTerms(const std::vector<AlignmentTerm>& terms, const PivotedHypothesis& h,
+ConsensusSet ConsistentTerms(const LocalMap& a, const LocalMap& b,
+                             const std::vector<AlignmentTerm>& terms, const PivotedHypothesis& h,
                              bool uncertain, double max_chi2,
                              std::vector<Matrix6>* informations = nullptr) {
   ConsensusSet set;
   if (informations) informations->resize(terms.size());
   Matrix6 information;
   for (size_t k = 0; k < terms.size(); ++k) {
-    const double chi2 = PivotedChi2(terms[k], terms[h.pivot], h.T_a_b, uncertain, &information);
+    const double chi2 =
+        PivotedChi2(a, b, terms[k], terms[h.pivot], h.T_a_b, uncertain, &information);
     if (informations) (*informations)[k] = information;
     if (chi2 <= max_chi2) {
       set.inliers.push_back(k);
@@ -259,7 +294,7 @@ Vector6 PivotedError(const Pose3& z_k, const Pose3& x_ak, const Pose3& x_bk, con
 }
 
 LocalMap LocalMapFromGraph(const PoseGraph& graph, const std::vector<Pose3>& estimate,
-                           const std::vector<Key>& nodes, const Key& anchor) {
+                           const std::vector<Key>& nodes, const Key& anchor, bool joint) {
   const std::string what = "LocalMapFromGraph: ";
   if (!graph.HasVariable(anchor))
     throw ValueError(what + "anchor " + anchor.ToString() + " is not in the graph");
@@ -279,15 +314,16 @@ LocalMap LocalMapFromGraph(const PoseGraph& graph, const std::vector<Pose3>& est
   LocalMap map;
   if (nodes.empty()) return map;
   const MarginalCovariances marginals(graph, estimate, graph.IndexOf(anchor));
-  const Eigen::MatrixXd joint = marginals.Joint(variables);
+  Eigen::MatrixXd covariance = marginals.Joint(variables);
+  covariance = 0.5 * (covariance + covariance.transpose()).eval();
   for (size_t i = 0; i < nodes.size(); ++i) {
     LocalMapNode node;
     node.index = nodes[i].index;
     node.T_odom_node = estimate[variables[i]];
-    const Matrix6 block = joint.block<6, 6>(6 * i, 6 * i);
-    node.covariance = 0.5 * (block + block.transpose());
+    node.covariance = covariance.block<6, 6>(6 * i, 6 * i);
     map.nodes.push_back(node);
   }
+  if (joint) map.joint_covariance = std::move(covariance);
   return map;
 }
 
@@ -311,9 +347,12 @@ LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
     const auto ib = index_b.find(c.b);
     if (ib == index_b.end())
       throw ValueError(name + ": node " + std::to_string(c.b) + " is not in local map b");
-    const LocalMapNode* na = &a.nodes[ia->second];
-    const LocalMapNode* nb = &b.nodes[ib->second];
-    AlignmentTerm term{na, nb, &na->T_odom_node, &nb->T_odom_node, {}, Matrix6::Zero()};
+    AlignmentTerm term{ia->second,
+                       ib->second,
+                       &a.nodes[ia->second].T_odom_node,
+                       &b.nodes[ib->second].T_odom_node,
+                       {},
+                       Matrix6::Zero()};
     term.factor.T_from_to = c.T_a_b;
     term.factor.information = c.information;
     if (uncertain) {
@@ -332,7 +371,7 @@ LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
   // x_a z_c = T_a_b x_b, is a hypothesis; its score is the set of candidates it makes
   // consistent (Fig. 5).
   ConsensusSearch<PivotedHypothesis> search([&](const PivotedHypothesis& h) {
-    return ConsistentTerms(terms, h, uncertain, params.inlier_chi2);
+    return ConsistentTerms(a, b, terms, h, uncertain, params.inlier_chi2);
   });
   for (size_t c = 0; c < terms.size(); ++c) {
     const AlignmentTerm& term = terms[c];
@@ -347,7 +386,7 @@ LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
   // of its consistency test, and the refined transform stays pivoted at the winning candidate.
   PivotedHypothesis h = search.best();
   std::vector<Matrix6> informations;
-  ConsensusSet set = ConsistentTerms(terms, h, uncertain, params.inlier_chi2, &informations);
+  ConsensusSet set = ConsistentTerms(a, b, terms, h, uncertain, params.inlier_chi2, &informations);
   std::vector<AlignmentTerm> weighted = terms;
   for (int round = 0; round < kMaxRefineRounds && params.refine_iterations > 0; ++round) {
     for (size_t k = 0; k < terms.size(); ++k) weighted[k].factor.information = informations[k];
@@ -355,7 +394,7 @@ LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
     refined.T_a_b = RefineAlignment(weighted, set.inliers, h.T_a_b, params.refine_iterations);
     std::vector<Matrix6> again_informations;
     ConsensusSet again =
-        ConsistentTerms(terms, refined, uncertain, params.inlier_chi2, &again_informations);
+        ConsistentTerms(a, b, terms, refined, uncertain, params.inlier_chi2, &again_informations);
     if (again.inliers.size() < set.inliers.size()) break;
     const bool same = again.inliers == set.inliers;
     h = refined;

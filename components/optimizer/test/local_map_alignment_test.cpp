@@ -244,7 +244,7 @@ TEST(LocalMapAlignment, BadInputNamesTheNodeOrCandidate) {
 
 // Local maps that drift by dead reckoning (odometry noise per step), candidates much more
 // precise than the drift over the maps' length, 30 % wrong.
-LocalMapSceneOptions Drifting(bool map_covariance) {
+LocalMapSceneOptions Drifting(bool map_covariance, bool joint = false) {
   LocalMapSceneOptions o;
   o.nodes = 30;
   o.right_candidates = 14;
@@ -254,28 +254,58 @@ LocalMapSceneOptions Drifting(bool map_covariance) {
   o.odometry_sigma_t_m = 0.01;
   o.odometry_sigma_r_rad = 0.005;
   o.map_covariance = map_covariance;
+  o.joint_covariance = joint;
   return o;
 }
 
 // Without the maps' uncertainty the drift makes right candidates inconsistent with one another;
-// with it (the same scenes: the covariance does not change the estimates) they are kept, and
-// the wrong ones are still rejected.
+// with it (the same scenes: the covariance does not change the estimates), per-node marginals
+// or the joint, they are kept, and the wrong ones are still rejected.
 TEST(LocalMapAlignment, MapCovarianceKeepsRightCandidatesUnderDrift) {
-  Classification without, with;
+  Classification without, marginal, joint;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     const LocalMapScene s0 = MakeLocalMapScene(seed, Drifting(false));
     const LocalMapScene s1 = MakeLocalMapScene(seed, Drifting(true));
+    const LocalMapScene s2 = MakeLocalMapScene(seed, Drifting(true, true));
     ASSERT_EQ(s0.a.nodes[5].T_odom_node.t, s1.a.nodes[5].T_odom_node.t);
     ASSERT_TRUE(s0.a.nodes[5].covariance.isZero(0.0));
     ASSERT_FALSE(s1.a.nodes[5].covariance.isZero(0.0));
+    ASSERT_EQ(s1.a.joint_covariance.size(), 0);
+    ASSERT_EQ(s2.a.joint_covariance.rows(), 6 * 30);
     without.Add(s0, AlignLocalMaps(s0.a, s0.b, s0.candidates));
-    const LocalMapAlignment m = AlignLocalMaps(s1.a, s1.b, s1.candidates);
-    EXPECT_EQ(m.termination, LocalMapAlignmentTermination::kAligned) << "seed " << seed;
-    with.Add(s1, m);
+    for (const auto& [s, c] : {std::pair{&s1, &marginal}, std::pair{&s2, &joint}}) {
+      const LocalMapAlignment m = AlignLocalMaps(s->a, s->b, s->candidates);
+      EXPECT_EQ(m.termination, LocalMapAlignmentTermination::kAligned) << "seed " << seed;
+      c->Add(*s, m);
+    }
   }
   EXPECT_LT(without.RightKept(), 0.9) << without.right_kept << " of " << without.right;
-  EXPECT_GE(with.RightKept(), 0.95) << with.right_kept << " of " << with.right;
-  EXPECT_GE(with.WrongRejected(), 0.95) << with.wrong_rejected << " of " << with.wrong;
+  for (const Classification* c : {&marginal, &joint}) {
+    EXPECT_GE(c->RightKept(), 0.95) << c->right_kept << " of " << c->right;
+    EXPECT_GE(c->WrongRejected(), 0.95) << c->wrong_rejected << " of " << c->wrong;
+  }
+}
+
+// The joint covariance supersedes the nodes' marginals: with its cross blocks removed it is the
+// per-node test again.
+TEST(LocalMapAlignment, JointWithoutCrossBlocksIsThePerNodeTest) {
+  LocalMapScene s = MakeLocalMapScene(4, Drifting(true, true));
+  const LocalMapAlignment joint = AlignLocalMaps(s.a, s.b, s.candidates);
+  for (LocalMap* map : {&s.a, &s.b}) {
+    for (size_t i = 0; i < map->nodes.size(); ++i) {
+      const Eigen::Index r = 6 * static_cast<Eigen::Index>(i);
+      map->joint_covariance.middleRows(r, 6).setZero();
+      map->joint_covariance.block<6, 6>(r, r) = map->nodes[i].covariance;
+      map->nodes[i].covariance.setZero();  // not read
+    }
+  }
+  const LocalMapAlignment block_diagonal = AlignLocalMaps(s.a, s.b, s.candidates);
+  LocalMapScene marginal = MakeLocalMapScene(4, Drifting(true));
+  const LocalMapAlignment m = AlignLocalMaps(marginal.a, marginal.b, marginal.candidates);
+  EXPECT_EQ(block_diagonal.inliers, m.inliers);
+  EXPECT_NEAR(block_diagonal.inlier_chi2, m.inlier_chi2, 1e-9 * m.inlier_chi2);
+  // The cross blocks matter: relative to their pivot the nodes are better known.
+  EXPECT_NE(joint.inlier_chi2, m.inlier_chi2);
 }
 
 Pose3 RandomPose(std::mt19937_64& rng, double spread) {
@@ -351,6 +381,27 @@ TEST(LocalMapAlignment, BadCovarianceNamesTheNode) {
                 "): node 7 is not in local map a");
 }
 
+TEST(LocalMapAlignment, BadJointCovarianceNamesTheMapOrNode) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) { x->a.joint_covariance.setZero(12, 12); }),
+            "local map a: joint covariance is 12 x 12 for 20 nodes");
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) {
+              x->b.joint_covariance.setZero(120, 120);
+              x->b.joint_covariance(6 * 3 + 1, 2) = kNaN;
+            }),
+            "local map b node 503: joint covariance is not finite");
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) {
+              x->b.joint_covariance = Eigen::MatrixXd::Identity(120, 120);
+              x->b.joint_covariance(0, 6) = x->b.joint_covariance(6, 0) = 2.0;
+            }),
+            "local map b: joint covariance is not symmetric positive semi-definite");
+  EXPECT_EQ(ValueErrorOf([&](LocalMapScene* x) {
+              x->a.joint_covariance = Eigen::MatrixXd::Identity(120, 120);
+              x->a.joint_covariance(7, 7) = -1;
+            }),
+            "local map a node 101: covariance is not symmetric positive semi-definite");
+}
+
 // Two nodes joined by one odometry factor, the second held fixed: the first's covariance is
 // (J_i^T Omega J_i)^-1 of that factor; the anchor's is zero.
 TEST(LocalMapFromGraph, CovarianceIsTheMarginalRelativeToTheAnchor) {
@@ -377,6 +428,12 @@ TEST(LocalMapFromGraph, CovarianceIsTheMarginalRelativeToTheAnchor) {
   const Matrix6 expected = (lin.J_i.transpose() * lin.J_i).inverse();
   EXPECT_LT((map.nodes[0].covariance - expected).cwiseAbs().maxCoeff(),
             1e-9 * expected.cwiseAbs().maxCoeff());
+  EXPECT_EQ(map.joint_covariance.size(), 0);
+  const LocalMap joint = LocalMapFromGraph(
+      graph, graph.estimates(), {Key::Pose(3, 10), Key::Pose(3, 11)}, Key::Pose(3, 11), true);
+  ASSERT_EQ(joint.joint_covariance.rows(), 12);
+  EXPECT_EQ(Matrix6(joint.joint_covariance.block<6, 6>(0, 0)), map.nodes[0].covariance);
+  EXPECT_TRUE(joint.joint_covariance.rightCols<6>().isZero(0.0));
 }
 
 TEST(LocalMapFromGraph, BadKeysThrowValueError) {

@@ -34,6 +34,7 @@ struct LocalMapSceneOptions {
   /// With drift: the nodes carry the dead-reckoning covariance relative to the newest node
   /// (LocalMapFromGraph of the odometry graph).
   bool map_covariance = false;
+  bool joint_covariance = false;  ///< with map_covariance: also LocalMap::joint_covariance
 };
 
 inline Vector6 Gaussian6(std::mt19937_64& rng, double sigma_t, double sigma_r) {
@@ -96,7 +97,9 @@ inline LocalMapScene MakeLocalMapScene(uint64_t seed, const LocalMapSceneOptions
         graph.AddVariable(keys[i], map->nodes[i].T_odom_node);
         graph.AddFactor(f);
       }
-      if (o.map_covariance) *map = LocalMapFromGraph(graph, graph.estimates(), keys, keys.back());
+      if (o.map_covariance) {
+        *map = LocalMapFromGraph(graph, graph.estimates(), keys, keys.back(), o.joint_covariance);
+      }
     };
     drift(world_a, 0, &s.a);
     drift(world_b, 1, &s.b);

@@ -2,6 +2,7 @@
 // (Lazaro et al., "Multi-robot SLAM using condensed measurements", IROS 2013, Sec. IV-B/C).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,22 +21,29 @@ struct LocalMapNode {
   /// local map held fixed (e.g. the newest; LocalMapFromGraph), tangent order x y z rx ry rz of
   /// the retraction of linearization.h (t <- t + dt, R <- R Exp(dtheta)). Symmetric positive
   /// semi-definite; zero (the default, and the reference node's own) means the node is taken
-  /// as exact relative to the map, which is the test without map uncertainty.
+  /// as exact relative to the map, which is the test without map uncertainty. Not read when the
+  /// map has a joint_covariance.
   Matrix6 covariance = Matrix6::Zero();
 };
 
 /// The last nodes of one robot's pose graph (indices unique).
 struct LocalMap {
   std::vector<LocalMapNode> nodes;
+  /// Optional joint covariance of the nodes, 6n x 6n in node order, same gauge and tangent as
+  /// LocalMapNode::covariance. When present (non-empty) it supersedes the nodes' covariances
+  /// (its diagonal blocks are used instead) and gives the consistency test the exact relative
+  /// uncertainty of two nodes; empty: only the per-node marginals are known.
+  Eigen::MatrixXd joint_covariance;
 };
 
 /// The local map of `nodes` (pose keys of one robot in `graph`, in that order) at `estimate`
 /// (indexed like graph's variables), each node with its marginal covariance from
 /// MarginalCovariances (condensed.h) with `anchor` (a key of graph, typically the newest node)
-/// held fixed as the gauge. Throws ValueError for a key not in the graph, a non-pose key or keys
-/// of different robots, and what MarginalCovariances throws.
+/// held fixed as the gauge; with `joint`, also LocalMap::joint_covariance (36 n^2 doubles).
+/// Throws ValueError for a key not in the graph, a non-pose key or keys of different robots,
+/// and what MarginalCovariances throws.
 LocalMap LocalMapFromGraph(const PoseGraph& graph, const std::vector<Pose3>& estimate,
-                           const std::vector<Key>& nodes, const Key& anchor);
+                           const std::vector<Key>& nodes, const Key& anchor, bool joint = false);
 
 /// A candidate inter-robot edge (e.g. from scan or object matching), convention of
 /// RelativePoseFactor: T_a_b is the pose of node b (of map B) in the frame of node a (of map A).
@@ -108,17 +116,18 @@ Vector6 PivotedError(const Pose3& z_k, const Pose3& x_ak, const Pose3& x_bk, con
 /// chi-square is e^T S^-1 e with the first-order propagation
 ///   S = Sigma_k + J_a Sigma_{a_k|a_c} J_a^T + J_b Sigma_{b_k|b_c} J_b^T
 /// (PivotedError; c is the candidate whose hypothesis won, the pivot of the refined transform
-/// too), Sigma_k = information_k^-1. Only per-node marginals relative to one reference node are
-/// known, so the relative term is bounded by J_ak Sigma_ak J_ak^T + J_ac Sigma_ac J_ac^T, the
-/// propagation with the cross-covariance dropped. The true cross term subtracts when the two
-/// nodes' errors are positively correlated, as for nodes reached from the reference along a
-/// shared stretch of odometry, so the bound is conservative there; it is exact when one of them
-/// is the reference. A shared node (a_k == a_c) is one variable: its Jacobians add up (zero for
-/// k == c). The refinement weighs each inlier by S^-1.
+/// too), Sigma_k = information_k^-1, and J_a Sigma_{a_k|a_c} J_a^T = [J_ak J_ac] P [J_ak J_ac]^T
+/// with P the joint covariance of (a_k, a_c) from LocalMap::joint_covariance. When only
+/// per-node marginals relative to one reference node are known, P's cross blocks are taken as
+/// zero: the sum J_ak Sigma_ak J_ak^T + J_ac Sigma_ac J_ac^T of the two marginals. The true
+/// cross term subtracts when the two nodes' errors are positively correlated, as for nodes
+/// reached from the reference along a shared stretch of odometry, so the sum is a conservative
+/// bound there; it is exact when one of them is the reference. A shared node (a_k == a_c) is one
+/// variable: its Jacobians add up (zero for k == c). The refinement weighs each inlier by S^-1.
 /// Throws ConfigError for invalid params, ValueError naming the node or candidate for a
-/// non-finite pose, a non-rotation, a duplicate node, a covariance that is not finite and
-/// symmetric positive semi-definite, an information that is not finite and positive definite,
-/// or a candidate naming a node missing from its map.
+/// non-finite pose, a non-rotation, a duplicate node, a covariance (or joint covariance) that is
+/// not finite and symmetric positive semi-definite or of the wrong size, an information that is not
+/// finite and positive definite, or a candidate naming a node missing from its map.
 LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
                                  const std::vector<CandidateEdge>& candidates,
                                  const LocalMapAlignmentParams& params = {});

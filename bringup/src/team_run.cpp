@@ -69,14 +69,6 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   result.order = order;
   const int team_domain = cfg.domain_base + 100;
   const bool condensed = cfg.method == "condensed";
-  if (condensed) {
-    for (const Key& k : graph.keys()) {
-      if (k.kind != KeyKind::kPose) {
-        throw ConfigError("optimizer.method", "condensed works on pose graphs; " + k.ToString() +
-                                                  " is an object landmark (use dgs or dgs-refine)");
-      }
-    }
-  }
   // Who sends iterates to whom: robots that share an inter-robot factor (the radios give each
   // such link its own partition, see RadioParams::neighbours).
   std::map<uint32_t, std::set<uint32_t>> neighbours;

@@ -9,14 +9,22 @@ namespace rendezvous::optimizer {
 
 namespace {
 
-msg::dds_::KeyRef_ ToKeyRef(const Key& k) {
-  msg::dds_::KeyRef_ out;
+msg::dds_::NodeRef_ ToKeyRef(const Key& k) {
+  msg::dds_::NodeRef_ out;
   out.robot_id(k.robot_id);
+  out.kind(static_cast<uint8_t>(k.kind));
   out.index(k.index);
   return out;
 }
 
-Key FromKeyRef(const msg::dds_::KeyRef_& k) { return Key::Pose(k.robot_id(), k.index()); }
+Key FromKeyRef(const msg::dds_::NodeRef_& k, const std::string& where) {
+  if (k.kind() == static_cast<uint8_t>(KeyKind::kPose)) return Key::Pose(k.robot_id(), k.index());
+  if (k.kind() == static_cast<uint8_t>(KeyKind::kObject)) {
+    return Key::Object(k.robot_id(), k.index());
+  }
+  throw ValueError(where + ": kind " + std::to_string(k.kind()) +
+                   " is neither a pose (0) nor an object (1)");
+}
 
 void CheckParts(uint16_t part, uint16_t parts, const std::string& where) {
   if (parts == 0 || part >= parts) {
@@ -55,14 +63,14 @@ CondensedPart FromIdl(const msg::dds_::CondensedGraph_& sample) {
   out.version = sample.version();
   out.part = sample.part();
   out.parts = sample.parts();
-  out.gauge = FromKeyRef(sample.gauge());
+  out.gauge = FromKeyRef(sample.gauge(), where + " gauge");
   out.factors.reserve(sample.factors().size());
   for (size_t k = 0; k < sample.factors().size(); ++k) {
     const auto& c = sample.factors()[k];
     const std::string fk = where + " factors[" + std::to_string(k) + "]";
     RelativePoseFactor f;
-    f.from = FromKeyRef(c.from_key());
-    f.to = FromKeyRef(c.to_key());
+    f.from = FromKeyRef(c.from_key(), fk + ".from_key");
+    f.to = FromKeyRef(c.to_key(), fk + ".to_key");
     f.T_from_to = idl::CheckedPose(c.mean(), fk + ".mean");
     f.information = idl::CheckedUpperTriangle(c.information(), fk + ".information", true);
     f.ComputeIsotropicWeights();
@@ -78,7 +86,9 @@ msg::dds_::MatchedNodes_ ToIdl(const MatchedNodesPart& part) {
   out.version(part.version);
   out.part(part.part);
   out.parts(part.parts);
-  out.indices(std::vector<uint64_t>(part.indices.begin(), part.indices.end()));
+  for (const Key& k : part.nodes) {
+    (k.kind == KeyKind::kObject ? out.object_indices() : out.pose_indices()).push_back(k.index);
+  }
   return out;
 }
 
@@ -91,7 +101,10 @@ MatchedNodesPart FromIdl(const msg::dds_::MatchedNodes_& sample) {
   out.version = sample.version();
   out.part = sample.part();
   out.parts = sample.parts();
-  out.indices.assign(sample.indices().begin(), sample.indices().end());
+  for (uint64_t i : sample.pose_indices()) out.nodes.push_back(Key::Pose(sample.to_robot(), i));
+  for (uint64_t i : sample.object_indices()) {
+    out.nodes.push_back(Key::Object(sample.to_robot(), i));
+  }
   return out;
 }
 

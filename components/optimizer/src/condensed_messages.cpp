@@ -17,8 +17,9 @@ class CdrSize {
   void Add(size_t size, size_t count = 1) {
     bytes_ = (bytes_ + size - 1) / size * size + size * count;
   }
-  void KeyRef() {
+  void NodeRef() {
     Add(4);  // robot_id
+    Add(1);  // kind
     Add(8);  // index
   }
   size_t total() const { return 4 + bytes_; }
@@ -33,8 +34,8 @@ void Header(CdrSize* s) {
 }
 
 void Factor(CdrSize* s) {
-  s->KeyRef();
-  s->KeyRef();
+  s->NodeRef();
+  s->NodeRef();
   s->Add(8, 3);   // position
   s->Add(8, 4);   // quaternion
   s->Add(8, 21);  // information
@@ -44,18 +45,26 @@ void Factor(CdrSize* s) {
 size_t CondensedSize(size_t n) {
   CdrSize s;
   Header(&s);
-  s.KeyRef();  // gauge
-  s.Add(4);    // sequence length
+  s.NodeRef();  // gauge
+  s.Add(4);     // sequence length
   for (size_t k = 0; k < n; ++k) Factor(&s);
   return s.total();
 }
 
-size_t MatchedSize(size_t n) {
+size_t MatchedSize(size_t poses, size_t objects) {
   CdrSize s;
   Header(&s);
-  s.Add(4);  // sequence length
-  if (n > 0) s.Add(8, n);
+  s.Add(4);  // pose_indices length
+  if (poses > 0) s.Add(8, poses);
+  s.Add(4);  // object_indices length
+  if (objects > 0) s.Add(8, objects);
   return s.total();
+}
+
+size_t MatchedSize(const std::vector<Key>& nodes) {
+  size_t objects = 0;
+  for (const Key& k : nodes) objects += k.kind == KeyKind::kObject;
+  return MatchedSize(nodes.size() - objects, objects);
 }
 
 // How many items fit from a list, given the size of a message with n of them (monotone).
@@ -79,7 +88,7 @@ uint16_t PartCount(size_t items, size_t per_part) {
 }  // namespace
 
 size_t EncodedSize(const CondensedPart& part) { return CondensedSize(part.factors.size()); }
-size_t EncodedSize(const MatchedNodesPart& part) { return MatchedSize(part.indices.size()); }
+size_t EncodedSize(const MatchedNodesPart& part) { return MatchedSize(part.nodes); }
 
 std::vector<CondensedPart> SplitCondensed(const CondensedGraph& graph, uint32_t to_robot,
                                           uint32_t version, size_t max_bytes) {
@@ -101,11 +110,23 @@ std::vector<CondensedPart> SplitCondensed(const CondensedGraph& graph, uint32_t 
 }
 
 std::vector<MatchedNodesPart> SplitMatchedNodes(uint32_t from_robot, uint32_t to_robot,
-                                                uint32_t version,
-                                                const std::vector<uint64_t>& indices,
+                                                uint32_t version, const std::vector<Key>& nodes,
                                                 size_t max_bytes) {
-  const size_t per = Fit(MatchedSize, max_bytes, "matched node");
-  const uint16_t parts = PartCount(indices.size(), per);
+  // Greedy: a part takes nodes while its encoding stays within the bound (a pose and an object
+  // index cost the same 8 bytes, but each kind's sequence has its own length field).
+  if (MatchedSize(1, 1) > max_bytes) {
+    throw ValueError("message bound of " + std::to_string(max_bytes) +
+                     " bytes cannot hold one matched node");
+  }
+  std::vector<std::vector<Key>> lists(1);
+  for (const Key& k : nodes) {
+    lists.back().push_back(k);
+    if (MatchedSize(lists.back()) > max_bytes) {
+      lists.back().pop_back();
+      lists.push_back({k});
+    }
+  }
+  const uint16_t parts = PartCount(lists.size(), 1);
   std::vector<MatchedNodesPart> out(parts);
   for (uint16_t p = 0; p < parts; ++p) {
     MatchedNodesPart& m = out[p];
@@ -114,8 +135,7 @@ std::vector<MatchedNodesPart> SplitMatchedNodes(uint32_t from_robot, uint32_t to
     m.version = version;
     m.part = p;
     m.parts = parts;
-    const size_t begin = p * per, end = std::min(indices.size(), begin + per);
-    if (begin < end) m.indices.assign(indices.begin() + begin, indices.begin() + end);
+    m.nodes = std::move(lists[p]);
   }
   return out;
 }
@@ -130,15 +150,15 @@ void Validate(const CondensedPart& part) {
     throw ValueError(where + ": part " + std::to_string(part.part) + " of " +
                      std::to_string(part.parts));
   }
-  if (part.gauge.robot_id != part.from_robot || part.gauge.kind != KeyKind::kPose) {
-    throw ValueError(where + ": gauge " + part.gauge.ToString() + " is not one of its poses");
+  if (part.gauge.robot_id != part.from_robot) {
+    throw ValueError(where + ": gauge " + part.gauge.ToString() + " is not one of its variables");
   }
   for (size_t k = 0; k < part.factors.size(); ++k) {
     const RelativePoseFactor& f = part.factors[k];
     const std::string fk = where + " factor " + std::to_string(k);
     if (!(f.from == part.gauge)) throw ValueError(fk + ": does not start at the gauge");
-    if (f.to.robot_id != part.from_robot || f.to.kind != KeyKind::kPose) {
-      throw ValueError(fk + ": " + f.to.ToString() + " is not one of the sender's poses");
+    if (f.to.robot_id != part.from_robot) {
+      throw ValueError(fk + ": " + f.to.ToString() + " is not one of the sender's variables");
     }
     if (!f.T_from_to.t.allFinite() || !f.T_from_to.R.allFinite()) {
       throw ValueError(fk + ": non-finite mean");

@@ -222,11 +222,6 @@ std::map<uint32_t, Pose3> FitTeamFrames(const std::vector<RelativePoseFactor>& i
 
 CondensedNode::CondensedNode(uint32_t robot, const PoseGraph& local, int max_iterations)
     : robot_(robot), local_(local), own_(OwnPart(local, robot)), max_iterations_(max_iterations) {
-  for (const Key& k : local.keys()) {
-    if (k.kind != KeyKind::kPose) {
-      throw ValueError("condensed node: " + k.ToString() + " is not a pose (pose graphs only)");
-    }
-  }
   if (own_.NumVariables() == 0) {
     throw ValueError("condensed node: robot " + std::to_string(robot) + " has no pose");
   }
@@ -239,9 +234,7 @@ std::vector<MatchedNodesPart> CondensedNode::MatchedRequests() const {
   for (const auto& [peer, keys] : matched_) {
     const auto it = condensed_.find(peer);
     if (it != condensed_.end() && it->second.complete()) continue;
-    std::vector<uint64_t> indices;
-    for (const Key& k : keys) indices.push_back(k.index);
-    for (auto& part : SplitMatchedNodes(robot_, peer, 1, indices)) out.push_back(std::move(part));
+    for (auto& part : SplitMatchedNodes(robot_, peer, 1, keys)) out.push_back(std::move(part));
   }
   return out;
 }
@@ -256,9 +249,8 @@ std::vector<CondensedPart> CondensedNode::Receive(const MatchedNodesPart& part) 
   if (!list) return {};
   std::vector<Key> keys;
   for (const auto& p : *list) {
-    for (uint64_t index : p.indices) {
-      const Key k = Key::Pose(robot_, index);
-      if (!own_.HasVariable(k)) {
+    for (const Key& k : p.nodes) {
+      if (k.robot_id != robot_ || !own_.HasVariable(k)) {
         throw ValueError("matched nodes from robot " + std::to_string(part.from_robot) + " name " +
                          k.ToString() + ", which robot " + std::to_string(robot_) +
                          " does not have");

@@ -77,9 +77,6 @@ CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamPar
   std::map<uint32_t, Robot> robots;
   for (size_t v = 0; v < graph.NumVariables(); ++v) {
     const Key& k = graph.KeyAt(v);
-    if (k.kind != KeyKind::kPose) {
-      throw ProblemError("condensed team: " + k.ToString() + " is not a pose (pose graphs only)");
-    }
     Robot& r = robots[k.robot_id];
     r.id = k.robot_id;
     r.pos[v] = r.vars.size();
@@ -175,9 +172,9 @@ CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamPar
       list.erase(std::unique(list.begin(), list.end()), list.end());
       if (matched[ab] == list) continue;
       matched[ab] = list;
-      std::vector<uint64_t> indices;
-      for (size_t p : list) indices.push_back(graph.KeyAt(robots.at(ab.second).vars[p]).index);
-      for (const auto& part : SplitMatchedNodes(ab.first, ab.second, ++versions[ab], indices,
+      std::vector<Key> nodes;
+      for (size_t p : list) nodes.push_back(graph.KeyAt(robots.at(ab.second).vars[p]));
+      for (const auto& part : SplitMatchedNodes(ab.first, ab.second, ++versions[ab], nodes,
                                                 params.max_message_bytes)) {
         count(ab.first, ab.second, EncodedSize(part), &received[ab.second]);
       }

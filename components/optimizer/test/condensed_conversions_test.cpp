@@ -40,7 +40,7 @@ TEST(CondensedConversions, EncodedSizeIsWhatFastDdsSerialises) {
   msg::dds_::MatchedNodes_PubSubType matched_type;
   for (size_t n = 0; n < 6; ++n) {
     MatchedNodesPart m;
-    m.indices.assign(n, 7);
+    for (size_t k = 0; k < n; ++k) m.nodes.push_back(k % 2 ? Key::Object(5, k) : Key::Pose(5, k));
     msg::dds_::MatchedNodes_ sample = ToIdl(m);
     eprosima::fastrtps::rtps::SerializedPayload_t payload(65000);
     ASSERT_TRUE(matched_type.serialize(&sample, &payload));
@@ -79,6 +79,23 @@ TEST(CondensedConversions, RoundTripsAndRejectsHostileSamples) {
   msg::dds_::MatchedNodes_ m;
   m.parts(0);
   EXPECT_THROW(FromIdl(m), Error);
+  hostile = ToIdl(p);
+  hostile.factors()[1].to_key().kind(7);
+  try {
+    FromIdl(hostile);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("factors[1].to_key: kind 7"), std::string::npos)
+        << e.what();
+  }
+  // Object landmarks keep their kind across the wire.
+  CondensedPart objects = Part(1);
+  objects.factors[0].to = Key::Object(2, 9);
+  EXPECT_EQ(FromIdl(ToIdl(objects)).factors[0].to, Key::Object(2, 9));
+  MatchedNodesPart mixed;
+  mixed.to_robot = 4;
+  mixed.nodes = {Key::Pose(4, 1), Key::Object(4, 1)};
+  EXPECT_EQ(FromIdl(ToIdl(mixed)).nodes, mixed.nodes);
 }
 
 }  // namespace

@@ -80,7 +80,7 @@ TEST(CondensedTeam, CondensedFactorsCarryThePeersInformation) {
   EXPECT_LT(MeanGroundTruthChi2(world, with), MeanGroundTruthChi2(world, fewer));
 }
 
-TEST(CondensedTeam, DisconnectedRobotsAndObjectsAreErrors) {
+TEST(CondensedTeam, DisconnectedRobotsAreAnError) {
   PoseGraph g;
   g.AddVariable(Key::Pose(0, 0));
   g.AddVariable(Key::Pose(0, 1));
@@ -94,8 +94,6 @@ TEST(CondensedTeam, DisconnectedRobotsAndObjectsAreErrors) {
   f.to = Key::Pose(1, 1);
   g.AddFactor(f);
   std::vector<Pose3> poses;
-  EXPECT_THROW(RunCondensedTeam(g, {}, &poses), ProblemError);
-  g.AddVariable(Key::Object(1, 0));
   EXPECT_THROW(RunCondensedTeam(g, {}, &poses), ProblemError);
   CondensedTeamParams bad;
   bad.steps = 0;

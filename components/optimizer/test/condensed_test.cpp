@@ -211,16 +211,18 @@ TEST(CondensedMessages, HostilePartsAreRejectedByName) {
 }
 
 TEST(CondensedMessages, MatchedNodesSplitUnderTheBound) {
-  std::vector<uint64_t> indices(500);
-  for (size_t k = 0; k < indices.size(); ++k) indices[k] = 3 * k;
-  const auto parts = SplitMatchedNodes(1, 2, 1, indices);
-  size_t total = 0;
+  std::vector<Key> nodes;
+  for (uint64_t k = 0; k < 500; ++k) {
+    nodes.push_back(k % 3 ? Key::Pose(2, 3 * k) : Key::Object(2, k));
+  }
+  const auto parts = SplitMatchedNodes(1, 2, 1, nodes);
+  std::vector<Key> back;
   for (const auto& p : parts) {
     EXPECT_LE(EncodedSize(p), kEthernetPayloadBytes);
-    total += p.indices.size();
+    back.insert(back.end(), p.nodes.begin(), p.nodes.end());
   }
-  EXPECT_EQ(total, 500u);
-  EXPECT_EQ(parts.size(), 3u);  // 1400 bytes hold 171 indices
+  EXPECT_EQ(back, nodes);
+  EXPECT_EQ(parts.size(), 3u);  // 1400 bytes hold 170 indices of both kinds
 }
 
 }  // namespace

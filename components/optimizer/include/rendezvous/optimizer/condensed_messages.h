@@ -31,14 +31,15 @@ struct CondensedPart {
   std::vector<RelativePoseFactor> factors;
 };
 
-/// One sample of MatchedNodes_: pose indices of to_robot's graph that from_robot matched.
+/// One sample of MatchedNodes_: variables of to_robot's graph (poses or object landmarks) that
+/// from_robot matched.
 struct MatchedNodesPart {
   uint32_t from_robot = 0;
   uint32_t to_robot = 0;
   uint32_t version = 0;
   uint16_t part = 0;
   uint16_t parts = 1;
-  std::vector<uint64_t> indices;
+  std::vector<Key> nodes;
 };
 
 /// CDR size of the sample (4-byte encapsulation header plus the aligned fields).
@@ -52,8 +53,7 @@ std::vector<CondensedPart> SplitCondensed(const CondensedGraph& graph, uint32_t 
                                           size_t max_bytes = kEthernetPayloadBytes);
 /// The same for a list of matched nodes.
 std::vector<MatchedNodesPart> SplitMatchedNodes(uint32_t from_robot, uint32_t to_robot,
-                                                uint32_t version,
-                                                const std::vector<uint64_t>& indices,
+                                                uint32_t version, const std::vector<Key>& nodes,
                                                 size_t max_bytes = kEthernetPayloadBytes);
 
 /// Collects the parts of one sender's messages by version: Add returns every part of a

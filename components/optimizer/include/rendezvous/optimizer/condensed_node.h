@@ -45,8 +45,8 @@ std::map<uint32_t, Pose3> FitTeamFrames(const std::vector<RelativePoseFactor>& i
 
 class CondensedNode {
  public:
-  /// `local`: own poses (Key::Pose(robot, k)) and factors, the inter-robot edges it holds and
-  /// the peers' nodes they reach. Throws ValueError for an object variable.
+  /// `local`: own variables (poses and object landmarks) and factors, the inter-robot edges it
+  /// holds and the peers' variables they reach. Throws ValueError when robot has no variable.
   CondensedNode(uint32_t robot, const PoseGraph& local, int max_iterations = 100);
 
   const std::vector<uint32_t>& peers() const { return peers_; }

@@ -70,7 +70,7 @@ struct CondensedSummary {
 /// into the frame of the lowest robot id: each robot's frame first from the nodes it shares
 /// with the peer that reached it from the lowest id (a rigid fit), then all frames refined on
 /// the inter-robot edges with the robots' own poses held fixed. Throws ProblemError when the robots
-/// are not all joined by inter-robot edges or the graph has object variables, ConfigError for bad
+/// are not all joined by inter-robot edges, ConfigError for bad
 /// params.
 CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamParams& params,
                                   std::vector<Pose3>* poses);

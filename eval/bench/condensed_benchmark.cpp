@@ -15,6 +15,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@ struct Options {
   std::string json_path;
   std::string out_dir = "condensed_benchmark";
   int steps = 10;
+  std::vector<std::string> graphs;  ///< extra graphs (e.g. an experiment's team_graph.g2o)
 };
 
 std::optional<int> ParseArgs(int argc, char** argv, Options* o) {
@@ -61,6 +63,11 @@ std::optional<int> ParseArgs(int argc, char** argv, Options* o) {
   app.add_option("--out", o->out_dir, "folder for report.html (default condensed_benchmark)")
       ->option_text("DIR");
   app.add_option("--json", o->json_path, "also write the tables as JSON")->option_text("F");
+  app.add_option("--graph", o->graphs,
+                 "also run on this graph (g2o file or folder; repeatable), e.g. the\n"
+                 "team_graph.g2o of `rendezvous run bringup/experiments/mrclam_5robots.yaml`;\n"
+                 "its largest team of robots joined by inter-robot edges")
+      ->option_text("PATH");
   return cli::Parse(app, argc, argv);
 }
 
@@ -249,6 +256,38 @@ void WriteReport(const std::vector<Row>& rows, const std::string& dir) {
   html << "</div></body></html>\n";
 }
 
+// The robots of `graph` joined to the robot with the most inter-robot edges' team (the
+// condensed team needs every robot reachable), with their factors.
+PoseGraph LargestTeam(const PoseGraph& graph) {
+  std::map<uint32_t, std::set<uint32_t>> peers;
+  for (const auto& f : graph.factors()) {
+    if (!f.IsInterRobot()) continue;
+    peers[f.from.robot_id].insert(f.to.robot_id);
+    peers[f.to.robot_id].insert(f.from.robot_id);
+  }
+  std::set<uint32_t> best;
+  for (const auto& [start, unused] : peers) {
+    std::set<uint32_t> team{start};
+    std::vector<uint32_t> todo{start};
+    while (!todo.empty()) {
+      const uint32_t r = todo.back();
+      todo.pop_back();
+      for (uint32_t p : peers[r]) {
+        if (team.insert(p).second) todo.push_back(p);
+      }
+    }
+    if (team.size() > best.size()) best = team;
+  }
+  PoseGraph out;
+  for (size_t v = 0; v < graph.NumVariables(); ++v) {
+    if (best.count(graph.KeyAt(v).robot_id)) out.AddVariable(graph.KeyAt(v));
+  }
+  for (const auto& f : graph.factors()) {
+    if (out.HasVariable(f.from) && out.HasVariable(f.to)) out.AddFactor(f);
+  }
+  return out;
+}
+
 int Main(int argc, char** argv) {
   Options options;
   if (const auto code = ParseArgs(argc, argv, &options)) return *code;
@@ -280,6 +319,11 @@ int Main(int argc, char** argv) {
       rows.push_back(Run(std::filesystem::path(rel).filename().string(), LoadGraph(path), nullptr,
                          options.steps));
     }
+  }
+  for (const auto& path : options.graphs) {
+    std::fprintf(stderr, "[condensed] loading %s\n", path.c_str());
+    rows.push_back(Run(std::filesystem::path(path).filename().string(), LargestTeam(LoadGraph(path)),
+                       nullptr, options.steps));
   }
   PrintTable(rows);
   for (const auto& m : missing) {

@@ -4,6 +4,8 @@
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/condensed_node.h"
+#include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/simulator/grid_world.h"
 
@@ -98,6 +100,90 @@ TEST(CondensedTeam, DisconnectedRobotsAreAnError) {
   CondensedTeamParams bad;
   bad.steps = 0;
   EXPECT_THROW(RunCondensedTeam(g, bad, &poses), ConfigError);
+}
+
+TEST(CondensedNode, AnswersRequestsAndMatchesTheInProcessTeam) {
+  const simulator::GridWorld world = World(3, 7);
+  std::map<uint32_t, CondensedNode> nodes;
+  for (uint32_t r : world.graph.RobotIds()) {
+    nodes.emplace(r, CondensedNode(r, LocalGraph(world.graph, r)));
+  }
+  // Nothing is ready before the peers answer.
+  for (auto& [r, node] : nodes) EXPECT_FALSE(node.ready());
+  uint32_t last_version = 0;
+  for (auto& [r, node] : nodes) {
+    for (const auto& request : node.MatchedRequests()) {
+      for (const auto& answer : nodes.at(request.to_robot).Receive(request)) {
+        EXPECT_LE(EncodedSize(answer), kEthernetPayloadBytes);
+        if (request.to_robot == 1 && answer.to_robot == 0) last_version = answer.version;
+        nodes.at(answer.to_robot).Receive(answer);
+      }
+    }
+  }
+  for (auto& [r, node] : nodes) {
+    EXPECT_TRUE(node.ready()) << r;
+    EXPECT_TRUE(node.MatchedRequests().empty()) << r;  // ready robots stop asking
+  }
+  EXPECT_EQ(last_version, 1u);
+  // A repeated request gets a newer version of the same answer.
+  MatchedNodesPart again;
+  again.from_robot = 0;
+  again.to_robot = 1;
+  again.version = 1;
+  for (const auto& [peer, keys] : MatchedPeerNodes(LocalGraph(world.graph, 0), 0)) {
+    if (peer == 1) again.nodes = keys;
+  }
+  ASSERT_FALSE(again.nodes.empty());
+  const auto answer = nodes.at(1).Receive(again);
+  ASSERT_FALSE(answer.empty());
+  EXPECT_EQ(answer[0].version, 2u);
+
+  std::map<uint32_t, RobotSolution> solutions;
+  for (auto& [r, node] : nodes) {
+    node.Optimise();
+    EXPECT_TRUE(node.converged());
+    solutions[r] = node.solution();
+  }
+  std::vector<RelativePoseFactor> inter;
+  for (const auto& f : world.graph.factors()) {
+    if (f.IsInterRobot()) inter.push_back(f);
+  }
+  const auto frames = FitTeamFrames(inter, solutions);
+  std::vector<Pose3> team(world.graph.NumVariables());
+  for (const auto& [r, s] : solutions) {
+    for (size_t v = 0; v < s.graph.NumVariables(); ++v) {
+      const Key& k = s.graph.KeyAt(v);
+      if (k.robot_id == r) team[world.graph.IndexOf(k)] = frames.at(r) * s.estimate[v];
+    }
+  }
+  CondensedTeamParams params;
+  params.steps = 1;
+  std::vector<Pose3> in_process;
+  const CondensedSummary summary = RunCondensedTeam(world.graph, params, &in_process);
+  EXPECT_NEAR(ChordalCost(world.graph, team), summary.cost, 1e-9 * summary.cost);
+}
+
+TEST(CondensedNode, HostileRequestsAndAnswersAreNamed) {
+  const simulator::GridWorld world = World(2, 3);
+  CondensedNode node(0, LocalGraph(world.graph, 0));
+  MatchedNodesPart request;
+  request.from_robot = 1;
+  request.to_robot = 0;
+  request.nodes = {Key::Pose(0, 10000)};
+  try {
+    node.Receive(request);
+    FAIL();
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("a10000"), std::string::npos) << e.what();
+  }
+  request.to_robot = 3;
+  EXPECT_THROW(node.Receive(request), ValueError);
+  CondensedPart stranger;
+  stranger.from_robot = 5;
+  stranger.to_robot = 0;
+  stranger.gauge = Key::Pose(5, 0);
+  EXPECT_THROW(node.Receive(stranger), ValueError);
+  EXPECT_FALSE(node.ready());
 }
 
 }  // namespace

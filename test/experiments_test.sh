@@ -83,13 +83,14 @@ case "$case_name" in
     check_condensed "$tmp/out/report.json" || exit 1
     ;;
   condensed_lossy)
-    # distributed-mapper's 4 robots through a radio that drops 30 % of the samples: the
-    # unanswered requests are resent until every robot holds every peer's condensed graph.
-    need_data multi_robot/distributed_mapper/example_4robots
+    # distributed-mapper's 9 robots (40 ordered pairs of peers, each its own DDS instance)
+    # through a radio that drops 30 % of the samples: the unanswered requests are resent until
+    # every robot holds every peer's condensed graph.
+    need_data multi_robot/distributed_mapper/example_9robots
     cat > "$tmp/e.yaml" <<YAML
 experiment:
   name: condensed_lossy
-  dataset: multi_robot/distributed_mapper/example_4robots
+  dataset: multi_robot/distributed_mapper/example_9robots
   domain_base: 90
   timeout_s: 200
 radio:

@@ -559,7 +559,10 @@
 
     <!-- Condensed measurements cross the radio (Lazaro et al.): keyed by (sender, addressee);
          a condensed graph larger than one Ethernet frame is several samples of one version,
-         so each instance keeps the last 64 (one graph of up to 64 parts, 320 factors). -->
+         so each instance keeps the last 64 (one graph of up to 64 parts, 320 factors). The
+         team domain holds one instance per ordered pair of robots: up to 4096 (64 robots),
+         far above Fast DDS's default of 10 instances, which loses whole pairs' samples in a
+         team of four. -->
     <data_writer profile_name="rt/rendezvous/condensed_graph">
       <times>
         <heartbeatPeriod>
@@ -572,6 +575,11 @@
           <kind>KEEP_LAST</kind>
           <depth>64</depth>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>262144</max_samples>
+          <max_instances>4096</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -588,6 +596,11 @@
           <kind>KEEP_LAST</kind>
           <depth>64</depth>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>262144</max_samples>
+          <max_instances>4096</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -611,6 +624,11 @@
           <kind>KEEP_LAST</kind>
           <depth>64</depth>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>262144</max_samples>
+          <max_instances>4096</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -627,6 +645,11 @@
           <kind>KEEP_LAST</kind>
           <depth>64</depth>
         </historyQos>
+        <resourceLimitsQos>
+          <max_samples>262144</max_samples>
+          <max_instances>4096</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>

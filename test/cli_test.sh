@@ -47,6 +47,23 @@ assert r["method"] == "dgs" and set(r["iterations"]) >= {"rotation", "pose", "re
 assert r["messages"] > 0 and r["bytes_sent"]["total"] >= r["payload_min_bytes"] > 0, r
 assert len(r["bytes_sent"]["robots"]) == 3, r
 PY
+"$bin" optimize "$tmp/grid" --method condensed --report "$tmp/condensed.json" --quiet > /dev/null
+"$bin" optimize "$tmp/grid" --method condensed-ideal --report "$tmp/ideal.json" --quiet > /dev/null
+check "condensed report: messages within 1400 bytes, fewer bytes than whole graphs, merge" \
+  python3 - "$tmp/condensed.json" "$tmp/ideal.json" "$tmp/grid.json" <<'PY'
+import json, sys
+c, i, central = (json.load(open(p)) for p in sys.argv[1:4])
+for k in ["cost", "max_message_bytes", "messages", "bytes_sent", "timeline", "merged_cost"]:
+    assert k in c, k
+assert c["method"] == "condensed" and i["method"] == "condensed-ideal"
+assert 0 < c["max_message_bytes"] <= 1400, c["max_message_bytes"]
+assert c["bytes_sent"]["total"] < i["bytes_sent"]["total"], (c["bytes_sent"], i["bytes_sent"])
+assert sum(c["bytes_sent"]["links"].values()) == c["bytes_sent"]["total"]
+assert c["cost"] >= central["cost"] * (1 - 1e-9)
+assert abs(c["merged_cost"] - central["cost"]) <= 1e-6 * central["cost"], (c["merged_cost"], central["cost"])
+PY
+"$bin" optimize "$tmp/grid" --method condensed --steps 0 --quiet 2> "$tmp/err5.txt"; rc=$?
+check "bad --steps exits non-zero naming the option" bash -c "test $rc -ne 0 && grep -q steps '$tmp/err5.txt'"
 "$bin" optimize "$tmp/grid" --method dgs --sor 3 --quiet 2> "$tmp/err3.txt"; rc=$?
 check "bad --sor exits 2 naming the field" bash -c "test $rc -eq 2 && grep -q sor_gamma '$tmp/err3.txt'"
 

@@ -71,6 +71,7 @@ for name, res in r["robot_results"].items():
     assert res["converged"] is True, (name, res)
 assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
 assert sum(l["bytes"] for l in r["links"]) > 0
+assert r["merged_converged"] is True and r["merged_cost"] <= r["cost"] * (1 + 1e-12), r["merged_cost"]
 PY
 }
 

@@ -86,6 +86,24 @@ OptimizeResult RunDgs(const PoseGraph& graph, const OptimizeOptions& options) {
   return result;
 }
 
+}  // namespace
+
+void AddMergedCost(const PoseGraph& graph, const std::vector<Pose3>& team, int max_iterations,
+                   Json* report) {
+  // The final merge (Lazaro et al. Sec. V-C): all robots' graphs together, started from the
+  // team estimate. Their own factors and the inter-robot edges only: the condensed factors
+  // summarise those same own factors and would count them twice.
+  std::vector<Pose3> merged = team;
+  optimizer::SolverParams p;
+  p.max_iterations = max_iterations;
+  const optimizer::Summary s = optimizer::SolveCentralized(graph, &merged, p);
+  (*report)["merged_cost"] = optimizer::ChordalCost(graph, merged);
+  (*report)["merged_iterations"] = s.iterations;
+  (*report)["merged_converged"] = s.converged();
+}
+
+namespace {
+
 OptimizeResult RunCondensed(const PoseGraph& graph, const OptimizeOptions& options) {
   optimizer::CondensedTeamParams params;
   params.sharing = options.method == "condensed-ideal" ? optimizer::TeamSharing::kIdeal
@@ -104,6 +122,7 @@ OptimizeResult RunCondensed(const PoseGraph& graph, const OptimizeOptions& optio
   r["inter_robot_edges"] = graph.NumInterRobotFactors();
   r["cost"] = s.cost;
   r["geodesic_cost"] = s.geodesic_cost;
+  AddMergedCost(graph, result.poses, options.max_iterations, &r);
   r["steps"] = options.steps;
   r["messages"] = s.messages;
   r["max_message_bytes"] = s.max_message_bytes;
@@ -270,6 +289,11 @@ void PrintSummary(const Json& report, std::ostream& out) {
       std::snprintf(line, sizeof(line), "exchanged %.0f bytes in %.0f messages\n",
                     num(report["bytes_sent"], "total"), num(report, "messages"));
     }
+    out << line;
+  }
+  if (report.contains("merged_cost")) {
+    std::snprintf(line, sizeof(line), "final merge of all graphs: cost %.10g (%.0f iterations)\n",
+                  num(report, "merged_cost"), num(report, "merged_iterations"));
     out << line;
   }
   if (report.contains("max_message_bytes")) {

@@ -38,6 +38,11 @@ struct OptimizeResult {
 /// Throws ConfigError for an unknown method.
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options);
 
+/// Adds `merged_cost`, `merged_iterations`, `merged_converged`: the SE-Sync optimum of the whole
+/// graph reached from `team` (a condensed team's estimate), the paper's final merge.
+void AddMergedCost(const PoseGraph& graph, const std::vector<Pose3>& team, int max_iterations,
+                   Json* report);
+
 /// Adds `ate_m` (translation RMSE per robot after one SE(3) alignment of the team's map to the
 /// ground truth) and `ate_rmse_m` (all poses) to the report.
 void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& poses,

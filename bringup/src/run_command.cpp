@@ -126,6 +126,7 @@ int Run(const RunArgs& args) {
       ref_params.steps = 1;  // the whole graph at once, as the components hold it
       ref_params.max_iterations = cfg.dgs.max_iterations;
       ref_cost = optimizer::RunCondensedTeam(graph, ref_params, &ref_poses).cost;
+      AddMergedCost(graph, poses, cfg.dgs.max_iterations, &report);
     } else {
       optimizer::DgsParams ref_params = cfg.dgs;
       ref_params.robot_order = run.order;

@@ -322,8 +322,8 @@ int Main(int argc, char** argv) {
   }
   for (const auto& path : options.graphs) {
     std::fprintf(stderr, "[condensed] loading %s\n", path.c_str());
-    rows.push_back(Run(std::filesystem::path(path).filename().string(), LargestTeam(LoadGraph(path)),
-                       nullptr, options.steps));
+    rows.push_back(Run(std::filesystem::path(path).filename().string(),
+                       LargestTeam(LoadGraph(path)), nullptr, options.steps));
   }
   PrintTable(rows);
   for (const auto& m : missing) {

@@ -245,6 +245,10 @@ std::vector<CondensedPart> CondensedNode::Receive(const MatchedNodesPart& part) 
                      " addressed to robot " + std::to_string(part.to_robot));
   }
   if (part.from_robot == robot_) throw ValueError("matched nodes from this robot itself");
+  if (!matched_.count(part.from_robot)) {
+    throw ValueError("matched nodes from robot " + std::to_string(part.from_robot) +
+                     ", which shares no inter-robot edge with robot " + std::to_string(robot_));
+  }
   const auto list = requests_[part.from_robot].Add(part);
   if (!list) return {};
   std::vector<Key> keys;

@@ -178,6 +178,10 @@ TEST(CondensedNode, HostileRequestsAndAnswersAreNamed) {
   }
   request.to_robot = 3;
   EXPECT_THROW(node.Receive(request), ValueError);
+  request.to_robot = 0;
+  request.from_robot = 6;  // shares no edge with robot 0
+  request.nodes = {Key::Pose(0, 1)};
+  EXPECT_THROW(node.Receive(request), ValueError);
   CondensedPart stranger;
   stranger.from_robot = 5;
   stranger.to_robot = 0;

@@ -210,6 +210,23 @@ TEST(CondensedMessages, HostilePartsAreRejectedByName) {
   EXPECT_THROW(SplitCondensed(g, 1, 1, 100), ValueError);
 }
 
+TEST(CondensedMessages, AHostileSenderCannotMakeARobotHoldMore) {
+  PartCollector<MatchedNodesPart> collector;
+  MatchedNodesPart p;
+  p.from_robot = 9;
+  p.parts = kMaxParts + 1;
+  EXPECT_THROW(collector.Add(p), ValueError);
+  p.parts = 2;  // never completed: one part of each of many versions
+  for (uint32_t v = 0; v < 100; ++v) {
+    p.version = v;
+    EXPECT_FALSE(collector.Add(p).has_value());
+  }
+  EXPECT_EQ(collector.pending_versions(), kMaxPendingVersions);
+  p.version = 99;  // the newest versions are the ones kept: this one still completes
+  p.part = 1;
+  EXPECT_TRUE(collector.Add(p).has_value());
+}
+
 TEST(CondensedMessages, MatchedNodesSplitUnderTheBound) {
   std::vector<Key> nodes;
   for (uint64_t k = 0; k < 500; ++k) {

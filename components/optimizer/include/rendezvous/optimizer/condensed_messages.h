@@ -56,18 +56,29 @@ std::vector<MatchedNodesPart> SplitMatchedNodes(uint32_t from_robot, uint32_t to
                                                 uint32_t version, const std::vector<Key>& nodes,
                                                 size_t max_bytes = kEthernetPayloadBytes);
 
+/// Most parts one message may have (a condensed graph of 5 * 1024 factors), and most
+/// incomplete versions kept per sender: a hostile sender cannot make a robot hold more.
+inline constexpr uint16_t kMaxParts = 1024;
+inline constexpr size_t kMaxPendingVersions = 4;
+
 /// Collects the parts of one sender's messages by version: Add returns every part of a
 /// version once all of them arrived (in any order, duplicates ignored) and then forgets that
-/// version, so a complete resend completes it again. Throws ValueError for part >= parts or a
-/// part count that changed within a version.
+/// version, so a complete resend completes it again. Of the incomplete versions only the
+/// newest kMaxPendingVersions are kept. Throws ValueError for part >= parts, more than
+/// kMaxParts parts or a part count that changed within a version.
 template <class Part>
 class PartCollector {
  public:
   std::optional<std::vector<Part>> Add(const Part& part) {
-    if (part.parts == 0 || part.part >= part.parts) {
+    if (part.parts == 0 || part.part >= part.parts || part.parts > kMaxParts) {
       throw ValueError("robot " + std::to_string(part.from_robot) + " version " +
                        std::to_string(part.version) + ": part " + std::to_string(part.part) +
-                       " of " + std::to_string(part.parts));
+                       " of " + std::to_string(part.parts) + " (at most " +
+                       std::to_string(kMaxParts) + " parts)");
+    }
+    if (!pending_.count(part.version) && pending_.size() >= kMaxPendingVersions) {
+      if (part.version < pending_.begin()->first) return std::nullopt;  // older than all kept
+      pending_.erase(pending_.begin());
     }
     Pending& p = pending_[part.version];
     if (p.got.empty()) p.got.resize(part.parts);
@@ -90,6 +101,7 @@ class PartCollector {
   void DropUpTo(uint32_t version) {
     pending_.erase(pending_.begin(), pending_.upper_bound(version));
   }
+  size_t pending_versions() const { return pending_.size(); }
 
  private:
   struct Pending {

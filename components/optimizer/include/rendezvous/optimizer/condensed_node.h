@@ -55,7 +55,8 @@ class CondensedNode {
   std::vector<MatchedNodesPart> MatchedRequests() const;
   /// A part of a peer's list of our nodes it matched; when the list is complete, the parts of
   /// our condensed graph for that peer (a repeated list is answered again). Throws ValueError
-  /// for a hostile part (a node we do not have, a list not addressed to us).
+  /// for a hostile part (a node we do not have, a list not addressed to us or from a robot that
+  /// shares no inter-robot edge with us).
   std::vector<CondensedPart> Receive(const MatchedNodesPart& part);
   /// A part of a peer's condensed graph for us. Throws ValueError for a hostile part or one
   /// from a robot that is not a peer.

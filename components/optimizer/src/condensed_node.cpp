@@ -26,6 +26,10 @@ const Pose3& EstimateOf(const RobotSolution& s, const Key& k) {
 
 }  // namespace
 
+void MedianFirst(std::vector<Key>* nodes) {
+  if (!nodes->empty()) std::swap((*nodes)[0], (*nodes)[nodes->size() / 2]);
+}
+
 std::map<uint32_t, std::vector<Key>> MatchedPeerNodes(const PoseGraph& local, uint32_t robot) {
   std::map<uint32_t, std::set<Key>> sets;
   for (const auto& f : local.factors()) {
@@ -37,8 +41,7 @@ std::map<uint32_t, std::vector<Key>> MatchedPeerNodes(const PoseGraph& local, ui
   for (auto& [peer, keys] : sets) {
     if (peer == robot) continue;
     std::vector<Key> v(keys.begin(), keys.end());
-    // The median first: the gauge (condensed_team.cpp says why).
-    std::swap(v[0], v[v.size() / 2]);
+    MedianFirst(&v);
     out[peer] = std::move(v);
   }
   return out;

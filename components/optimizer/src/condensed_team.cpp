@@ -199,12 +199,7 @@ CondensedSummary RunCondensedTeam(const PoseGraph& graph, const CondensedTeamPar
           }
           std::vector<Key> keys;
           for (size_t p : list) keys.push_back(graph.KeyAt(rb.vars[p]));
-          // Gauge: the median matched node by index (Condense takes the first), so that no
-          // factor of the star spans more than half of the matched stretch of B's trajectory;
-          // the star's factors share the gauge's uncertainty, which the receiver counts once
-          // per factor, and shorter factors share less. On the grid worlds this keeps the
-          // team within 1-2 % of the ideal's chi-square per edge, against 2-4 % with the first.
-          std::swap(keys[0], keys[keys.size() / 2]);
+          MedianFirst(&keys);
           out = Condense(b, own, rb.own_estimate, keys);
           condensed[{a, b}] = out;
         } else {

@@ -12,9 +12,15 @@
 
 namespace rendezvous::optimizer {
 
+/// Moves the median of `nodes` (ascending by index) to the front, where Condense takes its
+/// gauge: no factor of the star then spans more than half of the matched stretch of the
+/// trajectory. The star's factors share the gauge's uncertainty, which the receiver counts once
+/// per factor, and shorter factors share less: on the grid worlds the team stays within 1-2 %
+/// of the ideal's chi-square per edge, against 2-4 % with the first node as gauge.
+void MedianFirst(std::vector<Key>* nodes);
+
 /// For every peer of `robot` in `local` (its own poses and factors and the inter-robot edges it
-/// holds), the peer's nodes those edges reach: ascending by index, then the median moved to
-/// the front (Condense takes the first as the gauge; see condensed_team.cpp).
+/// holds), the peer's nodes those edges reach: ascending by index, then MedianFirst.
 std::map<uint32_t, std::vector<Key>> MatchedPeerNodes(const PoseGraph& local, uint32_t robot);
 
 /// The part of `local` from robot's own sensors: its own poses and the factors among them.

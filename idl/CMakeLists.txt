@@ -5,7 +5,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
-set(RENDEZVOUS_IDL_FILES common solver detections keyframes object_map condensed status loop_closure point_cloud
+set(RENDEZVOUS_IDL_FILES common solver detections keyframes object_map condensed local_map status loop_closure point_cloud
     clock link_status camera_info team cloud_chunk export object_models)
 set(idl_gen_root "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(idl_gen_dir "${idl_gen_root}/rendezvous/msg")

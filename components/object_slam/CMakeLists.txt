@@ -7,6 +7,8 @@ add_library(object_slam_core
   src/map_alignment.cpp
   src/point_landmark_mapper.cpp
   src/noise_estimation.cpp
+  src/local_maps.cpp
+  src/local_map_messages.cpp
 )
 target_include_directories(object_slam_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -23,6 +25,7 @@ if(BUILD_TESTING)
       test/map_alignment_test.cpp
       test/point_landmark_mapper_test.cpp
       test/noise_estimation_test.cpp
+      test/local_maps_test.cpp
     LIBS object_slam_core optimizer_core)
 endif()
 
@@ -32,6 +35,12 @@ if(TARGET objects_core)
   target_link_libraries(object_slam_component PUBLIC rendezvous_interfaces
     PRIVATE object_slam_core objects_core radio_core clock_follower rendezvous_dds rendezvous_idl rendezvous_idl_conversions)
   install(TARGETS object_slam_component LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
+  if(BUILD_TESTING)
+    rendezvous_add_test(object_conversions_test
+      SOURCES test/object_conversions_test.cpp src/object_conversions.cpp
+      LIBS object_slam_core rendezvous_idl rendezvous_idl_conversions)
+    target_include_directories(object_conversions_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  endif()
 endif()
 
 # The point-landmark mapper component (DDS; no PCL): the mapper of the PyFG logs (pyfg_player).

@@ -219,6 +219,15 @@ RelativePoseFactor LandmarkMapper::ObservationFactor(size_t i) const {
   return f;
 }
 
+std::vector<LandmarkMapper::AssociatedObservation> LandmarkMapper::ObservationsAt(
+    uint64_t keyframe) const {
+  std::vector<AssociatedObservation> out;
+  for (const auto& o : observations_) {
+    if (o.observation.keyframe == keyframe) out.push_back(o);
+  }
+  return out;
+}
+
 PoseGraph LandmarkMapper::Graph() const {
   PoseGraph g;
   for (size_t k = 0; k < odom_poses_.size(); ++k)

@@ -18,7 +18,7 @@ uint64_t CandidatePool::Add(const CandidateEdge& edge) {
   return next_id_++;
 }
 
-PoolAlignment CandidatePool::Align(const LocalMap& a, const LocalMap& b) {
+PoolAlignment CandidatePool::Align(const LocalMap& a, const LocalMap& b, const Acceptance& accept) {
   std::unordered_set<uint64_t> nodes_a, nodes_b;
   for (const auto& n : a.nodes) nodes_a.insert(n.index);
   for (const auto& n : b.nodes) nodes_b.insert(n.index);
@@ -42,6 +42,14 @@ PoolAlignment CandidatePool::Align(const LocalMap& a, const LocalMap& b) {
   // are removed from the pool". Only an accepted alignment marks: a rejected one says nothing
   // about which candidates are wrong.
   if (!aligned) return out;
+  if (accept) {
+    std::string why;
+    if (!accept(out.inliers, &why)) {
+      out.alignment.termination = LocalMapAlignmentTermination::kTooFewInliers;
+      out.alignment.message = why;
+      return out;
+    }
+  }
   for (size_t k : out.alignment.outliers) ++kept_[evaluated[k]].outlier_marks;
   std::vector<PooledCandidate> still;
   still.reserve(kept_.size());

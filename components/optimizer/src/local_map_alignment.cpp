@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 #include <utility>
@@ -216,16 +217,19 @@ bool LocalMapAlignmentParams::IsValid(std::string* why) const {
   if (min_inliers < 1) return fail("min_inliers must be >= 1");
   if (refine_iterations < 0) return fail("refine_iterations must be >= 0");
   if (max_outlier_marks < 1) return fail("max_outlier_marks must be >= 1");
+  if (max_hypotheses < 0) return fail("max_hypotheses must be >= 0");
   return true;
 }
 
 LocalMapAlignmentParams LocalMapAlignmentParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"inlier_chi2", "min_inliers", "refine_iterations", "max_outlier_marks"});
+  n.RequireOnlyKeys(
+      {"inlier_chi2", "min_inliers", "refine_iterations", "max_outlier_marks", "max_hypotheses"});
   LocalMapAlignmentParams p;
   p.inlier_chi2 = n.GetDouble("inlier_chi2", p.inlier_chi2);
   p.min_inliers = static_cast<int>(n.GetInt("min_inliers", p.min_inliers));
   p.refine_iterations = static_cast<int>(n.GetInt("refine_iterations", p.refine_iterations));
   p.max_outlier_marks = static_cast<int>(n.GetInt("max_outlier_marks", p.max_outlier_marks));
+  p.max_hypotheses = static_cast<int>(n.GetInt("max_hypotheses", p.max_hypotheses));
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
@@ -373,7 +377,9 @@ LocalMapAlignment AlignLocalMaps(const LocalMap& a, const LocalMap& b,
   ConsensusSearch<PivotedHypothesis> search([&](const PivotedHypothesis& h) {
     return ConsistentTerms(a, b, terms, h, uncertain, params.inlier_chi2);
   });
-  for (size_t c = 0; c < terms.size(); ++c) {
+  const size_t cap = static_cast<size_t>(params.max_hypotheses);
+  const size_t stride = cap == 0 ? 1 : std::max<size_t>(1, (terms.size() + cap - 1) / cap);
+  for (size_t c = 0; c < terms.size(); c += stride) {
     const AlignmentTerm& term = terms[c];
     search.Consider({c, *term.x_a * term.factor.T_from_to * term.x_b->Inverse()});
   }

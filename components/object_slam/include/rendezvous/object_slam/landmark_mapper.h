@@ -83,6 +83,14 @@ class LandmarkMapper {
   std::vector<Landmark> ConfirmedLandmarks() const;
   /// Dead-reckoned pose of a keyframe in the odometry frame.
   const Pose3& OdomPose(uint64_t keyframe) const { return odom_poses_.at(keyframe); }
+  /// A measurement and the landmark (index) it was associated with.
+  struct AssociatedObservation {
+    ObjectObservation observation;  ///< rotation snapped to the landmark's equivalence class
+    uint64_t landmark = 0;
+  };
+  /// The measurements made at `keyframe`, in the order they were added. Empty for an unknown
+  /// keyframe.
+  std::vector<AssociatedObservation> ObservationsAt(uint64_t keyframe) const;
   /// Poses, confirmed landmarks, odometry and pose-object factors, with estimates.
   PoseGraph Graph() const;
   /// Replaces the running estimates with an optimised graph's (same keys).
@@ -104,10 +112,7 @@ class LandmarkMapper {
   std::vector<Pose3> odom_poses_;
   std::vector<RelativePoseFactor> odometry_;
   std::vector<Landmark> landmarks_;
-  struct Stored {
-    ObjectObservation observation;  // rotation snapped to the landmark's equivalence class
-    uint64_t landmark;
-  };
+  using Stored = AssociatedObservation;
   std::vector<Stored> observations_;
 };
 

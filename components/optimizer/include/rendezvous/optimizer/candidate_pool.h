@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "rendezvous/optimizer/local_map_alignment.h"
@@ -36,10 +38,15 @@ class CandidatePool {
   /// non-rotation or an information that is not finite and positive definite.
   uint64_t Add(const CandidateEdge& edge);
 
+  /// The caller's own test of an alignment's inliers (pool ids); false (and why) rejects it.
+  using Acceptance = std::function<bool(const std::vector<uint64_t>& inliers, std::string* why)>;
+
   /// AlignLocalMaps over the pooled candidates both of whose nodes are in the maps. When it
-  /// aligns, each evaluated outlier gets one more mark and those with max_outlier_marks leave
-  /// the pool. Throws ValueError for a malformed local map.
-  PoolAlignment Align(const LocalMap& a, const LocalMap& b);
+  /// aligns and `accept` (if given) accepts the inliers, each evaluated outlier gets one more
+  /// mark and those with max_outlier_marks leave the pool; a rejected alignment ends
+  /// kTooFewInliers with accept's reason and marks nothing. Throws ValueError for a malformed
+  /// local map.
+  PoolAlignment Align(const LocalMap& a, const LocalMap& b, const Acceptance& accept = nullptr);
 
   const std::vector<PooledCandidate>& kept() const { return kept_; }
   /// Candidates removed for too many outlier marks, in the order they left.

@@ -61,6 +61,10 @@ struct LocalMapAlignmentParams {
   int min_inliers = 3;        ///< consistent candidates needed to accept an alignment
   int refine_iterations = 5;  ///< Gauss-Newton steps on T_a_b over the inliers (0: none)
   int max_outlier_marks = 3;  ///< CandidatePool drops a candidate after this many outlier marks
+  /// At most this many candidates are made hypotheses (every k-th, k = ceil(n / max), so the
+  /// choice is deterministic); each is still scored on all candidates. 0: every candidate, as
+  /// in the paper. A cap keeps a pool of thousands of candidates at O(max n) tests.
+  int max_hypotheses = 0;
 
   bool IsValid(std::string* why) const;
   /// Keys as the field names; unknown keys and invalid values throw ConfigError.

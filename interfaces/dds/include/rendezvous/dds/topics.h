@@ -15,6 +15,7 @@ inline constexpr char kObjectMapTopic[] = "rt/rendezvous/object_map";           
 inline constexpr char kLoopClosuresTopic[] = "rt/rendezvous/loop_closures";      // LoopClosures_
 inline constexpr char kCondensedGraphTopic[] = "rt/rendezvous/condensed_graph";  // CondensedGraph_
 inline constexpr char kMatchedNodesTopic[] = "rt/rendezvous/matched_nodes";      // MatchedNodes_
+inline constexpr char kLocalMapTopic[] = "rt/rendezvous/local_map";              // LocalMap_
 inline constexpr char kClockTopic[] = "rt/rendezvous/clock";                     // Clock_
 inline constexpr char kClockAckTopic[] = "rt/rendezvous/clock_ack";              // ClockAck_
 inline constexpr char kLinkStatusTopic[] = "rt/rendezvous/link_status";          // LinkStatus_

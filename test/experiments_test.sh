@@ -390,6 +390,58 @@ for p in pairs:
 print(f"ok: clouds crossed {[(p['from'], p['to'], p['payload_bytes'], p['wire_bytes'], p['seconds']) for p in pairs]}")
 PY
     ;;
+  objects_local_maps)
+    # Local maps instead of object lists (Lazaro et al. Sec. IV-B/C): two robots send their last
+    # keyframes and the objects measured there in samples of at most 1400 bytes; the lower id
+    # aligns them through its candidate pool. The accepted pose-pose edges are scored against
+    # the simulator's true relative poses.
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: objects_local_maps
+  dataset: objects
+  robots: 2
+  seed: 4
+  domain_base: 20
+  timeout_s: 400
+radio:
+  bytes_per_second: 10000
+simulator:
+  hub_visits: 2
+objects:
+  speedup: 0
+  exchange: local_maps
+local_maps:
+  nodes: 40
+  min_objects: 2
+YAML
+    rm -rf "$tmp/out"
+    if ! timeout 450 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    python3 - "$tmp/out" <<'PY' || exit 1
+import json, sys
+out = sys.argv[1]
+r = json.load(open(f"{out}/report.json"))
+assert r["exchange"] == "local_maps", r["exchange"]
+e = r["inter_robot_pose_edges"]
+assert e["count"] > 0 and e["count"] == r["inter_robot_edges"], (e, r["inter_robot_edges"])
+assert e["wrong"] == 0, e
+for k in ["robot0", "robot1"]:
+    m = json.load(open(f"{out}/{k}/mission.json"))
+    assert m["exchange"] == "local_maps", m["exchange"]
+    l = m["local_maps"]
+    assert l["sent"] > 0 and l["samples_sent"] >= l["sent"], l
+    assert 0 < l["max_sample_bytes"] <= 1400, l
+    assert m["object_lists_sent"] == 0, m["object_lists_sent"]
+    assert r["link_setup_bytes"]["objects"][k] >= l["bytes_sent"] * 0.5, (r["link_setup_bytes"], l)
+    assert r["ate_m"][k] < 0.5, (k, r["ate_m"][k])
+    assert r["ate_m"][k] <= 1.01 * r["ate_centralized_m"][k] + 0.001, (k, r["ate_m"], r["ate_centralized_m"])
+n = json.load(open(f"{out}/robot0/mission.json"))["neighbours"]
+assert n and n[0]["alignments_accepted"] > 0 and n[0]["candidates_kept"] > 0, n
+print(f"ok: {e['count']} pose edges, none wrong (largest error {e['max_translation_error_m']:.3f} m); "
+      f"local maps {[json.load(open(f'{out}/robot{k}/mission.json'))['local_maps'] for k in (0, 1)]}")
+PY
+    ;;
   mrclam)
     # Real recorded data (MR.CLAM 5a, 5 robots) through the player, mapper, radio and DGS over
     # DDS: distributed within 1 % of centralized, the team better than odometry.

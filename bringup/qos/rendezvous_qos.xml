@@ -957,6 +957,59 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- Local maps (Lazaro et al. Sec. IV-B) to every robot in range: a map larger than one
+         Ethernet frame is several samples of one version and every part is needed, so keep
+         all (the radio paces them); one instance per sending robot, up to 256 (Fast DDS wants
+         max_samples >= max_instances * max_samples_per_instance). -->
+    <data_writer profile_name="rt/rendezvous/local_map">
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256000</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>1</sec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="rt/rendezvous/local_map">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>256000</max_samples>
+          <max_instances>256</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <!-- Loop closures addressed to one robot: each robot's latest sets, for late joiners too. -->
     <data_writer profile_name="rt/rendezvous/loop_closures">
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was

@@ -9,13 +9,14 @@ ExperimentConfig ExperimentConfig::Load(const std::string& path) {
 }
 
 ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
-  // simulator, mapper, alignment and objects are read by the object experiment (dataset: objects).
+  // simulator, mapper, alignment, local_maps and objects are read by the object experiment
+  // (dataset: objects).
   // player and pyfg are read by the PyFG experiment (a .pyfg dataset); its mapper section holds
   // the point-landmark mapper's keys. rgbd, player, discovery and matcher are read by the RGB-D
   // experiment (an rgbd section; player then holds rgbd_player's keys).
   root.RequireOnlyKeys({"experiment", "radio", "optimizer", "simulator", "mapper", "alignment",
                         "objects", "team_optimizer", "player", "pyfg", "rgbd", "discovery",
-                        "matcher"});
+                        "matcher", "local_maps"});
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
   e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s"});

@@ -62,7 +62,9 @@ void WriteLinkSetup(const ObjectRunData& d, Json* report) {
     for (uint32_t q = 0; q < n; ++q) {
       const Json* l = q == r ? nullptr : LinkTo(d, r, q);
       if (!l) continue;
+      // Object-level link set-up: object lists or local maps, and the loop closures.
       const uint64_t o = CountAt(l, {"payload_sent", "object_map", "bytes"}) +
+                         CountAt(l, {"payload_sent", "local_map", "bytes"}) +
                          CountAt(l, {"payload_sent", "loop_closures", "bytes"});
       const uint64_t c = CountAt(l, {"payload_sent", "cloud_chunk", "bytes"});
       obj += o;
@@ -89,10 +91,10 @@ void WriteLinkSetup(const ObjectRunData& d, Json* report) {
         p["chunks_received"] = CountAt(in, {"chunks_received"});
         p["chunks_total"] = CountAt(in, {"chunks_total"});
       } else {
-        // Until q's radio handed q the first object list of r.
+        // Until q's radio handed q the first object list (or local map) of r.
         const Json* back = LinkTo(d, q, r);
-        const double first =
-            back ? NumberAt(back, {"payload_received", "object_map", "first_s"}, -1) : -1;
+        const char* what = d.exchange == "local_maps" ? "local_map" : "object_map";
+        const double first = back ? NumberAt(back, {"payload_received", what, "first_s"}, -1) : -1;
         const double q_up = back ? NumberAt(back, {"first_up_s"}, -1) : -1;
         s = first >= 0 && q_up >= 0 ? Json(first - q_up) : Json("never");
       }

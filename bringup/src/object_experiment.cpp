@@ -22,6 +22,7 @@
 #include "process.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/interfaces/so3.h"
 #include "rendezvous/interfaces/union_find.h"
 #include "rendezvous/object_slam/landmark_mapper.h"
 #include "rendezvous/object_slam/map_alignment.h"
@@ -40,16 +41,28 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// What the robots exchange to establish their links: object lists (the method) or their
+// What the robots exchange to establish their links: object lists (the method), local maps
+// (their last keyframes and the objects measured there; Lazaro et al. IROS 2013) or their
 // voxel-filtered point-cloud maps (the baseline, cloud_exchange).
-enum class Exchange { kObjects, kPointClouds };
+enum class Exchange { kObjects, kLocalMaps, kPointClouds };
 
-const char* ToString(Exchange e) { return e == Exchange::kObjects ? "objects" : "point_clouds"; }
+const char* ToString(Exchange e) {
+  switch (e) {
+    case Exchange::kObjects:
+      return "objects";
+    case Exchange::kLocalMaps:
+      return "local_maps";
+    case Exchange::kPointClouds:
+      return "point_clouds";
+  }
+  return "?";
+}
 
 Exchange ExchangeFromString(const std::string& s, const std::string& where) {
   if (s == "objects") return Exchange::kObjects;
+  if (s == "local_maps") return Exchange::kLocalMaps;
   if (s == "point_clouds") return Exchange::kPointClouds;
-  throw ConfigError(where, "'" + s + "' is not objects or point_clouds");
+  throw ConfigError(where, "'" + s + "' is not objects, local_maps or point_clouds");
 }
 
 struct ObjectsSection {
@@ -68,7 +81,8 @@ struct ObjectsSection {
   /// Keyframes between a robot's local optimisations.
   int optimize_every = 20;
   double octomap_resolution_m = 0.1;
-  /// objects | point_clouds (5 cm voxels, 1400-byte chunks).
+  /// objects | local_maps (section `local_maps`: LocalMapExchangeParams) | point_clouds
+  /// (5 cm voxels, 1400-byte chunks).
   Exchange exchange = Exchange::kObjects;
 
   static ObjectsSection FromParams(const ParamNode& n) {
@@ -97,6 +111,39 @@ struct ObjectsSection {
     return s;
   }
 };
+
+// Inter-robot pose-pose edges (local maps) scored one-to-one against the simulator's true
+// relative poses: count; wrong, the edges whose own information rejects the truth (chi-square
+// of the geodesic error above 16.81, the 99 % quantile of 6 dof); the largest errors.
+Json ScorePoseEdges(const PoseGraph& graph, const simulator::ObjectWorld& world) {
+  size_t count = 0, wrong = 0;
+  double max_t = 0.0, max_r = 0.0, max_chi2 = 0.0;
+  for (const auto& f : graph.factors()) {
+    if (!f.IsInterRobot() || f.from.kind != KeyKind::kPose || f.to.kind != KeyKind::kPose) continue;
+    const auto& a = world.robots.at(f.from.robot_id).T_world_robot;
+    const auto& b = world.robots.at(f.to.robot_id).T_world_robot;
+    if (f.from.index >= a.size() || f.to.index >= b.size()) continue;
+    const Pose3 truth = a[f.from.index].Inverse() * b[f.to.index];
+    const double et = (f.T_from_to.t - truth.t).norm();
+    const double er = Eigen::AngleAxisd(f.T_from_to.R.transpose() * truth.R).angle();
+    Vector6 e;
+    e.head<3>() = f.T_from_to.R.transpose() * (truth.t - f.T_from_to.t);
+    e.tail<3>() = so3::Log(f.T_from_to.R.transpose() * truth.R);
+    const double chi2 = e.dot(f.information * e);
+    ++count;
+    wrong += chi2 > 16.81;
+    max_chi2 = std::max(max_chi2, chi2);
+    max_t = std::max(max_t, et);
+    max_r = std::max(max_r, er);
+  }
+  Json j;
+  j["count"] = count;
+  j["wrong"] = wrong;
+  j["max_translation_error_m"] = max_t;
+  j["max_rotation_error_rad"] = max_r;
+  j["max_chi2"] = max_chi2;
+  return j;
+}
 
 struct MappingRobot {
   uint32_t id = 0;
@@ -174,6 +221,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root,
       << "\n  share_period_s: " << objs.share_period_s
       << "\n  optimize_every: " << objs.optimize_every << "\n  expect_optimizer: 1\n";
     if (clouds) p << "  share_objects: false\n";  // no object lists: no object constraints
+    if (objs.exchange == Exchange::kLocalMaps)
+      p << "  exchange: local_maps\n  local_maps: " << root.Section("local_maps").ToYaml() << "\n";
     // The online team optimizer: the experiment's solver settings, or its own section.
     if (root.Has("team_optimizer")) {
       p << "team_optimizer: " << root.Section("team_optimizer").ToYaml() << "\n";
@@ -187,6 +236,7 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root,
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
       << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r)
       << "\n  channel: " << channel << "\n  expect_optimizer: 1\n";
+    if (objs.exchange == Exchange::kLocalMaps) p << "  local_maps: true\n";
     if (clouds) {
       // The baseline: clouds instead of object lists, over the same radio. The camera's
       // extrinsics come from the front-end's rt/rendezvous/camera_info.
@@ -335,6 +385,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   report["poses"] = data.graph.NumVariables();
   report["edges"] = data.graph.NumFactors();
   report["inter_robot_edges"] = data.graph.NumInterRobotFactors();
+  report["inter_robot_pose_edges"] = ScorePoseEdges(data.graph, world);
   report["mapping_time_s"] = mapping_s;
   Json teams = Json::array();
   Json procs = Json::array();
@@ -421,7 +472,11 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
       return static_cast<double>(
           JsonInteger(JsonField(mission, key, file + ":"), file + ": " + key));
     };
-    const double sent = count("object_list_bytes_sent") + count("loop_closure_bytes_sent");
+    double sent = count("object_list_bytes_sent") + count("loop_closure_bytes_sent");
+    if (const Json* l = JsonFind(mission, "local_maps")) {
+      const Json* b = JsonFind(*l, "bytes_sent");
+      if (b && b->is_number()) sent += b->get<double>();
+    }
     std::printf("%-7s %9.3f %9.3f %9.0f %11.0f %13.0f %13.0f\n", k.c_str(), num("ate_m"),
                 num("ate_centralized_m"), count("landmarks"), sent,
                 num("memory_bytes", "object_map"), num("memory_bytes", "point_cloud_map"));

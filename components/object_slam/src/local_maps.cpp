@@ -130,17 +130,19 @@ std::vector<std::pair<CandidateSource, optimizer::CandidateEdge>> MeasurementCan
                        " has no symmetry entry");
     const YawSymmetry& sym = symmetry_of_class[oa.class_id];
     if (sym.continuous()) continue;  // the yaw between the two maps is not observed
-    const Matrix6 cov_a = CovarianceOf(oa.information);
+    const Matrix6 cov_a = CovarianceOf(oa.information) + floor;
     for (size_t j = 0; j < b.objects.size(); ++j) {
       const SensedObject& ob = b.objects[j];
       if (ob.class_id != oa.class_id) continue;
-      const Matrix6 cov_b = CovarianceOf(ob.information);
+      const Matrix6 cov_b = CovarianceOf(ob.information) + floor;
       for (int k = 0; k < sym.order; ++k) {
         const Matrix3 S = Rz(2.0 * M_PI * k / sym.order);
         const Pose3 z = CandidatePose(oa.T_node_object, S, ob.T_node_object);
         if (std::acos(std::clamp(z.R(2, 2), -1.0, 1.0)) > params.max_tilt_rad) continue;
         // J_a, J_b: central differences of the edge's geodesic error in each measurement's
-        // error coordinates; Sigma_z = J_a Sigma_a J_a^T + J_b Sigma_b J_b^T (first order).
+        // error coordinates; Sigma_z = J_a Sigma_a J_a^T + J_b Sigma_b J_b^T (first order), the
+        // floors inside Sigma_a and Sigma_b: an object's rotation error moves the edge by its
+        // lever arm to both nodes.
         Matrix6 J_a, J_b;
         constexpr double h = 1e-6;
         for (int c = 0; c < 6; ++c) {
@@ -155,7 +157,7 @@ std::vector<std::pair<CandidateSource, optimizer::CandidateEdge>> MeasurementCan
                ErrorAgainst(z, CandidatePose(oa.T_node_object, S, Perturb(ob.T_node_object, -d)))) /
               (2 * h);
         }
-        Matrix6 cov = J_a * cov_a * J_a.transpose() + J_b * cov_b * J_b.transpose() + floor;
+        Matrix6 cov = J_a * cov_a * J_a.transpose() + J_b * cov_b * J_b.transpose();
         cov = 0.5 * (cov + cov.transpose());
         optimizer::CandidateEdge e;
         e.a = oa.node;

@@ -5,7 +5,11 @@
 // `catalogue`: catalogue.yaml or its folder, objects::ReadCatalogue) with objects_core, keeps
 // the robot's landmark map, and during rendezvous exchanges object lists (never point clouds)
 // over the radio; the lower id of each pair aligns the two lists and sends the resulting
-// inter-robot constraints to the other.
+// inter-robot constraints to the other. With `exchange: local_maps` it sends local maps
+// instead (rt/rendezvous/local_map: its last keyframes and the objects measured there, in
+// samples of at most 1400 bytes; Lazaro et al. IROS 2013 Sec. IV-B), and the lower id of each
+// pair aligns them robustly through a pool of candidate edges (local_maps.h): the accepted
+// candidates are pose-pose inter-robot constraints.
 // With each graph (rt/rendezvous/local_graph) it writes its own objects
 // (rt/rendezvous/own_objects, robot domain only) for the map export.
 // At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
@@ -14,6 +18,7 @@
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/link_statusPubSubTypes.h>
+#include <rendezvous/msg/local_mapPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/point_cloudPubSubTypes.h>
@@ -21,12 +26,14 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <deque>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -46,6 +53,8 @@
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pixel_box.h"
 #include "rendezvous/object_slam/landmark_mapper.h"
+#include "rendezvous/object_slam/local_map_messages.h"
+#include "rendezvous/object_slam/local_maps.h"
 #include "rendezvous/object_slam/map_alignment.h"
 #include "rendezvous/objects/catalogue.h"
 #include "rendezvous/objects/model_alignment.h"
@@ -62,6 +71,7 @@ using CloudType = msg::dds_::PointCloud_PubSubType;
 using DetectionType = msg::dds_::ObjectDetection_PubSubType;
 using LinkType = msg::dds_::LinkStatus_PubSubType;
 using GraphType = msg::dds_::LocalGraph_PubSubType;
+using LocalMapType = msg::dds_::LocalMap_PubSubType;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -77,10 +87,15 @@ struct Params {
   int expect_optimizer = 0;     ///< readers of the local graph (1 with a team_optimizer)
   bool share_objects =
       true;  ///< false: send no object lists (the point-cloud baseline, cloud_exchange)
+  /// `exchange`: object_lists (whole object maps, AlignObjectMaps) or local_maps (the last
+  /// keyframes and their measurements, LocalMapMatcher).
+  bool local_maps = false;
+  LocalMapExchangeParams local_map;  ///< `local_maps` section
 
   static Params FromParams(const ParamNode& n) {
     n.RequireOnlyKeys({"catalogue", "mapper", "alignment", "optimize_every", "share_period_s",
-                       "expect_readers", "expect_optimizer", "share_objects"});
+                       "expect_readers", "expect_optimizer", "share_objects", "exchange",
+                       "local_maps"});
     Params p;
     p.catalogue_path = n.RequireString("catalogue");
     if (p.catalogue_path.empty()) {
@@ -100,6 +115,12 @@ struct Params {
     p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
     if (p.expect_optimizer < 0) throw ConfigError(n.Where("expect_optimizer"), "must be >= 0");
     p.share_objects = n.GetBool("share_objects", p.share_objects);
+    const std::string exchange = n.GetString("exchange", "object_lists");
+    if (exchange != "object_lists" && exchange != "local_maps")
+      throw ConfigError(n.Where("exchange"),
+                        "'" + exchange + "' is not object_lists or local_maps");
+    p.local_maps = exchange == "local_maps";
+    p.local_map = LocalMapExchangeParams::FromParams(n.Section("local_maps"));
     if (p.expect_readers < 0) throw ConfigError(n.Where("expect_readers"), "must be >= 0");
     if (p.optimize_every < 1) throw ConfigError(n.Where("optimize_every"), "must be >= 1");
     if (!(p.share_period_s > 0)) throw ConfigError(n.Where("share_period_s"), "must be > 0");
@@ -257,6 +278,7 @@ class MapperComponent : public Component {
   dds::Writer<ClosureType> closure_writer;
   dds::Writer<GraphType> graph_writer;  // to this robot's team optimizer
   dds::Writer<MapType> own_writer;      // own objects with each graph, to this robot's map export
+  std::unique_ptr<dds::Writer<LocalMapType>> local_map_writer;  // with params.local_maps
   uint32_t graph_version = 0;
   bool graph_changed = false;  // since the last LocalGraph_
   std::mutex mutex;
@@ -267,6 +289,7 @@ class MapperComponent : public Component {
   std::deque<msg::dds_::PointCloud_> clouds_in;
   std::deque<msg::dds_::ObjectDetection_> detections_in;
   std::deque<msg::dds_::LinkStatus_> links_in;
+  std::deque<msg::dds_::LocalMap_> local_maps_in;
   Clock::time_point start = Clock::now();
   dds::Reader<CameraType> camera_reader;
   dds::Reader<MapType> map_reader;
@@ -275,6 +298,7 @@ class MapperComponent : public Component {
   dds::Reader<CloudType> cloud_reader;
   dds::Reader<DetectionType> detection_reader;
   dds::Reader<LinkType> link_reader;
+  std::unique_ptr<dds::Reader<LocalMapType>> local_map_reader;
   clock::ClockFollower clock;
   radio::LinkEvents links;  // who is in range (the radio's link events), who has our list
   std::map<uint64_t, PendingKeyframe> pending;  // by keyframe index, all >= next_keyframe
@@ -284,6 +308,14 @@ class MapperComponent : public Component {
   std::map<uint32_t, std::vector<SharedObject>> latest_theirs;      // other robots' latest lists
   std::map<uint32_t, std::vector<RelativePoseFactor>> constraints;  // by the other robot
   std::map<uint32_t, int> alignments_accepted, alignments_rejected;
+  // Local maps (params.local_maps): what was sent, the peers' latest maps, one pool per peer.
+  uint32_t local_map_version = 0;
+  size_t local_map_keyframes_sent = 0;  // keyframes the robot had when it last sent one
+  size_t local_maps_sent = 0, local_map_samples_sent = 0, max_local_map_sample_bytes = 0;
+  double local_align_ms = 0.0;
+  std::map<uint32_t, LocalMapAssembler> local_assemblers;
+  std::map<uint32_t, SensedLocalMap> latest_local;
+  std::map<uint32_t, std::unique_ptr<LocalMapMatcher>> matchers;
   uint64_t cloud_bytes = 0, cloud_points = 0;
   size_t detections = 0, aligned = 0, rejected_alignments = 0, rejected_samples = 0;
   size_t maps_sent = 0;
@@ -335,6 +367,88 @@ class MapperComponent : public Component {
     for (const auto& c : classes) {
       symmetry.push_back(c.symmetry);
       limits.class_names.push_back(c.name);
+    }
+    if (params.local_maps) {
+      local_map_writer =
+          std::make_unique<dds::Writer<LocalMapType>>(*o.participant, dds::kLocalMapTopic);
+      local_map_reader = std::make_unique<dds::Reader<LocalMapType>>(
+          *o.participant, dds::kLocalMapTopic, [this](const msg::dds_::LocalMap_& s) {
+            if (s.robot_id() == robot) return;
+            Queue(s, &local_maps_in);
+          });
+    }
+  }
+
+  // The lower id of a pair aligns its local map with the peer's latest (LocalMapMatcher) and
+  // sends the accepted edges, as with object lists.
+  void AlignLocal(uint32_t other, const SensedLocalMap& mine) {
+    std::unique_ptr<LocalMapMatcher>& m = matchers[other];
+    if (!m) m = std::make_unique<LocalMapMatcher>(robot, other, symmetry, params.local_map);
+    const auto t0 = Clock::now();
+    const LocalMapMatcher::Update u = m->Align(mine, latest_local.at(other));
+    local_align_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    const auto& al = u.pool.alignment;
+    if (al.termination != optimizer::LocalMapAlignmentTermination::kNoCandidates)
+      ++(u.accepted ? alignments_accepted : alignments_rejected)[other];
+    std::fprintf(stderr,
+                 "[object_mapper %u] local map of robot %u: %zu new candidates, %zu evaluated, "
+                 "%s (%zu inliers on %zu objects%s%s), %zu edges\n",
+                 robot, other, u.added, u.pool.inliers.size() + u.pool.outliers.size(),
+                 u.accepted ? "aligned" : "not aligned", u.pool.inliers.size(), u.objects,
+                 al.message.empty() ? "" : "; ", al.message.c_str(), m->edges().size());
+    if (!u.edges_changed) return;
+    constraints[other] = m->edges();
+    closure_writer.Write(ToIdl(robot, other, constraints[other]));
+    graph_changed = true;
+  }
+
+  // While a link is up, every share period: the local map again once half of its keyframes
+  // are new (or a robot came into range that has not had it).
+  void ShareLocalMap(double t, uint64_t stamp_ns) {
+    if (!links.AnyInRange() || t - last_share_s < params.share_period_s - 1e-9) return;
+    last_share_s = t;
+    const size_t n = mapper.num_keyframes();
+    const size_t half = static_cast<size_t>(std::max(1, params.local_map.nodes / 2));
+    const bool fresh = n >= local_map_keyframes_sent + half;
+    if (n == 0 || (!fresh && !links.SomeoneNew())) return;
+    const SensedLocalMap mine = LastNodes(mapper, params.local_map.nodes);
+    const std::vector<LocalMapPart> parts = SplitLocalMap(mine, ++local_map_version, stamp_ns);
+    for (const LocalMapPart& p : parts) {
+      if (!local_map_writer->Write(ToIdl(p)))
+        throw Error("object_mapper " + std::to_string(robot) + ": DDS refused a local map");
+      max_local_map_sample_bytes = std::max(max_local_map_sample_bytes, EncodedSize(p));
+    }
+    ++local_maps_sent;
+    local_map_samples_sent += parts.size();
+    local_map_keyframes_sent = n;
+    links.ToldAll();
+    std::fprintf(stderr,
+                 "[object_mapper %u] t = %.1f s: sent a local map (%zu keyframes, %zu "
+                 "measurements, %zu samples) to the robots in range\n",
+                 robot, t, mine.map.nodes.size(), mine.objects.size(), parts.size());
+    if (!fresh) return;
+    for (const auto& [other, theirs] : latest_local) {
+      if (robot < other && links.in_range().count(other)) AlignLocal(other, mine);
+    }
+  }
+
+  void ReceiveLocalMaps() {
+    std::deque<msg::dds_::LocalMap_> in;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      in.swap(local_maps_in);
+    }
+    for (const auto& m : in) {
+      try {
+        const uint32_t other = m.robot_id();
+        std::optional<SensedLocalMap> full =
+            local_assemblers[other].Add(FromIdl(m, classes.size()));
+        if (!full) continue;
+        latest_local[other] = std::move(*full);
+        if (robot < other) AlignLocal(other, LastNodes(mapper, params.local_map.nodes));
+      } catch (const std::exception& e) {
+        Reject(e.what());
+      }
     }
   }
 
@@ -646,6 +760,7 @@ class MapperComponent : public Component {
   bool Matched() const {
     // The writers also match this component's own readers of the same topics.
     const size_t n = static_cast<size_t>(params.expect_readers) + 1;
+    if (local_map_writer && local_map_writer->matched_readers() < n) return false;
     return map_writer.matched_readers() >= n && closure_writer.matched_readers() >= n &&
            graph_writer.matched_readers() >= static_cast<size_t>(params.expect_optimizer);
   }
@@ -666,8 +781,11 @@ class MapperComponent : public Component {
     }
     TakeLinkEvents();
     Receive();
-    if (params.share_objects && links.AnyInRange() &&
-        t - last_share_s >= params.share_period_s - 1e-9) {
+    if (params.local_maps) {
+      ReceiveLocalMaps();
+      ShareLocalMap(t, tick.stamp_ns);
+    } else if (params.share_objects && links.AnyInRange() &&
+               t - last_share_s >= params.share_period_s - 1e-9) {
       const auto mine = OwnObjects();
       const bool changed = Changed(mine, last_sent);
       if (!mine.empty() && (changed || links.SomeoneNew())) {
@@ -717,7 +835,8 @@ class MapperComponent : public Component {
       graph_changed = false;
     }
     constexpr auto kTimeout = std::chrono::seconds(60);
-    if (!dds::AllAcknowledged(kTimeout, map_writer, closure_writer, graph_writer, own_writer)) {
+    if (!dds::AllAcknowledged(kTimeout, map_writer, closure_writer, graph_writer, own_writer) ||
+        (local_map_writer && !local_map_writer->WaitForAcknowledgments(kTimeout))) {
       throw Error(
           "object_mapper " + std::to_string(robot) +
           ": the radio, the team optimizer or the map export did not acknowledge within 60 s");
@@ -767,6 +886,11 @@ class MapperComponent : public Component {
       n["constraints"] = fs.size();
       n["alignments_accepted"] = alignments_accepted[other];
       n["alignments_rejected"] = alignments_rejected[other];
+      const auto m = matchers.find(other);
+      if (m != matchers.end()) {
+        n["candidates_kept"] = m->second->pool().kept().size();
+        n["candidates_dropped"] = m->second->pool().dropped().size();
+      }
       neighbours.push_back(std::move(n));
     }
     r["neighbours"] = std::move(neighbours);
@@ -778,6 +902,16 @@ class MapperComponent : public Component {
     r["object_lists_sent"] = maps_sent;
     r["object_list_bytes_sent"] = map_writer.bytes_sent();
     r["loop_closure_bytes_sent"] = closure_writer.bytes_sent();
+    r["exchange"] = params.local_maps ? "local_maps" : "object_lists";
+    if (params.local_maps) {
+      Json l;
+      l["sent"] = local_maps_sent;
+      l["samples_sent"] = local_map_samples_sent;
+      l["bytes_sent"] = local_map_writer->bytes_sent();
+      l["max_sample_bytes"] = max_local_map_sample_bytes;
+      l["align_ms"] = local_align_ms;
+      r["local_maps"] = std::move(l);
+    }
     r["rejected_samples"] = rejected_samples;
     Json last;
     last["termination"] = optimizer::ToString(last_optimization.termination);

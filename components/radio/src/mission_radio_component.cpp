@@ -5,6 +5,7 @@
 
 #include <rendezvous/msg/cloud_chunkPubSubTypes.h>
 #include <rendezvous/msg/link_statusPubSubTypes.h>
+#include <rendezvous/msg/local_mapPubSubTypes.h>
 #include <rendezvous/msg/loop_closurePubSubTypes.h>
 #include <rendezvous/msg/object_mapPubSubTypes.h>
 #include <rendezvous/msg/object_modelsPubSubTypes.h>
@@ -32,6 +33,7 @@ namespace rendezvous::radio {
 
 using MapType = msg::dds_::ObjectMapUpdate_PubSubType;
 using ClosureType = msg::dds_::LoopClosures_PubSubType;
+using LocalMapType = msg::dds_::LocalMap_PubSubType;
 using LinkType = msg::dds_::LinkStatus_PubSubType;
 using ChunkType = msg::dds_::CloudChunk_PubSubType;
 using ModelListType = msg::dds_::ObjectModelList_PubSubType;
@@ -61,7 +63,7 @@ bool MissionRadioParams::IsValid(std::string* why) const {
 MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed",
                      "channel", "range_m", "expect_readers", "cloud_chunks", "expect_optimizer",
-                     "object_models"});
+                     "object_models", "local_maps"});
   MissionRadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -77,6 +79,7 @@ MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   p.expect_readers = static_cast<int>(n.GetInt("expect_readers", p.expect_readers));
   p.cloud_chunks = n.GetBool("cloud_chunks", p.cloud_chunks);
   p.object_models = n.GetBool("object_models", p.object_models);
+  p.local_maps = n.GetBool("local_maps", p.local_maps);
   p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
@@ -191,9 +194,10 @@ class MissionRadioComponent : public Component {
       link_free_at;  // one transmitter per link, all kinds share it
   Path<MapType> maps;
   Path<ClosureType> closures;
-  std::unique_ptr<Path<ChunkType>> chunks;      // params.cloud_chunks
-  std::unique_ptr<Path<ModelListType>> models;  // params.object_models
-  std::unique_ptr<Path<ViewType>> views;        // params.object_models
+  std::unique_ptr<Path<ChunkType>> chunks;         // params.cloud_chunks
+  std::unique_ptr<Path<ModelListType>> models;     // params.object_models
+  std::unique_ptr<Path<ViewType>> views;           // params.object_models
+  std::unique_ptr<Path<LocalMapType>> local_maps;  // params.local_maps
   // The team optimizer's traffic (components/optimizer team_optimizer).
   Path<IterateType> iterates;
   Path<StatusType> statuses;
@@ -252,6 +256,10 @@ class MissionRadioComponent : public Component {
                   ? std::make_unique<Path<ViewType>>(dds::kSharedViewsTopic, robot, *o.participant,
                                                      team, params, &link_free_at, &mutex, o.wake)
                   : nullptr),
+        local_maps(params.local_maps ? std::make_unique<Path<LocalMapType>>(
+                                           dds::kLocalMapTopic, robot, *o.participant, team, params,
+                                           &link_free_at, &mutex, o.wake)
+                                     : nullptr),
         iterates(dds::kDgsIterateTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
                  o.wake),
         statuses(dds::kDgsStatusTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
@@ -276,6 +284,7 @@ class MissionRadioComponent : public Component {
     if (chunks) f("cloud_chunk", *chunks);
     if (models) f("object_models", *models);
     if (views) f("object_views", *views);
+    if (local_maps) f("local_map", *local_maps);
     f("dgs_iterate", iterates);
     f("dgs_status", statuses);
     f("team_beacon", beacons);
@@ -405,6 +414,7 @@ class MissionRadioComponent : public Component {
     return SerializedSize<ModelListType>(s);
   }
   static uint64_t Size(const msg::dds_::ObjectView_& s) { return SerializedSize<ViewType>(s); }
+  static uint64_t Size(const msg::dds_::LocalMap_& s) { return SerializedSize<LocalMapType>(s); }
   static uint64_t Size(const msg::dds_::DgsIterate_& s) { return SerializedSize<IterateType>(s); }
   static uint64_t Size(const msg::dds_::DgsStatus_& s) { return SerializedSize<StatusType>(s); }
   static uint64_t Size(const msg::dds_::TeamBeacon_& s) { return SerializedSize<BeaconType>(s); }
@@ -417,6 +427,7 @@ class MissionRadioComponent : public Component {
     if (chunks) SendPath(chunks.get(), t, until);
     if (models) SendPath(models.get(), t, until);
     if (views) SendPath(views.get(), t, until);
+    if (local_maps) SendPath(local_maps.get(), t, until);
     SendPath(&beacons, t, until);
     // The team optimisation's samples keep the clock on its fine steps until they are across.
     solver_sent = SendPath(&runs, t, until);
@@ -438,7 +449,8 @@ class MissionRadioComponent : public Component {
       return maps.Matched(params.expect_readers) && closures.Matched(params.expect_readers) &&
              (!chunks || chunks->Matched(params.expect_readers)) &&
              (!models || models->Matched(params.expect_readers)) &&
-             (!views || views->Matched(params.expect_readers)) && iterates.Matched(o) &&
+             (!views || views->Matched(params.expect_readers)) &&
+             (!local_maps || local_maps->Matched(params.expect_readers)) && iterates.Matched(o) &&
              statuses.Matched(o) && beacons.Matched(o) && runs.Matched(o) &&
              static_cast<int>(link_writer.matched_readers()) >= params.expect_readers + o;
     });

@@ -40,8 +40,9 @@ struct SensedLocalMap {
 
 struct LocalMapExchangeParams {
   int nodes = 20;  ///< keyframes in a local map (the newest ones)
-  /// Floors of a candidate edge's sigmas: model alignment's information can be far more
-  /// confident than the alignment of two views of one object by two robots is.
+  /// Sigmas added to each measurement's covariance before it is propagated into a candidate
+  /// edge: model alignment's information can be far more confident than two robots' views of
+  /// one object agree, and a rotation error reaches the edge multiplied by its lever arm.
   double candidate_sigma_t_m = 0.05;
   double candidate_sigma_r_rad = 0.05;
   /// Candidates whose transform tilts the two robots' up axes apart by more than this are not
@@ -86,7 +87,8 @@ struct CandidateSource {
 /// element S_k of the class's yaw symmetry group (all but one of them wrong: the robust
 /// alignment decides; continuously symmetric classes give no candidate, their yaw is free),
 /// with covariance J_a Sigma_a J_a^T + J_b Sigma_b J_b^T propagated from the two measurements
-/// (Jacobians of the edge's geodesic error, by central differences) and the sigma floors.
+/// (their covariances plus the candidate sigmas; Jacobians of the edge's geodesic error, by
+/// central differences).
 /// Throws ValueError for a class without a symmetry entry.
 std::vector<std::pair<CandidateSource, optimizer::CandidateEdge>> MeasurementCandidates(
     const SensedLocalMap& a, const SensedLocalMap& b,

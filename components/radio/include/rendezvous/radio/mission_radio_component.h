@@ -36,6 +36,8 @@ struct MissionRadioParams {
       false;  ///< also carry rt/rendezvous/cloud_chunk (objects.exchange: point_clouds)
   /// Also carry the model_matcher's shared object models and keyframe views.
   bool object_models = false;
+  /// Also carry rt/rendezvous/local_map to every robot in range (objects.exchange: local_maps).
+  bool local_maps = false;
 
   bool IsValid(std::string* why) const;
   static MissionRadioParams FromParams(const ParamNode& node);

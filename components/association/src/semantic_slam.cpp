@@ -1,0 +1,459 @@
+#include "rendezvous/association/semantic_slam.h"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "rendezvous/interfaces/assignment.h"
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::association {
+namespace {
+
+constexpr double kNotAssignable = std::numeric_limits<double>::infinity();
+// Cost of a weighted semantic factor whose landmark falls behind the camera in a trial step:
+// large, so Levenberg-Marquardt rejects the step.
+constexpr double kBehindCameraCost = 1e6;
+
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+// Adds J_a^T W J_b (and the transpose block when a != b) at (offset_a, offset_b).
+template <typename Ja, typename Jb, typename W>
+void AddBlock(Triplets* t, int oa, int ob, const Ja& ja, const W& w, const Jb& jb) {
+  const Eigen::MatrixXd block = ja.transpose() * w * jb;
+  for (int r = 0; r < block.rows(); ++r) {
+    for (int c = 0; c < block.cols(); ++c) {
+      t->emplace_back(oa + r, ob + c, block(r, c));
+      if (oa != ob) t->emplace_back(ob + c, oa + r, block(r, c));
+    }
+  }
+}
+
+Eigen::VectorXd Softmax(const Eigen::VectorXd& log_p) {
+  if (log_p.size() == 0) return log_p;
+  const Eigen::VectorXd e = (log_p.array() - log_p.maxCoeff()).exp();
+  return e / e.sum();
+}
+
+void CheckInformation(const Matrix6& info) {
+  if (!info.allFinite() || !info.isApprox(info.transpose(), 1e-9)) {
+    throw ValueError("odometry information: must be finite and symmetric");
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(info);
+  if (eig.eigenvalues().minCoeff() < -1e-9 * std::max(1.0, eig.eigenvalues().maxCoeff())) {
+    throw ValueError("odometry information: must be positive semi-definite");
+  }
+}
+
+}  // namespace
+
+SemanticSlam::SemanticSlam(const CameraInfo& camera, DetectorModel model,
+                           SemanticSlamParams params, const Pose3& T_world_first)
+    : camera_(camera),
+      model_(std::move(model)),
+      params_(std::move(params)),
+      T_world_first_(T_world_first) {
+  std::string why;
+  if (!params_.IsValid(&why)) {
+    throw ConfigError("association." + why.substr(0, why.find(':')), why);
+  }
+  if (!camera_.IsValid(&why)) throw ConfigError("camera", why);
+  if (!model_.IsValid(&why)) throw ConfigError("detector_model", why);
+}
+
+size_t SemanticSlam::AddKeyframe(const Pose3& T_prev_this, const Matrix6& information,
+                                 const std::vector<Detection>& detections) {
+  for (const auto& d : detections) CheckDetection(d, model_.num_classes());
+  Keyframe kf;
+  if (keyframes_.empty()) {
+    kf.T_world_robot = T_world_first_;
+  } else {
+    if (!T_prev_this.R.allFinite() || !T_prev_this.t.allFinite()) {
+      throw ValueError("odometry T_prev_this: must be finite");
+    }
+    CheckInformation(information);
+    kf.T_prev_this = T_prev_this;
+    kf.information = information;
+    kf.T_world_robot = keyframes_.back().T_world_robot * T_prev_this;
+  }
+  kf.detections = detections;
+  for (const auto& d : detections) {
+    kf.covariance.push_back(
+        MeasurementCovariance(d, params_.box_sigma_fraction, params_.min_box_sigma_px));
+  }
+  keyframes_.push_back(std::move(kf));
+  const size_t t = keyframes_.size() - 1;
+  if (params_.method == Method::kHard) {
+    AssociateHard(t);
+  } else {
+    std::vector<bool> started(detections.size(), false);
+    for (;;) {
+      EStep(t);
+      const Keyframe& k = keyframes_[t];
+      const int col = static_cast<int>(k.visible.size());
+      int best = -1;
+      for (size_t i = 0; i < detections.size(); ++i) {
+        if (started[i]) continue;
+        if (best < 0 || k.w(i, col) > k.w(best, col)) best = static_cast<int>(i);
+      }
+      if (best < 0 || !(k.w(best, col) > params_.new_landmark_probability)) break;
+      started[best] = true;
+      StartLandmark(t, best);
+    }
+  }
+  UpdateClassPosteriors();
+  return t;
+}
+
+int SemanticSlam::StartLandmark(size_t keyframe, size_t detection) {
+  const Keyframe& kf = keyframes_[keyframe];
+  const Detection& d = kf.detections[detection];
+  Landmark l;
+  l.position = InitialLandmark(d, camera_, kf.T_world_robot, params_.default_depth_m);
+  l.prior = l.position;
+  l.planar = d.kind == MeasurementKind::kRangeBearing;
+  l.class_log_posterior = model_.ClassLogLikelihoods(d.class_id);
+  landmarks_.push_back(std::move(l));
+  return static_cast<int>(landmarks_.size()) - 1;
+}
+
+std::vector<int> SemanticSlam::VisibleLandmarks(const Keyframe& kf) const {
+  std::vector<int> visible;
+  bool any_box = false, any_range = false;
+  for (const auto& d : kf.detections) {
+    (d.kind == MeasurementKind::kBox ? any_box : any_range) = true;
+  }
+  for (size_t j = 0; j < landmarks_.size(); ++j) {
+    const Eigen::Vector3d& p = landmarks_[j].position;
+    bool seen = false;
+    if (any_box) {
+      const Prediction pr = PredictBox(camera_, kf.T_world_robot, p);
+      seen = pr.valid && camera_.InImage(pr.h);
+    }
+    if (!seen && any_range) seen = PredictRangeBearing(kf.T_world_robot, p).valid;
+    if (seen) visible.push_back(static_cast<int>(j));
+  }
+  return visible;
+}
+
+void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::VectorXd* c) const {
+  const Keyframe& kf = keyframes_[keyframe];
+  const size_t n = kf.detections.size();
+  *a = Eigen::MatrixXd::Zero(n, kf.visible.size());
+  *c = Eigen::VectorXd(n);
+  const EStepParams& e = params_.e_step;
+  for (size_t k = 0; k < n; ++k) {
+    const Detection& d = kf.detections[k];
+    const Eigen::Matrix2d& cov = kf.covariance[k];
+    // The new/clutter likelihood: a landmark's density at the new-landmark distance.
+    (*c)[k] = std::exp(-0.5 * e.new_landmark_chi2) / (2 * M_PI * std::sqrt(cov.determinant())) *
+              model_.ClutterLikelihood(d.score);
+    for (size_t q = 0; q < kf.visible.size(); ++q) {
+      const Landmark& l = landmarks_[kf.visible[q]];
+      const Prediction pr = Predict(d, camera_, kf.T_world_robot, l.position);
+      if (!pr.valid) continue;
+      double chi2 = 0.0;
+      const double g = GaussianDensity2(Residual(d, pr.h), cov, &chi2);
+      if (chi2 > e.gate_chi2) continue;
+      // p(s_k | x_t, l_j) = p(class) p(score | class) p(box | x, l) (Sec. III-C), the latent
+      // class summed over its posterior.
+      (*a)(k, q) = g * model_.ClassLikelihood(d.class_id, d.score, Softmax(l.class_log_posterior));
+    }
+  }
+}
+
+void SemanticSlam::EStep(size_t keyframe) {
+  Keyframe& kf = keyframes_[keyframe];
+  kf.visible = VisibleLandmarks(kf);
+  Eigen::MatrixXd a;
+  Eigen::VectorXd c;
+  PairLikelihoods(keyframe, &a, &c);
+  const KeyframeWeights w = ComputeKeyframeWeights(a, c, params_.e_step);
+  kf.w = w.w;
+  ++e_steps_;
+  if (w.approximate_blocks > 0) ++approximate_e_steps_;
+}
+
+void SemanticSlam::AssociateHard(size_t keyframe) {
+  Keyframe& kf = keyframes_[keyframe];
+  kf.visible = VisibleLandmarks(kf);
+  Eigen::MatrixXd a;
+  Eigen::VectorXd c;
+  PairLikelihoods(keyframe, &a, &c);
+  const int n = static_cast<int>(a.rows()), l = static_cast<int>(a.cols());
+  // Maximum likelihood association (Eq. 2a): min sum of -log likelihoods, each detection to a
+  // gated landmark or to its own new-landmark column.
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(n, l + n, kNotAssignable);
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < l; ++j) {
+      if (a(k, j) > 0) cost(k, j) = -std::log(a(k, j));
+    }
+    cost(k, l + k) = -std::log(c[k]);
+  }
+  const Assignment as = SolveAssignment(cost);
+  std::vector<int> new_rows;
+  for (int k = 0; k < n; ++k) {
+    if (as.col_of_row[k] < 0 || as.col_of_row[k] >= l) new_rows.push_back(k);
+  }
+  for (int k : new_rows) kf.visible.push_back(StartLandmark(keyframe, k));
+  kf.w = Eigen::MatrixXd::Zero(n, kf.visible.size() + 1);
+  for (int k = 0, fresh = 0; k < n; ++k) {
+    const int col = as.col_of_row[k];
+    kf.w(k, col >= 0 && col < l ? col : l + fresh++) = 1.0;
+  }
+}
+
+void SemanticSlam::UpdateClassPosteriors() {
+  for (auto& l : landmarks_) l.class_log_posterior.setZero(model_.num_classes());
+  for (const auto& kf : keyframes_) {
+    for (size_t k = 0; k < kf.detections.size(); ++k) {
+      const Eigen::VectorXd ll = model_.ClassLogLikelihoods(kf.detections[k].class_id);
+      for (size_t q = 0; q < kf.visible.size(); ++q) {
+        const double w = kf.w(k, q);
+        if (w > 0) landmarks_[kf.visible[q]].class_log_posterior += w * ll;
+      }
+    }
+  }
+}
+
+double SemanticSlam::Evaluate(const std::vector<Pose3>& poses,
+                              const std::vector<Eigen::Vector3d>& points, Triplets* h,
+                              Eigen::VectorXd* g) const {
+  const int np = static_cast<int>(poses.size());
+  auto pose_at = [](int i) { return 6 * i; };
+  auto point_at = [np](int j) { return 6 * np + 3 * j; };
+  double cost = 0.0;
+  auto add_gradient = [g](int offset, const Eigen::VectorXd& v) {
+    if (g != nullptr) g->segment(offset, v.size()) += v;
+  };
+  // Gauge: the first pose at its given value.
+  {
+    const Vector6 e = se3::Log(T_world_first_.Inverse() * poses[0]);
+    const double info = 1.0 / (params_.first_pose_sigma * params_.first_pose_sigma);
+    cost += info * e.squaredNorm();
+    if (h != nullptr) {
+      AddBlock(h, 0, 0, Matrix6::Identity(), Matrix6::Identity() * info, Matrix6::Identity());
+      add_gradient(0, info * e);
+    }
+  }
+  // Odometry: e = Log(T_ij^-1 T_i^-1 T_j); Jacobians for right perturbations with the inverse
+  // right Jacobian of e taken as identity (exact at e = 0): J_i = -Ad(T_j^-1 T_i), J_j = I.
+  for (int t = 1; t < np; ++t) {
+    const Keyframe& kf = keyframes_[t];
+    const Pose3 rel = poses[t - 1].Inverse() * poses[t];
+    const Vector6 e = se3::Log(kf.T_prev_this.Inverse() * rel);
+    cost += e.dot(kf.information * e);
+    if (h != nullptr) {
+      const Matrix6 ji = -se3::Adjoint(rel.Inverse());
+      const Matrix6 jj = Matrix6::Identity();
+      AddBlock(h, pose_at(t - 1), pose_at(t - 1), ji, kf.information, ji);
+      AddBlock(h, pose_at(t), pose_at(t), jj, kf.information, jj);
+      AddBlock(h, pose_at(t - 1), pose_at(t), ji, kf.information, jj);
+      add_gradient(pose_at(t - 1), ji.transpose() * kf.information * e);
+      add_gradient(pose_at(t), jj.transpose() * kf.information * e);
+    }
+  }
+  // Semantic factors (Eq. 9-10): w_kj ||z_k - h(x_t, l_j)||^2_R for every visible landmark.
+  for (int t = 0; t < np; ++t) {
+    const Keyframe& kf = keyframes_[t];
+    for (size_t k = 0; k < kf.detections.size(); ++k) {
+      const Detection& d = kf.detections[k];
+      const Eigen::Matrix2d info = kf.covariance[k].inverse();
+      for (size_t q = 0; q < kf.visible.size(); ++q) {
+        const double w = kf.w(k, q);
+        if (!(w > params_.min_weight)) continue;
+        const int j = kf.visible[q];
+        const Prediction pr = Predict(d, camera_, poses[t], points[j]);
+        if (!pr.valid) {
+          cost += w * kBehindCameraCost;
+          continue;
+        }
+        const Eigen::Vector2d r = Residual(d, pr.h);
+        const Eigen::Matrix2d wi = w * info;
+        cost += r.dot(wi * r);
+        if (h != nullptr) {
+          // r = z - h: dr/dx = -J_h.
+          const Eigen::Matrix<double, 2, 6> jp = -pr.J_h_pose;
+          const Eigen::Matrix<double, 2, 3> jl = -pr.J_h_landmark;
+          AddBlock(h, pose_at(t), pose_at(t), jp, wi, jp);
+          AddBlock(h, point_at(j), point_at(j), jl, wi, jl);
+          AddBlock(h, pose_at(t), point_at(j), jp, wi, jl);
+          add_gradient(pose_at(t), jp.transpose() * wi * r);
+          add_gradient(point_at(j), jl.transpose() * wi * r);
+        }
+      }
+    }
+  }
+  // Landmark priors: weak towards the first estimate; planar landmarks' height at 0.
+  const double prior_info = 1.0 / (params_.landmark_prior_sigma_m * params_.landmark_prior_sigma_m);
+  const double height_info = 1.0 / (params_.planar_height_sigma_m * params_.planar_height_sigma_m);
+  for (size_t j = 0; j < points.size(); ++j) {
+    const Landmark& l = landmarks_[j];
+    Eigen::Matrix3d info = Eigen::Matrix3d::Identity() * prior_info;
+    if (l.planar) info(2, 2) += height_info;
+    Eigen::Vector3d e = points[j] - l.prior;
+    if (l.planar) {
+      // The height prior is on z = 0, the weak one on the first estimate.
+      cost += prior_info * e.squaredNorm() + height_info * points[j].z() * points[j].z();
+    } else {
+      cost += prior_info * e.squaredNorm();
+    }
+    if (h != nullptr) {
+      AddBlock(h, point_at(j), point_at(j), Eigen::Matrix3d::Identity(), info,
+               Eigen::Matrix3d::Identity());
+      Eigen::Vector3d grad = prior_info * e;
+      if (l.planar) grad.z() += height_info * points[j].z();
+      add_gradient(point_at(j), grad);
+    }
+  }
+  return cost;
+}
+
+double SemanticSlam::MStep() {
+  const int np = static_cast<int>(keyframes_.size());
+  const int nl = static_cast<int>(landmarks_.size());
+  const int dim = 6 * np + 3 * nl;
+  std::vector<Pose3> poses(np);
+  std::vector<Eigen::Vector3d> points(nl);
+  for (int t = 0; t < np; ++t) poses[t] = keyframes_[t].T_world_robot;
+  for (int j = 0; j < nl; ++j) points[j] = landmarks_[j].position;
+  double cost = Evaluate(poses, points, nullptr, nullptr);
+  double lambda = 1e-4;
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
+  bool analysed = false;
+  for (int it = 0; it < params_.max_solver_iterations; ++it) {
+    Triplets triplets;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(dim);
+    Evaluate(poses, points, &triplets, &g);
+    Eigen::SparseMatrix<double> h(dim, dim);
+    h.setFromTriplets(triplets.begin(), triplets.end());
+    const Eigen::VectorXd diag = h.diagonal();
+    bool accepted = false;
+    double step_norm = 0.0;
+    for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
+      Eigen::SparseMatrix<double> damped = h;
+      for (int i = 0; i < dim; ++i) damped.coeffRef(i, i) += lambda * (diag[i] + 1e-9);
+      if (!analysed) {
+        solver.analyzePattern(damped);
+        analysed = true;
+      }
+      solver.factorize(damped);
+      if (solver.info() != Eigen::Success) {
+        lambda *= 10;
+        continue;
+      }
+      const Eigen::VectorXd delta = solver.solve(-g);
+      if (!delta.allFinite()) throw SolverError("semantic SLAM: CHOLMOD gave a non-finite step");
+      std::vector<Pose3> trial_poses = poses;
+      std::vector<Eigen::Vector3d> trial_points = points;
+      for (int t = 0; t < np; ++t) {
+        trial_poses[t] = poses[t] * se3::Exp(delta.segment<6>(6 * t));
+      }
+      for (int j = 0; j < nl; ++j) trial_points[j] += delta.segment<3>(6 * np + 3 * j);
+      const double trial = Evaluate(trial_poses, trial_points, nullptr, nullptr);
+      if (trial < cost) {
+        accepted = true;
+        step_norm = delta.lpNorm<Eigen::Infinity>();
+        const double decrease = (cost - trial) / std::max(cost, 1e-300);
+        poses = std::move(trial_poses);
+        points = std::move(trial_points);
+        cost = trial;
+        lambda = std::max(lambda / 10, 1e-12);
+        if (decrease < 1e-10) step_norm = 0.0;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!accepted || step_norm < 1e-2 * params_.state_tolerance_m) break;
+  }
+  for (int t = 0; t < np; ++t) keyframes_[t].T_world_robot = poses[t];
+  for (int j = 0; j < nl; ++j) landmarks_[j].position = points[j];
+  return cost;
+}
+
+SemanticSlamResults SemanticSlam::Solve(size_t window) {
+  if (keyframes_.empty()) return Results();
+  last_converged_ = false;
+  last_iterations_ = 0;
+  if (params_.method == Method::kHard) {
+    last_cost_ = MStep();
+    UpdateClassPosteriors();
+    last_iterations_ = 1;
+    last_converged_ = true;
+    return Results();
+  }
+  const size_t first = window == 0 || window >= keyframes_.size() ? 0 : keyframes_.size() - window;
+  for (int it = 1; it <= params_.max_em_iterations; ++it) {
+    last_iterations_ = it;
+    // E step (Eq. 6) on the window, then the M step (Eq. 7) on everything.
+    double weight_change = 0.0;
+    for (size_t t = first; t < keyframes_.size(); ++t) {
+      Keyframe& kf = keyframes_[t];
+      const size_t n = kf.detections.size();
+      Eigen::MatrixXd before = Eigen::MatrixXd::Zero(n, landmarks_.size() + 1);
+      for (size_t q = 0; q < kf.visible.size(); ++q) before.col(kf.visible[q]) = kf.w.col(q);
+      if (n > 0) before.col(landmarks_.size()) = kf.w.col(kf.visible.size());
+      EStep(t);
+      Eigen::MatrixXd after = Eigen::MatrixXd::Zero(n, landmarks_.size() + 1);
+      for (size_t q = 0; q < kf.visible.size(); ++q) after.col(kf.visible[q]) = kf.w.col(q);
+      if (n > 0) after.col(landmarks_.size()) = kf.w.col(kf.visible.size());
+      if (n > 0) weight_change = std::max(weight_change, (after - before).cwiseAbs().maxCoeff());
+    }
+    UpdateClassPosteriors();
+    std::vector<Eigen::Vector3d> before_points;
+    std::vector<Eigen::Vector3d> before_poses;
+    for (const auto& l : landmarks_) before_points.push_back(l.position);
+    for (const auto& kf : keyframes_) before_poses.push_back(kf.T_world_robot.t);
+    last_cost_ = MStep();
+    double moved = 0.0;
+    for (size_t j = 0; j < landmarks_.size(); ++j) {
+      moved = std::max(moved, (landmarks_[j].position - before_points[j]).norm());
+    }
+    for (size_t t = 0; t < keyframes_.size(); ++t) {
+      moved = std::max(moved, (keyframes_[t].T_world_robot.t - before_poses[t]).norm());
+    }
+    if (weight_change < params_.weight_tolerance && moved < params_.state_tolerance_m) {
+      last_converged_ = true;
+      break;
+    }
+  }
+  return Results();
+}
+
+SemanticSlamResults SemanticSlam::Results() const {
+  SemanticSlamResults r;
+  for (const auto& kf : keyframes_) r.poses.push_back(kf.T_world_robot);
+  for (const auto& l : landmarks_) {
+    LandmarkEstimate e;
+    e.position = l.position;
+    e.class_posterior = Softmax(l.class_log_posterior);
+    e.class_posterior.maxCoeff(&e.class_id);
+    r.landmarks.push_back(std::move(e));
+  }
+  for (const auto& kf : keyframes_) {
+    std::vector<int> best(kf.detections.size(), -1);
+    for (size_t k = 0; k < kf.detections.size(); ++k) {
+      int col = 0;
+      kf.w.row(k).maxCoeff(&col);
+      if (col < static_cast<int>(kf.visible.size())) best[k] = kf.visible[col];
+      for (size_t q = 0; q < kf.visible.size(); ++q) {
+        r.landmarks[kf.visible[q]].support += kf.w(k, q);
+      }
+      if (best[k] >= 0) ++r.landmarks[best[k]].detections;
+    }
+    r.most_likely.push_back(std::move(best));
+  }
+  r.em_iterations = last_iterations_;
+  r.converged = last_converged_;
+  r.e_steps = e_steps_;
+  r.approximate_e_steps = approximate_e_steps_;
+  r.cost = last_cost_;
+  return r;
+}
+
+}  // namespace rendezvous::association

@@ -1,0 +1,89 @@
+#include "rendezvous/association/semantic_slam.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "rendezvous/association/synthetic_scene.h"
+#include "rendezvous/interfaces/errors.h"
+
+namespace rendezvous::association {
+namespace {
+
+TEST(SemanticSlamParams, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(SemanticSlamParams{}.IsValid(&why)) << why;
+}
+
+TEST(SemanticSlamParams, FromParamsNamesBadFields) {
+  const SemanticSlamParams p = SemanticSlamParams::FromParams(
+      ParamNode::Parse("method: hard\nmax_em_iterations: 5\ne_step: {max_exact_size: 8}"));
+  EXPECT_EQ(p.method, Method::kHard);
+  EXPECT_EQ(p.max_em_iterations, 5);
+  EXPECT_EQ(p.e_step.max_exact_size, 8);
+  try {
+    SemanticSlamParams::FromParams(ParamNode::Parse("method: soft"));
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("method"), std::string::npos) << e.what();
+  }
+  try {
+    SemanticSlamParams::FromParams(ParamNode::Parse("box_sigma_fraction: 0"));
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("box_sigma_fraction"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(SemanticSlamParams::FromParams(ParamNode::Parse("e_step: {max_exact_size: 0}")),
+               ConfigError);
+  EXPECT_EQ(MethodFromString("em"), Method::kEm);
+  EXPECT_EQ(ToString(Method::kHard), "hard");
+}
+
+TEST(SemanticSlam, CleanSceneRecoversEveryObject) {
+  synthetic::SceneParams sp;
+  sp.false_positives = 0.0;
+  sp.class_correct = 1.0;
+  sp.detection_probability = 1.0;
+  sp.odometry_sigma_t_m = 0.01;
+  sp.odometry_sigma_r_rad = 0.002;
+  sp.pairs = 0;
+  sp.singles = 4;
+  const synthetic::Scene scene = synthetic::MakeScene(sp);
+  for (Method method : {Method::kEm, Method::kHard}) {
+    SemanticSlamParams params;
+    params.method = method;
+    const SemanticSlamResults r = synthetic::RunScene(scene, params);
+    const synthetic::Metrics m = synthetic::Evaluate(scene, r);
+    EXPECT_EQ(m.estimated_landmarks, 4) << ToString(method);
+    EXPECT_EQ(m.matched, 4) << ToString(method);
+    EXPECT_LT(m.position_rmse_m, 0.15) << ToString(method);
+    EXPECT_GT(m.association_accuracy, 0.95) << ToString(method);
+    for (const auto& l : r.landmarks) EXPECT_EQ(l.class_posterior.size(), 3);
+  }
+}
+
+TEST(SemanticSlam, BadInputIsNamed) {
+  const synthetic::Scene scene = synthetic::MakeScene({});
+  SemanticSlam slam(scene.camera, scene.model);
+  Detection d;
+  d.box_size_px = Eigen::Vector2d(10, 10);
+  d.class_id = 7;
+  EXPECT_THROW(slam.AddKeyframe(Pose3(), Matrix6::Identity(), {d}), ValueError);
+  d.class_id = 0;
+  slam.AddKeyframe(Pose3(), Matrix6::Identity(), {d});
+  Matrix6 info = Matrix6::Identity();
+  info(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(slam.AddKeyframe(Pose3(), info, {}), ValueError);
+  info = -Matrix6::Identity();
+  EXPECT_THROW(slam.AddKeyframe(Pose3(), info, {}), ValueError);
+  EXPECT_EQ(slam.num_keyframes(), 1u);
+  SemanticSlamParams bad;
+  bad.max_em_iterations = 0;
+  EXPECT_THROW(SemanticSlam(scene.camera, scene.model, bad), ConfigError);
+  DetectorModel wrong = scene.model;
+  wrong.confusion.resize(2, 3);
+  EXPECT_THROW(SemanticSlam(scene.camera, wrong), ConfigError);
+}
+
+}  // namespace
+}  // namespace rendezvous::association

@@ -13,7 +13,7 @@
 namespace rendezvous::association {
 namespace {
 
-double ScoreDensity(double score, bool correct) { return correct ? 2.0 * score : 2.0 * (1 - score); }
+double ScoreDensity(double score, bool correct) { return correct ? 0.5 + score : 1.5 - score; }
 
 void CheckClass(const DetectorModel& model, int detected) {
   if (detected < 0 || detected >= model.num_classes()) {
@@ -95,7 +95,8 @@ bool EStepParams::IsValid(std::string* why) const {
 }
 
 EStepParams EStepParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"gate_chi2", "new_landmark_chi2", "max_exact_size", "approximate_assignments"});
+  n.RequireOnlyKeys(
+      {"gate_chi2", "new_landmark_chi2", "max_exact_size", "approximate_assignments"});
   EStepParams p;
   p.gate_chi2 = n.GetDouble("gate_chi2", p.gate_chi2);
   p.new_landmark_chi2 = n.GetDouble("new_landmark_chi2", p.new_landmark_chi2);
@@ -166,8 +167,7 @@ KeyframeWeights ComputeKeyframeWeights(const Eigen::MatrixXd& a, const Eigen::Ve
   return out;
 }
 
-double GaussianDensity2(const Eigen::Vector2d& residual, const Eigen::Matrix2d& cov,
-                        double* chi2) {
+double GaussianDensity2(const Eigen::Vector2d& residual, const Eigen::Matrix2d& cov, double* chi2) {
   const double det = cov.determinant();
   if (!(det > 0)) throw ValueError("measurement covariance is not positive definite");
   const double d2 = residual.dot(cov.inverse() * residual);

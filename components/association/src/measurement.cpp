@@ -67,8 +67,8 @@ Prediction PredictRangeBearing(const Pose3& T_world_robot, const Eigen::Vector3d
   return out;
 }
 
-Prediction Predict(const Detection& detection, const CameraInfo& camera,
-                   const Pose3& T_world_robot, const Eigen::Vector3d& p_world) {
+Prediction Predict(const Detection& detection, const CameraInfo& camera, const Pose3& T_world_robot,
+                   const Eigen::Vector3d& p_world) {
   return detection.kind == MeasurementKind::kBox ? PredictBox(camera, T_world_robot, p_world)
                                                  : PredictRangeBearing(T_world_robot, p_world);
 }

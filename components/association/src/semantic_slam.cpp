@@ -52,8 +52,8 @@ void CheckInformation(const Matrix6& info) {
 
 }  // namespace
 
-SemanticSlam::SemanticSlam(const CameraInfo& camera, DetectorModel model,
-                           SemanticSlamParams params, const Pose3& T_world_first)
+SemanticSlam::SemanticSlam(const CameraInfo& camera, DetectorModel model, SemanticSlamParams params,
+                           const Pose3& T_world_first)
     : camera_(camera),
       model_(std::move(model)),
       params_(std::move(params)),
@@ -150,15 +150,28 @@ void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::V
   for (size_t k = 0; k < n; ++k) {
     const Detection& d = kf.detections[k];
     const Eigen::Matrix2d& cov = kf.covariance[k];
-    // The new/clutter likelihood: a landmark's density at the new-landmark distance.
-    (*c)[k] = std::exp(-0.5 * e.new_landmark_chi2) / (2 * M_PI * std::sqrt(cov.determinant())) *
+    const double sl2 = params_.landmark_sigma_m * params_.landmark_sigma_m;
+    // The new/clutter likelihood: a landmark's density at the new-landmark distance, with the
+    // landmark uncertainty at the detection's depth (range-bearing: at its range).
+    Eigen::Matrix2d cov_new = cov;
+    if (d.kind == MeasurementKind::kBox) {
+      const double depth = std::isfinite(d.depth_m) ? d.depth_m : params_.default_depth_m;
+      cov_new(0, 0) += sl2 * camera_.fx() * camera_.fx() / (depth * depth);
+      cov_new(1, 1) += sl2 * camera_.fy() * camera_.fy() / (depth * depth);
+    } else {
+      cov_new(0, 0) += sl2;
+      cov_new(1, 1) += sl2 / std::max(d.z[0] * d.z[0], 1e-6);
+    }
+    (*c)[k] = std::exp(-0.5 * e.new_landmark_chi2) / (2 * M_PI * std::sqrt(cov_new.determinant())) *
               model_.ClutterLikelihood(d.score);
     for (size_t q = 0; q < kf.visible.size(); ++q) {
       const Landmark& l = landmarks_[kf.visible[q]];
       const Prediction pr = Predict(d, camera_, kf.T_world_robot, l.position);
       if (!pr.valid) continue;
       double chi2 = 0.0;
-      const double g = GaussianDensity2(Residual(d, pr.h), cov, &chi2);
+      const Eigen::Matrix2d innovation =
+          cov + sl2 / std::max(1.0, l.support) * pr.J_h_landmark * pr.J_h_landmark.transpose();
+      const double g = GaussianDensity2(Residual(d, pr.h), innovation, &chi2);
       if (chi2 > e.gate_chi2) continue;
       // p(s_k | x_t, l_j) = p(class) p(score | class) p(box | x, l) (Sec. III-C), the latent
       // class summed over its posterior.
@@ -209,13 +222,19 @@ void SemanticSlam::AssociateHard(size_t keyframe) {
 }
 
 void SemanticSlam::UpdateClassPosteriors() {
-  for (auto& l : landmarks_) l.class_log_posterior.setZero(model_.num_classes());
+  for (auto& l : landmarks_) {
+    l.class_log_posterior.setZero(model_.num_classes());
+    l.support = 0.0;
+  }
   for (const auto& kf : keyframes_) {
     for (size_t k = 0; k < kf.detections.size(); ++k) {
       const Eigen::VectorXd ll = model_.ClassLogLikelihoods(kf.detections[k].class_id);
       for (size_t q = 0; q < kf.visible.size(); ++q) {
         const double w = kf.w(k, q);
-        if (w > 0) landmarks_[kf.visible[q]].class_log_posterior += w * ll;
+        if (w > 0) {
+          landmarks_[kf.visible[q]].class_log_posterior += w * ll;
+          landmarks_[kf.visible[q]].support += w;
+        }
       }
     }
   }
@@ -376,6 +395,59 @@ double SemanticSlam::MStep() {
   return cost;
 }
 
+void SemanticSlam::MergeLandmarks() {
+  if (params_.merge_distance_m <= 0) return;
+  const int n = static_cast<int>(landmarks_.size());
+  std::vector<int> target(n);
+  for (int j = 0; j < n; ++j) target[j] = j;
+  auto class_of = [this](int j) {
+    int c = 0;
+    landmarks_[j].class_log_posterior.maxCoeff(&c);
+    return c;
+  };
+  bool any = false;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < j && target[j] == j; ++i) {
+      if (target[i] != i) continue;
+      if ((landmarks_[i].position - landmarks_[j].position).norm() < params_.merge_distance_m &&
+          class_of(i) == class_of(j)) {
+        target[j] = i;
+        any = true;
+      }
+    }
+  }
+  if (!any) return;
+  std::vector<int> index(n, -1);
+  std::vector<Landmark> kept;
+  for (int j = 0; j < n; ++j) {
+    if (target[j] != j) continue;
+    index[j] = static_cast<int>(kept.size());
+    kept.push_back(landmarks_[j]);
+  }
+  for (auto& kf : keyframes_) {
+    std::vector<int> visible;
+    std::vector<int> column_of(kept.size(), -1);
+    const int old_cols = static_cast<int>(kf.visible.size());
+    Eigen::MatrixXd w = Eigen::MatrixXd::Zero(kf.w.rows(), old_cols + 1);
+    for (int q = 0; q < old_cols; ++q) {
+      const int to = index[target[kf.visible[q]]];
+      if (column_of[to] < 0) {
+        column_of[to] = static_cast<int>(visible.size());
+        visible.push_back(to);
+      }
+      w.col(column_of[to]) += kf.w.col(q);
+    }
+    const int cols = static_cast<int>(visible.size());
+    Eigen::MatrixXd merged(kf.w.rows(), cols + 1);
+    merged.leftCols(cols) = w.leftCols(cols);
+    merged.col(cols) = kf.w.col(old_cols);
+    kf.w = std::move(merged);
+    kf.visible = std::move(visible);
+  }
+  landmarks_ = std::move(kept);
+  UpdateClassPosteriors();
+}
+
 SemanticSlamResults SemanticSlam::Solve(size_t window) {
   if (keyframes_.empty()) return Results();
   last_converged_ = false;
@@ -383,6 +455,7 @@ SemanticSlamResults SemanticSlam::Solve(size_t window) {
   if (params_.method == Method::kHard) {
     last_cost_ = MStep();
     UpdateClassPosteriors();
+    MergeLandmarks();
     last_iterations_ = 1;
     last_converged_ = true;
     return Results();
@@ -410,6 +483,13 @@ SemanticSlamResults SemanticSlam::Solve(size_t window) {
     for (const auto& l : landmarks_) before_points.push_back(l.position);
     for (const auto& kf : keyframes_) before_poses.push_back(kf.T_world_robot.t);
     last_cost_ = MStep();
+    MergeLandmarks();
+    // A merge changes the weights: not converged this round.
+    if (landmarks_.size() != before_points.size()) {
+      weight_change = std::numeric_limits<double>::infinity();
+      before_points.clear();
+      for (const auto& l : landmarks_) before_points.push_back(l.position);
+    }
     double moved = 0.0;
     for (size_t j = 0; j < landmarks_.size(); ++j) {
       moved = std::max(moved, (landmarks_[j].position - before_points[j]).norm());

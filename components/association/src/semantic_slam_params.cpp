@@ -26,6 +26,12 @@ bool SemanticSlamParams::IsValid(std::string* why) const {
   if (!(min_box_sigma_px >= 0) || !std::isfinite(min_box_sigma_px)) {
     return fail("min_box_sigma_px: must be >= 0");
   }
+  if (!(landmark_sigma_m >= 0) || !std::isfinite(landmark_sigma_m)) {
+    return fail("landmark_sigma_m: must be >= 0");
+  }
+  if (!(merge_distance_m >= 0) || !std::isfinite(merge_distance_m)) {
+    return fail("merge_distance_m: must be >= 0");
+  }
   if (!positive(default_depth_m)) return fail("default_depth_m: must be > 0");
   if (!(new_landmark_probability > 0 && new_landmark_probability <= 1)) {
     return fail("new_landmark_probability: must be in (0, 1]");
@@ -43,15 +49,17 @@ bool SemanticSlamParams::IsValid(std::string* why) const {
 
 SemanticSlamParams SemanticSlamParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"method", "e_step", "box_sigma_fraction", "min_box_sigma_px",
-                     "default_depth_m", "new_landmark_probability", "max_em_iterations",
-                     "weight_tolerance", "state_tolerance_m", "max_solver_iterations",
-                     "min_weight", "landmark_prior_sigma_m", "planar_height_sigma_m",
-                     "first_pose_sigma"});
+                     "landmark_sigma_m", "merge_distance_m", "default_depth_m",
+                     "new_landmark_probability", "max_em_iterations", "weight_tolerance",
+                     "state_tolerance_m", "max_solver_iterations", "min_weight",
+                     "landmark_prior_sigma_m", "planar_height_sigma_m", "first_pose_sigma"});
   SemanticSlamParams p;
   p.method = MethodFromString(n.GetString("method", ToString(p.method)), n.Where("method"));
   p.e_step = EStepParams::FromParams(n.Section("e_step"));
   p.box_sigma_fraction = n.GetDouble("box_sigma_fraction", p.box_sigma_fraction);
   p.min_box_sigma_px = n.GetDouble("min_box_sigma_px", p.min_box_sigma_px);
+  p.landmark_sigma_m = n.GetDouble("landmark_sigma_m", p.landmark_sigma_m);
+  p.merge_distance_m = n.GetDouble("merge_distance_m", p.merge_distance_m);
   p.default_depth_m = n.GetDouble("default_depth_m", p.default_depth_m);
   p.new_landmark_probability = n.GetDouble("new_landmark_probability", p.new_landmark_probability);
   p.max_em_iterations = static_cast<int>(n.GetInt("max_em_iterations", p.max_em_iterations));

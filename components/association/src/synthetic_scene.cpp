@@ -77,8 +77,8 @@ Scene MakeScene(const SceneParams& p) {
       d.z = uv + p.box_sigma_fraction * side * Eigen::Vector2d(gauss(rng), gauss(rng));
       const int cls = scene.objects[o].class_id;
       if (p.num_classes > 1 && uniform(rng) > p.class_correct) {
-        d.class_id = (cls + 1 + static_cast<int>(uniform(rng) * (p.num_classes - 1))) %
-                     p.num_classes;
+        d.class_id =
+            (cls + 1 + static_cast<int>(uniform(rng) * (p.num_classes - 1))) % p.num_classes;
         d.score = 0.2 + 0.5 * uniform(rng);
       } else {
         d.class_id = cls;
@@ -104,8 +104,8 @@ Scene MakeScene(const SceneParams& p) {
   return scene;
 }
 
-SemanticSlamResults RunScene(const Scene& scene, const SemanticSlamParams& params,
-                             int solve_every, size_t window) {
+SemanticSlamResults RunScene(const Scene& scene, const SemanticSlamParams& params, int solve_every,
+                             size_t window) {
   SemanticSlam slam(scene.camera, scene.model, params, scene.keyframes.front().T_world_robot);
   for (size_t t = 0; t < scene.keyframes.size(); ++t) {
     const Keyframe& kf = scene.keyframes[t];

@@ -38,8 +38,8 @@ Eigen::Matrix<double, 2, 3> NumericPointJacobian(const F& h, const Eigen::Vector
 
 TEST(Measurement, BoxJacobiansMatchNumericalDifferentiation) {
   const CameraInfo cam = TestCamera();
-  const Pose3 T = Pose3::FromQuaternion(Eigen::Quaterniond(0.9, 0.1, -0.2, 0.3),
-                                        Eigen::Vector3d(1, -2, 0.3));
+  const Pose3 T =
+      Pose3::FromQuaternion(Eigen::Quaterniond(0.9, 0.1, -0.2, 0.3), Eigen::Vector3d(1, -2, 0.3));
   const Eigen::Vector3d p = T * Eigen::Vector3d(4, 0.5, 0.6);
   const Prediction pr = PredictBox(cam, T, p);
   ASSERT_TRUE(pr.valid);

@@ -30,8 +30,7 @@ TEST(Permanent, MatchesBruteForceOnSquareAndRectangular) {
     for (int cols = std::max(rows, 1); cols <= 7; ++cols) {
       const Eigen::MatrixXd a = RandomMatrix(rows, cols, &rng);
       const double expected = BrutePermanent(a);
-      EXPECT_NEAR(Permanent(a), expected, 1e-10 * std::max(1.0, expected))
-          << rows << " x " << cols;
+      EXPECT_NEAR(Permanent(a), expected, 1e-10 * std::max(1.0, expected)) << rows << " x " << cols;
     }
   }
 }

@@ -62,6 +62,36 @@ TEST(SemanticSlam, CleanSceneRecoversEveryObject) {
   }
 }
 
+// Two objects of one class 0.7 m apart (and two others), noisy odometry, misses, false
+// positives and class confusion: hard decisions made on the drifting estimate stick, EM's
+// weights are revised as the map settles. Averaged over seeds (one scene can go either way).
+TEST(SemanticSlam, EmBeatsHardAssociationOnCloseSameClassObjects) {
+  double rmse[2] = {0, 0}, accuracy[2] = {0, 0};
+  const int seeds = 3;
+  for (uint32_t seed = 1; seed <= seeds; ++seed) {
+    synthetic::SceneParams sp;
+    sp.seed = seed;
+    sp.pairs = 1;
+    sp.singles = 2;
+    const synthetic::Scene scene = synthetic::MakeScene(sp);
+    for (int m = 0; m < 2; ++m) {
+      SemanticSlamParams params;
+      params.method = m == 0 ? Method::kEm : Method::kHard;
+      params.box_sigma_fraction = sp.box_sigma_fraction;
+      const synthetic::Metrics metrics =
+          synthetic::Evaluate(scene, synthetic::RunScene(scene, params, 5));
+      EXPECT_EQ(metrics.matched, 4) << "seed " << seed << " " << ToString(params.method);
+      rmse[m] += metrics.position_rmse_m / seeds;
+      accuracy[m] += metrics.association_accuracy / seeds;
+    }
+  }
+  EXPECT_LT(rmse[0], rmse[1]);
+  EXPECT_GT(accuracy[0], accuracy[1]);
+  std::printf(
+      "mean landmark RMSE em %.3f m, hard %.3f m; association accuracy em %.3f, hard %.3f\n",
+      rmse[0], rmse[1], accuracy[0], accuracy[1]);
+}
+
 TEST(SemanticSlam, BadInputIsNamed) {
   const synthetic::Scene scene = synthetic::MakeScene({});
   SemanticSlam slam(scene.camera, scene.model);

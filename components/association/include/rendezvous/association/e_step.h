@@ -16,7 +16,8 @@ struct DetectorModel {
   /// confusion(d, c) = p(class d detected | true class c): C x C, columns sum to 1.
   Eigen::MatrixXd confusion;
   /// Score model (true: used; false: the score is ignored). The score density on [0, 1] is
-  /// 2 s when the detected class is the true one and 2 (1 - s) otherwise, and for clutter.
+  /// 0.5 + s when the detected class is the true one and 1.5 - s otherwise and for clutter:
+  /// high scores favour the right class, and no score rules anything out.
   bool use_score = true;
 
   /// C classes, each detected as itself with probability `correct` and as each other class

@@ -49,8 +49,8 @@ Prediction PredictBox(const CameraInfo& camera, const Pose3& T_world_robot,
 /// (range, bearing) of p_world in the x-y plane of the robot frame.
 Prediction PredictRangeBearing(const Pose3& T_world_robot, const Eigen::Vector3d& p_world);
 /// The one that fits the detection's kind.
-Prediction Predict(const Detection& detection, const CameraInfo& camera,
-                   const Pose3& T_world_robot, const Eigen::Vector3d& p_world);
+Prediction Predict(const Detection& detection, const CameraInfo& camera, const Pose3& T_world_robot,
+                   const Eigen::Vector3d& p_world);
 
 /// z - h, with a bearing difference wrapped to (-pi, pi].
 Eigen::Vector2d Residual(const Detection& detection, const Eigen::Vector2d& h);

@@ -13,7 +13,8 @@ inline constexpr int kMaxPermanentColumns = 30;
 /// per(A) of an n x m matrix with n <= m: the sum over all one-to-one maps pi of rows to
 /// columns of prod_i A(i, pi(i)) (Bowman et al. ICRA 2017, footnote 2). Ryser's inclusion-
 /// exclusion formula, generalised to rectangular matrices,
-///   per(A) = sum_{S subset of columns, |S| <= n} (-1)^(n-|S|) C(m-|S|, n-|S|) prod_i sum_{j in S} A(i, j),
+///   per(A) = sum_{S subset of columns, |S| <= n} (-1)^(n-|S|) C(m-|S|, n-|S|) prod_i sum_{j in S}
+///   A(i, j),
 /// visiting the subsets in Gray-code order so each row sum changes by one entry: O(2^m n).
 /// per of a 0 x m matrix is 1. Throws ValueError for n > m, m > kMaxPermanentColumns or a
 /// non-finite entry.
@@ -45,7 +46,7 @@ Eigen::MatrixXd AssociationMarginals(const Eigen::MatrixXd& a, const Eigen::Vect
 /// association of non-zero probability; for blocks too large for the exact 2^L sum.
 /// `num_found` receives how many associations were summed. Throws as AssociationMarginals and
 /// for k < 1.
-Eigen::MatrixXd KBestAssociationMarginals(const Eigen::MatrixXd& a, const Eigen::VectorXd& c,
-                                          int k, int* num_found = nullptr);
+Eigen::MatrixXd KBestAssociationMarginals(const Eigen::MatrixXd& a, const Eigen::VectorXd& c, int k,
+                                          int* num_found = nullptr);
 
 }  // namespace rendezvous::association

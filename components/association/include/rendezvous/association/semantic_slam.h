@@ -32,6 +32,16 @@ struct SemanticSlamParams {
   /// Sigma of a box centre per image axis as a fraction of the box's width / height.
   double box_sigma_fraction = 0.1;
   double min_box_sigma_px = 1.0;  ///< floor of that sigma, pixels
+  /// Uncertainty of a landmark's position in the gate and the E step's likelihoods, metres:
+  /// the innovation covariance is R + sigma^2 / max(1, support) J_l J_l^T (J_l: the
+  /// prediction's Jacobian with respect to the landmark; support: the sum of its weights), so a
+  /// landmark seen from one view (its depth from one noisy depth reading) still gates with its
+  /// next detections, and a well-observed one is as sharp as its measurements. The M step uses
+  /// R alone.
+  double landmark_sigma_m = 0.3;
+  /// After each M step, two landmarks of one class closer than this become one (their weights
+  /// add up): duplicates started before the map had settled. 0: never. Metres.
+  double merge_distance_m = 0.25;
   /// Depth of a new landmark along its ray when the detection carries none, metres.
   double default_depth_m = 5.0;
   /// "em": a detection inside some gate still starts a new landmark when its new/clutter
@@ -57,10 +67,10 @@ struct SemanticSlamParams {
 
 struct LandmarkEstimate {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world frame, metres
-  int class_id = 0;                ///< argmax of the class posterior
-  Eigen::VectorXd class_posterior;  ///< p(class | detections, weights)
-  double support = 0.0;            ///< sum of the weights of every detection on it
-  int detections = 0;              ///< detections whose most likely association it is
+  int class_id = 0;                                    ///< argmax of the class posterior
+  Eigen::VectorXd class_posterior;                     ///< p(class | detections, weights)
+  double support = 0.0;  ///< sum of the weights of every detection on it
+  int detections = 0;    ///< detections whose most likely association it is
 };
 
 struct SemanticSlamResults {
@@ -69,11 +79,11 @@ struct SemanticSlamResults {
   /// Per keyframe, per detection: the most likely landmark, or -1 (new landmark or clutter
   /// with no landmark of its own, i.e. clutter).
   std::vector<std::vector<int>> most_likely;
-  int em_iterations = 0;      ///< E-M rounds of the last Solve
-  bool converged = false;     ///< the last Solve met the tolerances before max_em_iterations
-  int e_steps = 0;            ///< keyframe E steps computed so far
+  int em_iterations = 0;        ///< E-M rounds of the last Solve
+  bool converged = false;       ///< the last Solve met the tolerances before max_em_iterations
+  int e_steps = 0;              ///< keyframe E steps computed so far
   int approximate_e_steps = 0;  ///< of which at least one block used the approximation
-  double cost = 0.0;          ///< the M step's final objective (Eq. 7, negative log)
+  double cost = 0.0;            ///< the M step's final objective (Eq. 7, negative log)
 };
 
 /// One robot's semantic map. Keyframes come in order: the first fixes the world frame at
@@ -120,6 +130,7 @@ class SemanticSlam {
     Eigen::Vector3d prior;
     bool planar = false;
     Eigen::VectorXd class_log_posterior;
+    double support = 0.0;  // sum of the weights of the detections on it
   };
 
   void EStep(size_t keyframe);
@@ -128,6 +139,8 @@ class SemanticSlam {
   void PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::VectorXd* c) const;
   std::vector<int> VisibleLandmarks(const Keyframe& kf) const;
   void UpdateClassPosteriors();
+  /// Merges landmarks closer than merge_distance_m with the same most likely class.
+  void MergeLandmarks();
   double MStep();
   /// The M step's objective at (poses, points); with `h` and `g`, also the Gauss-Newton
   /// normal equations' triplets and gradient.

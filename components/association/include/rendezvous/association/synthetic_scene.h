@@ -11,8 +11,8 @@
 namespace rendezvous::association::synthetic {
 
 struct SceneParams {
-  int keyframes = 80;               ///< along one lap of the circle
-  double circle_radius_m = 8.0;     ///< the robot's path around the objects' cluster
+  int keyframes = 80;            ///< along one lap of the circle
+  double circle_radius_m = 8.0;  ///< the robot's path around the objects' cluster
   int num_classes = 3;
   /// Objects: `pairs` pairs of one class `pair_separation_m` apart, and `singles` others,
   /// all within `cluster_radius_m` of the circle's centre.
@@ -60,7 +60,7 @@ SemanticSlamResults RunScene(const Scene& scene, const SemanticSlamParams& param
 
 struct Metrics {
   int true_landmarks = 0;
-  int estimated_landmarks = 0;  ///< with at least min_detections most-likely detections
+  int estimated_landmarks = 0;   ///< with at least min_detections most-likely detections
   int landmark_count_error = 0;  ///< |estimated - true|
   int matched = 0;               ///< one-to-one matches within max_match_m
   double position_rmse_m = 0.0;  ///< over the matched landmarks

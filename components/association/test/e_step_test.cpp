@@ -81,7 +81,8 @@ TEST(EStep, ClassPosteriorDecidesBetweenEqualGeometry) {
   Eigen::MatrixXd a(1, 2);
   a << chair, table;
   const KeyframeWeights w = ComputeKeyframeWeights(a, Eigen::VectorXd::Constant(1, 1e-3));
-  EXPECT_GT(w.w(0, 0), 0.9);
+  EXPECT_GT(w.w(0, 0), 0.85);
+  EXPECT_GT(w.w(0, 0), 10 * w.w(0, 1));
 }
 
 TEST(EStep, BadInputIsNamed) {

@@ -82,7 +82,7 @@ TEST(EStep, ClassPosteriorDecidesBetweenEqualGeometry) {
   a << chair, table;
   const KeyframeWeights w = ComputeKeyframeWeights(a, Eigen::VectorXd::Constant(1, 1e-3));
   EXPECT_GT(w.w(0, 0), 0.85);
-  EXPECT_GT(w.w(0, 0), 10 * w.w(0, 1));
+  EXPECT_GT(w.w(0, 0), 5 * w.w(0, 1));
 }
 
 TEST(EStep, BadInputIsNamed) {

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <random>
 
 #include "rendezvous/association/synthetic_scene.h"
 #include "rendezvous/interfaces/errors.h"
@@ -90,6 +92,52 @@ TEST(SemanticSlam, EmBeatsHardAssociationOnCloseSameClassObjects) {
   std::printf(
       "mean landmark RMSE em %.3f m, hard %.3f m; association accuracy em %.3f, hard %.3f\n",
       rmse[0], rmse[1], accuracy[0], accuracy[1]);
+}
+
+// A planar robot (MR.CLAM-like) observing point landmarks by range and bearing.
+TEST(SemanticSlam, RangeBearingLandmarksAreMapped) {
+  std::mt19937 rng(4);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const std::vector<Eigen::Vector3d> truth = {{2, 1, 0}, {-1.5, 2, 0}, {0.5, -2.5, 0}};
+  const synthetic::Scene scene = synthetic::MakeScene({});  // for its camera (unused)
+  const DetectorModel model = DetectorModel::Uniform(2, 0.95);
+  for (Method method : {Method::kEm, Method::kHard}) {
+    SemanticSlamParams params;
+    params.method = method;
+    Pose3 previous = Pose3::FromPlanar(4, 0, M_PI / 2);
+    SemanticSlam slam(scene.camera, model, params, previous);
+    Vector6 sigma;
+    sigma << 0.02, 0.02, 1e-3, 1e-3, 1e-3, 0.01;
+    const Matrix6 info = sigma.array().square().inverse().matrix().asDiagonal();
+    for (int t = 0; t < 40; ++t) {
+      const double a = 2 * M_PI * t / 40;
+      const Pose3 T = Pose3::FromPlanar(4 * std::cos(a), 4 * std::sin(a), a + M_PI / 2);
+      Vector6 noise;
+      for (int i = 0; i < 6; ++i) noise[i] = sigma[i] * gauss(rng);
+      const Pose3 odom = (previous.Inverse() * T) * se3::Exp(noise);
+      std::vector<Detection> detections;
+      for (size_t o = 0; o < truth.size(); ++o) {
+        const Eigen::Vector3d p = T.Inverse() * truth[o];
+        Detection d;
+        d.kind = MeasurementKind::kRangeBearing;
+        d.class_id = static_cast<int>(o % 2);
+        d.z = Eigen::Vector2d(p.head<2>().norm() + 0.05 * gauss(rng),
+                              std::atan2(p.y(), p.x()) + 0.02 * gauss(rng));
+        d.covariance = Eigen::Vector2d(0.05 * 0.05, 0.02 * 0.02).asDiagonal();
+        detections.push_back(d);
+      }
+      slam.AddKeyframe(odom, info, detections);
+      previous = T;
+      if (t % 5 == 4) slam.Solve();
+    }
+    const SemanticSlamResults r = slam.Solve();
+    ASSERT_EQ(r.landmarks.size(), truth.size()) << ToString(method);
+    for (size_t o = 0; o < truth.size(); ++o) {
+      double best = 1e9;
+      for (const auto& l : r.landmarks) best = std::min(best, (l.position - truth[o]).norm());
+      EXPECT_LT(best, 0.1) << ToString(method) << " landmark " << o;
+    }
+  }
 }
 
 TEST(SemanticSlam, BadInputIsNamed) {

@@ -80,6 +80,17 @@ size_t SemanticSlam::AddKeyframe(const Pose3& T_prev_this, const Matrix6& inform
     kf.T_prev_this = T_prev_this;
     kf.information = information;
     kf.T_world_robot = keyframes_.back().T_world_robot * T_prev_this;
+    // Right-perturbation propagation: T_this Exp(d) = T_prev Exp(d_prev) T_prev_this Exp(n),
+    // so d = Ad(T_prev_this^-1) d_prev + n, n ~ N(0, information^-1) (pseudo-inverse).
+    const Matrix6 ad = se3::Adjoint(T_prev_this.Inverse());
+    const Eigen::SelfAdjointEigenSolver<Matrix6> eig(information);
+    Vector6 inv = Vector6::Zero();
+    for (int i = 0; i < 6; ++i) {
+      const double e = eig.eigenvalues()[i];
+      if (e > 1e-12 * std::max(1.0, eig.eigenvalues().maxCoeff())) inv[i] = 1.0 / e;
+    }
+    kf.pose_covariance = ad * keyframes_.back().pose_covariance * ad.transpose() +
+                         eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
   }
   kf.detections = detections;
   for (const auto& d : detections) {
@@ -170,7 +181,8 @@ void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::V
       if (!pr.valid) continue;
       double chi2 = 0.0;
       const Eigen::Matrix2d innovation =
-          cov + sl2 / std::max(1.0, l.support) * pr.J_h_landmark * pr.J_h_landmark.transpose();
+          cov + sl2 / std::max(1.0, l.support) * pr.J_h_landmark * pr.J_h_landmark.transpose() +
+          pr.J_h_pose * kf.pose_covariance * pr.J_h_pose.transpose();
       const double g = GaussianDensity2(Residual(d, pr.h), innovation, &chi2);
       if (chi2 > e.gate_chi2) continue;
       // p(s_k | x_t, l_j) = p(class) p(score | class) p(box | x, l) (Sec. III-C), the latent
@@ -390,7 +402,10 @@ double SemanticSlam::MStep() {
     }
     if (!accepted || step_norm < 1e-2 * params_.state_tolerance_m) break;
   }
-  for (int t = 0; t < np; ++t) keyframes_[t].T_world_robot = poses[t];
+  for (int t = 0; t < np; ++t) {
+    keyframes_[t].T_world_robot = poses[t];
+    keyframes_[t].pose_covariance.setZero();
+  }
   for (int j = 0; j < nl; ++j) landmarks_[j].position = points[j];
   return cost;
 }

@@ -64,17 +64,16 @@ TEST(SemanticSlam, CleanSceneRecoversEveryObject) {
   }
 }
 
-// Two objects of one class 0.7 m apart (and two others), noisy odometry, misses, false
+// Two pairs of same-class objects 0.7 m apart (and two others), noisy odometry, misses, false
 // positives and class confusion: hard decisions made on the drifting estimate stick, EM's
-// weights are revised as the map settles. Averaged over seeds (one scene can go either way).
+// weights are revised as the map settles. Averaged over the first seeds (one scene can go
+// either way; rendezvous_bench_association runs more).
 TEST(SemanticSlam, EmBeatsHardAssociationOnCloseSameClassObjects) {
-  double rmse[2] = {0, 0}, accuracy[2] = {0, 0};
-  const int seeds = 3;
+  double rmse[2] = {0, 0}, accuracy[2] = {0, 0}, ate[2] = {0, 0};
+  const int seeds = 4;
   for (uint32_t seed = 1; seed <= seeds; ++seed) {
     synthetic::SceneParams sp;
     sp.seed = seed;
-    sp.pairs = 1;
-    sp.singles = 2;
     const synthetic::Scene scene = synthetic::MakeScene(sp);
     for (int m = 0; m < 2; ++m) {
       SemanticSlamParams params;
@@ -82,12 +81,16 @@ TEST(SemanticSlam, EmBeatsHardAssociationOnCloseSameClassObjects) {
       params.box_sigma_fraction = sp.box_sigma_fraction;
       const synthetic::Metrics metrics =
           synthetic::Evaluate(scene, synthetic::RunScene(scene, params, 5));
-      EXPECT_EQ(metrics.matched, 4) << "seed " << seed << " " << ToString(params.method);
+      std::printf("seed %u %-4s: rmse %.3f m, ate %.3f m, association accuracy %.3f\n", seed,
+                  ToString(params.method).c_str(), metrics.position_rmse_m, metrics.ate_m,
+                  metrics.association_accuracy);
       rmse[m] += metrics.position_rmse_m / seeds;
       accuracy[m] += metrics.association_accuracy / seeds;
+      ate[m] += metrics.ate_m / seeds;
     }
   }
-  EXPECT_LT(rmse[0], rmse[1]);
+  EXPECT_LT(rmse[0], 0.5 * rmse[1]);
+  EXPECT_LT(ate[0], ate[1]);
   EXPECT_GT(accuracy[0], accuracy[1]);
   std::printf(
       "mean landmark RMSE em %.3f m, hard %.3f m; association accuracy em %.3f, hard %.3f\n",

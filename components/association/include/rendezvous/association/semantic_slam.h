@@ -33,11 +33,13 @@ struct SemanticSlamParams {
   double box_sigma_fraction = 0.1;
   double min_box_sigma_px = 1.0;  ///< floor of that sigma, pixels
   /// Uncertainty of a landmark's position in the gate and the E step's likelihoods, metres:
-  /// the innovation covariance is R + sigma^2 / max(1, support) J_l J_l^T (J_l: the
-  /// prediction's Jacobian with respect to the landmark; support: the sum of its weights), so a
-  /// landmark seen from one view (its depth from one noisy depth reading) still gates with its
-  /// next detections, and a well-observed one is as sharp as its measurements. The M step uses
-  /// R alone.
+  /// the innovation covariance is R + sigma^2 / max(1, support) J_l J_l^T + J_x P J_x^T (J_l,
+  /// J_x: the prediction's Jacobians with respect to the landmark and the pose; support: the
+  /// sum of the landmark's weights; P: the odometry covariance accumulated since the last M
+  /// step), so a landmark seen from one view (its depth from one noisy depth reading) still
+  /// gates with its next detections, a well-observed one is as sharp as its measurements, and
+  /// a keyframe placed by odometry alone is gated with its heading's uncertainty. The M step
+  /// uses R alone.
   double landmark_sigma_m = 0.3;
   /// After each M step, two landmarks of one class closer than this become one (their weights
   /// add up): duplicates started before the map had settled. 0: never. Metres.
@@ -120,6 +122,9 @@ class SemanticSlam {
     Pose3 T_world_robot;
     Pose3 T_prev_this;
     Matrix6 information = Matrix6::Zero();
+    /// Covariance of the pose (right perturbation) relative to the last M step's map: the
+    /// odometry since then, propagated; zero after an M step.
+    Matrix6 pose_covariance = Matrix6::Zero();
     std::vector<Detection> detections;
     std::vector<Eigen::Matrix2d> covariance;  // per detection
     std::vector<int> visible;                 // landmark indices, the columns of `w`

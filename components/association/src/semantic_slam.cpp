@@ -356,7 +356,6 @@ double SemanticSlam::MStep() {
   double cost = Evaluate(poses, points, nullptr, nullptr);
   double lambda = 1e-4;
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver;
-  bool analysed = false;
   for (int it = 0; it < params_.max_solver_iterations; ++it) {
     Triplets triplets;
     Eigen::VectorXd g = Eigen::VectorXd::Zero(dim);
@@ -369,10 +368,9 @@ double SemanticSlam::MStep() {
     for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
       Eigen::SparseMatrix<double> damped = h;
       for (int i = 0; i < dim; ++i) damped.coeffRef(i, i) += lambda * (diag[i] + 1e-9);
-      if (!analysed) {
-        solver.analyzePattern(damped);
-        analysed = true;
-      }
+      // The pattern can change between iterations (a factor whose landmark fell behind the
+      // camera is left out), never between damping attempts.
+      if (attempt == 0) solver.analyzePattern(damped);
       solver.factorize(damped);
       if (solver.info() != Eigen::Success) {
         lambda *= 10;

@@ -97,6 +97,24 @@ TEST(SemanticSlam, EmBeatsHardAssociationOnCloseSameClassObjects) {
       rmse[0], rmse[1], accuracy[0], accuracy[1]);
 }
 
+TEST(SemanticSlam, ApproximateEStepsAreCounted) {
+  synthetic::SceneParams sp;
+  sp.keyframes = 20;
+  sp.false_positives = 0.0;
+  const synthetic::Scene scene = synthetic::MakeScene(sp);
+  SemanticSlamParams params;
+  params.box_sigma_fraction = sp.box_sigma_fraction;
+  const SemanticSlamResults exact = synthetic::RunScene(scene, params);
+  EXPECT_EQ(exact.approximate_e_steps, 0);
+  EXPECT_GT(exact.e_steps, 20);
+  params.e_step.max_exact_size = 1;  // every block with two or more landmarks: K-best
+  const SemanticSlamResults approx = synthetic::RunScene(scene, params);
+  EXPECT_GT(approx.approximate_e_steps, 0);
+  EXPECT_LE(approx.approximate_e_steps, approx.e_steps);
+  ASSERT_EQ(approx.most_likely.size(), scene.keyframes.size());
+  EXPECT_GE(approx.em_iterations, 1);
+}
+
 // A planar robot (MR.CLAM-like) observing point landmarks by range and bearing.
 TEST(SemanticSlam, RangeBearingLandmarksAreMapped) {
   std::mt19937 rng(4);

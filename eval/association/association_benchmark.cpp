@@ -33,12 +33,15 @@ struct BenchOptions {
   int seeds = 10;   ///< synthetic scenes per method
   int keyframes = 80;
   bool quick = false;
+  assoc::synthetic::SceneParams scene;  ///< keyframes and seed are set per run
   std::string json_path;
 };
 
 std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* o) {
   CLI::App app("", kProgram);
-  cli::Describe(&app, std::string(kProgram) + " [--runs 1000] [--seeds 10] [--quick] [--json OUT]",
+  cli::Describe(&app,
+                std::string(kProgram) +
+                    " [--runs 1000] [--seeds 10] [--pair-separation 0.7] [--quick] [--json OUT]",
                 "E-step time for 8 detections x 8 landmarks (median, ms), and EM against hard\n"
                 "association on synthetic ambiguous scenes (Bowman et al. ICRA 2017).",
                 "Tables go to stdout, progress to stderr. Exits 0 after printing the numbers "
@@ -52,6 +55,25 @@ std::optional<int> ParseArgs(int argc, char** argv, BenchOptions* o) {
   app.add_option("--keyframes", o->keyframes, "keyframes per scene (default 80)")
       ->option_text("N")
       ->check(CLI::Range(2, 100000));
+  app.add_option("--pair-separation", o->scene.pair_separation_m,
+                 "distance of the two objects of a same-class pair, metres (default 0.7)")
+      ->option_text("M")
+      ->check(cli::kFinite & CLI::PositiveNumber);
+  app.add_option("--pairs", o->scene.pairs, "same-class pairs per scene (default 2)")
+      ->option_text("N")
+      ->check(CLI::Range(0, 100));
+  app.add_option("--false-positives", o->scene.false_positives,
+                 "false positives per keyframe, Poisson mean (default 0.3)")
+      ->option_text("X")
+      ->check(cli::kFinite & CLI::NonNegativeNumber);
+  app.add_option("--odometry-sigma-r", o->scene.odometry_sigma_r_rad,
+                 "odometry yaw noise per keyframe, radians (default 0.01)")
+      ->option_text("RAD")
+      ->check(cli::kFinite & CLI::NonNegativeNumber);
+  app.add_option("--class-correct", o->scene.class_correct,
+                 "probability that a detection has the true class (default 0.9)")
+      ->option_text("P")
+      ->check(CLI::Range(0.01, 1.0));
   app.add_flag("--quick", o->quick, "100 runs, 2 scenes of 40 keyframes (the smoke test)");
   app.add_option("--json", o->json_path, "write the results to this JSON file")
       ->option_text("OUT.json");
@@ -157,7 +179,7 @@ int Main(int argc, char** argv) {
   // (b) Synthetic ambiguous scenes.
   std::vector<SceneRun> runs;
   for (int s = 0; s < o.seeds; ++s) {
-    assoc::synthetic::SceneParams sp;
+    assoc::synthetic::SceneParams sp = o.scene;
     sp.seed = static_cast<uint32_t>(s + 1);
     sp.keyframes = o.keyframes;
     const assoc::synthetic::Scene scene = assoc::synthetic::MakeScene(sp);
@@ -183,7 +205,7 @@ int Main(int argc, char** argv) {
   }
   Json scenes = Json::object();
   if (!runs.empty()) {
-    const assoc::synthetic::SceneParams sp;
+    const assoc::synthetic::SceneParams& sp = o.scene;
     std::printf(
         "Synthetic scenes: %d keyframes on a %g m circle, %d same-class pairs %g m apart + %d "
         "objects,\nodometry %g m / %g rad per keyframe, detection %g, class correct %g, %g false "
@@ -230,6 +252,14 @@ int Main(int argc, char** argv) {
     Json per = Json::array();
     for (const auto& r : runs) per.push_back(MetricsJson(r));
     scenes["keyframes"] = o.keyframes;
+    scenes["pairs"] = sp.pairs;
+    scenes["pair_separation_m"] = sp.pair_separation_m;
+    scenes["singles"] = sp.singles;
+    scenes["odometry_sigma_t_m"] = sp.odometry_sigma_t_m;
+    scenes["odometry_sigma_r_rad"] = sp.odometry_sigma_r_rad;
+    scenes["detection_probability"] = sp.detection_probability;
+    scenes["class_correct"] = sp.class_correct;
+    scenes["false_positives_per_keyframe"] = sp.false_positives;
     scenes["seeds"] = o.seeds;
     scenes["mean"] = summary;
     scenes["runs"] = per;

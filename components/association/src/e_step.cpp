@@ -114,7 +114,9 @@ EStepParams EStepParams::FromParams(const ParamNode& n) {
 KeyframeWeights ComputeKeyframeWeights(const Eigen::MatrixXd& a, const Eigen::VectorXd& c,
                                        const EStepParams& params) {
   std::string why;
-  if (!params.IsValid(&why)) throw ConfigError("e_step." + why.substr(0, why.find(':')), why);
+  if (!params.IsValid(&why)) {
+    throw ConfigError("e_step." + why.substr(0, why.find(':')), why.substr(why.find(':') + 2));
+  }
   const int n = static_cast<int>(a.rows());
   const int l = static_cast<int>(a.cols());
   if (c.size() != n) {

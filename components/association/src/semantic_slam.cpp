@@ -60,7 +60,7 @@ SemanticSlam::SemanticSlam(const CameraInfo& camera, DetectorModel model, Semant
       T_world_first_(T_world_first) {
   std::string why;
   if (!params_.IsValid(&why)) {
-    throw ConfigError("association." + why.substr(0, why.find(':')), why);
+    throw ConfigError("association." + why.substr(0, why.find(':')), why.substr(why.find(':') + 2));
   }
   if (!camera_.IsValid(&why)) throw ConfigError("camera", why);
   if (!model_.IsValid(&why)) throw ConfigError("detector_model", why);

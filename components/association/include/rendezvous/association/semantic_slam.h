@@ -78,8 +78,8 @@ struct LandmarkEstimate {
 struct SemanticSlamResults {
   std::vector<Pose3> poses;  ///< T_world_robot per keyframe
   std::vector<LandmarkEstimate> landmarks;
-  /// Per keyframe, per detection: the most likely landmark, or -1 (new landmark or clutter
-  /// with no landmark of its own, i.e. clutter).
+  /// Per keyframe, per detection: the most likely landmark, or -1 when the new/clutter
+  /// column is (a detection inside some gate that started no landmark: clutter).
   std::vector<std::vector<int>> most_likely;
   int em_iterations = 0;        ///< E-M rounds of the last Solve
   bool converged = false;       ///< the last Solve met the tolerances before max_em_iterations

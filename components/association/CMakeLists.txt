@@ -7,6 +7,7 @@ add_library(association_core
   src/measurement.cpp
   src/semantic_slam.cpp
   src/semantic_slam_params.cpp
+  src/semantic_slam_m_step.cpp
 )
 target_include_directories(association_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -163,7 +163,8 @@ void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::V
       if (!pr.valid) continue;
       double chi2 = 0.0;
       const Eigen::Matrix2d innovation =
-          cov + sl2 / std::max(1.0, l.support) * pr.J_h_landmark * pr.J_h_landmark.transpose() +
+          cov +
+          sl2 / std::max(1.0, l.gate_support) * pr.J_h_landmark * pr.J_h_landmark.transpose() +
           pr.J_h_pose * kf.pose_covariance * pr.J_h_pose.transpose();
       const double g = GaussianDensity2(Residual(d, pr.h), innovation, &chi2);
       if (chi2 > e.gate_chi2) continue;
@@ -232,6 +233,7 @@ void SemanticSlam::UpdateClassPosteriors() {
       }
     }
   }
+  for (auto& l : landmarks_) l.gate_support = std::max(l.gate_support, l.support);
 }
 
 void SemanticSlam::MergeLandmarks() {

@@ -35,7 +35,8 @@ struct SemanticSlamParams {
   /// Uncertainty of a landmark's position in the gate and the E step's likelihoods, metres:
   /// the innovation covariance is R + sigma^2 / max(1, support) J_l J_l^T + J_x P J_x^T (J_l,
   /// J_x: the prediction's Jacobians with respect to the landmark and the pose; support: the
-  /// sum of the landmark's weights; P: the odometry covariance accumulated since the last M
+  /// largest sum of the landmark's weights so far, so the gate only narrows and cannot
+  /// oscillate with the weights; P: the odometry covariance accumulated since the last M
   /// step), so a landmark seen from one view (its depth from one noisy depth reading) still
   /// gates with its next detections, a well-observed one is as sharp as its measurements, and
   /// a keyframe placed by odometry alone is gated with its heading's uncertainty. The M step
@@ -135,7 +136,8 @@ class SemanticSlam {
     Eigen::Vector3d prior;
     bool planar = false;
     Eigen::VectorXd class_log_posterior;
-    double support = 0.0;  // sum of the weights of the detections on it
+    double support = 0.0;       // sum of the weights of the detections on it
+    double gate_support = 0.0;  // the largest support so far: the gate only narrows
   };
 
   void EStep(size_t keyframe);

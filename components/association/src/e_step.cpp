@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <vector>
 
 #include "rendezvous/association/permanent.h"
 #include "rendezvous/interfaces/errors.h"
@@ -31,6 +32,37 @@ DetectorModel DetectorModel::Uniform(int num_classes, double correct) {
   const double wrong = num_classes > 1 ? (1 - correct) / (num_classes - 1) : 0.0;
   m.confusion = Eigen::MatrixXd::Constant(num_classes, num_classes, wrong);
   m.confusion.diagonal().setConstant(num_classes > 1 ? correct : 1.0);
+  return m;
+}
+
+DetectorModel DetectorModel::FromParams(const ParamNode& n) {
+  n.RequireOnlyKeys({"num_classes", "confusion", "class_correct", "use_score"});
+  const long classes = n.RequireInt("num_classes");
+  if (classes < 1 || classes > 10000) throw ConfigError(n.Where("num_classes"), "must be >= 1");
+  const int c = static_cast<int>(classes);
+  DetectorModel m;
+  if (n.Has("confusion")) {
+    if (n.Has("class_correct")) {
+      throw ConfigError(n.Where("class_correct"), "give either confusion or class_correct");
+    }
+    const std::vector<double> v = n.GetDoubleList("confusion", {});
+    if (v.size() != static_cast<size_t>(c) * c) {
+      throw ConfigError(n.Where("confusion"), "needs num_classes^2 = " + std::to_string(c * c) +
+                                                  " numbers, got " + std::to_string(v.size()));
+    }
+    m.confusion =
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            v.data(), c, c);
+  } else {
+    const double correct = n.GetDouble("class_correct", 0.9);
+    if (!(correct > 0 && correct <= 1)) {
+      throw ConfigError(n.Where("class_correct"), "must be in (0, 1]");
+    }
+    m = Uniform(c, correct);
+  }
+  m.use_score = n.GetBool("use_score", m.use_score);
+  std::string why;
+  if (!m.IsValid(&why)) throw ConfigError(n.Where("confusion"), why);
   return m;
 }
 

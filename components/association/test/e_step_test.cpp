@@ -108,6 +108,29 @@ TEST(EStepParams, DefaultsAreValid) {
   EXPECT_TRUE(DetectorModel::Uniform(4, 0.7).IsValid(&why)) << why;
 }
 
+TEST(DetectorModel, FromParams) {
+  const DetectorModel uniform = DetectorModel::FromParams(ParamNode::Parse("num_classes: 3"));
+  EXPECT_DOUBLE_EQ(uniform.confusion(1, 1), 0.9);
+  EXPECT_DOUBLE_EQ(uniform.confusion(0, 1), 0.05);
+  const DetectorModel given = DetectorModel::FromParams(
+      ParamNode::Parse("num_classes: 2\nconfusion: [0.8, 0.3, 0.2, 0.7]\nuse_score: false"));
+  EXPECT_DOUBLE_EQ(given.confusion(0, 1), 0.3);  // p(detected 0 | true 1)
+  EXPECT_FALSE(given.use_score);
+  try {
+    DetectorModel::FromParams(ParamNode::Parse("num_classes: 2\nconfusion: [0.8, 0.3, 0.2]"));
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("confusion"), std::string::npos) << e.what();
+  }
+  try {
+    DetectorModel::FromParams(ParamNode::Parse("num_classes: 2\nconfusion: [0.8, 0.3, 0.3, 0.7]"));
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("column 0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(DetectorModel::FromParams(ParamNode::Parse("confusion: [1]")), ConfigError);
+}
+
 TEST(EStepParams, BadFieldIsNamed) {
   try {
     EStepParams::FromParams(ParamNode::Parse("gate_chi2: -1"));

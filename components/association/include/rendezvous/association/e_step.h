@@ -23,6 +23,10 @@ struct DetectorModel {
   /// C classes, each detected as itself with probability `correct` and as each other class
   /// with (1 - correct) / (C - 1).
   static DetectorModel Uniform(int num_classes, double correct);
+  /// From params: `num_classes` (required), then either `confusion`, the C x C matrix row by
+  /// row (row d, column c: p(d | c)), or `class_correct` (default 0.9) for Uniform; and
+  /// `use_score` (default true). Throws ConfigError naming the field.
+  static DetectorModel FromParams(const ParamNode& node);
   int num_classes() const { return static_cast<int>(confusion.rows()); }
   /// False with `why` when confusion is empty, not square, has an entry outside [0, 1] or a
   /// column that does not sum to 1 (1e-6).

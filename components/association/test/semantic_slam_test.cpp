@@ -115,6 +115,25 @@ TEST(SemanticSlam, ApproximateEStepsAreCounted) {
   EXPECT_GE(approx.em_iterations, 1);
 }
 
+TEST(SemanticSlam, WindowLimitsTheEStepsOfSolve) {
+  synthetic::SceneParams sp;
+  sp.keyframes = 12;
+  const synthetic::Scene scene = synthetic::MakeScene(sp);
+  SemanticSlamParams params;
+  params.box_sigma_fraction = sp.box_sigma_fraction;
+  SemanticSlam slam(scene.camera, scene.model, params, scene.keyframes.front().T_world_robot);
+  for (const auto& kf : scene.keyframes) {
+    slam.AddKeyframe(kf.T_prev_this, kf.information, kf.detections);
+  }
+  const int before = slam.Results().e_steps;
+  const SemanticSlamResults windowed = slam.Solve(3);
+  EXPECT_EQ(windowed.e_steps - before, 3 * windowed.em_iterations);
+  const SemanticSlamResults all = slam.Solve();
+  EXPECT_EQ(all.e_steps - windowed.e_steps, 12 * all.em_iterations);
+  EXPECT_EQ(all.poses.size(), 12u);
+  EXPECT_EQ(all.most_likely.size(), 12u);
+}
+
 // A planar robot (MR.CLAM-like) observing point landmarks by range and bearing.
 TEST(SemanticSlam, RangeBearingLandmarksAreMapped) {
   std::mt19937 rng(4);

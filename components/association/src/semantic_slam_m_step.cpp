@@ -79,6 +79,7 @@ double SemanticSlam::Evaluate(const std::vector<Pose3>& poses,
         const double w = kf.w(k, q);
         if (!(w > params_.min_weight)) continue;
         const int j = kf.visible[q];
+        if (landmarks_[j].gate_support < params_.min_landmark_support) continue;
         const Prediction pr = Predict(d, camera_, poses[t], points[j]);
         if (!pr.valid) {
           cost += w * kBehindCameraCost;

@@ -41,6 +41,9 @@ bool SemanticSlamParams::IsValid(std::string* why) const {
   if (!positive(state_tolerance_m)) return fail("state_tolerance_m: must be > 0");
   if (max_solver_iterations < 1) return fail("max_solver_iterations: must be >= 1");
   if (!(min_weight >= 0 && min_weight < 1)) return fail("min_weight: must be in [0, 1)");
+  if (!(min_landmark_support >= 0) || !std::isfinite(min_landmark_support)) {
+    return fail("min_landmark_support: must be >= 0");
+  }
   if (!positive(landmark_prior_sigma_m)) return fail("landmark_prior_sigma_m: must be > 0");
   if (!positive(planar_height_sigma_m)) return fail("planar_height_sigma_m: must be > 0");
   if (!positive(first_pose_sigma)) return fail("first_pose_sigma: must be > 0");
@@ -52,7 +55,8 @@ SemanticSlamParams SemanticSlamParams::FromParams(const ParamNode& n) {
                      "landmark_sigma_m", "merge_distance_m", "default_depth_m",
                      "new_landmark_probability", "max_em_iterations", "weight_tolerance",
                      "state_tolerance_m", "max_solver_iterations", "min_weight",
-                     "landmark_prior_sigma_m", "planar_height_sigma_m", "first_pose_sigma"});
+                     "min_landmark_support", "landmark_prior_sigma_m", "planar_height_sigma_m",
+                     "first_pose_sigma"});
   SemanticSlamParams p;
   p.method = MethodFromString(n.GetString("method", ToString(p.method)), n.Where("method"));
   p.e_step = EStepParams::FromParams(n.Section("e_step"));
@@ -68,6 +72,7 @@ SemanticSlamParams SemanticSlamParams::FromParams(const ParamNode& n) {
   p.max_solver_iterations =
       static_cast<int>(n.GetInt("max_solver_iterations", p.max_solver_iterations));
   p.min_weight = n.GetDouble("min_weight", p.min_weight);
+  p.min_landmark_support = n.GetDouble("min_landmark_support", p.min_landmark_support);
   p.landmark_prior_sigma_m = n.GetDouble("landmark_prior_sigma_m", p.landmark_prior_sigma_m);
   p.planar_height_sigma_m = n.GetDouble("planar_height_sigma_m", p.planar_height_sigma_m);
   p.first_pose_sigma = n.GetDouble("first_pose_sigma", p.first_pose_sigma);

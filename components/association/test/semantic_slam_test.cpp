@@ -18,8 +18,9 @@ TEST(SemanticSlamParams, DefaultsAreValid) {
 }
 
 TEST(SemanticSlamParams, FromParamsNamesBadFields) {
-  const SemanticSlamParams p = SemanticSlamParams::FromParams(
-      ParamNode::Parse("method: hard\nmax_em_iterations: 5\ne_step: {max_exact_size: 8}"));
+  const SemanticSlamParams p = SemanticSlamParams::FromParams(ParamNode::Parse(
+      "method: hard\nmax_em_iterations: 5\nmin_landmark_support: 1\ne_step: {max_exact_size: 8}"));
+  EXPECT_DOUBLE_EQ(p.min_landmark_support, 1.0);
   EXPECT_EQ(p.method, Method::kHard);
   EXPECT_EQ(p.max_em_iterations, 5);
   EXPECT_EQ(p.e_step.max_exact_size, 8);

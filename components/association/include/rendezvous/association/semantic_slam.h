@@ -55,6 +55,11 @@ struct SemanticSlamParams {
   double state_tolerance_m = 1e-3;  ///< ... and no landmark or pose moved more than this, m
   int max_solver_iterations = 15;   ///< Levenberg-Marquardt iterations per M step
   double min_weight = 1e-4;         ///< semantic factors with a smaller weight are left out
+  /// The semantic factors of a landmark whose support (the largest sum of its weights so far)
+  /// is below this are left out of the M step: a landmark seen once constrains nothing but
+  /// itself (a box does not observe its depth), and one started by a false positive must not
+  /// move the map. 0: every landmark takes part.
+  double min_landmark_support = 2.0;
   /// Weak prior pulling each landmark towards its first estimate, metres: keeps a landmark
   /// seen from one keyframe (depth unobserved by a box) or by weight-0 detections well posed.
   double landmark_prior_sigma_m = 30.0;

@@ -11,3 +11,15 @@ if(BUILD_TESTING)
            --json ${CMAKE_CURRENT_BINARY_DIR}/bench_association_smoke.json)
   set_tests_properties(bench_association_smoke PROPERTIES TIMEOUT 120 LABELS bench)
 endif()
+
+# The same comparison on the built-in simulator's object world (an easy and an ambiguous scene).
+add_executable(rendezvous_bench_association_world world_benchmark.cpp)
+target_link_libraries(rendezvous_bench_association_world PRIVATE association_core
+                      association_synthetic simulator_core rendezvous_interfaces
+                      rendezvous_command_line)
+install(TARGETS rendezvous_bench_association_world RUNTIME DESTINATION bin)
+if(BUILD_TESTING)
+  add_test(NAME bench_association_world_smoke COMMAND rendezvous_bench_association_world --quick
+           --json ${CMAKE_CURRENT_BINARY_DIR}/bench_association_world_smoke.json)
+  set_tests_properties(bench_association_world_smoke PROPERTIES TIMEOUT 300 LABELS bench)
+endif()

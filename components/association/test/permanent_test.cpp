@@ -121,6 +121,25 @@ TEST(Permanent, KBestWithFewAssociationsIsClose) {
   EXPECT_LT((w - BruteMarginals(a, c)).cwiseAbs().maxCoeff(), 0.02);
 }
 
+// A block wider than Ryser's sum allows (a detection near 32 landmarks, as a keyframe of the
+// object world's ambiguous scene had) is the approximation's case: it must not be refused.
+TEST(Permanent, KBestTakesBlocksWiderThanTheExactSum) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Constant(2, 32, 0.01);
+  a(0, 3) = 1.0;
+  a(1, 20) = 1.0;
+  const Eigen::MatrixXd w = KBestAssociationMarginals(a, Eigen::Vector2d(0.001, 0.001), 50);
+  ASSERT_EQ(w.cols(), 33);
+  // Exact: about 1 / (1 + 31 * 0.01) = 0.76 each; the 50 best associations miss part of the
+  // tail of small ones, so a little more.
+  EXPECT_GT(w(0, 3), 0.7);
+  EXPECT_GT(w(1, 20), 0.7);
+  Eigen::Index best = 0;
+  w.row(0).maxCoeff(&best);
+  EXPECT_EQ(best, 3);
+  EXPECT_NEAR(w.row(0).sum(), 1.0, 1e-12);
+  EXPECT_THROW(AssociationMarginals(a, Eigen::Vector2d(0.001, 0.001)), ValueError);
+}
+
 TEST(Permanent, BadInputIsAValueError) {
   EXPECT_THROW(Permanent(Eigen::MatrixXd::Ones(3, 2)), ValueError);
   Eigen::MatrixXd nan = Eigen::MatrixXd::Ones(2, 2);

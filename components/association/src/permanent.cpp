@@ -19,12 +19,13 @@ void CheckFinite(const Eigen::MatrixXd& a, const char* what) {
   if ((a.array() < 0).any()) throw ValueError(std::string(what) + ": entries must be >= 0");
 }
 
-void CheckShape(const Eigen::MatrixXd& a, const Eigen::VectorXd& c) {
+// `limit_columns`: the exact 2^L sums need L <= kMaxPermanentColumns; the K-best sums do not.
+void CheckShape(const Eigen::MatrixXd& a, const Eigen::VectorXd& c, bool limit_columns = true) {
   if (c.size() != a.rows()) {
     throw ValueError("private columns: c has " + std::to_string(c.size()) + " entries for " +
                      std::to_string(a.rows()) + " rows");
   }
-  if (a.cols() > kMaxPermanentColumns) {
+  if (limit_columns && a.cols() > kMaxPermanentColumns) {
     throw ValueError("permanent: " + std::to_string(a.cols()) + " columns, at most " +
                      std::to_string(kMaxPermanentColumns));
   }
@@ -125,8 +126,9 @@ void NormaliseRows(Eigen::MatrixXd* a, Eigen::VectorXd* c) {
   }
 }
 
-void CheckMarginalInput(const Eigen::MatrixXd& a, const Eigen::VectorXd& c) {
-  CheckShape(a, c);
+void CheckMarginalInput(const Eigen::MatrixXd& a, const Eigen::VectorXd& c,
+                        bool limit_columns = true) {
+  CheckShape(a, c, limit_columns);
   if (c.size() > 0 && !(c.array() > 0).all()) {
     throw ValueError("association marginals: every new/clutter likelihood c(k) must be > 0");
   }
@@ -204,7 +206,7 @@ Eigen::MatrixXd AssociationMarginals(const Eigen::MatrixXd& a_in, const Eigen::V
 
 Eigen::MatrixXd KBestAssociationMarginals(const Eigen::MatrixXd& a_in, const Eigen::VectorXd& c_in,
                                           int k_best, int* num_found) {
-  CheckMarginalInput(a_in, c_in);
+  CheckMarginalInput(a_in, c_in, /*limit_columns=*/false);
   if (k_best < 1) throw ValueError("K-best associations: k must be >= 1");
   Eigen::MatrixXd a = a_in;
   Eigen::VectorXd c = c_in;

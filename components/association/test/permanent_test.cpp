@@ -121,6 +121,21 @@ TEST(Permanent, KBestWithFewAssociationsIsClose) {
   EXPECT_LT((w - BruteMarginals(a, c)).cwiseAbs().maxCoeff(), 0.02);
 }
 
+TEST(Permanent, KBestTakesMoreColumnsThanTheExactSums) {
+  // 2 detections, 35 landmarks: too many for 2^L, but only 3 associations are possible.
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2, kMaxPermanentColumns + 5);
+  a(0, 3) = 1.0;
+  a(1, 34) = 0.5;
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(2, 0.1);
+  EXPECT_THROW(AssociationMarginals(a, c), ValueError);
+  int found = 0;
+  const Eigen::MatrixXd w = KBestAssociationMarginals(a, c, 100, &found);
+  EXPECT_EQ(found, 4);  // each detection on its landmark or new, independently
+  EXPECT_NEAR(w(0, 3), 1.0 / 1.1, 1e-12);
+  EXPECT_NEAR(w(1, 34), 0.5 / 0.6, 1e-12);
+  EXPECT_NEAR(w.row(1).sum(), 1.0, 1e-12);
+}
+
 TEST(Permanent, BadInputIsAValueError) {
   EXPECT_THROW(Permanent(Eigen::MatrixXd::Ones(3, 2)), ValueError);
   Eigen::MatrixXd nan = Eigen::MatrixXd::Ones(2, 2);

@@ -44,8 +44,9 @@ Eigen::MatrixXd AssociationMarginals(const Eigen::MatrixXd& a, const Eigen::Vect
 /// subproblem solved by SolveAssignment): w_kj = sum over the K best D with D(k) = j of p(D),
 /// normalised over the K. A lower truncation of the exact sums, exact when K covers every
 /// association of non-zero probability; for blocks too large for the exact 2^L sum.
-/// `num_found` receives how many associations were summed. Throws as AssociationMarginals and
-/// for k < 1.
+/// `num_found` receives how many associations were summed. Takes any number of columns (a
+/// block of a real scene can have more than kMaxPermanentColumns landmarks); throws as
+/// AssociationMarginals otherwise, and for k < 1.
 Eigen::MatrixXd KBestAssociationMarginals(const Eigen::MatrixXd& a, const Eigen::VectorXd& c, int k,
                                           int* num_found = nullptr);
 

@@ -11,3 +11,27 @@ if(BUILD_TESTING)
            --json ${CMAKE_CURRENT_BINARY_DIR}/bench_association_smoke.json)
   set_tests_properties(bench_association_smoke PROPERTIES TIMEOUT 120 LABELS bench)
 endif()
+
+# Real detections (TUM fr3_long_office YOLO boxes, KITTI tracking parked cars): EM against hard.
+add_library(association_real_data STATIC real_data.cpp)
+target_include_directories(association_real_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(association_real_data PUBLIC association_core rendezvous_interfaces)
+add_executable(rendezvous_bench_association_real association_real_benchmark.cpp)
+target_link_libraries(rendezvous_bench_association_real PRIVATE association_real_data
+                      association_core rendezvous_interfaces rendezvous_command_line)
+install(TARGETS rendezvous_bench_association_real RUNTIME DESTINATION bin)
+
+if(BUILD_TESTING)
+  rendezvous_add_test(association_real_data_test SOURCES real_data_test.cpp
+    LIBS association_real_data)
+  # Smoke test on the real data: --quick (TUM first 600 frames every 10th, KITTI 0000 first 50
+  # frames); asserts nothing. Exits 77 (skipped) when the data is missing, fails under CI=true.
+  add_test(NAME bench_association_real_smoke
+    COMMAND rendezvous_bench_association_real --tum --kitti 0000 --quick
+            --out ${CMAKE_CURRENT_BINARY_DIR}/bench_association_real_smoke)
+  set_tests_properties(bench_association_real_smoke PROPERTIES
+    ENVIRONMENT "RENDEZVOUS_DATA_DEFAULT=${RENDEZVOUS_DEFAULT_DATA}"
+    SKIP_RETURN_CODE 77
+    TIMEOUT 300
+    LABELS bench)
+endif()

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_common.h"
 #include "rendezvous/association/e_step.h"
 #include "rendezvous/association/semantic_slam.h"
 #include "rendezvous/association/synthetic_scene.h"
@@ -119,19 +120,14 @@ Timing TimeEStep(int n, int l, int runs, const assoc::EStepParams& params, uint3
 
 struct SceneRun {
   uint32_t seed = 0;
-  std::string method;
   assoc::synthetic::Metrics metrics;
-  int em_iterations = 0;
-  bool converged = false;
-  int approximate_e_steps = 0;
-  int e_steps = 0;
-  double seconds = 0.0;
+  SolveStats stats;
 };
 
 Json MetricsJson(const SceneRun& r) {
   Json j = Json::object();
   j["seed"] = r.seed;
-  j["method"] = r.method;
+  j["method"] = r.stats.method;
   j["true_landmarks"] = r.metrics.true_landmarks;
   j["estimated_landmarks"] = r.metrics.estimated_landmarks;
   j["landmark_count_error"] = r.metrics.landmark_count_error;
@@ -140,11 +136,7 @@ Json MetricsJson(const SceneRun& r) {
   j["ate_m"] = r.metrics.ate_m;
   j["association_accuracy"] = r.metrics.association_accuracy;
   j["false_positive_rejection"] = r.metrics.false_positive_rejection;
-  j["em_iterations"] = r.em_iterations;
-  j["converged"] = r.converged;
-  j["e_steps"] = r.e_steps;
-  j["approximate_e_steps"] = r.approximate_e_steps;
-  j["seconds"] = r.seconds;
+  AddStatsJson(r.stats, &j);
   return j;
 }
 
@@ -190,16 +182,13 @@ int Main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       const assoc::SemanticSlamResults r = assoc::synthetic::RunScene(scene, params, 5);
       SceneRun run;
-      run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      run.stats =
+          StatsOf(method, r,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       run.seed = sp.seed;
-      run.method = assoc::ToString(method);
       run.metrics = assoc::synthetic::Evaluate(scene, r);
-      run.em_iterations = r.em_iterations;
-      run.converged = r.converged;
-      run.e_steps = r.e_steps;
-      run.approximate_e_steps = r.approximate_e_steps;
       std::fprintf(stderr, "[association] scene %d/%d %-4s %.1f s\n", s + 1, o.seeds,
-                   run.method.c_str(), run.seconds);
+                   run.stats.method.c_str(), run.stats.seconds);
       runs.push_back(run);
     }
   }
@@ -218,10 +207,10 @@ int Main(int argc, char** argv) {
                 "rmse m", "ate m", "assoc acc", "fp rej", "iters");
     for (const auto& r : runs) {
       std::printf("%5u %-5s %6d/%-3d %8d %10.3f %8.3f %9.3f %9.3f %6d%s\n", r.seed,
-                  r.method.c_str(), r.metrics.estimated_landmarks, r.metrics.true_landmarks,
+                  r.stats.method.c_str(), r.metrics.estimated_landmarks, r.metrics.true_landmarks,
                   r.metrics.landmark_count_error, r.metrics.position_rmse_m, r.metrics.ate_m,
                   r.metrics.association_accuracy, r.metrics.false_positive_rejection,
-                  r.em_iterations, r.converged ? "" : "*");
+                  r.stats.em_iterations, r.stats.converged ? "" : "*");
     }
     std::printf("(* EM stopped at max_em_iterations before the tolerances were met)\n\n");
     std::printf("%-5s %12s %10s %8s %9s %9s\n", "mean", "count error", "rmse m", "ate m",
@@ -231,7 +220,7 @@ int Main(int argc, char** argv) {
       double count = 0, rmse = 0, ate = 0, acc = 0, fp = 0;
       int k = 0;
       for (const auto& r : runs) {
-        if (r.method != method) continue;
+        if (r.stats.method != method) continue;
         count += r.metrics.landmark_count_error;
         rmse += r.metrics.position_rmse_m;
         ate += r.metrics.ate_m;

@@ -243,7 +243,8 @@ std::vector<TumFrame> ReadTumFrames(const std::string& dir, const Options& o) {
 
 struct TumMethodResult {
   SolveStats stats;
-  Stats reprojection_px;
+  Stats reprojection_px;                   // at the ground-truth poses
+  Stats reprojection_estimated_px;         // at the estimated poses (the map's own consistency)
   std::map<int, int> landmarks_per_class;  // landmarks with >= min_detections
   int landmarks_total = 0;
   int associated = 0;
@@ -328,7 +329,7 @@ Json RunTum(const Options& o, std::string* html) {
     const assoc::SemanticSlamResults r =
         RunKeyframes(camera, model, params, frames.front().T_world_camera, keyframes, o.solve_every,
                      static_cast<size_t>(o.window), "tum", 50, &res.stats);
-    std::vector<double> errors;
+    std::vector<double> errors, errors_estimated;
     for (size_t k = 0; k < frames.size(); ++k) {
       for (size_t i = 0; i < keyframes[k].detections.size(); ++i) {
         const int j = r.most_likely[k][i];
@@ -344,9 +345,12 @@ Json RunTum(const Options& o, std::string* html) {
         } else {
           ++res.behind_camera;
         }
+        const assoc::Prediction q = assoc::PredictBox(camera, r.poses[k], r.landmarks[j].position);
+        if (q.valid) errors_estimated.push_back((keyframes[k].detections[i].z - q.h).norm());
       }
     }
     res.reprojection_px = Summarise(errors);
+    res.reprojection_estimated_px = Summarise(errors_estimated);
     double se = 0;
     for (size_t k = 0; k < frames.size(); ++k) {
       se += (r.poses[k].t - frames[k].T_world_camera.t).squaredNorm();
@@ -388,6 +392,10 @@ Json RunTum(const Options& o, std::string* html) {
   row("reproj median px", em.reprojection_px.median, hard.reprojection_px.median);
   row("reproj mean px", em.reprojection_px.mean, hard.reprojection_px.mean);
   row("reproj p90 px", em.reprojection_px.p90, hard.reprojection_px.p90);
+  row("  at est. poses: median px", em.reprojection_estimated_px.median,
+      hard.reprojection_estimated_px.median);
+  row("  at est. poses: p90 px", em.reprojection_estimated_px.p90,
+      hard.reprojection_estimated_px.p90);
   row("keyframe ATE m (no align)", em.ate_rmse_m, hard.ate_rmse_m);
   row("  odometry alone ATE m", odometry_ate_m, odometry_ate_m);
   row("seconds", em.stats.seconds, hard.stats.seconds);
@@ -442,6 +450,10 @@ Json RunTum(const Options& o, std::string* html) {
   hrow("reprojection median px", em.reprojection_px.median, hard.reprojection_px.median);
   hrow("reprojection mean px", em.reprojection_px.mean, hard.reprojection_px.mean);
   hrow("reprojection p90 px", em.reprojection_px.p90, hard.reprojection_px.p90);
+  hrow("at the estimated poses: median px", em.reprojection_estimated_px.median,
+       hard.reprojection_estimated_px.median);
+  hrow("at the estimated poses: p90 px", em.reprojection_estimated_px.p90,
+       hard.reprojection_estimated_px.p90);
   hrow("keyframe ATE m (no alignment)", em.ate_rmse_m, hard.ate_rmse_m);
   hrow("odometry alone: ATE m", odometry_ate_m, odometry_ate_m);
   hrow("seconds", em.stats.seconds, hard.stats.seconds);
@@ -457,6 +469,7 @@ Json RunTum(const Options& o, std::string* html) {
     m["clutter_detections"] = r->clutter;
     m["associated_behind_camera"] = r->behind_camera;
     m["reprojection_px"] = StatsJson(r->reprojection_px);
+    m["reprojection_estimated_poses_px"] = StatsJson(r->reprojection_estimated_px);
     m["keyframe_ate_rmse_m"] = r->ate_rmse_m;
     j[r->stats.method] = m;
   }

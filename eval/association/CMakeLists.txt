@@ -24,8 +24,8 @@ install(TARGETS rendezvous_bench_association_real RUNTIME DESTINATION bin)
 if(BUILD_TESTING)
   rendezvous_add_test(association_real_data_test SOURCES real_data_test.cpp
     LIBS association_real_data)
-  # Smoke test on the real data: --quick (TUM first 600 frames every 10th, KITTI 0000 first 50
-  # frames); asserts nothing. Exits 77 (skipped) when the data is missing, fails under CI=true.
+  # Smoke test on the real data: --quick (TUM first 600 frames every 10th, KITTI 0000 whole,
+  # 154 frames); asserts nothing. Exits 77 (skipped) when the data is missing, fails under CI=true.
   add_test(NAME bench_association_real_smoke
     COMMAND rendezvous_bench_association_real --tum --kitti 0000 --quick
             --out ${CMAKE_CURRENT_BINARY_DIR}/bench_association_real_smoke)

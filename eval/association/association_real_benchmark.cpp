@@ -12,6 +12,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -141,8 +142,10 @@ std::optional<int> ParseArgs(int argc, char** argv, Options* o) {
                  "landmarks in the map: at least N most-likely detections (default 3)")
       ->option_text("N")
       ->check(CLI::Range(1, 100000));
-  app.add_flag("--quick", o->quick,
-               "smoke test: TUM first 600 frames every 10th, KITTI first 50 frames");
+  app.add_flag(
+      "--quick", o->quick,
+      "smoke test: TUM first 600 frames every 10th (KITTI is left whole: 0000's parked cars "
+      "appear from frame 109 on, and it runs in a second)");
   app.add_option("--out", o->out, "folder of report.html (default association_real_out)")
       ->option_text("DIR");
   app.add_option("--json", o->json_path,
@@ -156,7 +159,6 @@ std::optional<int> ParseArgs(int argc, char** argv, Options* o) {
   if (o->quick) {
     o->tum_every = std::max(o->tum_every, 10);
     o->tum_max_frames = o->tum_max_frames > 0 ? std::min(o->tum_max_frames, 600) : 600;
-    o->kitti_max_frames = o->kitti_max_frames > 0 ? std::min(o->kitti_max_frames, 50) : 50;
   }
   if (o->json_path.empty()) o->json_path = o->out + "/results.json";
   return std::nullopt;
@@ -368,7 +370,7 @@ Json RunTum(const Options& o, std::string* html) {
     res.svg =
         TopViewSvg("TUM fr3_long_office_household, " + assoc::ToString(method) +
                        ": landmarks with >= " + std::to_string(o.min_detections) + " detections",
-                   gt_path, points, legend, 0, 1, false);
+                   gt_path, points, legend, 0, 1, false, 3.0);
     results[static_cast<int>(method)] = res;
   }
 
@@ -440,7 +442,8 @@ Json RunTum(const Options& o, std::string* html) {
   }
   table << "</table>";
   std::ostringstream summary;
-  summary << "<table border='1' cellpadding='3'><tr><th></th><th>em</th><th>hard</th></tr>";
+  summary << std::fixed << std::setprecision(3)
+          << "<table border='1' cellpadding='3'><tr><th></th><th>em</th><th>hard</th></tr>";
   const auto hrow = [&](const char* name, double a, double b) {
     summary << "<tr><td>" << name << "</td><td>" << a << "</td><td>" << b << "</td></tr>";
   };
@@ -597,7 +600,8 @@ Json RunKitti(const std::string& seq, const Options& o, std::string* html) {
   std::printf("%-5s %10s %10s %10s %10s %10s %8s\n", "meth", "precision", "recall", "landmarks",
               "lm>=min", "unassoc", "seconds");
   std::ostringstream table;
-  table << "<table border='1' cellpadding='3'><tr><th>method</th><th>pairwise precision</th>"
+  table << std::fixed << std::setprecision(3)
+        << "<table border='1' cellpadding='3'><tr><th>method</th><th>pairwise precision</th>"
            "<th>pairwise recall</th><th>landmarks</th><th>landmarks &ge; min detections</th>"
            "<th>unassociated detections</th><th>seconds</th></tr>";
   std::string svgs;
@@ -633,7 +637,7 @@ Json RunKitti(const std::string& seq, const Options& o, std::string* html) {
     svgs += TopViewSvg("KITTI " + seq + ", " + stats.method, path, points,
                        {{0, "landmark (>= " + std::to_string(o.min_detections) + " detections)"},
                         {1, "parked car, label mean centre"}},
-                       0, 2, false);
+                       0, 2, false, 20.0);
     Json m = Json::object();
     AddStatsJson(stats, &m);
     m["pairwise_precision"] = s.precision;

@@ -174,7 +174,7 @@ Stats Summarise(std::vector<double> v) {
 std::string TopViewSvg(const std::string& title, const std::vector<Eigen::Vector3d>& trajectory,
                        const std::vector<TopViewPoint>& points,
                        const std::map<int, std::string>& class_names, int axis_u, int axis_v,
-                       bool flip_v, int width_px) {
+                       bool flip_v, double margin_m, int width_px) {
   static const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
                                    "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173"};
@@ -188,8 +188,16 @@ std::string TopViewSvg(const std::string& title, const std::vector<Eigen::Vector
     v0 = std::min(v0, p[axis_v]), v1 = std::max(v1, p[axis_v]);
   };
   for (const auto& p : trajectory) grow(p);
-  for (const auto& p : points) grow(p.p);
-  if (u0 > u1) u0 = v0 = -1, u1 = v1 = 1;
+  if (trajectory.empty()) {
+    for (const auto& p : points) grow(p.p);
+  }
+  if (u0 > u1) u0 = v0 = u1 = v1 = 0;
+  u0 -= margin_m, v0 -= margin_m, u1 += margin_m, v1 += margin_m;
+  const auto inside = [&](const Eigen::Vector3d& p) {
+    return p[axis_u] >= u0 && p[axis_u] <= u1 && p[axis_v] >= v0 && p[axis_v] <= v1;
+  };
+  const auto outside = std::count_if(points.begin(), points.end(),
+                                     [&](const TopViewPoint& p) { return !inside(p.p); });
   const double span = std::max({u1 - u0, v1 - v0, 1e-3});
   const double margin = 20, plot = width_px - 2 * margin, scale = plot / span;
   const double legend_h = 16.0 * static_cast<double>(class_names.size()) + 10;
@@ -205,9 +213,10 @@ std::string TopViewSvg(const std::string& title, const std::vector<Eigen::Vector
     << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
        "fill='white'/>\n<text x='"
     << margin << "' y='20' font-size='14'>" << title << "</text>\n<text x='" << margin
-    << "' y='34' fill='#555'>top view, axes "
+    << "' y='34' fill='#555' font-size='11'>top view, axes "
     << "xyz"[axis_u] << " / "
-    << "xyz"[axis_v] << ", grid 1 m; grey line: camera trajectory</text>\n";
+    << "xyz"[axis_v] << ", grid 1 m, grey: camera path; " << outside << " point(s) beyond "
+    << margin_m << " m not drawn</text>\n";
   for (double g = std::ceil(u0); g <= u1; g += 1.0) {
     const double x = margin + (g - u0) * scale;
     s << "<line x1='" << x << "' y1='" << 40 + margin << "' x2='" << x << "' y2='"
@@ -224,6 +233,7 @@ std::string TopViewSvg(const std::string& title, const std::vector<Eigen::Vector
     s << "'/>\n";
   }
   for (const auto& p : points) {
+    if (!inside(p.p)) continue;
     const auto c = colour.find(p.class_id);
     s << "<circle cx='" << X(p.p) << "' cy='" << Y(p.p) << "' r='4' fill='"
       << (c == colour.end() ? "#000" : c->second) << "' stroke='black' stroke-width='0.5'/>\n";

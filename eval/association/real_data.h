@@ -77,6 +77,8 @@ Stats Summarise(std::vector<double> values);
 
 /// A top-view SVG: the trajectory as a polyline and points coloured by class, on world axes
 /// (axis_u, axis_v) (0 x, 1 y, 2 z; v drawn upwards unless flip_v), equal scale, with a legend.
+/// The view is the trajectory's extent (the points' without one) grown by margin_m; points
+/// beyond it are counted in the subtitle, not drawn.
 struct TopViewPoint {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   int class_id = 0;
@@ -84,7 +86,7 @@ struct TopViewPoint {
 std::string TopViewSvg(const std::string& title, const std::vector<Eigen::Vector3d>& trajectory,
                        const std::vector<TopViewPoint>& points,
                        const std::map<int, std::string>& class_names, int axis_u, int axis_v,
-                       bool flip_v, int width_px = 520);
+                       bool flip_v, double margin_m, int width_px = 520);
 
 /// Unpacks `archive` (.tar.gz) into `dir` (created) with tar; throws IoError when tar fails.
 void ExtractTarGz(const std::string& archive, const std::string& dir);

@@ -124,11 +124,23 @@ TEST(Summarise, MedianMeanAndNearestRankPercentile) {
 
 TEST(TopViewSvg, DrawsTrajectoryPointsAndLegend) {
   const std::string svg =
-      TopViewSvg("t", {{0, 0, 0}, {1, 1, 0}}, {{{0.5, 0.5, 0}, 3}}, {{3, "cup"}}, 0, 1, false);
+      TopViewSvg("t", {{0, 0, 0}, {1, 1, 0}}, {{{0.5, 0.5, 0}, 3}}, {{3, "cup"}}, 0, 1, false, 1.0);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(svg.find(">cup<"), std::string::npos);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_NE(svg.find("0 point(s) beyond"), std::string::npos);
+}
+
+TEST(TopViewSvg, LeavesOutPointsFarFromTheTrajectory) {
+  const std::string svg = TopViewSvg("t", {{0, 0, 0}}, {{{0.5, 0, 0}, 0}, {{50, 0, 0}, 0}},
+                                     {{0, "cup"}}, 0, 1, false, 2.0);
+  EXPECT_NE(svg.find("1 point(s) beyond 2.0 m"), std::string::npos);
+  size_t circles = 0;
+  for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) {
+    ++circles;
+  }
+  EXPECT_EQ(circles, 2u);  // the near point and the legend's
 }
 
 TEST(ExtractTarGz, MissingArchiveThrowsIoError) {

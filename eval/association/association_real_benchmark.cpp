@@ -597,6 +597,11 @@ Json RunKitti(const std::string& seq, const Options& o, std::string* html) {
       "tracks; parked: every world centre within %g m of its mean), ORB-SLAM3 poses.\n",
       seq.c_str(), frame_of.size(), detections, seen_tracks.size(), cars.size(),
       o.parked_deviation_m);
+  // With no box, precision and recall are 1 by convention and mean nothing: say so.
+  j["scored"] = detections > 0;
+  if (detections == 0) {
+    std::printf("  no parked-car box: nothing to score (try a larger --parked-deviation)\n");
+  }
   std::printf("%-5s %10s %10s %10s %10s %10s %8s\n", "meth", "precision", "recall", "landmarks",
               "lm>=min", "unassoc", "seconds");
   std::ostringstream table;

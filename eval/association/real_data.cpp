@@ -180,7 +180,9 @@ std::string TopViewSvg(const std::string& title, const std::vector<Eigen::Vector
                                    "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173"};
   std::map<int, std::string> colour;
   for (const auto& [id, name] : class_names) {
-    colour[id] = kPalette[colour.size() % (sizeof(kPalette) / sizeof(kPalette[0]))];
+    // By class id, so a class has one colour in every plot.
+    colour[id] =
+        kPalette[static_cast<size_t>(std::abs(id)) % (sizeof(kPalette) / sizeof(kPalette[0]))];
   }
   double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
   const auto grow = [&](const Eigen::Vector3d& p) {

@@ -121,23 +121,19 @@ TEST(Permanent, KBestWithFewAssociationsIsClose) {
   EXPECT_LT((w - BruteMarginals(a, c)).cwiseAbs().maxCoeff(), 0.02);
 }
 
-// A block wider than Ryser's sum allows (a detection near 32 landmarks, as a keyframe of the
-// object world's ambiguous scene had) is the approximation's case: it must not be refused.
-TEST(Permanent, KBestTakesBlocksWiderThanTheExactSum) {
-  Eigen::MatrixXd a = Eigen::MatrixXd::Constant(2, 32, 0.01);
+TEST(Permanent, KBestTakesMoreColumnsThanTheExactSums) {
+  // 2 detections, 35 landmarks: too many for 2^L, but only 3 associations are possible.
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2, kMaxPermanentColumns + 5);
   a(0, 3) = 1.0;
-  a(1, 20) = 1.0;
-  const Eigen::MatrixXd w = KBestAssociationMarginals(a, Eigen::Vector2d(0.001, 0.001), 50);
-  ASSERT_EQ(w.cols(), 33);
-  // Exact: about 1 / (1 + 31 * 0.01) = 0.76 each; the 50 best associations miss part of the
-  // tail of small ones, so a little more.
-  EXPECT_GT(w(0, 3), 0.7);
-  EXPECT_GT(w(1, 20), 0.7);
-  Eigen::Index best = 0;
-  w.row(0).maxCoeff(&best);
-  EXPECT_EQ(best, 3);
-  EXPECT_NEAR(w.row(0).sum(), 1.0, 1e-12);
-  EXPECT_THROW(AssociationMarginals(a, Eigen::Vector2d(0.001, 0.001)), ValueError);
+  a(1, 34) = 0.5;
+  const Eigen::VectorXd c = Eigen::VectorXd::Constant(2, 0.1);
+  EXPECT_THROW(AssociationMarginals(a, c), ValueError);
+  int found = 0;
+  const Eigen::MatrixXd w = KBestAssociationMarginals(a, c, 100, &found);
+  EXPECT_EQ(found, 4);  // each detection on its landmark or new, independently
+  EXPECT_NEAR(w(0, 3), 1.0 / 1.1, 1e-12);
+  EXPECT_NEAR(w(1, 34), 0.5 / 0.6, 1e-12);
+  EXPECT_NEAR(w.row(1).sum(), 1.0, 1e-12);
 }
 
 TEST(Permanent, BadInputIsAValueError) {

@@ -21,6 +21,9 @@ printf 'VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n
 "$bin" optimize "$tmp/bad.g2o" --quiet 2> "$tmp/err.txt"; rc=$?
 check "malformed input exits 2" test "$rc" -eq 2
 check "error names file and line" grep -q "bad.g2o:4" "$tmp/err.txt"
+: > "$tmp/empty.g2o"
+"$bin" optimize "$tmp/empty.g2o" --quiet 2> "$tmp/err_empty.txt"; rc=$?
+check "an empty graph file exits 2" bash -c "test $rc -eq 2 && grep -q 'empty.g2o:1: .*empty graph' '$tmp/err_empty.txt'"
 
 "$bin" optimize "$tmp/bad.g2o" --bogus 2> "$tmp/err2.txt"; rc=$?
 check "unknown flag exits 2" test "$rc" -eq 2

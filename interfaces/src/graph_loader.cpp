@@ -81,7 +81,9 @@ PoseGraph ReadG2oFolder(const std::string& dir) {
   return graph;
 }
 
-PoseGraph LoadGraph(const std::string& path) {
+namespace {
+
+PoseGraph LoadAnyLayout(const std::string& path) {
   if (fs::is_regular_file(path)) return ReadG2o(path);
   if (!fs::is_directory(path)) throw IoError("no such file or folder: " + path);
   if (fs::exists(fs::path(path) / "robot0" / "measurements.csv")) {
@@ -91,6 +93,15 @@ PoseGraph LoadGraph(const std::string& path) {
   throw IoError(path +
                 " is neither a folder of per-robot g2o files (0.g2o, ...) nor a Kimera-Multi "
                 "folder (robot0/measurements.csv, ...)");
+}
+
+}  // namespace
+
+PoseGraph LoadGraph(const std::string& path) {
+  PoseGraph graph = LoadAnyLayout(path);
+  // An empty file (or one of comments only) is not a graph of 0 poses that optimises to cost 0.
+  if (graph.NumVariables() == 0) throw ParseError(path, 1, "no vertex or edge: an empty graph");
+  return graph;
 }
 
 PoseGraph SplitIntoRobots(const PoseGraph& graph, uint32_t num_robots) {

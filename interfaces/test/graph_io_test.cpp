@@ -527,6 +527,19 @@ TEST_F(GraphIoTest, LoadGraphDispatchesOnLayout) {
   EXPECT_EQ(LoadGraph(Path("kimera")).NumFactors(), 1u);
 }
 
+TEST_F(GraphIoTest, LoadGraphRejectsAnEmptyGraph) {
+  for (const std::string& text : {std::string(""), std::string("# a comment only\n")}) {
+    const std::string file = Write("empty.g2o", text);
+    try {
+      LoadGraph(file);
+      ADD_FAILURE() << "an empty graph was accepted";
+    } catch (const ParseError& e) {
+      EXPECT_NE(std::string(e.what()).find("empty graph"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("empty.g2o"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(GraphIoTest, LoadGraphRejectsUnknownLayouts) {
   Write("other/readme.txt", "");
   EXPECT_THROW(LoadGraph(Path("other")), IoError);

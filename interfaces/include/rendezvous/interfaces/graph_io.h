@@ -52,7 +52,8 @@ PoseGraph ReadG2oFolder(const std::string& dir);
 PoseGraph ReadKimeraMultiFolder(const std::string& dir);
 
 /// Dispatches on what `path` is: a g2o file, a folder of per-robot g2o files, or a Kimera-Multi
-/// folder. Throws IoError for anything else.
+/// folder. Throws IoError for anything else, ParseError for a graph without any variable (an
+/// empty file is an error, not a run of 0 poses).
 PoseGraph LoadGraph(const std::string& path);
 
 /// Re-assigns the variables of a single-robot graph to `num_robots` contiguous blocks in the

@@ -6,14 +6,17 @@ add_library(object_slam_core
   src/landmark_mapper.cpp
   src/map_alignment.cpp
   src/point_landmark_mapper.cpp
+  src/point_semantic_association.cpp
   src/noise_estimation.cpp
   src/local_maps.cpp
   src/local_map_messages.cpp
 )
 target_include_directories(object_slam_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-# Public: LandmarkMapper::Optimize returns the solver's Summary.
-target_link_libraries(object_slam_core PUBLIC rendezvous_interfaces optimizer_core Eigen3::Eigen)
+# Public: LandmarkMapper::Optimize returns the solver's Summary; PointSemanticAssociation holds
+# association_core's SemanticSlam.
+target_link_libraries(object_slam_core PUBLIC rendezvous_interfaces optimizer_core association_core
+  Eigen3::Eigen)
 install(TARGETS object_slam_core LIBRARY DESTINATION lib ARCHIVE DESTINATION lib)
 
 if(BUILD_TESTING)
@@ -24,6 +27,7 @@ if(BUILD_TESTING)
       test/landmark_mapper_test.cpp
       test/map_alignment_test.cpp
       test/point_landmark_mapper_test.cpp
+      test/point_semantic_association_test.cpp
       test/noise_estimation_test.cpp
       test/local_maps_test.cpp
     LIBS object_slam_core optimizer_core)

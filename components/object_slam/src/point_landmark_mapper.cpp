@@ -24,14 +24,44 @@ bool PointMapperParams::IsValid(std::string* why) const {
     return fail("odometry_rotation_variance_scale must be finite and > 0");
   std::string noise_why;
   if (!noise_estimation.IsValid(&noise_why)) return fail("noise_estimation: " + noise_why);
+  std::string semantic_why;
+  if (association != PointAssociation::kNearest && !semantic.IsValid(&semantic_why))
+    return fail("semantic: " + semantic_why);
   return true;
 }
 
 PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"association_distance_m", "rotation_information", "same_landmark_sigma_m",
-                     "min_shared_landmarks", "min_shared_spread_m",
+  n.RequireOnlyKeys({"association", "association_distance_m", "semantic", "rotation_information",
+                     "same_landmark_sigma_m", "min_shared_landmarks", "min_shared_spread_m",
                      "odometry_rotation_variance_scale"});
   PointMapperParams p;
+  p.association = PointAssociationFromString(n.GetString("association", ToString(p.association)),
+                                             n.Where("association"));
+  const ParamNode sem = n.Section("semantic");
+  sem.RequireOnlyKeys({"solve_every_keyframes", "solve_window_keyframes",
+                       "odometry_rotation_variance_scale", "sighting_variance_scale", "slam"});
+  p.semantic.solve_every_keyframes =
+      static_cast<int>(sem.GetInt("solve_every_keyframes", p.semantic.solve_every_keyframes));
+  if (p.semantic.solve_every_keyframes < 1)
+    throw ConfigError(sem.Where("solve_every_keyframes"), "must be >= 1");
+  p.semantic.solve_window_keyframes =
+      static_cast<int>(sem.GetInt("solve_window_keyframes", p.semantic.solve_window_keyframes));
+  if (p.semantic.solve_window_keyframes < 0)
+    throw ConfigError(sem.Where("solve_window_keyframes"), "must be >= 0");
+  p.semantic.odometry_rotation_variance_scale = sem.GetDouble(
+      "odometry_rotation_variance_scale", p.semantic.odometry_rotation_variance_scale);
+  if (!(p.semantic.odometry_rotation_variance_scale > 0) ||
+      !std::isfinite(p.semantic.odometry_rotation_variance_scale))
+    throw ConfigError(sem.Where("odometry_rotation_variance_scale"), "must be finite and > 0");
+  p.semantic.sighting_variance_scale =
+      sem.GetDouble("sighting_variance_scale", p.semantic.sighting_variance_scale);
+  if (!(p.semantic.sighting_variance_scale > 0) ||
+      !std::isfinite(p.semantic.sighting_variance_scale))
+    throw ConfigError(sem.Where("sighting_variance_scale"), "must be finite and > 0");
+  const ParamNode slam = sem.Section("slam");
+  if (slam.Has("method"))
+    throw ConfigError(slam.Where("method"), "follows mapper.association; set that instead");
+  p.semantic.slam = association::SemanticSlamParams::FromParams(slam);
   p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
   p.rotation_information = n.GetDouble("rotation_information", p.rotation_information);
   p.same_landmark_sigma_m = n.GetDouble("same_landmark_sigma_m", p.same_landmark_sigma_m);
@@ -67,6 +97,8 @@ PointLandmarkMapper::PointLandmarkMapper(uint32_t robot, PointMapperParams param
     : robot_(robot), params_(params), rotation_scale_(params.odometry_rotation_variance_scale) {
   std::string why;
   if (!params_.IsValid(&why)) throw ConfigError("point_landmark_mapper.mapper", why);
+  if (params_.association != PointAssociation::kNearest)
+    semantic_.emplace(params_.association, params_.semantic);
 }
 
 void PointLandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
@@ -75,12 +107,17 @@ void PointLandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
     throw ValueError("keyframe " + std::to_string(index) + " out of order (expected " +
                      std::to_string(odom_poses_.size()) + ")");
   }
+  if (index > 0 &&
+      (!T_prev_this.t.allFinite() || !T_prev_this.R.allFinite() || !information.allFinite()))
+    throw ValueError("keyframe " + std::to_string(index) + ": non-finite odometry");
+  if (semantic_) {
+    semantic_->AddKeyframe(index, T_prev_this, information);
+    if (semantic_->TakeChanged()) RefreshSemantic();
+  }
   if (index == 0) {
     odom_poses_.push_back(Pose3());
     return;
   }
-  if (!T_prev_this.t.allFinite() || !T_prev_this.R.allFinite() || !information.allFinite())
-    throw ValueError("keyframe " + std::to_string(index) + ": non-finite odometry");
   odom_poses_.push_back(odom_poses_.back() * T_prev_this);
   RelativePoseFactor f;
   f.from = Key::Pose(robot_, index - 1);
@@ -113,6 +150,12 @@ uint64_t PointLandmarkMapper::AddObservation(const PointObservation& o) {
       if (landmarks_[i].index == id) slot = i;
     }
     if (slot == landmarks_.size()) landmarks_.push_back({id, t_odom, 0});
+  } else if (semantic_) {
+    if (o.keyframe + 1 != odom_poses_.size())
+      throw ValueError(where + ": em/hard association takes sightings of the last keyframe only");
+    const size_t slot_in_keyframe = semantic_->AddObservation(o.t_robot_landmark, o.covariance);
+    observations_.push_back({o, kNone, slot_in_keyframe});
+    return kNotYetAssociated;
   } else {
     double best = params_.association_distance_m;
     for (size_t i = 0; i < landmarks_.size(); ++i) {
@@ -136,6 +179,49 @@ uint64_t PointLandmarkMapper::AddObservation(const PointObservation& o) {
   return l.index;
 }
 
+void PointLandmarkMapper::Finish() {
+  if (!semantic_) return;
+  semantic_->Finish();
+  if (semantic_->TakeChanged()) RefreshSemantic();
+}
+
+void PointLandmarkMapper::RefreshSemantic() {
+  std::vector<PointLandmark> kept;
+  std::vector<size_t> old_to_new(landmarks_.size(), kNone);
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    if (landmarks_[i].index >= kUnlabelledLandmarkBase) continue;
+    old_to_new[i] = kept.size();
+    kept.push_back(landmarks_[i]);
+  }
+  // SemanticSlam landmark j -> slot in `kept`, created on its first sighting.
+  std::vector<size_t> slot_of(semantic_->landmarks().size(), kNone);
+  uint64_t next = kUnlabelledLandmarkBase;
+  for (auto& s : observations_) {
+    if (s.semantic_slot == kNone) {
+      s.landmark = old_to_new[s.landmark];
+      continue;
+    }
+    const int j = semantic_->LandmarkOf(s.observation.keyframe, s.semantic_slot);
+    s.landmark = kNone;
+    if (j < 0 || static_cast<size_t>(j) >= slot_of.size()) continue;
+    if (slot_of[j] == kNone) {
+      slot_of[j] = kept.size();
+      kept.push_back({next++, Eigen::Vector2d::Zero(), 0});
+    }
+    s.landmark = slot_of[j];
+    // The mean of its sightings in the odometry frame, as for nearest: the graph's initial
+    // values stay dead reckoning.
+    const Pose3& T = odom_poses_[s.observation.keyframe];
+    const Eigen::Vector2d t_odom = (T * Eigen::Vector3d(s.observation.t_robot_landmark.x(),
+                                                        s.observation.t_robot_landmark.y(), 0.0))
+                                       .head<2>();
+    PointLandmark& l = kept[s.landmark];
+    ++l.observations;
+    l.t_odom += (t_odom - l.t_odom) / static_cast<double>(l.observations);
+  }
+  landmarks_ = std::move(kept);
+}
+
 PoseGraph PointLandmarkMapper::Graph() const { return GraphWithScale(rotation_scale_); }
 
 PoseGraph PointLandmarkMapper::GraphWithScale(double rotation_scale) const {
@@ -152,6 +238,7 @@ PoseGraph PointLandmarkMapper::GraphWithScale(double rotation_scale) const {
   const std::vector<double> scales = {rotation_scale};
   for (const auto& f : odometry_) g.AddFactor(ScaleCovariance(f, {-1, -1, -1, 0, 0, 0}, scales));
   for (const auto& s : observations_) {
+    if (s.landmark == kNone) continue;  // clutter, or not associated yet
     const PointObservation& o = s.observation;
     RelativePoseFactor f;
     f.from = Key::Pose(robot_, o.keyframe);

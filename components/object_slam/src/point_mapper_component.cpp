@@ -8,7 +8,8 @@
 // every landmark id both hold (the inter-robot constraints of known-id landmarks). At the end of
 // the mission it estimates the scales of its own noise model from its own graph (variance
 // component estimation; applied when the odometry rotation scale is `auto`), then writes
-// graph.g2o (own graph plus those constraints) and mission.json (with `noise_scales`).
+// graph.g2o (own graph plus those constraints) and mission.json (with `noise_scales`). Sightings
+// without id are associated as `mapper.association` says (nearest, em, hard: PointLandmarkMapper).
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
 #include <rendezvous/msg/link_statusPubSubTypes.h>
@@ -326,6 +327,8 @@ class PointMapperComponent : public Component {
                    "map ends before keyframe %llu\n",
                    robot, pending.size(), static_cast<unsigned long long>(pending.begin()->first),
                    static_cast<unsigned long long>(next_keyframe));
+    // em/hard: the last keyframe and a full solve decide every sighting's landmark.
+    mapper.Finish();
     // What a peer said it observed stays true: landmarks this robot saw after the peer's last
     // list was received join too.
     for (const auto& [peer, ids] : peer_ids)
@@ -349,6 +352,7 @@ class PointMapperComponent : public Component {
     r["keyframes"] = mapper.num_keyframes();
     r["observations"] = mapper.num_observations();
     r["landmarks"] = mapper.landmarks().size();
+    r["association"] = ToString(params.mapper.association);
     r["inter_robot_constraints"] = inter;
     r["noise_scales"] = std::move(noise);
     r["neighbours"] = std::move(neighbours);

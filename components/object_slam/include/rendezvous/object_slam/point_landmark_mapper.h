@@ -1,7 +1,8 @@
 // One robot's map of point landmarks (MR.CLAM-style logs: a landmark's x/y seen from a planar
 // robot): keyframes chained by odometry, landmarks keyed by their id when the front-end knows it
-// (else associated to the nearest landmark), and the same-landmark constraints that join two
-// robots' copies of a landmark both observed. DDS-free; the graph goes to the optimizer.
+// (else associated to the nearest landmark, or by SemanticSlam's EM or hard association: see
+// point_semantic_association.h), and the same-landmark constraints that join two robots' copies
+// of a landmark both observed. DDS-free; the graph goes to the optimizer.
 //
 // The pose graph is Pose3, so a point landmark is an object node whose orientation nothing
 // observes: a pose-landmark factor T_robot_landmark = (I, [x, y, 0]) has the measurement's x/y
@@ -15,19 +16,29 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/object_slam/noise_estimation.h"
+#include "rendezvous/object_slam/point_semantic_association.h"
 
 namespace rendezvous::object_slam {
 
 struct PointMapperParams {
-  /// Observations without an id: the nearest landmark (in the odometry frame) within this
-  /// distance is the one seen, else a new landmark starts. Metres.
+  /// Observations without an id: `nearest` (default) associates each to the nearest landmark
+  /// within association_distance_m; `em` and `hard` run SemanticSlam over range-bearing
+  /// detections (PointSemanticAssociation) and give each its most likely landmark.
+  PointAssociation association = PointAssociation::kNearest;
+  /// "nearest": the nearest landmark (in the odometry frame) within this distance is the one
+  /// seen, else a new landmark starts. Metres.
   double association_distance_m = 0.5;
+  /// "em" / "hard": YAML section `semantic` with solve_every_keyframes, solve_window_keyframes,
+  /// odometry_rotation_variance_scale, sighting_variance_scale and `slam` (SemanticSlamParams
+  /// without `method`, which follows `association`).
+  PointSemanticParams semantic;
   /// Information of a landmark's orientation in its factors (rad^-2): tiny, nothing observes it.
   double rotation_information = 1e-6;
   /// Sigma of a same-landmark constraint between two robots' copies of one landmark id: small,
@@ -87,6 +98,8 @@ struct PointNoiseScales {
 
 /// Landmarks without an id get indices from here on; indices below are landmark ids.
 inline constexpr uint64_t kUnlabelledLandmarkBase = uint64_t{1} << 40;
+/// AddObservation's answer for a sighting whose landmark SemanticSlam has not decided yet.
+inline constexpr uint64_t kNotYetAssociated = ~uint64_t{0};
 
 class PointLandmarkMapper {
  public:
@@ -97,10 +110,16 @@ class PointLandmarkMapper {
   /// keyframe out of order or non-finite odometry. The factor's information in Graph() is
   /// `information` with its rotation part scaled by odometry_rotation_variance_scale().
   void AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information);
-  /// Returns the landmark index. Throws ValueError for an unknown keyframe, a label that is not a
-  /// decimal id below kUnlabelledLandmarkBase, a non-finite position or a covariance that is not
-  /// positive definite.
+  /// Returns the landmark index, or kNotYetAssociated for a sighting without id under em/hard
+  /// (associated at the next solve: see landmarks() and Finish()). Throws ValueError for an unknown
+  /// keyframe, a label that is not a decimal id below kUnlabelledLandmarkBase, a non-finite
+  /// position or a covariance that is not positive definite.
   uint64_t AddObservation(const PointObservation& observation);
+
+  /// em/hard: hands the last keyframe to SemanticSlam and solves over all keyframes, then
+  /// rebuilds the landmarks from its associations. Call before the final Graph(). No-op for
+  /// nearest.
+  void Finish();
 
   uint32_t robot() const { return robot_; }
   size_t num_keyframes() const { return odom_poses_.size(); }
@@ -133,6 +152,9 @@ class PointLandmarkMapper {
 
  private:
   PoseGraph GraphWithScale(double rotation_scale) const;
+  /// em/hard: the unlabelled landmarks and the sightings' landmarks from SemanticSlam's latest
+  /// associations; each landmark's position the mean of its sightings in the odometry frame.
+  void RefreshSemantic();
 
   uint32_t robot_;
   PointMapperParams params_;
@@ -140,11 +162,14 @@ class PointLandmarkMapper {
   std::vector<Pose3> odom_poses_;
   std::vector<RelativePoseFactor> odometry_;
   std::vector<PointLandmark> landmarks_;
+  static constexpr size_t kNone = ~size_t{0};
   struct Stored {
     PointObservation observation;
-    size_t landmark;  // into landmarks_
+    size_t landmark;               // into landmarks_, or kNone: not associated (clutter, pending)
+    size_t semantic_slot = kNone;  // the sighting's slot in its keyframe under em/hard
   };
   std::vector<Stored> observations_;
+  std::optional<PointSemanticAssociation> semantic_;  // em / hard
 };
 
 }  // namespace rendezvous::object_slam

@@ -19,6 +19,7 @@
 #include "mapping_run.h"
 #include "process.h"
 #include "rendezvous/eval/metrics.h"
+#include "rendezvous/eval/point_landmark_metrics.h"
 #include "rendezvous/interfaces/assignment.h"
 #include "rendezvous/interfaces/data_root.h"
 #include "rendezvous/interfaces/errors.h"
@@ -500,6 +501,10 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   std::vector<std::pair<uint64_t, Eigen::Vector2d>> mapped;
   report["landmarks"] = ScoreLandmarks(graph, distributed, d, sd, largest, &mapped);
   report["landmarks"]["robots"] = largest;
+  // Every team's map: count, RMSE and association accuracy against the log's true ids.
+  for (auto& [k, v] : eval::ScorePointLandmarks(graph, distributed, d, sd.frame, teams).items())
+    report["landmarks"][k] = v;
+  report["association"] = root.Section("mapper").GetString("association", "nearest");
   report["landmarks_centralized"] = ScoreLandmarks(graph, centralized, d, sc, largest);
   for (uint32_t r = 0; r < n; ++r)
     report["landmarks_alone"]["robot" + std::to_string(r)] =
@@ -551,6 +556,18 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
           ? Fixed(lm["landmark_position_rmse_m"].get<double>(), 4).c_str()
           : "-",
       lm["landmarks_evaluated"].get<size_t>(), teams.size(), report["wall_time_s"].get<double>());
+  const Json& acc = lm["association_accuracy"];
+  std::printf(
+      "landmarks: %zu mapped (%zu true), RMSE %s m over %zu matched; association (%s) within "
+      "robots %s of %zu sightings, across robots %s of %zu joins\n",
+      lm["count"].get<size_t>(), lm["true_count"].get<size_t>(),
+      lm["position_rmse_m"].is_number() ? Fixed(lm["position_rmse_m"].get<double>(), 4).c_str()
+                                        : "-",
+      lm["matched"].get<size_t>(), report["association"].get<std::string>().c_str(),
+      acc["within_robots"].is_number() ? Fixed(acc["within_robots"].get<double>(), 4).c_str() : "-",
+      acc["sightings"].get<size_t>(),
+      acc["across_robots"].is_number() ? Fixed(acc["across_robots"].get<double>(), 4).c_str() : "-",
+      acc["joins"].get<size_t>());
   std::printf("results in %s/ (report.json, report.html, robotK.tum, team_graph.g2o, robotK/)\n",
               out.c_str());
   return 0;

@@ -502,8 +502,8 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   report["landmarks"] = ScoreLandmarks(graph, distributed, d, sd, largest, &mapped);
   report["landmarks"]["robots"] = largest;
   // Every team's map: count, RMSE and association accuracy against the log's true ids.
-  for (auto& [k, v] : eval::ScorePointLandmarks(graph, distributed, d, sd.frame, teams).items())
-    report["landmarks"][k] = v;
+  const Json scored = eval::ScorePointLandmarks(graph, distributed, d, sd.frame, teams);
+  for (const auto& [k, v] : scored.items()) report["landmarks"][k] = v;
   report["association"] = root.Section("mapper").GetString("association", "nearest");
   report["landmarks_centralized"] = ScoreLandmarks(graph, centralized, d, sc, largest);
   for (uint32_t r = 0; r < n; ++r)

@@ -3,6 +3,7 @@
 # usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash |
 #                                    objects | objects_alone | objects_bad_config | mrclam |
 #                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
+#                                    mrclam_em |
 #                                    tum_cabinet | tum_no_truth | tum_bad_input | condensed |
 #                                    condensed_lossy)
 set -u
@@ -505,6 +506,47 @@ lm = r["landmarks"]
 assert lm["landmarks_evaluated"] > 0 and lm["landmark_position_rmse_m"] < 1.0, lm
 assert r["summary"]["ate_alone_m"] < r["summary"]["ate_odometry_m"], r["summary"]
 print("ok: no ids:", r["summary"], "landmark RMSE", lm["landmark_position_rmse_m"])
+PY
+    ;;
+  mrclam_em)
+    # Sightings without landmark ids associated by SemanticSlam: EM (the experiment file) and
+    # the hard Hungarian baseline, one run each; the reports score both against the true ids.
+    need_data "multi_robot/mrclam/mrclam5a.pyfg"
+    exp="$(dirname "$0")/../bringup/experiments/mrclam_5robots_em.yaml"
+    cp "$exp" "$tmp/em.yaml"
+    sed 's/domain_base: 85/domain_base: 70/; s/association: em/association: hard/' "$exp" > "$tmp/hard.yaml"
+    for m in em hard; do
+      if ! timeout 600 "$bin" run "$tmp/$m.yaml" --out "$tmp/$m" --quiet > "$tmp/stdout_$m.txt" 2> "$tmp/stderr_$m.txt"; then
+        echo "FAIL rendezvous run ($m) exited non-zero"; cat "$tmp/stderr_$m.txt"; tail -n 20 "$tmp/$m"/robot*/*.log; exit 1
+      fi
+      tail -n 3 "$tmp/stdout_$m.txt"
+    done
+    python3 - "$tmp" <<'PY' || exit 1
+import json, sys
+r = {m: json.load(open(f"{sys.argv[1]}/{m}/report.json")) for m in ["em", "hard"]}
+for m, x in r.items():
+    assert x["association"] == m and x["strip_ids"] is True, (m, x["association"])
+    lm = x["landmarks"]
+    for k in ["count", "count_per_robot", "true_count", "matched", "position_rmse_m", "association_accuracy"]:
+        assert k in lm, (m, k)
+    a = lm["association_accuracy"]
+    for k in ["within_robots", "across_robots", "sightings", "correct", "unassociated", "per_robot", "joins"]:
+        assert k in a, (m, k)
+    assert lm["true_count"] == 15, lm["true_count"]
+    assert a["sightings"] == 1127, a["sightings"]
+    assert 0 < a["within_robots"] <= 1, a
+    assert lm["count"] > 0 and lm["position_rmse_m"] < 1.0, lm
+    # No ids: no inter-robot joins, nothing to score across robots.
+    assert a["joins"] == 0 and a["across_robots"] is None, a
+    assert all(json.load(open(f"{sys.argv[1]}/{m}/robot{k}/mission.json"))["association"] == m for k in range(5))
+em, hard = (r[m]["landmarks"] for m in ["em", "hard"])
+# Measured on MR.CLAM 5a (clusters of 3-4 landmarks 0.2 m apart): the hard baseline associates
+# more sightings right (it never leaves one as clutter), EM's map has a count nearer the truth.
+assert hard["association_accuracy"]["within_robots"] >= em["association_accuracy"]["within_robots"] - 0.05, (em, hard)
+assert abs(em["count"] - 15) <= abs(hard["count"] - 15) + 3, (em["count"], hard["count"])
+print("ok: association within robots em %.4f, hard %.4f; landmarks em %d, hard %d (15 true)" % (
+    em["association_accuracy"]["within_robots"], hard["association_accuracy"]["within_robots"],
+    em["count"], hard["count"]))
 PY
     ;;
   mrclam_measured)

@@ -357,17 +357,26 @@ SemanticSlamResults SemanticSlam::Results() const {
     r.landmarks.push_back(std::move(e));
   }
   for (const auto& kf : keyframes_) {
-    std::vector<int> best(kf.detections.size(), -1);
+    std::vector<int> best(kf.detections.size(), -1), best_landmark(kf.detections.size(), -1);
+    std::vector<double> best_weight(kf.detections.size(), 0.0);
     for (size_t k = 0; k < kf.detections.size(); ++k) {
       int col = 0;
       kf.w.row(k).maxCoeff(&col);
       if (col < static_cast<int>(kf.visible.size())) best[k] = kf.visible[col];
+      for (size_t q = 0; q < kf.visible.size(); ++q) {
+        if (kf.w(k, q) > best_weight[k]) {
+          best_weight[k] = kf.w(k, q);
+          best_landmark[k] = kf.visible[q];
+        }
+      }
       for (size_t q = 0; q < kf.visible.size(); ++q) {
         r.landmarks[kf.visible[q]].support += kf.w(k, q);
       }
       if (best[k] >= 0) ++r.landmarks[best[k]].detections;
     }
     r.most_likely.push_back(std::move(best));
+    r.best_landmark.push_back(std::move(best_landmark));
+    r.best_landmark_weight.push_back(std::move(best_weight));
   }
   r.em_iterations = last_iterations_;
   r.converged = last_converged_;

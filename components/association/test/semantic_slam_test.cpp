@@ -65,6 +65,30 @@ TEST(SemanticSlam, CleanSceneRecoversEveryObject) {
   }
 }
 
+// The best landmark of a detection is its most likely association whenever that is a landmark,
+// and its weight is in [0, 1].
+TEST(SemanticSlam, BestLandmarkAgreesWithMostLikely) {
+  const synthetic::Scene scene = synthetic::MakeScene({});
+  const SemanticSlamResults r = synthetic::RunScene(scene, SemanticSlamParams());
+  ASSERT_EQ(r.best_landmark.size(), r.most_likely.size());
+  size_t clutter_with_landmark = 0;
+  for (size_t t = 0; t < r.most_likely.size(); ++t) {
+    ASSERT_EQ(r.best_landmark[t].size(), r.most_likely[t].size());
+    for (size_t k = 0; k < r.most_likely[t].size(); ++k) {
+      const double w = r.best_landmark_weight[t][k];
+      EXPECT_GE(w, 0.0);
+      EXPECT_LE(w, 1.0 + 1e-12);
+      if (r.most_likely[t][k] >= 0) {
+        EXPECT_EQ(r.best_landmark[t][k], r.most_likely[t][k]);
+      } else {
+        clutter_with_landmark += r.best_landmark[t][k] >= 0;
+        EXPECT_EQ(r.best_landmark[t][k] >= 0, w > 0);
+      }
+    }
+  }
+  RecordProperty("clutter_with_a_landmark", static_cast<int>(clutter_with_landmark));
+}
+
 // Two pairs of same-class objects 0.7 m apart (and two others), noisy odometry, misses, false
 // positives and class confusion: hard decisions made on the drifting estimate stick, EM's
 // weights are revised as the map settles. Averaged over the first seeds (one scene can go

@@ -87,6 +87,10 @@ struct SemanticSlamResults {
   /// Per keyframe, per detection: the most likely landmark, or -1 when the new/clutter
   /// column is (a detection inside some gate that started no landmark: clutter).
   std::vector<std::vector<int>> most_likely;
+  /// Per keyframe, per detection: the landmark of the largest weight, the new/clutter column
+  /// left out (-1 when no landmark has a weight above 0), and that weight.
+  std::vector<std::vector<int>> best_landmark;
+  std::vector<std::vector<double>> best_landmark_weight;
   int em_iterations = 0;        ///< E-M rounds of the last Solve
   bool converged = false;       ///< the last Solve met the tolerances before max_em_iterations
   int e_steps = 0;              ///< keyframe E steps computed so far

@@ -39,7 +39,8 @@ PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
                                              n.Where("association"));
   const ParamNode sem = n.Section("semantic");
   sem.RequireOnlyKeys({"solve_every_keyframes", "solve_window_keyframes",
-                       "odometry_rotation_variance_scale", "sighting_variance_scale", "slam"});
+                       "odometry_rotation_variance_scale", "sighting_variance_scale",
+                       "clutter_landmark_weight", "slam"});
   p.semantic.solve_every_keyframes =
       static_cast<int>(sem.GetInt("solve_every_keyframes", p.semantic.solve_every_keyframes));
   if (p.semantic.solve_every_keyframes < 1)
@@ -58,6 +59,10 @@ PointMapperParams PointMapperParams::FromParams(const ParamNode& n) {
   if (!(p.semantic.sighting_variance_scale > 0) ||
       !std::isfinite(p.semantic.sighting_variance_scale))
     throw ConfigError(sem.Where("sighting_variance_scale"), "must be finite and > 0");
+  p.semantic.clutter_landmark_weight =
+      sem.GetDouble("clutter_landmark_weight", p.semantic.clutter_landmark_weight);
+  if (!(p.semantic.clutter_landmark_weight >= 0))
+    throw ConfigError(sem.Where("clutter_landmark_weight"), "must be >= 0");
   const ParamNode slam = sem.Section("slam");
   if (slam.Has("method"))
     throw ConfigError(slam.Where("method"), "follows mapper.association; set that instead");

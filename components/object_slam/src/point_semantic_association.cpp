@@ -55,6 +55,7 @@ bool PointSemanticParams::IsValid(std::string* why) const {
     return fail("odometry_rotation_variance_scale must be finite and > 0");
   if (!(sighting_variance_scale > 0) || !std::isfinite(sighting_variance_scale))
     return fail("sighting_variance_scale must be finite and > 0");
+  if (!(clutter_landmark_weight >= 0)) return fail("clutter_landmark_weight must be >= 0");
   return true;
 }
 
@@ -144,7 +145,11 @@ bool PointSemanticAssociation::TakeChanged() {
 int PointSemanticAssociation::LandmarkOf(uint64_t keyframe, size_t slot) const {
   if (keyframe >= results_.most_likely.size() || slot >= results_.most_likely[keyframe].size())
     return -1;
-  return results_.most_likely[keyframe][slot];
+  const int j = results_.most_likely[keyframe][slot];
+  if (j >= 0 || results_.best_landmark[keyframe][slot] < 0) return j;
+  return results_.best_landmark_weight[keyframe][slot] >= params_.clutter_landmark_weight
+             ? results_.best_landmark[keyframe][slot]
+             : -1;
 }
 
 const Pose3* PointSemanticAssociation::PoseOf(uint64_t keyframe) const {

@@ -39,6 +39,7 @@ TEST(PointSemanticParams, FromParamsReadsAndNamesBadFields) {
       {"semantic:\n  solve_window_keyframes: -1\n", "solve_window_keyframes"},
       {"semantic:\n  odometry_rotation_variance_scale: 0\n", "odometry_rotation_variance_scale"},
       {"semantic:\n  sighting_variance_scale: -2\n", "sighting_variance_scale"},
+      {"semantic:\n  clutter_landmark_weight: -0.5\n", "clutter_landmark_weight"},
       {"semantic:\n  slam:\n    method: em\n", "method"},
       {"semantic:\n  slam:\n    landmark_sigma_m: -1\n", "landmark_sigma_m"},
       {"semantic:\n  windw: 3\n", "windw"},

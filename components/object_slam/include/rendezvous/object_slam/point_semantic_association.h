@@ -44,6 +44,11 @@ struct PointSemanticParams {
   /// The sightings' covariance fed to the solver is multiplied by this: a recalibration of a
   /// log whose declared sighting noise is conservative (MR.CLAM declares 0.5 m per axis).
   double sighting_variance_scale = 1.0;
+  /// "em": a sighting whose most likely association is new/clutter still goes to its most
+  /// likely landmark when that landmark's weight is at least this (default 0: always, when some
+  /// landmark has a weight above 0; above 1: never, the sighting is left out).
+  /// Clutter has no factor to carry it, but a real landmark's sighting left out is lost.
+  double clutter_landmark_weight = 0.0;
 
   bool IsValid(std::string* why) const;
 };
@@ -66,7 +71,8 @@ class PointSemanticAssociation {
   bool TakeChanged();
   /// Landmark positions in the odometry frame of keyframe 0 (x, y), from the last Solve.
   const std::vector<Eigen::Vector2d>& landmarks() const { return landmarks_; }
-  /// The landmark of a sighting (keyframe, slot), or -1: not yet solved, or clutter.
+  /// The landmark of a sighting (keyframe, slot), or -1: not yet solved, or clutter (see
+  /// clutter_landmark_weight).
   int LandmarkOf(uint64_t keyframe, size_t slot) const;
   /// Estimated T_world_robot of a solved keyframe (keyframe 0's frame), or nullptr.
   const Pose3* PoseOf(uint64_t keyframe) const;

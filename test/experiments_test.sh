@@ -541,7 +541,7 @@ for m, x in r.items():
     assert all(json.load(open(f"{sys.argv[1]}/{m}/robot{k}/mission.json"))["association"] == m for k in range(5))
 em, hard = (r[m]["landmarks"] for m in ["em", "hard"])
 # Measured on MR.CLAM 5a (clusters of 3-4 landmarks 0.2 m apart): the hard baseline associates
-# more sightings right (it never leaves one as clutter), EM's map has a count nearer the truth.
+# more sightings right, EM's map has a landmark count nearer the truth (README).
 assert hard["association_accuracy"]["within_robots"] >= em["association_accuracy"]["within_robots"] - 0.05, (em, hard)
 assert abs(em["count"] - 15) <= abs(hard["count"] - 15) + 3, (em["count"], hard["count"])
 print("ok: association within robots em %.4f, hard %.4f; landmarks em %d, hard %d (15 true)" % (

@@ -530,7 +530,8 @@ for m, x in r.items():
     for k in ["count", "count_per_robot", "true_count", "matched", "position_rmse_m", "association_accuracy"]:
         assert k in lm, (m, k)
     a = lm["association_accuracy"]
-    for k in ["within_robots", "across_robots", "sightings", "correct", "unassociated", "per_robot", "joins"]:
+    for k in ["within_robots", "within_robots_by_sightings", "across_robots", "sightings", "correct",
+              "unassociated", "per_robot", "joins"]:
         assert k in a, (m, k)
     assert lm["true_count"] == 15, lm["true_count"]
     assert a["sightings"] == 1127, a["sightings"]

@@ -86,6 +86,14 @@ Json ScorePointLandmarks(const PoseGraph& g, const std::vector<Pose3>& est, cons
   const std::vector<std::pair<uint64_t, Eigen::Vector2d>> truth(d.landmarks.begin(),
                                                                 d.landmarks.end());
   std::vector<uint64_t> true_id_of(objects.size(), std::numeric_limits<uint64_t>::max());
+  // The same landmarks matched by their sightings instead: the one-to-one matching of most
+  // sightings agreeing (cost: their number short of the most any pair has), whatever the map's
+  // accuracy (landmarks 0.2 m apart swap under a larger position error).
+  std::vector<uint64_t> voted_id_of(objects.size(), std::numeric_limits<uint64_t>::max());
+  std::vector<std::map<uint64_t, size_t>> votes(objects.size());
+  for (const auto& s : sightings) {
+    if (s.object != kNone) ++votes[s.object][s.truth];
+  }
   size_t count = 0, matched = 0;
   double sum_sq = 0.0;
   Json per_robot_count = Json::object();
@@ -121,16 +129,35 @@ Json ScorePointLandmarks(const PoseGraph& g, const std::vector<Pose3>& est, cons
       sum_sq += cost(i, j) * cost(i, j);
       ++matched;
     }
+    std::map<size_t, std::map<uint64_t, size_t>> root_votes;
     for (size_t i = 0; i < objects.size(); ++i) {
+      if (!team.count(g.KeyAt(objects[i]).robot_id)) continue;
+      for (const auto& [t, n] : votes[i]) root_votes[joined.Find(i)][t] += n;
+    }
+    Eigen::MatrixXd vote_cost = Eigen::MatrixXd::Zero(cost.rows(), cost.cols());
+    for (size_t r = 0; r < roots.size(); ++r) {
+      for (size_t j = 0; j < truth.size(); ++j) {
+        const auto& v = root_votes[roots[r]];
+        const auto it = v.find(truth[j].first);
+        vote_cost(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(j)) =
+            -static_cast<double>(it == v.end() ? 0 : it->second);
+      }
+    }
+    if (vote_cost.size() > 0) vote_cost.array() -= vote_cost.minCoeff();
+    std::map<size_t, uint64_t> voted_of_root;
+    for (const auto& [i, j] : SolveAssignment(vote_cost).pairs)
+      voted_of_root[roots[static_cast<size_t>(i)]] = truth[static_cast<size_t>(j)].first;
+    for (size_t i = 0; i < objects.size(); ++i) {
+      if (!team.count(g.KeyAt(objects[i]).robot_id)) continue;
       const auto it = id_of_root.find(joined.Find(i));
-      if (team.count(g.KeyAt(objects[i]).robot_id) && it != id_of_root.end())
-        true_id_of[i] = it->second;
+      if (it != id_of_root.end()) true_id_of[i] = it->second;
+      const auto vt = voted_of_root.find(joined.Find(i));
+      if (vt != voted_of_root.end()) voted_id_of[i] = vt->second;
     }
   }
   // Within robots: a sighting is right when its landmark is matched to its true id.
-  size_t correct = 0, unassociated = 0;
+  size_t correct = 0, correct_by_votes = 0, unassociated = 0;
   std::map<uint32_t, std::pair<size_t, size_t>> by_robot;  // (correct, sightings)
-  std::vector<std::map<uint64_t, size_t>> votes(objects.size());
   for (const auto& s : sightings) {
     auto& r = by_robot[s.robot];
     ++r.second;
@@ -138,8 +165,8 @@ Json ScorePointLandmarks(const PoseGraph& g, const std::vector<Pose3>& est, cons
       ++unassociated;
       continue;
     }
-    ++votes[s.object][s.truth];
     if (true_id_of[s.object] == s.truth) ++correct, ++r.first;
+    if (voted_id_of[s.object] == s.truth) ++correct_by_votes;
   }
   Json per_robot = Json::object();
   for (const auto& [r, c] : by_robot)
@@ -168,6 +195,7 @@ Json ScorePointLandmarks(const PoseGraph& g, const std::vector<Pose3>& est, cons
       matched == 0 ? Json() : Json(std::sqrt(sum_sq / static_cast<double>(matched)));
   Json acc;
   acc["within_robots"] = Fraction(correct, sightings.size());
+  acc["within_robots_by_sightings"] = Fraction(correct_by_votes, sightings.size());
   acc["sightings"] = sightings.size();
   acc["correct"] = correct;
   acc["unassociated"] = unassociated;

@@ -64,6 +64,8 @@ TEST(ScorePointLandmarks, CountsRmseAndAccuracyWithinRobots) {
   EXPECT_EQ(a["correct"].get<size_t>(), 3u);
   EXPECT_NEAR(a["within_robots"].get<double>(), 0.75, 1e-12);
   EXPECT_NEAR(a["per_robot"]["robot1"].get<double>(), 0.5, 1e-12);
+  // By sightings, robot 1's spurious landmark 101 (one sighting of 6) takes id 7: still wrong.
+  EXPECT_NEAR(a["within_robots_by_sightings"].get<double>(), 0.75, 1e-12);
   EXPECT_TRUE(a["across_robots"].is_null());
   EXPECT_EQ(a["joins"].get<size_t>(), 0u);
 }

@@ -22,7 +22,10 @@ namespace rendezvous::eval {
 /// position_rmse_m (over the matched pairs, null without any), association_accuracy:
 /// {within_robots: the fraction of the log's sightings whose factor goes to a landmark matched
 /// to the sighting's true id (a sighting with no factor counts as wrong), sightings, correct,
-/// unassociated, per_robot; across_robots: the fraction of inter-robot joins of two landmark
+/// unassociated, per_robot; within_robots_by_sightings: the same with each team's landmarks
+/// matched one-to-one to true ids by their sightings (the matching with the most sightings
+/// agreeing) instead of by position, so a map error larger than the landmarks' spacing does not
+/// swap them; across_robots: the fraction of inter-robot joins of two landmark
 /// copies whose sightings' majority true ids agree (null without joins), joins, correct}}.
 /// A factor Pose(r, k) -> Object(r, j) is the log's sighting at pose k of robot r with the
 /// nearest measured position.

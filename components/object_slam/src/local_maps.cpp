@@ -165,7 +165,7 @@ std::vector<std::pair<CandidateSource, optimizer::CandidateEdge>> MeasurementCan
         e.T_a_b = z;
         e.information = cov.ldlt().solve(Matrix6::Identity());
         e.information = 0.5 * (e.information + e.information.transpose());
-        out.push_back({{oa.node, ord_a[i], ob.node, ord_b[j], k}, e});
+        out.push_back({{oa.node, ord_a[i], ob.node, ord_b[j], k, oa.landmark, ob.landmark}, e});
       }
     }
   }
@@ -194,22 +194,13 @@ LocalMapMatcher::Update LocalMapMatcher::Align(const SensedLocalMap& mine,
     source_of_[id] = source;
     ++u.added;
   }
-  // Landmarks of each pooled candidate's two measurements, to count distinct objects.
-  std::map<std::pair<uint64_t, uint64_t>, uint64_t> landmark_a, landmark_b;
-  {
-    std::map<uint64_t, uint64_t> count_a, count_b;
-    for (const SensedObject& o : mine.objects) landmark_a[{o.node, count_a[o.node]++}] = o.landmark;
-    for (const SensedObject& o : theirs.objects)
-      landmark_b[{o.node, count_b[o.node]++}] = o.landmark;
-  }
+  // Distinct objects of each map among the inliers, by their measurements' landmarks.
   auto distinct = [&](const std::vector<uint64_t>& inliers) {
     std::set<uint64_t> la, lb;
     for (uint64_t id : inliers) {
       const CandidateSource& s = source_of_.at(id);
-      const auto ia = landmark_a.find({s.a_node, s.a_ordinal});
-      const auto ib = landmark_b.find({s.b_node, s.b_ordinal});
-      if (ia != landmark_a.end()) la.insert(ia->second);
-      if (ib != landmark_b.end()) lb.insert(ib->second);
+      la.insert(s.a_landmark);
+      lb.insert(s.b_landmark);
     }
     return std::min(la.size(), lb.size());
   };

@@ -79,6 +79,9 @@ SensedLocalMap LastNodes(const LandmarkMapper& mapper, int nodes);
 struct CandidateSource {
   uint64_t a_node = 0, a_ordinal = 0, b_node = 0, b_ordinal = 0;
   int symmetry_element = 0;
+  /// The two measurements' landmarks (SensedObject::landmark): given by (node, ordinal), so
+  /// not part of the ordering.
+  uint64_t a_landmark = 0, b_landmark = 0;
   bool operator<(const CandidateSource& o) const;
 };
 

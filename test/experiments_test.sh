@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end experiments over DDS: real container and radio processes on loopback.
-# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | netns | bad_config | crash |
+# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | wire_faults | restart |
+#                                    netns | bad_config | crash |
 #                                    objects | objects_alone | objects_bad_config | mrclam |
 #                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
 #                                    mrclam_em |
@@ -143,6 +144,85 @@ d = abs(r["cost_relative_difference"])
 print(f"dropped {dropped} samples; relative difference to in-process {d:.2e}")
 assert dropped > 0, "the radio dropped nothing"
 assert d < 1e-6, d
+PY
+    ;;
+  wire_faults)
+    # Faults on every radio datagram (30 % lost, 10 % duplicated, 10 % reordered, 1 ms delay):
+    # Fast DDS's reliable protocol repairs them, so DGS over DDS still equals the in-process
+    # (fault-free) solve on distributed-mapper's 4-robot graph.
+    need_data multi_robot/distributed_mapper/example_4robots
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: wire_faults
+  dataset: multi_robot/distributed_mapper/example_4robots
+  domain_base: 110
+  timeout_s: 300
+radio:
+  wire_faults: {loss: 0.3, duplicate: 0.1, reorder: 0.1, delay_ms: 1, seed: 5}
+optimizer:
+  method: dgs
+YAML
+    if ! timeout 360 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2>&1; then
+      echo "FAIL wire_faults run"; cat "$tmp/stdout.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    python3 - "$tmp/out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+f = r["wire_faults"]
+d = abs(r["cost_relative_difference"])
+print(f"{f['datagrams']} datagrams: {f['dropped']} dropped, {f['duplicated']} duplicated, "
+      f"{f['reordered']} reordered; relative difference to in-process {d:.2e}")
+assert len(f["radios"]) == r["robots"], f["radios"]
+assert 0.2 * f["datagrams"] < f["dropped"] < 0.4 * f["datagrams"], f
+assert f["duplicated"] > 0 and f["reordered"] > 0, f
+assert d < 1e-6, d
+assert r["converged"] is True
+PY
+    ;;
+  restart)
+    # Robot 1's optimizer is killed (SIGKILL) mid-run; the runner starts it again, it replays
+    # its journal and rejoins: the team (two stages, then the refinement) still equals the
+    # in-process solve.
+    need_data multi_robot/distributed_mapper/example_4robots
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: restart
+  dataset: multi_robot/distributed_mapper/example_4robots
+  domain_base: 115
+  timeout_s: 300
+  restarts: 1
+radio:
+  bytes_per_second: 20000
+optimizer:
+  method: dgs-refine
+YAML
+    timeout 360 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2>&1 &
+    run_pid=$!
+    # Kill once robot 1 has journalled a good part of its rounds (about 40 % of the ~70 kB a
+    # whole run journals: inside the refinement).
+    victim="rendezvous_container --robot 1 --domain 116 --components optimizer"
+    killed=0
+    for _ in $(seq 3000); do
+      size=$(stat -c %s "$tmp/out/robot1/journal.bin" 2>/dev/null || echo 0)
+      if [ "$size" -gt 30000 ]; then pkill -KILL -f "$victim" && killed=1; break; fi
+      kill -0 $run_pid 2>/dev/null || break
+      sleep 0.02
+    done
+    wait $run_pid; rc=$?
+    [ $killed -eq 1 ] || { echo "FAIL the run ended before robot 1 was killed"; cat "$tmp/stdout.txt"; exit 1; }
+    [ $rc -eq 0 ] || { echo "FAIL restarted run exited $rc"; cat "$tmp/stdout.txt"; tail -n 20 "$tmp"/out/robot1/*.log; exit 1; }
+    grep -h "resumed from" "$tmp"/out/robot1/optimizer.restart1.log || { echo "FAIL no resume message"; exit 1; }
+    python3 - "$tmp/out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+d = abs(r["cost_relative_difference"])
+res = r["robot_results"]["robot1"]
+print(f"restarts {r['restarts']}; robot 1 replayed {res['resumed_from_journal']}; "
+      f"relative difference to in-process {d:.2e}")
+assert r["restarts"]["robot1"] == 1, r["restarts"]
+assert res["resumed_from_journal"]["iterates"] > 0, res
+assert d < 1e-6, d
+assert r["converged"] is True
 PY
     ;;
   netns)

@@ -19,7 +19,8 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
                         "matcher", "local_maps"});
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
-  e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s"});
+  e.RequireOnlyKeys(
+      {"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s", "restarts"});
   c.name = e.GetString("name", c.name);
   c.dataset = e.GetString("dataset", c.dataset);
   c.robots = static_cast<int>(e.GetInt("robots", c.robots));
@@ -27,6 +28,9 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   c.seed = e.GetInt("seed", c.seed);
   c.domain_base = static_cast<int>(e.GetInt("domain_base", c.domain_base));
   c.timeout_s = e.GetDouble("timeout_s", c.timeout_s);
+  c.restarts = static_cast<int>(e.GetInt("restarts", c.restarts));
+  if (c.restarts < 0 || c.restarts > 100)
+    throw ConfigError(e.Where("restarts"), "must be in [0, 100]");
   if (c.robots < 0 || c.robots > 52) throw ConfigError(e.Where("robots"), "must be in [0, 52]");
   if (c.grid_side < 2) throw ConfigError(e.Where("grid_side"), "must be >= 2");
   // Robot k uses domain_base + k, the team domain_base + 100; DDS domain ids end at 232.
@@ -37,7 +41,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   const ParamNode r = root.Section("radio");
   // links and measured_hold_s: the PyFG experiment's (range model or measured ranges).
   r.RequireOnlyKeys({"bytes_per_second", "period_ms", "loss", "rendezvous", "range_m", "links",
-                     "measured_hold_s"});
+                     "measured_hold_s", "wire_faults"});
   c.range_m = r.GetDouble("range_m", c.range_m);
   if (!(c.range_m >= 0)) throw ConfigError(r.Where("range_m"), "must be >= 0");
   c.bytes_per_second = r.GetDouble("bytes_per_second", c.bytes_per_second);
@@ -46,6 +50,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   if (c.bytes_per_second < 0) throw ConfigError(r.Where("bytes_per_second"), "must be >= 0");
   if (c.period_ms < 1) throw ConfigError(r.Where("period_ms"), "must be >= 1");
   if (!(c.loss >= 0 && c.loss < 1)) throw ConfigError(r.Where("loss"), "must be in [0, 1)");
+  c.wire_faults = WireFaults::FromParams(r.Section("wire_faults"));
   for (const ParamNode& w : r.Items("rendezvous")) {
     w.RequireOnlyKeys({"start_s", "end_s"});
     RendezvousWindow win;
@@ -68,6 +73,13 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   // dgs-refine: the two stages, then refinement to the optimum, over DDS like the stages.
   if (c.method == "dgs-refine") c.dgs.refine = true;
   return c;
+}
+
+std::string ExperimentConfig::WireFaultsYaml(uint32_t robot) const {
+  if (!wire_faults.Any()) return "";
+  WireFaults f = wire_faults;
+  f.seed = wire_faults.seed * 1000 + robot;  // each radio its own stream
+  return "  wire_faults: " + f.ToYaml() + "\n";
 }
 
 }  // namespace rendezvous::cli

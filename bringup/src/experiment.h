@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rendezvous/interfaces/params.h"
+#include "rendezvous/interfaces/wire_faults.h"
 #include "rendezvous/optimizer/dgs.h"
 
 namespace rendezvous::cli {
@@ -25,6 +26,9 @@ struct ExperimentConfig {
   long seed = 1;        ///< grid world seed
   int domain_base = 0;  ///< the k-th robot uses domain domain_base + k, the team domain_base + 100
   double timeout_s = 600.0;  ///< stop everything after this long
+  /// Graph teams: a robot's optimizer process killed by a signal is started again, at most this
+  /// many times, and resumes from its journal (DgsJournal); 0: a crash fails the run.
+  int restarts = 0;
   // Radio (between robots only).
   double bytes_per_second = 0.0;  ///< per robot's outgoing link, 0 = unlimited
   int period_ms = 100;            ///< flow-controller period
@@ -32,6 +36,9 @@ struct ExperimentConfig {
   double range_m = 0.0;           ///< object experiments: radio range on the true positions;
                                   ///< 0: the simulator's comm_range_m
   std::vector<RendezvousWindow> windows;  ///< when links are up (default: always)
+  /// radio.wire_faults: loss, duplication, reordering and delay of the radios' datagrams, which
+  /// Fast DDS's reliable protocol repairs (unlike `loss`, which drops samples). Off by default.
+  WireFaults wire_faults;
   // Optimizer.
   std::string method = "dgs";  ///< dgs (two stages), dgs-refine or condensed (Lazaro et al.)
   optimizer::DgsParams dgs;    ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations
@@ -39,6 +46,10 @@ struct ExperimentConfig {
   /// Reads and validates; every error names the file, line and field.
   static ExperimentConfig Load(const std::string& path);
   static ExperimentConfig FromParams(const ParamNode& root);
+
+  /// "  wire_faults: {...}\n" for robot `robot`'s radio params (its own seed), or "" without
+  /// faults.
+  std::string WireFaultsYaml(uint32_t robot) const;
 };
 
 }  // namespace rendezvous::cli

@@ -235,7 +235,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root,
     p << "mission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
       << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r)
-      << "\n  channel: " << channel << "\n  expect_optimizer: 1\n";
+      << "\n  channel: " << channel << "\n  expect_optimizer: 1\n"
+      << cfg.WireFaultsYaml(r);
     if (objs.exchange == Exchange::kLocalMaps) p << "  local_maps: true\n";
     if (clouds) {
       // The baseline: clouds instead of object lists, over the same radio. The camera's

@@ -189,7 +189,8 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << "\nmission_radio:\n  team_domain: " << cfg.domain_base + 100 << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
       << "\n  loss: " << cfg.loss << "\n  seed: " << (cfg.seed * 1000 + r)
-      << "\n  channel: " << channel << "\n  expect_optimizer: 0\n";
+      << "\n  channel: " << channel << "\n  expect_optimizer: 0\n"
+      << cfg.WireFaultsYaml(r);
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
   ConfigureContainer(clock, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session,

@@ -197,7 +197,7 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
         "\n  bytes_per_second: " + std::to_string(cfg.bytes_per_second) +
         "\n  loss: " + std::to_string(cfg.loss) +
         "\n  seed: " + std::to_string(cfg.seed * 1000 + m.id) + "\n  channel: " + channel +
-        "\n  object_models: true\n  expect_optimizer: 0\n";
+        "\n  object_models: true\n  expect_optimizer: 0\n" + cfg.WireFaultsYaml(m.id);
     WriteFile(m.dir + "/params.yaml", p);
   }
   ChildProcess clock;

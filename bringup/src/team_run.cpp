@@ -40,7 +40,11 @@ struct Robot {
   int domain;
   std::string dir;
   ChildProcess container, radio;
+  int restarts = 0;  // of the container (ExperimentConfig::restarts)
 };
+
+// Killed by a signal (exit code 128 + signal), not an error exit of its own.
+bool KilledBySignal(const ChildProcess& c) { return c.exit_code > 128; }
 
 }  // namespace
 
@@ -86,6 +90,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     r.dir = out + "/robot" + std::to_string(r.id);
     std::filesystem::create_directories(r.dir);
     std::filesystem::remove(r.dir + "/result.json");
+    const std::string journal = r.dir + "/journal.bin";
+    std::filesystem::remove(journal);  // a fresh run; a restarted process replays it
     const PoseGraph local = optimizer::LocalGraph(graph, r.id);
     WriteG2o(local, r.dir + "/graph.g2o", G2oKeyFormat::kGtsamSymbol, static_cast<int>(r.id));
     std::ofstream p(r.dir + "/params.yaml");
@@ -98,13 +104,14 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
         << "\n  anchor_robot: " << anchor.robot_id << "\n  anchor_index: " << anchor.index
         << "\n  order: " << YamlList(order) << "\n"
         << optimizer::DgsParamsYaml(cfg.dgs, "  ") << "  resend_period_ms: " << ResendPeriodMs(cfg)
-        << "\n";
+        << "\n  journal: " << journal << "\n";
     }
     p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
       << "\n  period_ms: " << cfg.period_ms << "\n  loss: " << cfg.loss
       << "\n  seed: " << (cfg.seed * 1000 + r.id)
-      << "\n  neighbours: " << YamlList({neighbours[r.id].begin(), neighbours[r.id].end()}) << "\n";
+      << "\n  neighbours: " << YamlList({neighbours[r.id].begin(), neighbours[r.id].end()}) << "\n"
+      << cfg.WireFaultsYaml(r.id);
     if (!cfg.windows.empty()) {
       p << "  rendezvous:\n";
       for (const auto& w : cfg.windows)
@@ -136,6 +143,17 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   while (true) {
     size_t done = 0;
     for (auto& r : robots) done += std::filesystem::exists(r.dir + "/result.json");
+    for (auto& r : robots) {
+      ChildProcess* c = &r.container;
+      // A killed optimizer comes back and resumes from its journal (experiment.restarts).
+      if (!condensed && !Poll(c) && KilledBySignal(*c) && r.restarts < cfg.restarts) {
+        ++r.restarts;
+        std::fprintf(stderr, "[run] %s was killed (exit code %d): starting it again (%d of %d)\n",
+                     c->name.c_str(), c->exit_code, r.restarts, cfg.restarts);
+        c->log_path = r.dir + "/optimizer.restart" + std::to_string(r.restarts) + ".log";
+        Spawn(c);
+      }
+    }
     for (auto* c : all) {
       if (!Poll(c) && c->exit_code != 0 && failure.empty()) {
         failure = c->name + " exited with code " + std::to_string(c->exit_code) + " (see its log " +
@@ -260,6 +278,11 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     procs.push_back(std::move(p));
   }
   report["processes"] = std::move(procs);
+  if (cfg.restarts > 0) {
+    Json restarts;
+    for (const auto& r : robots) restarts["robot" + std::to_string(r.id)] = r.restarts;
+    report["restarts"] = std::move(restarts);
+  }
   Json links = Json::array();
   for (auto& r : robots) {
     const std::string path = r.dir + "/radio_links.json";
@@ -269,6 +292,28 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     for (Json& l : robot_links) links.push_back(std::move(l));
   }
   report["links"] = std::move(links);
+  // radio.wire_faults: what each radio's faulty transport did, and the team's totals.
+  if (cfg.wire_faults.Any()) {
+    Json faults, per_robot = Json::array();
+    uint64_t datagrams = 0, dropped = 0, duplicated = 0, reordered = 0;
+    for (auto& r : robots) {
+      const std::string path = r.dir + "/wire_faults.json";
+      if (!std::filesystem::exists(path)) continue;
+      Json f = ReadJsonFile(path);
+      f["robot"] = r.id;
+      datagrams += f.value("datagrams", uint64_t{0});
+      dropped += f.value("dropped", uint64_t{0});
+      duplicated += f.value("duplicated", uint64_t{0});
+      reordered += f.value("reordered", uint64_t{0});
+      per_robot.push_back(std::move(f));
+    }
+    faults["datagrams"] = datagrams;
+    faults["dropped"] = dropped;
+    faults["duplicated"] = duplicated;
+    faults["reordered"] = reordered;
+    faults["radios"] = std::move(per_robot);
+    report["wire_faults"] = std::move(faults);
+  }
   result.poses = std::move(poses);
   return result;
 }

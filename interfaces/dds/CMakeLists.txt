@@ -7,6 +7,7 @@ add_library(rendezvous_dds
   src/participant.cpp
   src/endpoints.cpp
   src/counting_transport.cpp
+  src/fault_transport.cpp
 )
 target_include_directories(rendezvous_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -21,5 +22,7 @@ if(BUILD_TESTING)
   rendezvous_add_test(dds_wrapper_test SOURCES test/wrapper_test.cpp
     LIBS rendezvous_dds rendezvous_idl fastrtps GTest::gmock)
   rendezvous_add_test(dds_wire_count_test SOURCES test/wire_count_test.cpp
+    LIBS rendezvous_dds rendezvous_idl GTest::gmock)
+  rendezvous_add_test(dds_wire_faults_test SOURCES test/wire_faults_test.cpp
     LIBS rendezvous_dds rendezvous_idl GTest::gmock)
 endif()

@@ -14,6 +14,7 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/optimizer/dgs_journal.h"
 #include "rendezvous/optimizer/dgs_node.h"
 
 namespace rendezvous::optimizer {
@@ -36,8 +37,8 @@ bool DgsComponentParams::IsValid(std::string* why) const {
 
 DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
   std::set<std::string> keys = DgsParamKeys();
-  keys.insert(
-      {"graph", "team", "anchor_robot", "anchor_index", "order", "resend_period_ms", "linger_s"});
+  keys.insert({"graph", "team", "anchor_robot", "anchor_index", "order", "resend_period_ms",
+               "linger_s", "journal"});
   n.RequireOnlyKeys(keys);
   DgsComponentParams p;
   p.dgs = ReadDgsParams(n);
@@ -52,6 +53,7 @@ DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
   for (long r : n.GetIntList("order", {})) p.dgs.robot_order.push_back(static_cast<uint32_t>(r));
   p.resend_period_ms = static_cast<int>(n.GetInt("resend_period_ms", p.resend_period_ms));
   p.linger_s = n.GetDouble("linger_s", p.linger_s);
+  p.journal = n.GetString("journal", p.journal);
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
@@ -67,6 +69,9 @@ class DgsComponent : public Component {
   DgsComponentParams params;
   PoseGraph local;
   std::unique_ptr<DgsNode> node;
+  std::unique_ptr<DgsJournal> journal;  // params.journal
+  DgsOutbox resumed;                    // what replaying the journal gave, sent first
+  size_t resumed_iterates = 0, resumed_statuses = 0;
   dds::Writer<IterateType> iterate_writer;
   dds::Writer<StatusType> status_writer;
   std::mutex mutex;
@@ -117,6 +122,24 @@ class DgsComponent : public Component {
           if (wake) wake();
         }) {
     resend_ms = params.resend_period_ms;
+    if (!params.journal.empty()) Resume();
+  }
+
+  // Replays what an earlier life of this process received: the node redoes every round it had
+  // done (DgsNode is deterministic in its messages), and its last rounds go out again.
+  void Resume() {
+    journal = std::make_unique<DgsJournal>(params.journal);
+    const DgsJournalContents& old = journal->recovered();
+    if (old.entries.empty()) return;
+    resumed = ReplayJournal(old, node.get());
+    resumed_iterates = old.iterates;
+    resumed_statuses = old.statuses;
+    std::fprintf(stderr,
+                 "[optimizer %u] resumed from %s: %zu iterates, %zu statuses replayed%s; rotation "
+                 "round %d, pose round %d\n",
+                 robot, params.journal.c_str(), resumed_iterates, resumed_statuses,
+                 old.torn_tail ? " (a torn last record dropped)" : "", node->rotation_rounds(),
+                 node->pose_rounds());
   }
 
   void Publish(const DgsOutbox& box) {
@@ -140,18 +163,32 @@ class DgsComponent : public Component {
       sts.swap(statuses_in);
     }
     for (const auto& s : its) {
+      SeparatorMessage m;
       try {
-        node->Receive(FromIdl(s));
+        m = FromIdl(s);
+        node->Receive(m);
       } catch (const std::exception& e) {
         Reject(e);
+        continue;
       }
+      if (journal) journal->Append(m);
     }
     for (const auto& s : sts) {
+      DgsStatusMessage m;
       try {
-        node->Receive(FromIdl(s));
+        m = FromIdl(s);
+        node->Receive(m);
       } catch (const std::exception& e) {
         Reject(e);
+        continue;
       }
+      if (journal) journal->Append(m);
+    }
+    // What is published next derives only from what the journal holds.
+    if (journal && !(its.empty() && sts.empty())) journal->Flush();
+    if (!resumed.empty()) {
+      Publish(resumed);
+      resumed = {};
     }
     const DgsOutbox box = node->Step();
     for (const auto& st : box.statuses) convergence.push_back({st.stage, st.round, st.change});
@@ -193,6 +230,12 @@ class DgsComponent : public Component {
     r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent();
     r["rejected_samples"] = rejected;
     r["republished"] = republished;
+    if (resumed_iterates + resumed_statuses > 0) {
+      Json j;
+      j["iterates"] = resumed_iterates;
+      j["statuses"] = resumed_statuses;
+      r["resumed_from_journal"] = std::move(j);
+    }
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     Json conv = Json::array();
     for (const auto& c : convergence) {

@@ -63,7 +63,7 @@ bool MissionRadioParams::IsValid(std::string* why) const {
 MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "loss", "seed",
                      "channel", "range_m", "expect_readers", "cloud_chunks", "expect_optimizer",
-                     "object_models", "local_maps"});
+                     "object_models", "local_maps", "wire_faults"});
   MissionRadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -80,6 +80,7 @@ MissionRadioParams MissionRadioParams::FromParams(const ParamNode& n) {
   p.cloud_chunks = n.GetBool("cloud_chunks", p.cloud_chunks);
   p.object_models = n.GetBool("object_models", p.object_models);
   p.local_maps = n.GetBool("local_maps", p.local_maps);
+  p.wire_faults = WireFaults::FromParams(n.Section("wire_faults"));
   p.expect_optimizer = static_cast<int>(n.GetInt("expect_optimizer", p.expect_optimizer));
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
@@ -230,6 +231,7 @@ class MissionRadioComponent : public Component {
     // Inter-robot traffic, counted on the wire: UDPv4 only (shared memory would bypass the count).
     o.profile = dds::kLocalhostUdpParticipantProfile;
     o.count_wire_bytes = true;
+    o.wire_faults = p.wire_faults;
     return o;
   }
 
@@ -568,6 +570,9 @@ class MissionRadioComponent : public Component {
     e["dropped_link_down"] = dropped_down;
     e["refused"] = refused;
     e["wire"] = std::move(w);
+    if (params.wire_faults.Any()) {
+      e["wire_faults"] = WireFaultsJson(params.wire_faults, team.wire_fault_counts());
+    }
     WriteJsonFile(e, out_dir + "/link_events.json");
   }
 

@@ -48,6 +48,7 @@ dds::ParticipantOptions TeamParticipant(uint32_t robot, const RadioParams& p) {
   o.domain_id = p.team_domain;
   o.name = "rendezvous_radio" + std::to_string(robot);
   o.profile = dds::kLocalhostRadioParticipantProfile;
+  o.wire_faults = p.wire_faults;
   if (p.bytes_per_second > 0) {
     const double period_ms =
         std::max<double>(p.period_ms, std::ceil(1000.0 * kMinBudgetBytes / p.bytes_per_second));
@@ -328,6 +329,10 @@ class RadioComponent : public Component {
   void WriteLinks() {
     std::lock_guard<std::mutex> lock(mutex);
     WriteJsonFile(model.LinksJson(), out_dir + "/radio_links.json");
+    if (params.wire_faults.Any()) {
+      WriteJsonFile(WireFaultsJson(params.wire_faults, team.wire_fault_counts()),
+                    out_dir + "/wire_faults.json");
+    }
   }
 
   std::string Status() const override {

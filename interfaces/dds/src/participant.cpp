@@ -176,6 +176,30 @@ std::shared_ptr<detail::WireCounter> CountWireBytes(fdds::DomainParticipantQos* 
   return counter;
 }
 
+// Drops the profile's shared-memory transport (it would carry samples around the faults) and
+// wraps each UDPv4 transport in a faulty one.
+std::shared_ptr<detail::FaultState> InjectWireFaults(fdds::DomainParticipantQos* qos,
+                                                     const WireFaults& faults,
+                                                     const std::string& where) {
+  auto& transports = qos->transport().user_transports;
+  transports.erase(
+      std::remove_if(
+          transports.begin(), transports.end(),
+          [](const auto& d) {
+            return dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+                       d.get()) != nullptr;
+          }),
+      transports.end());
+  if (transports.empty()) {
+    throw ConfigError(where + " userTransports", "wire_faults need a UDPv4 transport");
+  }
+  auto state = std::make_shared<detail::FaultState>(faults);
+  for (auto& descriptor : transports) {
+    descriptor = std::make_shared<detail::FaultTransportDescriptor>(descriptor, state);
+  }
+  return state;
+}
+
 void CheckOptions(const ParticipantOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw ConfigError("ParticipantOptions", why);
@@ -203,6 +227,8 @@ bool ParticipantOptions::IsValid(std::string* why) const {
       if (flow_controllers[j].name == spec.name) return fail(field + ".name repeats " + spec.name);
     }
   }
+  std::string faults_why;
+  if (!wire_faults.IsValid(&faults_why)) return fail("wire_faults: " + faults_why);
   return true;
 }
 
@@ -259,6 +285,10 @@ Participant::Participant(const ParticipantOptions& options) {
     state->wire = CountWireBytes(&qos, where);
     state->discovery_listener = std::make_unique<DiscoveryListener>(state->wire);
   }
+  // Outside the count: a dropped datagram never reaches the socket, a duplicate does twice.
+  if (options.wire_faults.Any()) {
+    state->faults = InjectWireFaults(&qos, options.wire_faults, where);
+  }
   // The profile's transports and discovery, the caller's domain. The listener gets participant
   // discovery only (no status in the mask: readers' data stays with their own listeners).
   state->participant = state->factory->create_participant(
@@ -299,6 +329,10 @@ WireTraffic Participant::wire_traffic() const {
     w.destinations.push_back(d);
   }
   return w;
+}
+
+WireFaultCounts Participant::wire_fault_counts() const {
+  return state_->faults ? state_->faults->Counts() : WireFaultCounts{};
 }
 
 namespace detail {

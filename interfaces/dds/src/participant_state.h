@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "counting_transport.h"
+#include "fault_transport.h"
 #include "rendezvous/dds/endpoints.h"
 #include "rendezvous/dds/participant.h"
 
@@ -35,6 +36,8 @@ struct ParticipantState {
   /// names the locators of discovered participants (declared after `participant`'s users:
   /// both outlive it, the destructor deletes the participant first).
   std::shared_ptr<WireCounter> wire;
+  /// options.wire_faults: the faults' random stream and counts, shared with the transport.
+  std::shared_ptr<FaultState> faults;
   std::unique_ptr<eprosima::fastdds::dds::DomainParticipantListener> discovery_listener;
 
   ~ParticipantState();

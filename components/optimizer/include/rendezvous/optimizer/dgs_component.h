@@ -22,6 +22,9 @@ struct DgsComponentParams {
   DgsParams dgs;               ///< solver settings (robot_order = the team's order)
   int resend_period_ms = 200;  ///< republish the latest round when nothing arrives, ms
   double linger_s = 30.0;      ///< keep answering this long after finishing, s
+  /// Where to persist every message received (DgsJournal); a process started again with the
+  /// same file replays it and resumes where it was killed. Empty: no journal.
+  std::string journal;
 
   bool IsValid(std::string* why) const;
   /// Reads the "optimizer" section; throws ConfigError naming the field.

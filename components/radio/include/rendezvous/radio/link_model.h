@@ -11,6 +11,7 @@
 
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/params.h"
+#include "rendezvous/interfaces/wire_faults.h"
 
 namespace rendezvous::radio {
 
@@ -37,6 +38,9 @@ struct RadioParams {
   /// Unix time (s) the windows count from, shared by every process of an experiment so that
   /// the radios and the robots agree on the clock; 0: this radio's own start.
   double epoch_unix_s = 0.0;
+  /// Faults on every datagram of the team-domain participant (section `wire_faults`); the
+  /// reliable protocol repairs them, unlike `loss`, which drops whole samples.
+  WireFaults wire_faults;
 
   bool IsValid(std::string* why) const;
   /// Reads the "radio" section; throws ConfigError naming the field.

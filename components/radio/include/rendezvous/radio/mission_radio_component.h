@@ -17,6 +17,7 @@
 #include <string>
 
 #include "rendezvous/interfaces/component.h"
+#include "rendezvous/interfaces/wire_faults.h"
 
 namespace rendezvous::radio {
 
@@ -38,6 +39,9 @@ struct MissionRadioParams {
   bool object_models = false;
   /// Also carry rt/rendezvous/local_map to every robot in range (objects.exchange: local_maps).
   bool local_maps = false;
+  /// Faults on every datagram of the team-domain participant (section `wire_faults`); the
+  /// reliable protocol repairs them, unlike `loss`, which drops whole samples.
+  WireFaults wire_faults;
 
   bool IsValid(std::string* why) const;
   static MissionRadioParams FromParams(const ParamNode& node);

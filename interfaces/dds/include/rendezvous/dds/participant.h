@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rendezvous/dds/topics.h"
+#include "rendezvous/interfaces/wire_faults.h"
 
 namespace rendezvous::dds {
 
@@ -31,6 +32,10 @@ struct ParticipantOptions {
   /// profile without shared memory (kLocalhostUdpParticipantProfile), whose bytes would
   /// bypass the count: the constructor throws ConfigError otherwise.
   bool count_wire_bytes = false;
+  /// Faults on every UDP datagram this participant sends (loss, duplication, reordering,
+  /// delay); none by default. Shared memory would carry samples around them, so a participant
+  /// with faults drops the profile's SHM transport and talks UDP only.
+  WireFaults wire_faults;
 
   bool IsValid(std::string* why) const;
 };
@@ -85,6 +90,8 @@ class Participant {
   size_t topic_count() const;
   /// The datagrams counted so far (options.count_wire_bytes), by destination.
   WireTraffic wire_traffic() const;
+  /// What options.wire_faults did so far (all zero without faults).
+  WireFaultCounts wire_fault_counts() const;
 
   /// For Writer / Reader only.
   const std::shared_ptr<detail::ParticipantState>& state() const { return state_; }

@@ -10,6 +10,7 @@
 #include "rendezvous/interfaces/command_line.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
+#include "rendezvous/optimizer/robust.h"
 
 namespace rendezvous::cli {
 namespace {
@@ -37,11 +38,13 @@ int Optimize(OptimizeArgs args) {
     opt.verbose = !args.quiet;
     opt.flagged_init = !args.no_flagged_init;
     const long robots = args.robots;
+    optimizer::RobustModeFromString(opt.robust, "--robust");  // fail before loading
 
     const auto t0 = std::chrono::steady_clock::now();
     if (opt.verbose) std::cerr << "[rendezvous] loading " << input << "\n";
     PoseGraph graph = LoadGraph(input);
     if (robots > 0) graph = SplitIntoRobots(graph, static_cast<uint32_t>(robots));
+    opt.g2o_symbol_keys = graph.RobotIds().size() > 1 && robots == 0;
     const double load_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (opt.verbose) {
@@ -50,6 +53,7 @@ int Optimize(OptimizeArgs args) {
     }
     OptimizeResult result = RunOptimization(graph, opt);
     result.report["input"] = input;
+    if (!result.report.contains("robust")) result.report["robust"] = opt.robust;
     result.report["load_time_s"] = load_s;
     PrintSummary(result.report, std::cout);
     if (!args.output.empty()) {
@@ -110,6 +114,13 @@ void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
                   "condensed: the robots' maps grow and are exchanged in N steps (default 10)")
       ->option_text("N")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--robust", o.robust,
+                  "outlier loop closures (centralized, dgs, dgs-refine): none (default), pcm\n"
+                  "(pairwise consistency maximisation on inter-robot loop closures, Mangelson\n"
+                  "et al. 2018), gnc (graduated non-convexity, truncated least squares, Yang et\n"
+                  "al. 2020, on all loop closures) or pcm+gnc (both); the report lists\n"
+                  "rejected_edges and rejected_edges_per_robot_pair")
+      ->option_text("MODE");
   sub->add_flag("--no-flagged-init", a->no_flagged_init,
                 "use neighbours' estimates before they are initialised");
   sub->add_option("--objective", a->objective,

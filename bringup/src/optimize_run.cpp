@@ -171,6 +171,7 @@ OptimizeResult RunCondensed(const PoseGraph& graph, const OptimizeOptions& optio
 }  // namespace
 
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options) {
+  if (options.robust != "none") return RunRobustOptimization(graph, options);
   if (options.method == "dgs" || options.method == "dgs-refine") return RunDgs(graph, options);
   if (options.method == "condensed" || options.method == "condensed-ideal") {
     return RunCondensed(graph, options);

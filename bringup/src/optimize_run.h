@@ -27,6 +27,9 @@ struct OptimizeOptions {
   std::vector<uint32_t> order;
   // Condensed measurements (methods condensed and condensed-ideal).
   int steps = 10;  ///< the robots' maps grow and are exchanged in this many steps
+  // Outlier loop closures (methods centralized, dgs, dgs-refine).
+  std::string robust = "none";   ///< none, pcm, gnc or pcm+gnc
+  bool g2o_symbol_keys = false;  ///< report rejected edges with GTSAM symbol ids, else indices
 };
 
 struct OptimizeResult {
@@ -37,6 +40,12 @@ struct OptimizeResult {
 
 /// Throws ConfigError for an unknown method.
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options);
+
+/// --robust other than none: rejects outlier loop closures (PCM and/or GNC-TLS), solves the
+/// graph without them with the method, and adds `robust`, `rejected_edges`,
+/// `rejected_edges_per_robot_pair`, `rejected_count`, `loop_closures`, `cost_all_edges`, `pcm`,
+/// `gnc` to the report. Throws ConfigError for a bad mode or a method without outlier rejection.
+OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptions& options);
 
 /// Adds `merged_cost`, `merged_iterations`, `merged_converged`: the SE-Sync optimum of the whole
 /// graph reached from `team` (a condensed team's estimate), the paper's final merge.

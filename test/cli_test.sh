@@ -70,6 +70,32 @@ check "bad --steps exits non-zero naming the option" bash -c "test $rc -ne 0 && 
 "$bin" optimize "$tmp/grid" --method dgs --sor 3 --quiet 2> "$tmp/err3.txt"; rc=$?
 check "bad --sor exits 2 naming the field" bash -c "test $rc -eq 2 && grep -q sor_gamma '$tmp/err3.txt'"
 
+# Outlier loop closures: --robust values, a bad one, and a clean graph keeps every edge.
+"$bin" optimize "$tmp/grid" --robust pcm-gnc --quiet 2> "$tmp/err6.txt"; rc=$?
+check "bad --robust exits 2 naming the flag and the values" \
+  bash -c "test $rc -eq 2 && grep -q -- '--robust: unknown robust mode .pcm-gnc. (expected none, pcm, gnc or pcm+gnc)' '$tmp/err6.txt'"
+"$bin" optimize "$tmp/grid" --method condensed --robust gnc --quiet 2> "$tmp/err7.txt"; rc=$?
+check "--robust with condensed exits 2" bash -c "test $rc -eq 2 && grep -q -- '--robust' '$tmp/err7.txt'"
+for mode in none pcm gnc pcm+gnc; do
+  for m in centralized dgs-refine; do
+    "$bin" optimize "$tmp/grid" --method $m --robust $mode --report "$tmp/robust_${m}_$mode.json" --quiet > /dev/null
+  done
+done
+check "--robust on a clean graph keeps every edge and the optimum" python3 - "$tmp" <<'PY'
+import json, sys
+d = sys.argv[1]
+for m in ["centralized", "dgs-refine"]:
+    base = json.load(open(f"{d}/robust_{m}_none.json"))
+    assert base["robust"] == "none", base.get("robust")
+    for mode in ["pcm", "gnc", "pcm+gnc"]:
+        r = json.load(open(f"{d}/robust_{m}_{mode}.json"))
+        assert r["robust"] == mode and r["rejected_edges"] == [] and r["rejected_count"] == 0, (m, mode, r)
+        assert all(p["count"] == 0 for p in r["rejected_edges_per_robot_pair"]), r
+        assert any(p["robots"][0] != p["robots"][1] for p in r["rejected_edges_per_robot_pair"]), r
+        assert abs(r["cost"] - base["cost"]) <= 1e-6 * base["cost"], (m, mode, r["cost"], base["cost"])
+        assert ("pcm" in r) == ("pcm" in mode) and ("gnc" in r) == ("gnc" in mode), r.keys()
+PY
+
 # The object catalogue: the same files on every run (a pure function of the world's classes).
 check "catalogue --help" bash -c "'$bin' catalogue --help | grep -q 'usage: rendezvous catalogue'"
 "$bin" catalogue --out "$tmp/catalogue" --quiet
@@ -90,6 +116,26 @@ elif [ "${CI:-}" = "true" ]; then
   echo "FAIL dataset missing under CI: $data"; fail=$((fail + 1))
 else
   echo "skip tinyGrid3D: dataset missing at $data"; skipped=1
+fi
+
+outliers="$data/multi_robot/outliers/grid1000_10p_outliers/measurements.g2o"
+if [ -f "$outliers" ]; then
+  "$bin" optimize "$outliers" --robots 10 --robust pcm+gnc --report "$tmp/outliers.json" --quiet > /dev/null
+  check "--robust pcm+gnc lists rejected g2o id pairs and counts per robot pair" python3 - "$tmp/outliers.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["robust"] == "pcm+gnc" and r["converged"] is True, r
+rej = r["rejected_edges"]
+assert 45 <= len(rej) <= 60 and all(len(e) == 2 and 0 <= e[0] < 1000 and 0 <= e[1] < 1000 for e in rej), rej
+assert all(abs(a - b) != 1 for a, b in rej), "odometry rejected"
+pairs = r["rejected_edges_per_robot_pair"]
+assert sum(p["count"] for p in pairs) == len(rej) == r["rejected_count"], pairs
+assert r["edges"] == 1488 - len(rej), r["edges"]
+PY
+elif [ "${CI:-}" = "true" ]; then
+  echo "FAIL dataset missing under CI: $outliers"; fail=$((fail + 1))
+else
+  echo "skip outlier graph: dataset missing at $outliers"; skipped=1
 fi
 
 echo "$pass passed, $fail failed"

@@ -34,6 +34,8 @@ struct RobustBenchOptions {
   std::vector<std::string> methods{"centralized", "dgs-refine"};
   std::vector<std::string> modes{"none", "pcm", "gnc", "pcm+gnc"};
   bool quick = false;
+  double gnc_bound_sq = optimizer::GncParams().noise_bound_sq;
+  double pcm_threshold = optimizer::PcmParams().consistency_threshold;
 };
 
 std::optional<int> ParseRobustBenchArgs(int argc, char** argv, RobustBenchOptions* o) {
@@ -51,6 +53,12 @@ std::optional<int> ParseRobustBenchArgs(int argc, char** argv, RobustBenchOption
   app.add_option("--modes", o->modes, "robust modes (default none,pcm,gnc,pcm+gnc)")
       ->delimiter(',')
       ->option_text("R,..");
+  app.add_option("--gnc-bound", o->gnc_bound_sq,
+                 "GNC-TLS c^2 per factor (default GncParams::noise_bound_sq)")
+      ->option_text("C2");
+  app.add_option("--pcm-threshold", o->pcm_threshold,
+                 "PCM squared Mahalanobis bound (default PcmParams::consistency_threshold)")
+      ->option_text("D2");
   app.add_option("--data", o->data_root, "data root (default $RENDEZVOUS_DATA)")
       ->option_text("DIR");
   app.add_option("--json", o->json_path, "JSON output")->option_text("F");
@@ -109,6 +117,8 @@ void RunRobustDataset(const std::string& name, const PoseGraph& graph,
       p.mode = opt::RobustModeFromString(mode_text, "--modes");
       p.distributed = method == "dgs-refine";
       p.dgs.refine = true;
+      p.gnc.noise_bound_sq = options.gnc_bound_sq;
+      p.pcm.consistency_threshold = options.pcm_threshold;
       const opt::RobustResult r = opt::RejectOutliers(graph, p);
       row.bytes = r.pcm.bytes_sent + r.gnc_solver_bytes + r.gnc_weight_bytes;
       row.cost = RobustBenchSolve(r.kept, method, &row.bytes);

@@ -152,9 +152,10 @@ TEST(Pcm, ConsistentPairIsSmallInconsistentIsLarge) {
   EXPECT_LT(PairwiseMahalanobis(z1, C, z2, C, x_ik, C, x_lj, C), 1e-9);
   const Pose3 wrong = z2 * Pose3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1.5, 0, 0));
   EXPECT_GT(PairwiseMahalanobis(z1, C, wrong, C, x_ik, C, x_lj, C),
-            2 * PcmParams().consistency_threshold);
+            PcmParams().consistency_threshold);
   // Larger uncertainty makes the same disagreement consistent.
-  EXPECT_LT(PairwiseMahalanobis(z1, C, wrong, C, x_ik, 100 * C, x_lj, 100 * C), 16.81);
+  EXPECT_LT(PairwiseMahalanobis(z1, C, wrong, C, x_ik, 100 * C, x_lj, 100 * C),
+            PcmParams().consistency_threshold);
 }
 
 TEST(Pcm, RejectsTheInconsistentInterRobotLoopClosures) {

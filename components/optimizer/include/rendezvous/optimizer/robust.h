@@ -49,9 +49,9 @@ std::vector<int> HeuristicMaxClique(const AdjacencyList& adjacency);
 // PCM
 
 struct PcmParams {
-  /// Squared Mahalanobis bound of a consistent pair of loop closures (chi-square, 6 degrees of
-  /// freedom, probability 0.99 = 16.81).
-  double consistency_threshold = 16.81;
+  /// Squared Mahalanobis bound of a consistent pair of loop closures: chi-square, 6 degrees of
+  /// freedom, probability 0.999 (0.99 = 16.81 rejected an inlier of grid1000_10p).
+  double consistency_threshold = 22.46;
   /// Above this many loop closures of one robot pair, only the heuristic clique is computed.
   size_t exact_max_vertices = 1500;
   /// Branch-and-bound nodes at most per robot pair before falling back to the best clique yet.
@@ -99,8 +99,8 @@ double PairwiseMahalanobis(const Pose3& z1, const Matrix6& C1, const Pose3& z2, 
 struct GncParams {
   /// c^2 of the truncated least-squares loss in units of one factor's chordal cost (for an
   /// isotropic factor close to its squared Mahalanobis error): chi-square, 6 degrees of freedom,
-  /// probability 0.99.
-  double noise_bound_sq = 16.81;
+  /// probability 0.999 (0.99 = 16.81 rejected 1-2 inliers of each grid1000 outlier graph).
+  double noise_bound_sq = 22.46;
   double mu_factor = 1.4;          ///< mu <- mu * factor each outer iteration (Yang et al.)
   int max_outer_iterations = 100;  ///< GNC outer iterations at most
   double cost_tolerance = 1e-6;    ///< stop when sum w r^2 changes by less (relative)

@@ -5,7 +5,7 @@
 #                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
 #                                    mrclam_em |
 #                                    tum_cabinet | tum_no_truth | tum_bad_input | condensed |
-#                                    condensed_lossy)
+#                                    condensed_lossy | robust)
 set -u
 bin="${RENDEZVOUS_BIN:?}"
 data="${RENDEZVOUS_DATA:-${RENDEZVOUS_DATA_DEFAULT:-../shared/data}}"
@@ -165,6 +165,58 @@ YAML
     if [ $rc -ne 0 ]; then echo "FAIL run in a loopback-only namespace exited $rc"; cat "$tmp/stdout.txt"; exit 1; fi
     grep -q "relative difference" "$tmp/stdout.txt" || { echo "FAIL no summary"; exit 1; }
     echo "ok: experiment in a loopback-only network namespace"
+    ;;
+  robust)
+    # optimizer.robust over DDS: the outliers of grid1000_10p are rejected in process (PCM,
+    # GNC-TLS around DGS), the DDS team solves the rest and matches the in-process result.
+    need_data "multi_robot/outliers/grid1000_10p_outliers/measurements.g2o"
+    # As a per-robot folder (GTSAM symbols, 250 poses per robot): experiments read a single
+    # file dataset as PyFG.
+    mkdir -p "$tmp/grid1000"
+    python3 - "$data/multi_robot/outliers/grid1000_10p_outliers/measurements.g2o" "$tmp/grid1000" <<'PY'
+import sys
+files = [open(f"{sys.argv[2]}/{r}.g2o", "w") for r in range(4)]
+sym = lambda i: ((97 + i // 250) << 56) | i
+for line in open(sys.argv[1]):
+    t = line.split()
+    if not t:
+        continue
+    i, j = int(t[1]), int(t[2])
+    files[i // 250].write(" ".join([t[0], str(sym(i)), str(sym(j))] + t[3:]) + "\n")
+PY
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: robust
+  dataset: $tmp/grid1000
+  domain_base: 120
+  timeout_s: 300
+optimizer:
+  method: dgs-refine
+  robust: pcm+gnc
+YAML
+    if ! timeout 380 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL rendezvous run exited non-zero"; cat "$tmp/stderr.txt"; exit 1
+    fi
+    python3 - "$tmp/out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+print(f"robust {r['robust']}: rejected {r['rejected_count']} of {r['loop_closures']} loop closures, "
+      f"cost over DDS {r['cost']:.10g}, in process {r['in_process_cost']:.10g}")
+assert r["robust"] == "pcm+gnc" and 45 <= r["rejected_count"] <= 55, r["rejected_count"]
+assert len(r["rejected_edges"]) == r["rejected_count"]
+assert sum(p["count"] for p in r["rejected_edges_per_robot_pair"]) == r["rejected_count"]
+assert abs(r["cost_relative_difference"]) < 1e-6, r["cost_relative_difference"]
+assert r["gnc"]["weight_bytes"] > 0 and r["pcm"]["bytes"] > 0
+PY
+    printf 'experiment:\n  name: x\noptimizer:\n  method: dgs\n  robust: maybe\n' > "$tmp/bad.yaml"
+    "$bin" run "$tmp/bad.yaml" --out "$tmp/out2" 2> "$tmp/err.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "bad.yaml:5.*optimizer.robust.*unknown robust mode 'maybe'" "$tmp/err.txt" \
+      || { echo "FAIL bad robust rc $rc:"; cat "$tmp/err.txt"; exit 1; }
+    printf 'experiment:\n  name: x\n  dataset: objects\noptimizer:\n  robust: gnc\n' > "$tmp/obj.yaml"
+    "$bin" run "$tmp/obj.yaml" --out "$tmp/out3" 2> "$tmp/err2.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "optimizer.robust.*pose-graph experiments only" "$tmp/err2.txt" \
+      || { echo "FAIL robust in an object experiment rc $rc:"; cat "$tmp/err2.txt"; exit 1; }
+    echo "ok: robust experiment"
     ;;
   bad_config)
     printf 'experiment:\n  name: x\n  robots: many\n' > "$tmp/bad.yaml"

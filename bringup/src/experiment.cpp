@@ -1,6 +1,7 @@
 #include "experiment.h"
 
 #include "rendezvous/interfaces/errors.h"
+#include "rendezvous/optimizer/robust.h"
 
 namespace rendezvous::cli {
 
@@ -58,6 +59,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   const ParamNode o = root.Section("optimizer");
   std::set<std::string> keys = optimizer::DgsParamKeys();
   keys.insert("method");
+  keys.insert("robust");
   o.RequireOnlyKeys(keys);
   c.method = o.GetString("method", c.method);
   if (c.method != "dgs" && c.method != "dgs-refine" && c.method != "condensed") {
@@ -65,6 +67,12 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
                       "must be dgs, dgs-refine or condensed (got '" + c.method + "')");
   }
   c.dgs = optimizer::ReadDgsParams(o);
+  c.robust_where = o.Where("robust");
+  c.robust = optimizer::ToString(
+      optimizer::RobustModeFromString(o.GetString("robust", c.robust), c.robust_where));
+  if (c.robust != "none" && c.method == "condensed") {
+    throw ConfigError(c.robust_where, "condensed does not reject outliers (use dgs or dgs-refine)");
+  }
   // dgs-refine: the two stages, then refinement to the optimum, over DDS like the stages.
   if (c.method == "dgs-refine") c.dgs.refine = true;
   return c;

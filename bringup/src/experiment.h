@@ -35,6 +35,10 @@ struct ExperimentConfig {
   // Optimizer.
   std::string method = "dgs";  ///< dgs (two stages), dgs-refine or condensed (Lazaro et al.)
   optimizer::DgsParams dgs;    ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations
+  /// Outlier loop closures (optimizer.robust): none, pcm, gnc or pcm+gnc. Pose-graph
+  /// experiments only (dgs, dgs-refine): rejection runs in process before the DDS team solve.
+  std::string robust = "none";
+  std::string robust_where = "optimizer.robust";  ///< file:line of the key, for errors
 
   /// Reads and validates; every error names the file, line and field.
   static ExperimentConfig Load(const std::string& path);

@@ -20,40 +20,10 @@ Json RobustEdgeId(const Key& key, bool symbols) {
 
 }  // namespace
 
-OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptions& options) {
-  const optimizer::RobustMode mode = optimizer::RobustModeFromString(options.robust, "--robust");
-  const bool dgs = options.method == "dgs" || options.method == "dgs-refine";
-  if (!dgs && options.method != "centralized") {
-    throw ConfigError("--robust",
-                      "only methods centralized, dgs and dgs-refine reject outliers (got "
-                      "--method " +
-                          options.method + ")");
-  }
-  optimizer::RobustParams params;
-  params.mode = mode;
-  params.distributed = dgs;
-  params.solver.max_iterations = options.max_iterations;
-  params.dgs.order =
-      options.jacobi ? optimizer::DgsOrder::kJacobi : optimizer::DgsOrder::kGaussSeidel;
-  params.dgs.sor_gamma = options.sor_gamma;
-  params.dgs.flagged_init = options.flagged_init;
-  params.dgs.robot_order = options.order;
-  params.dgs.refine = options.method == "dgs-refine";
-  params.dgs.pose_passes = options.pose_passes;
-  params.dgs.rotation_tolerance = options.tolerance;
-  params.dgs.pose_tolerance = options.tolerance;
-  const optimizer::RobustResult rr = optimizer::RejectOutliers(graph, params);
-
-  OptimizeOptions plain = options;
-  plain.robust = "none";
-  OptimizeResult result = RunOptimization(rr.kept, plain);
-  Json& r = result.report;
+void AddRobustReport(const PoseGraph& graph, const optimizer::RobustResult& rr,
+                     optimizer::RobustMode mode, bool symbols, bool distributed, Json* report) {
+  Json& r = *report;
   r["robust"] = optimizer::ToString(mode);
-  r["cost_all_edges"] = optimizer::ChordalCost(graph, result.poses);
-  r["robust_time_s"] = rr.wall_time_s;
-  if (r.contains("wall_time_s") && r["wall_time_s"].is_number()) {
-    r["wall_time_s"] = r["wall_time_s"].get<double>() + rr.wall_time_s;
-  }
   Json rejected = Json::array();
   std::map<std::pair<uint32_t, uint32_t>, std::pair<size_t, size_t>> per_pair;  // (lcs, rejected)
   size_t loop_closures = 0;
@@ -65,8 +35,7 @@ OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptio
     ++cell.first;
     if (!rr.rejected[k]) continue;
     ++cell.second;
-    rejected.push_back(Json::array({RobustEdgeId(f.from, options.g2o_symbol_keys),
-                                    RobustEdgeId(f.to, options.g2o_symbol_keys)}));
+    rejected.push_back(Json::array({RobustEdgeId(f.from, symbols), RobustEdgeId(f.to, symbols)}));
   }
   r["loop_closures"] = loop_closures;
   r["rejected_count"] = rejected.size();
@@ -101,7 +70,7 @@ OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptio
     gnc["final_mu"] = rr.gnc.final_mu;
     gnc["converged"] = rr.gnc.converged;
     gnc["message"] = rr.gnc.message;
-    if (dgs) {
+    if (distributed) {
       gnc["solver_bytes"] = rr.gnc_solver_bytes;
       gnc["solver_messages"] = rr.gnc_solver_messages;
       gnc["weight_bytes"] = rr.gnc_weight_bytes;
@@ -109,10 +78,46 @@ OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptio
     }
     r["gnc"] = std::move(gnc);
   }
+}
+
+OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptions& options) {
+  const optimizer::RobustMode mode = optimizer::RobustModeFromString(options.robust, "--robust");
+  const bool dgs = options.method == "dgs" || options.method == "dgs-refine";
+  if (!dgs && options.method != "centralized") {
+    throw ConfigError("--robust",
+                      "only methods centralized, dgs and dgs-refine reject outliers (got "
+                      "--method " +
+                          options.method + ")");
+  }
+  optimizer::RobustParams params;
+  params.mode = mode;
+  params.distributed = dgs;
+  params.solver.max_iterations = options.max_iterations;
+  params.dgs.order =
+      options.jacobi ? optimizer::DgsOrder::kJacobi : optimizer::DgsOrder::kGaussSeidel;
+  params.dgs.sor_gamma = options.sor_gamma;
+  params.dgs.flagged_init = options.flagged_init;
+  params.dgs.robot_order = options.order;
+  params.dgs.refine = options.method == "dgs-refine";
+  params.dgs.pose_passes = options.pose_passes;
+  params.dgs.rotation_tolerance = options.tolerance;
+  params.dgs.pose_tolerance = options.tolerance;
+  const optimizer::RobustResult rr = optimizer::RejectOutliers(graph, params);
+
+  OptimizeOptions plain = options;
+  plain.robust = "none";
+  OptimizeResult result = RunOptimization(rr.kept, plain);
+  Json& r = result.report;
+  r["cost_all_edges"] = optimizer::ChordalCost(graph, result.poses);
+  r["robust_time_s"] = rr.wall_time_s;
+  if (r.contains("wall_time_s") && r["wall_time_s"].is_number()) {
+    r["wall_time_s"] = r["wall_time_s"].get<double>() + rr.wall_time_s;
+  }
+  AddRobustReport(graph, rr, mode, options.g2o_symbol_keys, dgs, &r);
   if (options.verbose) {
     std::fprintf(stderr, "[rendezvous] robust %s: rejected %zu of %zu loop closures (%.3f s)\n",
-                 options.robust.c_str(), r["rejected_count"].get<size_t>(), loop_closures,
-                 rr.wall_time_s);
+                 options.robust.c_str(), r["rejected_count"].get<size_t>(),
+                 r["loop_closures"].get<size_t>(), rr.wall_time_s);
   }
   return result;
 }

@@ -10,6 +10,7 @@
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/optimizer/objective.h"
+#include "rendezvous/optimizer/robust_solve.h"
 
 namespace rendezvous::cli {
 
@@ -46,6 +47,11 @@ OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& op
 /// `rejected_edges_per_robot_pair`, `rejected_count`, `loop_closures`, `cost_all_edges`, `pcm`,
 /// `gnc` to the report. Throws ConfigError for a bad mode or a method without outlier rejection.
 OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptions& options);
+
+/// The report fields of an outlier rejection on `graph` (see RunRobustOptimization); rejected
+/// edges as [from, to] g2o ids: GTSAM symbols when `symbols`, else the variables' indices.
+void AddRobustReport(const PoseGraph& graph, const optimizer::RobustResult& rr,
+                     optimizer::RobustMode mode, bool symbols, bool distributed, Json* report);
 
 /// Adds `merged_cost`, `merged_iterations`, `merged_converged`: the SE-Sync optimum of the whole
 /// graph reached from `team` (a condensed team's estimate), the paper's final merge.

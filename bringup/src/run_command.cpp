@@ -31,6 +31,7 @@
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/dgs_node.h"
 #include "rendezvous/optimizer/objective.h"
+#include "rendezvous/optimizer/robust_solve.h"
 #include "rendezvous/simulator/grid_world.h"
 #include "rgbd_experiment.h"
 #include "team_run.h"
@@ -77,6 +78,14 @@ int Run(const RunArgs& args) {
     const std::string out = args.out.value_or("out/" + cfg.name);
     std::filesystem::create_directories(out);
 
+    const bool pose_graph_experiment = cfg.dataset != "objects" &&
+                                       !IsRgbdExperiment(ParamNode::LoadFile(args.experiment)) &&
+                                       !IsPyfgDataset(cfg.dataset);
+    if (cfg.robust != "none" && !pose_graph_experiment) {
+      throw ConfigError(cfg.robust_where,
+                        "outlier rejection is wired into pose-graph experiments only (dataset "
+                        "grid or a graph file/folder), not yet into object, RGB-D or PyFG ones");
+    }
     if (cfg.dataset == "objects")
       return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);
     if (IsRgbdExperiment(ParamNode::LoadFile(args.experiment)))
@@ -102,6 +111,24 @@ int Run(const RunArgs& args) {
     }
     if (graph.RobotIds().size() < 2)
       throw ConfigError("experiment.robots", "a team needs at least 2 robots");
+    // Outlier loop closures: rejected in process by the robots' own protocol (PCM, GNC-TLS
+    // around in-process DGS); the DDS team then solves the graph without them.
+    Json robust_report;
+    if (cfg.robust != "none") {
+      optimizer::RobustParams rp;
+      rp.mode = optimizer::RobustModeFromString(cfg.robust, cfg.robust_where);
+      rp.distributed = true;
+      rp.dgs = cfg.dgs;
+      const optimizer::RobustResult rr = optimizer::RejectOutliers(graph, rp);
+      AddRobustReport(graph, rr, rp.mode, true, true, &robust_report);
+      robust_report["robust_time_s"] = rr.wall_time_s;
+      if (verbose) {
+        std::fprintf(stderr, "[run] robust %s: rejected %zu of %zu loop closures\n",
+                     cfg.robust.c_str(), robust_report["rejected_count"].get<size_t>(),
+                     robust_report["loop_closures"].get<size_t>());
+      }
+      graph = rr.kept;
+    }
     // A partition of its own keeps this run apart from any other on the same domain ids.
     const std::string session = cfg.name + "-" + std::to_string(::getpid());
     if (verbose) {
@@ -135,6 +162,8 @@ int Run(const RunArgs& args) {
       ref_cost = ref.final_cost;
       report["payload_min_bytes"] = ref.payload_min_bytes;
     }
+    report["robust"] = cfg.robust;
+    for (const auto& [k, v] : robust_report.items()) report[k] = v;
     report["cost"] = cost;
     report["in_process_cost"] = ref_cost;
     report["cost_relative_difference"] = (cost - ref_cost) / ref_cost;

@@ -51,16 +51,16 @@ bool GncParams::IsValid(std::string* why) const {
 }
 
 double TlsWeight(double r_sq, double mu, double c_sq) {
-  // Yang et al. RA-L 2020, Sec. V-B, GNC-TLS: the closed-form minimiser over w in [0, 1] of
-  // the Black-Rangarajan surrogate w r^2 + mu (1 - w) c^2 / (mu + w).
+  // Yang et al. RA-L 2020, GNC-TLS weight update (see robust.h on the citation): the closed-form
+  // minimiser over w in [0, 1] of the Black-Rangarajan surrogate w r^2 + mu (1 - w) c^2 / (mu + w).
   if (r_sq <= mu / (mu + 1.0) * c_sq) return 1.0;
   if (r_sq >= (mu + 1.0) / mu * c_sq) return 0.0;
   return std::sqrt(c_sq) * std::sqrt(mu * (mu + 1.0)) / std::sqrt(r_sq) - mu;
 }
 
 double TlsInitialMu(double r_max_sq, double c_sq) {
-  // Yang et al. RA-L 2020, Sec. V-B: mu_0 = c^2 / (2 r_max^2 - c^2) makes the surrogate convex
-  // for the residuals of the initial (all weights 1) solution.
+  // Yang et al. RA-L 2020, GNC-TLS initialisation: mu_0 = c^2 / (2 r_max^2 - c^2) makes the
+  // surrogate convex for the residuals of the initial (all weights 1) solution.
   const double den = 2.0 * r_max_sq - c_sq;
   return den > 0 ? c_sq / den : -1.0;
 }

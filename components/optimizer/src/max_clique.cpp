@@ -7,9 +7,9 @@
 namespace rendezvous::optimizer {
 
 std::vector<int> HeuristicMaxClique(const AdjacencyList& adjacency) {
-  // Pattabiraman et al. 2015, Alg. 2: for each vertex v, candidates are its neighbours of
-  // degree >= the best size; repeatedly add the candidate of largest degree and keep only the
-  // candidates adjacent to it.
+  // Pattabiraman et al. 2015, the greedy heuristic: for each vertex v, candidates are its
+  // neighbours of degree >= the best size; repeatedly add the candidate of largest degree and keep
+  // only the candidates adjacent to it.
   const int n = static_cast<int>(adjacency.size());
   std::vector<std::vector<char>> adj(n, std::vector<char>(n, 0));
   for (int v = 0; v < n; ++v) {
@@ -44,7 +44,7 @@ std::vector<int> HeuristicMaxClique(const AdjacencyList& adjacency) {
 
 namespace {
 
-struct CliqueSearch {
+struct MaxCliqueSearch {
   std::vector<std::vector<char>> adj;
   std::vector<int> current;
   std::vector<int> best;
@@ -115,7 +115,7 @@ struct CliqueSearch {
 MaxCliqueResult MaxClique(const AdjacencyList& adjacency, size_t node_budget) {
   const int n = static_cast<int>(adjacency.size());
   MaxCliqueResult result;
-  CliqueSearch s;
+  MaxCliqueSearch s;
   s.adj.assign(n, std::vector<char>(n, 0));
   for (int v = 0; v < n; ++v) {
     for (int u : adjacency[v]) s.adj[v][u] = 1;

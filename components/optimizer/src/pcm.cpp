@@ -30,8 +30,8 @@ bool IsOdometry(const RelativePoseFactor& f) {
 double PairwiseMahalanobis(const Pose3& z1, const Matrix6& C1, const Pose3& z2, const Matrix6& C2,
                            const Pose3& x_a_ik, const Matrix6& Ca, const Pose3& x_b_lj,
                            const Matrix6& Cb) {
-  // Mangelson et al. ICRA 2018, Sec. IV-A: the loop a_i -> a_k -> b_l -> b_j -> a_i,
-  // E = x_ik z_kl x_lj z_ij^-1, is the identity for two consistent measurements; the test is
+  // Mangelson et al. ICRA 2018 (pairwise consistency metric): the loop a_i -> a_k -> b_l -> b_j ->
+  // a_i, E = x_ik z_kl x_lj z_ij^-1, is the identity for two consistent measurements; the test is
   // ||Log(E)||^2 in the metric of its first-order covariance against a chi-square bound.
   // With right perturbations, (A e^a)(B e^b)(C e^c)(D e^d) = ABCD e^xi with
   // xi = Ad((BCD)^-1) a + Ad((CD)^-1) b + Ad(D^-1) c + d, and (z e^n)^-1 = z^-1 e^(-Ad(z) n).

@@ -40,7 +40,7 @@ struct MaxCliqueResult {
 /// found so far (never smaller than the heuristic's) is returned with exact = false.
 MaxCliqueResult MaxClique(const AdjacencyList& adjacency, size_t node_budget);
 
-/// The heuristic of Pattabiraman et al. (Internet Mathematics 2015, Alg. 2, the one PCM's
+/// The heuristic of Pattabiraman et al. (Internet Mathematics 2015; the one PCM's
 /// reference code uses beyond exact size): from each vertex, grow a clique greedily by the
 /// candidate of largest degree; keep the largest. Sorted vertex ids.
 std::vector<int> HeuristicMaxClique(const AdjacencyList& adjacency);
@@ -86,7 +86,8 @@ struct PcmSummary {
 PcmSummary RunPcm(const PoseGraph& graph, const PcmParams& params = {});
 
 /// Squared Mahalanobis norm of the loop z_ik (+) x_kl (+) z_lj^-1 (+) x_ji closed by two loop
-/// closures between robots a and b, in the notation of Mangelson et al. Sec. IV-A: z1 = T_a_i
+/// closures between robots a and b (Mangelson et al. ICRA 2018, the pairwise consistency
+/// metric; section number recalled, not checked against the paper text): z1 = T_a_i
 /// b_j and z2 = T_a_k b_l with covariances C1, C2 (tangent order x y z rx ry rz, right
 /// perturbation), x_a_ik = T_a_i a_k and x_b_lj = T_b_l b_j with covariances Ca, Cb.
 double PairwiseMahalanobis(const Pose3& z1, const Matrix6& C1, const Pose3& z2, const Matrix6& C2,
@@ -121,10 +122,12 @@ struct GncSummary {
   std::string message;
 };
 
-/// TLS weight of Yang et al. RA-L 2020, Sec. V-B (GNC-TLS weight update, Eq. 14): 1 for
-/// r^2 <= mu/(mu+1) c^2, 0 for r^2 >= (mu+1)/mu c^2, c sqrt(mu(mu+1))/|r| - mu between.
+/// TLS weight of the GNC-TLS weight update (Yang, Antonante, Tzoumas, Carlone, RA-L 2020, the
+/// proposition on GNC-TLS in the section on GNC; section and equation numbers recalled, not
+/// checked: no paper text is in ../shared/papers): 1 for r^2 <= mu/(mu+1) c^2, 0 for
+/// r^2 >= (mu+1)/mu c^2, c sqrt(mu(mu+1))/|r| - mu between.
 double TlsWeight(double r_sq, double mu, double c_sq);
-/// Initial mu = c^2 / (2 r_max^2 - c^2) (Yang et al., Sec. V-B, Remark on initialisation);
+/// Initial mu = c^2 / (2 r_max^2 - c^2) (Yang et al., same proposition's initialisation);
 /// <= 0 when every residual is inside the bound (nothing to reject).
 double TlsInitialMu(double r_max_sq, double c_sq);
 

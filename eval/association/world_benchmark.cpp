@@ -43,6 +43,11 @@ struct Options {
   bool quick = false;
   std::string json_path;
   std::string params_path;  ///< SemanticSlamParams YAML (method is set per run)
+  /// The extent model (association::ObjectCentreDepth): each detection's depth moved from its
+  /// visible points to the object centre with its class's known size, and kept as a depth
+  /// factor. Off: the depth of the visible points only places new landmarks.
+  bool extent_model = true;
+  double depth_sigma_fraction = 0.02;  ///< the sensor's share of the depth sigma
 };
 
 std::optional<int> ParseArgs(int argc, char** argv, Options* o) {
@@ -55,6 +60,12 @@ std::optional<int> ParseArgs(int argc, char** argv, Options* o) {
   app.add_option("--seeds", o->seeds, "worlds per scene (seeds 1..N)")->check(CLI::Range(1, 100));
   app.add_option("--room", o->room_m, "room side, metres")->check(CLI::Range(8.0, 40.0));
   app.add_flag("--quick", o->quick, "one seed, a 10 m room (smoke test)");
+  app.add_flag("!--no-extent", o->extent_model,
+               "no extent model: the depth of a box's visible points only places a new landmark\n"
+               "(default: moved to the object centre by its class's size, and a depth factor)");
+  app.add_option("--depth-sigma-fraction", o->depth_sigma_fraction,
+                 "extent model: the sensor's depth sigma as a fraction of the depth")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--json", o->json_path, "write the results here");
   app.add_option("--params", o->params_path,
                  "SemanticSlamParams YAML (association/semantic_slam.h; `method` is ignored)");
@@ -69,8 +80,10 @@ std::optional<int> ParseArgs(int argc, char** argv, Options* o) {
 // The world's robot 0 as a scene: its true poses, the simulator's odometry, and its detections
 // as boxes (centre, size, the depth of the box's points along the optical axis) whose class is
 // confused with probability 1 - class_correct (uniformly to another class).
+// With `o.extent_model`, the depth becomes the object centre's (ObjectCentreDepth, the detected
+// class's size: the estimator does not know the true class) with a depth factor.
 assoc::synthetic::Scene SceneFromWorld(const simulator::ObjectWorld& w, double class_correct,
-                                       uint32_t seed) {
+                                       uint32_t seed, const Options& o) {
   assoc::synthetic::Scene s;
   s.camera = w.camera;
   const int classes = static_cast<int>(w.classes.size());
@@ -101,7 +114,14 @@ assoc::synthetic::Scene SceneFromWorld(const simulator::ObjectWorld& w, double c
       det.score = d.score;
       det.z = Eigen::Vector2d(0.5 * (d.box.u_min + d.box.u_max), 0.5 * (d.box.v_min + d.box.v_max));
       det.box_size_px = Eigen::Vector2d(d.box.Width(), d.box.Height());
-      if (d.num_points > 0 && d.centroid_camera.z() > 0) det.depth_m = d.centroid_camera.z();
+      if (d.num_points > 0 && d.centroid_camera.z() > 0) {
+        det.depth_m = d.centroid_camera.z();
+        if (o.extent_model) {
+          det.depth_m = assoc::ObjectCentreDepth(w.camera, det.z, det.depth_m,
+                                                 w.classes.at(det.class_id).extent,
+                                                 o.depth_sigma_fraction, &det.depth_sigma_m);
+        }
+      }
       kf.detections.push_back(det);
       const auto it = index_of.find(d.object_id);
       kf.truth.push_back(d.object_id >= 0 && it != index_of.end() ? it->second : -1);
@@ -155,6 +175,8 @@ int Main(int argc, char** argv) {
   Json root = Json::object();
   root["benchmark"] = kProgram;
   root["room_m"] = o.room_m;
+  root["extent_model"] = o.extent_model;
+  root["depth_sigma_fraction"] = o.depth_sigma_fraction;
   for (const SceneSpec& spec : specs) {
     for (int seed = 1; seed <= o.seeds; ++seed) {
       simulator::ObjectWorldParams wp;
@@ -167,7 +189,7 @@ int Main(int argc, char** argv) {
       wp.detector.false_positive_rate = spec.false_positive_rate;
       const simulator::ObjectWorld world = simulator::MakeObjectWorld(wp);
       const assoc::synthetic::Scene scene =
-          SceneFromWorld(world, spec.class_correct, static_cast<uint32_t>(1000 + seed));
+          SceneFromWorld(world, spec.class_correct, static_cast<uint32_t>(1000 + seed), o);
       int detections = 0;
       for (const auto& kf : scene.keyframes) detections += static_cast<int>(kf.detections.size());
       for (assoc::Method method : {assoc::Method::kEm, assoc::Method::kHard}) {
@@ -198,8 +220,8 @@ int Main(int argc, char** argv) {
   }
   std::printf(
       "Object world, one robot, %g m room; landmarks with >= 3 most-likely detections,\n"
-      "matched one-to-one to the objects within 1.5 m.\n\n",
-      o.room_m);
+      "matched one-to-one to the objects within 1.5 m; extent model %s.\n\n",
+      o.room_m, o.extent_model ? "on" : "off");
   std::printf("%-9s %-4s %5s %8s %10s %6s %8s %9s %9s %7s\n", "scene", "meth", "seed", "objects",
               "landmarks", "count", "rmse m", "ate m", "assoc acc", "approx");
   for (const Run& r : runs) {

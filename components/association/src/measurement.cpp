@@ -49,6 +49,44 @@ Prediction PredictBox(const CameraInfo& camera, const Pose3& T_world_robot,
   return out;
 }
 
+DepthPrediction PredictDepth(const CameraInfo& camera, const Pose3& T_world_robot,
+                             const Eigen::Vector3d& p_world) {
+  DepthPrediction out;
+  Eigen::Vector3d p_robot;
+  Eigen::Matrix<double, 3, 6> J_r_pose;
+  Eigen::Matrix3d J_r_landmark;
+  RobotPoint(T_world_robot, p_world, &p_robot, &J_r_pose, &J_r_landmark);
+  const Pose3& T_rc = camera.T_robot_camera;
+  // z_c = e_z^T R_rc^T (p_robot - t_rc).
+  const Eigen::RowVector3d J_z_r = T_rc.R.col(2).transpose();
+  const double z = J_z_r.dot(p_robot - T_rc.t);
+  if (!(z > kMinDepthM)) return out;
+  out.valid = true;
+  out.h = z;
+  out.J_h_pose = J_z_r * J_r_pose;
+  out.J_h_landmark = J_z_r * J_r_landmark;
+  return out;
+}
+
+bool HasDepthFactor(const Detection& d) {
+  return d.kind == MeasurementKind::kBox && std::isfinite(d.depth_m) &&
+         std::isfinite(d.depth_sigma_m);
+}
+
+double ObjectCentreDepth(const CameraInfo& camera, const Eigen::Vector2d& box_centre_px,
+                         double surface_depth_m, const Eigen::Vector3d& class_extent_m,
+                         double depth_sigma_fraction, double* sigma_m) {
+  const double mean_half = 0.25 * (class_extent_m.x() + class_extent_m.y());
+  const double spread = 0.25 * std::abs(class_extent_m.x() - class_extent_m.y()) + 0.25 * mean_half;
+  // The offset lies along the ray; its share along the optical axis is the ray's z.
+  const double cos_axis = camera.Ray(box_centre_px.x(), box_centre_px.y()).z();
+  if (sigma_m != nullptr) {
+    const double s = depth_sigma_fraction * surface_depth_m;
+    *sigma_m = std::sqrt(s * s + spread * spread * cos_axis * cos_axis);
+  }
+  return surface_depth_m + mean_half * cos_axis;
+}
+
 Prediction PredictRangeBearing(const Pose3& T_world_robot, const Eigen::Vector3d& p_world) {
   Prediction out;
   Eigen::Vector3d p;
@@ -113,6 +151,10 @@ void CheckDetection(const Detection& d, int num_classes) {
     }
     if (!std::isnan(d.depth_m) && !(d.depth_m > 0 && std::isfinite(d.depth_m))) {
       throw ValueError("detection depth_m: must be > 0 (or NaN: unknown)");
+    }
+    if (!std::isnan(d.depth_sigma_m) &&
+        !(d.depth_sigma_m > 0 && std::isfinite(d.depth_sigma_m) && std::isfinite(d.depth_m))) {
+      throw ValueError("detection depth_sigma_m: must be > 0 with a known depth_m (or NaN)");
     }
   } else {
     if (!(d.z[0] >= 0)) throw ValueError("detection range: must be >= 0");

@@ -157,6 +157,12 @@ void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::V
     }
     (*c)[k] = std::exp(-0.5 * e.new_landmark_chi2) / (2 * M_PI * std::sqrt(cov_new.determinant())) *
               model_.ClutterLikelihood(d.score);
+    const bool with_depth = HasDepthFactor(d);
+    const double depth_var = with_depth ? d.depth_sigma_m * d.depth_sigma_m : 0.0;
+    if (with_depth) {
+      // The depth's share of the new/clutter likelihood, taken the same way (1 dof).
+      (*c)[k] *= std::exp(-0.5 * params_.depth_gate_chi2) / std::sqrt(2 * M_PI * (depth_var + sl2));
+    }
     for (size_t q = 0; q < kf.visible.size(); ++q) {
       const Landmark& l = landmarks_[kf.visible[q]];
       const Prediction pr = Predict(d, camera_, kf.T_world_robot, l.position);
@@ -166,8 +172,20 @@ void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::V
           cov +
           sl2 / std::max(1.0, l.gate_support) * pr.J_h_landmark * pr.J_h_landmark.transpose() +
           pr.J_h_pose * kf.pose_covariance * pr.J_h_pose.transpose();
-      const double g = GaussianDensity2(Residual(d, pr.h), innovation, &chi2);
+      double g = GaussianDensity2(Residual(d, pr.h), innovation, &chi2);
       if (chi2 > e.gate_chi2) continue;
+      if (with_depth) {
+        // The object centre's depth (Detection::depth_sigma_m), its innovation variance built
+        // like the box's.
+        const DepthPrediction dp = PredictDepth(camera_, kf.T_world_robot, l.position);
+        if (!dp.valid) continue;
+        const double s2 = depth_var +
+                          sl2 / std::max(1.0, l.gate_support) * dp.J_h_landmark.squaredNorm() +
+                          (dp.J_h_pose * kf.pose_covariance * dp.J_h_pose.transpose())(0, 0);
+        const double r = d.depth_m - dp.h;
+        if (r * r / s2 > params_.depth_gate_chi2) continue;
+        g *= std::exp(-0.5 * r * r / s2) / std::sqrt(2 * M_PI * s2);
+      }
       // p(s_k | x_t, l_j) = p(class) p(score | class) p(box | x, l) (Sec. III-C), the latent
       // class summed over its posterior.
       (*a)(k, q) = g * model_.ClassLikelihood(d.class_id, d.score, Softmax(l.class_log_posterior));

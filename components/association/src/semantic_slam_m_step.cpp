@@ -98,6 +98,26 @@ double SemanticSlam::Evaluate(const std::vector<Pose3>& poses,
           add_gradient(pose_at(t), jp.transpose() * wi * r);
           add_gradient(point_at(j), jl.transpose() * wi * r);
         }
+        if (!HasDepthFactor(d)) continue;
+        // The object centre's depth (Detection::depth_sigma_m), weighted like the box centre.
+        const DepthPrediction dp = PredictDepth(camera_, poses[t], points[j]);
+        if (!dp.valid) {
+          cost += w * kBehindCameraCost;
+          continue;
+        }
+        const double rd = d.depth_m - dp.h;
+        const double wd = w / (d.depth_sigma_m * d.depth_sigma_m);
+        cost += wd * rd * rd;
+        if (h != nullptr) {
+          const Eigen::Matrix<double, 1, 6> jp = -dp.J_h_pose;
+          const Eigen::Matrix<double, 1, 3> jl = -dp.J_h_landmark;
+          const Eigen::Matrix<double, 1, 1> wm = Eigen::Matrix<double, 1, 1>::Constant(wd);
+          AddBlock(h, pose_at(t), pose_at(t), jp, wm, jp);
+          AddBlock(h, point_at(j), point_at(j), jl, wm, jl);
+          AddBlock(h, pose_at(t), point_at(j), jp, wm, jl);
+          add_gradient(pose_at(t), jp.transpose() * wd * rd);
+          add_gradient(point_at(j), jl.transpose() * wd * rd);
+        }
       }
     }
   }

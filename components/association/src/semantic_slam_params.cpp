@@ -32,6 +32,7 @@ bool SemanticSlamParams::IsValid(std::string* why) const {
   if (!(merge_distance_m >= 0) || !std::isfinite(merge_distance_m)) {
     return fail("merge_distance_m: must be >= 0");
   }
+  if (!positive(depth_gate_chi2)) return fail("depth_gate_chi2: must be > 0");
   if (!positive(default_depth_m)) return fail("default_depth_m: must be > 0");
   if (!(new_landmark_probability > 0 && new_landmark_probability <= 1)) {
     return fail("new_landmark_probability: must be in (0, 1]");
@@ -52,7 +53,7 @@ bool SemanticSlamParams::IsValid(std::string* why) const {
 
 SemanticSlamParams SemanticSlamParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"method", "e_step", "box_sigma_fraction", "min_box_sigma_px",
-                     "landmark_sigma_m", "merge_distance_m", "default_depth_m",
+                     "landmark_sigma_m", "merge_distance_m", "depth_gate_chi2", "default_depth_m",
                      "new_landmark_probability", "max_em_iterations", "weight_tolerance",
                      "state_tolerance_m", "max_solver_iterations", "min_weight",
                      "min_landmark_support", "landmark_prior_sigma_m", "planar_height_sigma_m",
@@ -64,6 +65,7 @@ SemanticSlamParams SemanticSlamParams::FromParams(const ParamNode& n) {
   p.min_box_sigma_px = n.GetDouble("min_box_sigma_px", p.min_box_sigma_px);
   p.landmark_sigma_m = n.GetDouble("landmark_sigma_m", p.landmark_sigma_m);
   p.merge_distance_m = n.GetDouble("merge_distance_m", p.merge_distance_m);
+  p.depth_gate_chi2 = n.GetDouble("depth_gate_chi2", p.depth_gate_chi2);
   p.default_depth_m = n.GetDouble("default_depth_m", p.default_depth_m);
   p.new_landmark_probability = n.GetDouble("new_landmark_probability", p.new_landmark_probability);
   p.max_em_iterations = static_cast<int>(n.GetInt("max_em_iterations", p.max_em_iterations));

@@ -81,6 +81,42 @@ TEST(Measurement, NewLandmarkLiesOnTheRayAtTheDepth) {
   EXPECT_DOUBLE_EQ(cov(1, 1), 36.0);
 }
 
+TEST(Measurement, DepthJacobiansMatchNumericalDifferentiation) {
+  const CameraInfo cam = TestCamera();
+  const Pose3 T =
+      Pose3::FromQuaternion(Eigen::Quaterniond(0.9, 0.1, -0.2, 0.3), Eigen::Vector3d(1, -2, 0.3));
+  const Eigen::Vector3d p = T * Eigen::Vector3d(4, 0.5, 0.6);
+  const DepthPrediction dp = PredictDepth(cam, T, p);
+  ASSERT_TRUE(dp.valid);
+  EXPECT_NEAR(dp.h, ((T * cam.T_robot_camera).Inverse() * p).z(), 1e-12);
+  // The depth as the first row of a 2-vector, so the 2-row numeric helpers apply.
+  const auto by_pose = [&](const Pose3& x) {
+    return Eigen::Vector2d(PredictDepth(cam, x, p).h, 0.0);
+  };
+  const auto by_point = [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector2d(PredictDepth(cam, T, x).h, 0.0);
+  };
+  EXPECT_LT((dp.J_h_pose - NumericPoseJacobian(by_pose, T).row(0)).norm(), 1e-6);
+  EXPECT_LT((dp.J_h_landmark - NumericPointJacobian(by_point, p).row(0)).norm(), 1e-6);
+  EXPECT_FALSE(PredictDepth(cam, T, T * Eigen::Vector3d(-4, 0, 0.4)).valid);
+}
+
+TEST(Measurement, ObjectCentreLiesBehindTheVisibleSurface) {
+  const CameraInfo cam = TestCamera();
+  double sigma = 0.0;
+  // On the optical axis: half the mean half width (1.2 + 0.8) / 4 = 0.5 m behind the surface.
+  const double centre = ObjectCentreDepth(cam, Eigen::Vector2d(320, 240), 3.0,
+                                          Eigen::Vector3d(1.2, 0.8, 0.75), 0.02, &sigma);
+  EXPECT_NEAR(centre, 3.5, 1e-9);
+  // 0.02 * 3 m from the sensor, |1.2 - 0.8| / 4 + 0.5 / 4 from the direction.
+  EXPECT_NEAR(sigma, std::hypot(0.06, 0.1 + 0.125), 1e-9);
+  // Off the axis the offset along the ray has a smaller share of the depth.
+  const double off =
+      ObjectCentreDepth(cam, Eigen::Vector2d(620, 240), 3.0, Eigen::Vector3d(1.2, 0.8, 0.75), 0.02);
+  EXPECT_GT(off, 3.0);
+  EXPECT_LT(off, 3.5);
+}
+
 TEST(Measurement, BearingResidualIsWrapped) {
   Detection d;
   d.kind = MeasurementKind::kRangeBearing;
@@ -104,6 +140,19 @@ TEST(Measurement, BadDetectionsAreNamed) {
   EXPECT_THROW(CheckDetection(d, 3), ValueError);
   d.z.x() = 1;
   d.box_size_px.x() = 0;
+  EXPECT_THROW(CheckDetection(d, 3), ValueError);
+  d.box_size_px.x() = 10;
+  d.depth_sigma_m = 0.1;  // without a depth
+  try {
+    CheckDetection(d, 3);
+    FAIL() << "no throw";
+  } catch (const ValueError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth_sigma_m"), std::string::npos) << e.what();
+  }
+  d.depth_m = 2.0;
+  EXPECT_NO_THROW(CheckDetection(d, 3));
+  EXPECT_TRUE(HasDepthFactor(d));
+  d.depth_sigma_m = 0.0;
   EXPECT_THROW(CheckDetection(d, 3), ValueError);
   d.kind = MeasurementKind::kRangeBearing;
   d.covariance = Eigen::Matrix2d::Zero();

@@ -38,6 +38,12 @@ TEST(SemanticSlamParams, FromParamsNamesBadFields) {
   }
   EXPECT_THROW(SemanticSlamParams::FromParams(ParamNode::Parse("e_step: {max_exact_size: 0}")),
                ConfigError);
+  try {
+    SemanticSlamParams::FromParams(ParamNode::Parse("depth_gate_chi2: -1"));
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth_gate_chi2"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(MethodFromString("em"), Method::kEm);
   EXPECT_EQ(ToString(Method::kHard), "hard");
 }

@@ -26,6 +26,11 @@ struct Detection {
   Eigen::Vector2d box_size_px = Eigen::Vector2d::Zero();  ///< kBox: width, height (> 0)
   /// kBox: median depth inside the box along the optical axis, metres; NaN when unknown.
   double depth_m = std::numeric_limits<double>::quiet_NaN();
+  /// kBox: when finite (> 0, with depth_m known), depth_m measures the landmark's (the object
+  /// centre's, see ObjectCentreDepth) depth along the optical axis with this sigma, metres: a
+  /// depth factor beside the box centre's in the E and M steps. NaN: the depth only places a
+  /// new landmark (a box alone does not observe depth).
+  double depth_sigma_m = std::numeric_limits<double>::quiet_NaN();
   /// kRangeBearing: covariance of (range, bearing), m^2 / rad^2. kBox: unused (from the box).
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
 };
@@ -39,6 +44,18 @@ struct Prediction {
   Eigen::Matrix<double, 2, 3> J_h_landmark = Eigen::Matrix<double, 2, 3>::Zero();
 };
 
+/// kBox: the depth along the optical axis of p_world, with Jacobians like Prediction's.
+struct DepthPrediction {
+  bool valid = false;  ///< false: closer than kMinDepthM or behind the camera
+  double h = 0.0;
+  Eigen::Matrix<double, 1, 6> J_h_pose = Eigen::Matrix<double, 1, 6>::Zero();
+  Eigen::Matrix<double, 1, 3> J_h_landmark = Eigen::Matrix<double, 1, 3>::Zero();
+};
+
+/// Whether the detection carries a depth measurement (a box with finite depth_m and
+/// depth_sigma_m).
+bool HasDepthFactor(const Detection& detection);
+
 /// Landmarks closer to the camera than this along the optical axis are not predicted, metres.
 inline constexpr double kMinDepthM = 0.05;
 
@@ -46,6 +63,9 @@ inline constexpr double kMinDepthM = 0.05;
 /// T_world_camera = T_world_robot * camera.T_robot_camera.
 Prediction PredictBox(const CameraInfo& camera, const Pose3& T_world_robot,
                       const Eigen::Vector3d& p_world);
+/// Depth along the optical axis of p_world through T_world_robot * camera.T_robot_camera.
+DepthPrediction PredictDepth(const CameraInfo& camera, const Pose3& T_world_robot,
+                             const Eigen::Vector3d& p_world);
 /// (range, bearing) of p_world in the x-y plane of the robot frame.
 Prediction PredictRangeBearing(const Pose3& T_world_robot, const Eigen::Vector3d& p_world);
 /// The one that fits the detection's kind.
@@ -66,8 +86,22 @@ Eigen::Matrix2d MeasurementCovariance(const Detection& detection, double box_sig
 Eigen::Vector3d InitialLandmark(const Detection& detection, const CameraInfo& camera,
                                 const Pose3& T_world_robot, double default_depth_m);
 
+/// The extent model of a large object: a depth camera sees the object's near side, but the
+/// landmark is its centre, so views from different sides agree only when the measured depth is
+/// moved back along the ray. The expected distance from the visible surface to the centre of
+/// an object of full size (x, y, z) seen from a random horizontal direction is the mean half
+/// width over directions, about (x + y) / 4; it varies with the direction between x / 2 and
+/// y / 2. Returns the centre's depth along the optical axis for a box centred at (u, v) whose
+/// visible points lie at `surface_depth_m`, with *sigma_m (when not null) combining
+/// `depth_sigma_fraction` of the depth (the sensor) and the direction's spread |x - y| / 4
+/// plus a quarter of that mean half width (parts seen through, such as a table's far legs).
+double ObjectCentreDepth(const CameraInfo& camera, const Eigen::Vector2d& box_centre_px,
+                         double surface_depth_m, const Eigen::Vector3d& class_extent_m,
+                         double depth_sigma_fraction, double* sigma_m = nullptr);
+
 /// Throws ValueError naming what is wrong: a class outside 0..num_classes-1, a score outside
-/// [0, 1], a non-finite number, a box without positive size, a depth <= 0, a negative range or
+/// [0, 1], a non-finite number, a box without positive size, a depth <= 0, a depth sigma that
+/// is neither NaN nor > 0 (or set without a depth), a negative range or
 /// a range-bearing covariance that is not positive definite.
 void CheckDetection(const Detection& detection, int num_classes);
 

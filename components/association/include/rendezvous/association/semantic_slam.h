@@ -45,6 +45,11 @@ struct SemanticSlamParams {
   /// After each M step, two landmarks of one class closer than this become one (their weights
   /// add up): duplicates started before the map had settled. 0: never. Metres.
   double merge_distance_m = 0.25;
+  /// Detections with a depth factor (Detection::depth_sigma_m): squared Mahalanobis distance
+  /// of the depth above which a pair is impossible, and at which the new/clutter likelihood's
+  /// depth density is taken (as e_step.new_landmark_chi2 for the box). Default: 99 % of
+  /// chi-square with 1 dof.
+  double depth_gate_chi2 = 6.63;
   /// Depth of a new landmark along its ray when the detection carries none, metres.
   double default_depth_m = 5.0;
   /// "em": a detection inside some gate still starts a new landmark when its new/clutter

@@ -6,7 +6,11 @@
 // confusion, few false positives) and `ambiguous` (several objects of each class within a few
 // metres, confusion, many false positives). EM against hard association on landmark count
 // error, landmark position RMSE, ATE and association accuracy, scored one-to-one against the
-// world's objects (synthetic::Evaluate).
+// world's objects (synthetic::Evaluate). By default the map knows the classes' sizes (the extent
+// model, --no-extent without): the depth of a box's visible points is moved to the object
+// centre (association::ObjectCentreDepth) and kept as a depth factor, and landmarks of a class
+// closer than its smaller footprint side merge (SemanticSlamParams::class_min_separation_m).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -156,6 +160,7 @@ Json ToJson(const Run& r) {
   j["ate_m"] = r.metrics.ate_m;
   j["association_accuracy"] = r.metrics.association_accuracy;
   j["false_positive_rejection"] = r.metrics.false_positive_rejection;
+  j["true_as_clutter"] = r.metrics.true_as_clutter;
   j["em_iterations"] = r.em_iterations;
   j["converged"] = r.converged;
   j["e_steps"] = r.e_steps;
@@ -195,6 +200,12 @@ int Main(int argc, char** argv) {
       for (assoc::Method method : {assoc::Method::kEm, assoc::Method::kHard}) {
         assoc::SemanticSlamParams params = base;
         params.method = method;
+        if (o.extent_model && params.class_min_separation_m.empty()) {
+          // Two objects of a class stand at least its smaller footprint side apart.
+          for (const auto& c : world.classes) {
+            params.class_min_separation_m.push_back(std::min(c.extent.x(), c.extent.y()));
+          }
+        }
         const auto start = std::chrono::steady_clock::now();
         const assoc::SemanticSlamResults r = assoc::synthetic::RunScene(scene, params, 10, 30);
         Run run;
@@ -222,13 +233,15 @@ int Main(int argc, char** argv) {
       "Object world, one robot, %g m room; landmarks with >= 3 most-likely detections,\n"
       "matched one-to-one to the objects within 1.5 m; extent model %s.\n\n",
       o.room_m, o.extent_model ? "on" : "off");
-  std::printf("%-9s %-4s %5s %8s %10s %6s %8s %9s %9s %7s\n", "scene", "meth", "seed", "objects",
-              "landmarks", "count", "rmse m", "ate m", "assoc acc", "approx");
+  std::printf("%-9s %-4s %5s %8s %10s %6s %8s %9s %9s %8s %8s %7s\n", "scene", "meth", "seed",
+              "objects", "landmarks", "count", "rmse m", "ate m", "assoc acc", "clutter", "fp rej",
+              "approx");
   for (const Run& r : runs) {
-    std::printf("%-9s %-4s %5u %8d %10d %6d %8.3f %9.3f %9.3f %4d/%d\n", r.scene.c_str(),
-                r.method.c_str(), r.seed, r.objects, r.metrics.estimated_landmarks,
+    std::printf("%-9s %-4s %5u %8d %10d %6d %8.3f %9.3f %9.3f %8.3f %8.3f %4d/%d\n",
+                r.scene.c_str(), r.method.c_str(), r.seed, r.objects, r.metrics.estimated_landmarks,
                 r.metrics.landmark_count_error, r.metrics.position_rmse_m, r.metrics.ate_m,
-                r.metrics.association_accuracy, r.approximate_e_steps, r.e_steps);
+                r.metrics.association_accuracy, r.metrics.true_as_clutter,
+                r.metrics.false_positive_rejection, r.approximate_e_steps, r.e_steps);
   }
   Json mean = Json::object();
   std::printf("\n%-9s %-4s %12s %8s %9s %9s\n", "mean", "meth", "count error", "rmse m", "ate m",

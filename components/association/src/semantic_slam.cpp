@@ -75,9 +75,20 @@ size_t SemanticSlam::AddKeyframe(const Pose3& T_prev_this, const Matrix6& inform
                          eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
   }
   kf.detections = detections;
-  for (const auto& d : detections) {
-    kf.covariance.push_back(
-        MeasurementCovariance(d, params_.box_sigma_fraction, params_.min_box_sigma_px));
+  for (const auto& d : kf.detections) {
+    Eigen::Matrix2d cov =
+        MeasurementCovariance(d, params_.box_sigma_fraction, params_.min_box_sigma_px);
+    const double f = params_.truncated_box_sigma_fraction;
+    if (d.kind == MeasurementKind::kBox && f > 0) {
+      const Eigen::Vector2d lo = d.z - 0.5 * d.box_size_px, hi = d.z + 0.5 * d.box_size_px;
+      const Eigen::Vector2d size(camera_.width, camera_.height);
+      for (int a = 0; a < 2; ++a) {
+        if (lo[a] <= 1.0 || hi[a] >= size[a] - 1.0) {
+          cov(a, a) = std::max(cov(a, a), std::pow(f * d.box_size_px[a], 2));
+        }
+      }
+    }
+    kf.covariance.push_back(cov);
   }
   keyframes_.push_back(std::move(kf));
   const size_t t = keyframes_.size() - 1;
@@ -126,7 +137,10 @@ std::vector<int> SemanticSlam::VisibleLandmarks(const Keyframe& kf) const {
     bool seen = false;
     if (any_box) {
       const Prediction pr = PredictBox(camera_, kf.T_world_robot, p);
-      seen = pr.valid && camera_.InImage(pr.h);
+      const double mu = params_.visibility_margin_fraction * camera_.width;
+      const double mv = params_.visibility_margin_fraction * camera_.height;
+      seen = pr.valid && pr.h.x() >= -mu && pr.h.x() < camera_.width + mu && pr.h.y() >= -mv &&
+             pr.h.y() < camera_.height + mv;
     }
     if (!seen && any_range) seen = PredictRangeBearing(kf.T_world_robot, p).valid;
     if (seen) visible.push_back(static_cast<int>(j));
@@ -255,7 +269,7 @@ void SemanticSlam::UpdateClassPosteriors() {
 }
 
 void SemanticSlam::MergeLandmarks() {
-  if (params_.merge_distance_m <= 0) return;
+  if (params_.merge_distance_m <= 0 && params_.class_min_separation_m.empty()) return;
   const int n = static_cast<int>(landmarks_.size());
   std::vector<int> target(n);
   for (int j = 0; j < n; ++j) target[j] = j;
@@ -268,8 +282,13 @@ void SemanticSlam::MergeLandmarks() {
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < j && target[j] == j; ++i) {
       if (target[i] != i) continue;
-      if ((landmarks_[i].position - landmarks_[j].position).norm() < params_.merge_distance_m &&
-          class_of(i) == class_of(j)) {
+      if (class_of(i) != class_of(j)) continue;
+      double limit = params_.merge_distance_m;
+      const size_t c = static_cast<size_t>(class_of(i));
+      if (c < params_.class_min_separation_m.size()) {
+        limit = std::max(limit, params_.class_min_separation_m[c]);
+      }
+      if ((landmarks_[i].position - landmarks_[j].position).norm() < limit) {
         target[j] = i;
         any = true;
       }

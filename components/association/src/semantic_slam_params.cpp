@@ -26,11 +26,20 @@ bool SemanticSlamParams::IsValid(std::string* why) const {
   if (!(min_box_sigma_px >= 0) || !std::isfinite(min_box_sigma_px)) {
     return fail("min_box_sigma_px: must be >= 0");
   }
+  if (!(truncated_box_sigma_fraction >= 0) || !std::isfinite(truncated_box_sigma_fraction)) {
+    return fail("truncated_box_sigma_fraction: must be >= 0");
+  }
+  if (!(visibility_margin_fraction >= 0) || !std::isfinite(visibility_margin_fraction)) {
+    return fail("visibility_margin_fraction: must be >= 0");
+  }
   if (!(landmark_sigma_m >= 0) || !std::isfinite(landmark_sigma_m)) {
     return fail("landmark_sigma_m: must be >= 0");
   }
   if (!(merge_distance_m >= 0) || !std::isfinite(merge_distance_m)) {
     return fail("merge_distance_m: must be >= 0");
+  }
+  for (double d : class_min_separation_m) {
+    if (!(d >= 0) || !std::isfinite(d)) return fail("class_min_separation_m: must be >= 0 each");
   }
   if (!positive(depth_gate_chi2)) return fail("depth_gate_chi2: must be > 0");
   if (!positive(default_depth_m)) return fail("default_depth_m: must be > 0");
@@ -52,19 +61,40 @@ bool SemanticSlamParams::IsValid(std::string* why) const {
 }
 
 SemanticSlamParams SemanticSlamParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"method", "e_step", "box_sigma_fraction", "min_box_sigma_px",
-                     "landmark_sigma_m", "merge_distance_m", "depth_gate_chi2", "default_depth_m",
-                     "new_landmark_probability", "max_em_iterations", "weight_tolerance",
-                     "state_tolerance_m", "max_solver_iterations", "min_weight",
-                     "min_landmark_support", "landmark_prior_sigma_m", "planar_height_sigma_m",
+  n.RequireOnlyKeys({"method",
+                     "e_step",
+                     "box_sigma_fraction",
+                     "min_box_sigma_px",
+                     "truncated_box_sigma_fraction",
+                     "visibility_margin_fraction",
+                     "visibility_margin_fraction",
+                     "landmark_sigma_m",
+                     "merge_distance_m",
+                     "class_min_separation_m",
+                     "depth_gate_chi2",
+                     "default_depth_m",
+                     "new_landmark_probability",
+                     "max_em_iterations",
+                     "weight_tolerance",
+                     "state_tolerance_m",
+                     "max_solver_iterations",
+                     "min_weight",
+                     "min_landmark_support",
+                     "landmark_prior_sigma_m",
+                     "planar_height_sigma_m",
                      "first_pose_sigma"});
   SemanticSlamParams p;
   p.method = MethodFromString(n.GetString("method", ToString(p.method)), n.Where("method"));
   p.e_step = EStepParams::FromParams(n.Section("e_step"));
   p.box_sigma_fraction = n.GetDouble("box_sigma_fraction", p.box_sigma_fraction);
   p.min_box_sigma_px = n.GetDouble("min_box_sigma_px", p.min_box_sigma_px);
+  p.truncated_box_sigma_fraction =
+      n.GetDouble("truncated_box_sigma_fraction", p.truncated_box_sigma_fraction);
+  p.visibility_margin_fraction =
+      n.GetDouble("visibility_margin_fraction", p.visibility_margin_fraction);
   p.landmark_sigma_m = n.GetDouble("landmark_sigma_m", p.landmark_sigma_m);
   p.merge_distance_m = n.GetDouble("merge_distance_m", p.merge_distance_m);
+  p.class_min_separation_m = n.GetDoubleList("class_min_separation_m", p.class_min_separation_m);
   p.depth_gate_chi2 = n.GetDouble("depth_gate_chi2", p.depth_gate_chi2);
   p.default_depth_m = n.GetDouble("default_depth_m", p.default_depth_m);
   p.new_landmark_probability = n.GetDouble("new_landmark_probability", p.new_landmark_probability);

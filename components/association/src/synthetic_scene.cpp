@@ -143,7 +143,7 @@ Metrics Evaluate(const Scene& scene, const SemanticSlamResults& results, int min
   m.matched = static_cast<int>(as.pairs.size());
   m.position_rmse_m = m.matched > 0 ? std::sqrt(sq / m.matched) : 0.0;
   double ate = 0.0;
-  int true_total = 0, true_right = 0, false_total = 0, false_rejected = 0;
+  int true_total = 0, true_right = 0, true_clutter = 0, false_total = 0, false_rejected = 0;
   for (size_t t = 0; t < scene.keyframes.size(); ++t) {
     const Keyframe& kf = scene.keyframes[t];
     ate += (results.poses[t].t - kf.T_world_robot.t).squaredNorm();
@@ -153,6 +153,7 @@ Metrics Evaluate(const Scene& scene, const SemanticSlamResults& results, int min
       if (kf.truth[k] >= 0) {
         ++true_total;
         true_right += obj == kf.truth[k];
+        true_clutter += est < 0;
       } else {
         ++false_total;
         false_rejected += obj < 0;
@@ -161,6 +162,7 @@ Metrics Evaluate(const Scene& scene, const SemanticSlamResults& results, int min
   }
   m.ate_m = std::sqrt(ate / scene.keyframes.size());
   m.association_accuracy = true_total > 0 ? static_cast<double>(true_right) / true_total : 1.0;
+  m.true_as_clutter = true_total > 0 ? static_cast<double>(true_clutter) / true_total : 0.0;
   m.false_positive_rejection =
       false_total > 0 ? static_cast<double>(false_rejected) / false_total : 1.0;
   return m;

@@ -234,5 +234,61 @@ TEST(SemanticSlam, BadInputIsNamed) {
   EXPECT_THROW(SemanticSlam(scene.camera, wrong), ConfigError);
 }
 
+// Two same-class landmarks started 0.4 m apart: distinct under the default merge distance, one
+// when the class's objects cannot stand closer than 0.5 m (class_min_separation_m).
+TEST(SemanticSlam, LandmarksCloserThanTheClassSeparationMerge) {
+  const synthetic::Scene scene = synthetic::MakeScene({});
+  for (const bool with_separation : {false, true}) {
+    SemanticSlamParams params;
+    params.method = Method::kHard;
+    if (with_separation) params.class_min_separation_m = {0.5, 0.5, 0.5};
+    SemanticSlam slam(scene.camera, scene.model, params);
+    std::vector<Detection> ds;
+    for (double x : {-0.2, 0.2}) {
+      // 4 m deep, 0.2 m either side of the optical axis.
+      Detection d;
+      d.z = Eigen::Vector2d(scene.camera.k[2] + x * scene.camera.fx() / 4.0, scene.camera.k[5]);
+      d.box_size_px = Eigen::Vector2d(4, 4);  // narrow: far outside each other's gate
+      d.depth_m = 4.0;
+      ds.push_back(d);
+    }
+    slam.AddKeyframe(Pose3(), Matrix6::Identity(), ds);
+    ASSERT_EQ(slam.num_landmarks(), 2u);
+    slam.Solve();
+    EXPECT_EQ(slam.num_landmarks(), with_separation ? 1u : 2u);
+  }
+  SemanticSlamParams bad;
+  bad.class_min_separation_m = {0.5, -1.0};
+  std::string why;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("class_min_separation_m"), std::string::npos) << why;
+}
+
+// A depth factor (Detection::depth_sigma_m) on a clean scene's detections keeps the mapping
+// as good, for EM and hard alike.
+TEST(SemanticSlam, DepthFactorsKeepACleanSceneMapped) {
+  synthetic::SceneParams sp;
+  sp.false_positives = 0.0;
+  sp.class_correct = 1.0;
+  sp.detection_probability = 1.0;
+  sp.pairs = 0;
+  sp.singles = 4;
+  synthetic::Scene scene = synthetic::MakeScene(sp);
+  for (auto& kf : scene.keyframes) {
+    for (auto& d : kf.detections) {
+      if (std::isfinite(d.depth_m)) d.depth_sigma_m = sp.depth_sigma_fraction * d.depth_m;
+    }
+  }
+  for (Method method : {Method::kEm, Method::kHard}) {
+    SemanticSlamParams params;
+    params.method = method;
+    params.box_sigma_fraction = sp.box_sigma_fraction;
+    const synthetic::Metrics m = synthetic::Evaluate(scene, synthetic::RunScene(scene, params));
+    EXPECT_EQ(m.matched, 4) << ToString(method);
+    EXPECT_LT(m.position_rmse_m, 0.15) << ToString(method);
+    EXPECT_GT(m.association_accuracy, 0.95) << ToString(method);
+  }
+}
+
 }  // namespace
 }  // namespace rendezvous::association

@@ -32,6 +32,14 @@ struct SemanticSlamParams {
   /// Sigma of a box centre per image axis as a fraction of the box's width / height.
   double box_sigma_fraction = 0.1;
   double min_box_sigma_px = 1.0;  ///< floor of that sigma, pixels
+  /// A box that reaches the image border (within 1 px) is cut off there: its centre is not the
+  /// object's along that axis, by up to the hidden part. That axis's sigma becomes at least this
+  /// fraction of the box's size. 0: truncated boxes are treated as any other.
+  double truncated_box_sigma_fraction = 0.0;
+  /// A landmark is a candidate for a keyframe's boxes when it projects into the image grown by
+  /// this fraction of its width and height on every side: an object cut off by the image border
+  /// can have its centre outside the image. The gate decides among the candidates. 0: the image.
+  double visibility_margin_fraction = 0.0;
   /// Uncertainty of a landmark's position in the gate and the E step's likelihoods, metres:
   /// the innovation covariance is R + sigma^2 / max(1, support) J_l J_l^T + J_x P J_x^T (J_l,
   /// J_x: the prediction's Jacobians with respect to the landmark and the pose; support: the
@@ -45,6 +53,10 @@ struct SemanticSlamParams {
   /// After each M step, two landmarks of one class closer than this become one (their weights
   /// add up): duplicates started before the map had settled. 0: never. Metres.
   double merge_distance_m = 0.25;
+  /// Per class (empty: none): the least distance between the centres of two objects of the
+  /// class, metres, e.g. the smaller horizontal size of its bounding box (solid objects do not
+  /// overlap). Two landmarks of the class closer than this (and merge_distance_m) are one.
+  std::vector<double> class_min_separation_m;
   /// Detections with a depth factor (Detection::depth_sigma_m): squared Mahalanobis distance
   /// of the depth above which a pair is impossible, and at which the new/clutter likelihood's
   /// depth density is taken (as e_step.new_landmark_chi2 for the box). Default: 99 % of

@@ -67,6 +67,9 @@ struct Metrics {
   double ate_m = 0.0;            ///< RMSE of keyframe positions (the world frames coincide)
   /// Of the true detections, those whose most likely landmark is matched to their object.
   double association_accuracy = 0.0;
+  /// Of the true detections, those whose most likely association is no landmark (EM's
+  /// new/clutter column): a part of what association_accuracy misses.
+  double true_as_clutter = 0.0;
   /// Of the false positives, those on no matched landmark.
   double false_positive_rejection = 0.0;
 };

@@ -337,7 +337,14 @@ assert r["inter_robot_edges"] == 0, r["inter_robot_edges"]
 assert len(r["teams"]) == 2, r["teams"]
 for k in ["robot0", "robot1"]:
     assert r["ate_m"][k] < 1.0, (k, r["ate_m"][k])
-print(f"ok ({sys.argv[2]}): each robot kept its own map, ATE {r['ate_m']}, {len(r['objects'])} objects")
+# The landmark scores under MR.CLAM's names, one-to-one against the world's true objects.
+l = r["landmarks"]
+assert l["count"] == r["objects_mapped"] and l["true_count"] == r["objects_true"], l
+assert set(l["count_per_robot"]) == {"robot0", "robot1"}, l
+assert 0 <= l["matched"] <= min(l["count"], l["true_count"]), l
+assert (l["position_rmse_m"] is None) == (l["matched"] == 0), l
+assert l["position_rmse_m"] is None or 0 <= l["position_rmse_m"] <= l["gate_m"], l
+print(f"ok ({sys.argv[2]}): each robot kept its own map, ATE {r['ate_m']}, {len(r['objects'])} objects, landmarks {l}")
 PY
       for f in robot0.tum robot1.tum map.bt objects.json report.html robot0/map.bt robot1/map.bt robot0/objects.json \
                robot1/objects.json; do [ -s "$tmp/out/$f" ] || { echo "FAIL missing $f"; exit 1; }; done

@@ -269,6 +269,21 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   (*report)["object_recall"] = match.recall;
   (*report)["objects_seen_by_several_robots"] = inter_robot_objects;
   (*report)["object_position_rmse_m"] = match.rmse_m;
+  // The landmark scores under MR.CLAM's names (eval::ScorePointLandmarks): the copied map's
+  // objects matched one-to-one to the world's true objects of their class within 1 m.
+  // association_accuracy is not scored here: the maps do not record which detection went to
+  // which object.
+  Json landmarks;
+  landmarks["count"] = map_objects.size();
+  Json count_per_robot;
+  for (uint32_t r = 0; r < num_robots; ++r)
+    count_per_robot["robot" + std::to_string(r)] = maps[r].objects.size();
+  landmarks["count_per_robot"] = std::move(count_per_robot);
+  landmarks["true_count"] = truth.size();
+  landmarks["matched"] = match.matched;
+  landmarks["position_rmse_m"] = match.matched > 0 ? Json(match.rmse_m) : Json(nullptr);
+  landmarks["gate_m"] = match_params.gate_m;
+  (*report)["landmarks"] = std::move(landmarks);
 
   // ---- Memory, and what establishing the links cost (measured at the radios). ----
   Json mem;

@@ -99,7 +99,9 @@ double SemanticSlam::Evaluate(const std::vector<Pose3>& poses,
           add_gradient(point_at(j), jl.transpose() * wi * r);
         }
         if (!HasDepthFactor(d)) continue;
-        // The object centre's depth (Detection::depth_sigma_m), weighted like the box centre.
+        // The object centre's depth (Detection::depth_sigma_m), weighted like the box centre:
+        // our addition for depth cameras, not in Bowman et al. (whose factors are the box
+        // centres of Eq. 9-10 alone).
         const DepthPrediction dp = PredictDepth(camera_, poses[t], points[j]);
         if (!dp.valid) {
           cost += w * kBehindCameraCost;

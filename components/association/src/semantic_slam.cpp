@@ -75,9 +75,20 @@ size_t SemanticSlam::AddKeyframe(const Pose3& T_prev_this, const Matrix6& inform
                          eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
   }
   kf.detections = detections;
-  for (const auto& d : detections) {
-    kf.covariance.push_back(
-        MeasurementCovariance(d, params_.box_sigma_fraction, params_.min_box_sigma_px));
+  for (const auto& d : kf.detections) {
+    Eigen::Matrix2d cov =
+        MeasurementCovariance(d, params_.box_sigma_fraction, params_.min_box_sigma_px);
+    const double f = params_.truncated_box_sigma_fraction;
+    if (d.kind == MeasurementKind::kBox && f > 0) {
+      const Eigen::Vector2d lo = d.z - 0.5 * d.box_size_px, hi = d.z + 0.5 * d.box_size_px;
+      const Eigen::Vector2d size(camera_.width, camera_.height);
+      for (int a = 0; a < 2; ++a) {
+        if (lo[a] <= 1.0 || hi[a] >= size[a] - 1.0) {
+          cov(a, a) = std::max(cov(a, a), std::pow(f * d.box_size_px[a], 2));
+        }
+      }
+    }
+    kf.covariance.push_back(cov);
   }
   keyframes_.push_back(std::move(kf));
   const size_t t = keyframes_.size() - 1;
@@ -126,7 +137,10 @@ std::vector<int> SemanticSlam::VisibleLandmarks(const Keyframe& kf) const {
     bool seen = false;
     if (any_box) {
       const Prediction pr = PredictBox(camera_, kf.T_world_robot, p);
-      seen = pr.valid && camera_.InImage(pr.h);
+      const double mu = params_.visibility_margin_fraction * camera_.width;
+      const double mv = params_.visibility_margin_fraction * camera_.height;
+      seen = pr.valid && pr.h.x() >= -mu && pr.h.x() < camera_.width + mu && pr.h.y() >= -mv &&
+             pr.h.y() < camera_.height + mv;
     }
     if (!seen && any_range) seen = PredictRangeBearing(kf.T_world_robot, p).valid;
     if (seen) visible.push_back(static_cast<int>(j));
@@ -157,6 +171,12 @@ void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::V
     }
     (*c)[k] = std::exp(-0.5 * e.new_landmark_chi2) / (2 * M_PI * std::sqrt(cov_new.determinant())) *
               model_.ClutterLikelihood(d.score);
+    const bool with_depth = HasDepthFactor(d);
+    const double depth_var = with_depth ? d.depth_sigma_m * d.depth_sigma_m : 0.0;
+    if (with_depth) {
+      // The depth's share of the new/clutter likelihood, taken the same way (1 dof).
+      (*c)[k] *= std::exp(-0.5 * params_.depth_gate_chi2) / std::sqrt(2 * M_PI * (depth_var + sl2));
+    }
     for (size_t q = 0; q < kf.visible.size(); ++q) {
       const Landmark& l = landmarks_[kf.visible[q]];
       const Prediction pr = Predict(d, camera_, kf.T_world_robot, l.position);
@@ -166,8 +186,20 @@ void SemanticSlam::PairLikelihoods(size_t keyframe, Eigen::MatrixXd* a, Eigen::V
           cov +
           sl2 / std::max(1.0, l.gate_support) * pr.J_h_landmark * pr.J_h_landmark.transpose() +
           pr.J_h_pose * kf.pose_covariance * pr.J_h_pose.transpose();
-      const double g = GaussianDensity2(Residual(d, pr.h), innovation, &chi2);
+      double g = GaussianDensity2(Residual(d, pr.h), innovation, &chi2);
       if (chi2 > e.gate_chi2) continue;
+      if (with_depth) {
+        // The object centre's depth (Detection::depth_sigma_m), its innovation variance built
+        // like the box's.
+        const DepthPrediction dp = PredictDepth(camera_, kf.T_world_robot, l.position);
+        if (!dp.valid) continue;
+        const double s2 = depth_var +
+                          sl2 / std::max(1.0, l.gate_support) * dp.J_h_landmark.squaredNorm() +
+                          (dp.J_h_pose * kf.pose_covariance * dp.J_h_pose.transpose())(0, 0);
+        const double r = d.depth_m - dp.h;
+        if (r * r / s2 > params_.depth_gate_chi2) continue;
+        g *= std::exp(-0.5 * r * r / s2) / std::sqrt(2 * M_PI * s2);
+      }
       // p(s_k | x_t, l_j) = p(class) p(score | class) p(box | x, l) (Sec. III-C), the latent
       // class summed over its posterior.
       (*a)(k, q) = g * model_.ClassLikelihood(d.class_id, d.score, Softmax(l.class_log_posterior));
@@ -237,7 +269,7 @@ void SemanticSlam::UpdateClassPosteriors() {
 }
 
 void SemanticSlam::MergeLandmarks() {
-  if (params_.merge_distance_m <= 0) return;
+  if (params_.merge_distance_m <= 0 && params_.class_min_separation_m.empty()) return;
   const int n = static_cast<int>(landmarks_.size());
   std::vector<int> target(n);
   for (int j = 0; j < n; ++j) target[j] = j;
@@ -250,8 +282,13 @@ void SemanticSlam::MergeLandmarks() {
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < j && target[j] == j; ++i) {
       if (target[i] != i) continue;
-      if ((landmarks_[i].position - landmarks_[j].position).norm() < params_.merge_distance_m &&
-          class_of(i) == class_of(j)) {
+      if (class_of(i) != class_of(j)) continue;
+      double limit = params_.merge_distance_m;
+      const size_t c = static_cast<size_t>(class_of(i));
+      if (c < params_.class_min_separation_m.size()) {
+        limit = std::max(limit, params_.class_min_separation_m[c]);
+      }
+      if ((landmarks_[i].position - landmarks_[j].position).norm() < limit) {
         target[j] = i;
         any = true;
       }

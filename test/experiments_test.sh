@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end experiments over DDS: real container and radio processes on loopback.
-# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | wire_faults | restart |
+# usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | wire_faults | restart | hosts |
 #                                    netns | bad_config | crash |
 #                                    objects | objects_alone | objects_bad_config | mrclam |
 #                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
@@ -223,6 +223,53 @@ assert r["restarts"]["robot1"] == 1, r["restarts"]
 assert res["resumed_from_journal"]["iterates"] > 0, res
 assert d < 1e-6, d
 assert r["converged"] is True
+PY
+    ;;
+  hosts)
+    # Several hosts for real: each robot in its own network namespace, joined by veth links
+    # through a bridge and shaped (2 Mbit/s, 1 % loss; netem, or tbf and nftables on a kernel
+    # without netem) with 2 ms of delay on every radio datagram (radio.wire_faults); DGS over those links
+    # equals the in-process solve, the traffic crossed the veths, and the namespaces are gone.
+    need_data multi_robot/distributed_mapper/example_4robots
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: hosts
+  dataset: multi_robot/distributed_mapper/example_4robots
+  domain_base: 125
+  timeout_s: 300
+hosts:
+  mode: netns
+  rate_kbit: 2000
+  loss: 0.01
+radio:
+  wire_faults: {delay_ms: 2}
+optimizer:
+  method: dgs
+YAML
+    if ! timeout 360 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2>&1; then
+      echo "FAIL hosts run"; cat "$tmp/stdout.txt"; tail -n 20 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    python3 - "$tmp/out/report.json" <<'PY' || exit 1
+import json, subprocess, sys
+r = json.load(open(sys.argv[1]))
+d = abs(r["cost_relative_difference"])
+n = r["network"]
+for h in n["hosts"]:
+    print(f"robot {h['robot']} in {h['namespace']} at {h['address']}: sent {h['tx_bytes']} B "
+          f"in {h['tx_packets']} packets, received {h['rx_bytes']} B, dropped {h['dropped_packets']}")
+print(f"shaper {n['shaper']}; relative difference to in-process {d:.2e}")
+assert n["shaper"] in ("netem", "tbf+nftables"), n["shaper"]
+assert sum(h["dropped_packets"] for h in n["hosts"]) > 0, "1 % loss dropped nothing"
+assert n["mode"] == "netns" and len(n["hosts"]) == r["robots"], n
+assert len({h["address"] for h in n["hosts"]}) == r["robots"]
+for h in n["hosts"]:
+    assert h["interfaces"] == ["lo", "v0"], h
+    assert h["tx_bytes"] > 1000 and h["rx_bytes"] > 1000, h
+assert d < 1e-6, d
+assert r["converged"] is True
+left = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+for h in n["hosts"]:
+    assert h["namespace"] not in left, ("namespace left behind", h["namespace"], left)
 PY
     ;;
   netns)

@@ -17,7 +17,7 @@ PACKAGES=(
   libeigen3-dev libsuitesparse-dev liboctomap-dev libopencv-dev libpcl-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
-  libgtest-dev libceres-dev python3 iproute2 util-linux
+  libgtest-dev libceres-dev python3 iproute2 nftables util-linux
   # the format check of .ci/run
   clang-format
 )

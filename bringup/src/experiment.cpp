@@ -16,7 +16,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   // experiment (an rgbd section; player then holds rgbd_player's keys).
   root.RequireOnlyKeys({"experiment", "radio", "optimizer", "simulator", "mapper", "alignment",
                         "objects", "team_optimizer", "player", "pyfg", "rgbd", "discovery",
-                        "matcher", "local_maps"});
+                        "matcher", "local_maps", "hosts"});
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
   e.RequireOnlyKeys(
@@ -51,6 +51,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   if (c.period_ms < 1) throw ConfigError(r.Where("period_ms"), "must be >= 1");
   if (!(c.loss >= 0 && c.loss < 1)) throw ConfigError(r.Where("loss"), "must be in [0, 1)");
   c.wire_faults = WireFaults::FromParams(r.Section("wire_faults"));
+  c.hosts = HostsParams::FromParams(root.Section("hosts"));
   for (const ParamNode& w : r.Items("rendezvous")) {
     w.RequireOnlyKeys({"start_s", "end_s"});
     RendezvousWindow win;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "netns_hosts.h"
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/wire_faults.h"
 #include "rendezvous/optimizer/dgs.h"
@@ -39,6 +40,9 @@ struct ExperimentConfig {
   /// radio.wire_faults: loss, duplication, reordering and delay of the radios' datagrams, which
   /// Fast DDS's reliable protocol repairs (unlike `loss`, which drops samples). Off by default.
   WireFaults wire_faults;
+  /// hosts: every robot on localhost (default), or each in its own network namespace on shaped
+  /// veth links (mode: netns, rate_kbit, delay_ms, loss; graph teams, needs root).
+  HostsParams hosts;
   // Optimizer.
   std::string method = "dgs";  ///< dgs (two stages), dgs-refine or condensed (Lazaro et al.)
   optimizer::DgsParams dgs;    ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations

@@ -295,8 +295,8 @@ Json ScoreLandmarks(const PoseGraph& g, const std::vector<Pose3>& est, const Pyf
   return j;
 }
 
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
-                         "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+const char* kPyfgTrackColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                  "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 
 std::string Fixed(double v, int digits = 3) {
   char b[32];
@@ -332,9 +332,9 @@ void WriteHtml(const Json& report, const PoseGraph& g, const std::vector<Pose3>&
       const Eigen::Vector3d p = s.frame.at(r) * est[g.IndexOf(key)].t;
       es << X(p.x()) << "," << Y(p.y()) << " ";
     }
-    top << "<polyline points='" << gt.str() << "' fill='none' stroke='" << kColors[r % 8]
+    top << "<polyline points='" << gt.str() << "' fill='none' stroke='" << kPyfgTrackColors[r % 8]
         << "' stroke-opacity='0.4' stroke-dasharray='3,3'/>";
-    top << "<polyline points='" << es.str() << "' fill='none' stroke='" << kColors[r % 8]
+    top << "<polyline points='" << es.str() << "' fill='none' stroke='" << kPyfgTrackColors[r % 8]
         << "' stroke-width='1.5'><title>robot" << r << "</title></polyline>";
   }
   for (const auto& [id, p] : d.landmarks) {

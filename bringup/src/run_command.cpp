@@ -77,6 +77,15 @@ int Run(const RunArgs& args) {
     const std::string out = args.out.value_or("out/" + cfg.name);
     std::filesystem::create_directories(out);
 
+    // The object, MR.CLAM and RGB-D missions also run a shared clock process on the team
+    // domain, which would need a namespace of its own: hosts.mode netns is for graph teams.
+    const bool graph_team = cfg.dataset != "objects" &&
+                            !IsRgbdExperiment(ParamNode::LoadFile(args.experiment)) &&
+                            !IsPyfgDataset(cfg.dataset);
+    if (cfg.hosts.netns() && !graph_team) {
+      throw ConfigError("hosts.mode",
+                        "netns runs graph teams (dataset: grid or a g2o/dpgo path) only");
+    }
     if (cfg.dataset == "objects")
       return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);
     if (IsRgbdExperiment(ParamNode::LoadFile(args.experiment)))

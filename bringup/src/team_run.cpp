@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "mapping_run.h"
+#include "netns_hosts.h"
 #include "process.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
@@ -81,6 +82,16 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     neighbours[f.from.robot_id].insert(f.to.robot_id);
     neighbours[f.to.robot_id].insert(f.from.robot_id);
   }
+  // hosts.mode netns: one network namespace per robot, removed when this function returns.
+  std::unique_ptr<NetnsHosts> hosts;
+  if (cfg.hosts.netns()) {
+    hosts = std::make_unique<NetnsHosts>(std::to_string(::getpid()), team.size(), cfg.hosts);
+  }
+  auto peers_yaml = [&](size_t k) {
+    std::string s = "[";
+    for (const auto& a : hosts->Peers(k)) s += (s.size() > 1 ? ", " : "") + a;
+    return s + "]";
+  };
   // Per-robot inputs.
   std::vector<Robot> robots;
   for (size_t i = 0; i < team.size(); ++i) {
@@ -112,6 +123,9 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
       << "\n  seed: " << (cfg.seed * 1000 + r.id)
       << "\n  neighbours: " << YamlList({neighbours[r.id].begin(), neighbours[r.id].end()}) << "\n"
       << cfg.WireFaultsYaml(r.id);
+    if (hosts) {
+      p << "  host_address: " << hosts->Address(i) << "\n  host_peers: " << peers_yaml(i) << "\n";
+    }
     if (!cfg.windows.empty()) {
       p << "  rendezvous:\n";
       for (const auto& w : cfg.windows)
@@ -130,6 +144,13 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
                        condensed ? "condensed" : "optimizer", r.dir, session, "optimizer.log", 2);
     ConfigureContainer(&r.radio, "radio" + std::to_string(r.id), r.id, r.domain, "radio", r.dir,
                        session, "radio.log", 2);
+    if (hosts) {  // both of the robot's processes live on its own host
+      const size_t k = static_cast<size_t>(&r - robots.data());
+      for (ChildProcess* c : {&r.container, &r.radio}) {
+        auto prefix = hosts->Prefix(k);
+        c->argv.insert(c->argv.begin(), prefix.begin(), prefix.end());
+      }
+    }
     Spawn(&r.radio);
     Spawn(&r.container);
     all.push_back(&r.container);
@@ -180,6 +201,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json network;
+  if (hosts) network = hosts->Report(team);
   // Optimizers first (they may still be answering a neighbour), then the radios.
   for (auto& r : robots) Stop(&r.container, std::chrono::milliseconds(3000));
   for (auto& r : robots) Stop(&r.radio, std::chrono::milliseconds(3000));
@@ -292,6 +315,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     for (Json& l : robot_links) links.push_back(std::move(l));
   }
   report["links"] = std::move(links);
+  if (hosts) report["network"] = std::move(network);
   // radio.wire_faults: what each radio's faulty transport did, and the team's totals.
   if (cfg.wire_faults.Any()) {
     Json faults, per_robot = Json::array();

@@ -25,7 +25,8 @@ bool RadioParams::IsValid(std::string* why) const {
 
 RadioParams RadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "period_ms", "loss",
-                     "seed", "rendezvous", "epoch_unix_s", "neighbours", "wire_faults"});
+                     "seed", "rendezvous", "epoch_unix_s", "neighbours", "wire_faults",
+                     "host_address", "host_peers"});
   RadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -36,6 +37,10 @@ RadioParams RadioParams::FromParams(const ParamNode& n) {
   p.seed = static_cast<uint64_t>(n.GetInt("seed", 1));
   p.epoch_unix_s = n.GetDouble("epoch_unix_s", 0.0);
   p.wire_faults = WireFaults::FromParams(n.Section("wire_faults"));
+  p.host_address = n.GetString("host_address", "");
+  p.host_peers = n.GetStringList("host_peers", {});
+  if (p.host_address.empty() && !p.host_peers.empty())
+    throw ConfigError(n.Where("host_peers"), "needs host_address");
   for (long r : n.GetIntList("neighbours", {})) {
     if (r < 0) throw ConfigError(n.Where("neighbours"), "robot ids must be >= 0");
     p.neighbours.push_back(static_cast<uint32_t>(r));

@@ -49,6 +49,8 @@ dds::ParticipantOptions TeamParticipant(uint32_t robot, const RadioParams& p) {
   o.name = "rendezvous_radio" + std::to_string(robot);
   o.profile = dds::kLocalhostRadioParticipantProfile;
   o.wire_faults = p.wire_faults;
+  o.host_address = p.host_address;
+  o.host_peers = p.host_peers;
   if (p.bytes_per_second > 0) {
     const double period_ms =
         std::max<double>(p.period_ms, std::ceil(1000.0 * kMinBudgetBytes / p.bytes_per_second));

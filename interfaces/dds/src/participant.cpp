@@ -13,6 +13,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -200,6 +201,120 @@ std::shared_ptr<detail::FaultState> InjectWireFaults(fdds::DomainParticipantQos*
   return state;
 }
 
+// Why this process's network namespace may reach beyond its own link, or "" when it cannot:
+// it is not the host's (when /proc/1 can be read), it has no route through a gateway (no
+// default route), and its only IPv4 address besides loopback is `address`.
+std::string WhyNotIsolated(const std::string& address) {
+  std::error_code ec1, ec2;
+  const auto self = std::filesystem::read_symlink("/proc/self/ns/net", ec1);
+  const auto init = std::filesystem::read_symlink("/proc/1/ns/net", ec2);
+  if (!ec1 && !ec2 && self == init) return "this process is in the host's network namespace";
+  std::ifstream routes("/proc/self/net/route");
+  if (!routes) return "cannot read /proc/self/net/route";
+  std::string line;
+  std::getline(routes, line);  // header
+  while (std::getline(routes, line)) {
+    std::istringstream f(line);
+    std::string iface, destination, gateway;
+    if (!(f >> iface >> destination >> gateway)) continue;
+    if (destination == "00000000" || gateway != "00000000") {
+      return "this namespace has a route beyond its link (" + iface + ")";
+    }
+  }
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return "cannot list the namespace's interfaces";
+  std::string other;
+  for (const ifaddrs* it = list; it != nullptr; it = it->ifa_next) {
+    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
+    if ((it->ifa_flags & IFF_LOOPBACK) != 0) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(it->ifa_addr)->sin_addr, text,
+              sizeof(text));
+    if (address != text) other = std::string(it->ifa_name) + " has " + text;
+  }
+  freeifaddrs(list);
+  if (!other.empty()) return "this namespace has another address (" + other + ")";
+  return "";
+}
+
+// The netmask of the interface that holds `address` in this namespace, or 0 when none does
+// (loopback excluded: a host address is a link's).
+uint32_t NetmaskOfLocalAddress(const std::string& address) {
+  in_addr want{};
+  if (inet_pton(AF_INET, address.c_str(), &want) != 1) return 0;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return 0;
+  uint32_t mask = 0;
+  for (const ifaddrs* it = list; it != nullptr; it = it->ifa_next) {
+    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
+    if ((it->ifa_flags & IFF_LOOPBACK) != 0 || it->ifa_netmask == nullptr) continue;
+    if (reinterpret_cast<const sockaddr_in*>(it->ifa_addr)->sin_addr.s_addr == want.s_addr) {
+      mask = reinterpret_cast<const sockaddr_in*>(it->ifa_netmask)->sin_addr.s_addr;
+    }
+  }
+  freeifaddrs(list);
+  return mask;
+}
+
+// ParticipantOptions::host_address: UDPv4 on that address only, discovery by unicast to the
+// peers on the same link. Throws ConfigError naming the option.
+void UseNamespaceHost(fdds::DomainParticipantQos* qos, const ParticipantOptions& options) {
+  const std::string why = WhyNotIsolated(options.host_address);
+  if (!why.empty()) {
+    throw ConfigError(
+        "host_address",
+        "only inside an isolated network namespace (the experiment's own hosts): " + why);
+  }
+  const uint32_t mask = NetmaskOfLocalAddress(options.host_address);
+  if (mask == 0) {
+    throw ConfigError("host_address",
+                      options.host_address + " is not an address of this namespace's interfaces");
+  }
+  in_addr own{};
+  inet_pton(AF_INET, options.host_address.c_str(), &own);
+  auto& transports = qos->transport().user_transports;
+  transports.erase(
+      std::remove_if(
+          transports.begin(), transports.end(),
+          [](const auto& d) {
+            return dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
+                       d.get()) == nullptr;
+          }),
+      transports.end());
+  if (transports.empty()) {
+    throw ConfigError("host_address", "the participant profile has no UDPv4 transport");
+  }
+  for (auto& d : transports) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
+        *static_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(d.get()));
+    udp->interfaceWhiteList = {options.host_address};
+    d = udp;
+  }
+  auto locator = [](const std::string& address) {
+    Locator_t l;
+    l.kind = LOCATOR_KIND_UDPv4;
+    IPLocator::setIPv4(l, address);
+    return l;
+  };
+  auto& builtin = qos->wire_protocol().builtin;
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(locator(options.host_address));
+  builtin.initialPeersList.clear();
+  builtin.initialPeersList.push_back(locator(options.host_address));
+  for (const std::string& peer : options.host_peers) {
+    in_addr p{};
+    if (inet_pton(AF_INET, peer.c_str(), &p) != 1) {
+      throw ConfigError("host_peers", peer + " is not an IPv4 address");
+    }
+    if ((p.s_addr & mask) != (own.s_addr & mask)) {
+      throw ConfigError("host_peers",
+                        peer + " is not on " + options.host_address + "'s link (its subnet)");
+    }
+    builtin.initialPeersList.push_back(locator(peer));
+  }
+  qos->wire_protocol().default_unicast_locator_list.clear();
+}
+
 void CheckOptions(const ParticipantOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw ConfigError("ParticipantOptions", why);
@@ -271,6 +386,8 @@ Participant::Participant(const ParticipantOptions& options) {
   }
   CheckLocalhostOnly(qos, where);
   CheckLoopbackUp();
+  // Before the counting and faulty transports wrap the UDPv4 one.
+  if (!options.host_address.empty()) UseNamespaceHost(&qos, options);
 
   qos.name(options.name);
   for (const FlowControllerSpec& spec : options.flow_controllers) {

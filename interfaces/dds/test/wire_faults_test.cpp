@@ -1,6 +1,7 @@
 // The faulty transport: with 30 % of the datagrams lost, some duplicated, reordered and
 // delayed, a reliable reader still gets every sample exactly once and in order, and the
-// counts say the faults happened. Domains 164..167. Run inside `unshare -n` (loopback only).
+// counts say the faults happened; a namespace host address this namespace lacks is refused.
+// Domains 164..167. Run inside `unshare -n` (loopback only).
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -131,6 +132,23 @@ TEST(WireFaults, RefusesBadOptions) {
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("wire_faults"));
     EXPECT_THAT(e.what(), HasSubstr("loss"));
+  }
+}
+
+TEST(HostAddress, RefusesAnAddressThisNamespaceDoesNotHave) {
+  // The test namespace has loopback only: no link holds 10.231.0.1, and 127.0.0.1 is no link.
+  for (const std::string& address : {"10.231.0.1", "127.0.0.1"}) {
+    ParticipantOptions o;
+    o.domain_id = 165;
+    o.qos_file = kQosFile;
+    o.host_address = address;
+    o.host_peers = {"10.231.0.2"};
+    try {
+      Participant p(o);
+      FAIL() << "accepted host_address " << address;
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("host_address")) << e.what();
+    }
   }
 }
 

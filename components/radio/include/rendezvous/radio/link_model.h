@@ -41,6 +41,11 @@ struct RadioParams {
   /// Faults on every datagram of the team-domain participant (section `wire_faults`); the
   /// reliable protocol repairs them, unlike `loss`, which drops whole samples.
   WireFaults wire_faults;
+  /// Several hosts (experiment hosts.mode: netns): the team participant talks on this address of
+  /// the robot's own network namespace and finds the other robots' `host_peers` by unicast.
+  /// Empty: localhost.
+  std::string host_address;
+  std::vector<std::string> host_peers;
 
   bool IsValid(std::string* why) const;
   /// Reads the "radio" section; throws ConfigError naming the field.

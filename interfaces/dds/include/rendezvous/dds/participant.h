@@ -36,6 +36,14 @@ struct ParticipantOptions {
   /// delay); none by default. Shared memory would carry samples around them, so a participant
   /// with faults drops the profile's SHM transport and talks UDP only.
   WireFaults wire_faults;
+  /// Several hosts for real: this process runs in its own network namespace (one per robot,
+  /// joined to the others' by veth links the experiment made) and the participant talks UDPv4
+  /// on `host_address` alone (an address of one of the namespace's own interfaces), finding
+  /// `host_peers` (the other namespaces' addresses, on the same link) by unicast. Refused in
+  /// the host's network namespace, in one with a route through a gateway, and in one with any
+  /// other address, so it can never reach a real network. Empty: the localhost-only profile.
+  std::string host_address;
+  std::vector<std::string> host_peers;
 
   bool IsValid(std::string* why) const;
 };

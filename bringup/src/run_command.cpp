@@ -78,6 +78,8 @@ int Run(const RunArgs& args) {
     const std::string out = args.out.value_or("out/" + cfg.name);
     std::filesystem::create_directories(out);
 
+    // The object, MR.CLAM and RGB-D missions also run a shared clock process on the team
+    // domain (which would need a namespace of its own) and have no outlier rejection yet.
     const bool pose_graph_experiment = cfg.dataset != "objects" &&
                                        !IsRgbdExperiment(ParamNode::LoadFile(args.experiment)) &&
                                        !IsPyfgDataset(cfg.dataset);
@@ -85,6 +87,10 @@ int Run(const RunArgs& args) {
       throw ConfigError(cfg.robust_where,
                         "outlier rejection is wired into pose-graph experiments only (dataset "
                         "grid or a graph file/folder), not yet into object, RGB-D or PyFG ones");
+    }
+    if (cfg.hosts.netns() && !pose_graph_experiment) {
+      throw ConfigError("hosts.mode",
+                        "netns runs graph teams (dataset: grid or a g2o/dpgo path) only");
     }
     if (cfg.dataset == "objects")
       return RunObjectExperiment(cfg, args.experiment, out, verbose, args.reuse_mapping);

@@ -235,7 +235,7 @@ PY
 experiment:
   name: hosts
   dataset: multi_robot/distributed_mapper/example_4robots
-  domain_base: 125
+  domain_base: 130
   timeout_s: 300
 hosts:
   mode: netns
@@ -315,7 +315,7 @@ PY
 experiment:
   name: robust
   dataset: $tmp/grid1000
-  domain_base: 120
+  domain_base: 95
   timeout_s: 300
 optimizer:
   method: dgs-refine

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <unordered_map>
@@ -127,7 +128,18 @@ void AppendId(std::string* out, uint64_t id) {
 }  // namespace
 
 PoseGraph ReadG2o(const std::string& path, const G2oReadOptions& options) {
-  const std::string text = ReadWholeFile(path);
+  return ReadG2oText(ReadWholeFile(path), path, options);
+}
+
+PoseGraph ReadG2o(std::istream& in, const std::string& source, const G2oReadOptions& options) {
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw IoError("cannot read " + source);
+  return ReadG2oText(buffer.str(), source, options);
+}
+
+PoseGraph ReadG2oText(const std::string& text, const std::string& path,
+                      const G2oReadOptions& options) {
   std::vector<Vertex> vertices;
   std::vector<RelativePoseFactor> factors;
   std::vector<EdgeSource> sources;

@@ -48,12 +48,12 @@ T ParseNumber(std::string_view s, const char* column, const Where& w) {
   return v;
 }
 
-// One csv file's factors, in file order.
-std::vector<RelativePoseFactor> ReadMeasurementsCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot open file " + path);
+}  // namespace
+
+std::vector<RelativePoseFactor> ReadKimeraMeasurements(std::istream& in, const std::string& path) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
+  if (in.bad()) throw IoError("cannot read " + path);
   const std::string text = buffer.str();
 
   std::vector<RelativePoseFactor> factors;
@@ -120,6 +120,15 @@ std::vector<RelativePoseFactor> ReadMeasurementsCsv(const std::string& path) {
   return factors;
 }
 
+namespace {
+
+// One csv file's factors, in file order.
+std::vector<RelativePoseFactor> ReadMeasurementsCsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open file " + path);
+  return ReadKimeraMeasurements(in, path);
+}
+
 }  // namespace
 
 PoseGraph ReadKimeraMultiFolder(const std::string& dir) {
@@ -145,7 +154,8 @@ PoseGraph ReadKimeraMultiFolder(const std::string& dir) {
   };
   std::vector<Kept> kept;
   std::multimap<std::pair<Key, Key>, size_t> inter_robot;  // (from, to) -> index in kept
-  for (const auto& [robot_folder, path] : files) {
+  for (const auto& [folder, path] : files) {
+    const uint64_t robot_folder = folder;  // lambdas cannot capture structured bindings (clang)
     for (const auto& f : ReadMeasurementsCsv(path)) {
       if (f.IsInterRobot()) {
         const auto range = inter_robot.equal_range({f.from, f.to});

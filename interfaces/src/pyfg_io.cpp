@@ -81,6 +81,10 @@ struct PendingRange {
 PyfgDataset ReadPyfg(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot open " + path);
+  return ReadPyfg(in, path);
+}
+
+PyfgDataset ReadPyfg(std::istream& in, const std::string& path) {
   std::map<char, Pending> pending;
   std::vector<PendingRange> ranges;
   std::map<char, int> first_use;  // letter -> first line naming it, for unknown robots

@@ -1,7 +1,9 @@
 // Readers and writers of pose graphs: g2o 2D/3D files, per-robot g2o folders, Kimera-Multi csv.
 #pragma once
 
+#include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "rendezvous/interfaces/pose_graph.h"
 
@@ -30,6 +32,11 @@ struct G2oReadOptions {
 /// coupling that makes the whole information indefinite (cubicle.g2o) is dropped. Throws IoError
 /// if the file cannot be opened.
 PoseGraph ReadG2o(const std::string& path, const G2oReadOptions& options = {});
+/// As above, from a stream; `source` names it in messages.
+PoseGraph ReadG2o(std::istream& in, const std::string& source, const G2oReadOptions& options = {});
+/// As above, from the file's text.
+PoseGraph ReadG2oText(const std::string& text, const std::string& source,
+                      const G2oReadOptions& options = {});
 
 /// Writes VERTEX/EDGE lines (2D tags when the graph is planar). Variables without an estimate
 /// are written at the identity. kAuto writes plain ids for a robot-0 graph, symbols otherwise.
@@ -50,6 +57,9 @@ PoseGraph ReadG2oFolder(const std::string& dir);
 /// (Omega_t = tau I, Omega_R = 2 kappa I). Inter-robot rows present twice are kept once.
 /// Variables have no estimates.
 PoseGraph ReadKimeraMultiFolder(const std::string& dir);
+/// One robot's measurements.csv of that layout (header line first), its factors in file order;
+/// `source` names the stream in messages. Throws ParseError naming source, line and column.
+std::vector<RelativePoseFactor> ReadKimeraMeasurements(std::istream& in, const std::string& source);
 
 /// Dispatches on what `path` is: a g2o file, a folder of per-robot g2o files, or a Kimera-Multi
 /// folder. Throws IoError for anything else, ParseError for a graph without any variable (an

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <iosfwd>
 #include <map>
 #include <string>
 #include <vector>
@@ -75,6 +76,8 @@ struct PyfgDataset {
 /// sigmas <= 0, references to missing poses, duplicate landmarks. Throws IoError if the file
 /// cannot be read.
 PyfgDataset ReadPyfg(const std::string& path);
+/// As above, from a stream; `source` names it in messages (and becomes the dataset's path).
+PyfgDataset ReadPyfg(std::istream& in, const std::string& source);
 
 /// The PyFG file to use for `path`: `path` itself when it is a file, else the only `*.pyfg` in
 /// the folder `path` (mrclam5a.pyfg when there are several and it is one of them). Throws

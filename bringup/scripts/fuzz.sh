@@ -4,17 +4,20 @@
 # hang (> 10 s per input), leak or RSS above 2 GB stops that harness, leaves the input in
 # build-fuzz/findings/NAME/ and makes the script exit 1. The last lines of each run's log
 # (build-fuzz/logs/NAME.log) are libFuzzer's final stats (execs, coverage).
-#   bash bringup/scripts/fuzz.sh [--build-only] [--seconds N] [NAME ...]   (default: every harness)
+#   bash bringup/scripts/fuzz.sh [--build-only|--run-only] [--seconds N] [NAME ...]
+# (default: every harness; --run-only skips the build, e.g. while another build runs there).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 ALL=(g2o csv pyfg params experiment pcd catalogue idl)
 seconds=600
 build_only=0
+run_only=0
 names=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
     --build-only) build_only=1; shift ;;
+    --run-only) run_only=1; shift ;;
     -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; echo "harnesses: ${ALL[*]}"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) names+=("$1"); shift ;;
@@ -33,7 +36,7 @@ if [ ! -f build-fuzz/CMakeCache.txt ]; then
 fi
 targets=()
 for n in "${names[@]}"; do targets+=("fuzz_$n"); done
-cmake --build build-fuzz --target "${targets[@]}"
+[ "$run_only" -eq 1 ] || cmake --build build-fuzz --target "${targets[@]}"
 [ "$build_only" -eq 0 ] || exit 0
 
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:allocator_may_return_null=0"

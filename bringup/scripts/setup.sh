@@ -20,6 +20,8 @@ PACKAGES=(
   libgtest-dev libceres-dev python3 iproute2 util-linux
   # the format check of .ci/run
   clang-format
+  # bringup/scripts/fuzz.sh: libFuzzer, ASan and UBSan runtimes, llvm-symbolizer
+  clang llvm libclang-rt-14-dev
 )
 
 missing=()

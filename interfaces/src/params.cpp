@@ -195,7 +195,13 @@ std::string ParamNode::RequireString(const std::string& name) const {
 void ParamNode::RequireOnlyKeys(const std::set<std::string>& known) const {
   if (!impl_->node || !impl_->node.IsMap()) return;
   for (const auto& kv : impl_->node) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {  // `{[a]: 1}`: a list or map as a key
+      std::string where = impl_->source;
+      if (kv.first.Mark().line >= 0) where += ":" + std::to_string(kv.first.Mark().line + 1);
+      throw ConfigError(where + (impl_->path.empty() ? "" : ": " + impl_->path),
+                        "a key must be a name, not a list or a map");
+    }
+    const std::string key = kv.first.Scalar();
     if (!known.count(key)) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;

@@ -63,6 +63,15 @@ TEST(Params, UnknownKeyIsNamed) {
   EXPECT_NE(m.find("unknown key"), std::string::npos) << m;
 }
 
+// Found by fuzzing (test/fuzz/regressions/params/non_scalar_key.yaml): a list as a key made
+// RequireOnlyKeys throw yaml-cpp's bad conversion instead of a ConfigError.
+TEST(Params, NonScalarKeyIsAConfigErrorNamingLineAndSection) {
+  const ParamNode p = ParamNode::Parse("radio:\n  loss: 0.1\n  [a, b]: 2\n", "exp.yaml");
+  const std::string m = MessageOf([&] { p.Section("radio").RequireOnlyKeys({"loss"}); });
+  EXPECT_NE(m.find("exp.yaml:3: radio"), std::string::npos) << m;
+  EXPECT_NE(m.find("a key must be a name"), std::string::npos) << m;
+}
+
 TEST(Params, MissingRequiredFieldIsNamed) {
   const ParamNode p = ParamNode::Parse(kYaml, "exp.yaml");
   const std::string m = MessageOf([&] { p.Section("optimizer").RequireString("graph"); });

@@ -36,14 +36,28 @@ rendezvous_add_fuzzer(params LIBS clock_core radio_core pyfg_player_core optimiz
   rendezvous_interfaces)
 rendezvous_add_fuzzer(experiment SOURCES ${PROJECT_SOURCE_DIR}/bringup/src/experiment.cpp
   INCLUDES ${PROJECT_SOURCE_DIR}/bringup/src LIBS optimizer_core rendezvous_interfaces)
-rendezvous_add_fuzzer(pcd LIBS objects_core)
-rendezvous_add_fuzzer(catalogue LIBS objects_core)
+# The PCD reader and the catalogue are compiled here with the PCL libraries they use (cache
+# variables of components/objects), not the whole objects_core (registration, segmentation).
+set(fuzz_objects ${PROJECT_SOURCE_DIR}/components/objects)
+set(fuzz_pcd_sources ${fuzz_objects}/src/pcd_io.cpp ${fuzz_objects}/src/point_cloud_io.cpp)
+set(fuzz_pcd_libs rendezvous_interfaces ${OBJECTS_pcl_io_LIBRARY} ${OBJECTS_pcl_common_LIBRARY})
+rendezvous_add_fuzzer(pcd SOURCES ${fuzz_pcd_sources}
+  INCLUDES ${fuzz_objects}/include ${OBJECTS_PCL_INCLUDE_DIR} LIBS ${fuzz_pcd_libs})
+rendezvous_add_fuzzer(catalogue SOURCES ${fuzz_pcd_sources} ${fuzz_objects}/src/catalogue.cpp
+  INCLUDES ${fuzz_objects}/include ${OBJECTS_PCL_INCLUDE_DIR} LIBS ${fuzz_pcd_libs})
+# The IDL harness compiles the components' conversion files itself (with the few core files they
+# call), so that it needs neither the DDS adapters nor the PCL- and CHOLMOD-heavy cores.
 set(fuzz_components ${PROJECT_SOURCE_DIR}/components)
+file(GLOB fuzz_component_includes LIST_DIRECTORIES true ${fuzz_components}/*/include)
 rendezvous_add_fuzzer(idl
   SOURCES ${fuzz_components}/object_slam/src/object_conversions.cpp
           ${fuzz_components}/map_export/src/export_conversions.cpp
           ${fuzz_components}/cloud_exchange/src/chunk_conversions.cpp
+          ${fuzz_components}/discovery/src/model_conversions.cpp
+          ${fuzz_components}/discovery/src/keyframe_view.cpp
+          ${fuzz_components}/discovery/src/model_descriptor.cpp
   INCLUDES ${fuzz_components}/object_slam/src ${fuzz_components}/map_export/src
            ${fuzz_components}/cloud_exchange/src ${PROJECT_SOURCE_DIR}/interfaces/dds/include
-  LIBS optimizer_conversions discovery_conversions object_slam_core map_export_core
-       cloud_exchange_core rendezvous_idl_conversions rendezvous_idl rendezvous_interfaces)
+           ${fuzz_component_includes}
+  LIBS optimizer_conversions optimizer_core rendezvous_idl_conversions rendezvous_idl
+       rendezvous_interfaces)

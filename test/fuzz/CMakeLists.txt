@@ -56,6 +56,7 @@ rendezvous_add_fuzzer(idl
           ${fuzz_components}/discovery/src/model_conversions.cpp
           ${fuzz_components}/discovery/src/keyframe_view.cpp
           ${fuzz_components}/discovery/src/model_descriptor.cpp
+          ${fuzz_components}/discovery/src/object_modeler.cpp
   INCLUDES ${fuzz_components}/object_slam/src ${fuzz_components}/map_export/src
            ${fuzz_components}/cloud_exchange/src ${PROJECT_SOURCE_DIR}/interfaces/dds/include
            ${fuzz_component_includes}

@@ -78,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   switch (which % 37) {
     case 0:
       return FuzzIdlDecode<m::CameraInfo_PubSubType>(
-                 data, size, [](const auto& s) { r::CheckedCameraInfo(s, "camera_info"); }),
+                 data, size, [](const auto& s) { r::idl::CheckedCameraInfo(s, "camera_info"); }),
              0;
     case 1:
       return FuzzIdlDecodeOnly<m::Clock_PubSubType>(data, size), 0;
@@ -91,8 +91,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case 4:
       return FuzzIdlDecodeOnly<m::KeyRef_PubSubType>(data, size), 0;
     case 5:
-      return FuzzIdlDecode<m::Pose_PubSubType>(data, size,
-                                               [](const auto& s) { r::CheckedPose(s, "pose"); }),
+      return FuzzIdlDecode<m::Pose_PubSubType>(
+                 data, size, [](const auto& s) { r::idl::CheckedPose(s, "pose"); }),
              0;
     case 6:
       return FuzzIdlDecodeOnly<m::Header_PubSubType>(data, size), 0;
@@ -174,8 +174,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case 31:
       return FuzzIdlDecodeOnly<m::GraphFactor_PubSubType>(data, size), 0;
     case 32:
-      return FuzzIdlDecode<m::LocalGraph_PubSubType>(data, size,
-                                                     [](const auto& s) { r::CheckedGraph(s); }),
+      return FuzzIdlDecode<m::LocalGraph_PubSubType>(
+                 data, size, [](const auto& s) { r::idl::CheckedGraph(s); }),
              0;
     case 33:
       return FuzzIdlDecodeOnly<m::PairVersion_PubSubType>(data, size), 0;

@@ -5,22 +5,30 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 namespace rendezvous::fuzz {
 
+namespace {
+// The scratch folder's name, in static storage: the exit handler that removes it runs after
+// static std::strings are destroyed.
+char fuzz_scratch_name[4096];
+}  // namespace
+
 const std::string& ScratchDir() {
   static const std::string dir = [] {
     std::string pattern =
         (std::filesystem::temp_directory_path() / "rendezvous_fuzz_XXXXXX").string();
-    if (!mkdtemp(pattern.data())) {
+    if (pattern.size() >= sizeof(fuzz_scratch_name) || !mkdtemp(pattern.data())) {
       std::perror("mkdtemp");
       std::abort();
     }
+    std::memcpy(fuzz_scratch_name, pattern.c_str(), pattern.size() + 1);
     std::atexit([] {
       std::error_code ec;
-      std::filesystem::remove_all(ScratchDir(), ec);
+      std::filesystem::remove_all(fuzz_scratch_name, ec);
     });
     return pattern;
   }();

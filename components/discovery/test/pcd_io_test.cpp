@@ -103,5 +103,54 @@ TEST_F(PcdIo, TruncatedBinaryDataIsAParseError) {
   EXPECT_THROW(ReadPcd(path), ParseError);
 }
 
+// Reason of the ParseError that reading `text` as a PCD file throws ("" when it reads).
+std::string PcdErrorOf(PcdIo* t, const std::string& text) {
+  try {
+    ReadPcd(t->Write("fuzz.pcd", text));
+  } catch (const ParseError& e) {
+    return std::to_string(e.line()) + ": " + e.reason();
+  }
+  return "";
+}
+
+// Found by fuzzing (test/fuzz/regressions/pcd/bad_count_repeated_size.pcd): a non-numeric COUNT
+// and a second SIZE line passed the header check and PCL's reader then read out of bounds.
+TEST_F(PcdIo, HeaderValuesAreCheckedBeforePclReadsTheData) {
+  const std::string xyz = "FIELDS x y z\n";
+  const std::string tail = "WIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n";
+  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F F\nCOUNT DS x y\n" + tail),
+            "4: COUNT expects an integer in [0, 4294967295], got 'DS'");
+  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nSIZE 1 1 1\nTYPE F F F\n" + tail),
+            "3: SIZE given twice");
+  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 3\nTYPE F F F\n" + tail),
+            "2: SIZE values must be 1, 2, 4 or 8, got '3'");
+  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F X\n" + tail),
+            "3: TYPE values must be F, I or U, got 'X'");
+  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 2\nTYPE F F F\n" + tail),
+            "6: field 'z': TYPE F with SIZE 2 is not a PCD type");
+  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\n" + tail),
+            "4: COUNT values must be >= 1");
+  EXPECT_EQ(PcdErrorOf(this, std::string("VERSION .7\0\n", 12) + xyz + tail),
+            "1: NUL byte in the header");
+  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F F\n" + tail), "");
+}
+
+// Huge WIDTH * HEIGHT in a small file: an error before any allocation, never an overflow.
+TEST_F(PcdIo, DimensionsMustFitTheDataSection) {
+  const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 9223372036854775807\nHEIGHT 2\nDATA ascii\n"),
+            "4: WIDTH expects an integer in [0, 4294967295], got '9223372036854775807'");
+  EXPECT_EQ(
+      PcdErrorOf(this, head + "WIDTH 4294967295\nHEIGHT 4294967295\nDATA binary\n" +
+                           std::string(24, '\0')),
+      "6: WIDTH * HEIGHT = 18446744065119617025 points do not fit in 24 bytes of binary data");
+  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 3\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')),
+            "6: WIDTH * HEIGHT = 3 points do not fit in 24 bytes of binary data");
+  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 2\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')),
+            "");
+  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 4000\nHEIGHT 1\nDATA ascii\n1 2 3\n"),
+            "6: WIDTH * HEIGHT = 4000 points do not fit in 6 bytes of ascii data");
+}
+
 }  // namespace
 }  // namespace rendezvous::discovery

@@ -3,10 +3,13 @@
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "rendezvous/interfaces/errors.h"
@@ -23,6 +26,12 @@ struct Header {
   int data_line = 0;
 };
 
+// WIDTH and HEIGHT are uint32 in PCL; larger values would overflow its point counts.
+constexpr long kMaxPcdDimension = 4294967295L;
+// binary_compressed is LZF: one 3-byte back reference repeats at most 264 bytes, so a data
+// section expands at most ~88 times. A larger claimed cloud is corrupt (and a huge allocation).
+constexpr uint64_t kMaxLzfExpansion = 100;
+
 std::vector<std::string> Tokens(const std::string& line) {
   std::istringstream in(line);
   std::vector<std::string> out;
@@ -33,37 +42,59 @@ std::vector<std::string> Tokens(const std::string& line) {
 
 long ParseCount(const std::string& path, int line, const std::string& key, const std::string& v) {
   char* end = nullptr;
+  errno = 0;
   const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || n < 0) {
-    throw ParseError(path, line, key + " expects a non-negative integer, got '" + v + "'");
+  if (v.empty() || *end != '\0' || n < 0 || errno == ERANGE || n > kMaxPcdDimension) {
+    throw ParseError(path, line,
+                     key + " expects an integer in [0, " + std::to_string(kMaxPcdDimension) +
+                         "], got '" + v + "'");
   }
   return n;
 }
 
-// Checks the text header up to DATA; the data section itself is left to PCL.
+// Checks the text header up to DATA, and that the data section can hold WIDTH * HEIGHT points;
+// the data section itself is left to PCL, which must never see a header it would misread (it
+// drops fields with a bad COUNT and then indexes past its field list).
 Header CheckHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path + ": cannot open PCD file");
   Header h;
-  size_t sizes = 0, types = 0, counts = 0;
+  std::vector<long> sizes, counts;
+  std::vector<std::string> types;
+  std::set<std::string> seen;
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find('\0') != std::string::npos) throw ParseError(path, n, "NUL byte in the header");
     const auto tok = Tokens(line);
     if (tok.empty() || tok[0][0] == '#') continue;
     const std::string& key = tok[0];
     const auto args = std::vector<std::string>(tok.begin() + 1, tok.end());
+    if (!seen.insert(key).second) throw ParseError(path, n, key + " given twice");
     if (key == "VERSION" || key == "VIEWPOINT") continue;
     if (key == "FIELDS") {
       h.fields = args;
     } else if (key == "SIZE") {
-      sizes = args.size();
+      for (const auto& a : args) {
+        sizes.push_back(ParseCount(path, n, key, a));
+        if (sizes.back() != 1 && sizes.back() != 2 && sizes.back() != 4 && sizes.back() != 8) {
+          throw ParseError(path, n, "SIZE values must be 1, 2, 4 or 8, got '" + a + "'");
+        }
+      }
     } else if (key == "TYPE") {
-      types = args.size();
+      for (const auto& a : args) {
+        if (a != "F" && a != "I" && a != "U") {
+          throw ParseError(path, n, "TYPE values must be F, I or U, got '" + a + "'");
+        }
+        types.push_back(a);
+      }
     } else if (key == "COUNT") {
-      counts = args.size();
+      for (const auto& a : args) {
+        counts.push_back(ParseCount(path, n, key, a));
+        if (counts.back() < 1) throw ParseError(path, n, "COUNT values must be >= 1");
+      }
     } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       if (args.size() != 1) throw ParseError(path, n, key + " expects one value");
       const long v = ParseCount(path, n, key, args[0]);
@@ -74,18 +105,50 @@ Header CheckHeader(const std::string& path) {
         throw ParseError(path, n, "DATA must be ascii, binary or binary_compressed");
       }
       if (h.fields.empty()) throw ParseError(path, n, "no FIELDS line before DATA");
-      if (sizes != h.fields.size() || types != h.fields.size() ||
-          (counts != 0 && counts != h.fields.size())) {
+      if (sizes.size() != h.fields.size() || types.size() != h.fields.size() ||
+          (!counts.empty() && counts.size() != h.fields.size())) {
         throw ParseError(path, n, "FIELDS, SIZE, TYPE and COUNT have different lengths");
       }
+      uint64_t point_step = 0;
+      for (size_t i = 0; i < h.fields.size(); ++i) {
+        const bool ok = types[i] == "F" ? (sizes[i] == 4 || sizes[i] == 8) : sizes[i] != 8;
+        if (!ok) {
+          throw ParseError(path, n,
+                           "field '" + h.fields[i] + "': TYPE " + types[i] + " with SIZE " +
+                               std::to_string(sizes[i]) + " is not a PCD type");
+        }
+        point_step += static_cast<uint64_t>(sizes[i]) * (counts.empty() ? 1 : counts[i]);
+      }
       if (h.width < 0 || h.height < 0) throw ParseError(path, n, "WIDTH or HEIGHT missing");
-      if (h.points >= 0 && h.points != h.width * h.height) {
+      // Both are at most 2^32 - 1: the product fits in 64 bits.
+      const uint64_t num_points = static_cast<uint64_t>(h.width) * static_cast<uint64_t>(h.height);
+      if (h.points >= 0 && static_cast<uint64_t>(h.points) != num_points) {
         throw ParseError(path, n, "POINTS differs from WIDTH * HEIGHT");
       }
       for (const char* axis : {"x", "y", "z"}) {
         if (std::find(h.fields.begin(), h.fields.end(), axis) == h.fields.end()) {
           throw ParseError(path, n, std::string("no '") + axis + "' field");
         }
+      }
+      // What the data section can hold: binary point_step bytes a point, ascii at least two
+      // characters a value, compressed at most kMaxLzfExpansion times its size.
+      const std::streamoff data_start = in.tellg();
+      std::error_code ec;
+      const uintmax_t file_size = std::filesystem::file_size(path, ec);
+      const uint64_t data_bytes =
+          ec || data_start < 0 || file_size < static_cast<uintmax_t>(data_start)
+              ? 0
+              : static_cast<uint64_t>(file_size - static_cast<uintmax_t>(data_start));
+      const uint64_t values = h.fields.size();
+      const bool fits =
+          args[0] == "binary"  ? num_points <= data_bytes / std::max<uint64_t>(point_step, 1)
+          : args[0] == "ascii" ? num_points <= data_bytes / (2 * values)
+                               : num_points * point_step <= kMaxLzfExpansion * data_bytes;
+      if (!fits) {
+        throw ParseError(path, n,
+                         "WIDTH * HEIGHT = " + std::to_string(num_points) +
+                             " points do not fit in " + std::to_string(data_bytes) + " bytes of " +
+                             args[0] + " data");
       }
       h.data_line = n;
       return h;

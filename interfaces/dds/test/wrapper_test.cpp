@@ -127,6 +127,33 @@ TEST(ParticipantOptions, RejectsFlowControllerWithoutLimit) {
   EXPECT_THAT(why, HasSubstr("flow_controllers[0].max_bytes_per_period"));
 }
 
+// Found by fuzzing (test/fuzz/regressions/idl): Fast CDR's BadParamException (a boolean byte
+// other than 0 or 1, an unknown encapsulation kind) escaped the generated deserialize.
+TEST(TypeSupport, RefusesPayloadsFastCdrRejectsWithoutThrowing) {
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type(
+      detail::MakeType<msg::dds_::Status_PubSubType>());
+  msg::dds_::Status_ sent;
+  sent.robot_id(3);
+  sent.state("mapping");
+  sent.converged(true);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type->m_typeSize);
+  ASSERT_TRUE(type->serialize(&sent, &payload));
+  const uint32_t bool_at = payload.length - 1;  // `converged` is the last field
+  ASSERT_EQ(payload.data[bool_at], 1);
+  msg::dds_::Status_ got;
+  EXPECT_TRUE(type->deserialize(&payload, &got));
+  EXPECT_EQ(got.state(), "mapping");
+
+  payload.data[bool_at] = 2;
+  EXPECT_FALSE(type->deserialize(&payload, &got));
+  payload.data[bool_at] = 1;
+  payload.data[1] = 7;  // encapsulation kind
+  EXPECT_FALSE(type->deserialize(&payload, &got));
+  payload.data[1] = 1;
+  payload.length = bool_at;  // truncated
+  EXPECT_FALSE(type->deserialize(&payload, &got));
+}
+
 TEST(Participant, MissingQosFileNamesTheFile) {
   ParticipantOptions options = Options(140);
   options.qos_file = "/nonexistent/rendezvous/missing_qos.xml";

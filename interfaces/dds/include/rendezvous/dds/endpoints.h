@@ -3,6 +3,8 @@
 //   dds::Writer<msg::dds_::DgsIterate_PubSubType> writer(participant, dds::kDgsIterateTopic);
 #pragma once
 
+#include <fastcdr/exceptions/Exception.h>
+
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -15,6 +17,9 @@
 
 namespace eprosima::fastdds::dds {
 class TopicDataType;
+}
+namespace eprosima::fastrtps::rtps {
+struct SerializedPayload_t;
 }
 
 namespace rendezvous::dds {
@@ -50,9 +55,26 @@ struct ReaderOptions {
 namespace detail {
 
 using TypeFactory = eprosima::fastdds::dds::TopicDataType* (*)();
+
+/// The generated type support, except that a payload Fast CDR refuses with an exception other
+/// than "not enough memory" (an encapsulation kind it does not know, a boolean byte other than 0
+/// or 1, ...) is refused like a truncated one: deserialize returns false and the reader drops
+/// the sample, instead of the exception escaping into Fast DDS's reception thread.
+template <class PubSubType>
+class CheckedType : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
+
 template <class PubSubType>
 eprosima::fastdds::dds::TopicDataType* MakeType() {
-  return new PubSubType();
+  return new CheckedType<PubSubType>();
 }
 
 /// Untyped writer: everything but the sample type. Throws rendezvous::Error on failure.

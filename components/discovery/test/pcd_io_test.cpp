@@ -135,6 +135,17 @@ TEST_F(PcdIo, HeaderValuesAreCheckedBeforePclReadsTheData) {
   EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F F\n" + tail), "");
 }
 
+// Found by fuzzing (test/fuzz/regressions/pcd/binary_data_starts_with_fields.pcd): PCL's header
+// parser re-read binary data starting with "FIELDS" as a header line and then crashed.
+TEST_F(PcdIo, DataSectionThatLooksLikeAHeaderLineIsRefused) {
+  const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n";
+  EXPECT_EQ(PcdErrorOf(this, head + "DATA binary\nFIELDS\xff\xff" + std::string(4, 'a')),
+            "6: the data section starts like a header line (FIELDS), PCL would read it as one");
+  EXPECT_EQ(PcdErrorOf(this, head + "DATA ascii\n\n# 1 2 3\n"),
+            "6: the data section starts like a header line (#), PCL would read it as one");
+  EXPECT_EQ(PcdErrorOf(this, head + "DATA ascii\n\n1 2 3\n"), "");
+}
+
 // Huge WIDTH * HEIGHT in a small file: an error before any allocation, never an overflow.
 TEST_F(PcdIo, DimensionsMustFitTheDataSection) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";

@@ -150,6 +150,23 @@ Header CheckHeader(const std::string& path) {
                              " points do not fit in " + std::to_string(data_bytes) + " bytes of " +
                              args[0] + " data");
       }
+      // PCL's header parser goes on after DATA while lines are empty or start like a header
+      // line, and re-reads FIELDS, WIDTH, ... from the data (then reads past its buffers).
+      std::string next;
+      while (std::getline(in, next) && Tokens(next).empty()) {
+      }
+      const auto next_tokens = Tokens(next);
+      if (!next_tokens.empty()) {
+        const std::string& first = next_tokens[0];
+        for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                              "HEIGHT", "VIEWPOINT", "POINTS", "DATA"}) {
+          if (first.compare(0, std::strlen(k), k) == 0) {
+            throw ParseError(path, n,
+                             std::string("the data section starts like a header line (") + k +
+                                 "), PCL would read it as one");
+          }
+        }
+      }
       h.data_line = n;
       return h;
     } else {

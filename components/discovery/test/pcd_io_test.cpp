@@ -103,63 +103,73 @@ TEST_F(PcdIo, TruncatedBinaryDataIsAParseError) {
   EXPECT_THROW(ReadPcd(path), ParseError);
 }
 
-// Reason of the ParseError that reading `text` as a PCD file throws ("" when it reads).
-std::string PcdErrorOf(PcdIo* t, const std::string& text) {
-  try {
-    ReadPcd(t->Write("fuzz.pcd", text));
-  } catch (const ParseError& e) {
-    return std::to_string(e.line()) + ": " + e.reason();
+class PcdHeader : public PcdIo {
+ protected:
+  // "LINE: REASON" of the ParseError that reading `text` as a PCD file throws ("" if it reads).
+  std::string ErrorOf(const std::string& text) const {
+    try {
+      ReadPcd(Write("fuzz.pcd", text));
+    } catch (const ParseError& e) {
+      return std::to_string(e.line()) + ": " + e.reason();
+    }
+    return "";
   }
-  return "";
-}
+};
 
 // Found by fuzzing (test/fuzz/regressions/pcd/bad_count_repeated_size.pcd): a non-numeric COUNT
 // and a second SIZE line passed the header check and PCL's reader then read out of bounds.
-TEST_F(PcdIo, HeaderValuesAreCheckedBeforePclReadsTheData) {
+TEST_F(PcdHeader, HeaderValuesAreCheckedBeforePclReadsTheData) {
   const std::string xyz = "FIELDS x y z\n";
   const std::string tail = "WIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n";
-  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F F\nCOUNT DS x y\n" + tail),
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F F\nCOUNT DS x y\n" + tail),
             "4: COUNT expects an integer in [0, 4294967295], got 'DS'");
-  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nSIZE 1 1 1\nTYPE F F F\n" + tail),
-            "3: SIZE given twice");
-  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 3\nTYPE F F F\n" + tail),
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nSIZE 1 1 1\nTYPE F F F\n" + tail), "3: SIZE given twice");
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 3\nTYPE F F F\n" + tail),
             "2: SIZE values must be 1, 2, 4 or 8, got '3'");
-  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F X\n" + tail),
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F X\n" + tail),
             "3: TYPE values must be F, I or U, got 'X'");
-  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 2\nTYPE F F F\n" + tail),
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 2\nTYPE F F F\n" + tail),
             "6: field 'z': TYPE F with SIZE 2 is not a PCD type");
-  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\n" + tail),
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\n" + tail),
             "4: COUNT values must be >= 1");
-  EXPECT_EQ(PcdErrorOf(this, std::string("VERSION .7\0\n", 12) + xyz + tail),
-            "1: NUL byte in the header");
-  EXPECT_EQ(PcdErrorOf(this, xyz + "SIZE 4 4 4\nTYPE F F F\n" + tail), "");
+  EXPECT_EQ(ErrorOf(std::string("VERSION .7\0\n", 12) + xyz + tail), "1: NUL byte in the header");
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F F\n" + tail), "");
 }
 
 // Found by fuzzing (test/fuzz/regressions/pcd/binary_data_starts_with_fields.pcd): PCL's header
 // parser re-read binary data starting with "FIELDS" as a header line and then crashed.
-TEST_F(PcdIo, DataSectionThatLooksLikeAHeaderLineIsRefused) {
+TEST_F(PcdHeader, DataSectionThatLooksLikeAHeaderLineIsRefused) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n";
-  EXPECT_EQ(PcdErrorOf(this, head + "DATA binary\nFIELDS\xff\xff" + std::string(4, 'a')),
+  EXPECT_EQ(ErrorOf(head + "DATA binary\nFIELDS\xff\xff" + std::string(4, 'a')),
             "6: the data section starts like a header line (FIELDS), PCL would read it as one");
-  EXPECT_EQ(PcdErrorOf(this, head + "DATA ascii\n\n# 1 2 3\n"),
+  EXPECT_EQ(ErrorOf(head + "DATA ascii\n\n# 1 2 3\n"),
             "6: the data section starts like a header line (#), PCL would read it as one");
-  EXPECT_EQ(PcdErrorOf(this, head + "DATA ascii\n\n1 2 3\n"), "");
+  EXPECT_EQ(ErrorOf(head + "DATA ascii\n\n1 2 3\n"), "");
+}
+
+// Found by fuzzing (test/fuzz/regressions/pcd/ascii_short_row.pcd): PCL's ascii reader crashed
+// on a row with fewer values than the fields.
+TEST_F(PcdHeader, AsciiRowsMustHaveEveryValue) {
+  const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA ascii\n\n1 2 3\n1 0\n"),
+            "10: point 1 has 2 values, FIELDS and COUNT give 3");
+  EXPECT_EQ(ErrorOf(head + "WIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3 4\n"),
+            "8: point 0 has 4 values, FIELDS and COUNT give 3");
+  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA ascii\n1 2 3\n\n4 5 6\n"), "");
 }
 
 // Huge WIDTH * HEIGHT in a small file: an error before any allocation, never an overflow.
-TEST_F(PcdIo, DimensionsMustFitTheDataSection) {
+TEST_F(PcdHeader, DimensionsMustFitTheDataSection) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
-  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 9223372036854775807\nHEIGHT 2\nDATA ascii\n"),
+  EXPECT_EQ(ErrorOf(head + "WIDTH 9223372036854775807\nHEIGHT 2\nDATA ascii\n"),
             "4: WIDTH expects an integer in [0, 4294967295], got '9223372036854775807'");
   EXPECT_EQ(
-      PcdErrorOf(this, head + "WIDTH 4294967295\nHEIGHT 4294967295\nDATA binary\n" +
-                           std::string(24, '\0')),
+      ErrorOf(head + "WIDTH 4294967295\nHEIGHT 4294967295\nDATA binary\n" + std::string(24, '\0')),
       "6: WIDTH * HEIGHT = 18446744065119617025 points do not fit in 24 bytes of binary data");
-  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 3\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')),
+  EXPECT_EQ(ErrorOf(head + "WIDTH 3\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')),
             "6: WIDTH * HEIGHT = 3 points do not fit in 24 bytes of binary data");
-  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 2\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')),
-            "");
-  EXPECT_EQ(PcdErrorOf(this, head + "WIDTH 4000\nHEIGHT 1\nDATA ascii\n1 2 3\n"),
+  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')), "");
+  EXPECT_EQ(ErrorOf(head + "WIDTH 4000\nHEIGHT 1\nDATA ascii\n1 2 3\n"),
             "6: WIDTH * HEIGHT = 4000 points do not fit in 6 bytes of ascii data");
 }
 

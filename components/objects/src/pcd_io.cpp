@@ -153,7 +153,14 @@ Header CheckHeader(const std::string& path) {
       // PCL's header parser goes on after DATA while lines are empty or start like a header
       // line, and re-reads FIELDS, WIDTH, ... from the data (then reads past its buffers).
       std::string next;
-      while (std::getline(in, next) && Tokens(next).empty()) {
+      int next_line = n;
+      bool have_next = false;
+      while (std::getline(in, next)) {
+        ++next_line;
+        if (!next.empty() && next != "\r") {
+          have_next = true;
+          break;
+        }
       }
       const auto next_tokens = Tokens(next);
       if (!next_tokens.empty()) {
@@ -165,6 +172,24 @@ Header CheckHeader(const std::string& path) {
                              std::string("the data section starts like a header line (") + k +
                                  "), PCL would read it as one");
           }
+        }
+      }
+      // PCL's ascii reader indexes a row's values without checking their number: every row
+      // must have exactly the values FIELDS and COUNT give (blank lines are skipped).
+      if (args[0] == "ascii") {
+        size_t row_values = 0;
+        for (size_t i = 0; i < h.fields.size(); ++i) row_values += counts.empty() ? 1 : counts[i];
+        uint64_t rows = 0;
+        for (bool have = have_next; have && rows < num_points;
+             have = static_cast<bool>(std::getline(in, next)), ++next_line) {
+          if (next.empty() || next == "\r") continue;
+          const size_t got = Tokens(next).size();
+          if (got != row_values) {
+            throw ParseError(path, next_line,
+                             "point " + std::to_string(rows) + " has " + std::to_string(got) +
+                                 " values, FIELDS and COUNT give " + std::to_string(row_values));
+          }
+          ++rows;
         }
       }
       h.data_line = n;

@@ -158,6 +158,20 @@ TEST_F(PcdHeader, AsciiRowsMustHaveEveryValue) {
   EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA ascii\n1 2 3\n\n4 5 6\n"), "");
 }
 
+// Found by fuzzing (test/fuzz/regressions/pcd/carriage_return_lines_before_header.pcd): PCL ends
+// the header at a line of only "\r" or spaces and then crashed on the field-less cloud.
+TEST_F(PcdHeader, WhitespaceOnlyHeaderLineIsRefused) {
+  const std::string rest =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n";
+  EXPECT_EQ(ErrorOf("\n\r\n" + rest),
+            "2: a header line of only spaces or a carriage return (PCL would end the header "
+            "there)");
+  EXPECT_EQ(ErrorOf("VERSION .7\n  \n" + rest),
+            "2: a header line of only spaces or a carriage return (PCL would end the header "
+            "there)");
+  EXPECT_EQ(ErrorOf("\nVERSION .7\r\n" + rest), "");
+}
+
 // Huge WIDTH * HEIGHT in a small file: an error before any allocation, never an overflow.
 TEST_F(PcdHeader, DimensionsMustFitTheDataSection) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";

@@ -66,9 +66,13 @@ Header CheckHeader(const std::string& path) {
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find('\0') != std::string::npos) throw ParseError(path, n, "NUL byte in the header");
     const auto tok = Tokens(line);
+    if (tok.empty() && !line.empty()) {
+      throw ParseError(path, n,
+                       "a header line of only spaces or a carriage return (PCL would end the "
+                       "header there)");
+    }
     if (tok.empty() || tok[0][0] == '#') continue;
     const std::string& key = tok[0];
     const auto args = std::vector<std::string>(tok.begin() + 1, tok.end());

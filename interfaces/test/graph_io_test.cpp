@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "rendezvous/interfaces/errors.h"
@@ -15,6 +16,33 @@
 
 namespace rendezvous {
 namespace {
+
+// The stream readers (what the fuzz harnesses call) read like the files and name their source.
+TEST(GraphIoStreams, G2oAndKimeraStreamsReadAndNameTheSource) {
+  std::istringstream g2o(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n");
+  const PoseGraph graph = ReadG2o(g2o, "stream.g2o");
+  EXPECT_EQ(graph.NumVariables(), 2u);
+  EXPECT_EQ(graph.NumFactors(), 1u);
+  std::istringstream bad("EDGE_SE2 0 1 1 0\n");
+  try {
+    ReadG2o(bad, "stream.g2o");
+    FAIL() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), "stream.g2o");
+    EXPECT_EQ(e.line(), 1);
+  }
+  std::istringstream csv(
+      "robot_src,pose_src,robot_dst,pose_dst,qx,qy,qz,qw,tx,ty,tz,kappa,tau,is_known_inlier,"
+      "weight\n0,0,1,0,0,0,0,1,1,0,0,100,10,1,1\n0,0,0,1,0,0,0,1,1,0,0,-1,10,1,1\n");
+  try {
+    ReadKimeraMeasurements(csv, "robot0/measurements.csv");
+    FAIL() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), "robot0/measurements.csv");
+    EXPECT_EQ(e.line(), 3);
+  }
+}
 
 namespace fs = std::filesystem;
 

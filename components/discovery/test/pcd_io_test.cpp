@@ -133,7 +133,7 @@ TEST_F(PcdHeader, HeaderValuesAreCheckedBeforePclReadsTheData) {
   EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\n" + tail),
             "4: COUNT values must be >= 1");
   EXPECT_EQ(ErrorOf(std::string("VERSION .7\0\n", 12) + xyz + tail), "1: NUL byte in the header");
-  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F F\n" + tail), "");
+  EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F F\nPOINTS 1\n" + tail), "");
 }
 
 // Found by fuzzing (test/fuzz/regressions/pcd/binary_data_starts_with_fields.pcd): PCL's header
@@ -144,25 +144,25 @@ TEST_F(PcdHeader, DataSectionThatLooksLikeAHeaderLineIsRefused) {
             "6: the data section starts like a header line (FIELDS), PCL would read it as one");
   EXPECT_EQ(ErrorOf(head + "DATA ascii\n\n# 1 2 3\n"),
             "6: the data section starts like a header line (#), PCL would read it as one");
-  EXPECT_EQ(ErrorOf(head + "DATA ascii\n\n1 2 3\n"), "");
+  EXPECT_EQ(ErrorOf(head + "POINTS 1\nDATA ascii\n\n1 2 3\n"), "");
 }
 
 // Found by fuzzing (test/fuzz/regressions/pcd/ascii_short_row.pcd): PCL's ascii reader crashed
 // on a row with fewer values than the fields.
 TEST_F(PcdHeader, AsciiRowsMustHaveEveryValue) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
-  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA ascii\n\n1 2 3\n1 0\n"),
+  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA ascii\n\n1 2 3\n1 0 \n"),
             "10: point 1 has 2 values, FIELDS and COUNT give 3");
   EXPECT_EQ(ErrorOf(head + "WIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3 4\n"),
             "8: point 0 has 4 values, FIELDS and COUNT give 3");
-  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA ascii\n1 2 3\n\n4 5 6\n"), "");
+  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n\n4 5 6\n"), "");
 }
 
 // Found by fuzzing (test/fuzz/regressions/pcd/carriage_return_lines_before_header.pcd): PCL ends
 // the header at a line of only "\r" or spaces and then crashed on the field-less cloud.
 TEST_F(PcdHeader, WhitespaceOnlyHeaderLineIsRefused) {
   const std::string rest =
-      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n";
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
   EXPECT_EQ(ErrorOf("\n\r\n" + rest),
             "2: a header line of only spaces or a carriage return (PCL would end the header "
             "there)");
@@ -182,7 +182,8 @@ TEST_F(PcdHeader, DimensionsMustFitTheDataSection) {
       "6: WIDTH * HEIGHT = 18446744065119617025 points do not fit in 24 bytes of binary data");
   EXPECT_EQ(ErrorOf(head + "WIDTH 3\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')),
             "6: WIDTH * HEIGHT = 3 points do not fit in 24 bytes of binary data");
-  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA binary\n" + std::string(24, '\0')), "");
+  EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" + std::string(24, '\0')),
+            "");
   EXPECT_EQ(ErrorOf(head + "WIDTH 4000\nHEIGHT 1\nDATA ascii\n1 2 3\n"),
             "6: WIDTH * HEIGHT = 4000 points do not fit in 6 bytes of ascii data");
 }

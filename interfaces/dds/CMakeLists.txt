@@ -8,6 +8,7 @@ add_library(rendezvous_dds
   src/endpoints.cpp
   src/counting_transport.cpp
   src/fault_transport.cpp
+  src/security.cpp
 )
 target_include_directories(rendezvous_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -18,6 +18,7 @@
 
 #include "participant_state.h"
 #include "rendezvous/interfaces/errors.h"
+#include "security.h"
 
 namespace rendezvous::dds {
 namespace {
@@ -281,6 +282,9 @@ Participant::Participant(const ParticipantOptions& options) {
     descriptor->period_ms = spec.period_ms;
     qos.flow_controllers().push_back(descriptor);
   }
+  const bool secured = options.security.enabled();
+  if (secured) detail::ApplySecurity(options.security, where, &qos);
+  const size_t log_mark = secured ? detail::FastDdsErrorMark() : 0;
   if (options.count_wire_bytes) {
     state->wire = CountWireBytes(&qos, where);
     state->discovery_listener = std::make_unique<DiscoveryListener>(state->wire);
@@ -293,6 +297,11 @@ Participant::Participant(const ParticipantOptions& options) {
   // discovery only (no status in the mask: readers' data stays with their own listeners).
   state->participant = state->factory->create_participant(
       options.domain_id, qos, state->discovery_listener.get(), fdds::StatusMask::none());
+  if (state->participant == nullptr && secured) {
+    throw ConfigError(where, "Fast DDS refused the DDS Security files (" +
+                                 detail::DescribeSecurityFiles(options.security) +
+                                 "): " + detail::FastDdsErrorsSince(log_mark));
+  }
   if (state->participant == nullptr) {
     throw ConfigError(where, "Fast DDS could not create a participant on domain " +
                                  std::to_string(options.domain_id) + " (see its log)");
@@ -307,6 +316,7 @@ const std::vector<std::string>& Participant::partitions() const {
   return state_->options.partitions;
 }
 const std::string& Participant::qos_file() const { return state_->qos_file; }
+const SecurityFiles& Participant::security() const { return state_->options.security; }
 size_t Participant::topic_count() const { return state_->topic_count(); }
 
 WireTraffic Participant::wire_traffic() const {

@@ -21,6 +21,27 @@ struct FlowControllerSpec {
   uint64_t period_ms = 100;          ///< period in milliseconds, > 0
 };
 
+/// DDS Security with Fast DDS's built-in plugins (DDS Security 1.1: builtin.PKI-DH
+/// authentication, builtin.Access-Permissions access control, builtin.AES-GCM-GMAC encryption).
+/// Paths to PEM certificates / keys and S/MIME-signed XML documents, as
+/// bringup/scripts/make_certificates.sh writes them. All empty: security off.
+struct SecurityFiles {
+  std::string identity_ca;           ///< PEM certificate of the CA that signs identities
+  std::string identity_certificate;  ///< PEM certificate of this participant, signed by it
+  std::string private_key;           ///< PEM private key of identity_certificate
+  std::string permissions_ca;        ///< PEM certificate of the CA that signs the documents
+  std::string governance;            ///< S/MIME-signed governance document (.p7s)
+  std::string permissions;           ///< S/MIME-signed permissions document (.p7s)
+
+  /// True when any path is set (then every path must be).
+  bool enabled() const;
+};
+
+/// The files of robot `robot` in a folder written by make_certificates.sh: DIR/ca.pem (identity
+/// and permissions CA), DIR/robotR/cert.pem, DIR/robotR/key.pem, DIR/governance.p7s,
+/// DIR/permissions.p7s.
+SecurityFiles TeamSecurityFiles(const std::string& dir, uint32_t robot);
+
 struct ParticipantOptions {
   uint32_t domain_id = 0;               ///< DDS domain, 0..232 (UDP well-known ports must fit)
   std::vector<std::string> partitions;  ///< of this participant's default publisher/subscriber
@@ -36,6 +57,11 @@ struct ParticipantOptions {
   /// delay); none by default. Shared memory would carry samples around them, so a participant
   /// with faults drops the profile's SHM transport and talks UDP only.
   WireFaults wire_faults;
+  /// DDS Security; off when empty. The transports stay the profile's (localhost only). A
+  /// missing, unreadable or malformed file throws IoError / ConfigError naming it; Fast DDS
+  /// refusing the files (e.g. a document not signed by permissions_ca) throws ConfigError with
+  /// the files and Fast DDS's own error lines.
+  SecurityFiles security;
 
   bool IsValid(std::string* why) const;
 };
@@ -86,6 +112,9 @@ class Participant {
   uint32_t domain_id() const;
   const std::vector<std::string>& partitions() const;
   const std::string& qos_file() const;
+  /// The security files this participant was created with (empty: security off); a
+  /// component that opens another participant of the same process passes them on.
+  const SecurityFiles& security() const;
   /// Topics currently alive (one per name, shared by every writer and reader on it).
   size_t topic_count() const;
   /// The datagrams counted so far (options.count_wire_bytes), by destination.

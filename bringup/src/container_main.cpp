@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   std::string out = ".";
   double status_period = 5.0;
   std::string partition;
+  std::string security_dir;
   app.add_option("--robot", robot, "robot id of this process")
       ->option_text("R")
       ->required()
@@ -75,6 +76,11 @@ int main(int argc, char** argv) {
                  "DDS partition of the participant's publisher and subscriber (isolates\n"
                  "concurrent experiments that share domain ids)")
       ->option_text("NAME");
+  app.add_option("--security", security_dir,
+                 "DDS Security: the folder bringup/scripts/make_certificates.sh wrote; this\n"
+                 "process's participants authenticate as DIR/robotR (R = --robot), trust\n"
+                 "DIR/ca.pem and load DIR/governance.p7s and DIR/permissions.p7s")
+      ->option_text("DIR");
   // Runs before the required options are checked, as --help does.
   app.add_flag_callback(
       "--list",
@@ -94,6 +100,9 @@ int main(int argc, char** argv) {
     popt.domain_id = static_cast<uint32_t>(domain);
     popt.name = "rendezvous_robot" + std::to_string(robot);
     if (!partition.empty()) popt.partitions = {partition};
+    if (!security_dir.empty()) {
+      popt.security = dds::TeamSecurityFiles(security_dir, static_cast<uint32_t>(robot));
+    }
     dds::Participant participant(popt);
 
     // Components wake the loop when data arrives; otherwise it ticks every few milliseconds

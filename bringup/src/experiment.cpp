@@ -21,7 +21,8 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
   e.RequireOnlyKeys(
-      {"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s", "restarts"});
+      {"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s", "restarts",
+       "security"});
   c.name = e.GetString("name", c.name);
   c.dataset = e.GetString("dataset", c.dataset);
   c.robots = static_cast<int>(e.GetInt("robots", c.robots));
@@ -32,6 +33,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   c.restarts = static_cast<int>(e.GetInt("restarts", c.restarts));
   if (c.restarts < 0 || c.restarts > 100)
     throw ConfigError(e.Where("restarts"), "must be in [0, 100]");
+  c.security = e.GetBool("security", c.security);
   if (c.robots < 0 || c.robots > 52) throw ConfigError(e.Where("robots"), "must be in [0, 52]");
   if (c.grid_side < 2) throw ConfigError(e.Where("grid_side"), "must be >= 2");
   // Robot k uses domain_base + k, the team domain_base + 100; DDS domain ids end at 232.

@@ -29,6 +29,10 @@ struct ExperimentConfig {
   /// Graph teams: a robot's optimizer process killed by a signal is started again, at most this
   /// many times, and resumes from its journal (DgsJournal); 0: a crash fails the run.
   int restarts = 0;
+  /// experiment.security: DDS Security on every participant (Fast DDS's builtin.PKI-DH,
+  /// builtin.Access-Permissions, builtin.AES-GCM-GMAC), certificates made in OUT/security by
+  /// bringup/scripts/make_certificates.sh. Default false.
+  bool security = false;
   // Radio (between robots only).
   double bytes_per_second = 0.0;  ///< per robot's outgoing link, 0 = unlimited
   int period_ms = 100;            ///< flow-controller period

@@ -12,7 +12,7 @@ namespace rendezvous::cli {
 void ConfigureContainer(ChildProcess* c, const std::string& name, uint32_t robot, int domain,
                         const std::string& components, const std::string& dir,
                         const std::string& session, const std::string& log_name,
-                        int status_period_s) {
+                        int status_period_s, const std::string& security_dir) {
   c->name = name;
   c->argv = {ExecutableDir() + "/rendezvous_container",
              "--robot",
@@ -29,6 +29,10 @@ void ConfigureContainer(ChildProcess* c, const std::string& name, uint32_t robot
              std::to_string(status_period_s),
              "--partition",
              session};
+  if (!security_dir.empty()) {
+    c->argv.push_back("--security");
+    c->argv.push_back(security_dir);
+  }
   c->log_path = dir + "/" + log_name;
 }
 

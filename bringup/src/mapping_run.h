@@ -14,11 +14,12 @@ namespace rendezvous::cli {
 
 /// `c` runs `components` in a rendezvous_container for `robot` on DDS `domain`, reading
 /// dir/params.yaml, writing into dir (its log: dir/log_name), on the DDS partition `session`,
-/// printing its components' status every status_period_s.
+/// printing its components' status every status_period_s; with DDS Security from the folder
+/// `security_dir` (PrepareTeamSecurity) unless it is empty.
 void ConfigureContainer(ChildProcess* c, const std::string& name, uint32_t robot, int domain,
                         const std::string& components, const std::string& dir,
                         const std::string& session, const std::string& log_name,
-                        int status_period_s = 10);
+                        int status_period_s = 10, const std::string& security_dir = "");
 
 /// One robot's mission processes: the mapping container (the mission ends when every robot's
 /// has exited) and its radio.

@@ -33,6 +33,7 @@
 #include "rendezvous/simulator/ground_truth_io.h"
 #include "rendezvous/simulator/object_world.h"
 #include "report_teams.h"
+#include "security_setup.h"
 #include "simulator_catalogue.h"
 #include "team_run.h"
 
@@ -249,21 +250,24 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root,
       << "\n  max_range_m: " << world.params.camera.max_range_m << "\n";
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
+  std::vector<uint32_t> secured = team;
+  secured.push_back(0);  // the clock's process
+  const std::string security = PrepareTeamSecurity(cfg, out, secured);
   ConfigureContainer(clock_out, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session,
-                     "clock.log");
+                     "clock.log", 10, security);
   Spawn(clock_out);
   all->push_back(clock_out);
   std::vector<MissionProcesses> mission;
   for (auto& m : *robots) {
     const int domain = cfg.domain_base + static_cast<int>(m.id);
     ConfigureContainer(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio",
-                       m.dir, session, "radio.log");
+                       m.dir, session, "radio.log", 10, security);
     // One process, one participant: the front-end's streams to the mapper stay intra-process.
     ConfigureContainer(&m.mapper, "mapper" + std::to_string(m.id), m.id, domain,
                        clouds
                            ? "sim_frontend,object_mapper,team_optimizer,map_export,cloud_exchange"
                            : "sim_frontend,object_mapper,team_optimizer,map_export",
-                       m.dir, session, "mapper.log");
+                       m.dir, session, "mapper.log", 10, security);
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);

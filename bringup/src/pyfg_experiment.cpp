@@ -31,6 +31,7 @@
 #include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/objective.h"
 #include "rendezvous/radio/channel.h"
+#include "security_setup.h"
 #include "team_run.h"
 #include "team_solve.h"
 
@@ -193,16 +194,20 @@ std::string RunMapping(const ExperimentConfig& cfg, const ParamNode& root, const
       << cfg.WireFaultsYaml(r);
     if (!p) throw IoError("cannot write " + m.dir + "/params.yaml");
   }
+  std::vector<uint32_t> secured = team;
+  secured.push_back(0);  // the clock's process
+  const std::string security = PrepareTeamSecurity(cfg, out, secured);
   ConfigureContainer(clock, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session,
-                     "clock.log");
+                     "clock.log", 10, security);
   Spawn(clock);
   all->push_back(clock);
   for (auto& m : *robots) {
     const int domain = cfg.domain_base + static_cast<int>(m.id);
     ConfigureContainer(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio",
-                       m.dir, session, "radio.log");
+                       m.dir, session, "radio.log", 10, security);
     ConfigureContainer(&m.mapper, "mapper" + std::to_string(m.id), m.id, domain,
-                       "pyfg_player,point_landmark_mapper", m.dir, session, "mapper.log");
+                       "pyfg_player,point_landmark_mapper", m.dir, session, "mapper.log", 10,
+                       security);
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all->push_back(&m.mapper);

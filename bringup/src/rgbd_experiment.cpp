@@ -22,6 +22,7 @@
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/trajectory_io.h"
 #include "rendezvous/radio/channel.h"
+#include "security_setup.h"
 #include "team_run.h"
 #include "team_solve.h"
 
@@ -201,16 +202,20 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
     WriteFile(m.dir + "/params.yaml", p);
   }
   ChildProcess clock;
+  std::vector<uint32_t> secured = team;
+  secured.push_back(0);  // the clock's process
+  const std::string security = PrepareTeamSecurity(cfg, out, secured);
   ConfigureContainer(&clock, "clock", 0, cfg.domain_base + 100, "clock", clock_dir, session,
-                     "clock.log");
+                     "clock.log", 10, security);
   Spawn(&clock);
   std::vector<ChildProcess*> all{&clock};
   for (auto& m : robots) {
     const int domain = cfg.domain_base + static_cast<int>(m.id);
     ConfigureContainer(&m.radio, "radio" + std::to_string(m.id), m.id, domain, "mission_radio",
-                       m.dir, session, "radio.log");
+                       m.dir, session, "radio.log", 10, security);
     ConfigureContainer(&m.mapper, "mapper" + std::to_string(m.id), m.id, domain,
-                       "rgbd_player,object_discovery,model_matcher", m.dir, session, "mapper.log");
+                       "rgbd_player,object_discovery,model_matcher", m.dir, session, "mapper.log",
+                       10, security);
     Spawn(&m.radio);
     Spawn(&m.mapper);
     all.push_back(&m.mapper);

@@ -21,6 +21,7 @@
 #include "rendezvous/optimizer/condensed_node.h"
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/dgs_node.h"
+#include "security_setup.h"
 
 namespace rendezvous::cli {
 namespace {
@@ -122,14 +123,16 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   }
 
   // Processes.
+  const std::string security = PrepareTeamSecurity(cfg, out, team);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<ChildProcess*> all;
   for (auto& r : robots) {
     // The same container executable, loading one component: the optimizer or the radio.
     ConfigureContainer(&r.container, "robot" + std::to_string(r.id), r.id, r.domain,
-                       condensed ? "condensed" : "optimizer", r.dir, session, "optimizer.log", 2);
+                       condensed ? "condensed" : "optimizer", r.dir, session, "optimizer.log", 2,
+                       security);
     ConfigureContainer(&r.radio, "radio" + std::to_string(r.id), r.id, r.domain, "radio", r.dir,
-                       session, "radio.log", 2);
+                       session, "radio.log", 2, security);
     Spawn(&r.radio);
     Spawn(&r.container);
     all.push_back(&r.container);

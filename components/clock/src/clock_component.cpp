@@ -57,6 +57,7 @@ class ClockComponent : public Component {
       po.domain_id = d;
       po.name = "rendezvous_clock";
       po.partitions = o.participant->partitions();
+      po.security = o.participant->security();
       domains.push_back(std::make_unique<dds::Participant>(po));
       Attach(*domains.back());
     }

@@ -224,8 +224,11 @@ class MissionRadioComponent : public Component {
     return r;
   }
 
-  static dds::ParticipantOptions TeamOptions(uint32_t robot, const MissionRadioParams& p) {
+  // The team participant carries the process's DDS Security files (none: security off).
+  static dds::ParticipantOptions TeamOptions(uint32_t robot, const MissionRadioParams& p,
+                                             const dds::SecurityFiles& security) {
     dds::ParticipantOptions o;
+    o.security = security;
     o.domain_id = p.team_domain;
     o.name = RadioName(robot);
     // Inter-robot traffic, counted on the wire: UDPv4 only (shared memory would bypass the count).
@@ -241,7 +244,7 @@ class MissionRadioComponent : public Component {
         params(MissionRadioParams::FromParams(o.params)),
         channel(Channel::FromFile(params.channel, params.range_m)),
         accounting(robot, AccountingParams(params)),
-        team(TeamOptions(robot, params)),
+        team(TeamOptions(robot, params, o.participant->security())),
         maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &link_free_at, &mutex,
              o.wake),
         closures(dds::kLoopClosuresTopic, robot, *o.participant, team, params, &link_free_at,

@@ -42,9 +42,12 @@ constexpr double kMinBudgetBytes = 1500.0;
 
 constexpr char kRadioFlowController[] = "rendezvous_radio_link";
 
-// One flow controller per robot's radio: every team-domain writer shares its budget.
-dds::ParticipantOptions TeamParticipant(uint32_t robot, const RadioParams& p) {
+// One flow controller per robot's radio: every team-domain writer shares its budget. The team
+// participant carries the process's DDS Security files (none: security off).
+dds::ParticipantOptions TeamParticipant(uint32_t robot, const RadioParams& p,
+                                        const dds::SecurityFiles& security) {
   dds::ParticipantOptions o;
+  o.security = security;
   o.domain_id = p.team_domain;
   o.name = "rendezvous_radio" + std::to_string(robot);
   o.profile = dds::kLocalhostRadioParticipantProfile;
@@ -193,7 +196,7 @@ class RadioComponent : public Component {
         wake(o.wake),
         params(RadioParams::FromParams(o.params)),
         model(robot, params),
-        team(TeamParticipant(robot, params)),
+        team(TeamParticipant(robot, params, o.participant->security())),
         robot_iterates_out(*o.participant, dds::kDgsIterateTopic),
         robot_statuses_out(*o.participant, dds::kDgsStatusTopic),
         team_iterates_out(team, dds::kDgsIterateTopic, LimitedWriter(robot, params)),

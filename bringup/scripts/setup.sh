@@ -16,6 +16,8 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libsuitesparse-dev liboctomap-dev libopencv-dev libpcl-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev
+  # DDS Security: the certificates (make_certificates.sh) and their checks
+  openssl libssl-dev
   # tests and benchmarks
   libgtest-dev libceres-dev python3 iproute2 util-linux
   # the format check of .ci/run

@@ -12,7 +12,11 @@ add_library(rendezvous_dds
 )
 target_include_directories(rendezvous_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(rendezvous_dds PUBLIC rendezvous_interfaces PRIVATE fastrtps fastcdr)
+# OpenSSL (the library of Fast DDS's security plugins) checks the security files first, so that
+# an error names the file.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(rendezvous_dds PUBLIC rendezvous_interfaces PRIVATE fastrtps fastcdr
+  OpenSSL::Crypto)
 target_compile_definitions(rendezvous_dds PRIVATE
   RENDEZVOUS_QOS_SOURCE_FILE="${RENDEZVOUS_QOS_SOURCE_FILE}"
   RENDEZVOUS_QOS_INSTALL_FILE="${RENDEZVOUS_QOS_INSTALL_FILE}")

@@ -3,6 +3,14 @@
 // 9.5 cryptography).
 #include "security.h"
 
+#include <openssl/bio.h>
+#include <openssl/err.h>
+#include <openssl/pem.h>
+#include <openssl/pkcs7.h>
+#include <openssl/x509.h>
+#include <openssl/x509_vfy.h>
+#include <openssl/x509v3.h>
+
 #include <deque>
 #include <fastdds/dds/log/Log.hpp>
 #include <filesystem>
@@ -57,8 +65,98 @@ void RequireContains(const std::string& text, const std::string& what, const std
   }
 }
 
+// Fast DDS reads "file://PATH" (an absolute PATH gives "file:///...").
 std::string FileUri(const std::string& path) {
-  return "file:" + std::filesystem::absolute(path).lexically_normal().string();
+  return "file://" + std::filesystem::absolute(path).lexically_normal().string();
+}
+
+// What Fast DDS would refuse without saying which file is wrong, checked with OpenSSL (the
+// library its plugins use) so that the error names the file.
+std::string SecurityOpenSslError() {
+  const unsigned long code = ERR_get_error();
+  ERR_clear_error();
+  if (code == 0) return "no OpenSSL reason";
+  char text[256];
+  ERR_error_string_n(code, text, sizeof text);
+  return text;
+}
+
+struct SecurityBio {
+  BIO* bio;
+  explicit SecurityBio(const std::string& text)
+      : bio(BIO_new_mem_buf(text.data(), static_cast<int>(text.size()))) {}
+  ~SecurityBio() { BIO_free(bio); }
+};
+
+// The first certificate of a PEM file; ConfigError naming the file otherwise.
+std::unique_ptr<X509, decltype(&X509_free)> ReadSecurityCertificate(const std::string& text,
+                                                                    const std::string& path,
+                                                                    const std::string& field) {
+  SecurityBio in(text);
+  X509* cert = PEM_read_bio_X509(in.bio, nullptr, nullptr, nullptr);
+  if (cert == nullptr) {
+    throw ConfigError(path, "security." + field + " is not a readable PEM certificate (" +
+                                SecurityOpenSslError() + ")");
+  }
+  return {cert, &X509_free};
+}
+
+// A store that trusts `ca` only, for any purpose (Fast DDS does not ask for one).
+std::unique_ptr<X509_STORE, decltype(&X509_STORE_free)> TrustOnly(X509* ca) {
+  std::unique_ptr<X509_STORE, decltype(&X509_STORE_free)> store(X509_STORE_new(), &X509_STORE_free);
+  X509_STORE_add_cert(store.get(), ca);
+  X509_STORE_set_purpose(store.get(), X509_PURPOSE_ANY);
+  return store;
+}
+
+void CheckIdentity(const SecurityFiles& f, const std::string& ca_text, const std::string& cert_text,
+                   const std::string& key_text) {
+  auto ca = ReadSecurityCertificate(ca_text, f.identity_ca, "identity_ca");
+  auto cert = ReadSecurityCertificate(cert_text, f.identity_certificate, "identity_certificate");
+  auto store = TrustOnly(ca.get());
+  std::unique_ptr<X509_STORE_CTX, decltype(&X509_STORE_CTX_free)> ctx(X509_STORE_CTX_new(),
+                                                                      &X509_STORE_CTX_free);
+  X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
+  if (X509_verify_cert(ctx.get()) != 1) {
+    throw ConfigError(
+        f.identity_certificate,
+        "security.identity_certificate does not verify against security.identity_ca " +
+            f.identity_ca + " (" +
+            X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())) + ")");
+  }
+  SecurityBio key_in(key_text);
+  std::unique_ptr<EVP_PKEY, decltype(&EVP_PKEY_free)> key(
+      PEM_read_bio_PrivateKey(key_in.bio, nullptr, nullptr, nullptr), &EVP_PKEY_free);
+  if (!key) {
+    throw ConfigError(f.private_key, "security.private_key is not a readable PEM private key (" +
+                                         SecurityOpenSslError() + ")");
+  }
+  if (X509_check_private_key(cert.get(), key.get()) != 1) {
+    ERR_clear_error();
+    throw ConfigError(f.private_key,
+                      "security.private_key does not belong to "
+                      "security.identity_certificate " +
+                          f.identity_certificate);
+  }
+}
+
+// The S/MIME document's signature must verify against the permissions CA.
+void CheckSignedDocument(const std::string& text, const std::string& path, const std::string& field,
+                         X509* permissions_ca, const std::string& ca_path) {
+  SecurityBio in(text);
+  BIO* content = nullptr;
+  std::unique_ptr<PKCS7, decltype(&PKCS7_free)> p7(SMIME_read_PKCS7(in.bio, &content), &PKCS7_free);
+  std::unique_ptr<BIO, decltype(&BIO_free)> content_owner(content, &BIO_free);
+  if (!p7) {
+    throw ConfigError(path, "security." + field + " is not a readable S/MIME document (" +
+                                SecurityOpenSslError() + ")");
+  }
+  auto store = TrustOnly(permissions_ca);
+  if (PKCS7_verify(p7.get(), nullptr, store.get(), content, nullptr, PKCS7_TEXT) != 1) {
+    throw ConfigError(path, "security." + field +
+                                ": the signature does not verify against security.permissions_ca " +
+                                ca_path + " (" + SecurityOpenSslError() + ")");
+  }
 }
 
 // Keeps Fast DDS's error entries (the default stdout consumer stays registered too).
@@ -99,16 +197,22 @@ void RegisterSecurityErrorConsumer() {
 void ApplySecurity(const SecurityFiles& files, const std::string& where,
                    fdds::DomainParticipantQos* qos) {
   const std::string pem_cert = "a PEM certificate (-----BEGIN CERTIFICATE-----)";
-  RequireContains(ReadSecurityFile(files.identity_ca, "identity_ca", where),
-                  "-----BEGIN CERTIFICATE-----", files.identity_ca, "identity_ca", pem_cert);
-  RequireContains(ReadSecurityFile(files.identity_certificate, "identity_certificate", where),
-                  "-----BEGIN CERTIFICATE-----", files.identity_certificate, "identity_certificate",
-                  pem_cert);
-  RequireContains(ReadSecurityFile(files.private_key, "private_key", where), "PRIVATE KEY-----",
-                  files.private_key, "private_key",
+  const std::string ca = ReadSecurityFile(files.identity_ca, "identity_ca", where);
+  RequireContains(ca, "-----BEGIN CERTIFICATE-----", files.identity_ca, "identity_ca", pem_cert);
+  const std::string cert =
+      ReadSecurityFile(files.identity_certificate, "identity_certificate", where);
+  RequireContains(cert, "-----BEGIN CERTIFICATE-----", files.identity_certificate,
+                  "identity_certificate", pem_cert);
+  const std::string key = ReadSecurityFile(files.private_key, "private_key", where);
+  RequireContains(key, "PRIVATE KEY-----", files.private_key, "private_key",
                   "a PEM private key (-----BEGIN ... PRIVATE KEY-----)");
-  RequireContains(ReadSecurityFile(files.permissions_ca, "permissions_ca", where),
-                  "-----BEGIN CERTIFICATE-----", files.permissions_ca, "permissions_ca", pem_cert);
+  const std::string permissions_ca =
+      ReadSecurityFile(files.permissions_ca, "permissions_ca", where);
+  RequireContains(permissions_ca, "-----BEGIN CERTIFICATE-----", files.permissions_ca,
+                  "permissions_ca", pem_cert);
+  CheckIdentity(files, ca, cert, key);
+  auto permissions_ca_cert =
+      ReadSecurityCertificate(permissions_ca, files.permissions_ca, "permissions_ca");
   const std::string smime =
       "an S/MIME signed document (sign the XML with openssl smime -sign, as "
       "bringup/scripts/make_certificates.sh does)";
@@ -117,6 +221,7 @@ void ApplySecurity(const SecurityFiles& files, const std::string& where,
     const std::string text = ReadSecurityFile(path, field, where);
     RequireContains(text, "MIME-Version:", path, field, smime);
     RequireContains(text, "pkcs7-signature", path, field, smime);
+    CheckSignedDocument(text, path, field, permissions_ca_cert.get(), files.permissions_ca);
   }
   RegisterSecurityErrorConsumer();
   auto& properties = qos->properties().properties();

@@ -102,6 +102,8 @@ int main(int argc, char** argv) {
     if (!partition.empty()) popt.partitions = {partition};
     if (!security_dir.empty()) {
       popt.security = dds::TeamSecurityFiles(security_dir, static_cast<uint32_t>(robot));
+      std::fprintf(stderr, "[robot %ld] DDS Security on: %s/robot%ld, CA %s/ca.pem\n", robot,
+                   security_dir.c_str(), robot, security_dir.c_str());
     }
     dds::Participant participant(popt);
 

@@ -384,6 +384,7 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   data.centralized = data.graph.estimates();
   Json report;
   report["experiment"] = cfg.name;
+  report["security"] = cfg.security;
   report["method"] = cfg.method;
   report["robots"] = world.robots.size();
   report["seed"] = wp.seed;

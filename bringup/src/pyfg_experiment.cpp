@@ -460,6 +460,7 @@ int RunPyfgExperiment(const ExperimentConfig& cfg, const std::string& experiment
   const Scored sp = Score(graph, distributed, d, singles);
   Json report;
   report["experiment"] = cfg.name;
+  report["security"] = cfg.security;
   report["dataset"] = file;
   report["method"] = cfg.method;
   report["robots"] = n;

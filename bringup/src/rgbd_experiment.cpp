@@ -258,6 +258,7 @@ int RunRgbdExperiment(const ExperimentConfig& cfg, const std::string& experiment
   };
   Json report;
   report["experiment"] = cfg.name;
+  report["security"] = cfg.security;
   report["dataset"] = dataset_abs;
   report["method"] = cfg.method;
   report["robots"] = n;

@@ -196,6 +196,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   Json& report = result.report;
   report["method"] = cfg.method;
   report["experiment"] = cfg.name;
+  report["security"] = cfg.security;
   report["robots"] = team.size();
   report["poses"] = graph.NumVariables();
   report["edges"] = graph.NumFactors();

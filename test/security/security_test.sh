@@ -141,6 +141,7 @@ for case, r in [("plain", plain), ("secured", secured)]:
     assert d < 1e-6, (case, d)
     assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
 # (1) The secured team reaches the unsecured team's result.
+assert plain["security"] is False and secured["security"] is True, (plain["security"], secured["security"])
 rel = abs(secured["cost"] - plain["cost"]) / plain["cost"]
 print(f"secured vs unsecured cost: relative difference {rel:.2e}")
 assert rel < 1e-9, rel

@@ -26,6 +26,8 @@ install(FILES "${RENDEZVOUS_QOS_SOURCE_FILE}" DESTINATION share/rendezvous/qos)
 if(BUILD_TESTING)
   rendezvous_add_test(dds_wrapper_test SOURCES test/wrapper_test.cpp
     LIBS rendezvous_dds rendezvous_idl fastrtps GTest::gmock)
+  rendezvous_add_test(dds_security_test SOURCES test/security_test.cpp
+    LIBS rendezvous_dds rendezvous_idl fastrtps GTest::gmock)
   rendezvous_add_test(dds_wire_count_test SOURCES test/wire_count_test.cpp
     LIBS rendezvous_dds rendezvous_idl GTest::gmock)
   rendezvous_add_test(dds_wire_faults_test SOURCES test/wire_faults_test.cpp

@@ -2,16 +2,17 @@
 # DDS Security files for a team (Fast DDS built-in plugins builtin.PKI-DH,
 # builtin.Access-Permissions, builtin.AES-GCM-GMAC), made with openssl.
 #
-# usage: make_certificates.sh OUT_DIR ROBOT_ID [ROBOT_ID...]
+# usage: make_certificates.sh [--rtps-protection ENCRYPT|SIGN|NONE] OUT_DIR ROBOT_ID [ROBOT_ID...]
 #
 # Writes into OUT_DIR:
 #   ca.pem, ca_key.pem              the team CA (identity CA and permissions CA in one), ECDSA P-256
 #   robotK/cert.pem, robotK/key.pem robot K's identity, subject "CN=rendezvous_robotK,O=rendezvous",
 #                                   signed by the team CA
 #   governance.xml / governance.p7s every domain 0..232: allow_unauthenticated_participants false,
-#                                   enable_join_access_control true, rtps / discovery / liveliness
-#                                   protection ENCRYPT, every rt/rendezvous/ topic with read and
-#                                   write access control and data + metadata ENCRYPT
+#                                   enable_join_access_control true, discovery / liveliness
+#                                   protection ENCRYPT, rtps protection --rtps-protection (default
+#                                   ENCRYPT), every rt/rendezvous/ topic with read and write access
+#                                   control and data + metadata ENCRYPT
 #   permissions.xml / permissions.p7s one grant per robot: its subject may publish and subscribe
 #                                   every rt/rendezvous/ topic in every partition, else DENY
 # The .p7s files are S/MIME documents signed by the CA (openssl smime -sign), as Fast DDS reads
@@ -21,11 +22,20 @@
 set -euo pipefail
 
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'
   exit 0
 fi
+rtps_protection=ENCRYPT
+if [ "${1:-}" = "--rtps-protection" ]; then
+  rtps_protection=${2:-}
+  shift 2 || true
+  case "$rtps_protection" in
+    ENCRYPT | SIGN | NONE) ;;
+    *) echo "make_certificates.sh: --rtps-protection must be ENCRYPT, SIGN or NONE (got '$rtps_protection')" >&2; exit 2 ;;
+  esac
+fi
 if [ $# -lt 2 ]; then
-  echo "usage: make_certificates.sh OUT_DIR ROBOT_ID [ROBOT_ID...]" >&2
+  echo "usage: make_certificates.sh [--rtps-protection ENCRYPT|SIGN|NONE] OUT_DIR ROBOT_ID [ROBOT_ID...]" >&2
   exit 2
 fi
 out=$1
@@ -70,7 +80,7 @@ for id in "$@"; do
 done
 rm -f ca.srl
 
-cat > governance.xml <<'XML'
+cat > governance.xml <<XML
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -83,7 +93,7 @@ cat > governance.xml <<'XML'
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <rtps_protection_kind>$rtps_protection</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>rt/rendezvous/*</topic_expression>
@@ -144,4 +154,4 @@ for doc in governance permissions; do
     { echo "make_certificates.sh: $PWD/$doc.p7s does not verify against $PWD/ca.pem" >&2; exit 1; }
 done
 chmod 0644 ca.pem governance.xml governance.p7s permissions.xml permissions.p7s robot*/cert.pem
-echo "[make_certificates] $out: CA, robots $*, governance.p7s, permissions.p7s"
+echo "[make_certificates] $out: CA, robots $*, governance.p7s (rtps protection $rtps_protection), permissions.p7s"

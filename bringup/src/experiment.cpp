@@ -20,9 +20,8 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
                         "matcher", "local_maps"});
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
-  e.RequireOnlyKeys(
-      {"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s", "restarts",
-       "security"});
+  e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s",
+                     "restarts", "security", "security_rtps_protection"});
   c.name = e.GetString("name", c.name);
   c.dataset = e.GetString("dataset", c.dataset);
   c.robots = static_cast<int>(e.GetInt("robots", c.robots));
@@ -34,6 +33,12 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   if (c.restarts < 0 || c.restarts > 100)
     throw ConfigError(e.Where("restarts"), "must be in [0, 100]");
   c.security = e.GetBool("security", c.security);
+  c.security_rtps_protection = e.GetString("security_rtps_protection", c.security_rtps_protection);
+  if (c.security_rtps_protection != "ENCRYPT" && c.security_rtps_protection != "SIGN" &&
+      c.security_rtps_protection != "NONE") {
+    throw ConfigError(e.Where("security_rtps_protection"),
+                      "must be ENCRYPT, SIGN or NONE (got '" + c.security_rtps_protection + "')");
+  }
   if (c.robots < 0 || c.robots > 52) throw ConfigError(e.Where("robots"), "must be in [0, 52]");
   if (c.grid_side < 2) throw ConfigError(e.Where("grid_side"), "must be >= 2");
   // Robot k uses domain_base + k, the team domain_base + 100; DDS domain ids end at 232.
@@ -79,6 +84,15 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
       optimizer::RobustModeFromString(o.GetString("robust", c.robust), c.robust_where));
   if (c.robust != "none" && c.method == "condensed") {
     throw ConfigError(c.robust_where, "condensed does not reject outliers (use dgs or dgs-refine)");
+  }
+  // Fast DDS 2.9.1 aborts (an assertion in RTPSStatisticsMessages.hpp) when RTPS-level
+  // protection meets the condensed graphs' full 1400-byte messages on the radio.
+  if (c.security && c.method == "condensed" && c.security_rtps_protection != "NONE") {
+    throw ConfigError(e.Where("security_rtps_protection"),
+                      "optimizer.method condensed with experiment.security needs "
+                      "security_rtps_protection: NONE (Fast DDS 2.9.1 aborts on full-size "
+                      "messages under RTPS protection; data, metadata and discovery stay "
+                      "encrypted)");
   }
   // dgs-refine: the two stages, then refinement to the optimum, over DDS like the stages.
   if (c.method == "dgs-refine") c.dgs.refine = true;

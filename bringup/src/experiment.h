@@ -33,6 +33,11 @@ struct ExperimentConfig {
   /// builtin.Access-Permissions, builtin.AES-GCM-GMAC), certificates made in OUT/security by
   /// bringup/scripts/make_certificates.sh. Default false.
   bool security = false;
+  /// experiment.security_rtps_protection: the governance's rtps_protection_kind, ENCRYPT
+  /// (default), SIGN or NONE (data, metadata, discovery and liveliness stay ENCRYPT). Fast DDS
+  /// 2.9.1 (Debian 12) aborts on full-size RTPS messages under ENCRYPT or SIGN, so the
+  /// condensed method (1400-byte samples) needs NONE.
+  std::string security_rtps_protection = "ENCRYPT";
   // Radio (between robots only).
   double bytes_per_second = 0.0;  ///< per robot's outgoing link, 0 = unlimited
   int period_ms = 100;            ///< flow-controller period

@@ -25,7 +25,8 @@ std::string PrepareTeamSecurity(const ExperimentConfig& cfg, const std::string& 
   std::filesystem::create_directories(dir);
   ChildProcess script;
   script.name = "make_certificates";
-  script.argv = {"/bin/bash", CertificateScript(), dir};
+  script.argv = {"/bin/bash", CertificateScript(), "--rtps-protection",
+                 cfg.security_rtps_protection, dir};
   for (uint32_t id : std::set<uint32_t>(robots.begin(), robots.end())) {
     script.argv.push_back(std::to_string(id));
   }

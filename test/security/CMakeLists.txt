@@ -22,6 +22,7 @@ endfunction()
 
 rendezvous_security_test(team 110)
 rendezvous_security_test(bad_files 115)
+rendezvous_security_test(condensed 100)
 add_test(NAME security_probe_help COMMAND security_probe --help)
 set_tests_properties(security_probe_help PROPERTIES PASS_REGULAR_EXPRESSION "security_probe --domain")
 add_test(NAME wire_capture_help COMMAND wire_capture --help)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # DDS Security end to end (experiment.security), inside the private network namespace.
-# usage: security_test.sh CASE DOMAIN_BASE   (CASE: team | bad_files)
+# usage: security_test.sh CASE DOMAIN_BASE   (CASE: team | bad_files | condensed)
 #   team       distributed-mapper's 2-robot grid by DGS over DDS, UDP only, with a raw capture
 #              of loopback: (a) unsecured, with a member probe pair on another domain;
 #              (b) unsecured with an intruder on the team domain (the control: it matches the
@@ -10,6 +10,8 @@
 #              markers seen on the wire in (a) (partition and topic names, an object list's
 #              doubles) must not appear in (c); (d) secured without intruders, for the overhead:
 #              prints the bytes per domain and the time of (a) and (d).
+#   condensed  the condensed 4-robot grid secured with security_rtps_protection: NONE gives the
+#              in-process result (ENCRYPT is refused up front: Fast DDS 2.9.1 aborts on it).
 #   bad_files  missing, unsigned and foreign-signed security files: the process exits 1 and
 #              names the file; a bad experiment.security value names the field.
 # Exit 77: skipped (dataset missing outside CI, or not root for the raw capture).
@@ -233,7 +235,32 @@ PY
     rc=$?
     if [ $rc -ne 2 ] || ! grep -q "security" <<< "$out"; then echo "FAIL bad experiment.security: rc $rc: $out"; exit 1; fi
     echo "bad_setting: $out"
+    printf 'experiment:\n  name: bad\n  security: true\noptimizer:\n  method: condensed\n' > "$tmp/bad2.yaml"
+    out=$("$bin" run "$tmp/bad2.yaml" --out "$tmp/bad_out" 2>&1)
+    rc=$?
+    if [ $rc -ne 2 ] || ! grep -q "security_rtps_protection" <<< "$out"; then echo "FAIL condensed + ENCRYPT: rc $rc: $out"; exit 1; fi
+    echo "condensed_encrypt: $out"
     echo "security_bad_files: ok"
+    ;;
+  condensed)
+    exp="$(dirname "$0")/../../bringup/experiments/condensed_grid_4robots.yaml"
+    sed "s/^experiment:/experiment:\n  security: true\n  security_rtps_protection: NONE/; s/domain_base: .*/domain_base: $base/" \
+      "$exp" > "$tmp/e.yaml"
+    grep -q "domain_base: $base" "$tmp/e.yaml" || printf '  domain_base: %s\n' "$base" >> "$tmp/e.yaml"
+    if ! timeout 300 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2> "$tmp/stderr.txt"; then
+      echo "FAIL secured condensed run"; cat "$tmp/stderr.txt"; tail -n 5 "$tmp"/out/robot*/*.log; exit 1
+    fi
+    grep -q "rtps_protection_kind>NONE" "$tmp/out/security/governance.xml" || { echo "FAIL governance not NONE"; exit 1; }
+    python3 - "$tmp/out/report.json" << 'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+d = abs(r["cost_relative_difference"])
+print(f"secured condensed: cost {r['cost']:.12g}, in process {r['in_process_cost']:.12g}, relative difference {d:.2e}, "
+      f"{r['messages']} messages, largest {r['max_message_bytes']} bytes")
+assert r["security"] is True
+assert d < 1e-9, d
+assert all(p["exit_code"] == 0 for p in r["processes"]), r["processes"]
+PY
     ;;
   *)
     echo "unknown case $case_name"; exit 2 ;;

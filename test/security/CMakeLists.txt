@@ -6,7 +6,8 @@ add_executable(wire_capture wire_capture.cpp)
 target_link_libraries(wire_capture PRIVATE rendezvous_command_line nlohmann_json::nlohmann_json)
 
 # security_test(CASE DOMAIN_BASE): one security_test.sh case as a ctest (inside the private
-# network namespace, as every DDS test).
+# network namespace, as every DDS test). The intruders write in every partition, so their
+# domains (base, base + 1, base + 100, base + 101) must be no other test's: 100..106, 200..206.
 function(rendezvous_security_test test_case domain_base)
   add_test(NAME security_${test_case}
     COMMAND ${CMAKE_COMMAND} -E env RENDEZVOUS_BIN=$<TARGET_FILE:rendezvous>
@@ -20,8 +21,8 @@ function(rendezvous_security_test test_case domain_base)
     LABELS dds)
 endfunction()
 
-rendezvous_security_test(team 110)
-rendezvous_security_test(bad_files 115)
+rendezvous_security_test(team 104)
+rendezvous_security_test(bad_files 106)
 rendezvous_security_test(condensed 100)
 add_test(NAME security_probe_help COMMAND security_probe --help)
 set_tests_properties(security_probe_help PROPERTIES PASS_REGULAR_EXPRESSION "security_probe --domain")

@@ -65,6 +65,11 @@ experiment:
   domain_base: $base
   timeout_s: 240
   security: $secured
+radio:
+  # Links up after 3 s in every run: on an idle machine the team is done in about a second,
+  # before the intruder of the control run has matched its endpoints.
+  rendezvous:
+    - {start_s: 3, end_s: 1000000}
 optimizer:
   method: dgs
 YAML

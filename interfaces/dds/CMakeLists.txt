@@ -8,10 +8,15 @@ add_library(rendezvous_dds
   src/endpoints.cpp
   src/counting_transport.cpp
   src/fault_transport.cpp
+  src/security.cpp
 )
 target_include_directories(rendezvous_dds PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(rendezvous_dds PUBLIC rendezvous_interfaces PRIVATE fastrtps fastcdr)
+# OpenSSL (the library of Fast DDS's security plugins) checks the security files first, so that
+# an error names the file.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(rendezvous_dds PUBLIC rendezvous_interfaces PRIVATE fastrtps fastcdr
+  OpenSSL::Crypto)
 target_compile_definitions(rendezvous_dds PRIVATE
   RENDEZVOUS_QOS_SOURCE_FILE="${RENDEZVOUS_QOS_SOURCE_FILE}"
   RENDEZVOUS_QOS_INSTALL_FILE="${RENDEZVOUS_QOS_INSTALL_FILE}")
@@ -20,6 +25,8 @@ install(FILES "${RENDEZVOUS_QOS_SOURCE_FILE}" DESTINATION share/rendezvous/qos)
 
 if(BUILD_TESTING)
   rendezvous_add_test(dds_wrapper_test SOURCES test/wrapper_test.cpp
+    LIBS rendezvous_dds rendezvous_idl fastrtps GTest::gmock)
+  rendezvous_add_test(dds_security_test SOURCES test/security_test.cpp
     LIBS rendezvous_dds rendezvous_idl fastrtps GTest::gmock)
   rendezvous_add_test(dds_wire_count_test SOURCES test/wire_count_test.cpp
     LIBS rendezvous_dds rendezvous_idl GTest::gmock)

@@ -35,6 +35,7 @@ rendezvous_add_fuzzer(pyfg LIBS pyfg_player_core rendezvous_interfaces)
 rendezvous_add_fuzzer(params LIBS clock_core radio_core pyfg_player_core optimizer_core
   rendezvous_interfaces)
 rendezvous_add_fuzzer(experiment SOURCES ${PROJECT_SOURCE_DIR}/bringup/src/experiment.cpp
+  ${PROJECT_SOURCE_DIR}/bringup/src/netns_hosts.cpp
   INCLUDES ${PROJECT_SOURCE_DIR}/bringup/src LIBS optimizer_core rendezvous_interfaces)
 # The PCD reader and the catalogue are compiled here with the PCL libraries they use (cache
 # variables of components/objects), not the whole objects_core (registration, segmentation).

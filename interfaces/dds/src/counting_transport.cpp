@@ -4,8 +4,9 @@
 #include <fastdds/rtps/transport/TransportReceiverInterface.h>
 #include <fastrtps/utils/IPLocator.h>
 
-#include <fastdds/rtps/common/LocatorsIterator.hpp>
 #include <vector>
+
+#include "locator_list.h"
 
 namespace rendezvous::dds::detail {
 namespace {
@@ -14,25 +15,6 @@ namespace rtps = eprosima::fastdds::rtps;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::rtps::octet;
-
-// The destinations copied out of Fast DDS's iterators (which can only be walked once), to
-// count them and to hand the same list to the UDP transport below.
-class VectorLocators : public rtps::LocatorsIterator {
- public:
-  explicit VectorLocators(std::vector<Locator_t>::const_iterator it) : it_(it) {}
-  LocatorsIterator& operator++() override {
-    ++it_;
-    return *this;
-  }
-  bool operator==(const LocatorsIterator& other) const override {
-    return it_ == static_cast<const VectorLocators&>(other).it_;
-  }
-  bool operator!=(const LocatorsIterator& other) const override { return !(*this == other); }
-  const rtps::Locator& operator*() const override { return *it_; }
-
- private:
-  std::vector<Locator_t>::const_iterator it_;
-};
 
 class CountingTransport : public rtps::ChainingTransport {
  public:
@@ -47,9 +29,8 @@ class CountingTransport : public rtps::ChainingTransport {
   bool send(eprosima::fastrtps::rtps::SenderResource* low, const octet* buffer, uint32_t size,
             rtps::LocatorsIterator* begin, rtps::LocatorsIterator* end,
             const std::chrono::steady_clock::time_point& timeout) override {
-    std::vector<Locator_t> to;
-    for (; *begin != *end; ++*begin) to.push_back(**begin);
-    VectorLocators b(to.cbegin()), e(to.cend());
+    const std::vector<Locator_t> to = CopyLocators(begin, end);
+    LocatorListIterator b(to.cbegin()), e(to.cend());
     const bool ok = low->send(buffer, size, &b, &e, timeout);
     if (ok) {
       for (const Locator_t& l : to) {

@@ -4,10 +4,11 @@
 #include <fastdds/rtps/transport/TransportReceiverInterface.h>
 
 #include <chrono>
-#include <fastdds/rtps/common/LocatorsIterator.hpp>
 #include <optional>
 #include <thread>
 #include <vector>
+
+#include "locator_list.h"
 
 namespace rendezvous::dds::detail {
 namespace {
@@ -15,24 +16,6 @@ namespace {
 namespace rtps = eprosima::fastdds::rtps;
 using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::rtps::octet;
-
-// Destinations copied out of Fast DDS's one-pass iterators.
-class FaultLocators : public rtps::LocatorsIterator {
- public:
-  explicit FaultLocators(std::vector<Locator_t>::const_iterator it) : it_(it) {}
-  LocatorsIterator& operator++() override {
-    ++it_;
-    return *this;
-  }
-  bool operator==(const LocatorsIterator& other) const override {
-    return it_ == static_cast<const FaultLocators&>(other).it_;
-  }
-  bool operator!=(const LocatorsIterator& other) const override { return !(*this == other); }
-  const rtps::Locator& operator*() const override { return *it_; }
-
- private:
-  std::vector<Locator_t>::const_iterator it_;
-};
 
 struct Datagram {
   std::vector<octet> bytes;
@@ -51,8 +34,7 @@ class FaultTransport : public rtps::ChainingTransport {
   bool send(eprosima::fastrtps::rtps::SenderResource* low, const octet* buffer, uint32_t size,
             rtps::LocatorsIterator* begin, rtps::LocatorsIterator* end,
             const std::chrono::steady_clock::time_point& timeout) override {
-    Datagram now{std::vector<octet>(buffer, buffer + size), {}};
-    for (; *begin != *end; ++*begin) now.to.push_back(**begin);
+    Datagram now{std::vector<octet>(buffer, buffer + size), CopyLocators(begin, end)};
     const WireFaults& f = state_->faults;
     bool drop = false, twice = false;
     std::optional<Datagram> held_out;
@@ -97,7 +79,7 @@ class FaultTransport : public rtps::ChainingTransport {
  private:
   static bool Forward(eprosima::fastrtps::rtps::SenderResource* low, const Datagram& d,
                       const std::chrono::steady_clock::time_point& timeout) {
-    FaultLocators b(d.to.cbegin()), e(d.to.cend());
+    LocatorListIterator b(d.to.cbegin()), e(d.to.cend());
     return low->send(d.bytes.data(), static_cast<uint32_t>(d.bytes.size()), &b, &e, timeout);
   }
 

@@ -80,7 +80,9 @@ YAML
     bash "$certs" "$dir/out/security" 0 1 > "$dir/certs.log" || { echo "FAIL make_certificates"; cat "$dir/certs.log"; exit 1; }
     member_security=(--security "$dir/out/security")
   fi
+  # This run's domains only: other tests may run DGS teams on the same loopback meanwhile.
   "$capture" --report "$dir/capture.json" --ready "$dir/capture.ready" \
+    --domain "$base" --domain "$((base + 1))" --domain "$((base + 100))" --domain "$member_domain" \
     --marker sec_marker_dm2 --marker rt/rendezvous/dgs_iterate --marker rendezvous_robot \
     --marker-double "$marker_double" 2> "$dir/capture.log" &
   local capture_pid=$!

@@ -37,8 +37,10 @@ SIGINT/SIGTERM, then writes --report: datagrams, udp_payload_bytes (UDP payloads
 messages), rtps_datagrams (payloads that start with "RTPS") and, per --marker TEXT and
 --marker-double VALUE (its 8 little-endian bytes, as CDR writes a double on this host), the
 number of datagrams that contain it, and under "domains" the datagrams and payload bytes per DDS
-domain of the destination port (Fast DDS's default ports, 7400 + 250 * domain + offset). Each datagram counts once (the copy the kernel loops back
-in, not the outgoing one). Exit codes: 0 done, 1 socket error, 2 bad arguments.)";
+domain of the destination port (Fast DDS's default ports, 7400 + 250 * domain + offset). With
+--domain D (repeatable) only datagrams to those domains' ports count, so other tests' traffic on
+the same loopback is left out. Each datagram counts once (the copy the kernel loops back in, not
+the outgoing one). Exit codes: 0 done, 1 socket error, 2 bad arguments.)";
 
 struct Pattern {
   std::string name;
@@ -57,11 +59,13 @@ int main(int argc, char** argv) {
   std::string ready_file;
   std::vector<std::string> markers;
   std::vector<double> doubles;
+  std::vector<int> only_domains;
   app.add_option("--interface", interface, "network interface (default lo)");
   app.add_option("--report", report, "JSON report written at the end")->required();
   app.add_option("--ready", ready_file, "file created once the socket listens");
   app.add_option("--marker", markers, "a text to look for (repeatable)");
   app.add_option("--marker-double", doubles, "a double to look for (repeatable)");
+  app.add_option("--domain", only_domains, "count only datagrams to this DDS domain (repeatable)");
   if (const auto code = rendezvous::cli::Parse(app, argc, argv)) return *code;
 
   std::vector<Pattern> patterns;
@@ -126,8 +130,12 @@ int main(int argc, char** argv) {
     udphdr udp;
     std::memcpy(&udp, buffer.data() + eth + ip_len, sizeof udp);
     const int port = ntohs(udp.dest);
-    if (port >= 7400) {
-      auto& d = per_domain[(port - 7400) / 250];
+    const int domain = port >= 7400 ? (port - 7400) / 250 : -1;
+    if (!only_domains.empty() &&
+        std::find(only_domains.begin(), only_domains.end(), domain) == only_domains.end())
+      continue;
+    if (domain >= 0) {
+      auto& d = per_domain[domain];
       ++d.first;
       d.second += payload.size();
     }

@@ -178,11 +178,11 @@ std::shared_ptr<detail::WireCounter> CountWireBytes(fdds::DomainParticipantQos* 
   return counter;
 }
 
-// Drops the profile's shared-memory transport (it would carry samples around the faults) and
-// wraps each UDPv4 transport in a faulty one.
-std::shared_ptr<detail::FaultState> InjectWireFaults(fdds::DomainParticipantQos* qos,
-                                                     const WireFaults& faults,
-                                                     const std::string& where) {
+// Takes the shared-memory transports off `qos` (samples over them would bypass `what`) and
+// returns the remaining ones; throws ConfigError naming `field` when none is left.
+std::vector<std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface>>&
+DropSharedMemory(fdds::DomainParticipantQos* qos, const std::string& field,
+                 const std::string& what) {
   auto& transports = qos->transport().user_transports;
   transports.erase(
       std::remove_if(
@@ -192,9 +192,16 @@ std::shared_ptr<detail::FaultState> InjectWireFaults(fdds::DomainParticipantQos*
                        d.get()) != nullptr;
           }),
       transports.end());
-  if (transports.empty()) {
-    throw ConfigError(where + " userTransports", "wire_faults need a UDPv4 transport");
-  }
+  if (transports.empty()) throw ConfigError(field, what + " needs a UDPv4 transport");
+  return transports;
+}
+
+// Drops the profile's shared-memory transport (it would carry samples around the faults) and
+// wraps each UDPv4 transport in a faulty one.
+std::shared_ptr<detail::FaultState> InjectWireFaults(fdds::DomainParticipantQos* qos,
+                                                     const WireFaults& faults,
+                                                     const std::string& where) {
+  auto& transports = DropSharedMemory(qos, where + " userTransports", "wire_faults");
   auto state = std::make_shared<detail::FaultState>(faults);
   for (auto& descriptor : transports) {
     descriptor = std::make_shared<detail::FaultTransportDescriptor>(descriptor, state);
@@ -273,18 +280,8 @@ void UseNamespaceHost(fdds::DomainParticipantQos* qos, const ParticipantOptions&
   }
   in_addr own{};
   inet_pton(AF_INET, options.host_address.c_str(), &own);
-  auto& transports = qos->transport().user_transports;
-  transports.erase(
-      std::remove_if(
-          transports.begin(), transports.end(),
-          [](const auto& d) {
-            return dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
-                       d.get()) == nullptr;
-          }),
-      transports.end());
-  if (transports.empty()) {
-    throw ConfigError("host_address", "the participant profile has no UDPv4 transport");
-  }
+  // The profile holds SHM and UDPv4 only (CheckLocalhostOnly): what stays is UDPv4.
+  auto& transports = DropSharedMemory(qos, "host_address", "host_address");
   for (auto& d : transports) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(
         *static_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(d.get()));

@@ -225,6 +225,60 @@ assert d < 1e-6, d
 assert r["converged"] is True
 PY
     ;;
+  lost)
+    # Robot 2's optimizer is killed (SIGKILL) during the two stages and never returns
+    # (restarts 0): after lost_after_s of silence the others drop it, finish, and the report
+    # says which part of the map is missing; the survivors' map is near their own graph's
+    # optimum. Shares domains with `restart` (RESOURCE_LOCK).
+    cat > "$tmp/e.yaml" <<YAML
+experiment:
+  name: lost
+  dataset: grid
+  robots: 4
+  grid_side: 4
+  domain_base: 115
+  timeout_s: 200
+  lost_after_s: 6
+radio:
+  bytes_per_second: 20000
+optimizer:
+  method: dgs
+YAML
+    timeout 260 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2>&1 &
+    run_pid=$!
+    victim="rendezvous_container --robot 2 --domain 117 --components optimizer"
+    killed=0
+    for _ in $(seq 3000); do
+      size=$(stat -c %s "$tmp/out/robot2/journal.bin" 2>/dev/null || echo 0)
+      if [ "$size" -gt 2000 ]; then pkill -KILL -f "$victim" && killed=1; break; fi
+      kill -0 $run_pid 2>/dev/null || break
+      sleep 0.02
+    done
+    wait $run_pid; rc=$?
+    [ $killed -eq 1 ] || { echo "FAIL the run ended before robot 2 was killed"; cat "$tmp/stdout.txt"; exit 1; }
+    [ $rc -eq 0 ] || { echo "FAIL run without robot 2 exited $rc"; cat "$tmp/stdout.txt"; tail -n 5 "$tmp"/out/robot*/optimizer.log; exit 1; }
+    grep -h "robot 2 lost" "$tmp/stdout.txt" || { echo "FAIL no missing-part line"; cat "$tmp/stdout.txt"; exit 1; }
+    python3 - "$tmp/out" <<'PY'
+import json, sys
+out = sys.argv[1]
+r = json.load(open(out + "/report.json"))
+print(f"lost {r['lost_robots']}; missing {r['missing']}; survivors cost {r['survivors_cost']:.6g}, "
+      f"optimum {r['survivors_optimum_cost']:.6g}, gap {r['survivors_cost_relative_gap']:.3e}; "
+      f"ate {r['ate_m']}")
+assert r["lost_robots"] == [2], r["lost_robots"]
+assert r["complete"] is False
+m = r["missing"][0]
+assert m["robot"] == 2 and m["poses"] == 64 and m["inter_robot_edges"] > 0, m
+assert r["survivors_poses"] == 192, r["survivors_poses"]
+for k in ("robot0", "robot1", "robot3"):
+    assert r["robot_results"][k]["lost_robots"] == [2], (k, r["robot_results"][k])
+assert "robot2" not in r["robot_results"]
+assert r["survivors_cost_relative_gap"] < 0.05, r["survivors_cost_relative_gap"]
+assert set(r["ate_m"].keys()) == {"robot0", "robot1", "robot3"}, r["ate_m"]
+n = sum(1 for line in open(out + "/result.g2o") if line.startswith("VERTEX_SE3"))
+assert n == 192, n
+PY
+    ;;
   hosts)
     # Several hosts for real: each robot in its own network namespace, joined by veth links
     # through a bridge and shaped (2 Mbit/s, 1 % loss; netem, or tbf and nftables on a kernel
@@ -353,6 +407,12 @@ PY
     printf 'experiment:\n  name: x\nradio:\n  bandwidth: 3\n' > "$tmp/bad2.yaml"
     "$bin" run "$tmp/bad2.yaml" --out "$tmp/out" 2> "$tmp/err2.txt"; rc=$?
     [ $rc -eq 2 ] && grep -q "radio.bandwidth" "$tmp/err2.txt" || { echo "FAIL unknown key:"; cat "$tmp/err2.txt"; exit 1; }
+    printf 'experiment:\n  name: x\n  lost_after_s: -1\n' > "$tmp/bad3.yaml"
+    "$bin" run "$tmp/bad3.yaml" --out "$tmp/out" 2> "$tmp/err3.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "bad3.yaml:3" "$tmp/err3.txt" && grep -q "experiment.lost_after_s" "$tmp/err3.txt" || { echo "FAIL lost_after_s:"; cat "$tmp/err3.txt"; exit 1; }
+    printf 'experiment:\n  name: x\n  lost_after_s: 5\noptimizer:\n  method: condensed\n' > "$tmp/bad4.yaml"
+    "$bin" run "$tmp/bad4.yaml" --out "$tmp/out" 2> "$tmp/err4.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "experiment.lost_after_s" "$tmp/err4.txt" || { echo "FAIL lost_after_s with condensed:"; cat "$tmp/err4.txt"; exit 1; }
     echo "ok: malformed experiment files name the field"
     ;;
   crash)

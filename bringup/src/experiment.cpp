@@ -1,5 +1,7 @@
 #include "experiment.h"
 
+#include <cmath>
+
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/robust.h"
 
@@ -21,7 +23,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   ExperimentConfig c;
   const ParamNode e = root.Section("experiment");
   e.RequireOnlyKeys({"name", "dataset", "robots", "grid_side", "seed", "domain_base", "timeout_s",
-                     "restarts", "security", "security_rtps_protection"});
+                     "restarts", "lost_after_s", "security", "security_rtps_protection"});
   c.name = e.GetString("name", c.name);
   c.dataset = e.GetString("dataset", c.dataset);
   c.robots = static_cast<int>(e.GetInt("robots", c.robots));
@@ -32,6 +34,9 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   c.restarts = static_cast<int>(e.GetInt("restarts", c.restarts));
   if (c.restarts < 0 || c.restarts > 100)
     throw ConfigError(e.Where("restarts"), "must be in [0, 100]");
+  c.lost_after_s = e.GetDouble("lost_after_s", c.lost_after_s);
+  if (!(c.lost_after_s >= 0) || !std::isfinite(c.lost_after_s))
+    throw ConfigError(e.Where("lost_after_s"), "must be >= 0 seconds (0: never)");
   c.security = e.GetBool("security", c.security);
   c.security_rtps_protection = e.GetString("security_rtps_protection", c.security_rtps_protection);
   if (c.security_rtps_protection != "ENCRYPT" && c.security_rtps_protection != "SIGN" &&

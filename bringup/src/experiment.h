@@ -30,6 +30,11 @@ struct ExperimentConfig {
   /// Graph teams: a robot's optimizer process killed by a signal is started again, at most this
   /// many times, and resumes from its journal (DgsJournal); 0: a crash fails the run.
   int restarts = 0;
+  /// Graph teams (dgs, dgs-refine): a robot whose optimizer died (killed, no restart left) and
+  /// sent nothing for this long is lost; the others finish without it (DgsComponentParams::
+  /// lost_after_s) and report.json says which parts of the map are missing (`lost_robots`,
+  /// `missing`). Wall-clock seconds; 0 (default): a robot that dies fails the run.
+  double lost_after_s = 0.0;
   /// experiment.security: DDS Security on every participant (Fast DDS's builtin.PKI-DH,
   /// builtin.Access-Permissions, builtin.AES-GCM-GMAC), certificates made in OUT/security by
   /// bringup/scripts/make_certificates.sh. Default false.

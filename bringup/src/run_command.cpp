@@ -13,6 +13,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -27,6 +28,7 @@
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/graph_io.h"
 #include "rendezvous/interfaces/json.h"
+#include "rendezvous/optimizer/centralized_solver.h"
 #include "rendezvous/optimizer/condensed_team.h"
 #include "rendezvous/optimizer/dgs.h"
 #include "rendezvous/optimizer/dgs_node.h"
@@ -35,6 +37,7 @@
 #include "rendezvous/simulator/grid_world.h"
 #include "rgbd_experiment.h"
 #include "team_run.h"
+#include "team_solve.h"
 
 namespace rendezvous::cli {
 namespace {
@@ -68,6 +71,60 @@ std::string ResolveDataset(const std::string& dataset) {
                     "'" + dataset + "' is neither a path nor under " + DataRoot());
 }
 
+// experiment.lost_after_s: the team finished without the robots in run.lost. Their parts of the
+// map are missing (report `lost_robots`, `missing`); the survivors' graph (their poses and the
+// edges between them) is scored against its own optimum, solved in process from the chordal
+// initialisation (null when losing them split the survivors apart), and written as result.g2o.
+int WriteWithoutLost(const PoseGraph& graph, const std::vector<Pose3>& truth,
+                     const ExperimentConfig& cfg, const TeamRun& run, const std::string& out) {
+  std::set<uint32_t> alive;
+  for (uint32_t id : graph.RobotIds()) alive.insert(id);
+  for (uint32_t id : run.lost) alive.erase(id);
+  PoseGraph sub = Subgraph(graph, alive, /*inter_robot=*/true);
+  std::vector<Pose3> poses, sub_truth;
+  for (size_t v = 0; v < sub.NumVariables(); ++v) {
+    const size_t g = graph.IndexOf(sub.KeyAt(v));
+    poses.push_back(run.poses[g]);
+    if (!truth.empty()) sub_truth.push_back(truth[g]);
+  }
+  Json report = run.report;
+  report["robust"] = cfg.robust;
+  report["complete"] = false;
+  report["converged"] = true;  // the survivors finished their stages
+  const double cost = optimizer::ChordalCost(sub, poses);
+  report["survivors_cost"] = cost;
+  report["survivors_poses"] = sub.NumVariables();
+  report["survivors_edges"] = sub.NumFactors();
+  Json optimum = nullptr, gap = nullptr;
+  try {
+    std::vector<Pose3> best = optimizer::ChordalInitialization(sub);
+    optimizer::SolveCentralized(sub, &best);
+    const double c = optimizer::ChordalCost(sub, best);
+    optimum = c;
+    gap = (cost - c) / std::max(c, 1e-300);
+  } catch (const ProblemError&) {  // disconnected without the lost robots
+  }
+  report["survivors_optimum_cost"] = optimum;
+  report["survivors_cost_relative_gap"] = gap;
+  if (!sub_truth.empty()) AddGroundTruthErrors(sub, poses, sub_truth, &report);
+  sub.SetEstimates(poses);
+  WriteG2o(sub, out + "/result.g2o", G2oKeyFormat::kGtsamSymbol);
+  WriteJsonFile(report, out + "/report.json");
+  PrintSummary(report, std::cout);
+  for (const auto& m : report["missing"]) {
+    std::printf("robot %u lost: its %zu poses (%s .. %s) and %zu inter-robot edges are missing\n",
+                m["robot"].get<uint32_t>(), m["poses"].get<size_t>(),
+                m["first_pose"].get<std::string>().c_str(),
+                m["last_pose"].get<std::string>().c_str(), m["inter_robot_edges"].get<size_t>());
+  }
+  std::printf("survivors: cost %.10g, their graph's optimum %s (relative gap %s)\n", cost,
+              optimum.is_null() ? "n/a" : std::to_string(optimum.get<double>()).c_str(),
+              gap.is_null() ? "n/a" : std::to_string(gap.get<double>()).c_str());
+  std::printf("results in %s/ (report.json, result.g2o without the lost robots, robotK/)\n",
+              out.c_str());
+  return 0;
+}
+
 int Run(const RunArgs& args) {
   try {
     ExperimentConfig cfg = ExperimentConfig::Load(args.experiment);
@@ -87,6 +144,11 @@ int Run(const RunArgs& args) {
       throw ConfigError(cfg.robust_where,
                         "outlier rejection is wired into pose-graph experiments only (dataset "
                         "grid or a graph file/folder), not yet into object, RGB-D or PyFG ones");
+    }
+    if (cfg.lost_after_s > 0 && !pose_graph_experiment) {
+      throw ConfigError("experiment.lost_after_s",
+                        "a robot lost for good is handled in pose-graph experiments only (dataset "
+                        "grid or a graph file/folder), not yet in object, RGB-D or PyFG missions");
     }
     if (cfg.hosts.netns() && !pose_graph_experiment) {
       throw ConfigError("hosts.mode",
@@ -148,6 +210,7 @@ int Run(const RunArgs& args) {
       std::fprintf(stderr, "[run] failed: %s\n", run.failure.c_str());
       return 1;
     }
+    if (!run.lost.empty()) return WriteWithoutLost(graph, truth, cfg, run, out);
     const std::vector<Pose3>& poses = run.poses;
     Json report = run.report;
     const double cost = optimizer::ChordalCost(graph, poses);

@@ -42,11 +42,20 @@ struct Robot {
   int domain;
   std::string dir;
   ChildProcess container, radio;
-  int restarts = 0;  // of the container (ExperimentConfig::restarts)
+  int restarts = 0;   // of the container (ExperimentConfig::restarts)
+  bool lost = false;  // died for good (ExperimentConfig::lost_after_s): the team goes on
 };
 
 // Killed by a signal (exit code 128 + signal), not an error exit of its own.
 bool KilledBySignal(const ChildProcess& c) { return c.exit_code > 128; }
+
+// One of a lost robot's processes (Robot::lost): its exit is not a failure of the run.
+bool LostProcess(const std::vector<Robot>& robots, const ChildProcess* c) {
+  for (const auto& r : robots) {
+    if (r.lost && (c == &r.container || c == &r.radio)) return true;
+  }
+  return false;
+}
 
 }  // namespace
 
@@ -65,6 +74,36 @@ void InstallInterruptHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+void AddLostRobots(const PoseGraph& graph, const std::vector<uint32_t>& lost, Json* report) {
+  Json missing = Json::array();
+  for (uint32_t id : lost) {
+    Json m;
+    m["robot"] = id;
+    size_t poses = 0;
+    std::string first, last;
+    for (size_t v = 0; v < graph.NumVariables(); ++v) {
+      if (graph.KeyAt(v).robot_id != id) continue;
+      if (poses++ == 0) first = graph.KeyAt(v).ToString();
+      last = graph.KeyAt(v).ToString();
+    }
+    m["poses"] = poses;
+    m["first_pose"] = first;
+    m["last_pose"] = last;
+    size_t edges = 0;
+    std::set<uint32_t> joined;
+    for (const auto& f : graph.factors()) {
+      if (!f.IsInterRobot() || (f.from.robot_id != id && f.to.robot_id != id)) continue;
+      ++edges;
+      joined.insert(f.from.robot_id == id ? f.to.robot_id : f.from.robot_id);
+    }
+    m["inter_robot_edges"] = edges;
+    m["joined_robots"] = std::vector<uint32_t>(joined.begin(), joined.end());
+    missing.push_back(std::move(m));
+  }
+  (*report)["lost_robots"] = lost;
+  (*report)["missing"] = std::move(missing);
+}
+
 TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, const std::string& out,
                        const std::string& session, bool verbose) {
   TeamRun result;
@@ -75,6 +114,8 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   result.order = order;
   const int team_domain = cfg.domain_base + 100;
   const bool condensed = cfg.method == "condensed";
+  if (condensed && cfg.lost_after_s > 0)
+    throw ConfigError("experiment.lost_after_s", "is for dgs and dgs-refine, not condensed");
   // Who sends iterates to whom: robots that share an inter-robot factor (the radios give each
   // such link its own partition, see RadioParams::neighbours).
   std::map<uint32_t, std::set<uint32_t>> neighbours;
@@ -117,6 +158,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
         << "\n  order: " << YamlList(order) << "\n"
         << optimizer::DgsParamsYaml(cfg.dgs, "  ") << "  resend_period_ms: " << ResendPeriodMs(cfg)
         << "\n  journal: " << journal << "\n";
+      if (cfg.lost_after_s > 0) p << "  lost_after_s: " << cfg.lost_after_s << "\n";
     }
     p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
@@ -165,10 +207,28 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   std::string failure;
   auto last_progress = t0;
   while (true) {
+    for (auto& r : robots) {
+      // experiment.lost_after_s: a robot whose optimizer (or radio) was killed and will not be
+      // started again is lost; its other process goes too, the rest of the team finishes.
+      if (r.lost || cfg.lost_after_s <= 0 || condensed) continue;
+      const bool optimizer_gone =
+          !Poll(&r.container) && KilledBySignal(r.container) && r.restarts >= cfg.restarts;
+      const bool radio_gone = !Poll(&r.radio) && KilledBySignal(r.radio);
+      if (!optimizer_gone && !radio_gone) continue;
+      r.lost = true;
+      std::fprintf(stderr,
+                   "[run] robot %u: its %s was killed and will not return; the team goes on "
+                   "without it (lost_after_s %.1f)\n",
+                   r.id, optimizer_gone ? "optimizer" : "radio", cfg.lost_after_s);
+      Stop(&r.container, std::chrono::milliseconds(1000));
+      Stop(&r.radio, std::chrono::milliseconds(1000));
+      result.lost.push_back(r.id);
+    }
     size_t done = 0;
-    for (auto& r : robots) done += std::filesystem::exists(r.dir + "/result.json");
+    for (auto& r : robots) done += r.lost || std::filesystem::exists(r.dir + "/result.json");
     for (auto& r : robots) {
       ChildProcess* c = &r.container;
+      if (r.lost) continue;
       // A killed optimizer comes back and resumes from its journal (experiment.restarts).
       if (!condensed && !Poll(c) && KilledBySignal(*c) && r.restarts < cfg.restarts) {
         ++r.restarts;
@@ -179,6 +239,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
       }
     }
     for (auto* c : all) {
+      if (LostProcess(robots, c)) continue;
       if (!Poll(c) && c->exit_code != 0 && failure.empty()) {
         failure = c->name + " exited with code " + std::to_string(c->exit_code) + " (see its log " +
                   c->log_path + ")";
@@ -214,8 +275,12 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     return result;
   }
 
-  // Merge the robots' results.
+  // Merge the robots' results (a lost robot's poses stay at the graph's initial estimates).
   std::vector<Pose3> poses(graph.NumVariables());
+  const std::set<uint32_t> lost(result.lost.begin(), result.lost.end());
+  for (size_t v = 0; v < graph.NumVariables(); ++v) {
+    if (lost.count(graph.KeyAt(v).robot_id)) poses[v] = graph.Estimate(v);
+  }
   Json& report = result.report;
   report["method"] = cfg.method;
   report["experiment"] = cfg.name;
@@ -229,6 +294,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
   uint64_t messages = 0, bytes = 0, max_message = 0;
   std::map<uint32_t, optimizer::RobotSolution> solutions;  // condensed
   for (auto& r : robots) {
+    if (r.lost) continue;  // nothing of it: AddLostRobots says what is missing
     if (condensed) {
       const PoseGraph solved = ReadG2o(r.dir + "/result.g2o", {G2oKeyFormat::kGtsamSymbol, r.id});
       solutions[r.id] = {solved, solved.estimates()};
@@ -285,6 +351,7 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     report["max_message_bytes"] = max_message;
   }
   report["robot_results"] = std::move(per_robot);
+  if (!result.lost.empty()) AddLostRobots(graph, result.lost, &report);
   report["wall_time_s"] = wall;
   report["startup_time_s"] = startup_s;
   Json iterations;

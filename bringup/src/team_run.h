@@ -25,8 +25,16 @@ struct TeamRun {
   std::string failure;          ///< empty when every robot finished
   std::vector<Pose3> poses;     ///< the team's estimate, indexed as the graph's variables
   std::vector<uint32_t> order;  ///< the Gauss-Seidel order used
+  /// Robots lost for good (ExperimentConfig::lost_after_s): `poses` holds the graph's initial
+  /// estimates for theirs; report.json `lost_robots` and `missing` describe them.
+  std::vector<uint32_t> lost;
   Json report;  ///< robot_results, iterations, messages, bytes_sent, processes, links, times
 };
+
+/// report `lost_robots` (ids) and `missing`: per lost robot its poses (count, first and last
+/// key), its inter-robot edges and the robots they join, i.e. the parts of the map the team's
+/// result does not have.
+void AddLostRobots(const PoseGraph& graph, const std::vector<uint32_t>& lost, Json* report);
 
 /// Writes DIR/robotK/{graph.g2o, params.yaml} for every robot of `graph` (>= 2 robots, one
 /// connected team), starts the processes, waits, stops them and merges their results.

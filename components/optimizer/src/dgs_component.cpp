@@ -4,8 +4,10 @@
 #include <rendezvous/msg/solverPubSubTypes.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
@@ -32,13 +34,15 @@ bool DgsComponentParams::IsValid(std::string* why) const {
   if (team.empty()) return fail("team is required");
   if (resend_period_ms < 1) return fail("resend_period_ms must be >= 1");
   if (!(linger_s >= 0)) return fail("linger_s must be >= 0");
+  if (!(lost_after_s >= 0) || !std::isfinite(lost_after_s))
+    return fail("lost_after_s must be >= 0 (0: never)");
   return dgs.IsValid(why);
 }
 
 DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
   std::set<std::string> keys = DgsParamKeys();
   keys.insert({"graph", "team", "anchor_robot", "anchor_index", "order", "resend_period_ms",
-               "linger_s", "journal"});
+               "linger_s", "journal", "lost_after_s"});
   n.RequireOnlyKeys(keys);
   DgsComponentParams p;
   p.dgs = ReadDgsParams(n);
@@ -54,6 +58,7 @@ DgsComponentParams DgsComponentParams::FromParams(const ParamNode& n) {
   p.resend_period_ms = static_cast<int>(n.GetInt("resend_period_ms", p.resend_period_ms));
   p.linger_s = n.GetDouble("linger_s", p.linger_s);
   p.journal = n.GetString("journal", p.journal);
+  p.lost_after_s = n.GetDouble("lost_after_s", p.lost_after_s);
   std::string why;
   if (!p.IsValid(&why)) throw ConfigError(n.Where(), why);
   return p;
@@ -92,6 +97,7 @@ class DgsComponent : public Component {
     double change;
   };
   std::vector<Round> convergence;  // this robot's change (max |dy|) after each of its rounds
+  std::map<uint32_t, Clock::time_point> last_heard;  // per other robot: its latest sample
 
   explicit DgsComponent(const ComponentOptions& o)
       : robot(o.robot_id),
@@ -122,6 +128,9 @@ class DgsComponent : public Component {
           if (wake) wake();
         }) {
     resend_ms = params.resend_period_ms;
+    for (uint32_t r : params.team) {
+      if (r != robot) last_heard[r] = start;
+    }
     if (!params.journal.empty()) Resume();
   }
 
@@ -162,6 +171,9 @@ class DgsComponent : public Component {
       its.swap(iterates_in);
       sts.swap(statuses_in);
     }
+    const auto heard = Clock::now();
+    for (const auto& s : its) last_heard[s.robot_id()] = heard;
+    for (const auto& s : sts) last_heard[s.robot_id()] = heard;
     for (const auto& s : its) {
       SeparatorMessage m;
       try {
@@ -190,7 +202,12 @@ class DgsComponent : public Component {
       Publish(resumed);
       resumed = {};
     }
-    const DgsOutbox box = node->Step();
+    DgsOutbox box = node->Step();
+    if (params.lost_after_s > 0 && DropSilentRobots()) {
+      const DgsOutbox more = node->Step();
+      box.iterates.insert(box.iterates.end(), more.iterates.begin(), more.iterates.end());
+      box.statuses.insert(box.statuses.end(), more.statuses.begin(), more.statuses.end());
+    }
     for (const auto& st : box.statuses) convergence.push_back({st.stage, st.round, st.change});
     const auto now = Clock::now();
     if (!box.empty()) {  // progress: a round was done
@@ -203,10 +220,37 @@ class DgsComponent : public Component {
       // that a slow (flow-controlled) link is not flooded with copies.
       Publish(node->Republish());
       last_activity = now;
-      resend_ms = std::min(resend_ms * 2, 10000);
+      resend_ms = std::min(resend_ms * 2, MaxResendMs());
       ++republished;
     }
     if (node->done() && !written) WriteResults();
+  }
+
+  // Republishing backs off to 10 s, or to a quarter of lost_after_s, so that a live robot that
+  // waits is never silent long enough to be taken for lost.
+  int MaxResendMs() const {
+    if (params.lost_after_s <= 0) return 10000;
+    return std::max(params.resend_period_ms,
+                    std::min(10000, static_cast<int>(params.lost_after_s * 1000.0 / 4.0)));
+  }
+
+  // params.lost_after_s: robots the node waits for that have been silent that long.
+  bool DropSilentRobots() {
+    if (node->done()) return false;
+    const auto now = Clock::now();
+    bool dropped = false;
+    for (const auto& [r, t] : last_heard) {
+      if (!node->WaitsFor(r)) continue;
+      const double silent = std::chrono::duration<double>(now - t).count();
+      if (silent <= params.lost_after_s) continue;
+      node->DropRobot(r);
+      dropped = true;
+      std::fprintf(stderr,
+                   "[optimizer %u] robot %u sent nothing for %.1f s (lost_after_s %.1f): lost, "
+                   "the team goes on without it\n",
+                   robot, r, silent, params.lost_after_s);
+    }
+    return dropped;
   }
 
   void WriteResults() {
@@ -230,6 +274,8 @@ class DgsComponent : public Component {
     r["bytes_sent"] = iterate_writer.bytes_sent() + status_writer.bytes_sent();
     r["rejected_samples"] = rejected;
     r["republished"] = republished;
+    r["lost_robots"] = node->lost_robots();
+    r["refined"] = node->refined();
     if (resumed_iterates + resumed_statuses > 0) {
       Json j;
       j["iterates"] = resumed_iterates;

@@ -99,6 +99,7 @@ bool DgsNode::ReadyForRound() const {
   }
   const size_t me = Position(order_, robot_);
   for (uint32_t n : agent_->neighbours()) {
+    if (Lost(n)) continue;
     const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
     const uint32_t need = before ? next : round_;
     if (need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, n)))
@@ -162,11 +163,13 @@ DgsOutbox DgsNode::Step() {
       // The stage's last values of every neighbour must be in before projecting/retracting.
       bool have_all = true;
       for (uint32_t n : agent_->neighbours()) {
-        have_all = have_all && iterates_.count(std::make_tuple(stage_, round_, n));
+        have_all = have_all && (Lost(n) || iterates_.count(std::make_tuple(stage_, round_, n)));
       }
       if (!have_all) break;
-      for (uint32_t n : agent_->neighbours())
-        agent_->Receive(iterates_.at(std::make_tuple(stage_, round_, n)));
+      for (uint32_t n : agent_->neighbours()) {
+        auto it = iterates_.find(std::make_tuple(stage_, round_, n));
+        if (it != iterates_.end()) agent_->Receive(it->second);  // a lost one's: its last
+      }
       agent_->FinishStage();
       // Forget the finished stage's (or pass's) messages; a faster neighbour's messages of the
       // next pass (later rounds of the same stage) stay.
@@ -190,7 +193,9 @@ DgsOutbox DgsNode::Step() {
         agent_->StartPoseStage(/*first_pass=*/false);
         continue;
       }
-      stage_ = stage_ == 0 && params_.pose_passes > 0 ? 1 : params_.refine ? kRefine : kDone;
+      // The refinement's sums need every robot: without a lost one it is skipped.
+      const bool refine = params_.refine && lost_.empty();
+      stage_ = stage_ == 0 && params_.pose_passes > 0 ? 1 : refine ? kRefine : kDone;
       if (stage_ == 1) StartStage();
       if (stage_ == kRefine) append(refine_->Start());
       continue;
@@ -218,6 +223,7 @@ std::string DgsNode::WaitingFor() const {
   const size_t me = Position(order_, robot_);
   const bool finishing = StageFinished();
   for (uint32_t n : agent_->neighbours()) {
+    if (Lost(n)) continue;
     const bool before = params_.order == DgsOrder::kGaussSeidel && Position(order_, n) < me;
     const uint32_t need = finishing ? round_ : (before ? round_ + 1 : round_);
     if (need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, n))) {
@@ -242,6 +248,31 @@ DgsOutbox DgsNode::Republish() const {
     out.statuses.insert(out.statuses.end(), box.statuses.begin(), box.statuses.end());
   }
   return out;
+}
+
+void DgsNode::DropRobot(uint32_t lost) {
+  if (lost == robot_ || Lost(lost)) return;
+  auto it = std::find(team_.begin(), team_.end(), lost);
+  if (it == team_.end()) return;
+  team_.erase(it);
+  lost_.insert(lost);
+  if (stage_ == kRefine) {
+    refine_->Abandon();
+    stage_ = kDone;
+  }
+}
+
+bool DgsNode::WaitsFor(uint32_t robot) const {
+  if (stage_ == kDone || Lost(robot) || robot == robot_) return false;
+  if (stage_ == kRefine) return true;  // its exchanges involve the whole team
+  if (round_ > pass_start_round_ && !statuses_.count(std::make_tuple(stage_, round_, robot)))
+    return true;
+  const auto& nb = agent_->neighbours();
+  if (std::find(nb.begin(), nb.end(), robot) == nb.end()) return false;
+  const bool before =
+      params_.order == DgsOrder::kGaussSeidel && Position(order_, robot) < Position(order_, robot_);
+  const uint32_t need = StageFinished() ? round_ : (before ? round_ + 1 : round_);
+  return need > pass_start_round_ && !iterates_.count(std::make_tuple(stage_, need, robot));
 }
 
 int DgsNode::refine_steps() const { return refine_->steps(); }

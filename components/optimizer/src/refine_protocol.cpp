@@ -172,6 +172,13 @@ void RefineProtocol::Finish(bool refined) {
   phase_ = Phase::kDone;
 }
 
+void RefineProtocol::Abandon() {
+  if (phase_ == Phase::kDone) return;
+  // After kFinal the own poses hold the step (FinishStage); its team cost is summed in kCost.
+  if (phase_ == Phase::kCost) agent_->RevertStep();
+  Finish(false);
+}
+
 void RefineProtocol::Advance(DgsOutbox* out) {
   switch (phase_) {
     case Phase::kWarm: {

@@ -51,6 +51,9 @@ class RefineProtocol {
   int warm_waves() const { return waves_; }
   /// Does every exchange it can; returns what to send.
   DgsOutbox Step();
+  /// Ends the refinement at the last accepted step (a robot of the team is lost): a step whose
+  /// team cost was not yet known is reverted. refined() is false afterwards.
+  void Abandon();
   /// The last two exchanges' messages again (for lossy links).
   DgsOutbox Republish() const;
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <queue>
 #include <random>
 
@@ -32,9 +33,17 @@ struct Envelope {
   bool operator>(const Envelope& o) const { return time != o.time ? time > o.time : seq > o.seq; }
 };
 
-// Runs the nodes until all are done; returns the team estimate indexed like `graph`.
+// A robot that dies at tick `at` and never returns; the others drop it `after` ticks later.
+struct Death {
+  uint32_t robot = 0;
+  int at = -1;  // < 0: nobody dies
+  int after = 50;
+};
+
+// Runs the nodes until all (living) are done; returns the team estimate indexed like `graph`.
 std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const Network& net,
-                           unsigned seed, int* ticks_out = nullptr) {
+                           unsigned seed, int* ticks_out = nullptr, const Death& death = {},
+                           std::map<uint32_t, std::unique_ptr<DgsNode>>* nodes_out = nullptr) {
   const auto team = graph.RobotIds();
   const Key anchor = TeamAnchor(graph);
   DgsParams params = base;
@@ -80,9 +89,12 @@ std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const 
   };
   for (auto& [r, n] : nodes) post(n->Step());
   int ticks = 0;
+  auto dead = [&](uint32_t r, int tick) {
+    return death.at >= 0 && r == death.robot && tick >= death.at;
+  };
   auto all_done = [&] {
     for (auto& [r, n] : nodes)
-      if (!n->done()) return false;
+      if (!n->done() && !dead(r, ticks)) return false;
     return true;
   };
   while (!all_done() && ticks < 200000) {
@@ -92,6 +104,7 @@ std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const 
     while (!queue.empty() && queue.top().time <= now) {
       Envelope e = queue.top();
       queue.pop();
+      if (dead(e.to, ticks)) continue;
       if (e.is_status)
         nodes[e.to]->Receive(e.status);
       else
@@ -99,21 +112,27 @@ std::vector<Pose3> RunTeam(const PoseGraph& graph, const DgsParams& base, const 
     }
     bool progressed = false;
     for (auto& [r, n] : nodes) {
+      if (dead(r, ticks)) continue;
+      if (death.at >= 0 && ticks == death.at + death.after) n->DropRobot(death.robot);
       DgsOutbox box = n->Step();
       progressed = progressed || !box.empty();
       post(box);
     }
     // A lossy link: when nothing moves and nothing is in flight, everyone resends.
     if (!progressed && queue.empty()) {
-      for (auto& [r, n] : nodes) post(n->Republish());
+      for (auto& [r, n] : nodes) {
+        if (!dead(r, ticks)) post(n->Republish());
+      }
     }
   }
   if (ticks_out) *ticks_out = ticks;
   EXPECT_TRUE(all_done()) << "team did not finish";
   std::vector<Pose3> poses(graph.NumVariables());
   for (auto& [r, n] : nodes) {
+    if (dead(r, ticks)) continue;
     for (const auto& [k, p] : n->Estimate()) poses[graph.IndexOf(k)] = p;
   }
+  if (nodes_out) *nodes_out = std::move(nodes);
   return poses;
 }
 
@@ -167,6 +186,78 @@ TEST(DgsNode, SixteenRobotSetOverLossyNetworkMatchesInProcess) {
   const std::string rel = "multi_robot/distributed_mapper/example_16robots";
   RENDEZVOUS_REQUIRE_DATA(rel);
   ExpectSameAsInProcess(LoadGraph(DataPath(rel)), DgsParams(), Network{0.15, 0.2, 4.0});
+}
+
+// The survivors' poses, their graph (their poses, the edges between them) and its optimum.
+struct Survivors {
+  PoseGraph graph;
+  std::vector<Pose3> poses;
+  double optimum = 0.0;
+};
+Survivors SurvivorsOf(const PoseGraph& g, const std::vector<Pose3>& team, uint32_t lost) {
+  Survivors s;
+  for (size_t v = 0; v < g.NumVariables(); ++v) {
+    if (g.KeyAt(v).robot_id == lost) continue;
+    s.graph.AddVariable(g.KeyAt(v), g.Estimate(v));
+    s.poses.push_back(team[v]);
+  }
+  for (const auto& f : g.factors()) {
+    if (f.from.robot_id != lost && f.to.robot_id != lost) s.graph.AddFactor(f);
+  }
+  std::vector<Pose3> best;
+  RunDistributedGaussSeidel(s.graph, DgsParams(), &best);
+  s.optimum = ChordalCost(s.graph, best);
+  return s;
+}
+
+// A robot dies in the rotation stage and never returns: without DropRobot the others would wait
+// for its next status for ever; with it they finish, and the survivors' map is near their own
+// graph's optimum (the lost robot's separators stay at their last values).
+TEST(DgsNode, TeamFinishesWithoutARobotThatNeverReturns) {
+  const PoseGraph g = simulator::GridGraph(4, 3, 5);
+  std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
+  Death death;
+  death.robot = 2;
+  death.at = 6;
+  int ticks = 0;
+  const auto poses = RunTeam(g, DgsParams(), Network{}, 11, &ticks, death, &nodes);
+  for (auto& [r, n] : nodes) {
+    if (r == death.robot) {
+      EXPECT_FALSE(n->done());
+      continue;
+    }
+    EXPECT_TRUE(n->done()) << "robot " << r;
+    EXPECT_EQ(n->lost_robots(), std::vector<uint32_t>{death.robot});
+  }
+  const Survivors s = SurvivorsOf(g, poses, death.robot);
+  const double cost = ChordalCost(s.graph, s.poses);
+  EXPECT_TRUE(std::isfinite(cost));
+  EXPECT_LT(cost, 1.5 * s.optimum + 1e-6) << "optimum " << s.optimum;
+}
+
+// Lost during the refinement: it ends at the last accepted step, not refined.
+TEST(DgsNode, RefinementEndsWithoutALostRobot) {
+  const PoseGraph g = simulator::GridGraph(3, 3, 5);
+  DgsParams p;
+  p.refine = true;
+  // Where the refinement starts: the ticks of a full run's two stages.
+  std::map<uint32_t, std::unique_ptr<DgsNode>> full;
+  int total = 0;
+  RunTeam(g, p, Network{}, 11, &total, {}, &full);
+  ASSERT_GT(full.begin()->second->refine_exchanges(), 4);
+  Death death;
+  death.robot = 1;
+  death.at = total - 3;  // inside the refinement's last exchanges
+  std::map<uint32_t, std::unique_ptr<DgsNode>> nodes;
+  const auto poses = RunTeam(g, p, Network{}, 11, nullptr, death, &nodes);
+  for (auto& [r, n] : nodes) {
+    if (r == death.robot) continue;
+    EXPECT_TRUE(n->done()) << "robot " << r;
+    EXPECT_FALSE(n->refined());
+    EXPECT_EQ(n->lost_robots(), std::vector<uint32_t>{death.robot});
+  }
+  const Survivors s = SurvivorsOf(g, poses, death.robot);
+  EXPECT_LT(ChordalCost(s.graph, s.poses), 1.5 * s.optimum + 1e-6);
 }
 
 TEST(DgsNode, RobotWithoutInterRobotEdgeIsRejected) {

@@ -25,6 +25,12 @@ struct DgsComponentParams {
   /// Where to persist every message received (DgsJournal); a process started again with the
   /// same file replays it and resumes where it was killed. Empty: no journal.
   std::string journal;
+  /// A robot that the next round waits for and that sent nothing (no iterate, no status) for
+  /// this long is lost for good (DgsNode::DropRobot): the rest of the team finishes without it
+  /// and result.json lists it in `lost_robots`. Wall-clock seconds, so only for robots that
+  /// really died; it must exceed the longest silence of a live robot (rendezvous windows,
+  /// startup); republishing backs off to at most a quarter of it. 0 (default): wait forever.
+  double lost_after_s = 0.0;
 
   bool IsValid(std::string* why) const;
   /// Reads the "optimizer" section; throws ConfigError naming the field.

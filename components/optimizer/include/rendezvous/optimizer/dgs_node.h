@@ -11,6 +11,7 @@
 
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,17 @@ class DgsNode {
   /// The two latest rounds' iterates and statuses of each stage again (call on a timer while
   /// nothing arrives; a neighbour may still need the round before the last).
   DgsOutbox Republish() const;
+  /// A robot that is gone for good (its process died and will not return; the adapter decides,
+  /// e.g. after DgsComponentParams::lost_after_s of silence): no round waits for its status or
+  /// its iterates any more; its separators keep the last values received from it (or stay
+  /// unused under flagged initialisation if none came). Refinement needs every robot's terms of
+  /// its team-wide sums: a loss during it ends it at the last accepted step, and a loss before
+  /// it skips it (refined() false). Unknown, own or already lost ids are ignored.
+  void DropRobot(uint32_t lost);
+  /// The robots dropped so far, ascending.
+  std::vector<uint32_t> lost_robots() const { return {lost_.begin(), lost_.end()}; }
+  /// Whether the next step waits for something from `robot` (a status or an iterate).
+  bool WaitsFor(uint32_t robot) const;
 
   bool done() const { return stage_ == kDone; }
   /// What the next step waits for, e.g. "status r3 (rotation round 2), iterate from r1"; for
@@ -84,6 +96,7 @@ class DgsNode {
   static constexpr int kRefine = 2;
   static constexpr int kDone = 3;
   bool ReadyForRound() const;
+  bool Lost(uint32_t robot) const { return lost_.count(robot) > 0; }
   bool StageFinished() const;
   void DoRound(DgsOutbox* out);
   void StartStage();
@@ -92,6 +105,7 @@ class DgsNode {
   Key anchor_;
   std::vector<uint32_t> team_;
   std::vector<uint32_t> order_;
+  std::set<uint32_t> lost_;  // DropRobot; no longer in team_
   DgsParams params_;
   std::unique_ptr<DgsAgent> agent_;
   std::unique_ptr<RefineProtocol> refine_;

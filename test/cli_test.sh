@@ -132,6 +132,20 @@ pairs = r["rejected_edges_per_robot_pair"]
 assert sum(p["count"] for p in pairs) == len(rej) == r["rejected_count"], pairs
 assert r["edges"] == 1488 - len(rej), r["edges"]
 PY
+  # The default: pcm+gnc on a team's graph (the same rejections as asked for), none on one robot.
+  "$bin" optimize "$outliers" --robots 10 --report "$tmp/outliers_default.json" --quiet > /dev/null
+  "$bin" optimize "$outliers" --report "$tmp/outliers_single.json" --quiet > /dev/null
+  check "pcm+gnc is the default for a team's graph, not for a single robot's" python3 - "$tmp" <<'PY'
+import json, sys
+d = sys.argv[1]
+a, b = json.load(open(f"{d}/outliers.json")), json.load(open(f"{d}/outliers_default.json"))
+assert b["robust"] == "pcm+gnc" and b["robust_edges"] == "all", b["robust"]
+assert b["rejected_edges"] == a["rejected_edges"] and abs(b["cost"] - a["cost"]) <= 1e-9 * a["cost"]
+s = json.load(open(f"{d}/outliers_single.json"))
+assert s["robust"] == "none" and s["rejected_count"] == 0 and s["edges"] == 1488, s["robust"]
+PY
+  "$bin" optimize "$outliers" --robots 10 --robust-edges some --quiet 2> "$tmp/err8.txt"; rc=$?
+  check "bad --robust-edges exits 2 naming the flag" bash -c "test $rc -eq 2 && grep -q -- '--robust-edges' '$tmp/err8.txt'"
 elif [ "${CI:-}" = "true" ]; then
   echo "FAIL dataset missing under CI: $outliers"; fail=$((fail + 1))
 else

@@ -77,7 +77,7 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   const ParamNode o = root.Section("optimizer");
   std::set<std::string> keys = optimizer::DgsParamKeys();
   keys.insert("method");
-  keys.insert("robust");
+  keys.insert({"robust", "robust_edges"});
   o.RequireOnlyKeys(keys);
   c.method = o.GetString("method", c.method);
   if (c.method != "dgs" && c.method != "dgs-refine" && c.method != "condensed") {
@@ -86,10 +86,20 @@ ExperimentConfig ExperimentConfig::FromParams(const ParamNode& root) {
   }
   c.dgs = optimizer::ReadDgsParams(o);
   c.robust_where = o.Where("robust");
+  c.robust_explicit = o.Has("robust");
   c.robust = optimizer::ToString(
       optimizer::RobustModeFromString(o.GetString("robust", c.robust), c.robust_where));
   if (c.robust != "none" && c.method == "condensed") {
-    throw ConfigError(c.robust_where, "condensed does not reject outliers (use dgs or dgs-refine)");
+    if (c.robust_explicit) {
+      throw ConfigError(c.robust_where,
+                        "condensed does not reject outliers (use dgs or dgs-refine)");
+    }
+    c.robust = "none";  // the default applies where rejection is wired
+  }
+  c.robust_edges = o.GetString("robust_edges", c.robust_edges);
+  if (c.robust_edges != "inter" && c.robust_edges != "all") {
+    throw ConfigError(o.Where("robust_edges"),
+                      "must be inter or all (got '" + c.robust_edges + "')");
   }
   // Fast DDS 2.9.1 aborts (an assertion in RTPSStatisticsMessages.hpp) when RTPS-level
   // protection meets the condensed graphs' full 1400-byte messages on the radio.

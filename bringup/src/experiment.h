@@ -62,7 +62,13 @@ struct ExperimentConfig {
   optimizer::DgsParams dgs;    ///< jacobi, sor_gamma, flagged_init, tolerances, max_iterations
   /// Outlier loop closures (optimizer.robust): none, pcm, gnc or pcm+gnc. Pose-graph
   /// experiments only (dgs, dgs-refine): rejection runs in process before the DDS team solve.
-  std::string robust = "none";
+  /// Default pcm+gnc where rejection is wired (dgs and dgs-refine graph teams); condensed and
+  /// the object, MR.CLAM and RGB-D missions run without it unless asked (then an error).
+  std::string robust = "pcm+gnc";
+  bool robust_explicit = false;  ///< optimizer.robust given in the file
+  /// optimizer.robust_edges: which loop closures GNC judges, all (default, intra-robot ones
+  /// too) or inter (inter-robot only).
+  std::string robust_edges = "all";
   std::string robust_where = "optimizer.robust";  ///< file:line of the key, for errors
 
   /// Reads and validates; every error names the file, line and field.

@@ -39,6 +39,7 @@ int Optimize(OptimizeArgs args) {
     opt.flagged_init = !args.no_flagged_init;
     const long robots = args.robots;
     optimizer::RobustModeFromString(opt.robust, "--robust");  // fail before loading
+    RobustEdgesInterOnly(opt.robust_edges);
 
     const auto t0 = std::chrono::steady_clock::now();
     if (opt.verbose) std::cerr << "[rendezvous] loading " << input << "\n";
@@ -53,7 +54,14 @@ int Optimize(OptimizeArgs args) {
     }
     OptimizeResult result = RunOptimization(graph, opt);
     result.report["input"] = input;
-    if (!result.report.contains("robust")) result.report["robust"] = opt.robust;
+    if (!result.report.contains("robust")) {
+      // Not applied: the default mode on a single-robot graph or with a method that does not
+      // reject, or no loop closure to judge.
+      result.report["robust"] = opt.robust_explicit ? opt.robust : "none";
+      result.report["robust_edges"] = opt.robust_edges;
+      result.report["rejected_count"] = 0;
+      result.report["rejected_edges"] = Json::array();
+    }
     result.report["load_time_s"] = load_s;
     PrintSummary(result.report, std::cout);
     if (!args.output.empty()) {
@@ -114,13 +122,20 @@ void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
                   "condensed: the robots' maps grow and are exchanged in N steps (default 10)")
       ->option_text("N")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--robust", o.robust,
-                  "outlier loop closures (centralized, dgs, dgs-refine): none (default), pcm\n"
-                  "(pairwise consistency maximisation on inter-robot loop closures, Mangelson\n"
-                  "et al. 2018), gnc (graduated non-convexity, truncated least squares, Yang et\n"
-                  "al. 2020, on all loop closures) or pcm+gnc (both); the report lists\n"
-                  "rejected_edges and rejected_edges_per_robot_pair")
-      ->option_text("MODE");
+  CLI::Option* robust_option =
+      sub->add_option("--robust", o.robust,
+                      "outlier loop closures (centralized, dgs, dgs-refine): none, pcm (pairwise\n"
+                      "consistency maximisation on inter-robot loop closures, Mangelson et al.\n"
+                      "2018), gnc (graduated non-convexity, truncated least squares, Yang et al.\n"
+                      "2020, on the loop closures --robust-edges names) or pcm+gnc (both; the\n"
+                      "default for graphs with inter-robot loop closures: without this flag a\n"
+                      "single-robot graph and the condensed methods run without rejection); the\n"
+                      "report lists rejected_edges and rejected_edges_per_robot_pair")
+          ->option_text("MODE");
+  sub->add_option("--robust-edges", o.robust_edges,
+                  "which loop closures GNC judges: all (default, intra-robot ones too) or\n"
+                  "inter (inter-robot only)")
+      ->option_text("inter|all");
   sub->add_flag("--no-flagged-init", a->no_flagged_init,
                 "use neighbours' estimates before they are initialised");
   sub->add_option("--objective", a->objective,
@@ -138,7 +153,10 @@ void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
                   "wall_time_s, converged, ...)")
       ->option_text("OUT.json");
   sub->add_flag("--quiet", a->quiet, "no progress lines");
-  sub->callback([a, run] { *run = [a] { return Optimize(*a); }; });
+  sub->callback([a, run, robust_option] {
+    a->opt.robust_explicit = robust_option->count() > 0;
+    *run = [a] { return Optimize(*a); };
+  });
 }
 
 }  // namespace rendezvous::cli

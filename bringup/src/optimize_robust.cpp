@@ -91,6 +91,7 @@ OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptio
   }
   optimizer::RobustParams params;
   params.mode = mode;
+  params.inter_robot_only = RobustEdgesInterOnly(options.robust_edges);
   params.distributed = dgs;
   params.solver.max_iterations = options.max_iterations;
   params.dgs.order =
@@ -114,6 +115,7 @@ OptimizeResult RunRobustOptimization(const PoseGraph& graph, const OptimizeOptio
     r["wall_time_s"] = r["wall_time_s"].get<double>() + rr.wall_time_s;
   }
   AddRobustReport(graph, rr, mode, options.g2o_symbol_keys, dgs, &r);
+  r["robust_edges"] = options.robust_edges;
   if (options.verbose) {
     std::fprintf(stderr, "[rendezvous] robust %s: rejected %zu of %zu loop closures (%.3f s)\n",
                  options.robust.c_str(), r["rejected_count"].get<size_t>(),

@@ -170,8 +170,38 @@ OptimizeResult RunCondensed(const PoseGraph& graph, const OptimizeOptions& optio
 
 }  // namespace
 
+bool UsesRobust(const PoseGraph& graph, const OptimizeOptions& options) {
+  if (options.robust == "none") return false;
+  const bool rejecting_method =
+      options.method == "centralized" || options.method == "dgs" || options.method == "dgs-refine";
+  if (!rejecting_method) {
+    if (options.robust_explicit) {
+      throw ConfigError("--robust",
+                        "only methods centralized, dgs and dgs-refine reject "
+                        "outliers (got --method " +
+                            options.method + ")");
+    }
+    return false;
+  }
+  const bool inter = RobustEdgesInterOnly(options.robust_edges);
+  bool judged = false, inter_robot = false;
+  for (const auto& f : graph.factors()) {
+    judged = judged || optimizer::IsJudgedLoopClosure(f, inter);
+    inter_robot = inter_robot || f.IsInterRobot();
+  }
+  // The default is for teams: a single-robot graph is solved as it is unless asked.
+  if (!options.robust_explicit && !inter_robot) return false;
+  return judged;  // nothing to judge: the plain solve is the answer
+}
+
+bool RobustEdgesInterOnly(const std::string& edges) {
+  if (edges == "inter") return true;
+  if (edges == "all") return false;
+  throw ConfigError("--robust-edges", "must be inter or all (got '" + edges + "')");
+}
+
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options) {
-  if (options.robust != "none") return RunRobustOptimization(graph, options);
+  if (UsesRobust(graph, options)) return RunRobustOptimization(graph, options);
   if (options.method == "dgs" || options.method == "dgs-refine") return RunDgs(graph, options);
   if (options.method == "condensed" || options.method == "condensed-ideal") {
     return RunCondensed(graph, options);

@@ -29,7 +29,15 @@ struct OptimizeOptions {
   // Condensed measurements (methods condensed and condensed-ideal).
   int steps = 10;  ///< the robots' maps grow and are exchanged in this many steps
   // Outlier loop closures (methods centralized, dgs, dgs-refine).
-  std::string robust = "none";   ///< none, pcm, gnc or pcm+gnc
+  /// none, pcm, gnc or pcm+gnc. The default pcm+gnc applies to graphs with inter-robot loop
+  /// closures (the first thing that ruins a team's map); a single-robot graph, and the methods
+  /// condensed and condensed-ideal (which do not reject), are then solved without. An explicit
+  /// mode (robust_explicit) always applies, and is an error with the condensed methods.
+  std::string robust = "pcm+gnc";
+  bool robust_explicit = false;
+  /// Which loop closures GNC judges: "all" (default: intra-robot ones too; a team's wrong
+  /// intra-robot closures otherwise pull GNC into rejecting right inter-robot ones) or "inter".
+  std::string robust_edges = "all";
   bool g2o_symbol_keys = false;  ///< report rejected edges with GTSAM symbol ids, else indices
 };
 
@@ -41,6 +49,13 @@ struct OptimizeResult {
 
 /// Throws ConfigError for an unknown method.
 OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& options);
+
+/// Whether RunOptimization rejects outliers: a mode other than none, a method that can, and at
+/// least one loop closure that robust_edges judges. Throws ConfigError for an explicit mode
+/// with a method that cannot.
+bool UsesRobust(const PoseGraph& graph, const OptimizeOptions& options);
+/// "inter" -> true, "all" -> false; ConfigError naming --robust-edges otherwise.
+bool RobustEdgesInterOnly(const std::string& edges);
 
 /// --robust other than none: rejects outlier loop closures (PCM and/or GNC-TLS), solves the
 /// graph without them with the method, and adds `robust`, `rejected_edges`,

@@ -140,6 +140,7 @@ int Run(const RunArgs& args) {
     const bool pose_graph_experiment = cfg.dataset != "objects" &&
                                        !IsRgbdExperiment(ParamNode::LoadFile(args.experiment)) &&
                                        !IsPyfgDataset(cfg.dataset);
+    if (!pose_graph_experiment && !cfg.robust_explicit) cfg.robust = "none";
     if (cfg.robust != "none" && !pose_graph_experiment) {
       throw ConfigError(cfg.robust_where,
                         "outlier rejection is wired into pose-graph experiments only (dataset "
@@ -182,8 +183,13 @@ int Run(const RunArgs& args) {
     // Outlier loop closures: rejected in process by the robots' own protocol (PCM, GNC-TLS
     // around in-process DGS); the DDS team then solves the graph without them.
     Json robust_report;
-    if (cfg.robust != "none") {
+    const bool inter_only = cfg.robust_edges == "inter";
+    bool judged = false;
+    for (const auto& f : graph.factors())
+      judged = judged || optimizer::IsJudgedLoopClosure(f, inter_only);
+    if (cfg.robust != "none" && judged) {
       optimizer::RobustParams rp;
+      rp.inter_robot_only = inter_only;
       rp.mode = optimizer::RobustModeFromString(cfg.robust, cfg.robust_where);
       rp.distributed = true;
       rp.dgs = cfg.dgs;
@@ -196,6 +202,7 @@ int Run(const RunArgs& args) {
                      robust_report["loop_closures"].get<size_t>());
       }
       graph = rr.kept;
+      robust_report["robust_edges"] = cfg.robust_edges;
     }
     // A partition of its own keeps this run apart from any other on the same domain ids.
     const std::string session = cfg.name + "-" + std::to_string(::getpid());
@@ -232,6 +239,7 @@ int Run(const RunArgs& args) {
       report["payload_min_bytes"] = ref.payload_min_bytes;
     }
     report["robust"] = cfg.robust;
+    report["robust_edges"] = cfg.robust_edges;
     for (const auto& [k, v] : robust_report.items()) report[k] = v;
     report["cost"] = cost;
     report["in_process_cost"] = ref_cost;

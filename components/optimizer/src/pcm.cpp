@@ -27,6 +27,10 @@ bool IsOdometry(const RelativePoseFactor& f) {
   return f.from.index + 1 == f.to.index || f.to.index + 1 == f.from.index;
 }
 
+bool IsJudgedLoopClosure(const RelativePoseFactor& f, bool inter_robot_only) {
+  return inter_robot_only ? f.IsInterRobot() : !IsOdometry(f);
+}
+
 double PairwiseMahalanobis(const Pose3& z1, const Matrix6& C1, const Pose3& z2, const Matrix6& C2,
                            const Pose3& x_a_ik, const Matrix6& Ca, const Pose3& x_b_lj,
                            const Matrix6& Cb) {

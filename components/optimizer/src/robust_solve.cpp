@@ -24,7 +24,8 @@ RobustResult RejectOutliers(const PoseGraph& graph, const RobustParams& params) 
       rest.AddFactor(graph.factors()[k]);
     }
     std::vector<bool> judged(rest.NumFactors());
-    for (size_t k = 0; k < judged.size(); ++k) judged[k] = !IsOdometry(rest.factors()[k]);
+    for (size_t k = 0; k < judged.size(); ++k)
+      judged[k] = IsJudgedLoopClosure(rest.factors()[k], params.inter_robot_only);
     const uint32_t robots = static_cast<uint32_t>(rest.RobotIds().size());
     WeightedSolveFn solve;
     ResidualsFn residuals;

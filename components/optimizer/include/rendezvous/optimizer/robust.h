@@ -22,6 +22,8 @@ inline bool UsesGnc(RobustMode m) { return m == RobustMode::kGnc || m == RobustM
 /// Odometry: a factor between two poses of one robot with consecutive indices. Odometry is
 /// never rejected; every other factor is a loop closure.
 bool IsOdometry(const RelativePoseFactor& factor);
+/// The loop closures an outlier stage judges: inter-robot ones only, or every non-odometry one.
+bool IsJudgedLoopClosure(const RelativePoseFactor& factor, bool inter_robot_only);
 
 // ---------------------------------------------------------------------------------------------
 // Maximum clique

@@ -14,6 +14,10 @@ namespace rendezvous::optimizer {
 
 struct RobustParams {
   RobustMode mode = RobustMode::kNone;
+  /// GNC judges inter-robot loop closures only (the default of `rendezvous optimize` and of
+  /// experiments, `--robust-edges inter`); false: every loop closure, intra-robot ones too.
+  /// PCM always judges inter-robot loop closures only.
+  bool inter_robot_only = false;
   PcmParams pcm;
   GncParams gnc;
   /// GNC's inner solver: false = centralized Gauss-Newton (warm-started at the previous

@@ -1,20 +1,40 @@
 // The mission's processes (see mapping_run.h).
 #include "mapping_run.h"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <set>
 #include <thread>
 
 #include "team_run.h"
 
 namespace rendezvous::cli {
 
+std::string ContainerFor(const std::string& components) {
+  // What bringup/CMakeLists.txt links into the light container.
+  static const std::set<std::string> kLight = {"optimizer", "condensed", "radio", "mission_radio",
+                                               "clock"};
+  bool light = true;
+  size_t pos = 0;
+  while (pos <= components.size()) {
+    const size_t comma = std::min(components.find(',', pos), components.size());
+    if (comma > pos) light = light && kLight.count(components.substr(pos, comma - pos)) > 0;
+    pos = comma + 1;
+  }
+  const std::string lean = ExecutableDir() + "/light/rendezvous_container";
+  if (light && ::access(lean.c_str(), X_OK) == 0) return lean;
+  return ExecutableDir() + "/rendezvous_container";
+}
+
 void ConfigureContainer(ChildProcess* c, const std::string& name, uint32_t robot, int domain,
                         const std::string& components, const std::string& dir,
                         const std::string& session, const std::string& log_name,
                         int status_period_s, const std::string& security_dir) {
   c->name = name;
-  c->argv = {ExecutableDir() + "/rendezvous_container",
+  c->argv = {ContainerFor(components),
              "--robot",
              std::to_string(robot),
              "--domain",

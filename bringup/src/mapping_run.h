@@ -12,6 +12,10 @@
 
 namespace rendezvous::cli {
 
+/// The container executable for a comma-separated component list: light/rendezvous_container
+/// (no PCL, OpenCV or OctoMap) when it holds them all and exists, else rendezvous_container.
+std::string ContainerFor(const std::string& components);
+
 /// `c` runs `components` in a rendezvous_container for `robot` on DDS `domain`, reading
 /// dir/params.yaml, writing into dir (its log: dir/log_name), on the DDS partition `session`,
 /// printing its components' status every status_period_s; with DDS Security from the folder

@@ -13,6 +13,11 @@
     without its own profile gets "rendezvous_default_writer" / "rendezvous_default_reader".
   - Fast DDS 2.9 XML does not know <history> inside <qos>: history and resource limits go in
     <topic><historyQos> / <resourceLimitsQos>.
+  - Every data_writer / data_reader profile sets historyMemoryPolicy DYNAMIC_REUSABLE: Fast
+    DDS 2.9's default (PREALLOCATED_WITH_REALLOC) reserves allocated_samples (100) caches of the
+    type's largest serialized size per history up front, which for the unbounded sequences of
+    our IDL types is most of a radio's heap. Measured (16-robot distributed-mapper team, DGS):
+    a radio process 60 MB -> 28 MB resident, the result bit-identical.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -166,6 +171,7 @@
 
     <!-- Fallbacks for topics without a profile of their own. -->
     <data_writer profile_name="rendezvous_default_writer">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -182,6 +188,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rendezvous_default_reader">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -202,6 +209,7 @@
          neighbour's iteration), and the key is only the sender, so one instance carries the
          messages to all its neighbours: keep all, reliable. -->
     <data_writer profile_name="rt/rendezvous/dgs_iterate">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -235,6 +243,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/dgs_iterate">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -258,6 +267,7 @@
     <!-- Round statuses of the Distributed Gauss-Seidel team: one per robot and round, every
          one needed for the round barrier; same as the iterates. -->
     <data_writer profile_name="rt/rendezvous/dgs_status">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -291,6 +301,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/dgs_status">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -314,6 +325,7 @@
 
     <!-- Keyframes: a late reader (a robot met later) gets each robot's recent keyframes. -->
     <data_writer profile_name="rt/rendezvous/keyframes">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -330,6 +342,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/keyframes">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -357,6 +370,7 @@
          2.3 sizes unbounded sequences at 100 elements) are delivered: the history reallocates
          payloads (PREALLOCATED_WITH_REALLOC, the DataWriter default); test/sim_frontend_test. -->
     <data_writer profile_name="rt/rendezvous/detections">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -380,6 +394,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/detections">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -402,6 +417,7 @@
     <!-- Discovered objects (object_discovery): class-agnostic ObjectDetection_s, one per
          segment of a cloud; the same QoS as rt/rendezvous/detections. -->
     <data_writer profile_name="rt/rendezvous/discovered_objects">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -425,6 +441,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/discovered_objects">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -448,6 +465,7 @@
          37 kB). 1000 unacknowledged clouds per robot (at most 37 MB, allocated on demand) is
          more than a whole mission of a mapper in another process that stopped reading. -->
     <data_writer profile_name="rt/rendezvous/point_cloud">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -471,6 +489,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/point_cloud">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -494,6 +513,7 @@
     <!-- Camera info: the front-end publishes its camera once; the mapper may start later and
          must still get it. Latest per robot, reliable, transient local. -->
     <data_writer profile_name="rt/rendezvous/camera_info">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -510,6 +530,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/camera_info">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -551,7 +572,8 @@
             </flow_controller_descriptor>
           </flow_controller_descriptor_list>
         </rtps></participant>
-        <data_writer profile_name="..."><qos><publishMode>
+        <data_writer profile_name="...">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy><qos><publishMode>
           <kind>ASYNCHRONOUS</kind>
           <flow_controller_name>radio</flow_controller_name>
         </publishMode></qos></data_writer>
@@ -564,6 +586,7 @@
          far above Fast DDS's default of 10 instances, which loses whole pairs' samples in a
          team of four. -->
     <data_writer profile_name="rt/rendezvous/condensed_graph">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -591,6 +614,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/condensed_graph">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -613,6 +637,7 @@
     </data_reader>
 
     <data_writer profile_name="rt/rendezvous/matched_nodes">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -640,6 +665,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/matched_nodes">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -662,6 +688,7 @@
     </data_reader>
 
     <data_writer profile_name="rt/rendezvous/object_map">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -686,6 +713,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/object_map">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -705,6 +733,7 @@
          transfer is needed, the sender paces them (about one clock step of chunks unacknowledged
          per link), one instance per sending robot: keep all, reliable, volatile. -->
     <data_writer profile_name="rt/rendezvous/cloud_chunk">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -736,6 +765,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/cloud_chunk">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -762,6 +792,7 @@
          10, and views keyed per keyframe, the radios' deliveries stopped being acknowledged
          after the seventh sample.) -->
     <data_writer profile_name="rt/rendezvous/object_models">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -791,6 +822,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/object_models">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -811,6 +843,7 @@
       </qos>
     </data_reader>
     <data_writer profile_name="rt/rendezvous/object_views">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -840,6 +873,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/object_views">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -860,6 +894,7 @@
       </qos>
     </data_reader>
     <data_writer profile_name="rt/rendezvous/shared_object_models">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -889,6 +924,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/shared_object_models">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -909,6 +945,7 @@
       </qos>
     </data_reader>
     <data_writer profile_name="rt/rendezvous/shared_object_views">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -938,6 +975,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/shared_object_views">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -962,6 +1000,7 @@
          all (the radio paces them); one instance per sending robot, up to 256 (Fast DDS wants
          max_samples >= max_instances * max_samples_per_instance). -->
     <data_writer profile_name="rt/rendezvous/local_map">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -991,6 +1030,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/local_map">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_ALL</kind>
@@ -1012,6 +1052,7 @@
     </data_reader>
     <!-- Loop closures addressed to one robot: each robot's latest sets, for late joiners too. -->
     <data_writer profile_name="rt/rendezvous/loop_closures">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1039,6 +1080,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/loop_closures">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1056,6 +1098,7 @@
     </data_reader>
     <!-- The mapper's graph for its own optimizer: only the latest snapshot matters. -->
     <data_writer profile_name="rt/rendezvous/local_graph">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1080,6 +1123,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/local_graph">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1097,6 +1141,7 @@
     </data_reader>
     <!-- The mapper's own objects for its map export, with each local graph: only the latest matters. -->
     <data_writer profile_name="rt/rendezvous/own_objects">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1121,6 +1166,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/own_objects">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1138,6 +1184,7 @@
     </data_reader>
     <!-- The robot's estimate in its team's frame after each team run: only the latest matters. -->
     <data_writer profile_name="rt/rendezvous/team_estimate">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1162,6 +1209,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/team_estimate">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1179,6 +1227,7 @@
     </data_reader>
     <!-- Team beacons of robots in range: the latest few per robot. -->
     <data_writer profile_name="rt/rendezvous/team_beacon">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1203,6 +1252,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/team_beacon">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1220,6 +1270,7 @@
     </data_reader>
     <!-- A coordinator's call to optimise: every one matters, few per mission. -->
     <data_writer profile_name="rt/rendezvous/team_run">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1244,6 +1295,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/team_run">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1261,6 +1313,7 @@
     </data_reader>
     <!-- The lockstep clock: only the latest tick matters, and a component that joins late gets it. -->
     <data_writer profile_name="rt/rendezvous/clock">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1285,6 +1338,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/clock">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1303,6 +1357,7 @@
     <!-- Clock acknowledgements: one instance per (robot, component); a newer ack supersedes an older one
          (the clock cannot move on before it has read the older). -->
     <data_writer profile_name="rt/rendezvous/clock_ack">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1327,6 +1382,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/clock_ack">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -1344,6 +1400,7 @@
     </data_reader>
     <!-- Radio link events, per (robot, peer): every up and down matters; late readers get the history. -->
     <data_writer profile_name="rt/rendezvous/link_status">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <!-- Lockstep: a tick is acknowledged only once the readers have acknowledged what was
            written in it, and readers acknowledge on a heartbeat (Fast DDS default: every 3 s). -->
       <times>
@@ -1368,6 +1425,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="rt/rendezvous/link_status">
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>

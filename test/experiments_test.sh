@@ -393,10 +393,10 @@ PY
     "$bin" run "$tmp/bad.yaml" --out "$tmp/out2" 2> "$tmp/err.txt"; rc=$?
     [ $rc -eq 2 ] && grep -q "bad.yaml:5.*optimizer.robust.*unknown robust mode 'maybe'" "$tmp/err.txt" \
       || { echo "FAIL bad robust rc $rc:"; cat "$tmp/err.txt"; exit 1; }
-    printf 'experiment:\n  name: x\n  dataset: objects\noptimizer:\n  robust: gnc\n' > "$tmp/obj.yaml"
-    "$bin" run "$tmp/obj.yaml" --out "$tmp/out3" 2> "$tmp/err2.txt"; rc=$?
-    [ $rc -eq 2 ] && grep -q "optimizer.robust.*pose-graph experiments only" "$tmp/err2.txt" \
-      || { echo "FAIL robust in an object experiment rc $rc:"; cat "$tmp/err2.txt"; exit 1; }
+    printf 'experiment:\n  name: x\n  dataset: multi_robot/mrclam\noptimizer:\n  robust: gnc\n' > "$tmp/pyfg.yaml"
+    "$bin" run "$tmp/pyfg.yaml" --out "$tmp/out3" 2> "$tmp/err2.txt"; rc=$?
+    [ $rc -eq 2 ] && grep -q "optimizer.robust.*pose-graph and object experiments only" "$tmp/err2.txt" \
+      || { echo "FAIL robust in a PyFG experiment rc $rc:"; cat "$tmp/err2.txt"; exit 1; }
     echo "ok: robust experiment"
     ;;
   bad_config)

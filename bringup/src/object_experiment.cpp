@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "mapping_run.h"
+#include "mission_robust.h"
 #include "object_report.h"
 #include "online_timeline.h"
 #include "process.h"
@@ -377,6 +378,17 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   data.team = ConnectedTeams(data.graph, world.robots.size());
   // The team's graph as mapped (each robot's own estimates): `rendezvous optimize` reads it.
   WriteG2o(data.graph, out + "/team_graph.g2o", G2oKeyFormat::kGtsamSymbol);
+  // optimizer.robust (missions: only when asked): wrong inter-robot constraints rejected before
+  // the final team solve (the online runs of the mission are not filtered).
+  Json robust_report;
+  if (cfg.robust != "none") {
+    robust_report = RejectMissionOutliers(cfg, world, data.team, &data.graph);
+    data.team = ConnectedTeams(data.graph, world.robots.size());
+    if (verbose) {
+      std::fprintf(stderr, "[run] robust %s: rejected %zu inter-robot constraints\n",
+                   cfg.robust.c_str(), robust_report["rejected_count"].get<size_t>());
+    }
+  }
 
   // Phase 2: each connected team runs Distributed Gauss-Seidel over DDS; a robot that met no one
   // keeps its own optimised map.
@@ -392,6 +404,8 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   report["edges"] = data.graph.NumFactors();
   report["inter_robot_edges"] = data.graph.NumInterRobotFactors();
   report["inter_robot_pose_edges"] = ScorePoseEdges(data.graph, world);
+  report["robust"] = cfg.robust;
+  for (const auto& [k, v] : robust_report.items()) report[k] = v;
   report["mapping_time_s"] = mapping_s;
   Json teams = Json::array();
   Json procs = Json::array();

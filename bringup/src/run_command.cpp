@@ -141,10 +141,10 @@ int Run(const RunArgs& args) {
                                        !IsRgbdExperiment(ParamNode::LoadFile(args.experiment)) &&
                                        !IsPyfgDataset(cfg.dataset);
     if (!pose_graph_experiment && !cfg.robust_explicit) cfg.robust = "none";
-    if (cfg.robust != "none" && !pose_graph_experiment) {
+    if (cfg.robust != "none" && !pose_graph_experiment && cfg.dataset != "objects") {
       throw ConfigError(cfg.robust_where,
-                        "outlier rejection is wired into pose-graph experiments only (dataset "
-                        "grid or a graph file/folder), not yet into object, RGB-D or PyFG ones");
+                        "outlier rejection is wired into pose-graph and object experiments "
+                        "only, not yet into RGB-D or PyFG ones");
     }
     if (cfg.lost_after_s > 0 && !pose_graph_experiment) {
       throw ConfigError("experiment.lost_after_s",

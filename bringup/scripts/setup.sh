@@ -15,7 +15,7 @@ PACKAGES=(
   # libraries
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libsuitesparse-dev liboctomap-dev libopencv-dev libpcl-dev libyaml-cpp-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libspectra-dev
   # DDS Security: the certificates (make_certificates.sh) and their checks
   openssl libssl-dev
   # tests and benchmarks

@@ -152,6 +152,10 @@ void AddOptimizeCommand(CLI::App* app, CommandRun* run) {
                   "write a JSON report (method, robots, poses, edges, cost, iterations,\n"
                   "wall_time_s, converged, ...)")
       ->option_text("OUT.json");
+  sub->add_flag("--certify,!--no-certify", o.certify,
+                "centralized: verify global optimality (SE-Sync's certificate: minimum\n"
+                "eigenvalue of S = Q - Lambda by Lanczos; on by default); the report adds\n"
+                "certified, suboptimality_bound and certificate");
   sub->add_flag("--quiet", a->quiet, "no progress lines");
   sub->callback([a, run, robust_option] {
     a->opt.robust_explicit = robust_option->count() > 0;

@@ -10,6 +10,7 @@
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/certificate.h"
 #include "rendezvous/optimizer/condensed_team.h"
 #include "rendezvous/optimizer/dgs.h"
 
@@ -251,7 +252,37 @@ OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& op
   r["converged"] = s.converged();
   r["termination"] = optimizer::ToString(s.termination);
   r["message"] = s.message;
+  if (options.certify) {
+    AddCertificate(graph, result.poses, r["cost"].get<double>(), options.verbose, &r);
+  }
   return result;
+}
+
+void AddCertificate(const PoseGraph& graph, const std::vector<Pose3>& poses, double cost,
+                    bool verbose, Json* report) {
+  const optimizer::Certificate c = optimizer::VerifyGlobalOptimality(graph, poses, cost);
+  Json& r = *report;
+  r["certified"] = c.certified;
+  r["suboptimality_bound"] = c.suboptimality_bound;  // NaN (null) when Lanczos failed
+  Json j;
+  j["min_eigenvalue"] = c.min_eigenvalue;
+  j["max_eigenvalue"] = c.max_eigenvalue;
+  j["eta"] = c.eta;
+  j["dimension"] = c.dimension;
+  j["dual_bound"] = c.dual_bound;
+  j["lanczos_iterations"] = c.lanczos_iterations;
+  j["lanczos_converged"] = c.lanczos_converged;
+  j["positive_definite_shift"] = c.positive_definite_shift;
+  j["time_s"] = c.time_s;
+  j["message"] = c.message;
+  r["certificate"] = std::move(j);
+  if (verbose) {
+    std::fprintf(stderr,
+                 "[rendezvous] certificate: %s, lambda_min %.3e (eta %.3e, d = %d), "
+                 "suboptimality bound %.3e, %d Lanczos steps (%.3f s)\n",
+                 c.certified ? "certified" : "not certified", c.min_eigenvalue, c.eta, c.dimension,
+                 c.suboptimality_bound, c.lanczos_iterations, c.time_s);
+  }
 }
 
 void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& poses,
@@ -305,6 +336,16 @@ void PrintSummary(const Json& report, std::ostream& out) {
                 num(report, "cost"), total_iters, num(report, "wall_time_s"),
                 converged ? "yes" : "no");
   out << line;
+  if (report.contains("certified") && report.contains("certificate")) {
+    const Json& c = report["certificate"];
+    std::snprintf(
+        line, sizeof(line),
+        "certified: %s (lambda_min %.3e, eta %.3e), suboptimality bound %.3e (%.3f s)\n",
+        report["certified"].is_boolean() && report["certified"].get<bool>() ? "yes" : "no",
+        num(c, "min_eigenvalue"), num(c, "eta"), num(report, "suboptimality_bound"),
+        num(c, "time_s"));
+    out << line;
+  }
   if (report.contains("centralized_cost")) {
     std::snprintf(line, sizeof(line), "centralized optimum of the same graph: %.10g\n",
                   num(report, "centralized_cost"));

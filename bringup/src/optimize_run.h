@@ -19,6 +19,9 @@ struct OptimizeOptions {
   optimizer::Objective objective = optimizer::Objective::kChordal;
   int max_iterations = 100;
   bool verbose = true;
+  /// centralized: verify the result's global optimality (SE-Sync's certificate); adds
+  /// `certified`, `suboptimality_bound` and `certificate` to the report.
+  bool certify = true;
   // Distributed Gauss-Seidel (methods dgs and dgs-refine).
   bool jacobi = false;
   double sor_gamma = 1.0;
@@ -77,6 +80,12 @@ void AddMergedCost(const PoseGraph& graph, const std::vector<Pose3>& team, int m
 /// ground truth) and `ate_rmse_m` (all poses) to the report.
 void AddGroundTruthErrors(const PoseGraph& graph, const std::vector<Pose3>& poses,
                           const std::vector<Pose3>& ground_truth, Json* report);
+
+/// Adds `certified`, `suboptimality_bound` and `certificate` {min_eigenvalue, max_eigenvalue,
+/// eta, dimension, dual_bound, lanczos_iterations, lanczos_converged, time_s, message}: SE-Sync's
+/// certificate of `poses` on the SE-Sync objective (`cost` = its value).
+void AddCertificate(const PoseGraph& graph, const std::vector<Pose3>& poses, double cost,
+                    bool verbose, Json* report);
 
 /// A few human-readable lines from a report.
 void PrintSummary(const Json& report, std::ostream& out);

@@ -4,7 +4,9 @@
 // Ceres minimises exactly the objective our solver minimises (Rosen et al. IJRR 2019 Eq. 11):
 // per edge r = (sqrt(kappa) vec(R_j - R_i R_ij), sqrt(tau) (t_j - t_i - R_i t_ij)), rotations as
 // unit quaternions on EigenQuaternionManifold, pose 0 held constant. Both results are scored by
-// our ChordalCost and compared with the certified optima F* of the data README.
+// our ChordalCost and compared with the certified optima F* of the data README. Our result is
+// then verified by SE-Sync's certificate (optimizer/certificate.h): `certified`, the
+// suboptimality bound and the certificate's time.
 // Only this file includes Ceres.
 
 #include <ceres/ceres.h>
@@ -32,6 +34,7 @@
 #include "rendezvous/interfaces/json.h"
 #include "rendezvous/interfaces/pose_graph.h"
 #include "rendezvous/optimizer/centralized_solver.h"
+#include "rendezvous/optimizer/certificate.h"
 #include "rendezvous/optimizer/objective.h"
 
 namespace rendezvous::bench {
@@ -163,7 +166,8 @@ struct SolverRun {
   std::string message;
 };
 
-SolverRun RunOurs(const PoseGraph& graph, const std::vector<Pose3>& init, int repeat) {
+SolverRun RunOurs(const PoseGraph& graph, const std::vector<Pose3>& init, int repeat,
+                  std::vector<Pose3>* result) {
   SolverRun run;
   run.solver = "ours";
   opt::SolverParams params;
@@ -185,6 +189,7 @@ SolverRun RunOurs(const PoseGraph& graph, const std::vector<Pose3>& init, int re
     run.message = summary.message;
     run.ok = summary.termination != opt::TerminationType::kFailure;
     run.final_cost = opt::ChordalCost(graph, poses);
+    *result = std::move(poses);
   }
   return run;
 }
@@ -288,6 +293,7 @@ struct FileResult {
   double init_s = 0.0;
   double initial_cost = 0.0;
   std::vector<SolverRun> runs;
+  opt::Certificate certificate;  ///< of our solver's result
 };
 
 double RelativeGap(double cost, double f_star) { return (cost - f_star) / f_star; }
@@ -325,6 +331,23 @@ void PrintTable(const std::vector<FileResult>& results) {
   for (const auto& r : results) {
     std::printf("%-15s %7zu %7zu %10.4f %10.4f %18.10g %14.10g\n", r.file.name.c_str(), r.poses,
                 r.edges, r.load_s, r.init_s, r.initial_cost, r.f_star);
+  }
+  std::printf(
+      "\nCertificate of our result (SE-Sync: lambda_min of S = Q - Lambda, certified when >= "
+      "-eta;\n"
+      "bound = F - dual bound >= F - f*):\n");
+  std::printf("%-15s %9s %3s %13s %11s %11s %8s %9s %9s\n", "file", "certified", "d", "lambda_min",
+              "eta", "bound", "lanczos", "cert_s", "cert/ours");
+  for (const auto& r : results) {
+    const opt::Certificate& c = r.certificate;
+    double ours_s = 0.0;
+    for (const auto& run : r.runs) {
+      if (run.solver == "ours") ours_s = run.solve_s;
+    }
+    std::printf("%-15s %9s %3d %13.4e %11.3e %11.3e %8d %9.4f %9.3f\n", r.file.name.c_str(),
+                c.certified ? "yes" : "NO", c.dimension, c.min_eigenvalue, c.eta,
+                c.suboptimality_bound, c.lanczos_iterations, c.time_s,
+                ours_s > 0 ? c.time_s / ours_s : 0.0);
   }
   std::printf("\n");
   for (const auto& r : results) {
@@ -384,6 +407,20 @@ Json ToJson(const std::vector<FileResult>& results, const std::string& data_root
       runs.push_back(std::move(j));
     }
     f["runs"] = std::move(runs);
+    const opt::Certificate& c = r.certificate;
+    Json cert = Json::object();
+    cert["certified"] = c.certified;
+    cert["suboptimality_bound"] = c.suboptimality_bound;
+    cert["min_eigenvalue"] = c.min_eigenvalue;
+    cert["max_eigenvalue"] = c.max_eigenvalue;
+    cert["eta"] = c.eta;
+    cert["dimension"] = c.dimension;
+    cert["dual_bound"] = c.dual_bound;
+    cert["lanczos_iterations"] = c.lanczos_iterations;
+    cert["lanczos_converged"] = c.lanczos_converged;
+    cert["time_s"] = c.time_s;
+    cert["message"] = c.message;
+    f["certificate"] = std::move(cert);
     files.push_back(std::move(f));
   }
   root["files"] = std::move(files);
@@ -444,7 +481,15 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "[bench] %s: chordal initialisation cost %.10g in %.3f s\n",
                  file.name.c_str(), r.initial_cost, r.init_s);
 
-    r.runs.push_back(RunOurs(graph, init, options.repeat));
+    std::vector<Pose3> ours;
+    r.runs.push_back(RunOurs(graph, init, options.repeat, &ours));
+    r.certificate = opt::VerifyGlobalOptimality(graph, ours, r.runs.back().final_cost);
+    std::fprintf(stderr,
+                 "[bench] %s: certificate %s, lambda_min %.4e (eta %.3e), bound %.3e, %d Lanczos "
+                 "steps, %.3f s\n",
+                 file.name.c_str(), r.certificate.certified ? "certified" : "NOT certified",
+                 r.certificate.min_eigenvalue, r.certificate.eta, r.certificate.suboptimality_bound,
+                 r.certificate.lanczos_iterations, r.certificate.time_s);
     for (int threads : options.ceres_threads) {
       r.runs.push_back(RunCeres(graph, init, threads, options.repeat, options.ceres_report));
     }

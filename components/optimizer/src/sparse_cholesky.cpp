@@ -70,6 +70,19 @@ bool SparseCholesky::Factorize(const UpperCsc& a) {
   return impl_->common.status == CHOLMOD_OK && impl_->factor->minor == impl_->factor->n;
 }
 
+bool SparseCholesky::FactorIsPositiveDefinite() const {
+  const cholmod_factor* f = impl_->factor;
+  if (!f || f->minor != f->n) return false;
+  if (f->is_super || f->is_ll) return true;
+  // Simplicial LDL^T: column j starts with its diagonal entry, D(j, j).
+  const int* p = static_cast<const int*>(f->p);
+  const double* x = static_cast<const double*>(f->x);
+  for (size_t j = 0; j < f->n; ++j) {
+    if (!(x[p[j]] > 0.0)) return false;
+  }
+  return true;
+}
+
 Eigen::MatrixXd SparseCholesky::Solve(const Eigen::MatrixXd& b) const {
   cholmod_dense rhs;
   std::memset(&rhs, 0, sizeof(rhs));

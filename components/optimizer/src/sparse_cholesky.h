@@ -28,6 +28,10 @@ class SparseCholesky {
   /// Numeric factorisation of `a` (same pattern as analysed). False if `a` is not positive
   /// definite.
   bool Factorize(const UpperCsc& a);
+  /// After a successful Factorize: true when every pivot is positive. CHOLMOD's simplicial
+  /// LDL^T (its choice for small or very sparse matrices) completes on some indefinite matrices
+  /// with negative entries in D; a supernodal or LL^T factor is positive definite already.
+  bool FactorIsPositiveDefinite() const;
   /// Solves A X = B for the factorised A; B is n x k, column-major.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& b) const;
 

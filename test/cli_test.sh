@@ -40,6 +40,15 @@ need = ["method", "robots", "poses", "edges", "cost", "iterations", "wall_time_s
 missing = [k for k in need if k not in r]
 assert not missing, missing
 assert r["robots"] == 3 and r["poses"] == 81 and r["converged"] is True, r
+c = r["certificate"]
+assert r["certified"] is True and 0 <= r["suboptimality_bound"] < 1e-6 * max(r["cost"], 1), r
+assert c["min_eigenvalue"] >= -c["eta"] and c["lanczos_iterations"] > 0 and c["time_s"] >= 0, c
+PY
+"$bin" optimize "$tmp/grid" --no-certify --report "$tmp/grid_nocert.json" --quiet > /dev/null
+check "--no-certify leaves the certificate out" python3 - "$tmp/grid_nocert.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert "certified" not in r and "certificate" not in r and r["converged"] is True, r
 PY
 
 "$bin" optimize "$tmp/grid" --method dgs --report "$tmp/dgs.json" --quiet > /dev/null

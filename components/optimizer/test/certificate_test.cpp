@@ -210,6 +210,39 @@ TEST_P(CertificateOnSharedGraph, CertifiesOptimumAndBoundsOdometry) {
   EXPECT_GE(odo.suboptimality_bound, guess_cost - c.f_star);
 }
 
+// From random rotations (all translations 0) the solver converges on tinyGrid3D sometimes to
+// SE-Sync's optimum and sometimes to a local minimum (e.g. F = 320.88 against F* = 18.52):
+// the certificate must tell which is which, on converged stationary points.
+TEST(Certificate, SeparatesLocalMinimaFromTheOptimum) {
+  const std::string rel = "pose_graphs/tinyGrid3D.g2o";
+  RENDEZVOUS_REQUIRE_DATA(rel);
+  const PoseGraph g = ReadG2o(DataPath(rel));
+  const double f_star = 18.51936646;
+  int local_minima = 0, optima = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> gauss(0.0, 3.0);
+    std::vector<Pose3> poses(g.NumVariables());
+    for (size_t k = 1; k < poses.size(); ++k) {
+      poses[k].R = so3::Exp(Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)));
+    }
+    SolverParams sp;
+    sp.max_iterations = 300;
+    if (!SolveCentralized(g, &poses, sp).converged()) continue;
+    const double cost = ChordalCost(g, poses);
+    const Certificate c = VerifyGlobalOptimality(g, poses, cost);
+    const bool optimal = cost < f_star * (1 + 1e-6);
+    (optimal ? optima : local_minima) += 1;
+    EXPECT_EQ(c.certified, optimal) << "seed " << seed << " F = " << cost;
+    EXPECT_GE(c.suboptimality_bound, cost - f_star * (1 + 1e-8)) << "seed " << seed;
+    if (!optimal) {
+      EXPECT_LT(c.min_eigenvalue, -c.eta) << "seed " << seed;
+    }
+  }
+  EXPECT_GE(local_minima, 1);
+  EXPECT_GE(optima, 1);
+}
+
 INSTANTIATE_TEST_SUITE_P(SeSyncBenchmarks, CertificateOnSharedGraph,
                          ::testing::Values(CertificateCase{"tinyGrid3D", 18.51936646, 3},
                                            CertificateCase{"smallGrid3D", 1025.398056, 3},

@@ -28,8 +28,10 @@
 // Schur complement is S + eta I (L_red, the anchored translation Laplacian, is positive
 // definite), so M > 0 iff S + eta I > 0 and S is never formed. If it factorises, Lanczos on
 // (S + eta I)^-1 (two triangular solves per step) gives lambda_min = 1/theta - eta in a few
-// steps; otherwise lambda_min < -eta and Lanczos on the matrix-free S - lambda_lm I (SE-Sync's
-// shifted problem) finds it.
+// steps; otherwise lambda_min < -eta, Lanczos on the matrix-free S - lambda_lm I (SE-Sync's
+// shifted problem) estimates it, and shift-invert Lanczos below that estimate refines it. The
+// dual bound takes lambda_min less Lanczos' relative tolerance, as a Ritz value approaches the
+// extreme eigenvalue from inside the spectrum.
 #include "rendezvous/optimizer/certificate.h"
 
 #include <Spectra/SymEigsSolver.h>
@@ -270,6 +272,35 @@ UpperCsc CertificateShiftedSystem(const CertificatePieces& p, double eta) {
   return CertificateUpperCsc(m);
 }
 
+struct CertificateInverse {
+  bool factorised = false;  // S + shift I > 0
+  bool converged = false;
+  double min_eigenvalue = std::numeric_limits<double>::quiet_NaN();
+  double lower_eigenvalue = std::numeric_limits<double>::quiet_NaN();
+  int applications = 0;
+};
+
+// lambda_min of S by Lanczos on (S + shift I)^-1, when M (S + shift I) factorises.
+CertificateInverse CertificateShiftInvert(const CertificatePieces& p, double shift,
+                                          const CertificateParams& params) {
+  CertificateInverse out;
+  SparseCholesky m_factor;
+  const UpperCsc m = CertificateShiftedSystem(p, shift);
+  m_factor.Analyze(m);
+  if (!m_factor.Factorize(m) || !m_factor.FactorIsPositiveDefinite()) return out;
+  out.factorised = true;
+  CertificateInverseOp op(m_factor, p.n - 1, static_cast<int>(p.C.rows()));
+  const CertificateEigen inv = CertificateLanczos(op, Spectra::SortRule::LargestAlge, params);
+  out.applications = inv.applications;
+  out.converged = inv.converged && inv.value > 0.0;
+  if (inv.value > 0.0) {
+    // theta = 1 / (lambda_min + shift), to the relative tolerance.
+    out.min_eigenvalue = 1.0 / inv.value - shift;
+    out.lower_eigenvalue = 1.0 / (inv.value * (1.0 + params.lanczos_tolerance)) - shift;
+  }
+  return out;
+}
+
 // A certified estimate with lambda_min = -eta has a bound of eta d n (plus its translations'
 // own slack): eta keeps that below relative_suboptimality F, but not below round-off.
 double CertificateEta(const CertificateParams& p, double cost, double dn, double lambda_max) {
@@ -305,6 +336,9 @@ Certificate VerifyGlobalOptimality(const PoseGraph& graph, const std::vector<Pos
   out.reduced_cost = p.reduced_cost;
   const int dn = p.d * p.n;
   const double dn_d = static_cast<double>(dn);
+  // The eigenvalue the dual bound uses: lambda_min less Lanczos' relative tolerance (a Ritz
+  // value approaches lambda_min from above).
+  double bound_eigenvalue = std::numeric_limits<double>::quiet_NaN();
 
   if (dn <= params.lanczos_vectors) {
     // Too small for a Krylov subspace of the requested size: the dense S, column by column.
@@ -321,6 +355,7 @@ Certificate VerifyGlobalOptimality(const PoseGraph& graph, const std::vector<Pos
                                    .eigenvalues();
     out.min_eigenvalue = ev(0);
     out.max_eigenvalue = std::max(std::abs(ev(0)), std::abs(ev(dn - 1)));
+    bound_eigenvalue = out.min_eigenvalue;
     out.lanczos_converged = true;
     out.message = "dense eigendecomposition (small problem)";
   } else {
@@ -336,40 +371,45 @@ Certificate VerifyGlobalOptimality(const PoseGraph& graph, const std::vector<Pos
     } else if (lm.value < 0.0) {
       // The most negative eigenvalue dominates: it is lambda_min.
       out.min_eigenvalue = lm.value;
+      bound_eigenvalue = lm.value * (1.0 + params.lanczos_tolerance);
       out.lanczos_converged = true;
       out.message = "largest-magnitude eigenvalue is negative";
     } else {
       // 2. S + eta I > 0 iff M > 0 (Schur complement); then shift-invert Lanczos.
-      SparseCholesky m_factor;
-      const UpperCsc m = CertificateShiftedSystem(p, eta_try);
-      m_factor.Analyze(m);
-      if (m_factor.Factorize(m) && m_factor.FactorIsPositiveDefinite()) {
+      CertificateInverse inv = CertificateShiftInvert(p, eta_try, params);
+      out.lanczos_iterations += inv.applications;
+      if (inv.factorised) {
         out.positive_definite_shift = true;
-        CertificateInverseOp op_inv(m_factor, p.n - 1, dn);
-        const CertificateEigen inv =
-            CertificateLanczos(op_inv, Spectra::SortRule::LargestAlge, params);
-        out.lanczos_iterations += inv.applications;
-        out.lanczos_converged = inv.converged && inv.value > 0.0;
-        out.min_eigenvalue =
-            inv.value > 0.0 ? 1.0 / inv.value - eta_try : std::numeric_limits<double>::quiet_NaN();
         out.message = "S + eta I factorised (positive definite); shift-invert Lanczos";
       } else {
         // 3. SE-Sync's shifted problem: S - lambda_lm I <= 0, its largest magnitude is
-        // lambda_min - lambda_lm.
+        // lambda_min - lambda_lm. Its Ritz value is only an estimate (its accuracy is relative
+        // to lambda_lm), so lambda_min is then refined by shift-invert below it: the shift
+        // doubles until S - sigma I factorises (which proves lambda_min > sigma).
+        CertificateParams loose = params;
+        loose.lanczos_tolerance = std::max(params.lanczos_tolerance, 1e-4);
         CertificateShiftedOp op_shift(p, lm.value);
         const CertificateEigen sh =
-            CertificateLanczos(op_shift, Spectra::SortRule::LargestMagn, params);
+            CertificateLanczos(op_shift, Spectra::SortRule::LargestMagn, loose);
         out.lanczos_iterations += sh.applications;
-        out.lanczos_converged = sh.converged;
-        out.min_eigenvalue = sh.value + lm.value;
-        out.message = "S + eta I is not positive definite; Lanczos on S - lambda_lm I";
+        const double estimate = std::min(sh.value + lm.value, -eta_try);
+        double shift = eta_try - 2.0 * estimate;
+        for (int attempt = 0; attempt < 60 && !inv.factorised; ++attempt, shift *= 2.0) {
+          inv = CertificateShiftInvert(p, shift, params);
+          out.lanczos_iterations += inv.applications;
+        }
+        out.message =
+            "S + eta I is not positive definite; Lanczos on S - lambda_lm I, then shift-invert";
       }
+      out.lanczos_converged = inv.factorised && inv.converged;
+      out.min_eigenvalue = inv.min_eigenvalue;
+      bound_eigenvalue = inv.lower_eigenvalue;
     }
   }
   out.eta = CertificateEta(params, cost, dn_d, out.max_eigenvalue);
   out.certified = out.lanczos_converged && out.min_eigenvalue >= -out.eta;
-  if (std::isfinite(out.min_eigenvalue)) {
-    out.dual_bound = p.reduced_cost + std::min(out.min_eigenvalue, 0.0) * dn_d;
+  if (std::isfinite(out.min_eigenvalue) && std::isfinite(bound_eigenvalue)) {
+    out.dual_bound = p.reduced_cost + std::min(bound_eigenvalue, 0.0) * dn_d;
     // Rounding can make F(x) - tr(Q R^T R) a few ulps negative at the optimum: clamp at 0.
     out.suboptimality_bound = std::max(cost - out.dual_bound, 0.0);
   } else {

@@ -208,6 +208,21 @@ TEST_P(CertificateOnSharedGraph, CertifiesOptimumAndBoundsOdometry) {
   EXPECT_FALSE(odo.certified);
   EXPECT_TRUE(odo.lanczos_converged) << odo.message;
   EXPECT_GE(odo.suboptimality_bound, guess_cost - c.f_star);
+
+  // Close to the optimum (one Newton step from chordal initialisation) lambda_min is a small
+  // negative number that the shifted problem alone estimated 2.4 times too small on torus3D
+  // (bound 4.14 for a gap of 4.24); the bound must still hold.
+  auto near = ChordalInitialization(g);
+  SolverParams one;
+  one.max_iterations = 1;
+  SolveCentralized(g, &near, one);
+  const double near_cost = ChordalCost(g, near);
+  const Certificate n1 = VerifyGlobalOptimality(g, near, near_cost);
+  if (near_cost > c.f_star * (1 + 1e-6)) {
+    EXPECT_FALSE(n1.certified);
+    EXPECT_TRUE(n1.lanczos_converged) << n1.message;
+  }
+  EXPECT_GE(n1.suboptimality_bound, near_cost - c.f_star * (1 + 1e-8));
 }
 
 // From random rotations (all translations 0) the solver converges on tinyGrid3D sometimes to
@@ -246,6 +261,7 @@ TEST(Certificate, SeparatesLocalMinimaFromTheOptimum) {
 INSTANTIATE_TEST_SUITE_P(SeSyncBenchmarks, CertificateOnSharedGraph,
                          ::testing::Values(CertificateCase{"tinyGrid3D", 18.51936646, 3},
                                            CertificateCase{"smallGrid3D", 1025.398056, 3},
+                                           CertificateCase{"torus3D", 24227.04558, 3},
                                            CertificateCase{"intel", 52.34822759, 2}),
                          [](const auto& info) { return std::string(info.param.file); });
 

@@ -22,6 +22,20 @@ need_data() {
   fi
 }
 
+# kill_at_journal ROBOT DOMAIN BYTES: SIGKILL robot ROBOT's optimizer (on DOMAIN) once its
+# journal $tmp/out/robotROBOT/journal.bin exceeds BYTES, while the run $run_pid is alive; sets
+# killed=1 if it did.
+kill_at_journal() {
+  local victim="rendezvous_container --robot $1 --domain $2 --components optimizer" size
+  killed=0
+  for _ in $(seq 3000); do
+    size=$(stat -c %s "$tmp/out/robot$1/journal.bin" 2>/dev/null || echo 0)
+    if [ "$size" -gt "$3" ]; then pkill -KILL -f "$victim" && killed=1; break; fi
+    kill -0 "$run_pid" 2>/dev/null || break
+    sleep 0.02
+  done
+}
+
 # run_dm FOLDER DOMAIN_BASE: DGS over DDS equals the in-process result within 1e-6.
 run_dm() {
   need_data "multi_robot/distributed_mapper/$1"
@@ -200,14 +214,7 @@ YAML
     run_pid=$!
     # Kill once robot 1 has journalled a good part of its rounds (about 40 % of the ~70 kB a
     # whole run journals: inside the refinement).
-    victim="rendezvous_container --robot 1 --domain 116 --components optimizer"
-    killed=0
-    for _ in $(seq 3000); do
-      size=$(stat -c %s "$tmp/out/robot1/journal.bin" 2>/dev/null || echo 0)
-      if [ "$size" -gt 30000 ]; then pkill -KILL -f "$victim" && killed=1; break; fi
-      kill -0 $run_pid 2>/dev/null || break
-      sleep 0.02
-    done
+    kill_at_journal 1 116 30000
     wait $run_pid; rc=$?
     [ $killed -eq 1 ] || { echo "FAIL the run ended before robot 1 was killed"; cat "$tmp/stdout.txt"; exit 1; }
     [ $rc -eq 0 ] || { echo "FAIL restarted run exited $rc"; cat "$tmp/stdout.txt"; tail -n 20 "$tmp"/out/robot1/*.log; exit 1; }
@@ -246,14 +253,7 @@ optimizer:
 YAML
     timeout 260 "$bin" run "$tmp/e.yaml" --out "$tmp/out" --quiet > "$tmp/stdout.txt" 2>&1 &
     run_pid=$!
-    victim="rendezvous_container --robot 2 --domain 117 --components optimizer"
-    killed=0
-    for _ in $(seq 3000); do
-      size=$(stat -c %s "$tmp/out/robot2/journal.bin" 2>/dev/null || echo 0)
-      if [ "$size" -gt 2000 ]; then pkill -KILL -f "$victim" && killed=1; break; fi
-      kill -0 $run_pid 2>/dev/null || break
-      sleep 0.02
-    done
+    kill_at_journal 2 117 2000
     wait $run_pid; rc=$?
     [ $killed -eq 1 ] || { echo "FAIL the run ended before robot 2 was killed"; cat "$tmp/stdout.txt"; exit 1; }
     [ $rc -eq 0 ] || { echo "FAIL run without robot 2 exited $rc"; cat "$tmp/stdout.txt"; tail -n 5 "$tmp"/out/robot*/optimizer.log; exit 1; }

@@ -386,6 +386,8 @@ int RunObjectExperiment(const ExperimentConfig& cfg, const std::string& experime
   report["experiment"] = cfg.name;
   report["security"] = cfg.security;
   report["method"] = cfg.method;
+  // How the object mappers associated detections (mapper.association: nearest | em | hard).
+  report["association"] = root.Section("mapper").GetString("association", "nearest");
   report["robots"] = world.robots.size();
   report["seed"] = wp.seed;
   report["poses"] = data.graph.NumVariables();

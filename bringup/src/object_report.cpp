@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "link_setup.h"
+#include "object_association_report.h"
 #include "rendezvous/eval/metrics.h"
 #include "rendezvous/eval/object_metrics.h"
 #include "rendezvous/interfaces/errors.h"
@@ -271,8 +272,8 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   (*report)["object_position_rmse_m"] = match.rmse_m;
   // The landmark scores under MR.CLAM's names (eval::ScorePointLandmarks): the copied map's
   // objects matched one-to-one to the world's true objects of their class within 1 m.
-  // association_accuracy is not scored here: the maps do not record which detection went to
-  // which object.
+  // association_accuracy: each robot's own landmarks (the team's estimate) matched one-to-one
+  // the same way, against which object made each detection (object_association_report.h).
   Json landmarks;
   landmarks["count"] = map_objects.size();
   Json count_per_robot;
@@ -283,6 +284,10 @@ void EvaluateAndExport(const ObjectRunData& d, Json* report) {
   landmarks["matched"] = match.matched;
   landmarks["position_rmse_m"] = match.matched > 0 ? Json(match.rmse_m) : Json(nullptr);
   landmarks["gate_m"] = match_params.gate_m;
+  std::vector<eval::Sim3> S_world_team;
+  for (uint32_t r = 0; r < num_robots; ++r) S_world_team.push_back(align_of[r].S);
+  landmarks["association_accuracy"] = ScoreObjectAssociations(
+      world, d.graph, d.distributed, S_world_team, d.out, match_params.gate_m);
   (*report)["landmarks"] = std::move(landmarks);
 
   // ---- Memory, and what establishing the links cost (measured at the radios). ----

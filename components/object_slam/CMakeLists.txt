@@ -7,6 +7,7 @@ add_library(object_slam_core
   src/map_alignment.cpp
   src/point_landmark_mapper.cpp
   src/point_semantic_association.cpp
+  src/object_semantic_association.cpp
   src/noise_estimation.cpp
   src/local_maps.cpp
   src/local_map_messages.cpp
@@ -28,6 +29,7 @@ if(BUILD_TESTING)
       test/map_alignment_test.cpp
       test/point_landmark_mapper_test.cpp
       test/point_semantic_association_test.cpp
+      test/object_semantic_association_test.cpp
       test/noise_estimation_test.cpp
       test/local_maps_test.cpp
     LIBS object_slam_core optimizer_core)

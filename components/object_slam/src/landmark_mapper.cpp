@@ -43,14 +43,20 @@ bool MapperParams::IsValid(std::string* why) const {
   if (!(continuous_rotation_scale >= 0 && continuous_rotation_scale <= 1)) {
     return fail("continuous_rotation_scale must be in [0, 1]");
   }
+  std::string inner;
+  if (association != PointAssociation::kNearest && !semantic.IsValid(&inner))
+    return fail("semantic." + inner);
   return true;
 }
 
 MapperParams MapperParams::FromParams(const ParamNode& n) {
-  n.RequireOnlyKeys({"association_distance_m", "min_observations", "min_sigma_t_m",
-                     "min_sigma_r_rad", "continuous_rotation_scale", "rotation_gate_rad",
-                     "solver_max_iterations"});
+  n.RequireOnlyKeys({"association", "semantic", "association_distance_m", "min_observations",
+                     "min_sigma_t_m", "min_sigma_r_rad", "continuous_rotation_scale",
+                     "rotation_gate_rad", "solver_max_iterations"});
   MapperParams p;
+  p.association = PointAssociationFromString(n.GetString("association", ToString(p.association)),
+                                             n.Where("association"));
+  p.semantic = ObjectSemanticParams::FromParams(n.Section("semantic"));
   p.association_distance_m = n.GetDouble("association_distance_m", p.association_distance_m);
   p.min_observations = static_cast<int>(n.GetInt("min_observations", p.min_observations));
   p.min_sigma_t_m = n.GetDouble("min_sigma_t_m", p.min_sigma_t_m);
@@ -72,18 +78,32 @@ LandmarkMapper::LandmarkMapper(uint32_t robot, std::vector<ObjectClassInfo> clas
   if (!params_.IsValid(&why)) throw ConfigError("mapper", why);
 }
 
+void LandmarkMapper::SetCamera(const CameraInfo& camera) {
+  if (params_.association == PointAssociation::kNearest || semantic_) return;
+  std::vector<Eigen::Vector3d> extents;
+  for (const auto& c : classes_) extents.push_back(c.extent);
+  semantic_.emplace(params_.association, params_.semantic, camera, std::move(extents));
+}
+
 void LandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
                                  const Matrix6& information) {
   if (index != odom_poses_.size()) {
     throw ValueError("keyframe " + std::to_string(index) + " out of order (expected " +
                      std::to_string(odom_poses_.size()) + ")");
   }
+  if (index > 0 && (!Finite(T_prev_this) || !information.allFinite())) {
+    throw ValueError("keyframe " + std::to_string(index) + ": non-finite odometry");
+  }
+  if (params_.association != PointAssociation::kNearest) {
+    if (!semantic_)
+      throw ConfigError("mapper.association",
+                        ToString(params_.association) + " needs the camera (SetCamera) first");
+    semantic_->AddKeyframe(index, T_prev_this, information);
+    if (semantic_->TakeChanged()) RefreshSemantic();
+  }
   if (odom_poses_.empty()) {
     odom_poses_.push_back(Pose3());
     return;
-  }
-  if (!Finite(T_prev_this) || !information.allFinite()) {
-    throw ValueError("keyframe " + std::to_string(index) + ": non-finite odometry");
   }
   odom_poses_.push_back(odom_poses_.back() * T_prev_this);
   RelativePoseFactor f;
@@ -95,6 +115,27 @@ void LandmarkMapper::AddKeyframe(uint64_t index, const Pose3& T_prev_this,
   odometry_.push_back(f);
 }
 
+size_t LandmarkMapper::AddDetection(uint64_t keyframe, const BoxDetection& detection) {
+  if (odom_poses_.empty() || keyframe + 1 != odom_poses_.size())
+    throw ValueError("detection of keyframe " + std::to_string(keyframe) +
+                     ": detections belong to the last keyframe");
+  if (detection.class_id >= classes_.size())
+    throw ValueError("detection of unknown class " + std::to_string(detection.class_id));
+  size_t slot = 0;
+  for (auto it = detections_.rbegin(); it != detections_.rend() && it->keyframe == keyframe; ++it)
+    ++slot;
+  if (semantic_) {
+    const size_t s = semantic_->AddDetection(detection);
+    if (s != slot) throw ValueError("detection slots out of step with SemanticSlam");
+  }
+  DetectionAssociation d;
+  d.keyframe = keyframe;
+  d.slot = slot;
+  d.detection = detection;
+  detections_.push_back(d);
+  return slot;
+}
+
 uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
   if (obs.keyframe >= odom_poses_.size()) {
     throw ValueError("observation in unknown keyframe " + std::to_string(obs.keyframe));
@@ -104,6 +145,25 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
   }
   if (!Finite(obs.T_robot_object) || !obs.information.allFinite()) {
     throw ValueError("non-finite object observation in keyframe " + std::to_string(obs.keyframe));
+  }
+  // Its detection's record, when it names one.
+  DetectionAssociation* record = nullptr;
+  if (obs.detection != ObjectObservation::kNoDetection) {
+    for (auto it = detections_.rbegin(); it != detections_.rend(); ++it) {
+      if (it->keyframe == obs.keyframe && it->slot == obs.detection) record = &*it;
+      if (record || it->keyframe < obs.keyframe) break;
+    }
+    if (!record)
+      throw ValueError("observation in keyframe " + std::to_string(obs.keyframe) +
+                       ": unknown detection " + std::to_string(obs.detection));
+    record->measured = true;
+  }
+  if (params_.association != PointAssociation::kNearest) {
+    if (!record)
+      throw ValueError("observation in keyframe " + std::to_string(obs.keyframe) +
+                       ": em / hard association needs its detection (AddDetection)");
+    observations_.push_back({obs, kUnassociated});
+    return kObjectNotYetAssociated;
   }
   const Pose3 T_odom_object = odom_poses_[obs.keyframe] * obs.T_robot_object;
   // Nearest landmark of the same class within the association gate. Odometry drifts between
@@ -120,31 +180,41 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
         return std::min((l.T_odom_object.t - T_odom_object.t).norm(),
                         (last[i] - T_odom_object.t).norm());
       });
-  const YawSymmetry& sym = classes_[obs.class_id].symmetry;
-  Stored s{obs, best};
   if (best == landmarks_.size()) {
     Landmark l;
     l.index = landmarks_.size();
     l.class_id = obs.class_id;
     l.T_odom_object = T_odom_object;
     landmarks_.push_back(l);
-  } else {
+  }
+  observations_.push_back({obs, best});
+  Attach(observations_.size() - 1, best);
+  if (record) record->landmark = static_cast<int64_t>(landmarks_[best].index);
+  return landmarks_[best].index;
+}
+
+void LandmarkMapper::Attach(size_t observation, size_t best) {
+  Stored& s = observations_[observation];
+  s.landmark = best;
+  Landmark& l = landmarks_[best];
+  const YawSymmetry& sym = classes_[l.class_id].symmetry;
+  const Pose3 T_odom_object = odom_poses_[s.observation.keyframe] * s.observation.T_robot_object;
+  if (l.observations > 0) {
     // The equivalent rotation of a symmetric object nearest the landmark's (Sec. "objects
     // as landmarks": one frame per object; symmetric classes define it up to their group).
-    const Landmark& l = landmarks_[best];
     const Matrix3 R_odom = NearestEquivalent(T_odom_object.R, l.T_odom_object.R, sym);
-    s.observation.T_robot_object.R = odom_poses_[obs.keyframe].R.transpose() * R_odom;
+    s.observation.T_robot_object.R = odom_poses_[s.observation.keyframe].R.transpose() * R_odom;
+  } else {
+    l.T_odom_object = T_odom_object;
   }
-  observations_.push_back(s);
 
   // Running estimate: mean position; rotation by consensus: the snapped measurement that most
   // others agree with (within rotation_gate_rad), then the chordal mean of those that agree.
-  Landmark& l = landmarks_[best];
   std::vector<Eigen::Vector3d> positions;
   std::vector<Matrix3> rotations;
   l.keyframes.clear();
   for (const auto& o : observations_) {
-    if (o.landmark != l.index) continue;
+    if (o.landmark != best) continue;
     const Pose3 T = odom_poses_[o.observation.keyframe] * o.observation.T_robot_object;
     positions.push_back(T.t);
     rotations.push_back(T.R);
@@ -181,7 +251,49 @@ uint64_t LandmarkMapper::AddObservation(const ObjectObservation& obs) {
   l.covariance.bottomRightCorner<3, 3>() =
       (sym.continuous() ? M_PI * M_PI : sr * sr / n) * Matrix3::Identity();
   l.confirmed = l.observations >= params_.min_observations;
-  return l.index;
+}
+
+void LandmarkMapper::Finish() {
+  if (!semantic_) return;
+  semantic_->Finish();
+  if (semantic_->TakeChanged()) RefreshSemantic();
+}
+
+void LandmarkMapper::RefreshSemantic() {
+  // Each measurement goes to its detection's most likely SemanticSlam landmark (Bowman et al.
+  // Sec. IV: the M step weighs every association by w_kj; the pose-object factor, a 6-DoF model
+  // alignment, takes the largest). Clutter (most likely new/clutter and no landmark weighted
+  // enough, clutter_landmark_weight) and detections on no landmark give no factor. Mapper
+  // landmarks are numbered in the order their first measurement came, so the indices stay as
+  // long as the associations do; each starts at its measurements' consensus, as for nearest.
+  const ObjectSemanticAssociation& sem = *semantic_;
+  const size_t num_semantic = sem.results().landmarks.size();
+  constexpr size_t kNone = ~size_t{0};
+  std::vector<size_t> slot_of(num_semantic, kNone);
+  landmarks_.clear();
+  for (size_t i = 0; i < observations_.size(); ++i) {
+    Stored& s = observations_[i];
+    s.landmark = kUnassociated;
+    const int j = sem.LandmarkOf(s.observation.keyframe, s.observation.detection);
+    if (j < 0 || static_cast<size_t>(j) >= num_semantic) continue;
+    if (slot_of[j] == kNone) {
+      slot_of[j] = landmarks_.size();
+      Landmark l;
+      l.index = landmarks_.size();
+      // The landmark's class is the maximum of its class posterior (latent, Sec. III-B).
+      const int c = sem.results().landmarks[j].class_id;
+      l.class_id = c >= 0 && static_cast<size_t>(c) < classes_.size() ? static_cast<uint32_t>(c)
+                                                                      : s.observation.class_id;
+      landmarks_.push_back(l);
+    }
+    Attach(i, slot_of[j]);
+  }
+  for (auto& d : detections_) {
+    const int j = sem.LandmarkOf(d.keyframe, d.slot);
+    d.landmark = j >= 0 && static_cast<size_t>(j) < num_semantic && slot_of[j] != kNone
+                     ? static_cast<int64_t>(landmarks_[slot_of[j]].index)
+                     : -1;
+  }
 }
 
 std::vector<Landmark> LandmarkMapper::ConfirmedLandmarks() const {
@@ -223,7 +335,7 @@ std::vector<LandmarkMapper::AssociatedObservation> LandmarkMapper::ObservationsA
     uint64_t keyframe) const {
   std::vector<AssociatedObservation> out;
   for (const auto& o : observations_) {
-    if (o.observation.keyframe == keyframe) out.push_back(o);
+    if (o.observation.keyframe == keyframe && o.landmark != kUnassociated) out.push_back(o);
   }
   return out;
 }
@@ -237,7 +349,8 @@ PoseGraph LandmarkMapper::Graph() const {
   }
   for (const auto& f : odometry_) g.AddFactor(f);
   for (size_t i = 0; i < observations_.size(); ++i) {
-    if (landmarks_[observations_[i].landmark].confirmed) g.AddFactor(ObservationFactor(i));
+    const uint64_t l = observations_[i].landmark;
+    if (l != kUnassociated && landmarks_[l].confirmed) g.AddFactor(ObservationFactor(i));
   }
   return g;
 }

@@ -32,6 +32,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -154,6 +155,7 @@ struct FrontendDetection {
   uint32_t class_id = 0;
   double score = 0.0;
   PixelBox box;
+  double surface_depth_m = 0.0;  // the front-end's position z (mean depth of the box's points)
 };
 
 // What the mapper knows about its sensors (the catalogue, then the camera once it arrived), to
@@ -235,6 +237,7 @@ FrontendDetection DetectionFromIdl(const msg::dds_::ObjectDetection_& m,
   d.class_id = m.class_id();
   d.score = m.score();
   d.box = {b[0], b[1], b[2], b[3]};
+  d.surface_depth_m = m.position()[2];
   return d;
 }
 
@@ -568,6 +571,7 @@ class MapperComponent : public Component {
         limits.max_points = static_cast<size_t>(c.width) * static_cast<size_t>(c.height);
         limits.width = c.width;
         limits.height = c.height;
+        mapper.SetCamera(c);  // em / hard: SemanticSlam projects the boxes through it
         camera = std::move(c);
         camera_sample = m;
       } catch (const std::exception& e) {
@@ -644,6 +648,14 @@ class MapperComponent : public Component {
     sp.up_camera = T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
     for (const FrontendDetection& d : in.detections) {
       ++detections;
+      // Every detection, aligned or not, is a box for em / hard association.
+      BoxDetection box;
+      box.class_id = d.class_id;
+      box.score = d.score;
+      box.box = d.box;
+      box.surface_depth_m =
+          d.surface_depth_m > 0 ? d.surface_depth_m : std::numeric_limits<double>::quiet_NaN();
+      const size_t slot = mapper.AddDetection(k, box);
       const auto t0 = Clock::now();
       const objects::Segment seg = objects::SegmentDetection(points, d.box, *camera, sp);
       if (seg.termination != objects::SegmentationTermination::kSegmented) {
@@ -675,6 +687,7 @@ class MapperComponent : public Component {
       obs.T_robot_object = T_robot_camera * al.T_scene_model;
       obs.information = al.information;
       obs.score = d.score;
+      obs.detection = slot;
       mapper.AddObservation(obs);
     }
     if ((k + 1) % static_cast<uint64_t>(params.optimize_every) == 0) Optimize();
@@ -821,6 +834,7 @@ class MapperComponent : public Component {
       }
       if (mapper.num_keyframes() == 0)
         std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
+      mapper.Finish();  // em / hard: the last full solve, and the landmarks from it
       Optimize();
       finished = true;
     }
@@ -913,6 +927,17 @@ class MapperComponent : public Component {
       r["local_maps"] = std::move(l);
     }
     r["rejected_samples"] = rejected_samples;
+    r["association"] = ToString(params.mapper.association);
+    if (const ObjectSemanticAssociation* sem = mapper.semantic()) {
+      Json j;
+      j["e_steps"] = sem->results().e_steps;
+      j["approximate_e_steps"] = sem->results().approximate_e_steps;
+      j["em_iterations"] = sem->results().em_iterations;
+      j["converged"] = sem->results().converged;
+      j["semantic_landmarks"] = sem->results().landmarks.size();
+      r["semantic"] = std::move(j);
+    }
+    WriteAssociations();
     Json last;
     last["termination"] = optimizer::ToString(last_optimization.termination);
     last["message"] = last_optimization.message;
@@ -930,6 +955,37 @@ class MapperComponent : public Component {
     r["graph_versions"] = graph_version;
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     WriteJsonFile(r, out_dir + "/mission.json");
+  }
+
+  // associations.json: what this robot decided for each detection it received (the
+  // evaluation compares it with the simulator's truth; the robot never sees that).
+  void WriteAssociations() const {
+    Json dets = Json::array();
+    for (const DetectionAssociation& d : mapper.detections()) {
+      Json j;
+      j["keyframe"] = d.keyframe;
+      j["slot"] = d.slot;
+      j["class_id"] = d.detection.class_id;
+      j["box"] = {d.detection.box.u_min, d.detection.box.v_min, d.detection.box.u_max,
+                  d.detection.box.v_max};
+      j["landmark"] = d.landmark;
+      j["measured"] = d.measured;
+      dets.push_back(std::move(j));
+    }
+    Json lms = Json::array();
+    for (const auto& l : mapper.ConfirmedLandmarks()) {
+      Json j;
+      j["index"] = l.index;
+      j["class_id"] = l.class_id;
+      lms.push_back(std::move(j));
+    }
+    Json a;
+    a["format"] = "rendezvous.object_associations";
+    a["robot"] = robot;
+    a["association"] = ToString(params.mapper.association);
+    a["detections"] = std::move(dets);
+    a["landmarks"] = std::move(lms);
+    WriteJsonFile(a, out_dir + "/associations.json");
   }
 
   uint64_t map_writer_sample_bytes() {

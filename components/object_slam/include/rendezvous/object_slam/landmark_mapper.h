@@ -6,11 +6,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rendezvous/interfaces/params.h"
 #include "rendezvous/interfaces/pose_graph.h"
+#include "rendezvous/object_slam/object_semantic_association.h"
 #include "rendezvous/object_slam/symmetry.h"
 #include "rendezvous/optimizer/centralized_solver.h"
 
@@ -23,6 +25,13 @@ struct ObjectClassInfo {
 };
 
 struct MapperParams {
+  /// `association`: nearest (each measurement to the nearest landmark of its class within
+  /// association_distance_m, else a new one), or em / hard: every detection of a keyframe (its
+  /// box, class, score and depth) goes to SemanticSlam (ObjectSemanticAssociation), and each
+  /// model-aligned measurement's factor to its detection's most likely landmark.
+  PointAssociation association = PointAssociation::kNearest;
+  /// em / hard: YAML section `semantic` (ObjectSemanticParams).
+  ObjectSemanticParams semantic;
   double association_distance_m = 1.0;  ///< a measurement this close to a landmark of its class
                                         ///< (in the odometry frame) is that landmark
   int min_observations = 2;             ///< a landmark is confirmed (exported, shared, in the
@@ -51,7 +60,24 @@ struct ObjectObservation {
   Pose3 T_robot_object;
   Matrix6 information = Matrix6::Identity();  ///< tangent order x y z rx ry rz
   double score = 0.0;
+  /// The detection it was aligned from: its slot in the keyframe (AddDetection's answer).
+  /// Required under em / hard; under nearest only recorded.
+  size_t detection = kNoDetection;
+  static constexpr size_t kNoDetection = ~size_t{0};
 };
+
+/// What a mapper decided for one detection (for its associations record): the landmark index,
+/// or -1 (no measurement, clutter, not yet associated).
+struct DetectionAssociation {
+  uint64_t keyframe = 0;
+  size_t slot = 0;  ///< in its keyframe, in the order AddDetection received them
+  BoxDetection detection;
+  int64_t landmark = -1;
+  bool measured = false;  ///< a model-aligned measurement (pose-object factor) came from it
+};
+
+/// AddObservation's answer under em / hard: the landmark is decided at the next solve.
+inline constexpr uint64_t kObjectNotYetAssociated = ~uint64_t{0};
 
 struct Landmark {
   uint64_t index = 0;  ///< Key::Object(robot, index)
@@ -70,11 +96,27 @@ class LandmarkMapper {
   /// Keyframe `index` with odometry from keyframe index - 1 (ignored for the first keyframe,
   /// which defines the odometry frame). Keyframes must come in order without gaps. Throws
   /// ValueError for a keyframe out of order or non-finite odometry.
+  /// Under em / hard, SetCamera must come first (else ConfigError).
   void AddKeyframe(uint64_t index, const Pose3& T_prev_this, const Matrix6& information);
-  /// Associates the measurement to a landmark (nearest of its class within the gate) or starts
-  /// a new one; returns the landmark index. Throws ValueError for an unknown keyframe or class,
-  /// or a non-finite measurement.
+  /// em / hard: the camera the boxes are in (starts SemanticSlam; once). No-op for nearest.
+  /// Throws ConfigError for an invalid camera.
+  void SetCamera(const CameraInfo& camera);
+  /// A detection of the last keyframe (before its measurements); returns its slot. Throws
+  /// ValueError for an unknown class or a detection of another keyframe.
+  size_t AddDetection(uint64_t keyframe, const BoxDetection& detection);
+  /// nearest: associates the measurement to a landmark (nearest of its class within the gate)
+  /// or starts a new one; returns the landmark index. em / hard: stores it with its detection
+  /// (observation.detection, of the last keyframe) and returns kObjectNotYetAssociated; the
+  /// next solve gives it its detection's most likely landmark. Throws ValueError for an unknown
+  /// keyframe, class or detection, or a non-finite measurement.
   uint64_t AddObservation(const ObjectObservation& observation);
+  /// em / hard: hands the last keyframe to SemanticSlam, solves over all keyframes and rebuilds
+  /// the landmarks from its associations. Call before the final Graph(). No-op for nearest.
+  void Finish();
+  /// Every detection so far with what the mapper made of it.
+  const std::vector<DetectionAssociation>& detections() const { return detections_; }
+  /// em / hard: the SemanticSlam state (nullptr for nearest or before SetCamera).
+  const ObjectSemanticAssociation* semantic() const { return semantic_ ? &*semantic_ : nullptr; }
 
   uint32_t robot() const { return robot_; }
   size_t num_keyframes() const { return odom_poses_.size(); }
@@ -105,6 +147,11 @@ class LandmarkMapper {
 
  private:
   RelativePoseFactor ObservationFactor(size_t observation) const;
+  /// Adds stored observation `i` to landmark slot `l`: the rotation snapped to the landmark's
+  /// equivalence class, the running estimate recomputed.
+  void Attach(size_t i, size_t l);
+  /// em / hard: landmarks and associations from SemanticSlam's latest results.
+  void RefreshSemantic();
 
   uint32_t robot_;
   std::vector<ObjectClassInfo> classes_;
@@ -113,7 +160,10 @@ class LandmarkMapper {
   std::vector<RelativePoseFactor> odometry_;
   std::vector<Landmark> landmarks_;
   using Stored = AssociatedObservation;
-  std::vector<Stored> observations_;
+  std::vector<Stored> observations_;  // landmark kUnassociated: em / hard, not (yet) associated
+  static constexpr uint64_t kUnassociated = ~uint64_t{0};
+  std::vector<DetectionAssociation> detections_;
+  std::optional<ObjectSemanticAssociation> semantic_;  // em / hard, after SetCamera
 };
 
 }  // namespace rendezvous::object_slam

@@ -2,7 +2,8 @@
 # End-to-end experiments over DDS: real container and radio processes on loopback.
 # usage: experiments_test.sh CASE   (CASE: dm2 | dm4 | dm16 | lossy | wire_faults | restart | hosts |
 #                                    netns | bad_config | crash |
-#                                    objects | objects_alone | objects_bad_config | mrclam |
+#                                    objects | objects_alone | objects_bad_config |
+#                                    objects_ambiguous_em | mrclam |
 #                                    mrclam_bad_input | mrclam_strip_ids | mrclam_measured |
 #                                    mrclam_em |
 #                                    tum_cabinet | tum_no_truth | tum_bad_input | condensed |
@@ -535,6 +536,53 @@ for k in ["robot0", "robot1"]:
     assert r["maps"][k]["frame"] == "odometry" and r["maps"][k]["occupied_leaves"] > 0, (k, r["maps"][k])
 PY
     done
+    ;;
+  objects_ambiguous_em)
+    # Probabilistic data association over DDS on an ambiguous object world (same-class objects
+    # close together, many false positives): the experiment file's EM, the hard Hungarian
+    # baseline and nearest, one full mission each (the README's table); the reports score all
+    # three against the regenerated world.
+    exp="$(dirname "$0")/../bringup/experiments/objects_ambiguous_em.yaml"
+    cp "$exp" "$tmp/em.yaml"
+    sed "s/association: em/association: hard/" "$exp" > "$tmp/hard.yaml"
+    sed "s/association: em/association: nearest/" "$exp" > "$tmp/nearest.yaml"
+    for m in em hard nearest; do
+      if ! timeout 950 "$bin" run "$tmp/$m.yaml" --out "$tmp/$m" --quiet > "$tmp/stdout_$m.txt" 2> "$tmp/stderr_$m.txt"; then
+        echo "FAIL rendezvous run ($m) exited non-zero"; cat "$tmp/stderr_$m.txt"; tail -n 20 "$tmp/$m"/robot*/*.log; exit 1
+      fi
+    done
+    python3 - "$tmp" <<'PY' || exit 1
+import json, sys
+r = {m: json.load(open(f"{sys.argv[1]}/{m}/report.json")) for m in ["em", "hard", "nearest"]}
+for m, x in r.items():
+    assert x["association"] == m, (m, x["association"])
+    lm = x["landmarks"]
+    for k in ["count", "count_per_robot", "true_count", "matched", "position_rmse_m", "gate_m",
+              "association_accuracy"]:
+        assert k in lm, (m, k)
+    a = lm["association_accuracy"]
+    for k in ["within_robots", "true_detections", "correct", "unassociated", "false_positives",
+              "false_positives_on_landmarks", "measured", "per_robot"]:
+        assert k in a, (m, k)
+    assert a["true_detections"] > 50 and 0 < a["within_robots"] <= 1, (m, a)
+    assert a["correct"] <= a["true_detections"] and a["false_positives"] > 0, (m, a)
+    assert set(a["per_robot"]) == {"robot0", "robot1"}, a
+    assert lm["true_count"] == 15 and lm["count"] > 0, (m, lm)
+    assert all(p["exit_code"] == 0 for p in x["processes"]), x["processes"]
+    for k in range(2):
+        mission = json.load(open(f"{sys.argv[1]}/{m}/robot{k}/mission.json"))
+        assert mission["association"] == m, (m, k)
+        assert ("semantic" in mission) == (m != "nearest"), (m, k)
+        assoc = json.load(open(f"{sys.argv[1]}/{m}/robot{k}/associations.json"))
+        assert assoc["association"] == m and len(assoc["detections"]) == mission["detections"], (m, k)
+def err(m): return abs(r[m]["landmarks"]["count"] - r[m]["landmarks"]["true_count"])
+em, hard, near = (r[m]["landmarks"] for m in ["em", "hard", "nearest"])
+RELATIONS
+print("ok: " + "; ".join(
+    f"{m}: {r[m]['landmarks']['count']} landmarks ({r[m]['landmarks']['true_count']} true), RMSE "
+    f"{r[m]['landmarks']['position_rmse_m']:.3f} m, association {r[m]['landmarks']['association_accuracy']['within_robots']:.3f}, "
+    f"ATE {max(r[m]['ate_m'].values()):.3f} m" for m in ["nearest", "em", "hard"]))
+PY
     ;;
   objects_point_clouds)
     # The baseline: two robots meet once and send each other their voxel maps in 1400-byte

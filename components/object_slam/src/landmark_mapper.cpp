@@ -1,8 +1,10 @@
 #include "rendezvous/object_slam/landmark_mapper.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "rendezvous/interfaces/errors.h"
 #include "rendezvous/interfaces/landmarks.h"
@@ -263,35 +265,66 @@ void LandmarkMapper::RefreshSemantic() {
   // Each measurement goes to its detection's most likely SemanticSlam landmark (Bowman et al.
   // Sec. IV: the M step weighs every association by w_kj; the pose-object factor, a 6-DoF model
   // alignment, takes the largest). Clutter (most likely new/clutter and no landmark weighted
-  // enough, clutter_landmark_weight) and detections on no landmark give no factor. Mapper
-  // landmarks are numbered in the order their first measurement came, so the indices stay as
-  // long as the associations do; each starts at its measurements' consensus, as for nearest.
+  // enough, clutter_landmark_weight) and detections on no landmark give no factor. A group of
+  // measurements keeps the index most of them had before (one-to-one, largest groups first) so
+  // that object lists and inter-robot constraints keep naming the same landmark; a new group
+  // takes a fresh index, and an index whose group is gone stays empty (never confirmed, in no
+  // graph). Each landmark starts at its measurements' consensus, as for nearest.
   const ObjectSemanticAssociation& sem = *semantic_;
   const size_t num_semantic = sem.results().landmarks.size();
   constexpr size_t kNone = ~size_t{0};
-  std::vector<size_t> slot_of(num_semantic, kNone);
-  landmarks_.clear();
+  std::vector<int> group_of(observations_.size(), -1);
+  std::vector<std::map<uint64_t, int>> votes(num_semantic);  // old index -> measurements
+  std::vector<int> group_size(num_semantic, 0);
   for (size_t i = 0; i < observations_.size(); ++i) {
-    Stored& s = observations_[i];
-    s.landmark = kUnassociated;
+    const Stored& s = observations_[i];
     const int j = sem.LandmarkOf(s.observation.keyframe, s.observation.detection);
     if (j < 0 || static_cast<size_t>(j) >= num_semantic) continue;
-    if (slot_of[j] == kNone) {
-      slot_of[j] = landmarks_.size();
-      Landmark l;
-      l.index = landmarks_.size();
-      // The landmark's class is the maximum of its class posterior (latent, Sec. III-B).
-      const int c = sem.results().landmarks[j].class_id;
-      l.class_id = c >= 0 && static_cast<size_t>(c) < classes_.size() ? static_cast<uint32_t>(c)
-                                                                      : s.observation.class_id;
-      landmarks_.push_back(l);
+    group_of[i] = j;
+    ++group_size[j];
+    if (s.landmark != kUnassociated) ++votes[j][landmarks_[s.landmark].index];
+  }
+  std::vector<size_t> order;
+  for (size_t j = 0; j < num_semantic; ++j) {
+    if (group_size[j] > 0) order.push_back(j);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return group_size[a] > group_size[b]; });
+  std::vector<size_t> slot_of(num_semantic, kNone);
+  std::vector<bool> taken(landmarks_.size(), false);
+  for (size_t j : order) {
+    int most = 0;
+    for (const auto& [index, n] : votes[j]) {
+      if (index < taken.size() && !taken[index] && n > most) {
+        most = n;
+        slot_of[j] = index;
+      }
     }
-    Attach(i, slot_of[j]);
+    if (slot_of[j] != kNone) taken[slot_of[j]] = true;
+  }
+  // Fresh indices after every index ever used, in the order of the groups' first measurement.
+  uint64_t next = landmarks_.size();
+  for (size_t i = 0; i < observations_.size(); ++i) {
+    const int j = group_of[i];
+    if (j >= 0 && slot_of[j] == kNone) slot_of[j] = next++;
+  }
+  std::vector<Landmark> fresh(next);
+  for (uint64_t k = 0; k < next; ++k) fresh[k].index = k;
+  for (size_t j : order) {
+    // The landmark's class is the maximum of its class posterior (latent, Sec. III-B).
+    const int c = sem.results().landmarks[j].class_id;
+    fresh[slot_of[j]].class_id =
+        c >= 0 && static_cast<size_t>(c) < classes_.size() ? static_cast<uint32_t>(c) : 0;
+  }
+  landmarks_ = std::move(fresh);
+  for (auto& s : observations_) s.landmark = kUnassociated;
+  for (size_t i = 0; i < observations_.size(); ++i) {
+    if (group_of[i] >= 0) Attach(i, slot_of[group_of[i]]);
   }
   for (auto& d : detections_) {
     const int j = sem.LandmarkOf(d.keyframe, d.slot);
     d.landmark = j >= 0 && static_cast<size_t>(j) < num_semantic && slot_of[j] != kNone
-                     ? static_cast<int64_t>(landmarks_[slot_of[j]].index)
+                     ? static_cast<int64_t>(slot_of[j])
                      : -1;
   }
 }

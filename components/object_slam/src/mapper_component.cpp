@@ -707,11 +707,22 @@ class MapperComponent : public Component {
     graph_changed = true;
   }
 
+  // Whether an inter-robot constraint still names one of this robot's confirmed landmarks at
+  // its end on this robot (em / hard: a landmark can vanish when associations change).
+  bool OwnEndExists(const RelativePoseFactor& f, const PoseGraph& own) const {
+    for (const Key& k : {f.from, f.to}) {
+      if (k.robot_id == robot && !own.HasVariable(k)) return false;
+    }
+    return true;
+  }
+
   // The robot's graph with the inter-robot constraints (other robots' objects as variables).
   PoseGraph TeamGraph() const {
     PoseGraph g = mapper.Graph();
+    const PoseGraph own = g;
     for (const auto& [other, fs] : constraints) {
       for (const auto& f : fs) {
+        if (!OwnEndExists(f, own)) continue;
         g.EnsureVariable(f.from);
         g.EnsureVariable(f.to);
         g.AddFactor(f);
@@ -866,9 +877,11 @@ class MapperComponent : public Component {
 
   void WriteResults() {
     PoseGraph g = mapper.Graph();
+    const PoseGraph own = g;
     size_t inter = 0;
     for (const auto& [other, fs] : constraints) {
       for (const auto& f : fs) {
+        if (!OwnEndExists(f, own)) continue;
         g.AddFactor(f);
         ++inter;
       }

@@ -79,6 +79,7 @@ std::vector<ObjectClassInfo> SemanticTestClasses() {
 struct SemanticDriveResult {
   std::map<uint64_t, std::set<int>> objects_of_landmark;
   size_t measurements = 0, unassociated = 0;
+  std::vector<int64_t> landmark_mid_mission;  // per detection record, after keyframe 11
 };
 
 SemanticDriveResult SemanticDrive(LandmarkMapper* m) {
@@ -89,7 +90,12 @@ SemanticDriveResult SemanticDrive(LandmarkMapper* m) {
   m->SetCamera(camera);
   const Pose3 step(Matrix3::Identity(), Eigen::Vector3d(0.25, 0, 0));
   std::map<std::pair<uint64_t, size_t>, int> truth;  // (keyframe, slot) -> object
+  SemanticDriveResult r;
   for (uint64_t k = 0; k < 14; ++k) {
+    if (k == 12) {
+      for (const DetectionAssociation& d : m->detections())
+        r.landmark_mid_mission.push_back(d.landmark);
+    }
     m->AddKeyframe(k, k == 0 ? Pose3() : step, Matrix6::Identity() * 1e4);
     const Pose3 T_world_robot(Matrix3::Identity(), Eigen::Vector3d(0.25 * k, 0, 0));
     const Pose3 T_world_camera = T_world_robot * camera.T_robot_camera;
@@ -117,7 +123,6 @@ SemanticDriveResult SemanticDrive(LandmarkMapper* m) {
     }
   }
   m->Finish();
-  SemanticDriveResult r;
   for (const DetectionAssociation& d : m->detections()) {
     EXPECT_TRUE(d.measured);
     ++r.measurements;
@@ -154,6 +159,14 @@ TEST_P(ObjectSemanticMapper, SeparatesTwoCloseObjectsOfOneClass) {
   EXPECT_EQ(g.NumFactors(), m.num_keyframes() - 1 + r.measurements - r.unassociated);
   ASSERT_NE(m.semantic(), nullptr);
   if (GetParam() == PointAssociation::kEm) EXPECT_GT(m.semantic()->results().e_steps, 0);
+  // Landmark indices survive later solves (object lists and constraints keep naming them).
+  size_t kept = 0;
+  for (size_t i = 0; i < r.landmark_mid_mission.size(); ++i) {
+    if (r.landmark_mid_mission[i] < 0) continue;
+    EXPECT_EQ(m.detections()[i].landmark, r.landmark_mid_mission[i]) << "detection " << i;
+    ++kept;
+  }
+  EXPECT_GT(kept, 10u);
 }
 
 INSTANTIATE_TEST_SUITE_P(EmAndHard, ObjectSemanticMapper,

@@ -1,5 +1,5 @@
 # Probabilistic data association on the object world over DDS (Bowman et al. ICRA 2017): two
-# robots map a 10 m room where each class stands three times, same-class objects a few metres apart
+# robots map an 8 m room where each class stands three times, same-class objects a few metres apart
 # or less, and the detector reports many false positives; each object mapper associates its
 # keyframes' boxes with SemanticSlam's EM (mapper.association: em; hard and nearest are the
 # baselines). The robots meet once at the hub and exchange object lists.
@@ -12,8 +12,8 @@ experiment:
   timeout_s: 900
 simulator:
   num_robots: 2
-  room_x_m: 10
-  room_y_m: 10
+  room_x_m: 8
+  room_y_m: 8
   hub_visits: 1
   objects_per_class: 3
   object_clearance_m: 0.2

@@ -12,8 +12,11 @@
 // candidates are pose-pose inter-robot constraints.
 // With each graph (rt/rendezvous/local_graph) it writes its own objects
 // (rt/rendezvous/own_objects, robot domain only) for the map export.
+// `mapper.association` (nearest | em | hard) says how measurements find their landmark
+// (LandmarkMapper; em / hard through SemanticSlam over every detection's box and depth).
 // At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
-// objects.json and mission.json into its output folder.
+// objects.json, mission.json and associations.json (each detection's landmark) into its output
+// folder.
 #include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>

@@ -42,11 +42,11 @@ struct ObjectRunData {
 /// pairs), objects_mapped, objects_true, object_precision, object_recall,
 /// object_position_rmse_m (over the matched pairs); octomap (robots, occupied_leaves,
 /// memory_bytes, resolution_m, frame_in_world, trajectories); landmarks (count, count_per_robot,
-/// true_count, matched, position_rmse_m, gate_m, association_accuracy from robotK/associations.json:
-/// see object_association_report.h). Adds inter_robot_constraints to
-/// each of report.teams. Writes robotK.tum (the post-mission estimate) and report.html (teams
-/// first: see report_teams.h) into data.out. Throws IoError / ParseError naming a missing or
-/// malformed robot file.
+/// true_count, matched, position_rmse_m, gate_m, association_accuracy from
+/// robotK/associations.json: see object_association_report.h). Adds inter_robot_constraints to each
+/// of report.teams. Writes robotK.tum (the post-mission estimate) and report.html (teams first: see
+/// report_teams.h) into data.out. Throws IoError / ParseError naming a missing or malformed robot
+/// file.
 void EvaluateAndExport(const ObjectRunData& data, Json* report);
 
 }  // namespace rendezvous::cli

@@ -577,7 +577,13 @@ for m, x in r.items():
         assert assoc["association"] == m and len(assoc["detections"]) == mission["detections"], (m, k)
 def err(m): return abs(r[m]["landmarks"]["count"] - r[m]["landmarks"]["true_count"])
 em, hard, near = (r[m]["landmarks"] for m in ["em", "hard", "nearest"])
-RELATIONS
+# Measured on this world (README): EM's landmark count error no worse than hard's and its ATE
+# no worse (within 2 cm); both SemanticSlam associations give far more true detections their
+# object's landmark than nearest, whose detections without a model alignment have none.
+assert err("em") <= err("hard"), (em["count"], hard["count"])
+assert max(r["em"]["ate_m"].values()) <= max(r["hard"]["ate_m"].values()) + 0.02, (r["em"]["ate_m"], r["hard"]["ate_m"])
+for m in ["em", "hard"]:
+    assert r[m]["landmarks"]["association_accuracy"]["within_robots"] > near["association_accuracy"]["within_robots"] + 0.1, m
 print("ok: " + "; ".join(
     f"{m}: {r[m]['landmarks']['count']} landmarks ({r[m]['landmarks']['true_count']} true), RMSE "
     f"{r[m]['landmarks']['position_rmse_m']:.3f} m, association {r[m]['landmarks']['association_accuracy']['within_robots']:.3f}, "

@@ -12,8 +12,11 @@
 // candidates are pose-pose inter-robot constraints.
 // With each graph (rt/rendezvous/local_graph) it writes its own objects
 // (rt/rendezvous/own_objects, robot domain only) for the map export.
+// `mapper.association` (nearest | em | hard) says how measurements find their landmark
+// (LandmarkMapper; em / hard through SemanticSlam over every detection's box and depth).
 // At the end of the mission it writes graph.g2o (own graph plus inter-robot constraints),
-// objects.json and mission.json into its output folder.
+// objects.json, mission.json and associations.json (each detection's landmark) into its output
+// folder.
 #include <rendezvous/msg/camera_infoPubSubTypes.h>
 #include <rendezvous/msg/detectionsPubSubTypes.h>
 #include <rendezvous/msg/keyframesPubSubTypes.h>
@@ -32,6 +35,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -154,6 +158,7 @@ struct FrontendDetection {
   uint32_t class_id = 0;
   double score = 0.0;
   PixelBox box;
+  double surface_depth_m = 0.0;  // the front-end's position z (mean depth of the box's points)
 };
 
 // What the mapper knows about its sensors (the catalogue, then the camera once it arrived), to
@@ -235,6 +240,7 @@ FrontendDetection DetectionFromIdl(const msg::dds_::ObjectDetection_& m,
   d.class_id = m.class_id();
   d.score = m.score();
   d.box = {b[0], b[1], b[2], b[3]};
+  d.surface_depth_m = m.position()[2];
   return d;
 }
 
@@ -568,6 +574,7 @@ class MapperComponent : public Component {
         limits.max_points = static_cast<size_t>(c.width) * static_cast<size_t>(c.height);
         limits.width = c.width;
         limits.height = c.height;
+        mapper.SetCamera(c);  // em / hard: SemanticSlam projects the boxes through it
         camera = std::move(c);
         camera_sample = m;
       } catch (const std::exception& e) {
@@ -644,6 +651,14 @@ class MapperComponent : public Component {
     sp.up_camera = T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
     for (const FrontendDetection& d : in.detections) {
       ++detections;
+      // Every detection, aligned or not, is a box for em / hard association.
+      BoxDetection box;
+      box.class_id = d.class_id;
+      box.score = d.score;
+      box.box = d.box;
+      box.surface_depth_m =
+          d.surface_depth_m > 0 ? d.surface_depth_m : std::numeric_limits<double>::quiet_NaN();
+      const size_t slot = mapper.AddDetection(k, box);
       const auto t0 = Clock::now();
       const objects::Segment seg = objects::SegmentDetection(points, d.box, *camera, sp);
       if (seg.termination != objects::SegmentationTermination::kSegmented) {
@@ -675,6 +690,7 @@ class MapperComponent : public Component {
       obs.T_robot_object = T_robot_camera * al.T_scene_model;
       obs.information = al.information;
       obs.score = d.score;
+      obs.detection = slot;
       mapper.AddObservation(obs);
     }
     if ((k + 1) % static_cast<uint64_t>(params.optimize_every) == 0) Optimize();
@@ -694,11 +710,22 @@ class MapperComponent : public Component {
     graph_changed = true;
   }
 
+  // Whether an inter-robot constraint still names one of this robot's confirmed landmarks at
+  // its end on this robot (em / hard: a landmark can vanish when associations change).
+  bool OwnEndExists(const RelativePoseFactor& f, const PoseGraph& own) const {
+    for (const Key& k : {f.from, f.to}) {
+      if (k.robot_id == robot && !own.HasVariable(k)) return false;
+    }
+    return true;
+  }
+
   // The robot's graph with the inter-robot constraints (other robots' objects as variables).
   PoseGraph TeamGraph() const {
     PoseGraph g = mapper.Graph();
+    const PoseGraph own = g;
     for (const auto& [other, fs] : constraints) {
       for (const auto& f : fs) {
+        if (!OwnEndExists(f, own)) continue;
         g.EnsureVariable(f.from);
         g.EnsureVariable(f.to);
         g.AddFactor(f);
@@ -821,6 +848,7 @@ class MapperComponent : public Component {
       }
       if (mapper.num_keyframes() == 0)
         std::fprintf(stderr, "[object_mapper %u] no keyframe received\n", robot);
+      mapper.Finish();  // em / hard: the last full solve, and the landmarks from it
       Optimize();
       finished = true;
     }
@@ -852,9 +880,11 @@ class MapperComponent : public Component {
 
   void WriteResults() {
     PoseGraph g = mapper.Graph();
+    const PoseGraph own = g;
     size_t inter = 0;
     for (const auto& [other, fs] : constraints) {
       for (const auto& f : fs) {
+        if (!OwnEndExists(f, own)) continue;
         g.AddFactor(f);
         ++inter;
       }
@@ -913,6 +943,17 @@ class MapperComponent : public Component {
       r["local_maps"] = std::move(l);
     }
     r["rejected_samples"] = rejected_samples;
+    r["association"] = ToString(params.mapper.association);
+    if (const ObjectSemanticAssociation* sem = mapper.semantic()) {
+      Json j;
+      j["e_steps"] = sem->results().e_steps;
+      j["approximate_e_steps"] = sem->results().approximate_e_steps;
+      j["em_iterations"] = sem->results().em_iterations;
+      j["converged"] = sem->results().converged;
+      j["semantic_landmarks"] = sem->results().landmarks.size();
+      r["semantic"] = std::move(j);
+    }
+    WriteAssociations();
     Json last;
     last["termination"] = optimizer::ToString(last_optimization.termination);
     last["message"] = last_optimization.message;
@@ -930,6 +971,37 @@ class MapperComponent : public Component {
     r["graph_versions"] = graph_version;
     r["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     WriteJsonFile(r, out_dir + "/mission.json");
+  }
+
+  // associations.json: what this robot decided for each detection it received (the
+  // evaluation compares it with the simulator's truth; the robot never sees that).
+  void WriteAssociations() const {
+    Json dets = Json::array();
+    for (const DetectionAssociation& d : mapper.detections()) {
+      Json j;
+      j["keyframe"] = d.keyframe;
+      j["slot"] = d.slot;
+      j["class_id"] = d.detection.class_id;
+      j["box"] = {d.detection.box.u_min, d.detection.box.v_min, d.detection.box.u_max,
+                  d.detection.box.v_max};
+      j["landmark"] = d.landmark;
+      j["measured"] = d.measured;
+      dets.push_back(std::move(j));
+    }
+    Json lms = Json::array();
+    for (const auto& l : mapper.ConfirmedLandmarks()) {
+      Json j;
+      j["index"] = l.index;
+      j["class_id"] = l.class_id;
+      lms.push_back(std::move(j));
+    }
+    Json a;
+    a["format"] = "rendezvous.object_associations";
+    a["robot"] = robot;
+    a["association"] = ToString(params.mapper.association);
+    a["detections"] = std::move(dets);
+    a["landmarks"] = std::move(lms);
+    WriteJsonFile(a, out_dir + "/associations.json");
   }
 
   uint64_t map_writer_sample_bytes() {

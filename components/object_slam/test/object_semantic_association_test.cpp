@@ -158,7 +158,9 @@ TEST_P(ObjectSemanticMapper, SeparatesTwoCloseObjectsOfOneClass) {
   EXPECT_EQ(g.NumVariables(), m.num_keyframes() + 3);
   EXPECT_EQ(g.NumFactors(), m.num_keyframes() - 1 + r.measurements - r.unassociated);
   ASSERT_NE(m.semantic(), nullptr);
-  if (GetParam() == PointAssociation::kEm) EXPECT_GT(m.semantic()->results().e_steps, 0);
+  if (GetParam() == PointAssociation::kEm) {
+    EXPECT_GT(m.semantic()->results().e_steps, 0);
+  }
   // Landmark indices survive later solves (object lists and constraints keep naming them).
   size_t kept = 0;
   for (size_t i = 0; i < r.landmark_mid_mission.size(); ++i) {

@@ -116,8 +116,8 @@ class PcdHeader : public PcdIo {
   }
 };
 
-// Found by fuzzing (test/fuzz/regressions/pcd/bad_count_repeated_size.pcd): a non-numeric COUNT
-// and a second SIZE line passed the header check and PCL's reader then read out of bounds.
+// Found by fuzzing (test/fuzz/regressions/pcd/bad_count_repeated_size.regression): a non-numeric
+// COUNT and a second SIZE line passed the header check and PCL's reader then read out of bounds.
 TEST_F(PcdHeader, HeaderValuesAreCheckedBeforePclReadsTheData) {
   const std::string xyz = "FIELDS x y z\n";
   const std::string tail = "WIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n";
@@ -136,8 +136,8 @@ TEST_F(PcdHeader, HeaderValuesAreCheckedBeforePclReadsTheData) {
   EXPECT_EQ(ErrorOf(xyz + "SIZE 4 4 4\nTYPE F F F\nPOINTS 1\n" + tail), "");
 }
 
-// Found by fuzzing (test/fuzz/regressions/pcd/binary_data_starts_with_fields.pcd): PCL's header
-// parser re-read binary data starting with "FIELDS" as a header line and then crashed.
+// Found by fuzzing (test/fuzz/regressions/pcd/binary_data_starts_with_fields.regression): PCL's
+// header parser re-read binary data starting with "FIELDS" as a header line and then crashed.
 TEST_F(PcdHeader, DataSectionThatLooksLikeAHeaderLineIsRefused) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\n";
   EXPECT_EQ(ErrorOf(head + "DATA binary\nFIELDS\xff\xff" + std::string(4, 'a')),
@@ -147,8 +147,8 @@ TEST_F(PcdHeader, DataSectionThatLooksLikeAHeaderLineIsRefused) {
   EXPECT_EQ(ErrorOf(head + "POINTS 1\nDATA ascii\n\n1 2 3\n"), "");
 }
 
-// Found by fuzzing (test/fuzz/regressions/pcd/ascii_short_row.pcd): PCL's ascii reader crashed
-// on a row with fewer values than the fields.
+// Found by fuzzing (test/fuzz/regressions/pcd/ascii_short_row.regression): PCL's ascii reader
+// crashed on a row with fewer values than the fields.
 TEST_F(PcdHeader, AsciiRowsMustHaveEveryValue) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nDATA ascii\n\n1 2 3\n1 0 \n"),
@@ -158,8 +158,8 @@ TEST_F(PcdHeader, AsciiRowsMustHaveEveryValue) {
   EXPECT_EQ(ErrorOf(head + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n\n4 5 6\n"), "");
 }
 
-// Found by fuzzing (test/fuzz/regressions/pcd/carriage_return_lines_before_header.pcd): PCL ends
-// the header at a line of only "\r" or spaces and then crashed on the field-less cloud.
+// Found by fuzzing (test/fuzz/regressions/pcd/carriage_return_lines_before_header.regression): PCL
+// ends the header at a line of only "\r" or spaces and then crashed on the field-less cloud.
 TEST_F(PcdHeader, WhitespaceOnlyHeaderLineIsRefused) {
   const std::string rest =
       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n";

@@ -974,7 +974,7 @@ class MapperComponent : public Component {
   }
 
   // associations.json: what this robot decided for each detection it received (the
-  // evaluation compares it with the simulator's truth; the robot never sees that).
+  // evaluation scores it afterwards; nothing of it comes back to the robot).
   void WriteAssociations() const {
     Json dets = Json::array();
     for (const DetectionAssociation& d : mapper.detections()) {

@@ -13,9 +13,15 @@ check() {  # check NAME COMMAND...
 }
 
 check "top-level --help" bash -c "'$bin' --help | grep -q 'usage: rendezvous'"
-for c in optimize demo generate-grid; do
+for c in optimize demo generate-grid run discover catalogue; do
   check "$c --help" bash -c "'$bin' $c --help | grep -q 'usage: rendezvous $c'"
 done
+check "top-level --help lists the commands of rendezvous_full" bash -c \
+  "'$bin' --help | grep -q '^  run ' && '$bin' --help | grep -q '^  discover '"
+# The solver commands start without PCL, OpenCV, VTK, OctoMap or Fast DDS (src/main.cpp).
+check "rendezvous maps no PCL, OpenCV, VTK, OctoMap or Fast DDS" bash -c \
+  "! ldd '$bin' | grep -E -q 'libpcl|libopencv|libvtk|liboctomap|libfastrtps'"
+check "rendezvous_full is next to rendezvous" test -x "$(dirname "$bin")/rendezvous_full"
 
 printf 'VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 0 1 nan 0 0 1 0 0 1 0 1\n' > "$tmp/bad.g2o"
 "$bin" optimize "$tmp/bad.g2o" --quiet 2> "$tmp/err.txt"; rc=$?

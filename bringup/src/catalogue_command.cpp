@@ -52,8 +52,7 @@ int Catalogue(const CatalogueArgs& args) {
 }  // namespace
 
 void AddCatalogueCommand(CLI::App* app, CommandRun* run) {
-  CLI::App* sub = app->add_subcommand(
-      "catalogue", "write the object catalogue of the simulator's world (YAML + PCD models)");
+  CLI::App* sub = app->add_subcommand("catalogue", kCatalogueSummary);
   Describe(sub, "rendezvous catalogue --out DIR [--experiment FILE]", kCatalogueAbout,
            "Exit codes: 0 success, 2 bad input or usage (the message names the file, line and "
            "field).");

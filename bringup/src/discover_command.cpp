@@ -98,8 +98,7 @@ int Discover(const DiscoverArgs& args) {
 }  // namespace
 
 void AddDiscoverCommand(CLI::App* app, CommandRun* run) {
-  CLI::App* sub = app->add_subcommand(
-      "discover", "discover objects in a point cloud (labelled PCD, object list JSON)");
+  CLI::App* sub = app->add_subcommand("discover", kDiscoverSummary);
   Describe(sub, "rendezvous discover INPUT.pcd --labels OUT.pcd [--objects OUT.json] [options]",
            kDiscoverAbout,
            "Exit codes: 0 success, 2 bad input or usage (the message names the file).");

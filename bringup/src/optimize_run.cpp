@@ -249,6 +249,15 @@ OptimizeResult RunOptimization(const PoseGraph& graph, const OptimizeOptions& op
   r["wall_time_s"] = wall;
   r["init_time_s"] = init_s;
   r["solve_time_s"] = s.wall_time_s;
+  r["solve_timings"] = {{"analyze_s", s.timings.analyze_s},
+                        {"assemble_s", s.timings.assemble_s},
+                        {"factorize_s", s.timings.factorize_s},
+                        {"linear_solve_s", s.timings.linear_solve_s},
+                        {"cost_s", s.timings.cost_s},
+                        {"factorizations", s.factorizations},
+                        {"lagged_steps", s.lagged_steps},
+                        {"lagged_cg_iterations", s.lagged_cg_iterations},
+                        {"gauss_newton_fallbacks", s.gauss_newton_fallbacks}};
   r["converged"] = s.converged();
   r["termination"] = optimizer::ToString(s.termination);
   r["message"] = s.message;

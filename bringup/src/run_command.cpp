@@ -270,8 +270,7 @@ int Run(const RunArgs& args) {
 }  // namespace
 
 void AddRunCommand(CLI::App* app, CommandRun* run) {
-  CLI::App* sub = app->add_subcommand(
-      "run", "run a multi-robot experiment over DDS (one process per robot + radios)");
+  CLI::App* sub = app->add_subcommand("run", kRunSummary);
   Describe(sub, "rendezvous run EXPERIMENT.yaml [options]", kRunAbout,
            "Example experiments: bringup/experiments/*.yaml. Exit codes: 0 converged, 1 a process "
            "crashed,\nthe team did not finish or timed out, 2 bad input.");

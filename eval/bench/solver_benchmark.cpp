@@ -166,13 +166,16 @@ struct SolverRun {
   std::string message;
 };
 
-SolverRun RunOurs(const PoseGraph& graph, const std::vector<Pose3>& init, int repeat,
+// `lagged` false: the solver as it was before steps from an earlier factor (a numeric
+// factorisation every iteration), row "ours-fact", the baseline measured in the same run.
+SolverRun RunOurs(const PoseGraph& graph, const std::vector<Pose3>& init, int repeat, bool lagged,
                   std::vector<Pose3>* result) {
   SolverRun run;
-  run.solver = "ours";
+  run.solver = lagged ? "ours" : "ours-fact";
   opt::SolverParams params;
   params.objective = opt::Objective::kChordal;
   params.max_iterations = kMaxIterations;
+  if (!lagged) params.max_lagged_cg_iterations = 0;
   run.solve_s = std::numeric_limits<double>::infinity();
   for (int rep = 0; rep < repeat; ++rep) {
     std::vector<Pose3> poses = init;
@@ -306,7 +309,7 @@ bool WithinTolerance(const SolverRun& run, double f_star) {
 
 void PrintTable(const std::vector<FileResult>& results) {
   std::printf("%-15s %-9s %10s %10s %6s %18s %11s %11s %4s\n", "file", "solver", "solve_s", "e2e_s",
-              "iters", "final_cost", "rel_gap", "ours/ceres", "ok");
+              "iters", "final_cost", "rel_gap", "ours/this", "ok");
   for (const auto& r : results) {
     const SolverRun* ours = nullptr;
     for (const auto& run : r.runs) {
@@ -317,7 +320,7 @@ void PrintTable(const std::vector<FileResult>& results) {
       if (!std::isnan(r.f_star))
         std::snprintf(gap, sizeof(gap), "%.3e", RelativeGap(run.final_cost, r.f_star));
       char ratio[32] = "-";
-      if (run.solver == "ceres" && ours != nullptr && run.solve_s > 0) {
+      if (run.solver != "ours" && ours != nullptr && run.solve_s > 0) {
         std::snprintf(ratio, sizeof(ratio), "%.3f", ours->solve_s / run.solve_s);
       }
       std::printf("%-15s %-9s %10.4f %10.4f %6d %18.10g %11s %11s %4s\n", r.file.name.c_str(),
@@ -398,7 +401,7 @@ Json ToJson(const std::vector<FileResult>& results, const std::string& data_root
       j["solver_reported_cost"] = run.solver_cost;
       j["relative_gap"] =
           std::isnan(r.f_star) ? Json() : Json(RelativeGap(run.final_cost, r.f_star));
-      if (run.solver == "ceres" && ours != nullptr && run.solve_s > 0) {
+      if (run.solver != "ours" && ours != nullptr && run.solve_s > 0) {
         j["ratio_ours_over_this"] = ours->solve_s / run.solve_s;
       }
       j["termination"] = run.termination;
@@ -481,9 +484,10 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "[bench] %s: chordal initialisation cost %.10g in %.3f s\n",
                  file.name.c_str(), r.initial_cost, r.init_s);
 
-    std::vector<Pose3> ours;
-    r.runs.push_back(RunOurs(graph, init, options.repeat, &ours));
+    std::vector<Pose3> ours, baseline;
+    r.runs.push_back(RunOurs(graph, init, options.repeat, true, &ours));
     r.certificate = opt::VerifyGlobalOptimality(graph, ours, r.runs.back().final_cost);
+    r.runs.push_back(RunOurs(graph, init, options.repeat, false, &baseline));
     std::fprintf(stderr,
                  "[bench] %s: certificate %s, lambda_min %.4e (eta %.3e), bound %.3e, %d Lanczos "
                  "steps, %.3f s\n",

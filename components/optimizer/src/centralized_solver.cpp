@@ -2,6 +2,7 @@
 // fixed (gauge); the normal equations J^T J dx = -J^T r are assembled block-wise in place.
 #include "rendezvous/optimizer/centralized_solver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -23,6 +24,7 @@ bool SolverParams::IsValid(std::string* why) const {
   if (!(gradient_tolerance >= 0)) return fail("gradient_tolerance must be >= 0");
   if (!(step_tolerance >= 0)) return fail("step_tolerance must be >= 0");
   if (!(initial_lambda >= 0)) return fail("initial_lambda must be >= 0");
+  if (max_lagged_cg_iterations < 0) return fail("max_lagged_cg_iterations must be >= 0");
   return true;
 }
 
@@ -84,6 +86,55 @@ std::vector<Pose3> Step(const std::vector<Pose3>& poses, const std::vector<int>&
   return out;
 }
 
+// Inexact Newton step (Dembo, Eisenstat & Steihaug, SIAM J. Numer. Anal. 1982): conjugate
+// gradients on H dx = -g, preconditioned with the Cholesky factor of an earlier iteration's
+// matrix, stopped at ||H dx + g|| <= eta ||g||. Near the optimum H changes little between
+// iterations, so a few triangular solves replace a numeric factorisation (87 % of the solve
+// time on the 3D benchmarks). False when CG meets curvature <= 0 or does not get there within
+// `max_iterations`; the caller then factorises H afresh.
+bool LaggedNewtonStep(const BlockSymmetricMatrix& h, const SparseCholesky& factor,
+                      const Eigen::VectorXd& g, double eta, int max_iterations, Eigen::VectorXd* dx,
+                      int* iterations) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(g.size());
+  Eigen::VectorXd r = -g;
+  Eigen::VectorXd z = factor.Solve(r);
+  Eigen::VectorXd p = z;
+  double rz = r.dot(z);
+  const double target = eta * g.norm();
+  for (int k = 1; k <= max_iterations && rz > 0; ++k) {
+    const Eigen::VectorXd q = h.Multiply(p);
+    const double pq = p.dot(q);
+    if (!(pq > 0)) return false;
+    const double alpha = rz / pq;
+    x += alpha * p;
+    r -= alpha * q;
+    ++*iterations;
+    if (r.norm() <= target) {
+      *dx = std::move(x);
+      return true;
+    }
+    z = factor.Solve(r);
+    const double rz_next = r.dot(z);
+    p = z + (rz_next / rz) * p;
+    rz = rz_next;
+  }
+  return false;
+}
+
+// Adds the seconds from construction to destruction to `*total`.
+class SolverPhaseTimer {
+ public:
+  explicit SolverPhaseTimer(double* total)
+      : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~SolverPhaseTimer() {
+    *total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double* total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 }  // namespace
 
 Summary SolveCentralized(const PoseGraph& graph, std::vector<Pose3>* poses,
@@ -113,15 +164,24 @@ Summary SolveCentralized(const PoseGraph& graph, std::vector<Pose3>* poses,
   const int m = static_cast<int>(graph.NumVariables()) - 1;
   BlockSymmetricMatrix h(m, 6, FreeCouplings(ends, block));
   SparseCholesky cholesky;
-  cholesky.Analyze(h.csc());
+  auto& t = summary.timings;
+  {
+    SolverPhaseTimer timer(&t.analyze_s);
+    cholesky.Analyze(h.csc());
+  }
   Eigen::VectorXd g(6 * m);
 
   double lambda = params.initial_lambda;
   double cost = summary.initial_cost;
+  bool have_factor = false;  // `cholesky` holds a factor of an earlier iteration's matrix
+  double first_gradient_norm = 0.0;
   summary.termination = TerminationType::kNoConvergence;
   summary.message = "reached max_iterations";
   for (int iter = 1; iter <= params.max_iterations; ++iter) {
-    cost = Assemble(objective, graph, ends, block, *poses, &h, &g);
+    {
+      SolverPhaseTimer timer(&t.assemble_s);
+      cost = Assemble(objective, graph, ends, block, *poses, &h, &g);
+    }
     summary.iterations = iter;
     if (g.lpNorm<Eigen::Infinity>() <= params.gradient_tolerance) {
       summary.termination = TerminationType::kConvergence;
@@ -132,26 +192,66 @@ Summary SolveCentralized(const PoseGraph& graph, std::vector<Pose3>* poses,
     // large-residual problems, where Gauss-Newton alone converges only linearly. When it makes
     // the model indefinite (far from a minimum) we fall back to Gauss-Newton.
     bool newton = params.exact_hessian && objective == Objective::kChordal;
-    if (newton) AddChordalCurvature(graph, ends, block, *poses, &h);
+    if (newton) {
+      SolverPhaseTimer timer(&t.assemble_s);
+      AddChordalCurvature(graph, ends, block, *poses, &h);
+    }
     const Eigen::VectorXd diag = h.Diagonal();
-    bool accepted = false, done = false;
+    const double gradient_norm = g.norm();
+    if (first_gradient_norm == 0.0) first_gradient_norm = gradient_norm;
+    bool accepted = false, done = false, lagged = false;
     for (int attempt = 0; attempt < 20 && !accepted; ++attempt) {
-      // Marquardt's scaling: damp each direction by its own curvature.
-      if (lambda > 0) h.AddToDiagonal(lambda * diag.cwiseMax(1e-12));
-      const bool ok = cholesky.Factorize(h.csc());
-      if (lambda > 0) h.AddToDiagonal(-lambda * diag.cwiseMax(1e-12));
-      if (!ok) {
-        if (newton) {
-          newton = false;  // retry this iteration with the Gauss-Newton matrix
-          Assemble(objective, graph, ends, block, *poses, &h, &g);
-        } else {
-          lambda = lambda > 0 ? lambda * 10 : 1e-6;
-        }
-        continue;
+      Eigen::VectorXd dx;
+      // An undamped step first from the last factor. Forcing term eta = |g| / |g_1|, clamped to
+      // [1e-10, 1e-2]: eta -> 0 keeps the outer iteration superlinear (Dembo et al. 1982).
+      lagged = params.max_lagged_cg_iterations > 0 && have_factor && attempt == 0 && lambda == 0;
+      if (lagged) {
+        const double eta = std::clamp(gradient_norm / first_gradient_norm, 1e-10, 1e-2);
+        SolverPhaseTimer timer(&t.linear_solve_s);
+        lagged = LaggedNewtonStep(h, cholesky, g, eta, params.max_lagged_cg_iterations, &dx,
+                                  &summary.lagged_cg_iterations);
+        summary.lagged_steps += lagged ? 1 : 0;
       }
-      const Eigen::VectorXd dx = cholesky.Solve(-g);
-      std::vector<Pose3> candidate = Step(*poses, block, dx);
-      const double new_cost = TotalCost(objective, graph, ends, candidate);
+      if (!lagged) {
+        // Marquardt's scaling: damp each direction by its own curvature.
+        if (lambda > 0) h.AddToDiagonal(lambda * diag.cwiseMax(1e-12));
+        bool ok = false;
+        {
+          SolverPhaseTimer timer(&t.factorize_s);
+          ok = cholesky.Factorize(h.csc());
+          ++summary.factorizations;
+        }
+        have_factor = ok;
+        if (lambda > 0) h.AddToDiagonal(-lambda * diag.cwiseMax(1e-12));
+        if (!ok) {
+          if (newton) {
+            newton = false;  // retry this iteration with the Gauss-Newton matrix
+            ++summary.gauss_newton_fallbacks;
+            SolverPhaseTimer timer(&t.assemble_s);
+            Assemble(objective, graph, ends, block, *poses, &h, &g);
+          } else {
+            lambda = lambda > 0 ? lambda * 10 : 1e-6;
+          }
+          continue;
+        }
+        SolverPhaseTimer timer(&t.linear_solve_s);
+        dx = cholesky.Solve(-g);
+      }
+      std::vector<Pose3> candidate;
+      double new_cost = 0.0;
+      {
+        SolverPhaseTimer timer(&t.cost_s);
+        candidate = Step(*poses, block, dx);
+        new_cost = TotalCost(objective, graph, ends, candidate);
+        // Backtracking along an undamped Newton step that overshoots (the chordal cost is not
+        // quadratic far from the optimum; Nocedal & Wright, Numerical Optimization, Alg. 3.1 with
+        // simple decrease) before Levenberg-Marquardt damping, which needs new factorisations:
+        // sphere2500 then takes 2 factorisations instead of 6.
+        for (double step = 0.5; lambda == 0 && step >= 0.25 && !(new_cost <= cost); step *= 0.5) {
+          candidate = Step(*poses, block, step * dx);
+          new_cost = TotalCost(objective, graph, ends, candidate);
+        }
+      }
       if (new_cost <= cost || new_cost - cost <= 1e-14 * cost) {
         const double rel = (cost - new_cost) / std::max(cost, 1e-300);
         *poses = std::move(candidate);
@@ -165,9 +265,9 @@ Summary SolveCentralized(const PoseGraph& graph, std::vector<Pose3>* poses,
           summary.message = "step below step_tolerance";
         }
         cost = new_cost;
-      } else {
+      } else if (!lagged) {
         lambda = lambda > 0 ? lambda * 10 : 1e-6;
-      }
+      }  // a rejected lagged step is retried with a fresh factor, undamped
     }
     if (params.progress) params.progress(iter, cost);
     if (!accepted) {

@@ -138,6 +138,31 @@ TEST(CentralizedSolver, ConvergesFromPerturbedStartWithDamping) {
   EXPECT_NEAR(s.final_cost, ChordalCost(g, ref), 1e-6 * ChordalCost(g, ref));
 }
 
+// Steps solved by CG with the previous iteration's factor reach the optimum that factorising
+// every iteration reaches, with fewer factorisations.
+TEST(CentralizedSolver, LaggedFactorStepsReachTheSameOptimumWithFewerFactorisations) {
+  std::vector<Pose3> truth;
+  const PoseGraph g = NoisyGrid(5, 0.05, 7, &truth);
+  const auto start = ChordalInitialization(g);
+  SolverParams every;
+  every.max_lagged_cg_iterations = 0;
+  auto reference = start;
+  const Summary s_every = SolveCentralized(g, &reference, every);
+  auto lagged = start;
+  const Summary s_lagged = SolveCentralized(g, &lagged, SolverParams());
+  ASSERT_TRUE(s_every.converged()) << s_every.message;
+  ASSERT_TRUE(s_lagged.converged()) << s_lagged.message;
+  EXPECT_EQ(s_every.lagged_steps, 0);
+  EXPECT_EQ(s_every.factorizations, s_every.iterations);
+  EXPECT_GT(s_lagged.lagged_steps, 0);
+  EXPECT_GT(s_lagged.lagged_cg_iterations, 0);
+  EXPECT_LT(s_lagged.factorizations, s_every.factorizations);
+  EXPECT_NEAR(s_lagged.final_cost, s_every.final_cost, 1e-10 * s_every.final_cost);
+  for (size_t i = 0; i < lagged.size(); ++i) {
+    EXPECT_LT((lagged[i].t - reference[i].t).norm(), 1e-6) << "pose " << i;
+  }
+}
+
 TEST(SolverParams, DefaultsAreValid) {
   std::string why;
   EXPECT_TRUE(SolverParams().IsValid(&why)) << why;
@@ -145,6 +170,10 @@ TEST(SolverParams, DefaultsAreValid) {
   bad.max_iterations = 0;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("max_iterations"), std::string::npos);
+  SolverParams negative;
+  negative.max_lagged_cg_iterations = -1;
+  EXPECT_FALSE(negative.IsValid(&why));
+  EXPECT_NE(why.find("max_lagged_cg_iterations"), std::string::npos);
 }
 
 struct Certified {

@@ -21,6 +21,11 @@ struct SolverParams {
   /// Chordal objective only: add the exact second-order term of the retraction (Newton's
   /// method) to Gauss-Newton's J^T J; falls back to J^T J where that is not positive definite.
   bool exact_hessian = true;
+  /// From the second iteration on, first try the undamped step by conjugate gradients
+  /// preconditioned with the previous iteration's Cholesky factor (an inexact Newton step),
+  /// with at most this many CG iterations; the matrix is factorised afresh when that fails or
+  /// its step does not lower the cost. 0: factorise every iteration.
+  int max_lagged_cg_iterations = 15;
   /// Called after each iteration with (iteration, cost); for progress output.
   std::function<void(int, double)> progress;
 
@@ -34,9 +39,19 @@ struct Summary {
   TerminationType termination = TerminationType::kFailure;
   std::string message;
   int iterations = 0;
+  int factorizations = 0;        ///< numeric Cholesky factorisations
+  int lagged_steps = 0;          ///< steps solved by CG with an earlier factor (no factorisation)
+  int lagged_cg_iterations = 0;  ///< CG iterations of those (and of failed attempts)
+  /// Iterations whose Newton matrix was not positive definite (then Gauss-Newton's J^T J).
+  int gauss_newton_fallbacks = 0;
   double initial_cost = 0.0;  ///< of the optimised objective, at the start
   double final_cost = 0.0;    ///< of the optimised objective, at the end
   double wall_time_s = 0.0;
+  /// Where wall_time_s went (seconds): symbolic analysis (ordering) of the sparsity pattern,
+  /// building the normal equations, numeric factorisations, triangular solves, cost evaluations.
+  struct Timings {
+    double analyze_s = 0.0, assemble_s = 0.0, factorize_s = 0.0, linear_solve_s = 0.0, cost_s = 0.0;
+  } timings;
   bool converged() const { return termination == TerminationType::kConvergence; }
 };
 

@@ -3,10 +3,10 @@
 #pragma once
 
 #include <functional>
+#include <iostream>
+#include <string>
 
-namespace CLI {
-class App;
-}  // namespace CLI
+#include "rendezvous/interfaces/command_line.h"
 
 namespace rendezvous::cli {
 
@@ -20,6 +20,21 @@ inline constexpr char kDiscoverSummary[] =
     "discover objects in a point cloud (labelled PCD, object list JSON)";
 inline constexpr char kCatalogueSummary[] =
     "write the object catalogue of the simulator's world (YAML + PCD models)";
+
+/// Parses the command line into `app` (whose commands set `*run`) and runs the chosen command:
+/// help without a command (exit 2, or 0 for `help`), usage errors exit 2.
+inline int RunCommandLine(CLI::App& app, const CommandRun& run, int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "help") {
+    std::cout << app.help();
+    return argc < 2 ? 2 : 0;
+  }
+  if (const auto code = Parse(app, argc, argv)) return *code;
+  if (!run) {  // only options, no command
+    std::cout << app.help();
+    return 2;
+  }
+  return run();
+}
 
 void AddOptimizeCommand(CLI::App* app, CommandRun* run);   // rendezvous optimize ...
 void AddDemoCommand(CLI::App* app, CommandRun* run);       // rendezvous demo ...

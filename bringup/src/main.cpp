@@ -14,7 +14,6 @@
 #include <string>
 
 #include "commands.h"
-#include "rendezvous/interfaces/command_line.h"
 
 namespace {
 
@@ -56,14 +55,5 @@ int main(int argc, char** argv) {
   AddGridCommand(&app, &run);
   // Listed for --help only: main() has execed rendezvous_full before parsing reaches them.
   for (const auto& c : kFullCommands) app.add_subcommand(c.name, c.summary);
-  if (argc < 2 || std::string(argv[1]) == "help") {
-    std::cout << app.help();
-    return argc < 2 ? 2 : 0;
-  }
-  if (const auto code = Parse(app, argc, argv)) return *code;
-  if (!run) {  // only options, no command
-    std::cout << app.help();
-    return 2;
-  }
-  return run();
+  return RunCommandLine(app, run, argc, argv);
 }

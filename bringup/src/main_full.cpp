@@ -1,10 +1,6 @@
 // rendezvous_full: the rendezvous commands that need PCL, OpenCV, OctoMap or Fast DDS. Users run
 // them as `rendezvous COMMAND`, which execs this program with the same arguments (main.cpp).
-#include <iostream>
-#include <string>
-
 #include "commands.h"
-#include "rendezvous/interfaces/command_line.h"
 
 int main(int argc, char** argv) {
   using namespace rendezvous::cli;
@@ -16,14 +12,5 @@ int main(int argc, char** argv) {
   AddRunCommand(&app, &run);
   AddDiscoverCommand(&app, &run);
   AddCatalogueCommand(&app, &run);
-  if (argc < 2 || std::string(argv[1]) == "help") {
-    std::cout << app.help();
-    return argc < 2 ? 2 : 0;
-  }
-  if (const auto code = Parse(app, argc, argv)) return *code;
-  if (!run) {
-    std::cout << app.help();
-    return 2;
-  }
-  return run();
+  return RunCommandLine(app, run, argc, argv);
 }

@@ -163,8 +163,13 @@ TeamRun RunTeamOverDds(const PoseGraph& graph, const ExperimentConfig& cfg, cons
     p << "radio:\n  team_domain: " << team_domain << "\n  session: " << session
       << "\n  team: " << YamlList(team) << "\n  bytes_per_second: " << cfg.bytes_per_second
       << "\n  period_ms: " << cfg.period_ms << "\n  loss: " << cfg.loss
-      << "\n  seed: " << (cfg.seed * 1000 + r.id)
-      << "\n  neighbours: " << YamlList({neighbours[r.id].begin(), neighbours[r.id].end()}) << "\n"
+      << "\n  seed: " << (cfg.seed * 1000 + r.id) << "\n  neighbours: "
+      << YamlList({neighbours[r.id].begin(), neighbours[r.id].end()})
+      // A graph team sends no object lists or loop closures, and only `condensed` sends
+      // condensed graphs: the radio creates no endpoints for them (fewer team-domain endpoints
+      // for every radio to discover and match).
+      << "\n  object_bridges: false\n  condensed_bridges: " << (condensed ? "true" : "false")
+      << "\n"
       << cfg.WireFaultsYaml(r.id);
     if (hosts) {
       p << "  host_address: " << hosts->Address(i) << "\n  host_peers: " << peers_yaml(i) << "\n";

@@ -26,7 +26,7 @@ bool RadioParams::IsValid(std::string* why) const {
 RadioParams RadioParams::FromParams(const ParamNode& n) {
   n.RequireOnlyKeys({"team_domain", "session", "team", "bytes_per_second", "period_ms", "loss",
                      "seed", "rendezvous", "epoch_unix_s", "neighbours", "wire_faults",
-                     "host_address", "host_peers"});
+                     "host_address", "host_peers", "object_bridges", "condensed_bridges"});
   RadioParams p;
   p.team_domain = static_cast<uint32_t>(n.GetInt("team_domain", p.team_domain));
   p.session = n.GetString("session", p.session);
@@ -39,6 +39,8 @@ RadioParams RadioParams::FromParams(const ParamNode& n) {
   p.wire_faults = WireFaults::FromParams(n.Section("wire_faults"));
   p.host_address = n.GetString("host_address", "");
   p.host_peers = n.GetStringList("host_peers", {});
+  p.object_bridges = n.GetBool("object_bridges", p.object_bridges);
+  p.condensed_bridges = n.GetBool("condensed_bridges", p.condensed_bridges);
   if (p.host_address.empty() && !p.host_peers.empty())
     throw ConfigError(n.Where("host_peers"), "needs host_address");
   for (long r : n.GetIntList("neighbours", {})) {

@@ -176,12 +176,14 @@ class RadioComponent : public Component {
   dds::Reader<StatusType> robot_statuses_in;
   dds::Reader<IterateType> team_iterates_in;
   dds::Reader<StatusType> team_statuses_in;
-  // Object lists (to every robot in range) and loop closures (to one robot).
-  Bridge<msg::dds_::ObjectMapUpdate_PubSubType> object_maps;
-  Bridge<msg::dds_::LoopClosures_PubSubType> loop_closures;
-  // Condensed measurements (Lazaro et al.): requests and condensed graphs, to one robot each.
-  Bridge<msg::dds_::MatchedNodes_PubSubType> matched_nodes;
-  Bridge<msg::dds_::CondensedGraph_PubSubType> condensed_graphs;
+  // Object lists (to every robot in range) and loop closures (to one robot); null when
+  // RadioParams::object_bridges is off.
+  std::unique_ptr<Bridge<msg::dds_::ObjectMapUpdate_PubSubType>> object_maps;
+  std::unique_ptr<Bridge<msg::dds_::LoopClosures_PubSubType>> loop_closures;
+  // Condensed measurements (Lazaro et al.): requests and condensed graphs, to one robot each;
+  // null when RadioParams::condensed_bridges is off.
+  std::unique_ptr<Bridge<msg::dds_::MatchedNodes_PubSubType>> matched_nodes;
+  std::unique_ptr<Bridge<msg::dds_::CondensedGraph_PubSubType>> condensed_graphs;
 
   double Now() const {
     if (params.epoch_unix_s > 0) {
@@ -234,19 +236,23 @@ class RadioComponent : public Component {
               statuses_to_robot.push_back(s);
               if (wake) wake();
             },
-            TeamReader(params)),
-        object_maps(dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, wake,
-                    [](const msg::dds_::ObjectMapUpdate_&) { return int64_t{-1}; }),
-        loop_closures(
-            dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, wake,
-            [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); }),
-        matched_nodes(
-            dds::kMatchedNodesTopic, robot, *o.participant, team, params, &mutex, wake,
-            [](const msg::dds_::MatchedNodes_& s) { return static_cast<int64_t>(s.to_robot()); }),
-        condensed_graphs(dds::kCondensedGraphTopic, robot, *o.participant, team, params, &mutex,
-                         wake, [](const msg::dds_::CondensedGraph_& s) {
-                           return static_cast<int64_t>(s.to_robot());
-                         }) {
+            TeamReader(params)) {
+    if (params.object_bridges) {
+      object_maps = std::make_unique<Bridge<msg::dds_::ObjectMapUpdate_PubSubType>>(
+          dds::kObjectMapTopic, robot, *o.participant, team, params, &mutex, wake,
+          [](const msg::dds_::ObjectMapUpdate_&) { return int64_t{-1}; });
+      loop_closures = std::make_unique<Bridge<msg::dds_::LoopClosures_PubSubType>>(
+          dds::kLoopClosuresTopic, robot, *o.participant, team, params, &mutex, wake,
+          [](const msg::dds_::LoopClosures_& s) { return static_cast<int64_t>(s.to_robot()); });
+    }
+    if (params.condensed_bridges) {
+      matched_nodes = std::make_unique<Bridge<msg::dds_::MatchedNodes_PubSubType>>(
+          dds::kMatchedNodesTopic, robot, *o.participant, team, params, &mutex, wake,
+          [](const msg::dds_::MatchedNodes_& s) { return static_cast<int64_t>(s.to_robot()); });
+      condensed_graphs = std::make_unique<Bridge<msg::dds_::CondensedGraph_PubSubType>>(
+          dds::kCondensedGraphTopic, robot, *o.participant, team, params, &mutex, wake,
+          [](const msg::dds_::CondensedGraph_& s) { return static_cast<int64_t>(s.to_robot()); });
+    }
     for (uint32_t to : params.neighbours) {
       if (to != robot && !iterates_out_to.count(to)) {
         iterates_out_to[to] = std::make_unique<dds::Writer<IterateType>>(
@@ -293,10 +299,10 @@ class RadioComponent : public Component {
       st_robot.swap(statuses_to_robot);
     }
     const double t = Now();
-    ForwardBridge(object_maps, t);
-    ForwardBridge(loop_closures, t);
-    ForwardBridge(matched_nodes, t);
-    ForwardBridge(condensed_graphs, t);
+    if (object_maps) ForwardBridge(*object_maps, t);
+    if (loop_closures) ForwardBridge(*loop_closures, t);
+    if (matched_nodes) ForwardBridge(*matched_nodes, t);
+    if (condensed_graphs) ForwardBridge(*condensed_graphs, t);
     for (const auto& s : it_team) {
       bool admit;
       {

@@ -32,6 +32,29 @@ TEST(RadioParams, BadFieldIsNamed) {
   }
 }
 
+TEST(RadioParams, BridgesAreOnByDefaultAndCanBeTurnedOff) {
+  const ParamNode on = ParamNode::Parse("radio:\n  team: [0, 1]\n", "exp.yaml");
+  const RadioParams d = RadioParams::FromParams(on.Section("radio"));
+  EXPECT_TRUE(d.object_bridges);
+  EXPECT_TRUE(d.condensed_bridges);
+  const ParamNode off = ParamNode::Parse(
+      "radio:\n  team: [0, 1]\n  object_bridges: false\n  condensed_bridges: false\n", "exp.yaml");
+  const RadioParams p = RadioParams::FromParams(off.Section("radio"));
+  EXPECT_FALSE(p.object_bridges);
+  EXPECT_FALSE(p.condensed_bridges);
+}
+
+TEST(RadioParams, MalformedBridgeFlagIsNamed) {
+  const ParamNode n =
+      ParamNode::Parse("radio:\n  team: [0, 1]\n  object_bridges: maybe\n", "exp.yaml");
+  try {
+    RadioParams::FromParams(n.Section("radio"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("object_bridges"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LinkModel, WindowsGateTheLink) {
   RadioParams p = Team();
   p.windows = {{1.0, 2.0}, {5.0, 6.0}};

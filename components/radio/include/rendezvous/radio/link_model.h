@@ -35,6 +35,14 @@ struct RadioParams {
   /// traffic grows with the edges, not with the square of the team. Empty: one writer on the
   /// robot's own partition and every radio filters by addressee (small teams, tests).
   std::vector<uint32_t> neighbours;
+  /// Bridge object lists and loop closures (rt/rendezvous/object_map, loop_closures). Each
+  /// bridge is a writer and a reader on both domains; on the team domain every other radio
+  /// discovers and matches them, so a team that never sends these samples (graph teams) turns
+  /// them off: 49 radios then announce 4 team endpoints fewer each.
+  bool object_bridges = true;
+  /// Bridge the condensed-measurement requests and answers (matched_nodes, condensed_graph):
+  /// only the `condensed` method sends them.
+  bool condensed_bridges = true;
   /// Unix time (s) the windows count from, shared by every process of an experiment so that
   /// the radios and the robots agree on the clock; 0: this radio's own start.
   double epoch_unix_s = 0.0;

@@ -14,16 +14,23 @@
 namespace rendezvous::cli {
 
 std::string ContainerFor(const std::string& components) {
-  // What bringup/CMakeLists.txt links into the light container.
+  // What bringup/CMakeLists.txt links into the light and the radio containers.
   static const std::set<std::string> kLight = {"optimizer", "condensed", "radio", "mission_radio",
                                                "clock"};
-  bool light = true;
+  static const std::set<std::string> kRadio = {"radio", "mission_radio", "clock"};
+  bool light = true, radio = true;
   size_t pos = 0;
   while (pos <= components.size()) {
     const size_t comma = std::min(components.find(',', pos), components.size());
-    if (comma > pos) light = light && kLight.count(components.substr(pos, comma - pos)) > 0;
+    if (comma > pos) {
+      const std::string name = components.substr(pos, comma - pos);
+      light = light && kLight.count(name) > 0;
+      radio = radio && kRadio.count(name) > 0;
+    }
     pos = comma + 1;
   }
+  const std::string radio_only = ExecutableDir() + "/radio/rendezvous_container";
+  if (radio && ::access(radio_only.c_str(), X_OK) == 0) return radio_only;
   const std::string lean = ExecutableDir() + "/light/rendezvous_container";
   if (light && ::access(lean.c_str(), X_OK) == 0) return lean;
   return ExecutableDir() + "/rendezvous_container";

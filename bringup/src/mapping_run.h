@@ -12,8 +12,10 @@
 
 namespace rendezvous::cli {
 
-/// The container executable for a comma-separated component list: light/rendezvous_container
-/// (no PCL, OpenCV or OctoMap) when it holds them all and exists, else rendezvous_container.
+/// The container executable for a comma-separated component list: radio/rendezvous_container
+/// (radio, mission_radio and clock only: no optimizer, CHOLMOD or BLAS) when it holds them all
+/// and exists, else light/rendezvous_container (no PCL, OpenCV or OctoMap) when it holds them
+/// all and exists, else rendezvous_container.
 std::string ContainerFor(const std::string& components);
 
 /// `c` runs `components` in a rendezvous_container for `robot` on DDS `domain`, reading

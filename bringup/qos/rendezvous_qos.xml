@@ -42,11 +42,6 @@
       <!-- The radio's team-domain participant: RTPS messages of at most 1400 bytes, so that
            large samples are fragmented and every piece fits a small flow-controller budget. -->
       <transport_descriptor>
-        <transport_id>rendezvous_shm_radio</transport_id>
-        <type>SHM</type>
-        <maxMessageSize>1400</maxMessageSize>
-      </transport_descriptor>
-      <transport_descriptor>
         <transport_id>rendezvous_udp_radio</transport_id>
         <type>UDPv4</type>
         <maxMessageSize>1400</maxMessageSize>
@@ -60,7 +55,19 @@
     <participant profile_name="rendezvous_localhost">
       <rtps>
         <name>rendezvous</name>
+        <!-- Remote entities announce at most two unicast locators here (shared memory and
+             UDPv4 on 127.0.0.1), not Fast DDS's default room for four. -->
+        <allocation>
+          <remote_locators>
+            <max_unicast_locators>2</max_unicast_locators>
+            <max_multicast_locators>1</max_multicast_locators>
+          </remote_locators>
+        </allocation>
         <builtin>
+          <!-- Discovery histories (PDP/EDP) allocate each announcement as it comes instead of
+               preallocating caches of the default payload size. -->
+          <readerHistoryMemoryPolicy>DYNAMIC_REUSABLE</readerHistoryMemoryPolicy>
+          <writerHistoryMemoryPolicy>DYNAMIC_REUSABLE</writerHistoryMemoryPolicy>
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>
@@ -98,7 +105,19 @@
     <participant profile_name="rendezvous_localhost_radio">
       <rtps>
         <name>rendezvous_radio</name>
+        <!-- Remote entities announce at most two unicast locators here (shared memory and
+             UDPv4 on 127.0.0.1), not Fast DDS's default room for four. -->
+        <allocation>
+          <remote_locators>
+            <max_unicast_locators>2</max_unicast_locators>
+            <max_multicast_locators>1</max_multicast_locators>
+          </remote_locators>
+        </allocation>
         <builtin>
+          <!-- Discovery histories (PDP/EDP) allocate each announcement as it comes instead of
+               preallocating caches of the default payload size. -->
+          <readerHistoryMemoryPolicy>DYNAMIC_REUSABLE</readerHistoryMemoryPolicy>
+          <writerHistoryMemoryPolicy>DYNAMIC_REUSABLE</writerHistoryMemoryPolicy>
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>
@@ -124,8 +143,13 @@
             </locator>
           </initialPeersList>
         </builtin>
+        <!-- UDPv4 only. With shared memory, each of the 49 radios of a 49-robot team mapped the
+             segments of the radios it heard from (77 /dev/shm maps, 4.2 MB of shared dirty
+             pages per radio), and at load 90 on 2 cores one radio aborted in the SHM
+             transport ("boost::interprocess_exception: Interprocess mutex timeout when
+             locking"). The radio's messages are at most 1400 bytes, which UDP on loopback
+             carries as well. -->
         <userTransports>
-          <transport_id>rendezvous_shm_radio</transport_id>
           <transport_id>rendezvous_udp_radio</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
@@ -138,7 +162,19 @@
     <participant profile_name="rendezvous_localhost_udp">
       <rtps>
         <name>rendezvous_udp</name>
+        <!-- Remote entities announce at most two unicast locators here (shared memory and
+             UDPv4 on 127.0.0.1), not Fast DDS's default room for four. -->
+        <allocation>
+          <remote_locators>
+            <max_unicast_locators>2</max_unicast_locators>
+            <max_multicast_locators>1</max_multicast_locators>
+          </remote_locators>
+        </allocation>
         <builtin>
+          <!-- Discovery histories (PDP/EDP) allocate each announcement as it comes instead of
+               preallocating caches of the default payload size. -->
+          <readerHistoryMemoryPolicy>DYNAMIC_REUSABLE</readerHistoryMemoryPolicy>
+          <writerHistoryMemoryPolicy>DYNAMIC_REUSABLE</writerHistoryMemoryPolicy>
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>

@@ -5,7 +5,9 @@ Three tables, each from real multi-process runs on this host (one optimizer cont
 radio container per robot):
   1. bandwidth: a 4-robot grid world with each robot's radio limited to 1, 10, 100 kB/s; the
      rate each radio actually sent at, against the limit, and what the limit costs the team;
-  2. scale: 4, 16, 49 robots without a limit; wall time, start-up, memory per process;
+  2. scale: 4, 16, 49 robots without a limit; wall time, start-up, memory per process (max and
+     median peak RSS of the optimizer and radio processes), the load average around each run;
+     with --baseline-qos FILE the same teams again with that QoS file, side by side;
   3. bytes growth: total bytes against the number of inter-robot edges (least squares).
 It reads only what the runner writes (DIR/report.json, DIR/robotK/*.log); python3 stdlib only.
 Exit code: 0 every run converged and every limited robot stayed within the limit, 1 otherwise,
@@ -231,7 +233,9 @@ def Diagnose(run_dir, stderr_text, robots):
     return lines
 
 
-def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args):
+def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args, qos=None):
+    """One `rendezvous run`; `qos` (a QoS XML file) overrides --qos for this run."""
+    qos = qos or args.qos
     run_dir = (out_root / name).resolve()
     run_dir.mkdir(parents=True, exist_ok=True)
     report_path = run_dir / "report.json"
@@ -254,11 +258,12 @@ def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args):
               + (f" ({overlap} shared with other experiments!)" if overlap else "")
               + (f", {contended} foreign containers running" if contended else ""),
               file=sys.stderr, flush=True)
+    load_before = os.getloadavg()
     t0 = time.monotonic()
     with open(run_dir / "stdout.txt", "w") as so, open(run_dir / "stderr.txt", "w") as se:
         env = dict(os.environ)
-        if args.qos:
-            env["RENDEZVOUS_QOS_FILE"] = str(Path(args.qos).resolve())
+        if qos:
+            env["RENDEZVOUS_QOS_FILE"] = str(Path(qos).resolve())
         proc = subprocess.Popen(cmd, stdout=so, stderr=se, start_new_session=True, env=env)
         try:
             rc = proc.wait(timeout=hard_timeout + 60)
@@ -274,10 +279,15 @@ def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args):
                 raise
             rc = -1
     total_s = time.monotonic() - t0
+    load_after = os.getloadavg()
     leftovers = KillLeftovers(run_dir)
+    # The machine's load (1-minute average, as `uptime` prints it) when the run started and
+    # ended: wall times on 2 shared cores mean little without it.
     result = {"name": name, "robots": robots, "bytes_per_second": bytes_per_second,
               "domain_base": base, "domain_overlap": overlap, "foreign_containers": contended,
-              "exit_code": rc, "total_s": total_s, "dir": str(run_dir), "failure": None}
+              "exit_code": rc, "total_s": total_s, "dir": str(run_dir), "failure": None,
+              "qos_file": str(Path(qos).resolve()) if qos else None,
+              "load_before": load_before[0], "load_after": load_after[0]}
     stderr_text = (run_dir / "stderr.txt").read_text(errors="replace")
     if rc == 0 and report_path.exists():
         result["report"] = json.loads(report_path.read_text())
@@ -292,7 +302,8 @@ def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args):
         result["leftovers"] = leftovers
     if not args.quiet:
         status = "ok" if not result["failure"] else "FAILED: " + result["failure"]
-        print(f"[bench] {name}: {status} in {total_s:.1f} s", file=sys.stderr, flush=True)
+        print(f"[bench] {name}: {status} in {total_s:.1f} s (load {load_before[0]:.1f} -> "
+              f"{load_after[0]:.1f})", file=sys.stderr, flush=True)
         for l in result.get("diagnosis", []):
             print(f"[bench]   {l}", file=sys.stderr)
     return result
@@ -305,12 +316,15 @@ class Runs:
         self.rendezvous, self.out_root, self.args = rendezvous, out_root, args
         self.cache = {}
 
-    def Get(self, robots, bytes_per_second=0):
-        key = (robots, bytes_per_second)
+    def Get(self, robots, bytes_per_second=0, baseline=False):
+        """baseline: with --baseline-qos instead of --qos (runs named *_baseline)."""
+        key = (robots, bytes_per_second, baseline)
         if key not in self.cache:
-            name = f"grid{robots}_side{GRID_SIDE}" + (f"_{bytes_per_second:g}Bps" if bytes_per_second else "")
+            name = (f"grid{robots}_side{GRID_SIDE}" + (f"_{bytes_per_second:g}Bps" if bytes_per_second else "")
+                    + ("_baseline" if baseline else ""))
+            qos = self.args.baseline_qos if baseline else None
             self.cache[key] = RunExperiment(self.rendezvous, self.out_root, name, robots,
-                                            bytes_per_second, self.args)
+                                            bytes_per_second, self.args, qos)
         return self.cache[key]
 
     def All(self):
@@ -349,14 +363,23 @@ def RobotLinkRates(report, limit):
     return rows, period_s, budget
 
 
+def Median(v):
+    if not v:
+        return float("nan")
+    v = sorted(v)
+    return v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
+
+
 def ProcessMemory(report):
-    """max / mean max_rss_bytes of the optimizer containers (robotK) and radios (radioK)."""
+    """max / median / mean max_rss_bytes of the optimizer containers (robotK) and radios
+    (radioK)."""
     groups = {"optimizer": [], "radio": []}
     for p in report.get("processes", []):
         kind = "radio" if p["name"].startswith("radio") else "optimizer"
         groups[kind].append(p["max_rss_bytes"])
-    return {k: {"max": max(v) if v else float("nan"), "mean": sum(v) / len(v) if v else float("nan"),
-                "count": len(v)} for k, v in groups.items()}
+    return {k: {"max": max(v) if v else float("nan"), "median": Median(v),
+                "mean": sum(v) / len(v) if v else float("nan"), "count": len(v)}
+            for k, v in groups.items()}
 
 
 def LeastSquares(xs, ys):
@@ -475,41 +498,52 @@ def BandwidthSection(runs, limits, failures):
     return {"criterion": CRITERION.format(tol=TOLERANCE), "runs": records, "all_within": all_within}
 
 
-def ScaleSection(runs, counts, failures):
+def ScaleSection(runs, counts, failures, baseline_qos=None):
     rows, records = [], []
     mb = 1024.0 * 1024.0
+    variants = [("current", False)] + ([("baseline", True)] if baseline_qos else [])
     for n in counts:
-        run = runs.Get(n)
-        rec = {"robots": n, "run": run["name"], "converged": Converged(run),
-               "exit_code": run["exit_code"], "total_s": run["total_s"],
-               "diagnosis": run.get("diagnosis")}
-        if not Converged(run):
-            failures.append(f"scale {n} robots: {run['failure']}")
-        if "report" not in run:
-            rows.append([str(n), "-", "NO", "-", Fmt(run["total_s"], ".1f")] + ["-"] * 7)
+        for label, baseline in variants:
+            run = runs.Get(n, baseline=baseline)
+            rec = {"robots": n, "qos": label, "run": run["name"], "converged": Converged(run),
+                   "exit_code": run["exit_code"], "total_s": run["total_s"],
+                   "load_before": run["load_before"], "load_after": run["load_after"],
+                   "qos_file": run["qos_file"], "diagnosis": run.get("diagnosis")}
+            if not Converged(run) and not baseline:
+                failures.append(f"scale {n} robots: {run['failure']}")
+            load = f"{run['load_before']:.0f}-{run['load_after']:.0f}"
+            if "report" not in run:
+                rows.append([str(n), label, "-", "NO", "-", Fmt(run["total_s"], ".1f"), load]
+                            + ["-"] * 8)
+                records.append(rec)
+                continue
+            r = run["report"]
+            mem = ProcessMemory(r)
+            rec.update({"processes": len(r["processes"]), "wall_time_s": r["wall_time_s"],
+                        "startup_time_s": r["startup_time_s"], "memory_bytes": mem,
+                        "cost_relative_difference": r["cost_relative_difference"],
+                        "iterations": r["iterations"], "inter_robot_edges": r["inter_robot_edges"]})
             records.append(rec)
-            continue
-        r = run["report"]
-        mem = ProcessMemory(r)
-        rec.update({"processes": len(r["processes"]), "wall_time_s": r["wall_time_s"],
-                    "startup_time_s": r["startup_time_s"], "memory_bytes": mem,
-                    "cost_relative_difference": r["cost_relative_difference"],
-                    "iterations": r["iterations"], "inter_robot_edges": r["inter_robot_edges"]})
-        records.append(rec)
-        rows.append([str(n), str(len(r["processes"])), Fmt(Converged(run), ""),
-                     Fmt(r["wall_time_s"], ".2f"), Fmt(run["total_s"], ".1f"),
-                     Fmt(r["startup_time_s"], ".3f"),
-                     Fmt(mem["optimizer"]["max"] / mb, ".1f"), Fmt(mem["optimizer"]["mean"] / mb, ".1f"),
-                     Fmt(mem["radio"]["max"] / mb, ".1f"), Fmt(mem["radio"]["mean"] / mb, ".1f"),
-                     f"{r['iterations']['rotation']}+{r['iterations']['pose']}",
-                     Fmt(r["cost_relative_difference"], ".1e")])
+            rows.append([str(n), label, str(len(r["processes"])), Fmt(Converged(run), ""),
+                         Fmt(r["wall_time_s"], ".2f"), Fmt(run["total_s"], ".1f"), load,
+                         Fmt(r["startup_time_s"], ".3f"),
+                         Fmt(mem["optimizer"]["max"] / mb, ".1f"),
+                         Fmt(mem["optimizer"]["median"] / mb, ".1f"),
+                         Fmt(mem["radio"]["max"] / mb, ".1f"), Fmt(mem["radio"]["median"] / mb, ".1f"),
+                         f"{r['iterations']['rotation']}+{r['iterations']['pose']}",
+                         Fmt(r["cost_relative_difference"], ".1e")])
     PrintTable(f"2. Scale: grid worlds (side {GRID_SIDE}, seed {SEED}), no bandwidth limit",
-               ["robots", "procs", "converged", "wall s", "total s", "startup s", "opt RSS max MB",
-                "opt RSS mean MB", "radio RSS max MB", "radio RSS mean MB", "rounds",
-                "cost rel diff"], rows)
+               ["robots", "qos", "procs", "converged", "wall s", "total s", "load", "startup s",
+                "opt RSS max MB", "opt RSS median MB", "radio RSS max MB", "radio RSS median MB",
+                "rounds", "cost rel diff"], rows)
     print("   wall s = the runner's spawn to last result.json; total s = the whole `rendezvous run`")
     print("   (plus the in-process reference and shutdown); startup s = time to spawn every process")
-    print("   (DDS discovery is inside wall s); RSS = max_rss_bytes of each process.")
+    print("   (DDS discovery is inside wall s); RSS = max_rss_bytes (peak resident memory, shared")
+    print("   library pages included) of each process; load = 1-minute load average at the start and")
+    print("   the end of the run (2 cores; other jobs on the machine count).")
+    if baseline_qos:
+        print(f"   qos: current = {runs.args.qos or 'the containers own lookup'}, "
+              f"baseline = {baseline_qos} (its failures do not fail the benchmark)")
     print()
     return {"runs": records}
 
@@ -584,6 +618,13 @@ def Main():
                          "run (default %(default)g)")
     ap.add_argument("--qos", help="Fast DDS QoS XML for every process (sets RENDEZVOUS_QOS_FILE; "
                                   "default: the containers' own lookup)")
+    ap.add_argument("--baseline-qos",
+                    help="also run the scale section's teams with this QoS XML (e.g. an older "
+                         "bringup/qos/rendezvous_qos.xml) and print them side by side")
+    ap.add_argument("--scale-robots",
+                    help="comma-separated team sizes of the scale section (default "
+                         f"{','.join(map(str, SCALE_ROBOTS))}; --quick: "
+                         f"{','.join(map(str, QUICK_SCALE_ROBOTS))})")
     ap.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     args = ap.parse_args()
     sections = [s.strip() for s in args.sections.split(",") if s.strip()]
@@ -592,6 +633,15 @@ def Main():
         ap.error(f"--sections: unknown {sorted(unknown)}")
     if args.qos and not Path(args.qos).is_file():
         ap.error(f"--qos: no file {args.qos}")
+    if args.baseline_qos and not Path(args.baseline_qos).is_file():
+        ap.error(f"--baseline-qos: no file {args.baseline_qos}")
+    if args.scale_robots is not None:
+        try:
+            args.scale_robots = [int(x) for x in args.scale_robots.split(",") if x.strip()]
+        except ValueError:
+            ap.error(f"--scale-robots: not a comma-separated list of integers: {args.scale_robots}")
+        if not args.scale_robots or any(n < 2 or n > 100 for n in args.scale_robots):
+            ap.error("--scale-robots: team sizes must be in [2, 100]")
     if args.domain_base is not None and not 0 <= args.domain_base <= MAX_DOMAIN_BASE:
         ap.error(f"--domain-base must be in [0, {MAX_DOMAIN_BASE}]")
 
@@ -601,7 +651,7 @@ def Main():
     runs = Runs(rendezvous, out_root, args)
     failures = []
     results = {"binary": str(rendezvous), "quick": args.quick, "grid_side": GRID_SIDE, "seed": SEED,
-               "qos_file": args.qos}
+               "qos_file": args.qos, "baseline_qos_file": args.baseline_qos}
     t0 = time.monotonic()
     print(f"radio benchmark ({'quick' if args.quick else 'full'}), {rendezvous}, outputs in {out_root}/"
           + (f", QoS {args.qos}" if args.qos else "") + "\n")
@@ -609,7 +659,8 @@ def Main():
         results["bandwidth"] = BandwidthSection(
             runs, QUICK_BANDWIDTH_LIMITS if args.quick else BANDWIDTH_LIMITS, failures)
     if "scale" in sections:
-        results["scale"] = ScaleSection(runs, QUICK_SCALE_ROBOTS if args.quick else SCALE_ROBOTS, failures)
+        counts = args.scale_robots or (QUICK_SCALE_ROBOTS if args.quick else SCALE_ROBOTS)
+        results["scale"] = ScaleSection(runs, counts, failures, args.baseline_qos)
     if "growth" in sections:
         results["growth"] = GrowthSection(
             runs, QUICK_GROWTH_ROBOTS if args.quick else GROWTH_ROBOTS, failures)

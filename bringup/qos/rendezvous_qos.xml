@@ -42,6 +42,11 @@
       <!-- The radio's team-domain participant: RTPS messages of at most 1400 bytes, so that
            large samples are fragmented and every piece fits a small flow-controller budget. -->
       <transport_descriptor>
+        <transport_id>rendezvous_shm_radio</transport_id>
+        <type>SHM</type>
+        <maxMessageSize>1400</maxMessageSize>
+      </transport_descriptor>
+      <transport_descriptor>
         <transport_id>rendezvous_udp_radio</transport_id>
         <type>UDPv4</type>
         <maxMessageSize>1400</maxMessageSize>
@@ -143,13 +148,13 @@
             </locator>
           </initialPeersList>
         </builtin>
-        <!-- UDPv4 only. With shared memory, each of the 49 radios of a 49-robot team mapped the
-             segments of the radios it heard from (77 /dev/shm maps, 4.2 MB of shared dirty
-             pages per radio), and at load 90 on 2 cores one radio aborted in the SHM
-             transport ("boost::interprocess_exception: Interprocess mutex timeout when
-             locking"). The radio's messages are at most 1400 bytes, which UDP on loopback
-             carries as well. -->
+        <!-- Shared memory stays. Tried UDPv4 alone here (it saves the radio the mapped SHM
+             segments of its peers, 0.5 MB at 16 robots): a 16-robot grid team then took
+             54.5 s instead of 7.7 s, one run each at load 3-23; on UDP the team's discovery
+             traffic overflows the sockets' receive buffers (RcvbufErrors counted in the
+             hundreds of thousands at 49 robots) and waits for repairs. -->
         <userTransports>
+          <transport_id>rendezvous_shm_radio</transport_id>
           <transport_id>rendezvous_udp_radio</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

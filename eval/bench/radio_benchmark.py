@@ -233,6 +233,41 @@ def Diagnose(run_dir, stderr_text, robots):
     return lines
 
 
+def WaitSampling(proc, timeout, run_dir, peaks):
+    """proc.wait(timeout), reading every second the peak resident memory (VmHWM in
+    /proc/PID/status, what the runner's max_rss_bytes reports) of this run's containers into
+    `peaks`, so that a run that times out (no report.json) still shows its memory."""
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            return proc.wait(timeout=1.0)
+        except subprocess.TimeoutExpired:
+            if time.monotonic() >= deadline:
+                raise
+        for pid, argv in ContainerProcesses():
+            if not OwnedBy(argv, run_dir):
+                continue
+            try:
+                status = Path(f"/proc/{pid}/status").read_text()
+            except OSError:
+                continue
+            for line in status.splitlines():
+                if line.startswith("VmHWM:"):
+                    kind = "radio" if ArgAfter(argv, "--components") in ("radio", "mission_radio") else "optimizer"
+                    peaks[pid] = (kind, max(peaks.get(pid, (kind, 0))[1], int(line.split()[1]) * 1024))
+
+
+def SampledMemory(peaks):
+    """ProcessMemory's groups from WaitSampling's peaks (sampled once a second, so a lower bound
+    of max_rss_bytes)."""
+    groups = {"optimizer": [], "radio": []}
+    for kind, hwm in peaks.values():
+        groups[kind].append(hwm)
+    return {k: {"max": max(v) if v else float("nan"), "median": Median(v),
+                "mean": sum(v) / len(v) if v else float("nan"), "count": len(v)}
+            for k, v in groups.items()}
+
+
 def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args, qos=None):
     """One `rendezvous run`; `qos` (a QoS XML file) overrides --qos for this run."""
     qos = qos or args.qos
@@ -265,8 +300,9 @@ def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args, qo
         if qos:
             env["RENDEZVOUS_QOS_FILE"] = str(Path(qos).resolve())
         proc = subprocess.Popen(cmd, stdout=so, stderr=se, start_new_session=True, env=env)
+        peaks = {}  # pid -> (kind, VmHWM bytes): memory of runs that write no report.json
         try:
-            rc = proc.wait(timeout=hard_timeout + 60)
+            rc = WaitSampling(proc, hard_timeout + 60, run_dir, peaks)
         except (subprocess.TimeoutExpired, KeyboardInterrupt) as e:
             os.killpg(proc.pid, signal.SIGTERM)  # the runner stops its children in order
             try:
@@ -287,7 +323,8 @@ def RunExperiment(rendezvous, out_root, name, robots, bytes_per_second, args, qo
               "domain_base": base, "domain_overlap": overlap, "foreign_containers": contended,
               "exit_code": rc, "total_s": total_s, "dir": str(run_dir), "failure": None,
               "qos_file": str(Path(qos).resolve()) if qos else None,
-              "load_before": load_before[0], "load_after": load_after[0]}
+              "load_before": load_before[0], "load_after": load_after[0],
+              "sampled_memory_bytes": SampledMemory(peaks)}
     stderr_text = (run_dir / "stderr.txt").read_text(errors="replace")
     if rc == 0 and report_path.exists():
         result["report"] = json.loads(report_path.read_text())
@@ -513,8 +550,13 @@ def ScaleSection(runs, counts, failures, baseline_qos=None):
                 failures.append(f"scale {n} robots: {run['failure']}")
             load = f"{run['load_before']:.0f}-{run['load_after']:.0f}"
             if "report" not in run:
-                rows.append([str(n), label, "-", "NO", "-", Fmt(run["total_s"], ".1f"), load]
-                            + ["-"] * 8)
+                # No report.json: the memory sampled from /proc while it ran (marked ~).
+                mem = run["sampled_memory_bytes"]
+                rec["sampled_memory_bytes"] = mem
+                rows.append([str(n), label, str(mem["optimizer"]["count"] + mem["radio"]["count"]),
+                             "NO", "-", Fmt(run["total_s"], ".1f"), load, "-"]
+                            + ["~" + Fmt(mem[k][s] / mb, ".1f") for k in ("optimizer", "radio")
+                               for s in ("max", "median")] + ["-", "-"])
                 records.append(rec)
                 continue
             r = run["report"]
@@ -540,7 +582,8 @@ def ScaleSection(runs, counts, failures, baseline_qos=None):
     print("   (plus the in-process reference and shutdown); startup s = time to spawn every process")
     print("   (DDS discovery is inside wall s); RSS = max_rss_bytes (peak resident memory, shared")
     print("   library pages included) of each process; load = 1-minute load average at the start and")
-    print("   the end of the run (2 cores; other jobs on the machine count).")
+    print("   the end of the run (2 cores; other jobs on the machine count); ~ = a run without")
+    print("   report.json (timed out): VmHWM of its processes read from /proc once a second.")
     if baseline_qos:
         print(f"   qos: current = {runs.args.qos or 'the containers own lookup'}, "
               f"baseline = {baseline_qos} (its failures do not fail the benchmark)")

@@ -13,6 +13,11 @@
     without its own profile gets "rendezvous_default_writer" / "rendezvous_default_reader".
   - Fast DDS 2.9 XML does not know <history> inside <qos>: history and resource limits go in
     <topic><historyQos> / <resourceLimitsQos>.
+  - Every participant profile allocates its discovery histories as announcements come
+    (<builtin> reader/writerHistoryMemoryPolicy DYNAMIC_REUSABLE) and keeps room for two
+    unicast locators per remote entity (<allocation><remote_locators>: SHM and UDPv4 on
+    127.0.0.1), not the default four. Participant, reader and writer counts stay unlimited
+    (a 49-robot team has 49 radios on its team domain).
   - Every data_writer / data_reader profile sets historyMemoryPolicy DYNAMIC_REUSABLE: Fast
     DDS 2.9's default (PREALLOCATED_WITH_REALLOC) reserves allocated_samples (100) caches of the
     type's largest serialized size per history up front, which for the unbounded sequences of
@@ -148,11 +153,13 @@
             </locator>
           </initialPeersList>
         </builtin>
-        <!-- Shared memory stays. Tried UDPv4 alone here (it saves the radio the mapped SHM
-             segments of its peers, 0.5 MB at 16 robots): a 16-robot grid team then took
-             54.5 s instead of 7.7 s, one run each at load 3-23; on UDP the team's discovery
-             traffic overflows the sockets' receive buffers (RcvbufErrors counted in the
-             hundreds of thousands at 49 robots) and waits for repairs. -->
+        <!-- Shared memory stays. Tried UDPv4 alone here (it saves a radio the SHM segments
+             of its peers it maps: 77 /dev/shm mappings, 4.2 MB of shared dirty pages per
+             radio at 49 robots): a 16-robot grid team then took 54.5 s against 7.7 s with
+             this file before (one run each, load 3-23, so not a controlled comparison), and
+             at 49 robots the team domain's sockets overflowed (UDP RcvbufErrors: 283,000 in
+             the first 60 s, with 4 MB receive buffers too) while discovery announcements
+             queued up in them. -->
         <userTransports>
           <transport_id>rendezvous_shm_radio</transport_id>
           <transport_id>rendezvous_udp_radio</transport_id>

@@ -13,6 +13,11 @@
     without its own profile gets "rendezvous_default_writer" / "rendezvous_default_reader".
   - Fast DDS 2.9 XML does not know <history> inside <qos>: history and resource limits go in
     <topic><historyQos> / <resourceLimitsQos>.
+  - Every participant profile allocates its discovery histories as announcements come
+    (<builtin> reader/writerHistoryMemoryPolicy DYNAMIC_REUSABLE) and keeps room for two
+    unicast locators per remote entity (<allocation><remote_locators>: SHM and UDPv4 on
+    127.0.0.1), not the default four. Participant, reader and writer counts stay unlimited
+    (a 49-robot team has 49 radios on its team domain).
   - Every data_writer / data_reader profile sets historyMemoryPolicy DYNAMIC_REUSABLE: Fast
     DDS 2.9's default (PREALLOCATED_WITH_REALLOC) reserves allocated_samples (100) caches of the
     type's largest serialized size per history up front, which for the unbounded sequences of
@@ -60,7 +65,19 @@
     <participant profile_name="rendezvous_localhost">
       <rtps>
         <name>rendezvous</name>
+        <!-- Remote entities announce at most two unicast locators here (shared memory and
+             UDPv4 on 127.0.0.1), not Fast DDS's default room for four. -->
+        <allocation>
+          <remote_locators>
+            <max_unicast_locators>2</max_unicast_locators>
+            <max_multicast_locators>1</max_multicast_locators>
+          </remote_locators>
+        </allocation>
         <builtin>
+          <!-- Discovery histories (PDP/EDP) allocate each announcement as it comes instead of
+               preallocating caches of the default payload size. -->
+          <readerHistoryMemoryPolicy>DYNAMIC_REUSABLE</readerHistoryMemoryPolicy>
+          <writerHistoryMemoryPolicy>DYNAMIC_REUSABLE</writerHistoryMemoryPolicy>
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>
@@ -98,7 +115,19 @@
     <participant profile_name="rendezvous_localhost_radio">
       <rtps>
         <name>rendezvous_radio</name>
+        <!-- Remote entities announce at most two unicast locators here (shared memory and
+             UDPv4 on 127.0.0.1), not Fast DDS's default room for four. -->
+        <allocation>
+          <remote_locators>
+            <max_unicast_locators>2</max_unicast_locators>
+            <max_multicast_locators>1</max_multicast_locators>
+          </remote_locators>
+        </allocation>
         <builtin>
+          <!-- Discovery histories (PDP/EDP) allocate each announcement as it comes instead of
+               preallocating caches of the default payload size. -->
+          <readerHistoryMemoryPolicy>DYNAMIC_REUSABLE</readerHistoryMemoryPolicy>
+          <writerHistoryMemoryPolicy>DYNAMIC_REUSABLE</writerHistoryMemoryPolicy>
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>
@@ -124,6 +153,13 @@
             </locator>
           </initialPeersList>
         </builtin>
+        <!-- Shared memory stays. Tried UDPv4 alone here (it saves a radio the SHM segments
+             of its peers it maps: 77 /dev/shm mappings, 4.2 MB of shared dirty pages per
+             radio at 49 robots): a 16-robot grid team then took 54.5 s against 7.7 s with
+             this file before (one run each, load 3-23, so not a controlled comparison), and
+             at 49 robots the team domain's sockets overflowed (UDP RcvbufErrors: 283,000 in
+             the first 60 s, with 4 MB receive buffers too) while discovery announcements
+             queued up in them. -->
         <userTransports>
           <transport_id>rendezvous_shm_radio</transport_id>
           <transport_id>rendezvous_udp_radio</transport_id>
@@ -138,7 +174,19 @@
     <participant profile_name="rendezvous_localhost_udp">
       <rtps>
         <name>rendezvous_udp</name>
+        <!-- Remote entities announce at most two unicast locators here (shared memory and
+             UDPv4 on 127.0.0.1), not Fast DDS's default room for four. -->
+        <allocation>
+          <remote_locators>
+            <max_unicast_locators>2</max_unicast_locators>
+            <max_multicast_locators>1</max_multicast_locators>
+          </remote_locators>
+        </allocation>
         <builtin>
+          <!-- Discovery histories (PDP/EDP) allocate each announcement as it comes instead of
+               preallocating caches of the default payload size. -->
+          <readerHistoryMemoryPolicy>DYNAMIC_REUSABLE</readerHistoryMemoryPolicy>
+          <writerHistoryMemoryPolicy>DYNAMIC_REUSABLE</writerHistoryMemoryPolicy>
           <discovery_config>
             <leaseDuration>
               <sec>10</sec>

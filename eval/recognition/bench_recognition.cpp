@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct Options {
   int seeds = 2;
   int stride = 3;
   bool skip_milk = false, skip_sim = false;
+  int per_class = 0;            ///< > 0: the per-class acceptance table over this many detections
+  int first_seed = 101;         ///< first world of the per-class table
+  std::string method = "both";  ///< upright, yaw_sweep or both (side by side)
 };
 
 double Percentile(std::vector<double> v, double q) {
@@ -260,6 +264,169 @@ void Simulator(const Options& o) {
               Percentile(ms, 0.95));
 }
 
+// One simulated detection aligned by one method.
+struct Trial {
+  int cls = 0;
+  bool truth = false, segmented = false, accepted = false;
+  double t_err = 0, r_err_deg = 0, ms = 0;
+  std::string termination;
+};
+
+struct Tally {
+  int n = 0, segmented = 0, accepted = 0, wrong = 0;
+  std::vector<double> t, r, ms;
+  void Add(const Trial& x) {
+    ++n;
+    segmented += x.segmented;
+    if (x.segmented) ms.push_back(x.ms);
+    if (!x.accepted) return;
+    ++accepted;
+    wrong += x.t_err > 0.05 || x.r_err_deg > 10.0;
+    t.push_back(x.t_err);
+    r.push_back(x.r_err_deg);
+  }
+};
+
+obj::ModelAlignmentParams MethodParams(const std::string& method) {
+  obj::ModelAlignmentParams ap;
+  ap.use_global = false;  // as the object mapper: the upright guess and its yaws
+  ap.max_scene_points = 600;
+  ap.method = method == "upright" ? obj::ModelAlignmentMethod::kUpright
+                                  : obj::ModelAlignmentMethod::kYawSweep;
+  return ap;
+}
+
+// The per-class acceptance table: worlds from first_seed on until every class has per_class
+// true detections (and per_class false positives are collected), each aligned by every method.
+void PerClassTable(const Options& o) {
+  std::vector<std::string> methods;
+  if (o.method == "both")
+    methods = {"upright", "yaw_sweep"};
+  else
+    methods = {o.method};
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> names;
+  std::vector<int> count;
+  int n_fp = 0, worlds = 0;
+  std::vector<std::vector<Trial>> trials(methods.size());
+  std::vector<std::map<std::string, int>> reasons(methods.size());
+  for (int seed = o.first_seed;; ++seed) {
+    sim::ObjectWorldParams p;
+    p.seed = static_cast<uint64_t>(seed);
+    p.num_robots = 2;
+    p.objects_per_class = 2;
+    p.hub_visits = 1;
+    const sim::ObjectWorld w = sim::MakeObjectWorld(p);
+    ++worlds;
+    if (names.empty()) {
+      for (const sim::ObjectClass& c : w.classes) names.push_back(c.name);
+      count.assign(names.size(), 0);
+    }
+    obj::SegmentParams sp;
+    sp.up_camera = w.camera.T_robot_camera.R.transpose() * Eigen::Vector3d::UnitZ();
+    for (const sim::RobotRun& run : w.robots) {
+      for (size_t k = 0; k < run.keyframes.size(); k += static_cast<size_t>(o.stride)) {
+        const sim::Keyframe& kf = run.keyframes[k];
+        for (const sim::Detection& d : kf.detections) {
+          const bool truth = d.object_id >= 0;
+          if (truth && count[d.class_id] >= o.per_class) continue;
+          if (!truth && n_fp >= o.per_class) continue;
+          (truth ? count[d.class_id] : n_fp)++;
+          const obj::Segment s = obj::SegmentDetection(kf.points, d.box, w.camera, sp);
+          for (size_t m = 0; m < methods.size(); ++m) {
+            Trial x;
+            x.cls = static_cast<int>(d.class_id);
+            x.truth = truth;
+            x.segmented = s.termination == obj::SegmentationTermination::kSegmented;
+            if (!x.segmented) {
+              x.termination = "segmentation";
+              if (truth) reasons[m][x.termination]++;
+              trials[m].push_back(x);
+              continue;
+            }
+            obj::InitialGuess g;
+            g.T_scene_model = Pose3(w.camera.T_robot_camera.R.transpose(), s.centroid_camera);
+            const obj::ModelAlignmentSummary a =
+                obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices),
+                                MethodParams(methods[m]), g);
+            x.ms = a.time_ms;
+            x.accepted = a.termination == obj::ModelAlignmentTermination::kAligned;
+            x.termination = obj::ToString(a.termination);
+            if (truth) {
+              const sim::ObjectInstance& inst = w.objects[d.object_id];
+              const Pose3 T = run.T_world_robot[k] * w.camera.T_robot_camera * a.T_scene_model;
+              x.t_err = (T.t - inst.T_world_object.t).norm();
+              x.r_err_deg =
+                  RotationError(T.R, inst.T_world_object.R, w.classes[inst.class_id]) * 180 / kPi;
+              reasons[m][x.accepted && (x.t_err > 0.05 || x.r_err_deg > 10.0)
+                             ? std::string("aligned_wrong")
+                             : x.termination]++;
+            }
+            if (std::getenv("BENCH_RECOGNITION_VERBOSE"))
+              std::fprintf(stderr,
+                           "%s %s %s pts=%zu %s t=%.3f r=%.1f in=%.2f rmse=%.4f cov=%.2f amb=%.2f "
+                           "sym=%d %s\n",
+                           methods[m].c_str(), truth ? "TRUE" : "FP", names[d.class_id].c_str(),
+                           s.indices.size(), x.termination.c_str(), x.t_err, x.r_err_deg,
+                           a.inlier_ratio, a.fitness_rmse_m, a.model_coverage, a.ambiguity_ratio,
+                           a.yaw_symmetry_order, a.message.c_str());
+            trials[m].push_back(x);
+          }
+        }
+      }
+    }
+    std::fprintf(stderr, "  world %d: %.0f s, true detections per class:", seed,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    for (int c : count) std::fprintf(stderr, " %d", c);
+    std::fprintf(stderr, ", false positives %d\n", n_fp);
+    bool done = n_fp >= o.per_class;
+    for (int c : count) done &= c >= o.per_class;
+    if (done || worlds >= 1000) break;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "\nper-class acceptance table: %d true detections per class, %d false positives, worlds "
+      "(seeds) %d..%d, every %d-th keyframe, %.0f s wall\n",
+      o.per_class, n_fp, o.first_seed, o.first_seed + worlds - 1, o.stride, wall_s);
+  std::printf(
+      "  accepted = true detections aligned (segmentation failures count as not accepted); wrong "
+      "= accepted with error > 10 deg or > 5 cm (rotation error up to the class's yaw "
+      "symmetry)\n");
+  std::printf("  %-9s %-8s %6s %6s %9s %8s %9s %9s %9s %9s %8s\n", "method", "class", "n", "seg",
+              "accepted", "wrong", "t_med_cm", "t_p95_cm", "r_med_deg", "r_p95_deg", "ms_med");
+  for (size_t m = 0; m < methods.size(); ++m) {
+    std::vector<Tally> per(names.size());
+    Tally all, fp;
+    for (const Trial& x : trials[m]) {
+      if (!x.truth) {
+        fp.Add(x);
+        continue;
+      }
+      per[x.cls].Add(x);
+      all.Add(x);
+    }
+    auto row = [&](const std::string& name, const Tally& t) {
+      std::printf("  %-9s %-8s %6d %6d %8.1f%% %7.1f%% %9.2f %9.2f %9.2f %9.2f %8.2f\n",
+                  methods[m].c_str(), name.c_str(), t.n, t.segmented,
+                  t.n ? 100.0 * t.accepted / t.n : 0.0,
+                  t.accepted ? 100.0 * t.wrong / t.accepted : 0.0, 100 * Percentile(t.t, 0.5),
+                  100 * Percentile(t.t, 0.95), Percentile(t.r, 0.5), Percentile(t.r, 0.95),
+                  Percentile(t.ms, 0.5));
+    };
+    for (size_t c = 0; c < names.size(); ++c) row(names[c], per[c]);
+    row("all", all);
+    std::printf("  %-9s %-8s %6d %6d  rejected %.1f%% (accepted %d)\n", methods[m].c_str(),
+                "false_pos", fp.n, fp.segmented, fp.n ? 100.0 * (fp.n - fp.accepted) / fp.n : 0.0,
+                fp.accepted);
+  }
+  for (size_t m = 0; m < methods.size(); ++m) {
+    std::printf("  %s: true detections by outcome:", methods[m].c_str());
+    for (const auto& [k, v] : reasons[m]) std::printf(" %s %d", k.c_str(), v);
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -273,7 +440,8 @@ int main(int argc, char** argv) {
   rendezvous::cli::Describe(
       &app,
       "rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
-      "                                    [--no-milk] [--no-sim]",
+      "                                    [--no-milk] [--no-sim] [--per-class N]\n"
+      "                                    [--first-seed S] [--method M]",
       "", "Exit code 1 when the milk carton is not found or a wrong model is accepted.");
   app.add_option("--data", data_flag,
                  "shared datasets (default $RENDEZVOUS_DATA, then\n"
@@ -284,6 +452,18 @@ int main(int argc, char** argv) {
       ->option_text("K");
   app.add_flag("--no-milk", o.skip_milk, "skip the PCL milk-carton scene");
   app.add_flag("--no-sim", o.skip_sim, "skip the simulator worlds");
+  app.add_option("--per-class", o.per_class,
+                 "also the per-class acceptance table over N true detections per\n"
+                 "class and N false positives (default 0: no table)")
+      ->option_text("N");
+  app.add_option("--first-seed", o.first_seed,
+                 "first simulator world of the per-class table (default 101)")
+      ->option_text("S");
+  app.add_option("--method", o.method,
+                 "alignment of the per-class table: upright, yaw_sweep (the\n"
+                 "previous method) or both side by side (default both)")
+      ->check(CLI::IsMember({"upright", "yaw_sweep", "both"}))
+      ->option_text("M");
   if (const auto code = rendezvous::cli::Parse(app, argc, argv)) return *code;
   if (!data_flag.empty() && !std::getenv("RENDEZVOUS_DATA"))
     o.data = data_flag;  // the environment wins, as in tests
@@ -292,6 +472,7 @@ int main(int argc, char** argv) {
   try {
     if (!o.skip_milk) ok &= Milk(o);
     if (!o.skip_sim) Simulator(o);
+    if (o.per_class > 0) PerClassTable(o);
   } catch (const rendezvous::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

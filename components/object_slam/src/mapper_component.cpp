@@ -676,6 +676,8 @@ class MapperComponent : public Component {
       objects::ModelAlignmentParams ap;
       ap.use_global = false;  // the upright guess and yaw hypotheses suffice here
       ap.max_scene_points = 600;
+      ap.method = objects::ModelAlignmentMethod::kUpright;  // 4-DoF, ambiguity-checked
+      ap.yaw_symmetry_order = cls.yaw_symmetry_order;
       const objects::ModelAlignmentSummary al =
           objects::AlignModel(cls.model_points, pts, ap, guess);
       align_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

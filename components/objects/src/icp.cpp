@@ -102,6 +102,79 @@ Pose3 RefineIcp(const Points& source, const Points& target, const Points& target
   return T;
 }
 
+Pose3 RefineIcpUpright(const Points& source, const Points& target, const Points& target_normals,
+                       const PointIndex& target_index, const Pose3& T_target_source,
+                       const IcpStages& stages) {
+  Pose3 T = T_target_source;
+  if (source.size() < 3 || target_index.size() < 3) return T;
+  const double d_max = std::max(stages.max_distance_m, stages.min_distance_m);
+  const double d_min = std::min(stages.max_distance_m, stages.min_distance_m);
+  const double distances[3] = {d_max, std::sqrt(d_max * d_min), d_min};
+  for (int stage = 0; stage < 3; ++stage) {
+    const double d = distances[stage];
+    for (int it = 0; it < stages.iterations; ++it) {
+      double yaw = 0;
+      Eigen::Vector3d t = Eigen::Vector3d::Zero();
+      if (stage == 0) {
+        // Closed-form 4-DoF point-to-point step over the pairs within d.
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+        Eigen::Vector3d cq = Eigen::Vector3d::Zero(), cm = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3f& qs : source) {
+          const Eigen::Vector3d q = T * qs.cast<double>();
+          float sq = 0;
+          const int j = target_index.Nearest(q.cast<float>(), &sq);
+          if (j < 0 || sq > d * d) continue;
+          pairs.emplace_back(q, target[j].cast<double>());
+          cq += q;
+          cm += pairs.back().second;
+        }
+        if (pairs.size() < 3) break;
+        cq /= pairs.size();
+        cm /= pairs.size();
+        double s_cross = 0, s_dot = 0;
+        for (const auto& [q, m] : pairs) {
+          const Eigen::Vector3d a = q - cq, b = m - cm;
+          s_cross += a.x() * b.y() - a.y() * b.x();
+          s_dot += a.x() * b.x() + a.y() * b.y();
+        }
+        yaw = std::atan2(s_cross, s_dot);
+        t = cm - Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * cq;
+      } else {
+        Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+        Eigen::Vector4d b = Eigen::Vector4d::Zero();
+        int n = 0;
+        for (const Eigen::Vector3f& qs : source) {
+          const Eigen::Vector3d q = T * qs.cast<double>();
+          double r = 0;
+          int j = -1;
+          if (!PlaneResidual(q, target_index, target, target_normals, d, &r, &j)) continue;
+          const Eigen::Vector3d nj = target_normals[j].cast<double>();
+          const Eigen::Vector4d J(nj.x(), nj.y(), nj.z(), nj.y() * q.x() - nj.x() * q.y());
+          A += J * J.transpose();
+          b += J * r;
+          ++n;
+        }
+        if (n < 4) break;
+        A.diagonal().array() += 1e-6 * A.trace() / 4 + 1e-12;
+        const Eigen::Vector4d x = -A.ldlt().solve(b);
+        if (!x.allFinite()) break;
+        yaw = x[3];
+        t = x.head<3>();
+      }
+      const Pose3 dT(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), t);
+      T = dT * T;
+      double moved = 0;
+      for (const Eigen::Vector3f& qs : source) {
+        const Eigen::Vector3d q = T * qs.cast<double>();
+        moved = std::max(moved, (q - dT.Inverse() * q).norm());
+        if (moved >= stages.convergence_m) break;
+      }
+      if (moved < stages.convergence_m) break;
+    }
+  }
+  return T;
+}
+
 Score ScoreAlignment(const Points& source, const PointIndex& target_index, const Points& target,
                      const Points& target_normals, const Pose3& T_target_source,
                      double inlier_distance_m, double neighbour_radius_m) {

@@ -24,6 +24,15 @@ Pose3 RefineIcp(const Points& source, const Points& target, const Points& target
                 const PointIndex& target_index, const Pose3& T_target_source,
                 const IcpStages& stages);
 
+/// RefineIcp for upright objects (4 degrees of freedom): every step is a rotation about the
+/// target's z axis and a translation, so the target's z stays where T_target_source put it. The
+/// first stage is point-to-point (closed form: centroids and the yaw of the 2-D cross-covariance,
+/// Umeyama 1991 restricted to a rotation about z), the later ones point-to-plane (Chen and
+/// Medioni 1992) with J = [n^T, n_y q_x - n_x q_y] for the yaw.
+Pose3 RefineIcpUpright(const Points& source, const Points& target, const Points& target_normals,
+                       const PointIndex& target_index, const Pose3& T_target_source,
+                       const IcpStages& stages);
+
 struct Score {
   int inliers = 0;
   double inlier_ratio = 0.0;  ///< of the source points

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "cloud_ops.h"
@@ -199,6 +200,150 @@ Best AlignPrepared(const Prepared& model, const Prepared& scene, const ModelAlig
   return best;
 }
 
+// ---- kUpright -------------------------------------------------------------------------
+
+// Fraction of the model's points that land near another model point once rotated by `yaw`
+// about z (within two sampling spacings: the samples of a random surface sampling do not
+// coincide after a rotation, but stay on the surface).
+double SelfOverlap(const Prepared& model, const Resolved& r, double yaw) {
+  const double radius = std::max(r.inlier, 2.0 * model.spacing);
+  const Eigen::Matrix3f R = Rz(yaw).cast<float>();
+  int near = 0;
+  for (const Eigen::Vector3f& p : model.points) {
+    float sq = 0;
+    near += model.index->Nearest(R * p, &sq) >= 0 && sq <= radius * radius;
+  }
+  return model.points.empty() ? 0.0 : static_cast<double>(near) / model.points.size();
+}
+
+int DetectSymmetryPrepared(const Prepared& model, const Resolved& r) {
+  constexpr double kSymmetric = 0.95;  // rotated points near the model
+  bool continuous = true;
+  for (double yaw : {0.41, 1.17, 2.03, 2.89})
+    continuous &= SelfOverlap(model, r, yaw) >= kSymmetric;
+  if (continuous) return 0;
+  for (int k = 6; k >= 2; --k)
+    if (SelfOverlap(model, r, 2.0 * kPi / k) >= kSymmetric) return k;
+  return 1;
+}
+
+// Dominant direction of the horizontal normals (upright frame), modulo 90 degrees: the peak of
+// a weighted 5-degree histogram, smoothed over its neighbours. -1 when no normal is horizontal.
+double DominantFaceYaw(const Points& normals, const Eigen::Matrix3d& R_upright_frame) {
+  constexpr int kBins = 18;
+  double hist[kBins] = {};
+  bool any = false;
+  for (const Eigen::Vector3f& nf : normals) {
+    const Eigen::Vector3d n = R_upright_frame * nf.cast<double>();
+    const double h = std::hypot(n.x(), n.y());
+    if (h < 0.7) continue;
+    double a = std::fmod(std::atan2(n.y(), n.x()) + 4 * kPi, kPi / 2);
+    hist[std::min(kBins - 1, static_cast<int>(a / (kPi / 2) * kBins))] += h;
+    any = true;
+  }
+  if (!any) return -1;
+  int best = 0;
+  double best_v = -1;
+  for (int i = 0; i < kBins; ++i) {
+    const double v = hist[i] + 0.5 * (hist[(i + 1) % kBins] + hist[(i + kBins - 1) % kBins]);
+    if (v > best_v) best_v = v, best = i;
+  }
+  return (best + 0.5) * (kPi / 2) / kBins;
+}
+
+// Yaw of a model pose about the guess's z (the guess's axes as zero).
+double YawFromGuess(const Pose3& T_scene_model, const InitialGuess& guess) {
+  const Eigen::Matrix3d R = guess.T_scene_model.R.transpose() * T_scene_model.R;
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+// Smallest angle between two yaws modulo the symmetry (period 2 pi / order).
+double YawDistance(double a, double b, int order) {
+  const double period = 2.0 * kPi / std::max(1, order);
+  double d = std::fmod(std::abs(a - b), period);
+  return std::min(d, period - d);
+}
+
+struct UprightCandidate {
+  Pose3 T_model_scene;
+  Score score;
+  double coverage = 0, rank = -1, yaw = 0;
+};
+
+// Score of an upright candidate: both directions of fit. Scene -> model: inlier ratio, RMSE
+// (as Rank); model -> scene: coverage of the side the sensor should see.
+double UprightRank(const Score& s, double coverage, double inlier) {
+  return Rank(s, inlier) * coverage;
+}
+
+struct UprightBest {
+  Best best;
+  double ambiguity = 0.0;  // runner-up rank / best rank at a symmetry-distinct yaw
+  int order = 1;
+};
+
+UprightBest AlignUpright(const Prepared& model, const Prepared& scene,
+                         const ModelAlignmentParams& p, const Resolved& r,
+                         const InitialGuess& guess, int order) {
+  UprightBest out;
+  out.order = order;
+  // Yaws: evenly spaced over one symmetry period (continuous: 4), plus the dominant-face
+  // alignment and its 90-degree turns.
+  std::vector<double> yaws;
+  const int n = std::max(1, p.yaw_hypotheses);
+  const double period = order == 0 ? 2.0 * kPi : 2.0 * kPi / order;
+  const int n_even = order == 0 ? 4 : std::max(4, n / std::max(1, order));
+  for (int k = 0; k < n_even; ++k) yaws.push_back(period * k / n_even);
+  if (order != 0) {
+    const Eigen::Matrix3d R_g = guess.T_scene_model.R;
+    const double a_scene = DominantFaceYaw(scene.normals, R_g.transpose());
+    const double a_model = DominantFaceYaw(model.normals, Eigen::Matrix3d::Identity());
+    if (a_scene >= 0 && a_model >= 0)
+      for (int k = 0; k < 4; ++k) yaws.push_back(a_scene - a_model + k * kPi / 2);
+  }
+  IcpStages stages;
+  stages.max_distance_m = r.icp_max;
+  stages.min_distance_m = r.icp_min;
+  stages.iterations = p.icp_iterations;
+  stages.convergence_m = p.icp_convergence_m;
+  const double radius = NeighbourRadius(r, model);
+  const Eigen::Vector3d c_scene = Centroid(scene.points).cast<double>();
+  std::vector<UprightCandidate> cands;
+  for (double yaw : yaws) {
+    Pose3 T(guess.T_scene_model.R * Rz(yaw), guess.T_scene_model.t);
+    for (int it = 0; it < 2; ++it)
+      T.t = c_scene - T.R * VisibleCentroid(model, T, guess.viewpoint_scene);
+    const Pose3 Tr = RefineIcpUpright(scene.points, model.points, model.normals, *model.index,
+                                      T.Inverse(), stages);
+    if (!Tr.R.allFinite() || !Tr.t.allFinite()) continue;
+    UprightCandidate c;
+    c.T_model_scene = Tr;
+    c.score = ScoreAlignment(scene.points, *model.index, model.points, model.normals, Tr, r.inlier,
+                             radius);
+    c.coverage =
+        ModelCoverage(model, scene, Tr.Inverse(), guess.viewpoint_scene, CoverageRadius(r, scene));
+    c.rank = UprightRank(c.score, c.coverage, r.inlier);
+    c.yaw = YawFromGuess(Tr.Inverse(), guess);
+    cands.push_back(c);
+  }
+  const UprightCandidate* best = nullptr;
+  for (const UprightCandidate& c : cands)
+    if (!best || c.rank > best->rank) best = &c;
+  if (!best) return out;
+  if (std::getenv("ALIGN_DEBUG"))
+    for (const UprightCandidate& c : cands)
+      std::fprintf(stderr, "    cand yaw %.1f in %.2f rmse %.4f cov %.2f rank %.3f\n",
+                   c.yaw * 180 / kPi, c.score.inlier_ratio, c.score.rmse_m, c.coverage, c.rank);
+  out.best = {best->T_model_scene, best->score, true, best->coverage};
+  if (order == 0 || best->rank <= 0) return out;
+  double runner_up = 0;
+  for (const UprightCandidate& c : cands)
+    if (YawDistance(c.yaw, best->yaw, order) > p.ambiguity_min_yaw_rad)
+      runner_up = std::max(runner_up, c.rank);
+  out.ambiguity = runner_up / best->rank;
+  return out;
+}
+
 using Clock = std::chrono::steady_clock;
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -246,6 +391,8 @@ std::string ToString(ModelAlignmentTermination termination) {
       return "tilted_from_guess";
     case T::kLowModelCoverage:
       return "low_model_coverage";
+    case T::kAmbiguous:
+      return "ambiguous";
   }
   return "unknown";
 }
@@ -295,7 +442,18 @@ ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_point
                                         std::to_string(out.scene_points) + ")");
   if (BoundingDiagonal(scene.points) < 1e-6) return reject(T::kNoExtent, "scene has no extent");
 
-  const Best best = AlignPrepared(model, scene, params, r, guess);
+  const bool upright = guess && params.method == ModelAlignmentMethod::kUpright;
+  Best best;
+  if (upright) {
+    const int order = params.yaw_symmetry_order >= 0 ? params.yaw_symmetry_order
+                                                     : DetectSymmetryPrepared(model, r);
+    const UprightBest u = AlignUpright(model, scene, params, r, *guess, order);
+    best = u.best;
+    out.yaw_symmetry_order = u.order;
+    out.ambiguity_ratio = u.ambiguity;
+  } else {
+    best = AlignPrepared(model, scene, params, r, guess);
+  }
   if (!best.found)
     return reject(T::kNoHypothesis, "no alignment hypothesis (RANSAC found no consensus)");
   out.T_scene_model = best.T_model_scene.Inverse();
@@ -320,9 +478,25 @@ ModelAlignmentSummary AlignModel(const std::vector<Eigen::Vector3f>& model_point
     return reject(T::kLowModelCoverage,
                   Format("model coverage %.3f below %.3f (the model is larger than the segment)",
                          out.model_coverage, params.min_model_coverage));
+  if (upright && out.ambiguity_ratio > params.max_ambiguity_ratio)
+    return reject(T::kAmbiguous,
+                  Format("a symmetry-distinct yaw scores %.3f of the best (limit %.3f)",
+                         out.ambiguity_ratio, params.max_ambiguity_ratio));
   out.termination = T::kAligned;
   out.time_ms = MsSince(t0);
   return out;
+}
+
+int DetectYawSymmetry(const std::vector<Eigen::Vector3f>& model_points,
+                      const ModelAlignmentParams& params) {
+  CheckParams(params);
+  const Points finite = FinitePoints(model_points);
+  const double diagonal = BoundingDiagonal(finite);
+  if (static_cast<int>(finite.size()) < params.min_scene_points || !(diagonal > 1e-6)) return 1;
+  const Resolved r = Resolve(params, diagonal);
+  const Prepared model =
+      Prepare(finite, r.voxel, 20000, params.normal_radius_factor * r.voxel, nullptr);
+  return DetectSymmetryPrepared(model, r);
 }
 
 std::string ToString(ObjectMatchTermination termination) {

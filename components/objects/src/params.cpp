@@ -46,6 +46,9 @@ bool ModelAlignmentParams::IsValid(std::string* why) const {
          Check(yaw_hypotheses >= 0, "yaw_hypotheses", "must be >= 0", why) &&
          Check(NonNegative(max_tilt_from_guess_rad), "max_tilt_from_guess_rad", "must be >= 0",
                why) &&
+         Check(yaw_symmetry_order >= -1, "yaw_symmetry_order", "must be >= -1", why) &&
+         Check(Fraction(max_ambiguity_ratio), "max_ambiguity_ratio", "must be in [0, 1]", why) &&
+         Check(NonNegative(ambiguity_min_yaw_rad), "ambiguity_min_yaw_rad", "must be >= 0", why) &&
          Check(icp_iterations >= 1, "icp_iterations", "must be >= 1", why) &&
          Check(NonNegative(icp_max_distance_m), "icp_max_distance_m", "must be >= 0", why) &&
          Check(NonNegative(icp_min_distance_m), "icp_min_distance_m", "must be >= 0", why) &&

@@ -84,6 +84,16 @@ ModelAlignmentParams GuidedParams() {
   return p;
 }
 
+TEST(SimulatorRecognition, YawSymmetryIsDetectedFromTheModelPoints) {
+  // The catalogue's orders, from the parts (SymmetryOf): chair none, table / box / cabinet
+  // 180 degrees, bin continuous. DetectYawSymmetry sees only the 500 sampled points.
+  for (const simulator::ObjectClass& c : World().classes) {
+    const testing::YawSymmetry sym = testing::SymmetryOf(c);
+    const int expected = sym.continuous ? 0 : static_cast<int>(sym.yaws.size());
+    EXPECT_EQ(DetectYawSymmetry(c.model_points), expected) << c.name;
+  }
+}
+
 TEST(SimulatorRecognition, TrueDetectionsAreFoundWithinFewCentimetres) {
   const std::vector<Outcome> r = RunDetections(World(), 3, 80, false, GuidedParams());
   int n = 0, accepted = 0, good = 0;

@@ -11,7 +11,23 @@
 
 namespace rendezvous::objects {
 
+/// How AlignModel searches around an initial guess (without a guess both use FPFH + RANSAC).
+enum class ModelAlignmentMethod {
+  /// Yaw hypotheses about the guess's z, each refined by 6-DoF ICP; the best-ranked candidate
+  /// is accepted or rejected (the method before upright; kept for comparison).
+  kYawSweep,
+  /// For objects standing upright (the guess's z is the gravity direction): yaw hypotheses
+  /// (evenly spaced over the model's symmetry-distinct yaws, plus the yaws that line up the
+  /// dominant vertical faces of scene and model), each refined by 4-DoF ICP (yaw about z and a
+  /// translation), scored by both directions of fit (scene -> model inliers and RMSE, model ->
+  /// scene coverage of the side the sensor sees); rejected as kAmbiguous when a candidate at a
+  /// yaw that the model's symmetry does not make equivalent scores nearly as well.
+  kUpright,
+};
+
 struct ModelAlignmentParams {
+  /// Search around a guess; kUpright needs a guess whose z is up (else kYawSweep is used).
+  ModelAlignmentMethod method = ModelAlignmentMethod::kYawSweep;
   // Preprocessing (both clouds).
   double voxel_m = 0.0;         ///< voxel-grid leaf; 0: from the model's size (diagonal / 40,
                                 ///< clamped to [0.005, 0.05] m)
@@ -32,6 +48,16 @@ struct ModelAlignmentParams {
   /// With a guess: largest angle between the aligned model's z and the guess's z (upright
   /// objects stay upright); pi disables.
   double max_tilt_from_guess_rad = 0.2;
+
+  // kUpright only.
+  /// Yaw symmetry order of the model about its z axis: 0 continuous (an upright cylinder), 1
+  /// none, k: it repeats every 2 pi / k; -1: detected from the model points (a yaw is a
+  /// symmetry when the rotated model lies on itself, see DetectYawSymmetry).
+  int yaw_symmetry_order = -1;
+  /// Ambiguous when the best candidate at a yaw at least ambiguity_min_yaw_rad away from the
+  /// best (modulo the symmetry) scores more than this fraction of the best score.
+  double max_ambiguity_ratio = 0.9;
+  double ambiguity_min_yaw_rad = 0.35;  ///< yaws closer than this count as the same pose
 
   // ICP refinement (scene -> model, point-to-point, trimmed).
   int icp_iterations = 40;          ///< per stage
@@ -84,6 +110,7 @@ enum class ModelAlignmentTermination {
   kHighFitnessRmse,   ///< inlier RMSE above max_fitness_rmse_m
   kTiltedFromGuess,   ///< the model's z leaves the guess's by more than max_tilt_from_guess_rad
   kLowModelCoverage,  ///< model coverage below min_model_coverage
+  kAmbiguous,         ///< kUpright: a symmetry-distinct yaw fits nearly as well as the best
 };
 /// "aligned", "invalid_guess", ... (for logs).
 std::string ToString(ModelAlignmentTermination termination);
@@ -103,7 +130,17 @@ struct ModelAlignmentSummary {
   Matrix6 information = Matrix6::Identity();
   int scene_points = 0;  ///< after preprocessing
   double time_ms = 0.0;
+  /// kUpright: the symmetry order used (see yaw_symmetry_order) and the best score of a
+  /// symmetry-distinct yaw over the best candidate's score (0 when there is none).
+  int yaw_symmetry_order = 1;
+  double ambiguity_ratio = 0.0;
 };
+
+/// Yaw symmetry order of a model about its z axis through its origin: 0 continuous, else the
+/// largest k in 2..6 such that rotating the model by 2 pi / k puts at least 95% of its points
+/// within inlier_distance_m of its own surface, else 1.
+int DetectYawSymmetry(const std::vector<Eigen::Vector3f>& model_points,
+                      const ModelAlignmentParams& params = {});
 
 /// Aligns a known model (object frame) to scene points (e.g. a Segment, camera frame).
 /// Without a guess: FPFH + RANSAC, then ICP. With a guess: yaw hypotheses around it + ICP, and

@@ -346,6 +346,7 @@ void PerClassTable(const Options& o) {
             }
             obj::InitialGuess g;
             g.T_scene_model = Pose3(w.camera.T_robot_camera.R.transpose(), s.centroid_camera);
+            g.camera = w.camera;
             const obj::ModelAlignmentSummary a =
                 obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices),
                                 MethodParams(methods[m]), g);

@@ -673,6 +673,7 @@ class MapperComponent : public Component {
       const objects::CatalogueClass& cls = catalogue.classes[d.class_id];
       objects::InitialGuess guess;
       guess.T_scene_model = Pose3(T_robot_camera.R.transpose(), seg.centroid_camera);
+      guess.camera = *camera;
       objects::ModelAlignmentParams ap;
       ap.use_global = false;  // the upright guess and yaw hypotheses suffice here
       ap.max_scene_points = 600;

@@ -154,7 +154,9 @@ bool Occluded(const Eigen::Vector3f& p, const Eigen::Vector3f& from, const Point
   if (!(radius > 0) || len <= 2 * radius) return false;
   const Eigen::Vector3f u = d.normalized();
   for (double s = 2 * radius; s < len; s += radius) {
-    if (!index.Radius(p + u * static_cast<float>(s), radius).empty()) return true;
+    float sq = 0;  // a point within radius: the nearest one is
+    if (index.Nearest(p + u * static_cast<float>(s), &sq) >= 0 && sq <= radius * radius)
+      return true;
   }
   return false;
 }

@@ -264,10 +264,74 @@ double YawDistance(double a, double b, int order) {
   return std::min(d, period - d);
 }
 
+// ModelCoverage restricted to the model points inside the camera's image (kUpright).
+double ModelCoverageInImage(const Prepared& model, const Prepared& scene,
+                            const Pose3& T_scene_model, const InitialGuess& guess, double radius) {
+  if (!guess.camera)
+    return ModelCoverage(model, scene, T_scene_model, guess.viewpoint_scene, radius);
+  const CameraInfo& cam = *guess.camera;
+  int facing = 0, covered = 0;
+  const Eigen::Vector3f viewpoint_model =
+      (T_scene_model.Inverse() * guess.viewpoint_scene).cast<float>();
+  const double diagonal = BoundingDiagonal(model.points);
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    const Eigen::Vector3d p = T_scene_model * model.points[i].cast<double>();
+    if (p.z() <= 1e-3) continue;
+    const Eigen::Vector2d uv = cam.Project(p);
+    if (!(uv.x() >= 0 && uv.y() >= 0 && uv.x() < cam.width && uv.y() < cam.height)) continue;
+    const Eigen::Vector3d view = (guess.viewpoint_scene - p).normalized();
+    if ((T_scene_model.R * model.normals[i].cast<double>()).dot(view) < 0.3) continue;
+    if (Occluded(model.points[i], viewpoint_model, *model.index, 0.75 * model.spacing, diagonal))
+      continue;
+    ++facing;
+    float sq = 0;
+    if (scene.index->Nearest(p.cast<float>(), &sq) >= 0 && sq <= radius * radius) ++covered;
+  }
+  return facing > 0 ? static_cast<double>(covered) / facing : 0.0;
+}
+
+// Free-space test of a placed model (the visibility cue of hypothesis verification, Aldoma et
+// al. ECCV 2012 Sec. 3): the fraction of the model points the sensor should see (facing it,
+// not hidden by the model) with a scene point behind them on nearly the same ray (within the
+// scene's angular spacing, more than `depth_margin` farther): the sensor saw through them.
+double FreeSpaceViolation(const Prepared& model, const Prepared& scene, const Pose3& T_scene_model,
+                          const Eigen::Vector3d& viewpoint, double depth_margin) {
+  std::vector<Eigen::Vector3d> dirs;
+  std::vector<double> depth;
+  for (const Eigen::Vector3f& s : scene.points) {
+    const Eigen::Vector3d d = s.cast<double>() - viewpoint;
+    depth.push_back(d.norm());
+    dirs.push_back(d / std::max(1e-9, depth.back()));
+  }
+  double mean_depth = 0;
+  for (double d : depth) mean_depth += d / depth.size();
+  const double cos_max = std::cos(std::max(1e-3, 0.75 * scene.spacing / std::max(0.1, mean_depth)));
+  const Eigen::Vector3f viewpoint_model = (T_scene_model.Inverse() * viewpoint).cast<float>();
+  const double diagonal = BoundingDiagonal(model.points);
+  int facing = 0, violated = 0;
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    const Eigen::Vector3d p = T_scene_model * model.points[i].cast<double>();
+    const Eigen::Vector3d d = p - viewpoint;
+    const double r = d.norm();
+    const Eigen::Vector3d u = d / std::max(1e-9, r);
+    if ((T_scene_model.R * model.normals[i].cast<double>()).dot(-u) < 0.3) continue;
+    if (Occluded(model.points[i], viewpoint_model, *model.index, 0.75 * model.spacing, diagonal))
+      continue;
+    ++facing;
+    for (size_t j = 0; j < dirs.size(); ++j) {
+      if (depth[j] > r + depth_margin && dirs[j].dot(u) > cos_max) {
+        ++violated;
+        break;
+      }
+    }
+  }
+  return facing > 0 ? static_cast<double>(violated) / facing : 0.0;
+}
+
 struct UprightCandidate {
   Pose3 T_model_scene;
   Score score;
-  double coverage = 0, rank = -1, yaw = 0;
+  double coverage = 0, rank = -1, yaw = 0, free_space = 0;
 };
 
 // Score of an upright candidate: both directions of fit. Scene -> model: inlier ratio, RMSE
@@ -322,7 +386,9 @@ UprightBest AlignUpright(const Prepared& model, const Prepared& scene,
                              radius);
     c.coverage =
         ModelCoverage(model, scene, Tr.Inverse(), guess.viewpoint_scene, CoverageRadius(r, scene));
-    c.rank = UprightRank(c.score, c.coverage, r.inlier);
+    c.free_space =
+        FreeSpaceViolation(model, scene, Tr.Inverse(), guess.viewpoint_scene, 2.0 * r.inlier);
+    c.rank = UprightRank(c.score, c.coverage, r.inlier) * (1.0 - c.free_space);
     c.yaw = YawFromGuess(Tr.Inverse(), guess);
     cands.push_back(c);
   }
@@ -332,8 +398,9 @@ UprightBest AlignUpright(const Prepared& model, const Prepared& scene,
   if (!best) return out;
   if (std::getenv("ALIGN_DEBUG"))
     for (const UprightCandidate& c : cands)
-      std::fprintf(stderr, "    cand yaw %.1f in %.2f rmse %.4f cov %.2f rank %.3f\n",
-                   c.yaw * 180 / kPi, c.score.inlier_ratio, c.score.rmse_m, c.coverage, c.rank);
+      std::fprintf(stderr, "    cand yaw %.1f in %.2f rmse %.4f cov %.2f free %.2f rank %.3f\n",
+                   c.yaw * 180 / kPi, c.score.inlier_ratio, c.score.rmse_m, c.coverage,
+                   c.free_space, c.rank);
   out.best = {best->T_model_scene, best->score, true, best->coverage};
   if (order == 0 || best->rank <= 0) return out;
   double runner_up = 0;

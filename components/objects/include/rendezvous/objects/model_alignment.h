@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "rendezvous/interfaces/camera_info.h"
 #include "rendezvous/interfaces/se3.h"
 
 namespace rendezvous::objects {
@@ -95,6 +96,10 @@ struct InitialGuess {
   Pose3 T_scene_model;
   /// Sensor origin in the scene frame (camera frame: zero); for visibility checks.
   Eigen::Vector3d viewpoint_scene = Eigen::Vector3d::Zero();
+  /// kUpright: the camera that took the scene (scene frame = its optical frame, viewpoint
+  /// zero). Model points that project outside its image cannot be seen, so they do not count
+  /// against the model's coverage (an object cut by the image border). Empty: not used.
+  std::optional<CameraInfo> camera;
 };
 
 /// How AlignModel ended: aligned, or the first test the best candidate failed.

@@ -36,6 +36,7 @@ struct Options {
   int per_class = 0;            ///< > 0: the per-class acceptance table over this many detections
   int first_seed = 101;         ///< first world of the per-class table
   std::string method = "both";  ///< upright, yaw_sweep or both (side by side)
+  bool verbose = false;         ///< one line per alignment of the table on stderr
 };
 
 double Percentile(std::vector<double> v, double q) {
@@ -347,6 +348,11 @@ void PerClassTable(const Options& o) {
             obj::InitialGuess g;
             g.T_scene_model = Pose3(w.camera.T_robot_camera.R.transpose(), s.centroid_camera);
             g.camera = w.camera;
+            // The robots and the objects stand on the floor (z = 0 in the robot frame).
+            const Pose3 T_camera_robot = w.camera.T_robot_camera.Inverse();
+            const Eigen::Vector3d up = T_camera_robot.R.col(2);
+            g.support_plane_scene =
+                Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(T_camera_robot.t));
             const obj::ModelAlignmentSummary a =
                 obj::AlignModel(w.classes[d.class_id].model_points, Select(kf.points, s.indices),
                                 MethodParams(methods[m]), g);
@@ -363,7 +369,7 @@ void PerClassTable(const Options& o) {
                              ? std::string("aligned_wrong")
                              : x.termination]++;
             }
-            if (std::getenv("BENCH_RECOGNITION_VERBOSE"))
+            if (o.verbose)
               std::fprintf(stderr,
                            "%s %s %s pts=%zu %s t=%.3f r=%.1f in=%.2f rmse=%.4f cov=%.2f amb=%.2f "
                            "sym=%d %s\n",
@@ -442,7 +448,7 @@ int main(int argc, char** argv) {
       &app,
       "rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
       "                                    [--no-milk] [--no-sim] [--per-class N]\n"
-      "                                    [--first-seed S] [--method M]",
+      "                                    [--first-seed S] [--method M] [--verbose]",
       "", "Exit code 1 when the milk carton is not found or a wrong model is accepted.");
   app.add_option("--data", data_flag,
                  "shared datasets (default $RENDEZVOUS_DATA, then\n"
@@ -465,6 +471,7 @@ int main(int argc, char** argv) {
                  "previous method) or both side by side (default both)")
       ->check(CLI::IsMember({"upright", "yaw_sweep", "both"}))
       ->option_text("M");
+  app.add_flag("--verbose", o.verbose, "one line per alignment of the table on stderr");
   if (const auto code = rendezvous::cli::Parse(app, argc, argv)) return *code;
   if (!data_flag.empty() && !std::getenv("RENDEZVOUS_DATA"))
     o.data = data_flag;  // the environment wins, as in tests

@@ -674,6 +674,11 @@ class MapperComponent : public Component {
       objects::InitialGuess guess;
       guess.T_scene_model = Pose3(T_robot_camera.R.transpose(), seg.centroid_camera);
       guess.camera = *camera;
+      // The robot and the objects stand on the floor: z = 0 of the robot frame.
+      const Pose3 T_camera_robot = T_robot_camera.Inverse();
+      const Eigen::Vector3d up = T_camera_robot.R.col(2);
+      guess.support_plane_scene =
+          Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(T_camera_robot.t));
       objects::ModelAlignmentParams ap;
       ap.use_global = false;  // the upright guess and yaw hypotheses suffice here
       ap.max_scene_points = 600;

@@ -102,10 +102,18 @@ Pose3 RefineIcp(const Points& source, const Points& target, const Points& target
   return T;
 }
 
+Pose3 PlaceOnSupport(const Pose3& T_target_source, const UprightSupport& support) {
+  const Eigen::Vector3d n = support.plane_source.head<3>();
+  const Eigen::Vector3d p0 = -support.plane_source[3] * n;  // on the plane (n unit)
+  Pose3 T = T_target_source;
+  T.t.z() += support.target_bottom_z - (T * p0).z();
+  return T;
+}
+
 Pose3 RefineIcpUpright(const Points& source, const Points& target, const Points& target_normals,
                        const PointIndex& target_index, const Pose3& T_target_source,
-                       const IcpStages& stages) {
-  Pose3 T = T_target_source;
+                       const IcpStages& stages, const UprightSupport* support) {
+  Pose3 T = support ? PlaceOnSupport(T_target_source, *support) : T_target_source;
   if (source.size() < 3 || target_index.size() < 3) return T;
   const double d_max = std::max(stages.max_distance_m, stages.min_distance_m);
   const double d_min = std::min(stages.max_distance_m, stages.min_distance_m);
@@ -156,6 +164,12 @@ Pose3 RefineIcpUpright(const Points& source, const Points& target, const Points&
         }
         if (n < 4) break;
         A.diagonal().array() += 1e-6 * A.trace() / 4 + 1e-12;
+        if (support) {  // z fixed by the support plane: x, y and yaw only
+          A.row(2).setZero();
+          A.col(2).setZero();
+          A(2, 2) = 1.0;
+          b[2] = 0.0;
+        }
         const Eigen::Vector4d x = -A.ldlt().solve(b);
         if (!x.allFinite()) break;
         yaw = x[3];
@@ -163,6 +177,7 @@ Pose3 RefineIcpUpright(const Points& source, const Points& target, const Points&
       }
       const Pose3 dT(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), t);
       T = dT * T;
+      if (support) T = PlaceOnSupport(T, *support);
       double moved = 0;
       for (const Eigen::Vector3f& qs : source) {
         const Eigen::Vector3d q = T * qs.cast<double>();

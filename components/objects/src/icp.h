@@ -29,9 +29,19 @@ Pose3 RefineIcp(const Points& source, const Points& target, const Points& target
 /// first stage is point-to-point (closed form: centroids and the yaw of the 2-D cross-covariance,
 /// Umeyama 1991 restricted to a rotation about z), the later ones point-to-plane (Chen and
 /// Medioni 1992) with J = [n^T, n_y q_x - n_x q_y] for the yaw.
+/// With `support`, the target rests on a plane of the source frame: support->plane
+/// (n . p + d = 0, n unit, along the target's z) holds the target's bottom (z = support->z),
+/// so the translation along z is fixed by it and only x, y and yaw are estimated.
+struct UprightSupport {
+  Eigen::Vector4d plane_source = Eigen::Vector4d::Zero();
+  double target_bottom_z = 0.0;
+};
 Pose3 RefineIcpUpright(const Points& source, const Points& target, const Points& target_normals,
                        const PointIndex& target_index, const Pose3& T_target_source,
-                       const IcpStages& stages);
+                       const IcpStages& stages, const UprightSupport* support = nullptr);
+/// Moves T_target_source along the target's z so that the support plane is at the target's
+/// bottom.
+Pose3 PlaceOnSupport(const Pose3& T_target_source, const UprightSupport& support);
 
 struct Score {
   int inliers = 0;

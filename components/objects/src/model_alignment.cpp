@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 
 #include "cloud_ops.h"
@@ -372,13 +371,22 @@ UprightBest AlignUpright(const Prepared& model, const Prepared& scene,
   stages.convergence_m = p.icp_convergence_m;
   const double radius = NeighbourRadius(r, model);
   const Eigen::Vector3d c_scene = Centroid(scene.points).cast<double>();
+  UprightSupport support;
+  if (guess.support_plane_scene) {
+    support.plane_source = *guess.support_plane_scene;
+    support.plane_source /= std::max(1e-12, support.plane_source.head<3>().norm());
+    support.target_bottom_z = model.points.empty() ? 0.0 : model.points[0].z();
+    for (const Eigen::Vector3f& q : model.points)
+      support.target_bottom_z = std::min<double>(support.target_bottom_z, q.z());
+  }
+  const UprightSupport* support_ptr = guess.support_plane_scene ? &support : nullptr;
   std::vector<UprightCandidate> cands;
   for (double yaw : yaws) {
     Pose3 T(guess.T_scene_model.R * Rz(yaw), guess.T_scene_model.t);
     for (int it = 0; it < 2; ++it)
       T.t = c_scene - T.R * VisibleCentroid(model, T, guess.viewpoint_scene);
     const Pose3 Tr = RefineIcpUpright(scene.points, model.points, model.normals, *model.index,
-                                      T.Inverse(), stages);
+                                      T.Inverse(), stages, support_ptr);
     if (!Tr.R.allFinite() || !Tr.t.allFinite()) continue;
     UprightCandidate c;
     c.T_model_scene = Tr;
@@ -396,11 +404,6 @@ UprightBest AlignUpright(const Prepared& model, const Prepared& scene,
   for (const UprightCandidate& c : cands)
     if (!best || c.rank > best->rank) best = &c;
   if (!best) return out;
-  if (std::getenv("ALIGN_DEBUG"))
-    for (const UprightCandidate& c : cands)
-      std::fprintf(stderr, "    cand yaw %.1f in %.2f rmse %.4f cov %.2f free %.2f rank %.3f\n",
-                   c.yaw * 180 / kPi, c.score.inlier_ratio, c.score.rmse_m, c.coverage,
-                   c.free_space, c.rank);
   out.best = {best->T_model_scene, best->score, true, best->coverage};
   if (order == 0 || best->rank <= 0) return out;
   double runner_up = 0;

@@ -55,7 +55,9 @@ std::vector<Outcome> RunDetections(const ObjectWorld& w, size_t stride, size_t m
         const uint32_t cls = wrong_class ? (d.class_id + 2) % w.classes.size() : d.class_id;
         const ModelAlignmentSummary a =
             AlignModel(w.classes[cls].model_points, testing::Select(kf.points, seg.indices), params,
-                       testing::UprightGuess(w.camera.T_robot_camera, seg.centroid_camera));
+                       params.method == ModelAlignmentMethod::kUpright
+                           ? testing::UprightFloorGuess(w.camera, seg.centroid_camera)
+                           : testing::UprightGuess(w.camera.T_robot_camera, seg.centroid_camera));
         o.accepted = a.termination == ModelAlignmentTermination::kAligned;
         o.reason = a.message;
         if (o.true_detection) {
@@ -110,6 +112,56 @@ TEST(SimulatorRecognition, TrueDetectionsAreFoundWithinFewCentimetres) {
   // diagonally, or of one face of a box, also fit a 90-degree yaw (measured: 40 of 56 good).
   EXPECT_GE(good, 0.65 * accepted)
       << good << " of " << accepted << " accepted are within 5 cm, 5 deg";
+}
+
+ModelAlignmentParams UprightParams() {
+  ModelAlignmentParams p = GuidedParams();
+  p.method = ModelAlignmentMethod::kUpright;
+  p.max_scene_points = 600;  // as the object mapper
+  return p;
+}
+
+struct Counts {
+  int n = 0, accepted = 0, good = 0;
+};
+Counts CountTrue(const std::vector<Outcome>& r) {
+  Counts c;
+  for (const Outcome& o : r) {
+    if (!o.true_detection) continue;
+    ++c.n;
+    if (!o.accepted) continue;
+    ++c.accepted;
+    c.good += o.t_err <= 0.05 && o.r_err <= 10.0 * M_PI / 180;
+  }
+  return c;
+}
+
+TEST(SimulatorRecognition, UprightAlignmentIsRightMoreOftenThanTheYawSweep) {
+  // The same detections through both methods; right = within 5 cm and 10 deg (up to the
+  // class's symmetry).
+  const Counts up = CountTrue(RunDetections(World(), 3, 80, false, UprightParams()));
+  const Counts sweep = CountTrue(RunDetections(World(), 3, 80, false, GuidedParams()));
+  ASSERT_GE(up.n, 40);
+  std::printf("upright: %d of %d accepted, %d right; yaw sweep: %d accepted, %d right\n",
+              up.accepted, up.n, up.good, sweep.accepted, sweep.good);
+  EXPECT_GE(up.accepted, 0.65 * up.n) << up.accepted << " of " << up.n << " accepted";
+  EXPECT_GE(up.good, 0.85 * up.accepted) << up.good << " of " << up.accepted << " right";
+  EXPECT_GT(up.good, sweep.good);
+}
+
+TEST(SimulatorRecognition, UprightRejectsFalsePositivesAndWrongClasses) {
+  int n_fp = 0, acc_fp = 0;
+  for (const Outcome& o : RunDetections(World(), 1, 0, false, UprightParams())) {
+    if (o.true_detection) continue;
+    ++n_fp;
+    acc_fp += o.accepted;
+  }
+  ASSERT_GE(n_fp, 10);
+  EXPECT_LE(acc_fp, 0.1 * n_fp) << acc_fp << " of " << n_fp << " false positives accepted";
+  const Counts wrong = CountTrue(RunDetections(World(), 3, 60, true, UprightParams()));
+  ASSERT_GE(wrong.n, 30);
+  EXPECT_LE(wrong.accepted, 0.2 * wrong.n)
+      << wrong.accepted << " of " << wrong.n << " wrong-class alignments accepted";
 }
 
 TEST(SimulatorRecognition, FalsePositivesAreMostlyRejected) {

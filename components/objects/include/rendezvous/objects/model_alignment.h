@@ -100,6 +100,10 @@ struct InitialGuess {
   /// zero). Model points that project outside its image cannot be seen, so they do not count
   /// against the model's coverage (an object cut by the image border). Empty: not used.
   std::optional<CameraInfo> camera;
+  /// kUpright: the plane the object stands on, scene frame (n . p + d = 0, n unit and up,
+  /// e.g. the floor under a robot on the floor): the model's lowest point rests on it, which
+  /// fixes the height that a partial view (the top of a box) leaves free. Empty: not used.
+  std::optional<Eigen::Vector4d> support_plane_scene;
 };
 
 /// How AlignModel ended: aligned, or the first test the best candidate failed.

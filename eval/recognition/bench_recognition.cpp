@@ -386,7 +386,7 @@ void PerClassTable(const Options& o) {
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     for (int c : count) std::fprintf(stderr, " %d", c);
     std::fprintf(stderr, ", false positives %d\n", n_fp);
-    bool done = n_fp >= o.per_class;
+    bool done = true;  // false positives: those of the same worlds, at most per_class
     for (int c : count) done &= c >= o.per_class;
     if (done || worlds >= 1000) break;
   }
@@ -461,7 +461,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-sim", o.skip_sim, "skip the simulator worlds");
   app.add_option("--per-class", o.per_class,
                  "also the per-class acceptance table over N true detections per\n"
-                 "class and N false positives (default 0: no table)")
+                 "class and the false positives of the same worlds, at most N\n"
+                 "(default 0: no table)")
       ->option_text("N");
   app.add_option("--first-seed", o.first_seed,
                  "first simulator world of the per-class table (default 101)")

@@ -37,6 +37,7 @@ struct Options {
   int first_seed = 101;         ///< first world of the per-class table
   std::string method = "both";  ///< upright, yaw_sweep or both (side by side)
   bool verbose = false;         ///< one line per alignment of the table on stderr
+  double min_right_pct = 0;     ///< table: fail when a method's accepted-and-right share is lower
 };
 
 double Percentile(std::vector<double> v, double q) {
@@ -299,7 +300,7 @@ obj::ModelAlignmentParams MethodParams(const std::string& method) {
 
 // The per-class acceptance table: worlds from first_seed on until every class has per_class
 // true detections (and per_class false positives are collected), each aligned by every method.
-void PerClassTable(const Options& o) {
+bool PerClassTable(const Options& o) {
   std::vector<std::string> methods;
   if (o.method == "both")
     methods = {"upright", "yaw_sweep"};
@@ -427,11 +428,26 @@ void PerClassTable(const Options& o) {
                 "false_pos", fp.n, fp.segmented, fp.n ? 100.0 * (fp.n - fp.accepted) / fp.n : 0.0,
                 fp.accepted);
   }
+  bool ok = true;
+  for (size_t m = 0; m < methods.size(); ++m) {
+    int n = 0, right = 0;
+    for (const Trial& x : trials[m]) {
+      if (!x.truth) continue;
+      ++n;
+      right += x.accepted && x.t_err <= 0.05 && x.r_err_deg <= 10.0;
+    }
+    const double pct = n ? 100.0 * right / n : 0.0;
+    std::printf("  %s: accepted and right %d of %d true detections (%.1f%%)%s\n",
+                methods[m].c_str(), right, n, pct,
+                pct < o.min_right_pct ? " BELOW --min-right" : "");
+    ok &= pct >= o.min_right_pct;
+  }
   for (size_t m = 0; m < methods.size(); ++m) {
     std::printf("  %s: true detections by outcome:", methods[m].c_str());
     for (const auto& [k, v] : reasons[m]) std::printf(" %s %d", k.c_str(), v);
     std::printf("\n");
   }
+  return ok;
 }
 
 }  // namespace
@@ -448,8 +464,11 @@ int main(int argc, char** argv) {
       &app,
       "rendezvous_bench_recognition [--data DIR] [--seeds N] [--keyframe-stride K]\n"
       "                                    [--no-milk] [--no-sim] [--per-class N]\n"
-      "                                    [--first-seed S] [--method M] [--verbose]",
-      "", "Exit code 1 when the milk carton is not found or a wrong model is accepted.");
+      "                                    [--first-seed S] [--method M] [--verbose]\n"
+      "                                    [--min-right PCT]",
+      "",
+      "Exit code 1 when the milk carton is not found, a wrong model is accepted or the table\n"
+      "falls below --min-right.");
   app.add_option("--data", data_flag,
                  "shared datasets (default $RENDEZVOUS_DATA, then\n"
                  "$RENDEZVOUS_DATA_DEFAULT); reads point_clouds/pcl_test/")
@@ -473,6 +492,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"upright", "yaw_sweep", "both"}))
       ->option_text("M");
   app.add_flag("--verbose", o.verbose, "one line per alignment of the table on stderr");
+  app.add_option("--min-right", o.min_right_pct,
+                 "exit code 1 when a method of the table accepts, within 5 cm and\n"
+                 "10 deg, fewer than PCT percent of the true detections (default 0)")
+      ->option_text("PCT");
   if (const auto code = rendezvous::cli::Parse(app, argc, argv)) return *code;
   if (!data_flag.empty() && !std::getenv("RENDEZVOUS_DATA"))
     o.data = data_flag;  // the environment wins, as in tests
@@ -481,7 +504,7 @@ int main(int argc, char** argv) {
   try {
     if (!o.skip_milk) ok &= Milk(o);
     if (!o.skip_sim) Simulator(o);
-    if (o.per_class > 0) PerClassTable(o);
+    if (o.per_class > 0) ok &= PerClassTable(o);
   } catch (const rendezvous::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

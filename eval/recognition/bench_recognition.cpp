@@ -348,7 +348,6 @@ bool PerClassTable(const Options& o) {
             }
             obj::InitialGuess g;
             g.T_scene_model = Pose3(w.camera.T_robot_camera.R.transpose(), s.centroid_camera);
-            g.camera = w.camera;
             // The robots and the objects stand on the floor (z = 0 in the robot frame).
             const Pose3 T_camera_robot = w.camera.T_robot_camera.Inverse();
             const Eigen::Vector3d up = T_camera_robot.R.col(2);

@@ -673,7 +673,6 @@ class MapperComponent : public Component {
       const objects::CatalogueClass& cls = catalogue.classes[d.class_id];
       objects::InitialGuess guess;
       guess.T_scene_model = Pose3(T_robot_camera.R.transpose(), seg.centroid_camera);
-      guess.camera = *camera;
       // The robot and the objects stand on the floor: z = 0 of the robot frame.
       const Pose3 T_camera_robot = T_robot_camera.Inverse();
       const Eigen::Vector3d up = T_camera_robot.R.col(2);

@@ -263,32 +263,6 @@ double YawDistance(double a, double b, int order) {
   return std::min(d, period - d);
 }
 
-// ModelCoverage restricted to the model points inside the camera's image (kUpright).
-double ModelCoverageInImage(const Prepared& model, const Prepared& scene,
-                            const Pose3& T_scene_model, const InitialGuess& guess, double radius) {
-  if (!guess.camera)
-    return ModelCoverage(model, scene, T_scene_model, guess.viewpoint_scene, radius);
-  const CameraInfo& cam = *guess.camera;
-  int facing = 0, covered = 0;
-  const Eigen::Vector3f viewpoint_model =
-      (T_scene_model.Inverse() * guess.viewpoint_scene).cast<float>();
-  const double diagonal = BoundingDiagonal(model.points);
-  for (size_t i = 0; i < model.points.size(); ++i) {
-    const Eigen::Vector3d p = T_scene_model * model.points[i].cast<double>();
-    if (p.z() <= 1e-3) continue;
-    const Eigen::Vector2d uv = cam.Project(p);
-    if (!(uv.x() >= 0 && uv.y() >= 0 && uv.x() < cam.width && uv.y() < cam.height)) continue;
-    const Eigen::Vector3d view = (guess.viewpoint_scene - p).normalized();
-    if ((T_scene_model.R * model.normals[i].cast<double>()).dot(view) < 0.3) continue;
-    if (Occluded(model.points[i], viewpoint_model, *model.index, 0.75 * model.spacing, diagonal))
-      continue;
-    ++facing;
-    float sq = 0;
-    if (scene.index->Nearest(p.cast<float>(), &sq) >= 0 && sq <= radius * radius) ++covered;
-  }
-  return facing > 0 ? static_cast<double>(covered) / facing : 0.0;
-}
-
 // Free-space test of a placed model (the visibility cue of hypothesis verification, Aldoma et
 // al. ECCV 2012 Sec. 3): the fraction of the model points the sensor should see (facing it,
 // not hidden by the model) with a scene point behind them on nearly the same ray (within the

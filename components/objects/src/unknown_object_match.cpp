@@ -89,9 +89,9 @@ UprightMatch MatchUpright(const Points& model_a, const Eigen::Vector3d& up_a, co
     const Points& model = dir == 0 ? ub : ua;
     // Origins at the centroids: the guess is identity up to the yaw.
     const ModelAlignmentSummary fwd =
-        AlignModel(model, scene, search, InitialGuess{Pose3(), {0, 0, 0}});
-    const ModelAlignmentSummary back =
-        AlignModel(scene, model, rescore, InitialGuess{fwd.T_scene_model.Inverse(), {0, 0, 0}});
+        AlignModel(model, scene, search, InitialGuess{Pose3(), {0, 0, 0}, std::nullopt});
+    const ModelAlignmentSummary back = AlignModel(
+        scene, model, rescore, InitialGuess{fwd.T_scene_model.Inverse(), {0, 0, 0}, std::nullopt});
     const double overlap = std::min(fwd.inlier_ratio, back.inlier_ratio);
     if (overlap > best_overlap) {
       best_overlap = overlap;
@@ -639,7 +639,8 @@ RelativePoseFactor ObservationFactor(const Points& model, const Pose3& T_odom_ob
       Eigen::Vector3d::Constant(std::pow(params.sigma_r_rad, -2));
   bool ok = false;
   if (params.align && !segment.empty()) {
-    const ModelAlignmentSummary a = AlignModel(model, segment, ap, InitialGuess{guess, {0, 0, 0}});
+    const ModelAlignmentSummary a =
+        AlignModel(model, segment, ap, InitialGuess{guess, {0, 0, 0}, std::nullopt});
     if (a.termination == ModelAlignmentTermination::kAligned) {
       f.T_from_to = a.T_scene_model;
       f.information = a.information;
@@ -767,7 +768,8 @@ VerifiedMatch MatchVerified(const Points& model_a, const Eigen::Vector3d& up_a,
   for (int k = 0; k < params.yaw_hypotheses; ++k) {
     const double yaw = 2.0 * M_PI * k / params.yaw_hypotheses;
     const ModelAlignmentSummary fwd = AlignModel(
-        ub, ua, search, InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}});
+        ub, ua, search,
+        InitialGuess{Pose3(RotZ(yaw), Eigen::Vector3d::Zero()), {0, 0, 0}, std::nullopt});
     if (!fwd.T_scene_model.R.allFinite() || !fwd.T_scene_model.t.allFinite()) continue;
     Hypothesis h;
     h.yaw_deg = yaw * 180.0 / M_PI;

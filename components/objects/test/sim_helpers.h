@@ -67,11 +67,10 @@ inline InitialGuess UprightGuess(const Pose3& T_robot_camera, const Eigen::Vecto
   return g;
 }
 
-/// UprightGuess for ModelAlignmentMethod::kUpright: also the camera (its image bounds) and the
+/// UprightGuess for ModelAlignmentMethod::kUpright: also the
 /// floor (z = 0 of the robot frame) as the support plane, as the object mapper passes them.
 inline InitialGuess UprightFloorGuess(const CameraInfo& camera, const Eigen::Vector3d& centroid) {
   InitialGuess g = UprightGuess(camera.T_robot_camera, centroid);
-  g.camera = camera;
   const Pose3 T_camera_robot = camera.T_robot_camera.Inverse();
   const Eigen::Vector3d up = T_camera_robot.R.col(2);
   g.support_plane_scene = Eigen::Vector4d(up.x(), up.y(), up.z(), -up.dot(T_camera_robot.t));

@@ -96,10 +96,6 @@ struct InitialGuess {
   Pose3 T_scene_model;
   /// Sensor origin in the scene frame (camera frame: zero); for visibility checks.
   Eigen::Vector3d viewpoint_scene = Eigen::Vector3d::Zero();
-  /// kUpright: the camera that took the scene (scene frame = its optical frame, viewpoint
-  /// zero). Model points that project outside its image cannot be seen, so they do not count
-  /// against the model's coverage (an object cut by the image border). Empty: not used.
-  std::optional<CameraInfo> camera;
   /// kUpright: the plane the object stands on, scene frame (n . p + d = 0, n unit and up,
   /// e.g. the floor under a robot on the floor): the model's lowest point rests on it, which
   /// fixes the height that a partial view (the top of a box) leaves free. Empty: not used.

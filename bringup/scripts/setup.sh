@@ -16,10 +16,6 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libsuitesparse-dev liboctomap-dev libopencv-dev libpcl-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev libspectra-dev
-  # BLAS of CHOLMOD's supernodal factorisation: single-threaded OpenBLAS becomes the system's
-  # libblas.so.3 (alternatives priority 90 against ATLAS's 35). Solve CPU time on sphere2500:
-  # 0.42 s against ATLAS's 0.63 s; the threaded libopenblas0-pthread spins under load (4.3 s).
-  libopenblas0-serial
   # DDS Security: the certificates (make_certificates.sh) and their checks
   openssl libssl-dev
   # tests and benchmarks

@@ -37,6 +37,17 @@ bool SurfaceResidual(const Eigen::Vector3d& q, const PointIndex& index, const Po
   return true;
 }
 
+// True when the step dT (applied on the left, giving T) moved every source point less than
+// `limit`: the stage has converged.
+bool StepMovedLessThan(const Points& source, const Pose3& T, const Pose3& dT, double limit) {
+  const Pose3 undo = dT.Inverse();
+  for (const Eigen::Vector3f& qs : source) {
+    const Eigen::Vector3d q = T * qs.cast<double>();
+    if ((q - undo * q).norm() >= limit) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Pose3 RefineIcp(const Points& source, const Points& target, const Points& target_normals,
@@ -90,13 +101,7 @@ Pose3 RefineIcp(const Points& source, const Points& target, const Points& target
         dT = Pose3(so3::Exp(x.tail<3>()), x.head<3>());
       }
       T = dT * T;
-      double moved = 0;  // the step's largest displacement of a source point
-      for (const Eigen::Vector3f& qs : source) {
-        const Eigen::Vector3d q = T * qs.cast<double>();
-        moved = std::max(moved, (q - dT.Inverse() * q).norm());
-        if (moved >= stages.convergence_m) break;
-      }
-      if (moved < stages.convergence_m) break;
+      if (StepMovedLessThan(source, T, dT, stages.convergence_m)) break;
     }
   }
   return T;
@@ -178,13 +183,7 @@ Pose3 RefineIcpUpright(const Points& source, const Points& target, const Points&
       const Pose3 dT(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), t);
       T = dT * T;
       if (support) T = PlaceOnSupport(T, *support);
-      double moved = 0;
-      for (const Eigen::Vector3f& qs : source) {
-        const Eigen::Vector3d q = T * qs.cast<double>();
-        moved = std::max(moved, (q - dT.Inverse() * q).norm());
-        if (moved >= stages.convergence_m) break;
-      }
-      if (moved < stages.convergence_m) break;
+      if (StepMovedLessThan(source, T, dT, stages.convergence_m)) break;
     }
   }
   return T;

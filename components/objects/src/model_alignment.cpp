@@ -74,6 +74,15 @@ Prepared Prepare(const Points& finite, double voxel, size_t max_points, double n
 }
 
 // Radius within which a scene point looks for its model point: the model's sampling spacing.
+IcpStages StagesOf(const Resolved& r, const ModelAlignmentParams& p) {
+  IcpStages stages;
+  stages.max_distance_m = r.icp_max;
+  stages.min_distance_m = r.icp_min;
+  stages.iterations = p.icp_iterations;
+  stages.convergence_m = p.icp_convergence_m;
+  return stages;
+}
+
 double NeighbourRadius(const Resolved& r, const Prepared& model) {
   return std::max(r.inlier, 1.5 * model.spacing);
 }
@@ -167,11 +176,7 @@ Best AlignPrepared(const Prepared& model, const Prepared& scene, const ModelAlig
          GlobalRegistrationCandidates(scene.points, scene.normals, model.points, model.normals, g))
       candidates.push_back(T);
   }
-  IcpStages stages;
-  stages.max_distance_m = r.icp_max;
-  stages.min_distance_m = r.icp_min;
-  stages.iterations = p.icp_iterations;
-  stages.convergence_m = p.icp_convergence_m;
+  const IcpStages stages = StagesOf(r, p);
   const double radius = NeighbourRadius(r, model);
   Best best;
   double best_rank = -1;
@@ -338,11 +343,7 @@ UprightBest AlignUpright(const Prepared& model, const Prepared& scene,
     if (a_scene >= 0 && a_model >= 0)
       for (int k = 0; k < 4; ++k) yaws.push_back(a_scene - a_model + k * kPi / 2);
   }
-  IcpStages stages;
-  stages.max_distance_m = r.icp_max;
-  stages.min_distance_m = r.icp_min;
-  stages.iterations = p.icp_iterations;
-  stages.convergence_m = p.icp_convergence_m;
+  const IcpStages stages = StagesOf(r, p);
   const double radius = NeighbourRadius(r, model);
   const Eigen::Vector3d c_scene = Centroid(scene.points).cast<double>();
   UprightSupport support;
